@@ -1,0 +1,45 @@
+# The two commands of the README: `make demo` and `make test`.
+# Both create/refresh .venv (Python 3.11) and install everything, ROS 2 wheels included;
+# a stamp file makes them quick when nothing changed.
+
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+# DDS traffic stays on this machine.
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+
+.PHONY: demo test lint bench venv system-deps clean
+
+venv: $(STAMP)
+
+$(STAMP): setup.py setup.cfg package.xml Makefile
+	@command -v dot >/dev/null 2>&1 || $(MAKE) --no-print-directory system-deps
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip setuptools wheel
+	$(BIN)/python -m pip install --quiet numpy
+	$(BIN)/python -m pip install --quiet -e ".[ros,sim,learn,dev]"
+	@touch $(STAMP)
+
+# Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice.
+system-deps:
+	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
+	  (apt-get install -y -qq graphviz espeak-ng >/dev/null 2>&1 || \
+	   (apt-get update -qq >/dev/null && apt-get install -y -qq graphviz espeak-ng >/dev/null)) || \
+	  echo "warning: could not install graphviz/espeak-ng; rendering falls back to DOT text"; \
+	else echo "note: install graphviz (and espeak-ng) for SVG/PNG rendering and speech"; fi
+
+demo: $(STAMP)
+	$(BIN)/python examples/core_demo.py
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/executor_bench.py
+
+clean:
+	rm -rf $(VENV) out build install log .pytest_cache

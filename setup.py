@@ -1,0 +1,70 @@
+"""ament_python package ``taig_ros``: TAIG (Transferable Augmented Instruction Graphs) for ROS 2.
+
+Works both under ``colcon build`` on a ROS 2 Jazzy install and with ``pip install -e .``.
+The ROS 2 Python wheels are deliberately *not* in ``install_requires``: on a ROS install rclpy
+comes from the distribution; elsewhere install the ``ros`` extra (``pip install -e .[ros]``).
+"""
+from glob import glob
+import os
+
+from setuptools import find_packages, setup
+
+PACKAGE = "taig_ros"
+
+
+def _config_files():
+    """Every file below ``config/``, grouped by directory, for ``data_files``."""
+    groups = {}
+    for path in glob("config/**/*", recursive=True):
+        if os.path.isfile(path):
+            target = os.path.join("share", PACKAGE, os.path.dirname(path))
+            groups.setdefault(target, []).append(path)
+    return sorted(groups.items())
+
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="Transferable Augmented Instruction Graphs (TAIG) for ROS 2: "
+    "structured, transferable, explainable robot behaviour.",
+    long_description=open("README.md", encoding="utf-8").read(),
+    long_description_content_type="text/markdown",
+    license="BSD-3-Clause",
+    python_requires=">=3.10",
+    packages=find_packages(
+        include=["taig_core*", "taig_ros*", "taig_interfaces_py*", "sim_robots*", "cqi_learning*"]
+    ),
+    package_data={"taig_core": ["py.typed", "data/*.yaml"]},
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+        *_config_files(),
+    ],
+    install_requires=["PyYAML>=6", "numpy>=1.24"],
+    extras_require={
+        "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
+        "sim": ["pybullet==3.2.7", "Pillow>=10"],
+        "learn": [
+            "gymnasium>=1.0",
+            "scikit-learn>=1.3",
+            "tqdm>=4.60",
+            "matplotlib>=3.7",
+            "numba>=0.59",
+            "ray[default]>=2.9",
+        ],
+        "dev": [
+            "pytest>=8",
+            "pytest-timeout>=2.2",
+            "hypothesis>=6",
+            "ruff>=0.5",
+            "py_trees>=2.2",
+            "colcon-common-extensions",
+        ],
+    },
+    entry_points={
+        "console_scripts": [
+            "taig = taig_core.cli:main",
+        ],
+    },
+    zip_safe=True,
+)

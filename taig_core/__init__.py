@@ -1,0 +1,1 @@
+"""taig_core (placeholder)."""
