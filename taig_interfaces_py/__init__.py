@@ -1,0 +1,56 @@
+"""taig_interfaces_py: what crosses a process boundary between TAIG nodes.
+
+Typed message schemas (:mod:`.messages`), their versioned JSON wire encoding carried in
+``std_msgs/String`` (:mod:`.wire`), and the names and QoS presets of every topic and service
+(:mod:`.names`). Nothing here needs ROS to import; nothing here has behaviour beyond encoding,
+decoding and validation.
+"""
+from .messages import (
+    MESSAGE_TYPES,
+    ExecutionEvent,
+    ExecutorStatus,
+    Frame,
+    LibraryDescription,
+    Message,
+    ParameterSpec,
+    PrimitiveCall,
+    PrimitiveDescription,
+    PrimitiveResult,
+    RunRequest,
+    TextMatchRequest,
+    TextMatchResult,
+    deadline_in,
+    new_request_id,
+)
+from .names import ENDPOINTS, LATCHED, RELIABLE, Endpoint, QosPreset
+from .schema import SchemaError
+from .wire import WIRE_VERSION, WireError, decode, encode, peek_type
+
+__all__ = [
+    "ENDPOINTS",
+    "LATCHED",
+    "MESSAGE_TYPES",
+    "RELIABLE",
+    "WIRE_VERSION",
+    "Endpoint",
+    "ExecutionEvent",
+    "ExecutorStatus",
+    "Frame",
+    "LibraryDescription",
+    "Message",
+    "ParameterSpec",
+    "PrimitiveCall",
+    "PrimitiveDescription",
+    "PrimitiveResult",
+    "QosPreset",
+    "RunRequest",
+    "SchemaError",
+    "TextMatchRequest",
+    "TextMatchResult",
+    "WireError",
+    "deadline_in",
+    "decode",
+    "encode",
+    "new_request_id",
+    "peek_type",
+]

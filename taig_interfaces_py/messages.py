@@ -1,0 +1,409 @@
+"""The messages that cross process boundaries, as typed, frozen dataclasses.
+
+Each message class has a ``TYPE`` (its name on the wire) and checks its own invariants in
+``__post_init__``, so an instance is valid however it was made — by code or by
+:func:`taig_interfaces_py.wire.decode`. Times are UNIX epoch seconds (``time.time()``): every
+participant runs on one machine, so absolute deadlines need no clock negotiation.
+
+Request/response pairs (:class:`PrimitiveCall`/:class:`PrimitiveResult`,
+:class:`TextMatchRequest`/:class:`TextMatchResult`, :class:`RunRequest`/:class:`ExecutorStatus`)
+carry a ``request_id`` chosen by the requester and echoed by the responder; a requester matches
+answers by that id alone, so answers for other requesters (or for requests it gave up on) are
+ignored. Each request carries an absolute ``deadline``; a responder that receives a request past
+its deadline answers with an error instead of acting on it.
+"""
+from __future__ import annotations
+
+import re
+import time
+import uuid
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Literal
+
+from .schema import JsonValue, check_json_value
+
+PrimitiveKindName = Literal["action", "condition"]
+ExecutorState = Literal["idle", "running", "halting"]
+RunOutcomeName = Literal["completed", "halted", "cancelled", "failed", "rejected"]
+TextOp = Literal["match", "parse_args", "describe"]
+CallOp = Literal["call", "get_queued_ig"]
+
+_IDENT = re.compile(r"^[A-Za-z0-9_.:/\-]{1,200}$")
+
+
+def new_request_id(prefix: str = "") -> str:
+    """A fresh, unique correlation id (``prefix`` helps when reading logs)."""
+    return f"{prefix}{uuid.uuid4().hex}"
+
+
+def deadline_in(seconds: float) -> float:
+    """The absolute deadline ``seconds`` from now."""
+    return time.time() + seconds
+
+
+def _require(condition: bool, problem: str) -> None:
+    if not condition:
+        raise ValueError(problem)
+
+
+def _set(obj: Any, name: str, value: Any) -> None:
+    object.__setattr__(obj, name, value)
+
+
+def _check_id(value: str, what: str) -> None:
+    _require(isinstance(value, str) and _IDENT.match(value) is not None,
+             f"{what} must be 1-200 characters of letters, digits and _.:/- (got {value!r})")
+
+
+def _check_text(value: str | None, what: str, allow_none: bool = True) -> None:
+    if value is None:
+        _require(allow_none, f"{what} is required")
+        return
+    _require(isinstance(value, str), f"{what} must be a string")
+
+
+def _freeze_args(obj: Any, name: str) -> None:
+    value = getattr(obj, name)
+    _require(isinstance(value, (list, tuple)), f"{name} must be a list")
+    _set(obj, name, tuple(check_json_value(list(value), name)))
+
+
+class Message:
+    """Base of every wire message; ``TYPE`` is the message's name in the envelope."""
+
+    TYPE: ClassVar[str] = ""
+
+
+# ----------------------------------------------------------------------------- library description
+
+
+@dataclass(frozen=True)
+class ParameterSpec(Message):
+    """How many arguments a primitive takes (``max_args`` None = unbounded) and their names."""
+
+    TYPE: ClassVar[str] = "parameter_spec"
+    min_args: int = 0
+    max_args: int | None = 0
+    names: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        _require(self.min_args >= 0, "min_args must be >= 0")
+        _require(self.max_args is None or self.max_args >= self.min_args,
+                 "max_args must be >= min_args (or null for unbounded)")
+        _set(self, "names", tuple(self.names))
+        _require(all(isinstance(n, str) for n in self.names), "names must be strings")
+
+    def accepts(self, n_args: int) -> bool:
+        """True when a call with ``n_args`` arguments fits."""
+        return n_args >= self.min_args and (self.max_args is None or n_args <= self.max_args)
+
+
+@dataclass(frozen=True)
+class PrimitiveDescription(Message):
+    """One primitive of a served library.
+
+    ``match_pattern``/``argparse_pattern`` hold the regex source (with ``*_flags``, the ``re``
+    flags) when the primitive was given a regex; when it was given a function instead, the
+    pattern is null and ``has_match``/``has_argparse`` say the function exists (a client asks the
+    server to run it: see :class:`TextMatchRequest`). ``parsed_description`` is the
+    paramDescFn template when it is a ``%`` string; ``has_parsed_description`` is true when a
+    function (or template) exists. ``runs_graph`` marks the built-in ``run_ig``.
+    """
+
+    TYPE: ClassVar[str] = "primitive_description"
+    pid: str
+    kind: PrimitiveKindName
+    name: str
+    description: str = ""
+    parameters: ParameterSpec = field(default_factory=ParameterSpec)
+    match_pattern: str | None = None
+    match_flags: int = 0
+    argparse_pattern: str | None = None
+    argparse_flags: int = 0
+    parsed_description: str | None = None
+    has_match: bool = False
+    has_argparse: bool = False
+    has_parsed_description: bool = False
+    runs_graph: bool = False
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.pid, str) and self.pid.strip() != "", "pid must be a non-empty string")
+        _require(self.match_pattern is None or self.has_match,
+                 "has_match must be true when match_pattern is given")
+        _require(self.argparse_pattern is None or self.has_argparse,
+                 "has_argparse must be true when argparse_pattern is given")
+        _require(self.parsed_description is None or self.has_parsed_description,
+                 "has_parsed_description must be true when parsed_description is given")
+        for what in ("match", "argparse"):
+            pattern = getattr(self, f"{what}_pattern")
+            if pattern is not None:
+                try:
+                    re.compile(pattern, getattr(self, f"{what}_flags"))
+                except (re.error, ValueError, TypeError) as exc:
+                    raise ValueError(f"{what}_pattern {pattern!r} is not a valid regex: {exc}") from exc
+
+
+@dataclass(frozen=True)
+class LibraryDescription(Message):
+    """What a primitive server serves: its library's primitives, in library order.
+
+    ``instance_id`` changes every time a server starts, so a client notices a restart.
+    """
+
+    TYPE: ClassVar[str] = "library_description"
+    library: str
+    server: str
+    instance_id: str
+    run_ig_name: str = "run_ig"
+    memory: str = ""
+    primitives: tuple[PrimitiveDescription, ...] = ()
+    stamp: float = field(default_factory=time.time)
+
+    def __post_init__(self) -> None:
+        _set(self, "primitives", tuple(self.primitives))
+        _check_id(self.instance_id, "instance_id")
+        seen: set[str] = set()
+        for prim in self.primitives:
+            _require(isinstance(prim, PrimitiveDescription), "primitives must be descriptions")
+            _require(prim.pid not in seen, f"duplicate primitive id {prim.pid!r}")
+            seen.add(prim.pid)
+
+    def get(self, pid: str) -> PrimitiveDescription | None:
+        """The description of ``pid``, or None."""
+        for prim in self.primitives:
+            if prim.pid == pid:
+                return prim
+        return None
+
+
+# ----------------------------------------------------------------------------- primitive calls
+
+
+@dataclass(frozen=True)
+class PrimitiveCall(Message):
+    """Ask a primitive server to call primitive ``pid`` with ``args`` on its memory.
+
+    ``op`` is ``call`` for a primitive call, or ``get_queued_ig`` to read the graph name queued
+    in the server's memory (what an argument-less ``run_ig`` runs); ``pid`` is ignored then.
+    """
+
+    TYPE: ClassVar[str] = "primitive_call"
+    request_id: str
+    pid: str
+    args: tuple[JsonValue, ...] = ()
+    deadline: float = 0.0
+    op: CallOp = "call"
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require(isinstance(self.pid, str), "pid must be a string")
+        _require(self.op != "call" or self.pid.strip() != "", "pid must be non-empty for a call")
+        _freeze_args(self, "args")
+        _require(self.deadline > 0, "deadline must be a positive UNIX time")
+
+
+@dataclass(frozen=True)
+class PrimitiveResult(Message):
+    """The answer to a :class:`PrimitiveCall`: ``ok`` with ``value``, or not ``ok`` with ``error``.
+
+    ``value`` is the primitive's return value when it is JSON; otherwise its ``repr``.
+    """
+
+    TYPE: ClassVar[str] = "primitive_result"
+    request_id: str
+    ok: bool
+    value: JsonValue = None
+    error: str | None = None
+    pid: str = ""
+    server_instance: str = ""
+    duration: float = 0.0
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require(self.ok or bool(self.error), "a failed result must carry an error")
+        _require(not self.ok or self.error is None, "a successful result carries no error")
+        _set(self, "value", check_json_value(self.value, "value"))
+
+
+@dataclass(frozen=True)
+class TextMatchRequest(Message):
+    """Ask a server to run a primitive's match, argparse or parameterised-description function.
+
+    ``match`` and ``parse_args`` read ``text``; ``describe`` reads ``args``.
+    """
+
+    TYPE: ClassVar[str] = "text_match_request"
+    request_id: str
+    op: TextOp
+    pid: str
+    text: str = ""
+    args: tuple[JsonValue, ...] = ()
+    deadline: float = 0.0
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require(isinstance(self.pid, str) and self.pid.strip() != "", "pid must be non-empty")
+        _freeze_args(self, "args")
+        _require(self.deadline > 0, "deadline must be a positive UNIX time")
+
+
+@dataclass(frozen=True)
+class TextMatchResult(Message):
+    """The answer to a :class:`TextMatchRequest`: ``matched`` (match), ``args`` (parse_args) or
+    ``text`` (describe) when ``ok``; ``error`` otherwise."""
+
+    TYPE: ClassVar[str] = "text_match_result"
+    request_id: str
+    ok: bool
+    matched: bool = False
+    args: tuple[str, ...] = ()
+    text: str = ""
+    error: str | None = None
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require(self.ok or bool(self.error), "a failed result must carry an error")
+        _set(self, "args", tuple(self.args))
+
+
+# ----------------------------------------------------------------------------- executor
+
+
+@dataclass(frozen=True)
+class RunRequest(Message):
+    """Ask the executor to run a graph: by ``graph`` name (looked up in its graph_dir) or inline
+    (``graph_text``, YAML or JSON of the graph file format). Exactly one of the two is given.
+
+    The executor's :class:`ExecutorStatus` echoes ``request_id`` while the run goes and when it
+    ends (``last_run_id``), which is how a requester learns the outcome.
+    """
+
+    TYPE: ClassVar[str] = "run_request"
+    request_id: str
+    graph: str | None = None
+    graph_text: str | None = None
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require((self.graph is None) != (self.graph_text is None),
+                 "give exactly one of graph (a name) and graph_text (an inline graph)")
+        _require(self.graph is None or self.graph.strip() != "", "graph name must be non-empty")
+        _require(self.graph_text is None or self.graph_text.strip() != "",
+                 "graph_text must be non-empty")
+
+
+@dataclass(frozen=True)
+class ExecutionEvent(Message):
+    """One step of a run, as the executor's observers saw it (see ``taig_core.ExecutionEvent``).
+
+    ``kind`` is the core's event kind value (``graph_started``, ``node_finished``, ...);
+    ``result`` is a condition's value after negation, or the outcome on ``graph_finished``.
+    """
+
+    TYPE: ClassVar[str] = "execution_event"
+    run_id: str
+    seq: int
+    kind: str
+    graph: str
+    depth: int = 0
+    node_index: int | None = None
+    node_type: str | None = None
+    pid: str | None = None
+    args: tuple[JsonValue, ...] = ()
+    result: JsonValue = None
+    message: str = ""
+    robot: str = ""
+    stamp: float = field(default_factory=time.time)
+
+    def __post_init__(self) -> None:
+        _check_id(self.run_id, "run_id")
+        _require(self.seq >= 0, "seq must be >= 0")
+        _require(re.match(r"^[a-z_]{1,40}$", self.kind or "") is not None,
+                 f"kind must be a lower-case event name, got {self.kind!r}")
+        _require(self.depth >= 0, "depth must be >= 0")
+        _freeze_args(self, "args")
+        _set(self, "result", check_json_value(self.result, "result"))
+
+
+@dataclass(frozen=True)
+class ExecutorStatus(Message):
+    """The executor's state, republished (latched) on every change.
+
+    While ``running``: ``graph``, ``run_id``, and the current ``node_index``/``pid``. After a run
+    or a refusal: ``last_run_id``, ``last_graph``, ``last_outcome`` and ``last_error``.
+    ``robot`` is the selected library target (``/pepper`` or ``python:module:Class``) and
+    ``library`` that library's name. ``seq`` grows with every status.
+    """
+
+    TYPE: ClassVar[str] = "executor_status"
+    state: ExecutorState
+    seq: int
+    robot: str = ""
+    library: str = ""
+    graph: str | None = None
+    run_id: str | None = None
+    node_index: int | None = None
+    pid: str | None = None
+    last_run_id: str | None = None
+    last_graph: str | None = None
+    last_outcome: RunOutcomeName | None = None
+    last_error: str | None = None
+    last_steps: int = 0
+    stamp: float = field(default_factory=time.time)
+
+    def __post_init__(self) -> None:
+        _require(self.seq >= 0, "seq must be >= 0")
+        _require(self.state == "idle" or self.run_id is not None, "a running status needs a run_id")
+        _require(self.last_outcome != "failed" or bool(self.last_error),
+                 "a failed outcome must carry last_error")
+
+
+# ----------------------------------------------------------------------------- GPSR frame
+
+
+@dataclass(frozen=True)
+class Frame(Message):
+    """A parsed spoken command (thesis §4.2.2), as the speech module publishes it.
+
+    ``frame`` identifies the command (e.g. ``findobjcatextreme``), ``raw`` is the heard text,
+    ``parameters`` maps parameter names to values. ``incomplete`` is true when parsing hit
+    errors; then, and only then, ``missing`` (parameter names absent from the sentence) and/or
+    ``unexpected`` (parameters whose values have the wrong type) are populated.
+    """
+
+    TYPE: ClassVar[str] = "frame"
+    frame: str
+    raw: str = ""
+    parameters: dict[str, str] = field(default_factory=dict)
+    incomplete: bool = False
+    missing: tuple[str, ...] = ()
+    unexpected: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.frame, str) and self.frame.strip() != "", "frame must be non-empty")
+        _set(self, "missing", tuple(self.missing))
+        _set(self, "parameters", dict(self.parameters))
+        _set(self, "unexpected", dict(self.unexpected))
+        for name, mapping in (("parameters", self.parameters), ("unexpected", self.unexpected)):
+            _require(all(isinstance(k, str) and isinstance(v, str) for k, v in mapping.items()),
+                     f"{name} must map strings to strings")
+        populated = bool(self.missing) or bool(self.unexpected)
+        if self.incomplete:
+            _require(populated, "an incomplete frame must list missing and/or unexpected parameters")
+        else:
+            _require(not populated, "a complete frame has no missing or unexpected parameters")
+
+
+MESSAGE_TYPES: tuple[type[Message], ...] = (
+    LibraryDescription,
+    PrimitiveCall,
+    PrimitiveResult,
+    TextMatchRequest,
+    TextMatchResult,
+    RunRequest,
+    ExecutionEvent,
+    ExecutorStatus,
+    Frame,
+)
+"""Every top-level message type (the ones that travel in an envelope)."""
