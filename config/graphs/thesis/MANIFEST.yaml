@@ -1,0 +1,210 @@
+# Thesis graph listings (Listings 4.2, 4.3 and Appendix E) transcribed into the listing format.
+# Per file: nodes = number of nodes excluding START GRAPH, END GRAPH and the HALT CONDITION line
+# (IF/ELSE/END IF/WHILE/END LOOP lines count); primitives = sorted distinct pids used, the halt
+# condition's included; conditions = the pids used as IF/WHILE/halt conditions; complete = false
+# when the seed's extraction lost part of the listing. Strings keep the thesis's own typos.
+listings:
+  - listing: "4.2"
+    title: "TAIG for GPSR"
+    file: gpsr.listing
+    nodes: 20
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, clear_subtask_statement, counter_less, frame_heard, go_to_location, inc_counter, load_gpsr_by_frame, match_frame, queue_subtask_statement, run_ig, sa_frame, say, say_with_args, set_counter]
+    conditions: [counter_less, frame_heard]
+    notes:
+      - "clear_subtask_statement is printed in the listing; Figure 4.4 and Appendix F name the primitive clear_subtask_info."
+  - listing: "4.3"
+    title: "The complete TAIG for \"Deliver Object From\" (\"deliverobjfrom\") GPSR Subtask."
+    file: deliverobjfrom.listing
+    nodes: 50
+    halt_condition: true
+    complete: true
+    primitives: [approach_obj, begin_qframe_listen, button_is_pressed, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info, set_say_args_deliver_obj_from]
+    conditions: [button_is_pressed, catobj_found, helper_response_heard, person_found, positive_response]
+    notes:
+      - "The thesis prints the halt condition after END GRAPH; here it follows START GRAPH."
+      - "The seed garbles the middle into running text; nesting rebuilt from the branch contents (same shape as E.4 and E.15)."
+      - "begin_qframe_listen is printed here (Figure 4.5 and Appendix F list begin_frame_listen)."
+      - "button_is_pressed is listed in Figure 4.5 (condition), not in Appendix F."
+      - "Kept as printed: say (not say_with_args) with %s templates; location ``Designated_start'' with a capital D."
+  - listing: "E.1"
+    title: "TAIG for \"Discover the Name of a Person in a Location and Report it\" (\"nameperson\") GPSR Subtask."
+    file: nameperson.listing
+    nodes: 23
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_any_person, frame_heard, go_to_location, learn_name_from_frame, person_found, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_found]
+  - listing: "E.2"
+    title: "TAIG for \"Go to a Location and say Something to a Person\" (\"talk-nameplace\") GPSR Subtask."
+    file: talk_nameplace.listing
+    nodes: 24
+    halt_condition: false
+    complete: true
+    primitives: [answer_question_gpsr, begin_frame_listen, find_any_person, frame_heard, go_to_location, is_answer_question_gpsr, person_found, queue_subtask_statement, sa_question_gpsr, say, say_with_args, set_answer_gpsr]
+    conditions: [frame_heard, is_answer_question_gpsr, person_found]
+    notes:
+      - "As printed, IF person_found has no ELSE and ends with say ``I did not find anyone. The task is done.''."
+  - listing: "E.3"
+    title: "TAIG for \"Find a Person of a Certain Attribute at a Location and say Something\" (\"talkggpplace\") GPSR Subtask."
+    file: talkggpplace.listing
+    nodes: 25
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_any_person, frame_heard, go_to_location, is_answer_question_gpsr, person_of_interest_found, queue_subtask_statement, sa_question_gpsr, say, say_with_args, set_answer_gpsr]
+    conditions: [frame_heard, is_answer_question_gpsr, person_of_interest_found]
+    notes:
+      - "Kept as printed: begin_frame_listen ``predfined'' and go_to_location ``The task is done.''."
+  - listing: "E.4"
+    title: "TAIG for \"Bring an object from a location.\" (\"retrieveobjfrom\") GPSR Subtask."
+    file: retrieveobjfrom.listing
+    nodes: 37
+    halt_condition: false
+    complete: true
+    primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
+    conditions: [catobj_found, helper_response_heard, person_found, positive_response]
+    notes:
+      - "The seed's tail is a garbled LaTeX array with five END IF lines for three IFs and the pid before ``Ok. Thanks for letting me know.'' lost; rebuilt as say with three END IFs (same shape as E.15)."
+  - listing: "E.5"
+    title: "TAIG for \"Find an object in a room.\" (\"findobjcat\") GPSR Subtask."
+    file: findobjcat.listing
+    nodes: 20
+    halt_condition: false
+    complete: false
+    primitives: [catobj_found, go_to_location, init_head, is_cat, put_down_arm, queue_subtask_statement, say_with_args, search_for_catobj]
+    conditions: [catobj_found, is_cat]
+    notes:
+      - "INCOMPLETE: the seed's extraction stops after the inner END IF (page break); whatever followed (probably an ELSE branch of IF catobj_found) is lost. Closed with END IF / END GRAPH."
+      - "is_cat is not listed in Appendix F."
+  - listing: "E.6"
+    title: "TAIG for \"Report Which Object or Object-in-a-Category has a Certain Property at a Location\" (\"findobjcatextreme\") GPSR Subtask."
+    file: findobjcatextreme.listing
+    nodes: 14
+    halt_condition: false
+    complete: true
+    primitives: [found_objcat_extreme, go_to_location, queue_subtask_statement, say, say_with_args, search_extreme_objcat]
+    conditions: [found_objcat_extreme]
+  - listing: "E.7"
+    title: "TAIG for \"Find Three Objects or Categories of Objects of a Certain Nature at a Certain Location\" (\"findthreecatextreme\") GPSR Subtask."
+    file: findthreecatextreme.listing
+    nodes: 14
+    halt_condition: false
+    complete: true
+    primitives: [found_objcat_extreme, go_to_location, queue_subtask_statement, say, say_with_args, search_extreme_objcat]
+    conditions: [found_objcat_extreme]
+  - listing: "E.8"
+    title: "TAIG for \"Find a Person of a Certain Attribute in a Room\" (\"find_person_attr\") GPSR Subtask."
+    file: find_person_attr.listing
+    nodes: 14
+    halt_condition: false
+    complete: true
+    primitives: [find_any_person, go_to_location, person_of_interest_found, queue_subtask_statement, say_with_args]
+    conditions: [person_of_interest_found]
+  - listing: "E.10"
+    title: "TAIG for \"Take an Object From You, and Deliver It to a Location\" (\"placeobj\") GPSR Subtask."
+    file: placeobj.listing
+    nodes: 31
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_person_in_place, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args, set_helper_info]
+    conditions: [helper_response_heard, person_found, positive_response]
+    notes:
+      - "The seed shows two END IF lines for three IFs; the ELSE is taken as the inner IF positive_response's (its nodes answer a refusal) and one END IF is added to close IF person_found."
+  - listing: "E.11"
+    title: "TAIG for \"Find an Object in a Location, and Take it to Another Location\" (\"takeplaceobj\") GPSR Subtask."
+    file: takeplaceobj.listing
+    nodes: 35
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
+    conditions: [catobj_found, helper_response_heard, person_found, positive_response]
+  - listing: "E.12"
+    title: "TAIG for \"Find a person at a location, and report back regarding one of their attributes.\" (\"ngpperson\") GPSR Subtask."
+    file: ngpperson.listing
+    nodes: 33
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_person_in_place, frame_heard, go_to_location, human_attr_found, is_report_name, learn_name_from_frame, person_found, queue_subtask_statement, report_human_attr, say, say_with_args]
+    conditions: [frame_heard, human_attr_found, is_report_name, person_found]
+    notes:
+      - "report_human_attr is printed in the listing; Appendix F names the primitive report_human_attribute."
+  - listing: "E.13"
+    title: "TAIG for \"Find three objects of a certain category in a room.\" (\"find-threecat\") GPSR Subtask."
+    file: find_threecat.listing
+    nodes: 8
+    halt_condition: false
+    complete: true
+    primitives: [count_objcats, go_to_location, queue_subtask_statement, say_with_args]
+    conditions: []
+  - listing: "E.14"
+    title: "TAIG for \"Count how many of an object or category there are.\" (\"count_objcat\") GPSR Subtask."
+    file: count_objcat.listing
+    nodes: 9
+    halt_condition: false
+    complete: true
+    primitives: [count_objcats, go_to_location, init_head, queue_subtask_statement, say_with_args]
+    conditions: []
+  - listing: "E.15"
+    title: "TAIG for \"Get the Object at the Default Location (Not Given Location to Search For)\" (\"retrieveobj\") GPSR Subtask."
+    file: retrieveobj.listing
+    nodes: 40
+    halt_condition: false
+    complete: true
+    primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, get_obj_loc, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
+    conditions: [catobj_found, helper_response_heard, person_found, positive_response]
+    notes:
+      - "get_obj_loc is not listed in Appendix F."
+  - listing: "E.16"
+    title: "TAIG for \"Take the Object and Deliver It to a Person at a Beacon\" (\"deliverobjname\") GPSR Subtask."
+    file: deliverobjname.listing
+    nodes: 22
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [helper_response_heard, person_found, positive_response]
+    notes:
+      - "find_any_person is printed without arguments here (elsewhere [None, None])."
+  - listing: "E.17"
+    title: "TAIG for \"Meet a Person at a Beacon, and Guide Them To Another Beacon\" (\"guide\") GPSR Subtask."
+    file: guide.listing
+    nodes: 28
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [helper_response_heard, person_found, positive_response]
+  - listing: "E.18"
+    title: "TAIG for \"Meet a Person and Guide Them (When Locations are not Initially Specified)\" (\"guidenothing\") GPSR Subtask."
+    file: guidenothing.listing
+    nodes: 37
+    halt_condition: false
+    complete: true
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_found, positive_response]
+  - listing: "E.20"
+    title: "TAIG for \"Meet a Person at a Beacon and Guide, not Told to Where to Guide\" (\"guidenoend\") GPSR Subtask."
+    file: guidenoend.listing
+    nodes: 31
+    halt_condition: false
+    complete: true
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_found, positive_response]
+    notes:
+      - "The seed ends with three END IF lines for two IFs; the surplus END IF is dropped."
+  - listing: "E.21"
+    title: "TAIG for \"Take the object and deliver it to a person with a certain gesture in a room.\" (\"deliverobjgesture\") GPSR Subtask."
+    file: deliverobjgesture.listing
+    nodes: 22
+    halt_condition: false
+    complete: true
+    primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_of_interest_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [helper_response_heard, person_of_interest_found, positive_response]
+    notes:
+      - "find_any_person is printed without arguments here (elsewhere [None, None])."
+not_transcribed:
+  - listing: "E.9"
+    title: "TAIG for \"Report how many people in a room satisfy certain criteria.\" (\"countgp\") GPSR Subtask."
+    reason: "The seed's extraction keeps only the listing's last two nodes (go_to_location ``designated_start'', say_with_args ``I have found %s who are %s in the %s.'') run together with the E.10 caption; the rest is lost."
+  - listing: "E.19"
+    title: "TAIG for \"Guide a Person to Somewhere, Knowing Where They are to Go But Not Where They Start\" (\"guidenostart\") GPSR Subtask."
+    reason: "The seed's extraction stops in the middle of a say string inside the inner ELSE branch (page break); the rest of the listing is lost."
