@@ -1,0 +1,325 @@
+"""The executor: runs a compiled graph against a library and a memory.
+
+Execution rules (each is tested in ``tests/core/test_executor.py``):
+
+* The graph is validated against the library (and the store, for nested graphs) before any node
+  runs; an invalid graph raises :class:`~taig_core.errors.ValidationError` and nothing runs.
+* The halt condition, when set, is evaluated before every node — IF and WHILE evaluations
+  included, and before every WHILE re-evaluation. When it holds, the graph stops at once with
+  outcome HALTED. A halted child graph (``run_ig``) returns control to its parent, which goes on.
+* A condition's value is ``result XOR negate``; a condition returning a non-bool fails the run.
+* A primitive that raises fails the run; the error names the graph, node, pid, arguments and cause.
+* ``run_ig`` runs a graph from the store with the same library and memory: by name, or (without
+  arguments) the name queued in memory. Nesting deeper than ``max_depth`` fails the run with a
+  clear error instead of a RecursionError.
+* :meth:`Executor.cancel` (any thread) stops the run before its next node (outcome CANCELLED).
+* A WHILE with an empty body is a wait: its condition is polled every ``poll_period`` seconds and
+  the wait wakes at once on cancel. Loops with a body run at full speed; nothing sleeps otherwise.
+"""
+from __future__ import annotations
+
+import enum
+import threading
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+from .compiler import Action, CompiledGraph, IfBlock, Sequence, WhileBlock, compile_graph
+from .errors import PrimitiveError, TaigError, ValidationError
+from .events import EventKind, ExecutionEvent, Observer
+from .library import PrimitiveLibraryLike
+from .model import Graph, Node
+
+try:  # numpy booleans are booleans too, when numpy is around
+    import numpy as _np
+
+    _BOOL_TYPES: tuple[type, ...] = (bool, _np.bool_)
+except ImportError:  # pragma: no cover
+    _BOOL_TYPES = (bool,)
+
+
+class Outcome(str, enum.Enum):
+    """How a run ended."""
+
+    COMPLETED = "completed"
+    HALTED = "halted"
+    CANCELLED = "cancelled"
+    FAILED = "failed"
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """The outcome of one run; ``steps`` counts the nodes executed (nested graphs included)."""
+
+    outcome: Outcome
+    graph: str
+    steps: int = 0
+    error: str | None = None
+    node_index: int | None = None
+    duration: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """True when the run completed or was halted by its halt condition."""
+        return self.outcome in (Outcome.COMPLETED, Outcome.HALTED)
+
+
+class _Stop(Exception):
+    """Unwinds a graph: halted (this graph only), cancelled or failed (the whole run)."""
+
+    def __init__(self, outcome: Outcome, message: str = "", node_index: int | None = None):
+        super().__init__(message)
+        self.outcome = outcome
+        self.message = message
+        self.node_index = node_index
+
+
+class _Frame:
+    """Per-graph state while it runs."""
+
+    __slots__ = ("name", "depth", "halt", "halt_fn", "halt_args", "halt_neg")
+
+    def __init__(self, name: str, depth: int, halt: Node | None, library: PrimitiveLibraryLike):
+        self.name = name
+        self.depth = depth
+        self.halt = halt
+        if halt is not None:
+            prim = library.get(halt.pid)  # validated before the run
+            self.halt_fn = prim.fn
+            self.halt_args = halt.args
+            self.halt_neg = halt.negate
+
+
+class Executor:
+    """Runs graphs. One run at a time per executor; :meth:`cancel` may come from any thread."""
+
+    def __init__(
+        self,
+        library: PrimitiveLibraryLike,
+        memory: Any = None,
+        store: Any = None,
+        *,
+        poll_period: float = 0.05,
+        max_depth: int = 16,
+        observers: Iterable[Observer] = (),
+        validate_first: bool = True,
+    ) -> None:
+        if poll_period <= 0:
+            raise ValueError("poll_period must be positive")
+        self.library = library
+        self.memory = memory
+        self.store = store
+        self.poll_period = float(poll_period)
+        self.max_depth = int(max_depth)
+        self.observers: list[Observer] = list(observers)
+        self.validate_first = validate_first
+        self._cancel = threading.Event()
+        self._running = threading.Lock()
+        self._steps = 0
+        self._compiled: dict[int, CompiledGraph] = {}
+
+    # --- public ----------------------------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        """True while a run is in progress."""
+        return self._running.locked()
+
+    def cancel(self) -> None:
+        """Stop the current run before its next node (thread-safe)."""
+        self._cancel.set()
+
+    def add_observer(self, observer: Observer) -> None:
+        """Add an observer; it receives every event of later runs."""
+        self.observers.append(observer)
+
+    def run(self, graph: Graph, name: str | None = None) -> RunResult:
+        """Run ``graph`` to its end and say how it ended.
+
+        Raises :class:`ValidationError` (before anything runs) when the graph does not fit the
+        library; every other problem is reported in the result, never raised.
+        """
+        name = name or graph.name or "graph"
+        compiled = self._prepare(graph)
+        if not self._running.acquire(blocking=False):
+            raise TaigError("this executor is already running a graph")
+        self._cancel.clear()
+        self._steps = 0
+        start = time.monotonic()
+        try:
+            outcome, error, index = self._run_graph(compiled, name, 0)
+        finally:
+            self._running.release()
+        return RunResult(outcome, name, self._steps, error, index, time.monotonic() - start)
+
+    # --- internals -------------------------------------------------------------------------
+    def _prepare(self, graph: Graph) -> CompiledGraph:
+        compiled = compile_graph(graph)
+        if self.validate_first:
+            from .validation import validate
+
+            problems = validate(graph, self.library, self.store)
+            if problems:
+                raise ValidationError(problems)
+        return compiled
+
+    def _emit(self, kind: EventKind, frame: _Frame, node: Node | None = None, result: Any = None,
+              message: str = "") -> None:
+        event = ExecutionEvent(
+            kind,
+            frame.name,
+            frame.depth,
+            None if node is None else node.id,
+            None if node is None else node.type.value,
+            None if node is None else node.pid,
+            () if node is None else node.args,
+            result,
+            message,
+        )
+        for observer in self.observers:
+            observer(event)
+
+    def _run_graph(self, compiled: CompiledGraph, name: str, depth: int):
+        frame = _Frame(name, depth, compiled.graph.halt_condition, self.library)
+        observed = bool(self.observers)
+        if observed:
+            self._emit(EventKind.GRAPH_STARTED, frame)
+        try:
+            self._run_sequence(compiled.root, frame)
+        except _Stop as stop:
+            kind = {
+                Outcome.HALTED: EventKind.HALTED,
+                Outcome.CANCELLED: EventKind.CANCELLED,
+                Outcome.FAILED: EventKind.FAILED,
+            }[stop.outcome]
+            if observed:
+                self._emit(kind, frame, message=stop.message)
+                self._emit(EventKind.GRAPH_FINISHED, frame, result=stop.outcome.value)
+            return stop.outcome, (stop.message or None), stop.node_index
+        if observed:
+            self._emit(EventKind.GRAPH_FINISHED, frame, result=Outcome.COMPLETED.value)
+        return Outcome.COMPLETED, None, None
+
+    def _check(self, frame: _Frame, node: Node) -> None:
+        """Before a node: cancelled? halted?"""
+        if self._cancel.is_set():
+            raise _Stop(Outcome.CANCELLED, f"cancelled before node {node.id} of '{frame.name}'",
+                        node.id)
+        if frame.halt is not None:
+            try:
+                value = frame.halt_fn(self.memory, *frame.halt_args)
+            except Exception as exc:  # noqa: BLE001 - reported, not swallowed
+                raise _Stop(Outcome.FAILED, self._failure(frame, frame.halt, exc, "halt condition"),
+                            node.id) from exc
+            if not isinstance(value, _BOOL_TYPES):
+                raise _Stop(Outcome.FAILED, self._non_bool(frame, frame.halt, value, "halt condition"),
+                            node.id)
+            if bool(value) ^ frame.halt_neg:
+                raise _Stop(Outcome.HALTED,
+                            f"halt condition {frame.halt.describe()} held before node {node.id}",
+                            node.id)
+
+    def _run_sequence(self, seq: Sequence, frame: _Frame) -> None:
+        library = self.library
+        memory = self.memory
+        observed = bool(self.observers)
+        for step in seq.steps:
+            node = step.node
+            self._check(frame, node)
+            kind = type(step)
+            if kind is Action:
+                prim = library.get(node.pid)
+                if observed:
+                    self._emit(EventKind.NODE_STARTED, frame, node)
+                self._steps += 1
+                if getattr(prim, "runs_graph", False):
+                    self._run_nested(node, frame)
+                else:
+                    try:
+                        prim.fn(memory, *node.args)
+                    except _Stop:
+                        raise
+                    except Exception as exc:  # noqa: BLE001
+                        raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+                if observed:
+                    self._emit(EventKind.NODE_FINISHED, frame, node)
+            elif kind is IfBlock:
+                if self._condition(node, frame, observed):
+                    self._run_sequence(step.then, frame)
+                elif step.orelse is not None:
+                    self._run_sequence(step.orelse, frame)
+            elif kind is WhileBlock:
+                body = step.body
+                if body.steps:
+                    while self._condition(node, frame, observed):
+                        self._run_sequence(body, frame)
+                        self._check(frame, node)
+                else:
+                    while self._condition(node, frame, observed):
+                        if self._cancel.wait(self.poll_period):
+                            raise _Stop(Outcome.CANCELLED,
+                                        f"cancelled while waiting at node {node.id} of "
+                                        f"'{frame.name}'", node.id)
+                        self._check(frame, node)
+
+    def _condition(self, node: Node, frame: _Frame, observed: bool) -> bool:
+        prim = self.library.get(node.pid)
+        if observed:
+            self._emit(EventKind.NODE_STARTED, frame, node)
+        self._steps += 1
+        try:
+            value = prim.fn(self.memory, *node.args)
+        except _Stop:
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+        if not isinstance(value, _BOOL_TYPES):
+            raise _Stop(Outcome.FAILED, self._non_bool(frame, node, value), node.id)
+        result = bool(value) ^ node.negate
+        if observed:
+            self._emit(EventKind.NODE_FINISHED, frame, node, result)
+        return result
+
+    def _run_nested(self, node: Node, frame: _Frame) -> None:
+        if node.args:
+            child_name = node.args[0]
+        else:
+            getter = getattr(self.memory, "get_queued_ig", None)
+            child_name = getter() if getter is not None else None
+            if not child_name:
+                raise _Stop(Outcome.FAILED,
+                            f"node {node.id} of '{frame.name}': run_ig without a graph name and "
+                            "no graph queued in memory", node.id)
+        if frame.depth + 1 > self.max_depth:
+            raise _Stop(Outcome.FAILED,
+                        f"node {node.id} of '{frame.name}': nested graphs deeper than "
+                        f"{self.max_depth} levels (does '{child_name}' run itself?)", node.id)
+        if self.store is None:
+            raise _Stop(Outcome.FAILED,
+                        f"node {node.id} of '{frame.name}': cannot run graph '{child_name}': "
+                        "this executor has no graph store", node.id)
+        try:
+            child = self.store.load(str(child_name))
+            compiled = self._prepare(child)
+        except TaigError as exc:
+            raise _Stop(Outcome.FAILED,
+                        f"node {node.id} of '{frame.name}': cannot run graph '{child_name}': {exc}",
+                        node.id) from exc
+        outcome, error, index = self._run_graph(compiled, str(child_name), frame.depth + 1)
+        if outcome in (Outcome.FAILED, Outcome.CANCELLED):
+            raise _Stop(outcome, error or "", node.id)
+
+    @staticmethod
+    def _failure(frame: _Frame, node: Node, exc: BaseException, what: str | None = None) -> str:
+        where = what or f"node {node.id} ({node.type.value})"
+        return (f"{where} of graph '{frame.name}': primitive '{node.pid}' with arguments "
+                f"{list(node.args)!r} raised {type(exc).__name__}: {exc}")
+
+    @staticmethod
+    def _non_bool(frame: _Frame, node: Node, value: Any, what: str | None = None) -> str:
+        where = what or f"node {node.id} ({node.type.value})"
+        return (f"{where} of graph '{frame.name}': condition '{node.pid}' returned "
+                f"{type(value).__name__} {value!r}, not a bool")
+
+
+__all__ = ["Executor", "Outcome", "RunResult", "PrimitiveError"]

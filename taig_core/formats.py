@@ -1,0 +1,531 @@
+"""Reading and writing graphs: YAML (canonical), JSON and the thesis listing format.
+
+YAML/JSON documents look like::
+
+    taig_graph: 1                 # schema version
+    name: spin_search
+    description: ""
+    halt_condition: {pid: estop, args: [], negate: false}   # optional
+    nodes:
+      - {type: WHILE, pid: person_found, args: [], negate: true}
+      - {type: ACTION, pid: rotate, args: [left, "0.78"]}
+      - {type: END_WHILE}
+
+The listing format is the thesis's Listing 4.1 (``NODE TYPE (NEGATION) primitive_id [argument
+list]``)::
+
+    START GRAPH
+    HALT CONDITION: NOT person_found
+    WHILE NOT person_found
+        rotate [``left'', ``0.78'']
+    END LOOP
+    END GRAPH
+
+Arguments are one value or a bracketed list of values; a value is ``text'' or "JSON text", a
+number, None, True, False, or a JSON list/object. Everything is parsed by hand or by the safe
+YAML/JSON loaders: nothing is ever evaluated and nothing is unpickled.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import GraphFormatError
+from .model import Graph, Node, NodeType
+
+SCHEMA_VERSION = 1
+YAML_SUFFIXES = (".yaml", ".yml", ".ig")
+JSON_SUFFIXES = (".json",)
+LISTING_SUFFIXES = (".listing", ".lst", ".txt")
+GRAPH_SUFFIXES = YAML_SUFFIXES + JSON_SUFFIXES + LISTING_SUFFIXES
+
+_TYPE_ALIASES = {
+    "ACTION": NodeType.ACTION, "IF": NodeType.IF, "ELSE": NodeType.ELSE,
+    "END_IF": NodeType.END_IF, "ENDIF": NodeType.END_IF, "WHILE": NodeType.WHILE,
+    "LOOP": NodeType.WHILE, "END_WHILE": NodeType.END_WHILE, "END_LOOP": NodeType.END_WHILE,
+    "ENDWHILE": NodeType.END_WHILE,
+}
+_SCALARS = (str, int, float, bool, type(None))
+
+
+# --- dictionaries ----------------------------------------------------------------------------
+def _node_dict(node: Node) -> dict[str, Any]:
+    data: dict[str, Any] = {"type": node.type.value}
+    if node.type.takes_primitive:
+        data["pid"] = node.pid
+        data["args"] = list(node.args)
+    if node.type.takes_condition:
+        data["negate"] = node.negate
+    return data
+
+
+def graph_to_dict(graph: Graph) -> dict[str, Any]:
+    """The graph as plain data (schema version included)."""
+    data: dict[str, Any] = {"taig_graph": SCHEMA_VERSION, "name": graph.name}
+    if graph.description:
+        data["description"] = graph.description
+    if graph.halt_condition is not None:
+        h = graph.halt_condition
+        data["halt_condition"] = {"pid": h.pid, "args": list(h.args), "negate": h.negate}
+    data["nodes"] = [_node_dict(n) for n in graph.nodes]
+    return data
+
+
+def _check_value(value: Any, where: str, source: str | None, line: int | None) -> Any:
+    if isinstance(value, _SCALARS):
+        if isinstance(value, float) and value != value:  # NaN cannot round-trip
+            raise GraphFormatError(f"{where}: NaN is not allowed as an argument", source, line)
+        return value
+    if isinstance(value, list):
+        return [_check_value(v, where, source, line) for v in value]
+    if isinstance(value, dict) and all(isinstance(k, str) for k in value):
+        return {k: _check_value(v, where, source, line) for k, v in value.items()}
+    raise GraphFormatError(
+        f"{where}: argument {value!r} of type {type(value).__name__} is not allowed "
+        "(use strings, numbers, booleans, null, lists or maps)", source, line)
+
+
+def _parse_node_dict(item: Any, index: int, source: str | None, line: int | None,
+                     halt: bool = False) -> Node:
+    where = "halt_condition" if halt else f"node {index}"
+    if not isinstance(item, dict):
+        raise GraphFormatError(f"{where}: expected a mapping, got {type(item).__name__}", source, line)
+    allowed = {"pid", "args", "negate"} if halt else {"id", "type", "pid", "args", "negate"}
+    unknown = set(item) - allowed
+    if unknown:
+        raise GraphFormatError(f"{where}: unknown field(s) {sorted(unknown)}", source, line)
+    if halt:
+        type_ = NodeType.IF
+    else:
+        raw_type = item.get("type")
+        if not isinstance(raw_type, str) or raw_type.upper().replace(" ", "_") not in _TYPE_ALIASES:
+            raise GraphFormatError(
+                f"{where}: 'type' must be one of {[t.value for t in NodeType]}, got {raw_type!r}",
+                source, line)
+        type_ = _TYPE_ALIASES[raw_type.upper().replace(" ", "_")]
+    pid = item.get("pid")
+    args = item.get("args", [])
+    negate = item.get("negate", False)
+    if type_.takes_primitive:
+        if not isinstance(pid, str) or not pid.strip():
+            raise GraphFormatError(f"{where}: a {type_.value} node needs a string 'pid'", source, line)
+        if not isinstance(args, list):
+            raise GraphFormatError(f"{where}: 'args' must be a list, got {type(args).__name__}",
+                                   source, line)
+        args = _check_value(args, where, source, line)
+    elif pid is not None or args:
+        raise GraphFormatError(f"{where}: a {type_.value} node takes no pid or args", source, line)
+    if not isinstance(negate, bool):
+        raise GraphFormatError(f"{where}: 'negate' must be true or false, got {negate!r}",
+                               source, line)
+    if negate and not type_.takes_condition:
+        raise GraphFormatError(f"{where}: only IF and WHILE nodes can be negated", source, line)
+    return Node(-1 if halt else index, type_, pid if type_.takes_primitive else None,
+                tuple(args) if type_.takes_primitive else (), negate)
+
+
+def graph_from_dict(data: Any, source: str | None = None,
+                    lines: dict[Any, int] | None = None) -> Graph:
+    """Build a graph from plain data, checking every field; errors name the line when known."""
+    lines = lines or {}
+    if not isinstance(data, dict):
+        raise GraphFormatError("a graph document must be a mapping with a 'nodes' list", source, 1)
+    version = data.get("taig_graph", SCHEMA_VERSION)
+    if version != SCHEMA_VERSION:
+        raise GraphFormatError(
+            f"unsupported schema version {version!r} (this library reads version {SCHEMA_VERSION})",
+            source, lines.get("taig_graph"))
+    unknown = set(data) - {"taig_graph", "name", "description", "halt_condition", "nodes"}
+    if unknown:
+        raise GraphFormatError(f"unknown top-level field(s) {sorted(unknown)}", source, 1)
+    nodes_data = data.get("nodes")
+    if not isinstance(nodes_data, list):
+        raise GraphFormatError("'nodes' must be a list of nodes", source, lines.get("nodes"))
+    name = data.get("name")
+    if name is not None and not isinstance(name, str):
+        raise GraphFormatError(f"'name' must be a string, got {name!r}", source, lines.get("name"))
+    description = data.get("description") or ""
+    if not isinstance(description, str):
+        raise GraphFormatError("'description' must be a string", source, lines.get("description"))
+    nodes = [_parse_node_dict(item, i, source, lines.get(i)) for i, item in enumerate(nodes_data)]
+    halt = data.get("halt_condition")
+    halt_node = None
+    if halt is not None:
+        halt_node = _parse_node_dict(halt, -1, source, lines.get("halt_condition"), halt=True)
+    return Graph(name, nodes, halt_node, description)
+
+
+# --- YAML / JSON -----------------------------------------------------------------------------
+class _Dumper(yaml.SafeDumper):
+    pass
+
+
+def _flow_dict(dumper: yaml.SafeDumper, data: dict) -> yaml.Node:
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=True)
+
+
+def graph_to_yaml(graph: Graph) -> str:
+    """The graph as YAML text, one node per line."""
+    data = graph_to_dict(graph)
+    head = {k: v for k, v in data.items() if k != "nodes"}
+    text = yaml.safe_dump(head, sort_keys=False, allow_unicode=True, width=100)
+    if not data["nodes"]:
+        return text + "nodes: []\n"
+    lines = ["nodes:"]
+    for node in data["nodes"]:
+        lines.append("  - " + yaml.dump(node, Dumper=_Dumper, default_flow_style=True, sort_keys=False,
+                                        allow_unicode=True, width=10**6).strip())
+    return text + "\n".join(lines) + "\n"
+
+
+def _yaml_lines(text: str) -> dict[Any, int]:
+    """Line numbers (1-based) of top-level keys and of each node, from the YAML node tree."""
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return {}
+    found: dict[Any, int] = {}
+    if isinstance(root, yaml.MappingNode):
+        for key, value in root.value:
+            found[key.value] = key.start_mark.line + 1
+            if key.value == "nodes" and isinstance(value, yaml.SequenceNode):
+                for i, item in enumerate(value.value):
+                    found[i] = item.start_mark.line + 1
+    return found
+
+
+def graph_from_yaml(text: str, source: str | None = None) -> Graph:
+    """Parse YAML text (safe loader only)."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise GraphFormatError(f"invalid YAML: {problem}", source,
+                               mark.line + 1 if mark is not None else None) from exc
+    return graph_from_dict(data, source, _yaml_lines(text))
+
+
+def graph_to_json(graph: Graph) -> str:
+    """The graph as indented JSON text."""
+    return json.dumps(graph_to_dict(graph), indent=2, ensure_ascii=False) + "\n"
+
+
+def graph_from_json(text: str, source: str | None = None) -> Graph:
+    """Parse JSON text."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise GraphFormatError(f"invalid JSON: {exc.msg}", source, exc.lineno) from exc
+    return graph_from_dict(data, source)
+
+
+# --- listing ---------------------------------------------------------------------------------
+_NUMBER = re.compile(r"-?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?")
+_WORDS = {"None": None, "null": None, "True": True, "true": True, "False": False, "false": False}
+_WORD = re.compile(r"[A-Za-z_]\w*")
+_PID = re.compile(r"[^\s\[\]\"'`,]+")
+
+
+def _format_value(value: Any) -> str:
+    if isinstance(value, str):
+        if "''" in value or "\n" in value or value.startswith("`") or value.endswith("'") \
+                or value != value.strip() or not value:
+            return json.dumps(value, ensure_ascii=False)
+        return f"``{value}''"
+    if isinstance(value, list):
+        return "[" + ", ".join(_format_value(v) for v in value) + "]"
+    if value is None:
+        return "None"
+    if isinstance(value, bool):
+        return "True" if value else "False"
+    return json.dumps(value, ensure_ascii=False)
+
+
+def _format_args(args: tuple[Any, ...]) -> str:
+    if not args:
+        return ""
+    if len(args) == 1 and not isinstance(args[0], list):
+        return " " + _format_value(args[0])
+    return " [" + ", ".join(_format_value(a) for a in args) + "]"
+
+
+def graph_to_listing(graph: Graph) -> str:
+    """The graph in the thesis listing format (Listing 4.1), indented by nesting."""
+    out: list[str] = []
+    if graph.name:
+        out.append(f"# name: {graph.name}")
+    if graph.description:
+        out.append(f"# description: {json.dumps(graph.description, ensure_ascii=False)}")
+    out.append("START GRAPH")
+    if graph.halt_condition is not None:
+        h = graph.halt_condition
+        out.append(f"HALT CONDITION: {'NOT ' if h.negate else ''}{h.pid}{_format_args(h.args)}")
+    depth = 0
+    for node in graph.nodes:
+        t = node.type
+        if t in (NodeType.END_IF, NodeType.END_WHILE, NodeType.ELSE):
+            depth = max(depth - 1, 0)
+        pad = "    " * depth
+        if t is NodeType.ACTION:
+            out.append(f"{pad}{node.pid}{_format_args(node.args)}")
+        elif t.takes_condition:
+            neg = "NOT " if node.negate else ""
+            out.append(f"{pad}{t.value} {neg}{node.pid}{_format_args(node.args)}")
+        else:
+            out.append(pad + {NodeType.ELSE: "ELSE", NodeType.END_IF: "END IF",
+                              NodeType.END_WHILE: "END LOOP"}[t])
+        if t in (NodeType.IF, NodeType.WHILE, NodeType.ELSE):
+            depth += 1
+    out.append("END GRAPH")
+    return "\n".join(out) + "\n"
+
+
+class _ValueReader:
+    """Reads listing argument values from one line of text."""
+
+    def __init__(self, text: str, source: str | None, line: int) -> None:
+        self.text, self.pos, self.source, self.line = text, 0, source, line
+
+    def error(self, problem: str) -> GraphFormatError:
+        return GraphFormatError(f"{problem} (column {self.pos + 1})", self.source, self.line)
+
+    def skip(self, commas: bool = False) -> None:
+        chars = " \t," if commas else " \t"
+        while self.pos < len(self.text) and self.text[self.pos] in chars:
+            self.pos += 1
+
+    def done(self) -> bool:
+        return self.pos >= len(self.text)
+
+    def value(self) -> Any:
+        text, pos = self.text, self.pos
+        if text.startswith("``", pos):
+            end = text.find("''", pos + 2)
+            if end < 0:
+                raise self.error("string opened with `` is never closed with ''")
+            self.pos = end + 2
+            return text[pos + 2:end]
+        if text[pos] == '"' or text[pos] == "{":
+            try:
+                value, end = json.JSONDecoder().raw_decode(text, pos)
+            except json.JSONDecodeError as exc:
+                raise self.error(f"bad quoted value: {exc.msg}") from exc
+            self.pos = end
+            return value
+        if text[pos] == "[":
+            self.pos += 1
+            items = []
+            while True:
+                self.skip()
+                if self.done():
+                    raise self.error("list opened with [ is never closed with ]")
+                if text[self.pos] == "]":
+                    self.pos += 1
+                    return items
+                items.append(self.value())
+                self.skip()
+                if not self.done() and text[self.pos] == ",":
+                    self.pos += 1
+                elif not self.done() and text[self.pos] != "]":
+                    raise self.error("expected ',' or ']' in a list")
+        number = _NUMBER.match(text, pos)
+        if number and (number.end() == len(text) or text[number.end()] in " \t,]"):
+            self.pos = number.end()
+            literal = number.group()
+            return float(literal) if any(c in literal for c in ".eE") else int(literal)
+        word = _WORD.match(text, pos)
+        if word and word.group() in _WORDS and (word.end() == len(text)
+                                                 or text[word.end()] in " \t,]"):
+            self.pos = word.end()
+            return _WORDS[word.group()]
+        raise self.error(
+            f"cannot read argument starting {text[pos:pos + 20]!r}: quote text as ``text'' "
+            "or \"text\"")
+
+    def arguments(self) -> tuple[Any, ...]:
+        self.skip()
+        if self.done():
+            return ()
+        if self.text[self.pos] == "[":
+            start = self.pos
+            first = self.value()
+            self.skip()
+            if self.done():
+                return tuple(first)
+            self.pos = start  # a list followed by more values: the list is one argument
+        values = []
+        while True:
+            self.skip(commas=True)
+            if self.done():
+                return tuple(values)
+            values.append(self.value())
+
+
+def _split_condition(rest: str, source: str | None, line: int) -> tuple[bool, str, tuple]:
+    rest = rest.strip()
+    negate = False
+    if rest.startswith("NOT ") or rest.startswith("NOT\t"):
+        negate, rest = True, rest[4:].lstrip()
+    pid_match = _PID.match(rest)
+    if not pid_match:
+        raise GraphFormatError("expected a primitive id", source, line)
+    reader = _ValueReader(rest[pid_match.end():], source, line)
+    return negate, pid_match.group(), reader.arguments()
+
+
+def graph_from_listing(text: str, source: str | None = None, name: str | None = None) -> Graph:
+    """Parse the thesis listing format."""
+    graph = Graph(name)
+    state = "before"
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line:
+            continue
+        if line.startswith("#"):
+            meta = line[1:].strip()
+            if meta.startswith("name:") and graph.name is None:
+                graph.name = meta[5:].strip() or None
+            elif meta.startswith("description:"):
+                value = meta[12:].strip()
+                try:
+                    graph.description = json.loads(value) if value.startswith('"') else value
+                except json.JSONDecodeError:
+                    graph.description = value
+            continue
+        if state == "before":
+            if line != "START GRAPH":
+                raise GraphFormatError(f"expected 'START GRAPH', got {line[:40]!r}", source, number)
+            state = "inside"
+            continue
+        if state == "after":
+            raise GraphFormatError(f"text after 'END GRAPH': {line[:40]!r}", source, number)
+        if line == "END GRAPH":
+            state = "after"
+            continue
+        if line == "START GRAPH":
+            raise GraphFormatError("second 'START GRAPH'", source, number)
+        head, _, rest = line.partition(" ")
+        upper = line.upper()
+        try:
+            if line.startswith("HALT CONDITION:"):
+                if graph.halt_condition is not None:
+                    raise GraphFormatError("second HALT CONDITION", source, number)
+                negate, pid, args = _split_condition(line[len("HALT CONDITION:"):], source, number)
+                graph.set_halt_condition(pid, args, negate)
+            elif head in ("IF", "WHILE", "LOOP"):
+                negate, pid, args = _split_condition(rest, source, number)
+                (graph.add_if if head == "IF" else graph.add_loop)(pid, args, negate)
+            elif upper.replace("_", " ") in ("END IF", "ENDIF"):
+                graph.add_end_if()
+            elif upper.replace("_", " ") in ("END LOOP", "END WHILE", "ENDWHILE"):
+                graph.add_end_loop()
+            elif line == "ELSE":
+                graph.add_else()
+            else:
+                body = rest if head == "ACTION" else line
+                negate, pid, args = _split_condition(body, source, number)
+                if negate and head != "ACTION":
+                    raise GraphFormatError("NOT can only stand after IF, WHILE or HALT CONDITION:",
+                                           source, number)
+                graph.add_action(pid, args)
+        except ValueError as exc:
+            raise GraphFormatError(str(exc), source, number) from exc
+    if state == "before":
+        raise GraphFormatError("no 'START GRAPH' line", source, None)
+    if state == "inside":
+        raise GraphFormatError("'START GRAPH' is never closed by 'END GRAPH'", source, None)
+    return graph
+
+
+# --- files -----------------------------------------------------------------------------------
+def format_for(path: str | os.PathLike) -> str:
+    """'yaml', 'json' or 'listing', from the file's suffix."""
+    suffix = Path(path).suffix.lower()
+    if suffix in YAML_SUFFIXES:
+        return "yaml"
+    if suffix in JSON_SUFFIXES:
+        return "json"
+    if suffix in LISTING_SUFFIXES:
+        return "listing"
+    raise GraphFormatError(
+        f"unknown graph file suffix {suffix!r} (use one of {', '.join(GRAPH_SUFFIXES)})", str(path))
+
+
+def dumps(graph: Graph, fmt: str) -> str:
+    """The graph as text in format ``fmt`` ('yaml', 'json' or 'listing')."""
+    writers = {"yaml": graph_to_yaml, "json": graph_to_json, "listing": graph_to_listing}
+    if fmt not in writers:
+        raise GraphFormatError(f"unknown graph format {fmt!r} (yaml, json or listing)")
+    return writers[fmt](graph)
+
+
+def loads(text: str, fmt: str, source: str | None = None, name: str | None = None) -> Graph:
+    """Parse text in format ``fmt``; ``name`` is used when the text names no graph."""
+    if fmt == "yaml":
+        graph = graph_from_yaml(text, source)
+    elif fmt == "json":
+        graph = graph_from_json(text, source)
+    elif fmt == "listing":
+        graph = graph_from_listing(text, source)
+    else:
+        raise GraphFormatError(f"unknown graph format {fmt!r} (yaml, json or listing)", source)
+    if graph.name is None:
+        graph.name = name
+    return graph
+
+
+def load_graph(path: str | os.PathLike) -> Graph:
+    """Read a graph file (format from its suffix). A missing file raises; nothing is created."""
+    path = Path(path)
+    fmt = format_for(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError as exc:
+        raise GraphFormatError("no such graph file", str(path)) from exc
+    except (OSError, UnicodeDecodeError) as exc:
+        raise GraphFormatError(f"cannot read graph file: {exc}", str(path)) from exc
+    return loads(text, fmt, str(path), name=path.stem)
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` atomically: temp file in the same directory, fsync, rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    try:
+        dir_fd = os.open(path.parent, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(dir_fd)
+    except OSError:
+        pass
+    finally:
+        os.close(dir_fd)
+
+
+def save_graph(path: str | os.PathLike, graph: Graph, fmt: str | None = None) -> Path:
+    """Write ``graph`` to ``path`` atomically, in ``fmt`` or the format its suffix names."""
+    path = Path(path)
+    text = dumps(graph, fmt or format_for(path))
+    atomic_write_text(path, text)
+    return path

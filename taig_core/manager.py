@@ -1,0 +1,144 @@
+"""The Manager: the thesis's facade holding one library, one memory and one graph.
+
+Typical use (thesis Appendix B)::
+
+    m = Manager(library=ExamplePrimitiveLibrary(), memory=DefaultMemory())
+    m.create_new_ig()
+    m.ig.add_action("fun_set", args=["count", 5])
+    m.save_ig("graph.ig")
+    m.load_ig("graph.ig")
+    m.run()
+
+Graph names are resolved in ``ig_dir`` through a :class:`~taig_core.store.GraphStore` (nested
+``run_ig`` graphs too). A name that contains a directory is taken as a file path — that is for
+programs; names that come from dialogue always go through the store's safe-name rules.
+"""
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from .errors import TaigError
+from .events import Observer
+from .executor import Executor, RunResult
+from .formats import load_graph, save_graph
+from .library import PrimitiveLibraryLike
+from .model import Graph
+from .store import GraphStore
+
+
+class Manager:
+    """Associates a graph with a primitive library and a memory, and builds, saves and runs it."""
+
+    def __init__(
+        self,
+        library: PrimitiveLibraryLike | None = None,
+        memory: Any = None,
+        ig_dir: str | os.PathLike = ".",
+        *,
+        poll_period: float = 0.05,
+        max_depth: int = 16,
+        observers: Iterable[Observer] = (),
+    ) -> None:
+        self.library = library
+        self.memory = memory
+        self.ig: Graph | None = None
+        self.poll_period = poll_period
+        self.max_depth = max_depth
+        self.observers: list[Observer] = list(observers)
+        self._ig_dir = Path(ig_dir)
+        self._store = GraphStore(self._ig_dir)
+        self._executor: Executor | None = None
+        self._lock = threading.Lock()
+
+    @property
+    def ig_dir(self) -> Path:
+        """The directory graphs are saved to and loaded from."""
+        return self._ig_dir
+
+    @ig_dir.setter
+    def ig_dir(self, value: str | os.PathLike) -> None:
+        self._ig_dir = Path(value)
+        self._store = GraphStore(self._ig_dir)
+
+    @property
+    def store(self) -> GraphStore:
+        """The graph store over ``ig_dir``."""
+        return self._store
+
+    def set_library(self, library: PrimitiveLibraryLike) -> None:
+        """Use another library for later runs (the graph is kept)."""
+        self.library = library
+
+    def set_memory(self, memory: Any) -> None:
+        """Use another memory for later runs."""
+        self.memory = memory
+
+    def create_new_ig(self, name: str | None = None) -> Graph:
+        """Start a new, empty graph; it becomes ``self.ig``."""
+        self.ig = Graph(name)
+        return self.ig
+
+    @staticmethod
+    def _is_path(name: str | os.PathLike) -> bool:
+        text = os.fspath(name)
+        return isinstance(name, Path) or os.sep in text or (os.altsep or "\0") in text
+
+    def save_ig(self, name: str | os.PathLike, fmt: str | None = None) -> Path:
+        """Save the current graph (atomically) and return the file written."""
+        if self.ig is None:
+            raise TaigError("there is no graph to save: call create_new_ig() or load_ig() first")
+        if self._is_path(name):
+            return save_graph(name, self.ig, fmt)
+        return self._store.save(os.fspath(name), self.ig, fmt)
+
+    def load_ig(self, name: str | os.PathLike) -> Graph:
+        """Load a graph by name (or file path); it becomes ``self.ig``."""
+        if self._is_path(name):
+            self.ig = load_graph(name)
+        else:
+            self.ig = self._store.load(os.fspath(name))
+        return self.ig
+
+    def make_executor(self) -> Executor:
+        """An executor over this manager's library, memory and store."""
+        if self.library is None:
+            raise TaigError("the manager has no primitive library")
+        return Executor(self.library, self.memory, self._store, poll_period=self.poll_period,
+                        max_depth=self.max_depth, observers=self.observers)
+
+    def run(self, graph: Graph | None = None) -> RunResult:
+        """Run ``graph`` (default: the current graph) to its end; see :class:`Executor`."""
+        graph = graph if graph is not None else self.ig
+        if graph is None:
+            raise TaigError("there is no graph to run: call create_new_ig() or load_ig() first")
+        executor = self.make_executor()
+        with self._lock:
+            self._executor = executor
+        try:
+            return executor.run(graph)
+        finally:
+            with self._lock:
+                self._executor = None
+
+    def run_ig(self, name: str) -> RunResult:
+        """Load graph ``name`` from the store and run it (``self.ig`` is left alone)."""
+        return self.run(self._store.load(name))
+
+    def cancel(self) -> bool:
+        """Cancel the graph running now, from any thread; False when nothing runs."""
+        with self._lock:
+            executor = self._executor
+        if executor is None:
+            return False
+        executor.cancel()
+        return True
+
+    @property
+    def running(self) -> bool:
+        """True while a graph started by :meth:`run` is running."""
+        with self._lock:
+            return self._executor is not None

@@ -1,0 +1,174 @@
+"""Pictures of graphs: Graphviz DOT text, and SVG/PNG through the ``dot`` program.
+
+The drawing reads like the thesis's Figures 3.1 and 4.1b: actions are boxes, conditions are
+diamonds (negated ones say NOT and are drawn dashed), branches are labelled true/false, loops
+draw their back edge, and each IF/WHILE block sits in a cluster so nesting is visible.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+from .compiler import Action, IfBlock, Sequence, WhileBlock, compile_graph
+from .errors import TaigError
+from .formats import atomic_write_text
+from .library import PrimitiveLibraryLike
+from .model import Graph, Node
+
+
+def _quote(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+class _DotWriter:
+    def __init__(self, graph: Graph, library: PrimitiveLibraryLike | None) -> None:
+        self.graph = graph
+        self.library = library
+        self.lines: list[str] = []
+        self.edges: list[str] = []
+        self.cluster = 0
+
+    def label(self, node: Node) -> str:
+        text = node.pid or ""
+        prim = self.library.get(node.pid) if self.library is not None and node.pid else None
+        if prim is not None and prim.human_name and prim.human_name != node.pid:
+            text = f"{prim.human_name}\n({node.pid})"
+        if node.args:
+            args = ", ".join(repr(a) if not isinstance(a, str) else a for a in node.args)
+            if len(args) > 40:
+                args = args[:37] + "..."
+            text += f"\n[{args}]"
+        if node.type.takes_condition:
+            text = ("NOT " if node.negate else "") + text
+            text = f"{node.type.value} {text}"
+        return f"{node.id}: {text}"
+
+    def emit_node(self, node: Node) -> str:
+        name = f"n{node.id}"
+        if node.type.takes_condition:
+            style = 'shape=diamond, style="filled,dashed"' if node.negate else \
+                "shape=diamond, style=filled"
+            colour = "#fde9c9" if node.type.value == "IF" else "#d9e8fb"
+        else:
+            style, colour = 'shape=box, style="rounded,filled"', "#e8f5e9"
+        self.lines.append(f"  {name} [label={_quote(self.label(node))}, {style}, fillcolor="
+                          f"\"{colour}\"];")
+        return name
+
+    def edge(self, a: str, b: str, label: str = "", extra: str = "") -> None:
+        attrs = []
+        if label:
+            attrs.append(f"label={_quote(label)}")
+        if extra:
+            attrs.append(extra)
+        suffix = f" [{', '.join(attrs)}]" if attrs else ""
+        self.edges.append(f"  {a} -> {b}{suffix};")
+
+    def sequence(self, seq: Sequence, entry: list[tuple[str, str]]) -> list[tuple[str, str]]:
+        """Emit ``seq``; ``entry`` are (from-node, edge-label) pairs leading into it.
+
+        Returns the dangling exits of the sequence.
+        """
+        exits = entry
+        for step in seq.steps:
+            if isinstance(step, Action):
+                name = self.emit_node(step.node)
+                for src, lab in exits:
+                    self.edge(src, name, lab)
+                exits = [(name, "")]
+            elif isinstance(step, IfBlock):
+                self.cluster += 1
+                self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
+                                  f"color=\"#b0b0b0\"; label=\"IF\";")
+                name = self.emit_node(step.node)
+                for src, lab in exits:
+                    self.edge(src, name, lab)
+                then_exits = self.sequence(step.then, [(name, "true")])
+                if step.orelse is not None:
+                    else_exits = self.sequence(step.orelse, [(name, "false")])
+                else:
+                    else_exits = [(name, "false")]
+                self.lines.append("  }")
+                exits = then_exits + else_exits
+            elif isinstance(step, WhileBlock):
+                self.cluster += 1
+                self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
+                                  f"color=\"#7aa7d9\"; label=\"WHILE\";")
+                name = self.emit_node(step.node)
+                for src, lab in exits:
+                    self.edge(src, name, lab)
+                body_exits = self.sequence(step.body, [(name, "true")])
+                for src, lab in body_exits:
+                    self.edge(src, name, lab or "repeat", "style=dashed, constraint=false")
+                self.lines.append("  }")
+                exits = [(name, "false")]
+        return exits
+
+    def write(self) -> str:
+        compiled = compile_graph(self.graph)
+        title = self.graph.name or "graph"
+        self.lines = [
+            f"digraph {_quote(title)} {{",
+            "  rankdir=TB; compound=true;",
+            f"  labelloc=t; label={_quote(title)};",
+            '  node [fontname="Helvetica", fontsize=10];',
+            '  edge [fontname="Helvetica", fontsize=9];',
+            "  start [shape=circle, label=\"START\", style=filled, fillcolor=\"#cccccc\"];",
+            "  end [shape=doublecircle, label=\"END\", style=filled, fillcolor=\"#cccccc\"];",
+        ]
+        halt = self.graph.halt_condition
+        if halt is not None:
+            text = ("NOT " if halt.negate else "") + (halt.pid or "")
+            if halt.args:
+                text += f" {list(halt.args)}"
+            label = _quote("HALT CONDITION (checked before every node):\n" + text)
+            self.lines.append(f"  halt [shape=octagon, style=filled, fillcolor=\"#f8c8c8\", "
+                              f"label={label}];")
+        exits = self.sequence(compiled.root, [("start", "")])
+        for src, lab in exits:
+            self.edge(src, "end", lab)
+        self.lines.extend(self.edges)
+        self.lines.append("}")
+        return "\n".join(self.lines) + "\n"
+
+
+def graph_to_dot(graph: Graph, library: PrimitiveLibraryLike | None = None) -> str:
+    """Graphviz DOT text for ``graph`` (primitive names from ``library`` when given)."""
+    return _DotWriter(graph, library).write()
+
+
+def dot_available() -> bool:
+    """True when Graphviz's ``dot`` program is on PATH."""
+    return shutil.which("dot") is not None
+
+
+def render_graph(graph: Graph, path: str | os.PathLike,
+                 library: PrimitiveLibraryLike | None = None, timeout: float = 30.0) -> Path:
+    """Write a picture of ``graph`` to ``path``: .dot, or .svg/.png/.pdf through ``dot``."""
+    path = Path(path)
+    dot_text = graph_to_dot(graph, library)
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt in ("dot", "gv"):
+        atomic_write_text(path, dot_text)
+        return path
+    if fmt not in ("svg", "png", "pdf"):
+        raise TaigError(f"cannot render to '.{fmt}': use .dot, .svg, .png or .pdf")
+    exe = shutil.which("dot")
+    if exe is None:
+        raise TaigError("Graphviz 'dot' is not installed (apt-get install graphviz); "
+                        "render to a .dot file instead")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        proc = subprocess.run([exe, f"-T{fmt}", "-o", str(tmp)], input=dot_text.encode(),
+                              capture_output=True, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired as exc:
+        tmp.unlink(missing_ok=True)
+        raise TaigError(f"dot took longer than {timeout} s") from exc
+    if proc.returncode != 0:
+        tmp.unlink(missing_ok=True)
+        raise TaigError(f"dot failed: {proc.stderr.decode(errors='replace').strip()}")
+    os.replace(tmp, path)
+    return path

@@ -1,0 +1,136 @@
+"""GraphStore: a directory of graph files with safe names and atomic writes.
+
+Names come from people (dialogue) as well as programs, so they are normalised — surrounding
+space stripped, inner runs of whitespace turned into ``_`` — and anything that could leave the
+directory (absolute paths, ``..``, path separators, control characters, a leading dot) is
+rejected with :class:`~taig_core.errors.GraphNameError`. A name may carry a known suffix
+(``graph.ig``); without one, graphs are saved as YAML and looked up under every known suffix.
+Lookups fall back to a case-insensitive match, as spoken names come in any case.
+"""
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from .errors import GraphFormatError, GraphNameError, GraphNotFoundError
+from .formats import GRAPH_SUFFIXES, dumps, format_for, load_graph, atomic_write_text
+from .model import Graph
+
+_MAX_NAME = 200
+_BAD_CHARS = re.compile(r"[\x00-\x1f\x7f/\\:*?\"<>|]")
+
+
+def normalize_graph_name(name: str) -> str:
+    """The safe file-name form of a graph name, or :class:`GraphNameError`."""
+    if not isinstance(name, str):
+        raise GraphNameError(f"a graph name must be text, got {type(name).__name__}")
+    cleaned = re.sub(r"\s+", "_", name.strip())
+    if not cleaned:
+        raise GraphNameError("a graph name cannot be empty")
+    if len(cleaned) > _MAX_NAME:
+        raise GraphNameError(f"graph name is longer than {_MAX_NAME} characters")
+    if os.path.isabs(name.strip()) or cleaned.startswith(("/", "\\")):
+        raise GraphNameError(f"graph name {name!r} is an absolute path; give a plain name")
+    if ".." in cleaned.split(".") or cleaned.startswith(".") or ".." in cleaned:
+        raise GraphNameError(f"graph name {name!r} contains '..' or starts with '.'")
+    bad = _BAD_CHARS.search(cleaned)
+    if bad:
+        raise GraphNameError(
+            f"graph name {name!r} contains {bad.group()!r}; use letters, digits, '_', '-' or spaces")
+    return cleaned
+
+
+def _split_suffix(name: str) -> tuple[str, str | None]:
+    stem, dot, suffix = name.rpartition(".")
+    if dot and "." + suffix.lower() in GRAPH_SUFFIXES and stem:
+        return stem, "." + suffix.lower()
+    return name, None
+
+
+class GraphStore:
+    """Graph files in one directory. The directory is created on the first save only."""
+
+    def __init__(self, directory: str | os.PathLike, default_format: str = "yaml") -> None:
+        self.directory = Path(directory)
+        self.default_format = default_format
+
+    def __repr__(self) -> str:
+        return f"GraphStore({str(self.directory)!r})"
+
+    def path_for(self, name: str) -> Path:
+        """Where graph ``name`` is saved (existing file if there is one)."""
+        existing = self._find(name)
+        if existing is not None:
+            return existing
+        safe = normalize_graph_name(name)
+        stem, suffix = _split_suffix(safe)
+        if suffix is None:
+            suffix = {"yaml": ".yaml", "json": ".json", "listing": ".listing"}[self.default_format]
+        return self.directory / (stem + suffix)
+
+    def _find(self, name: str) -> Path | None:
+        safe = normalize_graph_name(name)
+        stem, suffix = _split_suffix(safe)
+        candidates = [stem + suffix] if suffix else [stem + s for s in GRAPH_SUFFIXES]
+        for candidate in candidates:
+            path = self.directory / candidate
+            if path.is_file():
+                return path
+        if not self.directory.is_dir():
+            return None
+        wanted = {c.lower() for c in candidates}
+        for path in sorted(self.directory.iterdir()):
+            if path.name.lower() in wanted and path.is_file():
+                return path
+        return None
+
+    def exists(self, name: str) -> bool:
+        """True when a graph of that name is stored."""
+        return self._find(name) is not None
+
+    def load(self, name: str) -> Graph:
+        """Load graph ``name``; :class:`GraphNotFoundError` when absent (nothing is created)."""
+        path = self._find(name)
+        if path is None:
+            raise GraphNotFoundError(f"no graph named '{name}' in {self.directory}")
+        graph = load_graph(path)
+        if graph.name is None:
+            graph.name = _split_suffix(path.name)[0]
+        return graph
+
+    def save(self, name: str, graph: Graph, fmt: str | None = None) -> Path:
+        """Save ``graph`` as ``name`` atomically and return the file's path."""
+        safe = normalize_graph_name(name)
+        stem, suffix = _split_suffix(safe)
+        if fmt is None:
+            path = self.path_for(name)
+            fmt = format_for(path)
+        else:
+            suffix = {"yaml": ".yaml", "json": ".json", "listing": ".listing"}.get(fmt)
+            if suffix is None:
+                raise GraphFormatError(f"unknown graph format {fmt!r}")
+            path = self.directory / (stem + suffix)
+        if graph.name is None:
+            graph.name = stem
+        atomic_write_text(path, dumps(graph, fmt))
+        return path
+
+    def delete(self, name: str) -> bool:
+        """Remove graph ``name``; True when a file was removed."""
+        path = self._find(name)
+        if path is None:
+            return False
+        path.unlink()
+        return True
+
+    def names(self) -> list[str]:
+        """The stored graphs' names (without suffix), sorted."""
+        if not self.directory.is_dir():
+            return []
+        found = set()
+        for path in self.directory.iterdir():
+            stem, suffix = _split_suffix(path.name)
+            if suffix and path.is_file() and not path.name.startswith("."):
+                found.add(stem)
+        return sorted(found)
