@@ -42,7 +42,7 @@ from .library import (
     PrimitiveLibraryLike,
     RunIgPrimitive,
 )
-from .loading import import_object, instantiate
+from .loading import import_object, instantiate, load_library
 from .manager import Manager
 from .memory import BaseMemory, DefaultMemory
 from .model import Graph, Node, NodeType

@@ -198,7 +198,7 @@ class InteractiveManager(Manager):
             return pending
         self.pt_q = pending
         self.state = IMState.CONFIRM_ADD
-        return p.reply("confirm_new_primitive", cond="", name=pending.words)
+        return p.reply("confirm_new_primitive", cond="", name=pending.words.rstrip("?"))
 
     def _confirm_add(self, text: str) -> str:
         if self.p.match("confirm_pos", text):

@@ -48,3 +48,14 @@ def instantiate(spec: str, *args: Any, **kwargs: Any) -> Any:
         raise
     except Exception as exc:
         raise TaigError(f"building '{spec}' failed: {type(exc).__name__}: {exc}") from exc
+
+
+def load_library(spec: str) -> Any:
+    """Build the primitive library named ``spec`` and check that it is one."""
+    from .library import PrimitiveLibraryLike
+
+    library = instantiate(spec)
+    if not isinstance(library, PrimitiveLibraryLike):
+        raise TaigError(f"'{spec}' is not a primitive library (it needs library_name(), "
+                        "primitives(), get() and run_ig_name)")
+    return library

@@ -112,9 +112,9 @@ class BuilderPhrases:
         """Match pattern ``name`` against the whole (normalised) utterance."""
         return self._compiled[name].fullmatch(normalize_utterance(text))
 
-    def reply(self, name: str, **values: Any) -> str:
-        """The reply template ``name`` with ``<key>`` placeholders filled in."""
-        text = getattr(self, name)
+    def reply(self, phrase: str, **values: Any) -> str:
+        """The reply template ``phrase`` with ``<key>`` placeholders filled in."""
+        text = getattr(self, phrase)
         for key, value in values.items():
             text = text.replace(f"<{key}>", str(value))
         return text

@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 
 from .errors import GraphFormatError, GraphNameError, GraphNotFoundError
-from .formats import GRAPH_SUFFIXES, dumps, format_for, load_graph, atomic_write_text
+from .formats import GRAPH_SUFFIXES, atomic_write_text, dumps, format_for, load_graph
 from .model import Graph
 
 _MAX_NAME = 200
