@@ -93,7 +93,7 @@ class TraceRecorder:
         lines = []
         for e in self.events:
             where = f"#{e.node_index} " if e.node_index is not None else ""
-            what = e.pid or ""
+            what = (e.pid or "") + (f" {list(e.args)}" if e.args else "")
             extra = f" -> {e.result!r}" if e.result is not None else ""
             msg = f" {e.message}" if e.message else ""
             lines.append(f"{'  ' * e.depth}{e.kind.value} [{e.graph}] {where}{what}{extra}{msg}")
