@@ -369,7 +369,7 @@ VS_N = 6  # vehicles on the map
 VS_COLLISION = 7
 VS_STEPS = 8
 VS_EXITED = 9  # vehicles that left the intersection safely this episode
-VS_TURNING = 10  # 4 flags: a left turn from this approach is in progress this step
+VS_TURNING = 10  # 4 entries: 1 + vehicle type of a left turn in progress from that approach, else 0
 VS_WAITING = 14  # vehicles that waited during the last step
 VS_FREE = 16  # 4 scratch entries (first free position behind the last vehicle of each lane)
 VS_GRID = 20  # 4 scratch entries (occupancy of the 2 x 2 intersection cells)
@@ -699,7 +699,7 @@ def vi_step(state, params, rng, action):
                 new = 1
         elif new < 0:  # passes the last intersection cell
             if turn == TURN_LEFT:
-                state[VS_TURNING + lane] = 1
+                state[VS_TURNING + lane] = state[b + VEH_TYPE] + 1
             length += new
             new = 0
         state[b + VEH_POS] = new
