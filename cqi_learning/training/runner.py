@@ -1,0 +1,359 @@
+"""Training and evaluating the chapter-7 tree learners with whole episodes inside numba.
+
+:func:`train` runs pCQI, CQI, CQI2 or the Pyeatt Method on Robot Navigation A/B or Vehicle
+Intersection. The environment's own ``@njit`` kernels (:mod:`cqi_learning.envs.kernels`) are
+called from the loop, so a step costs a few hundred nanoseconds plus the tree update. Python only
+runs between chunks of steps: to grow the tree's arrays, to report progress and to log.
+
+Exploration follows §7.5.1: ``ε = max(ε_min, 1 − step/d)`` with ``ε_min = 0.05``; γ, d and the
+number of steps default to the thesis's values per environment (:data:`ENV_DEFAULTS`).
+The agent draws from its own generator, so the environment's stream is the one a gymnasium
+environment reset with the same seed would draw.
+"""
+from __future__ import annotations
+
+import math
+import platform
+import time
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from ..envs.kernels import rng_new
+from ..trees.cqi import CQIParams, CQITree
+from ..trees.decision_tree import DecisionTree
+from ..trees.fcf import StateExpander, fcfs_from_names
+from ..trees.pyeatt import PyeattParams, PyeattTree
+from .env_spec import ENV_DEFAULTS, EnvSpec, canonical_env_name, make_env_spec
+from .loops import L_LOGGED, L_RESET, greedy_rollouts, random_rollout_steps, train_chunk
+
+METHODS = ("pcqi", "cqi", "cqi2", "pyeatt")
+M_CQI, M_PYEATT = 0, 1
+
+
+# --------------------------------------------------------------------------------------------
+# Python API
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Everything that defines one training run. ``None`` fields take the thesis's defaults."""
+
+    method: str = "cqi"
+    env: str = "RobotNavigationA-v0"
+    steps: int | None = None
+    seed: int = 0
+    alpha: float = 0.01
+    gamma: float | None = None
+    split_threshold_max: float = 1.0
+    n_splits: int = 2
+    visit_decay: float = 0.999
+    split_threshold_decay: float = 0.9999
+    history_min: int = 3000
+    significance: float = 0.05
+    eps_min: float = 0.05
+    eps_decay_steps: int | None = None
+    max_episode_steps: int = 0
+    fcfs: tuple[str, ...] = ("sum", "equal", "difference", "greater")
+    env_settings: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}; known: {list(METHODS)}")
+        object.__setattr__(self, "env", canonical_env_name(self.env))
+        d = ENV_DEFAULTS[self.env]
+        for key in ("steps", "gamma", "eps_decay_steps"):
+            if getattr(self, key) is None:
+                object.__setattr__(self, key, d[key])
+        if self.method == "pcqi" and self.n_splits != 2:
+            raise ValueError(f"pCQI has exactly one midpoint split per dimension (n_splits = 2), "
+                             f"got n_splits = {self.n_splits}")
+        if int(self.steps) != self.steps or self.steps < 0:
+            raise ValueError(f"steps must be a non-negative integer, got {self.steps}")
+        if self.eps_decay_steps <= 0:
+            raise ValueError(f"eps_decay_steps must be > 0, got {self.eps_decay_steps}")
+        if not 0.0 <= self.eps_min <= 1.0:
+            raise ValueError(f"eps_min must be in [0, 1], got {self.eps_min}")
+        if self.max_episode_steps < 0:
+            raise ValueError(f"max_episode_steps must be >= 0, got {self.max_episode_steps}")
+        object.__setattr__(self, "fcfs", tuple(self.fcfs))
+        fcfs_from_names(self.fcfs)
+
+    def cqi_params(self) -> CQIParams:
+        return CQIParams(alpha=self.alpha, gamma=self.gamma,
+                         split_threshold_max=self.split_threshold_max, n_splits=self.n_splits,
+                         visit_decay=self.visit_decay,
+                         split_threshold_decay=self.split_threshold_decay)
+
+    def pyeatt_params(self) -> PyeattParams:
+        return PyeattParams(alpha=self.alpha, gamma=self.gamma, history_min=self.history_min,
+                            significance=self.significance)
+
+    def hyper_parameters(self) -> dict:
+        """The hyper-parameters that matter for this method (for results files)."""
+        common = {"alpha": self.alpha, "gamma": self.gamma, "eps_min": self.eps_min,
+                  "eps_decay_steps": self.eps_decay_steps, "steps": self.steps}
+        if self.method == "pyeatt":
+            return {**common, "history_min": self.history_min, "significance": self.significance}
+        out = {**common, "split_threshold_max": self.split_threshold_max,
+               "n_splits": self.n_splits, "visit_decay": self.visit_decay,
+               "split_threshold_decay": self.split_threshold_decay}
+        if self.method == "cqi2":
+            out["fcfs"] = list(self.fcfs)
+        return out
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out["fcfs"] = list(self.fcfs)
+        return out
+
+    def with_(self, **changes) -> TrainConfig:
+        return replace(self, **changes)
+
+
+class TreePolicy:
+    """A frozen tree policy over the *real* observation (expands it first for CQI2)."""
+
+    def __init__(self, tree: DecisionTree, expander: StateExpander | None = None):
+        self.tree = tree
+        self.expander = expander
+
+    def features(self, obs) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float64).reshape(-1)
+        return self.expander.expand(obs) if self.expander is not None else obs
+
+    def act(self, obs) -> int:
+        return self.tree.act(self.features(obs))
+
+    @property
+    def n_nodes(self) -> int:
+        return self.tree.n_nodes
+
+    def to_dict(self) -> dict:
+        return {"tree": self.tree.to_dict(),
+                "fcfs": [f.name for f in self.expander.fcfs] if self.expander else None,
+                "n_real": self.expander.n_real if self.expander else None}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> TreePolicy:
+        tree = DecisionTree.from_dict(data["tree"])
+        exp = None
+        if data.get("fcfs"):
+            names = tree.feature_names[: data["n_real"]] if tree.feature_names else None
+            exp = StateExpander(data["n_real"], fcfs_from_names(data["fcfs"]), names)
+        return cls(tree, exp)
+
+
+@dataclass
+class TrainResult:
+    """Outcome of :func:`train`."""
+
+    config: TrainConfig
+    learner: CQITree | PyeattTree
+    expander: StateExpander | None
+    spec: EnvSpec
+    episode_returns: np.ndarray
+    episode_sizes: np.ndarray
+    episode_end_steps: np.ndarray
+    seconds: float
+
+    @property
+    def steps_per_second(self) -> float:
+        return self.config.steps / self.seconds if self.seconds > 0 else math.inf
+
+    @property
+    def tree_size(self) -> int:
+        return self.learner.n_nodes
+
+    def policy(self) -> TreePolicy:
+        names = self.expander.names if self.expander else self.spec.feature_names
+        tree = self.learner.to_decision_tree(names, self.spec.action_names)
+        return TreePolicy(tree, self.expander)
+
+    def size_reward_curve(self, window: int = 100) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(step, tree size, running mean of the last `window` training returns)`` per episode."""
+        r = self.episode_returns
+        if r.size == 0:
+            return np.zeros(0), np.zeros(0), np.zeros(0)
+        c = np.cumsum(np.insert(r, 0, 0.0))
+        idx = np.arange(1, r.size + 1)
+        lo = np.maximum(0, idx - window)
+        mean = (c[idx] - c[lo]) / (idx - lo)
+        return self.episode_end_steps, self.episode_sizes, mean
+
+
+def _build_learner(config: TrainConfig, spec: EnvSpec):
+    expander = None
+    low, high = spec.low, spec.high
+    if config.method == "cqi2":
+        expander = StateExpander(spec.obs_size, fcfs_from_names(config.fcfs), spec.feature_names)
+        low, high = expander.expand_bounds(spec.low, spec.high)
+    n_feat = len(low)
+    if config.method == "pyeatt":
+        return PyeattTree(n_feat, spec.n_actions, config.pyeatt_params()), expander, n_feat
+    return CQITree(low, high, spec.n_actions, config.cqi_params()), expander, n_feat
+
+
+def _learner_arrays(learner, dummies):
+    """The fourteen learner arrays of :func:`train_chunk` (dummies for the other method)."""
+    if isinstance(learner, PyeattTree):
+        d = dummies
+        return (learner.node_int, learner.node_real, learner.leaf_q, d["leaf_box"], d["cand_thr"],
+                d["cand_q"], d["cand_v"], learner.slot_node, learner.cnt, d["par"],
+                learner.hist_s, learner.hist_dq, learner.hist_n, learner.ppar)
+    d = dummies
+    return (learner.node_int, learner.node_real, learner.leaf_q, learner.leaf_box,
+            learner.cand_thr, learner.cand_q, learner.cand_v, learner.slot_node, learner.cnt,
+            learner.par, d["hist_s"], d["hist_dq"], d["hist_n"], d["ppar"])
+
+
+_DUMMIES = {
+    "leaf_box": np.zeros((1, 2, 1)),
+    "cand_thr": np.zeros((1, 1)),
+    "cand_q": np.zeros((1, 2, 1, 1)),
+    "cand_v": np.zeros((1, 2, 1)),
+    "par": np.zeros(8),
+    "hist_s": np.zeros((1, 1, 1), dtype=np.float32),
+    "hist_dq": np.zeros((1, 1)),
+    "hist_n": np.zeros(1, dtype=np.int64),
+    "ppar": np.zeros(5),
+}
+
+
+def _plan(expander: StateExpander | None) -> np.ndarray:
+    return expander.plan if expander is not None else np.zeros((0, 3), dtype=np.int64)
+
+
+def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> TrainResult:
+    """Train one tree. ``progress(steps_done, result_so_far)`` is called after every chunk."""
+    spec = make_env_spec(config.env, **config.env_settings)
+    learner, expander, n_feat = _build_learner(config, spec)
+    fstate, istate = spec.new_state()
+    env_rng = rng_new(config.seed)
+    agent_rng = rng_new(config.seed + 0x5EED_0000_0001)
+    raw = np.zeros(spec.obs_size)
+    cur = np.zeros(n_feat)
+    nxt = np.zeros(n_feat)
+    loop = np.zeros(5)
+    loop[L_RESET] = 1.0
+    sched = np.array([config.eps_min, float(config.eps_decay_steps), float(config.max_episode_steps)])
+    plan = _plan(expander)
+    rets, sizes, ends = [], [], []
+    method = M_PYEATT if config.method == "pyeatt" else M_CQI
+    total = int(config.steps)
+    done = 0
+    t0 = time.perf_counter()
+    while done < total:
+        n = min(chunk_steps, total - done)
+        log_ret = np.zeros(n)
+        log_size = np.zeros(n, dtype=np.int64)
+        log_step = np.zeros(n, dtype=np.int64)
+        loop[L_LOGGED] = 0.0
+        chunk_done = 0
+        while chunk_done < n:
+            if not learner.has_room():
+                learner.grow()
+            chunk_done += train_chunk(method, spec.kind, fstate, istate, spec.eparams, env_rng,
+                                      agent_rng, *_learner_arrays(learner, _DUMMIES), plan, raw,
+                                      cur, nxt, loop, sched, log_ret, log_size, log_step,
+                                      n - chunk_done)
+        k = int(loop[L_LOGGED])
+        rets.append(log_ret[:k].copy())
+        sizes.append(log_size[:k].copy())
+        ends.append(log_step[:k].copy())
+        done += n
+        if progress is not None:
+            progress(done, _result(config, learner, expander, spec, rets, sizes, ends,
+                                   time.perf_counter() - t0))
+    return _result(config, learner, expander, spec, rets, sizes, ends, time.perf_counter() - t0)
+
+
+def _result(config, learner, expander, spec, rets, sizes, ends, seconds) -> TrainResult:
+    cat = np.concatenate
+    return TrainResult(config, learner, expander, spec,
+                       cat(rets) if rets else np.zeros(0),
+                       cat(sizes) if sizes else np.zeros(0, dtype=np.int64),
+                       cat(ends) if ends else np.zeros(0, dtype=np.int64), seconds)
+
+
+@dataclass
+class Evaluation:
+    """Greedy evaluation of a tree: returns of the episodes completed within the step budget."""
+
+    returns: np.ndarray
+    lengths: np.ndarray
+    partial_return: float
+    partial_length: int
+
+    @property
+    def mean_return(self) -> float:
+        """Mean over complete episodes; the cut-off episode's return if none completed."""
+        if self.returns.size:
+            return float(self.returns.mean())
+        return float(self.partial_return)
+
+    @property
+    def n_episodes(self) -> int:
+        return int(self.returns.size)
+
+
+def evaluate(learner_or_result, spec: EnvSpec | None = None, expander=None, *, steps: int = 50_000,
+             episodes: int | None = None, seed: int = 1_000_003, max_episode_steps: int = 0
+             ) -> Evaluation:
+    """Greedy evaluation in numba: complete episodes within ``steps`` steps (the thesis: 50,000)."""
+    if isinstance(learner_or_result, TrainResult):
+        res = learner_or_result
+        learner, spec, expander = res.learner, res.spec, res.expander
+        if max_episode_steps == 0:
+            max_episode_steps = res.config.max_episode_steps
+    else:
+        learner = learner_or_result
+        if spec is None:
+            raise ValueError("evaluate() needs the EnvSpec when given a bare learner")
+    fstate, istate = spec.new_state()
+    n_feat = expander.size if expander is not None else spec.obs_size
+    cap = int(episodes) if episodes is not None else int(steps)
+    out_ret = np.zeros(cap)
+    out_len = np.zeros(cap, dtype=np.int64)
+    n, pr, pl = greedy_rollouts(spec.kind, fstate, istate, spec.eparams, rng_new(seed),
+                                learner.node_int, learner.node_real, learner.leaf_q,
+                                _plan(expander), np.zeros(spec.obs_size), np.zeros(n_feat),
+                                int(steps) if episodes is None else 2**62,
+                                cap, int(max_episode_steps), out_ret, out_len)
+    return Evaluation(out_ret[:n].copy(), out_len[:n].copy(), float(pr), int(pl))
+
+
+def random_step_rate(spec: EnvSpec, steps: int = 1_000_000, seed: int = 0) -> float:
+    """Random-action steps per second of the bare environment kernels (after a warm-up)."""
+    fstate, istate = spec.new_state()
+    raw = np.zeros(spec.obs_size)
+    random_rollout_steps(spec.kind, fstate, istate, spec.eparams, rng_new(seed), rng_new(seed + 1),
+                         spec.n_actions, raw, 100)
+    t = time.perf_counter()
+    random_rollout_steps(spec.kind, fstate, istate, spec.eparams, rng_new(seed), rng_new(seed + 1),
+                         spec.n_actions, raw, steps)
+    return steps / (time.perf_counter() - t)
+
+
+def versions() -> dict:
+    """Versions recorded in results files."""
+    import numba
+
+    out = {"python": platform.python_version(), "numpy": np.__version__,
+           "numba": numba.__version__}
+    try:
+        from importlib.metadata import version
+
+        out["taig_ros"] = version("taig_ros")
+    except Exception:  # pragma: no cover - not installed as a distribution
+        out["taig_ros"] = "unknown"
+    try:
+        import gymnasium
+
+        out["gymnasium"] = gymnasium.__version__
+    except ImportError:  # pragma: no cover
+        pass
+    return out
+
+

@@ -1,0 +1,531 @@
+"""Conservative Q-Improvement: pCQI (Algorithm 4), CQI (Algorithm 5) and, on expanded states, CQI2.
+
+The tree lives in flat numpy arrays so that whole training episodes run inside numba kernels:
+
+* node arrays (one row per node): ``node_int[n] = (feature, left, right, leaf_slot)`` with
+  ``feature = -1`` for a leaf, ``node_real[n] = (threshold, visit_frequency)``;
+* leaf-slot arrays (one row per *leaf*; a splitting leaf hands its slot to its left child):
+  the leaf's Q row, its box (the part of the state space it covers), and its candidate splits:
+  thresholds ``cand_thr[slot, k]``, the hypothetical children's Q vectors
+  ``cand_q[slot, side, k, :]`` and visit frequencies ``cand_v[slot, side, k]`` (side 0 = left,
+  ``s[m] < u``; side 1 = right).
+
+The rules, with ``d`` the visit decay, ``α`` the learning rate, ``a*`` the leaf's greedy action:
+
+* candidates: ``n_S − 1`` per dimension ``m`` at ``u_p = p/n_S·(m_U − m_L) + m_L`` for
+  ``p = 1 … n_S − 1``, where ``[m_L, m_U]`` is the leaf's box in dimension ``m`` (the observation
+  space's bounds at the root; a child's box is its parent's cut at the split value). Candidate
+  ``k`` splits dimension ``k // (n_S − 1)``. pCQI is CQI with ``n_S = 2`` (one midpoint split).
+* visit frequencies: on every update each node on the root-to-leaf path gets
+  ``v ← d·v + (1 − d)``; the sibling of each path node gets ``v ← d·v`` (only the sibling itself,
+  as in the reference code). Candidates alike: both hypothetical children decay, the one on the
+  state's side gets ``+ (1 − d)``.
+* Q update at the leaf: ``q[a] ← (1 − α)·q[a] + α·target`` with ``target = r`` at the end of an
+  episode and ``r + γ·max_a' Q(leaf(s'), a')`` otherwise; the same update is applied to every
+  candidate child on the side that holds the state.
+* split value of a candidate: ``EU = (max Lq − Lq[a*])·Lv + (max Rq − Rq[a*])·Rv``; the leaf's
+  split value is the product of the visit frequencies from the root to the leaf (both included)
+  times the best candidate's EU.
+* threshold: if the split value exceeds ``h_S`` the leaf is split and ``h_S ← H_S``; otherwise
+  ``h_S ← D·h_S``.
+* a split turns the leaf into a branch on the chosen candidate's dimension *and value*; the new
+  leaves take the candidate's children's Q vectors and visit frequencies, and get fresh
+  candidates over their own boxes whose children start with the new leaf's Q vector and visit
+  frequencies 0.5 / 0.5.
+
+Two bugs of the reference implementation (``qtree.py`` in AMR-/Conservative-Q-Improvement) are
+avoided on purpose and covered by regression tests:
+
+1. it builds the new branch node with the *midpoint of the current box* as its threshold instead of
+   the chosen candidate's value, so with ``n_S > 2`` the tree tests a different value than the
+   one whose split value was measured (here the branch uses the candidate's value);
+2. while descending to the leaf to split it narrows the box by assigning into the arrays it was
+   given, which are the observation space's ``low``/``high`` themselves, so every split corrupts the
+   bounds used by all later splits (here each leaf owns a copy of its box and the bounds the
+   tree was built from are never written).
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numba import njit
+
+from .decision_tree import DecisionTree
+
+# Column layout of the packed arrays.
+FEAT, LEFT, RIGHT, SLOT = 0, 1, 2, 3
+THR, VIS = 0, 1
+# Layout of the parameter vector.
+P_ALPHA, P_GAMMA, P_DECAY, P_HMAX, P_HDECAY, P_H, P_NS, P_QINIT = range(8)
+# Layout of the counter vector.
+C_NODES, C_SLOTS, C_SPLITS = range(3)
+
+
+@dataclass(frozen=True)
+class CQIParams:
+    """Hyper-parameters of pCQI / CQI / CQI2 (names follow the thesis).
+
+    ``n_splits`` is the thesis's ``n_S`` ("numSplits"): ``n_S − 1`` candidate splits per dimension.
+    The visit decay and split-threshold decay default to the thesis's constants (§7.5.1).
+    """
+
+    alpha: float = 0.01
+    gamma: float = 0.8
+    split_threshold_max: float = 1.0
+    n_splits: int = 2
+    visit_decay: float = 0.999
+    split_threshold_decay: float = 0.9999
+    q_init: float = 0.0
+
+    def __post_init__(self):
+        if not 0.0 < self.alpha <= 1.0:
+            raise ValueError(f"alpha must be in (0, 1], got {self.alpha}")
+        if not 0.0 <= self.gamma <= 1.0:
+            raise ValueError(f"gamma must be in [0, 1], got {self.gamma}")
+        if not self.split_threshold_max > 0.0:
+            raise ValueError(f"split_threshold_max (H_S) must be > 0, got {self.split_threshold_max}")
+        if int(self.n_splits) != self.n_splits or self.n_splits < 2:
+            raise ValueError(f"n_splits (n_S) must be an integer >= 2, got {self.n_splits}")
+        if not 0.0 < self.visit_decay < 1.0:
+            raise ValueError(f"visit_decay must be in (0, 1), got {self.visit_decay}")
+        if not 0.0 < self.split_threshold_decay <= 1.0:
+            raise ValueError(
+                f"split_threshold_decay must be in (0, 1], got {self.split_threshold_decay}"
+            )
+
+    def to_dict(self) -> dict:
+        """Plain-dict form (for results files)."""
+        return asdict(self)
+
+
+# --------------------------------------------------------------------------------------------
+# numba kernels (all state passed explicitly; ``T`` below is the tuple of tree arrays)
+# --------------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def find_leaf(node_int, node_real, obs):
+    """Index of the leaf node whose region holds ``obs`` (``s[m] < u`` goes left)."""
+    n = 0
+    while node_int[n, FEAT] >= 0:
+        if obs[node_int[n, FEAT]] < node_real[n, THR]:
+            n = node_int[n, LEFT]
+        else:
+            n = node_int[n, RIGHT]
+    return n
+
+
+@njit(cache=True)
+def argmax_row(row):
+    """First index of the maximum (ties go to the lowest action)."""
+    best = 0
+    bv = row[0]
+    for i in range(1, row.shape[0]):
+        if row[i] > bv:
+            bv = row[i]
+            best = i
+    return best
+
+
+@njit(cache=True)
+def init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, qvec):
+    """Set a leaf slot's Q row and build its candidates over the slot's box."""
+    n_feat = leaf_box.shape[2]
+    per = n_s - 1
+    n_act = qvec.shape[0]
+    for a in range(n_act):
+        leaf_q[slot, a] = qvec[a]
+    for m in range(n_feat):
+        lo = leaf_box[slot, 0, m]
+        hi = leaf_box[slot, 1, m]
+        for p in range(per):
+            k = m * per + p
+            cand_thr[slot, k] = (p + 1) / n_s * (hi - lo) + lo
+            cand_v[slot, 0, k] = 0.5
+            cand_v[slot, 1, k] = 0.5
+            for a in range(n_act):
+                cand_q[slot, 0, k, a] = qvec[a]
+                cand_q[slot, 1, k, a] = qvec[a]
+
+
+@njit(cache=True)
+def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par, obs, a, target):
+    """Visit-frequency bookkeeping along the path, then the Q updates of the leaf and its candidates.
+
+    Returns ``(leaf_node, product of visit frequencies root..leaf)``.
+    """
+    d = par[P_DECAY]
+    alpha = par[P_ALPHA]
+    n = 0
+    prod = 1.0
+    while True:
+        node_real[n, VIS] = node_real[n, VIS] * d + (1.0 - d)
+        prod *= node_real[n, VIS]
+        f = node_int[n, FEAT]
+        if f < 0:
+            break
+        if obs[f] < node_real[n, THR]:
+            c = node_int[n, LEFT]
+            o = node_int[n, RIGHT]
+        else:
+            c = node_int[n, RIGHT]
+            o = node_int[n, LEFT]
+        node_real[o, VIS] *= d
+        n = c
+    slot = node_int[n, SLOT]
+    leaf_q[slot, a] = (1.0 - alpha) * leaf_q[slot, a] + alpha * target
+    n_cand = cand_thr.shape[1]
+    per = int(par[P_NS]) - 1
+    inc = 1.0 - d
+    for k in range(n_cand):
+        side = 0 if obs[k // per] < cand_thr[slot, k] else 1
+        cand_v[slot, 0, k] *= d
+        cand_v[slot, 1, k] *= d
+        cand_v[slot, side, k] += inc
+        cand_q[slot, side, k, a] = (1.0 - alpha) * cand_q[slot, side, k, a] + alpha * target
+    return n, prod
+
+
+@njit(cache=True)
+def candidate_eu(cand_q, cand_v, slot, k, a_star):
+    """``EU = (max Lq − Lq[a*])·Lv + (max Rq − Rq[a*])·Rv`` of candidate ``k``."""
+    total = 0.0
+    n_act = cand_q.shape[3]
+    for side in range(2):
+        mx = cand_q[slot, side, k, 0]
+        for a in range(1, n_act):
+            if cand_q[slot, side, k, a] > mx:
+                mx = cand_q[slot, side, k, a]
+        total += (mx - cand_q[slot, side, k, a_star]) * cand_v[slot, side, k]
+    return total
+
+
+@njit(cache=True)
+def best_candidate(leaf_q, cand_q, cand_v, slot):
+    """``(k, EU)`` of the best candidate split of a leaf slot (first one on ties)."""
+    a_star = argmax_row(leaf_q[slot])
+    best_k = 0
+    best = -1.0
+    for k in range(cand_q.shape[2]):
+        eu = candidate_eu(cand_q, cand_v, slot, k, a_star)
+        if eu > best:
+            best = eu
+            best_k = k
+    return best_k, best
+
+
+@njit(cache=True)
+def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
+               par, node, k):
+    """SplitNode (Algorithm 5): leaf ``node`` becomes a branch on candidate ``k``'s dimension and value."""
+    n_s = int(par[P_NS])
+    per = n_s - 1
+    slot = node_int[node, SLOT]
+    f = k // per
+    u = cand_thr[slot, k]
+    n_act = leaf_q.shape[1]
+    q_left = np.empty(n_act)
+    q_right = np.empty(n_act)
+    for a in range(n_act):
+        q_left[a] = cand_q[slot, 0, k, a]
+        q_right[a] = cand_q[slot, 1, k, a]
+    v_left = cand_v[slot, 0, k]
+    v_right = cand_v[slot, 1, k]
+
+    left = cnt[C_NODES]
+    right = left + 1
+    cnt[C_NODES] += 2
+    rslot = cnt[C_SLOTS]
+    cnt[C_SLOTS] += 1
+    cnt[C_SPLITS] += 1
+
+    # Boxes: the right child copies the parent's box (before the left child overwrites the slot).
+    for m in range(leaf_box.shape[2]):
+        leaf_box[rslot, 0, m] = leaf_box[slot, 0, m]
+        leaf_box[rslot, 1, m] = leaf_box[slot, 1, m]
+    leaf_box[slot, 1, f] = u
+    leaf_box[rslot, 0, f] = u
+
+    node_int[node, FEAT] = f
+    node_int[node, LEFT] = left
+    node_int[node, RIGHT] = right
+    node_int[node, SLOT] = -1
+    node_real[node, THR] = u
+
+    node_int[left, FEAT] = -1
+    node_int[left, LEFT] = -1
+    node_int[left, RIGHT] = -1
+    node_int[left, SLOT] = slot
+    node_real[left, THR] = 0.0
+    node_real[left, VIS] = v_left
+    node_int[right, FEAT] = -1
+    node_int[right, LEFT] = -1
+    node_int[right, RIGHT] = -1
+    node_int[right, SLOT] = rslot
+    node_real[right, THR] = 0.0
+    node_real[right, VIS] = v_right
+    slot_node[slot] = left
+    slot_node[rslot] = right
+
+    init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, q_left)
+    init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, rslot, n_s, q_right)
+
+
+@njit(cache=True)
+def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
+               par, obs, a, r, obs2, done):
+    """One step of Algorithm 4 after acting: update, then split or decay ``h_S``. True if it split."""
+    if done:
+        target = r
+    else:
+        nxt = find_leaf(node_int, node_real, obs2)
+        s2 = node_int[nxt, SLOT]
+        mx = leaf_q[s2, 0]
+        for i in range(1, leaf_q.shape[1]):
+            if leaf_q[s2, i] > mx:
+                mx = leaf_q[s2, i]
+        target = r + par[P_GAMMA] * mx
+    leaf, prod = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par,
+                                     obs, a, target)
+    slot = node_int[leaf, SLOT]
+    k, eu = best_candidate(leaf_q, cand_q, cand_v, slot)
+    if prod * eu > par[P_H]:
+        split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
+                   par, leaf, k)
+        par[P_H] = par[P_HMAX]
+        return True
+    par[P_H] *= par[P_HDECAY]
+    return False
+
+
+# --------------------------------------------------------------------------------------------
+# Python-facing tree
+# --------------------------------------------------------------------------------------------
+
+
+class CQITree:
+    """A CQI decision-tree Q-function over a bounded ``n_features``-dimensional observation.
+
+    ``low``/``high`` are copied: the tree never writes into the arrays it was given (see the
+    module docstring, bug 2). For CQI2, pass the *expanded* bounds and feed expanded states.
+    """
+
+    def __init__(self, low, high, n_actions: int, params: CQIParams | None = None,
+                 capacity: int = 64):
+        low = np.array(low, dtype=np.float64, copy=True).reshape(-1)
+        high = np.array(high, dtype=np.float64, copy=True).reshape(-1)
+        if low.shape != high.shape or low.size == 0:
+            raise ValueError(f"low and high must be equal-length vectors, got {low.shape}, {high.shape}")
+        if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+            raise ValueError("CQI needs finite bounds for every dimension of the observation space")
+        if np.any(high < low):
+            raise ValueError("every upper bound must be >= its lower bound")
+        if int(n_actions) < 1:
+            raise ValueError(f"n_actions must be >= 1, got {n_actions}")
+        self.params = params if params is not None else CQIParams()
+        self.low = low
+        self.high = high
+        self.n_features = low.size
+        self.n_actions = int(n_actions)
+        self.n_candidates = self.n_features * (self.params.n_splits - 1)
+        p = self.params
+        self.par = np.array([p.alpha, p.gamma, p.visit_decay, p.split_threshold_max,
+                             p.split_threshold_decay, p.split_threshold_max, p.n_splits, p.q_init])
+        self.cnt = np.zeros(3, dtype=np.int64)
+        cap = max(4, int(capacity))
+        self._alloc(cap, cap // 2 + 1)
+        self.cnt[C_NODES] = 1
+        self.cnt[C_SLOTS] = 1
+        self.node_int[0] = (-1, -1, -1, 0)
+        self.node_real[0] = (0.0, 1.0)
+        self.leaf_box[0, 0] = self.low
+        self.leaf_box[0, 1] = self.high
+        self.slot_node[0] = 0
+        init_slot(self.leaf_box, self.cand_thr, self.cand_q, self.cand_v, self.leaf_q, 0,
+                  p.n_splits, np.full(self.n_actions, p.q_init))
+
+    # -- storage ----------------------------------------------------------------------------
+    def _alloc(self, node_cap: int, slot_cap: int) -> None:
+        m, k, a = self.n_features, self.n_candidates, self.n_actions
+        self.node_int = np.full((node_cap, 4), -1, dtype=np.int64)
+        self.node_real = np.zeros((node_cap, 2))
+        self.leaf_q = np.zeros((slot_cap, a))
+        self.leaf_box = np.zeros((slot_cap, 2, m))
+        self.cand_thr = np.zeros((slot_cap, k))
+        self.cand_q = np.zeros((slot_cap, 2, k, a))
+        self.cand_v = np.zeros((slot_cap, 2, k))
+        self.slot_node = np.full(slot_cap, -1, dtype=np.int64)
+
+    @property
+    def node_capacity(self) -> int:
+        return self.node_int.shape[0]
+
+    @property
+    def slot_capacity(self) -> int:
+        return self.leaf_q.shape[0]
+
+    def has_room(self, splits: int = 1) -> bool:
+        """True when ``splits`` more splits fit without growing the arrays."""
+        return (self.cnt[C_NODES] + 2 * splits <= self.node_capacity
+                and self.cnt[C_SLOTS] + splits <= self.slot_capacity)
+
+    def grow(self, min_splits: int = 1) -> None:
+        """Double the capacities (at least enough for ``min_splits`` more splits)."""
+        old = {name: getattr(self, name) for name in
+               ("node_int", "node_real", "leaf_q", "leaf_box", "cand_thr", "cand_q", "cand_v",
+                "slot_node")}
+        nodes = max(2 * self.node_capacity, int(self.cnt[C_NODES]) + 2 * min_splits)
+        slots = max(2 * self.slot_capacity, int(self.cnt[C_SLOTS]) + min_splits)
+        self._alloc(nodes, slots)
+        for name, arr in old.items():
+            getattr(self, name)[: arr.shape[0]] = arr
+
+    def arrays(self) -> tuple:
+        """The arrays in the order the kernels take them."""
+        return (self.node_int, self.node_real, self.leaf_q, self.leaf_box, self.cand_thr,
+                self.cand_q, self.cand_v, self.slot_node, self.cnt, self.par)
+
+    # -- queries ------------------------------------------------------------------------------
+    @property
+    def n_nodes(self) -> int:
+        """Tree size: branch nodes plus leaves."""
+        return int(self.cnt[C_NODES])
+
+    @property
+    def n_splits_done(self) -> int:
+        return int(self.cnt[C_SPLITS])
+
+    @property
+    def split_threshold(self) -> float:
+        """The current (decayed) threshold ``h_S``."""
+        return float(self.par[P_H])
+
+    def _obs(self, obs) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float64).reshape(-1)
+        if obs.size != self.n_features:
+            raise ValueError(f"expected an observation of {self.n_features} values, got {obs.size}")
+        return obs
+
+    def leaf_of(self, obs) -> int:
+        """Node index of the leaf that holds ``obs``."""
+        return int(find_leaf(self.node_int, self.node_real, self._obs(obs)))
+
+    def q_values(self, obs) -> np.ndarray:
+        """Q vector of the leaf that holds ``obs`` (a copy)."""
+        return self.leaf_q[self.node_int[self.leaf_of(obs), SLOT]].copy()
+
+    def act(self, obs) -> int:
+        """Greedy action (lowest index on ties)."""
+        return int(np.argmax(self.q_values(obs)))
+
+    def split_value(self, obs) -> float:
+        """The current split value of the leaf that holds ``obs`` (product of path visits × best EU)."""
+        obs = self._obs(obs)
+        n = 0
+        prod = self.node_real[0, VIS]
+        while self.node_int[n, FEAT] >= 0:
+            f = self.node_int[n, FEAT]
+            n = self.node_int[n, LEFT] if obs[f] < self.node_real[n, THR] else self.node_int[n, RIGHT]
+            prod *= self.node_real[n, VIS]
+        _, eu = best_candidate(self.leaf_q, self.cand_q, self.cand_v, self.node_int[n, SLOT])
+        return float(prod * eu)
+
+    def candidates(self, leaf: int) -> list[dict]:
+        """Candidate splits of a leaf node, for inspection and tests."""
+        slot = int(self.node_int[leaf, SLOT])
+        if slot < 0:
+            raise ValueError(f"node {leaf} is not a leaf")
+        per = self.params.n_splits - 1
+        a_star = int(np.argmax(self.leaf_q[slot]))
+        return [
+            {
+                "feature": k // per,
+                "value": float(self.cand_thr[slot, k]),
+                "left_q": self.cand_q[slot, 0, k].copy(),
+                "right_q": self.cand_q[slot, 1, k].copy(),
+                "left_v": float(self.cand_v[slot, 0, k]),
+                "right_v": float(self.cand_v[slot, 1, k]),
+                "eu": float(candidate_eu(self.cand_q, self.cand_v, slot, k, a_star)),
+            }
+            for k in range(self.n_candidates)
+        ]
+
+    def leaf_box_of(self, leaf: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(low, high)`` of the region a leaf covers (copies)."""
+        slot = int(self.node_int[leaf, SLOT])
+        if slot < 0:
+            raise ValueError(f"node {leaf} is not a leaf")
+        return self.leaf_box[slot, 0].copy(), self.leaf_box[slot, 1].copy()
+
+    # -- learning -----------------------------------------------------------------------------
+    def update(self, obs, action: int, reward: float, next_obs, done: bool) -> bool:
+        """One Algorithm-4 update from a transition; returns True if the tree split."""
+        if not self.has_room():
+            self.grow()
+        if not 0 <= int(action) < self.n_actions:
+            raise ValueError(f"action {action} outside [0, {self.n_actions})")
+        return bool(take_tuple(*self.arrays(), self._obs(obs), int(action), float(reward),
+                               self._obs(next_obs), bool(done)))
+
+    def force_split(self, leaf: int, candidate: int) -> None:
+        """Split ``leaf`` on candidate index ``candidate`` right away (for tests and tooling)."""
+        if self.node_int[leaf, SLOT] < 0:
+            raise ValueError(f"node {leaf} is not a leaf")
+        if not 0 <= candidate < self.n_candidates:
+            raise ValueError(f"candidate {candidate} outside [0, {self.n_candidates})")
+        if not self.has_room():
+            self.grow()
+        split_leaf(*self.arrays()[:10], leaf, candidate)
+
+    # -- export -------------------------------------------------------------------------------
+    def to_decision_tree(self, feature_names=None, action_names=None) -> DecisionTree:
+        """The learned policy as a plain :class:`DecisionTree` (greedy action per leaf)."""
+        n = self.n_nodes
+        feats = self.node_int[:n, FEAT].copy()
+        thr = self.node_real[:n, THR].copy()
+        left = self.node_int[:n, LEFT].copy()
+        right = self.node_int[:n, RIGHT].copy()
+        q = np.zeros((n, self.n_actions))
+        for i in range(n):
+            s = self.node_int[i, SLOT]
+            if s >= 0:
+                q[i] = self.leaf_q[s]
+        return DecisionTree(feats, thr, left, right, q, feature_names=feature_names,
+                            action_names=action_names)
+
+    def state_dict(self) -> dict:
+        """Everything needed to rebuild the tree, as JSON-friendly lists."""
+        n, s = self.n_nodes, int(self.cnt[C_SLOTS])
+        return {
+            "kind": "cqi",
+            "params": self.params.to_dict(),
+            "low": self.low.tolist(),
+            "high": self.high.tolist(),
+            "n_actions": self.n_actions,
+            "cnt": self.cnt.tolist(),
+            "par": self.par.tolist(),
+            "node_int": self.node_int[:n].tolist(),
+            "node_real": self.node_real[:n].tolist(),
+            "leaf_q": self.leaf_q[:s].tolist(),
+            "leaf_box": self.leaf_box[:s].tolist(),
+            "cand_thr": self.cand_thr[:s].tolist(),
+            "cand_q": self.cand_q[:s].tolist(),
+            "cand_v": self.cand_v[:s].tolist(),
+            "slot_node": self.slot_node[:s].tolist(),
+        }
+
+    @classmethod
+    def from_state_dict(cls, data: dict) -> CQITree:
+        """Inverse of :meth:`state_dict`."""
+        if data.get("kind") != "cqi":
+            raise ValueError(f"not a CQI tree state (kind={data.get('kind')!r})")
+        tree = cls(data["low"], data["high"], data["n_actions"], CQIParams(**data["params"]),
+                   capacity=max(4, len(data["node_int"]) + 2))
+        tree.cnt[:] = data["cnt"]
+        tree.par[:] = data["par"]
+        for name in ("node_int", "node_real", "leaf_q", "leaf_box", "cand_thr", "cand_q", "cand_v",
+                     "slot_node"):
+            src = np.asarray(data[name], dtype=getattr(tree, name).dtype)
+            getattr(tree, name)[: src.shape[0]] = src
+        return tree

@@ -1,0 +1,198 @@
+"""A plain, read-only decision-tree policy: what the learners export and chapter 8 transforms.
+
+Node ``i`` is a branch when ``feature[i] >= 0``: states with ``s[feature[i]] < threshold[i]`` go to
+``left[i]``, the others to ``right[i]``. A leaf acts greedily on its Q vector ``q[i]`` (lowest
+action index on ties). Node 0 is the root.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+
+def _dot_escape(text: str) -> str:
+    return text.replace("\\", "\\\\").replace('"', '\\"')
+
+
+class DecisionTree:
+    """An immutable binary decision tree policy over a real-valued state vector."""
+
+    def __init__(self, feature, threshold, left, right, q, feature_names=None, action_names=None):
+        self.feature = np.asarray(feature, dtype=np.int64).copy()
+        self.threshold = np.asarray(threshold, dtype=np.float64).copy()
+        self.left = np.asarray(left, dtype=np.int64).copy()
+        self.right = np.asarray(right, dtype=np.int64).copy()
+        self.q = np.atleast_2d(np.asarray(q, dtype=np.float64)).copy()
+        n = self.feature.shape[0]
+        if n == 0:
+            raise ValueError("a decision tree needs at least one node")
+        for name, arr in (("threshold", self.threshold), ("left", self.left), ("right", self.right)):
+            if arr.shape != (n,):
+                raise ValueError(f"{name} has shape {arr.shape}, expected ({n},)")
+        if self.q.shape[0] != n:
+            raise ValueError(f"q has {self.q.shape[0]} rows, expected {n}")
+        for i in range(n):
+            if self.feature[i] >= 0:
+                for c in (self.left[i], self.right[i]):
+                    if not 0 < c < n:
+                        raise ValueError(f"node {i} has child {c} outside the tree")
+        self.feature_names = list(feature_names) if feature_names is not None else None
+        self.action_names = list(action_names) if action_names is not None else None
+        for a in (self.feature, self.threshold, self.left, self.right, self.q):
+            a.setflags(write=False)
+
+    # -- queries ------------------------------------------------------------------------------
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes reachable from the root (branches plus leaves)."""
+        return sum(1 for _ in self.iter_nodes())
+
+    @property
+    def n_actions(self) -> int:
+        return self.q.shape[1]
+
+    def is_leaf(self, node: int) -> bool:
+        return self.feature[node] < 0
+
+    def leaf_action(self, node: int) -> int:
+        """Greedy action of a leaf node."""
+        if not self.is_leaf(node):
+            raise ValueError(f"node {node} is a branch, not a leaf")
+        return int(np.argmax(self.q[node]))
+
+    def leaf_of(self, state) -> int:
+        """Leaf node that holds ``state``."""
+        n = 0
+        while self.feature[n] >= 0:
+            n = self.left[n] if state[self.feature[n]] < self.threshold[n] else self.right[n]
+        return int(n)
+
+    def act(self, state) -> int:
+        """Greedy action for ``state``."""
+        return self.leaf_action(self.leaf_of(state))
+
+    def iter_nodes(self, node: int = 0):
+        """Depth-first (pre-order) node indices reachable from ``node``."""
+        stack = [node]
+        while stack:
+            n = stack.pop()
+            yield n
+            if self.feature[n] >= 0:
+                stack.append(int(self.right[n]))
+                stack.append(int(self.left[n]))
+
+    def depth(self) -> int:
+        """Number of branch nodes on the longest root-to-leaf path."""
+        best = 0
+        stack = [(0, 0)]
+        while stack:
+            n, d = stack.pop()
+            if self.feature[n] >= 0:
+                stack.append((int(self.left[n]), d + 1))
+                stack.append((int(self.right[n]), d + 1))
+            else:
+                best = max(best, d)
+        return best
+
+    def split_features(self) -> set[int]:
+        """Dimensions some reachable branch tests."""
+        return {int(self.feature[n]) for n in self.iter_nodes() if self.feature[n] >= 0}
+
+    def feature_name(self, f: int) -> str:
+        if self.feature_names is not None and f < len(self.feature_names):
+            return self.feature_names[f]
+        return f"s[{f}]"
+
+    def action_name(self, a: int) -> str:
+        if self.action_names is not None and a < len(self.action_names):
+            return self.action_names[a]
+        return f"action {a}"
+
+    # -- transformation -----------------------------------------------------------------------
+    def rebuilt(self, choose) -> DecisionTree:
+        """A compacted copy in which every branch node ``n`` with ``choose(n)`` in ``{"left",
+        "right"}`` is replaced by that child (``None`` keeps the branch)."""
+        feats, thr, left, right, q = [], [], [], [], []
+
+        def emit(n: int) -> int:
+            while self.feature[n] >= 0:
+                c = choose(n)
+                if c == "left":
+                    n = int(self.left[n])
+                elif c == "right":
+                    n = int(self.right[n])
+                elif c is None:
+                    break
+                else:
+                    raise ValueError(f"choose() must return 'left', 'right' or None, got {c!r}")
+            idx = len(feats)
+            feats.append(int(self.feature[n]))
+            thr.append(float(self.threshold[n]))
+            left.append(-1)
+            right.append(-1)
+            q.append(self.q[n])
+            if self.feature[n] >= 0:
+                left[idx] = emit(int(self.left[n]))
+                right[idx] = emit(int(self.right[n]))
+            return idx
+
+        emit(0)
+        return DecisionTree(feats, thr, left, right, np.asarray(q), self.feature_names,
+                            self.action_names)
+
+    # -- serialisation ------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        return {
+            "feature": self.feature.tolist(),
+            "threshold": self.threshold.tolist(),
+            "left": self.left.tolist(),
+            "right": self.right.tolist(),
+            "q": self.q.tolist(),
+            "feature_names": self.feature_names,
+            "action_names": self.action_names,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> DecisionTree:
+        try:
+            return cls(data["feature"], data["threshold"], data["left"], data["right"], data["q"],
+                       data.get("feature_names"), data.get("action_names"))
+        except KeyError as exc:
+            raise ValueError(f"decision tree data lacks the field {exc.args[0]!r}") from None
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_text(self) -> str:
+        """Indented if/else listing of the tree."""
+        lines: list[str] = []
+
+        def rec(n: int, ind: str) -> None:
+            if self.feature[n] < 0:
+                lines.append(f"{ind}{self.action_name(self.leaf_action(n))}")
+                return
+            lines.append(f"{ind}if {self.feature_name(int(self.feature[n]))} < {self.threshold[n]:.6g}:")
+            rec(int(self.left[n]), ind + "    ")
+            lines.append(f"{ind}else:")
+            rec(int(self.right[n]), ind + "    ")
+
+        rec(0, "")
+        return "\n".join(lines) + "\n"
+
+    def to_dot(self, name: str = "policy") -> str:
+        """Graphviz DOT source: branches as boxes (``yes`` edge = condition true), leaves as ellipses."""
+        out = [f'digraph "{name}" {{', '  node [fontname="Helvetica"];']
+        for n in self.iter_nodes():
+            if self.feature[n] >= 0:
+                label = _dot_escape(
+                    f"{self.feature_name(int(self.feature[n]))} < {self.threshold[n]:.6g}"
+                )
+                out.append(f'  n{n} [shape=box, label="{label}"];')
+                out.append(f'  n{n} -> n{self.left[n]} [label="yes"];')
+                out.append(f'  n{n} -> n{self.right[n]} [label="no"];')
+            else:
+                label = _dot_escape(self.action_name(self.leaf_action(n)))
+                out.append(f'  n{n} [shape=ellipse, style=filled, fillcolor="#dfe9f7", label="{label}"];')
+        out.append("}")
+        return "\n".join(out) + "\n"
