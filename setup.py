@@ -43,7 +43,7 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
-        "sim": ["pybullet==3.2.7", "Pillow>=10"],
+        "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10"],
         "learn": [
             "gymnasium>=1.0",
             "scikit-learn>=1.3",
