@@ -1,0 +1,277 @@
+"""``robot_sim``: one simulated robot at its table (or in the teaching room) on ROS topics.
+
+The node owns a headless PyBullet :class:`~sim_robots.world.World` and steps it in real time.
+Topics are relative to the node's namespace (``-r __ns:=/pepper`` or ``/baxter``):
+
+Both robots
+  ``camera/image_raw`` (sensor_msgs/Image: Pepper 320x240 rgb8, Baxter 640x480 bgr8),
+  ``camera/camera_info`` (same stamp), ``joint_states`` (sensor_msgs/JointState).
+Pepper-like
+  ``cmd_vel`` (geometry_msgs/Twist, in), ``speech`` (std_msgs/String, in: what it says; spoken
+  to a WAV with espeak-ng when installed), ``tablet/buttons`` (std_msgs/String, out: pressed
+  buttons; a touch on the tablet arrives on ``tablet/touch``).
+Baxter-like
+  ``joint_command`` (sensor_msgs/JointState, in: arm, gripper and head-pan targets),
+  ``display/image`` (sensor_msgs/Image) and ``display/text`` (std_msgs/String), published by
+  the robot's memory and shown here.
+The table (the partner's hands and eyes)
+  ``table/hand`` (std_msgs/String JSON ``{"action": "flip"|"remove", "slot": n}``, in),
+  ``table/view`` (std_msgs/String JSON, what a person at the table sees),
+  ``sim/table_truth`` (std_msgs/String JSON, the board at each camera image's stamp — for
+  scoring recognition only; no robot code reads it).
+
+Parameters: ``robot`` (pepper|baxter), ``robot_config`` (default: the robot's name),
+``scene`` (game|room), ``game_config``, ``room_config``, ``n_pairs`` (0 = config), ``seed``
+(-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config), ``speech_dir``.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
+from sim_robots.speech import Voice
+from sim_robots.world import World, WorldError
+
+
+class RobotSimNode:
+    """The simulation node. Build it with an rclpy node; it creates all topics and timers."""
+
+    def __init__(self, node: Any) -> None:
+        from geometry_msgs.msg import Twist
+        from rclpy.qos import QoSDurabilityPolicy, QoSProfile
+        from sensor_msgs.msg import CameraInfo, Image, JointState
+        from std_msgs.msg import String
+
+        self.node = node
+        self._msg = {"Image": Image, "CameraInfo": CameraInfo, "JointState": JointState,
+                     "String": String}
+        declare = node.declare_parameter
+        robot = declare("robot", "pepper").value
+        robot_config = declare("robot_config", "").value or robot
+        scene = declare("scene", "game").value
+        game_config = declare("game_config", "matching_game").value
+        room_config = declare("room_config", "teach_room").value
+        n_pairs = int(declare("n_pairs", 0).value)
+        seed = int(declare("seed", -1).value)
+        renderer = declare("renderer", "auto").value
+        camera_rate = float(declare("camera_rate", 0.0).value)
+        speech_dir = declare("speech_dir", "").value
+        self.config = RobotConfig.load(robot_config)
+        if self.config.robot != robot:
+            raise ValueError(f"robot_config {robot_config!r} is for {self.config.robot}, "
+                             f"not {robot}")
+        kwargs: dict[str, Any] = {}
+        game = None
+        if scene == "game":
+            game = GameConfig.load(game_config, n_pairs=n_pairs or None)
+            if seed >= 0:
+                game = GameConfig(game.table_size, game.table_rgba, game.deck, game.floor_rgba,
+                                  seed, game.human, game.abandon_after_s)
+        else:
+            room = load_yaml(resolve_config(room_config))
+            person = room.get("person", {})
+            kwargs["person_xy"] = tuple(person.get("position", (0.4, 2.2)))
+            kwargs["person_rgba"] = tuple(person.get("shirt_rgba", (0.85, 0.1, 0.1, 1.0)))
+            base = room.get("robot_base_pose", [0.0, 0.0, 0.0])
+            joints = {**self.config.joints, **room.get("robot_joints", {})}
+            self.config = RobotConfig(self.config.robot, self.config.namespace,
+                                      tuple(base), joints, self.config.camera,
+                                      self.config.joint_state_rate_hz, self.config.sim_rate_hz,
+                                      self.config.extra)
+        self.world = World(self.config, game, scene=scene, renderer=renderer,
+                           time_step=1.0 / self.config.sim_rate_hz, **kwargs)
+        self.lock = threading.Lock()
+        self.frames = 0
+        self.started = time.monotonic()
+        camera = self.config.camera
+        self.camera_rate = camera_rate or camera.rate_hz
+        self.image_pub = node.create_publisher(Image, "camera/image_raw", 2)
+        self.info_pub = node.create_publisher(CameraInfo, "camera/camera_info", 2)
+        self.joint_pub = node.create_publisher(JointState, "joint_states", 10)
+        latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+        self.view_pub = node.create_publisher(String, "table/view", latched)
+        self.truth_pub = node.create_publisher(String, "sim/table_truth", 20)
+        self.status_pub = node.create_publisher(String, "sim/status", latched)
+        if self.config.robot == "pepper":
+            node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, 10)
+            node.create_subscription(String, "speech", self._on_speech, 10)
+            node.create_subscription(String, "tablet/touch", self._on_touch, 10)
+            self.buttons_pub = node.create_publisher(String, "tablet/buttons", 10)
+            buttons = self.config.extra.get("tablet_buttons", ["yes", "no"])
+            self.tablet_buttons = [str(b) for b in buttons]
+            wav_dir = speech_dir or self.config.extra.get("speech", {}).get("wav_dir",
+                                                                          "out/speech")
+            self.voice = Voice(Path(wav_dir) / node.get_namespace().strip("/"))
+        else:
+            node.create_subscription(JointState, "joint_command", self._on_joint_command, 10)
+            node.create_subscription(String, "display/text", self._on_display_text, 10)
+            node.create_subscription(Image, "display/image", self._on_display_image, 2)
+        self.display_text = ""
+        self.spoken: list[str] = []
+        if self.world.table is not None:
+            node.create_subscription(String, "table/hand", self._on_hand, 20)
+        node.create_timer(1.0 / self.config.sim_rate_hz, self._on_step)
+        node.create_timer(1.0 / self.camera_rate, self._on_camera)
+        node.create_timer(1.0 / self.config.joint_state_rate_hz, self._on_joints)
+        self._publish_view()
+        self._publish_status()
+        node.get_logger().info(
+            f"{robot} simulation up: scene {scene}, renderer {self.world.renderer.name}, "
+            f"camera {camera.width}x{camera.height} {camera.encoding} at {self.camera_rate} Hz")
+
+    # ---- timers -----------------------------------------------------------------------------
+    def _stamp(self) -> Any:
+        return self.node.get_clock().now().to_msg()
+
+    def _on_step(self) -> None:
+        with self.lock:
+            self.world.step()
+
+    def _on_camera(self) -> None:
+        if (self.image_pub.get_subscription_count() == 0
+                and self.info_pub.get_subscription_count() == 0):
+            return
+        camera = self.config.camera
+        with self.lock:
+            rgb = self.world.render_robot_camera()
+            truth = self.world.table.view() if self.world.table is not None else None
+        stamp = self._stamp()
+        image = self._msg["Image"]()
+        image.header.stamp = stamp
+        image.header.frame_id = camera.frame_id
+        image.height, image.width = rgb.shape[:2]
+        image.encoding = camera.encoding
+        image.is_bigendian = 0
+        image.step = rgb.shape[1] * 3
+        pixels = rgb if camera.encoding == "rgb8" else rgb[:, :, ::-1]
+        image.data = np.ascontiguousarray(pixels).tobytes()
+        info = self._msg["CameraInfo"]()
+        info.header = image.header
+        info.width, info.height = camera.width, camera.height
+        info.distortion_model = "plumb_bob"
+        info.d = [0.0] * 5
+        k = camera.k_matrix()
+        info.k = k
+        info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+        self.image_pub.publish(image)
+        self.info_pub.publish(info)
+        self.frames += 1
+        if truth is not None:
+            secs = stamp.sec + stamp.nanosec * 1e-9
+            self.truth_pub.publish(self._msg["String"](data=json.dumps(
+                {"stamp": secs, "slots": truth})))
+        if self.frames % 20 == 0:
+            self._publish_status()
+
+    def _on_joints(self) -> None:
+        with self.lock:
+            names, positions, velocities = self.world.robot.joint_states()
+        msg = self._msg["JointState"]()
+        msg.header.stamp = self._stamp()
+        msg.name, msg.position, msg.velocity = names, positions, velocities
+        self.joint_pub.publish(msg)
+
+    def _publish_view(self) -> None:
+        if self.world.table is None:
+            return
+        with self.lock:
+            view = self.world.table.view()
+        self.view_pub.publish(self._msg["String"](data=json.dumps(view)))
+
+    def _publish_status(self) -> None:
+        elapsed = max(1e-6, time.monotonic() - self.started)
+        status = {"robot": self.config.robot, "renderer": self.world.renderer.name,
+                  "sim_steps": self.world.steps, "images": self.frames,
+                  "steps_per_s": self.world.steps / elapsed, "images_per_s": self.frames / elapsed,
+                  "spoken": len(self.spoken), "display_text": self.display_text}
+        self.status_pub.publish(self._msg["String"](data=json.dumps(status)))
+
+    # ---- subscriptions ---------------------------------------------------------------------
+    def _on_cmd_vel(self, msg: Any) -> None:
+        with self.lock:
+            self.world.robot.set_twist(msg.linear.x, msg.linear.y, msg.angular.z)
+
+    def _on_speech(self, msg: Any) -> None:
+        self.spoken.append(msg.data)
+        self.node.get_logger().info(f"says: {msg.data}")
+        self.voice.speak(msg.data)
+
+    def _on_touch(self, msg: Any) -> None:
+        button = msg.data.strip()
+        if button in self.tablet_buttons:
+            self.buttons_pub.publish(self._msg["String"](data=button))
+        else:
+            self.node.get_logger().warning(f"no tablet button {button!r}; buttons are "
+                                           f"{', '.join(self.tablet_buttons)}")
+
+    def _on_joint_command(self, msg: Any) -> None:
+        if len(msg.name) != len(msg.position):
+            self.node.get_logger().error("joint_command: name and position lengths differ")
+            return
+        try:
+            with self.lock:
+                self.world.robot.set_joint_targets(dict(zip(msg.name, msg.position)))
+        except WorldError as exc:
+            self.node.get_logger().error(f"joint_command rejected: {exc}")
+
+    def _on_display_text(self, msg: Any) -> None:
+        self.display_text = msg.data
+        self.node.get_logger().info(f"screen shows: {msg.data}")
+
+    def _on_display_image(self, msg: Any) -> None:
+        self.display_image_size = (msg.width, msg.height)
+
+    def _on_hand(self, msg: Any) -> None:
+        try:
+            command = json.loads(msg.data)
+            action, slot = command["action"], int(command["slot"])
+            with self.lock:
+                if action == "flip":
+                    self.world.table.flip(slot)
+                elif action == "remove":
+                    self.world.table.remove(slot, command.get("pile", "right"))
+                else:
+                    raise WorldError(f"unknown hand action {action!r} (flip or remove)")
+        except (ValueError, KeyError, TypeError, WorldError) as exc:
+            self.node.get_logger().error(f"table/hand {msg.data!r} rejected: {exc}")
+            return
+        self._publish_view()
+
+    def close(self) -> None:
+        """Release the simulator."""
+        with self.lock:
+            self.world.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console script ``robot_sim``."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = rclpy.create_node("robot_sim")
+    sim = None
+    try:
+        sim = RobotSimNode(node)
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if sim is not None:
+            sim.close()
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,45 @@
+"""The matching-game primitive library: robot-specific actions plus the shared task primitives.
+
+A robot's library supplies only :meth:`MatchingGameLibrary.robot_action_primitives` (thesis:
+initialise, say, say with args); everything else comes from :mod:`sim_robots.matching_game`,
+the same functions for every robot.
+"""
+from __future__ import annotations
+
+from sim_robots.matching_game import task_action_primitives, task_conditional_primitives
+from taig_core import ActionPrimitive, BasePrimitiveLibrary, ConditionalPrimitive
+
+ROBOT_SPECIFIC_PIDS = ("initialize", "say", "say_with_args")
+
+
+class MatchingGameLibrary(BasePrimitiveLibrary):
+    """Base of the per-robot matching-game libraries."""
+
+    def robot_action_primitives(self) -> list[ActionPrimitive]:
+        """The robot's own ``initialize``, ``say`` and ``say_with_args``."""
+        raise NotImplementedError
+
+    def list_action_primitives(self) -> list[ActionPrimitive]:
+        own = self.robot_action_primitives()
+        pids = sorted(p.pid for p in own)
+        if pids != sorted(ROBOT_SPECIFIC_PIDS):
+            raise TypeError(f"{type(self).__name__} must define exactly "
+                            f"{', '.join(ROBOT_SPECIFIC_PIDS)}; got {', '.join(pids)}")
+        return own + task_action_primitives()
+
+    def list_conditional_primitives(self) -> list[ConditionalPrimitive]:
+        return task_conditional_primitives()
+
+
+def shared_primitives(first: BasePrimitiveLibrary, second: BasePrimitiveLibrary,
+                      ) -> tuple[list[str], list[str]]:
+    """(pids whose function is the very same object in both libraries, pids that differ),
+    over the primitives the two libraries define (the built-in run_ig left out)."""
+    def own(lib):
+        return {p.pid: p for p in lib.primitives() if not getattr(p, "runs_graph", False)}
+
+    a, b = own(first), own(second)
+    if set(a) != set(b):
+        raise ValueError(f"the libraries define different pids: {sorted(set(a) ^ set(b))}")
+    shared = [pid for pid in a if a[pid].fn is b[pid].fn]
+    return shared, [pid for pid in a if pid not in shared]

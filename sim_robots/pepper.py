@@ -1,0 +1,96 @@
+"""The Pepper-like robot's memory and matching-game library.
+
+Pepper talks: ``say`` publishes on ``speech`` (the robot's bridge also speaks it into a WAV
+through espeak-ng when installed). Its memory also holds the ``cmd_vel`` publisher and the
+buttons pressed on its chest tablet.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+from sim_robots.game_library import MatchingGameLibrary
+from sim_robots.matching_game import format_with_fields
+from sim_robots.robot_memory import RobotMemory
+from taig_core import ActionPrimitive as Action
+
+
+class PepperMemory(RobotMemory):
+    """Memory of the Pepper-like robot (namespace ``/pepper`` unless the node says otherwise).
+
+    Besides the camera, it publishes ``speech`` and ``cmd_vel`` and records ``tablet/buttons``.
+    """
+
+    ROBOT = "pepper"
+
+    def _setup(self, node: Any) -> None:
+        from geometry_msgs.msg import Twist
+        from std_msgs.msg import String
+
+        self._twist = Twist
+        self.speech_pub = node.create_publisher(String, "speech", 10)
+        self.cmd_vel_pub = node.create_publisher(Twist, "cmd_vel", 10)
+        self.buttons: list[str] = []
+        self.said: list[str] = []
+        self._buttons_lock = threading.Lock()
+        node.create_subscription(String, "tablet/buttons", self._on_button, 10)
+
+    def _on_button(self, msg: Any) -> None:
+        with self._buttons_lock:
+            self.buttons.append(msg.data)
+
+    def speak(self, text: str) -> None:
+        """Say ``text`` (published on ``speech``)."""
+        self.said.append(text)
+        self.publish_text(self.speech_pub, text)
+
+    def drive(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
+        """Command the holonomic base (robot frame, m/s and rad/s)."""
+        msg = self._twist()
+        msg.linear.x, msg.linear.y, msg.angular.z = float(vx), float(vy), float(wz)
+        self.cmd_vel_pub.publish(msg)
+
+    def drive_for(self, seconds: float, vx: float = 0.0, vy: float = 0.0,
+                  wz: float = 0.0) -> None:
+        """Drive with a constant twist for ``seconds`` (re-sent at 20 Hz), then stop."""
+        if seconds < 0 or seconds > 60:
+            raise ValueError(f"drive duration must be within 0..60 s, got {seconds}")
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.drive(vx, vy, wz)
+            time.sleep(min(0.05, max(0.0, end - time.monotonic())))
+        for _ in range(3):
+            self.drive()
+
+
+def initialize(memory: PepperMemory) -> None:
+    """Pepper: wait for the head camera, keep its calibration, and stand still."""
+    memory.wait_for_camera()
+    memory.drive()
+
+
+def say(memory: PepperMemory, text: Any) -> None:
+    """Pepper: speak ``text`` aloud."""
+    memory.speak(str(text))
+
+
+def say_with_args(memory: PepperMemory, template: Any, *keys: Any) -> None:
+    """Pepper: speak ``template`` with its ``{}`` slots filled from the named game fields."""
+    memory.speak(format_with_fields(memory.game, str(template), tuple(str(k) for k in keys)))
+
+
+class PepperGameLibrary(MatchingGameLibrary):
+    """The Pepper-like robot's matching-game library."""
+
+    def library_name(self) -> str:
+        return "Pepper_Matching_Game_Library"
+
+    def robot_action_primitives(self) -> list[Action]:
+        return [
+            Action("initialize", initialize, "Initialize Pepper",
+                   "Connect to the head camera and keep its calibration."),
+            Action("say", say, "Say", "Speak the text aloud."),
+            Action("say_with_args", say_with_args, "Say With Args",
+                   "Speak a template filled in with game fields."),
+        ]
