@@ -253,24 +253,9 @@ class RobotSimNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``robot_sim``."""
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
+    from sim_robots.ros_main import run
 
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    node = rclpy.create_node("robot_sim")
-    sim = None
-    try:
-        sim = RobotSimNode(node)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if sim is not None:
-            sim.close()
-        node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+    return run("robot_sim", RobotSimNode, argv)
 
 
 if __name__ == "__main__":

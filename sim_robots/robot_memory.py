@@ -43,15 +43,6 @@ class RobotMemory(BaseMemory):
         from sensor_msgs.msg import CameraInfo, Image, JointState
         from std_msgs.msg import String
 
-        cfg = GameConfig.load(game)
-        self.game = GameState(palette=dict(cfg.deck.palette),
-                              partner_name=str(cfg.human.get("name", "partner")),
-                              seed=cfg.seed if seed is None else int(seed),
-                              abandon_after_s=(cfg.abandon_after_s if abandon_after_s is None
-                                               else float(abandon_after_s)))
-        if frame_timeout <= 0:
-            raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
-        self.frame_timeout = float(frame_timeout)
         if node is not None:
             context = node.context
             namespace = node.get_namespace()
@@ -63,6 +54,24 @@ class RobotMemory(BaseMemory):
         self.namespace = namespace
         self._node = rclpy.create_node(f"{self.ROBOT}_memory", namespace=namespace,
                                        context=context)
+        # Process-wide --ros-args -p overrides reach this node too, so the primitive server's
+        # command line can set them; constructor arguments win.
+        declare = self._node.declare_parameter
+        game = declare("game_config", game).value
+        if seed is None and int(declare("seed", -1).value) >= 0:
+            seed = int(self._node.get_parameter("seed").value)
+        if abandon_after_s is None and float(declare("abandon_after_s", 0.0).value) > 0:
+            abandon_after_s = float(self._node.get_parameter("abandon_after_s").value)
+        frame_timeout = float(declare("frame_timeout", float(frame_timeout)).value)
+        cfg = GameConfig.load(game)
+        self.game = GameState(palette=dict(cfg.deck.palette),
+                              partner_name=str(cfg.human.get("name", "partner")),
+                              seed=cfg.seed if seed is None else int(seed),
+                              abandon_after_s=(cfg.abandon_after_s if abandon_after_s is None
+                                               else float(abandon_after_s)))
+        if frame_timeout <= 0:
+            raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
+        self.frame_timeout = float(frame_timeout)
         self._lock = threading.Lock()
         self._image_msg = None
         self._frame: CameraFrame | None = None
