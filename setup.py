@@ -64,6 +64,8 @@ setup(
     entry_points={
         "console_scripts": [
             "taig = taig_core.cli:main",
+            "robot_sim = sim_robots.bridge:main",
+            "human_partner = sim_robots.human_partner:main",
         ],
     },
     zip_safe=True,
