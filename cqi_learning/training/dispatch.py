@@ -11,33 +11,23 @@ from __future__ import annotations
 
 from numba import njit
 
-from ..envs import kernels as _k
-from ..envs.kernels import robot_nav_obs_a, robot_nav_obs_b, robot_nav_reset, robot_nav_step
+from ..envs.kernels import (
+    robot_nav_obs_a,
+    robot_nav_obs_b,
+    robot_nav_reset,
+    robot_nav_step,
+    vi_obs,
+    vi_reset,
+    vi_step,
+)
+from ..trees import _jit  # noqa: F401  (cache locator; before any @njit)
 
 ENV_RN_A = 0
 ENV_RN_B = 1
 ENV_VI = 2
 
-_HAS_VI = hasattr(_k, "vi_step")  # TEMPORARY until the VI kernels land
-if _HAS_VI:
-    from ..envs.kernels import vi_obs, vi_reset, vi_step
-else:
-    @njit
-    def vi_reset(istate, eparams, rng):
-        raise NotImplementedError("vehicle intersection kernels missing")
 
-    @njit
-    def vi_step(istate, eparams, rng, action):
-        if action >= 0:
-            raise NotImplementedError("vehicle intersection kernels missing")
-        return 0.0, True
-
-    @njit
-    def vi_obs(istate, eparams, out):
-        raise NotImplementedError("vehicle intersection kernels missing")
-
-
-@njit(cache=_HAS_VI)
+@njit(cache=True)
 def env_reset(kind, fstate, istate, eparams, rng):
     """Start a new episode."""
     if kind == ENV_VI:
@@ -46,7 +36,7 @@ def env_reset(kind, fstate, istate, eparams, rng):
         robot_nav_reset(fstate, rng, eparams[0] > 0.5)
 
 
-@njit(cache=_HAS_VI)
+@njit(cache=True)
 def env_step(kind, fstate, istate, eparams, rng, action):
     """Apply ``action``; returns ``(reward, terminated)``."""
     if kind == ENV_VI:
@@ -54,7 +44,7 @@ def env_step(kind, fstate, istate, eparams, rng, action):
     return robot_nav_step(fstate, action)
 
 
-@njit(cache=_HAS_VI)
+@njit(cache=True)
 def env_obs(kind, fstate, istate, eparams, out):
     """Write the current observation into ``out``."""
     if kind == ENV_VI:

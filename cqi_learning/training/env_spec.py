@@ -14,6 +14,13 @@ ENV_DEFAULTS = {
     "RobotNavigationB-v0": {"steps": 2_000_000, "gamma": 0.8, "eps_decay_steps": 300_000},
     "VehicleIntersection-v0": {"steps": 1_000_000, "gamma": 0.9, "eps_decay_steps": 200_000},
 }
+#: Environment settings of the thesis's experiments (§7.2: SetByLight, V = 2); explicit settings
+#: given to :func:`make_env_spec` override these.
+ENV_EXPERIMENT_SETTINGS = {
+    "RobotNavigationA-v0": {},
+    "RobotNavigationB-v0": {},
+    "VehicleIntersection-v0": {"action_set": "SetByLight", "max_vehicles_on_map": 2},
+}
 ENV_ALIASES = {
     "rn-a": "RobotNavigationA-v0",
     "rna": "RobotNavigationA-v0",
@@ -80,6 +87,7 @@ def make_env_spec(name: str, **settings) -> EnvSpec:
     """Describe an environment (``RobotNavigationA-v0``, ``RobotNavigationB-v0``,
     ``VehicleIntersection-v0`` or an alias) with its settings for the numba loops."""
     name = canonical_env_name(name)
+    settings = {**ENV_EXPERIMENT_SETTINGS[name], **settings}
     if name in ("RobotNavigationA-v0", "RobotNavigationB-v0"):
         unknown = set(settings) - {"random_hole"}
         if unknown:

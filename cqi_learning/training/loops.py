@@ -8,6 +8,7 @@ from __future__ import annotations
 from numba import njit
 
 from ..envs.kernels import rng_integers, rng_random
+from ..trees import _jit  # noqa: F401  (cache locator; before any @njit)
 from ..trees.cqi import C_NODES, C_SLOTS, SLOT, find_leaf, take_tuple
 from ..trees.fcf import expand_into
 from ..trees.pyeatt import pyeatt_take_tuple

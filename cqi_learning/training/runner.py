@@ -212,7 +212,7 @@ _DUMMIES = {
     "leaf_box": np.zeros((1, 2, 1)),
     "cand_thr": np.zeros((1, 1)),
     "cand_q": np.zeros((1, 2, 1, 1)),
-    "cand_v": np.zeros((1, 2, 1)),
+    "cand_v": np.zeros((1, 4, 1)),
     "par": np.zeros(8),
     "hist_s": np.zeros((1, 1, 1), dtype=np.float32),
     "hist_dq": np.zeros((1, 1)),

@@ -7,8 +7,9 @@ The tree lives in flat numpy arrays so that whole training episodes run inside n
 * leaf-slot arrays (one row per *leaf*; a splitting leaf hands its slot to its left child):
   the leaf's Q row, its box (the part of the state space it covers), and its candidate splits:
   thresholds ``cand_thr[slot, k]``, the hypothetical children's Q vectors
-  ``cand_q[slot, side, k, :]`` and visit frequencies ``cand_v[slot, side, k]`` (side 0 = left,
-  ``s[m] < u``; side 1 = right).
+  ``cand_q[slot, side, :, k]`` (side 0 = left, ``s[m] < u``; side 1 = right) and
+  ``cand_v[slot, :, k] = (left visits, right visits, max left Q, max right Q)`` (candidate index
+  last, so the per-step pass over the candidates streams through memory).
 
 The rules, with ``d`` the visit decay, ``α`` the learning rate, ``a*`` the leaf's greedy action:
 
@@ -51,11 +52,14 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numba import njit
 
+from . import _jit  # noqa: F401  (cache locator; before any @njit)
 from .decision_tree import DecisionTree
 
 # Column layout of the packed arrays.
 FEAT, LEFT, RIGHT, SLOT = 0, 1, 2, 3
 THR, VIS = 0, 1
+# Columns of the per-candidate statistics: children's visit frequencies and Q maxima.
+V_L, V_R, MX_L, MX_R = range(4)
 # Layout of the parameter vector.
 P_ALPHA, P_GAMMA, P_DECAY, P_HMAX, P_HDECAY, P_H, P_NS, P_QINIT = range(8)
 # Layout of the counter vector.
@@ -134,26 +138,34 @@ def init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, qvec):
     n_feat = leaf_box.shape[2]
     per = n_s - 1
     n_act = qvec.shape[0]
+    mx = qvec[0]
     for a in range(n_act):
         leaf_q[slot, a] = qvec[a]
+        if qvec[a] > mx:
+            mx = qvec[a]
     for m in range(n_feat):
         lo = leaf_box[slot, 0, m]
         hi = leaf_box[slot, 1, m]
         for p in range(per):
             k = m * per + p
             cand_thr[slot, k] = (p + 1) / n_s * (hi - lo) + lo
-            cand_v[slot, 0, k] = 0.5
-            cand_v[slot, 1, k] = 0.5
+            cand_v[slot, V_L, k] = 0.5
+            cand_v[slot, V_R, k] = 0.5
+            cand_v[slot, MX_L, k] = mx
+            cand_v[slot, MX_R, k] = mx
             for a in range(n_act):
-                cand_q[slot, 0, k, a] = qvec[a]
-                cand_q[slot, 1, k, a] = qvec[a]
+                cand_q[slot, 0, a, k] = qvec[a]
+                cand_q[slot, 1, a, k] = qvec[a]
 
 
 @njit(cache=True)
 def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par, obs, a, target):
-    """Visit-frequency bookkeeping along the path, then the Q updates of the leaf and its candidates.
+    """Visit-frequency bookkeeping along the path, the Q updates of the leaf and its candidates,
+    and (in the same pass over the candidates) the search for the best candidate.
 
-    Returns ``(leaf_node, product of visit frequencies root..leaf)``.
+    Returns ``(leaf_node, product of visit frequencies root..leaf, best candidate, its EU)``.
+    Each candidate caches the maximum of each child's Q vector (columns ``MX_L``/``MX_R``), kept
+    exact: raised when an updated entry exceeds it, recomputed when the maximal entry decreased.
     """
     d = par[P_DECAY]
     alpha = par[P_ALPHA]
@@ -175,29 +187,87 @@ def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, p
         n = c
     slot = node_int[n, SLOT]
     leaf_q[slot, a] = (1.0 - alpha) * leaf_q[slot, a] + alpha * target
-    n_cand = cand_thr.shape[1]
+    a_star = argmax_row(leaf_q[slot])
+    n_act = leaf_q.shape[1]
     per = int(par[P_NS]) - 1
+    n_feat = cand_thr.shape[1] // per
     inc = 1.0 - d
-    for k in range(n_cand):
-        side = 0 if obs[k // per] < cand_thr[slot, k] else 1
-        cand_v[slot, 0, k] *= d
-        cand_v[slot, 1, k] *= d
-        cand_v[slot, side, k] += inc
-        cand_q[slot, side, k, a] = (1.0 - alpha) * cand_q[slot, side, k, a] + alpha * target
-    return n, prod
+    keep = 1.0 - alpha
+    at = alpha * target
+    thr = cand_thr[slot]
+    vl_row = cand_v[slot, V_L]
+    vr_row = cand_v[slot, V_R]
+    mxl_row = cand_v[slot, MX_L]
+    mxr_row = cand_v[slot, MX_R]
+    ql_row = cand_q[slot, 0, a]
+    qr_row = cand_q[slot, 1, a]
+    ql_star = cand_q[slot, 0, a_star]
+    qr_star = cand_q[slot, 1, a_star]
+    best_k = 0
+    best = -1.0
+    for m in range(n_feat):
+        x = obs[m]
+        k0 = m * per
+        # Thresholds grow with p, so the state is right of the first `n_right` candidates of m.
+        n_right = 0
+        while n_right < per and not x < thr[k0 + n_right]:
+            n_right += 1
+        for k in range(k0, k0 + n_right):
+            vl = vl_row[k] * d
+            vr = vr_row[k] * d + inc
+            old = qr_row[k]
+            new = keep * old + at
+            qr_row[k] = new
+            mx = mxr_row[k]
+            if new >= mx:
+                mxr_row[k] = new
+            elif old >= mx:
+                mx = cand_q[slot, 1, 0, k]
+                for b in range(1, n_act):
+                    if cand_q[slot, 1, b, k] > mx:
+                        mx = cand_q[slot, 1, b, k]
+                mxr_row[k] = mx
+            vl_row[k] = vl
+            vr_row[k] = vr
+            eu = (mxl_row[k] - ql_star[k]) * vl + (mxr_row[k] - qr_star[k]) * vr
+            if eu > best:
+                best = eu
+                best_k = k
+        for k in range(k0 + n_right, k0 + per):
+            vl = vl_row[k] * d + inc
+            vr = vr_row[k] * d
+            old = ql_row[k]
+            new = keep * old + at
+            ql_row[k] = new
+            mx = mxl_row[k]
+            if new >= mx:
+                mxl_row[k] = new
+            elif old >= mx:
+                mx = cand_q[slot, 0, 0, k]
+                for b in range(1, n_act):
+                    if cand_q[slot, 0, b, k] > mx:
+                        mx = cand_q[slot, 0, b, k]
+                mxl_row[k] = mx
+            vl_row[k] = vl
+            vr_row[k] = vr
+            eu = (mxl_row[k] - ql_star[k]) * vl + (mxr_row[k] - qr_star[k]) * vr
+            if eu > best:
+                best = eu
+                best_k = k
+    return n, prod, best_k, best
 
 
 @njit(cache=True)
 def candidate_eu(cand_q, cand_v, slot, k, a_star):
-    """``EU = (max Lq − Lq[a*])·Lv + (max Rq − Rq[a*])·Rv`` of candidate ``k``."""
+    """``EU = (max Lq − Lq[a*])·Lv + (max Rq − Rq[a*])·Rv`` of candidate ``k``, from the Q vectors."""
     total = 0.0
-    n_act = cand_q.shape[3]
+    n_act = cand_q.shape[2]
     for side in range(2):
-        mx = cand_q[slot, side, k, 0]
+        mx = cand_q[slot, side, 0, k]
         for a in range(1, n_act):
-            if cand_q[slot, side, k, a] > mx:
-                mx = cand_q[slot, side, k, a]
-        total += (mx - cand_q[slot, side, k, a_star]) * cand_v[slot, side, k]
+            if cand_q[slot, side, a, k] > mx:
+                mx = cand_q[slot, side, a, k]
+        total += (mx - cand_q[slot, side, a_star, k]) * cand_v[slot, V_L + side, k]
     return total
 
 
@@ -207,7 +277,7 @@ def best_candidate(leaf_q, cand_q, cand_v, slot):
     a_star = argmax_row(leaf_q[slot])
     best_k = 0
     best = -1.0
-    for k in range(cand_q.shape[2]):
+    for k in range(cand_q.shape[3]):
         eu = candidate_eu(cand_q, cand_v, slot, k, a_star)
         if eu > best:
             best = eu
@@ -228,10 +298,10 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
     q_left = np.empty(n_act)
     q_right = np.empty(n_act)
     for a in range(n_act):
-        q_left[a] = cand_q[slot, 0, k, a]
-        q_right[a] = cand_q[slot, 1, k, a]
-    v_left = cand_v[slot, 0, k]
-    v_right = cand_v[slot, 1, k]
+        q_left[a] = cand_q[slot, 0, a, k]
+        q_right[a] = cand_q[slot, 1, a, k]
+    v_left = cand_v[slot, V_L, k]
+    v_right = cand_v[slot, V_R, k]
 
     left = cnt[C_NODES]
     right = left + 1
@@ -286,10 +356,8 @@ def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
             if leaf_q[s2, i] > mx:
                 mx = leaf_q[s2, i]
         target = r + par[P_GAMMA] * mx
-    leaf, prod = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par,
-                                     obs, a, target)
-    slot = node_int[leaf, SLOT]
-    k, eu = best_candidate(leaf_q, cand_q, cand_v, slot)
+    leaf, prod, k, eu = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v,
+                                            par, obs, a, target)
     if prod * eu > par[P_H]:
         split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
                    par, leaf, k)
@@ -353,8 +421,8 @@ class CQITree:
         self.leaf_q = np.zeros((slot_cap, a))
         self.leaf_box = np.zeros((slot_cap, 2, m))
         self.cand_thr = np.zeros((slot_cap, k))
-        self.cand_q = np.zeros((slot_cap, 2, k, a))
-        self.cand_v = np.zeros((slot_cap, 2, k))
+        self.cand_q = np.zeros((slot_cap, 2, a, k))
+        self.cand_v = np.zeros((slot_cap, 4, k))
         self.slot_node = np.full(slot_cap, -1, dtype=np.int64)
 
     @property
@@ -442,10 +510,10 @@ class CQITree:
             {
                 "feature": k // per,
                 "value": float(self.cand_thr[slot, k]),
-                "left_q": self.cand_q[slot, 0, k].copy(),
-                "right_q": self.cand_q[slot, 1, k].copy(),
-                "left_v": float(self.cand_v[slot, 0, k]),
-                "right_v": float(self.cand_v[slot, 1, k]),
+                "left_q": self.cand_q[slot, 0, :, k].copy(),
+                "right_q": self.cand_q[slot, 1, :, k].copy(),
+                "left_v": float(self.cand_v[slot, V_L, k]),
+                "right_v": float(self.cand_v[slot, V_R, k]),
                 "eu": float(candidate_eu(self.cand_q, self.cand_v, slot, k, a_star)),
             }
             for k in range(self.n_candidates)

@@ -26,6 +26,8 @@ from math import comb
 import numpy as np
 from numba import njit
 
+from . import _jit  # noqa: F401  (cache locator; before any @njit)
+
 #: Integer codes of the built-in FCFs, used by the numba kernels.
 FCF_SUM, FCF_EQUAL, FCF_DIFF, FCF_GREATER = 0, 1, 2, 3
 

@@ -38,6 +38,7 @@ from statistics import NormalDist
 import numpy as np
 from numba import njit
 
+from . import _jit  # noqa: F401  (cache locator; before any @njit)
 from .cqi import C_NODES, C_SLOTS, C_SPLITS, FEAT, LEFT, RIGHT, SLOT, THR, find_leaf
 from .decision_tree import DecisionTree
 

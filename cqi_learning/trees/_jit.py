@@ -1,0 +1,79 @@
+"""Safe on-disk caching for the learners' numba kernels.
+
+Numba decides whether a cached compiled function is still valid from the source file that
+defines it, but the training loops inline and link kernels from other files (the tree kernels,
+the feature combinations, the environments' kernels). After an edit to any of those, the stale
+machine code of the loop would be loaded and run against the new array layouts. This module
+registers a cache locator, used for functions defined under ``cqi_learning/trees`` and
+``cqi_learning/training``, whose freshness stamp is a hash of *every* source file those kernels
+can reach (``trees``, ``training`` and ``envs``), so any edit there recompiles them all.
+
+Import this module before defining ``@njit(cache=True)`` functions in those packages. It relies on
+numba's (private) locator list; if that is unavailable, numba's default locator is used.
+"""
+from __future__ import annotations
+
+import functools
+import hashlib
+import os
+
+_PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+_OWNED = tuple(os.path.join(_PKG, d) + os.sep for d in ("trees", "training"))
+_WATCHED = tuple(os.path.join(_PKG, d) for d in ("trees", "training", "envs"))
+
+
+def _watched_files() -> list[str]:
+    out = []
+    for d in _WATCHED:
+        if os.path.isdir(d):
+            out.extend(os.path.join(d, f) for f in os.listdir(d) if f.endswith(".py"))
+    return sorted(out)
+
+
+@functools.lru_cache(maxsize=64)
+def _combined_hash(stats: tuple) -> str:
+    h = hashlib.sha256()
+    for path, _mtime, _size in stats:
+        h.update(path.encode())
+        with open(path, "rb") as fh:
+            h.update(fh.read())
+    return h.hexdigest()
+
+
+def source_stamp() -> str:
+    """Hash of all the source files the learners' kernels depend on."""
+    stats = []
+    for path in _watched_files():
+        st = os.stat(path)
+        stats.append((path, st.st_mtime_ns, st.st_size))
+    return _combined_hash(tuple(stats))
+
+
+def _register() -> bool:
+    try:
+        from numba.core import caching
+    except ImportError:  # pragma: no cover
+        return False
+    base = getattr(caching, "InTreeCacheLocator", None)
+    impl = getattr(caching, "_CacheImpl", None)
+    if base is None or impl is None or not isinstance(getattr(impl, "_locator_classes", None), list):
+        return False  # pragma: no cover - numba internals changed; default caching applies
+
+    class PackageStampLocator(base):
+        """In-tree cache whose stamp covers every source file the kernels depend on."""
+
+        def get_source_stamp(self):
+            return source_stamp()
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not os.path.abspath(py_file).startswith(_OWNED):
+                return None
+            return super().from_function(py_func, py_file)
+
+    if not any(c.__name__ == "PackageStampLocator" for c in impl._locator_classes):
+        impl._locator_classes.insert(0, PackageStampLocator)
+    return True
+
+
+REGISTERED = _register()
