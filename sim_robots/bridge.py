@@ -22,7 +22,9 @@ The table (the partner's hands and eyes)
 
 Parameters: ``robot`` (pepper|baxter), ``robot_config`` (default: the robot's name),
 ``scene`` (game|room), ``game_config``, ``room_config``, ``n_pairs`` (0 = config), ``seed``
-(-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config), ``speech_dir``.
+(-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config), ``speech_dir``, ``snapshot_dir``.
+Service ``sim/snapshot`` (std_srvs/Trigger) saves a picture of the robot at its table and of
+its camera's view to ``snapshot_dir``.
 """
 from __future__ import annotations
 
@@ -117,6 +119,10 @@ class RobotSimNode:
         self.spoken: list[str] = []
         if self.world.table is not None:
             node.create_subscription(String, "table/hand", self._on_hand, 20)
+        from std_srvs.srv import Trigger
+
+        self.snapshot_dir = Path(declare("snapshot_dir", "out").value)
+        node.create_service(Trigger, "sim/snapshot", self._on_snapshot)
         node.create_timer(1.0 / self.config.sim_rate_hz, self._on_step)
         node.create_timer(1.0 / self.camera_rate, self._on_camera)
         node.create_timer(1.0 / self.config.joint_state_rate_hz, self._on_joints)
@@ -244,6 +250,34 @@ class RobotSimNode:
             self.node.get_logger().error(f"table/hand {msg.data!r} rejected: {exc}")
             return
         self._publish_view()
+
+    def snapshot(self) -> list[Path]:
+        """Save a picture of the robot at its table (a third-person view) and what its camera
+        sees, as ``<snapshot_dir>/<robot>_scene.png`` and ``<robot>_camera.png``."""
+        from PIL import Image as PILImage
+
+        from sim_robots.config import CameraSpec
+
+        robot = self.config.robot
+        x, y, _ = self.world.robot.pose
+        spec = CameraSpec(800, 600, 50.0)
+        with self.lock:
+            scene = self.world.render_view(spec, (x + 2.3, y - 1.7, 1.9), (x + 0.5, y, 0.8))
+            camera = self.world.render_robot_camera()
+        self.snapshot_dir.mkdir(parents=True, exist_ok=True)
+        paths = [self.snapshot_dir / f"{robot}_scene.png", self.snapshot_dir / f"{robot}_camera.png"]
+        PILImage.fromarray(scene).save(paths[0])
+        PILImage.fromarray(camera).save(paths[1])
+        return paths
+
+    def _on_snapshot(self, request: Any, response: Any) -> Any:
+        try:
+            paths = self.snapshot()
+        except OSError as exc:
+            response.success, response.message = False, f"cannot save the snapshot: {exc}"
+            return response
+        response.success, response.message = True, " ".join(str(p) for p in paths)
+        return response
 
     def close(self) -> None:
         """Release the simulator."""

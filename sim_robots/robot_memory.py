@@ -1,7 +1,8 @@
 """Memory objects of the simulated robots: ROS subscriptions behind the shared game fields.
 
 A :class:`RobotMemory` subscribes to its robot's ``camera/image_raw`` and
-``camera/camera_info`` (and ``joint_states``) and keeps the newest image in the common format
+``camera/camera_info`` (on first use, i.e. when ``initialize`` asks for the camera) and
+``joint_states`` and keeps the newest image in the common format
 of :mod:`sim_robots.vision` — RGB, whatever the camera's encoding — together with the camera's
 calibration. The shared game primitives only ever see that. Subclasses add what differs per
 robot (Pepper's speech and base, Baxter's screen and arms).
@@ -79,10 +80,8 @@ class RobotMemory(BaseMemory):
         self.calibration: CameraCalibration | None = None
         self.joint_positions: dict[str, float] = {}
         node_ = self._node
-        node_.create_subscription(Image, "camera/image_raw", self._on_image,
-                                  qos_profile_sensor_data)
-        node_.create_subscription(CameraInfo, "camera/camera_info", self._on_info,
-                                  qos_profile_sensor_data)
+        self._camera_types = (Image, CameraInfo, qos_profile_sensor_data)
+        self._camera_subscribed = False
         node_.create_subscription(JointState, "joint_states", self._on_joints, 10)
         self._report_pub = node_.create_publisher(String, "game/report", QoSProfile(depth=50))
         self._string = String
@@ -123,10 +122,22 @@ class RobotMemory(BaseMemory):
         with self._lock:
             self.joint_positions = dict(zip(msg.name, msg.position))
 
+    def _ensure_camera(self) -> None:
+        # The camera is subscribed on first use (initialise), so an idle robot's simulator
+        # does not render for nobody.
+        with self._lock:
+            if self._camera_subscribed:
+                return
+            self._camera_subscribed = True
+        image, info, qos = self._camera_types
+        self._node.create_subscription(image, "camera/image_raw", self._on_image, qos)
+        self._node.create_subscription(info, "camera/camera_info", self._on_info, qos)
+
     # ---- what the primitives use -----------------------------------------------------------
     def wait_for_camera(self, timeout: float | None = None) -> CameraCalibration:
         """Block until an image and the camera's calibration have arrived; store and return the
         calibration. Raises :class:`TimeoutError` after ``timeout`` (default frame_timeout)."""
+        self._ensure_camera()
         deadline = time.monotonic() + (timeout or self.frame_timeout)
         with self._lock:
             while self._image_msg is None or getattr(self, "_camera_info", None) is None:
@@ -144,6 +155,7 @@ class RobotMemory(BaseMemory):
 
         With ``newer_than`` (a ROS time in seconds), waits for an image stamped later. Raises
         :class:`TimeoutError` when none comes within ``frame_timeout``."""
+        self._ensure_camera()
         deadline = time.monotonic() + self.frame_timeout
         with self._lock:
             while True:
