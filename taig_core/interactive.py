@@ -112,7 +112,7 @@ class InteractiveManager(Manager):
         self.runner: GraphRunner = runner or LocalGraphRunner(self)
         self.on_saved = on_saved
         self._editing = False
-        self._lock = threading.RLock()
+        self._state_lock = threading.RLock()
         self._running_name: str | None = None
         self._running_lock = threading.Lock()
 
@@ -140,7 +140,7 @@ class InteractiveManager(Manager):
                 running = self._running_name
             if running is not None:
                 return self.p.reply("busy_running", name=running)
-            with self._lock:
+            with self._state_lock:
                 handler = {
                     IMState.WAITING: self._waiting,
                     IMState.CONFIRM_LEARN: self._confirm_learn,
