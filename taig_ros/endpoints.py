@@ -1,0 +1,88 @@
+"""Publishers and subscriptions for the JSON-envelope topics of :mod:`taig_interfaces_py.names`.
+
+A subscription made here decodes strictly and hands the callback a typed message; anything that
+does not decode is counted, logged with the reason, and dropped — the node carries on.
+"""
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import Any
+
+from std_msgs.msg import String
+
+from taig_interfaces_py import Endpoint, Message, WireError, decode, encode
+
+
+def short(text: Any, limit: int = 160) -> str:
+    """``text`` as a one-line excerpt for a log line."""
+    value = repr(text) if not isinstance(text, str) else text
+    value = value.replace("\n", "\\n")
+    return value if len(value) <= limit else value[:limit] + "..."
+
+
+class Rejections:
+    """Counts rejected inputs per topic (thread-safe), for logs and tests."""
+
+    def __init__(self) -> None:
+        self._counts: dict[str, int] = {}
+        self._lock = threading.Lock()
+
+    def add(self, topic: str) -> int:
+        with self._lock:
+            self._counts[topic] = self._counts.get(topic, 0) + 1
+            return self._counts[topic]
+
+    def count(self, topic: str | None = None) -> int:
+        with self._lock:
+            if topic is None:
+                return sum(self._counts.values())
+            return self._counts.get(topic, 0)
+
+
+def reject(node: Any, rejections: Rejections, topic: str, reason: str, raw: Any) -> None:
+    """Log and count one rejected input."""
+    n = rejections.add(topic)
+    node.get_logger().warning(f"rejected message #{n} on {topic}: {reason} (got {short(raw)})")
+
+
+def envelope_publisher(node: Any, endpoint: Endpoint, name: str | None = None) -> Any:
+    """A ``std_msgs/String`` publisher on ``endpoint`` (or the absolute ``name``), its QoS preset."""
+    return node.create_publisher(String, name or endpoint.name, endpoint.qos.to_profile())
+
+
+def publish(publisher: Any, message: Message) -> None:
+    """Publish ``message`` as an envelope."""
+    publisher.publish(String(data=encode(message)))
+
+
+def envelope_subscription(
+    node: Any,
+    endpoint: Endpoint,
+    callback: Callable[[Any], None],
+    rejections: Rejections,
+    callback_group: Any = None,
+    name: str | None = None,
+) -> Any:
+    """Subscribe to ``endpoint`` (or the absolute ``name``); ``callback`` gets decoded messages.
+
+    Garbage is rejected with a logged reason. An exception from ``callback`` is logged too,
+    never propagated into the executor.
+    """
+    topic = name or endpoint.name
+    expected = endpoint.payload
+
+    def on_message(msg: String) -> None:
+        try:
+            message = decode(msg.data, expected)
+        except WireError as exc:
+            reject(node, rejections, topic, exc.reason, msg.data)
+            return
+        try:
+            callback(message)
+        except Exception as exc:  # noqa: BLE001 - one bad message must not stop the node
+            node.get_logger().error(
+                f"handling {message.TYPE} on {topic} failed: {type(exc).__name__}: {exc}")
+
+    return node.create_subscription(String, topic, on_message, endpoint.qos.to_profile(),
+                                    callback_group=callback_group)

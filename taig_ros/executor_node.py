@@ -1,0 +1,420 @@
+"""executor: runs TAIG graphs against a selected primitive library, as a ROS 2 node.
+
+::
+
+    executor --ros-args -p library:=/pepper -p graph_dir:=config/graphs [-p graph:=NAME]
+
+Parameters:
+
+* ``library`` — where the primitives live: a primitive server's namespace (``/pepper``) or an
+  in-process library ``python:module:Class``. May be changed at runtime (``ros2 param set``):
+  accepted when idle and the target server answers, refused with the reason while a graph runs.
+* ``memory`` — memory class for an in-process library (read-only; default DefaultMemory).
+* ``graph_dir`` — the directory graphs (nested ``run_ig`` graphs too) are loaded from.
+* ``graph`` — a graph to run once the library is ready (read-only; empty for none).
+* ``poll_period`` — seconds between condition checks of an empty WHILE (0.001–60).
+* ``call_timeout`` — seconds a remote primitive call may take before the run fails (0.01–3600).
+* ``max_depth`` — deepest ``run_ig`` nesting (1–256).
+* ``startup_timeout`` — how long ``graph`` waits for the library's server (read-only).
+
+Interfaces (relative names): ``executor/run`` (std_msgs/String: a graph name, or a
+``run_request`` envelope), ``executor/halt`` (std_srvs/Trigger), ``executor/status`` (latched
+``executor_status``), ``executor/events`` (one ``execution_event`` per step).
+
+A graph is loaded and validated against the selected library before anything runs; a refusal
+is published as a status with ``last_outcome: rejected`` and the reason. Graphs run on a worker
+thread, never on a ROS callback thread.
+"""
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from taig_core import (
+    EventKind,
+    Executor,
+    GraphStore,
+    Outcome,
+    TaigError,
+    ValidationError,
+    graph_from_yaml,
+    normalize_graph_name,
+    validate,
+)
+from taig_core import ExecutionEvent as CoreEvent
+from taig_interfaces_py import (
+    ExecutionEvent,
+    ExecutorStatus,
+    RunRequest,
+    WireError,
+    decode,
+    names,
+    new_request_id,
+)
+
+from .backends import Backend, Backends, check_library_spec
+from .endpoints import Rejections, envelope_publisher, publish, reject
+from .library_description import to_json_value
+from .parameters import double_param, int_param, string_param
+
+DEFAULT_MEMORY = "taig_core:DefaultMemory"
+STATUS_NODE_PERIOD = 0.05
+"""Node-progress status updates are published at most this often (state changes always)."""
+SWITCH_TIMEOUT = 3.0
+"""How long a ``library`` change waits for the new server's description."""
+
+
+@dataclass
+class _Job:
+    request: RunRequest
+    name: str
+    graph: Any
+    backend: Backend
+    cancelled: threading.Event = field(default_factory=threading.Event)
+    executor: Executor | None = None
+
+
+class ExecutorNode(Node):
+    """The executor node (see the module docstring)."""
+
+    def __init__(self, *, node_name: str = "executor", namespace: str | None = None,
+                 **node_options: Any) -> None:
+        kwargs = dict(node_options)
+        if namespace is not None:
+            kwargs["namespace"] = namespace
+        super().__init__(node_name, **kwargs)
+        self.rejections = Rejections()
+        self._group = ReentrantCallbackGroup()
+        self.declare_parameter("library", "", string_param(
+            "primitive server namespace (/pepper) or python:module:Class"))
+        self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
+            "memory class for a python: library", read_only=True))
+        self.declare_parameter("graph_dir", "graphs", string_param(
+            "directory of graph files (nested run_ig graphs resolve here too)"))
+        self.declare_parameter("graph", "", string_param(
+            "graph to run once the library is ready ('' for none)", read_only=True))
+        self.declare_parameter("poll_period", 0.05, double_param(
+            "seconds between condition checks of an empty WHILE", 0.001, 60.0))
+        self.declare_parameter("call_timeout", 5.0, double_param(
+            "seconds a remote primitive call may take", 0.01, 3600.0))
+        self.declare_parameter("max_depth", 16, int_param("deepest run_ig nesting", 1, 256))
+        self.declare_parameter("startup_timeout", 10.0, double_param(
+            "seconds the start-up graph waits for the library server", 0.0, 3600.0,
+            read_only=True))
+
+        self._lock = threading.RLock()
+        self._seq = 0
+        self._job: _Job | None = None
+        self._last: dict[str, Any] = {}
+        self._last_node_status = 0.0
+        self._closing = threading.Event()
+        self._jobs: queue.Queue[_Job] = queue.Queue()
+
+        self._backends = Backends(self, self.get_parameter("memory").value,
+                                  self.get_parameter("call_timeout").value, self._group,
+                                  self.rejections)
+        spec = self.get_parameter("library").value
+        problem = check_library_spec(spec)
+        if problem:
+            raise TaigError(f"parameter 'library': {problem}")
+        self._backend = self._backends.get(spec)
+        self._store = self._make_store(self.get_parameter("graph_dir").value)
+
+        self._status_pub = envelope_publisher(self, names.EXECUTOR_STATUS)
+        self._events_pub = envelope_publisher(self, names.EXECUTOR_EVENTS)
+        self._run_sub = self.create_subscription(
+            String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
+            callback_group=self._group)
+        self._halt_srv = self.create_service(Trigger, names.EXECUTOR_HALT.name, self._on_halt,
+                                             callback_group=self._group)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._publish_status()
+
+        self._worker = threading.Thread(target=self._work, name="graph-runner", daemon=True)
+        self._worker.start()
+        start_graph = self.get_parameter("graph").value
+        if start_graph:
+            threading.Thread(target=self._run_at_start, args=(start_graph,), daemon=True,
+                             name="start-graph").start()
+        self.get_logger().info(f"executor ready: library {self._backend.target}, graphs in "
+                               f"{self._store.directory}")
+
+    # --- helpers ---------------------------------------------------------------------------
+    @staticmethod
+    def _make_store(graph_dir: Any) -> GraphStore:
+        if not isinstance(graph_dir, str) or not graph_dir.strip():
+            raise TaigError("parameter 'graph_dir' must be a directory path")
+        return GraphStore(graph_dir.strip())
+
+    @property
+    def backend(self) -> Backend:
+        """The selected library backend."""
+        with self._lock:
+            return self._backend
+
+    def _publish_status(self, **current: Any) -> None:
+        with self._lock:
+            self._seq += 1
+            job = self._job
+            backend = self._backend
+            state = "idle"
+            if job is not None:
+                state = "halting" if job.cancelled.is_set() else "running"
+            status = ExecutorStatus(
+                state=state,
+                seq=self._seq,
+                robot=backend.target,
+                library=backend.library.library_name(),
+                graph=job.name if job else None,
+                run_id=job.request.request_id if job else None,
+                node_index=current.get("node_index") if job else None,
+                pid=current.get("pid") if job else None,
+                last_run_id=self._last.get("run_id"),
+                last_graph=self._last.get("graph"),
+                last_outcome=self._last.get("outcome"),
+                last_error=self._last.get("error"),
+                last_steps=self._last.get("steps", 0),
+            )
+            publish(self._status_pub, status)
+
+    def close(self) -> None:
+        """Stop the worker (cancelling a running graph)."""
+        self._closing.set()
+        with self._lock:
+            job = self._job
+        if job is not None:
+            job.cancelled.set()
+            if job.executor is not None:
+                job.executor.cancel()
+        self._worker.join(timeout=5.0)
+
+    # --- run requests ----------------------------------------------------------------------
+    def _on_run(self, msg: String) -> None:
+        text = msg.data
+        stripped = text.strip() if isinstance(text, str) else ""
+        if stripped.startswith("{"):
+            try:
+                request = decode(text, RunRequest)
+            except WireError as exc:
+                reject(self, self.rejections, names.EXECUTOR_RUN.name, exc.reason, text)
+                self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
+                             f"invalid run request: {exc.reason}")
+                return
+        else:
+            try:
+                name = normalize_graph_name(stripped)
+            except TaigError as exc:
+                reject(self, self.rejections, names.EXECUTOR_RUN.name, str(exc), text)
+                self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
+                             f"invalid graph name: {exc}")
+                return
+            request = RunRequest(request_id=new_request_id("run-"), graph=name)
+        self.submit(request)
+
+    def submit(self, request: RunRequest) -> str | None:
+        """Validate and queue ``request``; the refusal reason, or None when it will run."""
+        with self._lock:
+            if self._job is not None:
+                return self._refuse(request, f"busy: graph '{self._job.name}' is running "
+                                             "(halt it first)")
+            backend = self._backend
+            store = self._store
+            reason = backend.unavailable_reason()
+            if reason:
+                return self._refuse(request, reason)
+            try:
+                if request.graph is not None:
+                    name = normalize_graph_name(request.graph)
+                    graph = store.load(name)
+                else:
+                    graph = graph_from_yaml(request.graph_text, source="<run request>")
+                    name = graph.name or "inline"
+            except TaigError as exc:
+                return self._refuse(request, str(exc))
+            problems = validate(graph, backend.library, store)
+            if problems:
+                return self._refuse(request, f"graph '{name}' does not fit library "
+                                             f"{backend.library.library_name()} at "
+                                             f"{backend.target}: "
+                                    + "; ".join(p.message for p in problems))
+            job = _Job(request, name, graph, backend)
+            self._job = job
+            self._publish_status()
+        self._jobs.put(job)
+        return None
+
+    def _refuse(self, request: RunRequest, reason: str) -> str:
+        self.get_logger().warning(f"refused to run {request.graph or 'inline graph'}: {reason}")
+        with self._lock:
+            self._last = {"run_id": request.request_id, "graph": request.graph,
+                          "outcome": "rejected", "error": reason, "steps": 0}
+            self._publish_status()
+        return reason
+
+    def _run_at_start(self, name: str) -> None:
+        timeout = self.get_parameter("startup_timeout").value
+        reason = self.backend.wait_ready(timeout)
+        request = RunRequest(request_id=new_request_id("start-"), graph=name)
+        if reason:
+            self._refuse(request, reason)
+            return
+        self.submit(request)
+
+    # --- the worker ------------------------------------------------------------------------
+    def _work(self) -> None:
+        while not self._closing.is_set():
+            try:
+                job = self._jobs.get(timeout=0.2)
+            except queue.Empty:
+                continue
+            try:
+                self._execute(job)
+            except Exception as exc:  # noqa: BLE001 - the worker must survive any run
+                self.get_logger().error(f"run of '{job.name}' crashed: {type(exc).__name__}: {exc}")
+                self._finish(job, "failed", f"internal error: {type(exc).__name__}: {exc}", 0)
+
+    def _execute(self, job: _Job) -> None:
+        backend = job.backend
+        if backend.client is not None:
+            backend.client.call_timeout = self.get_parameter("call_timeout").value
+        seq = [0]
+
+        def observe(event: CoreEvent) -> None:
+            if event.kind is EventKind.GRAPH_STARTED and event.depth == 0 and \
+                    job.cancelled.is_set():
+                executor.cancel()  # a halt that came before the run started
+            seq[0] += 1
+            try:
+                publish(self._events_pub, ExecutionEvent(
+                    run_id=job.request.request_id, seq=seq[0], kind=event.kind.value,
+                    graph=str(event.graph), depth=event.depth, node_index=event.node_index,
+                    node_type=event.node_type, pid=event.pid,
+                    args=tuple(to_json_value(a) for a in event.args),
+                    result=to_json_value(event.result), message=event.message,
+                    robot=backend.target))
+            except (TaigError, ValueError) as exc:
+                self.get_logger().warning(f"could not publish an event: {exc}")
+            if event.kind is EventKind.NODE_STARTED:
+                now = time.monotonic()
+                if now - self._last_node_status >= STATUS_NODE_PERIOD:
+                    self._last_node_status = now
+                    self._publish_status(node_index=event.node_index, pid=event.pid)
+
+        executor = Executor(backend.library, backend.memory, self._store,
+                            poll_period=self.get_parameter("poll_period").value,
+                            max_depth=self.get_parameter("max_depth").value,
+                            observers=[observe])
+        job.executor = executor
+        if job.cancelled.is_set():
+            self._finish(job, Outcome.CANCELLED.value, "halted before it started", 0)
+            return
+        self.get_logger().info(f"running '{job.name}' on {backend.target}")
+        try:
+            result = executor.run(job.graph, job.name)
+        except ValidationError as exc:
+            self._finish(job, "rejected", str(exc), 0)
+            return
+        except TaigError as exc:
+            self._finish(job, "failed", str(exc), 0)
+            return
+        error = result.error
+        if result.outcome is Outcome.FAILED and not error:
+            error = "failed"
+        self._finish(job, result.outcome.value, error, result.steps)
+
+    def _finish(self, job: _Job, outcome: str, error: str | None, steps: int) -> None:
+        text = f"'{job.name}' {outcome}" + (f": {error}" if error else "") + f" ({steps} steps)"
+        if outcome in ("completed", "halted"):
+            self.get_logger().info(text)
+        else:
+            self.get_logger().warning(text)
+        with self._lock:
+            self._last = {"run_id": job.request.request_id, "graph": job.name,
+                          "outcome": outcome, "error": error, "steps": steps}
+            if self._job is job:
+                self._job = None
+            self._publish_status()
+
+    # --- halt ------------------------------------------------------------------------------
+    def _on_halt(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        with self._lock:
+            job = self._job
+            if job is None:
+                response.success = False
+                response.message = "nothing is running"
+                return response
+            job.cancelled.set()
+            if job.executor is not None:
+                job.executor.cancel()
+            self._publish_status()
+        response.success = True
+        response.message = f"halting '{job.name}'"
+        self.get_logger().info(response.message)
+        return response
+
+    # --- parameters ------------------------------------------------------------------------
+    def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:
+        changes: dict[str, Any] = {}
+        for param in params:
+            if param.name in ("library", "graph_dir"):
+                with self._lock:
+                    running = self._job
+                if running is not None:
+                    return SetParametersResult(
+                        successful=False,
+                        reason=f"cannot change {param.name} while graph '{running.name}' runs; "
+                               "halt it first (executor/halt)")
+            if param.name == "library":
+                problem = check_library_spec(param.value)
+                if problem:
+                    return SetParametersResult(successful=False, reason=problem)
+                try:
+                    backend = self._backends.get(param.value)
+                except TaigError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+                reason = backend.wait_ready(SWITCH_TIMEOUT)
+                if reason:
+                    return SetParametersResult(successful=False, reason=reason)
+                changes["library"] = backend
+            elif param.name == "graph_dir":
+                try:
+                    changes["graph_dir"] = self._make_store(param.value)
+                except TaigError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+            elif param.name == "call_timeout":
+                changes["call_timeout"] = float(param.value)
+        with self._lock:
+            if self._job is not None and ("library" in changes or "graph_dir" in changes):
+                return SetParametersResult(successful=False,
+                                           reason="a graph started meanwhile; halt it first")
+            if "library" in changes:
+                self._backend = changes["library"]
+                self.get_logger().info(f"library is now {self._backend.target} "
+                                       f"({self._backend.library.library_name()})")
+            if "graph_dir" in changes:
+                self._store = changes["graph_dir"]
+            if "call_timeout" in changes:
+                self._backends.set_call_timeout(changes["call_timeout"])
+            if "library" in changes:
+                self._publish_status()
+        return SetParametersResult(successful=True)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point ``executor``."""
+    from .runtime import run_node
+
+    return run_node(ExecutorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

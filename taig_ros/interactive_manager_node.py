@@ -1,0 +1,304 @@
+"""interactive_manager: the thesis's Interactive Manager as a ROS 2 node.
+
+::
+
+    interactive_manager --ros-args -p library:=/pepper -p graph_dir:=config/graphs
+
+Subscribes ``dialogue/utterance`` and publishes ``dialogue/reply`` (std_msgs/String, plain
+text, relative names so a namespace applies). Utterances are matched against the selected
+library — a primitive server's, remotely where its match functions are not regexes — by
+``taig_core.InteractiveManager``. Learned graphs are saved in ``graph_dir`` (give the executor
+the same directory). Graphs are not run here: "run X" sends a run request to the executor node
+(``executor/run``), replies "Running X." at once and again when the run ends (completed,
+halted, stopped, failed or refused); "stop" calls ``executor/halt``. Single primitives asked
+for in the WAITING state run directly on the library (a remote call for a server's library).
+
+Parameters: ``library`` (``/ns`` or ``python:module:Class``; changeable at runtime when the
+target answers), ``memory`` (for a python: library; read-only), ``graph_dir``, ``phrases``
+(a Builder Phrases YAML file, read-only; '' for the defaults), ``executor`` (namespace of the
+executor node; '' = this node's namespace), ``call_timeout`` (seconds per remote call and for
+the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for).
+
+Utterances are handled in order on a dialogue thread; while a graph runs, "stop" and other
+utterances are answered at once (the manager says it is busy).
+"""
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from typing import Any
+
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from taig_core import (
+    BuilderPhrases,
+    InteractiveManager,
+    Outcome,
+    RunResult,
+    TaigError,
+    normalize_utterance,
+)
+from taig_interfaces_py import ExecutorStatus, RunRequest, names, new_request_id
+
+from .backends import Backends, check_library_spec
+from .endpoints import Rejections, envelope_subscription, publish, reject, short
+from .parameters import double_param, string_param
+from .remote_library import normalize_namespace, valid_namespace
+
+DEFAULT_MEMORY = "taig_core:DefaultMemory"
+MAX_UTTERANCE = 2000
+"""Longest utterance accepted (characters)."""
+SWITCH_TIMEOUT = 3.0
+
+
+def _unreadable(text: Any) -> str | None:
+    """Why ``text`` cannot be an utterance, or None."""
+    if not isinstance(text, str):
+        return "not text"
+    if len(text) > MAX_UTTERANCE:
+        return f"{len(text)} characters is longer than the {MAX_UTTERANCE} accepted"
+    if any((ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127 for c in text):
+        return "it contains control characters"
+    return None
+
+
+class _RunWait:
+    __slots__ = ("accepted", "done", "status")
+
+    def __init__(self) -> None:
+        self.accepted = threading.Event()
+        self.done = threading.Event()
+        self.status: ExecutorStatus | None = None
+
+
+class ExecutorRunner:
+    """The Interactive Manager's :class:`taig_core.GraphRunner`: runs graphs on the executor node."""
+
+    def __init__(self, node: InteractiveManagerNode) -> None:
+        self.node = node
+        self._waits: dict[str, _RunWait] = {}
+        self._active: str | None = None
+        self._lock = threading.Lock()
+
+    def on_status(self, status: ExecutorStatus) -> None:
+        with self._lock:
+            waits = list(self._waits.items())
+        for run_id, wait in waits:
+            if status.run_id == run_id:
+                wait.accepted.set()
+            if status.last_run_id == run_id and status.run_id != run_id:
+                wait.status = status
+                wait.accepted.set()
+                wait.done.set()
+
+    def run(self, name: str) -> str:
+        node = self.node
+        im = node.im
+        request = RunRequest(request_id=new_request_id("im-"), graph=name,
+                             source=node.get_fully_qualified_name())
+        timeout = node.get_parameter("call_timeout").value
+        deadline = time.monotonic() + timeout
+        while node.run_publisher.get_subscription_count() == 0:
+            if time.monotonic() >= deadline or node.closing.is_set():
+                return (im.p.reply("exec_graph_fail", prim_id=name)
+                        + f" (no executor listens on {node.run_publisher.topic_name})")
+            time.sleep(0.01)
+        wait = _RunWait()
+        with self._lock:
+            self._waits[request.request_id] = wait
+            self._active = request.request_id
+        try:
+            node.say(f"Running {name}.")
+            publish(node.run_publisher, request)
+            if not self._wait(wait.accepted, timeout):
+                return (im.p.reply("exec_graph_fail", prim_id=name)
+                        + f" (the executor did not acknowledge the run within {timeout:.1f} s)")
+            if not self._wait(wait.done, node.get_parameter("run_timeout").value):
+                return f"I stopped waiting for {name}; it may still be running."
+            status = wait.status
+            if status.last_outcome == "rejected":
+                return im.p.reply("exec_graph_fail", prim_id=name) + f" ({status.last_error})"
+            result = RunResult(Outcome(status.last_outcome), name, status.last_steps,
+                               status.last_error)
+            return im.describe_result(name, result)
+        finally:
+            with self._lock:
+                self._waits.pop(request.request_id, None)
+                self._active = None
+
+    def _wait(self, event: threading.Event, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while not event.is_set():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0 or self.node.closing.is_set():
+                return False
+            event.wait(min(remaining, 0.2))
+        return True
+
+    def stop(self) -> bool:
+        with self._lock:
+            active = self._active
+        status = self.node.latest_status
+        if active is None and (status is None or status.state == "idle"):
+            return False
+        self.node.halt_client.call_async(Trigger.Request())
+        return True
+
+    @property
+    def active(self) -> bool:
+        with self._lock:
+            return self._active is not None
+
+
+class InteractiveManagerNode(Node):
+    """The interactive manager node (see the module docstring)."""
+
+    def __init__(self, *, node_name: str = "interactive_manager", namespace: str | None = None,
+                 **node_options: Any) -> None:
+        kwargs = dict(node_options)
+        if namespace is not None:
+            kwargs["namespace"] = namespace
+        super().__init__(node_name, **kwargs)
+        self.rejections = Rejections()
+        self.closing = threading.Event()
+        self._group = ReentrantCallbackGroup()
+        self.declare_parameter("library", "", string_param(
+            "primitive server namespace (/pepper) or python:module:Class"))
+        self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
+            "memory class for a python: library", read_only=True))
+        self.declare_parameter("graph_dir", "graphs", string_param(
+            "directory learned graphs are saved to (the executor's graph_dir)"))
+        self.declare_parameter("phrases", "", string_param(
+            "Builder Phrases YAML file ('' for the defaults)", read_only=True))
+        self.declare_parameter("executor", "", string_param(
+            "namespace of the executor node ('' = this node's namespace)", read_only=True))
+        self.declare_parameter("call_timeout", 5.0, double_param(
+            "seconds per remote call, and for the executor to acknowledge a run", 0.01, 3600.0))
+        self.declare_parameter("run_timeout", 3600.0, double_param(
+            "longest a run is waited for (seconds)", 0.1, 86400.0))
+
+        spec = self.get_parameter("library").value
+        problem = check_library_spec(spec)
+        if problem:
+            raise TaigError(f"parameter 'library': {problem}")
+        graph_dir = self.get_parameter("graph_dir").value
+        if not graph_dir.strip():
+            raise TaigError("parameter 'graph_dir' must be a directory path")
+        phrases_file = self.get_parameter("phrases").value
+        phrases = BuilderPhrases.from_yaml(phrases_file) if phrases_file else BuilderPhrases()
+        executor_ns = self.get_parameter("executor").value.strip()
+        if executor_ns and not valid_namespace(normalize_namespace(executor_ns)):
+            raise TaigError(f"parameter 'executor': '{executor_ns}' is not a namespace")
+
+        def topic(endpoint: Any) -> str:
+            if not executor_ns:
+                return endpoint.name
+            return endpoint.resolve(normalize_namespace(executor_ns).rstrip("/"))
+
+        self._backends = Backends(self, self.get_parameter("memory").value,
+                                  self.get_parameter("call_timeout").value, self._group,
+                                  self.rejections)
+        backend = self._backends.get(spec)
+        self.runner = ExecutorRunner(self)
+        self.im = InteractiveManager(backend.library, backend.memory, phrases,
+                                     ig_dir=graph_dir.strip(), runner=self.runner)
+        self.backend = backend
+        self.latest_status: ExecutorStatus | None = None
+
+        self._reply_pub = self.create_publisher(String, names.DIALOGUE_REPLY.name,
+                                                names.DIALOGUE_REPLY.qos.to_profile())
+        self.run_publisher = self.create_publisher(String, topic(names.EXECUTOR_RUN),
+                                                   names.EXECUTOR_RUN.qos.to_profile())
+        self.halt_client = self.create_client(Trigger, topic(names.EXECUTOR_HALT),
+                                              callback_group=self._group)
+        self._status_sub = envelope_subscription(self, names.EXECUTOR_STATUS, self._on_status,
+                                                 self.rejections, self._group,
+                                                 topic(names.EXECUTOR_STATUS))
+        self._utterance_sub = self.create_subscription(
+            String, names.DIALOGUE_UTTERANCE.name, self._on_utterance,
+            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self._utterances: queue.Queue[str] = queue.Queue()
+        self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue", daemon=True)
+        self._dialogue.start()
+        self.get_logger().info(f"interactive manager ready: library {backend.target}, graphs in "
+                               f"{graph_dir}")
+
+    # --- dialogue --------------------------------------------------------------------------
+    def say(self, text: str) -> None:
+        """Publish one reply."""
+        self._reply_pub.publish(String(data=text))
+
+    def _on_utterance(self, msg: String) -> None:
+        text = msg.data
+        problem = _unreadable(text)
+        if problem:
+            reject(self, self.rejections, names.DIALOGUE_UTTERANCE.name, problem, text)
+            self.say(f"Sorry, I cannot read that: {problem}.")
+            return
+        if self.runner.active or self.im.p.match("stop", normalize_utterance(text)):
+            self.say(self.im.parse_input_text(text))  # quick: busy, or halt the run
+            return
+        self._utterances.put(text)
+
+    def _dialogue_loop(self) -> None:
+        while not self.closing.is_set():
+            try:
+                text = self._utterances.get(timeout=0.2)
+            except queue.Empty:
+                continue
+            reply = self.im.parse_input_text(text)
+            self.get_logger().debug(f"heard {short(text)!r}, replied {short(reply)!r}")
+            self.say(reply)
+
+    def _on_status(self, status: ExecutorStatus) -> None:
+        self.latest_status = status
+        self.runner.on_status(status)
+
+    def close(self) -> None:
+        """Stop the dialogue thread."""
+        self.closing.set()
+        self._dialogue.join(timeout=5.0)
+
+    # --- parameters ------------------------------------------------------------------------
+    def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:
+        for param in params:
+            if param.name == "library":
+                problem = check_library_spec(param.value)
+                if problem:
+                    return SetParametersResult(successful=False, reason=problem)
+                try:
+                    backend = self._backends.get(param.value)
+                except TaigError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+                reason = backend.wait_ready(SWITCH_TIMEOUT)
+                if reason:
+                    return SetParametersResult(successful=False, reason=reason)
+                self.backend = backend
+                self.im.set_library(backend.library)
+                self.im.set_memory(backend.memory)
+            elif param.name == "graph_dir":
+                if not isinstance(param.value, str) or not param.value.strip():
+                    return SetParametersResult(successful=False,
+                                               reason="graph_dir must be a directory path")
+                self.im.ig_dir = param.value.strip()
+            elif param.name == "call_timeout":
+                self._backends.set_call_timeout(param.value)
+        return SetParametersResult(successful=True)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point ``interactive_manager``."""
+    from .runtime import run_node
+
+    return run_node(InteractiveManagerNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,181 @@
+"""primitive_server: one robot's primitive library and memory, served over ROS 2.
+
+::
+
+    primitive_server --ros-args -r __ns:=/pepper -p library:=module:Class [-p memory:=module:Class]
+
+Parameters (read-only; set at start):
+
+* ``library`` — the library class (``module:Class``), required.
+* ``memory`` — the memory class (default ``taig_core:DefaultMemory``).
+
+Either class is constructed with ``node=<this node>`` when its constructor has a ``node``
+parameter, so a memory can subscribe to the robot's topics.
+
+Interfaces (relative, so the namespace applies — see :mod:`taig_interfaces_py.names`):
+``library/description`` (latched), ``library/call`` → ``library/result``, and
+``library/match`` → ``library/match_result``. A primitive that raises, an unknown pid, a wrong
+argument count or a request already past its deadline is answered with an error result; the
+server stays up. Callbacks run in a reentrant group on a MultiThreadedExecutor, so a blocking
+primitive holds one thread and never the others.
+"""
+from __future__ import annotations
+
+import time
+import uuid
+from typing import Any
+
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+
+from taig_core import TaigError
+from taig_interfaces_py import (
+    PrimitiveCall,
+    PrimitiveResult,
+    TextMatchRequest,
+    TextMatchResult,
+    names,
+)
+
+from .construction import build, build_library
+from .endpoints import Rejections, envelope_publisher, envelope_subscription, publish
+from .library_description import describe_library, to_json_value
+from .parameters import string_param
+
+DEFAULT_MEMORY = "taig_core:DefaultMemory"
+REPLY_MATCH_POLL = 0.002
+
+
+class PrimitiveServer(Node):
+    """A node serving one library and one memory (both built with this node when they ask)."""
+
+    def __init__(self, library: Any = None, memory: Any = None, *, node_name: str = "primitive_server",
+                 namespace: str | None = None, **node_options: Any) -> None:
+        kwargs = dict(node_options)
+        if namespace is not None:
+            kwargs["namespace"] = namespace
+        super().__init__(node_name, **kwargs)
+        self.rejections = Rejections()
+        self.declare_parameter("library", "", string_param(
+            "primitive library class, module:Class", read_only=True))
+        self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
+            "memory class, module:Class (gets node=<this node> if its constructor takes one)",
+            read_only=True))
+        if library is None:
+            spec = self.get_parameter("library").value
+            if not spec:
+                raise TaigError("parameter 'library' is required (module:Class of a primitive "
+                                "library), e.g. -p library:=taig_core:ExamplePrimitiveLibrary")
+            library = build_library(spec, self)
+        if memory is None:
+            memory = build(self.get_parameter("memory").value, self, "memory")
+        self.library = library
+        self.memory = memory
+        self.instance_id = uuid.uuid4().hex
+        self.description = describe_library(library, memory, self.get_fully_qualified_name(),
+                                            self.instance_id)
+        group = ReentrantCallbackGroup()
+        self._description_pub = envelope_publisher(self, names.LIBRARY_DESCRIPTION)
+        self._result_pub = envelope_publisher(self, names.LIBRARY_RESULT)
+        self._match_result_pub = envelope_publisher(self, names.LIBRARY_MATCH_RESULT)
+        self._subs = [
+            envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections, group),
+            envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections, group),
+        ]
+        publish(self._description_pub, self.description)
+        self.get_logger().info(
+            f"serving {self.description.library} ({len(self.description.primitives)} primitives) "
+            f"with memory {self.description.memory}")
+
+    # --- calls -----------------------------------------------------------------------------
+    def _on_call(self, call: PrimitiveCall) -> None:
+        started = time.time()
+        if started > call.deadline:
+            self._answer(PrimitiveResult(
+                request_id=call.request_id, ok=False, pid=call.pid,
+                error=f"request arrived {started - call.deadline:.3f} s after its deadline; "
+                      "not run", server_instance=self.instance_id), call.deadline)
+            return
+        result = self._execute(call)
+        self._answer(PrimitiveResult(
+            request_id=call.request_id, ok=result[0], value=result[1], error=result[2],
+            pid=call.pid, server_instance=self.instance_id, duration=time.time() - started),
+            call.deadline)
+
+    def _execute(self, call: PrimitiveCall) -> tuple[bool, Any, str | None]:
+        if call.op == "get_queued_ig":
+            getter = getattr(self.memory, "get_queued_ig", None)
+            return True, (to_json_value(getter()) if getter is not None else None), None
+        prim = self.library.get(call.pid)
+        lib = self.description.library
+        if prim is None:
+            return False, None, f"unknown primitive '{call.pid}' in library {lib}"
+        if getattr(prim, "runs_graph", False):
+            return False, None, f"'{call.pid}' runs a nested graph; only an executor can run it"
+        if not prim.accepts(len(call.args)):
+            arity = prim.arity_text() if hasattr(prim, "arity_text") else "other"
+            return False, None, (f"primitive '{call.pid}' takes {arity} argument(s), given "
+                                 f"{len(call.args)} {list(call.args)!r}")
+        try:
+            value = prim.fn(self.memory, *call.args)
+        except Exception as exc:  # noqa: BLE001 - reported to the caller, the server stays up
+            self.get_logger().warning(
+                f"primitive '{call.pid}' {list(call.args)!r} raised {type(exc).__name__}: {exc}")
+            return False, None, f"{type(exc).__name__}: {exc}"
+        return True, to_json_value(value), None
+
+    # --- text matching ---------------------------------------------------------------------
+    def _on_match(self, request: TextMatchRequest) -> None:
+        now = time.time()
+        if now > request.deadline:
+            self._answer_match(TextMatchResult(
+                request_id=request.request_id, ok=False,
+                error=f"request arrived {now - request.deadline:.3f} s after its deadline"),
+                request.deadline)
+            return
+        prim = self.library.get(request.pid)
+        if prim is None:
+            result = TextMatchResult(request_id=request.request_id, ok=False,
+                                     error=f"unknown primitive '{request.pid}'")
+        else:
+            try:
+                if request.op == "match":
+                    result = TextMatchResult(request_id=request.request_id, ok=True,
+                                             matched=bool(prim.matches(request.text)))
+                elif request.op == "parse_args":
+                    args = tuple(str(a) for a in prim.parse_args(request.text))
+                    result = TextMatchResult(request_id=request.request_id, ok=True, args=args)
+                else:
+                    result = TextMatchResult(request_id=request.request_id, ok=True,
+                                             text=str(prim.describe(list(request.args))))
+            except Exception as exc:  # noqa: BLE001 - reported to the caller
+                result = TextMatchResult(request_id=request.request_id, ok=False,
+                                         error=f"{request.op} of '{request.pid}' raised "
+                                               f"{type(exc).__name__}: {exc}")
+        self._answer_match(result, request.deadline)
+
+    # --- replies ---------------------------------------------------------------------------
+    @staticmethod
+    def _wait_for_reader(publisher: Any, deadline: float) -> None:
+        """A reply sent before the requester's reader is matched would be lost: wait a little."""
+        while publisher.get_subscription_count() == 0 and time.time() < deadline:
+            time.sleep(REPLY_MATCH_POLL)
+
+    def _answer(self, result: PrimitiveResult, deadline: float) -> None:
+        self._wait_for_reader(self._result_pub, deadline)
+        publish(self._result_pub, result)
+
+    def _answer_match(self, result: TextMatchResult, deadline: float) -> None:
+        self._wait_for_reader(self._match_result_pub, deadline)
+        publish(self._match_result_pub, result)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point ``primitive_server``."""
+    from .runtime import run_node
+
+    return run_node(PrimitiveServer, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
