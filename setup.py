@@ -64,6 +64,9 @@ setup(
     entry_points={
         "console_scripts": [
             "taig = taig_core.cli:main",
+            "primitive_server = taig_ros.primitive_server:main",
+            "executor = taig_ros.executor_node:main",
+            "interactive_manager = taig_ros.interactive_manager_node:main",
             "robot_sim = sim_robots.bridge:main",
             "human_partner = sim_robots.human_partner:main",
         ],
