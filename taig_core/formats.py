@@ -235,8 +235,8 @@ _PID = re.compile(r"[^\s\[\]\"'`,]+")
 
 def _format_value(value: Any) -> str:
     if isinstance(value, str):
-        if "''" in value or "\n" in value or value.startswith("`") or value.endswith("'") \
-                or value != value.strip() or not value:
+        if "''" in value or not value.isprintable() or value.startswith("`") \
+                or value.endswith("'") or value != value.strip() or not value:
             return json.dumps(value, ensure_ascii=False)
         return f"``{value}''"
     if isinstance(value, list):
@@ -384,8 +384,8 @@ def graph_from_listing(text: str, source: str | None = None, name: str | None = 
     """Parse the thesis listing format."""
     graph = Graph(name)
     state = "before"
-    for number, raw in enumerate(text.splitlines(), start=1):
-        line = raw.strip()
+    for number, raw in enumerate(text.split("\n"), start=1):
+        line = raw.strip(" \t\r\f\v")
         if not line:
             continue
         if line.startswith("#"):
