@@ -22,13 +22,14 @@ from .messages import (
     deadline_in,
     new_request_id,
 )
-from .names import ENDPOINTS, LATCHED, RELIABLE, Endpoint, QosPreset
+from .names import ENDPOINTS, LATCHED, LATCHED_HISTORY, RELIABLE, Endpoint, QosPreset
 from .schema import SchemaError
 from .wire import WIRE_VERSION, WireError, decode, encode, peek_type
 
 __all__ = [
     "ENDPOINTS",
     "LATCHED",
+    "LATCHED_HISTORY",
     "MESSAGE_TYPES",
     "RELIABLE",
     "WIRE_VERSION",

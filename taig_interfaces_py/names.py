@@ -6,8 +6,11 @@ ROS to import); :meth:`QosPreset.to_profile` builds the ``rclpy`` profile when r
 
 QoS choices:
 
-* descriptions and status are **latched** (reliable, transient-local, keep-last 1): a late joiner
-  gets the current value at once;
+* descriptions are **latched** (reliable, transient-local, keep-last 1): a late joiner gets the
+  current value at once;
+* the executor status is latched with a short history (keep-last 20): a late joiner still gets
+  the current status at once, and a reader that is slow for a moment does not lose the status
+  that ends its run under the ones that follow it;
 * requests, results, events and dialogue are **reliable** and volatile, keep-last with a deep
   queue. Publisher and subscriber use the same keep-last preset on purpose — a KEEP_ALL
   publisher matched to a KEEP_LAST subscriber can jam under load.
@@ -56,6 +59,8 @@ class QosPreset:
 
 LATCHED = QosPreset("latched", "reliable", "transient_local", 1)
 """Current-value topics: a late subscriber receives the last message."""
+LATCHED_HISTORY = QosPreset("latched_history", "reliable", "transient_local", 20)
+"""Current-value topics whose every change matters: the newest of the last 20 is current."""
 RELIABLE = QosPreset("reliable", "reliable", "volatile", 100)
 """Requests, answers, events and dialogue: nothing dropped while the queue has room."""
 
@@ -104,8 +109,8 @@ EXECUTOR_HALT = Endpoint(
     "executor/halt", "service", "std_srvs/srv/Trigger", None, None,
     "halt the running graph (stops before its next node)")
 EXECUTOR_STATUS = Endpoint(
-    "executor/status", "topic", STRING, LATCHED, ExecutorStatus,
-    "executor state, current graph and node, last outcome (latched)")
+    "executor/status", "topic", STRING, LATCHED_HISTORY, ExecutorStatus,
+    "executor state, current graph and node, last outcome (latched, last 20)")
 EXECUTOR_EVENTS = Endpoint(
     "executor/events", "topic", STRING, RELIABLE, ExecutionEvent,
     "one execution event per step")

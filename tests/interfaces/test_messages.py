@@ -105,7 +105,7 @@ def test_endpoints_are_relative_and_unique():
         if ep.kind == "topic":
             assert ep.qos is not None
     assert names.LIBRARY_DESCRIPTION.qos is LATCHED
-    assert names.EXECUTOR_STATUS.qos is LATCHED
+    assert names.EXECUTOR_STATUS.qos.durability == "transient_local"
     assert names.EXECUTOR_EVENTS.qos is RELIABLE and names.DIALOGUE_REPLY.qos is RELIABLE
     assert names.LIBRARY_CALL.resolve("/pepper") == "/pepper/library/call"
     assert names.LIBRARY_CALL.resolve("pepper/") == "/pepper/library/call"

@@ -182,3 +182,122 @@ def test_second_run_while_busy_is_refused(fleet):
     finally:
         assert fleet.probe.halt().success
         assert fleet.probe.wait_outcome(run_id=running.run_id, timeout=10.0)
+
+
+def test_dialogue_runs_a_primitive_remotely(fleet):
+    said = _said(fleet, "pepper")
+    assert fleet.probe.say("say hello there") == ["Executed 'say 'hello there''."]
+    assert fleet.probe.wait_for(lambda: "pepper: hello there" in said, 5.0)
+    # greet is matched, parsed and described by functions that live in the server
+    assert fleet.probe.say("greet Zoe") == ["Executed 'greet Zoe'."]
+    assert fleet.probe.wait_for(lambda: "pepper: Hello Zoe, nice to meet you!" in said, 5.0)
+    reply = fleet.probe.say("fail badly")
+    assert reply and "failed" in reply[0] and "badly" in reply[0]
+
+
+def test_graph_built_by_dialogue_is_saved_and_run_by_the_executor(fleet):
+    said = _said(fleet, "pepper")
+    dialogue = [
+        ("I will teach you to greet twice", "I will learn to greet twice?"),
+        ("yes", "Ok, I am ready to learn. What is first?"),
+        ("greet Bob", "I should greet Bob?"),
+        ("yes", "Ok, what's next?"),
+        ("set the counter to 0", "I should set the counter to 0?"),
+        ("yes", "Ok, what's next?"),
+        ("while counter is less than 2",
+         "I should start a while loop with condition 'the counter is less than 2'?"),
+        ("yes", "Ok, what's next?"),
+        ("increment the counter", "I should increment the counter?"),
+        ("yes", "Ok, what's next?"),
+        ("end loop", "I should end the loop?"),
+        ("yes", "Ok, what's next?"),
+        ("say bye", "I should say 'bye'?"),
+        ("yes", "Ok, what's next?"),
+        ("done learning", "I have learned greet_twice."),
+    ]
+    for utterance, expected in dialogue:
+        assert fleet.probe.say(utterance) == [expected], utterance
+    assert (fleet.graph_dir / "greet_twice.yaml").is_file()
+
+    replies = fleet.probe.say("run greet twice", replies=2, timeout=30.0)
+    assert replies == ["Running greet_twice.", "Finished running greet_twice (completed)."]
+    assert fleet.probe.wait_for(lambda: "pepper: bye" in said, 5.0)
+    assert "pepper: Hello Bob, nice to meet you!" in said
+    status = fleet.probe.latest_status()
+    assert status.last_graph == "greet_twice" and status.last_steps == 8
+
+    assert fleet.probe.say("run no such graph") == ["Could not find or run graph no_such_graph."]
+
+
+def test_dialogue_stop_halts_a_running_graph(fleet):
+    assert fleet.probe.say("run spin forever") == ["Running spin_forever."]
+    assert fleet.probe.wait_status(lambda s: s.state == "running", 20.0)
+    assert fleet.probe.say("say hi") == ["I am busy running spin_forever. Say 'stop' to stop it."]
+    replies = fleet.probe.say("stop", replies=2, timeout=20.0)
+    assert replies is not None
+    assert set(replies) == {"Stopping spin_forever.", "I stopped running spin_forever."}
+    assert fleet.probe.wait_status(lambda s: s.state == "idle", 10.0).last_outcome == "cancelled"
+    assert fleet.probe.say("stop") == ["Nothing is running."]
+
+
+def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
+    from taig_interfaces_py import LATCHED, PrimitiveCall, encode
+
+    probe, ns = fleet.probe, fleet.ns
+    pepper = f"{ns}/pepper"
+    wrong_type = encode(PrimitiveCall(request_id="x1", pid="say", deadline=time.time() + 5))
+    bad_version = '{"taig": 99, "type": "primitive_call", "body": {}}'
+    missing = '{"taig": 1, "type": "run_request", "body": {"request_id": "r1"}}'
+    mistyped = ('{"taig": 1, "type": "primitive_call", "body": {"request_id": "r2", '
+                '"pid": 7, "deadline": "later"}}')
+    garbage = ["", "{not json", "[1, 2, 3]", "\x00\x01\x02", bad_version, "x" * 100_000]
+    before = probe.mark()
+    inputs = {
+        f"{ns}/executor/run": [*garbage, "../../etc/passwd", wrong_type, missing],
+        f"{pepper}/library/call": [*garbage, mistyped],
+        f"{pepper}/library/match": [*garbage, wrong_type],
+        f"{pepper}/library/result": [*garbage, wrong_type],
+        f"{pepper}/library/match_result": [*garbage, wrong_type],
+        f"{ns}/dialogue/utterance": ["\x07 beep \x1b[2J", "y" * 5000],
+    }
+    latched_inputs = {
+        f"{pepper}/library/description": [*garbage, wrong_type],
+        f"{ns}/executor/status": [*garbage, wrong_type],
+    }
+    for topic, messages in inputs.items():
+        for text in messages:
+            probe.publish_text(topic, text)
+    for topic, messages in latched_inputs.items():
+        for text in messages:
+            probe.publish_text(topic, text, qos=LATCHED.to_profile())
+
+    # refusals of bad run requests are published with their reason
+    def refused_with(reason: str) -> bool:
+        return any(s.last_outcome == "rejected" and reason in s.last_error
+                   for s in probe.statuses if s.seq > before[0])
+
+    for reason in ("invalid run request: not JSON", "invalid graph name",
+                   "unexpected message type 'primitive_call'", "give exactly one of graph"):
+        assert probe.wait_for(lambda r=reason: refused_with(r), 10.0), reason
+
+    def logged(label: str, *texts: str) -> bool:
+        log = fleet.procs[label].log()
+        return all(t in log for t in texts)
+
+    assert probe.wait_for(lambda: logged("executor", "rejected message", "on executor/run",
+                                         "unsupported wire version 99", "not JSON",
+                                         f"on {pepper}/library/result",
+                                         f"on {pepper}/library/match_result",
+                                         f"on {pepper}/library/description"), 10.0), \
+        fleet.procs["executor"].log()[-3000:]
+    assert probe.wait_for(lambda: logged("pepper", "on library/call", "on library/match",
+                                         "pid: must be a string"), 10.0), \
+        fleet.procs["pepper"].log()[-3000:]
+    assert probe.wait_for(lambda: logged("im", "on dialogue/utterance", "control characters",
+                                         "longer than", "on executor/status"), 10.0), \
+        fleet.procs["im"].log()[-3000:]
+
+    # everyone is still up and working
+    assert all(p.alive() for p in fleet.procs.values())
+    assert fleet.run_until_done("count").last_outcome == "completed"
+    assert fleet.probe.say("say still here") == ["Executed 'say 'still here''."]

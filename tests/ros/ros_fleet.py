@@ -1,0 +1,154 @@
+"""Helpers for the multi-process ROS tests: a fleet of real node processes and a probe.
+
+Every fleet picks its own ROS domain id and a random namespace prefix, so fleets of
+different tests (and of other test runs on this machine) do not hear each other.
+"""
+from __future__ import annotations
+
+import itertools
+import os
+import time
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from taig_core import Graph, save_graph
+from taig_ros.testing.probe import Probe
+from taig_ros.testing.processes import NodeProcess, ros_environment
+
+FAKES = "taig_ros.testing.fake_robots"
+PEPPER = f"{FAKES}:FakePepperLibrary"
+BAXTER = f"{FAKES}:FakeBaxterLibrary"
+MEMORY = f"{FAKES}:FakeRobotMemory"
+START_TIMEOUT = 90.0
+"""Generous: node start-up is import-bound and this machine may be busy."""
+
+_domains = itertools.count()
+
+
+def next_domain_id() -> int:
+    """A ROS domain id for one fixture (Fast DDS allows 0..232 on Linux)."""
+    return 10 + (os.getpid() * 7 + 31 * next(_domains)) % 200
+
+
+def write_graphs(directory: Path) -> None:
+    """The graphs the tests run."""
+    directory.mkdir(parents=True, exist_ok=True)
+
+    def count_loop(g: Graph, limit: int) -> None:
+        g.add_action("set_counter", args=[0])
+        g.add_loop("counter_less", args=[limit])
+        g.add_action("inc_counter")
+        g.add_end_loop()
+
+    g = Graph("noop")
+    g.add_action("say", args=["ready"])
+    save_graph(directory / "noop.yaml", g)
+
+    g = Graph("count")
+    count_loop(g, 5)
+    g.add_action("say", args=["counted"])
+    save_graph(directory / "count.yaml", g)
+
+    g = Graph("greet_ann")
+    g.add_action("greet", args=["Ann"])
+    count_loop(g, 4)
+    g.add_action("say", args=["done"])
+    save_graph(directory / "greet_ann.yaml", g)
+
+    g = Graph("wait_forever")
+    g.add_loop("always")
+    g.add_end_loop()
+    save_graph(directory / "wait_forever.yaml", g)
+
+    g = Graph("spin_forever")
+    g.add_loop("always")
+    g.add_action("sleep", args=[0.05])
+    g.add_end_loop()
+    save_graph(directory / "spin_forever.yaml", g)
+
+    g = Graph("nested")
+    g.add_action("run_ig", args=["count"])
+    g.add_action("queue_graph", args=["noop"])
+    g.add_action("run_ig")
+    g.add_action("say", args=["nested done"])
+    save_graph(directory / "nested.yaml", g)
+
+    g = Graph("broken")
+    g.add_action("say", args=["before"])
+    g.add_action("fail", args=["the gripper is stuck"])
+    g.add_action("say", args=["never said"])
+    save_graph(directory / "broken.yaml", g)
+
+    g = Graph("unknown_pid")
+    g.add_action("teleport", args=["mars"])
+    save_graph(directory / "unknown_pid.yaml", g)
+
+
+@dataclass
+class Fleet:
+    """Processes of one test scenario and the probe that talks to them."""
+
+    domain_id: int
+    ns: str
+    graph_dir: Path
+    log_dir: Path
+    env: dict
+    probe: Probe
+    procs: dict[str, NodeProcess] = field(default_factory=dict)
+
+    def start(self, label: str, node: str, ros_args: list[str]) -> NodeProcess:
+        proc = NodeProcess(node, ros_args, self.env, self.log_dir, label)
+        self.procs[label] = proc
+        return proc
+
+    def server(self, label: str, robot_ns: str, library: str) -> NodeProcess:
+        return self.start(label, "primitive_server", [
+            "-r", f"__ns:={robot_ns}", "-p", f"library:={library}", "-p", f"memory:={MEMORY}"])
+
+    def logs(self) -> str:
+        return "\n".join(f"--- {label} ---\n{p.log()}" for label, p in self.procs.items())
+
+    def run_until_done(self, graph: str, timeout: float = 30.0):
+        """Run ``graph`` and wait for its outcome; the final status."""
+        after = self.probe.run(graph)
+        status = self.probe.wait_outcome(graph=graph, after=after, timeout=timeout)
+        assert status is not None, f"no outcome for {graph}\n{self.logs()}"
+        return status
+
+    def wait_until_ready(self, graph: str = "noop", timeout: float = START_TIMEOUT) -> None:
+        """Run ``graph`` until it completes (the executor and its server are up)."""
+        deadline = time.monotonic() + timeout
+        last = None
+        while time.monotonic() < deadline:
+            after = self.probe.run(graph)
+            last = self.probe.wait_outcome(graph=graph, after=after, timeout=5.0)
+            if last is not None and last.last_outcome == "completed":
+                return
+            time.sleep(0.3)
+        raise AssertionError(f"fleet not ready: last status {last}\n{self.logs()}")
+
+    def wait_for_dialogue(self, timeout: float = START_TIMEOUT) -> None:
+        """Ask the interactive manager something until it answers."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.probe.say("what can you do", timeout=3.0):
+                return
+        raise AssertionError(f"the interactive manager does not answer\n{self.logs()}")
+
+    def stop_all(self) -> dict[str, int]:
+        codes = {label: p.stop() for label, p in self.procs.items()}
+        self.probe.close()
+        return codes
+
+
+def make_fleet(tmp_path: Path) -> Fleet:
+    domain = next_domain_id()
+    ns = f"/t{uuid.uuid4().hex[:8]}"
+    graph_dir = tmp_path / "graphs"
+    write_graphs(graph_dir)
+    log_dir = tmp_path / "logs"
+    log_dir.mkdir(exist_ok=True)
+    env = ros_environment(domain)
+    probe = Probe(domain, ns)
+    return Fleet(domain, ns, graph_dir, log_dir, env, probe)

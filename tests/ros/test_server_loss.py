@@ -1,0 +1,72 @@
+"""A primitive server dies mid-run: the run fails in bounded time, the executor survives."""
+from __future__ import annotations
+
+import time
+
+import pytest
+from ros_fleet import PEPPER, make_fleet
+
+pytestmark = pytest.mark.ros
+
+CALL_TIMEOUT = 2.0
+
+
+@pytest.fixture
+def lonely(tmp_path):
+    """One server (``<ns>/robot``) and an executor with a short call_timeout."""
+    f = make_fleet(tmp_path)
+    f.server("robot", f"{f.ns}/robot", PEPPER)
+    f.start("executor", "executor", [
+        "-r", f"__ns:={f.ns}", "-p", f"library:={f.ns}/robot", "-p", f"graph_dir:={f.graph_dir}",
+        "-p", f"call_timeout:={CALL_TIMEOUT}"])
+    try:
+        f.wait_until_ready()
+    except BaseException:
+        f.stop_all()
+        raise
+    yield f
+    f.stop_all()
+
+
+def _start_spinning(f):
+    after = f.probe.run("spin_forever")
+    running = f.probe.wait_status(
+        lambda s: s.seq > after[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
+    assert running is not None, f.logs()
+    assert f.probe.wait_for(
+        lambda: len([e for e in f.probe.events if e.run_id == running.run_id]) > 6, 10.0)
+    return running
+
+
+def test_killed_server_fails_the_run_within_call_timeout_and_the_executor_recovers(lonely):
+    f = lonely
+    running = _start_spinning(f)
+    f.procs["robot"].kill()  # SIGKILL: DDS is not told
+    killed = time.monotonic()
+    status = f.probe.wait_outcome(run_id=running.run_id, timeout=CALL_TIMEOUT + 10.0)
+    elapsed = time.monotonic() - killed
+    assert status is not None, f.logs()
+    assert status.last_outcome == "failed"
+    assert f"primitive server at {f.ns}/robot" in status.last_error
+    assert "call_timeout" in status.last_error or "went away" in status.last_error
+    assert elapsed <= CALL_TIMEOUT + 1.0, (elapsed, status.last_error)
+    assert f.procs["executor"].alive()
+
+    # a new server in the same namespace: the same executor runs graphs again
+    f.server("robot2", f"{f.ns}/robot", PEPPER)
+    f.wait_until_ready()
+    assert f.run_until_done("count").last_outcome == "completed"
+
+
+def test_server_stopped_mid_run_fails_the_run_and_says_so(lonely):
+    f = lonely
+    running = _start_spinning(f)
+    assert f.procs["robot"].stop() == 0  # a clean stop: DDS learns that the server left
+    stopped = time.monotonic()
+    status = f.probe.wait_outcome(run_id=running.run_id, timeout=CALL_TIMEOUT + 10.0)
+    assert status is not None and status.last_outcome == "failed", f.logs()
+    assert f"primitive server at {f.ns}/robot" in status.last_error
+    assert time.monotonic() - stopped <= CALL_TIMEOUT + 1.0
+    refused = f.run_until_done("noop")
+    assert refused.last_outcome in ("failed", "rejected")
+    assert f.procs["executor"].alive()
