@@ -15,6 +15,7 @@ import argparse
 import hashlib
 import os
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -90,16 +91,15 @@ def main(argv: list[str] | None = None) -> int:
                     if robot != "pepper":
                         observer.set_library(target)
                         print(f"\nexecutor library parameter switched to {target}")
+                        # Pepper's table is packed up: its simulator would otherwise keep
+                        # rendering for Pepper's memory on a 2-core machine.
+                        for name in ("pepper_server", "pepper_human", "pepper_sim"):
+                            supervisor.stop(name, forget=True)
                     observer.wait_status(lambda s, t=target: s.robot == t and s.state == "idle",
                                          60.0)
                     print(f"playing matching_game on the {robot}-like robot ...", flush=True)
                     t0 = time.monotonic()
                     snapshot_done = False
-                    from taig_interfaces_py import RunRequest, encode  # noqa: F401
-
-                    status = None
-                    import threading
-
                     box: dict = {}
 
                     def run(robot=robot, box=box):

@@ -40,7 +40,7 @@ class RobotMemory(BaseMemory):
         super().__init__()
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import QoSProfile, qos_profile_sensor_data
+        from rclpy.qos import QoSProfile
         from sensor_msgs.msg import CameraInfo, Image, JointState
         from std_msgs.msg import String
 
@@ -80,7 +80,8 @@ class RobotMemory(BaseMemory):
         self.calibration: CameraCalibration | None = None
         self.joint_positions: dict[str, float] = {}
         node_ = self._node
-        self._camera_types = (Image, CameraInfo, qos_profile_sensor_data)
+        # Reliable, newest only: best-effort loses fragments of 900 kB images.
+        self._camera_types = (Image, CameraInfo, QoSProfile(depth=1))
         self._camera_subscribed = False
         node_.create_subscription(JointState, "joint_states", self._on_joints, 10)
         self._report_pub = node_.create_publisher(String, "game/report", QoSProfile(depth=50))
@@ -101,7 +102,7 @@ class RobotMemory(BaseMemory):
             try:
                 self._executor.spin_once(timeout_sec=0.1)
             except Exception:  # noqa: BLE001 - shutdown races end the loop
-                if not self._running:
+                if not self._running or not self._node.context.ok():
                     return
                 raise
 

@@ -13,6 +13,7 @@ game :func:`read_board` classifies each slot as face down, face up with a colour
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -175,10 +176,21 @@ def _find_card_backs(rgb: np.ndarray) -> list[np.ndarray]:
         owner = np.bincount(blobs[win_mark].ravel()).argmax()
         card = ndimage.binary_fill_holes(blobs == owner) if owner else win_mark
         ring = card & ~win_mark
+        card_area, mark_area = float(card.sum()), float(win_mark.sum())
+        if not 0.08 <= mark_area / card_area <= 0.4:
+            continue  # a card's mark covers about a fifth of its back
+        cy, cx = ndimage.center_of_mass(card)
+        my, mx = ndimage.center_of_mass(win_mark)
+        if math.hypot(cy - my, cx - mx) > 0.15 * math.sqrt(card_area):
+            continue  # ... and sits in its middle
+        if (ndimage.binary_dilation(win_mark, iterations=2) & ~card).any():
+            continue  # ... with white all around it
         if ring.sum() < 1.5 * win_mark.sum():
             continue
         full = np.zeros((height, width), dtype=bool)
         full[y0:y1, x0:x1] = card
+        if full[0].any() or full[-1].any() or full[:, 0].any() or full[:, -1].any():
+            continue  # cut by the image border: not a whole card
         cards.append(full)
     return cards
 
@@ -262,10 +274,13 @@ class BoardReader:
                               f"calibrated at {self.calibration.image_size[0]}x"
                               f"{self.calibration.image_size[1]}")
         reference = table_reference(frame.rgb, self.calibration)
-        return [self._read_slot(slot, normalise(slot.pixels(frame.rgb), reference))
-                for slot in self.calibration.slots]
+        out = []
+        for slot in self.calibration.slots:
+            raw = slot.pixels(frame.rgb)
+            out.append(self._read_slot(slot, normalise(raw, reference), raw.max(axis=1) >= 250))
+        return out
 
-    def _read_slot(self, slot: Slot, pixels: np.ndarray) -> SlotReading:
+    def _read_slot(self, slot: Slot, pixels: np.ndarray, clipped: np.ndarray) -> SlotReading:
         sat = _saturation(pixels[None])[0]
         value = pixels.max(axis=1)
         coloured = (sat > 0.35) & (value > 0.25)
@@ -274,7 +289,11 @@ class BoardReader:
         n = float(len(pixels))
         frac_colour, frac_white = coloured.sum() / n, white.sum() / n
         if frac_colour > 0.5:
-            hue = _hue_vector(np.median(pixels[coloured], axis=0))
+            # An over-exposed channel shifts the hue (orange clips towards yellow): judge the
+            # colour on unclipped pixels when there are enough of them.
+            usable = coloured & ~clipped
+            chosen = usable if usable.sum() >= 0.2 * coloured.sum() else coloured
+            hue = _hue_vector(np.median(pixels[chosen], axis=0))
             scores = self._hues @ hue
             best = int(np.argmax(scores))
             return SlotReading(slot.number, FACE_UP, self.names[best], float(scores[best]))

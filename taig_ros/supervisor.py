@@ -16,7 +16,7 @@ and runs until Ctrl-C::
         executable: robot_sim
         namespace: /pepper
         parameters: {robot: pepper}
-        ready: {node: robot_sim}      # or {log: "simulation up"}
+        ready: {topic: sim/status}    # or {node: robot_sim} or {log: "simulation up"}
 """
 from __future__ import annotations
 
@@ -54,8 +54,9 @@ class NodeSpec:
     """One node to run.
 
     ``executable`` is a console script (found next to the running Python first, then on PATH)
-    or a full command list. ``node_name`` is the node's ROS name (for readiness); with
-    ``ready_log`` set, readiness is a regular expression matched against its log instead.
+    or a full command list. Readiness, checked in this order: ``ready_topic`` (a topic, relative
+    to the namespace or absolute, has a publisher), ``ready_log`` (a regular expression matched
+    against the node's log), ``node_name`` (the node's ROS name appears in the graph).
     """
 
     name: str
@@ -65,6 +66,7 @@ class NodeSpec:
     remappings: dict[str, str] = field(default_factory=dict)
     node_name: str | None = None
     ready_log: str | None = None
+    ready_topic: str | None = None
     ready_timeout: float = 30.0
     env: dict[str, str] = field(default_factory=dict)
 
@@ -102,6 +104,14 @@ class NodeSpec:
         """The equivalent command on a ROS 2 install (``ros2 run taig_ros ...``)."""
         exe = self.executable if isinstance(self.executable, str) else self.executable[-1]
         return shlex.join(["ros2", "run", PACKAGE, exe, *self.ros_args()])
+
+    def full_topic(self) -> str | None:
+        """The readiness topic, resolved against the namespace."""
+        if not self.ready_topic:
+            return None
+        if self.ready_topic.startswith("/"):
+            return self.ready_topic
+        return f"{(self.namespace or '').rstrip('/')}/{self.ready_topic}"
 
     def full_node_name(self) -> str | None:
         """``/namespace/node_name``, when a node name is known."""
@@ -226,12 +236,16 @@ class Supervisor:
         deadline = managed.started + spec.ready_timeout
         pattern = re.compile(spec.ready_log) if spec.ready_log else None
         full_name = spec.full_node_name()
+        topic = spec.full_topic()
         while True:
             if not managed.alive():
                 raise SupervisorError(
                     f"{spec.name} exited with status {managed.process.returncode} before it "
                     f"was up; log {managed.log_path}:\n{managed.log_tail()}")
-            if pattern is not None:
+            if topic is not None:
+                if self._probe_node().count_publishers(topic) > 0:
+                    break
+            elif pattern is not None:
                 if pattern.search(managed.log_path.read_text(encoding="utf-8", errors="replace")):
                     break
             elif full_name is not None:
@@ -268,9 +282,10 @@ class Supervisor:
                 raise SupervisorError(f"{name} died with status {managed.process.returncode}; "
                                       f"log {managed.log_path}:\n{managed.log_tail()}")
 
-    def stop(self, name: str) -> int | None:
+    def stop(self, name: str, forget: bool = False) -> int | None:
         """Stop one node (SIGINT, then SIGTERM, then SIGKILL to its process group); returns
-        its exit status."""
+        its exit status. With ``forget`` the node is dropped from :attr:`processes` (so
+        :meth:`check` no longer reports it)."""
         managed = self.processes.get(name)
         if managed is None:
             raise SupervisorError(f"no node labelled {name!r}")
@@ -293,6 +308,9 @@ class Supervisor:
             os.killpg(process.pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             pass
+        if forget:
+            with self._lock:
+                self.processes.pop(name, None)
         return process.returncode
 
     def shutdown(self) -> None:
@@ -325,7 +343,7 @@ def load_specs(path: str | Path) -> tuple[list[NodeSpec], Path]:
             name=entry["name"], executable=entry["executable"],
             namespace=entry.get("namespace"), parameters=dict(entry.get("parameters") or {}),
             remappings=dict(entry.get("remappings") or {}), node_name=ready.get("node"),
-            ready_log=ready.get("log"), ready_timeout=float(entry.get("ready_timeout", 30.0))))
+            ready_log=ready.get("log"), ready_topic=ready.get("topic"), ready_timeout=float(entry.get("ready_timeout", 30.0))))
     return specs, Path(data.get("log_dir", "out/logs"))
 
 
