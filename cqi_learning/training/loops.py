@@ -100,9 +100,10 @@ def train_chunk(method, kind, fstate, istate, eparams, env_rng, agent_rng,
 
 
 @njit(cache=True)
-def greedy_rollouts(kind, fstate, istate, eparams, env_rng, node_int, node_real, leaf_q, plan,
-                    raw, cur, n_steps, max_episodes, max_len, out_ret, out_len):
-    """Run the greedy tree policy for ``n_steps`` steps (or ``max_episodes`` episodes).
+def greedy_rollouts(kind, fstate, istate, eparams, env_rng, agent_rng, epsilon, node_int,
+                    node_real, leaf_q, plan, raw, cur, n_steps, max_episodes, max_len, out_ret,
+                    out_len):
+    """Run the tree policy (ε-greedy, no learning) for ``n_steps`` steps or ``max_episodes`` episodes.
 
     Writes complete episodes' returns and lengths into ``out_ret``/``out_len``; returns
     ``(n_complete, partial_return, partial_length)`` for the episode cut off by the step budget.
@@ -113,8 +114,12 @@ def greedy_rollouts(kind, fstate, istate, eparams, env_rng, node_int, node_real,
     length = 0
     env_reset(kind, fstate, istate, eparams, env_rng)
     _observe(kind, fstate, istate, eparams, raw, plan, cur)
+    n_act = leaf_q.shape[1]
     while steps < n_steps and n_done < max_episodes and n_done < out_ret.shape[0]:
-        a = _greedy(node_int, node_real, leaf_q, cur)
+        if epsilon > 0.0 and rng_random(agent_rng) < epsilon:
+            a = rng_integers(agent_rng, 0, n_act)
+        else:
+            a = _greedy(node_int, node_real, leaf_q, cur)
         r, terminated = env_step(kind, fstate, istate, eparams, env_rng, a)
         _observe(kind, fstate, istate, eparams, raw, plan, cur)
         ret += r

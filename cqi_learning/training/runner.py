@@ -298,10 +298,20 @@ class Evaluation:
         return int(self.returns.size)
 
 
+#: Exploration during evaluation. The thesis evaluates "over the course of 50,000 steps"; the
+#: reference code does so with ε = 0.05 and no learning, which also keeps a greedy policy that
+#: would hold every light red forever from stalling a Vehicle Intersection evaluation.
+EVAL_EPSILON = 0.05
+
+
 def evaluate(learner_or_result, spec: EnvSpec | None = None, expander=None, *, steps: int = 50_000,
-             episodes: int | None = None, seed: int = 1_000_003, max_episode_steps: int = 0
-             ) -> Evaluation:
-    """Greedy evaluation in numba: complete episodes within ``steps`` steps (the thesis: 50,000)."""
+             episodes: int | None = None, seed: int = 1_000_003, max_episode_steps: int = 0,
+             epsilon: float = EVAL_EPSILON) -> Evaluation:
+    """Evaluate a tree in numba without learning: the episodes completed within ``steps`` steps
+    (the thesis: 50,000), or exactly ``episodes`` episodes, acting ε-greedily (``epsilon=0`` for
+    the pure greedy policy)."""
+    if not 0.0 <= epsilon <= 1.0:
+        raise ValueError(f"epsilon must be in [0, 1], got {epsilon}")
     if isinstance(learner_or_result, TrainResult):
         res = learner_or_result
         learner, spec, expander = res.learner, res.spec, res.expander
@@ -317,6 +327,7 @@ def evaluate(learner_or_result, spec: EnvSpec | None = None, expander=None, *, s
     out_ret = np.zeros(cap)
     out_len = np.zeros(cap, dtype=np.int64)
     n, pr, pl = greedy_rollouts(spec.kind, fstate, istate, spec.eparams, rng_new(seed),
+                                rng_new(seed + 0x5EED_0000_0001), float(epsilon),
                                 learner.node_int, learner.node_real, learner.leaf_q,
                                 _plan(expander), np.zeros(spec.obs_size), np.zeros(n_feat),
                                 int(steps) if episodes is None else 2**62,

@@ -1,0 +1,72 @@
+"""Results files: a flat CSV per experiment plus a JSON with everything (curves, metadata)."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import sys
+import time
+
+from ..training import versions
+
+
+def _flat(row: dict) -> dict:
+    out = {}
+    for k, v in row.items():
+        if k in ("curve", "policy") or isinstance(v, dict):
+            continue
+        out[k] = json.dumps(v) if isinstance(v, (list, tuple)) else v
+    return out
+
+
+def write_csv(path: str, rows: list[dict]) -> str:
+    """Write ``rows`` (dicts) as CSV with the union of their keys as columns."""
+    flat = [_flat(r) for r in rows]
+    cols: list[str] = []
+    for r in flat:
+        for k in r:
+            if k not in cols:
+                cols.append(k)
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols)
+        w.writeheader()
+        w.writerows(flat)
+    os.replace(tmp, path)
+    return path
+
+
+def write_json(path: str, data) -> str:
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        json.dump(data, fh, indent=1, default=_json_default)
+        fh.write("\n")
+    os.replace(tmp, path)
+    return path
+
+
+def _json_default(obj):
+    if hasattr(obj, "to_dict"):
+        return obj.to_dict()
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    if hasattr(obj, "item"):
+        return obj.item()
+    raise TypeError(f"cannot serialise {type(obj).__name__}")
+
+
+def run_metadata(meta: dict) -> dict:
+    """Metadata common to every results file: command line, time, versions."""
+    return {**meta, "argv": sys.argv, "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            "versions": versions()}
+
+
+def write_rows(out_dir: str, stem: str, rows: list[dict], meta: dict, extra: dict | None = None
+               ) -> list[str]:
+    """``<stem>.csv`` (one row per trial) and ``<stem>.json`` (rows with curves, metadata)."""
+    os.makedirs(out_dir, exist_ok=True)
+    csv_path = write_csv(os.path.join(out_dir, f"{stem}.csv"), rows)
+    payload = {"meta": run_metadata(meta), **(extra or {}),
+               "rows": [{k: v for k, v in r.items() if k != "policy"} for r in rows]}
+    json_path = write_json(os.path.join(out_dir, f"{stem}.json"), payload)
+    return [csv_path, json_path]
