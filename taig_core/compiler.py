@@ -9,7 +9,7 @@ expected there.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
+from typing import Any, Union
 
 from .errors import GraphStructureError
 from .model import Graph, Node, NodeType
@@ -17,9 +17,11 @@ from .model import Graph, Node, NodeType
 
 @dataclass
 class Action:
-    """An action step."""
+    """An action step. ``fn`` and ``nested`` are bound by the executor before a run."""
 
     node: Node
+    fn: Any = None
+    nested: bool = False
 
 
 @dataclass
@@ -29,6 +31,7 @@ class IfBlock:
     node: Node
     then: Sequence
     orelse: Sequence | None = None
+    fn: Any = None
 
 
 @dataclass
@@ -37,6 +40,7 @@ class WhileBlock:
 
     node: Node
     body: Sequence
+    fn: Any = None
 
 
 Step = Union[Action, IfBlock, WhileBlock]

@@ -30,6 +30,7 @@ from .errors import PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
 from .library import PrimitiveLibraryLike
 from .model import Graph, Node
+from .validation import Problem, validate
 
 try:  # numpy booleans are booleans too, when numpy is around
     import numpy as _np
@@ -133,14 +134,25 @@ class Executor:
         """Add an observer; it receives every event of later runs."""
         self.observers.append(observer)
 
-    def run(self, graph: Graph, name: str | None = None) -> RunResult:
+    def prepare(self, graph: Graph) -> CompiledGraph:
+        """Compile, validate and bind ``graph`` to this executor's library, ready to run.
+
+        :meth:`run` does this itself; prepare once to run the same graph many times.
+        """
+        return self._prepare(graph)
+
+    def run(self, graph: Graph | CompiledGraph, name: str | None = None) -> RunResult:
         """Run ``graph`` to its end and say how it ended.
 
         Raises :class:`ValidationError` (before anything runs) when the graph does not fit the
         library; every other problem is reported in the result, never raised.
         """
+        if isinstance(graph, CompiledGraph):
+            compiled = graph
+            graph = compiled.graph
+        else:
+            compiled = self._prepare(graph)
         name = name or graph.name or "graph"
-        compiled = self._prepare(graph)
         if not self._running.acquire(blocking=False):
             raise TaigError("this executor is already running a graph")
         self._cancel.clear()
@@ -156,12 +168,28 @@ class Executor:
     def _prepare(self, graph: Graph) -> CompiledGraph:
         compiled = compile_graph(graph)
         if self.validate_first:
-            from .validation import validate
-
             problems = validate(graph, self.library, self.store)
             if problems:
                 raise ValidationError(problems)
+        self._bind(compiled.root)
         return compiled
+
+    def _bind(self, seq: Sequence) -> None:
+        get = self.library.get
+        for step in seq.steps:
+            prim = get(step.node.pid)
+            if prim is None:
+                raise ValidationError([Problem("unknown_pid", f"node {step.node.id}: unknown "
+                                               f"primitive '{step.node.pid}'", step.node.id)])
+            step.fn = prim.fn
+            if type(step) is Action:
+                step.nested = bool(getattr(prim, "runs_graph", False))
+            elif type(step) is IfBlock:
+                self._bind(step.then)
+                if step.orelse is not None:
+                    self._bind(step.orelse)
+            else:
+                self._bind(step.body)
 
     def _emit(self, kind: EventKind, frame: _Frame, node: Node | None = None, result: Any = None,
               message: str = "") -> None:
@@ -220,23 +248,23 @@ class Executor:
                             node.id)
 
     def _run_sequence(self, seq: Sequence, frame: _Frame) -> None:
-        library = self.library
         memory = self.memory
         observed = bool(self.observers)
+        cancelled = self._cancel.is_set
         for step in seq.steps:
             node = step.node
-            self._check(frame, node)
+            if cancelled() or frame.halt is not None:
+                self._check(frame, node)
             kind = type(step)
             if kind is Action:
-                prim = library.get(node.pid)
                 if observed:
                     self._emit(EventKind.NODE_STARTED, frame, node)
                 self._steps += 1
-                if getattr(prim, "runs_graph", False):
+                if step.nested:
                     self._run_nested(node, frame)
                 else:
                     try:
-                        prim.fn(memory, *node.args)
+                        step.fn(memory, *node.args)
                     except _Stop:
                         raise
                     except Exception as exc:  # noqa: BLE001
@@ -244,31 +272,32 @@ class Executor:
                 if observed:
                     self._emit(EventKind.NODE_FINISHED, frame, node)
             elif kind is IfBlock:
-                if self._condition(node, frame, observed):
+                if self._condition(step, frame, observed):
                     self._run_sequence(step.then, frame)
                 elif step.orelse is not None:
                     self._run_sequence(step.orelse, frame)
             elif kind is WhileBlock:
                 body = step.body
                 if body.steps:
-                    while self._condition(node, frame, observed):
+                    while self._condition(step, frame, observed):
                         self._run_sequence(body, frame)
-                        self._check(frame, node)
+                        if cancelled() or frame.halt is not None:
+                            self._check(frame, node)
                 else:
-                    while self._condition(node, frame, observed):
+                    while self._condition(step, frame, observed):
                         if self._cancel.wait(self.poll_period):
                             raise _Stop(Outcome.CANCELLED,
                                         f"cancelled while waiting at node {node.id} of "
                                         f"'{frame.name}'", node.id)
                         self._check(frame, node)
 
-    def _condition(self, node: Node, frame: _Frame, observed: bool) -> bool:
-        prim = self.library.get(node.pid)
+    def _condition(self, step: IfBlock | WhileBlock, frame: _Frame, observed: bool) -> bool:
+        node = step.node
         if observed:
             self._emit(EventKind.NODE_STARTED, frame, node)
         self._steps += 1
         try:
-            value = prim.fn(self.memory, *node.args)
+            value = step.fn(self.memory, *node.args)
         except _Stop:
             raise
         except Exception as exc:  # noqa: BLE001
