@@ -32,8 +32,9 @@ at cell 0. A vehicle is removed when nothing of it remains.
 turn in progress (the step in which part of a left-turning vehicle moves on past cell 0) also
 occupies the cell where it crosses the opposite approach's lane, which is that approach's cell 1.
 Two vehicles in one cell is a collision: ``collision_penalty`` is added to the step's reward and
-the episode terminates. (So opposing left turns pass each other safely, while a left turn meets
-oncoming traffic entering the intersection.)
+the episode terminates. (A left turn thus conflicts with oncoming traffic entering the
+intersection, and with anything still filling that cell.) The step's reward is the sum of the
+waiting penalties and, on a collision, the collision penalty.
 
 *Spawning.* ``spawn_interval`` is an inclusive (min, max) range of the steps between spawns; the
 first timer is drawn at reset. When the timer has run out, vehicles remain to be spawned and fewer
