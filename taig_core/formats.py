@@ -166,21 +166,29 @@ class _Dumper(yaml.SafeDumper):
     pass
 
 
-def _flow_dict(dumper: yaml.SafeDumper, data: dict) -> yaml.Node:
-    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=True)
+def _printable(value: Any) -> bool:
+    """False when some text inside ``value`` has characters YAML would fold as line breaks."""
+    if isinstance(value, str):
+        return value.isprintable()
+    if isinstance(value, list):
+        return all(_printable(v) for v in value)
+    if isinstance(value, dict):
+        return all(_printable(k) and _printable(v) for k, v in value.items())
+    return True
 
 
 def graph_to_yaml(graph: Graph) -> str:
-    """The graph as YAML text, one node per line."""
+    """The graph as YAML text, one node per line (non-printable text is escaped)."""
     data = graph_to_dict(graph)
     head = {k: v for k, v in data.items() if k != "nodes"}
-    text = yaml.safe_dump(head, sort_keys=False, allow_unicode=True, width=100)
+    text = yaml.safe_dump(head, sort_keys=False, allow_unicode=_printable(head), width=100)
     if not data["nodes"]:
         return text + "nodes: []\n"
     lines = ["nodes:"]
     for node in data["nodes"]:
-        lines.append("  - " + yaml.dump(node, Dumper=_Dumper, default_flow_style=True, sort_keys=False,
-                                        allow_unicode=True, width=10**6).strip())
+        lines.append("  - " + yaml.dump(node, Dumper=_Dumper, default_flow_style=True,
+                                        sort_keys=False, allow_unicode=_printable(node),
+                                        width=10**6).strip())
     return text + "\n".join(lines) + "\n"
 
 
