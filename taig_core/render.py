@@ -11,7 +11,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from .compiler import Action, IfBlock, Sequence, WhileBlock, compile_graph
+from .compiler import Action, IfBlock, Sequence, compile_graph
 from .errors import TaigError
 from .formats import atomic_write_text
 from .library import PrimitiveLibraryLike
@@ -74,37 +74,31 @@ class _DotWriter:
         exits = entry
         for step in seq.steps:
             if isinstance(step, Action):
-                name = self.emit_node(step.node)
-                for src, lab in exits:
-                    self.edge(src, name, lab)
-                exits = [(name, "")]
-            elif isinstance(step, IfBlock):
-                self.cluster += 1
-                self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
-                                  f"color=\"#b0b0b0\"; label=\"IF\";")
-                name = self.emit_node(step.node)
-                for src, lab in exits:
-                    self.edge(src, name, lab)
-                then_exits = self.sequence(step.then, [(name, "true")])
-                if step.orelse is not None:
-                    else_exits = self.sequence(step.orelse, [(name, "false")])
-                else:
-                    else_exits = [(name, "false")]
-                self.lines.append("  }")
-                exits = then_exits + else_exits
-            elif isinstance(step, WhileBlock):
-                self.cluster += 1
-                self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
-                                  f"color=\"#7aa7d9\"; label=\"WHILE\";")
-                name = self.emit_node(step.node)
-                for src, lab in exits:
-                    self.edge(src, name, lab)
-                body_exits = self.sequence(step.body, [(name, "true")])
-                for src, lab in body_exits:
+                exits = [(self.enter(step.node, exits), "")]
+                continue
+            is_if = isinstance(step, IfBlock)
+            self.cluster += 1
+            colour, label = ("#b0b0b0", "IF") if is_if else ("#7aa7d9", "WHILE")
+            self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
+                              f"color=\"{colour}\"; label=\"{label}\";")
+            name = self.enter(step.node, exits)
+            if is_if:
+                exits = self.sequence(step.then, [(name, "true")])
+                exits += (self.sequence(step.orelse, [(name, "false")])
+                          if step.orelse is not None else [(name, "false")])
+            else:
+                for src, lab in self.sequence(step.body, [(name, "true")]):
                     self.edge(src, name, lab or "repeat", "style=dashed, constraint=false")
-                self.lines.append("  }")
                 exits = [(name, "false")]
+            self.lines.append("  }")
         return exits
+
+    def enter(self, node: Node, exits: list[tuple[str, str]]) -> str:
+        """Emit ``node`` and the edges from ``exits`` into it; returns its DOT name."""
+        name = self.emit_node(node)
+        for src, lab in exits:
+            self.edge(src, name, lab)
+        return name
 
     def write(self) -> str:
         compiled = compile_graph(self.graph)
