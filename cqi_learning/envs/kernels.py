@@ -68,7 +68,8 @@ Settings are packed by :func:`vi_make_params` (Python, validates every setting a
 ``int64`` vector made by :func:`vi_new_state`. See
 :mod:`cqi_learning.envs.vehicle_intersection` for the rules in prose.
 
-- ``vi_make_params(**settings) -> float64[...]``    Python; keyword names as in Appendix C.8.
+- ``vi_make_params(**settings) -> float64[...]``    Python; keyword names and defaults as in
+  Appendix C.8, except ``vehicle_colors`` (rendering only, taken by the gymnasium class).
 - ``vi_new_state(params) -> int64[...]``            njit.
 - ``vi_reset(state, params, rng) -> None``          njit.
 - ``vi_step(state, params, rng, action: int) -> (reward: float, terminated: bool)``  njit.

@@ -12,7 +12,8 @@ smaller row). Actions: 0 south, 1 north, 2 east, 3 west, 4 pick-up, 5 drop-off.
 
 Condition definitions (the thesis names them but does not define them; these are the readings
 used here). "The passenger's position" is its waiting location, or the taxi's cell when it is in
-the taxi. An *obstacle between* the taxi and a target is a wall segment (``|`` in the map)
+the taxi (so no "passenger is above/below/left/right" condition holds then); "Taxi is at passenger
+location" holds only for a waiting passenger. An *obstacle between* the taxi and a target is a wall segment (``|`` in the map)
 between the taxi's column and the target's column in any row from the taxi's row to the target's
 row — so states 283 and 183, which the thesis says share every condition, do. The *immediate
 left / right* obstacles are the wall characters beside the taxi's cell, the map border included.
