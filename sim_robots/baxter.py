@@ -16,8 +16,11 @@ from sim_robots.matching_game import format_with_fields
 from sim_robots.robot_memory import RobotMemory
 from taig_core import ActionPrimitive as Action
 
-READY_POSE = {"head_pan": 0.0, "left_s0": 0.7, "left_s1": 0.5, "left_e1": 1.4,
-              "right_s0": -0.7, "right_s1": 0.5, "right_e1": 1.4}
+_READY_ARM = {"s0": 0.7, "s1": 0.5, "e0": 0.0, "e1": 1.4, "w0": 0.0, "w1": 0.0, "w2": 0.0}
+READY_POSE = {"head_pan": 0.0,
+              **{f"left_{j}": v for j, v in _READY_ARM.items()},
+              **{f"right_{j}": (-v if j == "s0" else v) for j, v in _READY_ARM.items()}}
+"""Arms out of the head camera's view of the table, screen facing forward."""
 
 
 def render_screen(text: str, width: int = 1024, height: int = 600) -> np.ndarray:

@@ -15,7 +15,8 @@ Baxter-like
   ``display/image`` (sensor_msgs/Image) and ``display/text`` (std_msgs/String), published by
   the robot's memory and shown here.
 The table (the partner's hands and eyes)
-  ``table/hand`` (std_msgs/String JSON ``{"action": "flip"|"remove", "slot": n}``, in),
+  ``table/hand`` (std_msgs/String JSON ``{"action": "flip"|"remove", "slot": n}`` or
+  ``{"action": "deal", "seed": n}`` to gather, shuffle and lay the cards out again; in),
   ``table/view`` (std_msgs/String JSON, what a person at the table sees),
   ``sim/table_truth`` (std_msgs/String JSON, the board at each camera image's stamp — for
   scoring recognition only; no robot code reads it).
@@ -126,6 +127,7 @@ class RobotSimNode:
         node.create_timer(1.0 / self.config.sim_rate_hz, self._on_step)
         node.create_timer(1.0 / self.camera_rate, self._on_camera)
         node.create_timer(1.0 / self.config.joint_state_rate_hz, self._on_joints)
+        node.create_timer(0.5, self._publish_status)
         self._publish_view()
         self._publish_status()
         node.get_logger().info(
@@ -174,8 +176,6 @@ class RobotSimNode:
             secs = stamp.sec + stamp.nanosec * 1e-9
             self.truth_pub.publish(self._msg["String"](data=json.dumps(
                 {"stamp": secs, "slots": truth})))
-        if self.frames % 20 == 0:
-            self._publish_status()
 
     def _on_joints(self) -> None:
         with self.lock:
@@ -197,7 +197,8 @@ class RobotSimNode:
         status = {"robot": self.config.robot, "renderer": self.world.renderer.name,
                   "sim_steps": self.world.steps, "images": self.frames,
                   "steps_per_s": self.world.steps / elapsed, "images_per_s": self.frames / elapsed,
-                  "spoken": len(self.spoken), "display_text": self.display_text}
+                  "spoken": len(self.spoken), "display_text": self.display_text,
+                  "base_pose": list(self.world.robot.pose)}
         self.status_pub.publish(self._msg["String"](data=json.dumps(status)))
 
     # ---- subscriptions ---------------------------------------------------------------------
@@ -238,14 +239,17 @@ class RobotSimNode:
     def _on_hand(self, msg: Any) -> None:
         try:
             command = json.loads(msg.data)
-            action, slot = command["action"], int(command["slot"])
+            action = command["action"]
+            slot = int(command["slot"]) if action != "deal" else 0
             with self.lock:
-                if action == "flip":
+                if action == "deal":
+                    self.world.table.deal(int(command.get("seed", 0)))
+                elif action == "flip":
                     self.world.table.flip(slot)
                 elif action == "remove":
                     self.world.table.remove(slot, command.get("pile", "right"))
                 else:
-                    raise WorldError(f"unknown hand action {action!r} (flip or remove)")
+                    raise WorldError(f"unknown hand action {action!r} (flip, remove or deal)")
         except (ValueError, KeyError, TypeError, WorldError) as exc:
             self.node.get_logger().error(f"table/hand {msg.data!r} rejected: {exc}")
             return

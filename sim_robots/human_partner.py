@@ -156,6 +156,7 @@ class HumanPartnerNode:
     # ---- hands ---------------------------------------------------------------------------------
     def _hand(self, action: str, slot: int, **extra: Any) -> None:
         time.sleep(self.reaction_s)
+        self.node.get_logger().info(f"{action} card {slot}")
         self.hand_pub.publish(self._string(data=json.dumps({"action": action, "slot": slot,
                                                              **extra})))
         self.actions += 1
@@ -183,6 +184,7 @@ class HumanPartnerNode:
                 self.node.get_logger().warning(f"could not respond to {text!r}: {exc}")
 
     def _respond(self, text: str) -> None:
+        self.node.get_logger().info(f"heard: {text}")
         view = self._wait_view(lambda v: True)
         if match := TURN_OVER.search(text):
             slot = int(match.group(1))

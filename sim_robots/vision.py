@@ -169,7 +169,7 @@ def _find_card_backs(rgb: np.ndarray) -> list[np.ndarray]:
         table_level = float(np.percentile(win_lum[~win_mark], 10))
         if ring_level < 1.4 * table_level + 10.0:
             continue
-        bright = ((win_lum > 0.5 * (ring_level + table_level))
+        bright = ((win_lum > table_level + 0.4 * (ring_level - table_level))
                   & (sat[y0:y1, x0:x1] < 0.3)) | win_mark
         bright = ndimage.binary_opening(bright, iterations=1) | win_mark
         blobs, _ = ndimage.label(bright)
@@ -181,10 +181,11 @@ def _find_card_backs(rgb: np.ndarray) -> list[np.ndarray]:
             continue  # a card's mark covers about a fifth of its back
         cy, cx = ndimage.center_of_mass(card)
         my, mx = ndimage.center_of_mass(win_mark)
-        if math.hypot(cy - my, cx - mx) > 0.15 * math.sqrt(card_area):
+        if math.hypot(cy - my, cx - mx) > 0.25 * math.sqrt(card_area):
             continue  # ... and sits in its middle
-        if (ndimage.binary_dilation(win_mark, iterations=2) & ~card).any():
-            continue  # ... with white all around it
+        around = ndimage.binary_dilation(win_mark, iterations=2) & ~win_mark
+        if (around & ~card).sum() > 0.2 * around.sum():
+            continue  # ... with white (nearly) all around it
         if ring.sum() < 1.5 * win_mark.sum():
             continue
         full = np.zeros((height, width), dtype=bool)

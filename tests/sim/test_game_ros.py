@@ -1,0 +1,226 @@
+"""The matching game through the ROS nodes, as ``make demo`` runs it (smaller deck).
+
+One stack for the module (both simulators, both partners, both primitive servers, the
+executor — all under the project's supervisor): the bridges' topics, a seeded full game on each
+robot from the unchanged graph file (switching the executor's ``library`` parameter between
+them), and an abandoned game ended by the halt condition.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+rclpy = pytest.importorskip("rclpy")
+
+ROOT = Path(__file__).resolve().parents[2]
+GRAPH_FILE = ROOT / "config" / "graphs" / "matching_game.yaml"
+PAIRS = 3
+SEED = 5
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture(scope="module")
+def stack(tmp_path_factory):
+    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
+    from taig_ros.supervisor import Supervisor
+
+    out = tmp_path_factory.mktemp("game")
+    specs = [*game_node_specs("pepper", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
+                              abandon_after_s=6.0, out_dir=str(out)),
+             *game_node_specs("baxter", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
+                              abandon_after_s=6.0, out_dir=str(out)),
+             executor_spec("/pepper", str(GRAPH_FILE.parent), call_timeout=20.0)]
+    with Supervisor(out / "logs") as supervisor:
+        for spec in specs:
+            supervisor.start(spec, wait=False)
+        for spec in specs:
+            supervisor.wait_ready(supervisor.processes[spec.name])
+        observer = GameObserver()
+        try:
+            yield supervisor, observer, out
+        finally:
+            observer.close()
+
+
+class Collector:
+    """Subscribes to a topic and keeps the first few messages."""
+
+    def __init__(self, node, msg_type, topic, qos=5, keep=3):
+        self.messages = []
+        self.event = threading.Event()
+        self._keep = keep
+        self.sub = node.create_subscription(msg_type, topic, self._on, qos)
+
+    def _on(self, msg):
+        if len(self.messages) < self._keep:
+            self.messages.append(msg)
+        if len(self.messages) >= self._keep:
+            self.event.set()
+
+    def wait(self, timeout=20.0):
+        assert self.event.wait(timeout), "no message within the timeout"
+        return self.messages
+
+
+def test_bridge_topics_carry_their_declared_types_and_encodings(stack):
+    from geometry_msgs.msg import Twist  # noqa: F401 - the type is part of the contract
+    from sensor_msgs.msg import CameraInfo, Image, JointState
+    from std_msgs.msg import String
+
+    _, observer, out = stack
+    node = observer.node
+    pep_img = Collector(node, Image, "/pepper/camera/image_raw")
+    pep_info = Collector(node, CameraInfo, "/pepper/camera/camera_info")
+    bax_img = Collector(node, Image, "/baxter/camera/image_raw")
+    bax_info = Collector(node, CameraInfo, "/baxter/camera/camera_info")
+    pep_joints = Collector(node, JointState, "/pepper/joint_states")
+    bax_joints = Collector(node, JointState, "/baxter/joint_states")
+    buttons = Collector(node, String, "/pepper/tablet/buttons", keep=1)
+    touch = node.create_publisher(String, "/pepper/tablet/touch", 5)
+    for image, info, size, encoding in ((pep_img, pep_info, (320, 240), "rgb8"),
+                                        (bax_img, bax_info, (640, 480), "bgr8")):
+        msg = image.wait()[0]
+        assert (msg.width, msg.height, msg.encoding) == (*size, encoding)
+        assert msg.step == size[0] * 3 and len(msg.data) == size[0] * size[1] * 3
+        cam = info.wait()[0]
+        assert (cam.width, cam.height) == size
+        assert cam.k[0] > 0 and cam.k[2] == size[0] / 2 and cam.k[5] == size[1] / 2
+    names = set(pep_joints.wait()[0].name)
+    assert {"HeadYaw", "HeadPitch", "HipPitch", "LShoulderPitch", "RWristYaw"} <= names
+    bax = set(bax_joints.wait()[0].name)
+    assert {"head_pan", "left_gripper_l_finger_joint"} <= bax
+    assert {f"{side}_{j}" for side in ("left", "right")
+            for j in ("s0", "s1", "e0", "e1", "w0", "w1", "w2")} <= bax
+    deadline = time.monotonic() + 10
+    while not buttons.event.is_set() and time.monotonic() < deadline:
+        touch.publish(String(data="yes"))
+        time.sleep(0.3)
+    assert buttons.wait()[0].data == "yes"
+    for c in (pep_img, pep_info, bax_img, bax_info, pep_joints, bax_joints, buttons):
+        node.destroy_subscription(c.sub)
+
+
+def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import String
+
+    _, observer, out = stack
+    node = observer.node
+    speech = node.create_publisher(String, "/pepper/speech", 5)
+    command = node.create_publisher(JointState, "/baxter/joint_command", 5)
+    joints = Collector(node, JointState, "/baxter/joint_states", keep=1000)
+    time.sleep(0.5)
+    speech.publish(String(data="Hello there."))
+    target = JointState(name=["left_w1"], position=[0.5])
+    deadline = time.monotonic() + 15
+    reached = False
+    while time.monotonic() < deadline and not reached:
+        command.publish(target)
+        time.sleep(0.3)
+        for msg in list(joints.messages[-3:]):
+            position = dict(zip(msg.name, msg.position))["left_w1"]
+            reached = reached or abs(position - 0.5) < 0.05
+    assert reached, "left_w1 did not reach its commanded position"
+    wavs = out / "speech" / "pepper"
+    if shutil.which("espeak-ng"):
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and not any(wavs.glob("*.wav")):
+            time.sleep(0.2)
+        wav = next(wavs.glob("*.wav"))
+        assert wav.read_bytes()[:4] == b"RIFF"
+    node.destroy_subscription(joints.sub)
+
+
+def _play(observer, robot):
+    observer.scores[robot].__init__()
+    status = observer.run_graph("matching_game", timeout=150.0)
+    return status, observer.scores[robot]
+
+
+def test_one_graph_file_plays_a_full_seeded_game_on_each_robot(stack):
+    from sensor_msgs.msg import Image
+
+    supervisor, observer, _ = stack
+    before = _sha(GRAPH_FILE)
+    screen = Collector(observer.node, Image, "/baxter/display/image", keep=1)
+    results = {}
+    for robot in ("pepper", "baxter"):
+        if robot == "baxter":
+            observer.set_library("/baxter")
+        observer.wait_status(lambda s, r=robot: s.robot == "/" + r and s.state == "idle", 30)
+        status, score = _play(observer, robot)
+        supervisor.check()
+        results[robot] = (status, score)
+    assert _sha(GRAPH_FILE) == before
+    for robot, (status, score) in results.items():
+        assert status.last_outcome == "completed", f"{robot}: {status.last_error}"
+        final = score.final
+        assert final["over"] is True
+        assert sum(final["pairs"].values()) == PAIRS
+        assert final["winner"] in ("robot", "human")
+        assert sorted(final["removed"]) == list(range(1, 2 * PAIRS + 1))
+        assert score.slots > 0 and score.accuracy >= 0.99, f"{robot}: {score.accuracy}"
+    image = screen.wait(5)[0]
+    assert (image.width, image.height, image.encoding) == (1024, 600, "bgr8")
+
+
+def test_a_partner_walking_away_ends_the_game_through_the_halt_condition(stack):
+    from std_msgs.msg import String
+
+    supervisor, observer, _ = stack
+    observer.set_library("/pepper")
+    hand = observer.node.create_publisher(String, "/pepper/table/hand", 5)
+    time.sleep(0.5)
+    hand.publish(String(data=json.dumps({"action": "deal", "seed": 99})))
+    time.sleep(1.0)
+    observer.scores["pepper"].__init__()
+    box = {}
+    runner = threading.Thread(
+        target=lambda: box.update(status=observer.run_graph("matching_game", timeout=90.0)),
+        daemon=True)
+    runner.start()
+    deadline = time.monotonic() + 60
+    while observer.scores["pepper"].readings < 3 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert observer.scores["pepper"].readings >= 3, "the game did not start"
+    supervisor.stop("pepper_human", forget=True)
+    runner.join(90.0)
+    assert not runner.is_alive(), "the run did not end"
+    status = box["status"]
+    assert status.last_outcome == "halted", status
+    assert observer.scores["pepper"].final.get("over") is not True
+
+
+def test_pepper_base_follows_cmd_vel(stack):
+    from geometry_msgs.msg import Twist
+    from std_msgs.msg import String
+
+    _, observer, _ = stack
+    node = observer.node
+    from rclpy.qos import QoSDurabilityPolicy, QoSProfile
+
+    latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+    status = Collector(node, String, "/pepper/sim/status", qos=latched, keep=10_000)
+    cmd = node.create_publisher(Twist, "/pepper/cmd_vel", 5)
+    start = json.loads(status.wait(10)[0].data)["base_pose"]
+    twist = Twist()
+    twist.angular.z = 0.5
+    end = time.monotonic() + 1.5
+    while time.monotonic() < end:
+        cmd.publish(twist)
+        time.sleep(0.05)
+    cmd.publish(Twist())
+    time.sleep(1.2)
+    pose = json.loads(status.messages[-1].data)["base_pose"]
+    assert pose[2] - start[2] > 0.3, (start, pose)
+    assert abs(pose[0] - start[0]) < 1e-6 and abs(pose[1] - start[1]) < 1e-6
