@@ -76,7 +76,8 @@ class GameState:
             "partner_name": self.partner_name,
             "robot_pairs": self.pairs[ROBOT],
             "human_pairs": self.pairs[HUMAN],
-            "pair_colour": self.last_revealed[0][1] if self.last_was_pair else None,
+            "pair_colour": (self.last_revealed[0][1]
+                            if self.last_was_pair and self.last_revealed else None),
             "winner": self.winner,
             "turns": self.turns,
             "cards_left": len(self.active_slots()),
@@ -137,7 +138,8 @@ def start_board(memory: GameMemory) -> None:
     game.n_slots = calibration.n_slots
     game.known.clear()
     game.removed.clear()
-    game.face_up, game.last_revealed = [], []
+    game.face_up, game.last_revealed, game.last_was_pair = [], [], False
+    game.next_card = None
     game.pairs = {ROBOT: 0, HUMAN: 0}
     game.turns, game.over, game.winner, game.last_pair_by = 0, False, None, None
     game.last_change = time.monotonic()
