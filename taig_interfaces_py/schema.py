@@ -15,6 +15,7 @@ import dataclasses
 import math
 import types
 import typing
+from collections.abc import Callable
 from functools import cache
 from typing import Any, Literal, Union
 
@@ -89,70 +90,122 @@ def check_json_value(value: Any, path: str, depth: int = 0) -> Any:
     raise SchemaError(path, f"{type(value).__name__} is not a JSON value")
 
 
-def _convert(tp: Any, value: Any, path: str) -> Any:
-    """``value`` (decoded JSON) as an instance of annotation ``tp``, or SchemaError."""
+Converter = Callable[[Any, str], Any]
+
+
+def _sub(path: str, name: str) -> str:
+    return f"{path}.{name}" if path else name
+
+
+def _json_value(value: Any, path: str) -> Any:
+    if value is None or type(value) in (bool, int, str):  # the common, cheap cases
+        if type(value) is str and len(value) > MAX_STRING:
+            raise SchemaError(path, f"string longer than {MAX_STRING} characters")
+        return value
+    return check_json_value(value, path)
+
+
+def _conv_bool(value: Any, path: str) -> Any:
+    if type(value) is not bool:
+        raise SchemaError(path, f"must be a boolean, got {_type_name(value)}")
+    return value
+
+
+def _conv_int(value: Any, path: str) -> Any:
+    if type(value) is not int:
+        raise SchemaError(path, f"must be an integer, got {_type_name(value)}")
+    return value
+
+
+def _conv_float(value: Any, path: str) -> Any:
+    kind = type(value)
+    if kind is not float and kind is not int:
+        raise SchemaError(path, f"must be a number, got {_type_name(value)}")
+    if not math.isfinite(value):
+        raise SchemaError(path, "must be a finite number")
+    return float(value)
+
+
+def _conv_str(value: Any, path: str) -> Any:
+    if type(value) is not str:
+        raise SchemaError(path, f"must be a string, got {_type_name(value)}")
+    if len(value) > MAX_STRING:
+        raise SchemaError(path, f"string longer than {MAX_STRING} characters")
+    return value
+
+
+@cache
+def _converter(tp: Any) -> Converter:
+    """A function checking and converting a JSON value for annotation ``tp`` (built once)."""
     if _is_json_value(tp):
-        return check_json_value(value, path)
+        return _json_value
+    simple = {bool: _conv_bool, int: _conv_int, float: _conv_float, str: _conv_str}.get(tp)
+    if simple is not None:
+        return simple
     origin = typing.get_origin(tp)
     if origin in (Union, types.UnionType):
         options = typing.get_args(tp)
-        if value is None:
-            if type(None) in options:
-                return None
-            raise SchemaError(path, "must not be null")
-        non_null = [t for t in options if t is not type(None)]
-        errors = []
-        for option in non_null:
-            try:
-                return _convert(option, value, path)
-            except SchemaError as exc:
-                errors.append(exc)
-        if len(errors) == 1:
-            raise errors[0]
-        raise SchemaError(path, f"{_type_name(value)} fits none of the allowed types")
+        nullable = type(None) in options
+        inner = [_converter(t) for t in options if t is not type(None)]
+
+        def conv_union(value: Any, path: str) -> Any:
+            if value is None:
+                if nullable:
+                    return None
+                raise SchemaError(path, "must not be null")
+            errors = []
+            for conv in inner:
+                try:
+                    return conv(value, path)
+                except SchemaError as exc:
+                    errors.append(exc)
+            if len(errors) == 1:
+                raise errors[0]
+            raise SchemaError(path, f"{_type_name(value)} fits none of the allowed types")
+        return conv_union
     if origin is Literal:
         allowed = typing.get_args(tp)
-        if isinstance(value, bool) or value not in allowed:
-            raise SchemaError(path, f"must be one of {', '.join(map(repr, allowed))}, got {value!r}")
-        return value
+        shown = ", ".join(map(repr, allowed))
+
+        def conv_literal(value: Any, path: str) -> Any:
+            if type(value) is bool or value not in allowed:
+                raise SchemaError(path, f"must be one of {shown}, got {value!r}")
+            return value
+        return conv_literal
     if origin is tuple:
-        args = typing.get_args(tp)
-        if not isinstance(value, list):
-            raise SchemaError(path, f"must be an array, got {_type_name(value)}")
-        if len(value) > MAX_ITEMS:
-            raise SchemaError(path, f"more than {MAX_ITEMS} items")
-        item = args[0]
-        return tuple(_convert(item, v, f"{path}[{i}]") for i, v in enumerate(value))
+        item = _converter(typing.get_args(tp)[0])
+
+        def conv_tuple(value: Any, path: str) -> Any:
+            if type(value) is not list:
+                raise SchemaError(path, f"must be an array, got {_type_name(value)}")
+            if len(value) > MAX_ITEMS:
+                raise SchemaError(path, f"more than {MAX_ITEMS} items")
+            return tuple(item(v, f"{path}[{i}]") for i, v in enumerate(value))
+        return conv_tuple
     if origin is dict:
-        _, item = typing.get_args(tp)
-        if not isinstance(value, dict):
-            raise SchemaError(path, f"must be an object, got {_type_name(value)}")
-        if len(value) > MAX_ITEMS:
-            raise SchemaError(path, f"more than {MAX_ITEMS} items")
-        return {k: _convert(item, v, f"{path}.{k}") for k, v in value.items()}
-    if tp is bool:
-        if not isinstance(value, bool):
-            raise SchemaError(path, f"must be a boolean, got {_type_name(value)}")
-        return value
-    if tp is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise SchemaError(path, f"must be an integer, got {_type_name(value)}")
-        return value
-    if tp is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise SchemaError(path, f"must be a number, got {_type_name(value)}")
-        if not math.isfinite(value):
-            raise SchemaError(path, "must be a finite number")
-        return float(value)
-    if tp is str:
-        if not isinstance(value, str):
-            raise SchemaError(path, f"must be a string, got {_type_name(value)}")
-        if len(value) > MAX_STRING:
-            raise SchemaError(path, f"string longer than {MAX_STRING} characters")
-        return value
+        item = _converter(typing.get_args(tp)[1])
+
+        def conv_dict(value: Any, path: str) -> Any:
+            if type(value) is not dict:
+                raise SchemaError(path, f"must be an object, got {_type_name(value)}")
+            if len(value) > MAX_ITEMS:
+                raise SchemaError(path, f"more than {MAX_ITEMS} items")
+            return {k: item(v, _sub(path, k)) for k, v in value.items()}
+        return conv_dict
     if dataclasses.is_dataclass(tp):
-        return from_json(tp, value, path)
-    raise TypeError(f"unsupported schema annotation {tp!r} at {path}")  # a bug in a schema
+        return lambda value, path: from_json(tp, value, path)
+    raise TypeError(f"unsupported schema annotation {tp!r}")  # a bug in a schema
+
+
+@cache
+def _plan(cls: type) -> tuple[frozenset[str], tuple[tuple[str, Converter, bool], ...]]:
+    """(field names, (name, converter, required) per field) of message class ``cls``."""
+    hints = _hints(cls)
+    fields = []
+    for f in dataclasses.fields(cls):
+        required = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        fields.append((f.name, _converter(hints[f.name]), required))
+    return frozenset(name for name, _, _ in fields), tuple(fields)
 
 
 def from_json(cls: type, data: Any, path: str = "") -> Any:
@@ -161,21 +214,18 @@ def from_json(cls: type, data: Any, path: str = "") -> Any:
     Fields with defaults may be omitted. Semantic checks in the class's ``__post_init__`` run
     too; their ``ValueError`` becomes a :class:`SchemaError`.
     """
-    if not isinstance(data, dict):
+    if type(data) is not dict:
         raise SchemaError(path, f"must be an object, got {_type_name(data)}")
-    hints = _hints(cls)
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(fields))
-    if unknown:
+    names, fields = _plan(cls)
+    if not names.issuperset(data):
+        unknown = sorted(set(data) - names)
         raise SchemaError(path, f"unknown field(s) {', '.join(unknown)} for {cls.__name__}")
     kwargs = {}
-    for name, field in fields.items():
-        sub = f"{path}.{name}" if path else name
-        if name not in data:
-            if field.default is dataclasses.MISSING and field.default_factory is dataclasses.MISSING:
-                raise SchemaError(sub, "is required")
-            continue
-        kwargs[name] = _convert(hints[name], data[name], sub)
+    for name, conv, required in fields:
+        if name in data:
+            kwargs[name] = conv(data[name], _sub(path, name))
+        elif required:
+            raise SchemaError(_sub(path, name), "is required")
     try:
         return cls(**kwargs)
     except SchemaError:
@@ -184,12 +234,26 @@ def from_json(cls: type, data: Any, path: str = "") -> Any:
         raise SchemaError(path, str(exc)) from exc
 
 
+@cache
+def _field_names(cls: type) -> tuple[str, ...] | None:
+    if dataclasses.is_dataclass(cls):
+        return tuple(f.name for f in dataclasses.fields(cls))
+    return None
+
+
+_SCALARS = (str, int, float, bool, type(None))
+
+
 def to_json(message: Any) -> Any:
     """The JSON value (dicts, lists, scalars) of a message dataclass or a field value."""
-    if dataclasses.is_dataclass(message) and not isinstance(message, type):
-        return {f.name: to_json(getattr(message, f.name)) for f in dataclasses.fields(message)}
-    if isinstance(message, (list, tuple)):
+    cls = type(message)
+    if cls in _SCALARS:
+        return message
+    if cls is tuple or cls is list:
         return [to_json(v) for v in message]
-    if isinstance(message, dict):
+    if cls is dict:
         return {str(k): to_json(v) for k, v in message.items()}
+    names = _field_names(cls)
+    if names is not None:
+        return {name: to_json(getattr(message, name)) for name in names}
     return message

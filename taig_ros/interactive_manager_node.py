@@ -19,18 +19,18 @@ target answers), ``memory`` (for a python: library; read-only), ``graph_dir``, `
 executor node; '' = this node's namespace), ``call_timeout`` (seconds per remote call and for
 the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for).
 
-Utterances are handled in order on a dialogue thread; while a graph runs, "stop" and other
-utterances are answered at once (the manager says it is busy).
+Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
+"stop" halts it and anything else is answered with "I am busy running X".
 """
 from __future__ import annotations
 
-import queue
 import threading
 import time
+from dataclasses import dataclass, field
 from typing import Any
 
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -67,40 +67,37 @@ def _unreadable(text: Any) -> str | None:
     return None
 
 
-class _RunWait:
-    __slots__ = ("accepted", "done", "status")
-
-    def __init__(self) -> None:
-        self.accepted = threading.Event()
-        self.done = threading.Event()
-        self.status: ExecutorStatus | None = None
+@dataclass
+class _ActiveRun:
+    request: RunRequest
+    name: str
+    accepted: bool = False
+    timers: list[threading.Timer] = field(default_factory=list)
 
 
 class ExecutorRunner:
-    """The Interactive Manager's :class:`taig_core.GraphRunner`: runs graphs on the executor node."""
+    """The Interactive Manager's :class:`taig_core.GraphRunner`: runs graphs on the executor node.
+
+    :meth:`run` does not wait for the run: it sends the request, returns "Running X." and the
+    outcome is said when the executor's status reports the run's end (or a timer says the
+    executor never acknowledged it, or the run outlasted ``run_timeout``). Meanwhile the
+    dialogue stays responsive, so "stop" can halt the run.
+    """
 
     def __init__(self, node: InteractiveManagerNode) -> None:
         self.node = node
-        self._waits: dict[str, _RunWait] = {}
-        self._active: str | None = None
+        self._active: _ActiveRun | None = None
         self._lock = threading.Lock()
 
-    def on_status(self, status: ExecutorStatus) -> None:
+    @property
+    def active_name(self) -> str | None:
+        """The graph this manager is running, or None."""
         with self._lock:
-            waits = list(self._waits.items())
-        for run_id, wait in waits:
-            if status.run_id == run_id:
-                wait.accepted.set()
-            if status.last_run_id == run_id and status.run_id != run_id:
-                wait.status = status
-                wait.accepted.set()
-                wait.done.set()
+            return self._active.name if self._active is not None else None
 
     def run(self, name: str) -> str:
         node = self.node
         im = node.im
-        request = RunRequest(request_id=new_request_id("im-"), graph=name,
-                             source=node.get_fully_qualified_name())
         timeout = node.get_parameter("call_timeout").value
         deadline = time.monotonic() + timeout
         while node.run_publisher.get_subscription_count() == 0:
@@ -108,51 +105,64 @@ class ExecutorRunner:
                 return (im.p.reply("exec_graph_fail", prim_id=name)
                         + f" (no executor listens on {node.run_publisher.topic_name})")
             time.sleep(0.01)
-        wait = _RunWait()
+        request = RunRequest(request_id=new_request_id("im-"), graph=name,
+                             source=node.get_fully_qualified_name())
+        run = _ActiveRun(request, name)
         with self._lock:
-            self._waits[request.request_id] = wait
-            self._active = request.request_id
-        try:
-            node.say(f"Running {name}.")
-            publish(node.run_publisher, request)
-            if not self._wait(wait.accepted, timeout):
-                return (im.p.reply("exec_graph_fail", prim_id=name)
-                        + f" (the executor did not acknowledge the run within {timeout:.1f} s)")
-            if not self._wait(wait.done, node.get_parameter("run_timeout").value):
-                return f"I stopped waiting for {name}; it may still be running."
-            status = wait.status
-            if status.last_outcome == "rejected":
-                return im.p.reply("exec_graph_fail", prim_id=name) + f" ({status.last_error})"
-            result = RunResult(Outcome(status.last_outcome), name, status.last_steps,
-                               status.last_error)
-            return im.describe_result(name, result)
-        finally:
-            with self._lock:
-                self._waits.pop(request.request_id, None)
-                self._active = None
+            if self._active is not None:
+                return im.p.reply("busy_running", name=self._active.name)
+            self._active = run
+        ack = threading.Timer(timeout, self._not_acknowledged, args=(run, timeout))
+        limit = threading.Timer(node.get_parameter("run_timeout").value, self._too_long, args=(run,))
+        for timer in (ack, limit):
+            timer.daemon = True
+            run.timers.append(timer)
+            timer.start()
+        publish(node.run_publisher, request)
+        return f"Running {name}."
 
-    def _wait(self, event: threading.Event, timeout: float) -> bool:
-        deadline = time.monotonic() + timeout
-        while not event.is_set():
-            remaining = deadline - time.monotonic()
-            if remaining <= 0 or self.node.closing.is_set():
-                return False
-            event.wait(min(remaining, 0.2))
-        return True
+    def _end(self, run: _ActiveRun, reply: str) -> None:
+        with self._lock:
+            if self._active is not run:
+                return
+            self._active = None
+        for timer in run.timers:
+            timer.cancel()
+        self.node.say(reply)
+
+    def _not_acknowledged(self, run: _ActiveRun, timeout: float) -> None:
+        if not run.accepted:
+            self._end(run, self.node.im.p.reply("exec_graph_fail", prim_id=run.name)
+                      + f" (the executor did not acknowledge the run within {timeout:.1f} s)")
+
+    def _too_long(self, run: _ActiveRun) -> None:
+        self._end(run, f"I stopped waiting for {run.name}; it may still be running.")
+
+    def on_status(self, status: ExecutorStatus) -> None:
+        """Follow the executor's status: acknowledgement and end of the active run."""
+        with self._lock:
+            run = self._active
+        if run is None:
+            return
+        run_id = run.request.request_id
+        if status.run_id == run_id:
+            run.accepted = True
+        if status.last_run_id == run_id and status.run_id != run_id:
+            run.accepted = True
+            im = self.node.im
+            if status.last_outcome == "rejected":
+                reply = im.p.reply("exec_graph_fail", prim_id=run.name) + f" ({status.last_error})"
+            else:
+                reply = im.describe_result(run.name, RunResult(
+                    Outcome(status.last_outcome), run.name, status.last_steps, status.last_error))
+            self._end(run, reply)
 
     def stop(self) -> bool:
-        with self._lock:
-            active = self._active
         status = self.node.latest_status
-        if active is None and (status is None or status.state == "idle"):
+        if self.active_name is None and (status is None or status.state == "idle"):
             return False
         self.node.halt_client.call_async(Trigger.Request())
         return True
-
-    @property
-    def active(self) -> bool:
-        with self._lock:
-            return self._active is not None
 
 
 class InteractiveManagerNode(Node):
@@ -221,12 +231,9 @@ class InteractiveManagerNode(Node):
                                                  topic(names.EXECUTOR_STATUS))
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, self._on_utterance,
-            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
+            names.DIALOGUE_UTTERANCE.qos.to_profile(),
+            callback_group=MutuallyExclusiveCallbackGroup())
         self.add_on_set_parameters_callback(self._on_set_parameters)
-
-        self._utterances: queue.Queue[str] = queue.Queue()
-        self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue", daemon=True)
-        self._dialogue.start()
         self.get_logger().info(f"interactive manager ready: library {backend.target}, graphs in "
                                f"{graph_dir}")
 
@@ -236,35 +243,32 @@ class InteractiveManagerNode(Node):
         self._reply_pub.publish(String(data=text))
 
     def _on_utterance(self, msg: String) -> None:
+        # one at a time, in order (mutually exclusive group); never blocks for a run
         text = msg.data
         problem = _unreadable(text)
         if problem:
             reject(self, self.rejections, names.DIALOGUE_UTTERANCE.name, problem, text)
             self.say(f"Sorry, I cannot read that: {problem}.")
             return
-        if self.runner.active or self.im.p.match("stop", normalize_utterance(text)):
-            self.say(self.im.parse_input_text(text))  # quick: busy, or halt the run
+        running = self.runner.active_name
+        if running is not None:
+            if self.im.p.match("stop", normalize_utterance(text)):
+                self.runner.stop()
+                self.say(self.im.p.reply("stopping", name=running))
+            else:
+                self.say(self.im.p.reply("busy_running", name=running))
             return
-        self._utterances.put(text)
-
-    def _dialogue_loop(self) -> None:
-        while not self.closing.is_set():
-            try:
-                text = self._utterances.get(timeout=0.2)
-            except queue.Empty:
-                continue
-            reply = self.im.parse_input_text(text)
-            self.get_logger().debug(f"heard {short(text)!r}, replied {short(reply)!r}")
-            self.say(reply)
+        reply = self.im.parse_input_text(text)
+        self.get_logger().debug(f"heard {short(text)!r}, replied {short(reply)!r}")
+        self.say(reply)
 
     def _on_status(self, status: ExecutorStatus) -> None:
         self.latest_status = status
         self.runner.on_status(status)
 
     def close(self) -> None:
-        """Stop the dialogue thread."""
+        """Stop waiting for runs."""
         self.closing.set()
-        self._dialogue.join(timeout=5.0)
 
     # --- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:

@@ -2,8 +2,12 @@
 
 :class:`LibraryClient` talks to one primitive server (by namespace): it keeps the server's
 latched description, and sends calls and text-matching requests with correlation ids and
-absolute deadlines, waiting on a ``threading.Event`` — never on ``spin_until_future_complete``.
-The node that owns the client must be spun by a multi-threaded executor in another thread.
+absolute deadlines. Answers are not routed through the owning node's executor: they arrive on a
+private, hidden node whose SingleThreadedExecutor the *calling* thread spins (``spin_once``, with
+a timeout) until its answer is in — one thread at a time takes messages and hands other callers
+theirs. That saves two thread hand-offs per call over an executor-dispatched callback, and it
+never uses ``spin_until_future_complete``. The owning node (which receives the latched
+description) must be spun by an executor in another thread.
 
 :class:`ProxyLibrary` is a duck-typed primitive library built from that description: each
 primitive is a real ``taig_core`` primitive whose function, and whose match / argparse /
@@ -18,11 +22,14 @@ server, the server went away, no answer within ``call_timeout``, or the primitiv
 from __future__ import annotations
 
 import itertools
+import os
 import re
 import threading
 import time
 from typing import Any
 
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from std_msgs.msg import String
 
 from taig_core import ActionPrimitive, ConditionalPrimitive, RunIgPrimitive, TaigError
@@ -106,11 +113,19 @@ class LibraryClient:
         self._call_pub = envelope_publisher(node, names.LIBRARY_CALL, self.call_topic)
         self._match_pub = envelope_publisher(node, names.LIBRARY_MATCH,
                                              names.LIBRARY_MATCH.resolve(ns))
+        # answers go to a private node that the waiting caller spins itself
+        self._inbox = Node(f"_taig_library_client_{os.getpid()}_{self._prefix[1:-1]}",
+                           context=node.context, start_parameter_services=False,
+                           enable_rosout=False)
+        self._inbox_executor = SingleThreadedExecutor(context=node.context)
+        self._inbox_executor.add_node(self._inbox)
+        self._turn = threading.Condition()
+        self._taking = False
         self._result_sub = envelope_subscription(
-            node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
+            self._inbox, names.LIBRARY_RESULT, self._on_answer, self.rejections, None,
             names.LIBRARY_RESULT.resolve(ns))
         self._match_result_sub = envelope_subscription(
-            node, names.LIBRARY_MATCH_RESULT, self._on_answer, self.rejections, callback_group,
+            self._inbox, names.LIBRARY_MATCH_RESULT, self._on_answer, self.rejections, None,
             names.LIBRARY_MATCH_RESULT.resolve(ns))
         self._description_sub = envelope_subscription(
             node, names.LIBRARY_DESCRIPTION, self._on_description, self.rejections,
@@ -145,9 +160,36 @@ class LibraryClient:
         if waiter is not None:  # answers to others, or to requests given up on, are ignored
             waiter.message = message
             waiter.event.set()
+            with self._turn:
+                self._turn.notify_all()
 
     def _matched(self, publisher: Any, subscription: Any) -> bool:
         return publisher.get_subscription_count() > 0 and subscription.get_publisher_count() > 0
+
+    def _await(self, waiter: _Waiter, timeout: float) -> bool:
+        """Take answers until ``waiter``'s has come (True) or ``timeout`` s passed (False).
+
+        One caller at a time spins the inbox; the others wait to be handed their answer or
+        for their turn to spin.
+        """
+        if waiter.event.is_set():
+            return True
+        with self._turn:
+            if self._taking:
+                self._turn.wait(timeout)
+                return waiter.event.is_set()
+            self._taking = True
+        try:
+            self._inbox_executor.spin_once(timeout_sec=timeout)
+        except Exception as exc:  # noqa: BLE001 - the context is going down
+            if self.node.context.ok():
+                raise
+            raise RemoteCallError("ROS is shutting down") from exc
+        finally:
+            with self._turn:
+                self._taking = False
+                self._turn.notify_all()
+        return waiter.event.is_set()
 
     def _request(self, publisher: Any, subscription: Any, message: Any, what: str,
                  timeout: float) -> Any:
@@ -168,7 +210,7 @@ class LibraryClient:
                     raise RemoteTimeout(
                         f"no answer from the primitive server at {self.namespace} for {what} "
                         f"within {timeout:.2f} s (call_timeout): the server may be down or busy")
-                if waiter.event.wait(min(remaining, LIVENESS_POLL)):
+                if self._await(waiter, min(remaining, LIVENESS_POLL)):
                     return waiter.message
                 if not self._matched(publisher, subscription):
                     raise ServerUnavailable(
@@ -215,11 +257,12 @@ class LibraryClient:
         return result
 
     def close(self) -> None:
-        """Destroy this client's publishers and subscriptions."""
+        """Destroy this client's publishers, subscriptions and private node."""
         for entity in (self._call_pub, self._match_pub):
             self.node.destroy_publisher(entity)
-        for entity in (self._result_sub, self._match_result_sub, self._description_sub):
-            self.node.destroy_subscription(entity)
+        self.node.destroy_subscription(self._description_sub)
+        self._inbox_executor.shutdown(timeout_sec=1.0)
+        self._inbox.destroy_node()
 
 
 # ----------------------------------------------------------------------------- proxy objects

@@ -280,6 +280,12 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
                    "unexpected message type 'primitive_call'", "give exactly one of graph"):
         assert probe.wait_for(lambda r=reason: refused_with(r), 10.0), reason
 
+    # everyone is still up and working (answers are taken while a call waits, so the garbage
+    # sent to the clients' answer topics is read, and rejected, during these calls)
+    assert all(p.alive() for p in fleet.procs.values())
+    assert fleet.run_until_done("count").last_outcome == "completed"
+    assert fleet.probe.say("say still here") == ["Executed 'say 'still here''."]
+
     def logged(label: str, *texts: str) -> bool:
         log = fleet.procs[label].log()
         return all(t in log for t in texts)
@@ -296,8 +302,4 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
     assert probe.wait_for(lambda: logged("im", "on dialogue/utterance", "control characters",
                                          "longer than", "on executor/status"), 10.0), \
         fleet.procs["im"].log()[-3000:]
-
-    # everyone is still up and working
     assert all(p.alive() for p in fleet.procs.values())
-    assert fleet.run_until_done("count").last_outcome == "completed"
-    assert fleet.probe.say("say still here") == ["Executed 'say 'still here''."]
