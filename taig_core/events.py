@@ -7,9 +7,8 @@ from __future__ import annotations
 
 import enum
 import threading
-import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from time import time as _now
 from typing import Any
 
 
@@ -25,28 +24,50 @@ class EventKind(str, enum.Enum):
     FAILED = "failed"
 
 
-@dataclass(frozen=True)
 class ExecutionEvent:
     """One step of a run. ``depth`` is 0 for the top graph and grows with each nested run_ig.
 
     ``result`` is the condition's value after negation for IF/WHILE nodes, None for actions;
-    on GRAPH_FINISHED it is the outcome's value.
+    on GRAPH_FINISHED it is the outcome's value. Events are immutable; observers only read them.
+    (A slotted class rather than a frozen dataclass: the executor makes one per step.)
     """
 
-    kind: EventKind
-    graph: str
-    depth: int
-    node_index: int | None = None
-    node_type: str | None = None
-    pid: str | None = None
-    args: tuple[Any, ...] = ()
-    result: Any = None
-    message: str = ""
-    time: float = field(default_factory=time.time)
+    __slots__ = ("kind", "graph", "depth", "node_index", "node_type", "pid", "args", "result",
+                 "message", "time")
+
+    def __init__(self, kind: EventKind, graph: str, depth: int, node_index: int | None = None,
+                 node_type: str | None = None, pid: str | None = None,
+                 args: tuple[Any, ...] = (), result: Any = None, message: str = "",
+                 time: float | None = None) -> None:
+        set_ = object.__setattr__
+        set_(self, "kind", kind)
+        set_(self, "graph", graph)
+        set_(self, "depth", depth)
+        set_(self, "node_index", node_index)
+        set_(self, "node_type", node_type)
+        set_(self, "pid", pid)
+        set_(self, "args", tuple(args))
+        set_(self, "result", result)
+        set_(self, "message", message)
+        set_(self, "time", _now() if time is None else time)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("ExecutionEvent is immutable")
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ExecutionEvent):
+            return NotImplemented
+        return all(getattr(self, f) == getattr(other, f) for f in self.__slots__)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{f}={getattr(self, f)!r}" for f in self.__slots__)
+        return f"ExecutionEvent({fields})"
 
     def to_dict(self) -> dict[str, Any]:
         """A plain dictionary (JSON-friendly when the arguments are)."""
-        data = asdict(self)
+        data = {f: getattr(self, f) for f in self.__slots__}
         data["kind"] = self.kind.value
         data["args"] = list(self.args)
         return data
