@@ -220,3 +220,10 @@ def test_primitives_matched_in_library_order_and_conditions_answer(tmp_path, cap
     assert capsys.readouterr().out == "apples set to 4\n"
     assert im.parse_input_text("apples is less than 10") == (
         "the value of 'apples' is less than 10: yes.")
+
+
+def test_shipped_builder_phrases_file_matches_the_defaults():
+    from pathlib import Path
+
+    shipped = Path(__file__).resolve().parents[2] / "config" / "builder_phrases.yaml"
+    assert BuilderPhrases.from_yaml(shipped) == BuilderPhrases()
