@@ -9,7 +9,8 @@ MultiThreadedExecutor: a primitive server for the fake Pepper in ``/bench``, a p
 (b) a remote primitive call through :class:`taig_ros.remote_library.LibraryClient` (what the
     executor's proxy library does for every node);
 (c) an utterance ("say hello") to the interactive manager until its reply arrives — the IM
-    matches the utterance, runs the primitive remotely and answers.
+    matches the utterance, runs the primitive remotely and answers. The speech side here takes
+    replies on a private node it spins itself, as the proxy does.
 
 It prints the median and p99 of each, and the ratio of medians b/a. Targets: b/a <= 1.5 and
 (c) median <= 10 ms.
@@ -94,6 +95,7 @@ def measure(rounds: int) -> int:
     configure_environment()
     import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import String
     from std_srvs.srv import Trigger
@@ -115,8 +117,13 @@ def measure(rounds: int) -> int:
 
     utter = node.create_publisher(String, f"{NAMESPACE}/{names.DIALOGUE_UTTERANCE.name}",
                                   names.DIALOGUE_UTTERANCE.qos.to_profile())
-    node.create_subscription(String, f"{NAMESPACE}/{names.DIALOGUE_REPLY.name}", on_reply,
-                             names.DIALOGUE_REPLY.qos.to_profile(), callback_group=group)
+    # like the proxy, the speech side takes its replies itself: a private node it spins
+    inbox = Node("_bench_replies", context=node.context, start_parameter_services=False)
+    reply_sub = inbox.create_subscription(
+        String, f"{NAMESPACE}/{names.DIALOGUE_REPLY.name}", on_reply,
+        names.DIALOGUE_REPLY.qos.to_profile())
+    inbox_executor = SingleThreadedExecutor(context=node.context)
+    inbox_executor.add_node(inbox)
     spin = SpinThread([node], num_threads=4)
     try:
         if not trigger.wait_for_service(timeout_sec=20.0):
@@ -126,8 +133,8 @@ def measure(rounds: int) -> int:
             print("error: no library description from the server", file=sys.stderr)
             return 1
         deadline = time.monotonic() + 20.0
-        while (utter.get_subscription_count() == 0 or not client.server_present()) and \
-                time.monotonic() < deadline:
+        while (utter.get_subscription_count() == 0 or reply_sub.get_publisher_count() == 0
+               or not client.server_present()) and time.monotonic() < deadline:
             time.sleep(0.05)
 
         def call_trigger() -> None:
@@ -144,8 +151,11 @@ def measure(rounds: int) -> int:
             got_reply.clear()
             replies.clear()
             utter.publish(String(data="say hello"))
-            if not got_reply.wait(5.0):
-                raise RuntimeError("no reply from the interactive manager")
+            end = time.monotonic() + 5.0
+            while not got_reply.is_set():
+                if time.monotonic() > end:
+                    raise RuntimeError("no reply from the interactive manager")
+                inbox_executor.spin_once(timeout_sec=0.1)
 
         # warm up every path (discovery, first-call costs)
         for _ in range(20):
@@ -173,6 +183,8 @@ def measure(rounds: int) -> int:
         return 0
     finally:
         spin.stop()
+        inbox_executor.shutdown(timeout_sec=1.0)
+        inbox.destroy_node()
         node.destroy_node()
         rclpy.try_shutdown()
 

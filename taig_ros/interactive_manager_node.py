@@ -24,13 +24,15 @@ Utterances are handled one at a time, in order, and never wait for a run: while 
 """
 from __future__ import annotations
 
+import os
 import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
 
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -229,11 +231,20 @@ class InteractiveManagerNode(Node):
         self._status_sub = envelope_subscription(self, names.EXECUTOR_STATUS, self._on_status,
                                                  self.rejections, self._group,
                                                  topic(names.EXECUTOR_STATUS))
-        self._utterance_sub = self.create_subscription(
-            String, names.DIALOGUE_UTTERANCE.name, self._on_utterance,
-            names.DIALOGUE_UTTERANCE.qos.to_profile(),
-            callback_group=MutuallyExclusiveCallbackGroup())
+        # Utterances are taken by the dialogue thread itself, from a private node it spins: in
+        # order, one at a time, with no executor hand-off on the way.
+        self._inbox = Node(f"_taig_dialogue_{os.getpid()}", namespace=self.get_namespace(),
+                           context=self.context, start_parameter_services=False,
+                           enable_rosout=False)
+        self._utterance_sub = self._inbox.create_subscription(
+            String, self.resolve_topic_name(names.DIALOGUE_UTTERANCE.name), self._on_utterance,
+            names.DIALOGUE_UTTERANCE.qos.to_profile())
+        self._inbox_executor = SingleThreadedExecutor(context=self.context)
+        self._inbox_executor.add_node(self._inbox)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue",
+                                          daemon=True)
+        self._dialogue.start()
         self.get_logger().info(f"interactive manager ready: library {backend.target}, graphs in "
                                f"{graph_dir}")
 
@@ -243,7 +254,7 @@ class InteractiveManagerNode(Node):
         self._reply_pub.publish(String(data=text))
 
     def _on_utterance(self, msg: String) -> None:
-        # one at a time, in order (mutually exclusive group); never blocks for a run
+        # on the dialogue thread: one at a time, in order; never blocks for a run
         text = msg.data
         problem = _unreadable(text)
         if problem:
@@ -266,9 +277,21 @@ class InteractiveManagerNode(Node):
         self.latest_status = status
         self.runner.on_status(status)
 
+    def _dialogue_loop(self) -> None:
+        while not self.closing.is_set() and self.context.ok():
+            try:
+                self._inbox_executor.spin_once(timeout_sec=0.2)
+            except Exception as exc:  # noqa: BLE001 - shutdown mid-wait, or a bug to report
+                if not self.context.ok() or self.closing.is_set():
+                    return
+                self.get_logger().error(f"dialogue: {type(exc).__name__}: {exc}")
+
     def close(self) -> None:
-        """Stop waiting for runs."""
+        """Stop the dialogue thread."""
         self.closing.set()
+        self._dialogue.join(timeout=5.0)
+        self._inbox_executor.shutdown(timeout_sec=1.0)
+        self._inbox.destroy_node()
 
     # --- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:
