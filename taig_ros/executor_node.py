@@ -126,7 +126,7 @@ class ExecutorNode(Node):
         problem = check_library_spec(spec)
         if problem:
             raise TaigError(f"parameter 'library': {problem}")
-        self._backend = self._backends.get(spec)
+        self._backend = self._use(self._backends.get(spec))
         self._store = self._make_store(self.get_parameter("graph_dir").value)
 
         self._status_pub = envelope_publisher(self, names.EXECUTOR_STATUS)
@@ -154,6 +154,21 @@ class ExecutorNode(Node):
         if not isinstance(graph_dir, str) or not graph_dir.strip():
             raise TaigError("parameter 'graph_dir' must be a directory path")
         return GraphStore(graph_dir.strip())
+
+    def _use(self, backend: Backend) -> Backend:
+        """Follow ``backend``'s server descriptions (the status names the library served)."""
+        client = backend.client
+        if client is not None and self._on_description not in client.description_listeners:
+            client.description_listeners.append(self._on_description)
+        return backend
+
+    def _on_description(self, description: Any) -> None:
+        with self._lock:
+            backend = getattr(self, "_backend", None)
+            current = backend is not None and backend.client is not None and \
+                backend.client.description is description
+            if current and hasattr(self, "_status_pub"):
+                self._publish_status()
 
     @property
     def backend(self) -> Backend:
@@ -397,7 +412,7 @@ class ExecutorNode(Node):
                 return SetParametersResult(successful=False,
                                            reason="a graph started meanwhile; halt it first")
             if "library" in changes:
-                self._backend = changes["library"]
+                self._backend = self._use(changes["library"])
                 self.get_logger().info(f"library is now {self._backend.target} "
                                        f"({self._backend.library.library_name()})")
             if "graph_dir" in changes:

@@ -109,6 +109,8 @@ class LibraryClient:
         self._pending: dict[str, _Waiter] = {}
         self._lock = threading.Lock()
         self._description: LibraryDescription | None = None
+        self.description_listeners: list[Any] = []
+        """Callables given each new description (on an executor thread of ``node``)."""
         self._described = threading.Event()
         self._call_pub = envelope_publisher(node, names.LIBRARY_CALL, self.call_topic)
         self._match_pub = envelope_publisher(node, names.LIBRARY_MATCH,
@@ -135,7 +137,10 @@ class LibraryClient:
     def _on_description(self, description: LibraryDescription) -> None:
         with self._lock:
             self._description = description
+            listeners = list(self.description_listeners)
         self._described.set()
+        for listener in listeners:
+            listener(description)
 
     @property
     def description(self) -> LibraryDescription | None:

@@ -36,10 +36,17 @@ class FakeRobotMemory(DefaultMemory):
         return "Fake_Robot_Memory"
 
     def speak(self, text: str) -> None:
-        """Record (and publish, with a node) one utterance of the robot."""
+        """Record (and publish, with a node) one utterance of the robot.
+
+        A fresh publisher waits up to 2 s for its first listener, so a test that subscribed
+        just before does not miss the first words.
+        """
         with self._said_lock:
             self.said.append(text)
         if self._publisher is not None:
+            deadline = time.monotonic() + 2.0
+            while self._publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
+                time.sleep(0.01)
             self._publisher.publish(self._msg_type(data=text))
 
 

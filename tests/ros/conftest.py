@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import pytest
-from ros_fleet import BAXTER, PEPPER, make_fleet
+from ros_fleet import BAXTER, MEMORY, PEPPER, make_fleet
 
 
 @pytest.fixture(scope="module")
@@ -16,7 +16,8 @@ def fleet(tmp_path_factory):
     f.server("pepper", pepper, PEPPER)
     f.server("baxter", baxter, BAXTER)
     common = ["-r", f"__ns:={f.ns}", "-p", f"library:={pepper}", "-p", f"graph_dir:={f.graph_dir}"]
-    f.start("executor", "executor", [*common, "-p", "call_timeout:=3.0"])
+    f.start("executor", "executor", [*common, "-p", "call_timeout:=3.0",
+                                     "-p", f"memory:={MEMORY}"])
     f.start("im", "interactive_manager", common)
     try:
         f.wait_until_ready()

@@ -109,6 +109,38 @@ def test_same_graph_on_two_robots_after_a_library_parameter_change(fleet):
         assert result is not None and result.successful, result
 
 
+def test_in_process_library_selected_at_runtime(fleet):
+    """library:=python:module:Class runs the graph in the executor's own process."""
+    executor = f"{fleet.ns}/executor"
+    said_here = fleet.probe.watch_said(fleet.ns)  # the in-process memory speaks in <ns>/said
+    spec = "python:taig_ros.testing.fake_robots:FakeBaxterLibrary"
+    result = fleet.probe.set_parameter(executor, "library", spec)
+    assert result is not None and result.successful, result
+    try:
+        status = fleet.run_until_done("greet_ann")
+        assert status.last_outcome == "completed", status
+        assert status.robot == spec and status.library == "Fake_Baxter_Library"
+        assert fleet.probe.wait_for(lambda: "baxter: Greetings, Ann." in said_here, 5.0)
+    finally:
+        assert fleet.probe.set_parameter(executor, "library", f"{fleet.ns}/pepper").successful
+    refused = fleet.probe.set_parameter(executor, "library", "python:no_such_module:Thing")
+    assert refused is not None and not refused.successful
+    assert "no_such_module" in refused.reason
+
+
+def test_interactive_manager_library_can_be_switched(fleet):
+    im = f"{fleet.ns}/interactive_manager"
+    baxter_said = _said(fleet, "baxter")
+    assert fleet.probe.set_parameter(im, "library", f"{fleet.ns}/baxter").successful
+    try:
+        assert fleet.probe.say("greet Max") == ["Executed 'greet Max'."]
+        assert fleet.probe.wait_for(lambda: "baxter: Greetings, Max." in baxter_said, 5.0)
+    finally:
+        assert fleet.probe.set_parameter(im, "library", f"{fleet.ns}/pepper").successful
+    refused = fleet.probe.set_parameter(im, "library", f"{fleet.ns}/nobody")
+    assert refused is not None and not refused.successful
+
+
 def test_library_change_to_a_missing_server_is_refused_with_a_reason(fleet):
     executor = f"{fleet.ns}/executor"
     result = fleet.probe.set_parameter(executor, "library", f"{fleet.ns}/nobody")

@@ -13,12 +13,15 @@ CALL_TIMEOUT = 2.0
 
 @pytest.fixture
 def lonely(tmp_path):
-    """One server (``<ns>/robot``) and an executor with a short call_timeout."""
+    """An executor with a short call_timeout and a start-up graph, then its server
+    (``<ns>/robot``)."""
     f = make_fleet(tmp_path)
-    f.server("robot", f"{f.ns}/robot", PEPPER)
+    f.probe.watch_said(f"{f.ns}/robot")
     f.start("executor", "executor", [
         "-r", f"__ns:={f.ns}", "-p", f"library:={f.ns}/robot", "-p", f"graph_dir:={f.graph_dir}",
-        "-p", f"call_timeout:={CALL_TIMEOUT}"])
+        "-p", f"call_timeout:={CALL_TIMEOUT}", "-p", "graph:=count",
+        "-p", "startup_timeout:=90.0"])
+    f.server("robot", f"{f.ns}/robot", PEPPER)
     try:
         f.wait_until_ready()
     except BaseException:
@@ -70,3 +73,11 @@ def test_server_stopped_mid_run_fails_the_run_and_says_so(lonely):
     refused = f.run_until_done("noop")
     assert refused.last_outcome in ("failed", "rejected")
     assert f.procs["executor"].alive()
+
+
+def test_startup_graph_runs_once_its_server_is_up(lonely):
+    f = lonely
+    started = f.probe.wait_status(
+        lambda s: (s.last_run_id or "").startswith("start-") and s.last_graph == "count", 30.0)
+    assert started is not None and started.last_outcome == "completed", started
+    assert f.probe.wait_for(lambda: "pepper: counted" in f.probe.said[f"{f.ns}/robot"], 5.0)
