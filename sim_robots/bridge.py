@@ -7,7 +7,7 @@ Both robots
   ``camera/image_raw`` (sensor_msgs/Image: Pepper 320x240 rgb8, Baxter 640x480 bgr8),
   ``camera/camera_info`` (same stamp), ``joint_states`` (sensor_msgs/JointState).
 Pepper-like
-  ``cmd_vel`` (geometry_msgs/Twist, in), ``speech`` (std_msgs/String, in: what it says; spoken
+  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one), ``speech`` (std_msgs/String, in: what it says; spoken
   to a WAV with espeak-ng when installed), ``tablet/buttons`` (std_msgs/String, out: pressed
   buttons; a touch on the tablet arrives on ``tablet/touch``).
 Baxter-like
@@ -41,6 +41,9 @@ import numpy as np
 from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
 from sim_robots.speech import Voice
 from sim_robots.world import World, WorldError
+
+CMD_VEL_TIMEOUT_S = 0.5
+"""A base whose last cmd_vel is older than this stops."""
 
 
 class RobotSimNode:
@@ -93,6 +96,7 @@ class RobotSimNode:
         self.lock = threading.Lock()
         self.frames = 0
         self.started = time.monotonic()
+        self._last_cmd_vel = 0.0
         camera = self.config.camera
         self.camera_rate = camera_rate or camera.rate_hz
         self.image_pub = node.create_publisher(Image, "camera/image_raw", 2)
@@ -139,8 +143,14 @@ class RobotSimNode:
         return self.node.get_clock().now().to_msg()
 
     def _on_step(self) -> None:
+        # Keep simulated time with the wall clock: catch up (a few steps at most per tick) when
+        # the machine is busy, and stop a base whose cmd_vel went quiet (as real bases do).
+        behind = int((time.monotonic() - self.started) / self.world.time_step) - self.world.steps
         with self.lock:
-            self.world.step()
+            if self.world.robot.twist != (0.0, 0.0, 0.0) and \
+                    time.monotonic() - self._last_cmd_vel > CMD_VEL_TIMEOUT_S:
+                self.world.robot.set_twist(0.0, 0.0, 0.0)
+            self.world.step(max(1, min(behind, 10)))
 
     def _on_camera(self) -> None:
         if (self.image_pub.get_subscription_count() == 0
@@ -203,6 +213,7 @@ class RobotSimNode:
 
     # ---- subscriptions ---------------------------------------------------------------------
     def _on_cmd_vel(self, msg: Any) -> None:
+        self._last_cmd_vel = time.monotonic()
         with self.lock:
             self.world.robot.set_twist(msg.linear.x, msg.linear.y, msg.angular.z)
 

@@ -53,7 +53,8 @@ def stack(tmp_path_factory):
 
 
 class Collector:
-    """Subscribes to a topic and keeps the first few messages."""
+    """Subscribes to a topic and keeps the first ``keep`` messages; ``wait`` returns once one
+    has arrived."""
 
     def __init__(self, node, msg_type, topic, qos=5, keep=3):
         self.messages = []
@@ -64,8 +65,7 @@ class Collector:
     def _on(self, msg):
         if len(self.messages) < self._keep:
             self.messages.append(msg)
-        if len(self.messages) >= self._keep:
-            self.event.set()
+        self.event.set()
 
     def wait(self, timeout=20.0):
         assert self.event.wait(timeout), "no message within the timeout"
