@@ -139,6 +139,8 @@ class ManagedProcess:
     process: subprocess.Popen
     log_path: Path
     started: float
+    output_start: int = 0
+    """Where the node's own output begins in its log (after the command line)."""
 
     @property
     def pid(self) -> int:
@@ -148,6 +150,15 @@ class ManagedProcess:
     def alive(self) -> bool:
         """True while the process runs."""
         return self.process.poll() is None
+
+    def output(self) -> str:
+        """What the node has written so far."""
+        try:
+            with open(self.log_path, "rb") as handle:
+                handle.seek(self.output_start)
+                return handle.read().decode("utf-8", errors="replace")
+        except OSError:
+            return ""
 
     def log_tail(self, lines: int = 15) -> str:
         """The last lines of the node's log."""
@@ -208,7 +219,8 @@ class Supervisor:
         command = spec.command()
         log_path = self.log_dir / f"{spec.name}.log"
         log = open(log_path, "w", encoding="utf-8")  # noqa: SIM115 - owned by the child
-        log.write(f"$ {shlex.join(command)}\n")
+        header = f"$ {shlex.join(command)}\n"
+        log.write(header)
         log.flush()
         try:
             process = subprocess.Popen(
@@ -219,7 +231,8 @@ class Supervisor:
             raise SupervisorError(f"{spec.name}: cannot start {command[0]}: {exc}") from exc
         finally:
             log.close()
-        managed = ManagedProcess(spec, process, log_path, time.monotonic())
+        managed = ManagedProcess(spec, process, log_path, time.monotonic(),
+                                 len(header.encode("utf-8")))
         with self._lock:
             self.processes[spec.name] = managed
         if wait:
@@ -246,7 +259,7 @@ class Supervisor:
                 if self._probe_node().count_publishers(topic) > 0:
                     break
             elif pattern is not None:
-                if pattern.search(managed.log_path.read_text(encoding="utf-8", errors="replace")):
+                if pattern.search(managed.output()):
                     break
             elif full_name is not None:
                 if full_name in self.node_names():
