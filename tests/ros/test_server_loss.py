@@ -4,7 +4,7 @@ from __future__ import annotations
 import time
 
 import pytest
-from ros_fleet import PEPPER, make_fleet
+from ros_fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 
@@ -23,6 +23,9 @@ def lonely(tmp_path):
         "-p", "startup_timeout:=90.0"])
     f.server("robot", f"{f.ns}/robot", PEPPER)
     try:
+        # the start-up graph first (a run sent meanwhile would find the executor busy)
+        assert f.probe.wait_status(lambda s: (s.last_run_id or "").startswith("start-"),
+                                   START_TIMEOUT), f.logs()
         f.wait_until_ready()
     except BaseException:
         f.stop_all()
