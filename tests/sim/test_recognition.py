@@ -151,3 +151,34 @@ def test_calibration_refuses_a_board_it_cannot_see():
         image = world.render_robot_camera()
     with pytest.raises(Exception, match="expected 10"):
         calibrate_board(CameraFrame(image, 0.0), expected=10)
+
+
+def test_a_person_is_seen_only_when_the_robot_faces_them():
+    from sim_robots.config import load_yaml, resolve_config
+    from sim_robots.vision import detect_colour_blob
+
+    room = load_yaml(resolve_config("teach_room"))
+    person = room["person"]
+    config = RobotConfig.load("pepper")
+    config = RobotConfig(config.robot, config.namespace, (0.0, 0.0, 0.0),
+                         {**config.joints, **room["robot_joints"]}, config.camera)
+    with World(config, None, scene="room", renderer="tiny", person_xy=tuple(person["position"]),
+               person_rgba=tuple(person["shirt_rgba"])) as world:
+        shirt = tuple(person["shirt_rgba"][:3])
+        seen = []
+        for _ in range(8):  # a full turn in eighths
+            seen.append(detect_colour_blob(CameraFrame(world.render_robot_camera(), 0.0), shirt)
+                        is not None)
+            world.robot.set_twist(0.0, 0.0, math.pi / 4)
+            world.step(100)  # one second
+            world.robot.set_twist(0.0, 0.0, 0.0)
+        bearing = math.atan2(person["position"][1], person["position"][0])
+        spec = config.camera
+        half_fov = math.atan(math.tan(math.radians(spec.vfov_deg) / 2) * spec.width / spec.height)
+        for k, saw in enumerate(seen):
+            off = abs((k * math.pi / 4 - bearing + math.pi) % (2 * math.pi) - math.pi)
+            if off < half_fov - 0.1:
+                assert saw, f"person {off:.2f} rad off the camera axis not seen"
+            elif off > half_fov + 0.2:
+                assert not saw, f"person {off:.2f} rad off the camera axis 'seen'"
+        assert any(seen) and not all(seen)

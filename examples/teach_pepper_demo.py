@@ -1,0 +1,176 @@
+"""Teaching the Pepper-like robot by dialogue (thesis §5.2, Figures 5.2-5.4).
+
+Starts, through the project's supervisor, the Pepper-like robot in a room with a person standing
+where it does not look, a primitive server with the Figure 5.2 library, the executor and the
+interactive manager (all in ``/pepper``). Then publishes the Figure 5.4 dialogue line by line on
+``/pepper/dialogue/utterance`` and prints each reply from ``/pepper/dialogue/reply``: the robot
+learns ``spin_search`` and ``find_me_and_remind_me_of_a_meeting`` (Figure 5.3) and, told to run
+the latter, turns until the person is in view and says when the meeting is.
+
+    .venv/bin/python examples/teach_pepper_demo.py [--out out]
+
+Exits 0 when the final run completed with the person in view and the meeting announced.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import queue
+import shutil
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+DIALOGUE = [
+    "Pepper, what time is it?",
+    "Move forward one meter.",
+    "I will teach you to spin_search",
+    "Yes",
+    "While not person found",
+    "Yes",
+    "Rotate left 0.78 radians",
+    "Yes",
+    "If human is visible",
+    "Yes",
+    "Mark person found",
+    "Yes",
+    "Else",
+    "Yes",
+    "Say No one is in front of me.",
+    "Yes",
+    "End if",
+    "Yes",
+    "End loop",
+    "Yes",
+    "Done learning",
+    "I will teach you to find me and remind me of a meeting",
+    "Yes",
+    "Run spin search",
+    "Yes",
+    "State meeting time",
+    "Yes",
+    "Done learning",
+    "Run find me and remind me of a meeting",
+    "Thank you.",
+]
+"""The human's lines of Figure 5.4 (the graph name of the last run as the issue words it)."""
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(ROOT / "out"))
+    parser.add_argument("--reply-timeout", type=float, default=60.0)
+    args = parser.parse_args(argv)
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.pop("ROS_LOCALHOST_ONLY", None)
+    sys.path.insert(0, str(ROOT))
+
+    import rclpy
+    from rclpy.qos import QoSDurabilityPolicy, QoSProfile
+    from std_msgs.msg import String
+
+    from taig_ros.runtime import SpinThread, configure_environment
+    from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError
+
+    out = Path(args.out)
+    graph_dir = out / "teach_graphs"
+    shutil.rmtree(graph_dir, ignore_errors=True)
+    graph_dir.mkdir(parents=True)
+    ns = "/pepper"
+    library = "/pepper"
+    specs = [
+        NodeSpec("teach_sim", "robot_sim", ns,
+                 {"robot": "pepper", "scene": "room", "snapshot_dir": str(out / "teach"),
+                  "speech_dir": str(out / "speech_teach")}, ready_topic="sim/status",
+                 ready_timeout=60),
+        NodeSpec("teach_server", "primitive_server", ns,
+                 {"library": "sim_robots.search_and_deliver:SearchAndDeliverLibrary",
+                  "memory": "sim_robots.teach:PepperSearchMemory"},
+                 node_name="primitive_server", ready_timeout=60),
+        NodeSpec("teach_executor", "executor", ns,
+                 {"library": library, "graph_dir": str(graph_dir), "call_timeout": 30.0},
+                 ready_log="executor ready", ready_timeout=60),
+        NodeSpec("teach_im", "interactive_manager", ns,
+                 {"library": library, "graph_dir": str(graph_dir), "call_timeout": 30.0,
+                  "run_timeout": 120.0}, ready_log="interactive manager ready", ready_timeout=60),
+    ]
+    print("equivalent commands on a ROS 2 Jazzy install:")
+    for spec in specs:
+        print("  " + spec.ros2_run_line())
+    print()
+    ok = False
+    try:
+        with Supervisor(out / "logs") as supervisor:
+            for spec in specs:
+                took = supervisor.wait_ready(supervisor.start(spec, wait=False))
+                print(f"up  {spec.name:<15} {took:5.1f} s", flush=True)
+            configure_environment()
+            rclpy.init()
+            node = rclpy.create_node("teach_demo")
+            replies: queue.Queue[str] = queue.Queue()
+            speech: list[str] = []
+            node.create_subscription(String, f"{ns}/dialogue/reply",
+                                     lambda m: replies.put(m.data), 50)
+            node.create_subscription(String, f"{ns}/speech", lambda m: speech.append(m.data), 50)
+            latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+            sim_status: list[dict] = []
+            node.create_subscription(String, f"{ns}/sim/status",
+                                     lambda m: sim_status.append(json.loads(m.data)), latched)
+            say = node.create_publisher(String, f"{ns}/dialogue/utterance", 10)
+            spin = SpinThread([node], num_threads=2)
+            try:
+                deadline = time.monotonic() + 20
+                while say.get_subscription_count() == 0 and time.monotonic() < deadline:
+                    time.sleep(0.1)
+                # The manager learns the library from the server's latched description; ask
+                # what it can do until the answer names the primitives.
+                deadline = time.monotonic() + 30
+                while True:
+                    say.publish(String(data="what can you do"))
+                    answer = replies.get(timeout=args.reply_timeout)
+                    if "What Time" in answer or time.monotonic() > deadline:
+                        break
+                    time.sleep(0.5)
+                print(f"(the manager knows: {answer})\n")
+                final, final_speech = "", []
+                for line in DIALOGUE:
+                    print(f"H: {line}", flush=True)
+                    spoken_before = len(speech)
+                    say.publish(String(data=line))
+                    answers = [replies.get(timeout=args.reply_timeout)]
+                    if line.lower().startswith("run") and "learn" not in answers[0].lower() \
+                            and answers[0].lower().startswith("running"):
+                        answers.append(replies.get(timeout=args.reply_timeout + 60))
+                    time.sleep(0.3)
+                    for said in speech[spoken_before:]:
+                        print(f"   (Pepper says: {said})")
+                    for answer in answers:
+                        print(f"P: {answer}", flush=True)
+                    if line.startswith("Run find me"):
+                        final = answers[-1]
+                        final_speech = speech[spoken_before:]
+                    supervisor.check()
+                pose = sim_status[-1]["base_pose"] if sim_status else None
+                print(f"\nrobot base pose after the run: {pose}")
+                announced = any("meeting" in s.lower() for s in final_speech)
+                completed = "completed" in final.lower() or "finished" in final.lower()
+                ok = announced and completed
+                print(f"meeting announced: {announced}; last run reply: {final!r}")
+                print(f"graphs learned: {', '.join(sorted(p.stem for p in graph_dir.glob('*')))}")
+            finally:
+                spin.stop()
+                node.destroy_node()
+                rclpy.try_shutdown()
+    except (SupervisorError, queue.Empty) as exc:
+        print(f"\nerror: {exc or 'no reply in time'}", file=sys.stderr)
+    except KeyboardInterrupt:
+        return 130
+    print("teaching demo finished" if ok else "FAILED: the taught task did not run through")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
