@@ -87,6 +87,7 @@ class _FakeRobotLibrary(BasePrimitiveLibrary):
                    match_re_or_fn=r"^fail (.+)", argparse_re_or_fn=r"^fail (.+)"),
             Action("queue_graph", self.queue_graph, "Queue Graph",
                    "Queue a graph for an argument-less run_ig."),
+            Action("echo", self.echo, "Echo", "Return the value given (for tests)."),
         ]
 
     def list_conditional_primitives(self) -> list[Cond]:
@@ -120,6 +121,9 @@ class _FakeRobotLibrary(BasePrimitiveLibrary):
 
     def fail(self, memory: Any, message: Any) -> None:
         raise RuntimeError(str(message))
+
+    def echo(self, memory: Any, value: Any) -> Any:
+        return value
 
     def queue_graph(self, memory: DefaultMemory, name: str) -> None:
         memory.queue_ig_as_primitive(name)

@@ -1,0 +1,180 @@
+"""The proxy against a real primitive server process: correlation, deadlines, errors."""
+from __future__ import annotations
+
+import threading
+import time
+import uuid
+
+import pytest
+from ros_fleet import MEMORY, PEPPER, START_TIMEOUT, next_domain_id
+
+from taig_core import Executor, Graph, PrimitiveKind
+from taig_interfaces_py import PrimitiveCall, PrimitiveResult, decode, encode, names
+from taig_ros.remote_library import (
+    LibraryClient,
+    ProxyLibrary,
+    RemoteMemory,
+    RemotePrimitiveError,
+    RemoteTimeout,
+    ServerUnavailable,
+)
+from taig_ros.runtime import SpinThread
+from taig_ros.testing.processes import NodeProcess, ros_environment
+
+pytestmark = pytest.mark.ros
+
+NS = f"/lib{uuid.uuid4().hex[:8]}"
+
+
+@pytest.fixture(scope="module")
+def remote(tmp_path_factory):
+    """A fake pepper server in its own process and a client node in this one."""
+    import rclpy
+    from rclpy.callback_groups import ReentrantCallbackGroup
+    from rclpy.context import Context
+    from rclpy.node import Node
+
+    domain = next_domain_id()
+    log_dir = tmp_path_factory.mktemp("client_logs")
+    server = NodeProcess("primitive_server", ["-r", f"__ns:={NS}/pepper",
+                                              "-p", f"library:={PEPPER}", "-p", f"memory:={MEMORY}"],
+                         ros_environment(domain), log_dir, "server")
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    node = Node("client_test", context=context)
+    client = LibraryClient(node, f"{NS}/pepper", call_timeout=5.0,
+                           callback_group=ReentrantCallbackGroup())
+    spin = SpinThread([node], num_threads=4, context=context)
+    try:
+        assert client.wait_for_description(START_TIMEOUT) is not None, server.log()
+        yield client, node, server
+    finally:
+        spin.stop()
+        client.close()
+        node.destroy_node()
+        context.try_shutdown()
+        assert server.stop() == 0, server.log()
+
+
+def test_description_becomes_a_library_of_core_primitives(remote):
+    client, _, _ = remote
+    library = ProxyLibrary(client)
+    assert library.library_name() == "Fake_Pepper_Library"
+    pids = [p.pid for p in library.primitives()]
+    assert pids[:2] == ["say", "greet"] and pids[-1] == library.run_ig_name == "run_ig"
+    assert library.get("always").kind is PrimitiveKind.CONDITION
+    assert library.get("run_ig").runs_graph
+    say = library.get("say")
+    assert say.match_pattern == "^say (.+)" and say.accepts(1) and not say.accepts(2)
+    assert say.param_names == ("text",)
+    # regex matching runs here; function matching runs on the server
+    assert say.matches("Say hello") and say.parse_args("say hello you") == ["hello you"]
+    greet = library.get("greet")
+    assert greet.match_pattern is None
+    assert greet.matches("greet Ann") and not greet.matches("say hi")
+    assert greet.parse_args("greet Ann") == ["Ann"]
+    assert greet.describe(["Ann"]) == "greet Ann"
+    assert library.get("nope") is None
+
+
+def test_calls_return_values_and_errors(remote):
+    client, _, _ = remote
+    assert client.call("echo", [{"a": [1, 2.5, None]}]) == {"a": [1, 2.5, None]}
+    assert client.call("always") is True
+    with pytest.raises(RemotePrimitiveError, match="RuntimeError: nope"):
+        client.call("fail", ["nope"])
+    with pytest.raises(RemotePrimitiveError, match="unknown primitive 'zap'"):
+        client.call("zap")
+    with pytest.raises(RemotePrimitiveError, match="takes 1 argument"):
+        client.call("echo", [1, 2])
+    with pytest.raises(RemotePrimitiveError, match="only an executor can run it"):
+        client.call("run_ig", ["x"])
+
+
+def test_a_late_answer_times_out_and_is_then_ignored(remote):
+    client, _, _ = remote
+    start = time.monotonic()
+    with pytest.raises(RemoteTimeout, match="within 0.30 s"):
+        client.call("sleep", [1.0], timeout=0.3)
+    assert time.monotonic() - start < 1.0
+    assert client.call("echo", ["after"]) == "after"  # the late answer did not get in the way
+
+
+def test_concurrent_callers_each_get_their_own_answer(remote):
+    client, _, _ = remote
+    wrong: list = []
+
+    def caller(tid: int) -> None:
+        for i in range(15):
+            value = f"{tid}-{i}"
+            got = client.call("echo", [value])
+            if got != value:
+                wrong.append((value, got))
+
+    threads = [threading.Thread(target=caller, args=(t,)) for t in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(60)
+    assert not any(t.is_alive() for t in threads)
+    assert wrong == []
+
+
+def test_server_refuses_requests_past_their_deadline(remote):
+    client, node, _ = remote
+    from std_msgs.msg import String
+
+    got: list = []
+    done = threading.Event()
+
+    def on_result(msg):
+        result = decode(msg.data, PrimitiveResult)
+        if result.request_id == "late-1":
+            got.append(result)
+            done.set()
+
+    sub = node.create_subscription(String, f"{NS}/pepper/library/result", on_result,
+                                   names.RELIABLE.to_profile())
+    pub = node.create_publisher(String, f"{NS}/pepper/library/call",
+                                names.RELIABLE.to_profile())
+    deadline = time.monotonic() + 20
+    while (pub.get_subscription_count() == 0 or sub.get_publisher_count() == 0) and \
+            time.monotonic() < deadline:
+        time.sleep(0.02)
+    pub.publish(String(data=encode(PrimitiveCall(request_id="late-1", pid="say", args=("x",),
+                                                 deadline=time.time() - 1.0))))
+    assert done.wait(10.0)
+    assert not got[0].ok and "after its deadline" in got[0].error
+
+
+def test_executor_runs_over_the_proxy_with_the_remote_memory(remote, tmp_path):
+    client, _, _ = remote
+    from taig_core import GraphStore, save_graph
+
+    child = Graph("child")
+    child.add_action("echo", args=["in child"])
+    save_graph(tmp_path / "child.yaml", child)
+    g = Graph("parent")
+    g.add_action("queue_graph", args=["child"])
+    g.add_action("run_ig")
+    g.add_if("is_robot", args=["pepper"])
+    g.add_action("set_counter", args=[7])
+    g.add_end_if()
+    library, memory = ProxyLibrary(client), RemoteMemory(client)
+    assert memory.memory_name() == "Fake_Robot_Memory"
+    result = Executor(library, memory, GraphStore(tmp_path)).run(g)
+    assert result.outcome.value == "completed", result
+    assert memory.get_queued_ig() == "child"
+    assert client.call("inc_counter") == 8
+
+
+def test_no_server_in_a_namespace_is_a_clear_error(remote):
+    _, node, _ = remote
+    lonely = LibraryClient(node, f"{NS}/nobody", call_timeout=0.5)
+    try:
+        with pytest.raises(ServerUnavailable, match=f"no primitive server at {NS}/nobody"):
+            lonely.call("say", ["hi"])
+        assert lonely.description is None
+        assert ProxyLibrary(lonely).library_name() == f"<no library at {NS}/nobody>"
+    finally:
+        lonely.close()
