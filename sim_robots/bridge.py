@@ -150,7 +150,7 @@ class RobotSimNode:
             if self.world.robot.twist != (0.0, 0.0, 0.0) and \
                     time.monotonic() - self._last_cmd_vel > CMD_VEL_TIMEOUT_S:
                 self.world.robot.set_twist(0.0, 0.0, 0.0)
-            self.world.step(max(1, min(behind, 10)))
+            self.world.step(max(1, min(behind, 25)))
 
     def _on_camera(self) -> None:
         if (self.image_pub.get_subscription_count() == 0
