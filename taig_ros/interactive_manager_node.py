@@ -74,6 +74,7 @@ class _ActiveRun:
     request: RunRequest
     name: str
     accepted: bool = False
+    seen_seq: int = -1
     timers: list[threading.Timer] = field(default_factory=list)
 
 
@@ -147,6 +148,11 @@ class ExecutorRunner:
         if run is None:
             return
         run_id = run.request.request_id
+        if run.accepted and status.seq < run.seen_seq:
+            self._end(run, self.node.im.p.reply("exec_graph_fail", prim_id=run.name)
+                      + " (the executor restarted while it ran)")
+            return
+        run.seen_seq = max(run.seen_seq, status.seq)
         if status.run_id == run_id:
             run.accepted = True
         if status.last_run_id == run_id and status.run_id != run_id:
@@ -163,8 +169,24 @@ class ExecutorRunner:
         status = self.node.latest_status
         if self.active_name is None and (status is None or status.state == "idle"):
             return False
+        if not self.node.halt_client.service_is_ready():
+            self.abandon("the executor's halt service does not answer")
+            return True
         self.node.halt_client.call_async(Trigger.Request())
         return True
+
+    def abandon(self, reason: str) -> None:
+        """Stop following the active run (the executor is gone) and say why."""
+        with self._lock:
+            run = self._active
+        if run is not None:
+            self._end(run, self.node.im.p.reply("exec_graph_fail", prim_id=run.name)
+                      + f" ({reason})")
+
+    def check_executor(self) -> None:
+        """Give up on the active run when no executor listens any more."""
+        if self.active_name is not None and self.node.run_publisher.get_subscription_count() == 0:
+            self.abandon("the executor went away")
 
 
 class InteractiveManagerNode(Node):
@@ -242,6 +264,8 @@ class InteractiveManagerNode(Node):
         self._inbox_executor = SingleThreadedExecutor(context=self.context)
         self._inbox_executor.add_node(self._inbox)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._watchdog = self.create_timer(1.0, self.runner.check_executor,
+                                           callback_group=self._group)
         self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue",
                                           daemon=True)
         self._dialogue.start()
