@@ -179,7 +179,11 @@ def measure(rounds: int) -> int:
         c, _ = _summary("(c) utterance -> reply (interactive manager)", samples["c"])
         ratio = b / a
         print(f"ratio b/a (medians): {ratio:.2f}   target <= 1.5: {'met' if ratio <= 1.5 else 'MISSED'}")
-        print(f"(c) median {c * 1e3:.3f} ms   target <= 10 ms: {'met' if c <= 0.010 else 'MISSED'}")
+        print(f"(c) median {c * 1e3:.3f} ms   target <= 10 ms: {'met' if c <= 0.010 else 'MISSED'}"
+              f"   (c/a = {c / a:.2f}: two round trips, utterance->reply and the primitive call)")
+        if hasattr(os, "getloadavg"):
+            print(f"machine load while measuring: {os.getloadavg()[0]:.2f} (1 min) on "
+                  f"{os.cpu_count()} cores")
         return 0
     finally:
         spin.stop()
