@@ -22,6 +22,8 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     try:
         try:
             wrapper = build(node)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return 0
         except Exception as exc:  # noqa: BLE001 - start-up errors end the process with a reason
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
             return 2
