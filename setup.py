@@ -6,6 +6,7 @@ comes from the distribution; elsewhere install the ``ros`` extra (``pip install 
 """
 from glob import glob
 import os
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
@@ -27,7 +28,7 @@ setup(
     version="0.1.0",
     description="Transferable Augmented Instruction Graphs (TAIG) for ROS 2: "
     "structured, transferable, explainable robot behaviour.",
-    long_description=open("README.md", encoding="utf-8").read(),
+    long_description=Path("README.md").read_text(encoding="utf-8"),
     long_description_content_type="text/markdown",
     license="BSD-3-Clause",
     python_requires=">=3.10",

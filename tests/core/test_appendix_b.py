@@ -3,12 +3,15 @@ from __future__ import annotations
 
 import pytest
 
+from taig_core import ActionPrimitive as Action
 from taig_core import (
+    BaseMemory,
+    BasePrimitiveLibrary,
+    DefaultMemory,
+    ExamplePrimitiveLibrary,
+    Manager,
     Outcome,
 )
-from taig_core import ActionPrimitive as Action
-from taig_core import BaseMemory, DefaultMemory, ExamplePrimitiveLibrary, Manager
-from taig_core import BasePrimitiveLibrary
 from taig_core import ConditionalPrimitive as Cond
 
 
@@ -50,7 +53,7 @@ def test_quickstart(capsys, tmp_path):
 
 class DefaultMemory2(BaseMemory):
     def __init__(self):
-        super(DefaultMemory2, self).__init__()
+        super(DefaultMemory2, self).__init__()  # noqa: UP008 - as printed in the thesis
         self.info = {}
         self.database_connection = None
         self.counter = 0
