@@ -4,8 +4,8 @@ Works both under ``colcon build`` on a ROS 2 Jazzy install and with ``pip instal
 The ROS 2 Python wheels are deliberately *not* in ``install_requires``: on a ROS install rclpy
 comes from the distribution; elsewhere install the ``ros`` extra (``pip install -e .[ros]``).
 """
-from glob import glob
 import os
+from glob import glob
 from pathlib import Path
 
 from setuptools import find_packages, setup
