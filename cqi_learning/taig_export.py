@@ -4,7 +4,12 @@
   mark every dimension of the state the tree reads that changed exactly once in an episode, and
   take the first marked dimension ``D``; ``comp`` says whether its value went up, ``u_D`` is the
   midpoint between its initial and final values. (The printed line 9 lost its operator in the
-  thesis; its text calls ``u_D`` "a midway point between these two values".)
+  thesis; its text calls ``u_D`` "a midway point between these two values".) One addition
+  enforces §8.2's prerequisite that the feature be "constant at some value in the first stage,
+  and constant at some different value in the second stage": a dimension that changed more than
+  once in any observed episode is not marked. Without it, an episode that ends at its first step
+  (every moving coordinate then changed "exactly once") can make the agent's x position the
+  stage feature.
 * :func:`split_tree_for_while` is Algorithm 9 (SplitTreesForWhile): every branch on ``D`` is
   replaced by the child the given stage takes. Algorithm 9 takes the left child for the
   lower-valued stage and the right child otherwise, ignoring the branch's threshold; that is
@@ -90,13 +95,17 @@ def changed_exactly_once(states: np.ndarray) -> np.ndarray:
 
     ``states`` holds the episode's states in order, one row per time step (initial state first).
     """
+    return changes_per_dimension(states) == 1
+
+
+def changes_per_dimension(states: np.ndarray) -> np.ndarray:
+    """How many times each dimension's value changed from one time step to the next."""
     states = np.asarray(states, dtype=np.float64)
     if states.ndim != 2:
         raise ValueError("states must be a 2-D array (time step × dimension)")
     if states.shape[0] < 2:
-        return np.zeros(states.shape[1], dtype=bool)
-    changes = (np.diff(states, axis=0) != 0).sum(axis=0)
-    return changes == 1
+        return np.zeros(states.shape[1], dtype=np.int64)
+    return (np.diff(states, axis=0) != 0).sum(axis=0)
 
 
 class EpsilonActor:
@@ -149,9 +158,10 @@ def find_subtask_feature(policy: TreePolicy, env, episodes: int = 100, seed: int
     """Algorithm 8 on ``episodes`` runs of ``policy`` in ``env`` (seeds ``seed + i``), each at
     most ``max_steps`` steps, acting ε-greedily.
 
-    ``T_B`` is the union (logical OR) over episodes of ``t_B``; ``D`` its first true dimension,
-    ``u1``/``u2`` its values at the start and end of the first episode in which it changed once.
-    Returns ``None`` when no dimension qualifies (the policy cannot be split into stages).
+    ``T_B`` is the union (logical OR) over episodes of ``t_B``, less the dimensions that changed
+    more than once in some episode; ``D`` is its first true dimension, ``u1``/``u2`` its values at
+    the start and end of the first episode in which it changed once. Returns ``None`` when no
+    dimension qualifies (the policy cannot be split into stages).
     """
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -161,16 +171,22 @@ def find_subtask_feature(policy: TreePolicy, env, episodes: int = 100, seed: int
     for i in range(episodes):
         states, _ = episode_feature_states(policy, env, seed + i, max_steps, epsilon)
         t_b = changed_exactly_once(states)
+        many = changes_per_dimension(states) > 1
         if union is None:
             union = np.zeros_like(t_b)
             counts = np.zeros(t_b.shape, dtype=np.int64)
+            ever_many = np.zeros_like(t_b)
         union |= t_b
+        ever_many |= many
         counts += t_b
         for d in np.flatnonzero(t_b):
             first.setdefault(int(d), (float(states[0, d]), float(states[-1, d])))
-    if union is None or not union.any():
+    if union is None:
         return None
-    d = int(np.flatnonzero(union)[0])
+    marked = union & ~ever_many
+    if not marked.any():
+        return None
+    d = int(np.flatnonzero(marked)[0])
     u1, u2 = first[d]
     return SubtaskFeature(d, bool(u1 < u2), 0.5 * (u1 + u2), u1, u2, episodes, int(counts[d]))
 

@@ -66,11 +66,17 @@ def history_values(low: int, high: int) -> list[int]:
     return [int(round(v)) for v in _sequence(low, high, (1, 2, 3, 5, 8))]
 
 
-def grid(env: str, method: str) -> list[dict]:
-    """Every hyper-parameter combination of the grid search for ``method`` on ``env``."""
+def grid(env: str, method: str, scale: float = 1.0) -> list[dict]:
+    """Every hyper-parameter combination of the grid search for ``method`` on ``env``.
+
+    At a reduced ``scale`` (fewer training steps) the bounds that are numbers of steps — the
+    Pyeatt Method's history list minimum — shrink by the same factor, so the method gets as many
+    chances to split as at the thesis's scale.
+    """
     env = canonical_env_name(env)
     if method == "pyeatt":
         (a_lo, a_hi), (h_lo, h_hi) = TABLE_D2[env]
+        h_lo, h_hi = max(60, int(round(h_lo * scale))), max(60, int(round(h_hi * scale)))
         return [{"alpha": a, "history_min": h}
                 for a, h in itertools.product(alpha_values(a_lo, a_hi), history_values(h_lo, h_hi))]
     if method not in TABLE_D1[env]:

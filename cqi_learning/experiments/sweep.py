@@ -25,7 +25,7 @@ def sweep_configs(env: str, method: str, seeds: Iterable[int], scale: float,
     ``limit`` keeps the first ``limit`` grid points (for quick looks).
     """
     env = canonical_env_name(env)
-    points = grid(env, method)
+    points = grid(env, method, scale)
     if fixed:
         unknown = set(fixed) - set(points[0])
         if unknown:

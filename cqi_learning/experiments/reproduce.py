@@ -1,0 +1,278 @@
+"""Reproductions of Table 7.1 (with Figures 7.5–7.6) and Table 8.1.
+
+Scales:
+
+* ``full=True`` — the thesis's protocol: Table D.3's hyper-parameters, the thesis's training steps
+  and ε-decay per environment, 10 trials, 50,000 evaluation steps.
+* default (reduced) — every number of steps (training steps, ε-decay length ``d``, the Pyeatt
+  Method's history list minimum) times ``scale`` (0.1), 3 trials, 10,000 evaluation steps, with
+  the hyper-parameters of ``config/learning/reduced_scale.yaml``: Table D.3's where they still
+  work at this scale, otherwise the best of a small grid search at this scale (the file says
+  which, and how they were found).
+"""
+from __future__ import annotations
+
+import os
+import shlex
+import sys
+import time
+from dataclasses import asdict
+
+import numpy as np
+
+from ..training import canonical_env_name
+from .configs import load_config_file, table_entries
+from .results import run_metadata, write_csv, write_json, write_rows
+from .sweep import run_trials
+from .trials import (
+    FULL_EVAL_STEPS,
+    FULL_TRIALS,
+    REDUCED_EVAL_STEPS,
+    REDUCED_SCALE,
+    REDUCED_TRIALS,
+    scaled_budget,
+    summarize,
+)
+
+ENVS = ("RobotNavigationA-v0", "RobotNavigationB-v0", "VehicleIntersection-v0")
+
+
+def _log(progress: bool, text: str) -> None:
+    if progress:
+        print(text, file=sys.stderr, flush=True)
+
+
+def trial_configs(cfg: dict, scale: float, trials: int, seed0: int = 0) -> list[dict]:
+    """Trial configs of one table entry at ``scale`` (steps, d and history_min scaled)."""
+    base = {**cfg, **scaled_budget(cfg["env"], scale)}
+    if base["method"] == "pyeatt" and "history_min" in base:
+        base["history_min"] = max(60, int(round(base["history_min"] * scale)))
+    return [{**base, "seed": seed0 + i} for i in range(trials)]
+
+
+def format_table(summaries: list[dict], title: str) -> str:
+    lines = [title, "",
+             f"| {'Env':24s} | {'Method':18s} | {'Size avg':>10s} | {'Size sd':>8s} | "
+             f"{'Reward avg':>11s} | {'Reward sd':>9s} |",
+             "|" + "-" * 26 + "|" + "-" * 20 + "|" + "-" * 12 + "|" + "-" * 10 + "|"
+             + "-" * 13 + "|" + "-" * 11 + "|"]
+    for s in summaries:
+        lines.append(f"| {s['env']:24s} | {s['label']:18s} | {s['size_mean']:10.1f} | "
+                     f"{s['size_std']:8.2f} | {s['reward_mean']:11.3f} | {s['reward_std']:9.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce_table_7_1(full: bool = False, out_dir: str = "results/table_7_1_reduced",
+                        trials: int | None = None, scale: float | None = None,
+                        envs=ENVS, labels=None, backend: str = "serial",
+                        address: str | None = None, progress: bool = True,
+                        config_file: str | None = None) -> dict:
+    """Run every entry of Table 7.1; write CSV/JSON, the table as Markdown, and the figures."""
+    scale = (1.0 if full else REDUCED_SCALE) if scale is None else scale
+    trials = (FULL_TRIALS if full else REDUCED_TRIALS) if trials is None else trials
+    eval_steps = FULL_EVAL_STEPS if full else REDUCED_EVAL_STEPS
+    config_file = config_file or ("table_d3" if full else "reduced_scale")
+    table = table_entries(load_config_file(config_file))
+    envs = [canonical_env_name(e) for e in envs]
+    t0 = time.perf_counter()
+    all_rows, summaries = [], []
+    for env in envs:
+        for label, cfg in table.get(env, {}).items():
+            if labels is not None and label not in labels:
+                continue
+            configs = trial_configs(cfg, scale, trials)
+            _log(progress, f"[table 7.1] {env} {label}: {trials} trials of {configs[0]['steps']} "
+                           f"steps")
+            rows = run_trials(configs, backend=backend, address=address, eval_steps=eval_steps)
+            for r in rows:
+                r["label"] = label
+            all_rows.extend(rows)
+            s = {"env": env, "label": label, "method": cfg["method"],
+                 **{k: v for k, v in cfg.items() if k not in ("env", "method", "env_settings")},
+                 **summarize(rows)}
+            summaries.append(s)
+            _log(progress, f"    size {s['size_mean']:.1f} ± {s['size_std']:.1f}, reward "
+                           f"{s['reward_mean']:.3f} ± {s['reward_std']:.3f}")
+    title = (f"Table 7.1 ({'thesis scale' if full else f'reduced scale {scale:g}'}; {trials} "
+             f"trials; evaluation {eval_steps} steps at ε = 0.05)")
+    text = format_table(summaries, title)
+    command = "taig-learn reproduce table-7.1" + (" --full" if full else "") + \
+        ("" if scale in (1.0, REDUCED_SCALE) else f" --scale {scale:g}") + \
+        f" --out-dir {shlex.quote(out_dir)}"
+    meta = {"command": command, "full": full, "scale": scale, "trials": trials,
+            "eval_steps": eval_steps, "config_file": config_file, "envs": envs,
+            "seconds": round(time.perf_counter() - t0, 1)}
+    paths = write_rows(out_dir, "table_7_1_trials", all_rows, meta)
+    paths.append(write_csv(os.path.join(out_dir, "table_7_1.csv"), summaries))
+    paths.append(write_json(os.path.join(out_dir, "table_7_1.json"),
+                            {"meta": run_metadata(meta), "summaries": summaries}))
+    md = os.path.join(out_dir, "table_7_1.md")
+    with open(md, "w", encoding="utf-8") as fh:
+        fh.write(text + f"\nMade by: `{command}`\n")
+    paths.append(md)
+    paths.extend(_figures(all_rows, out_dir))
+    return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}
+
+
+def _figures(rows: list[dict], out_dir: str) -> list[str]:
+    """Figures 7.5/7.6 (and the same view for the Robot Navigation environments): the first
+    trial's reward-vs-size curve of every method."""
+    from .plots import plot_size_reward_curves
+
+    paths = []
+    for env in sorted({r["env"] for r in rows}):
+        curves = {}
+        for r in rows:
+            if r["env"] == env and r["label"] not in curves:
+                curves[r["label"]] = r.get("curve", [])
+        if env == "VehicleIntersection-v0":
+            sel = {k: v for k, v in curves.items() if k.startswith(("pCQI (R)", "CQI2 (R)"))}
+            if sel:
+                paths.append(plot_size_reward_curves(
+                    sel, os.path.join(out_dir, "figure_7_5_vi_pcqi_vs_cqi2.png"),
+                    "Figure 7.5: pCQI vs CQI2 on Vehicle Intersection"))
+            paths.append(plot_size_reward_curves(
+                curves, os.path.join(out_dir, "figure_7_6_vi_methods.png"),
+                "Figure 7.6: reward vs size during training on Vehicle Intersection"))
+        else:
+            paths.append(plot_size_reward_curves(
+                curves, os.path.join(out_dir, f"size_reward_{env}.png"),
+                f"Reward vs size during training on {env}"))
+    return paths
+
+
+# --------------------------------------------------------------------------------------------
+# Table 8.1
+# --------------------------------------------------------------------------------------------
+
+
+def taig_trial(config: dict, eval_episodes: int, observe_episodes: int = 100,
+               max_steps: int = 500, epsilon: float = 0.05, stage_dimension: int | None = 4
+               ) -> dict:
+    """One Table 8.1 trial: train CQI2, FindSubtaskFeature, Algorithm 7, evaluate tree and TAIG
+    on the same ``eval_episodes`` seeds (ε-greedy, at most ``max_steps`` steps an episode)."""
+    from taig_core import Executor
+
+    from ..taig_export import (
+        EnvMemory,
+        learn_taig,
+        library_for,
+        run_taig_episode,
+        run_tree_episode,
+    )
+    from ..training import TrainConfig, train
+
+    cfg = TrainConfig(**config)
+    res = train(cfg)
+    policy = res.policy()
+    env = res.spec.make_gym()
+    library = library_for(policy, res.spec.action_names)
+    seeds = [2_000_000 + 1000 * cfg.seed + i for i in range(eval_episodes)]
+    tree_returns = [run_tree_episode(policy, env, s, max_steps, epsilon)["return"] for s in seeds]
+    row = {"seed": cfg.seed, "size": res.tree_size, "reward": float(np.mean(tree_returns)),
+           "tree_returns": tree_returns, "transformed": False}
+    taig = learn_taig(policy, env, library.action_pids, episodes=observe_episodes,
+                      seed=3_000_000 + 1000 * cfg.seed, max_steps=max_steps, epsilon=epsilon)
+    if taig is None:
+        return row
+    memory = EnvMemory(env, policy, max_steps=max_steps, epsilon=epsilon)
+    executor = Executor(library, memory)
+    taig_returns = [run_taig_episode(taig.graph, library, memory, s, executor)["return"]
+                    for s in seeds]
+    row.update({
+        "transformed": True,
+        "dimension": taig.feature.dimension,
+        "feature": asdict(taig.feature),
+        "stage_feature_found": stage_dimension is None or taig.feature.dimension == stage_dimension,
+        "t1_size": taig.tree_stage1.n_nodes,
+        "t2_size": taig.tree_stage2.n_nodes,
+        "taig_size": taig.size,
+        "taig_reward": float(np.mean(taig_returns)),
+        "taig_returns": taig_returns,
+        "same_return_episodes": int(sum(a == b for a, b in zip(tree_returns, taig_returns))),
+        "graph": taig.graph,
+    })
+    return row
+
+
+def summarize_taig(rows: list[dict]) -> dict:
+    t = [r for r in rows if r["transformed"]]
+
+    def ms(key, rs):
+        v = np.array([r[key] for r in rs], dtype=float)
+        return (float(v.mean()), float(v.std())) if len(v) else (float("nan"), float("nan"))
+
+    out = {"trials": len(rows), "transform_pct": 100.0 * len(t) / max(1, len(rows)),
+           "stage_feature_pct": 100.0 * sum(bool(r.get("stage_feature_found")) for r in t)
+           / max(1, len(rows))}
+    for key, rs in (("size", rows), ("reward", rows), ("t1_size", t), ("t2_size", t),
+                    ("taig_size", t), ("taig_reward", t)):
+        out[f"{key}_mean"], out[f"{key}_std"] = ms(key, rs)
+    return out
+
+
+def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_reduced",
+                        trials: int | None = None, scale: float | None = None,
+                        backend: str = "serial", address: str | None = None,
+                        progress: bool = True, eval_episodes: int | None = None) -> dict:
+    """Run the rows of Table 8.1 (``config/learning/table_8_1.yaml``)."""
+    scale = (1.0 if full else REDUCED_SCALE) if scale is None else scale
+    trials = (FULL_TRIALS if full else REDUCED_TRIALS) if trials is None else trials
+    # the thesis evaluates 50,000 steps; an RN-B episode of a good policy is ~20 steps
+    eval_episodes = eval_episodes or (2500 if full else 100)
+    data = load_config_file("table_8_1")
+    env = canonical_env_name(data["env"])
+    t0 = time.perf_counter()
+    summaries, all_rows = [], []
+    for row_cfg in data["rows"]:
+        hp = {k: v for k, v in row_cfg.items() if k != "label"}
+        base = {"method": data["method"], "env": env, **hp, **scaled_budget(env, scale)}
+        _log(progress, f"[table 8.1] {row_cfg['label']}: {hp} × {trials} trials")
+        rows = [taig_trial({**base, "seed": i}, eval_episodes) for i in range(trials)]
+        for r in rows:
+            r["label"] = row_cfg["label"]
+            r.update({f"hp_{k}": v for k, v in hp.items()})
+        all_rows.extend(rows)
+        s = {"label": row_cfg["label"], **hp, **summarize_taig(rows)}
+        summaries.append(s)
+        _log(progress, f"    transformed {s['transform_pct']:.0f}%, tree {s['reward_mean']:.2f} "
+                       f"± {s['reward_std']:.2f}, TAIG {s['taig_reward_mean']:.2f} ± "
+                       f"{s['taig_reward_std']:.2f}, TAIG size {s['taig_size_mean']:.1f}")
+    lines = [f"Table 8.1 ({'thesis scale' if full else f'reduced scale {scale:g}'}; {trials} "
+             f"trials; {eval_episodes} evaluation episodes at ε = 0.05, same seeds for tree and "
+             f"TAIG)", "",
+             "| α | H_S | n_S | % transform | % stage=past | π0 size | π0 reward | π_t1 size | "
+             "π_t2 size | TAIG size | TAIG reward |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in summaries:
+        lines.append(
+            f"| {s['alpha']} | {s['split_threshold_max']} | {s['n_splits']} | "
+            f"{s['transform_pct']:.0f}% | {s['stage_feature_pct']:.0f}% | "
+            f"{s['size_mean']:.1f} ± {s['size_std']:.1f} | {s['reward_mean']:.2f} ± "
+            f"{s['reward_std']:.2f} | {s['t1_size_mean']:.1f} ± {s['t1_size_std']:.1f} | "
+            f"{s['t2_size_mean']:.1f} ± {s['t2_size_std']:.1f} | {s['taig_size_mean']:.1f} ± "
+            f"{s['taig_size_std']:.1f} | {s['taig_reward_mean']:.2f} ± {s['taig_reward_std']:.2f} |")
+    text = "\n".join(lines) + "\n"
+    command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
+        f" --out-dir {shlex.quote(out_dir)}"
+    meta = {"command": command, "full": full, "scale": scale, "trials": trials,
+            "eval_episodes": eval_episodes, "seconds": round(time.perf_counter() - t0, 1)}
+    clean = [{k: v for k, v in r.items() if k != "graph"} for r in all_rows]
+    paths = write_rows(out_dir, "table_8_1_trials", clean, meta)
+    paths.append(write_csv(os.path.join(out_dir, "table_8_1.csv"), summaries))
+    paths.append(write_json(os.path.join(out_dir, "table_8_1.json"),
+                            {"meta": run_metadata(meta), "summaries": summaries}))
+    md = os.path.join(out_dir, "table_8_1.md")
+    with open(md, "w", encoding="utf-8") as fh:
+        fh.write(text + f"\nMade by: `{command}`\n")
+    paths.append(md)
+    example = next((r for r in all_rows if r.get("transformed")), None)
+    if example is not None:
+        from taig_core import graph_to_listing, save_graph
+
+        save_graph(os.path.join(out_dir, "example_learned_taig.yaml"), example["graph"])
+        with open(os.path.join(out_dir, "example_learned_taig.txt"), "w", encoding="utf-8") as fh:
+            fh.write(graph_to_listing(example["graph"]))
+        paths += [os.path.join(out_dir, "example_learned_taig.yaml"),
+                  os.path.join(out_dir, "example_learned_taig.txt")]
+    return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}

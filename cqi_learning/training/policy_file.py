@@ -1,0 +1,97 @@
+"""Saved policies: a JSON file with the tree, the feature expansion, the environment and how it
+was learned, so ``evaluate``, ``export-tree`` and ``export-taig`` can work from the file alone."""
+from __future__ import annotations
+
+import json
+import os
+from types import SimpleNamespace
+
+import numpy as np
+
+from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
+from .env_spec import EnvSpec, make_env_spec
+from .runner import Evaluation, TreePolicy, versions
+
+FORMAT = "cqi_learning.policy"
+VERSION = 1
+
+
+def policy_document(policy: TreePolicy, env: str, env_settings: dict, method: str,
+                    hyper_parameters: dict, seed: int | None = None, extra: dict | None = None
+                    ) -> dict:
+    """The JSON-ready document of a learned policy."""
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "env": env,
+        "env_settings": dict(env_settings),
+        "method": method,
+        "seed": seed,
+        "hyper_parameters": hyper_parameters,
+        "tree_size": policy.n_nodes,
+        "policy": policy.to_dict(),
+        "versions": versions(),
+        **(extra or {}),
+    }
+
+
+def save_policy(path: str, document: dict) -> str:
+    """Write a policy document atomically."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        json.dump(document, fh, indent=1)
+        fh.write("\n")
+    os.replace(tmp, path)
+    return path
+
+
+def load_policy(path: str) -> tuple[TreePolicy, dict]:
+    """Read a policy file; returns the policy and the whole document."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no policy file at {path}") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not a JSON policy file ({exc})") from None
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise ValueError(f"{path}: not a cqi_learning policy file (format field missing or wrong)")
+    if doc.get("version") != VERSION:
+        raise ValueError(f"{path}: unsupported policy file version {doc.get('version')!r}")
+    try:
+        return TreePolicy.from_dict(doc["policy"]), doc
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: malformed policy ({exc})") from None
+
+
+def spec_of(doc: dict) -> EnvSpec:
+    """The environment a policy document was learned in."""
+    return make_env_spec(doc["env"], **doc.get("env_settings", {}))
+
+
+def tree_arrays(policy: TreePolicy) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(node_int, node_real, leaf_q)`` in the numba layout, one leaf row per node."""
+    t = policy.tree
+    n = t.feature.shape[0]
+    node_int = np.full((n, 4), -1, dtype=np.int64)
+    node_real = np.zeros((n, 2))
+    node_int[:, FEAT] = t.feature
+    node_int[:, LEFT] = t.left
+    node_int[:, RIGHT] = t.right
+    node_real[:, THR] = t.threshold
+    leaves = t.feature < 0
+    node_int[leaves, SLOT] = np.flatnonzero(leaves)
+    return node_int, node_real, np.ascontiguousarray(t.q)
+
+
+def evaluate_policy(policy: TreePolicy, spec: EnvSpec, *, steps: int = 50_000,
+                    episodes: int | None = None, seed: int = 1_000_003, epsilon: float = 0.05,
+                    max_episode_steps: int = 0) -> Evaluation:
+    """:func:`~cqi_learning.training.evaluate` for a saved (plain) tree policy."""
+    from .runner import evaluate
+
+    node_int, node_real, leaf_q = tree_arrays(policy)
+    frozen = SimpleNamespace(node_int=node_int, node_real=node_real, leaf_q=leaf_q)
+    return evaluate(frozen, spec, policy.expander, steps=steps, episodes=episodes, seed=seed,
+                    epsilon=epsilon, max_episode_steps=max_episode_steps)
