@@ -70,6 +70,7 @@ setup(
             "interactive_manager = taig_ros.interactive_manager_node:main",
             "robot_sim = sim_robots.bridge:main",
             "human_partner = sim_robots.human_partner:main",
+            "taig-learn = cqi_learning.cli:main",
         ],
     },
     zip_safe=True,
