@@ -49,10 +49,16 @@ class IMState(str, enum.Enum):
 
 
 class GraphRunner(Protocol):
-    """Runs saved graphs for the Interactive Manager."""
+    """Runs saved graphs for the Interactive Manager.
+
+    A blocking runner (the default :class:`LocalGraphRunner`) runs the graph to its end and
+    returns the outcome as the reply. A non-blocking runner (taig_ros's, which asks an executor
+    node) starts the run, returns a reply such as "Running X." at once, and reports the outcome
+    itself when the run ends; "stop" then reaches it through :meth:`stop`.
+    """
 
     def run(self, name: str) -> str:
-        """Run graph ``name`` to its end and return the reply to give."""
+        """Run (or start running) graph ``name`` and return the reply to give now."""
 
     def stop(self) -> bool:
         """Halt the running graph; False when nothing runs."""
