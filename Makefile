@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 # DDS traffic stays on this machine.
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: demo test lint bench venv system-deps clean
+.PHONY: demo teach core-demo test lint bench venv system-deps clean
 
 venv: $(STAMP)
 
@@ -29,7 +29,16 @@ system-deps:
 	  echo "warning: could not install graphviz/espeak-ng; rendering falls back to DOT text"; \
 	else echo "note: install graphviz (and espeak-ng) for SVG/PNG rendering and speech"; fi
 
+# The main demo: the matching game on the Pepper-like, then the Baxter-like robot (thesis §4.1).
 demo: $(STAMP)
+	$(BIN)/python examples/matching_game_demo.py --out out
+
+# Teaching the Pepper-like robot by dialogue over ROS (thesis §5.2).
+teach: $(STAMP)
+	$(BIN)/python examples/teach_pepper_demo.py --out out
+
+# The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
+core-demo: $(STAMP)
 	$(BIN)/python examples/core_demo.py
 
 test: $(STAMP)
@@ -40,6 +49,8 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/executor_bench.py
+	$(BIN)/python benchmarks/ros_bench.py
+	$(BIN)/python benchmarks/sim_bench.py
 
 clean:
 	rm -rf $(VENV) out build install log .pytest_cache

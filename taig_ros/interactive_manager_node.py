@@ -293,6 +293,14 @@ class InteractiveManagerNode(Node):
             else:
                 self.say(self.im.p.reply("busy_running", name=running))
             return
+        backend = self.backend
+        if backend.remote and backend.client.description is None:
+            # Before the server's description arrives no primitive can match: wait for it
+            # (bounded) rather than answer "I don't understand".
+            problem = backend.wait_ready(self.get_parameter("call_timeout").value)
+            if problem:
+                self.say(f"I cannot reach my primitive library yet: {problem}.")
+                return
         reply = self.im.parse_input_text(text)
         self.get_logger().debug(f"heard {short(text)!r}, replied {short(reply)!r}")
         self.say(reply)
