@@ -17,7 +17,6 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 
@@ -46,8 +45,14 @@ def _train_config(args):
     from .training import TrainConfig
 
     cfg: dict = {}
+    if args.entry and not args.config:
+        raise ValueError("--entry needs --config (a table file such as config/learning/table_d3.yaml)")
     if args.config:
         data = _load_yaml(args.config)
+        if args.entry:
+            from .experiments.configs import entry
+
+            data = entry(data, args.entry)
         known = set(TRAIN_KEYS) | {"method", "env", "env_settings", "fcfs", "label", "notes"}
         unknown = set(data) - known
         if unknown:
@@ -84,7 +89,7 @@ def cmd_train(args) -> int:
 
         bar = tqdm(total=config.steps, unit="step", unit_scale=True, dynamic_ncols=True,
                    desc=f"{config.method} on {config.env}", file=sys.stderr)
-    state = {"done": 0, "t0": time.perf_counter()}
+    state = {"done": 0}
 
     def progress(done, res):
         if bar is None:
@@ -92,7 +97,7 @@ def cmd_train(args) -> int:
         bar.update(done - state["done"])
         state["done"] = done
         recent = res.episode_returns[-100:]
-        rate = done / max(1e-9, time.perf_counter() - state["t0"])
+        rate = done / max(1e-9, res.seconds)
         bar.set_postfix({"steps/s": f"{rate:,.0f}", "tree": res.tree_size,
                          "return": f"{recent.mean():.1f}" if recent.size else "n/a"})
 
@@ -260,7 +265,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     t = sub.add_parser("train", help="train a tree policy and save it as JSON")
-    t.add_argument("--config", help="YAML file of settings (e.g. config/learning/*.yaml)")
+    t.add_argument("--config", help="YAML file of settings, or a table file with --entry")
+    t.add_argument("--entry", help='entry of a table file, e.g. "RobotNavigationA-v0/CQI (R)"')
     t.add_argument("--env", help="RobotNavigationA-v0 / RobotNavigationB-v0 / VehicleIntersection-v0 "
                    "or rn-a / rn-b / vi")
     t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))

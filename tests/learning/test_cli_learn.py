@@ -1,0 +1,150 @@
+"""The ``taig-learn`` command: train, evaluate, export-tree, export-taig, sweep (tiny scales)."""
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import types
+
+import pytest
+
+from cqi_learning.cli import main
+from cqi_learning.experiments.grid import TABLE_D1, alpha_values, grid, history_values
+from cqi_learning.experiments.sweep import best_settings, group_rows, run_sweep, sweep_configs
+from taig_core import graph_from_listing, load_graph
+
+
+@pytest.fixture(scope="module")
+def policy_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "policy.json"
+    code = main(["train", "--env", "rn-b", "--method", "cqi2", "--steps", "30000",
+                 "--eps-decay-steps", "8000", "--alpha", "0.05", "--H-S", "0.5", "--n-S", "4",
+                 "--eval-steps", "2000", "--no-progress", "--out", str(out)])
+    assert code == 0
+    return out
+
+
+def test_train_writes_a_policy_file_with_everything_needed(policy_file, capsys):
+    doc = json.loads(policy_file.read_text())
+    assert doc["format"] == "cqi_learning.policy" and doc["method"] == "cqi2"
+    assert doc["env"] == "RobotNavigationB-v0"
+    assert doc["hyper_parameters"]["n_splits"] == 4 and doc["hyper_parameters"]["alpha"] == 0.05
+    assert doc["policy"]["fcfs"] == ["sum", "equal", "difference", "greater"]
+    assert doc["tree_size"] == len([f for f in doc["policy"]["tree"]["feature"]])
+    assert "versions" in doc and "numba" in doc["versions"]
+
+
+def test_train_shows_progress_with_rate_size_and_return(tmp_path, capsys):
+    out = tmp_path / "p.json"
+    assert main(["train", "--env", "rn-a", "--method", "pcqi", "--steps", "20000",
+                 "--eps-decay-steps", "5000", "--alpha", "0.1", "--H-S", "1",
+                 "--eval-steps", "0", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "steps/s=" in err and "tree=" in err and "return=" in err
+
+
+def test_train_from_a_table_d3_entry(tmp_path, capsys):
+    out = tmp_path / "p.json"
+    assert main(["train", "--config", "config/learning/table_d3.yaml", "--entry",
+                 "RobotNavigationA-v0/CQI (R)", "--steps", "20000", "--eps-decay-steps", "5000",
+                 "--eval-steps", "0", "--no-progress", "--out", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["method"] == "cqi"
+    assert doc["hyper_parameters"]["alpha"] == 0.005
+    assert doc["hyper_parameters"]["split_threshold_max"] == 1000
+    assert doc["hyper_parameters"]["n_splits"] == 4
+
+
+def test_evaluate_prints_json(policy_file, capsys):
+    assert main(["evaluate", str(policy_file), "--steps", "3000", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["episodes"] > 0 and out["tree_size"] > 0 and out["avg_reward"] <= 0
+
+
+def test_export_tree_text_dot_and_picture(policy_file, tmp_path):
+    assert main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.txt")]) == 0
+    assert main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.dot")]) == 0
+    assert (tmp_path / "t.dot").read_text().startswith("digraph")
+    code = main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.svg")])
+    if shutil.which("dot"):
+        assert code == 0 and "<svg" in (tmp_path / "t.svg").read_text()
+    else:
+        assert code == 1
+
+
+def test_export_taig_writes_graph_yaml_and_listing(policy_file, tmp_path, capsys):
+    out = tmp_path / "taig"
+    assert main(["export-taig", str(policy_file), "--out-dir", str(out), "--episodes", "20"]) == 0
+    g = load_graph(str(out / "learned_taig.yaml"))
+    listing = (out / "learned_taig.txt").read_text()
+    assert [n.type for n in graph_from_listing(listing).nodes] == [n.type for n in g.nodes]
+    summary = json.loads((out / "learned_taig.json").read_text())
+    assert summary["size"] > 0
+    g.compile()
+
+
+def test_errors_are_clear(tmp_path, capsys):
+    assert main(["evaluate", str(tmp_path / "missing.json")]) == 1
+    assert "no policy file" in capsys.readouterr().err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("alpha: 0.1\nbogus: 3\n")
+    assert main(["train", "--config", str(bad), "--steps", "10", "--no-progress",
+                 "--out", str(tmp_path / "x.json")]) == 1
+    assert "bogus" in capsys.readouterr().err
+    assert main(["export-tree", str(tmp_path / "missing.json"), "--out", "x.pdf"]) == 1
+    with pytest.raises(SystemExit):
+        main(["train", "--method", "dqn"])
+
+
+def test_grid_covers_the_table_d1_and_d2_bounds():
+    assert alpha_values(0.0001, 0.3)[0] == 0.0001 and alpha_values(0.0001, 0.3)[-1] == 0.3
+    assert 0.005 in alpha_values(0.0001, 0.3)
+    g = grid("vi", "cqi2")
+    assert {p["n_splits"] for p in g} == set(range(2, 10))
+    assert min(p["split_threshold_max"] for p in g) == 0.00001
+    assert max(p["split_threshold_max"] for p in g) == 10_000
+    assert {p["n_splits"] for p in grid("rn-a", "pcqi")} == {2}
+    assert history_values(1000, 25_000)[0] == 1000 and history_values(1000, 25_000)[-1] == 25_000
+    # reduced scale shrinks the history bounds with the steps
+    assert {p["history_min"] for p in grid("rn-b", "pyeatt", scale=0.1)} >= {500, 3000}
+    for env, rows in TABLE_D1.items():
+        for method in rows:
+            assert grid(env, method)
+    cfgs = sweep_configs("rn-a", "cqi", seeds=[0, 1], scale=0.01, limit=3, fixed={"n_splits": 4})
+    assert len(cfgs) == 6 and all(c["n_splits"] == 4 and c["steps"] == 30_000 for c in cfgs)
+
+
+def test_ray_is_importable():
+    import ray
+
+    assert hasattr(ray, "remote") and hasattr(ray, "init")
+
+
+def test_sweep_serially_and_through_the_ray_backend(tmp_path, monkeypatch):
+    out = run_sweep("rn-a", "cqi", str(tmp_path), seeds=[0], scale=0.005, backend="serial",
+                    eval_steps=500, limit=2, fixed={"n_splits": 3})
+    assert len(out["rows"]) == 2 and (tmp_path / "sweep_RobotNavigationA-v0_cqi.csv").exists()
+    assert best_settings(group_rows(out["rows"]))["R"]["reward_mean"] == max(
+        r["avg_reward"] for r in out["rows"])
+    # the Ray backend's bookkeeping, with a stand-in for Ray (a real local cluster takes ~25 s)
+    calls = {"init": None, "shutdown": 0}
+
+    class Ref:
+        def __init__(self, value):
+            self.value = value
+
+    fake = types.SimpleNamespace(
+        is_initialized=lambda: False,
+        init=lambda **kw: calls.__setitem__("init", kw),
+        shutdown=lambda: calls.__setitem__("shutdown", calls["shutdown"] + 1),
+        remote=lambda **kw: (lambda fn: types.SimpleNamespace(
+            remote=lambda *a: Ref(fn(*a)))),
+        wait=lambda refs, num_returns, timeout: (refs[::-1][:num_returns], refs[num_returns:]),
+        get=lambda ref: ref.value,
+    )
+    monkeypatch.setitem(sys.modules, "ray", fake)
+    out2 = run_sweep("rn-a", "cqi", str(tmp_path / "ray"), seeds=[0], scale=0.005, backend="ray",
+                     address="ray://head:10001", eval_steps=500, limit=2, fixed={"n_splits": 3},
+                     plot=False)
+    assert calls["init"]["address"] == "ray://head:10001" and calls["shutdown"] == 1
+    assert [r["avg_reward"] for r in out2["rows"]] == [r["avg_reward"] for r in out["rows"]]
