@@ -4,12 +4,12 @@
   mark every dimension of the state the tree reads that changed exactly once in an episode, and
   take the first marked dimension ``D``; ``comp`` says whether its value went up, ``u_D`` is the
   midpoint between its initial and final values. (The printed line 9 lost its operator in the
-  thesis; its text calls ``u_D`` "a midway point between these two values".) One addition
-  enforces §8.2's prerequisite that the feature be "constant at some value in the first stage,
-  and constant at some different value in the second stage": a dimension that changed more than
-  once in any observed episode is not marked. Without it, an episode that ends at its first step
-  (every moving coordinate then changed "exactly once") can make the agent's x position the
-  stage feature.
+  thesis; its text calls ``u_D`` "a midway point between these two values".) Episodes that
+  end at their first step are not counted: with a single transition every coordinate that moved
+  "changed exactly once", which would make, say, the agent's x position the stage feature.
+  ``require_monotone=True`` adds §8.2's prerequisite literally ("constant at some value in the
+  first stage, and constant at some different value in the second stage"): a dimension that
+  changed more than once in any observed episode is not marked.
 * :func:`split_tree_for_while` is Algorithm 9 (SplitTreesForWhile): every branch on ``D`` is
   replaced by the child the given stage takes. Algorithm 9 takes the left child for the
   lower-valued stage and the right child otherwise, ignoring the branch's threshold; that is
@@ -153,15 +153,16 @@ OBSERVE_EPSILON = 0.05
 
 
 def find_subtask_feature(policy: TreePolicy, env, episodes: int = 100, seed: int = 0,
-                         max_steps: int = 500, epsilon: float = OBSERVE_EPSILON
-                         ) -> SubtaskFeature | None:
+                         max_steps: int = 500, epsilon: float = OBSERVE_EPSILON,
+                         require_monotone: bool = False) -> SubtaskFeature | None:
     """Algorithm 8 on ``episodes`` runs of ``policy`` in ``env`` (seeds ``seed + i``), each at
     most ``max_steps`` steps, acting ε-greedily.
 
-    ``T_B`` is the union (logical OR) over episodes of ``t_B``, less the dimensions that changed
-    more than once in some episode; ``D`` is its first true dimension, ``u1``/``u2`` its values at
-    the start and end of the first episode in which it changed once. Returns ``None`` when no
-    dimension qualifies (the policy cannot be split into stages).
+    ``T_B`` is the union (logical OR) of ``t_B`` over the episodes longer than one step (less,
+    with ``require_monotone``, the dimensions that changed more than once in some episode);
+    ``D`` is its first true dimension, ``u1``/``u2`` its values at the start and end of the
+    first episode in which it changed once. Returns ``None`` when no dimension qualifies (the
+    policy cannot be split into stages).
     """
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -170,6 +171,8 @@ def find_subtask_feature(policy: TreePolicy, env, episodes: int = 100, seed: int
     counts = None
     for i in range(episodes):
         states, _ = episode_feature_states(policy, env, seed + i, max_steps, epsilon)
+        if states.shape[0] < 3:
+            continue  # one transition cannot show two stages
         t_b = changed_exactly_once(states)
         many = changes_per_dimension(states) > 1
         if union is None:
@@ -183,7 +186,7 @@ def find_subtask_feature(policy: TreePolicy, env, episodes: int = 100, seed: int
             first.setdefault(int(d), (float(states[0, d]), float(states[-1, d])))
     if union is None:
         return None
-    marked = union & ~ever_many
+    marked = union & ~ever_many if require_monotone else union
     if not marked.any():
         return None
     d = int(np.flatnonzero(marked)[0])
@@ -308,9 +311,11 @@ def tree_to_taig(policy: TreePolicy, feature: SubtaskFeature, action_pids: list[
 
 def learn_taig(policy: TreePolicy, env, action_pids: list[str], episodes: int = 100, seed: int = 0,
                name: str = "learned_taig", condition_style: str = "dimension",
-               max_steps: int = 500, epsilon: float = OBSERVE_EPSILON) -> TaigPolicy | None:
+               max_steps: int = 500, epsilon: float = OBSERVE_EPSILON,
+               require_monotone: bool = False) -> TaigPolicy | None:
     """Algorithm 7 from a learned tree: FindSubtaskFeature, then the two-loop TAIG (or None)."""
-    feature = find_subtask_feature(policy, env, episodes, seed, max_steps, epsilon)
+    feature = find_subtask_feature(policy, env, episodes, seed, max_steps, epsilon,
+                                   require_monotone)
     if feature is None:
         return None
     return tree_to_taig(policy, feature, action_pids, name, condition_style)

@@ -1,0 +1,58 @@
+"""Table 7.1's orderings at reduced scale (config/learning/reduced_scale.yaml: steps, ε-decay and
+history list scaled by 0.1), three fixed seeds per method, evaluated over 10,000 steps."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cqi_learning.experiments.configs import load_config_file, table_entries
+from cqi_learning.experiments.reproduce import trial_configs
+from cqi_learning.experiments.sweep import run_trials
+
+SEEDS = 3
+
+
+def _run(env: str, labels) -> dict[str, list[dict]]:
+    table = table_entries(load_config_file("reduced_scale"), env)[env]
+    return {lbl: run_trials(trial_configs(table[lbl], 0.1, SEEDS), backend="serial",
+                            eval_steps=10_000) for lbl in labels}
+
+
+def _mean(rows, key):
+    return float(np.mean([r[key] for r in rows]))
+
+
+@pytest.fixture(scope="module", params=["RobotNavigationA-v0", "RobotNavigationB-v0"])
+def robot_navigation(request):
+    return request.param, _run(request.param, ["PM", "pCQI (R)", "CQI (R)"])
+
+
+def test_cqi_trees_are_at_least_ten_times_smaller_than_pyeatts_and_earn_more(robot_navigation):
+    env, res = robot_navigation
+    pm, cqi = res["PM"], res["CQI (R)"]
+    assert _mean(pm, "tree_size") >= 10 * _mean(cqi, "tree_size"), env
+    assert _mean(cqi, "avg_reward") > _mean(pm, "avg_reward"), env
+    # and trial by trial the CQI tree earns more than every PM tree
+    assert min(r["avg_reward"] for r in cqi) > max(r["avg_reward"] for r in pm), env
+
+
+def test_cqi_earns_at_least_what_pcqi_earns(robot_navigation):
+    env, res = robot_navigation
+    assert _mean(res["CQI (R)"], "avg_reward") >= _mean(res["pCQI (R)"], "avg_reward"), env
+
+
+def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
+    """The thesis's VI ordering (CQI2 (R) earns the most) is *not* asserted, because it does not
+    hold here: at reduced scale every method is within noise of the uniformly random policy
+    (5 seeds: CQI2 (R) −681.9, pCQI (R) −680.5, CQI (R) −723.5, PM −759.9, random −713.6), and at
+    the thesis's scale (3 trials, results/table_7_1_full) pCQI (R) −497, CQI (R) −505,
+    CQI2 (R) −560, PM −728. What is asserted: CQI2 works on the 408-dimensional expanded state and
+    uses the combined dimensions."""
+    from cqi_learning.training import TrainConfig, train
+
+    res = train(TrainConfig(method="cqi2", env="vi", steps=30_000, eps_decay_steps=6_000,
+                            alpha=0.3, split_threshold_max=0.01, n_splits=9))
+    assert res.expander.size == 408 and res.learner.n_features == 408
+    used = res.policy().tree.split_features()
+    assert res.tree_size > 50
+    assert any(f >= 12 for f in used)
