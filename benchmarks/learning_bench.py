@@ -1,0 +1,73 @@
+"""Training speed of the tree learners, environment included, against the bare environment.
+
+For every (method, environment) pair this trains with Table D.3's hyper-parameters after a
+warm-up run (so JIT compilation and cache loading are not timed) and prints training steps per
+second, wall clock and CPU time of this process, next to the environment's own random-action
+step rate measured in the same run (the ceiling on this machine). The issue's targets:
+CQI on Robot Navigation A >= 100,000 steps/s; CQI2 on Vehicle Intersection (V = 2, 408 features,
+n_S = 9) >= 10,000 steps/s.
+
+    .venv/bin/python benchmarks/learning_bench.py [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+from cqi_learning.training import TrainConfig, make_env_spec, random_step_rate, train
+
+CASES = [
+    # (env, method, hyper-parameters, steps, target steps/s or None)
+    ("RobotNavigationA-v0", "cqi", {"alpha": 0.005, "split_threshold_max": 1000, "n_splits": 4},
+     2_000_000, 100_000),
+    ("RobotNavigationA-v0", "pcqi", {"alpha": 0.001, "split_threshold_max": 10000}, 2_000_000, None),
+    ("RobotNavigationA-v0", "cqi2", {"alpha": 0.1, "split_threshold_max": 100000, "n_splits": 9},
+     500_000, None),
+    ("RobotNavigationA-v0", "pyeatt", {"alpha": 0.9, "history_min": 3000}, 2_000_000, None),
+    ("RobotNavigationB-v0", "cqi", {"alpha": 0.001, "split_threshold_max": 10, "n_splits": 6},
+     2_000_000, None),
+    ("RobotNavigationB-v0", "cqi2", {"alpha": 0.01, "split_threshold_max": 0.1, "n_splits": 8},
+     500_000, None),
+    ("VehicleIntersection-v0", "cqi", {"alpha": 0.3, "split_threshold_max": 0.0001, "n_splits": 6},
+     300_000, None),
+    ("VehicleIntersection-v0", "cqi2", {"alpha": 0.1, "split_threshold_max": 0.01, "n_splits": 9},
+     200_000, 10_000),
+    ("VehicleIntersection-v0", "pyeatt", {"alpha": 0.6, "history_min": 10000}, 300_000, None),
+]
+
+
+def measure(env: str, method: str, hp: dict, steps: int) -> tuple[float, float, int]:
+    cfg = TrainConfig(method=method, env=env, steps=2_000, **hp)
+    train(cfg)  # warm-up: compile / load the kernels for this signature
+    cfg = cfg.with_(steps=steps)
+    c0, t0 = time.process_time(), time.perf_counter()
+    res = train(cfg, chunk_steps=100_000)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return steps / wall, steps / cpu, res.tree_size
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="a tenth of the steps")
+    args = ap.parse_args()
+    env_rates = {}
+    print(f"{'environment':24s} {'method':7s} {'steps':>9s} {'tree':>6s} {'wall steps/s':>13s} "
+          f"{'cpu steps/s':>12s} {'env random/s':>13s} {'vs env':>7s} {'target':>8s}")
+    for env, method, hp, steps, target in CASES:
+        steps = steps // 10 if args.quick else steps
+        if env not in env_rates:
+            env_rates[env] = random_step_rate(make_env_spec(env), 1_000_000 if not args.quick
+                                              else 200_000)
+        wall, cpu, size = measure(env, method, hp, steps)
+        verdict = "" if target is None else ("ok" if wall >= target else
+                                             ("ok (cpu)" if cpu >= target else "MISSED"))
+        tgt = "" if target is None else f"{target:,}"
+        print(f"{env:24s} {method:7s} {steps:9,d} {size:6d} {wall:13,.0f} {cpu:12,.0f} "
+              f"{env_rates[env]:13,.0f} {wall / env_rates[env]:7.3f} {tgt:>8s} {verdict}",
+              flush=True)
+    print("\n'vs env' = training rate / random-action rate of the same environment kernels; "
+          "'cpu' rates use this process's CPU time (the machine may be shared).")
+
+
+if __name__ == "__main__":
+    main()
