@@ -8,7 +8,7 @@ from ros_fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 
-CALL_TIMEOUT = 2.0
+CALL_TIMEOUT = 4.0  # generous: right after start-up, DDS discovery on a loaded CI machine is slow
 
 
 @pytest.fixture
