@@ -219,8 +219,8 @@ def cmd_export_taig(args) -> int:
 def cmd_reproduce(args) -> int:
     from .experiments.reproduce import reproduce_table_7_1, reproduce_table_8_1
 
-    out_dir = args.out_dir or os.path.join("results", args.table.replace(".", "_") +
-                                           ("_full" if args.full else "_reduced"))
+    out_dir = args.out_dir or os.path.join("results", args.table.replace("-", "_").replace(".", "_")
+                                           + ("_full" if args.full else "_reduced"))
     kwargs = {"full": args.full, "out_dir": out_dir, "trials": args.trials,
               "backend": args.backend, "address": args.address, "progress": not args.quiet}
     if args.scale is not None:

@@ -1,0 +1,221 @@
+taig_graph: 1
+name: learned_taig
+halt_condition:
+  pid: task_is_done
+  args: []
+  negate: false
+nodes:
+  - {type: WHILE, pid: dimension_less_than, args: [4, 0.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [5, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 2.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 1.03125], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [41, 1.375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [11, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [32, 2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [43, 1.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 6.875], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [7, -2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -1.25], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 1.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 5.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 6.171875], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [11, 10.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 0.375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.1875], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 10.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_WHILE}
+  - {type: WHILE, pid: task_is_done, args: [], negate: true}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [5, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 2.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 1.03125], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [41, 1.375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [11, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [32, 2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [43, 1.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 6.875], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [7, -2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -1.25], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 1.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 5.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 6.171875], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [11, 10.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 0.375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.1875], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 10.0], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_WHILE}
