@@ -27,10 +27,14 @@ class FakeRobotMemory(DefaultMemory):
         self._said_lock = threading.Lock()
         self._publisher = None
         if node is not None:
+            from rclpy.qos import DurabilityPolicy, QoSProfile
             from std_msgs.msg import String
 
             self._msg_type = String
-            self._publisher = node.create_publisher(String, "said", 100)
+            # latched history: a test that subscribes late (discovery is slow under load) still
+            # hears what was said before it matched
+            self._publisher = node.create_publisher(
+                String, "said", QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL))
 
     def memory_name(self) -> str:
         return "Fake_Robot_Memory"

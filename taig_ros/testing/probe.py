@@ -78,11 +78,12 @@ class Probe:
 
     def watch_said(self, robot_ns: str) -> list[str]:
         """Collect what the fake robot in ``robot_ns`` says (its ``said`` topic)."""
-        from rclpy.qos import QoSProfile
+        from rclpy.qos import DurabilityPolicy, QoSProfile
 
         said: list[str] = []
         self.said[robot_ns] = said
-        self._text_watch(f"{robot_ns}/said", said, QoSProfile(depth=100))
+        self._text_watch(f"{robot_ns}/said", said,
+                         QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         return said
 
     def wait_for(self, predicate: Callable[[], Any], timeout: float) -> Any:

@@ -262,13 +262,18 @@ def test_graph_built_by_dialogue_is_saved_and_run_by_the_executor(fleet):
 
 
 def test_dialogue_stop_halts_a_running_graph(fleet):
+    before = fleet.probe.mark()
     assert fleet.probe.say("run spin forever") == ["Running spin_forever."]
-    assert fleet.probe.wait_status(lambda s: s.state == "running", 20.0)
+    # the status topic is latched with a history: match this run's messages, not older ones
+    assert fleet.probe.wait_status(
+        lambda s: s.seq > before[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
     assert fleet.probe.say("say hi") == ["I am busy running spin_forever. Say 'stop' to stop it."]
     replies = fleet.probe.say("stop", replies=2, timeout=20.0)
     assert replies is not None
     assert set(replies) == {"Stopping spin_forever.", "I stopped running spin_forever."}
-    assert fleet.probe.wait_status(lambda s: s.state == "idle", 10.0).last_outcome == "cancelled"
+    done = fleet.probe.wait_status(
+        lambda s: s.seq > before[0] and s.state == "idle" and s.last_graph == "spin_forever", 10.0)
+    assert done is not None and done.last_outcome == "cancelled"
     assert fleet.probe.say("stop") == ["Nothing is running."]
 
 
