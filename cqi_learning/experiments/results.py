@@ -61,12 +61,14 @@ def run_metadata(meta: dict) -> dict:
             "versions": versions()}
 
 
-def write_rows(out_dir: str, stem: str, rows: list[dict], meta: dict, extra: dict | None = None
-               ) -> list[str]:
-    """``<stem>.csv`` (one row per trial) and ``<stem>.json`` (rows with curves, metadata)."""
+def write_rows(out_dir: str, stem: str, rows: list[dict], meta: dict, extra: dict | None = None,
+               curves: bool = True) -> list[str]:
+    """``<stem>.csv`` (one row per trial) and ``<stem>.json`` (rows with metadata, and with the
+    training curves unless ``curves=False``)."""
     os.makedirs(out_dir, exist_ok=True)
     csv_path = write_csv(os.path.join(out_dir, f"{stem}.csv"), rows)
+    drop = {"policy"} if curves else {"policy", "curve"}
     payload = {"meta": run_metadata(meta), **(extra or {}),
-               "rows": [{k: v for k, v in r.items() if k != "policy"} for r in rows]}
+               "rows": [{k: v for k, v in r.items() if k not in drop} for r in rows]}
     json_path = write_json(os.path.join(out_dir, f"{stem}.json"), payload)
     return [csv_path, json_path]

@@ -128,7 +128,8 @@ def run_sweep(env: str, method: str, out_dir: str, seeds: Iterable[int] = (0, 1)
     meta = {"command": "sweep", "env": canonical_env_name(env), "method": method,
             "seeds": list(seeds), "scale": scale, "eval_steps": eval_steps, "backend": backend,
             "grid_points": len(configs) // max(1, len(list(seeds)))}
-    paths = write_rows(out_dir, stem, rows, meta, extra={"summaries": summaries, "best": best})
+    paths = write_rows(out_dir, stem, rows, meta, extra={"summaries": summaries, "best": best},
+                       curves=False)
     if plot and method != "pyeatt" and len(summaries) > 1:
         from .plots import plot_sensitivity
 
