@@ -146,11 +146,14 @@ def _figures(rows: list[dict], out_dir: str) -> list[str]:
 # --------------------------------------------------------------------------------------------
 
 
-def taig_trial(config: dict, eval_episodes: int, observe_episodes: int = 100,
-               max_steps: int = 500, epsilon: float = 0.05, stage_dimension: int | None = 4
-               ) -> dict:
+def taig_trial(config: dict, eval_episodes: int | None = None, observe_episodes: int = 100,
+               max_steps: int = 500, epsilon: float = 0.05, stage_dimension: int | None = 4,
+               eval_steps: int | None = None) -> dict:
     """One Table 8.1 trial: train CQI2, FindSubtaskFeature, Algorithm 7, evaluate tree and TAIG
-    on the same ``eval_episodes`` seeds (ε-greedy, at most ``max_steps`` steps an episode)."""
+    on the same seeds (ε-greedy, at most ``max_steps`` steps an episode): ``eval_episodes``
+    episodes, or as many as the tree needs to use up ``eval_steps`` steps (the thesis: 50,000)."""
+    if (eval_episodes is None) == (eval_steps is None):
+        raise ValueError("give exactly one of eval_episodes and eval_steps")
     from taig_core import Executor
 
     from ..taig_export import (
@@ -167,8 +170,13 @@ def taig_trial(config: dict, eval_episodes: int, observe_episodes: int = 100,
     policy = res.policy()
     env = res.spec.make_gym()
     library = library_for(policy, res.spec.action_names)
-    seeds = [2_000_000 + 1000 * cfg.seed + i for i in range(eval_episodes)]
-    tree_returns = [run_tree_episode(policy, env, s, max_steps, epsilon)["return"] for s in seeds]
+    seeds, tree_returns, used = [], [], 0
+    while (len(seeds) < eval_episodes) if eval_episodes is not None else (used < eval_steps):
+        seed = 2_000_000 + 100_000 * cfg.seed + len(seeds)
+        ep = run_tree_episode(policy, env, seed, max_steps, epsilon)
+        seeds.append(seed)
+        tree_returns.append(ep["return"])
+        used += ep["steps"]
     row = {"seed": cfg.seed, "size": res.tree_size, "reward": float(np.mean(tree_returns)),
            "tree_returns": tree_returns, "transformed": False}
     taig = learn_taig(policy, env, library.action_pids, episodes=observe_episodes,
@@ -218,8 +226,9 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
     """Run the rows of Table 8.1 (``config/learning/table_8_1.yaml``)."""
     scale = (1.0 if full else REDUCED_SCALE) if scale is None else scale
     trials = (FULL_TRIALS if full else REDUCED_TRIALS) if trials is None else trials
-    # the thesis evaluates 50,000 steps; an RN-B episode of a good policy is ~20 steps
-    eval_episodes = eval_episodes or (2500 if full else 100)
+    # the thesis evaluates 50,000 steps (full); the reduced scale uses 100 episodes
+    eval_steps = 50_000 if full and eval_episodes is None else None
+    eval_episodes = None if eval_steps else (eval_episodes or 100)
     data = load_config_file("table_8_1")
     env = canonical_env_name(data["env"])
     t0 = time.perf_counter()
@@ -228,7 +237,8 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
         hp = {k: v for k, v in row_cfg.items() if k != "label"}
         base = {"method": data["method"], "env": env, **hp, **scaled_budget(env, scale)}
         _log(progress, f"[table 8.1] {row_cfg['label']}: {hp} × {trials} trials")
-        rows = [taig_trial({**base, "seed": i}, eval_episodes) for i in range(trials)]
+        rows = [taig_trial({**base, "seed": i}, eval_episodes, eval_steps=eval_steps)
+                for i in range(trials)]
         for r in rows:
             r["label"] = row_cfg["label"]
             r.update({f"hp_{k}": v for k, v in hp.items()})
@@ -238,9 +248,9 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
         _log(progress, f"    transformed {s['transform_pct']:.0f}%, tree {s['reward_mean']:.2f} "
                        f"± {s['reward_std']:.2f}, TAIG {s['taig_reward_mean']:.2f} ± "
                        f"{s['taig_reward_std']:.2f}, TAIG size {s['taig_size_mean']:.1f}")
+    budget = f"{eval_steps} evaluation steps" if eval_steps else f"{eval_episodes} evaluation episodes"
     lines = [f"Table 8.1 ({'thesis scale' if full else f'reduced scale {scale:g}'}; {trials} "
-             f"trials; {eval_episodes} evaluation episodes at ε = 0.05, same seeds for tree and "
-             f"TAIG)", "",
+             f"trials; {budget} at ε = 0.05, same seeds for tree and TAIG)", "",
              "| α | H_S | n_S | % transform | % stage=past | π0 size | π0 reward | π_t1 size | "
              "π_t2 size | TAIG size | TAIG reward |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -256,7 +266,8 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
     command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
         f" --out-dir {shlex.quote(out_dir)}"
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
-            "eval_episodes": eval_episodes, "seconds": round(time.perf_counter() - t0, 1)}
+            "eval_episodes": eval_episodes, "eval_steps": eval_steps,
+            "seconds": round(time.perf_counter() - t0, 1)}
     clean = [{k: v for k, v in r.items() if k != "graph"} for r in all_rows]
     paths = write_rows(out_dir, "table_8_1_trials", clean, meta)
     paths.append(write_csv(os.path.join(out_dir, "table_8_1.csv"), summaries))
