@@ -316,11 +316,15 @@ class Supervisor:
                 continue
         else:
             process.wait(self.stop_timeout)
-        # Anything the node itself started shares its process group: leave none of it.
+        # Anything the node itself started shares its process group: leave none of it, and
+        # return only once the kernel has really ended them (SIGKILL is not synchronous).
         try:
             os.killpg(process.pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             pass
+        deadline = time.monotonic() + self.stop_timeout
+        while _group_alive(process.pid) and time.monotonic() < deadline:
+            time.sleep(0.01)
         if forget:
             with self._lock:
                 self.processes.pop(name, None)
@@ -335,6 +339,30 @@ class Supervisor:
             self._probe.destroy_node()
             context.try_shutdown()
             self._probe = None
+
+
+def _group_alive(pgid: int) -> bool:
+    """True while some process of group ``pgid`` is still running (zombies count as ended)."""
+    try:
+        entries = os.listdir("/proc")
+    except OSError:  # no procfs: fall back to asking the kernel about the group
+        try:
+            os.killpg(pgid, 0)
+        except (ProcessLookupError, PermissionError):
+            return False
+        return True
+    for entry in entries:
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as handle:
+                stat = handle.read()
+        except OSError:
+            continue
+        fields = stat[stat.rfind(")") + 2:].split()  # after "pid (comm) "
+        if len(fields) > 2 and fields[0] != "Z" and fields[2] == str(pgid):
+            return True
+    return False
 
 
 def load_specs(path: str | Path) -> tuple[list[NodeSpec], Path]:
