@@ -45,9 +45,9 @@ def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
     """The thesis's VI ordering (CQI2 (R) earns the most) is *not* asserted, because it does not
     hold here: at reduced scale every method is within noise of the uniformly random policy
     (5 seeds: CQI2 (R) −681.9, pCQI (R) −680.5, CQI (R) −723.5, PM −759.9, random −713.6), and at
-    the thesis's scale (3 trials, results/table_7_1_full) pCQI (R) −497, CQI (R) −505,
-    CQI2 (R) −560, PM −728. What is asserted: CQI2 works on the 408-dimensional expanded state and
-    uses the combined dimensions."""
+    the thesis's scale (10 trials, results/table_7_1_full) pCQI (R) −445.8, CQI (R) −477.9,
+    CQI2 (R) −535.0, PM −722.7: the CQI family beats PM there, but CQI2 does not lead. What is
+    asserted: CQI2 works on the 408-dimensional expanded state and uses the combined dimensions."""
     from cqi_learning.training import TrainConfig, train
 
     res = train(TrainConfig(method="cqi2", env="vi", steps=30_000, eps_decay_steps=6_000,
