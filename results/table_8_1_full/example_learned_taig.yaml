@@ -1,0 +1,381 @@
+taig_graph: 1
+name: learned_taig
+halt_condition:
+  pid: task_is_done
+  args: []
+  negate: false
+nodes:
+  - {type: WHILE, pid: dimension_less_than, args: [4, 0.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [25, 1.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 4.375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [23, 1.375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [11, 5.0], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [23, 0.6875], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 3.125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 0.3125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 1.953125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 1.5625], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 3.984375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 2.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [13, -0.9375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [25, 5.875], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, 1.25], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [25, 1.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.78125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [11, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.68359375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 3.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [1, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [5, 7.5], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, 3.4375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 4.125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 1.5234375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.4375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 5.3125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [32, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [7, -4.2578125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 3.1640625], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -4.1552734375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.4375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.3203125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 6.5625], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 3.28125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.05078125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_WHILE}
+  - {type: WHILE, pid: task_is_done, args: [], negate: true}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [13, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [25, 1.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, -3.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [5, 4.375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [23, 1.375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [29, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [11, 5.0], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [23, 0.6875], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 3.125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 0.3125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 1.953125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 1.5625], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [43, 3.984375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 2.75], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [13, -0.9375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [25, 5.875], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, 1.25], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [25, 1.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.78125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [11, 5.0], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 0.68359375], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 3.75], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [1, 8.75], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [5, 7.5], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.5], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [31, 3.4375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [23, 4.125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 1.5234375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.4375], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 5.3125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [32, -2.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [7, -4.2578125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [31, 3.1640625], negate: false}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -4.1552734375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.4375], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [7, -3.3203125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_left, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: IF, pid: dimension_less_than, args: [0, 7.5], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 6.5625], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 3.28125], negate: false}
+  - {type: IF, pid: dimension_less_than, args: [0, 2.05078125], negate: false}
+  - {type: ACTION, pid: move_perpendicular_right, args: []}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: ELSE}
+  - {type: ACTION, pid: move_toward_goal, args: []}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_IF}
+  - {type: END_WHILE}
