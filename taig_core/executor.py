@@ -118,7 +118,6 @@ class Executor:
         self._cancel = threading.Event()
         self._running = threading.Lock()
         self._steps = 0
-        self._compiled: dict[int, CompiledGraph] = {}
 
     # --- public ----------------------------------------------------------------------------
     @property
