@@ -206,6 +206,12 @@ class GameObserver:
         from taig_interfaces_py import RunRequest, encode
 
         request_id = uuid.uuid4().hex
+        deadline = time.monotonic() + min(timeout, 20.0)
+        # executor/run is volatile: a request sent before discovery matched it would be lost.
+        while self._run_pub.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                raise TimeoutError("no executor subscribes to /executor/run")
+            time.sleep(0.02)
         self._run_pub.publish(self._string(data=encode(RunRequest(request_id=request_id,
                                                                   graph=graph))))
         return self.wait_status(lambda s: s.last_run_id == request_id and s.state == "idle",

@@ -39,6 +39,31 @@ def configure_environment(environ: dict[str, str] | None = None) -> None:
             env["AMENT_PREFIX_PATH"] = sys.prefix
 
 
+def spin_until_shutdown(executor: Any) -> None:
+    """Spin ``executor`` until it or its context shuts down, surviving concurrent destruction.
+
+    Returns on shutdown (``ExternalShutdownException``, ``KeyboardInterrupt``, or an error raised
+    while the context is going down); any other error propagates.
+    """
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.impl.implementation_singleton import rclpy_implementation
+
+    invalid_handle = rclpy_implementation.InvalidHandle
+    context = executor.context
+    while context.ok() and not executor._is_shutdown:  # noqa: SLF001 - what spin() itself tests
+        try:
+            executor.spin_once(timeout_sec=0.5)
+        except invalid_handle:
+            if not context.ok():
+                return
+        except (ExternalShutdownException, KeyboardInterrupt):
+            return
+        except Exception:  # noqa: BLE001 - shutting the context down mid-wait raises RCLError
+            if context.ok():
+                raise
+            return
+
+
 class SpinThread:
     """A MultiThreadedExecutor spinning ``nodes`` in a background thread until :meth:`stop`."""
 
@@ -53,15 +78,7 @@ class SpinThread:
         self._thread.start()
 
     def _spin(self) -> None:
-        from rclpy.executors import ExternalShutdownException
-
-        try:
-            self.executor.spin()
-        except (ExternalShutdownException, KeyboardInterrupt):
-            pass
-        except Exception:  # noqa: BLE001 - shutting the context down mid-wait raises RCLError
-            if self.executor.context.ok():
-                raise
+        spin_until_shutdown(self.executor)
 
     def stop(self, timeout: float = 5.0) -> None:
         """Stop spinning and wait (at most ``timeout`` s) for the spin thread."""
@@ -78,7 +95,7 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
     """
     configure_environment()
     import rclpy
-    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+    from rclpy.executors import MultiThreadedExecutor
 
     rclpy.init(args=sys.argv if args is None else args)
     node = None
@@ -91,13 +108,7 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
             return 2
         executor = MultiThreadedExecutor(num_threads=num_threads)
         executor.add_node(node)
-        try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
-        except Exception:  # noqa: BLE001 - a signal can invalidate the context mid-wait
-            if rclpy.ok():
-                raise
+        spin_until_shutdown(executor)
         return 0
     finally:
         if node is not None:
