@@ -64,9 +64,14 @@ from taig_interfaces_py import (
 from .backends import Backend, Backends, check_library_spec
 from .endpoints import Rejections, envelope_publisher, publish, reject
 from .library_description import to_json_value
-from .parameters import double_param, int_param, string_param
+from .parameters import (
+    declare_library_parameters,
+    double_param,
+    int_param,
+    node_kwargs,
+    string_param,
+)
 
-DEFAULT_MEMORY = "taig_core:DefaultMemory"
 STATUS_NODE_PERIOD = 0.05
 """Node-progress status updates are published at most this often (state changes always)."""
 SWITCH_TIMEOUT = 3.0
@@ -88,18 +93,11 @@ class ExecutorNode(Node):
 
     def __init__(self, *, node_name: str = "executor", namespace: str | None = None,
                  **node_options: Any) -> None:
-        kwargs = dict(node_options)
-        if namespace is not None:
-            kwargs["namespace"] = namespace
-        super().__init__(node_name, **kwargs)
+        super().__init__(node_name, **node_kwargs(namespace, node_options))
         self.rejections = Rejections()
         self._group = ReentrantCallbackGroup()
-        self.declare_parameter("library", "", string_param(
-            "primitive server namespace (/pepper) or python:module:Class"))
-        self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
-            "memory class for a python: library", read_only=True))
-        self.declare_parameter("graph_dir", "graphs", string_param(
-            "directory of graph files (nested run_ig graphs resolve here too)"))
+        spec = declare_library_parameters(
+            self, "directory of graph files (nested run_ig graphs resolve here too)")
         self.declare_parameter("graph", "", string_param(
             "graph to run once the library is ready ('' for none)", read_only=True))
         self.declare_parameter("poll_period", 0.05, double_param(
@@ -122,10 +120,6 @@ class ExecutorNode(Node):
         self._backends = Backends(self, self.get_parameter("memory").value,
                                   self.get_parameter("call_timeout").value, self._group,
                                   self.rejections)
-        spec = self.get_parameter("library").value
-        problem = check_library_spec(spec)
-        if problem:
-            raise TaigError(f"parameter 'library': {problem}")
         self._backend = self._use(self._backends.get(spec))
         self._store = self._make_store(self.get_parameter("graph_dir").value)
 

@@ -49,10 +49,9 @@ from taig_interfaces_py import ExecutorStatus, RunRequest, names, new_request_id
 
 from .backends import Backends, check_library_spec
 from .endpoints import Rejections, envelope_subscription, publish, reject, short
-from .parameters import double_param, string_param
+from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
 
-DEFAULT_MEMORY = "taig_core:DefaultMemory"
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
 SWITCH_TIMEOUT = 3.0
@@ -194,19 +193,12 @@ class InteractiveManagerNode(Node):
 
     def __init__(self, *, node_name: str = "interactive_manager", namespace: str | None = None,
                  **node_options: Any) -> None:
-        kwargs = dict(node_options)
-        if namespace is not None:
-            kwargs["namespace"] = namespace
-        super().__init__(node_name, **kwargs)
+        super().__init__(node_name, **node_kwargs(namespace, node_options))
         self.rejections = Rejections()
         self.closing = threading.Event()
         self._group = ReentrantCallbackGroup()
-        self.declare_parameter("library", "", string_param(
-            "primitive server namespace (/pepper) or python:module:Class"))
-        self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
-            "memory class for a python: library", read_only=True))
-        self.declare_parameter("graph_dir", "graphs", string_param(
-            "directory learned graphs are saved to (the executor's graph_dir)"))
+        spec = declare_library_parameters(
+            self, "directory learned graphs are saved to (the executor's graph_dir)")
         self.declare_parameter("phrases", "", string_param(
             "Builder Phrases YAML file ('' for the defaults)", read_only=True))
         self.declare_parameter("executor", "", string_param(
@@ -216,10 +208,6 @@ class InteractiveManagerNode(Node):
         self.declare_parameter("run_timeout", 3600.0, double_param(
             "longest a run is waited for (seconds)", 0.1, 86400.0))
 
-        spec = self.get_parameter("library").value
-        problem = check_library_spec(spec)
-        if problem:
-            raise TaigError(f"parameter 'library': {problem}")
         graph_dir = self.get_parameter("graph_dir").value
         if not graph_dir.strip():
             raise TaigError("parameter 'graph_dir' must be a directory path")

@@ -40,9 +40,8 @@ from taig_interfaces_py import (
 from .construction import build, build_library
 from .endpoints import Rejections, envelope_publisher, envelope_subscription, publish
 from .library_description import describe_library, to_json_value
-from .parameters import string_param
+from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
 
-DEFAULT_MEMORY = "taig_core:DefaultMemory"
 REPLY_MATCH_POLL = 0.002
 
 
@@ -51,10 +50,7 @@ class PrimitiveServer(Node):
 
     def __init__(self, library: Any = None, memory: Any = None, *, node_name: str = "primitive_server",
                  namespace: str | None = None, **node_options: Any) -> None:
-        kwargs = dict(node_options)
-        if namespace is not None:
-            kwargs["namespace"] = namespace
-        super().__init__(node_name, **kwargs)
+        super().__init__(node_name, **node_kwargs(namespace, node_options))
         self.rejections = Rejections()
         self.declare_parameter("library", "", string_param(
             "primitive library class, module:Class", read_only=True))
