@@ -16,6 +16,8 @@ Parameters:
 * ``call_timeout`` — seconds a remote primitive call may take before the run fails (0.01–3600).
 * ``max_depth`` — deepest ``run_ig`` nesting (1–256).
 * ``startup_timeout`` — how long ``graph`` waits for the library's server (read-only).
+* ``heartbeat_period`` — while a graph runs, the status is republished at least this often
+  (seconds, read-only), so a watcher can tell a long primitive from a dead executor.
 
 Interfaces (relative names): ``executor/run`` (std_msgs/String: a graph name, or a
 ``run_request`` envelope), ``executor/halt`` (std_srvs/Trigger), ``executor/status`` (latched
@@ -108,12 +110,16 @@ class ExecutorNode(Node):
         self.declare_parameter("startup_timeout", 10.0, double_param(
             "seconds the start-up graph waits for the library server", 0.0, 3600.0,
             read_only=True))
+        self.declare_parameter("heartbeat_period", 1.0, double_param(
+            "seconds between status republications while a graph runs", 0.05, 60.0,
+            read_only=True))
 
         self._lock = threading.RLock()
         self._seq = 0
         self._job: _Job | None = None
         self._last: dict[str, Any] = {}
         self._last_node_status = 0.0
+        self._current: dict[str, Any] = {}
         self._closing = threading.Event()
         self._jobs: queue.Queue[_Job] = queue.Queue()
 
@@ -132,6 +138,8 @@ class ExecutorNode(Node):
                                              callback_group=self._group)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._publish_status()
+        self._heartbeat = self.create_timer(self.get_parameter("heartbeat_period").value,
+                                            self._beat, callback_group=self._group)
 
         self._worker = threading.Thread(target=self._work, name="graph-runner", daemon=True)
         self._worker.start()
@@ -170,10 +178,18 @@ class ExecutorNode(Node):
         with self._lock:
             return self._backend
 
+    def _beat(self) -> None:
+        with self._lock:
+            running = self._job is not None
+            current = dict(self._current)
+        if running:
+            self._publish_status(**current)
+
     def _publish_status(self, **current: Any) -> None:
         with self._lock:
             self._seq += 1
             job = self._job
+            self._current = current if job is not None else {}
             backend = self._backend
             state = "idle"
             if job is not None:

@@ -17,7 +17,9 @@ Parameters: ``library`` (``/ns`` or ``python:module:Class``; changeable at runti
 target answers), ``memory`` (for a python: library; read-only), ``graph_dir``, ``phrases``
 (a Builder Phrases YAML file, read-only; '' for the defaults), ``executor`` (namespace of the
 executor node; '' = this node's namespace), ``call_timeout`` (seconds per remote call and for
-the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for).
+the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for),
+``executor_timeout`` (how long a running executor may be silent — the executor republishes its
+status every ``heartbeat_period`` — before the run is given up as lost).
 
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
 "stop" halts it and anything else is answered with "I am busy running X".
@@ -74,6 +76,7 @@ class _ActiveRun:
     name: str
     accepted: bool = False
     seen_seq: int = -1
+    heard: float = field(default_factory=time.monotonic)
     timers: list[threading.Timer] = field(default_factory=list)
 
 
@@ -147,6 +150,7 @@ class ExecutorRunner:
         if run is None:
             return
         run_id = run.request.request_id
+        run.heard = time.monotonic()
         if run.accepted and status.seq < run.seen_seq:
             self._end(run, self.node.im.p.reply("exec_graph_fail", prim_id=run.name)
                       + " (the executor restarted while it ran)")
@@ -183,9 +187,19 @@ class ExecutorRunner:
                       + f" ({reason})")
 
     def check_executor(self) -> None:
-        """Give up on the active run when no executor listens any more."""
-        if self.active_name is not None and self.node.run_publisher.get_subscription_count() == 0:
+        """Give up on the active run when no executor listens any more, or when a running
+        executor has been silent (no status, not even its heartbeat) for ``executor_timeout``."""
+        with self._lock:
+            run = self._active
+        if run is None:
+            return
+        if self.node.run_publisher.get_subscription_count() == 0:
             self.abandon("the executor went away")
+            return
+        silent = time.monotonic() - run.heard
+        limit = self.node.get_parameter("executor_timeout").value
+        if run.accepted and silent > limit:
+            self.abandon(f"the executor has not been heard from for {silent:.0f} s")
 
 
 class InteractiveManagerNode(Node):
@@ -207,6 +221,8 @@ class InteractiveManagerNode(Node):
             "seconds per remote call, and for the executor to acknowledge a run", 0.01, 3600.0))
         self.declare_parameter("run_timeout", 3600.0, double_param(
             "longest a run is waited for (seconds)", 0.1, 86400.0))
+        self.declare_parameter("executor_timeout", 5.0, double_param(
+            "seconds a running executor may be silent before the run is given up", 0.5, 3600.0))
 
         graph_dir = self.get_parameter("graph_dir").value
         if not graph_dir.strip():

@@ -67,6 +67,11 @@ def write_graphs(directory: Path) -> None:
     g.add_end_loop()
     save_graph(directory / "spin_forever.yaml", g)
 
+    g = Graph("nap")
+    g.add_action("sleep", args=[4.0])
+    g.add_action("say", args=["rested"])
+    save_graph(directory / "nap.yaml", g)
+
     g = Graph("nested")
     g.add_action("run_ig", args=["count"])
     g.add_action("queue_graph", args=["noop"])

@@ -84,3 +84,47 @@ def test_startup_graph_runs_once_its_server_is_up(lonely):
         lambda s: (s.last_run_id or "").startswith("start-") and s.last_graph == "count", 30.0)
     assert started is not None and started.last_outcome == "completed", started
     assert f.probe.wait_for(lambda: "pepper: counted" in f.probe.said[f"{f.ns}/robot"], 5.0)
+
+
+@pytest.fixture
+def watched(tmp_path):
+    """An executor with a fast heartbeat and an interactive manager that gives a silent
+    executor 2 s; their server is ``<ns>/robot``."""
+    f = make_fleet(tmp_path)
+    f.server("robot", f"{f.ns}/robot", PEPPER)
+    common = ["-r", f"__ns:={f.ns}", "-p", f"library:={f.ns}/robot",
+              "-p", f"graph_dir:={f.graph_dir}"]
+    f.start("executor", "executor", [*common, "-p", "heartbeat_period:=0.5"])
+    f.start("im", "interactive_manager", [*common, "-p", "executor_timeout:=2.0"])
+    try:
+        f.wait_until_ready()
+        f.wait_for_dialogue()
+    except BaseException:
+        f.stop_all()
+        raise
+    yield f
+    f.stop_all()
+
+
+def test_a_long_primitive_is_not_mistaken_for_a_dead_executor(watched):
+    f = watched
+    count = len(f.probe.replies)
+    assert f.probe.say("run nap") == ["Running nap."]
+    # the nap's one primitive takes 4 s, twice executor_timeout: the heartbeat covers it
+    assert f.probe.wait_for(lambda: len(f.probe.replies) > count + 1, 20.0), f.logs()
+    assert f.probe.replies[count + 1] == "Finished running nap (completed).", f.probe.replies
+
+
+def test_a_killed_executor_is_noticed_long_before_dds_forgets_it(watched):
+    f = watched
+    before = f.probe.mark()
+    assert f.probe.say("run spin forever") == ["Running spin_forever."]
+    assert f.probe.wait_status(
+        lambda s: s.seq > before[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
+    count = len(f.probe.replies)
+    f.procs["executor"].kill()  # SIGKILL: its DDS participant lingers for the 20 s lease
+    assert f.probe.wait_for(lambda: len(f.probe.replies) > count, 10.0), f.logs()
+    reply = f.probe.replies[count]
+    assert reply.startswith("Could not find or run graph spin_forever"), reply
+    assert "has not been heard from" in reply, reply
+    assert f.probe.say("say hi") is not None  # the manager is free for the next request
