@@ -7,8 +7,9 @@ Both robots
   ``camera/image_raw`` (sensor_msgs/Image: Pepper 320x240 rgb8, Baxter 640x480 bgr8),
   ``camera/camera_info`` (same stamp), ``joint_states`` (sensor_msgs/JointState).
 Pepper-like
-  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one), ``speech`` (std_msgs/String, in: what it says; spoken
-  to a WAV with espeak-ng when installed), ``tablet/buttons`` (std_msgs/String, out: pressed
+  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one), ``speech``
+  (std_msgs/String, in: what it says; spoken to a WAV with espeak-ng when installed, and the
+  arms gesture while it talks — :mod:`sim_robots.gestures`), ``tablet/buttons`` (std_msgs/String, out: pressed
   buttons; a touch on the tablet arrives on ``tablet/touch``).
 Baxter-like
   ``joint_command`` (sensor_msgs/JointState, in: arm, gripper and head-pan targets),
@@ -39,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
+from sim_robots.gestures import GesturePlayer, speech_gesture
 from sim_robots.speech import Voice
 from sim_robots.world import World, WorldError
 
@@ -122,6 +124,7 @@ class RobotSimNode:
             node.create_subscription(Image, "display/image", self._on_display_image, 2)
         self.display_text = ""
         self.spoken: list[str] = []
+        self.gestures = GesturePlayer()
         if self.world.table is not None:
             node.create_subscription(String, "table/hand", self._on_hand, 20)
         from std_srvs.srv import Trigger
@@ -150,6 +153,9 @@ class RobotSimNode:
             if self.world.robot.twist != (0.0, 0.0, 0.0) and \
                     time.monotonic() - self._last_cmd_vel > CMD_VEL_TIMEOUT_S:
                 self.world.robot.set_twist(0.0, 0.0, 0.0)
+            pose = self.gestures.targets(time.monotonic())
+            if pose is not None:
+                self.world.robot.set_joint_targets(pose)
             self.world.step(max(1, min(behind, 25)))
 
     def _on_camera(self) -> None:
@@ -220,6 +226,8 @@ class RobotSimNode:
     def _on_speech(self, msg: Any) -> None:
         self.spoken.append(msg.data)
         self.node.get_logger().info(f"says: {msg.data}")
+        with self.lock:
+            self.gestures.play(speech_gesture(msg.data, self.config.joints), time.monotonic())
         self.voice.speak(msg.data)
 
     def _on_touch(self, msg: Any) -> None:

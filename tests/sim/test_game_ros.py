@@ -119,8 +119,9 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     speech = node.create_publisher(String, "/pepper/speech", 5)
     command = node.create_publisher(JointState, "/baxter/joint_command", 5)
     joints = Collector(node, JointState, "/baxter/joint_states", keep=1000)
+    pepper_joints = Collector(node, JointState, "/pepper/joint_states", keep=1000)
     time.sleep(0.5)
-    speech.publish(String(data="Hello there."))
+    speech.publish(String(data="Hello there, shall we play a game of cards?"))
     target = JointState(name=["left_w1"], position=[0.5])
     deadline = time.monotonic() + 15
     reached = False
@@ -131,6 +132,19 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
             position = dict(zip(msg.name, msg.position))["left_w1"]
             reached = reached or abs(position - 0.5) < 0.05
     assert reached, "left_w1 did not reach its commanded position"
+    # Pepper gestured while it talked: the right arm came up from rest (1.3 rad) and went back
+    def shoulder(msg):
+        return dict(zip(msg.name, msg.position))["RShoulderPitch"]
+
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and \
+            min(map(shoulder, pepper_joints.messages), default=9) >= 0.8:
+        time.sleep(0.1)
+    assert min(map(shoulder, pepper_joints.messages)) < 0.8
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and abs(shoulder(pepper_joints.messages[-1]) - 1.3) > 0.05:
+        time.sleep(0.2)
+    assert abs(shoulder(pepper_joints.messages[-1]) - 1.3) < 0.05
     wavs = out / "speech" / "pepper"
     if shutil.which("espeak-ng"):
         deadline = time.monotonic() + 10
@@ -139,6 +153,7 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
         wav = next(wavs.glob("*.wav"))
         assert wav.read_bytes()[:4] == b"RIFF"
     node.destroy_subscription(joints.sub)
+    node.destroy_subscription(pepper_joints.sub)
 
 
 def _play(observer, robot):
