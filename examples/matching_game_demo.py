@@ -122,6 +122,8 @@ def main(argv: list[str] | None = None) -> int:
                     if not snapshot_done:
                         pictures += observer.snapshot(robot)
                     score = observer.scores[robot]
+                    if status.last_outcome == "completed":
+                        observer.wait_game_over(robot)
                     results[robot] = {"outcome": status.last_outcome, "error": status.last_error,
                                       "wall": time.monotonic() - t0, "final": score.final,
                                       "accuracy": score.accuracy, "readings": score.readings}

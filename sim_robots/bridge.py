@@ -125,6 +125,7 @@ class RobotSimNode:
         self.display_text = ""
         self.spoken: list[str] = []
         self.gestures = GesturePlayer()
+        self._screen_full_logged = False
         if self.world.table is not None:
             node.create_subscription(String, "table/hand", self._on_hand, 20)
         from std_srvs.srv import Trigger
@@ -253,7 +254,22 @@ class RobotSimNode:
         self.node.get_logger().info(f"screen shows: {msg.data}")
 
     def _on_display_image(self, msg: Any) -> None:
+        channels = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4}.get(msg.encoding)
+        if channels is None or msg.step != msg.width * channels or \
+                len(msg.data) != msg.height * msg.step:
+            self.node.get_logger().error(
+                f"display/image: need rgb8/bgr8/rgba8/bgra8 with step = width x channels, got "
+                f"{msg.encoding} {msg.width}x{msg.height} step {msg.step} ({len(msg.data)} bytes)")
+            return
+        pixels = np.frombuffer(bytes(msg.data), np.uint8).reshape(msg.height, msg.width, channels)
+        rgb = pixels[:, :, :3] if msg.encoding.startswith("rgb") else pixels[:, :, 2::-1]
         self.display_image_size = (msg.width, msg.height)
+        with self.lock:
+            shown = self.world.screen.show(rgb)
+        if not shown and not self._screen_full_logged:
+            self._screen_full_logged = True
+            self.node.get_logger().warning("the head screen has shown too many distinct pictures "
+                                           "and keeps its last one")
 
     def _on_hand(self, msg: Any) -> None:
         try:

@@ -217,6 +217,18 @@ class GameObserver:
         return self.wait_status(lambda s: s.last_run_id == request_id and s.state == "idle",
                                 timeout)
 
+    def wait_game_over(self, robot: str, timeout: float = 5.0) -> dict[str, Any]:
+        """``robot``'s last game state once it says the game is over (or after ``timeout``).
+
+        The game's final report travels on its own topic and can arrive after the executor's
+        idle status, so a caller that saw the run complete waits here for it.
+        """
+        score = self.scores[robot]
+        deadline = time.monotonic() + timeout
+        while not score.final.get("over") and time.monotonic() < deadline:
+            time.sleep(0.05)
+        return score.final
+
     def snapshot(self, robot: str, timeout: float = 20.0) -> list[str]:
         """Ask ``robot``'s simulator to save its pictures; returns their paths."""
         client = self._snapshot[robot]

@@ -18,6 +18,9 @@ SCREEN = (0.1, 0.2, 0.35, 1.0)
 
 PEPPER_CAMERA_LINK = "camera_link"
 BAXTER_CAMERA_LINK = "head_camera"
+BAXTER_SCREEN_OFFSET = (0.0245, 0.0, 0.10)
+"""Where the head screen's picture sits in the ``head`` link (just before the screen panel)."""
+BAXTER_SCREEN_HALF_SIZE = (0.125, 0.075)
 
 PEPPER_ARM_JOINTS = ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw")
 BAXTER_ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")

@@ -20,6 +20,7 @@ import pybullet as p
 
 from sim_robots import models
 from sim_robots.config import CameraSpec, DeckConfig, GameConfig, RobotConfig
+from sim_robots.screen import HeadScreen
 
 FACE_DOWN, FACE_UP, REMOVED = "face_down", "face_up", "removed"
 
@@ -362,6 +363,11 @@ class World:
         self.light = Light()
         for body in range(p.getNumBodies(physicsClientId=self.client)):
             _matte(self.client, p.getBodyUniqueId(body, physicsClientId=self.client))
+        self.screen: HeadScreen | None = None
+        if self.robot is not None and self.robot.kind == "baxter":
+            self.screen = HeadScreen(self.client, self.robot.body,
+                                     self.robot.link_index["head"], models.BAXTER_SCREEN_OFFSET,
+                                     *models.BAXTER_SCREEN_HALF_SIZE, urdf_dir)
 
     def step(self, n: int = 1) -> None:
         """Advance the physics ``n`` steps (moving the robot base by its twist)."""
@@ -371,6 +377,8 @@ class World:
             p.stepSimulation(physicsClientId=self.client)
             self.sim_time += self.time_step
             self.steps += 1
+        if self.screen is not None:
+            self.screen.follow()
 
     def render_robot_camera(self, light: Light | None = None) -> np.ndarray:
         """The robot camera's RGB image (height x width x 3, uint8)."""

@@ -157,9 +157,12 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
 
 
 def _play(observer, robot):
-    observer.scores[robot].__init__()
+    score = observer.scores[robot]
+    score.__init__()
     status = observer.run_graph("matching_game", timeout=150.0)
-    return status, observer.scores[robot]
+    if status.last_outcome == "completed":
+        observer.wait_game_over(robot)
+    return status, score
 
 
 def test_one_graph_file_plays_a_full_seeded_game_on_each_robot(stack):
