@@ -53,17 +53,24 @@ import numpy as np
 from numba import njit
 
 from . import _jit  # noqa: F401  (cache locator; before any @njit)
-from .decision_tree import DecisionTree
+from .flat_tree import (  # noqa: F401  (the layout names are importable from here too)
+    C_NODES,
+    C_SLOTS,
+    C_SPLITS,
+    FEAT,
+    LEFT,
+    RIGHT,
+    SLOT,
+    THR,
+    VIS,
+    FlatTree,
+    find_leaf,
+)
 
-# Column layout of the packed arrays.
-FEAT, LEFT, RIGHT, SLOT = 0, 1, 2, 3
-THR, VIS = 0, 1
 # Columns of the per-candidate statistics: children's visit frequencies and Q maxima.
 V_L, V_R, MX_L, MX_R = range(4)
 # Layout of the parameter vector.
 P_ALPHA, P_GAMMA, P_DECAY, P_HMAX, P_HDECAY, P_H, P_NS, P_QINIT = range(8)
-# Layout of the counter vector.
-C_NODES, C_SLOTS, C_SPLITS = range(3)
 
 
 @dataclass(frozen=True)
@@ -106,18 +113,6 @@ class CQIParams:
 # --------------------------------------------------------------------------------------------
 # numba kernels (all state passed explicitly; ``T`` below is the tuple of tree arrays)
 # --------------------------------------------------------------------------------------------
-
-
-@njit(cache=True)
-def find_leaf(node_int, node_real, obs):
-    """Index of the leaf node whose region holds ``obs`` (``s[m] < u`` goes left)."""
-    n = 0
-    while node_int[n, FEAT] >= 0:
-        if obs[node_int[n, FEAT]] < node_real[n, THR]:
-            n = node_int[n, LEFT]
-        else:
-            n = node_int[n, RIGHT]
-    return n
 
 
 @njit(cache=True)
@@ -372,12 +367,15 @@ def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
 # --------------------------------------------------------------------------------------------
 
 
-class CQITree:
+class CQITree(FlatTree):
     """A CQI decision-tree Q-function over a bounded ``n_features``-dimensional observation.
 
     ``low``/``high`` are copied: the tree never writes into the arrays it was given (see the
     module docstring, bug 2). For CQI2, pass the *expanded* bounds and feed expanded states.
     """
+
+    GROWN = ("node_int", "node_real", "leaf_q", "leaf_box", "cand_thr", "cand_q", "cand_v",
+             "slot_node")
 
     def __init__(self, low, high, n_actions: int, params: CQIParams | None = None,
                  capacity: int = 64):
@@ -425,41 +423,12 @@ class CQITree:
         self.cand_v = np.zeros((slot_cap, 4, k))
         self.slot_node = np.full(slot_cap, -1, dtype=np.int64)
 
-    @property
-    def node_capacity(self) -> int:
-        return self.node_int.shape[0]
-
-    @property
-    def slot_capacity(self) -> int:
-        return self.leaf_q.shape[0]
-
-    def has_room(self, splits: int = 1) -> bool:
-        """True when ``splits`` more splits fit without growing the arrays."""
-        return (self.cnt[C_NODES] + 2 * splits <= self.node_capacity
-                and self.cnt[C_SLOTS] + splits <= self.slot_capacity)
-
-    def grow(self, min_splits: int = 1) -> None:
-        """Double the capacities (at least enough for ``min_splits`` more splits)."""
-        old = {name: getattr(self, name) for name in
-               ("node_int", "node_real", "leaf_q", "leaf_box", "cand_thr", "cand_q", "cand_v",
-                "slot_node")}
-        nodes = max(2 * self.node_capacity, int(self.cnt[C_NODES]) + 2 * min_splits)
-        slots = max(2 * self.slot_capacity, int(self.cnt[C_SLOTS]) + min_splits)
-        self._alloc(nodes, slots)
-        for name, arr in old.items():
-            getattr(self, name)[: arr.shape[0]] = arr
-
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""
         return (self.node_int, self.node_real, self.leaf_q, self.leaf_box, self.cand_thr,
                 self.cand_q, self.cand_v, self.slot_node, self.cnt, self.par)
 
     # -- queries ------------------------------------------------------------------------------
-    @property
-    def n_nodes(self) -> int:
-        """Tree size: branch nodes plus leaves."""
-        return int(self.cnt[C_NODES])
-
     @property
     def n_splits_done(self) -> int:
         return int(self.cnt[C_SPLITS])
@@ -468,24 +437,6 @@ class CQITree:
     def split_threshold(self) -> float:
         """The current (decayed) threshold ``h_S``."""
         return float(self.par[P_H])
-
-    def _obs(self, obs) -> np.ndarray:
-        obs = np.asarray(obs, dtype=np.float64).reshape(-1)
-        if obs.size != self.n_features:
-            raise ValueError(f"expected an observation of {self.n_features} values, got {obs.size}")
-        return obs
-
-    def leaf_of(self, obs) -> int:
-        """Node index of the leaf that holds ``obs``."""
-        return int(find_leaf(self.node_int, self.node_real, self._obs(obs)))
-
-    def q_values(self, obs) -> np.ndarray:
-        """Q vector of the leaf that holds ``obs`` (a copy)."""
-        return self.leaf_q[self.node_int[self.leaf_of(obs), SLOT]].copy()
-
-    def act(self, obs) -> int:
-        """Greedy action (lowest index on ties)."""
-        return int(np.argmax(self.q_values(obs)))
 
     def split_value(self, obs) -> float:
         """The current split value of the leaf that holds ``obs`` (product of path visits × best EU)."""
@@ -531,9 +482,7 @@ class CQITree:
         """One Algorithm-4 update from a transition; returns True if the tree split."""
         if not self.has_room():
             self.grow()
-        if not 0 <= int(action) < self.n_actions:
-            raise ValueError(f"action {action} outside [0, {self.n_actions})")
-        return bool(take_tuple(*self.arrays(), self._obs(obs), int(action), float(reward),
+        return bool(take_tuple(*self.arrays(), self._obs(obs), self._action(action), float(reward),
                                self._obs(next_obs), bool(done)))
 
     def force_split(self, leaf: int, candidate: int) -> None:
@@ -547,21 +496,6 @@ class CQITree:
         split_leaf(*self.arrays()[:10], leaf, candidate)
 
     # -- export -------------------------------------------------------------------------------
-    def to_decision_tree(self, feature_names=None, action_names=None) -> DecisionTree:
-        """The learned policy as a plain :class:`DecisionTree` (greedy action per leaf)."""
-        n = self.n_nodes
-        feats = self.node_int[:n, FEAT].copy()
-        thr = self.node_real[:n, THR].copy()
-        left = self.node_int[:n, LEFT].copy()
-        right = self.node_int[:n, RIGHT].copy()
-        q = np.zeros((n, self.n_actions))
-        for i in range(n):
-            s = self.node_int[i, SLOT]
-            if s >= 0:
-                q[i] = self.leaf_q[s]
-        return DecisionTree(feats, thr, left, right, q, feature_names=feature_names,
-                            action_names=action_names)
-
     def state_dict(self) -> dict:
         """Everything needed to rebuild the tree, as JSON-friendly lists."""
         n, s = self.n_nodes, int(self.cnt[C_SLOTS])

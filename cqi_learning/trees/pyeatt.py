@@ -39,8 +39,7 @@ import numpy as np
 from numba import njit
 
 from . import _jit  # noqa: F401  (cache locator; before any @njit)
-from .cqi import C_NODES, C_SLOTS, C_SPLITS, FEAT, LEFT, RIGHT, SLOT, THR, find_leaf
-from .decision_tree import DecisionTree
+from .flat_tree import C_NODES, C_SLOTS, C_SPLITS, FEAT, LEFT, RIGHT, SLOT, THR, FlatTree, find_leaf
 
 # Layout of the parameter vector.
 PP_ALPHA, PP_GAMMA, PP_HMIN, PP_TCRIT, PP_MINGROUP = range(5)
@@ -193,8 +192,10 @@ def pyeatt_take_tuple(node_int, node_real, leaf_q, hist_s, hist_dq, hist_n, slot
     return False
 
 
-class PyeattTree:
+class PyeattTree(FlatTree):
     """A PM decision-tree Q-function; same node layout as :class:`~.cqi.CQITree`."""
+
+    GROWN = ("node_int", "node_real", "leaf_q", "hist_s", "hist_dq", "hist_n", "slot_node")
 
     def __init__(self, n_features: int, n_actions: int, params: PyeattParams | None = None,
                  capacity: int = 16):
@@ -224,49 +225,9 @@ class PyeattTree:
         self.hist_n = np.zeros(slot_cap, dtype=np.int64)
         self.slot_node = np.full(slot_cap, -1, dtype=np.int64)
 
-    @property
-    def node_capacity(self) -> int:
-        return self.node_int.shape[0]
-
-    @property
-    def slot_capacity(self) -> int:
-        return self.leaf_q.shape[0]
-
-    def has_room(self, splits: int = 1) -> bool:
-        return (self.cnt[C_NODES] + 2 * splits <= self.node_capacity
-                and self.cnt[C_SLOTS] + splits <= self.slot_capacity)
-
-    def grow(self, min_splits: int = 1) -> None:
-        old = {name: getattr(self, name) for name in
-               ("node_int", "node_real", "leaf_q", "hist_s", "hist_dq", "hist_n", "slot_node")}
-        nodes = max(2 * self.node_capacity, int(self.cnt[C_NODES]) + 2 * min_splits)
-        slots = max(2 * self.slot_capacity, int(self.cnt[C_SLOTS]) + min_splits)
-        self._alloc(nodes, slots)
-        for name, arr in old.items():
-            getattr(self, name)[: arr.shape[0]] = arr
-
     def arrays(self) -> tuple:
         return (self.node_int, self.node_real, self.leaf_q, self.hist_s, self.hist_dq, self.hist_n,
                 self.slot_node, self.cnt, self.ppar)
-
-    @property
-    def n_nodes(self) -> int:
-        return int(self.cnt[C_NODES])
-
-    def _obs(self, obs) -> np.ndarray:
-        obs = np.asarray(obs, dtype=np.float64).reshape(-1)
-        if obs.size != self.n_features:
-            raise ValueError(f"expected an observation of {self.n_features} values, got {obs.size}")
-        return obs
-
-    def leaf_of(self, obs) -> int:
-        return int(find_leaf(self.node_int, self.node_real, self._obs(obs)))
-
-    def q_values(self, obs) -> np.ndarray:
-        return self.leaf_q[self.node_int[self.leaf_of(obs), SLOT]].copy()
-
-    def act(self, obs) -> int:
-        return int(np.argmax(self.q_values(obs)))
 
     def history_length(self, leaf: int) -> int:
         slot = int(self.node_int[leaf, SLOT])
@@ -278,18 +239,6 @@ class PyeattTree:
         """One PM update from a transition; returns True if the tree split."""
         if not self.has_room():
             self.grow()
-        if not 0 <= int(action) < self.n_actions:
-            raise ValueError(f"action {action} outside [0, {self.n_actions})")
-        return bool(pyeatt_take_tuple(*self.arrays(), self._obs(obs), int(action), float(reward),
-                                      self._obs(next_obs), bool(done)))
+        return bool(pyeatt_take_tuple(*self.arrays(), self._obs(obs), self._action(action),
+                                      float(reward), self._obs(next_obs), bool(done)))
 
-    def to_decision_tree(self, feature_names=None, action_names=None) -> DecisionTree:
-        n = self.n_nodes
-        q = np.zeros((n, self.n_actions))
-        for i in range(n):
-            s = self.node_int[i, SLOT]
-            if s >= 0:
-                q[i] = self.leaf_q[s]
-        return DecisionTree(self.node_int[:n, FEAT], self.node_real[:n, THR],
-                            self.node_int[:n, LEFT], self.node_int[:n, RIGHT], q,
-                            feature_names=feature_names, action_names=action_names)
