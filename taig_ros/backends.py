@@ -68,6 +68,10 @@ class Backend:
         return None
 
 
+SWITCH_TIMEOUT = 3.0
+"""Seconds a runtime ``library`` change waits for the new server to answer."""
+
+
 def check_library_spec(spec: Any) -> str | None:
     """Why ``spec`` is not a valid ``library`` value, or None."""
     if not isinstance(spec, str) or not spec.strip():
@@ -124,6 +128,15 @@ class Backends:
                 self._clients[namespace] = client
             client.call_timeout = self.call_timeout
             return Backend(namespace, ProxyLibrary(client), RemoteMemory(client), client)
+
+    def switch(self, spec: str, timeout: float = SWITCH_TIMEOUT) -> Backend:
+        """The backend for a runtime ``library`` change, once its server answers (within
+        ``timeout``); TaigError with the reason otherwise."""
+        backend = self.get(spec)
+        reason = backend.wait_ready(timeout)
+        if reason:
+            raise TaigError(reason)
+        return backend
 
     def set_call_timeout(self, value: float) -> None:
         """Use ``value`` seconds for every client's calls from now on."""

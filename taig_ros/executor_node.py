@@ -63,7 +63,7 @@ from taig_interfaces_py import (
     new_request_id,
 )
 
-from .backends import Backend, Backends, check_library_spec
+from .backends import Backend, Backends
 from .endpoints import Rejections, envelope_publisher, publish, reject
 from .library_description import to_json_value
 from .parameters import (
@@ -76,7 +76,6 @@ from .parameters import (
 
 STATUS_NODE_PERIOD = 0.05
 """Node-progress status updates are published at most this often (state changes always)."""
-SWITCH_TIMEOUT = 3.0
 """How long a ``library`` change waits for the new server's description."""
 
 
@@ -399,16 +398,10 @@ class ExecutorNode(Node):
                         reason=f"cannot change {param.name} while graph '{running.name}' runs; "
                                "halt it first (executor/halt)")
             if param.name == "library":
-                problem = check_library_spec(param.value)
-                if problem:
-                    return SetParametersResult(successful=False, reason=problem)
                 try:
-                    backend = self._backends.get(param.value)
+                    backend = self._backends.switch(param.value)
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
-                reason = backend.wait_ready(SWITCH_TIMEOUT)
-                if reason:
-                    return SetParametersResult(successful=False, reason=reason)
                 changes["library"] = backend
             elif param.name == "graph_dir":
                 try:

@@ -49,14 +49,13 @@ from taig_core import (
 )
 from taig_interfaces_py import ExecutorStatus, RunRequest, names, new_request_id
 
-from .backends import Backends, check_library_spec
+from .backends import Backends
 from .endpoints import Rejections, envelope_subscription, publish, reject, short
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
 
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
-SWITCH_TIMEOUT = 3.0
 
 
 def _unreadable(text: Any) -> str | None:
@@ -333,16 +332,10 @@ class InteractiveManagerNode(Node):
     def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:
         for param in params:
             if param.name == "library":
-                problem = check_library_spec(param.value)
-                if problem:
-                    return SetParametersResult(successful=False, reason=problem)
                 try:
-                    backend = self._backends.get(param.value)
+                    backend = self._backends.switch(param.value)
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
-                reason = backend.wait_ready(SWITCH_TIMEOUT)
-                if reason:
-                    return SetParametersResult(successful=False, reason=reason)
                 self.backend = backend
                 self.im.set_library(backend.library)
                 self.im.set_memory(backend.memory)
