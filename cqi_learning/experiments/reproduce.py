@@ -102,14 +102,7 @@ def reproduce_table_7_1(full: bool = False, out_dir: str = "results/table_7_1_re
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
             "eval_steps": eval_steps, "config_file": config_file, "envs": envs,
             "seconds": round(time.perf_counter() - t0, 1)}
-    paths = write_rows(out_dir, "table_7_1_trials", all_rows, meta)
-    paths.append(write_csv(os.path.join(out_dir, "table_7_1.csv"), summaries))
-    paths.append(write_json(os.path.join(out_dir, "table_7_1.json"),
-                            {"meta": run_metadata(meta), "summaries": summaries}))
-    md = os.path.join(out_dir, "table_7_1.md")
-    with open(md, "w", encoding="utf-8") as fh:
-        fh.write(text + f"\nMade by: `{command}`\n")
-    paths.append(md)
+    paths = _write_table(out_dir, "table_7_1", all_rows, summaries, meta, text)
     paths.extend(_figures(all_rows, out_dir))
     return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}
 
@@ -269,14 +262,7 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
             "eval_episodes": eval_episodes, "eval_steps": eval_steps,
             "seconds": round(time.perf_counter() - t0, 1)}
     clean = [{k: v for k, v in r.items() if k != "graph"} for r in all_rows]
-    paths = write_rows(out_dir, "table_8_1_trials", clean, meta)
-    paths.append(write_csv(os.path.join(out_dir, "table_8_1.csv"), summaries))
-    paths.append(write_json(os.path.join(out_dir, "table_8_1.json"),
-                            {"meta": run_metadata(meta), "summaries": summaries}))
-    md = os.path.join(out_dir, "table_8_1.md")
-    with open(md, "w", encoding="utf-8") as fh:
-        fh.write(text + f"\nMade by: `{command}`\n")
-    paths.append(md)
+    paths = _write_table(out_dir, "table_8_1", clean, summaries, meta, text)
     example = next((r for r in all_rows if r.get("transformed")), None)
     if example is not None:
         from taig_core import graph_to_listing, save_graph
@@ -287,3 +273,18 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
         paths += [os.path.join(out_dir, "example_learned_taig.yaml"),
                   os.path.join(out_dir, "example_learned_taig.txt")]
     return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}
+
+
+def _write_table(out_dir: str, name: str, rows: list[dict], summaries: list[dict], meta: dict,
+                 text: str) -> list[str]:
+    """Per-trial rows, the summary as CSV/JSON, and the Markdown table with the command that
+    made it (``meta["command"]``); the paths written."""
+    paths = write_rows(out_dir, f"{name}_trials", rows, meta)
+    paths.append(write_csv(os.path.join(out_dir, f"{name}.csv"), summaries))
+    paths.append(write_json(os.path.join(out_dir, f"{name}.json"),
+                            {"meta": run_metadata(meta), "summaries": summaries}))
+    md = os.path.join(out_dir, f"{name}.md")
+    with open(md, "w", encoding="utf-8") as fh:
+        fh.write(text + f"\nMade by: `{meta['command']}`\n")
+    paths.append(md)
+    return paths
