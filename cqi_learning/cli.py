@@ -17,8 +17,10 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
 
 def _load_yaml(path: str) -> dict:
@@ -89,9 +91,22 @@ def cmd_train(args) -> int:
 
         bar = tqdm(total=config.steps, unit="step", unit_scale=True, dynamic_ncols=True,
                    desc=f"{config.method} on {config.env}", file=sys.stderr)
-    state = {"done": 0}
+    state = {"done": 0, "saved": time.monotonic()}
+
+    def save(res, ev=None) -> None:
+        save_policy(args.out, policy_document(
+            res.policy(), config.env, config.env_settings, config.method,
+            config.hyper_parameters(), config.seed,
+            extra={"train_seconds": res.seconds, "train_steps_per_second": res.steps_per_second,
+                   "steps_done": res.steps_done, "complete": res.steps_done >= config.steps,
+                   "eval_avg_reward": ev.mean_return if ev else None,
+                   "eval_steps": args.eval_steps if ev else 0}))
 
     def progress(done, res):
+        if args.checkpoint_seconds > 0 and done < config.steps and \
+                time.monotonic() - state["saved"] >= args.checkpoint_seconds:
+            save(res)  # a checkpoint: a crash or a kill loses at most this much training
+            state["saved"] = time.monotonic()
         if bar is None:
             return
         bar.update(done - state["done"])
@@ -104,15 +119,13 @@ def cmd_train(args) -> int:
     res = train(config, progress=progress, chunk_steps=max(1000, min(50_000, config.steps // 50 or 1)))
     if bar is not None:
         bar.close()
+    if res.interrupted:
+        save(res)
+        print(f"interrupted after {res.steps_done} of {config.steps} steps (tree size "
+              f"{res.tree_size}); the policy learned so far is in {args.out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     ev = evaluate(res, steps=args.eval_steps) if args.eval_steps > 0 else None
-    policy = res.policy()
-    doc = policy_document(policy, config.env, config.env_settings, config.method,
-                          config.hyper_parameters(), config.seed,
-                          extra={"train_seconds": res.seconds,
-                                 "train_steps_per_second": res.steps_per_second,
-                                 "eval_avg_reward": ev.mean_return if ev else None,
-                                 "eval_steps": args.eval_steps})
-    save_policy(args.out, doc)
+    save(res, ev)
     line = (f"trained {config.method} on {config.env}: {config.steps} steps in "
             f"{res.seconds:.1f} s ({res.steps_per_second:,.0f} steps/s), tree size {res.tree_size}")
     if ev:
@@ -288,6 +301,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--eval-steps", type=int, default=50_000,
                    help="evaluation steps after training (0 to skip)")
     t.add_argument("--out", default="policy.json")
+    t.add_argument("--checkpoint-seconds", type=float, default=60.0,
+                   help="write the policy learned so far to --out this often (0: only at the "
+                        "end); Ctrl-C also writes it")
     t.add_argument("--no-progress", action="store_true")
     t.set_defaults(fn=cmd_train)
 

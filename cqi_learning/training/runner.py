@@ -25,7 +25,7 @@ from ..trees.decision_tree import DecisionTree
 from ..trees.fcf import StateExpander, fcfs_from_names
 from ..trees.pyeatt import PyeattParams, PyeattTree
 from .env_spec import ENV_DEFAULTS, EnvSpec, canonical_env_name, make_env_spec
-from .loops import L_LOGGED, L_RESET, greedy_rollouts, random_rollout_steps, train_chunk
+from .loops import L_LOGGED, L_RESET, L_STEP, greedy_rollouts, random_rollout_steps, train_chunk
 
 METHODS = ("pcqi", "cqi", "cqi2", "pyeatt")
 M_CQI, M_PYEATT = 0, 1
@@ -157,10 +157,16 @@ class TrainResult:
     episode_sizes: np.ndarray
     episode_end_steps: np.ndarray
     seconds: float
+    steps_done: int = -1
+    interrupted: bool = False
+
+    def __post_init__(self):
+        if self.steps_done < 0:
+            self.steps_done = int(self.config.steps)
 
     @property
     def steps_per_second(self) -> float:
-        return self.config.steps / self.seconds if self.seconds > 0 else math.inf
+        return self.steps_done / self.seconds if self.seconds > 0 else math.inf
 
     @property
     def tree_size(self) -> int:
@@ -226,7 +232,11 @@ def _plan(expander: StateExpander | None) -> np.ndarray:
 
 
 def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> TrainResult:
-    """Train one tree. ``progress(steps_done, result_so_far)`` is called after every chunk."""
+    """Train one tree. ``progress(steps_done, result_so_far)`` is called after every chunk.
+
+    Ctrl-C (KeyboardInterrupt) ends training at the end of the running chunk and returns what
+    was learned so far, with ``interrupted`` set and ``steps_done`` counting the steps taken.
+    """
     spec = make_env_spec(config.env, **config.env_settings)
     learner, expander, n_feat = _build_learner(config, spec)
     fstate, istate = spec.new_state()
@@ -244,37 +254,43 @@ def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> Trai
     total = int(config.steps)
     done = 0
     t0 = time.perf_counter()
-    while done < total:
-        n = min(chunk_steps, total - done)
-        log_ret = np.zeros(n)
-        log_size = np.zeros(n, dtype=np.int64)
-        log_step = np.zeros(n, dtype=np.int64)
-        loop[L_LOGGED] = 0.0
-        chunk_done = 0
-        while chunk_done < n:
-            if not learner.has_room():
-                learner.grow()
-            chunk_done += train_chunk(method, spec.kind, fstate, istate, spec.eparams, env_rng,
-                                      agent_rng, *_learner_arrays(learner, _DUMMIES), plan, raw,
-                                      cur, nxt, loop, sched, log_ret, log_size, log_step,
-                                      n - chunk_done)
-        k = int(loop[L_LOGGED])
-        rets.append(log_ret[:k].copy())
-        sizes.append(log_size[:k].copy())
-        ends.append(log_step[:k].copy())
-        done += n
-        if progress is not None:
-            progress(done, _result(config, learner, expander, spec, rets, sizes, ends,
-                                   time.perf_counter() - t0))
+    try:
+        while done < total:
+            n = min(chunk_steps, total - done)
+            log_ret = np.zeros(n)
+            log_size = np.zeros(n, dtype=np.int64)
+            log_step = np.zeros(n, dtype=np.int64)
+            loop[L_LOGGED] = 0.0
+            chunk_done = 0
+            while chunk_done < n:
+                if not learner.has_room():
+                    learner.grow()
+                chunk_done += train_chunk(method, spec.kind, fstate, istate, spec.eparams,
+                                          env_rng, agent_rng, *_learner_arrays(learner, _DUMMIES),
+                                          plan, raw, cur, nxt, loop, sched, log_ret, log_size,
+                                          log_step, n - chunk_done)
+            k = int(loop[L_LOGGED])
+            rets.append(log_ret[:k].copy())
+            sizes.append(log_size[:k].copy())
+            ends.append(log_step[:k].copy())
+            done += n
+            if progress is not None:
+                progress(done, _result(config, learner, expander, spec, rets, sizes, ends,
+                                       time.perf_counter() - t0, done))
+    except KeyboardInterrupt:
+        # numba defers the signal to the end of the running kernel: the tree is consistent
+        return replace(_result(config, learner, expander, spec, rets, sizes, ends,
+                               time.perf_counter() - t0, int(loop[L_STEP])), interrupted=True)
     return _result(config, learner, expander, spec, rets, sizes, ends, time.perf_counter() - t0)
 
 
-def _result(config, learner, expander, spec, rets, sizes, ends, seconds) -> TrainResult:
+def _result(config, learner, expander, spec, rets, sizes, ends, seconds,
+            steps_done=-1) -> TrainResult:
     cat = np.concatenate
     return TrainResult(config, learner, expander, spec,
                        cat(rets) if rets else np.zeros(0),
                        cat(sizes) if sizes else np.zeros(0, dtype=np.int64),
-                       cat(ends) if ends else np.zeros(0, dtype=np.int64), seconds)
+                       cat(ends) if ends else np.zeros(0, dtype=np.int64), seconds, steps_done)
 
 
 @dataclass

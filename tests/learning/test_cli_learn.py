@@ -148,3 +148,36 @@ def test_sweep_serially_and_through_the_ray_backend(tmp_path, monkeypatch):
                      plot=False)
     assert calls["init"]["address"] == "ray://head:10001" and calls["shutdown"] == 1
     assert [r["avg_reward"] for r in out2["rows"]] == [r["avg_reward"] for r in out["rows"]]
+
+
+def test_training_checkpoints_and_ctrl_c_keeps_what_was_learned(tmp_path):
+    import signal
+    import subprocess
+    import time
+
+    out = tmp_path / "p.json"
+    steps = 100_000_000  # far more than the test lets it run
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from cqi_learning.cli import main; "
+                               "sys.exit(main(sys.argv[1:]))",
+         "train", "--env", "rn-a", "--method", "cqi", "--steps", str(steps), "--alpha", "0.05",
+         "--checkpoint-seconds", "0.3", "--eval-steps", "0", "--no-progress", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.1)
+        assert out.exists(), proc.stderr.read() if proc.poll() is not None else "no checkpoint"
+        checkpoint = json.loads(out.read_text())  # written atomically: always whole JSON
+        assert checkpoint["complete"] is False and 0 < checkpoint["steps_done"] < steps
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert "interrupted after" in err and str(out) in err
+    doc = json.loads(out.read_text())
+    assert doc["complete"] is False
+    assert checkpoint["steps_done"] <= doc["steps_done"] < steps
+    assert main(["evaluate", str(out), "--steps", "2000"]) == 0  # the saved policy is usable
