@@ -58,6 +58,29 @@ right) and ``spawn_interval`` defaults to the documented (2, 7); a vehicle that 
 one ahead at full speed is not counted as waiting; vehicles already inside the intersection under
 a red light are checked for collisions too; a red light holds vehicles at the line whatever
 ``vehicle_speed`` is.
+
+Smaller differences from the reference, kept because neither the thesis nor Appendix C decides
+them, and measured not to change the Table 7.1 picture (thesis scale, 3 seeds each, pCQI / CQI /
+CQI2 (R) with Table D.3's values; unchanged environment −505 / −494 / −539):
+
+* ties in position: the reference orders the vehicle slots by position only, with one bubble
+  pass per step that keeps the earlier order on a tie (the vehicle that got there first stays
+  first); here a tie goes to the lower approach number. With the reference's order:
+  −476 / −531 / −506.
+* spawning: the reference also closes a lane while a vehicle of it still covers the cell in
+  front of the spawn cell (one free cell between vehicles); here only the spawn cell must be
+  free. With the reference's rule: −530 / −573 / −575.
+* left turns: the reference lets a left turn conflict with every vehicle of the opposite
+  approach that moves in or into the intersection that step (so also one whose tail is left
+  only in cell 0); here it conflicts with whatever fills the opposite approach's cell 1. With
+  the reference's rule: −473 / −436 / −511.
+* the reference checks the vehicle ahead, and counts a vehicle as waiting, only under a red
+  light; at ``vehicle_speed`` 1 that is the same, since a vehicle on green never has a vehicle
+  ahead that moves less than one cell.
+
+The observation itself is the reference's: the same slot layout, zeros in empty slots (an
+empty slot reads as length 0) and the same declared bounds (position ``0 .. road_length + 1``,
+which is where vehicles spawn; Appendix C.3 says "0 to R+2").
 """
 from __future__ import annotations
 

@@ -43,11 +43,29 @@ def test_cqi_earns_at_least_what_pcqi_earns(robot_navigation):
 
 def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
     """The thesis's VI ordering (CQI2 (R) earns the most) is *not* asserted, because it does not
-    hold here: at reduced scale every method is within noise of the uniformly random policy
-    (5 seeds: CQI2 (R) −681.9, pCQI (R) −680.5, CQI (R) −723.5, PM −759.9, random −713.6), and at
-    the thesis's scale (10 trials, results/table_7_1_full) pCQI (R) −445.8, CQI (R) −477.9,
-    CQI2 (R) −535.0, PM −722.7: the CQI family beats PM there, but CQI2 does not lead. What is
-    asserted: CQI2 works on the 408-dimensional expanded state and uses the combined dimensions."""
+    hold here, and no legitimate change found makes it hold.
+
+    Reduced scale: every method is within noise of the uniformly random policy (5 seeds: CQI2 (R)
+    −681.9, pCQI (R) −680.5, CQI (R) −723.5, PM −759.9, random −713.6). Thesis scale (10 trials,
+    results/table_7_1_full): pCQI (R) −445.8, CQI (R) −477.9, CQI2 (R) −535.0, PM −722.7; the
+    CQI family beats PM, CQI2 does not lead. CQI2's tree size (19,613) matches the thesis's
+    (19,346); its reward does not (thesis −468, with pCQI −629 and CQI −693).
+
+    Checked (thesis scale, 1,000,000 steps):
+    * the environment against the reference (AMR-/gym_vehicle_intersection): observation layout,
+      empty slots, bounds, SetByLight, termination and ε/evaluation protocol agree; the three
+      undocumented rule differences (tie order of the slots, the spawn gap, the left-turn
+      conflict rule; see cqi_learning/envs/vehicle_intersection.py) each switched to the
+      reference's rule leave CQI2 (R) behind pCQI (R) (3 seeds each);
+    * a grid within Table D.1 (seeds 10 and 11; H_S ∈ {10⁻⁴, 10⁻³, 10⁻²} throughout): best
+      pCQI −323 (α 0.1, H_S 10⁻³; α ∈ {0.1, 0.3}), best CQI −396 (α 0.3, H_S 10⁻³, n_S 4;
+      n_S ∈ {4, 6}), best CQI2 −465 (α 0.5, H_S 10⁻⁴, n_S 3; α ∈ {0.3, 0.5}, n_S ∈ {2, 3},
+      without α 0.5 / n_S 3 / H_S ≥ 10⁻³); no CQI2 point reached −460;
+    * one FCF at a time (α 0.3, H_S 10⁻³, n_S 2; pCQI there −402): difference −375,
+      greater −409, sum −467, equal −474, all four −498: the combined dimensions the thesis
+      relies on are split on, but mostly cost reward here.
+    What is asserted: CQI2 works on the 408-dimensional expanded state and uses the combined
+    dimensions, and the combinations are the only thing that sets it apart from pCQI."""
     from cqi_learning.training import TrainConfig, train
 
     res = train(TrainConfig(method="cqi2", env="vi", steps=30_000, eps_decay_steps=6_000,
@@ -56,3 +74,17 @@ def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
     used = res.policy().tree.split_features()
     assert res.tree_size > 50
     assert any(f >= 12 for f in used)
+
+
+def test_on_vehicle_intersection_cqi2_without_combinations_is_pcqi():
+    """With no FCFs the expanded state is the real one, and CQI2 (n_S = 2) learns exactly what
+    pCQI learns from the same seed: same splits, same training returns."""
+    from cqi_learning.training import TrainConfig, train
+
+    kw = dict(env="vi", steps=30_000, eps_decay_steps=6_000, alpha=0.3,
+              split_threshold_max=0.01, n_splits=2, seed=3)
+    pcqi = train(TrainConfig(method="pcqi", **kw))
+    bare = train(TrainConfig(method="cqi2", fcfs=(), **kw))
+    assert bare.expander.size == 12
+    assert bare.tree_size == pcqi.tree_size > 50
+    assert np.array_equal(bare.episode_returns, pcqi.episode_returns)
