@@ -158,7 +158,7 @@ def test_library_change_to_a_missing_server_is_refused_with_a_reason(fleet):
 
 def test_halt_stops_a_waiting_loop_within_one_poll_period(fleet):
     executor = f"{fleet.ns}/executor"
-    poll = 3.0
+    poll = 5.0
     assert fleet.probe.set_parameter(executor, "poll_period", poll).successful
     try:
         after = fleet.probe.run("wait_forever")

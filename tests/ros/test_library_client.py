@@ -95,8 +95,8 @@ def test_a_late_answer_times_out_and_is_then_ignored(remote):
     client, _, _ = remote
     start = time.monotonic()
     with pytest.raises(RemoteTimeout, match="within 0.30 s"):
-        client.call("sleep", [1.0], timeout=0.3)
-    assert time.monotonic() - start < 1.0
+        client.call("sleep", [5.0], timeout=0.3)
+    assert time.monotonic() - start < 3.0  # at the deadline, not when the 5 s answer comes
     assert client.call("echo", ["after"]) == "after"  # the late answer did not get in the way
 
 

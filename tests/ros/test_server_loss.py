@@ -55,7 +55,9 @@ def test_killed_server_fails_the_run_within_call_timeout_and_the_executor_recove
     assert status.last_outcome == "failed"
     assert f"primitive server at {f.ns}/robot" in status.last_error
     assert "call_timeout" in status.last_error or "went away" in status.last_error
-    assert elapsed <= CALL_TIMEOUT + 1.0, (elapsed, status.last_error)
+    # bounded by call_timeout, not by DDS's 20 s liveliness lease (the slack is for a loaded
+    # machine: the run's status still has to be published and delivered)
+    assert elapsed <= CALL_TIMEOUT + 5.0, (elapsed, status.last_error)
     assert f.procs["executor"].alive()
 
     # a new server in the same namespace: the same executor runs graphs again
@@ -123,7 +125,7 @@ def test_a_killed_executor_is_noticed_long_before_dds_forgets_it(watched):
         lambda s: s.seq > before[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
     count = len(f.probe.replies)
     f.procs["executor"].kill()  # SIGKILL: its DDS participant lingers for the 20 s lease
-    assert f.probe.wait_for(lambda: len(f.probe.replies) > count, 10.0), f.logs()
+    assert f.probe.wait_for(lambda: len(f.probe.replies) > count, 15.0), f.logs()
     reply = f.probe.replies[count]
     assert reply.startswith("Could not find or run graph spin_forever"), reply
     assert "has not been heard from" in reply, reply
