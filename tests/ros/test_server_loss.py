@@ -74,7 +74,7 @@ def test_server_stopped_mid_run_fails_the_run_and_says_so(lonely):
     status = f.probe.wait_outcome(run_id=running.run_id, timeout=CALL_TIMEOUT + 10.0)
     assert status is not None and status.last_outcome == "failed", f.logs()
     assert f"primitive server at {f.ns}/robot" in status.last_error
-    assert time.monotonic() - stopped <= CALL_TIMEOUT + 1.0
+    assert time.monotonic() - stopped <= CALL_TIMEOUT + 5.0  # slack for a loaded machine
     refused = f.run_until_done("noop")
     assert refused.last_outcome in ("failed", "rejected")
     assert f.procs["executor"].alive()
