@@ -83,6 +83,19 @@ class PrimitiveServer(Node):
             f"serving {self.description.library} ({len(self.description.primitives)} primitives) "
             f"with memory {self.description.memory}")
 
+    def close(self) -> None:
+        """Release the memory and the library (their ``close()``, when they have one) before
+        the node goes; a failing close is logged, the others still run."""
+        for what, obj in (("memory", self.memory), ("library", self.library)):
+            close = getattr(obj, "close", None)
+            if not callable(close):
+                continue
+            try:
+                close()
+            except Exception as exc:  # noqa: BLE001 - shutting down: report and go on
+                self.get_logger().warning(f"closing the {what} failed: {type(exc).__name__}: "
+                                          f"{exc}")
+
     # --- calls -----------------------------------------------------------------------------
     def _on_call(self, call: PrimitiveCall) -> None:
         started = time.time()
