@@ -78,6 +78,10 @@ CQI2 (R) with Table D.3's values; unchanged environment −505 / −494 / −539
   light; at ``vehicle_speed`` 1 that is the same, since a vehicle on green never has a vehicle
   ahead that moves less than one cell.
 
+Nor does the learner explain it: emulating the reference CQI code's two bugs
+(``reference_bugs=True``, cqi_learning/trees/cqi.py) gives −397 / −441 / −529 (5 seeds; corrected
+−469 / −503 / −542 for the same seeds), CQI2 (R) still last.
+
 The observation itself is the reference's: the same slot layout, zeros in empty slots (an
 empty slot reads as length 0) and the same declared bounds (position ``0 .. road_length + 1``,
 which is where vehicles spawn; Appendix C.3 says "0 to R+2").

@@ -57,6 +57,9 @@ class TrainConfig:
     max_episode_steps: int = 0
     fcfs: tuple[str, ...] = ("sum", "equal", "difference", "greater")
     env_settings: dict = field(default_factory=dict)
+    #: Research switch for the CQI family, off by default: emulate the reference implementation's
+    #: bugs (True: both; "midpoint" / "bounds": one). See :class:`~cqi_learning.trees.cqi.CQIParams`.
+    reference_bugs: bool | str = False
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -79,12 +82,18 @@ class TrainConfig:
             raise ValueError(f"max_episode_steps must be >= 0, got {self.max_episode_steps}")
         object.__setattr__(self, "fcfs", tuple(self.fcfs))
         fcfs_from_names(self.fcfs)
+        if self.reference_bugs is not False:
+            if self.method == "pyeatt":
+                raise ValueError("reference_bugs emulates bugs of the CQI reference code; it does "
+                                 "not apply to the Pyeatt Method")
+            CQIParams(reference_bugs=self.reference_bugs)  # validates the value
 
     def cqi_params(self) -> CQIParams:
         return CQIParams(alpha=self.alpha, gamma=self.gamma,
                          split_threshold_max=self.split_threshold_max, n_splits=self.n_splits,
                          visit_decay=self.visit_decay,
-                         split_threshold_decay=self.split_threshold_decay)
+                         split_threshold_decay=self.split_threshold_decay,
+                         reference_bugs=self.reference_bugs)
 
     def pyeatt_params(self) -> PyeattParams:
         return PyeattParams(alpha=self.alpha, gamma=self.gamma, history_min=self.history_min,
@@ -101,6 +110,8 @@ class TrainConfig:
                "split_threshold_decay": self.split_threshold_decay}
         if self.method == "cqi2":
             out["fcfs"] = list(self.fcfs)
+        if self.reference_bugs:
+            out["reference_bugs"] = self.reference_bugs
         return out
 
     def to_dict(self) -> dict:

@@ -34,16 +34,41 @@ The rules, with ``d`` the visit decay, ``α`` the learning rate, ``a*`` the leaf
   candidates over their own boxes whose children start with the new leaf's Q vector and visit
   frequencies 0.5 / 0.5.
 
-Two bugs of the reference implementation (``qtree.py`` in AMR-/Conservative-Q-Improvement) are
-avoided on purpose and covered by regression tests:
+Two bugs of the reference implementation (``cqi_cpp/src/wrapper/qtree.py`` in
+AMR-/Conservative-Q-Improvement; its C++ port has the same two) are avoided on purpose and covered
+by regression tests. In the reference, with ``u`` the chosen candidate's value in dimension ``f``:
 
-1. it builds the new branch node with the *midpoint of the current box* as its threshold instead of
-   the chosen candidate's value, so with ``n_S > 2`` the tree tests a different value than the
-   one whose split value was measured (here the branch uses the candidate's value);
-2. while descending to the leaf to split it narrows the box by assigning into the arrays it was
-   given, which are the observation space's ``low``/``high`` themselves, so every split corrupts the
-   bounds used by all later splits (here each leaf owns a copy of its box and the bounds the
-   tree was built from are never written).
+1. *Branch at the box midpoint.* The leaf becomes a branch testing ``(high[f] + low[f]) / 2``
+   instead of ``u``, so the tree tests another value than the one whose children's Q vectors and
+   visits were measured and handed to the new leaves. With correct bounds and ``n_S = 2`` (pCQI)
+   ``u`` is that midpoint and the bug does nothing; with ``n_S > 2`` or corrupted bounds it does.
+2. *Shared, narrowed-in-place bounds.* The split is started with the observation space's own
+   ``low``/``high`` arrays, and every branch on the way down to the leaf writes into them:
+   ``high[f'] = threshold`` where the state goes left, ``low[f'] = threshold`` where it goes right.
+   Nothing restores them, so after a split they hold, per dimension, the last threshold any
+   descent wrote: the current path's dimensions are set from it, the others keep what earlier
+   paths left (``low[f] > high[f]`` happens). They enter each later split twice: bug 1's midpoint,
+   and the new candidates of the split dimension, ``low[f] + p/n_S·(u − low[f])`` for the left
+   child and ``u + p/n_S·(high[f] − u)`` for the right (``p = 1 … n_S − 1``); the other dimensions'
+   candidates are inherited from the parent (which equals recomputing them over correct boxes).
+   A stale bound thus puts candidates outside the leaf's region (one side is never visited) or in
+   decreasing order. Only the root's candidates come from the clean bounds.
+
+Here each leaf owns a copy of its box, the bounds the tree was built from are never written and
+the branch uses the candidate's value.
+
+Research switch, off by default (``CQIParams.reference_bugs``; not a recommended mode): emulates
+bug 1 (``"midpoint"``), bug 2 (``"bounds"``) or both (``True``) exactly as described above, to
+test whether the thesis's figures reflect them. The shared bounds then live at the end of the
+parameter vector (``par[P_BOX:]``, see :attr:`CQITree.shared_bounds`), ``leaf_box`` still holds
+each leaf's true region, and the per-step update runs a kernel that does not assume a
+dimension's candidates to be increasing (CPU steps/s: VI CQI n_S = 6 about 0.55×, VI CQI2
+n_S = 9 about 0.2× the default). Not
+emulated: the reference appends the split dimension's new candidates after the inherited ones,
+which only changes which candidate wins an exact tie of split values. The default kernels are
+unchanged. Measured at thesis scale (Table D.3, 1,000,000 steps, evaluation 50,000 steps at
+ε = 0.05) the emulation does *not* put CQI2 (R) ahead on Vehicle Intersection; figures in
+tests/learning/test_cqi_table_7_1.py.
 """
 from __future__ import annotations
 
@@ -71,6 +96,13 @@ from .flat_tree import (  # noqa: F401  (the layout names are importable from he
 V_L, V_R, MX_L, MX_R = range(4)
 # Layout of the parameter vector.
 P_ALPHA, P_GAMMA, P_DECAY, P_HMAX, P_HDECAY, P_H, P_NS, P_QINIT = range(8)
+# Only with the reference-bug emulation (``CQIParams.reference_bugs``) the vector goes on: the
+# bug bits, then the shared bounds the reference narrows in place (low, then high). The default
+# vector stops at P_QINIT, and ``par.shape[0] > P_BUGS`` is how the kernels tell the modes apart.
+P_BUGS, P_BOX = 8, 9
+BUG_MIDPOINT, BUG_BOUNDS = 1, 2
+REFERENCE_BUGS = {False: 0, "midpoint": BUG_MIDPOINT, "bounds": BUG_BOUNDS,
+                  True: BUG_MIDPOINT | BUG_BOUNDS}
 
 
 @dataclass(frozen=True)
@@ -79,6 +111,10 @@ class CQIParams:
 
     ``n_splits`` is the thesis's ``n_S`` ("numSplits"): ``n_S − 1`` candidate splits per dimension.
     The visit decay and split-threshold decay default to the thesis's constants (§7.5.1).
+
+    ``reference_bugs`` is a research switch, off by default and not a recommended mode: ``True``
+    emulates both bugs of the reference implementation (module docstring), ``"midpoint"`` only
+    bug 1, ``"bounds"`` only bug 2. It exists to test whether the thesis's figures reflect them.
     """
 
     alpha: float = 0.01
@@ -88,8 +124,12 @@ class CQIParams:
     visit_decay: float = 0.999
     split_threshold_decay: float = 0.9999
     q_init: float = 0.0
+    reference_bugs: bool | str = False
 
     def __post_init__(self):
+        if not isinstance(self.reference_bugs, (bool, str)) or self.reference_bugs not in REFERENCE_BUGS:
+            raise ValueError(f"reference_bugs must be False, True, 'midpoint' or 'bounds', "
+                             f"got {self.reference_bugs!r}")
         if not 0.0 < self.alpha <= 1.0:
             raise ValueError(f"alpha must be in (0, 1], got {self.alpha}")
         if not 0.0 <= self.gamma <= 1.0:
@@ -253,6 +293,86 @@ def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, p
 
 
 @njit(cache=True)
+def update_visits_and_q_any_order(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par, obs,
+                                  a, target):
+    """:func:`update_visits_and_q` for the reference-bug emulation only, where a dimension's
+    candidate thresholds may decrease or coincide (inverted shared bounds): each candidate tests
+    its own side. Same updates, cached maxima and return value."""
+    d = par[P_DECAY]
+    alpha = par[P_ALPHA]
+    n = 0
+    prod = 1.0
+    while True:
+        node_real[n, VIS] = node_real[n, VIS] * d + (1.0 - d)
+        prod *= node_real[n, VIS]
+        f = node_int[n, FEAT]
+        if f < 0:
+            break
+        if obs[f] < node_real[n, THR]:
+            c = node_int[n, LEFT]
+            o = node_int[n, RIGHT]
+        else:
+            c = node_int[n, RIGHT]
+            o = node_int[n, LEFT]
+        node_real[o, VIS] *= d
+        n = c
+    slot = node_int[n, SLOT]
+    leaf_q[slot, a] = (1.0 - alpha) * leaf_q[slot, a] + alpha * target
+    a_star = argmax_row(leaf_q[slot])
+    n_act = leaf_q.shape[1]
+    per = int(par[P_NS]) - 1
+    best_k = 0
+    best = -1.0
+    for k in range(cand_thr.shape[1]):
+        side = 0 if obs[k // per] < cand_thr[slot, k] else 1
+        vl = cand_v[slot, V_L, k] * d
+        vr = cand_v[slot, V_R, k] * d
+        if side == 0:
+            vl += 1.0 - d
+        else:
+            vr += 1.0 - d
+        cand_v[slot, V_L, k] = vl
+        cand_v[slot, V_R, k] = vr
+        old = cand_q[slot, side, a, k]
+        new = (1.0 - alpha) * old + alpha * target
+        cand_q[slot, side, a, k] = new
+        mx = cand_v[slot, MX_L + side, k]
+        if new >= mx:
+            cand_v[slot, MX_L + side, k] = new
+        elif old >= mx:
+            mx = cand_q[slot, side, 0, k]
+            for b in range(1, n_act):
+                if cand_q[slot, side, b, k] > mx:
+                    mx = cand_q[slot, side, b, k]
+            cand_v[slot, MX_L + side, k] = mx
+        eu = ((cand_v[slot, MX_L, k] - cand_q[slot, 0, a_star, k]) * vl
+              + (cand_v[slot, MX_R, k] - cand_q[slot, 1, a_star, k]) * vr)
+        if eu > best:
+            best = eu
+            best_k = k
+    return n, prod, best_k, best
+
+
+@njit(cache=True)
+def narrow_shared_bounds(node_int, node_real, par, obs):
+    """Bug 2 of the reference (emulation only): on the way down to the leaf that holds ``obs``,
+    write each branch's threshold into the shared bounds, ``high[f]`` when going left and
+    ``low[f]`` when going right; nothing restores them afterwards."""
+    n_feat = (par.shape[0] - P_BOX) // 2
+    n = 0
+    while node_int[n, FEAT] >= 0:
+        f = node_int[n, FEAT]
+        u = node_real[n, THR]
+        if obs[f] < u:
+            par[P_BOX + n_feat + f] = u
+            n = node_int[n, LEFT]
+        else:
+            par[P_BOX + f] = u
+            n = node_int[n, RIGHT]
+    return n
+
+
+@njit(cache=True)
 def candidate_eu(cand_q, cand_v, slot, k, a_star):
     """``EU = (max Lq − Lq[a*])·Lv + (max Rq − Rq[a*])·Rv`` of candidate ``k``, from the Q vectors."""
     total = 0.0
@@ -297,6 +417,22 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
         q_right[a] = cand_q[slot, 1, a, k]
     v_left = cand_v[slot, V_L, k]
     v_right = cand_v[slot, V_R, k]
+    # Reference-bug emulation (research switch, module docstring); the default has bugs == 0.
+    bugs = int(par[P_BUGS]) if par.shape[0] > P_BUGS else 0
+    t = u  # the branch's threshold
+    lo = hi = 0.0
+    parent_thr = cand_thr[slot]
+    if bugs:
+        n_feat = leaf_box.shape[2]
+        if bugs & BUG_BOUNDS:  # the shared bounds, as narrow_shared_bounds left them
+            lo = par[P_BOX + f]
+            hi = par[P_BOX + n_feat + f]
+        else:  # the leaf's own box
+            lo = leaf_box[slot, 0, f]
+            hi = leaf_box[slot, 1, f]
+        if bugs & BUG_MIDPOINT:
+            t = (lo + hi) / 2.0
+        parent_thr = cand_thr[slot].copy()
 
     left = cnt[C_NODES]
     right = left + 1
@@ -309,14 +445,14 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
     for m in range(leaf_box.shape[2]):
         leaf_box[rslot, 0, m] = leaf_box[slot, 0, m]
         leaf_box[rslot, 1, m] = leaf_box[slot, 1, m]
-    leaf_box[slot, 1, f] = u
-    leaf_box[rslot, 0, f] = u
+    leaf_box[slot, 1, f] = t
+    leaf_box[rslot, 0, f] = t
 
     node_int[node, FEAT] = f
     node_int[node, LEFT] = left
     node_int[node, RIGHT] = right
     node_int[node, SLOT] = -1
-    node_real[node, THR] = u
+    node_real[node, THR] = t
 
     node_int[left, FEAT] = -1
     node_int[left, LEFT] = -1
@@ -335,6 +471,15 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
 
     init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, q_left)
     init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, rslot, n_s, q_right)
+    if bugs:
+        # The reference's candidate values: the other dimensions keep the parent's, dimension f
+        # gets n_S − 1 values between the bound and the candidate's value u (not the threshold t).
+        for kk in range(cand_thr.shape[1]):
+            cand_thr[slot, kk] = parent_thr[kk]
+            cand_thr[rslot, kk] = parent_thr[kk]
+        for p in range(per):
+            cand_thr[slot, f * per + p] = (p + 1) / n_s * (u - lo) + lo
+            cand_thr[rslot, f * per + p] = (p + 1) / n_s * (hi - u) + u
 
 
 @njit(cache=True)
@@ -351,9 +496,16 @@ def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
             if leaf_q[s2, i] > mx:
                 mx = leaf_q[s2, i]
         target = r + par[P_GAMMA] * mx
-    leaf, prod, k, eu = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v,
-                                            par, obs, a, target)
+    emulate = par.shape[0] > P_BUGS  # the reference-bug emulation (research switch)
+    if emulate:
+        leaf, prod, k, eu = update_visits_and_q_any_order(node_int, node_real, leaf_q, cand_thr,
+                                                          cand_q, cand_v, par, obs, a, target)
+    else:
+        leaf, prod, k, eu = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q,
+                                                cand_v, par, obs, a, target)
     if prod * eu > par[P_H]:
+        if emulate and int(par[P_BUGS]) & BUG_BOUNDS:
+            narrow_shared_bounds(node_int, node_real, par, obs)
         split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
                    par, leaf, k)
         par[P_H] = par[P_HMAX]
@@ -398,6 +550,9 @@ class CQITree(FlatTree):
         p = self.params
         self.par = np.array([p.alpha, p.gamma, p.visit_decay, p.split_threshold_max,
                              p.split_threshold_decay, p.split_threshold_max, p.n_splits, p.q_init])
+        if p.reference_bugs:  # research switch: the bug bits and the shared bounds (module doc)
+            self.par = np.concatenate([self.par, [REFERENCE_BUGS[p.reference_bugs]], self.low,
+                                       self.high])
         self.cnt = np.zeros(3, dtype=np.int64)
         cap = max(4, int(capacity))
         self._alloc(cap, cap // 2 + 1)
@@ -493,7 +648,33 @@ class CQITree(FlatTree):
             raise ValueError(f"candidate {candidate} outside [0, {self.n_candidates})")
         if not self.has_room():
             self.grow()
+        if self.par.shape[0] > P_BUGS and int(self.par[P_BUGS]) & BUG_BOUNDS:
+            self._narrow_shared_bounds_to(leaf)
         split_leaf(*self.arrays()[:10], leaf, candidate)
+
+    def _narrow_shared_bounds_to(self, leaf: int) -> None:
+        """:func:`narrow_shared_bounds` along the path to ``leaf`` (emulation only)."""
+        path, n = [], leaf
+        parent = {int(c): (i, side) for i in range(self.n_nodes) if self.node_int[i, FEAT] >= 0
+                  for side, c in ((1, self.node_int[i, LEFT]), (0, self.node_int[i, RIGHT]))}
+        while n in parent:
+            n, went_left = parent[n]
+            path.append((n, went_left))
+        for n, went_left in reversed(path):
+            f = int(self.node_int[n, FEAT])
+            if went_left:
+                self.par[P_BOX + self.n_features + f] = self.node_real[n, THR]
+            else:
+                self.par[P_BOX + f] = self.node_real[n, THR]
+
+    @property
+    def shared_bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """With ``reference_bugs`` including bug 2: the ``(low, high)`` the reference would have
+        left in its observation space by now (copies); ``None`` otherwise."""
+        if self.par.shape[0] <= P_BUGS or not int(self.par[P_BUGS]) & BUG_BOUNDS:
+            return None
+        m = self.n_features
+        return self.par[P_BOX:P_BOX + m].copy(), self.par[P_BOX + m:P_BOX + 2 * m].copy()
 
     # -- export -------------------------------------------------------------------------------
     def state_dict(self) -> dict:

@@ -63,7 +63,15 @@ def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
       without α 0.5 / n_S 3 / H_S ≥ 10⁻³); no CQI2 point reached −460;
     * one FCF at a time (α 0.3, H_S 10⁻³, n_S 2; pCQI there −402): difference −375,
       greater −409, sum −467, equal −474, all four −498: the combined dimensions the thesis
-      relies on are split on, but mostly cost reward here.
+      relies on are split on, but mostly cost reward here;
+    * the reference code's two bugs (cqi_learning/trees/cqi.py, module docstring), emulated with
+      ``reference_bugs`` (5 seeds 0-4, mean ± sd; corrected figures for the same seeds from
+      results/table_7_1_full, whose seeds 0-2 the corrected mode reproduces exactly):
+      both bugs pCQI (R) −396.8 ± 85.0, CQI (R) −440.5 ± 58.6, CQI2 (R) −529.4 ± 50.8 (sizes
+      8,375 / 18,660 / 19,843); corrected −469.1 ± 61.9, −503.2 ± 46.6, −541.5 ± 46.8. Seeds
+      0-2 with one bug: bug 2 alone −487.6 / −491.0 (pCQI / CQI), bug 1 alone −496.8 / −500.6
+      (for pCQI identical to the corrected run, as it must be). The bugs help pCQI and CQI more
+      than CQI2, so they do not explain the thesis's ordering; not asserted either.
     What is asserted: CQI2 works on the 408-dimensional expanded state and uses the combined
     dimensions, and the combinations are the only thing that sets it apart from pCQI."""
     from cqi_learning.training import TrainConfig, train

@@ -1,5 +1,7 @@
 """Unit tests of every CQI formula, the two reference-code bug regressions, and a cross-check of
-the numba flat-array tree against a plain object-per-node model of the same rules."""
+the numba flat-array tree against a plain object-per-node model of the same rules; and of the
+opt-in emulation of those bugs (``reference_bugs``, a research switch) against a plain model of
+the reference's behaviour."""
 from __future__ import annotations
 
 import numpy as np
@@ -72,23 +74,57 @@ class RefCQI:
         eus = [self.eu(c, a_star) for c in n.cands]
         k = int(np.argmax(eus))
         if prod * eus[k] > self.h:
-            c = n.cands[k]
-            n.feature, n.u = c.m, c.u
-            lh = n.high.copy()
-            lh[c.m] = c.u
-            rl = n.low.copy()
-            rl[c.m] = c.u
-            n.left = Node(c.q[0], c.v[0], n.low, lh, self.n_s)
-            n.right = Node(c.q[1], c.v[1], rl, n.high, self.n_s)
+            self.split(n, n.cands[k], s)
             n.cands = []
             self.h = self.hmax
             return True
         self.h *= self.hdecay
         return False
 
+    def split(self, n, c, s):
+        n.feature, n.u = c.m, c.u
+        lh = n.high.copy()
+        lh[c.m] = c.u
+        rl = n.low.copy()
+        rl[c.m] = c.u
+        n.left = Node(c.q[0], c.v[0], n.low, lh, self.n_s)
+        n.right = Node(c.q[1], c.v[1], rl, n.high, self.n_s)
+
     def size(self, n=None):
         n = n or self.root
         return 1 if n.feature is None else 1 + self.size(n.left) + self.size(n.right)
+
+
+class RefCQIWithBugs(RefCQI):
+    """The plain model with the reference code's bugs, as described in the module docstring of
+    cqi_learning.trees.cqi: one shared box narrowed in place on every descent (bug 2), the branch
+    at the midpoint of the box (bug 1), the children's candidates in the split dimension between
+    the box's bound and the candidate's value, the other dimensions' candidates inherited."""
+
+    def __init__(self, low, high, *args, midpoint=True, bounds=True):
+        super().__init__(low, high, *args)
+        self.shared = [np.array(low, float), np.array(high, float)]
+        self.midpoint, self.bounds = midpoint, bounds
+
+    def split(self, leaf, c, s):
+        n = self.root
+        while n is not leaf:  # the descent, writing into the shared box
+            if s[n.feature] < n.u:
+                self.shared[1][n.feature] = n.u
+                n = n.left
+            else:
+                self.shared[0][n.feature] = n.u
+                n = n.right
+        lo, hi = ((self.shared[0][c.m], self.shared[1][c.m]) if self.bounds
+                  else (leaf.low[c.m], leaf.high[c.m]))
+        t = (lo + hi) / 2 if self.midpoint else c.u
+        super().split(leaf, c, s)  # children over the true regions, then the reference's values
+        leaf.u = t
+        leaf.left.high[c.m] = leaf.right.low[c.m] = t
+        for child, a, b in ((leaf.left, lo, c.u), (leaf.right, c.u, hi)):
+            for i, x in enumerate(child.cands):
+                x.u = leaf.cands[i].u if x.m != c.m else (
+                    (i % (self.n_s - 1) + 1) / self.n_s * (b - a) + a)
 
 
 LOW = np.array([0.0, -1.0])
@@ -294,6 +330,105 @@ def test_bug2_regression_the_bounds_are_never_written():
         rlo[f] = u
         stack.append((int(t.node_int[n, LEFT]), lo.copy(), lhi))
         stack.append((int(t.node_int[n, RIGHT]), rlo, hi.copy()))
+
+
+def _three_splits(**kw):
+    """Split the root on dimension 0 (at 5), then its right child (at 7.5), then its left child."""
+    low, high = LOW.copy(), HIGH.copy()
+    t = CQITree(low, high, 3, CQIParams(n_splits=2, **kw))
+    t.force_split(0, 0)
+    left, right = int(t.node_int[0, LEFT]), int(t.node_int[0, RIGHT])
+    t.force_split(right, 0)
+    t.force_split(left, 0)
+    assert np.array_equal(low, LOW) and np.array_equal(high, HIGH)  # the caller's arrays, always
+    return t, left, right
+
+
+def _dim0_candidates(t, n):
+    return [c["value"] for c in t.candidates(int(n)) if c["feature"] == 0]
+
+
+def test_default_mode_keeps_the_corrected_bounds_and_branch_values():
+    t, left, right = _three_splits()
+    assert t.shared_bounds is None and t.par.shape == (8,)
+    assert t.node_real[left, THR] == 2.5 and t.node_real[right, THR] == 7.5
+    assert _dim0_candidates(t, t.node_int[left, LEFT]) == [1.25]
+    assert _dim0_candidates(t, t.node_int[left, RIGHT]) == [3.75]
+    assert t.leaf_box_of(int(t.node_int[left, LEFT]))[0][0] == 0.0
+
+
+def test_reference_bug2_emulation_corrupts_the_shared_bounds_on_every_descent():
+    """reference_bugs="bounds": the descent to the right child writes low[0] = 5, the one to the
+    left child high[0] = 5, and low[0] = 5 (true: 0) then places the new candidates."""
+    t, left, right = _three_splits(reference_bugs="bounds")
+    lo, hi = t.shared_bounds
+    assert lo.tolist() == [5.0, -1.0] and hi.tolist() == [5.0, 1.0]
+    assert t.node_real[right, THR] == 7.5 and t.node_real[left, THR] == 2.5  # no bug 1 here
+    assert _dim0_candidates(t, t.node_int[right, LEFT]) == [6.25]  # box [5, 7.5] still right
+    # left child of the left child covers [0, 2.5); its candidate comes from [5, 2.5]
+    assert _dim0_candidates(t, t.node_int[left, LEFT]) == [3.75]
+    assert t.leaf_box_of(int(t.node_int[left, LEFT]))[1][0] == 2.5
+
+
+def test_reference_bug1_emulation_branches_at_the_box_midpoint():
+    t = make(n_splits=4, reference_bugs="midpoint")
+    t.force_split(0, 0)  # candidate 0: dimension 0 at 2.5 measured, the branch tests 5.0
+    assert t.node_real[0, THR] == 5.0
+    assert t.leaf_of([3.0, 0.0]) == int(t.node_int[0, LEFT])
+    # the children's dimension-0 candidates lie between the bounds and 2.5, not 5.0
+    assert _dim0_candidates(t, t.node_int[0, LEFT]) == pytest.approx([0.625, 1.25, 1.875])
+    assert _dim0_candidates(t, t.node_int[0, RIGHT]) == pytest.approx([4.375, 6.25, 8.125])
+    # both bugs: the third split of _three_splits branches at (5 + 5) / 2 = 5, the whole region
+    # of that node (s[0] < 5), so its right child is a leaf no state can reach
+    t, left, right = _three_splits(reference_bugs=True)
+    assert t.node_real[left, THR] == 5.0
+    assert t.leaf_of([4.9, 0.0]) == int(t.node_int[left, LEFT])
+
+
+@pytest.mark.parametrize("bugs", [True, "midpoint", "bounds"])
+@pytest.mark.parametrize("n_s", [2, 4])
+def test_reference_bug_emulation_matches_the_plain_model_with_the_bugs(bugs, n_s):
+    rng = np.random.default_rng(20 + n_s)
+    low, high = np.array([0.0, -1.0, 2.0]), np.array([10.0, 1.0, 3.0])
+    p = CQIParams(alpha=0.2, gamma=0.9, split_threshold_max=0.05, n_splits=n_s, visit_decay=0.99,
+                  split_threshold_decay=0.99, reference_bugs=bugs)
+    t = CQITree(low, high, 3, p)
+    ref = RefCQIWithBugs(low, high, 3, 0.2, 0.9, 0.99, 0.05, 0.99, n_s,
+                         midpoint=bugs in (True, "midpoint"), bounds=bugs in (True, "bounds"))
+    splits = 0
+    for i in range(3000):
+        s, s2 = rng.uniform(low, high), rng.uniform(low, high)
+        a = int(rng.integers(3))
+        r = float((s[0] < 3) * (a == 0) + (s[1] > 0.5) * (a == 1)) - 0.5
+        done = bool(rng.random() < 0.3)
+        split = t.update(s, a, r, s2, done)
+        assert split == ref.update(s, a, r, s2, done), i
+        splits += split
+        assert t.q_values(s2) == pytest.approx(ref.root.leaf(s2).q, abs=1e-12)
+    assert splits >= 5
+    assert t.n_nodes == ref.size()
+    if bugs != "midpoint":
+        assert np.array_equal(np.stack(t.shared_bounds), np.stack(ref.shared))
+        assert not np.array_equal(np.stack(t.shared_bounds), np.stack([low, high]))
+    t2 = CQITree.from_state_dict(t.state_dict())
+    assert np.array_equal(t2.par, t.par) and t2.params.reference_bugs == bugs
+
+
+def test_reference_bugs_through_train_config():
+    from cqi_learning.training import TrainConfig, train
+
+    kw = dict(env="vi", steps=5_000, eps_decay_steps=1_000, alpha=0.3, split_threshold_max=1e-3)
+    res = train(TrainConfig(method="cqi", n_splits=3, reference_bugs=True, **kw))
+    assert res.learner.params.reference_bugs is True and res.tree_size > 9
+    assert res.config.hyper_parameters()["reference_bugs"] is True
+    lo, hi = res.learner.shared_bounds
+    assert np.any(lo > res.spec.low) or np.any(hi < res.spec.high)
+    assert np.array_equal(res.learner.low, res.spec.low)
+    assert "reference_bugs" not in TrainConfig(method="cqi", **kw).hyper_parameters()
+    with pytest.raises(ValueError, match="Pyeatt"):
+        TrainConfig(method="pyeatt", reference_bugs=True)
+    with pytest.raises(ValueError, match="reference_bugs"):
+        TrainConfig(method="cqi", reference_bugs="both")
 
 
 def test_training_leaves_the_environments_observation_space_alone():
