@@ -6,7 +6,9 @@ the feature combinations, the environments' kernels). After an edit to any of th
 machine code of the loop would be loaded and run against the new array layouts. This module
 registers a cache locator, used for functions defined under ``cqi_learning/trees`` and
 ``cqi_learning/training``, whose freshness stamp is a hash of *every* source file those kernels
-can reach (``trees``, ``training`` and ``envs``), so any edit there recompiles them all.
+can reach (``trees``, ``training`` and ``envs``), so any edit there recompiles them all, and a
+process never files machine code under the stamp of sources it did not compile (see
+:func:`source_stamp`).
 
 Import this module before defining ``@njit(cache=True)`` functions in those packages. It relies on
 numba's (private) locator list; if that is unavailable, numba's default locator is used.
@@ -40,13 +42,26 @@ def _combined_hash(stats: tuple) -> str:
     return h.hexdigest()
 
 
-def source_stamp() -> str:
-    """Hash of all the source files the learners' kernels depend on."""
+def _current_stamp() -> str:
     stats = []
     for path in _watched_files():
         st = os.stat(path)
         stats.append((path, st.st_mtime_ns, st.st_size))
     return _combined_hash(tuple(stats))
+
+
+_AT_IMPORT = _current_stamp()
+
+
+def source_stamp() -> str:
+    """Hash of all the source files the learners' kernels depend on.
+
+    A process compiles the code it imported. When the files have changed since then (an edit
+    while a long run is going), the stamp is one that matches no cache entry, so this process
+    neither loads kernels compiled from the new files nor saves its old ones under their stamp.
+    """
+    now = _current_stamp()
+    return now if now == _AT_IMPORT else f"changed-since-import-{os.getpid()}-{_AT_IMPORT}"
 
 
 def _register() -> bool:
