@@ -69,25 +69,41 @@ def _register() -> bool:
         from numba.core import caching
     except ImportError:  # pragma: no cover
         return False
-    base = getattr(caching, "InTreeCacheLocator", None)
-    impl = getattr(caching, "_CacheImpl", None)
-    if base is None or impl is None or not isinstance(getattr(impl, "_locator_classes", None), list):
+    # numba 0.68 renamed _CacheImpl to CacheImpl
+    impl = getattr(caching, "CacheImpl", None) or getattr(caching, "_CacheImpl", None)
+    locators = getattr(impl, "_locator_classes", None)
+    if not isinstance(locators, list):
         return False  # pragma: no cover - numba internals changed; default caching applies
+    if any(getattr(c, "_taig_stamped", False) for c in locators):
+        return True
+    # Wrap the file-backed locators (NUMBA_CACHE_DIR, in-tree __pycache__, the user-wide
+    # directory) in the order numba tries them, so whichever applies uses the package stamp.
+    bases = [getattr(caching, name, None) for name in
+             ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")]
+    stamped = []
+    for base in bases:
+        if base is None:
+            continue
 
-    class PackageStampLocator(base):
-        """In-tree cache whose stamp covers every source file the kernels depend on."""
+        class Stamped(base):
+            """A cache locator whose stamp covers every source file the kernels depend on."""
 
-        def get_source_stamp(self):
-            return source_stamp()
+            _taig_stamped = True
 
-        @classmethod
-        def from_function(cls, py_func, py_file):
-            if not os.path.abspath(py_file).startswith(_OWNED):
-                return None
-            return super().from_function(py_func, py_file)
+            def get_source_stamp(self):
+                return source_stamp()
 
-    if not any(c.__name__ == "PackageStampLocator" for c in impl._locator_classes):
-        impl._locator_classes.insert(0, PackageStampLocator)
+            @classmethod
+            def from_function(cls, py_func, py_file):
+                if not os.path.abspath(py_file).startswith(_OWNED):
+                    return None
+                return super().from_function(py_func, py_file)
+
+        Stamped.__name__ = f"PackageStamp{base.__name__}"
+        stamped.append(Stamped)
+    if not stamped:
+        return False  # pragma: no cover
+    locators[:0] = stamped
     return True
 
 
