@@ -10,21 +10,20 @@ Registered on ``import cqi_learning`` as ``RobotNavigationA-v0`` (``state="A"``)
 from __future__ import annotations
 
 import math
-import sys
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from cqi_learning.envs import kernels as k
+from cqi_learning.envs.kernel_env import KernelEnv
 
 __all__ = ["RobotNavigationEnv"]
 
 _ACTION_NAMES = ("toward goal", "perpendicular right", "perpendicular left")
 
 
-class RobotNavigationEnv(gym.Env):
+class RobotNavigationEnv(KernelEnv):
     """Reach the goal at (9, 9) on a 10 x 10 field without falling into the hole.
 
     Args:
@@ -47,18 +46,9 @@ class RobotNavigationEnv(gym.Env):
     ) -> None:
         if state not in ("A", "B"):
             raise ValueError(f"state must be 'A' or 'B', got {state!r}")
-        if max_steps is not None and (
-            isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1
-        ):
-            raise ValueError(f"max_steps must be a positive integer or None, got {max_steps!r}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
-            )
+        self._init_common(max_steps, render_mode)
         self.state_variant = state
         self.random_hole = bool(random_hole)
-        self.max_steps = None if max_steps is None else int(max_steps)
-        self.render_mode = render_mode
         if state == "A":
             low, high = k.robot_nav_bounds_a()
             self._obs_fn = k.robot_nav_obs_a
@@ -68,8 +58,6 @@ class RobotNavigationEnv(gym.Env):
         self.observation_space = spaces.Box(low, high, dtype=np.float64)
         self.action_space = spaces.Discrete(k.RN_N_ACTIONS)
         self._state = k.robot_nav_new_state()
-        self._rng: np.ndarray | None = None
-        self._started = False
 
     @property
     def action_names(self) -> tuple[str, ...]:
@@ -94,49 +82,21 @@ class RobotNavigationEnv(gym.Env):
             "hole_pos": (float(s[k.RN_HX]), float(s[k.RN_HY])),
         }
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Start an episode; ``seed`` re-seeds the kernel generator with ``rng_new(seed)``."""
-        super().reset(seed=seed)
-        if seed is not None:
-            self._rng = k.rng_new(seed)
-        elif self._rng is None:
-            self._rng = k.rng_new(int(self.np_random.integers(0, 2**63 - 1)))
+    def _kernel_reset(self) -> None:
         k.robot_nav_reset(self._state, self._rng, self.random_hole)
-        self._started = True
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), self._info()
 
-    def step(self, action):
-        if not self._started:
-            raise RuntimeError("call reset() before step()")
-        a = _as_action(action, k.RN_N_ACTIONS)
-        reward, terminated = k.robot_nav_step(self._state, a)
-        truncated = (
-            not terminated
-            and self.max_steps is not None
-            and self._state[k.RN_STEPS] >= self.max_steps
-        )
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), float(reward), bool(terminated), bool(truncated), self._info()
+    def _kernel_step(self, action: int) -> tuple[float, bool]:
+        return k.robot_nav_step(self._state, action)
+
+    def _steps_taken(self) -> int:
+        return int(self._state[k.RN_STEPS])
+
+    def _n_actions(self) -> int:
+        return k.RN_N_ACTIONS
 
     # ---------------------------------------------------------------------------------------
-    # Rendering
+    # Rendering (text or an RGB frame, y axis pointing up)
     # ---------------------------------------------------------------------------------------
-    def render(self):
-        """Text (``ansi``/``human``) or an RGB frame (``rgb_array``), y axis pointing up."""
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode=... to the constructor")
-            return None
-        if self.render_mode == "rgb_array":
-            return self._render_rgb()
-        text = self._render_text()
-        if self.render_mode == "human":
-            sys.stdout.write(text)
-            return None
-        return text
-
     def _render_text(self, cells: int = 20) -> str:
         s = self._state
         size = k.RN_SIDE / cells
@@ -179,14 +139,3 @@ class RobotNavigationEnv(gym.Env):
         img[hole] = (128, 0, 0)
         img[agent] = (255, 255, 0)
         return img
-
-
-def _as_action(action, n: int) -> int:
-    """Validate a discrete action (Python or numpy integer, or a 0-d integer array)."""
-    if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
-        action = action.item()
-    if isinstance(action, bool) or not isinstance(action, (int, np.integer)):
-        raise ValueError(f"action must be an integer in 0..{n - 1}, got {action!r}")
-    if not 0 <= action < n:
-        raise ValueError(f"action must be in 0..{n - 1}, got {action}")
-    return int(action)

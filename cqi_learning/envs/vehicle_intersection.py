@@ -88,16 +88,14 @@ which is where vehicles spawn; Appendix C.3 says "0 to R+2").
 """
 from __future__ import annotations
 
-import sys
 from collections import OrderedDict
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from cqi_learning.envs import kernels as k
-from cqi_learning.envs.robot_navigation import _as_action
+from cqi_learning.envs.kernel_env import KernelEnv
 from cqi_learning.envs.vi_action_sets import ActionSet, resolve_action_set
 
 __all__ = ["DEFAULT_VEHICLE_COLORS", "DEFAULT_VEHICLE_TYPES", "VehicleIntersectionEnv"]
@@ -125,7 +123,7 @@ _TURN_CHAR = ("^", ">", "v", "<")
 _BODY = ("=", "H", "=", "H")
 
 
-class VehicleIntersectionEnv(gym.Env):
+class VehicleIntersectionEnv(KernelEnv):
     """Control four traffic lights so vehicles cross a four-way intersection without collisions.
 
     Every keyword of the thesis's Appendix C.8 is accepted with its documented default:
@@ -161,14 +159,7 @@ class VehicleIntersectionEnv(gym.Env):
         max_steps: int | None = None,
         render_mode: str | None = None,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
-            )
-        if max_steps is not None and (
-            isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1
-        ):
-            raise ValueError(f"max_steps must be a positive integer or None, got {max_steps!r}")
+        self._init_common(max_steps, render_mode)
         self.action_set = resolve_action_set(action_set)
         types = OrderedDict(DEFAULT_VEHICLE_TYPES if vehicle_types is None else vehicle_types)
         if vehicle_colors is None:
@@ -207,14 +198,10 @@ class VehicleIntersectionEnv(gym.Env):
         self._type_colors = [colors[name] for name in types]
         self.road_length = int(road_length)
         self.max_vehicles_on_map = int(max_vehicles_on_map)
-        self.max_steps = None if max_steps is None else int(max_steps)
-        self.render_mode = render_mode
         low, high = k.vi_bounds(self.params)
         self.observation_space = spaces.Box(low, high, dtype=np.float64)
         self.action_space = spaces.Discrete(self.action_set.n)
         self._state = k.vi_new_state(self.params)
-        self._rng: np.ndarray | None = None
-        self._started = False
 
     @property
     def kernel_state(self) -> np.ndarray:
@@ -260,48 +247,23 @@ class VehicleIntersectionEnv(gym.Env):
             "vehicles_to_spawn": int(s[k.VS_REMAINING]),
         }
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Start an episode; ``seed`` re-seeds the kernel generator with ``rng_new(seed)``."""
-        super().reset(seed=seed)
-        if seed is not None:
-            self._rng = k.rng_new(seed)
-        elif self._rng is None:
-            self._rng = k.rng_new(int(self.np_random.integers(0, 2**63 - 1)))
+    def _kernel_reset(self) -> None:
         k.vi_reset(self._state, self.params, self._rng)
-        self._started = True
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), self._info()
 
-    def step(self, action):
-        if not self._started:
-            raise RuntimeError("call reset() before step()")
-        a = _as_action(action, self.action_set.n)
-        reward, terminated = k.vi_step(self._state, self.params, self._rng, a)
-        truncated = (
-            not terminated
-            and self.max_steps is not None
-            and self._state[k.VS_STEPS] >= self.max_steps
-        )
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), float(reward), bool(terminated), bool(truncated), self._info()
+    def _kernel_step(self, action: int) -> tuple[float, bool]:
+        return k.vi_step(self._state, self.params, self._rng, action)
+
+    def _steps_taken(self) -> int:
+        return int(self._state[k.VS_STEPS])
+
+    def _n_actions(self) -> int:
+        return self.action_set.n
 
     # ---------------------------------------------------------------------------------------
-    # Rendering
+    # Rendering: the coloured ASCII map (``ansi`` returns it, ``human`` prints it) or an RGB frame
     # ---------------------------------------------------------------------------------------
-    def render(self):
-        """Coloured ASCII map (``ansi`` returns it, ``human`` prints it) or an RGB frame."""
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode=... to the constructor")
-            return None
-        if self.render_mode == "rgb_array":
-            return self._render_rgb()
-        text = self.render_text(color=True)
-        if self.render_mode == "human":
-            sys.stdout.write(text)
-            return None
-        return text
+    def _render_text(self) -> str:
+        return self.render_text(color=True)
 
     def _layout(self) -> list[list[tuple[str, str]]]:
         """The map as rows of (character, colour name or "" or "light-red"/"light-green")."""
