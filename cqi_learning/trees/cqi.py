@@ -193,15 +193,10 @@ def init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, qvec):
                 cand_q[slot, 1, a, k] = qvec[a]
 
 
-@njit(cache=True)
-def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par, obs, a, target):
-    """Visit-frequency bookkeeping along the path, the Q updates of the leaf and its candidates,
-    and (in the same pass over the candidates) the search for the best candidate.
-
-    Returns ``(leaf_node, product of visit frequencies root..leaf, best candidate, its EU)``.
-    Each candidate caches the maximum of each child's Q vector (columns ``MX_L``/``MX_R``), kept
-    exact: raised when an updated entry exceeds it, recomputed when the maximal entry decreased.
-    """
+@njit(inline="always")
+def _visit_path_and_update_leaf(node_int, node_real, leaf_q, par, obs, a, target):
+    """Visit frequencies along the path to the leaf of ``obs`` (siblings decay) and the leaf's
+    Q update; ``(leaf node, product of the path's visit frequencies, leaf slot, greedy action)``."""
     d = par[P_DECAY]
     alpha = par[P_ALPHA]
     n = 0
@@ -222,22 +217,55 @@ def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, p
         n = c
     slot = node_int[n, SLOT]
     leaf_q[slot, a] = (1.0 - alpha) * leaf_q[slot, a] + alpha * target
-    a_star = argmax_row(leaf_q[slot])
-    n_act = leaf_q.shape[1]
+    return n, prod, slot, argmax_row(leaf_q[slot])
+
+
+@njit(inline="always")
+def _update_candidate(cand_q, cand_v, slot, k, side, a, a_star, keep, at, d):
+    """Candidate ``k`` sees a visit on ``side`` (0 left, 1 right): both children's visit
+    frequencies decay, the visited one gains ``1 − d`` and its ``Q[a]`` is updated (with its cached
+    maximum kept exact); returns the candidate's EU."""
+    vl = cand_v[slot, V_L, k] * d
+    vr = cand_v[slot, V_R, k] * d
+    if side == 0:
+        vl += 1.0 - d
+    else:
+        vr += 1.0 - d
+    cand_v[slot, V_L, k] = vl
+    cand_v[slot, V_R, k] = vr
+    old = cand_q[slot, side, a, k]
+    new = keep * old + at
+    cand_q[slot, side, a, k] = new
+    col = MX_L + side
+    mx = cand_v[slot, col, k]
+    if new >= mx:
+        cand_v[slot, col, k] = new
+    elif old >= mx:
+        mx = cand_q[slot, side, 0, k]
+        for b in range(1, cand_q.shape[2]):
+            if cand_q[slot, side, b, k] > mx:
+                mx = cand_q[slot, side, b, k]
+        cand_v[slot, col, k] = mx
+    return ((cand_v[slot, MX_L, k] - cand_q[slot, 0, a_star, k]) * vl
+            + (cand_v[slot, MX_R, k] - cand_q[slot, 1, a_star, k]) * vr)
+
+
+@njit(cache=True)
+def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, par, obs, a, target):
+    """Visit-frequency bookkeeping along the path, the Q updates of the leaf and its candidates,
+    and (in the same pass over the candidates) the search for the best candidate.
+
+    Returns ``(leaf_node, product of visit frequencies root..leaf, best candidate, its EU)``.
+    Each candidate caches the maximum of each child's Q vector (columns ``MX_L``/``MX_R``), kept
+    exact: raised when an updated entry exceeds it, recomputed when the maximal entry decreased.
+    """
+    n, prod, slot, a_star = _visit_path_and_update_leaf(node_int, node_real, leaf_q, par, obs, a,
+                                                        target)
+    d = par[P_DECAY]
+    keep = 1.0 - par[P_ALPHA]
+    at = par[P_ALPHA] * target
     per = int(par[P_NS]) - 1
     n_feat = cand_thr.shape[1] // per
-    inc = 1.0 - d
-    keep = 1.0 - alpha
-    at = alpha * target
-    thr = cand_thr[slot]
-    vl_row = cand_v[slot, V_L]
-    vr_row = cand_v[slot, V_R]
-    mxl_row = cand_v[slot, MX_L]
-    mxr_row = cand_v[slot, MX_R]
-    ql_row = cand_q[slot, 0, a]
-    qr_row = cand_q[slot, 1, a]
-    ql_star = cand_q[slot, 0, a_star]
-    qr_star = cand_q[slot, 1, a_star]
     best_k = 0
     best = -1.0
     for m in range(n_feat):
@@ -245,47 +273,15 @@ def update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q, cand_v, p
         k0 = m * per
         # Thresholds grow with p, so the state is right of the first `n_right` candidates of m.
         n_right = 0
-        while n_right < per and not x < thr[k0 + n_right]:
+        while n_right < per and not x < cand_thr[slot, k0 + n_right]:
             n_right += 1
         for k in range(k0, k0 + n_right):
-            vl = vl_row[k] * d
-            vr = vr_row[k] * d + inc
-            old = qr_row[k]
-            new = keep * old + at
-            qr_row[k] = new
-            mx = mxr_row[k]
-            if new >= mx:
-                mxr_row[k] = new
-            elif old >= mx:
-                mx = cand_q[slot, 1, 0, k]
-                for b in range(1, n_act):
-                    if cand_q[slot, 1, b, k] > mx:
-                        mx = cand_q[slot, 1, b, k]
-                mxr_row[k] = mx
-            vl_row[k] = vl
-            vr_row[k] = vr
-            eu = (mxl_row[k] - ql_star[k]) * vl + (mxr_row[k] - qr_star[k]) * vr
+            eu = _update_candidate(cand_q, cand_v, slot, k, 1, a, a_star, keep, at, d)
             if eu > best:
                 best = eu
                 best_k = k
         for k in range(k0 + n_right, k0 + per):
-            vl = vl_row[k] * d + inc
-            vr = vr_row[k] * d
-            old = ql_row[k]
-            new = keep * old + at
-            ql_row[k] = new
-            mx = mxl_row[k]
-            if new >= mx:
-                mxl_row[k] = new
-            elif old >= mx:
-                mx = cand_q[slot, 0, 0, k]
-                for b in range(1, n_act):
-                    if cand_q[slot, 0, b, k] > mx:
-                        mx = cand_q[slot, 0, b, k]
-                mxl_row[k] = mx
-            vl_row[k] = vl
-            vr_row[k] = vr
-            eu = (mxl_row[k] - ql_star[k]) * vl + (mxr_row[k] - qr_star[k]) * vr
+            eu = _update_candidate(cand_q, cand_v, slot, k, 0, a, a_star, keep, at, d)
             if eu > best:
                 best = eu
                 best_k = k
@@ -298,55 +294,17 @@ def update_visits_and_q_any_order(node_int, node_real, leaf_q, cand_thr, cand_q,
     """:func:`update_visits_and_q` for the reference-bug emulation only, where a dimension's
     candidate thresholds may decrease or coincide (inverted shared bounds): each candidate tests
     its own side. Same updates, cached maxima and return value."""
+    n, prod, slot, a_star = _visit_path_and_update_leaf(node_int, node_real, leaf_q, par, obs, a,
+                                                        target)
     d = par[P_DECAY]
-    alpha = par[P_ALPHA]
-    n = 0
-    prod = 1.0
-    while True:
-        node_real[n, VIS] = node_real[n, VIS] * d + (1.0 - d)
-        prod *= node_real[n, VIS]
-        f = node_int[n, FEAT]
-        if f < 0:
-            break
-        if obs[f] < node_real[n, THR]:
-            c = node_int[n, LEFT]
-            o = node_int[n, RIGHT]
-        else:
-            c = node_int[n, RIGHT]
-            o = node_int[n, LEFT]
-        node_real[o, VIS] *= d
-        n = c
-    slot = node_int[n, SLOT]
-    leaf_q[slot, a] = (1.0 - alpha) * leaf_q[slot, a] + alpha * target
-    a_star = argmax_row(leaf_q[slot])
-    n_act = leaf_q.shape[1]
+    keep = 1.0 - par[P_ALPHA]
+    at = par[P_ALPHA] * target
     per = int(par[P_NS]) - 1
     best_k = 0
     best = -1.0
     for k in range(cand_thr.shape[1]):
         side = 0 if obs[k // per] < cand_thr[slot, k] else 1
-        vl = cand_v[slot, V_L, k] * d
-        vr = cand_v[slot, V_R, k] * d
-        if side == 0:
-            vl += 1.0 - d
-        else:
-            vr += 1.0 - d
-        cand_v[slot, V_L, k] = vl
-        cand_v[slot, V_R, k] = vr
-        old = cand_q[slot, side, a, k]
-        new = (1.0 - alpha) * old + alpha * target
-        cand_q[slot, side, a, k] = new
-        mx = cand_v[slot, MX_L + side, k]
-        if new >= mx:
-            cand_v[slot, MX_L + side, k] = new
-        elif old >= mx:
-            mx = cand_q[slot, side, 0, k]
-            for b in range(1, n_act):
-                if cand_q[slot, side, b, k] > mx:
-                    mx = cand_q[slot, side, b, k]
-            cand_v[slot, MX_L + side, k] = mx
-        eu = ((cand_v[slot, MX_L, k] - cand_q[slot, 0, a_star, k]) * vl
-              + (cand_v[slot, MX_R, k] - cand_q[slot, 1, a_star, k]) * vr)
+        eu = _update_candidate(cand_q, cand_v, slot, k, side, a, a_star, keep, at, d)
         if eu > best:
             best = eu
             best_k = k
