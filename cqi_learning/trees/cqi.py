@@ -90,6 +90,8 @@ from .flat_tree import (  # noqa: F401  (the layout names are importable from he
     VIS,
     FlatTree,
     find_leaf,
+    make_branch,
+    td_target,
 )
 
 # Columns of the per-candidate statistics: children's visit frequencies and Q maxima.
@@ -392,40 +394,14 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
             t = (lo + hi) / 2.0
         parent_thr = cand_thr[slot].copy()
 
-    left = cnt[C_NODES]
-    right = left + 1
-    cnt[C_NODES] += 2
-    rslot = cnt[C_SLOTS]
-    cnt[C_SLOTS] += 1
-    cnt[C_SPLITS] += 1
-
+    _, _, slot, rslot = make_branch(node_int, node_real, slot_node, cnt, node, f, t, v_left,
+                                    v_right)
     # Boxes: the right child copies the parent's box (before the left child overwrites the slot).
     for m in range(leaf_box.shape[2]):
         leaf_box[rslot, 0, m] = leaf_box[slot, 0, m]
         leaf_box[rslot, 1, m] = leaf_box[slot, 1, m]
     leaf_box[slot, 1, f] = t
     leaf_box[rslot, 0, f] = t
-
-    node_int[node, FEAT] = f
-    node_int[node, LEFT] = left
-    node_int[node, RIGHT] = right
-    node_int[node, SLOT] = -1
-    node_real[node, THR] = t
-
-    node_int[left, FEAT] = -1
-    node_int[left, LEFT] = -1
-    node_int[left, RIGHT] = -1
-    node_int[left, SLOT] = slot
-    node_real[left, THR] = 0.0
-    node_real[left, VIS] = v_left
-    node_int[right, FEAT] = -1
-    node_int[right, LEFT] = -1
-    node_int[right, RIGHT] = -1
-    node_int[right, SLOT] = rslot
-    node_real[right, THR] = 0.0
-    node_real[right, VIS] = v_right
-    slot_node[slot] = left
-    slot_node[rslot] = right
 
     init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, slot, n_s, q_left)
     init_slot(leaf_box, cand_thr, cand_q, cand_v, leaf_q, rslot, n_s, q_right)
@@ -444,16 +420,7 @@ def split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
 def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
                par, obs, a, r, obs2, done):
     """One step of Algorithm 4 after acting: update, then split or decay ``h_S``. True if it split."""
-    if done:
-        target = r
-    else:
-        nxt = find_leaf(node_int, node_real, obs2)
-        s2 = node_int[nxt, SLOT]
-        mx = leaf_q[s2, 0]
-        for i in range(1, leaf_q.shape[1]):
-            if leaf_q[s2, i] > mx:
-                mx = leaf_q[s2, i]
-        target = r + par[P_GAMMA] * mx
+    target = td_target(node_int, node_real, leaf_q, r, obs2, done, par[P_GAMMA])
     emulate = par.shape[0] > P_BUGS  # the reference-bug emulation (research switch)
     if emulate:
         leaf, prod, k, eu = update_visits_and_q_any_order(node_int, node_real, leaf_q, cand_thr,

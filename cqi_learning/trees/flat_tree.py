@@ -33,6 +33,47 @@ def find_leaf(node_int, node_real, obs):
     return n
 
 
+@njit(inline="always")
+def td_target(node_int, node_real, leaf_q, r, obs2, done, gamma):
+    """The Q-learning target: ``r`` at the end of an episode, else ``r + γ·max Q(leaf(s'))``."""
+    if done:
+        return r
+    s2 = node_int[find_leaf(node_int, node_real, obs2), SLOT]
+    mx = leaf_q[s2, 0]
+    for i in range(1, leaf_q.shape[1]):
+        if leaf_q[s2, i] > mx:
+            mx = leaf_q[s2, i]
+    return r + gamma * mx
+
+
+@njit(inline="always")
+def make_branch(node_int, node_real, slot_node, cnt, node, f, u, v_left, v_right):
+    """Turn leaf ``node`` into the branch ``s[f] < u`` with two new leaves (visit frequencies
+    ``v_left``/``v_right``): the left keeps the node's slot, the right gets a new one.
+    Returns ``(left, right, left slot, right slot)``; the caller fills the slots."""
+    slot = node_int[node, SLOT]
+    left = cnt[C_NODES]
+    right = left + 1
+    cnt[C_NODES] += 2
+    rslot = cnt[C_SLOTS]
+    cnt[C_SLOTS] += 1
+    cnt[C_SPLITS] += 1
+    node_int[node, FEAT] = f
+    node_int[node, LEFT] = left
+    node_int[node, RIGHT] = right
+    node_int[node, SLOT] = -1
+    node_real[node, THR] = u
+    for c, s, v in ((left, slot, v_left), (right, rslot, v_right)):
+        node_int[c, FEAT] = -1
+        node_int[c, LEFT] = -1
+        node_int[c, RIGHT] = -1
+        node_int[c, SLOT] = s
+        node_real[c, THR] = 0.0
+        node_real[c, VIS] = v
+        slot_node[s] = c
+    return left, right, slot, rslot
+
+
 class FlatTree:
     """Common Python side of a flat-array tree learner.
 

@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 
 from . import _jit  # noqa: F401  (cache locator; before any @njit)
-from .flat_tree import C_NODES, C_SLOTS, C_SPLITS, FEAT, LEFT, RIGHT, SLOT, THR, FlatTree, find_leaf
+from .flat_tree import C_NODES, C_SLOTS, SLOT, FlatTree, find_leaf, make_branch, td_target
 
 # Layout of the parameter vector.
 PP_ALPHA, PP_GAMMA, PP_HMIN, PP_TCRIT, PP_MINGROUP = range(5)
@@ -134,45 +134,18 @@ def best_history_split(hist_s, hist_dq, slot, count, min_group):
 @njit(cache=True)
 def pyeatt_split_leaf(node_int, node_real, leaf_q, hist_n, slot_node, cnt, node, f, u):
     """Turn leaf ``node`` into a branch ``s[f] < u``; both children copy its Q vector."""
-    slot = node_int[node, SLOT]
-    left = cnt[C_NODES]
-    right = left + 1
-    cnt[C_NODES] += 2
-    rslot = cnt[C_SLOTS]
-    cnt[C_SLOTS] += 1
-    cnt[C_SPLITS] += 1
+    _, _, slot, rslot = make_branch(node_int, node_real, slot_node, cnt, node, f, u, 0.0, 0.0)
     for a in range(leaf_q.shape[1]):
         leaf_q[rslot, a] = leaf_q[slot, a]
-    node_int[node, FEAT] = f
-    node_int[node, LEFT] = left
-    node_int[node, RIGHT] = right
-    node_int[node, SLOT] = -1
-    node_real[node, THR] = u
-    for c, s in ((left, slot), (right, rslot)):
-        node_int[c, FEAT] = -1
-        node_int[c, LEFT] = -1
-        node_int[c, RIGHT] = -1
-        node_int[c, SLOT] = s
-        node_real[c, 0] = 0.0
-        node_real[c, 1] = 0.0
-        slot_node[s] = c
-        hist_n[s] = 0
+    hist_n[slot] = 0
+    hist_n[rslot] = 0
 
 
 @njit(cache=True)
 def pyeatt_take_tuple(node_int, node_real, leaf_q, hist_s, hist_dq, hist_n, slot_node, cnt, ppar,
                       obs, a, r, obs2, done):
     """One PM update; True if the leaf split."""
-    if done:
-        target = r
-    else:
-        nxt = find_leaf(node_int, node_real, obs2)
-        s2 = node_int[nxt, SLOT]
-        mx = leaf_q[s2, 0]
-        for i in range(1, leaf_q.shape[1]):
-            if leaf_q[s2, i] > mx:
-                mx = leaf_q[s2, i]
-        target = r + ppar[PP_GAMMA] * mx
+    target = td_target(node_int, node_real, leaf_q, r, obs2, done, ppar[PP_GAMMA])
     leaf = find_leaf(node_int, node_real, obs)
     slot = node_int[leaf, SLOT]
     dq = ppar[PP_ALPHA] * (target - leaf_q[slot, a])
