@@ -395,18 +395,7 @@ def test_reference_bug_emulation_matches_the_plain_model_with_the_bugs(bugs, n_s
     t = CQITree(low, high, 3, p)
     ref = RefCQIWithBugs(low, high, 3, 0.2, 0.9, 0.99, 0.05, 0.99, n_s,
                          midpoint=bugs in (True, "midpoint"), bounds=bugs in (True, "bounds"))
-    splits = 0
-    for i in range(3000):
-        s, s2 = rng.uniform(low, high), rng.uniform(low, high)
-        a = int(rng.integers(3))
-        r = float((s[0] < 3) * (a == 0) + (s[1] > 0.5) * (a == 1)) - 0.5
-        done = bool(rng.random() < 0.3)
-        split = t.update(s, a, r, s2, done)
-        assert split == ref.update(s, a, r, s2, done), i
-        splits += split
-        assert t.q_values(s2) == pytest.approx(ref.root.leaf(s2).q, abs=1e-12)
-    assert splits >= 5
-    assert t.n_nodes == ref.size()
+    _run_in_lockstep(t, ref, rng, low, high, check_threshold=False)
     if bugs != "midpoint":
         assert np.array_equal(np.stack(t.shared_bounds), np.stack(ref.shared))
         assert not np.array_equal(np.stack(t.shared_bounds), np.stack([low, high]))
@@ -454,6 +443,11 @@ def test_numba_tree_matches_a_plain_reference_model_step_by_step(n_s):
                   split_threshold_decay=0.99)
     t = CQITree(low, high, 3, p)
     ref = RefCQI(low, high, 3, 0.2, 0.9, 0.99, 0.05, 0.99, n_s)
+    _run_in_lockstep(t, ref, rng, low, high, check_threshold=True)
+
+
+def _run_in_lockstep(t, ref, rng, low, high, check_threshold):
+    """3000 random transitions through the numba tree and the plain model, compared each step."""
     splits = 0
     for i in range(3000):
         s, s2 = rng.uniform(low, high), rng.uniform(low, high)
@@ -464,7 +458,8 @@ def test_numba_tree_matches_a_plain_reference_model_step_by_step(n_s):
         assert split == ref.update(s, a, r, s2, done), i
         splits += split
         assert t.q_values(s2) == pytest.approx(ref.root.leaf(s2).q, abs=1e-12)
-        assert t.split_threshold == pytest.approx(ref.h, rel=1e-12)
+        if check_threshold:
+            assert t.split_threshold == pytest.approx(ref.h, rel=1e-12)
     assert splits >= 5
     assert t.n_nodes == ref.size()
 
