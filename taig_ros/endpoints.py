@@ -6,6 +6,7 @@ does not decode is counted, logged with the reason, and dropped — the node car
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -86,3 +87,16 @@ def envelope_subscription(
 
     return node.create_subscription(String, topic, on_message, endpoint.qos.to_profile(),
                                     callback_group=callback_group)
+
+
+def wait_for_reader(publisher: Any, deadline: float, poll: float = 0.002) -> bool:
+    """Wait until ``publisher`` has a matched subscriber or ``time.time()`` passes ``deadline``.
+
+    A message sent before the requester's reader has matched a volatile topic is lost; replies
+    wait (briefly) for it. True when a subscriber is matched.
+    """
+    while publisher.get_subscription_count() == 0:
+        if time.time() >= deadline:
+            return False
+        time.sleep(poll)
+    return True

@@ -50,12 +50,14 @@ from taig_core import (
 from taig_interfaces_py import ExecutorStatus, RunRequest, names, new_request_id
 
 from .backends import Backends
-from .endpoints import Rejections, envelope_subscription, publish, reject, short
+from .endpoints import Rejections, envelope_subscription, publish, reject, short, wait_for_reader
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
 
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
+REPLY_READER_WAIT = 1.0
+"""Seconds a reply waits for a first subscriber of dialogue/reply."""
 
 
 def _unreadable(text: Any) -> str | None:
@@ -277,7 +279,9 @@ class InteractiveManagerNode(Node):
 
     # --- dialogue --------------------------------------------------------------------------
     def say(self, text: str) -> None:
-        """Publish one reply."""
+        """Publish one reply (waiting up to ``REPLY_READER_WAIT`` for a listener when nobody is
+        subscribed yet, as a just-started speech front end may not have matched)."""
+        wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
         self._reply_pub.publish(String(data=text))
 
     def _on_utterance(self, msg: String) -> None:

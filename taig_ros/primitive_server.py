@@ -38,11 +38,15 @@ from taig_interfaces_py import (
 )
 
 from .construction import build, build_library
-from .endpoints import Rejections, envelope_publisher, envelope_subscription, publish
+from .endpoints import (
+    Rejections,
+    envelope_publisher,
+    envelope_subscription,
+    publish,
+    wait_for_reader,
+)
 from .library_description import describe_library, to_json_value
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
-
-REPLY_MATCH_POLL = 0.002
 
 
 class PrimitiveServer(Node):
@@ -164,18 +168,12 @@ class PrimitiveServer(Node):
         self._answer_match(result, request.deadline)
 
     # --- replies ---------------------------------------------------------------------------
-    @staticmethod
-    def _wait_for_reader(publisher: Any, deadline: float) -> None:
-        """A reply sent before the requester's reader is matched would be lost: wait a little."""
-        while publisher.get_subscription_count() == 0 and time.time() < deadline:
-            time.sleep(REPLY_MATCH_POLL)
-
     def _answer(self, result: PrimitiveResult, deadline: float) -> None:
-        self._wait_for_reader(self._result_pub, deadline)
+        wait_for_reader(self._result_pub, deadline)
         publish(self._result_pub, result)
 
     def _answer_match(self, result: TextMatchResult, deadline: float) -> None:
-        self._wait_for_reader(self._match_result_pub, deadline)
+        wait_for_reader(self._match_result_pub, deadline)
         publish(self._match_result_pub, result)
 
 

@@ -340,3 +340,34 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
                                          "longer than", "on executor/status"), 10.0), \
         fleet.procs["im"].log()[-3000:]
     assert all(p.alive() for p in fleet.procs.values())
+
+
+def test_a_just_started_listener_gets_its_first_reply(fleet):
+    """A new speech front end publishes as soon as its utterance reaches the manager; the reply
+    must not be lost while the manager's reply publisher has not matched the new reader yet."""
+    import threading
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from std_msgs.msg import String
+
+    from taig_ros.runtime import SpinThread
+
+    context = Context()
+    rclpy.init(context=context, domain_id=fleet.domain_id)
+    node = Node("fresh_front_end", context=context)
+    got = threading.Event()
+    node.create_subscription(String, f"{fleet.ns}/dialogue/reply", lambda _m: got.set(), 10)
+    pub = node.create_publisher(String, f"{fleet.ns}/dialogue/utterance", 10)
+    spin = SpinThread([node], num_threads=2, context=context)
+    try:
+        deadline = time.monotonic() + 20
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.005)
+        pub.publish(String(data="what can you do"))
+        assert got.wait(10), "the first reply to a new listener was lost"
+    finally:
+        spin.stop()
+        node.destroy_node()
+        context.try_shutdown()
