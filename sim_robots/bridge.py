@@ -9,7 +9,9 @@ Both robots
 Pepper-like
   ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one), ``speech``
   (std_msgs/String, in: what it says; spoken to a WAV with espeak-ng when installed, and the
-  arms gesture while it talks — :mod:`sim_robots.gestures`), ``tablet/buttons`` (std_msgs/String, out: pressed
+  arms gesture while it talks — :mod:`sim_robots.gestures`), ``gesture`` (std_msgs/String JSON
+  ``{"gesture": "point", "pixel": [u, v]}``, in: point the right arm at what the camera sees at
+  that pixel), ``tablet/buttons`` (std_msgs/String, out: pressed
   buttons; a touch on the tablet arrives on ``tablet/touch``).
 Baxter-like
   ``joint_command`` (sensor_msgs/JointState, in: arm, gripper and head-pan targets),
@@ -40,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
-from sim_robots.gestures import GesturePlayer, speech_gesture
+from sim_robots.gestures import GesturePlayer, point_gesture, speech_gesture
 from sim_robots.speech import Voice
 from sim_robots.world import World, WorldError
 
@@ -112,6 +114,7 @@ class RobotSimNode:
             node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, 10)
             node.create_subscription(String, "speech", self._on_speech, 10)
             node.create_subscription(String, "tablet/touch", self._on_touch, 10)
+            node.create_subscription(String, "gesture", self._on_gesture, 10)
             self.buttons_pub = node.create_publisher(String, "tablet/buttons", 10)
             buttons = self.config.extra.get("tablet_buttons", ["yes", "no"])
             self.tablet_buttons = [str(b) for b in buttons]
@@ -228,8 +231,25 @@ class RobotSimNode:
         self.spoken.append(msg.data)
         self.node.get_logger().info(f"says: {msg.data}")
         with self.lock:
-            self.gestures.play(speech_gesture(msg.data, self.config.joints), time.monotonic())
+            if not self.gestures.playing:  # a pointing arm keeps pointing while Pepper talks
+                self.gestures.play(speech_gesture(msg.data, self.config.joints), time.monotonic())
         self.voice.speak(msg.data)
+
+    def _on_gesture(self, msg: Any) -> None:
+        try:
+            command = json.loads(msg.data)
+            if command.get("gesture") != "point":
+                raise ValueError(f"unknown gesture {command.get('gesture')!r}; known: point")
+            u, v = (float(x) for x in command["pixel"])
+        except (ValueError, KeyError, TypeError) as exc:
+            self.node.get_logger().error(f"gesture rejected ({exc}): {msg.data[:200]!r}")
+            return
+        with self.lock:
+            pose = self.world.robot.point_at_pixel(u, v)
+            if pose is None:
+                self.node.get_logger().warning(f"nothing to point at through pixel ({u}, {v})")
+                return
+            self.gestures.play(point_gesture(pose, self.config.joints), time.monotonic())
 
     def _on_touch(self, msg: Any) -> None:
         button = msg.data.strip()

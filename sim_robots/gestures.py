@@ -2,7 +2,9 @@
 
 The Pepper-like robot gestures while it talks, as a real Pepper's animated speech does: the
 right arm comes up, the forearm beats once per word or so, and both arms go back to rest when the
-sentence ends. A :class:`Gesture` is pure data (no simulator), so it can be checked on its own;
+sentence ends. It also points: :func:`point_gesture` moves the arm to a pointing pose (which the
+simulation solves from an image point, :meth:`sim_robots.world.SimRobot.point_at_pixel`), holds
+it, and returns to rest. A :class:`Gesture` is pure data (no simulator), so it can be checked on its own;
 :class:`GesturePlayer` turns one into joint targets as time passes.
 """
 from __future__ import annotations
@@ -77,6 +79,18 @@ def speech_gesture(text: str, rest: Pose) -> Gesture:
                             RElbowRoll=raised["RElbowRoll"] - 0.25 * math.fabs(swing))))
     frames.append((duration, base))
     return Gesture("talk", tuple(frames))
+
+
+POINT_REACH_S, POINT_HOLD_S = 0.6, 2.0
+
+
+def point_gesture(pose: Pose, rest: Pose) -> Gesture:
+    """Move the joints of ``pose`` there from ``rest`` (missing joints rest at 0), hold, return."""
+    base = {j: float(rest.get(j, 0.0)) for j in pose}
+    target = {j: float(v) for j, v in pose.items()}
+    reach, hold = POINT_REACH_S, POINT_REACH_S + POINT_HOLD_S
+    return Gesture("point", ((0.0, base), (reach, target), (hold, dict(target)),
+                             (hold + POINT_REACH_S, dict(base))))
 
 
 class GesturePlayer:

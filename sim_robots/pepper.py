@@ -1,11 +1,13 @@
 """The Pepper-like robot's memory and matching-game library.
 
 Pepper talks: ``say`` publishes on ``speech`` (the robot's bridge also speaks it into a WAV
-through espeak-ng when installed). Its memory also holds the ``cmd_vel`` publisher and the
-buttons pressed on its chest tablet.
+through espeak-ng when installed). When it asks for the card it chose, it also points at it, at
+the card's position in its own camera image (``gesture``). Its memory also holds the ``cmd_vel``
+publisher and the buttons pressed on its chest tablet.
 """
 from __future__ import annotations
 
+import json
 import threading
 import time
 from typing import Any
@@ -31,6 +33,7 @@ class PepperMemory(RobotMemory):
         self._twist = Twist
         self.speech_pub = node.create_publisher(String, "speech", 10)
         self.cmd_vel_pub = node.create_publisher(Twist, "cmd_vel", 10)
+        self.gesture_pub = node.create_publisher(String, "gesture", 10)
         self.buttons: list[str] = []
         self.said: list[str] = []
         self._buttons_lock = threading.Lock()
@@ -44,6 +47,20 @@ class PepperMemory(RobotMemory):
         """Say ``text`` (published on ``speech``)."""
         self.said.append(text)
         self.publish_text(self.speech_pub, text)
+
+    def point_at_slot(self, slot: int) -> bool:
+        """Point at card slot ``slot`` where the camera saw it at ``start_board``; False when
+        the board has not been seen or has no such slot."""
+        reader = self.game.reader
+        if reader is None:
+            return False
+        for seen in reader.calibration.slots:
+            if seen.number == slot:
+                u, v = seen.centre
+                self.publish_text(self.gesture_pub, json.dumps(
+                    {"gesture": "point", "pixel": [round(u, 1), round(v, 1)]}))
+                return True
+        return False
 
     def drive(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
         """Command the holonomic base (robot frame, m/s and rad/s)."""
@@ -76,8 +93,13 @@ def say(memory: PepperMemory, text: Any) -> None:
 
 
 def say_with_args(memory: PepperMemory, template: Any, *keys: Any) -> None:
-    """Pepper: speak ``template`` with its ``{}`` slots filled from the named game fields."""
-    memory.speak(format_with_fields(memory.game, str(template), tuple(str(k) for k in keys)))
+    """Pepper: speak ``template`` with its ``{}`` slots filled from the named game fields,
+    pointing at the card when the sentence names the one it chose (``next_card``)."""
+    names = tuple(str(k) for k in keys)
+    text = format_with_fields(memory.game, str(template), names)
+    if "next_card" in names and memory.game.next_card is not None:
+        memory.point_at_slot(memory.game.next_card)
+    memory.speak(text)
 
 
 class PepperGameLibrary(MatchingGameLibrary):

@@ -307,6 +307,62 @@ class SimRobot:
                                           p.getQuaternionFromEuler([0, 0, yaw]),
                                           physicsClientId=self._client)
 
+    def camera_ray(self, u: float, v: float) -> tuple[np.ndarray, np.ndarray]:
+        """The camera's position and the unit direction through pixel ``(u, v)`` (world frame)."""
+        state = p.getLinkState(self.body, self.camera_link, computeForwardKinematics=True,
+                               physicsClientId=self._client)
+        pos, rot = np.asarray(state[4]), np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        camera = self.config.camera
+        pitch = camera.pitch_rad
+        forward = rot @ np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
+        up = rot @ np.array([math.sin(pitch), 0.0, math.cos(pitch)])
+        right = np.cross(forward, up)
+        f = camera.fy
+        ray = forward + (u - camera.width / 2.0) / f * right - (v - camera.height / 2.0) / f * up
+        return pos, ray / np.linalg.norm(ray)
+
+    def point_pose(self, target, side: str = "R") -> dict[str, float]:
+        """Arm joint targets that point ``side``'s forearm at the world point ``target``.
+
+        The Pepper-like arm points with two joints: ShoulderPitch (about the torso's y axis)
+        and ElbowRoll (about the upper arm's z axis), so the forearm's direction in the torso
+        frame is ``R_y(θ)·R_z(φ)·x``; solved from the elbow, which moves with θ (a few fixed-point
+        rounds).
+        """
+        if self.kind != "pepper":
+            raise WorldError("only the Pepper-like robot points with its arm")
+        torso = p.getLinkState(self.body, self.link_index["torso"], computeForwardKinematics=True,
+                               physicsClientId=self._client)
+        r_torso = np.array(p.getMatrixFromQuaternion(torso[5])).reshape(3, 3)
+        shoulder = p.getLinkState(self.body, self.link_index[f"{side}ShoulderPitch_link"],
+                                  computeForwardKinematics=True, physicsClientId=self._client)[4]
+        goal = r_torso.T @ (np.asarray(target, dtype=float) - np.asarray(shoulder))
+        # the elbow joint sits 0.18 m along the upper arm (0.03 m to the side) from the shoulder
+        elbow_offset = np.array([0.18, 0.03 if side == "L" else -0.03, 0.0])
+        theta = phi = 0.0
+        for _ in range(6):
+            c, s_ = math.cos(theta), math.sin(theta)
+            elbow = np.array([c * elbow_offset[0], elbow_offset[1], -s_ * elbow_offset[0]])
+            d = goal - elbow
+            d /= np.linalg.norm(d)
+            phi = math.asin(max(-1.0, min(1.0, float(d[1]))))
+            theta = math.atan2(-float(d[2]), float(d[0]))
+        limit = 2.0
+        return {f"{side}ShoulderPitch": max(-limit, min(limit, theta)),
+                f"{side}ShoulderRoll": 0.0, f"{side}ElbowYaw": 0.0,
+                f"{side}ElbowRoll": max(-limit, min(limit, phi)), f"{side}WristYaw": 0.0}
+
+    def point_at_pixel(self, u: float, v: float, side: str = "R") -> dict[str, float] | None:
+        """:meth:`point_pose` at what the camera sees at pixel ``(u, v)`` (None when the ray
+        hits nothing within 5 m) — the simulator resolves the image point as a robot's
+        controller would with its own kinematics."""
+        origin, ray = self.camera_ray(u, v)
+        hit = p.rayTest(origin.tolist(), (origin + 5.0 * ray).tolist(),
+                        physicsClientId=self._client)[0]
+        if hit[0] < 0:
+            return None
+        return self.point_pose(hit[3], side)
+
     def camera_view(self) -> list[float]:
         """The view matrix of the robot's camera from its link pose."""
         state = p.getLinkState(self.body, self.camera_link, computeForwardKinematics=True,

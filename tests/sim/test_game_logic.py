@@ -123,6 +123,7 @@ class TableMemory:
         self.mind = PartnerMind(memory_size=2, recall=0.7, seed=seed)
         self.rng = random.Random(seed)
         self.heard: list[str] = []
+        self.pointed: list[int] = []
         self.partner_present = True
         self.frames = 0
 
@@ -149,6 +150,10 @@ class TableMemory:
 
     def command_joints(self, targets) -> None:
         self.world.robot.set_joint_targets(targets, snap=True)
+
+    def point_at_slot(self, slot: int) -> bool:
+        self.pointed.append(slot)
+        return True
 
     def _act(self, text: str) -> None:
         table = self.world.table
@@ -184,6 +189,9 @@ def test_in_process_game_finishes_on_each_library(robot, library):
         assert game.winner == game.last_pair_by
         assert all(card.state == "removed" for card in world.table.cards)
         assert re.search(r"won the game", memory.heard[-1])
+        # Pepper points at every card it asks for; Baxter has no pointing (it moves its arms)
+        asked = [int(m.group(1)) for t in memory.heard if (m := re.search(r"card (\d+)", t))]
+        assert memory.pointed == (asked if robot == "pepper" else [])
 
 
 def test_in_process_game_without_partner_halts():

@@ -145,6 +145,21 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     while time.monotonic() < deadline and abs(shoulder(pepper_joints.messages[-1]) - 1.3) > 0.05:
         time.sleep(0.2)
     assert abs(shoulder(pepper_joints.messages[-1]) - 1.3) < 0.05
+    # a pointing command (malformed ones are refused and the bridge carries on)
+    gesture = node.create_publisher(String, "/pepper/gesture", 5)
+    time.sleep(0.5)
+    gesture.publish(String(data="not json"))
+    gesture.publish(String(data=json.dumps({"gesture": "wave"})))
+    count = len(pepper_joints.messages)
+    gesture.publish(String(data=json.dumps({"gesture": "point", "pixel": [160, 170]})))
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and \
+            min(map(shoulder, pepper_joints.messages[count:]), default=9) >= 0.8:
+        time.sleep(0.1)
+    window = pepper_joints.messages[count:]
+    assert min(map(shoulder, window)) < 0.8  # the arm came up to point at the table...
+    wrist = [abs(dict(zip(m.name, m.position))["RWristYaw"]) for m in window]
+    assert max(wrist) < 0.3  # ...without the talking gesture's ±0.45 rad wrist beats
     wavs = out / "speech" / "pepper"
     if shutil.which("espeak-ng"):
         deadline = time.monotonic() + 10
@@ -154,6 +169,7 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
         assert wav.read_bytes()[:4] == b"RIFF"
     node.destroy_subscription(joints.sub)
     node.destroy_subscription(pepper_joints.sub)
+    node.destroy_publisher(gesture)
 
 
 def _play(observer, robot):

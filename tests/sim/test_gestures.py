@@ -50,3 +50,14 @@ def test_the_player_plays_one_gesture_to_its_end_then_idles():
     assert player.playing and player.targets(10.0 + g.duration / 2)["RShoulderPitch"] < 0.8
     assert player.targets(10.0 + g.duration + 1)["RShoulderPitch"] == 1.3  # the rest pose, once
     assert not player.playing and player.targets(20.0) is None
+
+
+def test_pointing_reaches_the_pose_holds_it_and_returns_to_rest():
+    from sim_robots.gestures import POINT_HOLD_S, POINT_REACH_S, point_gesture
+
+    pose = {"RShoulderPitch": 0.3, "RElbowRoll": 0.5}
+    g = point_gesture(pose, REST)
+    assert g.pose_at(0) == {"RShoulderPitch": 1.3, "RElbowRoll": 0.0}
+    assert g.pose_at(POINT_REACH_S) == pytest.approx(pose)
+    assert g.pose_at(POINT_REACH_S + POINT_HOLD_S) == pytest.approx(pose)
+    assert g.pose_at(g.duration) == g.pose_at(0)
