@@ -71,7 +71,10 @@ def test_on_vehicle_intersection_cqi2_splits_on_feature_combinations():
       8,375 / 18,660 / 19,843); corrected −469.1 ± 61.9, −503.2 ± 46.6, −541.5 ± 46.8. Seeds
       0-2 with one bug: bug 2 alone −487.6 / −491.0 (pCQI / CQI), bug 1 alone −496.8 / −500.6
       (for pCQI identical to the corrected run, as it must be). The bugs help pCQI and CQI more
-      than CQI2, so they do not explain the thesis's ordering; not asserted either.
+      than CQI2, so they do not explain the thesis's ordering; not asserted either;
+    * the reference code's ``num_splits = k`` places k candidates per dimension at i/(k+1),
+      which is our n_S = k + 1: Table D.3 with n_S shifted by one (3 seeds) gives pCQI as CQI
+      n_S 3 −506.4 ± 12.5, CQI n_S 7 −512.4 ± 24.3, CQI2 n_S 3 −524.1 ± 10.3 — CQI2 last again.
     What is asserted: CQI2 works on the 408-dimensional expanded state and uses the combined
     dimensions, and the combinations are the only thing that sets it apart from pCQI."""
     from cqi_learning.training import TrainConfig, train
