@@ -51,6 +51,8 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/executor_bench.py
 	$(BIN)/python benchmarks/ros_bench.py
 	$(BIN)/python benchmarks/sim_bench.py
+	$(BIN)/python benchmarks/env_bench.py
+	$(BIN)/python benchmarks/learning_bench.py
 
 clean:
 	rm -rf $(VENV) out build install log .pytest_cache
