@@ -52,7 +52,7 @@ def spin_until_shutdown(executor: Any) -> None:
     context = executor.context
     while context.ok() and not executor._is_shutdown:  # noqa: SLF001 - what spin() itself tests
         try:
-            executor.spin_once(timeout_sec=0.5)
+            executor.spin_once()  # as spin() waits; shutdown and new work wake it
         except invalid_handle:
             if not context.ok():
                 return
