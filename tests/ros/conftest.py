@@ -19,12 +19,7 @@ def fleet(tmp_path_factory):
     f.start("executor", "executor", [*common, "-p", "call_timeout:=3.0",
                                      "-p", f"memory:={MEMORY}"])
     f.start("im", "interactive_manager", common)
-    try:
-        f.wait_until_ready()
-        f.wait_for_dialogue()
-    except BaseException:
-        f.stop_all()
-        raise
+    f.ready_or_stopped(dialogue=True)
     yield f
     codes = f.stop_all()
     assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{f.logs()}"

@@ -141,6 +141,17 @@ class Fleet:
                 return
         raise AssertionError(f"the interactive manager does not answer\n{self.logs()}")
 
+    def ready_or_stopped(self, dialogue: bool = False) -> None:
+        """Wait until the executor (and, with ``dialogue``, the interactive manager) answers;
+        on any failure stop every process before re-raising."""
+        try:
+            self.wait_until_ready()
+            if dialogue:
+                self.wait_for_dialogue()
+        except BaseException:
+            self.stop_all()
+            raise
+
     def stop_all(self) -> dict[str, int]:
         codes = {label: p.stop() for label, p in self.procs.items()}
         self.probe.close()

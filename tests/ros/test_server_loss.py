@@ -98,12 +98,7 @@ def watched(tmp_path):
               "-p", f"graph_dir:={f.graph_dir}"]
     f.start("executor", "executor", [*common, "-p", "heartbeat_period:=0.5"])
     f.start("im", "interactive_manager", [*common, "-p", "executor_timeout:=2.0"])
-    try:
-        f.wait_until_ready()
-        f.wait_for_dialogue()
-    except BaseException:
-        f.stop_all()
-        raise
+    f.ready_or_stopped(dialogue=True)
     yield f
     f.stop_all()
 
