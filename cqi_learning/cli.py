@@ -23,21 +23,6 @@ EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
 
-def _load_yaml(path: str) -> dict:
-    import yaml
-
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = yaml.safe_load(fh)
-    except FileNotFoundError:
-        raise ValueError(f"no config file at {path}") from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: invalid YAML ({exc})") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: expected a mapping of settings at the top level")
-    return data
-
-
 TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
               "split_threshold_decay", "history_min", "significance", "eps_min", "eps_decay_steps",
               "max_episode_steps", "steps", "seed")
@@ -50,10 +35,10 @@ def _train_config(args):
     if args.entry and not args.config:
         raise ValueError("--entry needs --config (a table file such as config/learning/table_d3.yaml)")
     if args.config:
-        data = _load_yaml(args.config)
-        if args.entry:
-            from .experiments.configs import entry
+        from .experiments.configs import entry, load_config_file
 
+        data = load_config_file(args.config)
+        if args.entry:
             data = entry(data, args.entry)
         known = set(TRAIN_KEYS) | {"method", "env", "env_settings", "fcfs", "label", "notes"}
         unknown = set(data) - known

@@ -34,6 +34,8 @@ def load_config_file(name_or_path: str) -> dict:
             data = yaml.safe_load(fh)
     except FileNotFoundError:
         raise FileNotFoundError(f"no hyper-parameter file {name_or_path!r} (looked at {path})") from None
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: invalid YAML ({exc})") from None
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping at the top level")
     return data

@@ -181,3 +181,18 @@ def test_training_checkpoints_and_ctrl_c_keeps_what_was_learned(tmp_path):
     assert doc["complete"] is False
     assert checkpoint["steps_done"] <= doc["steps_done"] < steps
     assert main(["evaluate", str(out), "--steps", "2000"]) == 0  # the saved policy is usable
+
+
+def test_a_bad_config_file_is_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("alpha: [0.1\n")
+    assert main(["train", "--config", str(bad), "--no-progress", "--out",
+                 str(tmp_path / "p.json")]) == 1
+    assert "invalid YAML" in capsys.readouterr().err
+    assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--no-progress"]) == 1
+    assert "no hyper-parameter file" in capsys.readouterr().err
+    listing = tmp_path / "list.yaml"
+    listing.write_text("- 1\n- 2\n")
+    assert main(["train", "--config", str(listing), "--no-progress"]) == 1
+    assert "expected a mapping" in capsys.readouterr().err
+    assert not (tmp_path / "p.json").exists()
