@@ -63,10 +63,7 @@ def in_game(pairs: int, seed: int) -> dict[str, tuple[float, float, float, str]]
              executor_spec("/pepper", str(ROOT / "config" / "graphs"))]
     results = {}
     with Supervisor(out / "logs") as supervisor:
-        for spec in specs:
-            supervisor.start(spec, wait=False)
-        for spec in specs:
-            supervisor.wait_ready(supervisor.processes[spec.name])
+        supervisor.start_all(specs)
         observer = GameObserver()
         latest: dict[str, dict] = {}
         lock = threading.Lock()

@@ -243,6 +243,12 @@ class Supervisor:
                 raise
         return managed
 
+    def start_all(self, specs: list[NodeSpec]) -> dict[str, float]:
+        """Start every node at once, then wait until each is up; seconds each took from its
+        start. A node that fails to come up raises as :meth:`wait_ready` does."""
+        started = [self.start(spec, wait=False) for spec in specs]
+        return {managed.spec.name: self.wait_ready(managed) for managed in started}
+
     def wait_ready(self, managed: ManagedProcess) -> float:
         """Block until the node is up; returns the seconds it took."""
         spec = managed.spec

@@ -41,10 +41,7 @@ def stack(tmp_path_factory):
                               abandon_after_s=6.0, out_dir=str(out)),
              executor_spec("/pepper", str(GRAPH_FILE.parent), call_timeout=20.0)]
     with Supervisor(out / "logs") as supervisor:
-        for spec in specs:
-            supervisor.start(spec, wait=False)
-        for spec in specs:
-            supervisor.wait_ready(supervisor.processes[spec.name])
+        supervisor.start_all(specs)
         observer = GameObserver()
         try:
             yield supervisor, observer, out
