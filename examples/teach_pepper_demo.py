@@ -72,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
+    from taig_ros.endpoints import wait_for_reader
     from taig_ros.runtime import SpinThread, configure_environment
     from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError
 
@@ -122,9 +123,7 @@ def main(argv: list[str] | None = None) -> int:
             say = node.create_publisher(String, f"{ns}/dialogue/utterance", 10)
             spin = SpinThread([node], num_threads=2)
             try:
-                deadline = time.monotonic() + 20
-                while say.get_subscription_count() == 0 and time.monotonic() < deadline:
-                    time.sleep(0.1)
+                wait_for_reader(say, time.time() + 20)
                 # The manager learns the library from the server's latched description; ask
                 # what it can do until the answer names the primitives.
                 deadline = time.monotonic() + 30

@@ -204,14 +204,12 @@ class GameObserver:
     def run_graph(self, graph: str, timeout: float) -> Any:
         """Ask the executor to run ``graph``; returns its final status."""
         from taig_interfaces_py import RunRequest, encode
+        from taig_ros.endpoints import wait_for_reader
 
         request_id = uuid.uuid4().hex
-        deadline = time.monotonic() + min(timeout, 20.0)
         # executor/run is volatile: a request sent before discovery matched it would be lost.
-        while self._run_pub.get_subscription_count() == 0:
-            if time.monotonic() > deadline:
-                raise TimeoutError("no executor subscribes to /executor/run")
-            time.sleep(0.02)
+        if not wait_for_reader(self._run_pub, time.time() + min(timeout, 20.0)):
+            raise TimeoutError("no executor subscribes to /executor/run")
         self._run_pub.publish(self._string(data=encode(RunRequest(request_id=request_id,
                                                                   graph=graph))))
         return self.wait_status(lambda s: s.last_run_id == request_id and s.state == "idle",

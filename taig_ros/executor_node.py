@@ -76,7 +76,6 @@ from .parameters import (
 
 STATUS_NODE_PERIOD = 0.05
 """Node-progress status updates are published at most this often (state changes always)."""
-"""How long a ``library`` change waits for the new server's description."""
 
 
 @dataclass

@@ -48,7 +48,8 @@ def node_kwargs(namespace: str | None, options: dict[str, Any]) -> dict[str, Any
 def declare_library_parameters(node: Any, graph_dir_description: str) -> str:
     """Declare ``library``, ``memory`` and ``graph_dir`` on ``node``; the checked library spec.
 
-    Raises :class:`TaigError` naming the parameter when ``library`` or ``graph_dir`` is unusable.
+    Raises :class:`TaigError` naming the parameter when ``library`` is unusable (each node
+    checks ``graph_dir`` where it uses it).
     """
     from .backends import check_library_spec
 

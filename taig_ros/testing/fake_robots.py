@@ -48,9 +48,9 @@ class FakeRobotMemory(DefaultMemory):
         with self._said_lock:
             self.said.append(text)
         if self._publisher is not None:
-            deadline = time.monotonic() + 2.0
-            while self._publisher.get_subscription_count() == 0 and time.monotonic() < deadline:
-                time.sleep(0.01)
+            from taig_ros.endpoints import wait_for_reader
+
+            wait_for_reader(self._publisher, time.time() + 2.0)
             self._publisher.publish(self._msg_type(data=text))
 
 

@@ -11,6 +11,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from taig_ros.endpoints import wait_for_reader
 from taig_ros.runtime import SpinThread, configure_environment
 
 
@@ -144,9 +145,7 @@ class Probe:
     def publish_text(self, topic: str, text: str, wait_match: float = 10.0, qos: Any = None) -> None:
         """Publish ``text`` on ``topic`` once a subscriber is matched."""
         pub = self.publisher(topic, qos)
-        deadline = time.monotonic() + wait_match
-        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
-            time.sleep(0.02)
+        wait_for_reader(pub, time.time() + wait_match)
         pub.publish(self._String(data=text))
 
     def run(self, graph: str) -> tuple[int, str | None]:

@@ -352,6 +352,7 @@ def test_a_just_started_listener_gets_its_first_reply(fleet):
     from rclpy.node import Node
     from std_msgs.msg import String
 
+    from taig_ros.endpoints import wait_for_reader
     from taig_ros.runtime import SpinThread
 
     context = Context()
@@ -362,9 +363,7 @@ def test_a_just_started_listener_gets_its_first_reply(fleet):
     pub = node.create_publisher(String, f"{fleet.ns}/dialogue/utterance", 10)
     spin = SpinThread([node], num_threads=2, context=context)
     try:
-        deadline = time.monotonic() + 20
-        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
-            time.sleep(0.005)
+        wait_for_reader(pub, time.time() + 20)
         pub.publish(String(data="what can you do"))
         assert got.wait(10), "the first reply to a new listener was lost"
     finally:
