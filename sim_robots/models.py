@@ -26,6 +26,18 @@ PEPPER_ARM_JOINTS = ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "
 BAXTER_ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
 
+PEPPER_ARM_LIMIT = 2.0
+"""Every Pepper-like arm joint moves within ±this (rad)."""
+
+
+def pepper_arm_offsets(side: str) -> list[tuple[float, float, float]]:
+    """Where each joint of the ``side`` (``"L"``/``"R"``) arm sits in its parent link, in the
+    order of :data:`PEPPER_ARM_JOINTS` (the first in the torso)."""
+    sign = 1.0 if side == "L" else -1.0
+    return [(0, sign * 0.19, 0.30), (0, sign * 0.03, 0), (0.10, 0, 0), (0.08, 0, 0),
+            (0.10, 0, 0)]
+
+
 def pepper_urdf() -> str:
     """The Pepper-like robot: omni-wheeled base, hip, head yaw/pitch with camera, chest tablet,
     two five-joint arms for gesturing. Its base is moved kinematically (holonomic)."""
@@ -62,10 +74,9 @@ def pepper_urdf() -> str:
               lower=-0.7, upper=0.9),
         Joint("CameraFixed", "fixed", "head", PEPPER_CAMERA_LINK, xyz=(0.11, 0, 0.08)),
     ]
-    for side, sign in (("L", 1.0), ("R", -1.0)):
+    for side in ("L", "R"):
         parent = "torso"
-        offsets = [(0, sign * 0.19, 0.30), (0, sign * 0.03, 0), (0.10, 0, 0), (0.08, 0, 0),
-                   (0.10, 0, 0)]
+        offsets = pepper_arm_offsets(side)
         axes = [(0, 1, 0), (1, 0, 0), (1, 0, 0), (0, 0, 1), (1, 0, 0)]
         for i, (name, xyz, axis) in enumerate(zip(PEPPER_ARM_JOINTS, offsets, axes)):
             child = f"{side}{name}_link"
@@ -75,7 +86,7 @@ def pepper_urdf() -> str:
                 shapes.append(Shape("sphere", (0.035, 0, 0), LIGHT, xyz=(0.11, 0, 0)))
             links.append(Link(child, shapes, mass=0.3))
             joints.append(Joint(f"{side}{name}", "revolute", parent, child, xyz=xyz, axis=axis,
-                                lower=-2.0, upper=2.0))
+                                lower=-PEPPER_ARM_LIMIT, upper=PEPPER_ARM_LIMIT))
             parent = child
     return urdf_text("pepper_like", links, joints)
 

@@ -307,15 +307,20 @@ class SimRobot:
                                           p.getQuaternionFromEuler([0, 0, yaw]),
                                           physicsClientId=self._client)
 
-    def camera_ray(self, u: float, v: float) -> tuple[np.ndarray, np.ndarray]:
-        """The camera's position and the unit direction through pixel ``(u, v)`` (world frame)."""
+    def _camera_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The camera's position, forward and up directions (world frame), its pitch applied."""
         state = p.getLinkState(self.body, self.camera_link, computeForwardKinematics=True,
                                physicsClientId=self._client)
         pos, rot = np.asarray(state[4]), np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        camera = self.config.camera
-        pitch = camera.pitch_rad
+        pitch = self.config.camera.pitch_rad
         forward = rot @ np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
         up = rot @ np.array([math.sin(pitch), 0.0, math.cos(pitch)])
+        return pos, forward, up
+
+    def camera_ray(self, u: float, v: float) -> tuple[np.ndarray, np.ndarray]:
+        """The camera's position and the unit direction through pixel ``(u, v)`` (world frame)."""
+        pos, forward, up = self._camera_frame()
+        camera = self.config.camera
         right = np.cross(forward, up)
         f = camera.fy
         ray = forward + (u - camera.width / 2.0) / f * right - (v - camera.height / 2.0) / f * up
@@ -337,8 +342,8 @@ class SimRobot:
         shoulder = p.getLinkState(self.body, self.link_index[f"{side}ShoulderPitch_link"],
                                   computeForwardKinematics=True, physicsClientId=self._client)[4]
         goal = r_torso.T @ (np.asarray(target, dtype=float) - np.asarray(shoulder))
-        # the elbow joint sits 0.18 m along the upper arm (0.03 m to the side) from the shoulder
-        elbow_offset = np.array([0.18, 0.03 if side == "L" else -0.03, 0.0])
+        # the elbow (ElbowRoll) joint's place in the upper arm's frame at ShoulderPitch = 0
+        elbow_offset = np.sum(models.pepper_arm_offsets(side)[1:4], axis=0)
         theta = phi = 0.0
         for _ in range(6):
             c, s_ = math.cos(theta), math.sin(theta)
@@ -347,7 +352,7 @@ class SimRobot:
             d /= np.linalg.norm(d)
             phi = math.asin(max(-1.0, min(1.0, float(d[1]))))
             theta = math.atan2(-float(d[2]), float(d[0]))
-        limit = 2.0
+        limit = models.PEPPER_ARM_LIMIT
         return {f"{side}ShoulderPitch": max(-limit, min(limit, theta)),
                 f"{side}ShoulderRoll": 0.0, f"{side}ElbowYaw": 0.0,
                 f"{side}ElbowRoll": max(-limit, min(limit, phi)), f"{side}WristYaw": 0.0}
@@ -365,15 +370,8 @@ class SimRobot:
 
     def camera_view(self) -> list[float]:
         """The view matrix of the robot's camera from its link pose."""
-        state = p.getLinkState(self.body, self.camera_link, computeForwardKinematics=True,
-                               physicsClientId=self._client)
-        pos, orn = state[4], state[5]
-        rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        pitch = self.config.camera.pitch_rad
-        forward = rot @ np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
-        up = rot @ np.array([math.sin(pitch), 0.0, math.cos(pitch)])
-        target = np.asarray(pos) + forward
-        return p.computeViewMatrix(list(pos), target.tolist(), up.tolist())
+        pos, forward, up = self._camera_frame()
+        return p.computeViewMatrix(pos.tolist(), (pos + forward).tolist(), up.tolist())
 
 
 class World:
