@@ -17,11 +17,12 @@ from .model import Graph, Node, NodeType
 
 @dataclass
 class Action:
-    """An action step. ``fn`` and ``nested`` are bound by the executor before a run."""
+    """An action step. ``fn``, ``token_kw`` and ``nested`` are bound by the executor."""
 
     node: Node
     fn: Any = None
     nested: bool = False
+    token_kw: bool = False
 
 
 @dataclass
@@ -32,6 +33,7 @@ class IfBlock:
     then: Sequence
     orelse: Sequence | None = None
     fn: Any = None
+    token_kw: bool = False
 
 
 @dataclass
@@ -41,6 +43,7 @@ class WhileBlock:
     node: Node
     body: Sequence
     fn: Any = None
+    token_kw: bool = False
 
 
 Step = Union[Action, IfBlock, WhileBlock]

@@ -12,19 +12,27 @@ Execution rules (each is tested in ``tests/core/test_executor.py``):
 * ``run_ig`` runs a graph from the store with the same library and memory: by name, or (without
   arguments) the name queued in memory. Nesting deeper than ``max_depth`` fails the run with a
   clear error instead of a RecursionError.
-* :meth:`Executor.cancel` (any thread) stops the run before its next node (outcome CANCELLED).
+* :meth:`Executor.cancel` (any thread) fires the run's cancel token: a primitive that takes the
+  token (a keyword-only ``token`` parameter, or :func:`~taig_core.cancel.current_token`) learns
+  at once; the run stops before its next node in any case (outcome CANCELLED).
+* While one of a graph's primitives runs, that graph's halt condition is polled every
+  ``poll_period`` seconds on a shared poller thread; when it holds, the graph's token fires
+  (reason "halted") and the graph stops as soon as the primitive returns — a halted child still
+  returns control to its parent. A primitive that ignores its token runs to its end first.
 * A WHILE with an empty body is a wait: its condition is polled every ``poll_period`` seconds and
   the wait wakes at once on cancel. Loops with a body run at full speed; nothing sleeps otherwise.
 """
 from __future__ import annotations
 
 import enum
+import logging
 import threading
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from .cancel import CANCELLED, FAILED, HALTED, CancelToken, reset_current, set_current, takes_token
 from .compiler import Action, CompiledGraph, IfBlock, Sequence, WhileBlock, compile_graph
 from .errors import PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
@@ -38,6 +46,8 @@ try:  # numpy booleans are booleans too, when numpy is around
     _BOOL_TYPES: tuple[type, ...] = (bool, _np.bool_)
 except ImportError:  # pragma: no cover
     _BOOL_TYPES = (bool,)
+
+_log = logging.getLogger(__name__)
 
 
 class Outcome(str, enum.Enum):
@@ -77,19 +87,91 @@ class _Stop(Exception):
 
 
 class _Frame:
-    """Per-graph state while it runs."""
+    """Per-graph state while it runs.
 
-    __slots__ = ("name", "depth", "halt", "halt_fn", "halt_args", "halt_neg")
+    ``running`` is the node whose primitive runs now (None between primitives); the poller
+    evaluates the halt condition only while it is set. The poller holds ``lock`` and sets
+    ``polling`` around its evaluation; the executor, having cleared ``running``, waits on the
+    lock only when it finds ``polling`` set — so the two never evaluate the halt condition at
+    once, and the executor pays no lock per node.
+    """
 
-    def __init__(self, name: str, depth: int, halt: Node | None, library: PrimitiveLibraryLike):
+    __slots__ = ("name", "depth", "halt", "halt_fn", "halt_args", "halt_neg", "token", "running",
+                 "polling", "lock")
+
+    def __init__(self, name: str, depth: int, halt: Node | None, library: PrimitiveLibraryLike,
+                 token: CancelToken):
         self.name = name
         self.depth = depth
         self.halt = halt
+        self.token = token
+        self.running: Node | None = None
+        self.polling = False
+        self.lock = threading.Lock()
         if halt is not None:
             prim = library.get(halt.pid)  # validated before the run
             self.halt_fn = prim.fn
             self.halt_args = halt.args
             self.halt_neg = halt.negate
+
+
+class _HaltPoller:
+    """One daemon thread polling the halt conditions of every run that has one.
+
+    Shared by all executors (a ROS executor node makes one per run), so a run pays for a thread
+    only once; the thread ends after ``linger`` seconds with nothing to poll. Each run is polled
+    at its own executor's ``poll_period``. Dropped: a thread per run — its start-up costs as much
+    as a few hundred nodes.
+    """
+
+    def __init__(self, linger: float = 2.0) -> None:
+        self._cond = threading.Condition()
+        self._due: dict[Executor, float] = {}
+        self._thread: threading.Thread | None = None
+        self._linger = linger
+
+    def add(self, executor: Executor) -> None:
+        with self._cond:
+            self._due[executor] = time.monotonic() + executor.poll_period
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._loop, name="taig-halt-poller",
+                                                daemon=True)
+                self._thread.start()
+            self._cond.notify()
+
+    def remove(self, executor: Executor) -> None:
+        with self._cond:
+            self._due.pop(executor, None)
+
+    def _loop(self) -> None:
+        with self._cond:
+            while True:
+                if not self._due:
+                    self._cond.wait(self._linger)
+                    if not self._due:
+                        self._thread = None
+                        return
+                    continue
+                now = time.monotonic()
+                wake = min(self._due.values())
+                if wake > now:
+                    self._cond.wait(wake - now)
+                    continue
+                ready = [ex for ex, t in self._due.items() if t <= now]
+                for ex in ready:
+                    self._due[ex] = now + ex.poll_period
+                self._cond.release()
+                try:
+                    for ex in ready:
+                        try:
+                            ex._poll_halt()
+                        except Exception:  # noqa: BLE001 - the poller serves every executor
+                            _log.exception("halt-condition poll failed")
+                finally:
+                    self._cond.acquire()
+
+
+_POLLER = _HaltPoller()
 
 
 class Executor:
@@ -115,9 +197,11 @@ class Executor:
         self.max_depth = int(max_depth)
         self.observers: list[Observer] = list(observers)
         self.validate_first = validate_first
-        self._cancel = threading.Event()
+        self._token = CancelToken()
         self._running = threading.Lock()
         self._steps = 0
+        self._frames: list[_Frame] = []
+        self._polled = False
 
     # --- public ----------------------------------------------------------------------------
     @property
@@ -126,8 +210,14 @@ class Executor:
         return self._running.locked()
 
     def cancel(self) -> None:
-        """Stop the current run before its next node (thread-safe)."""
-        self._cancel.set()
+        """Cancel the current run (thread-safe): its token fires, so a primitive that takes the
+        token stops early; the run stops before its next node either way (CANCELLED)."""
+        self._token.cancel(CANCELLED, "cancelled by Executor.cancel()")
+
+    @property
+    def token(self) -> CancelToken:
+        """The current run's root token (fires on :meth:`cancel`); graphs get child tokens."""
+        return self._token
 
     def add_observer(self, observer: Observer) -> None:
         """Add an observer; it receives every event of later runs."""
@@ -154,12 +244,15 @@ class Executor:
         name = name or graph.name or "graph"
         if not self._running.acquire(blocking=False):
             raise TaigError("this executor is already running a graph")
-        self._cancel.clear()
+        self._token = CancelToken()
         self._steps = 0
         start = time.monotonic()
         try:
-            outcome, error, index = self._run_graph(compiled, name, 0)
+            outcome, error, index = self._run_graph(compiled, name, 0, self._token)
         finally:
+            if self._polled:
+                _POLLER.remove(self)
+                self._polled = False
             self._running.release()
         return RunResult(outcome, name, self._steps, error, index, time.monotonic() - start)
 
@@ -181,6 +274,7 @@ class Executor:
                 raise ValidationError([Problem("unknown_pid", f"node {step.node.id}: unknown "
                                                f"primitive '{step.node.pid}'", step.node.id)])
             step.fn = prim.fn
+            step.token_kw = takes_token(prim.fn)
             if type(step) is Action:
                 step.nested = bool(getattr(prim, "runs_graph", False))
             elif type(step) is IfBlock:
@@ -206,13 +300,21 @@ class Executor:
         for observer in self.observers:
             observer(event)
 
-    def _run_graph(self, compiled: CompiledGraph, name: str, depth: int):
-        frame = _Frame(name, depth, compiled.graph.halt_condition, self.library)
+    def _run_graph(self, compiled: CompiledGraph, name: str, depth: int, parent: CancelToken):
+        frame = _Frame(name, depth, compiled.graph.halt_condition, self.library,
+                       CancelToken(parent))
+        if frame.halt is not None and not self._polled:
+            _POLLER.add(self)
+            self._polled = True
         observed = bool(self.observers)
+        self._frames.append(frame)
+        current = set_current(frame.token)
         if observed:
             self._emit(EventKind.GRAPH_STARTED, frame)
         try:
             self._run_sequence(compiled.root, frame)
+            if frame.token.is_set():  # fired while the last primitive ran
+                raise self._token_stop(frame, None)
         except _Stop as stop:
             kind = {
                 Outcome.HALTED: EventKind.HALTED,
@@ -223,15 +325,59 @@ class Executor:
                 self._emit(kind, frame, message=stop.message)
                 self._emit(EventKind.GRAPH_FINISHED, frame, result=stop.outcome.value)
             return stop.outcome, (stop.message or None), stop.node_index
+        finally:
+            reset_current(current)
+            self._frames.pop()
+            frame.token.detach()
         if observed:
             self._emit(EventKind.GRAPH_FINISHED, frame, result=Outcome.COMPLETED.value)
         return Outcome.COMPLETED, None, None
 
+    _REASONS = {CANCELLED: Outcome.CANCELLED, HALTED: Outcome.HALTED, FAILED: Outcome.FAILED}
+
+    def _token_stop(self, frame: _Frame, index: int | None, exc: BaseException | None = None
+                    ) -> _Stop:
+        """The stop for a fired token: its reason and message, and where the graph stopped."""
+        token = frame.token
+        where = f"before node {index}" if index is not None else "at its end"
+        message = f"{token.message}; graph '{frame.name}' stopped {where}"
+        if exc is not None:
+            message += f" (its primitive then raised {type(exc).__name__}: {exc})"
+        return _Stop(self._REASONS[token.reason or CANCELLED], message, index)
+
+    def _poll_halt(self) -> None:
+        """On the poller thread: while a primitive runs, evaluate its graph's halt condition."""
+        try:
+            frame = self._frames[-1]
+        except IndexError:
+            return
+        node = frame.running
+        if node is None or frame.halt is None or frame.token.is_set():
+            return
+        with frame.lock:
+            frame.polling = True
+            try:
+                if frame.running is not node:  # it returned meanwhile; the executor checks next
+                    return
+                try:
+                    value = frame.halt_fn(self.memory, *frame.halt_args)
+                except Exception as exc:  # noqa: BLE001 - reported through the token
+                    frame.token.cancel(FAILED, self._failure(frame, frame.halt, exc,
+                                                             "halt condition"))
+                    return
+            finally:
+                frame.polling = False
+            if not isinstance(value, _BOOL_TYPES):
+                frame.token.cancel(FAILED, self._non_bool(frame, frame.halt, value,
+                                                          "halt condition"))
+            elif bool(value) ^ frame.halt_neg:
+                frame.token.cancel(HALTED, f"halt condition {frame.halt.describe()} held while "
+                                           f"node {node.id} ran")
+
     def _check(self, frame: _Frame, node: Node) -> None:
-        """Before a node: cancelled? halted?"""
-        if self._cancel.is_set():
-            raise _Stop(Outcome.CANCELLED, f"cancelled before node {node.id} of '{frame.name}'",
-                        node.id)
+        """Before a node: cancelled or halted (token)? halted (condition)?"""
+        if frame.token.is_set():
+            raise self._token_stop(frame, node.id)
         if frame.halt is not None:
             try:
                 value = frame.halt_fn(self.memory, *frame.halt_args)
@@ -246,10 +392,29 @@ class Executor:
                             f"halt condition {frame.halt.describe()} held before node {node.id}",
                             node.id)
 
+    def _call(self, step: Action | IfBlock | WhileBlock, frame: _Frame) -> Any:
+        """Run a node's primitive (with the graph's token when it takes one)."""
+        node = step.node
+        frame.running = node
+        try:
+            if step.token_kw:
+                value = step.fn(self.memory, *node.args, token=frame.token)
+            else:
+                value = step.fn(self.memory, *node.args)
+        except Exception as exc:  # noqa: BLE001
+            frame.running = None
+            if frame.token.is_set():  # raised because it was told to stop
+                raise self._token_stop(frame, node.id, exc) from exc
+            raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+        frame.running = None
+        if frame.polling:  # the poller is evaluating the halt condition: let it finish
+            with frame.lock:
+                pass
+        return value
+
     def _run_sequence(self, seq: Sequence, frame: _Frame) -> None:
-        memory = self.memory
         observed = bool(self.observers)
-        cancelled = self._cancel.is_set
+        cancelled = frame.token.is_set
         for step in seq.steps:
             node = step.node
             if cancelled() or frame.halt is not None:
@@ -262,12 +427,7 @@ class Executor:
                 if step.nested:
                     self._run_nested(node, frame)
                 else:
-                    try:
-                        step.fn(memory, *node.args)
-                    except _Stop:
-                        raise
-                    except Exception as exc:  # noqa: BLE001
-                        raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+                    self._call(step, frame)
                 if observed:
                     self._emit(EventKind.NODE_FINISHED, frame, node)
             elif kind is IfBlock:
@@ -284,10 +444,8 @@ class Executor:
                             self._check(frame, node)
                 else:
                     while self._condition(step, frame, observed):
-                        if self._cancel.wait(self.poll_period):
-                            raise _Stop(Outcome.CANCELLED,
-                                        f"cancelled while waiting at node {node.id} of "
-                                        f"'{frame.name}'", node.id)
+                        if frame.token.wait(self.poll_period):
+                            raise self._token_stop(frame, node.id)
                         self._check(frame, node)
 
     def _condition(self, step: IfBlock | WhileBlock, frame: _Frame, observed: bool) -> bool:
@@ -295,12 +453,7 @@ class Executor:
         if observed:
             self._emit(EventKind.NODE_STARTED, frame, node)
         self._steps += 1
-        try:
-            value = step.fn(self.memory, *node.args)
-        except _Stop:
-            raise
-        except Exception as exc:  # noqa: BLE001
-            raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+        value = self._call(step, frame)
         if not isinstance(value, _BOOL_TYPES):
             raise _Stop(Outcome.FAILED, self._non_bool(frame, node, value), node.id)
         result = bool(value) ^ node.negate
@@ -333,7 +486,8 @@ class Executor:
             raise _Stop(Outcome.FAILED,
                         f"node {node.id} of '{frame.name}': cannot run graph '{child_name}': {exc}",
                         node.id) from exc
-        outcome, error, index = self._run_graph(compiled, str(child_name), frame.depth + 1)
+        outcome, error, index = self._run_graph(compiled, str(child_name), frame.depth + 1,
+                                                frame.token)
         if outcome in (Outcome.FAILED, Outcome.CANCELLED):
             raise _Stop(outcome, error or "", node.id)
 
