@@ -25,7 +25,7 @@ EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
 TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
               "split_threshold_decay", "history_min", "significance", "eps_min", "eps_decay_steps",
-              "max_episode_steps", "steps", "seed")
+              "max_episode_steps", "steps", "seed", "num_envs", "warmup_steps")
 
 
 def _train_config(args):
@@ -272,7 +272,13 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--config", help="YAML file of settings, or a table file with --entry")
     t.add_argument("--entry", help='entry of a table file, e.g. "RobotNavigationA-v0/CQI (R)"')
     t.add_argument("--env", help="RobotNavigationA-v0 / RobotNavigationB-v0 / VehicleIntersection-v0 "
-                   "or rn-a / rn-b / vi")
+                   "or rn-a / rn-b / vi (numba kernels), any registered gymnasium id such as "
+                   "CartPole-v1, or module:Class for your own environment")
+    t.add_argument("--num-envs", type=int,
+                   help="gymnasium tasks: copies stepped together by gymnasium.vector (default 8)")
+    t.add_argument("--warmup-steps", type=int,
+                   help="gymnasium tasks: random steps whose observed range bounds the unbounded "
+                        "observation dimensions (default 10000)")
     t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))
     t.add_argument("--steps", type=int)
     t.add_argument("--seed", type=int)

@@ -12,7 +12,9 @@ from typing import Any
 import numpy as np
 
 from sim_robots.game_library import MatchingGameLibrary
+from sim_robots.image_encoding import from_rgb
 from sim_robots.matching_game import format_with_fields
+from sim_robots.memory_parts import JointCommanding
 from sim_robots.robot_memory import RobotMemory
 from taig_core import ActionPrimitive as Action
 
@@ -41,23 +43,25 @@ def render_screen(text: str, width: int = 1024, height: int = 600) -> np.ndarray
     return np.asarray(image, dtype=np.uint8)
 
 
-class BaxterMemory(RobotMemory):
+class BaxterMemory(RobotMemory, JointCommanding):
     """Memory of the Baxter-like robot (namespace ``/baxter`` unless the node says otherwise).
 
     Besides the camera, it publishes ``display/text``, ``display/image`` (bgr8) and
-    ``joint_command`` (sensor_msgs/JointState position targets for arms, grippers, head pan).
+    ``joint_command`` (sensor_msgs/JointState position targets for arms, grippers, head pan) —
+    the topics of its profile.
     """
 
     ROBOT = "baxter"
 
     def _setup(self, node: Any) -> None:
-        from sensor_msgs.msg import Image, JointState
+        from sensor_msgs.msg import Image
         from std_msgs.msg import String
 
-        self._image_type, self._joint_type = Image, JointState
-        self.text_pub = node.create_publisher(String, "display/text", 10)
-        self.image_pub = node.create_publisher(Image, "display/image", 2)
-        self.joint_pub = node.create_publisher(JointState, "joint_command", 10)
+        screen = self.profile.screen
+        self._image_type = Image
+        self.text_pub = node.create_publisher(String, screen.text_topic, 10)
+        self.image_pub = node.create_publisher(Image, screen.image_topic, 2)
+        self._setup_joint_command(node)
         self.shown: list[str] = []
 
     def show(self, text: str) -> None:
@@ -69,17 +73,9 @@ class BaxterMemory(RobotMemory):
         msg.header.stamp = self._node.get_clock().now().to_msg()
         msg.header.frame_id = f"{self.namespace.strip('/')}/head_screen"
         msg.height, msg.width = screen.shape[:2]
-        msg.encoding, msg.step = "bgr8", screen.shape[1] * 3
-        msg.data = np.ascontiguousarray(screen[:, :, ::-1]).tobytes()
+        msg.encoding = "bgr8"
+        msg.data, msg.step = from_rgb(screen, msg.encoding)
         self.image_pub.publish(msg)
-
-    def command_joints(self, targets: dict[str, float]) -> None:
-        """Send joint position targets."""
-        msg = self._joint_type()
-        msg.header.stamp = self._node.get_clock().now().to_msg()
-        msg.name = list(targets)
-        msg.position = [float(v) for v in targets.values()]
-        self.joint_pub.publish(msg)
 
 
 def initialize(memory: BaxterMemory) -> None:

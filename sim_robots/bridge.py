@@ -1,22 +1,29 @@
 """``robot_sim``: one simulated robot at its table (or in the teaching room) on ROS topics.
 
 The node owns a headless PyBullet :class:`~sim_robots.world.World` and steps it in real time.
-Topics are relative to the node's namespace (``-r __ns:=/pepper`` or ``/baxter``):
+Which topics it serves follows from the robot's profile (:mod:`sim_robots.profiles`); names are
+relative to the node's namespace (``-r __ns:=/pepper``, ``/baxter`` or ``/tiago``):
 
-Both robots
-  ``camera/image_raw`` (sensor_msgs/Image: Pepper 320x240 rgb8, Baxter 640x480 bgr8),
-  ``camera/camera_info`` (same stamp), ``joint_states`` (sensor_msgs/JointState).
-Pepper-like
-  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one), ``speech``
-  (std_msgs/String, in: what it says; spoken to a WAV with espeak-ng when installed, and the
-  arms gesture while it talks — :mod:`sim_robots.gestures`), ``gesture`` (std_msgs/String JSON
-  ``{"gesture": "point", "pixel": [u, v]}``, in: point the right arm at what the camera sees at
-  that pixel), ``tablet/buttons`` (std_msgs/String, out: pressed
-  buttons; a touch on the tablet arrives on ``tablet/touch``).
-Baxter-like
-  ``joint_command`` (sensor_msgs/JointState, in: arm, gripper and head-pan targets),
+Every robot
+  ``camera/image_raw`` (sensor_msgs/Image, in the camera's encoding: Pepper 320x240 rgb8,
+  Baxter 640x480 bgr8, TIAGo 400x300 rgba8), ``camera/camera_info`` (same stamp),
+  ``joint_states`` (sensor_msgs/JointState).
+A moving base (Pepper holonomic, TIAGo differential)
+  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one).
+A voice (Pepper ``speech``, TIAGo ``tts``)
+  std_msgs/String, in: what it says; spoken to a WAV with espeak-ng in the profile's voice
+  when installed; Pepper's arms gesture while it talks (:mod:`sim_robots.gestures`).
+A pointing arm (Pepper, TIAGo)
+  ``gesture`` (std_msgs/String JSON ``{"gesture": "point", "pixel": [u, v]}``, in: point the
+  arm at what the camera sees at that pixel).
+A tablet (Pepper)
+  ``tablet/buttons`` (std_msgs/String, out: pressed buttons; a touch arrives on
+  ``tablet/touch``).
+Joint commands (Baxter, TIAGo)
+  ``joint_command`` (sensor_msgs/JointState, in: position targets by joint name).
+A screen (Baxter)
   ``display/image`` (sensor_msgs/Image) and ``display/text`` (std_msgs/String), published by
-  the robot's memory and shown here.
+  the robot's memory and shown on the head screen.
 The table (the partner's hands and eyes)
   ``table/hand`` (std_msgs/String JSON ``{"action": "flip"|"remove", "slot": n}`` or
   ``{"action": "deal", "seed": n}`` to gather, shuffle and lay the cards out again; in),
@@ -24,11 +31,11 @@ The table (the partner's hands and eyes)
   ``sim/table_truth`` (std_msgs/String JSON, the board at each camera image's stamp — for
   scoring recognition only; no robot code reads it).
 
-Parameters: ``robot`` (pepper|baxter), ``robot_config`` (default: the robot's name),
-``scene`` (game|room), ``game_config``, ``room_config``, ``n_pairs`` (0 = config), ``seed``
-(-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config), ``speech_dir``, ``snapshot_dir``.
-Service ``sim/snapshot`` (std_srvs/Trigger) saves a picture of the robot at its table and of
-its camera's view to ``snapshot_dir``.
+Parameters: ``robot`` (a registered robot: pepper, baxter, tiago), ``robot_config`` (default:
+the robot's name), ``scene`` (game|room), ``game_config``, ``room_config``, ``n_pairs`` (0 =
+config), ``seed`` (-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config),
+``speech_dir``, ``snapshot_dir``. Service ``sim/snapshot`` (std_srvs/Trigger) saves a picture
+of the robot at its table and of its camera's view to ``snapshot_dir``.
 """
 from __future__ import annotations
 
@@ -36,13 +43,14 @@ import json
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
-from sim_robots.gestures import GesturePlayer, point_gesture, speech_gesture
+from sim_robots.gestures import GesturePlayer, point_gesture
+from sim_robots.image_encoding import EncodingError, from_rgb, to_rgb
+from sim_robots.profiles import profile
 from sim_robots.speech import Voice
 from sim_robots.world import World, WorldError
 
@@ -73,6 +81,7 @@ class RobotSimNode:
         renderer = declare("renderer", "auto").value
         camera_rate = float(declare("camera_rate", 0.0).value)
         speech_dir = declare("speech_dir", "").value
+        self.profile = profile(robot)
         self.config = RobotConfig.load(robot_config)
         if self.config.robot != robot:
             raise ValueError(f"robot_config {robot_config!r} is for {self.config.robot}, "
@@ -82,8 +91,7 @@ class RobotSimNode:
         if scene == "game":
             game = GameConfig.load(game_config, n_pairs=n_pairs or None)
             if seed >= 0:
-                game = GameConfig(game.table_size, game.table_rgba, game.deck, game.floor_rgba,
-                                  seed, game.human, game.abandon_after_s)
+                game = replace(game, seed=seed)
         else:
             room = load_yaml(resolve_config(room_config))
             person = room.get("person", {})
@@ -91,10 +99,7 @@ class RobotSimNode:
             kwargs["person_rgba"] = tuple(person.get("shirt_rgba", (0.85, 0.1, 0.1, 1.0)))
             base = room.get("robot_base_pose", [0.0, 0.0, 0.0])
             joints = {**self.config.joints, **room.get("robot_joints", {})}
-            self.config = RobotConfig(self.config.robot, self.config.namespace,
-                                      tuple(base), joints, self.config.camera,
-                                      self.config.joint_state_rate_hz, self.config.sim_rate_hz,
-                                      self.config.extra)
+            self.config = replace(self.config, base_pose=tuple(base), joints=joints)
         self.world = World(self.config, game, scene=scene, renderer=renderer,
                            time_step=1.0 / self.config.sim_rate_hz, **kwargs)
         self.lock = threading.Lock()
@@ -103,28 +108,39 @@ class RobotSimNode:
         self._last_cmd_vel = 0.0
         camera = self.config.camera
         self.camera_rate = camera_rate or camera.rate_hz
-        self.image_pub = node.create_publisher(Image, "camera/image_raw", 2)
-        self.info_pub = node.create_publisher(CameraInfo, "camera/camera_info", 2)
-        self.joint_pub = node.create_publisher(JointState, "joint_states", 10)
+        image_topic, info_topic = self.profile.camera_topics
+        self.image_pub = node.create_publisher(Image, image_topic, 2)
+        self.info_pub = node.create_publisher(CameraInfo, info_topic, 2)
+        self.joint_pub = node.create_publisher(JointState, self.profile.joint_states_topic, 10)
         latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
         self.view_pub = node.create_publisher(String, "table/view", latched)
         self.truth_pub = node.create_publisher(String, "sim/table_truth", 20)
         self.status_pub = node.create_publisher(String, "sim/status", latched)
-        if self.config.robot == "pepper":
-            node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, 10)
-            node.create_subscription(String, "speech", self._on_speech, 10)
-            node.create_subscription(String, "tablet/touch", self._on_touch, 10)
-            node.create_subscription(String, "gesture", self._on_gesture, 10)
-            self.buttons_pub = node.create_publisher(String, "tablet/buttons", 10)
-            buttons = self.config.extra.get("tablet_buttons", ["yes", "no"])
-            self.tablet_buttons = [str(b) for b in buttons]
+        robot_profile = self.profile
+        if robot_profile.base.moves:
+            node.create_subscription(Twist, robot_profile.base.cmd_vel_topic, self._on_cmd_vel, 10)
+        self.voice: Voice | None = None
+        if robot_profile.voice is not None:
+            node.create_subscription(String, robot_profile.voice.topic, self._on_speech, 10)
             wav_dir = speech_dir or self.config.extra.get("speech", {}).get("wav_dir",
                                                                           "out/speech")
-            self.voice = Voice(Path(wav_dir) / node.get_namespace().strip("/"))
-        else:
-            node.create_subscription(JointState, "joint_command", self._on_joint_command, 10)
-            node.create_subscription(String, "display/text", self._on_display_text, 10)
-            node.create_subscription(Image, "display/image", self._on_display_image, 2)
+            self.voice = Voice(Path(wav_dir) / node.get_namespace().strip("/"),
+                               voice=robot_profile.voice.espeak_voice)
+        if robot_profile.tablet is not None:
+            tablet = robot_profile.tablet
+            node.create_subscription(String, tablet.touch_topic, self._on_touch, 10)
+            self.buttons_pub = node.create_publisher(String, tablet.buttons_topic, 10)
+            buttons = self.config.extra.get("tablet_buttons", tablet.default_buttons)
+            self.tablet_buttons = [str(b) for b in buttons]
+        if robot_profile.arm is not None:
+            node.create_subscription(String, robot_profile.arm.gesture_topic, self._on_gesture, 10)
+        if robot_profile.joint_command_topic is not None:
+            node.create_subscription(JointState, robot_profile.joint_command_topic,
+                                     self._on_joint_command, 10)
+        if robot_profile.screen is not None:
+            screen = robot_profile.screen
+            node.create_subscription(String, screen.text_topic, self._on_display_text, 10)
+            node.create_subscription(Image, screen.image_topic, self._on_display_image, 2)
         self.display_text = ""
         self.spoken: list[str] = []
         self.gestures = GesturePlayer()
@@ -177,9 +193,7 @@ class RobotSimNode:
         image.height, image.width = rgb.shape[:2]
         image.encoding = camera.encoding
         image.is_bigendian = 0
-        image.step = rgb.shape[1] * 3
-        pixels = rgb if camera.encoding == "rgb8" else rgb[:, :, ::-1]
-        image.data = np.ascontiguousarray(pixels).tobytes()
+        image.data, image.step = from_rgb(rgb, camera.encoding)
         info = self._msg["CameraInfo"]()
         info.header = image.header
         info.width, info.height = camera.width, camera.height
@@ -230,9 +244,11 @@ class RobotSimNode:
     def _on_speech(self, msg: Any) -> None:
         self.spoken.append(msg.data)
         self.node.get_logger().info(f"says: {msg.data}")
+        gesture = self.profile.voice.gesture
         with self.lock:
-            if not self.gestures.playing:  # a pointing arm keeps pointing while Pepper talks
-                self.gestures.play(speech_gesture(msg.data, self.config.joints), time.monotonic())
+            # a pointing arm keeps pointing while the robot talks
+            if gesture is not None and not self.gestures.playing:
+                self.gestures.play(gesture(msg.data, self.config.joints), time.monotonic())
         self.voice.speak(msg.data)
 
     def _on_gesture(self, msg: Any) -> None:
@@ -274,15 +290,11 @@ class RobotSimNode:
         self.node.get_logger().info(f"screen shows: {msg.data}")
 
     def _on_display_image(self, msg: Any) -> None:
-        channels = {"rgb8": 3, "bgr8": 3, "rgba8": 4, "bgra8": 4}.get(msg.encoding)
-        if channels is None or msg.step != msg.width * channels or \
-                len(msg.data) != msg.height * msg.step:
-            self.node.get_logger().error(
-                f"display/image: need rgb8/bgr8/rgba8/bgra8 with step = width x channels, got "
-                f"{msg.encoding} {msg.width}x{msg.height} step {msg.step} ({len(msg.data)} bytes)")
+        try:
+            rgb = to_rgb(msg.data, msg.width, msg.height, msg.encoding, msg.step)
+        except EncodingError as exc:
+            self.node.get_logger().error(f"display/image rejected: {exc}")
             return
-        pixels = np.frombuffer(bytes(msg.data), np.uint8).reshape(msg.height, msg.width, channels)
-        rgb = pixels[:, :, :3] if msg.encoding.startswith("rgb") else pixels[:, :, 2::-1]
         self.display_image_size = (msg.width, msg.height)
         with self.lock:
             shown = self.world.screen.show(rgb)

@@ -13,6 +13,9 @@ from typing import Any
 
 import yaml
 
+from sim_robots.image_encoding import ENCODINGS
+from sim_robots.profiles import RobotProfile, UnknownRobotError, profile
+
 
 class SimConfigError(ValueError):
     """A simulation config file is missing, unreadable or has a bad field."""
@@ -99,8 +102,9 @@ class CameraSpec:
             raise SimConfigError(f"camera resolution must be positive, got {self.width}x{self.height}")
         if not 1.0 < self.vfov_deg < 179.0:
             raise SimConfigError(f"camera vfov_deg must be in (1, 179), got {self.vfov_deg}")
-        if self.encoding not in ("rgb8", "bgr8"):
-            raise SimConfigError(f"camera encoding must be rgb8 or bgr8, got {self.encoding!r}")
+        if self.encoding not in ENCODINGS:
+            raise SimConfigError(f"camera encoding must be one of {', '.join(ENCODINGS)}, "
+                                 f"got {self.encoding!r}")
         if self.rate_hz <= 0:
             raise SimConfigError(f"camera rate_hz must be positive, got {self.rate_hz}")
 
@@ -130,7 +134,8 @@ class CameraSpec:
 
 @dataclass(frozen=True)
 class RobotConfig:
-    """One robot's configuration (config/sim/pepper.yaml or baxter.yaml)."""
+    """One robot's configuration (``config/sim/<robot>.yaml``): the numbers of a registered
+    robot profile (:mod:`sim_robots.profiles`) — base pose, rest joints, camera, rates."""
 
     robot: str
     namespace: str
@@ -141,15 +146,22 @@ class RobotConfig:
     sim_rate_hz: float = 100.0
     extra: dict[str, Any] = field(default_factory=dict)
 
+    @property
+    def profile(self) -> RobotProfile:
+        """The profile of the robot this configures."""
+        return profile(self.robot)
+
     @classmethod
     def load(cls, name_or_path: str) -> RobotConfig:
-        """Load ``pepper``, ``baxter`` or a path to a robot YAML file."""
+        """Load a registered robot's YAML by name (``pepper``, ...) or a path to one."""
         path = resolve_config(name_or_path)
         data = load_yaml(path)
         where = str(path)
         robot = _get(data, "robot", where, str)
-        if robot not in ("pepper", "baxter"):
-            raise SimConfigError(f"{where}: robot must be 'pepper' or 'baxter', got {robot!r}")
+        try:
+            profile(robot)
+        except UnknownRobotError as exc:
+            raise SimConfigError(f"{where}: {exc}") from None
         joints = _get(data, "joints", where, dict, {})
         for name, value in joints.items():
             if not isinstance(value, (int, float)) or isinstance(value, bool):

@@ -31,15 +31,20 @@ class MatchingGameLibrary(BasePrimitiveLibrary):
         return task_conditional_primitives()
 
 
-def shared_primitives(first: BasePrimitiveLibrary, second: BasePrimitiveLibrary,
-                      ) -> tuple[list[str], list[str]]:
-    """(pids whose function is the very same object in both libraries, pids that differ),
-    over the primitives the two libraries define (the built-in run_ig left out)."""
+def shared_primitives(*libraries: BasePrimitiveLibrary) -> tuple[list[str], list[str]]:
+    """(pids whose function is the very same object in every library, pids that differ), over
+    the primitives the libraries define (the built-in run_ig left out). Two libraries at least;
+    libraries that define different pids are a ``ValueError``."""
+    if len(libraries) < 2:
+        raise ValueError(f"compare two libraries at least, got {len(libraries)}")
+
     def own(lib):
         return {p.pid: p for p in lib.primitives() if not getattr(p, "runs_graph", False)}
 
-    a, b = own(first), own(second)
-    if set(a) != set(b):
-        raise ValueError(f"the libraries define different pids: {sorted(set(a) ^ set(b))}")
-    shared = [pid for pid in a if a[pid].fn is b[pid].fn]
-    return shared, [pid for pid in a if pid not in shared]
+    first, *others = [own(lib) for lib in libraries]
+    for lib, prims in zip(libraries[1:], others):
+        if set(prims) != set(first):
+            raise ValueError(f"{lib.library_name()} defines different pids than "
+                             f"{libraries[0].library_name()}: {sorted(set(prims) ^ set(first))}")
+    shared = [pid for pid in first if all(prims[pid].fn is first[pid].fn for prims in others)]
+    return shared, [pid for pid in first if pid not in shared]

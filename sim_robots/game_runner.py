@@ -14,25 +14,24 @@ import uuid
 from dataclasses import dataclass, field
 from typing import Any
 
+from sim_robots.profiles import profile, robot_names
 from taig_ros.supervisor import NodeSpec
 
-LIBRARIES = {"pepper": ("sim_robots.pepper:PepperGameLibrary", "sim_robots.pepper:PepperMemory"),
-             "baxter": ("sim_robots.baxter:BaxterGameLibrary", "sim_robots.baxter:BaxterMemory")}
 TRUTH_STATE = {"face_down": "face_down", "face_up": "face_up", "removed": "empty"}
 
 
 def game_node_specs(robot: str, *, seed: int | None = None, n_pairs: int = 0,
                     reaction_s: float | None = None, abandon_after_s: float | None = None,
                     out_dir: str = "out", renderer: str = "auto") -> list[NodeSpec]:
-    """Simulator, human partner and primitive server of ``robot`` (pepper or baxter)."""
-    if robot not in LIBRARIES:
-        raise ValueError(f"robot must be pepper or baxter, got {robot!r}")
+    """Simulator, human partner and primitive server of ``robot`` (a registered robot; its
+    profile names the library and memory classes)."""
+    robot_profile = profile(robot)
     ns = "/" + robot
     sim_params: dict[str, Any] = {"robot": robot, "n_pairs": n_pairs, "renderer": renderer,
                                   "snapshot_dir": out_dir, "speech_dir": f"{out_dir}/speech"}
     human_params: dict[str, Any] = {"robot": robot}
-    library, memory = LIBRARIES[robot]
-    server_params: dict[str, Any] = {"library": library, "memory": memory}
+    server_params: dict[str, Any] = {"library": robot_profile.library,
+                                     "memory": robot_profile.memory}
     if seed is not None:
         sim_params["seed"] = seed
         human_params["seed"] = seed + 1
@@ -79,7 +78,7 @@ class RobotScore:
 class GameObserver:
     """An rclpy node (spun on its own thread) that drives and watches the games."""
 
-    def __init__(self, robots: tuple[str, ...] = ("pepper", "baxter")) -> None:
+    def __init__(self, robots: tuple[str, ...] | None = None) -> None:
         import rclpy
         from rcl_interfaces.srv import SetParameters
         from std_msgs.msg import String
@@ -93,6 +92,7 @@ class GameObserver:
             rclpy.init()
         self._string = String
         self.node = rclpy.create_node(f"game_observer_{uuid.uuid4().hex[:6]}")
+        robots = robot_names() if robots is None else tuple(profile(r).name for r in robots)
         self.scores = {robot: RobotScore() for robot in robots}
         self._truth: dict[str, dict[float, list]] = {robot: {} for robot in robots}
         self._pending: dict[str, list] = {robot: [] for robot in robots}

@@ -1,12 +1,13 @@
 """``human_partner``: the simulated person playing the matching game with a robot.
 
-It touches the game only through ROS, as a person would: it *hears* the Pepper-like robot
-(``speech``) or *reads* the Baxter-like robot's screen (``display/text``), *looks* at the table
+It touches the game only through ROS, as a person would: it *hears* a robot with a voice
+(the Pepper-like ``speech``, the TIAGo-like ``tts``) or *reads* a robot's screen (the
+Baxter-like ``display/text``) — the robot's profile says which —, *looks* at the table
 (``table/view``) and moves cards with its *hands* (``table/hand``). On the robot's turn it turns
 over the cards the robot asks for; on its own turn it picks two cards, helped by a limited
 memory of cards it has seen; it removes found pairs and turns non-pairs back face down.
 
-Parameters: ``robot`` (pepper|baxter: which channel to listen to), ``game_config``,
+Parameters: ``robot`` (a registered robot: whose words to listen to), ``game_config``,
 ``reaction_s``, ``memory_size``, ``recall``, ``seed`` and ``name`` (defaults from the game
 config's ``human_partner`` section).
 """
@@ -23,6 +24,7 @@ from collections import OrderedDict
 from typing import Any
 
 from sim_robots.config import GameConfig
+from sim_robots.profiles import profile
 
 TURN_OVER = re.compile(r"turn over card (\d+)", re.I)
 YOUR_TURN = re.compile(r"\byour turn\b", re.I)
@@ -103,6 +105,7 @@ class HumanPartnerNode:
         self._string = String
         declare = node.declare_parameter
         robot = declare("robot", "pepper").value
+        channel = profile(robot).talk_topic
         game = GameConfig.load(declare("game_config", "matching_game").value)
         cfg = game.human
         self.reaction_s = float(declare("reaction_s", float(cfg.get("reaction_s", 0.25))).value)
@@ -110,8 +113,6 @@ class HumanPartnerNode:
         recall = float(declare("recall", float(cfg.get("recall", 0.8))).value)
         seed = int(declare("seed", int(cfg.get("seed", 0))).value)
         self.name = declare("name", str(cfg.get("name", "partner"))).value
-        if robot not in ("pepper", "baxter"):
-            raise ValueError(f"robot must be pepper or baxter, got {robot!r}")
         if self.reaction_s < 0:
             raise ValueError(f"reaction_s must be >= 0, got {self.reaction_s}")
         self.mind = PartnerMind(memory_size, recall, seed)
@@ -121,7 +122,6 @@ class HumanPartnerNode:
         self.hand_pub = node.create_publisher(String, "table/hand", 20)
         latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
         node.create_subscription(String, "table/view", self._on_view, latched)
-        channel = "speech" if robot == "pepper" else "display/text"
         node.create_subscription(String, channel, self._on_heard, 20)
         self.status_pub = node.create_publisher(String, "human_partner/status", latched)
         self.actions = 0

@@ -7,21 +7,22 @@ publisher and the buttons pressed on its chest tablet.
 """
 from __future__ import annotations
 
-import json
 import threading
 import time
 from typing import Any
 
 from sim_robots.game_library import MatchingGameLibrary
 from sim_robots.matching_game import format_with_fields
+from sim_robots.memory_parts import Pointing, Speaking
 from sim_robots.robot_memory import RobotMemory
 from taig_core import ActionPrimitive as Action
 
 
-class PepperMemory(RobotMemory):
+class PepperMemory(RobotMemory, Speaking, Pointing):
     """Memory of the Pepper-like robot (namespace ``/pepper`` unless the node says otherwise).
 
-    Besides the camera, it publishes ``speech`` and ``cmd_vel`` and records ``tablet/buttons``.
+    Besides the camera, it speaks (``speech``), points (``gesture``), drives (``cmd_vel``) and
+    records the buttons pressed on its tablet (``tablet/buttons``) — the topics of its profile.
     """
 
     ROBOT = "pepper"
@@ -30,37 +31,17 @@ class PepperMemory(RobotMemory):
         from geometry_msgs.msg import Twist
         from std_msgs.msg import String
 
+        self._setup_voice(node)
+        self._setup_pointing(node)
         self._twist = Twist
-        self.speech_pub = node.create_publisher(String, "speech", 10)
-        self.cmd_vel_pub = node.create_publisher(Twist, "cmd_vel", 10)
-        self.gesture_pub = node.create_publisher(String, "gesture", 10)
+        self.cmd_vel_pub = node.create_publisher(Twist, self.profile.base.cmd_vel_topic, 10)
         self.buttons: list[str] = []
-        self.said: list[str] = []
         self._buttons_lock = threading.Lock()
-        node.create_subscription(String, "tablet/buttons", self._on_button, 10)
+        node.create_subscription(String, self.profile.tablet.buttons_topic, self._on_button, 10)
 
     def _on_button(self, msg: Any) -> None:
         with self._buttons_lock:
             self.buttons.append(msg.data)
-
-    def speak(self, text: str) -> None:
-        """Say ``text`` (published on ``speech``)."""
-        self.said.append(text)
-        self.publish_text(self.speech_pub, text)
-
-    def point_at_slot(self, slot: int) -> bool:
-        """Point at card slot ``slot`` where the camera saw it at ``start_board``; False when
-        the board has not been seen or has no such slot."""
-        reader = self.game.reader
-        if reader is None:
-            return False
-        for seen in reader.calibration.slots:
-            if seen.number == slot:
-                u, v = seen.centre
-                self.publish_text(self.gesture_pub, json.dumps(
-                    {"gesture": "point", "pixel": [round(u, 1), round(v, 1)]}))
-                return True
-        return False
 
     def drive(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
         """Command the holonomic base (robot frame, m/s and rad/s)."""

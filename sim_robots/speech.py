@@ -7,14 +7,16 @@ from pathlib import Path
 
 
 class Voice:
-    """Writes each utterance to ``<directory>/<n>.wav`` through espeak-ng.
+    """Writes each utterance to ``<directory>/<n>.wav`` through espeak-ng, in espeak-ng's
+    ``voice`` (``-v``: a language, optionally ``+variant``, e.g. ``en-us+f3``).
 
     ``available`` is False (and :meth:`speak` returns None) when espeak-ng is not installed.
     """
 
     def __init__(self, directory: str | Path, program: str = "espeak-ng",
-                 timeout: float = 10.0) -> None:
+                 timeout: float = 10.0, voice: str = "en") -> None:
         self.directory = Path(directory)
+        self.voice = voice
         self.program = shutil.which(program)
         self.timeout = timeout
         self.count = 0
@@ -33,7 +35,7 @@ class Voice:
         self.count += 1
         path = self.directory / f"{self.count:04d}.wav"
         try:
-            subprocess.run([self.program, "-w", str(path), "--", text], check=True,
+            subprocess.run([self.program, "-v", self.voice, "-w", str(path), "--", text], check=True,
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                            timeout=self.timeout)
         except (subprocess.SubprocessError, OSError):

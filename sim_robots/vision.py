@@ -3,8 +3,8 @@
 Everything here works on camera images only. A frame is stored in one format whatever the
 robot's camera produced (RGB ``uint8``, with the camera's intrinsics); brightness and white
 balance are normalised against the table the cards lie on, so the same code reads the board
-from the Pepper-like robot's 320x240 camera and the Baxter-like robot's 640x480 one, under
-changing light.
+from the Pepper-like robot's 320x240 rgb8 camera, the Baxter-like robot's 640x480 bgr8 one
+and the TIAGo-like robot's 400x300 rgba8 one, under changing light.
 
 Recognition has two steps, as a person playing would do it: when the game starts and every
 card lies face down, :func:`calibrate_board` finds the card slots in the image (bright card
@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
+
+from sim_robots.image_encoding import to_rgb  # noqa: F401 - re-exported beside the readers
 
 FACE_DOWN, FACE_UP, EMPTY = "face_down", "face_up", "empty"
 
@@ -60,23 +62,6 @@ class CameraFrame:
     def size(self) -> tuple[int, int]:
         """(width, height) in pixels."""
         return (self.rgb.shape[1], self.rgb.shape[0])
-
-
-def to_rgb(data: bytes | np.ndarray, width: int, height: int, encoding: str,
-           step: int | None = None) -> np.ndarray:
-    """Convert raw image bytes (``rgb8`` or ``bgr8``, rows of ``step`` bytes) to RGB."""
-    if encoding not in ("rgb8", "bgr8"):
-        raise VisionError(f"unsupported image encoding {encoding!r} (rgb8 or bgr8)")
-    step = step or width * 3
-    buf = np.frombuffer(bytes(data) if not isinstance(data, np.ndarray) else data.tobytes(),
-                        dtype=np.uint8)
-    if step < width * 3 or buf.size < step * height:
-        raise VisionError(f"image data too short for {width}x{height} {encoding} "
-                          f"(step {step}, {buf.size} bytes)")
-    image = buf[: step * height].reshape(height, step)[:, : width * 3].reshape(height, width, 3)
-    if encoding == "bgr8":
-        image = image[:, :, ::-1]
-    return np.ascontiguousarray(image)
 
 
 def normalise(rgb: np.ndarray, reference: np.ndarray) -> np.ndarray:

@@ -234,15 +234,19 @@ class CardTable:
 
 
 class SimRobot:
-    """A robot body in the world: joints by name, a camera link, a kinematic base."""
+    """A robot body in the world: joints by name, a camera link, a kinematic base.
+
+    What the body is (model, camera link, base, pointing arm) comes from the robot's profile
+    (:mod:`sim_robots.profiles`); nothing here depends on which robot it is.
+    """
 
     def __init__(self, client: int, config: RobotConfig, urdf_dir: Path) -> None:
         self._client = client
         self.config = config
+        self.profile = config.profile
         self.kind = config.robot
-        text = models.pepper_urdf() if self.kind == "pepper" else models.baxter_urdf()
         x, y, yaw = config.base_pose
-        self.body = p.loadURDF(_write_urdf(text, urdf_dir, self.kind), [x, y, 0],
+        self.body = p.loadURDF(_write_urdf(self.profile.model(), urdf_dir, self.kind), [x, y, 0],
                                p.getQuaternionFromEuler([0, 0, yaw]), useFixedBase=True,
                                flags=p.URDF_USE_SELF_COLLISION * 0, physicsClientId=client)
         self.pose = [x, y, yaw]
@@ -255,9 +259,7 @@ class SimRobot:
             if info[2] != p.JOINT_FIXED:
                 self.joint_index[info[1].decode()] = j
         self.joint_names = list(self.joint_index)
-        camera_link = (models.PEPPER_CAMERA_LINK if self.kind == "pepper"
-                       else models.BAXTER_CAMERA_LINK)
-        self.camera_link = self.link_index[camera_link]
+        self.camera_link = self.link_index[self.profile.camera_link]
         self.targets = {name: 0.0 for name in self.joint_names}
         self.set_joint_targets(config.joints, snap=True)
 
@@ -288,10 +290,12 @@ class SimRobot:
         return (list(self.joint_names), [s[0] for s in states], [s[1] for s in states])
 
     def set_twist(self, vx: float, vy: float, wz: float) -> None:
-        """Base velocity in the robot frame (holonomic); only the Pepper-like base moves."""
-        if self.kind != "pepper":
-            raise WorldError("the Baxter-like robot's pedestal is fixed; it has no cmd_vel")
-        self.twist = (float(vx), float(vy), float(wz))
+        """Base velocity in the robot frame, as the profile's base takes it (a differential
+        base drops ``vy``); a fixed base raises :class:`WorldError`."""
+        base = self.profile.base
+        if not base.moves:
+            raise WorldError(f"the {self.profile.title} robot's base is fixed; it has no cmd_vel")
+        self.twist = (float(vx), float(vy) if base.kind == "holonomic" else 0.0, float(wz))
 
     def integrate(self, dt: float) -> None:
         """Move the base by its twist for ``dt`` seconds."""
@@ -326,38 +330,23 @@ class SimRobot:
         ray = forward + (u - camera.width / 2.0) / f * right - (v - camera.height / 2.0) / f * up
         return pos, ray / np.linalg.norm(ray)
 
-    def point_pose(self, target, side: str = "R") -> dict[str, float]:
-        """Arm joint targets that point ``side``'s forearm at the world point ``target``.
-
-        The Pepper-like arm points with two joints: ShoulderPitch (about the torso's y axis)
-        and ElbowRoll (about the upper arm's z axis), so the forearm's direction in the torso
-        frame is ``R_y(θ)·R_z(φ)·x``; solved from the elbow, which moves with θ (a few fixed-point
-        rounds).
-        """
-        if self.kind != "pepper":
-            raise WorldError("only the Pepper-like robot points with its arm")
-        torso = p.getLinkState(self.body, self.link_index["torso"], computeForwardKinematics=True,
+    def link_pose(self, link: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position and rotation matrix of ``link`` in the world frame."""
+        if link not in self.link_index:
+            raise WorldError(f"{self.kind} has no link {link!r}")
+        state = p.getLinkState(self.body, self.link_index[link], computeForwardKinematics=True,
                                physicsClientId=self._client)
-        r_torso = np.array(p.getMatrixFromQuaternion(torso[5])).reshape(3, 3)
-        shoulder = p.getLinkState(self.body, self.link_index[f"{side}ShoulderPitch_link"],
-                                  computeForwardKinematics=True, physicsClientId=self._client)[4]
-        goal = r_torso.T @ (np.asarray(target, dtype=float) - np.asarray(shoulder))
-        # the elbow (ElbowRoll) joint's place in the upper arm's frame at ShoulderPitch = 0
-        elbow_offset = np.sum(models.pepper_arm_offsets(side)[1:4], axis=0)
-        theta = phi = 0.0
-        for _ in range(6):
-            c, s_ = math.cos(theta), math.sin(theta)
-            elbow = np.array([c * elbow_offset[0], elbow_offset[1], -s_ * elbow_offset[0]])
-            d = goal - elbow
-            d /= np.linalg.norm(d)
-            phi = math.asin(max(-1.0, min(1.0, float(d[1]))))
-            theta = math.atan2(-float(d[2]), float(d[0]))
-        limit = models.PEPPER_ARM_LIMIT
-        return {f"{side}ShoulderPitch": max(-limit, min(limit, theta)),
-                f"{side}ShoulderRoll": 0.0, f"{side}ElbowYaw": 0.0,
-                f"{side}ElbowRoll": max(-limit, min(limit, phi)), f"{side}WristYaw": 0.0}
+        return np.asarray(state[4]), np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
 
-    def point_at_pixel(self, u: float, v: float, side: str = "R") -> dict[str, float] | None:
+    def point_pose(self, target) -> dict[str, float]:
+        """Arm joint targets that point the profile's pointing arm at the world point
+        ``target`` (:mod:`sim_robots.pointing`); :class:`WorldError` for a robot without one."""
+        arm = self.profile.arm
+        if arm is None:
+            raise WorldError(f"the {self.profile.title} robot has no pointing arm")
+        return arm.pointer.solve(self.link_pose, target)
+
+    def point_at_pixel(self, u: float, v: float) -> dict[str, float] | None:
         """:meth:`point_pose` at what the camera sees at pixel ``(u, v)`` (None when the ray
         hits nothing within 5 m) — the simulator resolves the image point as a robot's
         controller would with its own kinematics."""
@@ -366,7 +355,7 @@ class SimRobot:
                         physicsClientId=self._client)[0]
         if hit[0] < 0:
             return None
-        return self.point_pose(hit[3], side)
+        return self.point_pose(hit[3])
 
     def camera_view(self) -> list[float]:
         """The view matrix of the robot's camera from its link pose."""
@@ -418,10 +407,11 @@ class World:
         for body in range(p.getNumBodies(physicsClientId=self.client)):
             _matte(self.client, p.getBodyUniqueId(body, physicsClientId=self.client))
         self.screen: HeadScreen | None = None
-        if self.robot is not None and self.robot.kind == "baxter":
+        screen = self.robot.profile.screen if self.robot is not None else None
+        if screen is not None:
             self.screen = HeadScreen(self.client, self.robot.body,
-                                     self.robot.link_index["head"], models.BAXTER_SCREEN_OFFSET,
-                                     *models.BAXTER_SCREEN_HALF_SIZE, urdf_dir)
+                                     self.robot.link_index[screen.link], screen.offset,
+                                     *screen.half_size, urdf_dir)
 
     def step(self, n: int = 1) -> None:
         """Advance the physics ``n`` steps (moving the robot base by its twist)."""

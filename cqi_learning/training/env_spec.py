@@ -31,6 +31,8 @@ ENV_ALIASES = {
     "vi": "VehicleIntersection-v0",
     "vehicleintersection": "VehicleIntersection-v0",
 }
+#: Defaults for every other gymnasium task (``ε`` decays over the first fifth of the steps).
+GYM_DEFAULTS = {"steps": 200_000, "gamma": 0.99}
 RN_ACTION_NAMES = ["move_toward_goal", "move_perpendicular_right", "move_perpendicular_left"]
 
 
@@ -46,6 +48,28 @@ def canonical_env_name(name: str) -> str:
         return ENV_ALIASES[key.replace("-", "")]
     raise ValueError(f"unknown environment {name!r}; known: {sorted(ENV_DEFAULTS)} "
                      f"or aliases {sorted(ENV_ALIASES)}")
+
+
+def is_builtin_env(name: str) -> bool:
+    """True for the numba-kernel environments (and their aliases), which train on the fast path."""
+    try:
+        canonical_env_name(name)
+    except ValueError:
+        return False
+    return True
+
+
+def env_defaults(name: str, steps: int | None = None) -> tuple[str, dict]:
+    """``(canonical name, {steps, gamma, eps_decay_steps})`` for a built-in environment or any
+    gymnasium task (checked to resolve: a registered id or ``module:Attr``)."""
+    if is_builtin_env(name):
+        name = canonical_env_name(name)
+        return name, dict(ENV_DEFAULTS[name])
+    from ..envs.gym_adapter import check_env_name
+
+    check_env_name(name)
+    n = GYM_DEFAULTS["steps"] if steps is None else steps
+    return name, {**GYM_DEFAULTS, "eps_decay_steps": max(1, int(n) // 5)}
 
 
 # --------------------------------------------------------------------------------------------
@@ -86,9 +110,14 @@ class EnvSpec:
         return gym.make(self.name, **{**self.settings, **extra})
 
 
-def make_env_spec(name: str, **settings) -> EnvSpec:
+def make_env_spec(name: str, **settings):
     """Describe an environment (``RobotNavigationA-v0``, ``RobotNavigationB-v0``,
-    ``VehicleIntersection-v0`` or an alias) with its settings for the numba loops."""
+    ``VehicleIntersection-v0`` or an alias) with its settings for the numba loops; any other
+    gymnasium task gets a :class:`~cqi_learning.envs.gym_adapter.GymEnvSpec`."""
+    if not is_builtin_env(name):
+        from ..envs.gym_adapter import make_gym_spec
+
+        return make_gym_spec(name, **settings)
     name = canonical_env_name(name)
     settings = {**ENV_EXPERIMENT_SETTINGS[name], **settings}
     if name in ("RobotNavigationA-v0", "RobotNavigationB-v0"):

@@ -7,6 +7,7 @@ runs between chunks of steps: to grow the tree's arrays, to report progress and 
 
 Exploration follows §7.5.1: ``ε = max(ε_min, 1 − step/d)`` with ``ε_min = 0.05``; γ, d and the
 number of steps default to the thesis's values per environment (:data:`ENV_DEFAULTS`).
+Any other gymnasium task trains through :mod:`.gym_runner` (vector stepping, same kernels).
 The agent draws from its own generator, so the environment's stream is the one a gymnasium
 environment reset with the same seed would draw.
 """
@@ -19,12 +20,13 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
+from ..envs.gym_adapter import GymEnvSpec
 from ..envs.kernels import rng_new
 from ..trees.cqi import CQIParams, CQITree
 from ..trees.decision_tree import DecisionTree
 from ..trees.fcf import StateExpander, fcfs_from_names
 from ..trees.pyeatt import PyeattParams, PyeattTree
-from .env_spec import ENV_DEFAULTS, EnvSpec, canonical_env_name, make_env_spec
+from .env_spec import EnvSpec, env_defaults, is_builtin_env, make_env_spec
 from .loops import L_LOGGED, L_RESET, L_STEP, greedy_rollouts, random_rollout_steps, train_chunk
 
 METHODS = ("pcqi", "cqi", "cqi2", "pyeatt")
@@ -60,12 +62,19 @@ class TrainConfig:
     #: Research switch for the CQI family, off by default: emulate the reference implementation's
     #: bugs (True: both; "midpoint" / "bounds": one). See :class:`~cqi_learning.trees.cqi.CQIParams`.
     reference_bugs: bool | str = False
+    #: Gymnasium tasks other than the built-ins: copies stepped together, and the random steps
+    #: that set the bounds of unbounded observation dimensions (:mod:`cqi_learning.envs.gym_adapter`).
+    num_envs: int = 8
+    warmup_steps: int = 10_000
 
     def __post_init__(self):
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; known: {list(METHODS)}")
-        object.__setattr__(self, "env", canonical_env_name(self.env))
-        d = ENV_DEFAULTS[self.env]
+        env, d = env_defaults(self.env, self.steps)
+        object.__setattr__(self, "env", env)
+        if self.num_envs < 1 or self.warmup_steps < 0:
+            raise ValueError(f"num_envs must be >= 1 and warmup_steps >= 0, got "
+                             f"{self.num_envs} and {self.warmup_steps}")
         for key in ("steps", "gamma", "eps_decay_steps"):
             if getattr(self, key) is None:
                 object.__setattr__(self, key, d[key])
@@ -103,6 +112,8 @@ class TrainConfig:
         """The hyper-parameters that matter for this method (for results files)."""
         common = {"alpha": self.alpha, "gamma": self.gamma, "eps_min": self.eps_min,
                   "eps_decay_steps": self.eps_decay_steps, "steps": self.steps}
+        if not is_builtin_env(self.env):
+            common.update(num_envs=self.num_envs, warmup_steps=self.warmup_steps)
         if self.method == "pyeatt":
             return {**common, "history_min": self.history_min, "significance": self.significance}
         out = {**common, "split_threshold_max": self.split_threshold_max,
@@ -251,7 +262,12 @@ def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> Trai
 
     Ctrl-C (KeyboardInterrupt) ends training at the end of the running chunk and returns what
     was learned so far, with ``interrupted`` set and ``steps_done`` counting the steps taken.
+    Gymnasium tasks other than the built-ins train through :func:`.gym_runner.train_gym`.
     """
+    if not is_builtin_env(config.env):
+        from .gym_runner import train_gym
+
+        return train_gym(config, progress, chunk_steps)
     spec = make_env_spec(config.env, **config.env_settings)
     learner, expander, n_feat = _build_learner(config, spec)
     fstate, istate = spec.new_state()
@@ -352,6 +368,11 @@ def evaluate(learner_or_result, spec: EnvSpec | None = None, expander=None, *, s
         learner = learner_or_result
         if spec is None:
             raise ValueError("evaluate() needs the EnvSpec when given a bare learner")
+    if isinstance(spec, GymEnvSpec):  # no kernels: the task steps in Python
+        from .gym_runner import evaluate_gym
+
+        return evaluate_gym(learner, spec, expander, steps=steps, episodes=episodes, seed=seed,
+                            max_episode_steps=max_episode_steps, epsilon=epsilon)
     fstate, istate = spec.new_state()
     n_feat = expander.size if expander is not None else spec.obs_size
     cap = int(episodes) if episodes is not None else int(steps)

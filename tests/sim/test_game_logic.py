@@ -1,7 +1,7 @@
 """The matching game without ROS: the graph file, the shared primitives, the partner's mind.
 
-The in-process game runs taig_core's Executor with the real Pepper-like and Baxter-like
-libraries on a memory whose camera renders the simulated table and whose "voice" reaches a
+The in-process game runs taig_core's Executor with the real Pepper-like, Baxter-like and
+TIAGo-like libraries on a memory whose camera renders the simulated table and whose "voice" reaches a
 scripted partner acting on that table — everything but the ROS transport.
 """
 from __future__ import annotations
@@ -25,6 +25,7 @@ from sim_robots.matching_game import (
 )
 from sim_robots.matching_game_graph import build_matching_game_graph, node_primitives, reuse_count
 from sim_robots.pepper import PepperGameLibrary
+from sim_robots.tiago import TiagoGameLibrary
 from sim_robots.vision import CameraFrame
 from sim_robots.world import World
 from taig_core import Executor, Outcome, load_graph, validate
@@ -41,7 +42,7 @@ def test_graph_file_is_figure_4_1b_as_rebuilt():
     assert graph.halt_condition.pid == "is_game_abandoned"
     waits = [n for n in graph.nodes if n.pid == "are_num_cards_face_up"]
     assert [n.args for n in waits] == [(1,), (2,), (0,)] and all(n.negate for n in waits)
-    for library in (PepperGameLibrary(), BaxterGameLibrary()):
+    for library in (PepperGameLibrary(), BaxterGameLibrary(), TiagoGameLibrary()):
         assert validate(graph, library) == []
 
 
@@ -52,7 +53,8 @@ def test_reuse_count_follows_blocks():
 
 
 def test_eleven_of_fourteen_primitives_are_shared():
-    shared, specific = shared_primitives(PepperGameLibrary(), BaxterGameLibrary())
+    shared, specific = shared_primitives(PepperGameLibrary(), BaxterGameLibrary(),
+                                         TiagoGameLibrary())
     assert sorted(specific) == ["initialize", "say", "say_with_args"]
     figure = [p for p in shared if p != "is_game_abandoned"]
     assert (len(figure), len(figure) + len(specific)) == (11, 14)
@@ -127,9 +129,12 @@ class TableMemory:
         self.partner_present = True
         self.frames = 0
 
-    def latest_frame(self) -> CameraFrame:
+    def latest_frame(self, newer_than: float | None = None) -> CameraFrame:
         self.frames += 1
         return CameraFrame(self.world.render_robot_camera(), time.monotonic())
+
+    def now(self) -> float:
+        return time.monotonic()
 
     def report(self, event, state) -> None:
         pass
@@ -137,7 +142,7 @@ class TableMemory:
     def wait_for_camera(self, timeout=None):
         return None
 
-    # Pepper-like and Baxter-like "voices"
+    # the robots' "voices" (Baxter's is its screen)
     def speak(self, text: str) -> None:
         self.heard.append(text)
         if self.partner_present:
@@ -150,6 +155,8 @@ class TableMemory:
 
     def command_joints(self, targets) -> None:
         self.world.robot.set_joint_targets(targets, snap=True)
+
+    move_joints = command_joints
 
     def point_at_slot(self, slot: int) -> bool:
         self.pointed.append(slot)
@@ -177,7 +184,8 @@ class TableMemory:
 
 
 @pytest.mark.parametrize("robot,library", [("pepper", PepperGameLibrary),
-                                           ("baxter", BaxterGameLibrary)])
+                                           ("baxter", BaxterGameLibrary),
+                                           ("tiago", TiagoGameLibrary)])
 def test_in_process_game_finishes_on_each_library(robot, library):
     game_cfg = GameConfig.load(n_pairs=3)
     with World(RobotConfig.load(robot), game_cfg, renderer="tiny") as world:
@@ -189,7 +197,7 @@ def test_in_process_game_finishes_on_each_library(robot, library):
         assert game.winner == game.last_pair_by
         assert all(card.state == "removed" for card in world.table.cards)
         assert re.search(r"won the game", memory.heard[-1])
-        # Pepper points at every card it asks for; Baxter has no pointing (it moves its arms)
+        # Pepper points at every card it asks for; Baxter and TIAGo do not point in the game
         asked = [int(m.group(1)) for t in memory.heard if (m := re.search(r"card (\d+)", t))]
         assert memory.pointed == (asked if robot == "pepper" else [])
 

@@ -40,5 +40,5 @@ def test_pointing_into_the_sky_finds_nothing_and_baxter_does_not_point():
         robot.set_joint_targets({"HeadPitch": -0.6}, snap=True)
         assert robot.point_at_pixel(160, 0) is None
     with World(RobotConfig.load("baxter"), renderer="tiny") as world, \
-            pytest.raises(WorldError, match="only the Pepper-like robot"):
+            pytest.raises(WorldError, match="Baxter-like robot has no pointing arm"):
         world.robot.point_pose((1.0, 0.0, 0.8))

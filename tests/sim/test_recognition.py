@@ -1,11 +1,11 @@
-"""Card recognition from camera images only, on random viewpoints and lighting, both cameras.
+"""Card recognition from camera images only, on random viewpoints and lighting, every camera.
 
 Each trial puts the robot's camera at a random pose around its seat at the table, calibrates
 the board from an all-face-down image (as ``start_board`` does), deals a random board state
 (some cards face up, some removed), lights it randomly (direction, colour, ambient/diffuse) and
 changes the exposure, then reads every slot. The simulator's ground truth is used only to score.
 Rendering uses TinyRenderer here, the renderer that honours the lighting parameters. Each image
-goes through the camera's wire encoding (rgb8 or bgr8) and back, as the memories receive it.
+goes through the camera's wire encoding (rgb8, bgr8 or rgba8) and back, as the memories receive it.
 """
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from sim_robots.config import RobotConfig
+from sim_robots.image_encoding import from_rgb
 from sim_robots.vision import EMPTY, BoardReader, CameraFrame, calibrate_board, to_rgb
 from sim_robots.world import FACE_UP, REMOVED, Light, World
 
@@ -67,10 +68,11 @@ def _camera_pose(world: World, spec, rng: random.Random):
             return eye, target
 
 
-@pytest.mark.parametrize("robot,trials", [("pepper", 10), ("baxter", 6)])
-def test_recognition_on_random_viewpoints_and_lighting(robot, trials):
+@pytest.mark.parametrize("robot,trials,seed", [("pepper", 10, 2024), ("baxter", 6, 4048),
+                                               ("tiago", 6, 6072)])
+def test_recognition_on_random_viewpoints_and_lighting(robot, trials, seed):
     config = RobotConfig.load(robot)
-    rng = random.Random(2024 if robot == "pepper" else 4048)
+    rng = random.Random(seed)
     correct = total = 0
     # The robot's camera model (resolution, field of view, encoding) at random poses; the robot
     # body is left out so that it cannot stand between a random viewpoint and the board.
@@ -97,9 +99,8 @@ def test_recognition_on_random_viewpoints_and_lighting(robot, trials):
                 gain = rng.uniform(0.55, 1.25)
                 image = np.clip(image.astype(np.float32) * gain, 0, 255).astype(np.uint8)
                 # Through the camera's wire encoding and back, as the memory receives it.
-                wire = image if spec.encoding == "rgb8" else image[:, :, ::-1]
-                image = to_rgb(np.ascontiguousarray(wire).tobytes(), spec.width, spec.height,
-                               spec.encoding)
+                wire, step = from_rgb(image, spec.encoding)
+                image = to_rgb(wire, spec.width, spec.height, spec.encoding, step)
                 readings = reader.read(CameraFrame(image, 0.0))
                 truth = _truth_by_image_position(world, table, calibration, spec, eye, target)
                 for reading in readings:

@@ -1,0 +1,213 @@
+"""Robot profiles: everything that differs between the simulated robots, one entry per robot.
+
+A :class:`RobotProfile` says what a robot *is* — its model builder, the link its camera sits
+on, how its base moves, how it talks (a voice, a screen, or both), the arm that points and the
+gesture it makes while talking, the topics of each of these, and the classes of its memory and
+primitive library. The robot's YAML file (``config/sim/<name>.yaml``, loaded as
+:class:`~sim_robots.config.RobotConfig`) gives the numbers an operator tunes: the camera's
+resolution, field of view (hence intrinsics), encoding and rate, the base pose and the rest
+joints. World, bridge, config loader, human partner, game runner and demo all ask
+:func:`profile` and never branch on a robot's name; a name nobody registered is an
+:class:`UnknownRobotError`.
+
+Design: one frozen dataclass per robot, registered in this module, over (a) subclasses of a
+robot base class with overridable hooks, or (b) everything in YAML. Subclasses spread one
+robot over the world, the bridge and the partner; YAML cannot hold the model builder or the
+kinematics. The memory and library are named as ``module:Class`` strings, as the primitive
+server's parameters take them, so reading a profile imports neither rclpy nor the game.
+Adding a robot is: a model in :mod:`sim_robots.models`, a solver in :mod:`sim_robots.pointing`
+if it points, a memory and library module, a YAML file, and one :func:`register` call here.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from sim_robots import models
+from sim_robots.gestures import Gesture, speech_gesture
+from sim_robots.pointing import PanTiltPointer, ShoulderElbowPointer
+
+Pose = dict[str, float]
+
+
+class UnknownRobotError(ValueError):
+    """A robot name that no profile was registered for."""
+
+
+BASE_KINDS = ("fixed", "holonomic", "differential")
+"""fixed: no cmd_vel; holonomic: linear.x, linear.y and angular.z; differential: linear.x and
+angular.z (linear.y is ignored, as a differential-drive controller does)."""
+
+
+@dataclass(frozen=True)
+class Base:
+    """How the robot's base moves, and the topic that moves it (None for a fixed base)."""
+
+    kind: str
+    cmd_vel_topic: str | None = "cmd_vel"
+
+    def __post_init__(self) -> None:
+        if self.kind not in BASE_KINDS:
+            raise ValueError(f"base kind must be one of {', '.join(BASE_KINDS)}, "
+                             f"got {self.kind!r}")
+        if (self.kind == "fixed") != (self.cmd_vel_topic is None):
+            raise ValueError("a fixed base has no cmd_vel topic and a moving base needs one")
+
+    @property
+    def moves(self) -> bool:
+        """Whether the base takes velocity commands."""
+        return self.kind != "fixed"
+
+
+@dataclass(frozen=True)
+class Voice:
+    """A speaker: text on ``topic`` (std_msgs/String) is spoken with espeak-ng's
+    ``espeak_voice``; ``gesture`` gives the arm movement that goes with a sentence."""
+
+    topic: str
+    espeak_voice: str = "en"
+    gesture: Callable[[str, Pose], Gesture] | None = None
+
+
+@dataclass(frozen=True)
+class Screen:
+    """A screen on ``link``: text on ``text_topic`` (std_msgs/String) and the rendered picture
+    on ``image_topic`` (sensor_msgs/Image); the picture sits at ``offset`` in the link, facing
+    its +x axis, ``half_size`` (m) wide and high."""
+
+    link: str
+    offset: tuple[float, float, float]
+    half_size: tuple[float, float]
+    text_topic: str = "display/text"
+    image_topic: str = "display/image"
+
+
+@dataclass(frozen=True)
+class Tablet:
+    """A touch screen with buttons: a touch arrives on ``touch_topic`` and the pressed button
+    is published on ``buttons_topic``; the buttons come from the robot's YAML
+    (``tablet_buttons``)."""
+
+    touch_topic: str = "tablet/touch"
+    buttons_topic: str = "tablet/buttons"
+    default_buttons: tuple[str, ...] = ("yes", "no")
+
+
+@dataclass(frozen=True)
+class Arm:
+    """The arm that points: its solver (:mod:`sim_robots.pointing`) and the topic of pointing
+    commands (std_msgs/String JSON ``{"gesture": "point", "pixel": [u, v]}``)."""
+
+    pointer: ShoulderElbowPointer | PanTiltPointer
+    gesture_topic: str = "gesture"
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    """One robot: see the module docstring. ``name`` is the registry key, the ``robot``
+    parameter of the nodes, the default namespace and the YAML file's name."""
+
+    name: str
+    title: str
+    model: Callable[[], str]
+    camera_link: str
+    base: Base
+    library: str
+    memory: str
+    voice: Voice | None = None
+    screen: Screen | None = None
+    tablet: Tablet | None = None
+    arm: Arm | None = None
+    joint_command_topic: str | None = None
+    camera_topics: tuple[str, str] = ("camera/image_raw", "camera/camera_info")
+    joint_states_topic: str = "joint_states"
+
+    def __post_init__(self) -> None:
+        if self.voice is None and self.screen is None:
+            raise ValueError(f"robot {self.name!r} needs a voice or a screen to talk with")
+
+    @property
+    def talk_topic(self) -> str:
+        """Where the robot's words go (std_msgs/String): its voice's topic, else its screen's
+        text topic. A partner listens here."""
+        return self.voice.topic if self.voice is not None else self.screen.text_topic
+
+    def topics(self) -> dict[str, str]:
+        """Every robot topic the bridge serves, by role (relative to the robot's namespace)."""
+        roles = {"camera_image": self.camera_topics[0], "camera_info": self.camera_topics[1],
+                 "joint_states": self.joint_states_topic}
+        optional = {
+            "cmd_vel": self.base.cmd_vel_topic,
+            "voice": self.voice and self.voice.topic,
+            "display_text": self.screen and self.screen.text_topic,
+            "display_image": self.screen and self.screen.image_topic,
+            "tablet_touch": self.tablet and self.tablet.touch_topic,
+            "tablet_buttons": self.tablet and self.tablet.buttons_topic,
+            "gesture": self.arm and self.arm.gesture_topic,
+            "joint_command": self.joint_command_topic,
+        }
+        return {**roles, **{role: name for role, name in optional.items() if name}}
+
+
+_PROFILES: dict[str, RobotProfile] = {}
+
+
+def register(robot: RobotProfile) -> RobotProfile:
+    """Add ``robot`` to the registry; a name registered twice is a ``ValueError``."""
+    if robot.name in _PROFILES:
+        raise ValueError(f"robot {robot.name!r} is already registered")
+    _PROFILES[robot.name] = robot
+    return robot
+
+
+def profile(name: str) -> RobotProfile:
+    """The profile of robot ``name``; :class:`UnknownRobotError` names the known robots."""
+    try:
+        return _PROFILES[name]
+    except (KeyError, TypeError):
+        raise UnknownRobotError(f"unknown robot {name!r}; known robots: "
+                                f"{', '.join(_PROFILES)}") from None
+
+
+def robot_names() -> tuple[str, ...]:
+    """The registered robots, in registration order (the demo plays them in this order)."""
+    return tuple(_PROFILES)
+
+
+def _pepper_pointer() -> ShoulderElbowPointer:
+    offsets = models.pepper_arm_offsets("R")
+    return ShoulderElbowPointer(
+        torso_link="torso", shoulder_link="RShoulderPitch_link", shoulder_joint="RShoulderPitch",
+        elbow_joint="RElbowRoll", straight_joints=("RShoulderRoll", "RElbowYaw", "RWristYaw"),
+        elbow_offset=tuple(float(sum(axis)) for axis in zip(*offsets[1:4])),
+        limit=models.PEPPER_ARM_LIMIT)
+
+
+def _tiago_pointer() -> PanTiltPointer:
+    joints, limits = models.TIAGO_ARM_JOINTS, models.TIAGO_ARM_LIMITS
+    return PanTiltPointer(mount_link="torso_lift_link", shoulder_link="arm_1_link",
+                          yaw_joint=joints[0], pitch_joint=joints[1],
+                          straight_joints=joints[2:], yaw_limits=limits[0],
+                          pitch_limits=limits[1])
+
+
+PEPPER = register(RobotProfile(
+    name="pepper", title="Pepper-like", model=models.pepper_urdf,
+    camera_link=models.PEPPER_CAMERA_LINK, base=Base("holonomic"),
+    library="sim_robots.pepper:PepperGameLibrary", memory="sim_robots.pepper:PepperMemory",
+    voice=Voice("speech", espeak_voice="en", gesture=speech_gesture),
+    tablet=Tablet(), arm=Arm(_pepper_pointer())))
+
+BAXTER = register(RobotProfile(
+    name="baxter", title="Baxter-like", model=models.baxter_urdf,
+    camera_link=models.BAXTER_CAMERA_LINK, base=Base("fixed", cmd_vel_topic=None),
+    library="sim_robots.baxter:BaxterGameLibrary", memory="sim_robots.baxter:BaxterMemory",
+    screen=Screen("head", models.BAXTER_SCREEN_OFFSET, models.BAXTER_SCREEN_HALF_SIZE),
+    joint_command_topic="joint_command"))
+
+TIAGO = register(RobotProfile(
+    name="tiago", title="TIAGo-like", model=models.tiago_urdf,
+    camera_link=models.TIAGO_CAMERA_LINK, base=Base("differential"),
+    library="sim_robots.tiago:TiagoGameLibrary", memory="sim_robots.tiago:TiagoMemory",
+    voice=Voice("tts", espeak_voice="en-us+f3"), arm=Arm(_tiago_pointer()),
+    joint_command_topic="joint_command"))
