@@ -39,7 +39,7 @@ def shared_primitives(*libraries: BasePrimitiveLibrary) -> tuple[list[str], list
         raise ValueError(f"compare two libraries at least, got {len(libraries)}")
 
     def own(lib):
-        return {p.pid: p for p in lib.primitives() if not getattr(p, "runs_graph", False)}
+        return {p.pid: p for p in lib.primitives() if not p.runs_graph}
 
     first, *others = [own(lib) for lib in libraries]
     for lib, prims in zip(libraries[1:], others):

@@ -20,7 +20,7 @@ from .errors import (
 )
 from .events import EventKind, ExecutionEvent, Observer, TraceRecorder
 from .example_library import ExamplePrimitiveLibrary
-from .executor import Executor, Outcome, RunResult
+from .executor import Executor, RunResult
 from .formats import (
     SCHEMA_VERSION,
     atomic_write_text,
@@ -41,12 +41,15 @@ from .library import (
     BasePrimitiveLibrary,
     PrimitiveLibrary,
     PrimitiveLibraryLike,
+    PrimitiveLike,
     RunIgPrimitive,
 )
+from .lifecycle import Lifecycle, LifecycleError, SetupContext
 from .loading import import_object, instantiate, load_library
 from .manager import Manager
-from .memory import BaseMemory, DefaultMemory
+from .memory import BaseMemory, DefaultMemory, queued_graph
 from .model import Graph, Node, NodeType
+from .outcome import Outcome
 from .phrases import BuilderPhrases, normalize_utterance
 from .primitives import ActionPrimitive, ConditionalPrimitive, Primitive, PrimitiveKind
 from .render import dot_available, graph_to_dot, render_graph

@@ -24,7 +24,6 @@ Execution rules (each is tested in ``tests/core/test_executor.py``):
 """
 from __future__ import annotations
 
-import enum
 import logging
 import threading
 import time
@@ -37,7 +36,9 @@ from .compiler import Action, CompiledGraph, IfBlock, Sequence, WhileBlock, comp
 from .errors import PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
 from .library import PrimitiveLibraryLike
+from .memory import queued_graph
 from .model import Graph, Node
+from .outcome import Outcome  # defined there, re-exported here
 from .validation import Problem, validate
 
 try:  # numpy booleans are booleans too, when numpy is around
@@ -48,15 +49,6 @@ except ImportError:  # pragma: no cover
     _BOOL_TYPES = (bool,)
 
 _log = logging.getLogger(__name__)
-
-
-class Outcome(str, enum.Enum):
-    """How a run ended."""
-
-    COMPLETED = "completed"
-    HALTED = "halted"
-    CANCELLED = "cancelled"
-    FAILED = "failed"
 
 
 @dataclass(frozen=True)
@@ -276,7 +268,7 @@ class Executor:
             step.fn = prim.fn
             step.token_kw = takes_token(prim.fn)
             if type(step) is Action:
-                step.nested = bool(getattr(prim, "runs_graph", False))
+                step.nested = prim.runs_graph
             elif type(step) is IfBlock:
                 self._bind(step.then)
                 if step.orelse is not None:
@@ -465,8 +457,7 @@ class Executor:
         if node.args:
             child_name = node.args[0]
         else:
-            getter = getattr(self.memory, "get_queued_ig", None)
-            child_name = getter() if getter is not None else None
+            child_name = queued_graph(self.memory)
             if not child_name:
                 raise _Stop(Outcome.FAILED,
                             f"node {node.id} of '{frame.name}': run_ig without a graph name and "

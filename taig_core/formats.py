@@ -24,19 +24,28 @@ list]``)::
 Arguments are one value or a bracketed list of values; a value is ``text'' or "JSON text", a
 number, None, True, False, or a JSON list/object. Everything is parsed by hand or by the safe
 YAML/JSON loaders: nothing is ever evaluated and nothing is unpickled.
+
+Hostile files are refused with a :class:`GraphFormatError`, never a stall or a crash: YAML
+aliases (``*name``) are not allowed in graph files — the writer never emits them, and a few
+hundred bytes of nested aliases expand to gigabytes (the "billion laughs") — and arguments may
+nest, and grow, only as far as a message can carry (:mod:`taig_core.limits`), checked while the
+YAML is composed and after JSON is parsed, so nothing recurses without bound. Refusing aliases
+altogether was chosen over an alias budget: a budget still lets a short file multiply, and no
+graph needs them.
 """
 from __future__ import annotations
 
 import json
 import os
 import re
-import tempfile
+import secrets
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .errors import GraphFormatError
+from .limits import MAX_DEPTH, args_problem
 from .model import Graph, Node, NodeType
 
 SCHEMA_VERSION = 1
@@ -75,6 +84,15 @@ def graph_to_dict(graph: Graph) -> dict[str, Any]:
         data["halt_condition"] = {"pid": h.pid, "args": list(h.args), "negate": h.negate}
     data["nodes"] = [_node_dict(n) for n in graph.nodes]
     return data
+
+
+def _check_args(args: list, where: str, source: str | None, line: int | None) -> list:
+    """``args`` checked against the limits first (no recursion), then value by value."""
+    problem = args_problem(args)
+    if problem is not None:
+        raise GraphFormatError(f"{where}: arguments {problem}, beyond what a message can carry",
+                               source, line)
+    return _check_value(args, where, source, line)
 
 
 def _check_value(value: Any, where: str, source: str | None, line: int | None) -> Any:
@@ -118,7 +136,7 @@ def _parse_node_dict(item: Any, index: int, source: str | None, line: int | None
         if not isinstance(args, list):
             raise GraphFormatError(f"{where}: 'args' must be a list, got {type(args).__name__}",
                                    source, line)
-        args = _check_value(args, where, source, line)
+        args = _check_args(args, where, source, line)
     elif pid is not None or args:
         raise GraphFormatError(f"{where}: a {type_.value} node takes no pid or args", source, line)
     if not isinstance(negate, bool):
@@ -192,12 +210,50 @@ def graph_to_yaml(graph: Graph) -> str:
     return text + "\n".join(lines) + "\n"
 
 
-def _yaml_lines(text: str) -> dict[Any, int]:
+_TOO_DEEP = (f"values nested deeper than a message can carry ({MAX_DEPTH} levels inside a "
+             "node's arguments)")
+_YAML_DOCUMENT_LEVELS = 4
+"""Levels of a graph document above a node's argument values: the document, ``nodes``, the
+node, its ``args`` list (the limits count from that list)."""
+
+
+class _GraphLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing aliases and nesting beyond :data:`MAX_DEPTH`.
+
+    The checks run while the text is scanned (flow nesting) and the node tree is composed,
+    before PyYAML's recursive composer could exceed Python's recursion limit and before any
+    value is built.
+    """
+
+    def __init__(self, stream: str, source: str | None) -> None:
+        super().__init__(stream)
+        self.source = source
+        self.depth = 0
+
+    def fetch_flow_collection_start(self, TokenClass: Any) -> None:
+        # The scanner's cost grows with the flow level ([[[[...), so refuse before tokenising on.
+        if self.flow_level >= MAX_DEPTH + _YAML_DOCUMENT_LEVELS:
+            raise GraphFormatError(_TOO_DEEP, self.source, self.get_mark().line + 1)
+        super().fetch_flow_collection_start(TokenClass)
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise GraphFormatError(
+                f"YAML alias *{event.anchor} is not allowed in a graph file (write the value "
+                "out where it is used)", self.source, event.start_mark.line + 1)
+        if self.depth >= MAX_DEPTH + _YAML_DOCUMENT_LEVELS:
+            mark = self.peek_event().start_mark
+            raise GraphFormatError(_TOO_DEEP, self.source, mark.line + 1)
+        self.depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
+
+
+def _yaml_lines(root: Any) -> dict[Any, int]:
     """Line numbers (1-based) of top-level keys and of each node, from the YAML node tree."""
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
-        return {}
     found: dict[Any, int] = {}
     if isinstance(root, yaml.MappingNode):
         for key, value in root.value:
@@ -209,15 +265,20 @@ def _yaml_lines(text: str) -> dict[Any, int]:
 
 
 def graph_from_yaml(text: str, source: str | None = None) -> Graph:
-    """Parse YAML text (safe loader only)."""
+    """Parse YAML text (safe loader only; no aliases, nesting within the limits)."""
+    loader = _GraphLoader(text, source)
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise GraphFormatError(f"invalid YAML: {problem}", source,
+        root = loader.get_single_node()
+        data = None if root is None else loader.construct_document(root)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise GraphFormatError(f"invalid YAML: {exc.problem or exc}", source,
                                mark.line + 1 if mark is not None else None) from exc
-    return graph_from_dict(data, source, _yaml_lines(text))
+    except (yaml.YAMLError, ValueError) as exc:  # ValueError: e.g. an integer of 5000 digits
+        raise GraphFormatError(f"invalid YAML: {exc}", source) from exc
+    finally:
+        loader.dispose()
+    return graph_from_dict(data, source, _yaml_lines(root))
 
 
 def graph_to_json(graph: Graph) -> str:
@@ -231,6 +292,10 @@ def graph_from_json(text: str, source: str | None = None) -> Graph:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise GraphFormatError(f"invalid JSON: {exc.msg}", source, exc.lineno) from exc
+    except RecursionError:
+        raise GraphFormatError(f"invalid JSON: {_TOO_DEEP}", source) from None
+    except ValueError as exc:  # e.g. an integer of 5000 digits
+        raise GraphFormatError(f"invalid JSON: {exc}", source) from exc
     return graph_from_dict(data, source)
 
 
@@ -312,7 +377,10 @@ class _ValueReader:
     def done(self) -> bool:
         return self.pos >= len(self.text)
 
-    def value(self) -> Any:
+    def value(self, depth: int = 1) -> Any:
+        """The value at the reading position; ``depth`` counts the lists around it."""
+        if depth > MAX_DEPTH:
+            raise self.error(_TOO_DEEP)
         text, pos = self.text, self.pos
         if text.startswith("``", pos):
             end = text.find("''", pos + 2)
@@ -325,6 +393,8 @@ class _ValueReader:
                 value, end = json.JSONDecoder().raw_decode(text, pos)
             except json.JSONDecodeError as exc:
                 raise self.error(f"bad quoted value: {exc.msg}") from exc
+            except RecursionError:
+                raise self.error(_TOO_DEEP) from None
             self.pos = end
             return value
         if text[pos] == "[":
@@ -337,7 +407,7 @@ class _ValueReader:
                 if text[self.pos] == "]":
                     self.pos += 1
                     return items
-                items.append(self.value())
+                items.append(self.value(depth + 1))
                 self.skip()
                 if not self.done() and text[self.pos] == ",":
                     self.pos += 1
@@ -363,7 +433,7 @@ class _ValueReader:
             return ()
         if self.text[self.pos] == "[":
             start = self.pos
-            first = self.value()
+            first = self.value(0)  # the argument list itself
             self.skip()
             if self.done():
                 return tuple(first)
@@ -385,7 +455,12 @@ def _split_condition(rest: str, source: str | None, line: int) -> tuple[bool, st
     if not pid_match:
         raise GraphFormatError("expected a primitive id", source, line)
     reader = _ValueReader(rest[pid_match.end():], source, line)
-    return negate, pid_match.group(), reader.arguments()
+    args = reader.arguments()
+    problem = args_problem(args)
+    if problem is not None:
+        raise GraphFormatError(f"arguments {problem}, beyond what a message can carry", source,
+                               line)
+    return negate, pid_match.group(), args
 
 
 def graph_from_listing(text: str, source: str | None = None, name: str | None = None) -> Graph:
@@ -502,11 +577,33 @@ def load_graph(path: str | os.PathLike) -> Graph:
     return loads(text, fmt, str(path), name=path.stem)
 
 
+TEMP_FILE = re.compile(r"^\.(?P<target>.+)\.[A-Za-z0-9_]{8}\.tmp$")
+"""The name of :func:`atomic_write_text`'s temp file: ``.<file name>.<8 characters>.tmp``."""
+
+
+def _create_temp(path: Path) -> tuple[int, str]:
+    """A new, empty temp file beside ``path``, created with mode 0666 less the umask."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        tmp = path.parent / f".{path.name}.{secrets.token_hex(4)}.tmp"
+        try:
+            return os.open(tmp, flags, 0o666), str(tmp)
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"cannot create a temp file beside {path}")
+
+
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` atomically: temp file in the same directory, fsync, rename."""
+    """Write ``text`` to ``path`` atomically: temp file in the same directory, fsync, rename.
+
+    The file gets the permissions of any new file of this user (0666 less the umask), so other
+    users' processes can read it when the umask lets them — an executor running as another
+    user reads taught graphs. A save killed midway leaves a temp file named as
+    :data:`TEMP_FILE` says; :meth:`GraphStore.remove_stale_temp_files` clears those.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = _create_temp(path)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             handle.write(text)

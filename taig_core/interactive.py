@@ -317,7 +317,7 @@ class InteractiveManager(Manager):
         if not prim.accepts(len(args)):
             return self.p.reply("wrong_arguments", desc=desc, prim_id=prim.pid,
                                 arity=prim.arity_text(), count=len(args))
-        if getattr(prim, "runs_graph", False):
+        if prim.runs_graph:
             return self._run_graph(str(args[0])) if args else self.p.unclear_waiting
         try:
             value = prim.fn(self.memory, *args)
@@ -447,7 +447,7 @@ class InteractiveManager(Manager):
             return {NodeType.ELSE: "else", NodeType.END_IF: "end if",
                     NodeType.END_WHILE: "end loop"}[node.type]
         prim = self.library.get(node.pid) if self.library is not None else None
-        if prim is not None and getattr(prim, "runs_graph", False):
+        if prim is not None and prim.runs_graph:
             desc = f"run the graph {node.args[0]}" if node.args else "run the queued graph"
         elif prim is not None:
             desc = prim.describe(node.args)

@@ -3,17 +3,55 @@
 Subclass :class:`BasePrimitiveLibrary` and implement ``library_name``,
 ``list_action_primitives`` and ``list_conditional_primitives`` (the thesis's API). The executor
 and the Interactive Manager need only the duck-typed :class:`PrimitiveLibraryLike` protocol, so a
-library living in another process (taig_ros's proxy) plugs in unchanged.
+library living in another process (taig_ros's proxy) plugs in unchanged; the primitives it hands
+out have the shape of :class:`PrimitiveLike`. A library that holds resources overrides the
+lifecycle hooks ``setup(context)`` / ``shutdown()`` (:mod:`taig_core.lifecycle`);
+:class:`PrimitiveLibrary` defines both as no-ops.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any, Protocol, runtime_checkable
 
 from .errors import LibraryError, TaigError
+from .lifecycle import SetupContext
 from .primitives import ActionPrimitive, ConditionalPrimitive, Primitive, PrimitiveKind
 
 RUN_IG_PID = "run_ig"
+
+
+@runtime_checkable
+class PrimitiveLike(Protocol):
+    """The declared shape of a primitive, as every caller reads it (:class:`Primitive` has it)."""
+
+    pid: str
+    kind: PrimitiveKind
+    fn: Callable[..., Any]
+    runs_graph: bool
+    human_name: str
+    human_description: str
+    min_args: int
+    max_args: int | None
+    param_names: tuple[str, ...]
+
+    @property
+    def match_re_or_fn(self) -> Any: ...
+
+    @property
+    def argparse_re_or_fn(self) -> Any: ...
+
+    @property
+    def parsed_description(self) -> Any: ...
+
+    def accepts(self, n_args: int) -> bool: ...
+
+    def arity_text(self) -> str: ...
+
+    def matches(self, text: str) -> bool: ...
+
+    def parse_args(self, text: str) -> list[str]: ...
+
+    def describe(self, args: Sequence[Any] = ()) -> str: ...
 
 
 @runtime_checkable
@@ -24,9 +62,9 @@ class PrimitiveLibraryLike(Protocol):
 
     def library_name(self) -> str: ...
 
-    def primitives(self) -> list[Primitive]: ...
+    def primitives(self) -> list[PrimitiveLike]: ...
 
-    def get(self, pid: str) -> Primitive | None: ...
+    def get(self, pid: str) -> PrimitiveLike | None: ...
 
 
 def _run_ig_outside_executor(memory: Any, name: str | None = None) -> None:
@@ -34,7 +72,7 @@ def _run_ig_outside_executor(memory: Any, name: str | None = None) -> None:
 
 
 class RunIgPrimitive(ActionPrimitive):
-    """The built-in nested-graph primitive. The executor recognises it by ``runs_graph``.
+    """The built-in nested-graph primitive; it declares ``runs_graph``, which the executor reads.
 
     With one argument it runs the graph of that name; with none it runs the graph queued in the
     memory (``memory.get_queued_ig()``).
@@ -102,6 +140,17 @@ class PrimitiveLibrary:
     def library_name(self) -> str:
         """The library's name, used in logs and messages."""
         return self._name
+
+    def setup(self, context: SetupContext) -> None:
+        """Acquire what the primitives need (publishers on ``context.node``, clients, ...).
+
+        Called once by the host, after the memory's ``setup`` and before the first primitive
+        runs. The base does nothing.
+        """
+
+    def shutdown(self) -> None:
+        """Release what :meth:`setup` acquired. Called once by the host when it is done, before
+        the memory's ``shutdown``, also when setup or a run failed. The base does nothing."""
 
     def primitives(self) -> list[Primitive]:
         """Every primitive in library order: actions, conditions, then ``run_ig``."""

@@ -9,16 +9,26 @@ Typical use (thesis Appendix B)::
     m.load_ig("graph.ig")
     m.run()
 
+Memories and libraries with lifecycle hooks (:mod:`taig_core.lifecycle`) are set up on the first
+:meth:`Manager.run` (or by :meth:`Manager.setup`) and shut down by :meth:`Manager.shutdown` — or
+at the end of ``with Manager(...) as m:``, whatever happened inside::
+
+    with Manager(library=RobotLibrary(), memory=RobotMemory()) as m:
+        m.load_ig("find_me")
+        m.run()
+
 Graph names are resolved in ``ig_dir`` through a :class:`~taig_core.store.GraphStore` (nested
 ``run_ig`` graphs too). A name that contains a directory is taken as a file path — that is for
 programs; names that come from dialogue always go through the store's safe-name rules.
 """
 from __future__ import annotations
 
+import logging
 import os
 import threading
 from collections.abc import Iterable
 from pathlib import Path
+from types import TracebackType
 from typing import Any
 
 from .errors import TaigError
@@ -26,6 +36,7 @@ from .events import Observer
 from .executor import Executor, RunResult
 from .formats import load_graph, save_graph
 from .library import PrimitiveLibraryLike
+from .lifecycle import LifecycleError, Lifecycles, SetupContext
 from .model import Graph
 from .store import GraphStore
 
@@ -53,6 +64,7 @@ class Manager:
         self._store = GraphStore(self._ig_dir)
         self._executor: Executor | None = None
         self._lock = threading.Lock()
+        self._lifecycles = Lifecycles()
 
     @property
     def ig_dir(self) -> Path:
@@ -103,6 +115,38 @@ class Manager:
             self.ig = self._store.load(os.fspath(name))
         return self.ig
 
+    # --- lifecycle -------------------------------------------------------------------------
+    def setup(self, context: SetupContext | None = None) -> None:
+        """Set up the memory, then the library, unless done already (``run`` calls this).
+
+        ``context`` defaults to a :class:`SetupContext` with the ``taig.manager`` logger. A
+        memory or library swapped in later is set up at the next run. When a hook raises,
+        everything set up so far is shut down again and :class:`LifecycleError` is raised.
+        """
+        context = context or SetupContext(logger=logging.getLogger("taig.manager"),
+                                          host=type(self).__name__)
+        self._lifecycles.setup((self.memory, self.library), context)
+
+    def shutdown(self) -> None:
+        """Shut down what :meth:`setup` set up, newest first (the library, then the memory).
+
+        Every hook runs even when one raises; then :class:`LifecycleError` names the failures.
+        A later run sets the objects up again.
+        """
+        self._lifecycles.shutdown()
+
+    def __enter__(self) -> Manager:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        try:
+            self.shutdown()
+        except LifecycleError:
+            if exc is None:
+                raise
+            logging.getLogger("taig.manager").exception("shutdown after an error failed")
+
     def make_executor(self) -> Executor:
         """An executor over this manager's library, memory and store."""
         if self.library is None:
@@ -111,11 +155,15 @@ class Manager:
                         max_depth=self.max_depth, observers=self.observers)
 
     def run(self, graph: Graph | None = None) -> RunResult:
-        """Run ``graph`` (default: the current graph) to its end; see :class:`Executor`."""
+        """Run ``graph`` (default: the current graph) to its end; see :class:`Executor`.
+
+        The memory and the library are set up first, once (:meth:`setup`).
+        """
         graph = graph if graph is not None else self.ig
         if graph is None:
             raise TaigError("there is no graph to run: call create_new_ig() or load_ig() first")
         executor = self.make_executor()
+        self.setup()
         with self._lock:
             self._executor = executor
         try:

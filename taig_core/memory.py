@@ -1,19 +1,38 @@
 """Memory objects: whatever state the primitives read and write while a graph runs.
 
 Any object works as a memory. :class:`BaseMemory` adds the thesis's queued-graph slot used by
-``run_ig`` without arguments; :class:`DefaultMemory` is a dictionary-backed memory.
+``run_ig`` without arguments, and the lifecycle hooks ``setup(context)`` / ``shutdown()`` as
+no-ops (see :mod:`taig_core.lifecycle` for when a host calls them); :class:`DefaultMemory` is a
+dictionary-backed memory.
 """
 from __future__ import annotations
 
 import threading
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
+
+from .lifecycle import SetupContext
+
+
+@runtime_checkable
+class QueuesGraphs(Protocol):
+    """A memory with the queued-graph slot (:class:`BaseMemory` and taig_ros's remote memory)."""
+
+    def get_queued_ig(self) -> str | None: ...
+
+
+def queued_graph(memory: Any) -> str | None:
+    """The graph an argument-less ``run_ig`` runs: the one queued in ``memory``, or None when
+    nothing is queued or the memory has no queue (any object can be a memory)."""
+    return memory.get_queued_ig() if isinstance(memory, QueuesGraphs) else None
 
 
 class BaseMemory:
     """Base class of memory objects (thesis Appendix B.4.1)."""
 
+    _queued_ig: str | None = None  # also for subclasses that skip ``__init__``
+
     def __init__(self) -> None:
-        self._queued_ig: str | None = None
+        self._queued_ig = None
 
     def memory_name(self) -> str:
         """A string naming this memory, used in logging."""
@@ -25,11 +44,22 @@ class BaseMemory:
 
     def get_queued_ig(self) -> str | None:
         """The queued graph name, or None."""
-        return getattr(self, "_queued_ig", None)
+        return self._queued_ig
 
     def clear_queued_ig(self) -> None:
         """Forget the queued graph."""
         self._queued_ig = None
+
+    def setup(self, context: SetupContext) -> None:
+        """Acquire what this memory needs (subscriptions on ``context.node``, threads, ...).
+
+        Called once by the host, before the first primitive runs and before the library's
+        ``setup``. The base does nothing.
+        """
+
+    def shutdown(self) -> None:
+        """Release what :meth:`setup` acquired. Called once by the host when it is done, after
+        the library's ``shutdown``, also when setup or a run failed. The base does nothing."""
 
 
 class DefaultMemory(BaseMemory):

@@ -5,6 +5,13 @@
 parsed_description``), positional or by keyword. The primitive's function is called as
 ``fn(memory, *args)``. Matching and argument parsing accept a regular expression or a function;
 regexes are searched case-insensitively, as spoken or typed input comes in any case.
+
+A primitive declares its whole shape, so no caller probes for attributes: ``kind`` (action or
+condition), its arity (``min_args``/``max_args``/``param_names``, :meth:`Primitive.accepts`,
+:meth:`Primitive.arity_text`), and ``runs_graph`` (True only for the built-in ``run_ig``, whose
+"function" is the executor itself). A primitive holds no resources of its own — those belong to
+the library's and the memory's lifecycle (:mod:`taig_core.lifecycle`) — so it has no close hook;
+a long primitive learns of a halt or cancel through the executor's cancel token.
 """
 from __future__ import annotations
 
@@ -64,6 +71,9 @@ class Primitive:
     """A primitive tuple. Use :class:`ActionPrimitive` or :class:`ConditionalPrimitive`."""
 
     kind: PrimitiveKind = PrimitiveKind.ACTION
+    """Action (run for its effect) or condition (returns a bool)."""
+    runs_graph: bool = False
+    """True when calling it means running a nested graph (the executor does that itself)."""
 
     def __init__(
         self,

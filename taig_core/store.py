@@ -6,17 +6,26 @@ directory (absolute paths, ``..``, path separators, control characters, a leadin
 rejected with :class:`~taig_core.errors.GraphNameError`. A name may carry a known suffix
 (``graph.ig``); without one, graphs are saved as YAML and looked up under every known suffix.
 Lookups fall back to a case-insensitive match, as spoken names come in any case.
+
+Graphs are written atomically (:func:`~taig_core.formats.atomic_write_text`) with the user's
+umask. A save killed between creating its temp file and renaming it leaves a hidden
+``.<name>.<random>.tmp`` behind; every :meth:`GraphStore.save` removes such files once they are
+older than :data:`STALE_TEMP_AGE` seconds (a younger one may be another process's save in
+progress), and :meth:`GraphStore.remove_stale_temp_files` does it on demand.
 """
 from __future__ import annotations
 
 import os
 import re
+import time
 from pathlib import Path
 
 from .errors import GraphFormatError, GraphNameError, GraphNotFoundError
-from .formats import GRAPH_SUFFIXES, atomic_write_text, dumps, format_for, load_graph
+from .formats import GRAPH_SUFFIXES, TEMP_FILE, atomic_write_text, dumps, format_for, load_graph
 from .model import Graph
 
+STALE_TEMP_AGE = 60.0
+"""Seconds after which a save's leftover temp file counts as stale (no save takes that long)."""
 _MAX_NAME = 200
 _BAD_CHARS = re.compile(r"[\x00-\x1f\x7f/\\:*?\"<>|]")
 
@@ -113,8 +122,32 @@ class GraphStore:
             path = self.directory / (stem + suffix)
         if graph.name is None:
             graph.name = stem
-        atomic_write_text(path, dumps(graph, fmt))
+        text = dumps(graph, fmt)
+        self.remove_stale_temp_files()
+        atomic_write_text(path, text)
         return path
+
+    def remove_stale_temp_files(self, max_age: float = STALE_TEMP_AGE) -> list[Path]:
+        """Delete temp files of killed saves older than ``max_age`` seconds; the files removed.
+
+        Only hidden ``.<graph file>.<random>.tmp`` files whose graph file has a graph suffix
+        are touched; one that vanishes meanwhile (another process cleaning up) is skipped.
+        """
+        if not self.directory.is_dir():
+            return []
+        cutoff = time.time() - max_age
+        removed = []
+        for path in self.directory.iterdir():
+            found = TEMP_FILE.match(path.name)
+            if found is None or _split_suffix(found.group("target"))[1] is None:
+                continue
+            try:
+                if path.is_file() and path.stat().st_mtime < cutoff:
+                    path.unlink()
+                    removed.append(path)
+            except FileNotFoundError:
+                continue
+        return removed
 
     def delete(self, name: str) -> bool:
         """Remove graph ``name``; True when a file was removed."""

@@ -2,7 +2,9 @@
 
 :func:`validate` returns every problem, not the first: unbalanced blocks, unknown primitive ids,
 an action used as a condition or the reverse, argument counts the primitive cannot take, a halt
-condition that is not a condition, and nested graphs missing from the store.
+condition that is not a condition, nested graphs missing from the store, and arguments beyond
+what a message can carry (:mod:`taig_core.limits`: nesting, item counts, string and total
+sizes) — so a graph that validates never fails later because one node's call cannot be sent.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from typing import Any
 from .compiler import compile_graph
 from .errors import GraphStructureError
 from .library import PrimitiveLibraryLike
+from .limits import args_problem
 from .model import Graph, Node
 from .primitives import PrimitiveKind
 
@@ -49,6 +52,11 @@ def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None) -> 
         if not node.type.takes_primitive:
             continue
         where = _where(node, index)
+        too_big = args_problem(node.args)
+        if too_big is not None:
+            problems.append(Problem(
+                "limits", f"{where}: arguments {too_big}, beyond what a message can carry",
+                index))
         prim = library.get(node.pid)
         if prim is None:
             problems.append(Problem(
@@ -69,7 +77,7 @@ def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None) -> 
                 f"{where}: '{node.pid}' takes {prim.arity_text()} argument(s), given "
                 f"{len(node.args)} {list(node.args)!r}",
                 index))
-        if getattr(prim, "runs_graph", False) and node.args and store is not None:
+        if prim.runs_graph and node.args and store is not None:
             child = node.args[0]
             try:
                 exists = store.exists(str(child))

@@ -20,11 +20,14 @@ import uuid
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
 
+from taig_core.outcome import Outcome
+
 from .schema import JsonValue, check_json_value
 
 PrimitiveKindName = Literal["action", "condition"]
 ExecutorState = Literal["idle", "running", "halting"]
-RunOutcomeName = Literal["completed", "halted", "cancelled", "failed", "rejected"]
+RunOutcomeName = Literal[tuple(outcome.value for outcome in Outcome)]  # type: ignore[valid-type]
+"""The values of :class:`taig_core.Outcome` (the one outcome set), as the wire spells them."""
 TextOp = Literal["match", "parse_args", "describe"]
 CallOp = Literal["call", "get_queued_ig"]
 
@@ -355,25 +358,35 @@ class ExecutorStatus(Message):
     def __post_init__(self) -> None:
         _require(self.seq >= 0, "seq must be >= 0")
         _require(self.state == "idle" or self.run_id is not None, "a running status needs a run_id")
-        _require(self.last_outcome != "failed" or bool(self.last_error),
+        _require(self.last_outcome != Outcome.FAILED or bool(self.last_error),
                  "a failed outcome must carry last_error")
 
 
 # ----------------------------------------------------------------------------- GPSR frame
 
 
+FRAME_PARAMETER_KEYS = frozenset({
+    "object", "category", "room", "placement", "beacon", "destination", "name", "gesture",
+    "pose", "gender", "obj_property", "person_attr", "talk", "question"})
+"""The parameter names a frame may use (in ``parameters``, ``missing`` and ``unexpected``)."""
+FRAME_ANSWER_KEY = "answer"
+"""The extra parameter of the ``question`` frame only: the answer to the matched question."""
+
+
 @dataclass(frozen=True)
 class Frame(Message):
     """A parsed spoken command (thesis §4.2.2), as the speech module publishes it.
 
-    ``frame`` identifies the command (e.g. ``findobjcatextreme``), ``raw`` is the heard text,
-    ``parameters`` maps parameter names to values. ``incomplete`` is true when parsing hit
-    errors; then, and only then, ``missing`` (parameter names absent from the sentence) and/or
-    ``unexpected`` (parameters whose values have the wrong type) are populated.
+    ``frame`` identifies the command (e.g. ``findobjcatextreme``), or is null when the text
+    matched nothing; ``raw`` is the heard text, ``parameters`` maps parameter names to values.
+    ``incomplete`` is true when parsing hit errors; then, and only then, ``missing`` (parameter
+    names absent from the sentence) and/or ``unexpected`` (parameters whose values have the
+    wrong type) are populated. Keys come from :data:`FRAME_PARAMETER_KEYS`; the ``question``
+    frame may add :data:`FRAME_ANSWER_KEY` to its parameters. A null frame has no parameters.
     """
 
     TYPE: ClassVar[str] = "frame"
-    frame: str
+    frame: str | None
     raw: str = ""
     parameters: dict[str, str] = field(default_factory=dict)
     incomplete: bool = False
@@ -381,13 +394,32 @@ class Frame(Message):
     unexpected: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        _require(isinstance(self.frame, str) and self.frame.strip() != "", "frame must be non-empty")
+        _require(self.frame is None or (isinstance(self.frame, str) and self.frame.strip() != ""),
+                 "frame must be non-empty (or null: matched nothing)")
+        _require(isinstance(self.raw, str), "raw must be a string")
         _set(self, "missing", tuple(self.missing))
         _set(self, "parameters", dict(self.parameters))
         _set(self, "unexpected", dict(self.unexpected))
         for name, mapping in (("parameters", self.parameters), ("unexpected", self.unexpected)):
             _require(all(isinstance(k, str) and isinstance(v, str) for k, v in mapping.items()),
                      f"{name} must map strings to strings")
+        _require(all(isinstance(k, str) for k in self.missing), "missing must list strings")
+        if self.frame is None:
+            _require(not (self.parameters or self.missing or self.unexpected or self.incomplete),
+                     "a null frame has no parameters and is not incomplete")
+            return
+        allowed = FRAME_PARAMETER_KEYS | ({FRAME_ANSWER_KEY} if self.frame == "question" else set())
+        for name, keys in (("parameters", self.parameters), ("missing", self.missing),
+                           ("unexpected", self.unexpected)):
+            unknown = sorted(set(keys) - allowed)
+            _require(not unknown, f"{name} has unknown parameter names {unknown} (allowed: "
+                                  f"{', '.join(sorted(allowed))})")
+        _require(len(set(self.missing)) == len(self.missing), "missing lists a name twice")
+        reported = set(self.parameters)
+        for name, keys in (("missing", set(self.missing)), ("unexpected", set(self.unexpected))):
+            both = sorted(reported & keys)
+            _require(not both, f"{both} cannot be both in {name} and elsewhere")
+            reported |= keys
         populated = bool(self.missing) or bool(self.unexpected)
         if self.incomplete:
             _require(populated, "an incomplete frame must list missing and/or unexpected parameters")

@@ -7,7 +7,8 @@ sizes — and raises :class:`SchemaError` naming the offending field. :func:`to_
 
 Supported annotations: ``str``, ``int``, ``float``, ``bool``, ``X | None``, ``tuple[X, ...]``,
 ``dict[str, X]``, ``Literal[...]``, nested message dataclasses and :data:`JsonValue` (any JSON
-value, bounded in depth).
+value, bounded in depth). The bounds are :mod:`taig_core.limits`', which graph validation checks
+too, so a graph that validates fits these messages.
 """
 from __future__ import annotations
 
@@ -19,12 +20,7 @@ from collections.abc import Callable
 from functools import cache
 from typing import Any, Literal, Union
 
-MAX_DEPTH = 16
-"""How deeply a :data:`JsonValue` may nest."""
-MAX_ITEMS = 10_000
-"""How many items a list or dictionary field may hold."""
-MAX_STRING = 1_000_000
-"""How long a string field may be (characters)."""
+from taig_core.limits import MAX_DEPTH, MAX_ITEMS, MAX_STRING  # one table for core and wire
 
 
 class JsonValueMarker:

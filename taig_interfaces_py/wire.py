@@ -11,13 +11,15 @@ from __future__ import annotations
 import json
 from typing import Any, TypeVar
 
+from taig_core.limits import MAX_MESSAGE_CHARS
+
 from .messages import MESSAGE_TYPES, Message
 from .schema import SchemaError, from_json, to_json
 
 WIRE_VERSION = 1
 """The envelope version this code writes and accepts."""
-MAX_WIRE_BYTES = 4 * 1024 * 1024
-"""Largest envelope accepted (characters)."""
+MAX_WIRE_BYTES = MAX_MESSAGE_CHARS
+"""Largest envelope accepted (characters; the limit is :data:`taig_core.limits.MAX_MESSAGE_CHARS`)."""
 
 _BY_TYPE: dict[str, type[Message]] = {cls.TYPE: cls for cls in MESSAGE_TYPES}
 

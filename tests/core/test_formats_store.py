@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 
 import pytest
 
@@ -177,3 +178,50 @@ def test_names_normalised_and_case_insensitive_lookup(store):
     assert store.path_for("graph.ig").name == "graph.ig"
     assert store.names() == ["Spin_Search", "graph"]
     assert store.delete("graph") and not store.exists("graph.ig")
+
+
+@pytest.fixture
+def umask():
+    """Set a umask for the test, and restore the old one after it."""
+    old = os.umask(0o022)
+    try:
+        yield os.umask
+    finally:
+        os.umask(old)
+
+
+@pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o002, 0o664), (0o077, 0o600)])
+def test_graphs_are_written_with_the_users_umask(store, umask, mask, mode):
+    umask(mask)
+    path = store.save("shared", sample())
+    assert path.stat().st_mode & 0o777 == mode
+    path = store.save("shared", Graph("again"))  # a rewrite too (a new file replaces the old)
+    assert path.stat().st_mode & 0o777 == mode
+
+
+def test_stale_temp_files_of_a_killed_save_are_removed(store):
+    store.save("kept", sample())
+    directory = store.directory
+    stale = [directory / ".kept.yaml.ab12cd34.tmp", directory / ".gone.json.x_y_z_01.tmp"]
+    fresh = directory / ".kept.yaml.0f0f0f0f.tmp"  # a save in progress in another process
+    other = [directory / ".notes.tmp", directory / ".kept.pickle.ab12cd34.tmp"]  # not ours
+    for path in [*stale, fresh, *other]:
+        path.write_text("half a graph")
+    old = time.time() - 3600
+    for path in [*stale, *other]:
+        os.utime(path, (old, old))
+    store.save("another", Graph())
+    left = sorted(p.name for p in directory.iterdir())
+    assert left == sorted(["kept.yaml", "another.yaml", fresh.name] + [p.name for p in other])
+    assert store.names() == ["another", "kept"]
+
+
+def test_remove_stale_temp_files_reports_what_it_removed(store):
+    assert store.remove_stale_temp_files() == []  # no directory yet: nothing, and none created
+    assert not store.directory.exists()
+    store.save("g", Graph())
+    leftover = store.directory / ".g.yaml.12345678.tmp"
+    leftover.write_text("")
+    assert store.remove_stale_temp_files(max_age=60) == []
+    assert store.remove_stale_temp_files(max_age=-1) == [leftover]
+    assert not leftover.exists()

@@ -1,0 +1,80 @@
+"""Size and nesting limits of graph arguments: one table, shared by loading, validation and the wire.
+
+A graph's arguments travel in messages (a primitive call carries a node's arguments, an event
+repeats them), so a graph that does not fit a message would pass validation and fail only when
+its node is reached. These limits are defined here, once: the loaders refuse files beyond them,
+:func:`taig_core.validate` reports arguments beyond them before any node runs, and
+``taig_interfaces_py`` imports them for the wire (the core imports nothing of the wire).
+
+Design note: every check here walks values with an explicit stack, never by recursion, so a
+hostile value nested a million levels deep is refused with a message instead of raising
+:class:`RecursionError`. The dropped alternative — raising the recursion limit — only moves the
+crash (and risks the C stack).
+
+* :data:`MAX_DEPTH` — a JSON value may nest this many levels of lists/objects below the message
+  field holding it (a node's argument list is level 0, its arguments level 1).
+* :data:`MAX_ITEMS` — items in one list or object.
+* :data:`MAX_STRING` — characters in one string.
+* :data:`MAX_ARGS_CHARS` — characters of one node's argument list written as JSON.
+* :data:`MAX_MESSAGE_CHARS` — characters of one wire envelope.
+"""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+MAX_DEPTH = 16
+"""How deeply a JSON value may nest below the field that holds it."""
+MAX_ITEMS = 10_000
+"""How many items one list or object may hold."""
+MAX_STRING = 1_000_000
+"""How many characters one string may hold."""
+MAX_ARGS_CHARS = 1_000_000
+"""How many characters one node's arguments may take, written as JSON."""
+MAX_MESSAGE_CHARS = 4 * 1024 * 1024
+"""How many characters one wire envelope may take."""
+
+
+def value_problem(value: Any, max_depth: int = MAX_DEPTH,
+                  max_values: int = MAX_ARGS_CHARS) -> str | None:
+    """Why ``value`` (lists, dicts and scalars) exceeds the limits, or None when it fits.
+
+    ``value`` itself is at depth 0 (a node's argument list, say); anything nested deeper than
+    ``max_depth`` levels, a list or object of more than :data:`MAX_ITEMS` items, or a string of
+    more than :data:`MAX_STRING` characters is a problem, and so are more than ``max_values``
+    values in all (each takes at least one character as JSON, so the default is reached only by
+    values too long to send). Other types are left to the caller. Shared sub-lists count every
+    time they appear, as they would when sent.
+    """
+    stack: list[tuple[Any, int]] = [(value, 0)]
+    visited = 0
+    while stack:
+        item, depth = stack.pop()
+        visited += 1
+        if visited > max_values:
+            return f"more than {max_values} values in all"
+        if depth > max_depth:
+            return f"nested deeper than {max_depth} levels"
+        if isinstance(item, str):
+            if len(item) > MAX_STRING:
+                return f"a string of {len(item)} characters, more than {MAX_STRING}"
+        elif isinstance(item, (list, tuple, dict)):
+            if len(item) > MAX_ITEMS:
+                return f"a {type(item).__name__} of {len(item)} items, more than {MAX_ITEMS}"
+            children = item.values() if isinstance(item, dict) else item
+            stack.extend((child, depth + 1) for child in children)
+    return None
+
+
+def args_problem(args: Any) -> str | None:
+    """Why a node's argument list does not fit a message, or None when it does."""
+    problem = value_problem(list(args))
+    if problem is not None:
+        return problem
+    try:
+        size = len(json.dumps(list(args), ensure_ascii=False, separators=(",", ":")))
+    except (TypeError, ValueError):
+        return None  # not JSON: the argument-type rules report it
+    if size > MAX_ARGS_CHARS:
+        return f"{size} characters as JSON, more than the {MAX_ARGS_CHARS} a message may carry"
+    return None
