@@ -1,15 +1,26 @@
-"""Build libraries and memory objects named ``module:Class``, handing them the node if they want it.
+"""Build libraries and memory objects named ``module:Class``, and the context their ``setup`` gets.
 
-A class (or factory) whose signature has a parameter called ``node`` is called with
-``node=<the rclpy node>`` — that is how a memory object subscribes to its robot's topics, or a
-library publishes robot commands. Anything else is called without arguments.
+A memory or library that needs the node (to subscribe to its robot's topics, to publish robot
+commands) takes it in its lifecycle hook ``setup(context)`` — ``context.node`` is the hosting
+rclpy node (:func:`setup_context`). For older classes, a constructor with a parameter called
+``node`` is still called with ``node=<the rclpy node>``; anything else is called without
+arguments.
 """
 from __future__ import annotations
 
 import inspect
 from typing import Any
 
-from taig_core import PrimitiveLibraryLike, TaigError, import_object
+from taig_core import PrimitiveLibraryLike, SetupContext, TaigError, import_object
+
+
+def setup_context(node: Any) -> SetupContext:
+    """The lifecycle context a node hands its memory and library: the node itself, its logger,
+    its clock (simulated time when ``use_sim_time`` is set) and its full name."""
+    clock = node.get_clock()
+    return SetupContext(node=node, logger=node.get_logger(),
+                        clock=lambda: clock.now().nanoseconds * 1e-9,
+                        host=node.get_fully_qualified_name())
 
 
 def wants_node(factory: Any) -> bool:

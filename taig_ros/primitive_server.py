@@ -9,8 +9,12 @@ Parameters (read-only; set at start):
 * ``library`` — the library class (``module:Class``), required.
 * ``memory`` — the memory class (default ``taig_core:DefaultMemory``).
 
-Either class is constructed with ``node=<this node>`` when its constructor has a ``node``
-parameter, so a memory can subscribe to the robot's topics.
+Lifecycle (:mod:`taig_core.lifecycle`): once both are built, the memory's and then the
+library's ``setup(context)`` run with ``context.node`` = this node (so a memory subscribes to
+the robot's topics on it), before the description is published; :meth:`PrimitiveServer.close`
+runs their ``shutdown()`` in reverse order when the node exits. A setup that raises stops the
+server from starting, after what was set up is shut down again. (A constructor with a ``node``
+parameter still gets ``node=<this node>``, for older classes.)
 
 Interfaces (relative, so the namespace applies — see :mod:`taig_interfaces_py.names`):
 ``library/description`` (latched), ``library/call`` → ``library/result``, and
@@ -28,7 +32,8 @@ from typing import Any
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
-from taig_core import TaigError
+from taig_core import LifecycleError, TaigError, queued_graph
+from taig_core.lifecycle import Lifecycles
 from taig_interfaces_py import (
     PrimitiveCall,
     PrimitiveResult,
@@ -37,7 +42,7 @@ from taig_interfaces_py import (
     names,
 )
 
-from .construction import build, build_library
+from .construction import build, build_library, setup_context
 from .endpoints import (
     Rejections,
     envelope_publisher,
@@ -59,7 +64,7 @@ class PrimitiveServer(Node):
         self.declare_parameter("library", "", string_param(
             "primitive library class, module:Class", read_only=True))
         self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
-            "memory class, module:Class (gets node=<this node> if its constructor takes one)",
+            "memory class, module:Class (its setup(context) gets this node)",
             read_only=True))
         if library is None:
             spec = self.get_parameter("library").value
@@ -71,6 +76,8 @@ class PrimitiveServer(Node):
             memory = build(self.get_parameter("memory").value, self, "memory")
         self.library = library
         self.memory = memory
+        self._lifecycles = Lifecycles()
+        self._lifecycles.setup((memory, library), setup_context(self))
         self.instance_id = uuid.uuid4().hex
         self.description = describe_library(library, memory, self.get_fully_qualified_name(),
                                             self.instance_id)
@@ -88,17 +95,12 @@ class PrimitiveServer(Node):
             f"with memory {self.description.memory}")
 
     def close(self) -> None:
-        """Release the memory and the library (their ``close()``, when they have one) before
-        the node goes; a failing close is logged, the others still run."""
-        for what, obj in (("memory", self.memory), ("library", self.library)):
-            close = getattr(obj, "close", None)
-            if not callable(close):
-                continue
-            try:
-                close()
-            except Exception as exc:  # noqa: BLE001 - shutting down: report and go on
-                self.get_logger().warning(f"closing the {what} failed: {type(exc).__name__}: "
-                                          f"{exc}")
+        """Shut down the library, then the memory (their ``shutdown()``), before the node goes;
+        a failing shutdown is logged, the other still runs."""
+        try:
+            self._lifecycles.shutdown()
+        except LifecycleError as exc:  # shutting down: report and go on
+            self.get_logger().warning(str(exc))
 
     # --- calls -----------------------------------------------------------------------------
     def _on_call(self, call: PrimitiveCall) -> None:
@@ -117,16 +119,15 @@ class PrimitiveServer(Node):
 
     def _execute(self, call: PrimitiveCall) -> tuple[bool, Any, str | None]:
         if call.op == "get_queued_ig":
-            getter = getattr(self.memory, "get_queued_ig", None)
-            return True, (to_json_value(getter()) if getter is not None else None), None
+            return True, to_json_value(queued_graph(self.memory)), None
         prim = self.library.get(call.pid)
         lib = self.description.library
         if prim is None:
             return False, None, f"unknown primitive '{call.pid}' in library {lib}"
-        if getattr(prim, "runs_graph", False):
+        if prim.runs_graph:
             return False, None, f"'{call.pid}' runs a nested graph; only an executor can run it"
         if not prim.accepts(len(call.args)):
-            arity = prim.arity_text() if hasattr(prim, "arity_text") else "other"
+            arity = prim.arity_text()
             return False, None, (f"primitive '{call.pid}' takes {arity} argument(s), given "
                                  f"{len(call.args)} {list(call.args)!r}")
         try:

@@ -1,38 +1,88 @@
-"""A primitive server releases its memory and library when it shuts down."""
+"""A primitive server sets up its memory and library with its node, and shuts them down on close."""
 from __future__ import annotations
 
 import pytest
 from ros_fleet import next_domain_id
 
-from taig_core import DefaultMemory, ExamplePrimitiveLibrary
-from taig_ros.primitive_server import PrimitiveServer
+from taig_core import DefaultMemory, ExamplePrimitiveLibrary, LifecycleError
 
 pytestmark = pytest.mark.ros
 
 
-class ClosingMemory(DefaultMemory):
-    closed = 0
-
-    def close(self) -> None:
-        ClosingMemory.closed += 1
+class Journal(list):
+    pass
 
 
-class BrokenClosingLibrary(ExamplePrimitiveLibrary):
-    def close(self) -> None:
-        raise OSError("device busy")
+class NodeMemory(DefaultMemory):
+    def __init__(self, journal: Journal) -> None:
+        super().__init__()
+        self.journal = journal
+        self.node = None
+
+    def setup(self, context) -> None:
+        from std_msgs.msg import String
+
+        self.journal.append("memory.setup")
+        self.node = context.node
+        self.publisher = context.node.create_publisher(String, "said", 10)  # as robot memories do
+
+    def shutdown(self) -> None:
+        self.journal.append("memory.shutdown")
 
 
-def test_close_releases_memory_even_when_the_library_fails_to_close():
+class HookedLibrary(ExamplePrimitiveLibrary):
+    def __init__(self, journal: Journal, fail: str = "") -> None:
+        self.journal = journal
+        self.fail = fail
+        super().__init__()
+
+    def setup(self, context) -> None:
+        self.journal.append("library.setup")
+        if self.fail == "setup":
+            raise ConnectionError("arm controller unreachable")
+
+    def shutdown(self) -> None:
+        self.journal.append("library.shutdown")
+        if self.fail == "shutdown":
+            raise OSError("device busy")
+
+
+@pytest.fixture
+def context():
     import rclpy
     from rclpy.context import Context
 
     context = Context()
     rclpy.init(context=context, domain_id=next_domain_id())
     try:
-        server = PrimitiveServer(BrokenClosingLibrary(), ClosingMemory(), namespace="/closing",
-                                 context=context)
-        server.close()  # the library's OSError is logged, not raised
-        assert ClosingMemory.closed == 1
-        server.destroy_node()
+        yield context
     finally:
         context.try_shutdown()
+
+
+def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(context):
+    from taig_ros.primitive_server import PrimitiveServer
+
+    journal = Journal()
+    memory = NodeMemory(journal)
+    server = PrimitiveServer(HookedLibrary(journal, fail="shutdown"), memory,
+                             namespace="/closing", context=context)
+    try:
+        assert memory.node is server
+        assert journal == ["memory.setup", "library.setup"]
+        server.close()  # the library's OSError is logged, not raised
+        assert journal[2:] == ["library.shutdown", "memory.shutdown"]
+        server.close()  # once only
+        assert len(journal) == 4
+    finally:
+        server.destroy_node()
+
+
+def test_a_failing_setup_stops_the_server_and_shuts_down_what_was_set_up(context):
+    from taig_ros.primitive_server import PrimitiveServer
+
+    journal = Journal()
+    with pytest.raises(LifecycleError, match="arm controller unreachable"):
+        PrimitiveServer(HookedLibrary(journal, fail="setup"), NodeMemory(journal),
+                        namespace="/failing", context=context)
+    assert journal == ["memory.setup", "library.setup", "library.shutdown", "memory.shutdown"]
