@@ -18,8 +18,8 @@ When each hook runs (every host follows these rules):
     Once, after construction and before the first primitive call; the memory first, then the
     library (a library's setup may use a memory that is ready). ``context`` is a
     :class:`SetupContext`: the hosting ROS node when there is one, a logger and a clock. What
-    ``setup`` raises stops the host from running anything; the host then shuts down every
-    object whose ``setup`` it had called, the failing one included, and reports the error.
+    ``setup`` raises stops the host from running anything; the host then shuts down the
+    objects it was setting up, the failing one included, and reports the error.
     The Manager calls it on the first :meth:`~taig_core.manager.Manager.run` (or at
     :meth:`~taig_core.manager.Manager.setup`); a primitive server at start; an executor node
     when it builds an in-process library.
@@ -118,8 +118,10 @@ class Lifecycles:
         return list(self._started)
 
     def setup(self, objects: Iterable[Any], context: SetupContext) -> None:
-        """Set up ``objects`` in order; on a failure, shut down all started ones and raise
-        :class:`LifecycleError` (with the shutdown failures, if any, logged)."""
+        """Set up ``objects`` in order. When one raises, the objects this call started (the
+        failing one included) are shut down again, newest first, and :class:`LifecycleError`
+        is raised; objects set up by earlier calls stay up."""
+        mark = len(self._started)
         for obj in objects:
             if obj is None or not isinstance(obj, Lifecycle) or any(o is obj for o in self._started):
                 continue
@@ -128,7 +130,7 @@ class Lifecycles:
                 obj.setup(context)
             except Exception as exc:  # noqa: BLE001 - reported as a LifecycleError
                 try:
-                    self.shutdown()
+                    self._shutdown_from(mark)
                 except LifecycleError as later:
                     context.logger.error(f"after a failed setup, {later}")
                 raise LifecycleError("setup", [(obj, exc)]) from exc
@@ -136,8 +138,11 @@ class Lifecycles:
     def shutdown(self) -> None:
         """Shut down every started object, newest first; :class:`LifecycleError` after all ran
         when some raised."""
+        self._shutdown_from(0)
+
+    def _shutdown_from(self, mark: int) -> None:
         failures = []
-        while self._started:
+        while len(self._started) > mark:
             obj = self._started.pop()
             try:
                 obj.shutdown()

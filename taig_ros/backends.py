@@ -8,6 +8,8 @@ The ``library`` parameter of the executor and the interactive manager names one 
   class as its memory).
 
 :class:`Backends` keeps one client per namespace, so switching back and forth is immediate.
+An in-process library and its memory are set up (``setup(context)`` with the owning node, see
+:mod:`taig_core.lifecycle`) when first built, and shut down by :meth:`Backends.close`.
 """
 from __future__ import annotations
 
@@ -16,9 +18,10 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from taig_core import TaigError
+from taig_core import LifecycleError, TaigError
+from taig_core.lifecycle import Lifecycles
 
-from .construction import build, build_library
+from .construction import build, build_library, setup_context
 from .endpoints import Rejections
 from .remote_library import (
     LibraryClient,
@@ -103,6 +106,7 @@ class Backends:
         self.rejections = rejections
         self._clients: dict[str, LibraryClient] = {}
         self._local: dict[str, Backend] = {}
+        self._lifecycles = Lifecycles()
         self._lock = threading.Lock()
 
     def get(self, spec: str) -> Backend:
@@ -117,6 +121,7 @@ class Backends:
                 if backend is None:
                     library = build_library(spec[len(PYTHON_PREFIX):], self.node)
                     memory = build(self.memory_spec, self.node, "memory")
+                    self._lifecycles.setup((memory, library), setup_context(self.node))
                     backend = Backend(spec, library, memory)
                     self._local[spec] = backend
                 return backend
@@ -137,6 +142,16 @@ class Backends:
         if reason:
             raise TaigError(reason)
         return backend
+
+    def close(self) -> None:
+        """Shut down every in-process library and memory set up here (newest first); a failing
+        shutdown is logged and the others still run."""
+        with self._lock:
+            try:
+                self._lifecycles.shutdown()
+            except LifecycleError as exc:
+                self.node.get_logger().warning(str(exc))
+            self._local.clear()
 
     def set_call_timeout(self, value: float) -> None:
         """Use ``value`` seconds for every client's calls from now on."""

@@ -210,7 +210,8 @@ class ExecutorNode(Node):
             publish(self._status_pub, status)
 
     def close(self) -> None:
-        """Stop the worker (cancelling a running graph)."""
+        """Stop the worker (cancelling a running graph), then shut down in-process libraries
+        and memories (their lifecycle ``shutdown()``)."""
         self._closing.set()
         with self._lock:
             job = self._job
@@ -219,6 +220,7 @@ class ExecutorNode(Node):
             if job.executor is not None:
                 job.executor.cancel()
         self._worker.join(timeout=5.0)
+        self._backends.close()
 
     # --- run requests ----------------------------------------------------------------------
     def _on_run(self, msg: String) -> None:
@@ -279,7 +281,7 @@ class ExecutorNode(Node):
         self.get_logger().warning(f"refused to run {request.graph or 'inline graph'}: {reason}")
         with self._lock:
             self._last = {"run_id": request.request_id, "graph": request.graph,
-                          "outcome": "rejected", "error": reason, "steps": 0}
+                          "outcome": Outcome.REJECTED.value, "error": reason, "steps": 0}
             self._publish_status()
         return reason
 
@@ -303,7 +305,7 @@ class ExecutorNode(Node):
                 self._execute(job)
             except Exception as exc:  # noqa: BLE001 - the worker must survive any run
                 self.get_logger().error(f"run of '{job.name}' crashed: {type(exc).__name__}: {exc}")
-                self._finish(job, "failed", f"internal error: {type(exc).__name__}: {exc}", 0)
+                self._finish(job, Outcome.FAILED, f"internal error: {type(exc).__name__}: {exc}", 0)
 
     def _execute(self, job: _Job) -> None:
         backend = job.backend
@@ -338,31 +340,32 @@ class ExecutorNode(Node):
                             observers=[observe])
         job.executor = executor
         if job.cancelled.is_set():
-            self._finish(job, Outcome.CANCELLED.value, "halted before it started", 0)
+            self._finish(job, Outcome.CANCELLED, "halted before it started", 0)
             return
         self.get_logger().info(f"running '{job.name}' on {backend.target}")
         try:
             result = executor.run(job.graph, job.name)
         except ValidationError as exc:
-            self._finish(job, "rejected", str(exc), 0)
+            self._finish(job, Outcome.REJECTED, str(exc), 0)
             return
         except TaigError as exc:
-            self._finish(job, "failed", str(exc), 0)
+            self._finish(job, Outcome.FAILED, str(exc), 0)
             return
         error = result.error
         if result.outcome is Outcome.FAILED and not error:
             error = "failed"
-        self._finish(job, result.outcome.value, error, result.steps)
+        self._finish(job, result.outcome, error, result.steps)
 
-    def _finish(self, job: _Job, outcome: str, error: str | None, steps: int) -> None:
-        text = f"'{job.name}' {outcome}" + (f": {error}" if error else "") + f" ({steps} steps)"
-        if outcome in ("completed", "halted"):
+    def _finish(self, job: _Job, outcome: Outcome, error: str | None, steps: int) -> None:
+        text = f"'{job.name}' {outcome.value}" + (f": {error}" if error else "") + \
+            f" ({steps} steps)"
+        if outcome.ok:
             self.get_logger().info(text)
         else:
             self.get_logger().warning(text)
         with self._lock:
             self._last = {"run_id": job.request.request_id, "graph": job.name,
-                          "outcome": outcome, "error": error, "steps": steps}
+                          "outcome": outcome.value, "error": error, "steps": steps}
             if self._job is job:
                 self._job = None
             self._publish_status()

@@ -162,7 +162,7 @@ class ExecutorRunner:
         if status.last_run_id == run_id and status.run_id != run_id:
             run.accepted = True
             im = self.node.im
-            if status.last_outcome == "rejected":
+            if status.last_outcome == Outcome.REJECTED:
                 reply = im.p.reply("exec_graph_fail", prim_id=run.name) + f" ({status.last_error})"
             else:
                 reply = im.describe_result(run.name, RunResult(
@@ -326,11 +326,12 @@ class InteractiveManagerNode(Node):
                 self.get_logger().error(f"dialogue: {type(exc).__name__}: {exc}")
 
     def close(self) -> None:
-        """Stop the dialogue thread."""
+        """Stop the dialogue thread; shut down in-process libraries and memories."""
         self.closing.set()
         self._dialogue.join(timeout=5.0)
         self._inbox_executor.shutdown(timeout_sec=1.0)
         self._inbox.destroy_node()
+        self._backends.close()
 
     # --- parameters ------------------------------------------------------------------------
     def _on_set_parameters(self, params: list[Any]) -> SetParametersResult:

@@ -272,3 +272,17 @@ def test_primitives_declare_their_shape():
     run_ig = lib.get(lib.run_ig_name)
     assert run_ig.runs_graph and run_ig.arity_text() == "0 to 1" and run_ig.accepts(1)
     assert not ActionPrimitive("x", lambda memory: None).runs_graph
+
+
+def test_a_failing_swapped_in_library_leaves_the_memory_set_up(tmp_path):
+    journal = Journal()
+    m = manager(journal, tmp_path)
+    m.run()
+    broken = HookedLibrary(Journal(), fail_setup=True)
+    m.set_library(broken)
+    with pytest.raises(LifecycleError, match="robot unreachable"):
+        m.run()
+    assert broken.journal == ["library.setup", "library.shutdown"]
+    assert "memory.shutdown" not in journal  # still set up: the Manager shuts it down later
+    m.shutdown()
+    assert journal[-2:] == ["library.shutdown", "memory.shutdown"]

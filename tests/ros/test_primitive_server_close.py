@@ -86,3 +86,36 @@ def test_a_failing_setup_stops_the_server_and_shuts_down_what_was_set_up(context
         PrimitiveServer(HookedLibrary(journal, fail="setup"), NodeMemory(journal),
                         namespace="/failing", context=context)
     assert journal == ["memory.setup", "library.setup", "library.shutdown", "memory.shutdown"]
+
+
+JOURNAL = Journal()
+
+
+class InProcessMemory(NodeMemory):
+    def __init__(self) -> None:
+        super().__init__(JOURNAL)
+
+
+class InProcessLibrary(HookedLibrary):
+    def __init__(self) -> None:
+        super().__init__(JOURNAL)
+
+
+def test_in_process_backends_are_set_up_with_the_node_and_shut_down_on_close(context):
+    from rclpy.node import Node
+
+    from taig_ros.backends import Backends
+    from taig_ros.endpoints import Rejections
+
+    JOURNAL.clear()
+    node = Node("backends_host", context=context)
+    try:
+        backends = Backends(node, f"{__name__}:InProcessMemory", 1.0, None, Rejections())
+        backend = backends.get(f"python:{__name__}:InProcessLibrary")
+        assert backends.get(f"python:{__name__}:InProcessLibrary") is backend  # built once
+        assert backend.memory.node is node
+        assert JOURNAL == ["memory.setup", "library.setup"]
+        backends.close()
+        assert JOURNAL[2:] == ["library.shutdown", "memory.shutdown"]
+    finally:
+        node.destroy_node()
