@@ -29,7 +29,7 @@ system-deps:
 	  echo "warning: could not install graphviz/espeak-ng; rendering falls back to DOT text"; \
 	else echo "note: install graphviz (and espeak-ng) for SVG/PNG rendering and speech"; fi
 
-# The main demo: the matching game on the Pepper-like, then the Baxter-like robot (thesis §4.1).
+# The main demo: the matching game on the Pepper-like, Baxter-like and TIAGo-like robots (§4.1).
 demo: $(STAMP)
 	$(BIN)/python examples/matching_game_demo.py --out out
 

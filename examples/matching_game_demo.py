@@ -1,11 +1,12 @@
-"""The thesis's headline demonstration (§4.1): one graph file, two very different robots.
+"""The thesis's headline demonstration (§4.1): one graph file, three very different robots.
 
-Starts, through the project's process supervisor, the Pepper-like and Baxter-like simulators,
-a simulated human partner for each, one primitive-library server per robot and the executor;
-plays a full matching game with the Pepper-like robot; switches the executor's ``library``
-parameter to the Baxter-like robot's server; plays again from the very same graph file
-(whose SHA-256 is printed before and after); prints a summary table; writes pictures to
-``out/``. Exits 0 only when both games finished.
+Starts, through the project's process supervisor, the simulator of every registered robot (the
+Pepper-like, Baxter-like and TIAGo-like robots of :mod:`sim_robots.profiles`), a simulated
+human partner for each, one primitive-library server per robot and the executor; plays a full
+matching game on the first robot; switches the executor's ``library`` parameter to the next
+robot's server and plays again from the very same graph file (whose SHA-256 is printed before
+and after), and so on; prints a summary table and the primitive reuse across the robots; writes
+pictures to ``out/``. Exits 0 only when every game finished.
 
     .venv/bin/python examples/matching_game_demo.py [--seed 3] [--pairs 6] [--out out]
 """
@@ -41,13 +42,16 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.pop("ROS_LOCALHOST_ONLY", None)
     sys.path.insert(0, str(ROOT))
 
-    from sim_robots.baxter import BaxterGameLibrary
+    from sim_robots.config import RobotConfig
     from sim_robots.game_library import shared_primitives
     from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
     from sim_robots.matching_game_graph import reuse_count
-    from sim_robots.pepper import PepperGameLibrary
+    from sim_robots.profiles import profile, robot_names
     from taig_core import load_graph, render_graph
     from taig_ros.supervisor import Supervisor, SupervisorError
+
+    robots = robot_names()
+    libraries = {robot: profile(robot).make_library() for robot in robots}
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -62,18 +66,17 @@ def main(argv: list[str] | None = None) -> int:
     for suffix in (".svg", ".png"):
         try:
             pictures.append(render_graph(graph, out / f"matching_game{suffix}",
-                                         PepperGameLibrary()))
+                                         libraries[robots[0]]))
         except Exception as exc:  # noqa: BLE001 - a missing 'dot' only costs the picture
             print(f"note: graph not rendered to {suffix}: {exc}")
-    shared, specific = shared_primitives(PepperGameLibrary(), BaxterGameLibrary())
+    shared, specific = shared_primitives(*libraries.values())
     figure_shared = [p for p in shared if p != "is_game_abandoned"]
 
     results: dict[str, dict] = {}
-    specs = [*game_node_specs("pepper", seed=args.seed, n_pairs=args.pairs, out_dir=str(out),
-                              renderer=args.renderer),
-             *game_node_specs("baxter", seed=args.seed, n_pairs=args.pairs, out_dir=str(out),
-                              renderer=args.renderer),
-             executor_spec("/pepper", str(GRAPH_FILE.parent))]
+    specs = [spec for robot in robots
+             for spec in game_node_specs(robot, seed=args.seed, n_pairs=args.pairs,
+                                         out_dir=str(out), renderer=args.renderer)]
+    specs.append(executor_spec("/" + robots[0], str(GRAPH_FILE.parent)))
     print("\nequivalent commands on a ROS 2 Jazzy install:")
     for spec in specs:
         print("  " + spec.ros2_run_line())
@@ -86,18 +89,19 @@ def main(argv: list[str] | None = None) -> int:
                       flush=True)
             observer = GameObserver()
             try:
-                for robot in ("pepper", "baxter"):
+                for previous, robot in zip((None, *robots), robots):
                     target = "/" + robot
-                    if robot != "pepper":
+                    if previous is not None:
                         observer.set_library(target)
                         print(f"\nexecutor library parameter switched to {target}")
-                        # Pepper's table is packed up: its simulator would otherwise keep
-                        # rendering for Pepper's memory on a 2-core machine.
-                        for name in ("pepper_server", "pepper_human", "pepper_sim"):
-                            supervisor.stop(name, forget=True)
+                        # The previous table is packed up: its simulator would otherwise keep
+                        # rendering for that robot's memory on a 2-core machine.
+                        for name in ("server", "human", "sim"):
+                            supervisor.stop(f"{previous}_{name}", forget=True)
                     observer.wait_status(lambda s, t=target: s.robot == t and s.state == "idle",
                                          60.0)
-                    print(f"playing matching_game on the {robot}-like robot ...", flush=True)
+                    print(f"playing matching_game on the {profile(robot).title} robot ...",
+                          flush=True)
                     t0 = time.monotonic()
                     snapshot_done = False
                     box: dict = {}
@@ -142,15 +146,20 @@ def main(argv: list[str] | None = None) -> int:
     print(f"graph file sha256 after  {digest_after}  "
           f"({'unchanged' if digest_after == digest_before else 'CHANGED'})")
     print()
-    header = (f"{'robot':<8} {'outcome':<10} {'turns':>5} {'robot pairs':>11} "
+    header = (f"{'robot':<8} {'camera':<14} {'talks on':<20} {'outcome':<10} {'turns':>5} {'robot pairs':>11} "
               f"{'human pairs':>11} {'winner':<7} {'recognition':>11} {'wall s':>7}")
     print(header)
     print("-" * len(header))
     finished = 0
-    for robot in ("pepper", "baxter"):
+    for robot in robots:
+        camera = RobotConfig.load(robot).camera
+        robot_profile = profile(robot)
+        talks = (f"voice {robot_profile.voice.topic}" if robot_profile.voice
+                 else f"screen {robot_profile.screen.text_topic}")
+        about = f"{robot:<8} {f'{camera.width}x{camera.height} {camera.encoding}':<14} {talks:<20}"
         res = results.get(robot)
         if res is None:
-            print(f"{robot:<8} {'not run':<10}")
+            print(f"{about} {'not run':<10}")
             continue
         final = res["final"]
         pairs = final.get("pairs", {})
@@ -158,16 +167,26 @@ def main(argv: list[str] | None = None) -> int:
         acc_text = f"{100 * acc:.2f}%" if acc is not None else "n/a"
         done = res["outcome"] == "completed" and final.get("over")
         finished += bool(done)
-        print(f"{robot:<8} {res['outcome'] or '?':<10} {final.get('turns', 0):>5} "
-              f"{pairs.get('robot', 0):>11} {pairs.get('human', 0):>11} "
-              f"{str(final.get('winner')):<7} {acc_text:>11} {res['wall']:>7.1f}")
-    print(f"\nshared primitives: {len(figure_shared)} of {len(figure_shared) + len(specific)} "
-          f"of Figure 4.1a ({len(shared)} of {len(shared) + len(specific)} with the halt "
-          f"condition); robot-specific: {', '.join(specific)}")
+        print(f"{about} {res['outcome'] or '?':<10} "
+              f"{final.get('turns', 0):>5} {pairs.get('robot', 0):>11} "
+              f"{pairs.get('human', 0):>11} {str(final.get('winner')):<7} {acc_text:>11} "
+              f"{res['wall']:>7.1f}")
+    print(f"\nprimitive reuse across {len(robots)} robots: {len(figure_shared)} of "
+          f"{len(figure_shared) + len(specific)} primitives of Figure 4.1a are one function for "
+          f"all ({len(shared)} of {len(shared) + len(specific)} with the halt condition)")
+    functions = {robot: {p.pid: p.fn for p in lib.primitives()} for robot, lib in libraries.items()}
+    width = max(len(pid) for pid in functions[robots[0]]) + 2
+    print(f"{'primitive':<{width}}" + "".join(f"{robot:<24}" for robot in robots).rstrip())
+    for pid in [*specific, *shared]:
+        names = [f"{fn.__module__.rsplit('.', 1)[-1]}.{fn.__name__}"
+                 for fn in (functions[robot][pid] for robot in robots)]
+        row = ("".join(f"{name:<24}" for name in names) if pid in specific
+               else f"{names[0]}, on all {len(robots)}")
+        print(f"{pid:<{width}}{row}".rstrip())
     print(f"pictures: {', '.join(str(p) for p in pictures)}")
     print(f"total wall time {time.monotonic() - started:.1f} s")
-    ok = finished == 2 and digest_after == digest_before
-    print("both games finished" if ok else "FAILED: not every game finished")
+    ok = finished == len(robots) and digest_after == digest_before
+    print(f"all {len(robots)} games finished" if ok else "FAILED: not every game finished")
     return 0 if ok else 1
 
 

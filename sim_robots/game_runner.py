@@ -76,7 +76,8 @@ class RobotScore:
 
 
 class GameObserver:
-    """An rclpy node (spun on its own thread) that drives and watches the games."""
+    """An rclpy node (spun on its own thread) that drives and watches the games of ``robots``
+    (default: every registered robot)."""
 
     def __init__(self, robots: tuple[str, ...] | None = None) -> None:
         import rclpy

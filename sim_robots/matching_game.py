@@ -1,8 +1,8 @@
 """The card matching game's task primitives, shared by every robot (thesis Figure 4.1a).
 
 Six actions and five conditions of Figure 4.1a, plus the halt condition ``is_game_abandoned``,
-are implemented once here and used unchanged by the Pepper-like and the Baxter-like libraries.
-They read the board only from camera frames, through the memory's common interface:
+are implemented once here and used unchanged by every robot's library (the Pepper-like,
+Baxter-like and TIAGo-like ones). They read the board only from camera frames, through the memory's common interface:
 
 * ``memory.game`` — a :class:`GameState` (the same fields on every robot);
 * ``memory.latest_frame()`` — the newest :class:`~sim_robots.vision.CameraFrame` (RGB, with the

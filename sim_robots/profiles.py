@@ -22,10 +22,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from sim_robots import models
 from sim_robots.gestures import Gesture, speech_gesture
 from sim_robots.pointing import PanTiltPointer, ShoulderElbowPointer
+from taig_core import import_object
 
 Pose = dict[str, float]
 
@@ -131,6 +133,10 @@ class RobotProfile:
         """Where the robot's words go (std_msgs/String): its voice's topic, else its screen's
         text topic. A partner listens here."""
         return self.voice.topic if self.voice is not None else self.screen.text_topic
+
+    def make_library(self) -> Any:
+        """A new instance of the robot's matching-game library (imports its module)."""
+        return import_object(self.library)()
 
     def topics(self) -> dict[str, str]:
         """Every robot topic the bridge serves, by role (relative to the robot's namespace)."""

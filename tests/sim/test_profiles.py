@@ -1,8 +1,9 @@
 """Robots as data: the profile registry, the image encodings, and the TIAGo-like third robot."""
 from __future__ import annotations
 
-import importlib
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -14,13 +15,9 @@ from sim_robots.image_encoding import ENCODINGS, EncodingError, from_rgb, to_rgb
 from sim_robots.profiles import Base, RobotProfile, UnknownRobotError, Voice, profile
 from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
 from sim_robots.world import World, WorldError
+from taig_core import import_object
 
 ROBOTS = ("pepper", "baxter", "tiago")
-
-
-def _load(target: str):
-    module, name = target.split(":")
-    return getattr(importlib.import_module(module), name)
 
 
 def test_every_registered_robot_has_a_config_a_library_and_a_memory():
@@ -29,9 +26,9 @@ def test_every_registered_robot_has_a_config_a_library_and_a_memory():
         robot = profile(name)
         config = RobotConfig.load(name)
         assert config.robot == name and config.profile is robot
-        library = _load(robot.library)()
+        library = robot.make_library()
         assert library.library_name().lower().startswith(name)
-        memory_class = _load(robot.memory)
+        memory_class = import_object(robot.memory)
         assert name == memory_class.ROBOT
         assert robot.talk_topic in robot.topics().values()
 
@@ -163,9 +160,20 @@ def test_the_third_robots_arm_points_at_each_card_seen_in_its_camera_image():
 
 
 def test_the_three_robots_share_every_task_primitive_and_differ_in_three():
-    libraries = [_load(profile(name).library)() for name in ROBOTS]
+    libraries = [profile(name).make_library() for name in ROBOTS]
     shared, specific = shared_primitives(*libraries)
     assert sorted(specific) == ["initialize", "say", "say_with_args"]
     assert len(shared) == 12  # Figure 4.1a's 11 and the halt condition
     with pytest.raises(ValueError, match="two libraries at least"):
         shared_primitives(libraries[0])
+
+
+@pytest.mark.ros
+@pytest.mark.parametrize("module", ["sim_robots.bridge", "sim_robots.human_partner"])
+def test_a_node_for_an_unknown_robot_stops_at_start_up_and_says_why(module):
+    pytest.importorskip("rclpy")
+    done = subprocess.run([sys.executable, "-m", module, "--ros-args", "-p", "robot:=r2d2"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2, done.stderr
+    assert "UnknownRobotError: unknown robot 'r2d2'; known robots: pepper, baxter, tiago" \
+        in done.stderr

@@ -1,0 +1,100 @@
+"""The third robot through the ROS nodes: the TIAGo-like robot plays the unchanged graph file.
+
+One small stack (its simulator, partner and primitive server, and the executor, under the
+project's supervisor): its own camera (400x300 rgba8) on the wire, its own voice (``tts``,
+which its partner listens to), and a seeded full game scored against the simulator.
+"""
+from __future__ import annotations
+
+import hashlib
+import shutil
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+rclpy = pytest.importorskip("rclpy")
+
+ROOT = Path(__file__).resolve().parents[2]
+GRAPH_FILE = ROOT / "config" / "graphs" / "matching_game.yaml"
+PAIRS = 3
+SEED = 8
+
+
+@pytest.fixture(scope="module")
+def stack(tmp_path_factory):
+    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
+    from taig_ros.supervisor import Supervisor
+
+    out = tmp_path_factory.mktemp("tiago")
+    specs = [*game_node_specs("tiago", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
+                              out_dir=str(out)),
+             executor_spec("/tiago", str(GRAPH_FILE.parent), call_timeout=20.0)]
+    with Supervisor(out / "logs") as supervisor:
+        supervisor.start_all(specs)
+        observer = GameObserver(("tiago",))
+        try:
+            yield supervisor, observer, out
+        finally:
+            observer.close()
+
+
+def _first(node, msg_type, topic, timeout=20.0):
+    got, event = [], threading.Event()
+
+    def keep(msg):
+        if not got:
+            got.append(msg)
+        event.set()
+
+    sub = node.create_subscription(msg_type, topic, keep, 2)
+    try:
+        assert event.wait(timeout), f"nothing on {topic} within {timeout} s"
+        return got[0]
+    finally:
+        node.destroy_subscription(sub)
+
+
+def test_its_camera_publishes_rgba8_at_its_own_size(stack):
+    from sensor_msgs.msg import CameraInfo, Image
+
+    _, observer, _ = stack
+    image = _first(observer.node, Image, "/tiago/camera/image_raw")
+    assert (image.width, image.height, image.encoding) == (400, 300, "rgba8")
+    assert image.step == 400 * 4 and len(image.data) == 400 * 300 * 4
+    assert set(bytes(image.data)[3::4]) == {255}  # opaque alpha
+    info = _first(observer.node, CameraInfo, "/tiago/camera/camera_info")
+    assert (info.width, info.height, info.k[2], info.k[5]) == (400, 300, 200.0, 150.0)
+    assert info.header.frame_id == "tiago/head_camera_link"
+
+
+def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
+    from std_msgs.msg import String
+
+    supervisor, observer, out = stack
+    heard: list[str] = []
+    sub = observer.node.create_subscription(String, "/tiago/tts", lambda m: heard.append(m.data),
+                                            50)
+    before = hashlib.sha256(GRAPH_FILE.read_bytes()).hexdigest()
+    observer.wait_status(lambda s: s.robot == "/tiago" and s.state == "idle", 30)
+    status = observer.run_graph("matching_game", timeout=150.0)
+    supervisor.check()
+    assert status.last_outcome == "completed", status.last_error
+    score = observer.scores["tiago"]
+    final = observer.wait_game_over("tiago")
+    assert final["over"] is True and sum(final["pairs"].values()) == PAIRS
+    assert sorted(final["removed"]) == list(range(1, 2 * PAIRS + 1))
+    assert score.slots > 0 and score.accuracy >= 0.99, score.accuracy
+    assert hashlib.sha256(GRAPH_FILE.read_bytes()).hexdigest() == before
+    # it talked on its own topic, and its partner (who listens there) played along
+    assert any("turn over card" in text for text in heard)
+    assert any("won the game" in text for text in heard)
+    observer.node.destroy_subscription(sub)
+    if shutil.which("espeak-ng"):
+        wavs = out / "speech" / "tiago"
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and not any(wavs.glob("*.wav")):
+            time.sleep(0.2)
+        assert next(wavs.glob("*.wav")).read_bytes()[:4] == b"RIFF"
