@@ -1,30 +1,37 @@
-"""A process supervisor for ROS 2 nodes (the project's stand-in for ``ros2 launch``).
+"""The project's one process launcher for ROS 2 nodes (its stand-in for ``ros2 launch``).
 
-It starts each node as a subprocess with its ``--ros-args``, waits until the node is up (its
-name appears in the ROS graph, or a line of its log matches a pattern), keeps one log file per
-node, and tears everything down — on :meth:`Supervisor.shutdown`, on leaving the ``with``
-block, on Ctrl-C or SIGTERM — leaving no process behind: every child runs in its own process
-group, which gets SIGINT, then SIGTERM, then SIGKILL; on Linux a child also dies with the
-supervisor if the supervisor itself is killed.
+It starts each node as a subprocess with its ``--ros-args``, waits until the node is up (a topic
+of it has a publisher, its name appears in the ROS graph, or a line of its log matches a
+pattern), keeps one log file per node, and tears everything down — on
+:meth:`Supervisor.shutdown`, on leaving the ``with`` block, on Ctrl-C or SIGTERM — leaving no
+process behind: every child runs in its own process group, which gets SIGINT, then SIGTERM,
+then SIGKILL; on Linux a child also dies with the supervisor if the supervisor itself is killed.
 
-Command line: ``python -m taig_ros.supervisor nodes.yaml`` starts the nodes a YAML file lists
-and runs until Ctrl-C::
+The demo, the benchmarks and the test fleets all start their nodes here, so there is one
+environment setup (:func:`node_environment`: DDS on loopback, the ROS domain id, unbuffered
+output) and one list of executables: the ``console_scripts`` entry points of the installed
+``taig_ros`` distribution (:func:`entry_points`), read from its package metadata — the same
+list ``ros2 run taig_ros <exec>`` resolves on a ROS install.
 
-    log_dir: out/logs
-    nodes:
-      - name: pepper_sim
-        executable: robot_sim
-        namespace: /pepper
-        parameters: {robot: pepper}
-        ready: {topic: sim/status}    # or {node: robot_sim} or {log: "simulation up"}
+Command line, with a ROS 2 YAML launch file (:mod:`taig_ros.launch_file`)::
+
+    python -m taig_ros.supervisor config/launch/matching_game.launch.yaml [name:=value ...]
+        [--log-dir out/logs] [--domain-id N] [--show-args] [--print]
+
+Design: a node is started as ``python -c "from <module> import <fn>; ..."`` from its entry
+point, not through the console script on PATH, so the running interpreter and the package
+metadata decide what runs (the scripts live in ``lib/taig_ros`` under colcon and in ``bin``
+in a venv); the log's first line gives the equivalent ``ros2 run`` line. Dropped: a table of
+executables kept by hand beside ``setup.py``, which drifted.
 """
 from __future__ import annotations
 
+import argparse
 import ctypes
+import functools
 import os
 import re
 import shlex
-import shutil
 import signal
 import subprocess
 import sys
@@ -41,6 +48,36 @@ class SupervisorError(RuntimeError):
     """A node could not be started, did not come up in time, or died."""
 
 
+@functools.cache
+def entry_points() -> dict[str, str]:
+    """The executables of the installed ``taig_ros``: console script name → ``module:function``
+    (from the distribution's metadata)."""
+    from importlib.metadata import PackageNotFoundError, distribution
+
+    try:
+        dist = distribution(PACKAGE)
+    except PackageNotFoundError as exc:
+        raise SupervisorError(f"the {PACKAGE} distribution is not installed "
+                              f"(pip install -e . or colcon build)") from exc
+    return {ep.name: ep.value for ep in dist.entry_points if ep.group == "console_scripts"}
+
+
+def node_environment(domain_id: int | None = None,
+                     base: dict[str, str] | None = None) -> dict[str, str]:
+    """A copy of ``base`` (default: this process's environment) for a node: DDS discovery on
+    this machine, the ROS domain ``domain_id`` (when given), unbuffered and uncoloured output
+    (it goes to a log file), and rclpy's prefix as the runtime sets it."""
+    from taig_ros.runtime import configure_environment
+
+    env = dict(os.environ if base is None else base)
+    configure_environment(env)
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    env["PYTHONUNBUFFERED"] = "1"
+    env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+    return env
+
+
 def _format_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -53,10 +90,14 @@ def _format_value(value: Any) -> str:
 class NodeSpec:
     """One node to run.
 
-    ``executable`` is a console script (found next to the running Python first, then on PATH)
-    or a full command list. Readiness, checked in this order: ``ready_topic`` (a topic, relative
-    to the namespace or absolute, has a publisher), ``ready_log`` (a regular expression matched
-    against the node's log), ``node_name`` (the node's ROS name appears in the graph).
+    ``name`` labels the node's log file and its entry in :attr:`Supervisor.processes`.
+    ``executable`` is one of :func:`entry_points` or a full command list. ``ros_name``, when
+    given, renames the node (``-r __node:=``, as ``ros2 launch``'s ``name`` does — it renames
+    every node of the process). ``arguments`` are more ``--ros-args`` given as they are.
+    Readiness, checked in this order: ``ready_topic`` (a topic, relative to the namespace or
+    absolute, has a publisher), ``ready_log`` (a regular expression matched against the node's
+    log), ``node_name`` (the node's ROS name appears in the graph); with none, the node is up
+    once started. ``stop_timeout`` overrides the supervisor's for this node.
     """
 
     name: str
@@ -69,36 +110,37 @@ class NodeSpec:
     ready_topic: str | None = None
     ready_timeout: float = 30.0
     env: dict[str, str] = field(default_factory=dict)
+    arguments: list[str] = field(default_factory=list)
+    ros_name: str | None = None
+    stop_timeout: float | None = None
 
     def __post_init__(self) -> None:
         if not re.fullmatch(r"[A-Za-z0-9_.-]+", self.name):
             raise SupervisorError(f"node label {self.name!r} must be letters, digits, _ . -")
         if self.ready_timeout <= 0:
             raise SupervisorError(f"{self.name}: ready_timeout must be positive")
+        if self.stop_timeout is not None and self.stop_timeout <= 0:
+            raise SupervisorError(f"{self.name}: stop_timeout must be positive")
 
     def ros_args(self) -> list[str]:
         """The ``--ros-args`` part of the command line."""
         args = ["--ros-args"]
+        if self.ros_name:
+            args += ["-r", f"__node:={self.ros_name}"]
         if self.namespace:
             args += ["-r", f"__ns:={self.namespace}"]
         for src, dst in self.remappings.items():
             args += ["-r", f"{src}:={dst}"]
         for key, value in self.parameters.items():
             args += ["-p", f"{key}:={_format_value(value)}"]
-        return args
+        return args + list(self.arguments)
 
     def command(self) -> list[str]:
-        """The full command line."""
+        """The full command line; an executable that is not an entry point of ``taig_ros``
+        raises :class:`SupervisorError`."""
         if isinstance(self.executable, list):
-            base = list(self.executable)
-        else:
-            local = Path(sys.executable).parent / self.executable
-            found = str(local) if local.exists() else shutil.which(self.executable)
-            if found is None:
-                raise SupervisorError(f"{self.name}: executable {self.executable!r} not found "
-                                      f"(next to {sys.executable} or on PATH)")
-            base = [found]
-        return base + self.ros_args()
+            return list(self.executable) + self.ros_args()
+        return launcher_command(self.executable, self.name) + self.ros_args()
 
     def ros2_run_line(self) -> str:
         """The equivalent command on a ROS 2 install (``ros2 run taig_ros ...``)."""
@@ -123,6 +165,21 @@ class NodeSpec:
         return f"{ns}/{self.node_name}"
 
 
+def launcher_command(executable: str, label: str = "") -> list[str]:
+    """``python -c`` running ``executable``'s entry point, with ``sys.argv[0]`` its name."""
+    known = entry_points()
+    target = known.get(executable)
+    if target is None:
+        where = f"{label}: " if label else ""
+        raise SupervisorError(f"{where}unknown executable {executable!r}; {PACKAGE} provides "
+                              f"{', '.join(sorted(known))}")
+    module, _, function = target.partition(":")
+    head = function.split(".")[0]
+    code = (f"import sys; from {module} import {head}; sys.argv[0] = {executable!r}; "
+            f"sys.exit({function}())")
+    return [sys.executable, "-c", code]
+
+
 def _die_with_parent() -> None:  # runs in the child between fork and exec
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
@@ -141,6 +198,8 @@ class ManagedProcess:
     started: float
     output_start: int = 0
     """Where the node's own output begins in its log (after the command line)."""
+    stop_timeout: float = 5.0
+    """How long each signal of :meth:`stop` gets to work."""
 
     @property
     def pid(self) -> int:
@@ -150,6 +209,13 @@ class ManagedProcess:
     def alive(self) -> bool:
         """True while the process runs."""
         return self.process.poll() is None
+
+    def log(self) -> str:
+        """The whole log: the command line, then what the node has written so far."""
+        try:
+            return self.log_path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            return ""
 
     def output(self) -> str:
         """What the node has written so far."""
@@ -162,30 +228,66 @@ class ManagedProcess:
 
     def log_tail(self, lines: int = 15) -> str:
         """The last lines of the node's log."""
+        return "\n".join(self.log().splitlines()[-lines:])
+
+    def stop(self) -> int | None:
+        """SIGINT, then SIGTERM, then SIGKILL to the node's process group, each given
+        :attr:`stop_timeout`; returns the exit status once nothing of the group is left."""
+        process = self.process
+        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if process.poll() is not None:
+                break
+            try:
+                os.killpg(process.pid, signum)
+            except ProcessLookupError:
+                break
+            try:
+                process.wait(self.stop_timeout)
+            except subprocess.TimeoutExpired:
+                continue
+        else:
+            process.wait(self.stop_timeout)
+        self._end_group()
+        return process.returncode
+
+    def kill(self) -> int | None:
+        """SIGKILL the node's process group at once (it cannot say goodbye to DDS)."""
         try:
-            text = self.log_path.read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            return ""
-        return "\n".join(text.splitlines()[-lines:])
+            os.killpg(self.process.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        self.process.wait(self.stop_timeout)
+        self._end_group()
+        return self.process.returncode
+
+    def _end_group(self) -> None:
+        # Anything the node itself started shares its process group: leave none of it, and
+        # return only once the kernel has really ended them (SIGKILL is not synchronous).
+        try:
+            os.killpg(self.process.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        deadline = time.monotonic() + self.stop_timeout
+        while _group_alive(self.process.pid) and time.monotonic() < deadline:
+            time.sleep(0.01)
 
 
 class Supervisor:
     """Starts, watches and stops node processes. Use as a context manager.
 
-    ``log_dir`` receives ``<name>.log`` per node. ``env`` is added to every child's environment
-    (``ROS_AUTOMATIC_DISCOVERY_RANGE`` defaults to LOCALHOST). ``stop_timeout`` is how long each
-    signal gets to work. ``handle_signals`` turns SIGTERM into a clean shutdown (Ctrl-C already
-    is one) while the supervisor is open in the main thread.
+    ``log_dir`` receives ``<name>.log`` per node. Every child gets :func:`node_environment`
+    (in ROS domain ``domain_id`` when given) plus ``env``. ``stop_timeout`` is how long each
+    signal gets to work. ``handle_signals`` turns SIGTERM into a clean shutdown (Ctrl-C
+    already is one) while the supervisor is open in the main thread.
     """
 
-    def __init__(self, log_dir: str | Path = "out/logs", *, env: dict[str, str] | None = None,
-                 stop_timeout: float = 5.0, handle_signals: bool = True) -> None:
+    def __init__(self, log_dir: str | Path = "out/logs", *, domain_id: int | None = None,
+                 env: dict[str, str] | None = None, stop_timeout: float = 5.0,
+                 handle_signals: bool = True) -> None:
         self.log_dir = Path(log_dir)
         self.log_dir.mkdir(parents=True, exist_ok=True)
-        self.env = {**os.environ, **(env or {})}
-        self.env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-        self.env.pop("ROS_LOCALHOST_ONLY", None)
-        self.env.setdefault("PYTHONUNBUFFERED", "1")
+        self.env = {**node_environment(domain_id), **(env or {})}
+        self.domain_id = domain_id
         self.stop_timeout = stop_timeout
         self.processes: dict[str, ManagedProcess] = {}
         self._handle_signals = handle_signals
@@ -220,6 +322,8 @@ class Supervisor:
         log_path = self.log_dir / f"{spec.name}.log"
         log = open(log_path, "w", encoding="utf-8")  # noqa: SIM115 - owned by the child
         header = f"$ {shlex.join(command)}\n"
+        if isinstance(spec.executable, str):
+            header += f"# {spec.ros2_run_line()}\n"
         log.write(header)
         log.flush()
         try:
@@ -232,7 +336,8 @@ class Supervisor:
         finally:
             log.close()
         managed = ManagedProcess(spec, process, log_path, time.monotonic(),
-                                 len(header.encode("utf-8")))
+                                 len(header.encode("utf-8")),
+                                 spec.stop_timeout or self.stop_timeout)
         with self._lock:
             self.processes[spec.name] = managed
         if wait:
@@ -286,11 +391,14 @@ class Supervisor:
 
     def _probe_node(self) -> Any:
         if self._probe is None:
+            from taig_ros.runtime import configure_environment
+
+            configure_environment()
             import rclpy
             from rclpy.context import Context
 
             context = Context()
-            rclpy.init(context=context, args=[])
+            rclpy.init(context=context, args=[], domain_id=self.domain_id)
             self._probe = rclpy.create_node(f"supervisor_probe_{os.getpid()}", context=context)
         return self._probe
 
@@ -302,49 +410,28 @@ class Supervisor:
                                       f"log {managed.log_path}:\n{managed.log_tail()}")
 
     def stop(self, name: str, forget: bool = False) -> int | None:
-        """Stop one node (SIGINT, then SIGTERM, then SIGKILL to its process group); returns
-        its exit status. With ``forget`` the node is dropped from :attr:`processes` (so
-        :meth:`check` no longer reports it)."""
+        """Stop one node (:meth:`ManagedProcess.stop`); returns its exit status. With
+        ``forget`` the node is dropped from :attr:`processes` (so :meth:`check` no longer
+        reports it)."""
         managed = self.processes.get(name)
         if managed is None:
             raise SupervisorError(f"no node labelled {name!r}")
-        process = managed.process
-        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-            if process.poll() is not None:
-                break
-            try:
-                os.killpg(process.pid, signum)
-            except ProcessLookupError:
-                break
-            try:
-                process.wait(self.stop_timeout)
-            except subprocess.TimeoutExpired:
-                continue
-        else:
-            process.wait(self.stop_timeout)
-        # Anything the node itself started shares its process group: leave none of it, and
-        # return only once the kernel has really ended them (SIGKILL is not synchronous).
-        try:
-            os.killpg(process.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
-        deadline = time.monotonic() + self.stop_timeout
-        while _group_alive(process.pid) and time.monotonic() < deadline:
-            time.sleep(0.01)
+        code = managed.stop()
         if forget:
             with self._lock:
                 self.processes.pop(name, None)
-        return process.returncode
+        return code
 
-    def shutdown(self) -> None:
-        """Stop every node (most recently started first) and the readiness probe."""
-        for name in reversed(list(self.processes)):
-            self.stop(name)
+    def shutdown(self) -> dict[str, int | None]:
+        """Stop every node (most recently started first) and the readiness probe; the exit
+        status of each."""
+        codes = {name: self.stop(name) for name in reversed(list(self.processes))}
         if self._probe is not None:
             context = self._probe.context
             self._probe.destroy_node()
             context.try_shutdown()
             self._probe = None
+        return codes
 
 
 def _group_alive(pgid: int) -> bool:
@@ -371,41 +458,45 @@ def _group_alive(pgid: int) -> bool:
     return False
 
 
-def load_specs(path: str | Path) -> tuple[list[NodeSpec], Path]:
-    """Node specs and the log directory from a YAML file (see the module docstring)."""
-    import yaml
-
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise SupervisorError(f"{path}: cannot read: {exc}") from exc
-    if not isinstance(data, dict) or not isinstance(data.get("nodes"), list):
-        raise SupervisorError(f"{path}: expected a mapping with a 'nodes' list")
-    specs = []
-    for i, entry in enumerate(data["nodes"]):
-        if not isinstance(entry, dict) or "name" not in entry or "executable" not in entry:
-            raise SupervisorError(f"{path}: node {i} needs at least 'name' and 'executable'")
-        ready = entry.get("ready") or {}
-        specs.append(NodeSpec(
-            name=entry["name"], executable=entry["executable"],
-            namespace=entry.get("namespace"), parameters=dict(entry.get("parameters") or {}),
-            remappings=dict(entry.get("remappings") or {}), node_name=ready.get("node"),
-            ready_log=ready.get("log"), ready_topic=ready.get("topic"), ready_timeout=float(entry.get("ready_timeout", 30.0))))
-    return specs, Path(data.get("log_dir", "out/logs"))
-
-
 def main(argv: list[str] | None = None) -> int:
-    """``python -m taig_ros.supervisor nodes.yaml``: start the nodes, run until Ctrl-C."""
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1:
-        print("usage: python -m taig_ros.supervisor NODES.yaml", file=sys.stderr)
-        return 2
+    """``python -m taig_ros.supervisor FILE.launch.yaml [name:=value ...]``: start the nodes,
+    run until Ctrl-C (0) or until one of them dies (1); a bad launch file exits 2."""
+    from taig_ros.launch_file import LaunchError, load_launch, split_launch_arguments
+
+    parser = argparse.ArgumentParser(
+        prog="python -m taig_ros.supervisor",
+        description="Run the nodes of a ROS 2 YAML launch file under the taig_ros supervisor.")
+    parser.add_argument("launch_file")
+    parser.add_argument("arguments", nargs="*", metavar="name:=value",
+                        help="launch arguments, as for ros2 launch")
+    parser.add_argument("--log-dir", default="out/logs", help="one <label>.log per node")
+    parser.add_argument("--domain-id", type=int, default=None,
+                        help="ROS_DOMAIN_ID of the nodes (default: inherited)")
+    parser.add_argument("-s", "--show-args", action="store_true",
+                        help="list the launch arguments and exit")
+    parser.add_argument("-p", "--print", action="store_true", dest="print_only",
+                        help="print each node's ros2 run line and exit")
+    args = parser.parse_intermixed_args(sys.argv[1:] if argv is None else argv)
     try:
-        specs, log_dir = load_specs(argv[0])
-        with Supervisor(log_dir) as supervisor:
-            for spec in specs:
-                took = supervisor.wait_ready(supervisor.start(spec, wait=False))
-                print(f"up: {spec.name} ({took:.1f} s)  log: {log_dir / (spec.name + '.log')}",
+        description = load_launch(args.launch_file, split_launch_arguments(args.arguments))
+    except LaunchError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.show_args:
+        for arg in description.arguments.values():
+            default = "(required)" if arg.default is None else f"(default: {arg.default!r})"
+            print(f"    '{arg.name}': {arg.description or ''} {default}".rstrip())
+        return 0
+    if args.print_only:
+        for spec in description.nodes:
+            print(spec.ros2_run_line())
+        return 0
+    try:
+        with Supervisor(args.log_dir, domain_id=args.domain_id) as supervisor:
+            started = [supervisor.start(spec, wait=False) for spec in description.nodes]
+            for managed in started:
+                took = supervisor.wait_ready(managed)
+                print(f"up: {managed.spec.name} ({took:.1f} s)  log: {managed.log_path}",
                       flush=True)
             while True:
                 supervisor.check()

@@ -15,10 +15,10 @@ def fleet(tmp_path_factory):
     f.probe.watch_said(baxter)
     f.server("pepper", pepper, PEPPER)
     f.server("baxter", baxter, BAXTER)
-    common = ["-r", f"__ns:={f.ns}", "-p", f"library:={pepper}", "-p", f"graph_dir:={f.graph_dir}"]
-    f.start("executor", "executor", [*common, "-p", "call_timeout:=3.0",
-                                     "-p", f"memory:={MEMORY}"])
-    f.start("im", "interactive_manager", common)
+    common = {"library": pepper, "graph_dir": str(f.graph_dir)}
+    f.start("executor", "executor", namespace=f.ns,
+            params={**common, "call_timeout": 3.0, "memory": MEMORY})
+    f.start("im", "interactive_manager", namespace=f.ns, params=common)
     f.ready_or_stopped(dialogue=True)
     yield f
     codes = f.stop_all()

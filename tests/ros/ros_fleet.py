@@ -1,7 +1,8 @@
 """Helpers for the multi-process ROS tests: a fleet of real node processes and a probe.
 
 Every fleet picks its own ROS domain id and a random namespace prefix, so fleets of
-different tests (and of other test runs on this machine) do not hear each other.
+different tests (and of other test runs on this machine) do not hear each other. The nodes
+run under the project's supervisor (:mod:`taig_ros.supervisor`), as the demo's do.
 """
 from __future__ import annotations
 
@@ -9,12 +10,12 @@ import itertools
 import os
 import time
 import uuid
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from taig_core import Graph, save_graph
+from taig_ros.supervisor import ManagedProcess, NodeSpec, Supervisor
 from taig_ros.testing.probe import Probe
-from taig_ros.testing.processes import NodeProcess, ros_environment
 
 FAKES = "taig_ros.testing.fake_robots"
 PEPPER = f"{FAKES}:FakePepperLibrary"
@@ -92,24 +93,31 @@ def write_graphs(directory: Path) -> None:
 
 @dataclass
 class Fleet:
-    """Processes of one test scenario and the probe that talks to them."""
+    """Processes of one test scenario (under one supervisor) and the probe that talks to
+    them."""
 
     domain_id: int
     ns: str
     graph_dir: Path
     log_dir: Path
-    env: dict
+    supervisor: Supervisor
     probe: Probe
-    procs: dict[str, NodeProcess] = field(default_factory=dict)
 
-    def start(self, label: str, node: str, ros_args: list[str]) -> NodeProcess:
-        proc = NodeProcess(node, ros_args, self.env, self.log_dir, label)
-        self.procs[label] = proc
-        return proc
+    @property
+    def procs(self) -> dict[str, ManagedProcess]:
+        """The fleet's processes by label."""
+        return self.supervisor.processes
 
-    def server(self, label: str, robot_ns: str, library: str) -> NodeProcess:
-        return self.start(label, "primitive_server", [
-            "-r", f"__ns:={robot_ns}", "-p", f"library:={library}", "-p", f"memory:={MEMORY}"])
+    def start(self, label: str, node: str, ros_args: list[str] = (), *,
+              namespace: str | None = None, params: dict | None = None) -> ManagedProcess:
+        """Start executable ``node`` (not waiting for it): ``namespace`` and ``params`` become
+        its ``--ros-args``, followed by ``ros_args`` as they are."""
+        spec = NodeSpec(label, node, namespace, dict(params or {}), arguments=list(ros_args))
+        return self.supervisor.start(spec, wait=False)
+
+    def server(self, label: str, robot_ns: str, library: str) -> ManagedProcess:
+        return self.start(label, "primitive_server", namespace=robot_ns,
+                          params={"library": library, "memory": MEMORY})
 
     def logs(self) -> str:
         return "\n".join(f"--- {label} ---\n{p.log()}" for label, p in self.procs.items())
@@ -152,10 +160,12 @@ class Fleet:
             self.stop_all()
             raise
 
-    def stop_all(self) -> dict[str, int]:
-        codes = {label: p.stop() for label, p in self.procs.items()}
-        self.probe.close()
-        return codes
+    def stop_all(self) -> dict[str, int | None]:
+        """Stop every process (the exit status of each) and the probe."""
+        try:
+            return self.supervisor.shutdown()
+        finally:
+            self.probe.close()
 
 
 def make_fleet(tmp_path: Path) -> Fleet:
@@ -165,6 +175,6 @@ def make_fleet(tmp_path: Path) -> Fleet:
     write_graphs(graph_dir)
     log_dir = tmp_path / "logs"
     log_dir.mkdir(exist_ok=True)
-    env = ros_environment(domain)
+    supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
     probe = Probe(domain, ns)
-    return Fleet(domain, ns, graph_dir, log_dir, env, probe)
+    return Fleet(domain, ns, graph_dir, log_dir, supervisor, probe)

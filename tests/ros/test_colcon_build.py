@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from ros_fleet import next_domain_id
 
-from taig_ros.testing.processes import ros_environment
+from taig_ros.supervisor import node_environment
 
 pytestmark = pytest.mark.ros
 
@@ -70,7 +70,7 @@ def test_install_holds_the_node_executables(workspace):
 def test_an_installed_node_starts_and_stops_cleanly(workspace, tmp_path):
     install = workspace / "install" / "taig_ros"
     site = next((install / "lib").glob("python3*/site-packages"))
-    env = ros_environment(next_domain_id())
+    env = node_environment(next_domain_id())
     env["PYTHONPATH"] = str(site)
     env["AMENT_PREFIX_PATH"] = str(install)
     where = subprocess.run([sys.executable, "-c", "import taig_ros; print(taig_ros.__file__)"],

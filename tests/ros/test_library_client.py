@@ -19,7 +19,7 @@ from taig_ros.remote_library import (
     ServerUnavailable,
 )
 from taig_ros.runtime import SpinThread
-from taig_ros.testing.processes import NodeProcess, ros_environment
+from taig_ros.supervisor import NodeSpec, Supervisor
 
 pytestmark = pytest.mark.ros
 
@@ -36,9 +36,9 @@ def remote(tmp_path_factory):
 
     domain = next_domain_id()
     log_dir = tmp_path_factory.mktemp("client_logs")
-    server = NodeProcess("primitive_server", ["-r", f"__ns:={NS}/pepper",
-                                              "-p", f"library:={PEPPER}", "-p", f"memory:={MEMORY}"],
-                         ros_environment(domain), log_dir, "server")
+    supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
+    server = supervisor.start(NodeSpec("server", "primitive_server", f"{NS}/pepper",
+                                       {"library": PEPPER, "memory": MEMORY}), wait=False)
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = Node("client_test", context=context)
@@ -53,7 +53,7 @@ def remote(tmp_path_factory):
         client.close()
         node.destroy_node()
         context.try_shutdown()
-        assert server.stop() == 0, server.log()
+        assert supervisor.shutdown() == {"server": 0}, server.log()
 
 
 def test_description_becomes_a_library_of_core_primitives(remote):

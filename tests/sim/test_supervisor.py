@@ -112,7 +112,31 @@ def test_ros_args_and_the_equivalent_ros2_run_line():
                                "-p", "fast:=true", "-p", "rate:=2.5"]
     assert spec.ros2_run_line() == ("ros2 run taig_ros robot_sim --ros-args -r __ns:=/pepper "
                                     "-p robot:=pepper -p fast:=true -p rate:=2.5")
-    with pytest.raises(SupervisorError, match="not found"):
+    with pytest.raises(SupervisorError, match=r"x: unknown executable 'no_such_program_here'; "
+                                              r"taig_ros provides .*robot_sim"):
         NodeSpec("x", "no_such_program_here").command()
     with pytest.raises(SupervisorError, match="letters"):
         NodeSpec("bad name", "robot_sim")
+
+
+def test_an_entry_point_runs_with_this_interpreter_and_its_name_as_argv0(tmp_path):
+    spec = NodeSpec("cli", "taig", arguments=["--help"])  # any entry point of the package
+    command = spec.command()
+    assert command[:2] == [sys.executable, "-c"] and "taig_core.cli" in command[2]
+    with Supervisor(tmp_path) as supervisor:
+        managed = supervisor.start(spec, wait=False)
+        assert managed.process.wait(60) in (0, 2)
+    log = managed.log()
+    assert log.startswith("$ ") and "\n# ros2 run taig_ros taig --ros-args" in log
+    assert "usage: taig" in managed.output()
+
+
+def test_the_environment_of_every_node(monkeypatch):
+    from taig_ros.supervisor import node_environment
+
+    monkeypatch.setenv("ROS_LOCALHOST_ONLY", "1")
+    monkeypatch.delenv("ROS_AUTOMATIC_DISCOVERY_RANGE", raising=False)
+    env = node_environment(42, base=dict(os.environ))
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert "ROS_LOCALHOST_ONLY" not in env
+    assert (env["ROS_DOMAIN_ID"], env["PYTHONUNBUFFERED"]) == ("42", "1")
