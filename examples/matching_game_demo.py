@@ -154,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     for robot in robots:
         camera = RobotConfig.load(robot).camera
         robot_profile = profile(robot)
-        talks = (f"voice {robot_profile.voice.topic}" if robot_profile.voice
+        talks = (f"speaker {robot_profile.speaker.topic}" if robot_profile.speaker
                  else f"screen {robot_profile.screen.text_topic}")
         about = f"{robot:<8} {f'{camera.width}x{camera.height} {camera.encoding}':<14} {talks:<20}"
         res = results.get(robot)

@@ -120,12 +120,12 @@ class RobotSimNode:
         if robot_profile.base.moves:
             node.create_subscription(Twist, robot_profile.base.cmd_vel_topic, self._on_cmd_vel, 10)
         self.voice: Voice | None = None
-        if robot_profile.voice is not None:
-            node.create_subscription(String, robot_profile.voice.topic, self._on_speech, 10)
+        if robot_profile.speaker is not None:
+            node.create_subscription(String, robot_profile.speaker.topic, self._on_speech, 10)
             wav_dir = speech_dir or self.config.extra.get("speech", {}).get("wav_dir",
                                                                           "out/speech")
             self.voice = Voice(Path(wav_dir) / node.get_namespace().strip("/"),
-                               voice=robot_profile.voice.espeak_voice)
+                               voice=robot_profile.speaker.espeak_voice)
         if robot_profile.tablet is not None:
             tablet = robot_profile.tablet
             node.create_subscription(String, tablet.touch_topic, self._on_touch, 10)
@@ -244,7 +244,7 @@ class RobotSimNode:
     def _on_speech(self, msg: Any) -> None:
         self.spoken.append(msg.data)
         self.node.get_logger().info(f"says: {msg.data}")
-        gesture = self.profile.voice.gesture
+        gesture = self.profile.speaker.gesture
         with self.lock:
             # a pointing arm keeps pointing while the robot talks
             if gesture is not None and not self.gestures.playing:

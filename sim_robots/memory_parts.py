@@ -34,7 +34,7 @@ class Speaking(_Part):
         from std_msgs.msg import String
 
         self.said: list[str] = []
-        self._voice_pub = node.create_publisher(String, self.profile.voice.topic, 10)
+        self._voice_pub = node.create_publisher(String, self.profile.speaker.topic, 10)
 
     def speak(self, text: str) -> None:
         """Say ``text``."""

@@ -1,7 +1,7 @@
 """Robot profiles: everything that differs between the simulated robots, one entry per robot.
 
 A :class:`RobotProfile` says what a robot *is* — its model builder, the link its camera sits
-on, how its base moves, how it talks (a voice, a screen, or both), the arm that points and the
+on, how its base moves, how it talks (a speaker, a screen, or both), the arm that points and the
 gesture it makes while talking, the topics of each of these, and the classes of its memory and
 primitive library. The robot's YAML file (``config/sim/<name>.yaml``, loaded as
 :class:`~sim_robots.config.RobotConfig`) gives the numbers an operator tunes: the camera's
@@ -62,7 +62,7 @@ class Base:
 
 
 @dataclass(frozen=True)
-class Voice:
+class Speaker:
     """A speaker: text on ``topic`` (std_msgs/String) is spoken with espeak-ng's
     ``espeak_voice``; ``gesture`` gives the arm movement that goes with a sentence."""
 
@@ -116,7 +116,7 @@ class RobotProfile:
     base: Base
     library: str
     memory: str
-    voice: Voice | None = None
+    speaker: Speaker | None = None
     screen: Screen | None = None
     tablet: Tablet | None = None
     arm: Arm | None = None
@@ -125,14 +125,14 @@ class RobotProfile:
     joint_states_topic: str = "joint_states"
 
     def __post_init__(self) -> None:
-        if self.voice is None and self.screen is None:
-            raise ValueError(f"robot {self.name!r} needs a voice or a screen to talk with")
+        if self.speaker is None and self.screen is None:
+            raise ValueError(f"robot {self.name!r} needs a speaker or a screen to talk with")
 
     @property
     def talk_topic(self) -> str:
-        """Where the robot's words go (std_msgs/String): its voice's topic, else its screen's
+        """Where the robot's words go (std_msgs/String): its speaker's topic, else its screen's
         text topic. A partner listens here."""
-        return self.voice.topic if self.voice is not None else self.screen.text_topic
+        return self.speaker.topic if self.speaker is not None else self.screen.text_topic
 
     def make_library(self) -> Any:
         """A new instance of the robot's matching-game library (imports its module)."""
@@ -144,7 +144,7 @@ class RobotProfile:
                  "joint_states": self.joint_states_topic}
         optional = {
             "cmd_vel": self.base.cmd_vel_topic,
-            "voice": self.voice and self.voice.topic,
+            "speaker": self.speaker and self.speaker.topic,
             "display_text": self.screen and self.screen.text_topic,
             "display_image": self.screen and self.screen.image_topic,
             "tablet_touch": self.tablet and self.tablet.touch_topic,
@@ -201,7 +201,7 @@ PEPPER = register(RobotProfile(
     name="pepper", title="Pepper-like", model=models.pepper_urdf,
     camera_link=models.PEPPER_CAMERA_LINK, base=Base("holonomic"),
     library="sim_robots.pepper:PepperGameLibrary", memory="sim_robots.pepper:PepperMemory",
-    voice=Voice("speech", espeak_voice="en", gesture=speech_gesture),
+    speaker=Speaker("speech", espeak_voice="en", gesture=speech_gesture),
     tablet=Tablet(), arm=Arm(_pepper_pointer())))
 
 BAXTER = register(RobotProfile(
@@ -215,5 +215,5 @@ TIAGO = register(RobotProfile(
     name="tiago", title="TIAGo-like", model=models.tiago_urdf,
     camera_link=models.TIAGO_CAMERA_LINK, base=Base("differential"),
     library="sim_robots.tiago:TiagoGameLibrary", memory="sim_robots.tiago:TiagoMemory",
-    voice=Voice("tts", espeak_voice="en-us+f3"), arm=Arm(_tiago_pointer()),
+    speaker=Speaker("tts", espeak_voice="en-us+f3"), arm=Arm(_tiago_pointer()),
     joint_command_topic="joint_command"))
