@@ -4,9 +4,9 @@ Sub-commands::
 
     taig-learn train --env rn-a --method cqi [--config FILE] [--alpha ...] --out policy.json
     taig-learn evaluate policy.json [--steps 50000] [--epsilon 0.05]
-    taig-learn export-tree policy.json --out tree.svg        (.dot, .svg, .png or .txt)
-    taig-learn export-taig policy.json --out-dir DIR         (graph YAML + listing [+ SVG])
-    taig-learn reproduce table-7.1|table-8.1 [--full] [--out-dir results/...]
+    taig-learn export-tree policy.json -o tree.svg           (--format svg|png|dot|py|json|txt)
+    taig-learn export-taig policy.json --out-dir DIR         (graph YAML + listing + run file)
+    taig-learn reproduce table-7.1|table-8.1|size-control [--full] [--out-dir results/...]
     taig-learn sweep --env vi --method cqi2 [--address ray://...] [--backend serial]
 """
 from __future__ import annotations
@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -23,9 +24,55 @@ EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
 
+def _number(kind, low=None, high=None, low_open=False, high_open=False, zero_ok=False):
+    """An argparse ``type`` that parses ``kind`` (int or float) and checks its range, so that a
+    bad value is a usage error naming the flag and the range (``zero_ok``: 0 is also allowed)."""
+    lo = "(" if low_open else "["
+    hi = ")" if high_open else "]"
+    what = "an integer" if kind is int else "a number"
+    if low is not None and high is not None:
+        rng = f"in {lo}{low}, {high}{hi}"
+    elif low is not None:
+        rng = f"{'>' if low_open else '>='} {low}"
+    else:
+        rng = f"{'<' if high_open else '<='} {high}"
+    rng += " (or 0)" if zero_ok else ""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what} {rng}, got {text!r}") from None
+        if kind is float and value != value:
+            raise argparse.ArgumentTypeError(f"expected {what} {rng}, got {text!r}")
+        if zero_ok and value == 0:
+            return value
+        if (low is not None and (value < low or (low_open and value == low))) or \
+                (high is not None and (value > high or (high_open and value == high))):
+            raise argparse.ArgumentTypeError(f"must be {rng}, got {text}")
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in some messages
+    return parse
+
+
+POSITIVE_INT = _number(int, 1)
+COUNT = _number(int, 0)
+PROBABILITY = _number(float, 0.0, 1.0)
+RATE = _number(float, 0.0, 1.0, low_open=True)  # α, D: (0, 1]
+DECAY = _number(float, 0.0, 1.0, low_open=True, high_open=True)
+POSITIVE = _number(float, 0.0, low_open=True)
+NON_NEGATIVE = _number(float, 0.0)
+N_SPLITS = _number(int, 2)
+LEAF_BUDGET = _number(int, 2, zero_ok=True)
+SCALE = _number(float, 0.0, 10.0, low_open=True)
+
+
 TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
               "split_threshold_decay", "history_min", "significance", "eps_min", "eps_decay_steps",
               "max_episode_steps", "steps", "seed", "num_envs", "warmup_steps")
+
+SIZE_KEYS = ("max_leaves", "size_penalty")
 
 
 def _train_config(args):
@@ -40,12 +87,12 @@ def _train_config(args):
         data = load_config_file(args.config)
         if args.entry:
             data = entry(data, args.entry)
-        known = set(TRAIN_KEYS) | {"method", "env", "env_settings", "fcfs", "label", "notes"}
+        known = set(TRAIN_KEYS) | set(SIZE_KEYS) | {"reference_bugs", "method", "env", "env_settings", "fcfs", "label", "notes"}
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"{args.config}: unknown setting(s) {sorted(unknown)}")
         cfg.update({k: v for k, v in data.items() if k not in ("label", "notes")})
-    for key in TRAIN_KEYS + ("method", "env"):
+    for key in TRAIN_KEYS + SIZE_KEYS + ("method", "env"):
         value = getattr(args, key, None)
         if value is not None:
             cfg[key] = value
@@ -62,7 +109,30 @@ def _train_config(args):
         cfg["env_settings"] = settings
     cfg.setdefault("method", "cqi")
     cfg.setdefault("env", "RobotNavigationA-v0")
+    if not args.config:
+        _table_d3_defaults(cfg)
     return TrainConfig(**cfg)
+
+
+#: Hyper-parameters a built-in environment's training takes from Table D.3 when not given.
+D3_KEYS = ("alpha", "split_threshold_max", "n_splits", "history_min")
+
+
+def _table_d3_defaults(cfg: dict) -> None:
+    """Fill the hyper-parameters the command line left out from Table D.3's reward-optimised
+    entry of the method (built-in environments only), and say so on stderr."""
+    from .experiments.configs import table_d3_entry
+    from .training.env_spec import is_builtin_env
+
+    if not is_builtin_env(cfg["env"]):
+        return
+    entry = table_d3_entry(cfg["env"], cfg["method"])
+    taken = {k: entry[k] for k in D3_KEYS if k in entry and k not in cfg}
+    cfg.update(taken)
+    if taken:
+        text = ", ".join(f"{k} {v:g}" for k, v in taken.items())
+        print(f"defaults from Table D.3 ({entry['env']}/{entry['label']}): {text}",
+              file=sys.stderr)
 
 
 def cmd_train(args) -> int:
@@ -70,13 +140,9 @@ def cmd_train(args) -> int:
     from .training.policy_file import policy_document, save_policy
 
     config = _train_config(args)
-    bar = None
-    if not args.no_progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=config.steps, unit="step", unit_scale=True, dynamic_ncols=True,
-                   desc=f"{config.method} on {config.env}", file=sys.stderr)
-    state = {"done": 0, "saved": time.monotonic()}
+    bar = None if args.no_progress else _ProgressBar(config.steps,
+                                                     f"{config.method} on {config.env}")
+    state = {"saved": time.monotonic()}
 
     def save(res, ev=None) -> None:
         save_policy(args.out, policy_document(
@@ -94,12 +160,9 @@ def cmd_train(args) -> int:
             state["saved"] = time.monotonic()
         if bar is None:
             return
-        bar.update(done - state["done"])
-        state["done"] = done
         recent = res.episode_returns[-100:]
-        rate = done / max(1e-9, res.seconds)
-        bar.set_postfix({"steps/s": f"{rate:,.0f}", "tree": res.tree_size,
-                         "return": f"{recent.mean():.1f}" if recent.size else "n/a"})
+        bar.advance(done, tree=res.tree_size,
+                    ret=f"{recent.mean():.1f}" if recent.size else "n/a")
 
     res = train(config, progress=progress, chunk_steps=max(1000, min(50_000, config.steps // 50 or 1)))
     if bar is not None:
@@ -118,6 +181,45 @@ def cmd_train(args) -> int:
     print(line)
     print(f"policy written to {args.out}")
     return EXIT_OK
+
+
+class _ProgressBar:
+    """tqdm bar whose rate and ETA are measured from the second chunk on.
+
+    The first chunk includes compiling the numba kernels (seconds, against milliseconds for a
+    chunk), which tqdm's own rate (an average of updates) keeps for most of a short run. So the
+    bar shows its own figures: steps per second since the first chunk ended, and the time left
+    at that rate; before that, "compiling".
+    """
+
+    FORMAT = "{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt} [{elapsed}{postfix}]"
+
+    def __init__(self, total: int, desc: str):
+        from tqdm import tqdm
+
+        self.total = int(total)
+        self.bar = tqdm(total=self.total, unit="step", unit_scale=True, dynamic_ncols=True,
+                        desc=desc, file=sys.stderr, bar_format=self.FORMAT, mininterval=0.2)
+        self.mark: tuple[int, float] | None = None  # (steps, time) when the first chunk ended
+
+    def advance(self, done: int, tree: int, ret: str) -> None:
+        now = time.monotonic()
+        if self.mark is None:
+            self.mark = (done, now)
+            rate = None
+        else:
+            dt = now - self.mark[1]
+            rate = (done - self.mark[0]) / dt if dt > 0 else None
+        if rate:
+            left = (self.total - done) / rate
+            timing = f"ETA {self.bar.format_interval(left)}, {rate:,.0f} steps/s, "
+        else:
+            timing = "compiling, " if done < self.total else ""
+        self.bar.set_postfix_str(f"{timing}tree={tree}, return={ret}", refresh=False)
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        self.bar.close()
 
 
 def cmd_evaluate(args) -> int:
@@ -147,24 +249,43 @@ def _render_dot(dot_text: str, path: str, fmt: str) -> None:
 
 
 def cmd_export_tree(args) -> int:
-    from .training.policy_file import load_policy
+    from .training.policy_file import load_policy, spec_of
+    from .tree_export import FORMATS, leaf_notes, leaf_visits, tree_json, tree_to_python
 
+    fmt = args.format or os.path.splitext(args.out)[1].lower().lstrip(".")
+    if fmt not in FORMATS:
+        raise ValueError(f"cannot tell the format from {args.out!r}: give --format "
+                         f"{'|'.join(FORMATS)} or an output file ending in one of them")
     policy, doc = load_policy(args.policy)
-    ext = os.path.splitext(args.out)[1].lower().lstrip(".")
-    if ext not in ("dot", "svg", "png", "txt"):
-        raise ValueError(f"--out must end in .dot, .svg, .png or .txt, got {args.out!r}")
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    tree = policy.tree.simplified() if args.simplify else policy.tree
+    visits = None
+    if args.visit_steps and fmt in ("svg", "png", "dot", "json"):
+        visits = leaf_visits(type(policy)(tree, policy.expander), spec_of(doc).make_gym(),
+                             steps=args.visit_steps)
     name = f"{doc['method']}_{doc['env']}"
-    if ext == "txt":
-        text = policy.tree.to_text()
+    header = (f"{doc['method']} tree policy for {doc['env']} ({tree.n_nodes} nodes), exported "
+              f"by taig-learn export-tree from {os.path.basename(args.policy)}.")
+    if fmt == "txt":
+        text = tree.to_text()
+    elif fmt == "py":
+        text = tree_to_python(tree, policy.expander, header=header)
+    elif fmt == "json":
+        text = json.dumps(tree_json(tree, visits, {"env": doc["env"], "method": doc["method"],
+                                                   "simplified": bool(args.simplify),
+                                                   "fcfs": policy.to_dict()["fcfs"]}),
+                          indent=1) + "\n"
     else:
-        text = policy.tree.to_dot(name)
-    if ext in ("dot", "txt"):
-        with open(args.out, "w", encoding="utf-8") as fh:
+        text = tree.to_dot(name, leaf_notes(tree, visits))
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    if fmt in ("svg", "png"):
+        _render_dot(text, args.out, fmt)
+    else:
+        tmp = f"{args.out}.tmp{os.getpid()}"
+        with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
-    else:
-        _render_dot(text, args.out, ext)
-    print(f"tree ({policy.n_nodes} nodes) written to {args.out}")
+        os.replace(tmp, args.out)
+    merged = f" (simplified from {policy.n_nodes})" if args.simplify else ""
+    print(f"tree ({tree.n_nodes} nodes{merged}) written to {args.out}")
     return EXIT_OK
 
 
@@ -210,7 +331,15 @@ def cmd_export_taig(args) -> int:
         written.append(svg)
     with open(os.path.join(args.out_dir, f"{args.name}.json"), "w", encoding="utf-8") as fh:
         json.dump({"policy": args.policy, **summary}, fh, indent=1)
+    from .taig_run import LIBRARY_SPEC, MEMORY_SPEC, RUN_ENV, write_run_file
+
+    run_file = write_run_file(os.path.join(args.out_dir, f"{args.name}.run.json"), args.policy,
+                              args.condition_style, args.max_steps, seed=args.seed)
+    written.append(run_file)
     print("written: " + ", ".join(written))
+    print("run it (one episode; TAIG_LEARN_SEED / TAIG_LEARN_EPSILON change seed and ε):")
+    print(f"  {RUN_ENV}={shlex.quote(run_file)} " + shlex.join(
+        ["taig", "run", yaml_path, "--library", LIBRARY_SPEC, "--memory", MEMORY_SPEC]))
     return EXIT_OK
 
 
@@ -223,7 +352,18 @@ def cmd_reproduce(args) -> int:
               "backend": args.backend, "address": args.address, "progress": not args.quiet}
     if args.scale is not None:
         kwargs["scale"] = args.scale
-    if args.table == "table-7.1":
+    if args.table == "size-control":
+        if args.envs or args.config:
+            raise ValueError("size-control runs Robot Navigation B's Table D.3 entries; --envs "
+                             "and --config do not apply")
+        from .experiments.reproduce import reproduce_size_control
+
+        if args.labels:
+            kwargs["labels"] = args.labels
+        for key in ("backend", "address"):
+            kwargs.pop(key)
+        summary = reproduce_size_control(**kwargs)
+    elif args.table == "table-7.1":
         if args.envs:
             kwargs["envs"] = args.envs
         if args.labels:
@@ -280,25 +420,33 @@ def build_parser() -> argparse.ArgumentParser:
                    help="gymnasium tasks: random steps whose observed range bounds the unbounded "
                         "observation dimensions (default 10000)")
     t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))
-    t.add_argument("--steps", type=int)
-    t.add_argument("--seed", type=int)
-    t.add_argument("--alpha", type=float)
-    t.add_argument("--gamma", type=float)
-    t.add_argument("--split-threshold-max", "--H-S", dest="split_threshold_max", type=float)
-    t.add_argument("--n-splits", "--n-S", dest="n_splits", type=int)
-    t.add_argument("--visit-decay", type=float)
-    t.add_argument("--split-threshold-decay", type=float)
-    t.add_argument("--history-min", type=int)
-    t.add_argument("--significance", type=float)
-    t.add_argument("--eps-min", type=float)
-    t.add_argument("--eps-decay-steps", type=int)
-    t.add_argument("--max-episode-steps", type=int)
+    t.add_argument("--steps", type=POSITIVE_INT,
+                   help="training steps (default: the thesis's for the environment)")
+    t.add_argument("--seed", type=COUNT)
+    t.add_argument("--alpha", type=RATE, help="learning rate α in (0, 1]; unset hyper-parameters "
+                   "of a built-in environment come from Table D.3's (R) entry of the method")
+    t.add_argument("--gamma", type=PROBABILITY)
+    t.add_argument("--split-threshold-max", "--H-S", dest="split_threshold_max", type=POSITIVE)
+    t.add_argument("--n-splits", "--n-S", dest="n_splits", type=N_SPLITS,
+                   help="n_S: n_S - 1 candidate splits per dimension (pCQI: 2; CQI: >= 3)")
+    t.add_argument("--visit-decay", type=DECAY)
+    t.add_argument("--split-threshold-decay", type=RATE)
+    t.add_argument("--history-min", type=POSITIVE_INT)
+    t.add_argument("--significance", type=DECAY)
+    t.add_argument("--eps-min", type=PROBABILITY)
+    t.add_argument("--eps-decay-steps", type=POSITIVE_INT)
+    t.add_argument("--max-episode-steps", type=COUNT, help="0: the environment's own limit")
+    t.add_argument("--max-leaves", type=LEAF_BUDGET,
+                   help="CQI family: stop splitting at this many leaves (0: no budget)")
+    t.add_argument("--size-penalty", type=NON_NEGATIVE,
+                   help="CQI family: λ of the size-regularised split value (thesis §9.2): a "
+                        "split must be worth 2λ more than the threshold")
     t.add_argument("--env-setting", action="append", metavar="KEY=VALUE",
                    help="environment setting (JSON value), repeatable")
-    t.add_argument("--eval-steps", type=int, default=50_000,
+    t.add_argument("--eval-steps", type=COUNT, default=50_000,
                    help="evaluation steps after training (0 to skip)")
     t.add_argument("--out", default="policy.json")
-    t.add_argument("--checkpoint-seconds", type=float, default=60.0,
+    t.add_argument("--checkpoint-seconds", type=NON_NEGATIVE, default=60.0,
                    help="write the policy learned so far to --out this often (0: only at the "
                         "end); Ctrl-C also writes it")
     t.add_argument("--no-progress", action="store_true")
@@ -306,25 +454,34 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("evaluate", help="evaluate a saved policy")
     e.add_argument("policy")
-    e.add_argument("--steps", type=int, default=50_000)
-    e.add_argument("--epsilon", type=float, default=0.05)
-    e.add_argument("--seed", type=int, default=1_000_003)
-    e.add_argument("--max-episode-steps", type=int, default=0)
+    e.add_argument("--steps", type=POSITIVE_INT, default=50_000)
+    e.add_argument("--epsilon", type=PROBABILITY, default=0.05)
+    e.add_argument("--seed", type=COUNT, default=1_000_003)
+    e.add_argument("--max-episode-steps", type=COUNT, default=0)
     e.add_argument("--json", action="store_true")
     e.set_defaults(fn=cmd_evaluate)
 
-    x = sub.add_parser("export-tree", help="write a policy's tree as DOT, SVG, PNG or text")
+    x = sub.add_parser("export-tree", help="write a policy's tree as a picture (SVG, PNG, DOT), "
+                       "importable Python, JSON or text")
     x.add_argument("policy")
-    x.add_argument("--out", required=True)
+    x.add_argument("-o", "--out", required=True, help="output file")
+    x.add_argument("--format", choices=("svg", "png", "dot", "py", "json", "txt"),
+                   help="default: from the output file's extension")
+    x.add_argument("--simplify", action="store_true",
+                   help="merge sibling leaves that take the same action (same policy, fewer nodes)")
+    x.add_argument("--visit-steps", type=COUNT, default=10_000,
+                   help="steps run to measure each leaf's visit share for the picture and JSON "
+                        "(0: Q-gaps only)")
     x.set_defaults(fn=cmd_export_tree)
 
     g = sub.add_parser("export-taig", help="transform a policy into a TAIG (chapter 8)")
     g.add_argument("policy")
     g.add_argument("--out-dir", required=True)
     g.add_argument("--name", default="learned_taig")
-    g.add_argument("--episodes", type=int, default=100, help="runs observed by FindSubtaskFeature")
-    g.add_argument("--max-steps", type=int, default=500)
-    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--episodes", type=POSITIVE_INT, default=100,
+                   help="runs observed by FindSubtaskFeature")
+    g.add_argument("--max-steps", type=POSITIVE_INT, default=500)
+    g.add_argument("--seed", type=COUNT, default=0)
     g.add_argument("--condition-style", choices=("dimension", "per_dimension"), default="dimension")
     g.add_argument("--require-stages", action="store_true",
                    help="fail instead of writing a single-loop TAIG when no stage feature is found")
@@ -332,10 +489,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.set_defaults(fn=cmd_export_taig)
 
     r = sub.add_parser("reproduce", help="reproduce Table 7.1 or Table 8.1")
-    r.add_argument("table", choices=("table-7.1", "table-8.1"))
+    r.add_argument("table", choices=("table-7.1", "table-8.1", "size-control"))
     r.add_argument("--full", action="store_true", help="the thesis's scale (steps, 10 trials)")
-    r.add_argument("--scale", type=float, help="override the step scale (default 0.1, full 1.0)")
-    r.add_argument("--trials", type=int)
+    r.add_argument("--scale", type=SCALE, help="override the step scale (default 0.1, full 1.0)")
+    r.add_argument("--trials", type=POSITIVE_INT)
     r.add_argument("--envs", nargs="+", help="Table 7.1 environments to run")
     r.add_argument("--labels", nargs="+", metavar="LABEL",
                    help="Table 7.1 entries to run, e.g. 'CQI2 (R)' (default: all)")
@@ -354,10 +511,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--method", required=True, choices=("pcqi", "cqi", "cqi2", "pyeatt"))
     s.add_argument("--address", help="Ray cluster address; default: start Ray on this machine")
     s.add_argument("--backend", choices=("ray", "serial"), default="ray")
-    s.add_argument("--seeds", type=int, default=2, help="trials per grid point")
-    s.add_argument("--scale", type=float, default=0.1, help="step scale relative to the thesis")
-    s.add_argument("--eval-steps", type=int, default=10_000)
-    s.add_argument("--limit", type=int, help="only the first N grid points")
+    s.add_argument("--seeds", type=POSITIVE_INT, default=2, help="trials per grid point")
+    s.add_argument("--scale", type=SCALE, default=0.1, help="step scale relative to the thesis")
+    s.add_argument("--eval-steps", type=POSITIVE_INT, default=10_000)
+    s.add_argument("--limit", type=POSITIVE_INT, help="only the first N grid points")
     s.add_argument("--fix", action="append", metavar="NAME=VALUE", help="pin a hyper-parameter")
     s.add_argument("--out-dir", default="results/sweeps")
     s.add_argument("--quiet", action="store_true")

@@ -461,13 +461,19 @@ def _task_is_done(memory: EnvMemory) -> bool:
     return bool(memory.done)
 
 
+def library_args(policy: TreePolicy, action_names: list[str], condition_style: str = "dimension"
+                 ) -> dict:
+    """Keyword arguments of :class:`EnvPrimitiveLibrary` for a learned policy's graph."""
+    return {"action_names": list(action_names), "feature_names": policy.tree.feature_names,
+            "n_features": None if policy.tree.feature_names else
+            int(max(policy.tree.split_features(), default=-1) + 1),
+            "condition_style": condition_style}
+
+
 def library_for(policy: TreePolicy, action_names: list[str], condition_style: str = "dimension"
                 ) -> EnvPrimitiveLibrary:
     """The primitive library for a learned policy's graph."""
-    return EnvPrimitiveLibrary(action_names, policy.tree.feature_names,
-                               n_features=None if policy.tree.feature_names else
-                               int(max(policy.tree.split_features(), default=-1) + 1),
-                               condition_style=condition_style)
+    return EnvPrimitiveLibrary(**library_args(policy, action_names, condition_style))
 
 
 def run_taig_episode(graph: Graph, library: EnvPrimitiveLibrary, memory: EnvMemory,

@@ -79,3 +79,17 @@ def entry(data: dict, spec: str) -> dict:
     except KeyError:
         known = [f"{e}/{lbl}" for e, rows in table_entries(data).items() for lbl in rows]
         raise ValueError(f"no entry {spec!r}; known: {known}") from None
+
+
+#: The Table D.3 entry whose hyper-parameters a method gets by default: the reward-optimised one.
+DEFAULT_LABELS = {"pyeatt": "PM", "pcqi": "pCQI (R)", "cqi": "CQI (R)", "cqi2": "CQI2 (R)"}
+
+
+def table_d3_entry(env: str, method: str) -> dict:
+    """Table D.3's reward-optimised entry of ``method`` on the built-in environment ``env``
+    (``config/learning/table_d3.yaml``), e.g. ``CQI (R)`` of Robot Navigation B."""
+    if method not in DEFAULT_LABELS:
+        raise ValueError(f"unknown method {method!r}; known: {sorted(DEFAULT_LABELS)}")
+    env = canonical_env_name(env)
+    return {**table_entries(load_config_file("table_d3"), env)[env][DEFAULT_LABELS[method]],
+            "label": DEFAULT_LABELS[method]}

@@ -21,6 +21,7 @@ from dataclasses import asdict
 import numpy as np
 
 from ..training import canonical_env_name
+from .claims import claims_block_7_1, claims_block_8_1, thesis_values
 from .configs import load_config_file, table_entries
 from .results import run_metadata, write_csv, write_json, write_rows
 from .sweep import run_trials
@@ -50,16 +51,31 @@ def trial_configs(cfg: dict, scale: float, trials: int, seed0: int = 0) -> list[
     return [{**base, "seed": seed0 + i} for i in range(trials)]
 
 
+def _thesis_cell(pair, digits: int) -> str:
+    """``avg ± sd`` of a thesis figure, ``?`` for an illegible part."""
+    avg, sd = pair
+    a = "?" if avg is None else f"{avg:.{digits}f}"
+    return a if sd is None and avg is None else f"{a} ± {'?' if sd is None else f'{sd:.2f}'}"
+
+
 def format_table(summaries: list[dict], title: str) -> str:
+    """The measured Table 7.1 with the thesis's figures beside each row, then the block of
+    claimed orderings (:func:`.claims.claims_block_7_1`)."""
+    thesis = thesis_values()["table_7_1"]
     lines = [title, "",
              f"| {'Env':24s} | {'Method':18s} | {'Size avg':>10s} | {'Size sd':>8s} | "
-             f"{'Reward avg':>11s} | {'Reward sd':>9s} |",
+             f"{'Reward avg':>11s} | {'Reward sd':>9s} | {'Thesis size':>18s} | "
+             f"{'Thesis reward':>18s} |",
              "|" + "-" * 26 + "|" + "-" * 20 + "|" + "-" * 12 + "|" + "-" * 10 + "|"
-             + "-" * 13 + "|" + "-" * 11 + "|"]
+             + "-" * 13 + "|" + "-" * 11 + "|" + "-" * 20 + "|" + "-" * 20 + "|"]
     for s in summaries:
+        t = thesis.get(s["env"], {}).get(s["label"])
+        ts = _thesis_cell(t["size"], 1) if t else "n/a"
+        tr = _thesis_cell(t["reward"], 3) if t else "n/a"
         lines.append(f"| {s['env']:24s} | {s['label']:18s} | {s['size_mean']:10.1f} | "
-                     f"{s['size_std']:8.2f} | {s['reward_mean']:11.3f} | {s['reward_std']:9.2f} |")
-    return "\n".join(lines) + "\n"
+                     f"{s['size_std']:8.2f} | {s['reward_mean']:11.3f} | {s['reward_std']:9.2f} | "
+                     f"{ts:>18s} | {tr:>18s} |")
+    return "\n".join(lines) + "\n\n" + claims_block_7_1(summaries)
 
 
 def reproduce_table_7_1(full: bool = False, out_dir: str = "results/table_7_1_reduced",
@@ -259,15 +275,22 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
              "| α | H_S | n_S | % transform | % stage=past | π0 size | π0 reward | π_t1 size | "
              "π_t2 size | TAIG size | TAIG reward |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for s in summaries:
+    thesis = thesis_values()["table_8_1"]
+    for i, s in enumerate(summaries):
+        t = thesis[i] if i < len(thesis) else None
+
+        def cell(key, digits, t=t, s=s):
+            own = f"{s[key + '_mean']:.{digits}f} ± {s[key + '_std']:.{digits}f}"
+            return own if t is None else f"{own} ({t[key][0]:.{digits}f})"
+
+        pct = f"{s['transform_pct']:.0f}%" + (f" ({t['transform_pct']}%)" if t else "")
         lines.append(
-            f"| {s['alpha']} | {s['split_threshold_max']} | {s['n_splits']} | "
-            f"{s['transform_pct']:.0f}% | {s['stage_feature_pct']:.0f}% | "
-            f"{s['size_mean']:.1f} ± {s['size_std']:.1f} | {s['reward_mean']:.2f} ± "
-            f"{s['reward_std']:.2f} | {s['t1_size_mean']:.1f} ± {s['t1_size_std']:.1f} | "
-            f"{s['t2_size_mean']:.1f} ± {s['t2_size_std']:.1f} | {s['taig_size_mean']:.1f} ± "
-            f"{s['taig_size_std']:.1f} | {s['taig_reward_mean']:.2f} ± {s['taig_reward_std']:.2f} |")
-    text = "\n".join(lines) + "\n"
+            f"| {s['alpha']} | {s['split_threshold_max']} | {s['n_splits']} | {pct} | "
+            f"{s['stage_feature_pct']:.0f}% | {cell('size', 1)} | {cell('reward', 2)} | "
+            f"{cell('t1_size', 1)} | {cell('t2_size', 1)} | {cell('taig_size', 1)} | "
+            f"{cell('taig_reward', 2)} |")
+    text = ("\n".join(lines) + "\n\nIn parentheses: the thesis's figure.\n\n"
+            + claims_block_8_1(summaries))
     command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
         f" --out-dir {shlex.quote(out_dir)}"
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
@@ -300,3 +323,79 @@ def _write_table(out_dir: str, name: str, rows: list[dict], summaries: list[dict
         fh.write(text + f"\nMade by: `{meta['command']}`\n")
     paths.append(md)
     return paths
+
+
+# --------------------------------------------------------------------------------------------
+# Size control on Robot Navigation B (beyond the thesis: a leaf budget, §9.2's size penalty)
+# --------------------------------------------------------------------------------------------
+
+#: The variants measured: none, leaf budgets, size penalties λ (CQIParams), on Table D.3's entry.
+SIZE_CONTROL_VARIANTS = ({}, {"max_leaves": 4}, {"max_leaves": 8}, {"max_leaves": 16},
+                         {"max_leaves": 32}, {"size_penalty": 0.0003}, {"size_penalty": 0.001},
+                         {"size_penalty": 0.003}, {"size_penalty": 0.01}, {"size_penalty": 0.03})
+SIZE_CONTROL_LABELS = ("CQI (R)", "CQI2 (R)")
+
+
+def _variant_name(variant: dict) -> str:
+    if not variant:
+        return "none"
+    return ", ".join(f"{k} {v:g}" for k, v in variant.items())
+
+
+def reproduce_size_control(full: bool = False, out_dir: str = "results/size_control_rn_b_reduced",
+                           trials: int | None = None, scale: float | None = None,
+                           labels=SIZE_CONTROL_LABELS, variants=SIZE_CONTROL_VARIANTS,
+                           progress: bool = True) -> dict:
+    """Table D.3's RN-B entries (``labels``) trained with each size-control ``variant``: tree
+    size before and after merging same-action sibling leaves (:meth:`DecisionTree.simplified`,
+    which leaves the greedy policy and so the reward unchanged), and reward."""
+    from .trials import run_trial
+
+    scale = (1.0 if full else REDUCED_SCALE) if scale is None else scale
+    trials = (FULL_TRIALS if full else REDUCED_TRIALS) if trials is None else trials
+    eval_steps = FULL_EVAL_STEPS if full else REDUCED_EVAL_STEPS
+    env = "RobotNavigationB-v0"
+    table = table_entries(load_config_file("table_d3"), env)[env]
+    unknown = sorted(set(labels) - set(table))
+    if unknown:
+        raise ValueError(f"no Table D.3 entry {unknown} for {env}; known: {sorted(table)}")
+    t0 = time.perf_counter()
+    rows, summaries = [], []
+    for label in labels:
+        for variant in variants:
+            configs = trial_configs({**table[label], **variant}, scale, trials)
+            out = []
+            for c in configs:
+                r = run_trial(c, eval_steps, keep_policy=True)
+                r["simplified_size"] = r.pop("policy").tree.simplified().n_nodes
+                r.update(label=label, variant=_variant_name(variant))
+                r.pop("curve", None)
+                out.append(r)
+            s = {"label": label, "variant": _variant_name(variant), **summarize(out),
+                 "simplified_size_mean": float(np.mean([r["simplified_size"] for r in out])),
+                 "seconds_mean": float(np.mean([r["train_seconds"] for r in out]))}
+            summaries.append(s)
+            rows.extend(out)
+            _log(progress, f"[size control] {label} {s['variant']}: size {s['size_mean']:.1f} "
+                           f"(simplified {s['simplified_size_mean']:.1f}), reward "
+                           f"{s['reward_mean']:.2f} ± {s['reward_std']:.2f}")
+    lines = [f"Size control on {env} ({'thesis scale' if full else f'scale {scale:g}'}; {trials} "
+             f"trials; evaluation {eval_steps} steps at ε = 0.05; Table D.3 hyper-parameters)", "",
+             "| Entry | Size control | Size avg ± sd | Simplified size | Reward avg ± sd | "
+             "Train s |", "|---|---|---|---|---|---|"]
+    for s in summaries:
+        lines.append(f"| {s['label']} | {s['variant']} | {s['size_mean']:.1f} ± "
+                     f"{s['size_std']:.1f} | {s['simplified_size_mean']:.1f} | "
+                     f"{s['reward_mean']:.2f} ± {s['reward_std']:.2f} | {s['seconds_mean']:.1f} |")
+    text = "\n".join(lines) + "\n"
+    command = ("taig-learn reproduce size-control" + (" --full" if full else "")
+               + ("" if scale in (1.0, REDUCED_SCALE) else f" --scale {scale:g}")
+               + ("" if trials == (FULL_TRIALS if full else REDUCED_TRIALS)
+                  else f" --trials {trials}")
+               + ("" if tuple(labels) == SIZE_CONTROL_LABELS
+                  else " --labels " + " ".join(shlex.quote(x) for x in labels))
+               + f" --out-dir {shlex.quote(out_dir)}")
+    meta = {"command": command, "full": full, "scale": scale, "trials": trials,
+            "eval_steps": eval_steps, "seconds": round(time.perf_counter() - t0, 1)}
+    paths = _write_table(out_dir, "size_control", rows, summaries, meta, text)
+    return {"summaries": summaries, "rows": rows, "text": text, "paths": paths}

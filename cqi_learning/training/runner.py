@@ -49,7 +49,9 @@ class TrainConfig:
     alpha: float = 0.01
     gamma: float | None = None
     split_threshold_max: float = 1.0
-    n_splits: int = 2
+    #: ``n_S``; ``None``: 2 for pCQI and CQI2, Table D.3's CQI (R) value for CQI on a built-in
+    #: environment, else 4. CQI with ``n_S = 2`` is refused: that is pCQI.
+    n_splits: int | None = None
     visit_decay: float = 0.999
     split_threshold_decay: float = 0.9999
     history_min: int = 3000
@@ -62,6 +64,10 @@ class TrainConfig:
     #: Research switch for the CQI family, off by default: emulate the reference implementation's
     #: bugs (True: both; "midpoint" / "bounds": one). See :class:`~cqi_learning.trees.cqi.CQIParams`.
     reference_bugs: bool | str = False
+    #: CQI family: a leaf budget (0: none) and the size-regularised split value's λ (§9.2);
+    #: see :class:`~cqi_learning.trees.cqi.CQIParams`.
+    max_leaves: int = 0
+    size_penalty: float = 0.0
     #: Gymnasium tasks other than the built-ins: copies stepped together, and the random steps
     #: that set the bounds of unbounded observation dimensions (:mod:`cqi_learning.envs.gym_adapter`).
     num_envs: int = 8
@@ -78,6 +84,15 @@ class TrainConfig:
         for key in ("steps", "gamma", "eps_decay_steps"):
             if getattr(self, key) is None:
                 object.__setattr__(self, key, d[key])
+        if self.n_splits is None:
+            object.__setattr__(self, "n_splits", default_n_splits(self.method, self.env))
+        if self.method == "cqi" and self.n_splits == 2:
+            raise ValueError("CQI with n_splits (n_S) = 2 is pCQI: one midpoint split per "
+                             "dimension, no choice of split value; use method 'pcqi', or "
+                             "n_splits >= 3 for CQI")
+        if self.method == "pyeatt" and (self.max_leaves or self.size_penalty):
+            raise ValueError("max_leaves and size_penalty apply to the CQI family, not to the "
+                             "Pyeatt Method")
         if self.method == "pcqi" and self.n_splits != 2:
             raise ValueError(f"pCQI has exactly one midpoint split per dimension (n_splits = 2), "
                              f"got n_splits = {self.n_splits}")
@@ -102,7 +117,8 @@ class TrainConfig:
                          split_threshold_max=self.split_threshold_max, n_splits=self.n_splits,
                          visit_decay=self.visit_decay,
                          split_threshold_decay=self.split_threshold_decay,
-                         reference_bugs=self.reference_bugs)
+                         reference_bugs=self.reference_bugs, max_leaves=self.max_leaves,
+                         size_penalty=self.size_penalty)
 
     def pyeatt_params(self) -> PyeattParams:
         return PyeattParams(alpha=self.alpha, gamma=self.gamma, history_min=self.history_min,
@@ -123,6 +139,10 @@ class TrainConfig:
             out["fcfs"] = list(self.fcfs)
         if self.reference_bugs:
             out["reference_bugs"] = self.reference_bugs
+        if self.max_leaves:
+            out["max_leaves"] = self.max_leaves
+        if self.size_penalty:
+            out["size_penalty"] = self.size_penalty
         return out
 
     def to_dict(self) -> dict:
@@ -132,6 +152,18 @@ class TrainConfig:
 
     def with_(self, **changes) -> TrainConfig:
         return replace(self, **changes)
+
+
+def default_n_splits(method: str, env: str) -> int:
+    """``n_S`` when none is given: pCQI and CQI2 2; CQI Table D.3's CQI (R) value on a built-in
+    environment (RN-A 4, RN-B 6, VI 6), 4 on any other task."""
+    if method != "cqi":
+        return 2
+    if not is_builtin_env(env):
+        return 4
+    from ..experiments.configs import table_d3_entry
+
+    return int(table_d3_entry(env, method)["n_splits"])
 
 
 class TreePolicy:

@@ -111,16 +111,22 @@ from .flat_tree import (  # noqa: F401  (the layout names are importable from he
 V_L, V_R, MX_L, MX_R, RANK = range(5)
 # Layout of the parameter vector.
 P_ALPHA, P_GAMMA, P_DECAY, P_HMAX, P_HDECAY, P_H, P_NS, P_QINIT = range(8)
-# Only with the reference-bug emulation (``CQIParams.reference_bugs``) the vector goes on: the
-# bug bits, then the shared bounds the reference narrows in place (low, then high). The default
-# vector stops at P_QINIT, and ``par.shape[0] > P_BUGS`` is how the kernels tell the modes apart.
-P_BUGS, P_BOX = 8, 9
+# With a leaf budget, a size penalty or the reference-bug emulation the vector goes on: the bug
+# bits, the leaf budget (0: none) and the size penalty λ, then (emulation of bug 2 only) the
+# shared bounds the reference narrows in place (low, then high). The default vector stops at
+# P_QINIT, and ``par.shape[0] > P_BUGS`` is how the kernels tell the modes apart.
+P_BUGS, P_MAX_LEAVES, P_SIZE_PENALTY, P_BOX = 8, 9, 10, 11
 BUG_MIDPOINT, BUG_BOUNDS = 1, 2
 # Set with BUG_BOUNDS when the tree was given integer bounds: the reference writes thresholds into
 # the observation space's own arrays, which keep their dtype, so an integer space truncates them.
 INTEGER_BOUNDS = 4
+# The reference C++ port (what the published ``cqi-rl`` package shipped) passes the Q-learning
+# target as ``int target`` to ``QTreeLeaf::update`` and ``LeafSplit::update`` and stores the
+# root's candidate values in an ``int``: both truncate towards zero.
+BUG_INT_TARGET, BUG_INT_ROOT_CANDIDATES = 8, 16
 REFERENCE_BUGS = {False: 0, "midpoint": BUG_MIDPOINT, "bounds": BUG_BOUNDS,
-                  True: BUG_MIDPOINT | BUG_BOUNDS}
+                  True: BUG_MIDPOINT | BUG_BOUNDS,
+                  "cpp": BUG_MIDPOINT | BUG_BOUNDS | BUG_INT_TARGET | BUG_INT_ROOT_CANDIDATES}
 
 
 @dataclass(frozen=True)
@@ -132,7 +138,20 @@ class CQIParams:
 
     ``reference_bugs`` is a research switch, off by default and not a recommended mode: ``True``
     emulates both bugs of the reference implementation (module docstring), ``"midpoint"`` only
-    bug 1, ``"bounds"`` only bug 2. It exists to test whether the thesis's figures reflect them.
+    bug 1, ``"bounds"`` only bug 2, ``"cpp"`` both plus the C++ port's integer truncation of the
+    Q-learning target and of the root's candidate values. It exists to test whether the thesis's
+    figures reflect them.
+
+    Size control (beyond the thesis; off by default):
+
+    * ``max_leaves`` — a leaf budget: once the tree has that many leaves it stops splitting and
+      only its Q values keep learning (0: no budget).
+    * ``size_penalty`` — λ of the size-regularised split value the thesis proposes as future work
+      (§9.2, "a regularization term which allows the tree size to directly affect the policy's
+      perceived reward"). With the objective ``J(T) = V(T) − λ·|T|`` a split, which adds two
+      nodes, is worth its estimated gain less ``2λ``: the split value becomes
+      ``Π visits · EU − 2λ``. Its unit is the split value's (visit-weighted Q gain), so unlike
+      ``H_S``, which decays towards 0, it bounds growth however long the training runs.
     """
 
     alpha: float = 0.01
@@ -143,11 +162,18 @@ class CQIParams:
     split_threshold_decay: float = 0.9999
     q_init: float = 0.0
     reference_bugs: bool | str = False
+    max_leaves: int = 0
+    size_penalty: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.reference_bugs, (bool, str)) or self.reference_bugs not in REFERENCE_BUGS:
-            raise ValueError(f"reference_bugs must be False, True, 'midpoint' or 'bounds', "
+            raise ValueError(f"reference_bugs must be False, True, 'midpoint', 'bounds' or 'cpp', "
                              f"got {self.reference_bugs!r}")
+        if int(self.max_leaves) != self.max_leaves or self.max_leaves < 0 or self.max_leaves == 1:
+            raise ValueError(f"max_leaves must be 0 (no budget) or an integer >= 2, "
+                             f"got {self.max_leaves}")
+        if not (self.size_penalty >= 0.0 and np.isfinite(self.size_penalty)):
+            raise ValueError(f"size_penalty must be a finite number >= 0, got {self.size_penalty}")
         if not 0.0 < self.alpha <= 1.0:
             raise ValueError(f"alpha must be in (0, 1], got {self.alpha}")
         if not 0.0 <= self.gamma <= 1.0:
@@ -450,15 +476,25 @@ def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
                par, obs, a, r, obs2, done):
     """One step of Algorithm 4 after acting: update, then split or decay ``h_S``. True if it split."""
     target = td_target(node_int, node_real, leaf_q, r, obs2, done, par[P_GAMMA])
-    emulate = par.shape[0] > P_BUGS  # the reference-bug emulation (research switch)
+    extended = par.shape[0] > P_BUGS  # leaf budget, size penalty or reference-bug emulation
+    bugs = int(par[P_BUGS]) if extended else 0
+    emulate = bugs != 0  # the reference-bug emulation (research switch)
+    if bugs & BUG_INT_TARGET:
+        target = np.trunc(target)
     if emulate:
         leaf, prod, k, eu = update_visits_and_q_any_order(node_int, node_real, leaf_q, cand_thr,
                                                           cand_q, cand_v, par, obs, a, target)
     else:
         leaf, prod, k, eu = update_visits_and_q(node_int, node_real, leaf_q, cand_thr, cand_q,
                                                 cand_v, par, obs, a, target)
-    if prod * eu > par[P_H]:
-        if emulate and int(par[P_BUGS]) & BUG_BOUNDS:
+    value = prod * eu
+    if extended:
+        if par[P_MAX_LEAVES] > 0 and cnt[C_SLOTS] >= par[P_MAX_LEAVES]:
+            value = -np.inf  # the leaf budget is spent
+        else:
+            value -= 2.0 * par[P_SIZE_PENALTY]
+    if value > par[P_H]:
+        if bugs & BUG_BOUNDS:
             narrow_shared_bounds(node_int, node_real, par, obs)
         split_leaf(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, slot_node, cnt,
                    par, leaf, k)
@@ -506,11 +542,13 @@ class CQITree(FlatTree):
         p = self.params
         self.par = np.array([p.alpha, p.gamma, p.visit_decay, p.split_threshold_max,
                              p.split_threshold_decay, p.split_threshold_max, p.n_splits, p.q_init])
-        if p.reference_bugs:  # research switch: the bug bits and the shared bounds (module doc)
-            bits = REFERENCE_BUGS[p.reference_bugs]
-            if integer and bits & BUG_BOUNDS:
-                bits |= INTEGER_BOUNDS
-            self.par = np.concatenate([self.par, [bits], self.low, self.high])
+        bits = REFERENCE_BUGS[p.reference_bugs]
+        if integer and bits & BUG_BOUNDS:
+            bits |= INTEGER_BOUNDS
+        if bits or p.max_leaves or p.size_penalty:
+            self.par = np.concatenate([self.par, [bits, p.max_leaves, p.size_penalty]])
+        if bits:  # research switch: the shared bounds (module docstring)
+            self.par = np.concatenate([self.par, self.low, self.high])
         self.cnt = np.zeros(3, dtype=np.int64)
         cap = max(4, int(capacity))
         self._alloc(cap, cap // 2 + 1)
@@ -525,6 +563,8 @@ class CQITree(FlatTree):
                   p.n_splits, np.full(self.n_actions, p.q_init))
         if p.reference_bugs:
             self.cand_v[0, RANK] = np.arange(self.n_candidates)
+        if bits & BUG_INT_ROOT_CANDIDATES:
+            self.cand_thr[0] = np.trunc(self.cand_thr[0])
 
     # -- storage ----------------------------------------------------------------------------
     def _alloc(self, node_cap: int, slot_cap: int) -> None:

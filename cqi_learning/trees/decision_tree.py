@@ -141,6 +141,57 @@ class DecisionTree:
         return DecisionTree(feats, thr, left, right, np.asarray(q), self.feature_names,
                             self.action_names)
 
+    def simplified(self, weights=None) -> DecisionTree:
+        """A copy in which every branch whose two children are leaves with the same greedy action
+        becomes one leaf, bottom-up (so whole subtrees that always take one action collapse).
+
+        The greedy policy is unchanged: if both children's Q vectors have their (first) maximum at
+        ``a``, so does any positive combination of them. The merged leaf's Q vector is the
+        children's average weighted by ``weights[node]`` (e.g. visit counts; equal weights when
+        ``None`` or when both weights are 0).
+        """
+        w = np.ones(self.feature.shape[0]) if weights is None else np.asarray(weights, float)
+        feats = self.feature.copy()
+        q = self.q.copy()
+        weight = w.copy()
+
+        def post_order(n: int):
+            stack, out = [n], []
+            while stack:
+                m = stack.pop()
+                out.append(m)
+                if feats[m] >= 0:
+                    stack.extend((int(self.left[m]), int(self.right[m])))
+            return reversed(out)
+
+        for n in post_order(0):
+            if feats[n] < 0:
+                continue
+            lc, rc = int(self.left[n]), int(self.right[n])
+            if feats[lc] >= 0 or feats[rc] >= 0 or np.argmax(q[lc]) != np.argmax(q[rc]):
+                continue
+            wl, wr = weight[lc], weight[rc]
+            if wl + wr <= 0:
+                wl = wr = 1.0
+            q[n] = (wl * q[lc] + wr * q[rc]) / (wl + wr)
+            weight[n] = weight[lc] + weight[rc]
+            feats[n] = -1
+        merged = DecisionTree(feats, self.threshold, self.left, self.right, q, self.feature_names,
+                              self.action_names)
+        return merged.rebuilt(lambda n: None)
+
+    def q_gap(self, node: int) -> float:
+        """How much a leaf prefers its greedy action: best Q minus second-best Q (0 with one
+        action)."""
+        if not self.is_leaf(node):
+            raise ValueError(f"node {node} is a branch, not a leaf")
+        row = np.sort(self.q[node])[::-1]
+        return float(row[0] - row[1]) if row.size > 1 else 0.0
+
+    def leaves(self) -> list[int]:
+        """Reachable leaf nodes, depth first (left before right)."""
+        return [n for n in self.iter_nodes() if self.feature[n] < 0]
+
     # -- serialisation ------------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {
@@ -180,8 +231,9 @@ class DecisionTree:
         rec(0, "")
         return "\n".join(lines) + "\n"
 
-    def to_dot(self, name: str = "policy") -> str:
-        """Graphviz DOT source: branches as boxes (``yes`` edge = condition true), leaves as ellipses."""
+    def to_dot(self, name: str = "policy", leaf_notes: dict[int, str] | None = None) -> str:
+        """Graphviz DOT source: branches as boxes (``yes`` edge = condition true), leaves as
+        ellipses labelled with their action and, below it, ``leaf_notes[node]`` if given."""
         out = [f'digraph "{name}" {{', '  node [fontname="Helvetica"];']
         for n in self.iter_nodes():
             if self.feature[n] >= 0:
@@ -193,6 +245,8 @@ class DecisionTree:
                 out.append(f'  n{n} -> n{self.right[n]} [label="no"];')
             else:
                 label = _dot_escape(self.action_name(self.leaf_action(n)))
+                if leaf_notes and n in leaf_notes:
+                    label += "\\n" + _dot_escape(leaf_notes[n])
                 out.append(f'  n{n} [shape=ellipse, style=filled, fillcolor="#dfe9f7", label="{label}"];')
         out.append("}")
         return "\n".join(out) + "\n"

@@ -40,7 +40,7 @@ def test_train_shows_progress_with_rate_size_and_return(tmp_path, capsys):
                  "--eps-decay-steps", "5000", "--alpha", "0.1", "--H-S", "1",
                  "--eval-steps", "0", "--out", str(out)]) == 0
     err = capsys.readouterr().err
-    assert "steps/s=" in err and "tree=" in err and "return=" in err
+    assert "steps/s" in err and "ETA" in err and "tree=" in err and "return=" in err
 
 
 def test_train_from_a_table_d3_entry(tmp_path, capsys):
@@ -62,7 +62,7 @@ def test_evaluate_prints_json(policy_file, capsys):
 
 
 def test_export_tree_text_dot_and_picture(policy_file, tmp_path):
-    assert main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.txt")]) == 0
+    assert main(["export-tree", str(policy_file), "-o", str(tmp_path / "t.txt")]) == 0
     assert main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.dot")]) == 0
     assert (tmp_path / "t.dot").read_text().startswith("digraph")
     code = main(["export-tree", str(policy_file), "--out", str(tmp_path / "t.svg")])
