@@ -92,9 +92,51 @@ def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
     assert any("turn over card" in text for text in heard)
     assert any("won the game" in text for text in heard)
     observer.node.destroy_subscription(sub)
+    # initialize raised the torso and tilted the head at the table over joint_command
+    from sensor_msgs.msg import JointState
+
+    from sim_robots.tiago import LOOK_AT_TABLE
+
+    joints = _first(observer.node, JointState, "/tiago/joint_states")
+    positions = dict(zip(joints.name, joints.position))
+    for name in ("torso_lift_joint", "head_2_joint"):
+        assert abs(positions[name] - LOOK_AT_TABLE[name]) < 0.02, (name, positions[name])
     if shutil.which("espeak-ng"):
         wavs = out / "speech" / "tiago"
         deadline = time.monotonic() + 10
         while time.monotonic() < deadline and not any(wavs.glob("*.wav")):
             time.sleep(0.2)
         assert next(wavs.glob("*.wav")).read_bytes()[:4] == b"RIFF"
+
+
+def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
+    import json
+
+    from geometry_msgs.msg import Twist
+    from rclpy.qos import QoSDurabilityPolicy, QoSProfile
+    from std_msgs.msg import String
+
+    _, observer, _ = stack
+    node = observer.node
+    statuses: list[dict] = []
+    latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+    sub = node.create_subscription(String, "/tiago/sim/status",
+                                   lambda m: statuses.append(json.loads(m.data)), latched)
+    cmd = node.create_publisher(Twist, "/tiago/cmd_vel", 5)
+    deadline = time.monotonic() + 10
+    while not statuses and time.monotonic() < deadline:
+        time.sleep(0.05)
+    start = statuses[-1]["base_pose"]
+    twist = Twist()
+    twist.linear.x, twist.linear.y = 0.1, 0.3
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        cmd.publish(twist)
+        time.sleep(0.05)
+    cmd.publish(Twist())
+    time.sleep(1.2)
+    pose = statuses[-1]["base_pose"]
+    node.destroy_subscription(sub)
+    node.destroy_publisher(cmd)
+    assert pose[0] - start[0] > 0.05, (start, pose)
+    assert abs(pose[1] - start[1]) < 1e-6 and abs(pose[2] - start[2]) < 1e-6

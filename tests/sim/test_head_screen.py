@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from sim_robots.config import CameraSpec, RobotConfig
 from sim_robots.world import World
@@ -59,6 +60,7 @@ def test_a_picture_shown_again_reuses_its_texture():
         assert len(screen._textures) == 2
 
 
-def test_pepper_has_no_head_screen():
-    with World(RobotConfig.load("pepper"), renderer="tiny") as world:
+@pytest.mark.parametrize("robot", ["pepper", "tiago"])
+def test_robots_without_a_screen_in_their_profile_have_no_head_screen(robot):
+    with World(RobotConfig.load(robot), renderer="tiny") as world:
         assert world.screen is None
