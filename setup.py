@@ -35,7 +35,7 @@ setup(
     packages=find_packages(
         include=["taig_core*", "taig_ros*", "taig_interfaces_py*", "sim_robots*", "cqi_learning*"]
     ),
-    package_data={"taig_core": ["py.typed", "data/*.yaml"]},
+    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["gpsr/*.lark"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
@@ -44,7 +44,7 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
-        "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10"],
+        "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7"],
         "learn": [
             "gymnasium>=1.0",
             "scikit-learn>=1.3",
@@ -71,6 +71,8 @@ setup(
             "robot_sim = sim_robots.bridge:main",
             "human_partner = sim_robots.human_partner:main",
             "taig-learn = cqi_learning.cli:main",
+            "taig-gpsr = sim_robots.gpsr.cli:main",
+            "frame_parser = sim_robots.gpsr.frame_parser_node:main",
         ],
     },
     zip_safe=True,

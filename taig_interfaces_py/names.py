@@ -124,13 +124,20 @@ DIALOGUE_REPLY = Endpoint(
     "what the interactive manager answers, as plain text")
 
 # --- speech understanding (GPSR, thesis section 4.2.2) -------------------------------------------
+SPEECH_TEXT = Endpoint(
+    "speech/text", "topic", STRING, RELIABLE, None,
+    "heard sentences, as plain text (the frame parser's input)")
+SPEECH_FRAMESET = Endpoint(
+    "speech/frameset", "topic", STRING, LATCHED, None,
+    "the frameset the frame parser matches, as plain text (gpsr, yesno, names, questions; "
+    "latched)")
 SPEECH_FRAME = Endpoint(
     "speech/frame", "topic", STRING, RELIABLE, Frame,
-    "parsed spoken commands (GPSR frames)")
+    "parsed spoken commands (GPSR frames; frame null when the text matched nothing)")
 
 ENDPOINTS: tuple[Endpoint, ...] = (
     LIBRARY_DESCRIPTION, LIBRARY_CALL, LIBRARY_RESULT, LIBRARY_MATCH, LIBRARY_MATCH_RESULT,
     EXECUTOR_RUN, EXECUTOR_HALT, EXECUTOR_STATUS, EXECUTOR_EVENTS,
-    DIALOGUE_UTTERANCE, DIALOGUE_REPLY, SPEECH_FRAME,
+    DIALOGUE_UTTERANCE, DIALOGUE_REPLY, SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
 )
 """Every endpoint, for documentation and checks."""
