@@ -31,11 +31,12 @@ The table (the partner's hands and eyes)
   ``sim/table_truth`` (std_msgs/String JSON, the board at each camera image's stamp — for
   scoring recognition only; no robot code reads it).
 
-Parameters: ``robot`` (a registered robot: pepper, baxter, tiago), ``robot_config`` (default:
-the robot's name), ``scene`` (game|room), ``game_config``, ``room_config``, ``n_pairs`` (0 =
-config), ``seed`` (-1 = config), ``renderer`` (auto|egl|tiny), ``camera_rate`` (0 = config),
-``speech_dir``, ``snapshot_dir``. Service ``sim/snapshot`` (std_srvs/Trigger) saves a picture
-of the robot at its table and of its camera's view to ``snapshot_dir``.
+Parameters: ``robot`` (required: a registered robot — pepper, baxter, tiago),
+``robot_config`` (default: the robot's name), ``scene`` (game|room), ``game_config``,
+``room_config``, ``n_pairs`` (0 = config), ``seed`` (-1 = config), ``renderer``
+(auto|egl|tiny), ``camera_rate`` (0 = config), ``speech_dir``, ``snapshot_dir``. Service
+``sim/snapshot`` (std_srvs/Trigger) saves a picture of the robot at its table and of its
+camera's view to ``snapshot_dir``.
 """
 from __future__ import annotations
 
@@ -71,7 +72,7 @@ class RobotSimNode:
         self._msg = {"Image": Image, "CameraInfo": CameraInfo, "JointState": JointState,
                      "String": String}
         declare = node.declare_parameter
-        robot = declare("robot", "pepper").value
+        robot = declare("robot", "").value  # required: a registered robot
         robot_config = declare("robot_config", "").value or robot
         scene = declare("scene", "game").value
         game_config = declare("game_config", "matching_game").value

@@ -7,7 +7,7 @@ Baxter-like ``display/text``) — the robot's profile says which —, *looks* at
 over the cards the robot asks for; on its own turn it picks two cards, helped by a limited
 memory of cards it has seen; it removes found pairs and turns non-pairs back face down.
 
-Parameters: ``robot`` (a registered robot: whose words to listen to), ``game_config``,
+Parameters: ``robot`` (required, a registered robot: whose words to listen to), ``game_config``,
 ``reaction_s``, ``memory_size``, ``recall``, ``seed`` and ``name`` (defaults from the game
 config's ``human_partner`` section).
 """
@@ -104,7 +104,7 @@ class HumanPartnerNode:
         self.node = node
         self._string = String
         declare = node.declare_parameter
-        robot = declare("robot", "pepper").value
+        robot = declare("robot", "").value  # required: a registered robot
         channel = profile(robot).talk_topic
         game = GameConfig.load(declare("game_config", "matching_game").value)
         cfg = game.human

@@ -171,8 +171,8 @@ def profile(name: str) -> RobotProfile:
     try:
         return _PROFILES[name]
     except (KeyError, TypeError):
-        raise UnknownRobotError(f"unknown robot {name!r}; known robots: "
-                                f"{', '.join(_PROFILES)}") from None
+        what = f"unknown robot {name!r}" if name else "no robot given"
+        raise UnknownRobotError(f"{what}; known robots: {', '.join(_PROFILES)}") from None
 
 
 def robot_names() -> tuple[str, ...]:

@@ -170,10 +170,16 @@ def test_the_three_robots_share_every_task_primitive_and_differ_in_three():
 
 @pytest.mark.ros
 @pytest.mark.parametrize("module", ["sim_robots.bridge", "sim_robots.human_partner"])
-def test_a_node_for_an_unknown_robot_stops_at_start_up_and_says_why(module):
+@pytest.mark.parametrize("args,said", [(["-p", "robot:=r2d2"], "unknown robot 'r2d2'"),
+                                       ([], "no robot given")])
+def test_a_node_for_an_unknown_robot_stops_at_start_up_and_says_why(module, args, said):
     pytest.importorskip("rclpy")
-    done = subprocess.run([sys.executable, "-m", module, "--ros-args", "-p", "robot:=r2d2"],
+    done = subprocess.run([sys.executable, "-m", module, "--ros-args", *args],
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2, done.stderr
-    assert "UnknownRobotError: unknown robot 'r2d2'; known robots: pepper, baxter, tiago" \
-        in done.stderr
+    assert f"UnknownRobotError: {said}; known robots: pepper, baxter, tiago" in done.stderr
+
+
+def test_no_robot_given_is_said_as_such():
+    with pytest.raises(UnknownRobotError, match="no robot given; known robots: pepper"):
+        profile("")
