@@ -13,7 +13,9 @@ joints. World, bridge, config loader, human partner, game runner and demo all as
 Design: one frozen dataclass per robot, registered in this module, over (a) subclasses of a
 robot base class with overridable hooks, or (b) everything in YAML. Subclasses spread one
 robot over the world, the bridge and the partner; YAML cannot hold the model builder or the
-kinematics. The memory and library are named as ``module:Class`` strings, as the primitive
+kinematics. The camera's numbers stay in YAML, as a real camera's calibration file does in ROS:
+they change (a rate, a resolution) without code; :attr:`RobotConfig.profile
+<sim_robots.config.RobotConfig.profile>` joins the two. The memory and library are named as ``module:Class`` strings, as the primitive
 server's parameters take them, so reading a profile imports neither rclpy nor the game.
 Adding a robot is: a model in :mod:`sim_robots.models`, a solver in :mod:`sim_robots.pointing`
 if it points, a memory and library module, a YAML file, and one :func:`register` call here.
