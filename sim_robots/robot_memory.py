@@ -7,8 +7,13 @@ of :mod:`sim_robots.vision` — RGB, whatever the camera's encoding — together
 calibration. The shared game primitives only ever see that. Subclasses add what differs per
 robot (Pepper's speech and base, Baxter's screen and arms).
 
-The memory spins its own small rclpy node on a background thread, in the namespace of the node
-it is given (the primitive server's), so its subscriptions keep flowing while a primitive runs.
+Lifecycle (:mod:`taig_core.lifecycle`): construction holds only the settings; ``setup(context)``
+takes the hosting node (the primitive server's, ``context.node``), declares the memory's
+parameters on it, loads the game config and creates the subscriptions and publishers — the
+subscriptions in a callback group of their own, so they keep flowing on the host's
+multi-threaded executor while a primitive (in the server's call group) waits for a camera
+frame. ``shutdown()`` removes the subscriptions. Dropped: a node and a spin thread of the
+memory's own, built in ``__init__`` — the host could neither see nor stop them.
 """
 from __future__ import annotations
 
@@ -20,91 +25,106 @@ from typing import Any
 from sim_robots.config import GameConfig
 from sim_robots.matching_game import GameState
 from sim_robots.vision import CameraCalibration, CameraFrame, to_rgb
-from taig_core import BaseMemory
+from taig_core import BaseMemory, SetupContext, TaigError
 
 
 class RobotMemory(BaseMemory):
-    """Common part of the Pepper-like and Baxter-like memories.
+    """Common part of the robots' memories.
 
-    ``node`` is the hosting rclpy node (its namespace and context are used); without one the
-    memory initialises rclpy itself and uses ``namespace``. ``game`` names the game config
-    (``config/sim/<game>.yaml``); ``seed`` overrides its seed; ``abandon_after_s`` overrides how
-    long an unchanged board means an abandoned game.
+    ``game`` names the game config (``config/sim/<game>.yaml``); ``seed`` overrides its seed;
+    ``abandon_after_s`` overrides how long an unchanged board means an abandoned game. At
+    setup, the host node's parameters ``game_config`` and ``frame_timeout`` (when set, e.g.
+    ``--ros-args -p game_config:=...``) replace the constructor's values, and ``seed`` and
+    ``abandon_after_s`` apply where the constructor left them unset. Nothing touches ROS before
+    :meth:`setup`.
     """
 
     ROBOT = "robot"
 
-    def __init__(self, node: Any = None, *, namespace: str | None = None,
-                 game: str = "matching_game", seed: int | None = None,
+    def __init__(self, *, game: str = "matching_game", seed: int | None = None,
                  abandon_after_s: float | None = None, frame_timeout: float = 10.0) -> None:
         super().__init__()
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
+        if frame_timeout <= 0:
+            raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
+        self._settings = (game, seed, abandon_after_s, float(frame_timeout))
+        self.namespace = "/" + self.ROBOT
+        self.frame_timeout = float(frame_timeout)
+        self.game: GameState | None = None
+        self._node: Any = None
+        self._subscriptions: list[Any] = []
+        self._lock = threading.Lock()
+        self._image_msg = None
+        self._camera_info: CameraCalibration | None = None
+        self._frame: CameraFrame | None = None
+        self._frame_event = threading.Condition(self._lock)
+        self.calibration: CameraCalibration | None = None
+        self.joint_positions: dict[str, float] = {}
+        self._camera_subscribed = False
+
+    # ---- lifecycle ---------------------------------------------------------------------------
+    def setup(self, context: SetupContext) -> None:
+        """Subscribe and publish on the host's node (``context.node``); load the game config."""
+        node = context.node
+        if node is None:
+            raise TaigError(f"{type(self).__name__} needs a ROS node: host it in a primitive "
+                            "server (-p memory:=module:Class)")
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
         from rclpy.qos import QoSProfile
         from sensor_msgs.msg import CameraInfo, Image, JointState
         from std_msgs.msg import String
 
-        if node is not None:
-            context = node.context
-            namespace = node.get_namespace()
-        else:
-            context = None
-            if not rclpy.ok():
-                rclpy.init()
-            namespace = namespace or "/" + self.ROBOT
-        self.namespace = namespace
-        self._node = rclpy.create_node(f"{self.ROBOT}_memory", namespace=namespace,
-                                       context=context)
-        # Process-wide --ros-args -p overrides reach this node too, so the primitive server's
-        # command line can set them; constructor arguments win.
-        declare = self._node.declare_parameter
-        game = declare("game_config", game).value
-        if seed is None and int(declare("seed", -1).value) >= 0:
-            seed = int(self._node.get_parameter("seed").value)
-        if abandon_after_s is None and float(declare("abandon_after_s", 0.0).value) > 0:
-            abandon_after_s = float(self._node.get_parameter("abandon_after_s").value)
-        frame_timeout = float(declare("frame_timeout", float(frame_timeout)).value)
+        game, seed, abandon_after_s, frame_timeout = self._settings
+        game = self._parameter(node, "game_config", game)
+        if seed is None and int(self._parameter(node, "seed", -1)) >= 0:
+            seed = int(self._parameter(node, "seed", -1))
+        if abandon_after_s is None and float(self._parameter(node, "abandon_after_s", 0.0)) > 0:
+            abandon_after_s = float(self._parameter(node, "abandon_after_s", 0.0))
+        frame_timeout = float(self._parameter(node, "frame_timeout", frame_timeout))
+        if frame_timeout <= 0:
+            raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
         cfg = GameConfig.load(game)
         self.game = GameState(palette=dict(cfg.deck.palette),
                               partner_name=str(cfg.human.get("name", "partner")),
                               seed=cfg.seed if seed is None else int(seed),
                               abandon_after_s=(cfg.abandon_after_s if abandon_after_s is None
                                                else float(abandon_after_s)))
-        if frame_timeout <= 0:
-            raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
-        self.frame_timeout = float(frame_timeout)
-        self._lock = threading.Lock()
-        self._image_msg = None
-        self._frame: CameraFrame | None = None
-        self._frame_event = threading.Condition(self._lock)
-        self.calibration: CameraCalibration | None = None
-        self.joint_positions: dict[str, float] = {}
-        node_ = self._node
+        self.frame_timeout = frame_timeout
+        self.namespace = node.get_namespace()
+        self._node = node
+        self._group = MutuallyExclusiveCallbackGroup()
         # Reliable, newest only: best-effort loses fragments of 900 kB images.
         self._camera_types = (Image, CameraInfo, QoSProfile(depth=1))
-        self._camera_subscribed = False
-        node_.create_subscription(JointState, "joint_states", self._on_joints, 10)
-        self._report_pub = node_.create_publisher(String, "game/report", QoSProfile(depth=50))
+        self._subscriptions.append(node.create_subscription(
+            JointState, "joint_states", self._on_joints, 10, callback_group=self._group))
+        self._report_pub = node.create_publisher(String, "game/report", QoSProfile(depth=50))
         self._string = String
-        self._setup(node_)
-        self._executor = SingleThreadedExecutor(context=node_.context)
-        self._executor.add_node(node_)
-        self._spin = threading.Thread(target=self._spin_forever, name=f"{self.ROBOT}_memory",
-                                      daemon=True)
-        self._running = True
-        self._spin.start()
+        self._setup(node)
+
+    def shutdown(self) -> None:
+        """Remove this memory's subscriptions from the host node (its publishers go with the
+        node); nothing to do when setup never got that far."""
+        node, self._node = self._node, None
+        subscriptions, self._subscriptions = self._subscriptions, []
+        with self._lock:
+            self._camera_subscribed = False
+        if node is None:
+            return
+        for subscription in subscriptions:
+            node.destroy_subscription(subscription)
+
+    @staticmethod
+    def _parameter(node: Any, name: str, default: Any) -> Any:
+        """Parameter ``name`` of the host node, declared with ``default`` when it is new.
+
+        Process-wide ``--ros-args -p`` overrides reach the host node, so the primitive server's
+        command line sets them.
+        """
+        if node.has_parameter(name):
+            return node.get_parameter(name).value
+        return node.declare_parameter(name, default).value
 
     def _setup(self, node: Any) -> None:
         """Subclasses create their robot-specific publishers and subscriptions here."""
-
-    def _spin_forever(self) -> None:
-        while self._running:
-            try:
-                self._executor.spin_once(timeout_sec=0.1)
-            except Exception:  # noqa: BLE001 - shutdown races end the loop
-                if not self._running or not self._node.context.ok():
-                    return
-                raise
 
     # ---- callbacks ---------------------------------------------------------------------------
     def _on_image(self, msg: Any) -> None:
@@ -126,13 +146,19 @@ class RobotMemory(BaseMemory):
     def _ensure_camera(self) -> None:
         # The camera is subscribed on first use (initialise), so an idle robot's simulator
         # does not render for nobody.
+        node = self._node
+        if node is None:
+            raise TaigError(f"{type(self).__name__} is not set up: its host calls setup(context) "
+                            "with a ROS node before any primitive runs")
         with self._lock:
             if self._camera_subscribed:
                 return
             self._camera_subscribed = True
         image, info, qos = self._camera_types
-        self._node.create_subscription(image, "camera/image_raw", self._on_image, qos)
-        self._node.create_subscription(info, "camera/camera_info", self._on_info, qos)
+        for msg_type, topic, callback in ((image, "camera/image_raw", self._on_image),
+                                          (info, "camera/camera_info", self._on_info)):
+            self._subscriptions.append(node.create_subscription(
+                msg_type, topic, callback, qos, callback_group=self._group))
 
     # ---- what the primitives use -----------------------------------------------------------
     def wait_for_camera(self, timeout: float | None = None) -> CameraCalibration:
@@ -141,7 +167,7 @@ class RobotMemory(BaseMemory):
         self._ensure_camera()
         deadline = time.monotonic() + (timeout or self.frame_timeout)
         with self._lock:
-            while self._image_msg is None or getattr(self, "_camera_info", None) is None:
+            while self._image_msg is None or self._camera_info is None:
                 left = deadline - time.monotonic()
                 if left <= 0:
                     raise TimeoutError(f"no camera image and camera_info on "
@@ -187,15 +213,6 @@ class RobotMemory(BaseMemory):
     def publish_text(self, publisher: Any, text: str) -> None:
         """Publish a std_msgs/String."""
         publisher.publish(self._string(data=text))
-
-    def close(self) -> None:
-        """Stop the memory's node and thread."""
-        if not self._running:
-            return
-        self._running = False
-        self._spin.join(timeout=2.0)
-        self._executor.shutdown(timeout_sec=1.0)
-        self._node.destroy_node()
 
     def memory_name(self) -> str:
         return f"{self.ROBOT.capitalize()}_Memory"

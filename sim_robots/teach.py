@@ -7,12 +7,11 @@ image (a person-sized blob of the shirt colour configured in ``config/sim/teach_
 """
 from __future__ import annotations
 
-from typing import Any
-
 from sim_robots.config import load_yaml, resolve_config
 from sim_robots.pepper import PepperMemory
 from sim_robots.search_and_deliver import SearchAndDeliverMemory
 from sim_robots.vision import detect_colour_blob
+from taig_core import SetupContext
 
 TURN_RATE = 0.8
 """rad/s while rotating in place."""
@@ -61,13 +60,20 @@ class SimPepperBody:
 class PepperSearchMemory(SearchAndDeliverMemory):
     """Memory of the teaching demo: the search state plus the simulated Pepper over ROS."""
 
-    def __init__(self, node: Any = None, *, room: str = "teach_room",
-                 meeting_time: str | None = None) -> None:
+    def __init__(self, *, room: str = "teach_room", meeting_time: str | None = None) -> None:
         config = load_yaml(resolve_config(room))
         shirt = tuple(config.get("person", {}).get("shirt_rgba", (0.85, 0.1, 0.1, 1.0)))[:3]
-        self.pepper = PepperMemory(node)
+        self.pepper = PepperMemory()
         super().__init__(robot=SimPepperBody(self.pepper, shirt),
                          meeting_time=meeting_time or str(config.get("meeting_time", "3 pm")))
+
+    def setup(self, context: SetupContext) -> None:
+        """Set up the Pepper memory it drives (subscriptions on the host's node)."""
+        self.pepper.setup(context)
+
+    def shutdown(self) -> None:
+        """Shut down the Pepper memory."""
+        self.pepper.shutdown()
 
     def memory_name(self) -> str:
         return "Pepper_Search_Memory"

@@ -47,7 +47,7 @@ from .library import (
 from .lifecycle import Lifecycle, LifecycleError, SetupContext
 from .loading import import_object, instantiate, load_library
 from .manager import Manager
-from .memory import BaseMemory, DefaultMemory, queued_graph
+from .memory import BaseMemory, DefaultMemory, memory_name, queued_graph
 from .model import Graph, Node, NodeType
 from .outcome import Outcome
 from .phrases import BuilderPhrases, normalize_utterance

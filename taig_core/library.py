@@ -28,6 +28,7 @@ class PrimitiveLike(Protocol):
     kind: PrimitiveKind
     fn: Callable[..., Any]
     runs_graph: bool
+    takes_token: bool
     human_name: str
     human_description: str
     min_args: int

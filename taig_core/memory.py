@@ -20,6 +20,18 @@ class QueuesGraphs(Protocol):
     def get_queued_ig(self) -> str | None: ...
 
 
+@runtime_checkable
+class NamedMemory(Protocol):
+    """A memory that names itself (the thesis's ``memory_name()``)."""
+
+    def memory_name(self) -> str: ...
+
+
+def memory_name(memory: Any) -> str:
+    """``memory.memory_name()`` when the memory names itself, else its class name."""
+    return str(memory.memory_name()) if isinstance(memory, NamedMemory) else type(memory).__name__
+
+
 def queued_graph(memory: Any) -> str | None:
     """The graph an argument-less ``run_ig`` runs: the one queued in ``memory``, or None when
     nothing is queued or the memory has no queue (any object can be a memory)."""

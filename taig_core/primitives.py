@@ -8,10 +8,12 @@ regexes are searched case-insensitively, as spoken or typed input comes in any c
 
 A primitive declares its whole shape, so no caller probes for attributes: ``kind`` (action or
 condition), its arity (``min_args``/``max_args``/``param_names``, :meth:`Primitive.accepts`,
-:meth:`Primitive.arity_text`), and ``runs_graph`` (True only for the built-in ``run_ig``, whose
-"function" is the executor itself). A primitive holds no resources of its own — those belong to
-the library's and the memory's lifecycle (:mod:`taig_core.lifecycle`) — so it has no close hook;
-a long primitive learns of a halt or cancel through the executor's cancel token.
+:meth:`Primitive.arity_text`), ``runs_graph`` (True only for the built-in ``run_ig``, whose
+"function" is the executor itself) and its halt behaviour, ``takes_token``: True when its
+function declares the keyword-only ``token`` parameter through which a long primitive learns of
+a halt or cancel (:mod:`taig_core.cancel`). A primitive holds no resources of its own — those
+belong to the library's and the memory's lifecycle (:mod:`taig_core.lifecycle`) — so it has no
+close hook.
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ import re
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from .cancel import takes_token
 from .errors import LibraryError
 
 MatchSpec = str | re.Pattern | Callable[[str], bool] | None
@@ -107,6 +110,8 @@ class Primitive:
         self.min_args = lo if min_args is None else min_args
         self.max_args = hi if max_args == -1 else max_args
         self.param_names: tuple[str, ...] = names
+        self.takes_token = takes_token(fn)
+        """True when ``fn`` takes the cancel token (a keyword-only ``token`` parameter)."""
 
     # thesis attribute names
     @property

@@ -4,6 +4,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
+from taig_core import PrimitiveLibraryLike, PrimitiveLike, memory_name
 from taig_interfaces_py import LibraryDescription, ParameterSpec, PrimitiveDescription
 from taig_interfaces_py.schema import SchemaError, check_json_value
 
@@ -20,23 +21,22 @@ def _regex(spec: Any) -> tuple[str | None, int]:
     return None, 0
 
 
-def describe_primitive(prim: Any) -> PrimitiveDescription:
-    """The wire description of one primitive (core primitives and look-alikes)."""
-    match = getattr(prim, "match_re_or_fn", None)
-    argparse = getattr(prim, "argparse_re_or_fn", None)
-    parsed = getattr(prim, "parsed_description", None)
+def describe_primitive(prim: PrimitiveLike) -> PrimitiveDescription:
+    """The wire description of one primitive (anything of the declared primitive shape)."""
+    match = prim.match_re_or_fn
+    argparse = prim.argparse_re_or_fn
+    parsed = prim.parsed_description
     match_pattern, match_flags = _regex(match)
     argparse_pattern, argparse_flags = _regex(argparse)
-    kind = getattr(prim.kind, "value", prim.kind)
     return PrimitiveDescription(
         pid=prim.pid,
-        kind=kind,
-        name=str(getattr(prim, "human_name", None) or prim.pid),
-        description=str(getattr(prim, "human_description", None) or ""),
+        kind=prim.kind.value,
+        name=str(prim.human_name or prim.pid),
+        description=str(prim.human_description or ""),
         parameters=ParameterSpec(
-            min_args=int(getattr(prim, "min_args", 0)),
-            max_args=getattr(prim, "max_args", None),
-            names=tuple(str(n) for n in getattr(prim, "param_names", ())),
+            min_args=int(prim.min_args),
+            max_args=prim.max_args,
+            names=tuple(str(n) for n in prim.param_names),
         ),
         match_pattern=match_pattern,
         match_flags=match_flags,
@@ -46,19 +46,19 @@ def describe_primitive(prim: Any) -> PrimitiveDescription:
         has_match=match is not None,
         has_argparse=argparse is not None,
         has_parsed_description=parsed is not None,
-        runs_graph=bool(getattr(prim, "runs_graph", False)),
+        runs_graph=bool(prim.runs_graph),
     )
 
 
-def describe_library(library: Any, memory: Any, server: str, instance_id: str) -> LibraryDescription:
+def describe_library(library: PrimitiveLibraryLike, memory: Any, server: str,
+                     instance_id: str) -> LibraryDescription:
     """The wire description of ``library`` as served by ``server``."""
-    memory_name = getattr(memory, "memory_name", None)
     return LibraryDescription(
         library=str(library.library_name()),
         server=server,
         instance_id=instance_id,
-        run_ig_name=str(getattr(library, "run_ig_name", "run_ig")),
-        memory=str(memory_name() if callable(memory_name) else type(memory).__name__),
+        run_ig_name=str(library.run_ig_name),
+        memory=memory_name(memory),
         primitives=tuple(describe_primitive(p) for p in library.primitives()),
     )
 

@@ -1,7 +1,7 @@
 """Two fake robots serving the same primitive ids with different behaviour.
 
-They stand in for real robots in the ROS integration tests and the benchmark. The memory is
-built with the primitive server's node and publishes what the robot "says" on the relative topic
+They stand in for real robots in the ROS integration tests and the benchmark. The memory gets
+the primitive server's node at setup and publishes what the robot "says" on the relative topic
 ``said`` (so ``/pepper/said`` for a server in ``/pepper``), which is how a test observes which
 robot ran a graph. ``greet`` is matched by *functions* rather than regexes, so an interactive
 manager has to match it remotely.
@@ -13,28 +13,38 @@ import time
 from typing import Any
 
 from taig_core import ActionPrimitive as Action
-from taig_core import BasePrimitiveLibrary, DefaultMemory
+from taig_core import BasePrimitiveLibrary, DefaultMemory, SetupContext
 from taig_core import ConditionalPrimitive as Cond
 
 
 class FakeRobotMemory(DefaultMemory):
-    """A DefaultMemory that publishes the robot's speech on ``said`` when built with a node."""
+    """A DefaultMemory that publishes the robot's speech on ``said`` once set up with a node."""
 
-    def __init__(self, node: Any = None) -> None:
+    def __init__(self) -> None:
         super().__init__()
-        self.node = node
+        self.node: Any = None
         self.said: list[str] = []
         self._said_lock = threading.Lock()
         self._publisher = None
-        if node is not None:
-            from rclpy.qos import DurabilityPolicy, QoSProfile
-            from std_msgs.msg import String
 
-            self._msg_type = String
-            # latched history: a test that subscribes late (discovery is slow under load) still
-            # hears what was said before it matched
-            self._publisher = node.create_publisher(
-                String, "said", QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    def setup(self, context: SetupContext) -> None:
+        """Publish on ``said`` of the host node (when there is one)."""
+        node = context.node
+        if node is None:
+            return
+        from rclpy.qos import DurabilityPolicy, QoSProfile
+        from std_msgs.msg import String
+
+        self.node = node
+        self._msg_type = String
+        # latched history: a test that subscribes late (discovery is slow under load) still
+        # hears what was said before it matched
+        self._publisher = node.create_publisher(
+            String, "said", QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+
+    def shutdown(self) -> None:
+        """Stop publishing (the host node destroys the publisher with itself)."""
+        self._publisher = None
 
     def memory_name(self) -> str:
         return "Fake_Robot_Memory"
@@ -47,11 +57,12 @@ class FakeRobotMemory(DefaultMemory):
         """
         with self._said_lock:
             self.said.append(text)
-        if self._publisher is not None:
+        publisher = self._publisher
+        if publisher is not None:
             from taig_ros.endpoints import wait_for_reader
 
-            wait_for_reader(self._publisher, time.time() + 2.0)
-            self._publisher.publish(self._msg_type(data=text))
+            wait_for_reader(publisher, time.time() + 2.0)
+            publisher.publish(self._msg_type(data=text))
 
 
 def _int(value: Any) -> int:

@@ -286,3 +286,16 @@ def test_a_failing_swapped_in_library_leaves_the_memory_set_up(tmp_path):
     assert "memory.shutdown" not in journal  # still set up: the Manager shuts it down later
     m.shutdown()
     assert journal[-2:] == ["library.shutdown", "memory.shutdown"]
+
+
+def test_primitives_declare_whether_they_take_the_cancel_token():
+    def cooperative(memory, seconds, *, token):
+        token.wait(seconds)
+
+    def plain(memory, token=None):  # positional: not the cancel token
+        pass
+
+    assert ActionPrimitive("drive", cooperative).takes_token
+    assert ActionPrimitive("drive", cooperative).arity_text() == "1"
+    assert not ActionPrimitive("plain", plain).takes_token
+    assert not RunIgPrimitive().takes_token
