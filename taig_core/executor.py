@@ -21,6 +21,15 @@ Execution rules (each is tested in ``tests/core/test_executor.py``):
   returns control to its parent. A primitive that ignores its token runs to its end first.
 * A WHILE with an empty body is a wait: its condition is polled every ``poll_period`` seconds and
   the wait wakes at once on cancel. Loops with a body run at full speed; nothing sleeps otherwise.
+* What each block does is the block's own rule (:meth:`taig_core.blocks.Block.execute`); the
+  executor offers blocks a small API: :meth:`Executor.run_sequence`, :meth:`~Executor.act`,
+  :meth:`~Executor.evaluate`, :meth:`~Executor.count`, :meth:`~Executor.check` and
+  :meth:`~Executor.idle`.
+* A compiled graph is bound to one library: :meth:`Executor.run` given a graph prepared for
+  another library prepares it again for its own, so it never runs another library's functions.
+* An observer that raises is logged and dropped for the rest of the run
+  (``RunResult.observer_errors`` counts them); the run goes on, and :meth:`Executor.run` still
+  raises nothing but :class:`~taig_core.errors.ValidationError`.
 """
 from __future__ import annotations
 
@@ -31,8 +40,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from .blocks import ActionBlock, Block, Sequence
 from .cancel import CANCELLED, FAILED, HALTED, CancelToken, reset_current, set_current, takes_token
-from .compiler import Action, CompiledGraph, IfBlock, Sequence, WhileBlock, compile_graph
+from .compiler import CompiledGraph, compile_graph
 from .errors import PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
 from .library import PrimitiveLibraryLike
@@ -53,7 +63,8 @@ _log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class RunResult:
-    """The outcome of one run; ``steps`` counts the nodes executed (nested graphs included)."""
+    """The outcome of one run; ``steps`` counts the nodes executed (nested graphs included);
+    ``observer_errors`` counts observers that raised (each was dropped for the rest of the run)."""
 
     outcome: Outcome
     graph: str
@@ -61,6 +72,7 @@ class RunResult:
     error: str | None = None
     node_index: int | None = None
     duration: float = 0.0
+    observer_errors: int = 0
 
     @property
     def ok(self) -> bool:
@@ -194,6 +206,8 @@ class Executor:
         self._steps = 0
         self._frames: list[_Frame] = []
         self._polled = False
+        self._observers: list[Observer] = []  # this run's (a raising one is dropped)
+        self._observer_errors = 0
 
     # --- public ----------------------------------------------------------------------------
     @property
@@ -218,7 +232,8 @@ class Executor:
     def prepare(self, graph: Graph) -> CompiledGraph:
         """Compile, validate and bind ``graph`` to this executor's library, ready to run.
 
-        :meth:`run` does this itself; prepare once to run the same graph many times.
+        :meth:`run` does this itself; prepare once to run the same graph many times (with any
+        executor over the same library).
         """
         return self._prepare(graph)
 
@@ -226,11 +241,14 @@ class Executor:
         """Run ``graph`` to its end and say how it ended.
 
         Raises :class:`ValidationError` (before anything runs) when the graph does not fit the
-        library; every other problem is reported in the result, never raised.
+        library; every other problem is reported in the result, never raised. A compiled graph
+        bound to another library is prepared again for this one.
         """
         if isinstance(graph, CompiledGraph):
             compiled = graph
             graph = compiled.graph
+            if compiled.library is not self.library:
+                compiled = self._prepare(graph)
         else:
             compiled = self._prepare(graph)
         name = name or graph.name or "graph"
@@ -238,6 +256,8 @@ class Executor:
             raise TaigError("this executor is already running a graph")
         self._token = CancelToken()
         self._steps = 0
+        self._observers = list(self.observers)
+        self._observer_errors = 0
         start = time.monotonic()
         try:
             outcome, error, index = self._run_graph(compiled, name, 0, self._token)
@@ -246,7 +266,99 @@ class Executor:
                 _POLLER.remove(self)
                 self._polled = False
             self._running.release()
-        return RunResult(outcome, name, self._steps, error, index, time.monotonic() - start)
+        return RunResult(outcome, name, self._steps, error, index, time.monotonic() - start,
+                         self._observer_errors)
+
+    # --- the API blocks run with (see taig_core.blocks.Block.execute) ----------------------
+    def run_sequence(self, seq: Sequence, frame: _Frame) -> None:
+        """Run ``seq``'s steps in order, checking cancel and the halt condition before each."""
+        cancelled = frame.token.is_set
+        halting = frame.halt is not None
+        fast = not self._observers
+        memory = self.memory
+        for step in seq.steps:
+            node = step.node
+            if halting or cancelled():
+                self.check(frame, node)
+            if fast and step.plain:  # ActionBlock.execute -> act(), inlined: most of a graph
+                self._steps += 1
+                frame.running = node
+                try:
+                    step.fn(memory, *step.args)
+                except Exception as exc:  # noqa: BLE001
+                    raise self._raised(frame, node, exc) from exc
+                frame.running = None
+                if frame.polling:
+                    self._after_poll(frame)
+            else:
+                try:
+                    step.execute(self, frame)
+                except _Stop:
+                    raise
+                except Exception as exc:  # noqa: BLE001 - a block's own bug must not escape
+                    raise _Stop(Outcome.FAILED, f"block {node.type.value} at node {node.id} of "
+                                f"graph '{frame.name}' raised {type(exc).__name__}: {exc}",
+                                node.id) from exc
+
+    def act(self, block: Block, frame: _Frame) -> None:
+        """Run an ACTION block's primitive (a nested graph for ``run_ig``), with its events."""
+        node = block.node
+        observed = bool(self._observers)
+        if observed:
+            self._emit(EventKind.NODE_STARTED, frame, node)
+        self._steps += 1
+        if block.nested:
+            self._run_nested(node, frame)
+        else:
+            self._call(block, frame)
+        if observed:
+            self._emit(EventKind.NODE_FINISHED, frame, node)
+
+    def evaluate(self, block: Block, frame: _Frame) -> bool:
+        """Evaluate a block's condition primitive: ``result XOR negate``, with its events."""
+        node = block.node
+        observed = bool(self._observers)
+        if observed:
+            self._emit(EventKind.NODE_STARTED, frame, node)
+        self._steps += 1
+        value = self._call(block, frame)
+        if not isinstance(value, _BOOL_TYPES):
+            raise _Stop(Outcome.FAILED, self._non_bool(frame, node, value), node.id)
+        result = bool(value) ^ node.negate
+        if observed:
+            self._emit(EventKind.NODE_FINISHED, frame, node, result)
+        return result
+
+    def count(self, frame: _Frame, node: Node, result: Any = None) -> None:
+        """Count a step that runs no primitive (a plug-in block's own node), with its events."""
+        self._steps += 1
+        if self._observers:
+            self._emit(EventKind.NODE_STARTED, frame, node)
+            self._emit(EventKind.NODE_FINISHED, frame, node, result)
+
+    def check(self, frame: _Frame, node: Node) -> None:
+        """Stop here if the run was cancelled or the graph halted (token or halt condition)."""
+        if frame.token.is_set():
+            raise self._token_stop(frame, node.id)
+        if frame.halt is not None:
+            try:
+                value = frame.halt_fn(self.memory, *frame.halt_args)
+            except Exception as exc:  # noqa: BLE001 - reported, not swallowed
+                raise _Stop(Outcome.FAILED, self._failure(frame, frame.halt, exc, "halt condition"),
+                            node.id) from exc
+            if not isinstance(value, _BOOL_TYPES):
+                raise _Stop(Outcome.FAILED, self._non_bool(frame, frame.halt, value, "halt condition"),
+                            node.id)
+            if bool(value) ^ frame.halt_neg:
+                raise _Stop(Outcome.HALTED,
+                            f"halt condition {frame.halt.describe()} held before node {node.id}",
+                            node.id)
+
+    def idle(self, frame: _Frame, node: Node) -> None:
+        """Wait one ``poll_period`` (waking at once on cancel or halt), then :meth:`check`."""
+        if frame.token.wait(self.poll_period):
+            raise self._token_stop(frame, node.id)
+        self.check(frame, node)
 
     # --- internals -------------------------------------------------------------------------
     def _prepare(self, graph: Graph) -> CompiledGraph:
@@ -256,25 +368,28 @@ class Executor:
             if problems:
                 raise ValidationError(problems)
         self._bind(compiled.root)
+        compiled.library = self.library
         return compiled
 
-    def _bind(self, seq: Sequence) -> None:
+    def _bind(self, seq: Sequence, wants_token: dict[Any, bool] | None = None) -> None:
         get = self.library.get
+        wants_token = {} if wants_token is None else wants_token  # signatures read once per fn
         for step in seq.steps:
-            prim = get(step.node.pid)
-            if prim is None:
-                raise ValidationError([Problem("unknown_pid", f"node {step.node.id}: unknown "
-                                               f"primitive '{step.node.pid}'", step.node.id)])
-            step.fn = prim.fn
-            step.token_kw = takes_token(prim.fn)
-            if type(step) is Action:
-                step.nested = prim.runs_graph
-            elif type(step) is IfBlock:
-                self._bind(step.then)
-                if step.orelse is not None:
-                    self._bind(step.orelse)
-            else:
-                self._bind(step.body)
+            pid = step.node.pid
+            if pid is not None:
+                prim = get(pid)
+                if prim is None:
+                    raise ValidationError([Problem("unknown_pid", f"node {step.node.id}: unknown "
+                                                   f"primitive '{pid}'", step.node.id)])
+                fn = step.fn = prim.fn
+                if fn not in wants_token:
+                    wants_token[fn] = takes_token(fn)
+                step.token_kw = wants_token[fn]
+                if type(step) is ActionBlock:
+                    step.nested = prim.runs_graph
+                    step.plain = not (step.nested or step.token_kw)
+            for child in step.sequences():
+                self._bind(child, wants_token)
 
     def _emit(self, kind: EventKind, frame: _Frame, node: Node | None = None, result: Any = None,
               message: str = "") -> None:
@@ -289,8 +404,14 @@ class Executor:
             result,
             message,
         )
-        for observer in self.observers:
-            observer(event)
+        for observer in list(self._observers):
+            try:
+                observer(event)
+            except Exception:  # noqa: BLE001 - an observer must not change the run
+                self._observer_errors += 1
+                self._observers.remove(observer)
+                _log.exception("observer %r raised on %s; it gets no more events of this run",
+                               observer, kind.value)
 
     def _run_graph(self, compiled: CompiledGraph, name: str, depth: int, parent: CancelToken):
         frame = _Frame(name, depth, compiled.graph.halt_condition, self.library,
@@ -298,32 +419,31 @@ class Executor:
         if frame.halt is not None and not self._polled:
             _POLLER.add(self)
             self._polled = True
-        observed = bool(self.observers)
         self._frames.append(frame)
         current = set_current(frame.token)
-        if observed:
+        if self._observers:
             self._emit(EventKind.GRAPH_STARTED, frame)
         try:
-            self._run_sequence(compiled.root, frame)
+            self.run_sequence(compiled.root, frame)
             if frame.token.is_set():  # fired while the last primitive ran
                 raise self._token_stop(frame, None)
         except _Stop as stop:
-            kind = {
-                Outcome.HALTED: EventKind.HALTED,
-                Outcome.CANCELLED: EventKind.CANCELLED,
-                Outcome.FAILED: EventKind.FAILED,
-            }[stop.outcome]
-            if observed:
-                self._emit(kind, frame, message=stop.message)
-                self._emit(EventKind.GRAPH_FINISHED, frame, result=stop.outcome.value)
-            return stop.outcome, (stop.message or None), stop.node_index
+            return self._stopped(frame, stop)
         finally:
             reset_current(current)
             self._frames.pop()
             frame.token.detach()
-        if observed:
+        if self._observers:
             self._emit(EventKind.GRAPH_FINISHED, frame, result=Outcome.COMPLETED.value)
         return Outcome.COMPLETED, None, None
+
+    def _stopped(self, frame: _Frame, stop: _Stop):
+        """Report how a graph stopped (events) and return (outcome, error, node index)."""
+        kind = _STOP_EVENTS[stop.outcome]
+        if self._observers:
+            self._emit(kind, frame, message=stop.message)
+            self._emit(EventKind.GRAPH_FINISHED, frame, result=stop.outcome.value)
+        return stop.outcome, (stop.message or None), stop.node_index
 
     _REASONS = {CANCELLED: Outcome.CANCELLED, HALTED: Outcome.HALTED, FAILED: Outcome.FAILED}
 
@@ -366,92 +486,34 @@ class Executor:
                 frame.token.cancel(HALTED, f"halt condition {frame.halt.describe()} held while "
                                            f"node {node.id} ran")
 
-    def _check(self, frame: _Frame, node: Node) -> None:
-        """Before a node: cancelled or halted (token)? halted (condition)?"""
-        if frame.token.is_set():
-            raise self._token_stop(frame, node.id)
-        if frame.halt is not None:
-            try:
-                value = frame.halt_fn(self.memory, *frame.halt_args)
-            except Exception as exc:  # noqa: BLE001 - reported, not swallowed
-                raise _Stop(Outcome.FAILED, self._failure(frame, frame.halt, exc, "halt condition"),
-                            node.id) from exc
-            if not isinstance(value, _BOOL_TYPES):
-                raise _Stop(Outcome.FAILED, self._non_bool(frame, frame.halt, value, "halt condition"),
-                            node.id)
-            if bool(value) ^ frame.halt_neg:
-                raise _Stop(Outcome.HALTED,
-                            f"halt condition {frame.halt.describe()} held before node {node.id}",
-                            node.id)
+    @staticmethod
+    def _after_poll(frame: _Frame) -> None:
+        """The poller is evaluating the halt condition: let it finish before going on."""
+        with frame.lock:
+            pass
 
-    def _call(self, step: Action | IfBlock | WhileBlock, frame: _Frame) -> Any:
+    def _call(self, block: Block, frame: _Frame) -> Any:
         """Run a node's primitive (with the graph's token when it takes one)."""
-        node = step.node
+        node = block.node
         frame.running = node
         try:
-            if step.token_kw:
-                value = step.fn(self.memory, *node.args, token=frame.token)
+            if block.token_kw:
+                value = block.fn(self.memory, *node.args, token=frame.token)
             else:
-                value = step.fn(self.memory, *node.args)
+                value = block.fn(self.memory, *node.args)
         except Exception as exc:  # noqa: BLE001
-            frame.running = None
-            if frame.token.is_set():  # raised because it was told to stop
-                raise self._token_stop(frame, node.id, exc) from exc
-            raise _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id) from exc
+            raise self._raised(frame, node, exc) from exc
         frame.running = None
-        if frame.polling:  # the poller is evaluating the halt condition: let it finish
-            with frame.lock:
-                pass
+        if frame.polling:
+            self._after_poll(frame)
         return value
 
-    def _run_sequence(self, seq: Sequence, frame: _Frame) -> None:
-        observed = bool(self.observers)
-        cancelled = frame.token.is_set
-        for step in seq.steps:
-            node = step.node
-            if cancelled() or frame.halt is not None:
-                self._check(frame, node)
-            kind = type(step)
-            if kind is Action:
-                if observed:
-                    self._emit(EventKind.NODE_STARTED, frame, node)
-                self._steps += 1
-                if step.nested:
-                    self._run_nested(node, frame)
-                else:
-                    self._call(step, frame)
-                if observed:
-                    self._emit(EventKind.NODE_FINISHED, frame, node)
-            elif kind is IfBlock:
-                if self._condition(step, frame, observed):
-                    self._run_sequence(step.then, frame)
-                elif step.orelse is not None:
-                    self._run_sequence(step.orelse, frame)
-            elif kind is WhileBlock:
-                body = step.body
-                if body.steps:
-                    while self._condition(step, frame, observed):
-                        self._run_sequence(body, frame)
-                        if cancelled() or frame.halt is not None:
-                            self._check(frame, node)
-                else:
-                    while self._condition(step, frame, observed):
-                        if frame.token.wait(self.poll_period):
-                            raise self._token_stop(frame, node.id)
-                        self._check(frame, node)
-
-    def _condition(self, step: IfBlock | WhileBlock, frame: _Frame, observed: bool) -> bool:
-        node = step.node
-        if observed:
-            self._emit(EventKind.NODE_STARTED, frame, node)
-        self._steps += 1
-        value = self._call(step, frame)
-        if not isinstance(value, _BOOL_TYPES):
-            raise _Stop(Outcome.FAILED, self._non_bool(frame, node, value), node.id)
-        result = bool(value) ^ node.negate
-        if observed:
-            self._emit(EventKind.NODE_FINISHED, frame, node, result)
-        return result
+    def _raised(self, frame: _Frame, node: Node, exc: Exception) -> _Stop:
+        """The stop for a primitive that raised: failed — or the halt/cancel it was told of."""
+        frame.running = None
+        if frame.token.is_set():
+            return self._token_stop(frame, node.id, exc)
+        return _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id)
 
     def _run_nested(self, node: Node, frame: _Frame) -> None:
         if node.args:
@@ -494,5 +556,8 @@ class Executor:
         return (f"{where} of graph '{frame.name}': condition '{node.pid}' returned "
                 f"{type(value).__name__} {value!r}, not a bool")
 
+
+_STOP_EVENTS = {Outcome.HALTED: EventKind.HALTED, Outcome.CANCELLED: EventKind.CANCELLED,
+                Outcome.FAILED: EventKind.FAILED}
 
 __all__ = ["Executor", "Outcome", "RunResult", "PrimitiveError"]

@@ -44,6 +44,7 @@ from typing import Any
 
 import yaml
 
+from .blocks import Role, blocks, node_spec, spec_for_spelling, type_names
 from .errors import GraphFormatError
 from .limits import MAX_DEPTH, args_problem
 from .model import Graph, Node, NodeType
@@ -54,24 +55,17 @@ JSON_SUFFIXES = (".json",)
 LISTING_SUFFIXES = (".listing", ".lst", ".txt")
 GRAPH_SUFFIXES = YAML_SUFFIXES + JSON_SUFFIXES + LISTING_SUFFIXES
 
-_TYPE_ALIASES = {
-    "ACTION": NodeType.ACTION, "IF": NodeType.IF, "ELSE": NodeType.ELSE,
-    "END_IF": NodeType.END_IF, "ENDIF": NodeType.END_IF, "WHILE": NodeType.WHILE,
-    "LOOP": NodeType.WHILE, "END_WHILE": NodeType.END_WHILE, "END_LOOP": NodeType.END_WHILE,
-    "ENDWHILE": NodeType.END_WHILE,
-}
 _SCALARS = (str, int, float, bool, type(None))
 
 
 # --- dictionaries ----------------------------------------------------------------------------
 def _node_dict(node: Node) -> dict[str, Any]:
-    data: dict[str, Any] = {"type": node.type.value}
-    if node.type.takes_primitive:
-        data["pid"] = node.pid
-        data["args"] = list(node.args)
-    if node.type.takes_condition:
-        data["negate"] = node.negate
-    return data
+    return node_spec(node.type).block.node_to_dict(node)
+
+
+def _negatable() -> str:
+    names = [f.name for cls in blocks() for f in cls.forms if f.negatable]
+    return " and ".join(names) if len(names) < 3 else ", ".join(names[:-1]) + " and " + names[-1]
 
 
 def graph_to_dict(graph: Graph) -> dict[str, Any]:
@@ -119,33 +113,38 @@ def _parse_node_dict(item: Any, index: int, source: str | None, line: int | None
     if unknown:
         raise GraphFormatError(f"{where}: unknown field(s) {sorted(unknown)}", source, line)
     if halt:
-        type_ = NodeType.IF
+        spec = node_spec(NodeType.IF)
     else:
         raw_type = item.get("type")
-        if not isinstance(raw_type, str) or raw_type.upper().replace(" ", "_") not in _TYPE_ALIASES:
+        spec = spec_for_spelling(raw_type) if isinstance(raw_type, str) else None
+        if spec is None:
             raise GraphFormatError(
-                f"{where}: 'type' must be one of {[t.value for t in NodeType]}, got {raw_type!r}",
-                source, line)
-        type_ = _TYPE_ALIASES[raw_type.upper().replace(" ", "_")]
+                f"{where}: 'type' must be one of {type_names()}, got {raw_type!r}", source, line)
+    form = spec.form
     pid = item.get("pid")
     args = item.get("args", [])
     negate = item.get("negate", False)
-    if type_.takes_primitive:
+    if form.takes_primitive:
         if not isinstance(pid, str) or not pid.strip():
-            raise GraphFormatError(f"{where}: a {type_.value} node needs a string 'pid'", source, line)
+            raise GraphFormatError(f"{where}: a {form.name} node needs a string 'pid'", source, line)
+    elif pid is not None or (args and not form.carries_args):
+        what = "pid" if form.carries_args else "pid or args"
+        raise GraphFormatError(f"{where}: a {form.name} node takes no {what}", source, line)
+    if form.carries_args:
         if not isinstance(args, list):
             raise GraphFormatError(f"{where}: 'args' must be a list, got {type(args).__name__}",
                                    source, line)
         args = _check_args(args, where, source, line)
-    elif pid is not None or args:
-        raise GraphFormatError(f"{where}: a {type_.value} node takes no pid or args", source, line)
     if not isinstance(negate, bool):
         raise GraphFormatError(f"{where}: 'negate' must be true or false, got {negate!r}",
                                source, line)
-    if negate and not type_.takes_condition:
-        raise GraphFormatError(f"{where}: only IF and WHILE nodes can be negated", source, line)
-    return Node(-1 if halt else index, type_, pid if type_.takes_primitive else None,
-                tuple(args) if type_.takes_primitive else (), negate)
+    if negate and not form.negatable:
+        raise GraphFormatError(f"{where}: only {_negatable()} nodes can be negated", source, line)
+    try:
+        return Node(-1 if halt else index, NodeType(form.name), pid if form.takes_primitive else None,
+                    tuple(args) if form.carries_args else (), negate)
+    except ValueError as exc:  # the block's own rule for its node
+        raise GraphFormatError(f"{where}: {exc}", source, line) from exc
 
 
 def graph_from_dict(data: Any, source: str | None = None,
@@ -342,19 +341,12 @@ def graph_to_listing(graph: Graph) -> str:
         out.append(f"HALT CONDITION: {'NOT ' if h.negate else ''}{h.pid}{_format_args(h.args)}")
     depth = 0
     for node in graph.nodes:
-        t = node.type
-        if t in (NodeType.END_IF, NodeType.END_WHILE, NodeType.ELSE):
+        spec = node_spec(node.type)
+        role = spec.form.role
+        if role in (Role.MIDDLE, Role.CLOSE):
             depth = max(depth - 1, 0)
-        pad = "    " * depth
-        if t is NodeType.ACTION:
-            out.append(f"{pad}{node.pid}{_format_args(node.args)}")
-        elif t.takes_condition:
-            neg = "NOT " if node.negate else ""
-            out.append(f"{pad}{t.value} {neg}{node.pid}{_format_args(node.args)}")
-        else:
-            out.append(pad + {NodeType.ELSE: "ELSE", NodeType.END_IF: "END IF",
-                              NodeType.END_WHILE: "END LOOP"}[t])
-        if t in (NodeType.IF, NodeType.WHILE, NodeType.ELSE):
+        out.append("    " * depth + spec.block.to_listing(node, _format_args))
+        if role in (Role.OPEN, Role.MIDDLE):
             depth += 1
     out.append("END GRAPH")
     return "\n".join(out) + "\n"
@@ -454,19 +446,61 @@ def _split_condition(rest: str, source: str | None, line: int) -> tuple[bool, st
     pid_match = _PID.match(rest)
     if not pid_match:
         raise GraphFormatError("expected a primitive id", source, line)
-    reader = _ValueReader(rest[pid_match.end():], source, line)
-    args = reader.arguments()
+    return negate, pid_match.group(), _listing_args(rest[pid_match.end():], source, line)
+
+
+def _listing_args(text: str, source: str | None, line: int) -> tuple[Any, ...]:
+    args = _ValueReader(text, source, line).arguments()
     problem = args_problem(args)
     if problem is not None:
         raise GraphFormatError(f"arguments {problem}, beyond what a message can carry", source,
                                line)
-    return negate, pid_match.group(), args
+    return args
+
+
+def _listing_forms() -> tuple[dict[str, Any], dict[str, Any]]:
+    """(head word -> form of a node with content, e.g. IF/LOOP/ACTION/REPEAT; whole-line
+    spelling -> form of a bare marker, e.g. ELSE/END IF), from the block registry."""
+    heads: dict[str, Any] = {}
+    marks: dict[str, Any] = {}
+    for cls in blocks():
+        for form in cls.forms:
+            if form.takes_primitive or form.carries_args:
+                for word in (form.listing_word, form.name, *form.spellings):
+                    if word:
+                        heads[word] = form
+            else:
+                for word in (form.listing_word, form.name, *form.spellings):
+                    marks[word.upper().replace("_", " ")] = form
+    return heads, marks
+
+
+def _listing_node(graph: Graph, line: str, source: str | None, number: int,
+                  heads: dict[str, Any], marks: dict[str, Any]) -> None:
+    """Append the node ``line`` of a listing stands for."""
+    head, _, rest = line.partition(" ")
+    form = heads.get(head)
+    if form is None:
+        mark = marks.get(line.upper().replace("_", " "))
+        if mark is not None:
+            graph.add_node(mark.name)
+            return
+        form, rest = node_spec(NodeType.ACTION).form, line  # a bare call is an action
+    if form.takes_primitive:
+        negate, pid, args = _split_condition(rest, source, number)
+    else:
+        negate, pid, args = False, None, _listing_args(rest, source, number)
+    if negate and not form.negatable:
+        raise GraphFormatError(f"NOT can only stand after {_negatable().replace(' and ', ', ')} "
+                               "or HALT CONDITION:", source, number)
+    graph.add_node(form.name, pid, args, negate)
 
 
 def graph_from_listing(text: str, source: str | None = None, name: str | None = None) -> Graph:
     """Parse the thesis listing format."""
     graph = Graph(name)
     state = "before"
+    heads, marks = _listing_forms()
     for number, raw in enumerate(text.split("\n"), start=1):
         line = raw.strip(" \t\r\f\v")
         if not line:
@@ -494,30 +528,14 @@ def graph_from_listing(text: str, source: str | None = None, name: str | None = 
             continue
         if line == "START GRAPH":
             raise GraphFormatError("second 'START GRAPH'", source, number)
-        head, _, rest = line.partition(" ")
-        upper = line.upper()
         try:
             if line.startswith("HALT CONDITION:"):
                 if graph.halt_condition is not None:
                     raise GraphFormatError("second HALT CONDITION", source, number)
                 negate, pid, args = _split_condition(line[len("HALT CONDITION:"):], source, number)
                 graph.set_halt_condition(pid, args, negate)
-            elif head in ("IF", "WHILE", "LOOP"):
-                negate, pid, args = _split_condition(rest, source, number)
-                (graph.add_if if head == "IF" else graph.add_loop)(pid, args, negate)
-            elif upper.replace("_", " ") in ("END IF", "ENDIF"):
-                graph.add_end_if()
-            elif upper.replace("_", " ") in ("END LOOP", "END WHILE", "ENDWHILE"):
-                graph.add_end_loop()
-            elif line == "ELSE":
-                graph.add_else()
             else:
-                body = rest if head == "ACTION" else line
-                negate, pid, args = _split_condition(body, source, number)
-                if negate and head != "ACTION":
-                    raise GraphFormatError("NOT can only stand after IF, WHILE or HALT CONDITION:",
-                                           source, number)
-                graph.add_action(pid, args)
+                _listing_node(graph, line, source, number, heads, marks)
         except ValueError as exc:
             raise GraphFormatError(str(exc), source, number) from exc
     if state == "before":

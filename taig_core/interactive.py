@@ -28,6 +28,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from .blocks import node_spec
 from .errors import GraphNameError, TaigError
 from .executor import Outcome, RunResult
 from .library import PrimitiveLibraryLike
@@ -442,22 +443,18 @@ class InteractiveManager(Manager):
 
     # --- words ------------------------------------------------------------------------------
     def describe_node(self, node: Node) -> str:
-        """A node in words, using the library's descriptions where it can."""
-        if not node.type.takes_primitive:
-            return {NodeType.ELSE: "else", NodeType.END_IF: "end if",
-                    NodeType.END_WHILE: "end loop"}[node.type]
-        prim = self.library.get(node.pid) if self.library is not None else None
-        if prim is not None and prim.runs_graph:
-            desc = f"run the graph {node.args[0]}" if node.args else "run the queued graph"
-        elif prim is not None:
-            desc = prim.describe(node.args)
-        else:
-            desc = node.pid + (f" {list(node.args)}" if node.args else "")
-        if node.type is NodeType.ACTION:
-            return desc
-        neg = "not " if node.negate else ""
-        word = "if" if node.type is NodeType.IF else "while"
-        return f"{word} {neg}'{desc}'"
+        """A node in words, using the library's descriptions where it can (the wording of each
+        node type is its block's: :meth:`taig_core.blocks.Block.describe`)."""
+        desc = ""
+        if node.pid is not None:
+            prim = self.library.get(node.pid) if self.library is not None else None
+            if prim is not None and prim.runs_graph:
+                desc = f"run the graph {node.args[0]}" if node.args else "run the queued graph"
+            elif prim is not None:
+                desc = prim.describe(node.args)
+            else:
+                desc = node.pid + (f" {list(node.args)}" if node.args else "")
+        return node_spec(node.type).block.describe(node, desc)
 
     def describe_graph(self, graph: Graph) -> str:
         """The whole graph read back as numbered steps."""

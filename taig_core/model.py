@@ -7,31 +7,11 @@ condition. The builder methods keep the thesis's names (``add_action``, ``add_if
 """
 from __future__ import annotations
 
-import enum
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-
-class NodeType(str, enum.Enum):
-    """The kinds of node in an instruction graph."""
-
-    ACTION = "ACTION"
-    IF = "IF"
-    ELSE = "ELSE"
-    END_IF = "END_IF"
-    WHILE = "WHILE"
-    END_WHILE = "END_WHILE"
-
-    @property
-    def takes_condition(self) -> bool:
-        """True for the node types that evaluate a condition primitive (IF, WHILE)."""
-        return self in (NodeType.IF, NodeType.WHILE)
-
-    @property
-    def takes_primitive(self) -> bool:
-        """True for the node types that refer to a primitive (ACTION, IF, WHILE)."""
-        return self in (NodeType.ACTION, NodeType.IF, NodeType.WHILE)
+from .blocks import NodeType, node_spec
 
 
 @dataclass(frozen=True)
@@ -49,23 +29,32 @@ class Node:
     negate: bool = False
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "type", NodeType(self.type))
+        try:
+            kind = NodeType(self.type)
+        except ValueError:
+            node_spec(str(self.type))  # raises UnknownNodeType, naming the known types
+            raise
+        object.__setattr__(self, "type", kind)
         object.__setattr__(self, "args", tuple(self.args))
-        if self.type.takes_primitive and not self.pid:
-            raise ValueError(f"a {self.type.value} node needs a primitive id")
-        if not self.type.takes_primitive and (self.pid is not None or self.args):
-            raise ValueError(f"a {self.type.value} node takes no primitive or arguments")
-        if self.negate and not self.type.takes_condition:
+        spec = node_spec(kind)
+        form = spec.form
+        if form.takes_primitive and not self.pid:
+            raise ValueError(f"a {kind.value} node needs a primitive id")
+        if not form.takes_primitive and self.pid is not None:
+            raise ValueError(f"a {kind.value} node takes no primitive")
+        if not form.carries_args and self.args:
+            raise ValueError(f"a {kind.value} node takes no arguments")
+        if self.negate and not form.negatable:
             object.__setattr__(self, "negate", False)
+        spec.block.check_node(self)
 
     def describe(self) -> str:
         """A one-line human-readable form, e.g. ``WHILE NOT less ['count', 1]``."""
-        if not self.type.takes_primitive:
-            return self.type.value.replace("_", " ")
-        head = "" if self.type is NodeType.ACTION else self.type.value + " "
+        head = "" if self.type is NodeType.ACTION else self.type.value.replace("_", " ")
         neg = "NOT " if self.negate else ""
         args = f" {list(self.args)}" if self.args else ""
-        return f"{head}{neg}{self.pid}{args}"
+        text = f"{head} {neg}{self.pid or ''}".strip() if self.pid else head
+        return f"{text}{args}".strip()
 
 
 def _args(args: Iterable[Any] | None) -> tuple[Any, ...]:
@@ -86,10 +75,15 @@ class Graph:
     description: str = ""
 
     # --- thesis builder API -------------------------------------------------------------
-    def _append(self, type_: NodeType, pid: str | None = None, args=None, negate=False) -> Node:
+    def _append(self, type_: NodeType | str, pid: str | None = None, args=None, negate=False) -> Node:
         node = Node(len(self.nodes), type_, pid, _args(args), bool(negate))
         self.nodes.append(node)
         return node
+
+    def add_node(self, type_: NodeType | str, pid: str | None = None,
+                 args: Sequence[Any] | None = None, negation: bool = False) -> Node:
+        """Append a node of any registered type (e.g. a plug-in block's ``"REPEAT"``)."""
+        return self._append(type_, pid, args, negation)
 
     def add_action(self, pid: str, args: Sequence[Any] | None = None) -> Node:
         """Append an action node running primitive ``pid`` with ``args``."""

@@ -2,20 +2,24 @@
 
 The drawing reads like the thesis's Figures 3.1 and 4.1b: actions are boxes, conditions are
 diamonds (negated ones say NOT and are drawn dashed), branches are labelled true/false, loops
-draw their back edge, and each IF/WHILE block sits in a cluster so nesting is visible.
+draw their back edge, and each IF/WHILE block sits in a cluster so nesting is visible. Each block
+draws itself (:meth:`taig_core.blocks.Block.render`) with the small API of :class:`_DotWriter`.
 """
 from __future__ import annotations
 
 import os
 import shutil
 import subprocess
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
-from .compiler import Action, IfBlock, Sequence, compile_graph
+from .blocks import Sequence
+from .compiler import compile_graph
 from .errors import TaigError
 from .formats import atomic_write_text
 from .library import PrimitiveLibraryLike
-from .model import Graph, Node
+from .model import Graph, Node, NodeType
 
 
 def _quote(text: str) -> str:
@@ -28,7 +32,7 @@ class _DotWriter:
         self.library = library
         self.lines: list[str] = []
         self.edges: list[str] = []
-        self.cluster = 0
+        self.cluster_count = 0
 
     def label(self, node: Node) -> str:
         text = node.pid or ""
@@ -40,22 +44,36 @@ class _DotWriter:
             if len(args) > 40:
                 args = args[:37] + "..."
             text += f"\n[{args}]"
-        if node.type.takes_condition:
+        if node.type is not NodeType.ACTION:
             text = ("NOT " if node.negate else "") + text
-            text = f"{node.type.value} {text}"
+            text = f"{node.type.value} {text}".strip()
         return f"{node.id}: {text}"
 
-    def emit_node(self, node: Node) -> str:
+    _SHAPES = {"action": ("box", "rounded,filled", "#e8f5e9"),
+               "condition": ("diamond", "filled", "#fde9c9"),
+               "block": ("hexagon", "filled", "#ede7f6")}
+
+    def emit_node(self, node: Node, shape: str = "action", colour: str | None = None) -> str:
+        """Draw ``node`` as an 'action' box, a 'condition' diamond (dashed when negated) or a
+        'block' hexagon (a block's own node, e.g. REPEAT); returns its DOT name."""
+        if shape not in self._SHAPES:
+            raise TaigError(f"unknown DOT node shape {shape!r} (one of {sorted(self._SHAPES)})")
         name = f"n{node.id}"
-        if node.type.takes_condition:
-            style = 'shape=diamond, style="filled,dashed"' if node.negate else \
-                "shape=diamond, style=filled"
-            colour = "#fde9c9" if node.type.value == "IF" else "#d9e8fb"
-        else:
-            style, colour = 'shape=box, style="rounded,filled"', "#e8f5e9"
-        self.lines.append(f"  {name} [label={_quote(self.label(node))}, {style}, fillcolor="
-                          f"\"{colour}\"];")
+        dot_shape, style, default = self._SHAPES[shape]
+        if node.negate:
+            style += ",dashed"
+        self.lines.append(f"  {name} [label={_quote(self.label(node))}, shape={dot_shape}, "
+                          f"style=\"{style}\", fillcolor=\"{colour or default}\"];")
         return name
+
+    @contextmanager
+    def cluster(self, label: str, colour: str) -> Iterator[None]:
+        """Draw what is emitted inside the ``with`` in a dashed, labelled cluster."""
+        self.cluster_count += 1
+        self.lines.append(f"  subgraph cluster_{self.cluster_count} {{ style=dashed; "
+                          f"color={_quote(colour)}; label={_quote(label)};")
+        yield
+        self.lines.append("  }")
 
     def edge(self, a: str, b: str, label: str = "", extra: str = "") -> None:
         attrs = []
@@ -73,29 +91,13 @@ class _DotWriter:
         """
         exits = entry
         for step in seq.steps:
-            if isinstance(step, Action):
-                exits = [(self.enter(step.node, exits), "")]
-                continue
-            is_if = isinstance(step, IfBlock)
-            self.cluster += 1
-            colour, label = ("#b0b0b0", "IF") if is_if else ("#7aa7d9", "WHILE")
-            self.lines.append(f"  subgraph cluster_{self.cluster} {{ style=dashed; "
-                              f"color=\"{colour}\"; label=\"{label}\";")
-            name = self.enter(step.node, exits)
-            if is_if:
-                exits = self.sequence(step.then, [(name, "true")])
-                exits += (self.sequence(step.orelse, [(name, "false")])
-                          if step.orelse is not None else [(name, "false")])
-            else:
-                for src, lab in self.sequence(step.body, [(name, "true")]):
-                    self.edge(src, name, lab or "repeat", "style=dashed, constraint=false")
-                exits = [(name, "false")]
-            self.lines.append("  }")
+            exits = step.render(self, exits)
         return exits
 
-    def enter(self, node: Node, exits: list[tuple[str, str]]) -> str:
+    def enter(self, node: Node, exits: list[tuple[str, str]], shape: str = "action",
+              colour: str | None = None) -> str:
         """Emit ``node`` and the edges from ``exits`` into it; returns its DOT name."""
-        name = self.emit_node(node)
+        name = self.emit_node(node, shape, colour)
         for src, lab in exits:
             self.edge(src, name, lab)
         return name
