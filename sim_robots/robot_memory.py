@@ -12,7 +12,8 @@ takes the hosting node (the primitive server's, ``context.node``), declares the 
 parameters on it, loads the game config and creates the subscriptions and publishers — the
 subscriptions in a callback group of their own, so they keep flowing on the host's
 multi-threaded executor while a primitive (in the server's call group) waits for a camera
-frame. ``shutdown()`` removes the subscriptions. Dropped: a node and a spin thread of the
+frame. ``shutdown()`` removes every subscription and publisher the memory (and its subclass's
+``_setup``) created on the node, so the host can go on without it. Dropped: a node and a spin thread of the
 memory's own, built in ``__init__`` — the host could neither see nor stop them.
 """
 from __future__ import annotations
@@ -52,6 +53,7 @@ class RobotMemory(BaseMemory):
         self.game: GameState | None = None
         self._node: Any = None
         self._subscriptions: list[Any] = []
+        self._publishers: list[Any] = []
         self._lock = threading.Lock()
         self._image_msg = None
         self._camera_info: CameraCalibration | None = None
@@ -91,26 +93,33 @@ class RobotMemory(BaseMemory):
         self.frame_timeout = frame_timeout
         self.namespace = node.get_namespace()
         self._node = node
+        subscriptions, publishers = list(node.subscriptions), list(node.publishers)
         self._group = MutuallyExclusiveCallbackGroup()
         # Reliable, newest only: best-effort loses fragments of 900 kB images.
         self._camera_types = (Image, CameraInfo, QoSProfile(depth=1))
-        self._subscriptions.append(node.create_subscription(
-            JointState, "joint_states", self._on_joints, 10, callback_group=self._group))
+        node.create_subscription(JointState, "joint_states", self._on_joints, 10,
+                                 callback_group=self._group)
         self._report_pub = node.create_publisher(String, "game/report", QoSProfile(depth=50))
         self._string = String
         self._setup(node)
+        # what this memory created (its subclass's _setup included), for shutdown to remove
+        self._subscriptions = [s for s in node.subscriptions if s not in subscriptions]
+        self._publishers = [p for p in node.publishers if p not in publishers]
 
     def shutdown(self) -> None:
-        """Remove this memory's subscriptions from the host node (its publishers go with the
-        node); nothing to do when setup never got that far."""
+        """Remove this memory's subscriptions and publishers from the host node; nothing to do
+        when setup never got that far."""
         node, self._node = self._node, None
         subscriptions, self._subscriptions = self._subscriptions, []
+        publishers, self._publishers = self._publishers, []
         with self._lock:
             self._camera_subscribed = False
         if node is None:
             return
         for subscription in subscriptions:
             node.destroy_subscription(subscription)
+        for publisher in publishers:
+            node.destroy_publisher(publisher)
 
     @staticmethod
     def _parameter(node: Any, name: str, default: Any) -> Any:

@@ -39,6 +39,7 @@ import json
 import os
 import re
 import secrets
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -46,7 +47,7 @@ import yaml
 
 from .blocks import Role, blocks, node_spec, spec_for_spelling, type_names
 from .errors import GraphFormatError
-from .limits import MAX_DEPTH, args_problem
+from .limits import MAX_DEPTH, MAX_GRAPH_FILE_BYTES, args_problem
 from .model import Graph, Node, NodeType
 
 SCHEMA_VERSION = 1
@@ -583,11 +584,22 @@ def loads(text: str, fmt: str, source: str | None = None, name: str | None = Non
 
 
 def load_graph(path: str | os.PathLike) -> Graph:
-    """Read a graph file (format from its suffix). A missing file raises; nothing is created."""
+    """Read a graph file (format from its suffix). A missing file raises; nothing is created.
+
+    Only regular files of at most :data:`~taig_core.limits.MAX_GRAPH_FILE_BYTES` are read (a
+    FIFO would block, a device or a huge file would exhaust memory).
+    """
     path = Path(path)
     fmt = format_for(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise GraphFormatError("not a regular file", str(path))
+        with path.open("rb") as handle:
+            data = handle.read(MAX_GRAPH_FILE_BYTES + 1)
+        if len(data) > MAX_GRAPH_FILE_BYTES:
+            raise GraphFormatError(f"graph file larger than {MAX_GRAPH_FILE_BYTES} bytes",
+                                   str(path))
+        text = data.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")  # as read_text
     except FileNotFoundError as exc:
         raise GraphFormatError("no such graph file", str(path)) from exc
     except (OSError, UnicodeDecodeError) as exc:

@@ -17,6 +17,7 @@ crash (and risks the C stack).
 * :data:`MAX_STRING` — characters in one string.
 * :data:`MAX_ARGS_CHARS` — characters of one node's argument list written as JSON.
 * :data:`MAX_MESSAGE_CHARS` — characters of one wire envelope.
+* :data:`MAX_GRAPH_FILE_BYTES` — bytes of one graph file the loaders read.
 """
 from __future__ import annotations
 
@@ -33,6 +34,8 @@ MAX_ARGS_CHARS = 1_000_000
 """How many characters one node's arguments may take, written as JSON."""
 MAX_MESSAGE_CHARS = 4 * 1024 * 1024
 """How many characters one wire envelope may take."""
+MAX_GRAPH_FILE_BYTES = 64 * 1024 * 1024
+"""How many bytes one graph file may hold (a 10 000-node graph takes about 1 MB)."""
 
 
 def value_problem(value: Any, max_depth: int = MAX_DEPTH,

@@ -7,6 +7,7 @@ level beyond the wire's depth (with their neighbour one level within it).
 """
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -152,3 +153,25 @@ def test_store_refuses_a_hostile_file_it_holds(tmp_path):
     (tmp_path / "bomb.yaml").write_bytes((HOSTILE / "alias_bomb.yaml").read_bytes())
     with pytest.raises(GraphFormatError, match="alias"):
         store.load("bomb")
+
+
+def test_only_regular_files_of_bounded_size_are_read(tmp_path, monkeypatch):
+    from taig_core import formats
+
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    with pytest.raises(GraphFormatError, match="not a regular file"):
+        load_graph(fifo)  # would block forever on open
+    big = tmp_path / "big.yaml"
+    big.write_text("nodes: []\n" + "#" * 200 + "\n")
+    monkeypatch.setattr(formats, "MAX_GRAPH_FILE_BYTES", 100)
+    with pytest.raises(GraphFormatError, match="larger than 100 bytes"):
+        load_graph(big)
+    monkeypatch.setattr(formats, "MAX_GRAPH_FILE_BYTES", 1000)
+    assert load_graph(big).nodes == []
+
+
+def test_line_endings_read_as_before(tmp_path):
+    path = tmp_path / "crlf.listing"
+    path.write_bytes(b"START GRAPH\r\nlog ``hi''\r\nEND GRAPH\r\n")
+    assert load_graph(path).nodes[0].args == ("hi",)

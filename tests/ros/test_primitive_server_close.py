@@ -119,3 +119,27 @@ def test_in_process_backends_are_set_up_with_the_node_and_shut_down_on_close(con
         assert JOURNAL[2:] == ["library.shutdown", "memory.shutdown"]
     finally:
         node.destroy_node()
+
+
+class FailingInProcessLibrary(HookedLibrary):
+    def __init__(self) -> None:
+        super().__init__(JOURNAL, fail="setup")
+
+
+def test_an_in_process_backend_whose_setup_fails_is_refused_and_shut_down(context):
+    from rclpy.node import Node
+
+    from taig_ros.backends import Backends
+    from taig_ros.endpoints import Rejections
+
+    JOURNAL.clear()
+    node = Node("backends_host_failing", context=context)
+    try:
+        backends = Backends(node, f"{__name__}:InProcessMemory", 1.0, None, Rejections())
+        with pytest.raises(LifecycleError, match="arm controller unreachable"):
+            backends.get(f"python:{__name__}:FailingInProcessLibrary")
+        assert JOURNAL == ["memory.setup", "library.setup", "library.shutdown", "memory.shutdown"]
+        backends.close()  # nothing left to shut down
+        assert len(JOURNAL) == 4
+    finally:
+        node.destroy_node()
