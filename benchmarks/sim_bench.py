@@ -1,15 +1,23 @@
-"""Simulation throughput: physics steps/s and camera images/s per robot.
+"""Simulation throughput: real-time factor, physics steps/s and camera images/s per robot.
 
 Two measurements in the same run, so the figures can be compared:
 
 1. *bare*: one robot's world in this process, no ROS — stepping as fast as it goes, and
-   rendering its camera as fast as it goes, with each renderer that loads;
-2. *in the game*: both robots' ``robot_sim`` nodes under the supervisor while the matching game
-   is played on each in turn (smaller deck); rates are taken from the nodes' ``sim/status``
-   over each game (a node steps in real time at its ``sim_rate_hz`` and renders at its camera
-   rate while someone subscribes).
+   rendering its camera as fast as it goes (every image drawn anew), with each renderer
+   that loads: the peer the game figures are divided by;
+2. *in the game*: every robot's nodes (simulator, human partner, primitive server) and the
+   executor under the supervisor, the whole fleet running while the matching game is played on
+   each robot in turn (smaller deck). Rates come from the simulators' ``sim/status``, whose
+   ``time`` is the node's own clock, over each game: the real-time factor (simulated seconds
+   per second; 1.0 is real time), physics steps/s (the target is the robot's ``sim_rate_hz``),
+   camera images/s published while the camera streams, and how many of them were rendered
+   (a still scene reuses its last image), plus the largest physics lag and what the *other*
+   robots' simulators rendered meanwhile (work nobody looks at).
 
-    .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5]
+    .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5] [--robots pepper,baxter]
+
+The figures depend on the machine and on what else runs on it: compare the ratios to the
+bare renderer measured in the same run.
 """
 from __future__ import annotations
 
@@ -29,7 +37,7 @@ sys.path.insert(0, str(ROOT))
 
 
 def bare(robot: str, renderer: str, steps: int = 500, images: int = 15) -> tuple[float, float]:
-    """(steps/s, images/s) of one world in this process."""
+    """(steps/s, images/s) of one world in this process, every image rendered."""
     from sim_robots.config import RobotConfig
     from sim_robots.world import World
 
@@ -39,16 +47,37 @@ def bare(robot: str, renderer: str, steps: int = 500, images: int = 15) -> tuple
         t0 = time.perf_counter()
         world.step(steps)
         step_rate = steps / (time.perf_counter() - t0)
-        world.render_robot_camera()
+        world.render_robot_camera(reuse=False)
         t0 = time.perf_counter()
         for _ in range(images):
-            world.render_robot_camera()
+            world.render_robot_camera(reuse=False)
         image_rate = images / (time.perf_counter() - t0)
     return step_rate, image_rate
 
 
-def in_game(pairs: int, seed: int) -> dict[str, tuple[float, float, float, str]]:
-    """Per robot: (steps/s, images/s, game seconds, renderer) while its game runs."""
+def window_rates(statuses: list[dict], start: float, end: float) -> dict[str, float] | None:
+    """Rates over the statuses stamped (by the node's own clock) within [start, end] of this
+    process's monotonic clock; None with fewer than two."""
+    inside = [s for s in statuses if start <= s["_received"] <= end]
+    if len(inside) < 2:
+        return None
+    first, last = inside[0], inside[-1]
+    span = max(1e-6, last["time"] - first["time"])
+    streaming = next((s for s in inside if s["images"] > first["images"]), None)
+    camera_span = last["time"] - streaming["time"] if streaming is not None else 0.0
+    images = last["images"] - streaming["images"] if streaming is not None else 0
+    renders = last["renders"] - streaming["renders"] if streaming is not None else 0
+    return {"rtf": (last["sim_time"] - first["sim_time"]) / span,
+            "steps": (last["sim_steps"] - first["sim_steps"]) / span,
+            "images": images / camera_span if camera_span > 0 else 0.0,
+            "rendered": renders / camera_span if camera_span > 0 else 0.0,
+            "idle_renders": (last["renders"] - first["renders"]) / span,
+            "lag": max(s["lag_max_s"] for s in inside[1:]), "span": span,
+            "renderer": last["renderer"]}
+
+
+def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
+    """Per robot: its simulator's rates during its own game, and the others' meanwhile."""
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
@@ -56,79 +85,95 @@ def in_game(pairs: int, seed: int) -> dict[str, tuple[float, float, float, str]]
     from taig_ros.supervisor import Supervisor
 
     out = Path(tempfile.mkdtemp(prefix="sim_bench_"))
-    specs = [*game_node_specs("pepper", seed=seed, n_pairs=pairs, reaction_s=0.1,
-                              out_dir=str(out)),
-             *game_node_specs("baxter", seed=seed, n_pairs=pairs, reaction_s=0.1,
-                              out_dir=str(out)),
-             executor_spec("/pepper", str(ROOT / "config" / "graphs"))]
-    results = {}
+    specs = [spec for robot in robots
+             for spec in game_node_specs(robot, seed=seed, n_pairs=pairs, reaction_s=0.1,
+                                         out_dir=str(out))]
+    specs.append(executor_spec(f"/{robots[0]}", str(ROOT / "config" / "graphs")))
+    results: dict[str, dict] = {}
     with Supervisor(out / "logs") as supervisor:
         supervisor.start_all(specs)
-        observer = GameObserver()
-        latest: dict[str, dict] = {}
+        observer = GameObserver(tuple(robots))
+        statuses: dict[str, list[dict]] = {robot: [] for robot in robots}
         lock = threading.Lock()
 
-        def keep(robot, msg):
+        def keep(robot: str, msg) -> None:
+            status = json.loads(msg.data)
+            status["_received"] = time.monotonic()
             with lock:
-                latest[robot] = json.loads(msg.data)
+                statuses[robot].append(status)
 
         latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-        for robot in ("pepper", "baxter"):
+        for robot in robots:
             observer.node.create_subscription(String, f"/{robot}/sim/status",
                                               lambda m, r=robot: keep(r, m), latched)
         try:
-            for robot in ("pepper", "baxter"):
-                if robot == "baxter":
-                    observer.set_library("/baxter")
+            for index, robot in enumerate(robots):
+                if index:
+                    observer.set_library(f"/{robot}")
                 time.sleep(1.0)
-                with lock:
-                    start = dict(latest[robot])
                 t0 = time.monotonic()
-                status = observer.run_graph("matching_game", timeout=180.0)
-                time.sleep(1.0)  # one more status
-                with lock:
-                    end = dict(latest[robot])
+                status = observer.run_graph("matching_game", timeout=300.0)
                 wall = time.monotonic() - t0
-                span = max(1e-6, wall + 1.0)
+                time.sleep(0.6)  # the status of the game's last moments
                 if status.last_outcome != "completed":
                     print(f"warning: {robot} game {status.last_outcome}: {status.last_error}")
-                results[robot] = ((end["sim_steps"] - start["sim_steps"]) / span,
-                                  (end["images"] - start["images"]) / span, wall,
-                                  end["renderer"])
+                with lock:
+                    rates = {other: window_rates(list(statuses[other]), t0, t0 + wall + 0.6)
+                             for other in robots}
+                results[robot] = {"wall": wall, "own": rates[robot],
+                                  "others": {o: r for o, r in rates.items() if o != robot}}
         finally:
             observer.close()
     return results
 
 
 def main(argv: list[str] | None = None) -> int:
+    from sim_robots.config import RobotConfig
+    from sim_robots.profiles import robot_names
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pairs", type=int, default=3)
     parser.add_argument("--seed", type=int, default=5)
+    parser.add_argument("--robots", default=",".join(robot_names()),
+                        help="comma-separated; every robot's nodes run, the games in this order")
     args = parser.parse_args(argv)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    from sim_robots.config import RobotConfig
+    robots = [r.strip() for r in args.robots.split(",") if r.strip()]
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ.pop("ROS_LOCALHOST_ONLY", None)
+    os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
 
-    print(f"{'robot':<8} {'camera':<14} {'renderer':<9} {'steps/s':>9} {'images/s':>9}")
+    print(f"{'robot':<8} {'camera':<16} {'renderer':<9} {'steps/s':>8} {'images/s':>9}")
     bare_rates = {}
-    for robot in ("pepper", "baxter"):
+    for robot in robots:
         cam = RobotConfig.load(robot).camera
         for renderer in ("egl", "tiny"):
             try:
                 steps, images = bare(robot, renderer)
-            except RuntimeError as exc:
-                print(f"{robot:<8} {'':<14} {renderer:<9} ({exc})")
+            except Exception as exc:  # noqa: BLE001 - a renderer that does not load is reported
+                print(f"{robot:<8} {'':<16} {renderer:<9} ({exc})")
                 continue
-            bare_rates[(robot, renderer)] = (steps, images)
-            print(f"{robot:<8} {cam.width}x{cam.height} {cam.encoding:<6} {renderer:<9} "
-                  f"{steps:>9.0f} {images:>9.1f}   bare, this process")
-    for robot, (steps, images, wall, renderer) in in_game(args.pairs, args.seed).items():
-        cam = RobotConfig.load(robot).camera
-        peer = bare_rates.get((robot, renderer), (0.0, 0.0))[1]
-        ratio = f"{images / peer:.2f} of bare" if peer else ""
-        print(f"{robot:<8} {cam.width}x{cam.height} {cam.encoding:<6} {renderer:<9} "
-              f"{steps:>9.0f} {images:>9.1f}   in its {wall:.0f} s game via ROS "
-              f"(target {RobotConfig.load(robot).sim_rate_hz:.0f} steps/s, "
-              f"{cam.rate_hz:.0f} images/s; {ratio})")
+            bare_rates[(robot, renderer)] = images
+            print(f"{robot:<8} {cam.width}x{cam.height} {cam.encoding:<7} {renderer:<9} "
+                  f"{steps:>8.0f} {images:>9.1f}   bare, this process")
+    print()
+    print(f"{'robot':<8} {'game s':>6} {'RTF':>5} {'steps/s':>8} {'images/s':>9} "
+          f"{'rendered/s':>10} {'of bare':>7} {'max lag':>8}   others' renders/s meanwhile")
+    for robot, result in in_game(robots, args.pairs, args.seed).items():
+        config = RobotConfig.load(robot)
+        own = result["own"]
+        if own is None:
+            print(f"{robot:<8} {result['wall']:>6.0f}   (too few sim/status messages)")
+            continue
+        peer = bare_rates.get((robot, own["renderer"]))
+        ratio = f"{own['images'] / peer:>7.2f}" if peer else f"{'-':>7}"
+        others = ", ".join(f"{o} {r['idle_renders']:.1f}" for o, r in result["others"].items()
+                           if r is not None)
+        print(f"{robot:<8} {result['wall']:>6.0f} {own['rtf']:>5.2f} {own['steps']:>8.1f} "
+              f"{own['images']:>9.1f} {own['rendered']:>10.1f} {ratio} "
+              f"{1000 * own['lag']:>6.0f}ms   {others}")
+        print(f"{'':<8} target {config.sim_rate_hz:.0f} steps/s (RTF 1.00), camera "
+              f"{config.camera.rate_hz:.0f} images/s; bare {own['renderer']} renderer "
+              f"{peer or 0:.1f} images/s")
     return 0
 
 

@@ -1,6 +1,10 @@
 """``robot_sim``: one simulated robot at its table (or in the teaching room) on ROS topics.
 
-The node owns a headless PyBullet :class:`~sim_robots.world.World` and steps it in real time.
+The node owns a headless PyBullet :class:`~sim_robots.world.World` and steps it in real time,
+on a physics thread of its own (an executor timer at the physics rate cost the node a ROS
+wake-up per step and let every callback delay the physics); the executor renders the camera
+at its rate, only while someone subscribes, and re-sends the last image while the scene is
+still (:meth:`~sim_robots.world.World.render_robot_camera`).
 Which topics it serves follows from the robot's profile (:mod:`sim_robots.profiles`); names are
 relative to the node's namespace (``-r __ns:=/pepper``, ``/baxter`` or ``/tiago``):
 
@@ -44,6 +48,7 @@ import json
 import sys
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -57,6 +62,8 @@ from sim_robots.world import World, WorldError
 
 CMD_VEL_TIMEOUT_S = 0.5
 """A base whose last cmd_vel is older than this stops."""
+MAX_STEPS_PER_TICK = 25
+"""Physics steps taken at most under one hold of the world's lock when catching up."""
 
 
 class RobotSimNode:
@@ -106,6 +113,12 @@ class RobotSimNode:
         self.lock = threading.Lock()
         self.frames = 0
         self.started = time.monotonic()
+        self._lag_max = 0.0
+        self._stop = threading.Event()
+        self._stepper = threading.Thread(target=self._step_loop, name="physics", daemon=True)
+        self._speaking = ThreadPoolExecutor(max_workers=1, thread_name_prefix="voice")
+        self._camera_msgs: tuple[Any, Any, Any] | None = None
+        self._screen_picture: tuple | None = None
         self._last_cmd_vel = 0.0
         camera = self.config.camera
         self.camera_rate = camera_rate or camera.rate_hz
@@ -152,11 +165,12 @@ class RobotSimNode:
 
         self.snapshot_dir = Path(declare("snapshot_dir", "out").value)
         node.create_service(Trigger, "sim/snapshot", self._on_snapshot)
-        node.create_timer(1.0 / self.config.sim_rate_hz, self._on_step)
         node.create_timer(1.0 / self.camera_rate, self._on_camera)
         node.create_timer(1.0 / self.config.joint_state_rate_hz, self._on_joints)
         node.create_timer(0.5, self._publish_status)
         self._publish_view()
+        self.started = time.monotonic()
+        self._stepper.start()
         self._publish_status()
         node.get_logger().info(
             f"{robot} simulation up: scene {scene}, renderer {self.world.renderer.name}, "
@@ -166,37 +180,50 @@ class RobotSimNode:
     def _stamp(self) -> Any:
         return self.node.get_clock().now().to_msg()
 
-    def _on_step(self) -> None:
-        # Keep simulated time with the wall clock: catch up (a few steps at most per tick) when
-        # the machine is busy, and stop a base whose cmd_vel went quiet (as real bases do).
-        behind = int((time.monotonic() - self.started) / self.world.time_step) - self.world.steps
-        with self.lock:
-            if self.world.robot.twist != (0.0, 0.0, 0.0) and \
-                    time.monotonic() - self._last_cmd_vel > CMD_VEL_TIMEOUT_S:
-                self.world.robot.set_twist(0.0, 0.0, 0.0)
-            pose = self.gestures.targets(time.monotonic())
-            if pose is not None:
-                self.world.robot.set_joint_targets(pose)
-            self.world.step(max(1, min(behind, 25)))
+    def _step_loop(self) -> None:
+        # Physics keeps time with the wall clock on a thread of its own, so neither the ROS
+        # executor's wake-ups nor its callbacks set the pace: each step is taken when due, and
+        # after a stall (a camera render holds the world) the missed steps are caught up, a
+        # bounded number per hold of the lock. A base whose cmd_vel went quiet stops, as real
+        # bases do.
+        world = self.world
+        while not self._stop.is_set():
+            now = time.monotonic()
+            due = int((now - self.started) / world.time_step) - world.steps
+            if due > 0:
+                self._lag_max = max(self._lag_max, due * world.time_step)
+                with self.lock:
+                    if world.robot.twist != (0.0, 0.0, 0.0) and \
+                            now - self._last_cmd_vel > CMD_VEL_TIMEOUT_S:
+                        world.robot.set_twist(0.0, 0.0, 0.0)
+                    pose = self.gestures.targets(now)
+                    if pose is not None:
+                        world.robot.set_joint_targets(pose)
+                    world.step(min(due, MAX_STEPS_PER_TICK))
+            next_step = self.started + (world.steps + 1) * world.time_step
+            self._stop.wait(max(0.0, next_step - time.monotonic()))
 
-    def _on_camera(self) -> None:
-        if (self.image_pub.get_subscription_count() == 0
-                and self.info_pub.get_subscription_count() == 0):
-            return
+    def _camera_messages(self, rgb: Any) -> tuple[Any, Any]:
+        """The Image and CameraInfo messages of ``rgb``; the same image (an unchanged scene)
+        reuses its converted pixels, and the CameraInfo is built once."""
+        cached = self._camera_msgs
+        if cached is not None and cached[0] is rgb:
+            return cached[1], cached[2]
         camera = self.config.camera
-        with self.lock:
-            rgb = self.world.render_robot_camera()
-            truth = self.world.table.view() if self.world.table is not None else None
-        stamp = self._stamp()
         image = self._msg["Image"]()
-        image.header.stamp = stamp
         image.header.frame_id = camera.frame_id
         image.height, image.width = rgb.shape[:2]
         image.encoding = camera.encoding
         image.is_bigendian = 0
         image.data, image.step = from_rgb(rgb, camera.encoding)
+        info = cached[2] if cached is not None else self._camera_info()
+        self._camera_msgs = (rgb, image, info)
+        return image, info
+
+    def _camera_info(self) -> Any:
+        camera = self.config.camera
         info = self._msg["CameraInfo"]()
-        info.header = image.header
+        info.header.frame_id = camera.frame_id
         info.width, info.height = camera.width, camera.height
         info.distortion_model = "plumb_bob"
         info.d = [0.0] * 5
@@ -204,6 +231,19 @@ class RobotSimNode:
         info.k = k
         info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
         info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+        return info
+
+    def _on_camera(self) -> None:
+        if (self.image_pub.get_subscription_count() == 0
+                and self.info_pub.get_subscription_count() == 0):
+            return
+        with self.lock:
+            rgb = self.world.render_robot_camera()
+            truth = self.world.table.view() if self.world.table is not None else None
+        stamp = self._stamp()
+        image, info = self._camera_messages(rgb)
+        image.header.stamp = stamp
+        info.header.stamp = stamp
         self.image_pub.publish(image)
         self.info_pub.publish(info)
         self.frames += 1
@@ -228,9 +268,16 @@ class RobotSimNode:
         self.view_pub.publish(self._msg["String"](data=json.dumps(view)))
 
     def _publish_status(self) -> None:
+        # "time" is this node's own clock (s since the physics started) and "sim_time" the
+        # simulated time: their ratio over any interval is the real-time factor. "lag_max_s"
+        # is the largest step debt since the last status (how late physics ran).
         elapsed = max(1e-6, time.monotonic() - self.started)
+        lag, self._lag_max = self._lag_max, 0.0
         status = {"robot": self.config.robot, "renderer": self.world.renderer.name,
+                  "time": elapsed, "sim_time": self.world.sim_time, "lag_max_s": lag,
+                  "real_time_factor": self.world.sim_time / elapsed,
                   "sim_steps": self.world.steps, "images": self.frames,
+                  "renders": self.world.renders,
                   "steps_per_s": self.world.steps / elapsed, "images_per_s": self.frames / elapsed,
                   "spoken": len(self.spoken), "display_text": self.display_text,
                   "base_pose": list(self.world.robot.pose)}
@@ -250,7 +297,7 @@ class RobotSimNode:
             # a pointing arm keeps pointing while the robot talks
             if gesture is not None and not self.gestures.playing:
                 self.gestures.play(gesture(msg.data, self.config.joints), time.monotonic())
-        self.voice.speak(msg.data)
+        self._speaking.submit(self.voice.speak, msg.data)  # espeak-ng runs off the executor
 
     def _on_gesture(self, msg: Any) -> None:
         try:
@@ -291,11 +338,17 @@ class RobotSimNode:
         self.node.get_logger().info(f"screen shows: {msg.data}")
 
     def _on_display_image(self, msg: Any) -> None:
+        # A memory re-sends its screen with every utterance; a picture already shown costs a
+        # comparison, not a conversion, a resize and a hash.
+        picture = (msg.width, msg.height, msg.encoding, msg.step, bytes(msg.data))
+        if picture == self._screen_picture:
+            return
         try:
-            rgb = to_rgb(msg.data, msg.width, msg.height, msg.encoding, msg.step)
+            rgb = to_rgb(picture[4], msg.width, msg.height, msg.encoding, msg.step)
         except EncodingError as exc:
             self.node.get_logger().error(f"display/image rejected: {exc}")
             return
+        self._screen_picture = picture
         self.display_image_size = (msg.width, msg.height)
         with self.lock:
             shown = self.world.screen.show(rgb)
@@ -352,7 +405,11 @@ class RobotSimNode:
         return response
 
     def close(self) -> None:
-        """Release the simulator."""
+        """Stop the physics thread and the voice, and release the simulator."""
+        self._stop.set()
+        if self._stepper.is_alive():
+            self._stepper.join(timeout=5.0)
+        self._speaking.shutdown(wait=False, cancel_futures=True)
         with self.lock:
             self.world.close()
 

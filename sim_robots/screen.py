@@ -39,6 +39,9 @@ class HeadScreen:
                                     specularColor=[0, 0, 0], physicsClientId=client)
         self.quad = p.createMultiBody(0, -1, shape, [0, 0, 0], physicsClientId=client)
         self._textures: dict[str, int] = {}
+        self._shown: int | None = None
+        self.version = 0
+        """Counts the pictures shown (a camera that sees the screen must draw it anew)."""
         self.full = False
         self._pose: tuple | None = None
         self.follow()
@@ -78,5 +81,9 @@ class HeadScreen:
             picture.save(path)
             texture = p.loadTexture(str(path), physicsClientId=self._client)
             self._textures[key] = texture
-        p.changeVisualShape(self.quad, -1, textureUniqueId=texture, physicsClientId=self._client)
+        if texture != self._shown:
+            p.changeVisualShape(self.quad, -1, textureUniqueId=texture,
+                                physicsClientId=self._client)
+            self._shown = texture
+            self.version += 1
         return True

@@ -13,6 +13,7 @@ game :func:`read_board` classifies each slot as face down, face up with a colour
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 
@@ -243,7 +244,8 @@ class BoardReader:
     """Reads slot states from frames, given a calibration and the deck's palette.
 
     ``palette`` maps colour names to RGB (0..1); only hue is used, so brightness does not
-    matter.
+    matter. A frame with the same pixels as the last one read (a camera watching a still
+    board sends many) gets the same readings without classifying again.
     """
 
     def __init__(self, calibration: BoardCalibration, palette: dict[str, tuple]) -> None:
@@ -252,6 +254,7 @@ class BoardReader:
         self.calibration = calibration
         self.names = list(palette)
         self._hues = _hue_vector(np.array([palette[n] for n in self.names], dtype=np.float32))
+        self._last: tuple[bytes, list[SlotReading]] | None = None
 
     def read(self, frame: CameraFrame) -> list[SlotReading]:
         """Classify every slot in ``frame`` (which must match the calibration's size)."""
@@ -259,12 +262,16 @@ class BoardReader:
             raise VisionError(f"frame is {frame.size[0]}x{frame.size[1]} but the board was "
                               f"calibrated at {self.calibration.image_size[0]}x"
                               f"{self.calibration.image_size[1]}")
+        digest = hashlib.blake2b(np.ascontiguousarray(frame.rgb).data, digest_size=16).digest()
+        if self._last is not None and self._last[0] == digest:
+            return list(self._last[1])
         reference = table_reference(frame.rgb, self.calibration)
         out = []
         for slot in self.calibration.slots:
             raw = slot.pixels(frame.rgb)
             out.append(self._read_slot(slot, normalise(raw, reference), raw.max(axis=1) >= 250))
-        return out
+        self._last = (digest, out)
+        return list(out)
 
     def _read_slot(self, slot: Slot, pixels: np.ndarray, clipped: np.ndarray) -> SlotReading:
         sat = _saturation(pixels[None])[0]

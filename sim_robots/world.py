@@ -23,6 +23,9 @@ from sim_robots.config import CameraSpec, DeckConfig, GameConfig, RobotConfig
 from sim_robots.screen import HeadScreen
 
 FACE_DOWN, FACE_UP, REMOVED = "face_down", "face_up", "removed"
+SCENE_TOLERANCE = 1e-5
+"""Largest change of a body or link pose (m, or quaternion component) that still counts as the
+same scene for the camera: far below a pixel at any distance the cameras see."""
 
 
 class WorldError(RuntimeError):
@@ -388,6 +391,9 @@ class World:
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(time_step, physicsClientId=self.client)
         self.renderer = Renderer(self.client, renderer)
+        self.renders = 0
+        """Camera images actually rendered (an unchanged scene reuses the last one)."""
+        self._camera_cache: tuple[Light, np.ndarray, np.ndarray] | None = None
         if scene == "game" and game is None:
             game = GameConfig.load()
         floor = floor_rgba or (game.floor_rgba if game else (0.3, 0.28, 0.26, 1.0))
@@ -424,12 +430,53 @@ class World:
         if self.screen is not None:
             self.screen.follow()
 
-    def render_robot_camera(self, light: Light | None = None) -> np.ndarray:
-        """The robot camera's RGB image (height x width x 3, uint8)."""
+    def scene_state(self) -> np.ndarray:
+        """Everything a camera image of this world depends on besides the camera and the light,
+        as one flat array: each body's pose, each link's pose, and the head screen's picture.
+
+        Whatever changes how a body looks without moving it must show up here (the head
+        screen's :attr:`~sim_robots.screen.HeadScreen.version` does)."""
+        client = self.client
+        values: list[float] = []
+        for index in range(p.getNumBodies(physicsClientId=client)):
+            body = p.getBodyUniqueId(index, physicsClientId=client)
+            position, orientation = p.getBasePositionAndOrientation(body,
+                                                                    physicsClientId=client)
+            values += position
+            values += orientation
+            links = p.getNumJoints(body, physicsClientId=client)
+            if links:
+                for state in p.getLinkStates(body, list(range(links)),
+                                             computeForwardKinematics=True,
+                                             physicsClientId=client):
+                    values += state[4]
+                    values += state[5]
+        if self.screen is not None:
+            values.append(float(self.screen.version))
+        return np.asarray(values)
+
+    def render_robot_camera(self, light: Light | None = None, *,
+                            reuse: bool = True) -> np.ndarray:
+        """The robot camera's RGB image (height x width x 3, uint8, read-only).
+
+        When nothing in the scene moved by more than :data:`SCENE_TOLERANCE` since the last
+        image (and the light is the same), that image is returned again: the renderer is
+        deterministic, so it would draw the same pixels. ``reuse=False`` always renders.
+        """
         if self.robot is None:
             raise WorldError("this world has no robot")
-        return self.renderer.render(self.robot.config.camera, self.robot.camera_view(),
-                                    light or self.light)
+        light = light or self.light
+        state = self.scene_state()
+        cached = self._camera_cache
+        if reuse and cached is not None and cached[0] == light \
+                and cached[1].shape == state.shape \
+                and float(np.max(np.abs(cached[1] - state))) <= SCENE_TOLERANCE:
+            return cached[2]
+        image = self.renderer.render(self.robot.config.camera, self.robot.camera_view(), light)
+        image.setflags(write=False)
+        self.renders += 1
+        self._camera_cache = (light, state, image)
+        return image
 
     def render_view(self, spec: CameraSpec, eye, target, up=(0, 0, 1),
                     light: Light | None = None) -> np.ndarray:

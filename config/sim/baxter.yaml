@@ -17,7 +17,7 @@ camera:
   vfov_deg: 48.0
   near: 0.05
   far: 8.0
-  rate_hz: 6.0
+  rate_hz: 10.0
   frame_id: baxter/head_camera
   pitch_rad: 0.80                # the head camera is tilted down towards the table
 joint_state_rate_hz: 20.0

@@ -14,7 +14,7 @@ camera:
   vfov_deg: 52.0
   near: 0.05
   far: 8.0
-  rate_hz: 10.0
+  rate_hz: 15.0
   frame_id: pepper/camera_link
 joint_state_rate_hz: 20.0
 sim_rate_hz: 100.0
