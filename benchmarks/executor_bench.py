@@ -7,6 +7,9 @@ taig_core is measured with no halt condition and no observers (the target: ≥5�
 than py_trees per leaf), then with a halt condition and with the trace recorder on. Each figure
 is the best of several repetitions; graphs are prepared (compiled, validated, bound) once, as a
 robot running the same graph again would, and the preparation cost is printed separately.
+The last row runs workload A through the thesis API, ``Manager.run()`` — a new executor per run
+and the Manager's kept program (prepared on the first run only) — so it includes everything a
+thesis-style caller pays per run.
 
 Run: .venv/bin/python benchmarks/executor_bench.py [--repeat N]
 """
@@ -23,6 +26,7 @@ from taig_core import (
     DefaultMemory,
     Executor,
     Graph,
+    Manager,
     PrimitiveLibrary,
     TraceRecorder,
 )
@@ -109,6 +113,24 @@ def time_taig(graph: Graph, repeat: int, observers=()) -> tuple[float, float]:
     return best, prep
 
 
+def time_manager(graph: Graph, repeat: int) -> tuple[float, float]:
+    """(best µs per node of Manager.run() after the first run, µs of the first run per node)."""
+    m = Manager(library=taig_library(), memory=Counter())
+    m.ig = graph
+    t0 = time.perf_counter()
+    first = m.run()
+    first_us = (time.perf_counter() - t0) * 1e6 / first.steps
+    best = float("inf")
+    for _ in range(repeat):
+        m.memory.n = 0
+        t0 = time.perf_counter()
+        result = m.run()
+        elapsed = time.perf_counter() - t0
+        assert result.outcome.value == "completed"
+        best = min(best, elapsed * 1e6 / result.steps)
+    return best, first_us
+
+
 # --- py_trees --------------------------------------------------------------------------------
 class Noop(py_trees.behaviour.Behaviour):
     def update(self):
@@ -192,7 +214,11 @@ def main() -> None:
     for label, plain, halted, traced, leaf, prep in rows:
         print(f"{label:34} {plain:13.3f} {halted:11.3f} {traced:9.3f} {leaf:17.3f} "
               f"{leaf / plain:6.1f}x {prep:11.0f}")
-    worst = min(leaf / plain for _, plain, _, _, leaf, _ in rows)
+    kept, first = time_manager(sequence_graph(False), r)
+    leaf = time_pytrees_sequence(r)
+    print(f"{'A. via Manager.run() (thesis API)':34} {kept:13.3f} {'':>11} {'':>9} {leaf:17.3f} "
+          f"{leaf / kept:6.1f}x {'(1st run':>7} {first:.3f} µs/node)")
+    worst = min([leaf / kept] + [leaf / plain for _, plain, _, _, leaf, _ in rows])
     verdict = "meets" if worst >= 5 else "MISSES"
     print(f"\ntaig_core per node is {worst:.1f}x cheaper than py_trees per leaf at worst "
           f"({verdict} the 5x target).")

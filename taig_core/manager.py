@@ -20,6 +20,13 @@ at the end of ``with Manager(...) as m:``, whatever happened inside::
 Graph names are resolved in ``ig_dir`` through a :class:`~taig_core.store.GraphStore` (nested
 ``run_ig`` graphs too). A name that contains a directory is taken as a file path — that is for
 programs; names that come from dialogue always go through the store's safe-name rules.
+
+:meth:`Manager.run` keeps the validated, compiled program of the last graph it ran and runs it
+again while nothing it depends on changed (:class:`_Prepared`): the same graph object with the
+same nodes and halt condition (nodes are immutable, so any edit — a builder call or a change to
+``ig.nodes`` itself — shows), the same library offering the same primitives, and the same store
+still holding the nested graphs the validation found. Dropped: a version counter bumped by the
+graph's mutating methods — ``ig.nodes`` is a public list, and edits to it would go unseen.
 """
 from __future__ import annotations
 
@@ -31,14 +38,42 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+from .compiler import CompiledGraph
 from .errors import TaigError
 from .events import Observer
 from .executor import Executor, RunResult
 from .formats import load_graph, save_graph
 from .library import PrimitiveLibraryLike
 from .lifecycle import LifecycleError, Lifecycles, SetupContext
-from .model import Graph
+from .model import Graph, Node
 from .store import GraphStore
+
+
+class _Prepared:
+    """A compiled, validated graph and what its validation depended on."""
+
+    __slots__ = ("graph", "nodes", "halt", "library", "primitives", "store", "children",
+                 "compiled")
+
+    def __init__(self, graph: Graph, library: PrimitiveLibraryLike, store: GraphStore,
+                 compiled: CompiledGraph) -> None:
+        self.graph = graph
+        self.nodes: list[Node] = list(graph.nodes)
+        self.halt = graph.halt_condition
+        self.library = library
+        self.primitives = tuple(library.primitives())
+        self.store = store
+        self.children = [str(n.args[0]) for n in graph.nodes
+                         if n.pid is not None and n.args and library.get(n.pid) is not None
+                         and library.get(n.pid).runs_graph]
+        self.compiled = compiled
+
+    def still_valid(self, graph: Graph, library: PrimitiveLibraryLike, store: GraphStore) -> bool:
+        """True while nothing the validation read has changed (cheap: identity compares)."""
+        return (graph is self.graph and library is self.library and store is self.store
+                and graph.halt_condition == self.halt and graph.nodes == self.nodes
+                and tuple(library.primitives()) == self.primitives
+                and all(store.exists(child) for child in self.children))
 
 
 class Manager:
@@ -63,6 +98,7 @@ class Manager:
         self._ig_dir = Path(ig_dir)
         self._store = GraphStore(self._ig_dir)
         self._executor: Executor | None = None
+        self._prepared: _Prepared | None = None
         self._lock = threading.Lock()
         self._lifecycles = Lifecycles()
 
@@ -157,6 +193,9 @@ class Manager:
     def run(self, graph: Graph | None = None) -> RunResult:
         """Run ``graph`` (default: the current graph) to its end; see :class:`Executor`.
 
+        The graph is validated and compiled on the first run and again only after the graph,
+        the library or the store changed (see the module docstring).
+
         The memory and the library are set up first, once (:meth:`setup`).
         """
         graph = graph if graph is not None else self.ig
@@ -164,10 +203,14 @@ class Manager:
             raise TaigError("there is no graph to run: call create_new_ig() or load_ig() first")
         executor = self.make_executor()
         self.setup()
+        prepared = self._prepared
+        if prepared is None or not prepared.still_valid(graph, self.library, self._store):
+            prepared = self._prepared = _Prepared(graph, self.library, self._store,
+                                                  executor.prepare(graph))
         with self._lock:
             self._executor = executor
         try:
-            return executor.run(graph)
+            return executor.run(prepared.compiled)
         finally:
             with self._lock:
                 self._executor = None

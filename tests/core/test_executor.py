@@ -265,3 +265,52 @@ def test_one_run_at_a_time(library, memory):
     executor.cancel()
     thread.join(5)
     assert not thread.is_alive()
+
+
+def test_graph_prepared_for_library_a_runs_library_bs_functions_under_b(memory):
+    """Regression: a compiled graph carried the functions it was bound to, so an executor for
+    library B ran library A's functions."""
+    from taig_core import ActionPrimitive, PrimitiveLibrary
+
+    def lib(tag: str) -> PrimitiveLibrary:
+        return PrimitiveLibrary([ActionPrimitive("act", lambda m: m.calls.append(tag))],
+                                name=f"library {tag}")
+
+    library_a, library_b = lib("A"), lib("B")
+    g = Graph("shared")
+    g.add_action("act")
+    prepared = Executor(library_a, memory).prepare(g)
+    assert Executor(library_b, memory).run(prepared).outcome is Outcome.COMPLETED
+    assert Executor(library_a, memory).run(prepared).outcome is Outcome.COMPLETED
+    assert memory.calls == ["B", "A"]  # each executor ran its own library's function
+
+
+def test_an_observer_that_raises_is_logged_dropped_and_counted(library, memory, store, caplog):
+    child = Graph("kid")
+    child.add_action("log", args=["in kid"])
+    store.save("kid", child)
+    g = Graph("top")
+    g.add_action("log", args=["one"])
+    g.add_action(library.run_ig_name, args=["kid"])
+    g.add_action("boom")
+    seen: list[EventKind] = []
+
+    def fragile(event):
+        seen.append(event.kind)
+        if event.kind is EventKind.NODE_STARTED:
+            raise RuntimeError("observer bug")
+
+    recorder = TraceRecorder()
+    with caplog.at_level("ERROR", logger="taig_core.executor"):
+        result = Executor(library, memory, store, observers=[fragile, recorder]).run(g)
+    # run() kept its promise: the primitive's failure is reported, nothing raised
+    assert result.outcome is Outcome.FAILED and "kaboom" in result.error
+    assert result.observer_errors == 1
+    assert seen == [EventKind.GRAPH_STARTED, EventKind.NODE_STARTED]  # dropped after raising
+    assert [c[1] for c in memory.calls if c[0] == "log"] == ["one", "in kid"]
+    assert recorder.kinds()[-2:] == [EventKind.FAILED, EventKind.GRAPH_FINISHED]
+    assert "observer bug" in caplog.text
+    # the next run gets the observer again (it was dropped for one run, not forgotten)
+    memory.calls.clear()
+    again = Executor(library, memory, store, observers=[fragile]).run(child)
+    assert again.outcome is Outcome.COMPLETED and again.observer_errors == 1
