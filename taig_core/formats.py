@@ -561,10 +561,20 @@ def format_for(path: str | os.PathLike) -> str:
 
 
 def dumps(graph: Graph, fmt: str) -> str:
-    """The graph as text in format ``fmt`` ('yaml', 'json' or 'listing')."""
+    """The graph as text in format ``fmt`` ('yaml', 'json' or 'listing').
+
+    A graph built in code whose arguments exceed the limits is refused here, as loading would
+    refuse the file (:mod:`taig_core.limits`), so nothing unreadable is ever written.
+    """
     writers = {"yaml": graph_to_yaml, "json": graph_to_json, "listing": graph_to_listing}
     if fmt not in writers:
         raise GraphFormatError(f"unknown graph format {fmt!r} (yaml, json or listing)")
+    halt = [] if graph.halt_condition is None else [("halt_condition", graph.halt_condition)]
+    for where, node in [(f"node {n.id}", n) for n in graph.nodes] + halt:
+        problem = args_problem(node.args)
+        if problem is not None:
+            raise GraphFormatError(f"{where}: arguments {problem}, beyond what a message can "
+                                   "carry; not saved", graph.name)
     return writers[fmt](graph)
 
 

@@ -175,3 +175,11 @@ def test_line_endings_read_as_before(tmp_path):
     path = tmp_path / "crlf.listing"
     path.write_bytes(b"START GRAPH\r\nlog ``hi''\r\nEND GRAPH\r\n")
     assert load_graph(path).nodes[0].args == ("hi",)
+
+
+def test_a_graph_too_deep_to_load_is_not_saved_either(store):
+    graph = Graph("deep")
+    graph.add_action("log", args=[nested(5000)])
+    with pytest.raises(GraphFormatError, match="node 0: arguments nested deeper"):
+        store.save("deep", graph)
+    assert not store.directory.exists()  # nothing written, not even the directory
