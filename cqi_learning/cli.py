@@ -352,7 +352,13 @@ def cmd_reproduce(args) -> int:
               "backend": args.backend, "address": args.address, "progress": not args.quiet}
     if args.scale is not None:
         kwargs["scale"] = args.scale
-    if args.table == "size-control":
+    if args.rerender:
+        from .experiments.reproduce import rerender
+
+        if not args.out_dir:
+            raise ValueError("--rerender needs --out-dir (the directory of a finished run)")
+        summary = rerender(args.table, args.out_dir)
+    elif args.table == "size-control":
         if args.envs or args.config:
             raise ValueError("size-control runs Robot Navigation B's Table D.3 entries; --envs "
                              "and --config do not apply")
@@ -504,6 +510,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--backend", choices=("serial", "ray"), default="serial")
     r.add_argument("--address", help="Ray cluster address (with --backend ray)")
     r.add_argument("--quiet", action="store_true")
+    r.add_argument("--rerender", action="store_true",
+                   help="rewrite --out-dir's table (thesis figures, claimed orderings) and "
+                        "figures from its JSON files, without training")
     r.set_defaults(fn=cmd_reproduce)
 
     s = sub.add_parser("sweep", help="grid search of Table D.1 / D.2 on Ray (local by default)")

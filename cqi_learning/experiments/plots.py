@@ -16,16 +16,43 @@ def _pyplot():
     return plt
 
 
+#: A curve is drawn as a line only between points whose tree sizes are within this factor (plus
+#: GAP_SLACK nodes): the recorded points are spread evenly over episodes, and a tree that grows
+#: from 1 to hundreds of nodes within its first episodes would otherwise be drawn as a straight
+#: line from its first episode's return (a running mean over one episode) to the next point.
+GAP_FACTOR, GAP_SLACK = 2.0, 10
+
+
+def break_gaps(sizes: list[float], rets: list[float]) -> tuple[list[float], list[float]]:
+    """The curve with ``nan`` between consecutive points too far apart in size (no line
+    across), and without isolated points (a segment of one point shows nothing)."""
+    xs, ys = [], []
+    n = len(sizes)
+    for i in range(n):
+        near_prev = i > 0 and sizes[i] <= GAP_FACTOR * sizes[i - 1] + GAP_SLACK
+        near_next = i + 1 < n and sizes[i + 1] <= GAP_FACTOR * sizes[i] + GAP_SLACK
+        if not (near_prev or near_next):
+            continue
+        if xs and not near_prev:
+            xs.append(float("nan"))
+            ys.append(float("nan"))
+        xs.append(sizes[i])
+        ys.append(rets[i])
+    return xs, ys
+
+
 def plot_size_reward_curves(curves: dict[str, list], path: str, title: str = "") -> str:
     """Figures 7.5/7.6: for each label, (step, tree size, running mean return) during training,
-    drawn as reward against tree size."""
+    drawn as reward against tree size (:func:`break_gaps` leaves jumps in size undrawn)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for label, curve in curves.items():
         if not curve:
             continue
-        sizes = [c[1] for c in curve]
-        rets = [c[2] for c in curve]
+        # the first recorded point is the first episode's return alone (a running mean over
+        # one episode), not the policy's level at that size: left out
+        curve = curve[1:] if len(curve) > 1 else curve
+        sizes, rets = break_gaps([c[1] for c in curve], [c[2] for c in curve])
         ax.plot(sizes, rets, label=label, linewidth=1.2)
     ax.set_xscale("symlog", linthresh=10)
     ax.set_xlabel("tree size (nodes) during training")

@@ -128,7 +128,7 @@ def reproduce_table_7_1(full: bool = False, out_dir: str = "results/table_7_1_re
         ("" if config_file == default_config else f" --config {shlex.quote(config_file)}") + \
         f" --out-dir {shlex.quote(out_dir)}"
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
-            "eval_steps": eval_steps, "config_file": config_file, "envs": envs,
+            "eval_steps": eval_steps, "config_file": config_file, "envs": envs, "title": title,
             "seconds": round(time.perf_counter() - t0, 1)}
     paths = _write_table(out_dir, "table_7_1", all_rows, summaries, meta, text)
     paths.extend(_figures(all_rows, out_dir))
@@ -270,8 +270,32 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
                        f"± {s['reward_std']:.2f}, TAIG {s['taig_reward_mean']:.2f} ± "
                        f"{s['taig_reward_std']:.2f}, TAIG size {s['taig_size_mean']:.1f}")
     budget = f"{eval_steps} evaluation steps" if eval_steps else f"{eval_episodes} evaluation episodes"
-    lines = [f"Table 8.1 ({'thesis scale' if full else f'reduced scale {scale:g}'}; {trials} "
-             f"trials; {budget} at ε = 0.05, same seeds for tree and TAIG)", "",
+    title = (f"Table 8.1 ({'thesis scale' if full else f'reduced scale {scale:g}'}; {trials} "
+             f"trials; {budget} at ε = 0.05, same seeds for tree and TAIG)")
+    text = format_table_8_1(summaries, title)
+    command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
+        f" --out-dir {shlex.quote(out_dir)}"
+    meta = {"command": command, "full": full, "scale": scale, "trials": trials,
+            "eval_episodes": eval_episodes, "eval_steps": eval_steps, "title": title,
+            "seconds": round(time.perf_counter() - t0, 1)}
+    clean = [{k: v for k, v in r.items() if k != "graph"} for r in all_rows]
+    paths = _write_table(out_dir, "table_8_1", clean, summaries, meta, text)
+    example = next((r for r in all_rows if r.get("transformed")), None)
+    if example is not None:
+        from taig_core import graph_to_listing, save_graph
+
+        save_graph(os.path.join(out_dir, "example_learned_taig.yaml"), example["graph"])
+        with open(os.path.join(out_dir, "example_learned_taig.txt"), "w", encoding="utf-8") as fh:
+            fh.write(graph_to_listing(example["graph"]))
+        paths += [os.path.join(out_dir, "example_learned_taig.yaml"),
+                  os.path.join(out_dir, "example_learned_taig.txt")]
+    return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}
+
+
+def format_table_8_1(summaries: list[dict], title: str) -> str:
+    """The measured Table 8.1, the thesis's figure in parentheses in each cell, then the block
+    of claimed orderings (:func:`.claims.claims_block_8_1`)."""
+    lines = [title, "",
              "| α | H_S | n_S | % transform | % stage=past | π0 size | π0 reward | π_t1 size | "
              "π_t2 size | TAIG size | TAIG reward |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -289,25 +313,8 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
             f"{s['stage_feature_pct']:.0f}% | {cell('size', 1)} | {cell('reward', 2)} | "
             f"{cell('t1_size', 1)} | {cell('t2_size', 1)} | {cell('taig_size', 1)} | "
             f"{cell('taig_reward', 2)} |")
-    text = ("\n".join(lines) + "\n\nIn parentheses: the thesis's figure.\n\n"
+    return ("\n".join(lines) + "\n\nIn parentheses: the thesis's figure.\n\n"
             + claims_block_8_1(summaries))
-    command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
-        f" --out-dir {shlex.quote(out_dir)}"
-    meta = {"command": command, "full": full, "scale": scale, "trials": trials,
-            "eval_episodes": eval_episodes, "eval_steps": eval_steps,
-            "seconds": round(time.perf_counter() - t0, 1)}
-    clean = [{k: v for k, v in r.items() if k != "graph"} for r in all_rows]
-    paths = _write_table(out_dir, "table_8_1", clean, summaries, meta, text)
-    example = next((r for r in all_rows if r.get("transformed")), None)
-    if example is not None:
-        from taig_core import graph_to_listing, save_graph
-
-        save_graph(os.path.join(out_dir, "example_learned_taig.yaml"), example["graph"])
-        with open(os.path.join(out_dir, "example_learned_taig.txt"), "w", encoding="utf-8") as fh:
-            fh.write(graph_to_listing(example["graph"]))
-        paths += [os.path.join(out_dir, "example_learned_taig.yaml"),
-                  os.path.join(out_dir, "example_learned_taig.txt")]
-    return {"summaries": summaries, "rows": all_rows, "text": text, "paths": paths}
 
 
 def _write_table(out_dir: str, name: str, rows: list[dict], summaries: list[dict], meta: dict,
@@ -399,3 +406,44 @@ def reproduce_size_control(full: bool = False, out_dir: str = "results/size_cont
             "eval_steps": eval_steps, "seconds": round(time.perf_counter() - t0, 1)}
     paths = _write_table(out_dir, "size_control", rows, summaries, meta, text)
     return {"summaries": summaries, "rows": rows, "text": text, "paths": paths}
+
+
+def rerender(table: str, out_dir: str) -> dict:
+    """Rewrite a finished reproduction's Markdown table (with the thesis's figures and the
+    claimed-orderings block) and, for Table 7.1, its figures, from the JSON files it wrote;
+    nothing is trained. The ``Made by`` line keeps the command that produced the numbers."""
+    import json
+
+    name = {"table-7.1": "table_7_1", "table-8.1": "table_8_1"}.get(table)
+    if name is None:
+        raise ValueError(f"--rerender applies to table-7.1 and table-8.1, not {table!r}")
+    path = os.path.join(out_dir, f"{name}.json")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"no {name}.json in {out_dir}: nothing to re-render") from None
+    meta, summaries = data["meta"], data["summaries"]
+    title = meta.get("title") or _title_from_meta(name, meta)
+    fmt = format_table if name == "table_7_1" else format_table_8_1
+    text = fmt(summaries, title)
+    md = os.path.join(out_dir, f"{name}.md")
+    with open(md, "w", encoding="utf-8") as fh:
+        fh.write(text + f"\nMade by: `{meta['command']}`\n")
+    paths = [md]
+    if name == "table_7_1":
+        with open(os.path.join(out_dir, f"{name}_trials.json"), encoding="utf-8") as fh:
+            rows = json.load(fh)["rows"]
+        paths.extend(_figures(rows, out_dir))
+    return {"summaries": summaries, "text": text, "paths": paths}
+
+
+def _title_from_meta(name: str, meta: dict) -> str:
+    scale = "thesis scale" if meta.get("full") else f"reduced scale {meta.get('scale', 0.1):g}"
+    if name == "table_7_1":
+        return (f"Table 7.1 ({scale}; {meta['trials']} trials; evaluation {meta['eval_steps']} "
+                f"steps at ε = 0.05)")
+    budget = (f"{meta['eval_steps']} evaluation steps" if meta.get("eval_steps") else
+              f"{meta.get('eval_episodes')} evaluation episodes")
+    return (f"Table 8.1 ({scale}; {meta['trials']} trials; {budget} at ε = 0.05, same seeds for "
+            f"tree and TAIG)")

@@ -207,3 +207,64 @@ def test_a_bad_config_file_is_a_clear_error(tmp_path, capsys):
     assert main(["train", "--config", str(listing), "--no-progress"]) == 1
     assert "expected a mapping" in capsys.readouterr().err
     assert not (tmp_path / "p.json").exists()
+
+
+@pytest.mark.parametrize("argv, flag, says", [
+    (["evaluate", "p.json", "--steps", "-1"], "--steps", "must be >= 1, got -1"),
+    (["evaluate", "p.json", "--steps", "0"], "--steps", "must be >= 1, got 0"),
+    (["evaluate", "p.json", "--steps", "ten"], "--steps", "expected an integer >= 1"),
+    (["evaluate", "p.json", "--epsilon", "1.5"], "--epsilon", "must be in [0.0, 1.0]"),
+    (["train", "--alpha", "0"], "--alpha", "must be in (0.0, 1.0]"),
+    (["train", "--alpha", "nan"], "--alpha", "expected a number"),
+    (["train", "--gamma", "-0.1"], "--gamma", "must be in [0.0, 1.0]"),
+    (["train", "--H-S", "0"], "--H-S", "must be > 0.0"),
+    (["train", "--n-S", "1"], "--n-S", "must be >= 2"),
+    (["train", "--visit-decay", "1"], "--visit-decay", "must be in (0.0, 1.0)"),
+    (["train", "--eps-decay-steps", "0"], "--eps-decay-steps", "must be >= 1"),
+    (["train", "--max-leaves", "1"], "--max-leaves", "must be >= 2 (or 0)"),
+    (["train", "--size-penalty", "-1"], "--size-penalty", "must be >= 0.0"),
+    (["train", "--eval-steps", "-5"], "--eval-steps", "must be >= 0"),
+    (["train", "--checkpoint-seconds", "-1"], "--checkpoint-seconds", "must be >= 0.0"),
+    (["export-taig", "p.json", "--out-dir", "d", "--episodes", "0"], "--episodes", ">= 1"),
+    (["export-tree", "p.json", "-o", "t.svg", "--visit-steps", "-1"], "--visit-steps", ">= 0"),
+    (["reproduce", "table-7.1", "--scale", "0"], "--scale", "must be in (0.0, 10.0]"),
+    (["reproduce", "table-7.1", "--trials", "0"], "--trials", "must be >= 1"),
+    (["sweep", "--env", "vi", "--method", "cqi", "--seeds", "0"], "--seeds", "must be >= 1"),
+])
+def test_every_numeric_flag_is_checked_with_a_clear_message(argv, flag, says, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert flag in err and says in err
+
+
+def test_defaults_come_from_table_d3_and_cqi_with_two_splits_is_refused(tmp_path, capsys):
+    out = tmp_path / "p.json"
+    assert main(["train", "--env", "rn-b", "--method", "cqi", "--steps", "3000", "--eval-steps",
+                 "0", "--no-progress", "--out", str(out)]) == 0
+    hp = json.loads(out.read_text())["hyper_parameters"]
+    assert (hp["alpha"], hp["split_threshold_max"], hp["n_splits"]) == (0.001, 10, 6)
+    assert "defaults from Table D.3 (RobotNavigationB-v0/CQI (R))" in capsys.readouterr().err
+    # a flag given wins over the table
+    assert main(["train", "--env", "vi", "--method", "pyeatt", "--alpha", "0.5", "--steps",
+                 "3000", "--eval-steps", "0", "--no-progress", "--out", str(out)]) == 0
+    hp = json.loads(out.read_text())["hyper_parameters"]
+    assert hp["alpha"] == 0.5 and hp["history_min"] == 10_000
+    capsys.readouterr()
+    assert main(["train", "--env", "rn-a", "--method", "cqi", "--n-S", "2", "--steps", "3000",
+                 "--no-progress", "--out", str(tmp_path / "no.json")]) == 1
+    err = capsys.readouterr().err
+    assert "n_S) = 2 is pCQI" in err and "'pcqi'" in err
+    assert not (tmp_path / "no.json").exists()
+
+
+def test_export_taig_prints_the_run_command(policy_file, tmp_path, capsys):
+    assert main(["export-taig", str(policy_file), "--out-dir", str(tmp_path), "--episodes",
+                 "10"]) == 0
+    out = capsys.readouterr().out
+    line = out.splitlines()[-1].strip()
+    assert line.startswith("TAIG_LEARN_RUN=") and "taig run" in line
+    assert "--library cqi_learning.taig_run:Library --memory cqi_learning.taig_run:Memory" in line
+    run = json.loads((tmp_path / "learned_taig.run.json").read_text())
+    assert run["policy"] == str(policy_file.resolve()) and run["max_steps"] == 500

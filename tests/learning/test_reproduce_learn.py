@@ -28,6 +28,10 @@ def test_table_7_1_tiny_run_writes_csv_json_markdown_and_figures(tmp_path):
                 "figure_7_6_vi_methods.png"):
         assert (tmp_path / fig).read_bytes()[:4] == b"\x89PNG"
     assert out["text"].startswith("Table 7.1")
+    # the thesis's figures beside the measured ones, and the claims block at the end
+    assert "Thesis size" in out["text"] and "1917.8 ± 9.10" in out["text"]
+    assert out["text"].rstrip().splitlines()[-1].startswith("  ")
+    assert "Claimed orderings" in out["text"] and "RN-A: CQI2 (R) earns more than" in out["text"]
 
 
 def test_table_8_1_tiny_run_through_the_cli(tmp_path, capsys):
@@ -36,7 +40,10 @@ def test_table_8_1_tiny_run_through_the_cli(tmp_path, capsys):
     summ = json.loads((tmp_path / "table_8_1.json").read_text())["summaries"]
     assert [s["label"] for s in summ] == ["100%", "90% (R)", "90% (S)", "80%"]
     assert all(0 <= s["transform_pct"] <= 100 for s in summ)
-    assert "% transform" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert "% transform" in text and "(148.8)" in text and "Claimed orderings" in text
+    assert main(["reproduce", "table-8.1", "--rerender", "--out-dir", str(tmp_path)]) == 0
+    assert "(290.0)" in (tmp_path / "table_8_1.md").read_text()
 
 
 def test_table_8_1_function_returns_rows_with_graphs(tmp_path):
@@ -59,3 +66,46 @@ def test_sensitivity_plot(tmp_path):
         p = plot_sensitivity(summaries, param, str(tmp_path / f"{param}.png"))
         with open(p, "rb") as fh:
             assert fh.read(4) == b"\x89PNG"
+
+
+def _summary(env, label, size, reward):
+    return {"env": env, "label": label, "size_mean": size, "reward_mean": reward}
+
+
+def test_claims_are_checked_on_the_thesis_and_on_the_measured_figures():
+    from cqi_learning.experiments.claims import CLAIMS_7_1, check, claims_block_7_1, measured_7_1
+
+    rn_b = "RobotNavigationB-v0"
+    rows = [_summary(rn_b, "PM", 200, -300), _summary(rn_b, "CQI (R)", 19, -21),
+            _summary(rn_b, "CQI2 (R)", 120, -22)]
+    block = claims_block_7_1(rows)
+    # the thesis's own RN-B figures break "10x smaller" (CQI2 (R) 181.8 vs PM 493.8)
+    line = next(ln for ln in block.splitlines() if "RN-B" in ln and "10×" in ln)
+    assert line.startswith("  ✗ | ✗") and "CQI2 (R) size 120 vs 0.1 × PM 200" in line
+    line = next(ln for ln in block.splitlines() if "RN-B: CQI2 (R) earns more" in ln)
+    assert line.startswith("  ✓ | ✓")
+    # not run: no mark either way; VI's claims are all "–" here
+    assert all(ln.split("|")[1].split()[0] == "–" for ln in block.splitlines() if "VI:" in ln)
+    # an illegible thesis figure leaves the thesis's mark open
+    claim = next(c for c in CLAIMS_7_1 if c.text.startswith("CQI (R) earns more"))
+    mark, notes = check(claim, rn_b, measured_7_1(rows + [_summary(rn_b, "pCQI (R)", 9, -20)]))
+    assert mark == "✗" and notes == ["CQI (R) reward -21 vs pCQI (R) -20"]
+
+
+def test_size_control_tiny_run(tmp_path, capsys):
+    assert main(["reproduce", "size-control", "--scale", "0.003", "--trials", "1", "--labels",
+                 "CQI (R)", "--out-dir", str(tmp_path), "--quiet"]) == 0
+    summ = json.loads((tmp_path / "size_control.json").read_text())["summaries"]
+    by = {s["variant"]: s for s in summ}
+    assert {"none", "max_leaves 4", "size_penalty 0.03"} <= set(by)
+    assert by["max_leaves 4"]["size_mean"] <= 7
+    assert all(s["simplified_size_mean"] <= s["size_mean"] for s in summ)
+    assert "size-control" in (tmp_path / "size_control.md").read_text()
+
+
+def test_figure_curves_leave_jumps_in_size_undrawn():
+    from cqi_learning.experiments.plots import break_gaps
+
+    xs, ys = break_gaps([1, 500, 510, 520, 5000, 5100], [-30, -700, -690, -680, -500, -490])
+    assert xs[0] == 500 and xs[3] != xs[3] and xs[4:] == [5000, 5100]  # nan between
+    assert ys[:3] == [-700, -690, -680]
