@@ -111,6 +111,7 @@ class Lifecycles:
 
     def __init__(self) -> None:
         self._started: list[Any] = []
+        self._without_hooks: list[Any] = []  # checked already (the Manager calls setup per run)
 
     @property
     def started(self) -> list[Any]:
@@ -122,8 +123,12 @@ class Lifecycles:
         failing one included) are shut down again, newest first, and :class:`LifecycleError`
         is raised; objects set up by earlier calls stay up."""
         mark = len(self._started)
+        known, self._without_hooks = self._without_hooks, []
         for obj in objects:
-            if obj is None or not isinstance(obj, Lifecycle) or any(o is obj for o in self._started):
+            if obj is None or any(o is obj for o in self._started):
+                continue
+            if any(o is obj for o in known) or not isinstance(obj, Lifecycle):
+                self._without_hooks.append(obj)  # only the last call's: nothing accumulates
                 continue
             self._started.append(obj)
             try:

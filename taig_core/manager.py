@@ -101,6 +101,7 @@ class Manager:
         self._prepared: _Prepared | None = None
         self._lock = threading.Lock()
         self._lifecycles = Lifecycles()
+        self._default_context: SetupContext | None = None
 
     @property
     def ig_dir(self) -> Path:
@@ -156,11 +157,14 @@ class Manager:
         """Set up the memory, then the library, unless done already (``run`` calls this).
 
         ``context`` defaults to a :class:`SetupContext` with the ``taig.manager`` logger. A
-        memory or library swapped in later is set up at the next run. When a hook raises,
-        everything set up so far is shut down again and :class:`LifecycleError` is raised.
+        memory or library swapped in later is set up at the next run. When a hook raises, what
+        this call was setting up is shut down again and :class:`LifecycleError` is raised.
         """
-        context = context or SetupContext(logger=logging.getLogger("taig.manager"),
-                                          host=type(self).__name__)
+        if context is None:
+            context = self._default_context
+            if context is None:
+                context = self._default_context = SetupContext(
+                    logger=logging.getLogger("taig.manager"), host=type(self).__name__)
         self._lifecycles.setup((self.memory, self.library), context)
 
     def shutdown(self) -> None:
