@@ -28,6 +28,11 @@ from sim_robots.matching_game import GameState
 from sim_robots.vision import CameraCalibration, CameraFrame, to_rgb
 from taig_core import BaseMemory, SetupContext, TaigError
 
+CAMERA_IDLE_S = 5.0
+"""A camera no primitive asked an image of for this long is unsubscribed, so its simulator
+stops rendering for nobody (host parameter ``camera_idle_s``); the next request subscribes
+again and waits for an image taken after it."""
+
 
 class RobotMemory(BaseMemory):
     """Common part of the robots' memories.
@@ -35,7 +40,8 @@ class RobotMemory(BaseMemory):
     ``game`` names the game config (``config/sim/<game>.yaml``); ``seed`` overrides its seed;
     ``abandon_after_s`` overrides how long an unchanged board means an abandoned game. At
     setup, the host node's parameters ``game_config`` and ``frame_timeout`` (when set, e.g.
-    ``--ros-args -p game_config:=...``) replace the constructor's values, and ``seed`` and
+    ``--ros-args -p game_config:=...``) replace the constructor's values, ``camera_idle_s``
+    sets :data:`CAMERA_IDLE_S`, and ``seed`` and
     ``abandon_after_s`` apply where the constructor left them unset. Nothing touches ROS before
     :meth:`setup`.
     """
@@ -62,6 +68,10 @@ class RobotMemory(BaseMemory):
         self.calibration: CameraCalibration | None = None
         self.joint_positions: dict[str, float] = {}
         self._camera_subscribed = False
+        self._camera_subscriptions: list[Any] = []
+        self._camera_used = 0.0
+        self._camera_idle_s = CAMERA_IDLE_S
+        self._idle_timer: Any = None
 
     # ---- lifecycle ---------------------------------------------------------------------------
     def setup(self, context: SetupContext) -> None:
@@ -84,6 +94,10 @@ class RobotMemory(BaseMemory):
         frame_timeout = float(self._parameter(node, "frame_timeout", frame_timeout))
         if frame_timeout <= 0:
             raise ValueError(f"frame_timeout must be positive, got {frame_timeout}")
+        camera_idle_s = float(self._parameter(node, "camera_idle_s", CAMERA_IDLE_S))
+        if camera_idle_s <= 0:
+            raise ValueError(f"camera_idle_s must be positive, got {camera_idle_s}")
+        self._camera_idle_s = camera_idle_s
         cfg = GameConfig.load(game)
         self.game = GameState(palette=dict(cfg.deck.palette),
                               partner_name=str(cfg.human.get("name", "partner")),
@@ -105,6 +119,8 @@ class RobotMemory(BaseMemory):
         # what this memory created (its subclass's _setup included), for shutdown to remove
         self._subscriptions = [s for s in node.subscriptions if s not in subscriptions]
         self._publishers = [p for p in node.publishers if p not in publishers]
+        self._idle_timer = node.create_timer(min(1.0, camera_idle_s / 2),
+                                             self.release_idle_camera, callback_group=self._group)
 
     def shutdown(self) -> None:
         """Remove this memory's subscriptions and publishers from the host node; nothing to do
@@ -112,10 +128,14 @@ class RobotMemory(BaseMemory):
         node, self._node = self._node, None
         subscriptions, self._subscriptions = self._subscriptions, []
         publishers, self._publishers = self._publishers, []
+        timer, self._idle_timer = self._idle_timer, None
         with self._lock:
             self._camera_subscribed = False
+            self._camera_subscriptions = []
         if node is None:
             return
+        if timer is not None:
+            node.destroy_timer(timer)
         for subscription in subscriptions:
             node.destroy_subscription(subscription)
         for publisher in publishers:
@@ -160,14 +180,36 @@ class RobotMemory(BaseMemory):
             raise TaigError(f"{type(self).__name__} is not set up: its host calls setup(context) "
                             "with a ROS node before any primitive runs")
         with self._lock:
+            self._camera_used = time.monotonic()
             if self._camera_subscribed:
                 return
             self._camera_subscribed = True
         image, info, qos = self._camera_types
         for msg_type, topic, callback in ((image, "camera/image_raw", self._on_image),
                                           (info, "camera/camera_info", self._on_info)):
-            self._subscriptions.append(node.create_subscription(
-                msg_type, topic, callback, qos, callback_group=self._group))
+            subscription = node.create_subscription(msg_type, topic, callback, qos,
+                                                    callback_group=self._group)
+            self._subscriptions.append(subscription)
+            self._camera_subscriptions.append(subscription)
+
+    def release_idle_camera(self, now: float | None = None) -> bool:
+        """Unsubscribe the camera when no image was asked for in ``camera_idle_s`` (checked by
+        a timer of the memory); True when it did. The last image is dropped with it, so a
+        later request never gets an image older than itself."""
+        node = self._node
+        now = time.monotonic() if now is None else now
+        with self._lock:
+            if node is None or not self._camera_subscribed or \
+                    now - self._camera_used < self._camera_idle_s:
+                return False
+            self._camera_subscribed = False
+            released, self._camera_subscriptions = self._camera_subscriptions, []
+            self._image_msg = None
+            self._frame = None
+        for subscription in released:
+            self._subscriptions.remove(subscription)
+            node.destroy_subscription(subscription)
+        return True
 
     # ---- what the primitives use -----------------------------------------------------------
     def wait_for_camera(self, timeout: float | None = None) -> CameraCalibration:
@@ -183,6 +225,7 @@ class RobotMemory(BaseMemory):
                                        f"{self.namespace}/camera within "
                                        f"{timeout or self.frame_timeout:.1f} s")
                 self._frame_event.wait(min(left, 0.1))
+                self._camera_used = time.monotonic()
             self.calibration = self._camera_info
         return self.calibration
 
@@ -205,6 +248,7 @@ class RobotMemory(BaseMemory):
                     raise TimeoutError(f"no camera image on {self.namespace}/camera/image_raw "
                                        f"within {self.frame_timeout:.1f} s")
                 self._frame_event.wait(min(left, 0.1))
+                self._camera_used = time.monotonic()
             if self._frame is None:
                 self._frame = CameraFrame(
                     to_rgb(msg.data, msg.width, msg.height, msg.encoding, msg.step), stamp,

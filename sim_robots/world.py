@@ -461,7 +461,8 @@ class World:
 
         When nothing in the scene moved by more than :data:`SCENE_TOLERANCE` since the last
         image (and the light is the same), that image is returned again: the renderer is
-        deterministic, so it would draw the same pixels. ``reuse=False`` always renders.
+        deterministic, so it would draw the same pixels (EGL on llvmpipe: within one
+        intensity level). ``reuse=False`` always renders.
         """
         if self.robot is None:
             raise WorldError("this world has no robot")

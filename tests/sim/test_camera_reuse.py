@@ -1,6 +1,10 @@
-"""A still scene is rendered once: the camera image is reused exactly when nothing it shows
-changed, and the board reader reuses the readings of identical pixels."""
+"""No camera work for nobody: a still scene is rendered once (the image is reused exactly when
+nothing it shows changed), the board reader reuses the readings of identical pixels, and a
+memory that stopped asking for images unsubscribes its camera."""
 from __future__ import annotations
+
+import os
+import time
 
 import numpy as np
 import pytest
@@ -72,3 +76,33 @@ def test_the_board_reader_classifies_identical_pixels_once(monkeypatch):
         changed = reader.read(CameraFrame(world.render_robot_camera(), 3.0))
         assert len(calls) == 2 * n
         assert changed[0].state == "face_up" and first[0].state == "face_down"
+
+
+@pytest.mark.ros
+def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again():
+    import rclpy
+    from rclpy.context import Context
+
+    from sim_robots.pepper import PepperMemory
+    from taig_core import SetupContext
+
+    context = Context()
+    rclpy.init(context=context, domain_id=20 + (os.getpid() * 13) % 180)
+    host = rclpy.create_node("primitive_server", namespace="/pepper", context=context)
+    camera = {"/pepper/camera/image_raw", "/pepper/camera/camera_info"}
+    try:
+        memory = PepperMemory()
+        memory.setup(SetupContext(node=host))
+        topics = lambda: {s.topic_name for s in host.subscriptions}  # noqa: E731
+        memory._ensure_camera()
+        assert camera <= topics()
+        assert not memory.release_idle_camera()  # just used
+        assert memory.release_idle_camera(now=time.monotonic() + 60.0)
+        assert not camera & topics()
+        memory._ensure_camera()  # the next request subscribes again
+        assert camera <= topics()
+        memory.shutdown()
+        assert not camera & topics() and not list(host.timers)
+    finally:
+        host.destroy_node()
+        context.try_shutdown()
