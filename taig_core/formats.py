@@ -602,14 +602,21 @@ def load_graph(path: str | os.PathLike) -> Graph:
     path = Path(path)
     fmt = format_for(path)
     try:
-        if not stat.S_ISREG(path.stat().st_mode):
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
             raise GraphFormatError("not a regular file", str(path))
-        with path.open("rb") as handle:
-            data = handle.read(MAX_GRAPH_FILE_BYTES + 1)
-        if len(data) > MAX_GRAPH_FILE_BYTES:
-            raise GraphFormatError(f"graph file larger than {MAX_GRAPH_FILE_BYTES} bytes",
+        too_big = GraphFormatError(f"graph file larger than {MAX_GRAPH_FILE_BYTES} bytes",
                                    str(path))
-        text = data.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")  # as read_text
+        if info.st_size > MAX_GRAPH_FILE_BYTES:
+            raise too_big
+        chunks, size = [], 0
+        with path.open("rb") as handle:  # in chunks: the file may grow while it is read
+            while chunk := handle.read(1 << 18):
+                size += len(chunk)
+                if size > MAX_GRAPH_FILE_BYTES:
+                    raise too_big
+                chunks.append(chunk)
+        text = b"".join(chunks).decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")  # as read_text
     except FileNotFoundError as exc:
         raise GraphFormatError("no such graph file", str(path)) from exc
     except (OSError, UnicodeDecodeError) as exc:
