@@ -114,6 +114,15 @@ def once_started(memory: Robot, action) -> threading.Thread:
     return thread
 
 
+def run_while(executor: Executor, graph: Graph, memory: Robot, action) -> object:
+    """Run ``graph``, doing ``action()`` on another thread once its primitive has started."""
+    thread = once_started(memory, action)
+    try:
+        return executor.run(graph)
+    finally:
+        thread.join(GUARD)
+
+
 def drive_graph(halt: str | None = "stop", pid: str = "drive") -> Graph:
     g = Graph("drive")
     if halt:
@@ -128,9 +137,7 @@ def drive_graph(halt: str | None = "stop", pid: str = "drive") -> Graph:
 def test_halt_condition_interrupts_a_60s_cooperative_primitive(library, robot):
     recorder = TraceRecorder()
     executor = Executor(library, robot, poll_period=0.01, observers=[recorder])
-    thread = once_started(robot, lambda: robot.info.__setitem__("stop", True))
-    result = executor.run(drive_graph())
-    thread.join(GUARD)
+    result = run_while(executor, drive_graph(), robot, lambda: robot.info.__setitem__("stop", True))
     assert result.outcome is Outcome.HALTED
     assert robot.interrupted == [True]  # token.wait returned because the token fired
     assert robot.tokens[0].reason == "halted"
@@ -144,9 +151,7 @@ def test_halt_condition_interrupts_a_60s_cooperative_primitive(library, robot):
 @pytest.mark.parametrize("pid", ["drive", "drive_ctx"])
 def test_cancel_interrupts_a_60s_cooperative_primitive(library, robot, pid):
     executor = Executor(library, robot, poll_period=0.01)
-    thread = once_started(robot, executor.cancel)
-    result = executor.run(drive_graph(halt=None, pid=pid))
-    thread.join(GUARD)
+    result = run_while(executor, drive_graph(halt=None, pid=pid), robot, executor.cancel)
     assert result.outcome is Outcome.CANCELLED
     assert robot.interrupted == [True]
     assert robot.tokens[0].reason == "cancelled"
@@ -167,9 +172,7 @@ def test_nested_childs_primitive_halted_and_parent_continues(library, robot, tmp
     parent.add_action("log", args=["parent continues"])
     recorder = TraceRecorder()
     executor = Executor(library, robot, store, poll_period=0.01, observers=[recorder])
-    thread = once_started(robot, lambda: robot.info.__setitem__("halt_child", True))
-    result = executor.run(parent)
-    thread.join(GUARD)
+    result = run_while(executor, parent, robot, lambda: robot.info.__setitem__("halt_child", True))
     assert result.outcome is Outcome.COMPLETED
     assert robot.interrupted == [True]
     assert robot.log == ["parent continues"]
@@ -194,9 +197,7 @@ def test_primitive_ignoring_the_token_ends_the_run_when_it_returns(library, robo
         assert robot.tokens[0].wait(GUARD)
         robot.release.set()
 
-    thread = once_started(robot, cancel_then_release)
-    result = executor.run(g)
-    thread.join(GUARD)
+    result = run_while(executor, g, robot, cancel_then_release)
     assert result.outcome is Outcome.CANCELLED
     assert robot.log == ["stubborn returned"]
 
@@ -212,9 +213,7 @@ def test_halt_seen_while_a_stubborn_primitive_runs_is_reported_when_it_returns(l
         robot.info["stop"] = False  # no longer true when the executor checks between nodes
         robot.release.set()
 
-    thread = once_started(robot, halt_then_release)
-    result = executor.run(g)
-    thread.join(GUARD)
+    result = run_while(executor, g, robot, halt_then_release)
     assert result.outcome is Outcome.HALTED
     assert robot.log == ["before", "stubborn returned"]
 
@@ -222,9 +221,7 @@ def test_halt_seen_while_a_stubborn_primitive_runs_is_reported_when_it_returns(l
 @pytest.mark.timeout(30)
 def test_primitive_raising_after_its_token_fired_is_cancelled_not_failed(library, robot):
     executor = Executor(library, robot)
-    thread = once_started(robot, executor.cancel)
-    result = executor.run(drive_graph(halt=None, pid="abort"))
-    thread.join(GUARD)
+    result = run_while(executor, drive_graph(halt=None, pid="abort"), robot, executor.cancel)
     assert result.outcome is Outcome.CANCELLED
     assert "PrimitiveCancelled" in result.error
 
@@ -236,9 +233,7 @@ def test_condition_primitives_get_the_token_too(library, robot):
     g.add_action("log", args=["then"])
     g.add_end_if()
     executor = Executor(library, robot)
-    thread = once_started(robot, executor.cancel)
-    result = executor.run(g)
-    thread.join(GUARD)
+    result = run_while(executor, g, robot, executor.cancel)
     assert result.outcome is Outcome.CANCELLED
     assert robot.interrupted == [True] and robot.log == []
 
@@ -255,9 +250,7 @@ def test_halt_condition_raising_while_polled_fails_the_run(library, robot):
         assert robot.tokens[0].wait(GUARD)
         robot.release.set()
 
-    thread = once_started(robot, release_when_fired)
-    result = executor.run(g)
-    thread.join(GUARD)
+    result = run_while(executor, g, robot, release_when_fired)
     assert result.outcome is Outcome.FAILED
     assert "sensor unplugged" in result.error and robot.log == ["stubborn returned"]
 
