@@ -86,8 +86,7 @@ class CommandGenerator:
             raise ValueError(f"frameset {frameset!r} has no frame {frame!r}")
         for _ in range(attempts):
             name = frame or self.rng.choice(frames)
-            start = [r for r in rules[frameset] if NonTerminal(name) in r.expansion]
-            pieces = self._expand(self.rng.choice(start), rules, 0)
+            pieces = self._choose(frameset, rules, 0, name)
             if incomplete and not self._spoil(pieces):
                 continue
             try:
@@ -103,7 +102,8 @@ class CommandGenerator:
         return [self.generate(frameset, incomplete) for _ in range(n)]
 
     # --- walking the grammar ----------------------------------------------------------------
-    def _expand(self, rule: Rule, rules: dict[str, list[Rule]], depth: int) -> list[Any]:
+    def _expand(self, rule: Rule, rules: dict[str, list[Rule]], depth: int,
+                target: str | None = None) -> list[Any]:
         pieces: list[Any] = []
         for sym in rule.expansion:
             name = sym.name
@@ -111,21 +111,42 @@ class CommandGenerator:
                 pieces.append(self._literal(name))
             elif name.startswith("p_"):
                 pieces.append(_Site(name[2:]))
-            else:
+            elif name.startswith("v_"):  # a class named directly (yes, no): any of its phrases
+                pieces.append(self.rng.choice(sorted(self.grammar.vocabulary.classes[name[2:]])))
+            elif name == target:
                 pieces.extend(self._choose(name, rules, depth + 1))
+            else:
+                pieces.extend(self._choose(name, rules, depth + 1, target))
         return pieces
 
-    def _choose(self, name: str, rules: dict[str, list[Rule]], depth: int) -> list[Any]:
+    def _choose(self, name: str, rules: dict[str, list[Rule]], depth: int,
+                target: str | None = None) -> list[Any]:
+        """The pieces of one expansion of ``name``; on the way to frame ``target``, one that
+        leads to it."""
         options = rules[name]
+        if target is not None:
+            options = [r for r in options if self._leads_to(r, target, rules)] or options
         drops = [r for r in options if any(s.name.startswith("no_") for s in r.expansion)]
         keep = [r for r in options if r not in drops] or options
         if depth > MAX_DEPTH:
             keep = [r for r in keep if NonTerminal(name) not in r.expansion] or keep
-        pieces = self._expand(self.rng.choice(keep), rules, depth)
+        pieces = self._expand(self.rng.choice(keep), rules, depth, target)
         if drops:
             slot = next(s.name[3:] for s in drops[0].expansion if s.name.startswith("no_"))
             return [_Droppable(slot, pieces)]
         return pieces
+
+    def _leads_to(self, rule: Rule, target: str, rules: dict[str, list[Rule]],
+                  seen: frozenset[str] = frozenset()) -> bool:
+        """Whether ``rule`` reaches frame ``target`` through inlined rules."""
+        for sym in rule.expansion:
+            if sym.name == target:
+                return True
+            if (not sym.is_term and sym.name.startswith("_") and sym.name not in seen
+                    and any(self._leads_to(r, target, rules, seen | {sym.name})
+                            for r in rules[sym.name])):
+                return True
+        return False
 
     def _literal(self, terminal: str) -> str:
         word = self._literal_words.get(terminal)

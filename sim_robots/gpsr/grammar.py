@@ -141,19 +141,31 @@ def _match(term: Any, token: Token) -> bool:
     return term.name == token.type or (term.name == "WORD" and token.type.startswith("V_"))
 
 
-def _let_word_match_phrases(lark: Lark) -> None:
-    """Let the ``WORD`` terminal also match phrase tokens (``V_*``).
+def _tune_earley(lark: Lark) -> None:
+    """Two changes to Lark's Earley parser of one grammar, each worth a fifth to a third of
+    the parse time (measured with ``benchmarks/gpsr_bench.py``):
 
-    A wrong value is any phrase or unknown word, so the bad alternative of every slot would
-    otherwise list every phrase terminal, and Earley predicts that whole list at every word of
-    every slot: a third of the parse time. Lark's Earley parser takes its terminal matcher as a
-    constructor argument that its front end does not expose, so it is replaced here.
+    * ``WORD`` also matches phrase tokens (``V_*``). A wrong value is any phrase or unknown word,
+      so every slot's bad alternative would otherwise list every phrase terminal, and Earley
+      predicts that whole list at every word of every slot. Lark's Earley parser takes its
+      terminal matcher as a constructor argument that its front end does not expose.
+    * Symbol names become plain ``str``: Lark keeps them as ``Token`` objects, whose ``__eq__``
+      is Python code, and its completer compares names for every item of a column. Equality
+      and hashes are unchanged (a ``Token`` is equal to, and hashes as, its ``str``).
     """
     earley = getattr(getattr(lark, "parser", None), "parser", None)
     if not isinstance(earley, EarleyParser) or not hasattr(earley, "term_matcher"):
-        raise RuntimeError(f"lark {lark_version}: its Earley parser has no term_matcher; "
+        raise RuntimeError(f"lark {lark_version}: unexpected Earley parser layout; "
                            f"this module supports lark 1.2 to 1.x")
     earley.term_matcher = _match
+    symbols = [*earley.TERMINALS, *earley.NON_TERMINALS, *earley.predictions]
+    for rule in earley.parser_conf.rules:
+        symbols += [rule.origin, *rule.expansion]
+    for rules in earley.predictions.values():
+        for rule in rules:
+            symbols += [rule.origin, *rule.expansion]
+    for symbol in symbols:
+        symbol.name = str(symbol.name)
 
 
 class CommandGrammar:
@@ -170,6 +182,7 @@ class CommandGrammar:
         self.slot_rules: dict[str, SlotRule] = {}
         self._slot_text = self._slots()
         self._parsers: dict[str, Lark] = {}
+        self._lexers: dict[str, type[PhraseLexer]] = {}
         self._lock = threading.Lock()
 
     # --- building ---------------------------------------------------------------------------
@@ -246,9 +259,16 @@ class CommandGrammar:
                     "longest": max((p.count(" ") + 1 for p in phrases), default=1)})
                 lark = Lark(text, parser="earley", lexer=lexer, start=frameset,
                             ambiguity="resolve", propagate_positions=True)
-                _let_word_match_phrases(lark)
+                _tune_earley(lark)
                 self._parsers[frameset] = lark
+                self._lexers[frameset] = lexer
             return lark
+
+    def tokens(self, words: str, frameset: str = "gpsr") -> list[Token]:
+        """The tokens the parser of ``frameset`` reads from normalised ``words`` (words and
+        arena phrases; for diagnostics and the benchmark's peer)."""
+        lark = self.parser(frameset)
+        return list(self._lexers[frameset](lark.lexer_conf).lex(words))
 
     # --- reading the rules (for the generator) ---------------------------------------------
     def rules(self, frameset: str) -> dict[str, list[Rule]]:
@@ -264,11 +284,22 @@ class CommandGrammar:
                 if t.pattern.type == "str"}
 
     def frames(self, frameset: str) -> list[str]:
-        """The frames of ``frameset``, in grammar order."""
+        """The frames of ``frameset``, in grammar order: the named rules its start rule reaches
+        through inlined (``_``) rules only."""
+        rules = self.rules(frameset)
         out: list[str] = []
-        for rule in self.rules(frameset)[frameset]:
-            for sym in rule.expansion:
-                if (isinstance(sym, NonTerminal) and not sym.name.startswith("_")
-                        and sym.name not in out):
-                    out.append(sym.name)
+        seen: set[str] = set()
+
+        def visit(name: str) -> None:
+            for rule in rules[name]:
+                for sym in rule.expansion:
+                    if not isinstance(sym, NonTerminal) or sym.name in seen:
+                        continue
+                    seen.add(sym.name)
+                    if sym.name.startswith("_"):
+                        visit(sym.name)
+                    else:
+                        out.append(sym.name)
+
+        visit(frameset)
         return out

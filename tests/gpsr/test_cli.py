@@ -1,0 +1,90 @@
+"""``taig-gpsr``: parse (one sentence or a batch), generate, and its exit statuses."""
+from __future__ import annotations
+
+import io
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from arenas import TINY, write_arena
+
+from sim_robots.gpsr.cli import main
+
+
+def run(capsys, *argv, stdin=None):
+    if stdin is not None:
+        sys.stdin = io.StringIO(stdin)
+    try:
+        code = main(list(argv))
+    finally:
+        sys.stdin = sys.__stdin__
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_parse_prints_one_frame(capsys):
+    code, out, _ = run(capsys, "parse", "find the largest apple in the bed")
+    assert code == 0
+    assert json.loads(out) == {
+        "frame": "findobjcatextreme", "raw": "find the largest apple in the bed",
+        "parameters": {"obj_property": "largest", "object": "apple"}, "incomplete": True,
+        "missing": [], "unexpected": {"room": "bed"}}
+
+
+def test_parse_exit_3_when_nothing_matched(capsys):
+    code, out, _ = run(capsys, "parse", "--frameset", "yesno", "bring me the orange")
+    assert code == 3 and json.loads(out)["frame"] is None
+
+
+def test_batch_prints_one_line_per_input_line(capsys):
+    lines = ["bring me the", "", "hello there", "deliver the fork to robin at the desk", "yes"]
+    code, out, _ = run(capsys, "parse", "-", stdin="\n".join(lines) + "\n")
+    frames = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and len(frames) == len(lines)
+    assert [f["raw"] for f in frames] == lines
+    assert [f["frame"] for f in frames] == ["retrieveobj", None, None, "deliverobjname", None]
+
+
+def test_bad_arena_exits_2_naming_the_file(capsys, tmp_path):
+    code, _, err = run(capsys, "parse", "--arena", str(tmp_path / "none"), "x")
+    assert code == 2 and "not an arena directory" in err
+    bad = write_arena(tmp_path / "bad", {**TINY, "Names.xml": "<names><name>Ann</name>"})
+    for argv in (["parse", "-"], ["generate", "-n", "1"]):
+        code, out, err = run(capsys, argv[0], "--arena", str(bad), *argv[1:], stdin="x\n")
+        assert code == 2 and out == "" and "Names.xml" in err
+
+
+def test_generate_is_seeded_json_lines(capsys, tmp_path):
+    arena = str(write_arena(tmp_path / "tiny", TINY))
+    code, out, _ = run(capsys, "generate", "--arena", arena, "-n", "5", "--seed", "3",
+                       "--incomplete")
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and len(lines) == 5
+    assert all(set(line) == {"text", "frame"} and line["frame"]["incomplete"] for line in lines)
+    assert run(capsys, "generate", "--arena", arena, "-n", "5", "--seed", "3",
+               "--incomplete")[1] == out
+    code, _, err = run(capsys, "generate", "--frameset", "yesno", "--incomplete", "-n", "1")
+    assert code == 2 and "no incomplete command" in err
+
+
+def test_console_script_is_deterministic_across_processes(tmp_path):
+    """Generate in one process and parse the batch in two others with different hash seeds:
+    every line agrees with the generated frame."""
+    script = Path(sys.executable).with_name("taig-gpsr")
+    if not script.exists():
+        pytest.skip("taig-gpsr is not installed in this environment")
+    env = dict(os.environ)
+    generated = subprocess.run([str(script), "generate", "-n", "60", "--seed", "1"],
+                               capture_output=True, text=True, env=env, check=True, timeout=120)
+    commands = [json.loads(line) for line in generated.stdout.splitlines()]
+    texts = "".join(c["text"] + "\n" for c in commands)
+    outputs = []
+    for seed in ("1", "2"):
+        env["PYTHONHASHSEED"] = seed
+        done = subprocess.run([str(script), "parse", "-"], input=texts, capture_output=True,
+                              text=True, env=env, check=True, timeout=120)
+        outputs.append([json.loads(line) for line in done.stdout.splitlines()])
+    assert outputs[0] == outputs[1] == [c["frame"] for c in commands]
