@@ -11,13 +11,15 @@ usage or unreadable input.
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from pathlib import Path
 
 from .errors import TaigError, ValidationError
 from .events import TraceRecorder
-from .executor import Executor, Outcome
+from .executor import Executor
 from .formats import load_graph, save_graph
+from .lifecycle import Lifecycles, SetupContext
 from .loading import instantiate, load_library
 from .render import render_graph
 from .store import GraphStore
@@ -81,16 +83,23 @@ def main(argv: list[str] | None = None) -> int:
         executor = Executor(library, memory, GraphStore(args.graph_dir or args.file.parent),
                             poll_period=args.poll_period, observers=[trace] if args.trace else [])
         try:
-            result = executor.run(graph)
+            compiled = executor.prepare(graph)
         except ValidationError as exc:
             for problem in exc.problems:
                 print(f"{args.file}: {problem.message}", file=sys.stderr)
             return 1
+        lifecycles = Lifecycles()  # this command hosts the memory and the library
+        lifecycles.setup((memory, library), SetupContext(logger=logging.getLogger("taig"),
+                                                         host="taig run"))
+        try:
+            result = executor.run(compiled)
+        finally:
+            lifecycles.shutdown()
         if args.trace:
             print(trace.format())
         print(f"{result.graph}: {result.outcome.value} after {result.steps} steps"
               + (f": {result.error}" if result.error else ""))
-        return 0 if result.outcome in (Outcome.COMPLETED, Outcome.HALTED) else 1
+        return 0 if result.outcome.ok else 1
     except TaigError as exc:
         print(f"taig: {exc}", file=sys.stderr)
         return 2

@@ -20,9 +20,9 @@ When each hook runs (every host follows these rules):
     :class:`SetupContext`: the hosting ROS node when there is one, a logger and a clock. What
     ``setup`` raises stops the host from running anything; the host then shuts down the
     objects it was setting up, the failing one included, and reports the error.
-    The Manager calls it on the first :meth:`~taig_core.manager.Manager.run` (or at
-    :meth:`~taig_core.manager.Manager.setup`); a primitive server at start; an executor node
-    when it builds an in-process library.
+    The Manager calls it on the first :meth:`~taig_core.manager.Manager.run` whose graph
+    validated (or at :meth:`~taig_core.manager.Manager.setup`); ``taig run`` after validating;
+    a primitive server at start; an executor node when it builds an in-process library.
 
 ``shutdown()``
     Once, when the host is done (the Manager's :meth:`~taig_core.manager.Manager.shutdown` or

@@ -200,17 +200,18 @@ class Manager:
         The graph is validated and compiled on the first run and again only after the graph,
         the library or the store changed (see the module docstring).
 
-        The memory and the library are set up first, once (:meth:`setup`).
+        The memory and the library are set up once the graph validated, on the first run
+        (:meth:`setup`).
         """
         graph = graph if graph is not None else self.ig
         if graph is None:
             raise TaigError("there is no graph to run: call create_new_ig() or load_ig() first")
         executor = self.make_executor()
-        self.setup()
         prepared = self._prepared
         if prepared is None or not prepared.still_valid(graph, self.library, self._store):
             prepared = self._prepared = _Prepared(graph, self.library, self._store,
                                                   executor.prepare(graph))
+        self.setup()  # after validation: a graph that cannot run sets nothing up
         with self._lock:
             self._executor = executor
         try:

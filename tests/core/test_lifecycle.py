@@ -138,6 +138,7 @@ def test_with_block_shuts_down_whatever_happened_inside(tmp_path, body, raised):
     def inside():
         with m:
             if body == "validation":
+                m.run()  # set up by a valid run first
                 m.ig.add_action("no_such_primitive")
                 m.run()
             elif body == "primitive":
@@ -299,3 +300,42 @@ def test_primitives_declare_whether_they_take_the_cancel_token():
     assert ActionPrimitive("drive", cooperative).arity_text() == "1"
     assert not ActionPrimitive("plain", plain).takes_token
     assert not RunIgPrimitive().takes_token
+
+
+CLI_JOURNAL = Journal()
+
+
+class CliMemory(HookedMemory):
+    def __init__(self):
+        super().__init__(CLI_JOURNAL)
+
+
+class CliLibrary(HookedLibrary):
+    def __init__(self):
+        super().__init__(CLI_JOURNAL)
+
+
+def test_taig_run_hosts_the_lifecycle_and_sets_up_nothing_for_an_invalid_graph(tmp_path, capsys):
+    from taig_core.cli import main
+
+    good = tmp_path / "good.listing"
+    good.write_text("START GRAPH\nIF ready\n    note ``x''\nEND IF\nEND GRAPH\n")
+    bad = tmp_path / "bad.listing"
+    bad.write_text("START GRAPH\nno_such_primitive\nEND GRAPH\n")
+    spec = ["--library", f"{__name__}:CliLibrary", "--memory", f"{__name__}:CliMemory"]
+    CLI_JOURNAL.clear()
+    assert main(["run", str(good), *spec]) == 0
+    assert CLI_JOURNAL == ["memory.setup", "library.setup", "run:x", "library.shutdown",
+                           "memory.shutdown"]
+    CLI_JOURNAL.clear()
+    assert main(["run", str(bad), *spec]) == 1
+    assert CLI_JOURNAL == []
+
+
+def test_an_invalid_graph_sets_nothing_up(tmp_path):
+    journal = Journal()
+    m = manager(journal, tmp_path)
+    m.ig.add_action("no_such_primitive")
+    with pytest.raises(ValidationError):
+        m.run()
+    assert journal == []
