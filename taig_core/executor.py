@@ -220,6 +220,17 @@ class Executor:
         token stops early; the run stops before its next node either way (CANCELLED)."""
         self._token.cancel(CANCELLED, "cancelled by Executor.cancel()")
 
+    def halt_subtask(self, message: str = "halted by request") -> str | None:
+        """Halt only the innermost running nested graph (thread-safe), as its halt condition
+        would: its token fires (reason "halted"), it stops, and its parent goes on (thesis
+        §4.2.3 "Stop Subtask"). The halted graph's name, or None when no nested graph runs."""
+        frames = list(self._frames)
+        if len(frames) < 2:
+            return None
+        frame = frames[-1]
+        frame.token.cancel(HALTED, message)
+        return frame.name
+
     @property
     def token(self) -> CancelToken:
         """The current run's root token (fires on :meth:`cancel`); graphs get child tokens."""

@@ -16,17 +16,29 @@ from .messages import (
     PrimitiveCall,
     PrimitiveDescription,
     PrimitiveResult,
+    RunAnswer,
     RunRequest,
     TextMatchRequest,
     TextMatchResult,
     deadline_in,
     new_request_id,
 )
-from .names import ENDPOINTS, LATCHED, LATCHED_HISTORY, RELIABLE, Endpoint, QosPreset
+from .names import (
+    BURST,
+    DESCRIBED,
+    ENDPOINTS,
+    LATCHED,
+    LATCHED_HISTORY,
+    RELIABLE,
+    Endpoint,
+    QosPreset,
+)
 from .schema import SchemaError
 from .wire import WIRE_VERSION, WireError, decode, encode, peek_type
 
 __all__ = [
+    "BURST",
+    "DESCRIBED",
     "ENDPOINTS",
     "LATCHED",
     "LATCHED_HISTORY",
@@ -44,6 +56,7 @@ __all__ = [
     "PrimitiveDescription",
     "PrimitiveResult",
     "QosPreset",
+    "RunAnswer",
     "RunRequest",
     "SchemaError",
     "TextMatchRequest",

@@ -29,7 +29,7 @@ ExecutorState = Literal["idle", "running", "halting"]
 RunOutcomeName = Literal[tuple(outcome.value for outcome in Outcome)]  # type: ignore[valid-type]
 """The values of :class:`taig_core.Outcome` (the one outcome set), as the wire spells them."""
 TextOp = Literal["match", "parse_args", "describe"]
-CallOp = Literal["call", "get_queued_ig"]
+CallOp = Literal["call", "get_queued_ig", "cancel"]
 
 _IDENT = re.compile(r"^[A-Za-z0-9_.:/\-]{1,200}$")
 
@@ -186,8 +186,13 @@ class LibraryDescription(Message):
 class PrimitiveCall(Message):
     """Ask a primitive server to call primitive ``pid`` with ``args`` on its memory.
 
-    ``op`` is ``call`` for a primitive call, or ``get_queued_ig`` to read the graph name queued
-    in the server's memory (what an argument-less ``run_ig`` runs); ``pid`` is ignored then.
+    ``op`` is ``call`` for a primitive call, ``get_queued_ig`` to read the graph name queued
+    in the server's memory (what an argument-less ``run_ig`` runs; ``pid`` is ignored then), or
+    ``cancel``: fire the cancel token of the running call whose id is ``request_id`` (the caller
+    halted, was cancelled or gave up); the call's own result then answers it.
+
+    ``server_instance``, when given, addresses one server instance (the ``instance_id`` of the
+    description the caller follows): another server in the same namespace does not act on it.
     """
 
     TYPE: ClassVar[str] = "primitive_call"
@@ -196,6 +201,7 @@ class PrimitiveCall(Message):
     args: tuple[JsonValue, ...] = ()
     deadline: float = 0.0
     op: CallOp = "call"
+    server_instance: str = ""
 
     def __post_init__(self) -> None:
         _check_id(self.request_id, "request_id")
@@ -294,6 +300,24 @@ class RunRequest(Message):
         _require(self.graph is None or self.graph.strip() != "", "graph name must be non-empty")
         _require(self.graph_text is None or self.graph_text.strip() != "",
                  "graph_text must be non-empty")
+
+
+@dataclass(frozen=True)
+class RunAnswer(Message):
+    """The executor's one answer to each :class:`RunRequest`: ``accepted`` (it will run; its end
+    is reported in :class:`ExecutorStatus` under the same ``request_id``) or refused with
+    ``reason``. ``graph`` is the requested graph name (``"inline"`` for graph text)."""
+
+    TYPE: ClassVar[str] = "run_answer"
+    request_id: str
+    accepted: bool
+    graph: str = ""
+    reason: str = ""
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        _check_id(self.request_id, "request_id")
+        _require(self.accepted or bool(self.reason), "a refusal must carry its reason")
 
 
 @dataclass(frozen=True)
@@ -434,6 +458,7 @@ MESSAGE_TYPES: tuple[type[Message], ...] = (
     TextMatchRequest,
     TextMatchResult,
     RunRequest,
+    RunAnswer,
     ExecutionEvent,
     ExecutorStatus,
     Frame,

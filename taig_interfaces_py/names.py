@@ -7,12 +7,14 @@ ROS to import); :meth:`QosPreset.to_profile` builds the ``rclpy`` profile when r
 QoS choices:
 
 * descriptions are **latched** (reliable, transient-local, keep-last 1): a late joiner gets the
-  current value at once;
+  current value at once; their writer asserts its liveliness (automatic, 2 s lease), so a client
+  learns within the lease that a server was killed instead of waiting for DDS to forget it;
 * the executor status is latched with a short history (keep-last 20): a late joiner still gets
   the current status at once, and a reader that is slow for a moment does not lose the status
   that ends its run under the ones that follow it;
 * requests, results, events and dialogue are **reliable** and volatile, keep-last with a deep
-  queue. Publisher and subscriber use the same keep-last preset on purpose — a KEEP_ALL
+  queue; run requests, their answers and the dialogue keep 1,000, so a burst of 1,000 is held
+  (each run request is answered, accepted or refused, on ``executor/run_answer``). Publisher and subscriber use the same keep-last preset on purpose — a KEEP_ALL
   publisher matched to a KEEP_LAST subscriber can jam under load.
 """
 from __future__ import annotations
@@ -28,6 +30,7 @@ from .messages import (
     Message,
     PrimitiveCall,
     PrimitiveResult,
+    RunAnswer,
     RunRequest,
     TextMatchRequest,
     TextMatchResult,
@@ -42,11 +45,24 @@ class QosPreset:
     reliability: Literal["reliable", "best_effort"]
     durability: Literal["volatile", "transient_local"]
     depth: int
+    liveliness_lease: float = 0.0
+    """Seconds within which a writer asserts it is alive (automatic liveliness); 0 for none."""
 
     def to_profile(self) -> Any:
         """The equivalent ``rclpy.qos.QoSProfile`` (imports rclpy)."""
-        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.duration import Duration
+        from rclpy.qos import (
+            DurabilityPolicy,
+            HistoryPolicy,
+            LivelinessPolicy,
+            QoSProfile,
+            ReliabilityPolicy,
+        )
 
+        extra: dict[str, Any] = {}
+        if self.liveliness_lease > 0:
+            extra = {"liveliness": LivelinessPolicy.AUTOMATIC,
+                     "liveliness_lease_duration": Duration(seconds=self.liveliness_lease)}
         return QoSProfile(
             history=HistoryPolicy.KEEP_LAST,
             depth=self.depth,
@@ -54,6 +70,7 @@ class QosPreset:
                          else ReliabilityPolicy.BEST_EFFORT),
             durability=(DurabilityPolicy.TRANSIENT_LOCAL if self.durability == "transient_local"
                         else DurabilityPolicy.VOLATILE),
+            **extra,
         )
 
 
@@ -63,6 +80,10 @@ LATCHED_HISTORY = QosPreset("latched_history", "reliable", "transient_local", 20
 """Current-value topics whose every change matters: the newest of the last 20 is current."""
 RELIABLE = QosPreset("reliable", "reliable", "volatile", 100)
 """Requests, answers, events and dialogue: nothing dropped while the queue has room."""
+BURST = QosPreset("burst", "reliable", "volatile", 1000)
+"""Run requests, their answers and dialogue: a burst of 1,000 is held, in order."""
+DESCRIBED = QosPreset("described", "reliable", "transient_local", 1, liveliness_lease=2.0)
+"""Library descriptions: latched, and the writer's liveliness is watched (2 s lease)."""
 
 
 @dataclass(frozen=True)
@@ -86,11 +107,12 @@ STRING = "std_msgs/msg/String"
 
 # --- primitive server (one per robot, in the robot's namespace) ---------------------------------
 LIBRARY_DESCRIPTION = Endpoint(
-    "library/description", "topic", STRING, LATCHED, LibraryDescription,
-    "the served library's primitives (latched; republished when the server starts)")
+    "library/description", "topic", STRING, DESCRIBED, LibraryDescription,
+    "the served library's primitives (latched, liveliness-watched; republished when the server "
+    "starts)")
 LIBRARY_CALL = Endpoint(
     "library/call", "topic", STRING, RELIABLE, PrimitiveCall,
-    "primitive calls to the server")
+    "primitive calls to the server, and cancels of running calls (op 'cancel')")
 LIBRARY_RESULT = Endpoint(
     "library/result", "topic", STRING, RELIABLE, PrimitiveResult,
     "results of primitive calls, matched to calls by request_id")
@@ -103,11 +125,17 @@ LIBRARY_MATCH_RESULT = Endpoint(
 
 # --- executor ----------------------------------------------------------------------------------
 EXECUTOR_RUN = Endpoint(
-    "executor/run", "topic", STRING, RELIABLE, RunRequest,
+    "executor/run", "topic", STRING, BURST, RunRequest,
     "run a graph: a plain graph name, or a run_request envelope")
+EXECUTOR_RUN_ANSWER = Endpoint(
+    "executor/run_answer", "topic", STRING, BURST, RunAnswer,
+    "one answer per run request, accepted or refused with its reason, by request_id")
 EXECUTOR_HALT = Endpoint(
     "executor/halt", "service", "std_srvs/srv/Trigger", None, None,
-    "halt the running graph (stops before its next node)")
+    "halt the whole run: the running primitive's cancel token fires (on its server too)")
+EXECUTOR_HALT_SUBTASK = Endpoint(
+    "executor/halt_subtask", "service", "std_srvs/srv/Trigger", None, None,
+    "halt only the innermost running nested graph (run_ig); its parent goes on (thesis 4.2.3)")
 EXECUTOR_STATUS = Endpoint(
     "executor/status", "topic", STRING, LATCHED_HISTORY, ExecutorStatus,
     "executor state, current graph and node, last outcome (latched, last 20)")
@@ -117,10 +145,10 @@ EXECUTOR_EVENTS = Endpoint(
 
 # --- dialogue (plain text, not envelopes) --------------------------------------------------------
 DIALOGUE_UTTERANCE = Endpoint(
-    "dialogue/utterance", "topic", STRING, RELIABLE, None,
+    "dialogue/utterance", "topic", STRING, BURST, None,
     "what a person (or a speech front end) said, as plain text")
 DIALOGUE_REPLY = Endpoint(
-    "dialogue/reply", "topic", STRING, RELIABLE, None,
+    "dialogue/reply", "topic", STRING, BURST, None,
     "what the interactive manager answers, as plain text")
 
 # --- speech understanding (GPSR, thesis section 4.2.2) -------------------------------------------
@@ -137,7 +165,8 @@ SPEECH_FRAME = Endpoint(
 
 ENDPOINTS: tuple[Endpoint, ...] = (
     LIBRARY_DESCRIPTION, LIBRARY_CALL, LIBRARY_RESULT, LIBRARY_MATCH, LIBRARY_MATCH_RESULT,
-    EXECUTOR_RUN, EXECUTOR_HALT, EXECUTOR_STATUS, EXECUTOR_EVENTS,
+    EXECUTOR_RUN, EXECUTOR_RUN_ANSWER, EXECUTOR_HALT, EXECUTOR_HALT_SUBTASK, EXECUTOR_STATUS,
+    EXECUTOR_EVENTS,
     DIALOGUE_UTTERANCE, DIALOGUE_REPLY, SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
 )
 """Every endpoint, for documentation and checks."""

@@ -56,12 +56,20 @@ class Backend:
                     "(is it running?)")
         return None
 
-    def wait_ready(self, timeout: float) -> str | None:
-        """Wait up to ``timeout`` s for a remote server; the reason it is not ready, or None."""
+    def wait_ready(self, timeout: float, on_spin_thread: bool = False) -> str | None:
+        """Wait up to ``timeout`` s for a remote server; the reason it is not ready, or None.
+
+        ``on_spin_thread``: the caller is the node's spinning thread (a parameter callback), so
+        the description is taken from the subscription here instead of waited for.
+        """
         if self.client is None:
             return None
         deadline = time.monotonic() + timeout
-        if self.client.wait_for_description(timeout) is None:
+        if on_spin_thread:
+            described = self.client.poll_description(timeout)
+        else:
+            described = self.client.wait_for_description(timeout)
+        if described is None:
             return (f"no primitive server at {self.target} answered (no library description "
                     f"within {timeout:.1f} s)")
         while not self.client.server_present():
@@ -136,9 +144,10 @@ class Backends:
 
     def switch(self, spec: str, timeout: float = SWITCH_TIMEOUT) -> Backend:
         """The backend for a runtime ``library`` change, once its server answers (within
-        ``timeout``); TaigError with the reason otherwise."""
+        ``timeout``); TaigError with the reason otherwise. Called from parameter callbacks, on
+        the node's spinning thread."""
         backend = self.get(spec)
-        reason = backend.wait_ready(timeout)
+        reason = backend.wait_ready(timeout, on_spin_thread=True)
         if reason:
             raise TaigError(reason)
         return backend

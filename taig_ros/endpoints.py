@@ -2,9 +2,12 @@
 
 A subscription made here decodes strictly and hands the callback a typed message; anything that
 does not decode is counted, logged with the reason, and dropped — the node carries on.
+An :class:`Outbox` encodes and publishes on its own thread, in order, so a graph worker or a
+callback never pays for encoding or for DDS writes of events and statuses.
 """
 from __future__ import annotations
 
+import queue
 import threading
 import time
 from collections.abc import Callable
@@ -64,6 +67,7 @@ def envelope_subscription(
     rejections: Rejections,
     callback_group: Any = None,
     name: str | None = None,
+    event_callbacks: Any = None,
 ) -> Any:
     """Subscribe to ``endpoint`` (or the absolute ``name``); ``callback`` gets decoded messages.
 
@@ -79,6 +83,9 @@ def envelope_subscription(
         except WireError as exc:
             reject(node, rejections, topic, exc.reason, msg.data)
             return
+        except Exception as exc:  # noqa: BLE001 - RecursionError, MemoryError...: still garbage
+            reject(node, rejections, topic, f"undecodable: {type(exc).__name__}: {exc}", msg.data)
+            return
         try:
             callback(message)
         except Exception as exc:  # noqa: BLE001 - one bad message must not stop the node
@@ -86,7 +93,8 @@ def envelope_subscription(
                 f"handling {message.TYPE} on {topic} failed: {type(exc).__name__}: {exc}")
 
     return node.create_subscription(String, topic, on_message, endpoint.qos.to_profile(),
-                                    callback_group=callback_group)
+                                    callback_group=callback_group,
+                                    event_callbacks=event_callbacks)
 
 
 def wait_for_reader(publisher: Any, deadline: float, poll: float = 0.002) -> bool:
@@ -100,3 +108,46 @@ def wait_for_reader(publisher: Any, deadline: float, poll: float = 0.002) -> boo
             return False
         time.sleep(poll)
     return True
+
+
+class Outbox:
+    """Publishes messages on a background thread, in the order they were put.
+
+    :meth:`put` costs a queue append; the thread builds each message (``make()`` may be a
+    closure, so even the message object is made off the caller's thread), encodes it and
+    publishes it. A message that cannot be built or encoded is logged and skipped.
+    """
+
+    def __init__(self, node: Any, name: str = "outbox") -> None:
+        self.node = node
+        self._items: queue.SimpleQueue[tuple[Any, Any] | None] = queue.SimpleQueue()
+        self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
+        self._thread.start()
+
+    def put(self, publisher: Any, message: Any) -> None:
+        """Publish ``message`` (a :class:`Message`, plain text, or a callable returning one)
+        on ``publisher`` soon, after everything put before it."""
+        self._items.put((publisher, message))
+
+    def _loop(self) -> None:
+        while True:
+            item = self._items.get()
+            if item is None:
+                return
+            publisher, message = item
+            try:
+                if callable(message):
+                    message = message()
+                data = message if isinstance(message, str) else encode(message)
+                publisher.publish(String(data=data))
+            except Exception as exc:  # noqa: BLE001 - one bad message must not stop the others
+                try:
+                    self.node.get_logger().warning(
+                        f"could not publish a message: {type(exc).__name__}: {short(str(exc))}")
+                except Exception:  # noqa: BLE001 - the node is gone (shutting down)
+                    pass
+
+    def close(self, timeout: float = 2.0) -> None:
+        """Publish what is queued (waiting at most ``timeout`` s), then stop the thread."""
+        self._items.put(None)
+        self._thread.join(timeout)

@@ -20,12 +20,20 @@ Parameters:
   (seconds, read-only), so a watcher can tell a long primitive from a dead executor.
 
 Interfaces (relative names): ``executor/run`` (std_msgs/String: a graph name, or a
-``run_request`` envelope), ``executor/halt`` (std_srvs/Trigger), ``executor/status`` (latched
+``run_request`` envelope), ``executor/run_answer`` (one ``run_answer`` per request: accepted,
+or refused with the reason, by request id), ``executor/halt`` (std_srvs/Trigger: stop the whole
+run — the running primitive's cancel token fires, on its primitive server too),
+``executor/halt_subtask`` (std_srvs/Trigger: halt only the innermost running nested graph; its
+parent goes on, as when the child's halt condition holds), ``executor/status`` (latched
 ``executor_status``), ``executor/events`` (one ``execution_event`` per step).
 
 A graph is loaded and validated against the selected library before anything runs; a refusal
-is published as a status with ``last_outcome: rejected`` and the reason. Graphs run on a worker
-thread, never on a ROS callback thread.
+is answered on ``executor/run_answer`` and published as a status with ``last_outcome: rejected``
+and the reason. Threads: the one spinning thread only queues run requests and fires tokens;
+a dispatcher thread validates requests and answers them, one graph worker runs graphs, and an
+outbox thread encodes and publishes statuses and events. Anything unexpected while handling a
+request (a RecursionError from a hostile graph, say) becomes a refusal with its reason and a
+log line; no input ends the process.
 """
 from __future__ import annotations
 
@@ -56,6 +64,7 @@ from taig_core import ExecutionEvent as CoreEvent
 from taig_interfaces_py import (
     ExecutionEvent,
     ExecutorStatus,
+    RunAnswer,
     RunRequest,
     WireError,
     decode,
@@ -64,7 +73,7 @@ from taig_interfaces_py import (
 )
 
 from .backends import Backend, Backends
-from .endpoints import Rejections, envelope_publisher, publish, reject
+from .endpoints import Outbox, Rejections, envelope_publisher, reject
 from .library_description import to_json_value
 from .parameters import (
     declare_library_parameters,
@@ -120,6 +129,8 @@ class ExecutorNode(Node):
         self._current: dict[str, Any] = {}
         self._closing = threading.Event()
         self._jobs: queue.Queue[_Job] = queue.Queue()
+        self._requests: queue.SimpleQueue[Any] = queue.SimpleQueue()
+        self._outbox = Outbox(self, "executor-outbox")
 
         self._backends = Backends(self, self.get_parameter("memory").value,
                                   self.get_parameter("call_timeout").value, self._group,
@@ -129,11 +140,15 @@ class ExecutorNode(Node):
 
         self._status_pub = envelope_publisher(self, names.EXECUTOR_STATUS)
         self._events_pub = envelope_publisher(self, names.EXECUTOR_EVENTS)
+        self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
         self._run_sub = self.create_subscription(
             String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
             callback_group=self._group)
         self._halt_srv = self.create_service(Trigger, names.EXECUTOR_HALT.name, self._on_halt,
                                              callback_group=self._group)
+        self._halt_subtask_srv = self.create_service(
+            Trigger, names.EXECUTOR_HALT_SUBTASK.name, self._on_halt_subtask,
+            callback_group=self._group)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._publish_status()
         self._heartbeat = self.create_timer(self.get_parameter("heartbeat_period").value,
@@ -141,6 +156,9 @@ class ExecutorNode(Node):
 
         self._worker = threading.Thread(target=self._work, name="graph-runner", daemon=True)
         self._worker.start()
+        self._dispatcher = threading.Thread(target=self._dispatch, name="run-requests",
+                                            daemon=True)
+        self._dispatcher.start()
         start_graph = self.get_parameter("graph").value
         if start_graph:
             threading.Thread(target=self._run_at_start, args=(start_graph,), daemon=True,
@@ -207,7 +225,7 @@ class ExecutorNode(Node):
                 last_error=self._last.get("error"),
                 last_steps=self._last.get("steps", 0),
             )
-            publish(self._status_pub, status)
+            self._outbox.put(self._status_pub, status)
 
     def close(self) -> None:
         """Stop the worker (cancelling a running graph), then shut down in-process libraries
@@ -220,33 +238,67 @@ class ExecutorNode(Node):
             if job.executor is not None:
                 job.executor.cancel()
         self._worker.join(timeout=5.0)
+        self._requests.put(None)
+        self._dispatcher.join(timeout=2.0)
         self._backends.close()
+        self._outbox.close()
 
     # --- run requests ----------------------------------------------------------------------
     def _on_run(self, msg: String) -> None:
-        text = msg.data
+        # on the spinning thread: queue and return (the dispatcher answers, in order)
+        self._requests.put(msg.data)
+
+    def _dispatch(self) -> None:
+        while True:
+            text = self._requests.get()
+            if text is None or self._closing.is_set():
+                return
+            try:
+                request = self._parse_run(text)
+                if request is not None:
+                    self.submit(request)
+            except Exception as exc:  # noqa: BLE001 - no input may end the node
+                self.get_logger().error(f"run request failed: {type(exc).__name__}: {exc}")
+                self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
+                             f"internal error handling the request: {type(exc).__name__}")
+
+    def _parse_run(self, text: Any) -> RunRequest | None:
+        """The request in ``text`` (a name or an envelope); None once refused."""
         stripped = text.strip() if isinstance(text, str) else ""
         if stripped.startswith("{"):
             try:
-                request = decode(text, RunRequest)
+                return decode(text, RunRequest)
             except WireError as exc:
                 reject(self, self.rejections, names.EXECUTOR_RUN.name, exc.reason, text)
                 self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
                              f"invalid run request: {exc.reason}")
-                return
-        else:
-            try:
-                name = normalize_graph_name(stripped)
-            except TaigError as exc:
-                reject(self, self.rejections, names.EXECUTOR_RUN.name, str(exc), text)
-                self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
-                             f"invalid graph name: {exc}")
-                return
-            request = RunRequest(request_id=new_request_id("run-"), graph=name)
-        self.submit(request)
+                return None
+        try:
+            name = normalize_graph_name(stripped)
+        except TaigError as exc:
+            reject(self, self.rejections, names.EXECUTOR_RUN.name, str(exc), text)
+            self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
+                         f"invalid graph name: {exc}")
+            return None
+        return RunRequest(request_id=new_request_id("run-"), graph=name)
 
     def submit(self, request: RunRequest) -> str | None:
-        """Validate and queue ``request``; the refusal reason, or None when it will run."""
+        """Validate and queue ``request``; the refusal reason, or None when it will run.
+
+        Either way the request is answered on ``executor/run_answer``; an unexpected error
+        (a hostile graph) is a refusal with its reason, never an exception."""
+        try:
+            return self._submit(request)
+        except Exception as exc:  # noqa: BLE001 - RecursionError, MemoryError...: refuse, live on
+            self.get_logger().error(f"checking run request {request.request_id} failed: "
+                                    f"{type(exc).__name__}: {exc}")
+            with self._lock:
+                if self._job is not None and self._job.request is request:
+                    self._job = None
+            return self._refuse(request, f"the graph could not be checked: "
+                                         f"{type(exc).__name__}: {exc}")
+
+    def _submit(self, request: RunRequest) -> str | None:
         with self._lock:
             if self._job is not None:
                 return self._refuse(request, f"busy: graph '{self._job.name}' is running "
@@ -274,11 +326,16 @@ class ExecutorNode(Node):
             job = _Job(request, name, graph, backend)
             self._job = job
             self._publish_status()
+        self._outbox.put(self._answer_pub, RunAnswer(
+            request_id=request.request_id, accepted=True, graph=name, source=request.source))
         self._jobs.put(job)
         return None
 
     def _refuse(self, request: RunRequest, reason: str) -> str:
         self.get_logger().warning(f"refused to run {request.graph or 'inline graph'}: {reason}")
+        self._outbox.put(self._answer_pub, RunAnswer(
+            request_id=request.request_id, accepted=False, graph=request.graph or "inline",
+            reason=reason, source=request.source))
         with self._lock:
             self._last = {"run_id": request.request_id, "graph": request.graph,
                           "outcome": Outcome.REJECTED.value, "error": reason, "steps": 0}
@@ -318,16 +375,7 @@ class ExecutorNode(Node):
                     job.cancelled.is_set():
                 executor.cancel()  # a halt that came before the run started
             seq[0] += 1
-            try:
-                publish(self._events_pub, ExecutionEvent(
-                    run_id=job.request.request_id, seq=seq[0], kind=event.kind.value,
-                    graph=str(event.graph), depth=event.depth, node_index=event.node_index,
-                    node_type=event.node_type, pid=event.pid,
-                    args=tuple(to_json_value(a) for a in event.args),
-                    result=to_json_value(event.result), message=event.message,
-                    robot=backend.target))
-            except (TaigError, ValueError) as exc:
-                self.get_logger().warning(f"could not publish an event: {exc}")
+            self._outbox.put(self._events_pub, _event_maker(job, seq[0], event, backend.target))
             if event.kind is EventKind.NODE_STARTED:
                 now = time.monotonic()
                 if now - self._last_node_status >= STATUS_NODE_PERIOD:
@@ -369,6 +417,24 @@ class ExecutorNode(Node):
             if self._job is job:
                 self._job = None
             self._publish_status()
+
+    def _on_halt_subtask(self, request: Trigger.Request,
+                         response: Trigger.Response) -> Trigger.Response:
+        with self._lock:
+            job = self._job
+        executor = job.executor if job is not None else None
+        halted = executor.halt_subtask("halted by executor/halt_subtask") \
+            if executor is not None else None
+        response.success = halted is not None
+        if job is None:
+            response.message = "nothing is running"
+        elif halted is None:
+            response.message = (f"'{job.name}' runs no nested graph now; executor/halt stops "
+                                "the whole run")
+        else:
+            response.message = f"halting subtask '{halted}' of '{job.name}'"
+            self.get_logger().info(response.message)
+        return response
 
     # --- halt ------------------------------------------------------------------------------
     def _on_halt(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -427,6 +493,18 @@ class ExecutorNode(Node):
             if "library" in changes:
                 self._publish_status()
         return SetParametersResult(successful=True)
+
+
+def _event_maker(job: _Job, seq: int, event: CoreEvent, robot: str) -> Any:
+    """A function that builds the wire event (run on the outbox thread, off the graph's)."""
+    def make() -> ExecutionEvent:
+        return ExecutionEvent(
+            run_id=job.request.request_id, seq=seq, kind=event.kind.value,
+            graph=str(event.graph), depth=event.depth, node_index=event.node_index,
+            node_type=event.node_type, pid=event.pid,
+            args=tuple(to_json_value(a) for a in event.args),
+            result=to_json_value(event.result), message=event.message, robot=robot)
+    return make
 
 
 def main(args: list[str] | None = None) -> int:

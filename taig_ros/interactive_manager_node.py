@@ -22,11 +22,16 @@ the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for
 status every ``heartbeat_period`` — before the run is given up as lost).
 
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
-"stop" halts it and anything else is answered with "I am busy running X".
+"stop" halts it and anything else is answered with "I am busy running X". Every utterance gets
+exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and the spinning
+thread only queues each utterance for the dialogue thread); replies are published by an outbox
+thread in the order they were made. An utterance whose handling raises (a graph nested too
+deeply, say) is answered with the reason and logged; the node lives on. The executor's answer
+to a run request (``executor/run_answer``) ends a refused run at once, by request id.
 """
 from __future__ import annotations
 
-import os
+import queue
 import threading
 import time
 from dataclasses import dataclass, field
@@ -34,7 +39,6 @@ from typing import Any
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -47,10 +51,18 @@ from taig_core import (
     TaigError,
     normalize_utterance,
 )
-from taig_interfaces_py import ExecutorStatus, RunRequest, names, new_request_id
+from taig_interfaces_py import ExecutorStatus, RunAnswer, RunRequest, names, new_request_id
 
 from .backends import Backends
-from .endpoints import Rejections, envelope_subscription, publish, reject, short, wait_for_reader
+from .endpoints import (
+    Outbox,
+    Rejections,
+    envelope_subscription,
+    publish,
+    reject,
+    short,
+    wait_for_reader,
+)
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
 
@@ -143,6 +155,18 @@ class ExecutorRunner:
 
     def _too_long(self, run: _ActiveRun) -> None:
         self._end(run, f"I stopped waiting for {run.name}; it may still be running.")
+
+    def on_answer(self, answer: RunAnswer) -> None:
+        """The executor's answer to a run request: a refusal ends the active run at once."""
+        with self._lock:
+            run = self._active
+        if run is None or answer.request_id != run.request.request_id:
+            return
+        run.accepted = True
+        run.heard = time.monotonic()
+        if not answer.accepted:
+            self._end(run, self.node.im.p.reply("exec_graph_fail", prim_id=run.name)
+                      + f" ({answer.reason})")
 
     def on_status(self, status: ExecutorStatus) -> None:
         """Follow the executor's status: acknowledgement and end of the active run."""
@@ -258,16 +282,15 @@ class InteractiveManagerNode(Node):
         self._status_sub = envelope_subscription(self, names.EXECUTOR_STATUS, self._on_status,
                                                  self.rejections, self._group,
                                                  topic(names.EXECUTOR_STATUS))
-        # Utterances are taken by the dialogue thread itself, from a private node it spins: in
-        # order, one at a time, with no executor hand-off on the way.
-        self._inbox = Node(f"_taig_dialogue_{os.getpid()}", namespace=self.get_namespace(),
-                           context=self.context, start_parameter_services=False,
-                           enable_rosout=False)
-        self._utterance_sub = self._inbox.create_subscription(
-            String, self.resolve_topic_name(names.DIALOGUE_UTTERANCE.name), self._on_utterance,
-            names.DIALOGUE_UTTERANCE.qos.to_profile())
-        self._inbox_executor = SingleThreadedExecutor(context=self.context)
-        self._inbox_executor.add_node(self._inbox)
+        self._answer_sub = envelope_subscription(self, names.EXECUTOR_RUN_ANSWER,
+                                                 self.runner.on_answer, self.rejections,
+                                                 self._group, topic(names.EXECUTOR_RUN_ANSWER))
+        self._outbox = Outbox(self, "dialogue-replies")
+        # The spinning thread only queues utterances; the dialogue thread takes them in order.
+        self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
+        self._utterance_sub = self.create_subscription(
+            String, names.DIALOGUE_UTTERANCE.name, lambda msg: self._utterances.put(msg.data),
+            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,
                                            callback_group=self._group)
@@ -279,14 +302,25 @@ class InteractiveManagerNode(Node):
 
     # --- dialogue --------------------------------------------------------------------------
     def say(self, text: str) -> None:
-        """Publish one reply (waiting up to ``REPLY_READER_WAIT`` for a listener when nobody is
-        subscribed yet, as a just-started speech front end may not have matched)."""
-        wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
-        self._reply_pub.publish(String(data=text))
+        """Queue one reply; the outbox publishes replies in order (waiting up to
+        ``REPLY_READER_WAIT`` for a listener when nobody is subscribed yet, as a just-started
+        speech front end may not have matched)."""
+        def reply() -> str:
+            wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
+            return text
+        self._outbox.put(self._reply_pub, reply)
 
-    def _on_utterance(self, msg: String) -> None:
+    def _on_utterance(self, text: Any) -> None:
         # on the dialogue thread: one at a time, in order; never blocks for a run
-        text = msg.data
+        try:
+            self._hear(text)
+        except Exception as exc:  # noqa: BLE001 - no utterance may end the node
+            self.get_logger().error(f"handling utterance {short(text)!r} failed: "
+                                    f"{type(exc).__name__}: {short(str(exc))}")
+            self.say(f"Sorry, I could not handle that: {type(exc).__name__}: "
+                     f"{short(str(exc), 200)}")
+
+    def _hear(self, text: Any) -> None:
         problem = _unreadable(text)
         if problem:
             reject(self, self.rejections, names.DIALOGUE_UTTERANCE.name, problem, text)
@@ -317,20 +351,18 @@ class InteractiveManagerNode(Node):
         self.runner.on_status(status)
 
     def _dialogue_loop(self) -> None:
-        while not self.closing.is_set() and self.context.ok():
-            try:
-                self._inbox_executor.spin_once(timeout_sec=0.2)
-            except Exception as exc:  # noqa: BLE001 - shutdown mid-wait, or a bug to report
-                if not self.context.ok() or self.closing.is_set():
-                    return
-                self.get_logger().error(f"dialogue: {type(exc).__name__}: {exc}")
+        while not self.closing.is_set():
+            text = self._utterances.get()
+            if text is None:
+                return
+            self._on_utterance(text)
 
     def close(self) -> None:
         """Stop the dialogue thread; shut down in-process libraries and memories."""
         self.closing.set()
+        self._utterances.put(None)
         self._dialogue.join(timeout=5.0)
-        self._inbox_executor.shutdown(timeout_sec=1.0)
-        self._inbox.destroy_node()
+        self._outbox.close()
         self._backends.close()
 
     # --- parameters ------------------------------------------------------------------------

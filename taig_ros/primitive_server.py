@@ -20,21 +20,35 @@ Interfaces (relative, so the namespace applies — see :mod:`taig_interfaces_py.
 ``library/description`` (latched), ``library/call`` → ``library/result``, and
 ``library/match`` → ``library/match_result``. A primitive that raises, an unknown pid, a wrong
 argument count or a request already past its deadline is answered with an error result; the
-server stays up. Callbacks run in a reentrant group on a MultiThreadedExecutor, so a blocking
-primitive holds one thread and never the others.
+server stays up.
+
+Threads: the node's one spinning thread only decodes a call, registers it and hands it to a
+:class:`~taig_ros.runtime.WorkerPool` thread, which runs the primitive and publishes its result.
+A long primitive holds one worker and never the others, so a condition polled while a 60 s
+action runs is answered at once; when every worker is busy, a call is refused with the reason.
+
+Cancel: each call gets a :class:`taig_core.CancelToken`, handed to a primitive that declares a
+keyword-only ``token`` and made current (:func:`taig_core.current_token`) for one that asks.
+It fires when the caller sends ``op: cancel`` for the call (halt, cancel, timeout) or when the
+call's deadline has passed (its caller gave up or died).
+
+A server in the same namespace as another one logs an error naming both instances; calls
+addressed to the other instance (``server_instance``) are not run here.
 """
 from __future__ import annotations
 
+import threading
 import time
 import uuid
 from typing import Any
 
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
-from taig_core import LifecycleError, TaigError, queued_graph
+from taig_core import CancelToken, LifecycleError, TaigError, queued_graph
+from taig_core.cancel import CANCELLED, reset_current, set_current
 from taig_core.lifecycle import Lifecycles
 from taig_interfaces_py import (
+    LibraryDescription,
     PrimitiveCall,
     PrimitiveResult,
     TextMatchRequest,
@@ -52,6 +66,10 @@ from .endpoints import (
 )
 from .library_description import describe_library, to_json_value
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
+from .runtime import PoolFull, WorkerPool
+
+DEADLINE_CHECK = 0.25
+"""How often (s) running calls are checked for a passed deadline."""
 
 
 class PrimitiveServer(Node):
@@ -81,29 +99,66 @@ class PrimitiveServer(Node):
         self.instance_id = uuid.uuid4().hex
         self.description = describe_library(library, memory, self.get_fully_qualified_name(),
                                             self.instance_id)
-        group = ReentrantCallbackGroup()
+        self.workers = WorkerPool("primitive")
+        self._running: dict[str, tuple[CancelToken, float]] = {}
+        self._running_lock = threading.Lock()
+        self._others: set[str] = set()
+        self._misaddressed = 0
         self._description_pub = envelope_publisher(self, names.LIBRARY_DESCRIPTION)
         self._result_pub = envelope_publisher(self, names.LIBRARY_RESULT)
         self._match_result_pub = envelope_publisher(self, names.LIBRARY_MATCH_RESULT)
         self._subs = [
-            envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections, group),
-            envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections, group),
+            envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections),
+            envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections),
+            envelope_subscription(self, names.LIBRARY_DESCRIPTION, self._on_description,
+                                  self.rejections),
         ]
+        self._deadline_timer = self.create_timer(DEADLINE_CHECK, self._expire)
         publish(self._description_pub, self.description)
         self.get_logger().info(
             f"serving {self.description.library} ({len(self.description.primitives)} primitives) "
             f"with memory {self.description.memory}")
 
     def close(self) -> None:
-        """Shut down the library, then the memory (their ``shutdown()``), before the node goes;
-        a failing shutdown is logged, the other still runs."""
+        """Cancel running calls, then shut down the library and the memory (their
+        ``shutdown()``) before the node goes; a failing shutdown is logged, the other still
+        runs."""
+        with self._running_lock:
+            tokens = [token for token, _ in self._running.values()]
+        for token in tokens:
+            token.cancel(CANCELLED, "the primitive server is shutting down")
+        self.workers.close()
         try:
             self._lifecycles.shutdown()
         except LifecycleError as exc:  # shutting down: report and go on
             self.get_logger().warning(str(exc))
 
-    # --- calls -----------------------------------------------------------------------------
+    # --- other servers in this namespace ---------------------------------------------------
+    def _on_description(self, description: LibraryDescription) -> None:
+        if description.instance_id == self.instance_id or description.instance_id in self._others:
+            return
+        self._others.add(description.instance_id)
+        self.get_logger().error(
+            f"another primitive server serves this namespace: {description.server} (instance "
+            f"{description.instance_id[:8]}, library {description.library}); this is instance "
+            f"{self.instance_id[:8]}. Clients call only the instance they follow, but stop one "
+            "of the two")
+
+    # --- calls (on the spinning thread: never blocks) --------------------------------------
     def _on_call(self, call: PrimitiveCall) -> None:
+        if call.server_instance and call.server_instance != self.instance_id:
+            self._misaddressed += 1
+            if self._misaddressed in (1, 10, 100) or self._misaddressed % 1000 == 0:
+                self.get_logger().warning(
+                    f"ignored {self._misaddressed} call(s) addressed to another server instance "
+                    f"({call.server_instance[:8]}) in this namespace")
+            return
+        if call.op == "cancel":
+            with self._running_lock:
+                entry = self._running.get(call.request_id)
+            if entry is not None:
+                entry[0].cancel(CANCELLED, "cancelled by its caller")
+            return
         started = time.time()
         if started > call.deadline:
             self._answer(PrimitiveResult(
@@ -111,13 +166,48 @@ class PrimitiveServer(Node):
                 error=f"request arrived {started - call.deadline:.3f} s after its deadline; "
                       "not run", server_instance=self.instance_id), call.deadline)
             return
-        result = self._execute(call)
-        self._answer(PrimitiveResult(
-            request_id=call.request_id, ok=result[0], value=result[1], error=result[2],
-            pid=call.pid, server_instance=self.instance_id, duration=time.time() - started),
-            call.deadline)
+        token = CancelToken()
+        with self._running_lock:
+            self._running[call.request_id] = (token, call.deadline)
+        try:
+            self.workers.submit(lambda: self._serve(call, token, started))
+        except PoolFull as exc:
+            with self._running_lock:
+                self._running.pop(call.request_id, None)
+            self.get_logger().error(f"refused primitive '{call.pid}': {exc}")
+            self._answer(PrimitiveResult(
+                request_id=call.request_id, ok=False, pid=call.pid,
+                error=f"the primitive server is busy: {exc}; not run",
+                server_instance=self.instance_id), call.deadline)
 
-    def _execute(self, call: PrimitiveCall) -> tuple[bool, Any, str | None]:
+    def _expire(self) -> None:
+        """Fire the tokens of calls whose deadline has passed (their callers gave up)."""
+        now = time.time()
+        with self._running_lock:
+            late = [token for token, deadline in self._running.values() if deadline < now]
+        for token in late:
+            token.cancel(CANCELLED, "its deadline passed")
+
+    # --- calls (on a worker) ---------------------------------------------------------------
+    def _serve(self, call: PrimitiveCall, token: CancelToken, started: float) -> None:
+        try:
+            ok, value, error = self._execute(call, token)
+        except Exception as exc:  # noqa: BLE001 - every call gets an answer
+            ok, value, error = False, None, f"internal error: {type(exc).__name__}: {exc}"
+        finally:
+            with self._running_lock:
+                self._running.pop(call.request_id, None)
+        try:
+            result = PrimitiveResult(
+                request_id=call.request_id, ok=ok, value=value, error=error, pid=call.pid,
+                server_instance=self.instance_id, duration=time.time() - started)
+        except (TaigError, ValueError) as exc:
+            result = PrimitiveResult(
+                request_id=call.request_id, ok=False, pid=call.pid,
+                error=f"the result cannot be sent: {exc}", server_instance=self.instance_id)
+        self._answer(result, call.deadline)
+
+    def _execute(self, call: PrimitiveCall, token: CancelToken) -> tuple[bool, Any, str | None]:
         if call.op == "get_queued_ig":
             return True, to_json_value(queued_graph(self.memory)), None
         prim = self.library.get(call.pid)
@@ -130,16 +220,32 @@ class PrimitiveServer(Node):
             arity = prim.arity_text()
             return False, None, (f"primitive '{call.pid}' takes {arity} argument(s), given "
                                  f"{len(call.args)} {list(call.args)!r}")
+        previous = set_current(token)
         try:
-            value = prim.fn(self.memory, *call.args)
+            if prim.takes_token:
+                value = prim.fn(self.memory, *call.args, token=token)
+            else:
+                value = prim.fn(self.memory, *call.args)
         except Exception as exc:  # noqa: BLE001 - reported to the caller, the server stays up
+            if token.cancelled:
+                return False, None, f"{token.reason}: {token.message}"
             self.get_logger().warning(
                 f"primitive '{call.pid}' {list(call.args)!r} raised {type(exc).__name__}: {exc}")
             return False, None, f"{type(exc).__name__}: {exc}"
+        finally:
+            reset_current(previous)
         return True, to_json_value(value), None
 
     # --- text matching ---------------------------------------------------------------------
     def _on_match(self, request: TextMatchRequest) -> None:
+        try:
+            self.workers.submit(lambda: self._match(request))
+        except PoolFull as exc:
+            self._answer_match(TextMatchResult(
+                request_id=request.request_id, ok=False,
+                error=f"the primitive server is busy: {exc}"), request.deadline)
+
+    def _match(self, request: TextMatchRequest) -> None:
         now = time.time()
         if now > request.deadline:
             self._answer_match(TextMatchResult(

@@ -2,12 +2,21 @@
 
 :class:`LibraryClient` talks to one primitive server (by namespace): it keeps the server's
 latched description, and sends calls and text-matching requests with correlation ids and
-absolute deadlines. Answers are not routed through the owning node's executor: they arrive on a
-private, hidden node whose SingleThreadedExecutor the *calling* thread spins (``spin_once``, with
-a timeout) until its answer is in — one thread at a time takes messages and hands other callers
-theirs. That saves two thread hand-offs per call over an executor-dispatched callback, and it
-never uses ``spin_until_future_complete``. The owning node (which receives the latched
-description) must be spun by an executor in another thread.
+absolute deadlines, addressed to the server instance of that description. Answers arrive on the
+owning node's one spinning thread, whose callback only wakes the waiting caller (one hand-off).
+Dropped: a private inbox node spun by each waiting caller — two wait-set builds per call and a
+second spinning thread per process, and slower than the hand-off under load.
+
+Preemption: a call made while a graph runs follows that graph's cancel token
+(:func:`taig_core.current_token`). When it fires (halt, cancel, a halt condition), or when the
+call times out, the client sends ``op: cancel`` for the call, so the primitive's own token fires
+on the server, and waits briefly (``CANCEL_GRACE``) for the server's answer, so that a run
+reported as ended has nothing still moving.
+
+Liveness: the description topic carries a liveliness lease; when the server's writer stops
+asserting it (a SIGKILLed server) or a description from a new instance replaces it (a
+restart), a waiting call fails at once with "went away" instead of waiting out call_timeout.
+Two live servers in one namespace are reported loudly; calls go to the newest instance only.
 
 :class:`ProxyLibrary` is a duck-typed primitive library built from that description: each
 primitive is a real ``taig_core`` primitive whose function, and whose match / argparse /
@@ -22,17 +31,21 @@ server, the server went away, no answer within ``call_timeout``, or the primitiv
 from __future__ import annotations
 
 import itertools
-import os
 import re
 import threading
 import time
 from typing import Any
 
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from std_msgs.msg import String
 
-from taig_core import ActionPrimitive, ConditionalPrimitive, RunIgPrimitive, TaigError
+from taig_core import (
+    ActionPrimitive,
+    CancelToken,
+    ConditionalPrimitive,
+    RunIgPrimitive,
+    TaigError,
+    current_token,
+)
 from taig_interfaces_py import (
     LibraryDescription,
     PrimitiveCall,
@@ -50,6 +63,8 @@ from .endpoints import Rejections, envelope_publisher, envelope_subscription
 LIVENESS_POLL = 0.1
 """While waiting for an answer, how often to check that the server is still matched (s)."""
 MATCH_POLL = 0.005
+CANCEL_GRACE = 2.0
+"""After cancelling a call, how long to wait for the server's answer before giving up (s)."""
 
 
 class RemoteCallError(TaigError):
@@ -83,11 +98,17 @@ def valid_namespace(namespace: str) -> bool:
 
 
 class _Waiter:
-    __slots__ = ("event", "message")
+    __slots__ = ("event", "message", "stopped")
 
     def __init__(self) -> None:
         self.event = threading.Event()
         self.message: Any = None
+        self.stopped: CancelToken | None = None
+
+    def stop(self, token: CancelToken) -> None:
+        """The caller's token fired (runs on the firing thread: only wake the caller)."""
+        self.stopped = token
+        self.event.set()
 
 
 class LibraryClient:
@@ -115,32 +136,71 @@ class LibraryClient:
         self._call_pub = envelope_publisher(node, names.LIBRARY_CALL, self.call_topic)
         self._match_pub = envelope_publisher(node, names.LIBRARY_MATCH,
                                              names.LIBRARY_MATCH.resolve(ns))
-        # answers go to a private node that the waiting caller spins itself
-        self._inbox = Node(f"_taig_library_client_{os.getpid()}_{self._prefix[1:-1]}",
-                           context=node.context, start_parameter_services=False,
-                           enable_rosout=False)
-        self._inbox_executor = SingleThreadedExecutor(context=node.context)
-        self._inbox_executor.add_node(self._inbox)
-        self._turn = threading.Condition()
-        self._taking = False
+        self._alive: bool | None = None  # the description writer's liveliness (None: unknown)
+        self._gone: str | None = None  # why the followed server is known to be gone
         self._result_sub = envelope_subscription(
-            self._inbox, names.LIBRARY_RESULT, self._on_answer, self.rejections, None,
+            node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
             names.LIBRARY_RESULT.resolve(ns))
         self._match_result_sub = envelope_subscription(
-            self._inbox, names.LIBRARY_MATCH_RESULT, self._on_answer, self.rejections, None,
+            node, names.LIBRARY_MATCH_RESULT, self._on_answer, self.rejections, callback_group,
             names.LIBRARY_MATCH_RESULT.resolve(ns))
         self._description_sub = envelope_subscription(
             node, names.LIBRARY_DESCRIPTION, self._on_description, self.rejections,
-            callback_group, names.LIBRARY_DESCRIPTION.resolve(ns))
+            callback_group, names.LIBRARY_DESCRIPTION.resolve(ns),
+            event_callbacks=_liveliness_callbacks(self._on_liveliness))
 
     # --- description -----------------------------------------------------------------------
     def _on_description(self, description: LibraryDescription) -> None:
         with self._lock:
+            previous = self._description
             self._description = description
+            self._gone = None
+            if previous is not None and previous.instance_id != description.instance_id:
+                # a restart, or a second server: calls waiting on the old instance are lost
+                self._gone = (f"the primitive server at {self.namespace} went away (instance "
+                              f"{previous.instance_id[:8]} replaced by "
+                              f"{description.instance_id[:8]})")
+                for waiter in self._pending.values():
+                    waiter.event.set()
             listeners = list(self.description_listeners)
         self._described.set()
+        if previous is not None and previous.instance_id != description.instance_id and \
+                self._description_sub.get_publisher_count() > 1:
+            self.node.get_logger().error(
+                f"two primitive servers serve {self.namespace} (instances "
+                f"{previous.instance_id[:8]} and {description.instance_id[:8]}): every primitive "
+                f"would run twice; calls go to instance {description.instance_id[:8]} only — "
+                "stop one of them")
         for listener in listeners:
             listener(description)
+
+    def _on_liveliness(self, info: Any) -> None:
+        alive = info.alive_count > 0
+        with self._lock:
+            self._alive = alive
+            if not alive:
+                self._gone = (f"the primitive server at {self.namespace} went away (its "
+                              "liveliness lapsed)")
+                for waiter in self._pending.values():
+                    waiter.event.set()
+
+    def poll_description(self, timeout: float) -> LibraryDescription | None:
+        """The description, taking it from the subscription on *this* thread for up to
+        ``timeout`` s when it has not come yet.
+
+        For code that runs on the node's own spinning thread (a parameter callback switching
+        libraries), which cannot wait for the spin thread to deliver it.
+        """
+        deadline = time.monotonic() + timeout
+        sub = self._description_sub
+        while self.description is None and time.monotonic() < deadline:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is not None:
+                sub.callback(taken[0])
+                continue
+            time.sleep(MATCH_POLL)
+        return self.description
 
     @property
     def description(self) -> LibraryDescription | None:
@@ -154,9 +214,15 @@ class LibraryClient:
         return self.description
 
     def server_present(self) -> bool:
-        """True while a server subscribes to our calls and publishes results to us."""
-        return (self._call_pub.get_subscription_count() > 0
+        """True while a server subscribes to our calls, publishes results to us, and (once
+        known) asserts its liveliness."""
+        return (self._alive is not False and self._call_pub.get_subscription_count() > 0
                 and self._result_sub.get_publisher_count() > 0)
+
+    def gone_reason(self) -> str | None:
+        """Why the followed server is known to be gone (liveliness lapsed, replaced), or None."""
+        with self._lock:
+            return self._gone
 
     # --- requests --------------------------------------------------------------------------
     def _on_answer(self, message: PrimitiveResult | TextMatchResult) -> None:
@@ -165,70 +231,95 @@ class LibraryClient:
         if waiter is not None:  # answers to others, or to requests given up on, are ignored
             waiter.message = message
             waiter.event.set()
-            with self._turn:
-                self._turn.notify_all()
 
     def _matched(self, publisher: Any, subscription: Any) -> bool:
         return publisher.get_subscription_count() > 0 and subscription.get_publisher_count() > 0
 
-    def _await(self, waiter: _Waiter, timeout: float) -> bool:
-        """Take answers until ``waiter``'s has come (True) or ``timeout`` s passed (False).
-
-        One caller at a time spins the inbox; the others wait to be handed their answer or
-        for their turn to spin.
-        """
-        if waiter.event.is_set():
-            return True
-        with self._turn:
-            if self._taking:
-                self._turn.wait(timeout)
-                return waiter.event.is_set()
-            self._taking = True
+    def _cancel(self, call: PrimitiveCall, why: str) -> None:
+        """Ask the server to fire the token of ``call`` (it answers the call itself)."""
         try:
-            self._inbox_executor.spin_once(timeout_sec=timeout)
-        except Exception as exc:  # noqa: BLE001 - the context is going down
-            if self.node.context.ok():
-                raise
-            raise RemoteCallError("ROS is shutting down") from exc
-        finally:
-            with self._turn:
-                self._taking = False
-                self._turn.notify_all()
-        return waiter.event.is_set()
+            self._call_pub.publish(String(data=encode(PrimitiveCall(
+                request_id=call.request_id, pid=call.pid, op="cancel",
+                deadline=time.time() + CANCEL_GRACE, server_instance=call.server_instance))))
+        except Exception as exc:  # noqa: BLE001 - shutting down; the server's deadline cancels it
+            self.node.get_logger().warning(f"could not cancel {call.request_id} ({why}): {exc}")
 
     def _request(self, publisher: Any, subscription: Any, message: Any, what: str,
                  timeout: float) -> Any:
         waiter = _Waiter()
+        token = current_token()
+        cancellable = isinstance(message, PrimitiveCall)
         with self._lock:
             self._pending[message.request_id] = waiter
+        remove = token.add_callback(waiter.stop) if token is not None and cancellable else None
         try:
-            while not self._matched(publisher, subscription):
+            while not self._matched(publisher, subscription) or self._alive is False:
                 if time.time() >= message.deadline:
-                    raise ServerUnavailable(
+                    raise ServerUnavailable(self.gone_reason() or (
                         f"no primitive server at {self.namespace}: nothing answers on "
-                        f"{self.call_topic} (waited {timeout:.2f} s for {what})")
+                        f"{self.call_topic} (waited {timeout:.2f} s for {what})"))
+                if waiter.stopped is not None:
+                    raise RemoteCallError(f"{what} was not sent: {waiter.stopped.reason}")
                 time.sleep(MATCH_POLL)
             publisher.publish(String(data=encode(message)))
             while True:
                 remaining = message.deadline - time.time()
                 if remaining <= 0:
+                    gone = self.gone_reason()
+                    if cancellable:
+                        self._cancel(message, "timed out")
+                    if gone:
+                        raise ServerUnavailable(f"{gone} during {what}")
                     raise RemoteTimeout(
                         f"no answer from the primitive server at {self.namespace} for {what} "
-                        f"within {timeout:.2f} s (call_timeout): the server may be down or busy")
-                if self._await(waiter, min(remaining, LIVENESS_POLL)):
+                        f"within {timeout:.2f} s (call_timeout); the server is still there, so "
+                        "the call was cancelled on it")
+                waiter.event.wait(min(remaining, LIVENESS_POLL))
+                if waiter.message is not None:
                     return waiter.message
+                if waiter.stopped is not None:
+                    return self._stop_call(message, waiter, what)
+                gone = self.gone_reason()
+                if gone:
+                    raise ServerUnavailable(f"{gone} during {what}")
                 if not self._matched(publisher, subscription):
                     raise ServerUnavailable(
                         f"the primitive server at {self.namespace} went away during {what}")
+                waiter.event.clear()
+                if waiter.message is not None:  # came between the wait and the clear
+                    return waiter.message
         finally:
+            if remove is not None:
+                remove()
             with self._lock:
                 self._pending.pop(message.request_id, None)
+
+    def _stop_call(self, call: PrimitiveCall, waiter: _Waiter, what: str) -> Any:
+        """The caller's token fired: cancel on the server, wait for its answer (bounded)."""
+        token = waiter.stopped
+        self._cancel(call, token.reason or "cancelled")
+        end = time.monotonic() + min(CANCEL_GRACE, max(0.0, call.deadline - time.time()))
+        while waiter.message is None and time.monotonic() < end:
+            waiter.event.clear()
+            if waiter.message is None:
+                waiter.event.wait(min(LIVENESS_POLL, max(0.0, end - time.monotonic())))
+            if self.gone_reason():
+                break
+        if waiter.message is not None:
+            return waiter.message
+        raise RemoteCallError(f"{what} was {token.reason} ({token.message}); the primitive "
+                              f"server at {self.namespace} did not confirm within "
+                              f"{CANCEL_GRACE:.1f} s that it stopped")
+
+    def _instance(self) -> str:
+        description = self.description
+        return description.instance_id if description is not None else ""
 
     def call(self, pid: str, args: tuple | list = (), timeout: float | None = None) -> Any:
         """Call primitive ``pid`` on the server; its JSON value, or :class:`RemoteCallError`."""
         timeout = self.call_timeout if timeout is None else float(timeout)
         call = PrimitiveCall(request_id=new_request_id(self._prefix), pid=pid, args=tuple(args),
-                             deadline=time.time() + timeout)
+                             deadline=time.time() + timeout, server_instance=self._instance())
         result: PrimitiveResult = self._request(self._call_pub, self._result_sub, call,
                                                 f"primitive '{pid}'", timeout)
         if not result.ok:
@@ -240,7 +331,8 @@ class LibraryClient:
         """The graph name queued in the server's memory (None when none)."""
         timeout = self.call_timeout if timeout is None else float(timeout)
         call = PrimitiveCall(request_id=new_request_id(self._prefix), pid="",
-                             op="get_queued_ig", deadline=time.time() + timeout)
+                             op="get_queued_ig", deadline=time.time() + timeout,
+                             server_instance=self._instance())
         result: PrimitiveResult = self._request(self._call_pub, self._result_sub, call,
                                                 "the queued graph", timeout)
         if not result.ok:
@@ -262,12 +354,17 @@ class LibraryClient:
         return result
 
     def close(self) -> None:
-        """Destroy this client's publishers, subscriptions and private node."""
+        """Destroy this client's publishers and subscriptions."""
         for entity in (self._call_pub, self._match_pub):
             self.node.destroy_publisher(entity)
-        self.node.destroy_subscription(self._description_sub)
-        self._inbox_executor.shutdown(timeout_sec=1.0)
-        self._inbox.destroy_node()
+        for sub in (self._description_sub, self._result_sub, self._match_result_sub):
+            self.node.destroy_subscription(sub)
+
+
+def _liveliness_callbacks(on_liveliness: Any) -> Any:
+    from rclpy.event_handler import SubscriptionEventCallbacks
+
+    return SubscriptionEventCallbacks(liveliness=on_liveliness)
 
 
 # ----------------------------------------------------------------------------- proxy objects

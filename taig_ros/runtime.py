@@ -1,26 +1,39 @@
-"""Process plumbing shared by the TAIG nodes: environment, spinning, and ``main``.
+"""Process plumbing shared by the TAIG nodes: environment, spinning, workers and ``main``.
 
-Measured pitfalls this module avoids:
+Design: **one spinning thread per process**, running a SingleThreadedExecutor, and callbacks
+that never block — they decode, hand the work to a worker thread (:class:`WorkerPool`, or a
+node's own queue) and return. Primitives and graphs run on workers; encoding and publishing of
+events and statuses happen on an :class:`~taig_ros.endpoints.Outbox` thread, off the hot path.
 
-* ``rclpy.spin_until_future_complete`` slows down with every call, so nothing here uses it: an
-  executor spins in its own thread (:class:`SpinThread`) and callers wait on ``threading`` events
-  with timeouts.
-* A SingleThreadedExecutor deadlocks when a callback waits on a service or topic answer, so the
-  nodes spin a :class:`rclpy.executors.MultiThreadedExecutor` and put their callbacks in a
-  reentrant callback group.
+Measured (benchmarks/ros_bench.py and a plain String ping-pong on this 2-core machine): a
+MultiThreadedExecutor costs 3–10× a SingleThreadedExecutor per round trip (it rebuilds its wait
+set, hands every callback to a pool thread and back), and far more under CPU load, where every
+hand-off waits for a core and the GIL. Dropped: the MultiThreadedExecutor with a reentrant group
+(the previous design), and a private inbox node spun by each waiting caller (two wait-set builds
+per call, and one more spinning thread). ``rclpy.experimental.EventsExecutor`` was measured
+too: with the PyPI Jazzy wheels here, spinning it in a background thread delivered no message
+and spun a core (it ignored SIGTERM), so it is not used.
+
+Other pitfalls this module avoids:
+
+* ``rclpy.spin_until_future_complete`` slows down with every call, so nothing here uses it:
+  callers wait on ``threading`` events with timeouts.
 * The PyPI ROS wheels do not set ``AMENT_PREFIX_PATH``; :func:`configure_environment` points it at
   the running Python's prefix when it is unset and that prefix holds an ament index.
 """
 from __future__ import annotations
 
 import os
+import queue
 import sys
 import threading
 from collections.abc import Callable, Iterable
 from typing import Any
 
-DEFAULT_THREADS = 8
-"""Callback threads per node process (blocking primitive calls each hold one)."""
+DEFAULT_THREADS = 1
+"""Spinning threads per node process: one (callbacks never block; workers do the work)."""
+MAX_WORKERS = 64
+"""Most jobs a :class:`WorkerPool` runs at once; more are refused, loudly, by the caller."""
 
 
 def configure_environment(environ: dict[str, str] | None = None) -> None:
@@ -64,14 +77,23 @@ def spin_until_shutdown(executor: Any) -> None:
             return
 
 
+def make_executor(num_threads: int = DEFAULT_THREADS, context: Any = None) -> Any:
+    """A SingleThreadedExecutor (the default), or a MultiThreadedExecutor for ``num_threads`` > 1
+    (only for test code whose callbacks block)."""
+    from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+
+    if num_threads <= 1:
+        return SingleThreadedExecutor(context=context)
+    return MultiThreadedExecutor(num_threads=num_threads, context=context)
+
+
 class SpinThread:
-    """A MultiThreadedExecutor spinning ``nodes`` in a background thread until :meth:`stop`."""
+    """An executor (single-threaded by default) spinning ``nodes`` in a background thread until
+    :meth:`stop`."""
 
     def __init__(self, nodes: Iterable[Any], num_threads: int = DEFAULT_THREADS,
                  context: Any = None) -> None:
-        from rclpy.executors import MultiThreadedExecutor
-
-        self.executor = MultiThreadedExecutor(num_threads=num_threads, context=context)
+        self.executor = make_executor(num_threads, context)
         for node in nodes:
             self.executor.add_node(node)
         self._thread = threading.Thread(target=self._spin, name="ros-spin", daemon=True)
@@ -86,6 +108,73 @@ class SpinThread:
         self._thread.join(timeout)
 
 
+class PoolFull(RuntimeError):
+    """:meth:`WorkerPool.submit` refused a job: every worker is busy and the pool is at its cap."""
+
+
+class WorkerPool:
+    """Threads for blocking work handed over by callbacks.
+
+    A job goes to an idle worker when there is one, else to a new thread (up to ``max_workers``),
+    so a long job never delays a short one; idle workers wait on one queue and stay for reuse.
+    A full pool raises :class:`PoolFull` at once, so the caller can refuse with a reason.
+    Dropped: ``concurrent.futures.ThreadPoolExecutor`` — it queues jobs behind busy workers once
+    at its cap, which is how eight abandoned calls used to starve every later one.
+    """
+
+    def __init__(self, name: str, max_workers: int = MAX_WORKERS) -> None:
+        self.name = name
+        self.max_workers = max_workers
+        self._jobs: queue.SimpleQueue[Callable[[], None] | None] = queue.SimpleQueue()
+        self._lock = threading.Lock()
+        self._threads = 0
+        self._idle = 0
+        self._closed = False
+
+    @property
+    def busy(self) -> int:
+        """Workers running a job now."""
+        with self._lock:
+            return self._threads - self._idle
+
+    def submit(self, job: Callable[[], None]) -> None:
+        """Run ``job()`` on a worker; :class:`PoolFull` when all ``max_workers`` are busy."""
+        with self._lock:
+            if self._closed:
+                raise PoolFull(f"{self.name} workers are shut down")
+            if self._idle > 0:
+                self._idle -= 1
+            elif self._threads >= self.max_workers:
+                raise PoolFull(f"all {self.max_workers} {self.name} workers are busy")
+            else:
+                self._threads += 1
+                threading.Thread(target=self._loop, name=f"{self.name}-{self._threads}",
+                                 daemon=True).start()
+        self._jobs.put(job)
+
+    def _loop(self) -> None:
+        while True:
+            job = self._jobs.get()
+            if job is None:
+                return
+            try:
+                job()
+            except Exception:  # noqa: BLE001 - a job reports its own errors; this is a last net
+                import traceback
+
+                traceback.print_exc()
+            with self._lock:
+                self._idle += 1
+
+    def close(self) -> None:
+        """Let idle workers exit (running jobs finish on their own; workers are daemons)."""
+        with self._lock:
+            self._closed = True
+            count = self._threads
+        for _ in range(count):
+            self._jobs.put(None)
+
+
 def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
              num_threads: int = DEFAULT_THREADS) -> int:
     """The body of a node's ``main``: init, build, spin until SIGINT/SIGTERM, clean up.
@@ -95,7 +184,6 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
     """
     configure_environment()
     import rclpy
-    from rclpy.executors import MultiThreadedExecutor
 
     rclpy.init(args=sys.argv if args is None else args)
     node = None
@@ -106,7 +194,7 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
         except Exception as exc:  # noqa: BLE001 - startup errors end the process with a reason
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
             return 2
-        executor = MultiThreadedExecutor(num_threads=num_threads)
+        executor = make_executor(num_threads)
         executor.add_node(node)
         spin_until_shutdown(executor)
         return 0

@@ -131,8 +131,12 @@ class _FakeRobotLibrary(BasePrimitiveLibrary):
         memory.set("counter", value)
         return value
 
-    def sleep(self, memory: Any, seconds: Any) -> None:
-        time.sleep(float(seconds))
+    def sleep(self, memory: Any, seconds: Any, *, token: Any = None) -> None:
+        # a cooperative long primitive: wakes at once when its cancel token fires
+        if token is not None:
+            token.wait(float(seconds))
+        else:
+            time.sleep(float(seconds))
 
     def fail(self, memory: Any, message: Any) -> None:
         raise RuntimeError(str(message))

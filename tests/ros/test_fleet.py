@@ -278,7 +278,7 @@ def test_dialogue_stop_halts_a_running_graph(fleet):
 
 
 def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
-    from taig_interfaces_py import LATCHED, PrimitiveCall, encode
+    from taig_interfaces_py import DESCRIBED, LATCHED, PrimitiveCall, encode
 
     probe, ns = fleet.probe, fleet.ns
     pepper = f"{ns}/pepper"
@@ -298,15 +298,15 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
         f"{ns}/dialogue/utterance": ["\x07 beep \x1b[2J", "y" * 5000],
     }
     latched_inputs = {
-        f"{pepper}/library/description": [*garbage, wrong_type],
-        f"{ns}/executor/status": [*garbage, wrong_type],
+        f"{pepper}/library/description": ([*garbage, wrong_type], DESCRIBED),
+        f"{ns}/executor/status": ([*garbage, wrong_type], LATCHED),
     }
     for topic, messages in inputs.items():
         for text in messages:
             probe.publish_text(topic, text)
-    for topic, messages in latched_inputs.items():
+    for topic, (messages, preset) in latched_inputs.items():
         for text in messages:
-            probe.publish_text(topic, text, qos=LATCHED.to_profile())
+            probe.publish_text(topic, text, qos=preset.to_profile())
 
     # refusals of bad run requests are published with their reason
     def refused_with(reason: str) -> bool:
