@@ -20,6 +20,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-pil</exec_depend>
+  <exec_depend>python3-lark-parser</exec_depend>
+  <exec_depend>python3-defusedxml</exec_depend>
   <exec_depend>graphviz</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

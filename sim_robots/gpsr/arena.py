@@ -25,7 +25,8 @@ from typing import Any
 
 import defusedxml
 import defusedxml.ElementTree as SafeET
-import yaml
+
+from sim_robots.config import SimConfigError, config_dir, load_yaml
 
 XML_FILES = ("Locations.xml", "Objects.xml", "Names.xml", "Gestures.xml", "Questions.xml")
 """The arena files every arena directory holds."""
@@ -299,14 +300,9 @@ def _read_questions(directory: Path) -> tuple[Question, ...]:
 
 def _load_yaml(path: Path) -> dict[str, Any]:
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ArenaError(f"{path}: cannot read: {exc.strerror}") from exc
-    except yaml.YAMLError as exc:
-        raise ArenaError(f"{path}: not valid YAML: {exc}") from exc
-    if not isinstance(data, dict):
-        raise ArenaError(f"{path}: expected a mapping at the top level")
-    return data
+        return load_yaml(path)
+    except SimConfigError as exc:
+        raise ArenaError(str(exc)) from exc
 
 
 def _phrases(path: Path, value: Any, what: str) -> tuple[str, ...]:
@@ -384,8 +380,6 @@ LIST_FILES: dict[str, Callable[[Path, dict[str, Any]], Any]] = {
 
 def default_lists_dir() -> Path:
     """The project's ``config/gpsr/`` (where the default lists live)."""
-    from sim_robots.config import config_dir
-
     return config_dir() / "gpsr"
 
 

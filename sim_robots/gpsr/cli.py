@@ -15,7 +15,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from typing import Any
 
 from .arena import ArenaError, default_arena_dir, load_arena
 from .frames import FRAMESETS, frame_to_json
@@ -27,6 +28,15 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_FRAME = 0, 2, 3
 
 def _dump(value: object) -> str:
     return json.dumps(value, ensure_ascii=False, separators=(",", ":"))
+
+
+def _lines(stream: Any) -> Iterator[str]:
+    """The lines of ``stream`` without their ends; bytes that are not UTF-8 are replaced, so
+    every input line still gets its output line."""
+    binary = getattr(stream, "buffer", None)
+    for line in binary if binary is not None else stream:
+        text = line.decode("utf-8", "replace") if isinstance(line, bytes) else line
+        yield text.rstrip("\r\n")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -70,9 +80,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_BAD_INPUT
         return EXIT_OK
     if args.text == "-":
-        for line in sys.stdin:
-            print(_dump(frame_to_json(parser.parse(line.rstrip("\r\n"), args.frameset))),
-                  flush=True)
+        for line in _lines(sys.stdin):
+            print(_dump(frame_to_json(parser.parse(line, args.frameset))), flush=True)
         return EXIT_OK
     frame = parser.parse(args.text, args.frameset)
     print(_dump(frame_to_json(frame)))

@@ -1,20 +1,31 @@
 """The GPSR grammar: the hand-written command forms of ``commands.lark`` plus the arena's words.
 
 :class:`CommandGrammar` appends to the template, for one arena, every slot rule
-(:data:`SLOTS`), every vocabulary class (``v_<class>``) and the word rules of wrong and unknown
-values, and builds one Lark Earley parser whose start rules are the framesets. The same object
-serves the parser (:mod:`sim_robots.gpsr.parser`) and the generator
-(:mod:`sim_robots.gpsr.generator`), which walks the very rules the parser uses.
+(:data:`SLOTS`) and every vocabulary class (``v_<class>``), and builds one Lark Earley parser
+per frameset (the frameset is its start rule). The same object serves the parser
+(:mod:`sim_robots.gpsr.parser`) and the generator (:mod:`sim_robots.gpsr.generator`), which
+walks the very rules the parser uses.
 
-Design: partial parses are alternatives of the grammar, ranked by rule priorities. Each slot
-``p_<slot>`` may hold a value of the right class (priority +1), any other phrase or run of
-unknown words (priority -3: reported as unexpected) or nothing (-3: reported as missing); a
-phrase left out of the sentence is a ``no_<slot>`` rule (-3: missing). Lark's Earley parser sums
-the priorities over each derivation and keeps the highest, so the reading with the fewest
-errors wins, and among equally good readings the one with more recognised values; remaining ties
-go to the earlier alternative, so parsing is deterministic. The dropped design: parsing each
-frame's regular expression in turn and scoring matches by hand, which cannot share work between
-frames and needs a pattern per paraphrase.
+Design:
+
+* Partial parses are alternatives of the grammar, ranked by rule priorities. Each slot
+  ``p_<slot>`` may hold a value of the right class (priority +1), any other phrase or run of
+  unknown words (priority -3: reported as unexpected) or nothing (-3: reported as missing); a
+  phrase left out of the sentence is a ``no_<slot>`` rule (-3: missing). Lark's Earley parser
+  sums the priorities over each derivation and keeps the highest: one error outweighs three
+  recognised values, so the reading with fewer errors wins (unless the other recognises four
+  more values), and among readings with as many errors the one that recognises more; remaining
+  ties go to the earlier alternative, so parsing is deterministic.
+* Arena phrases are tokens. :class:`PhraseLexer` joins the words of each phrase of the
+  frameset's classes into one token ("side table"), longest phrase first, typed by the set of
+  classes the phrase belongs to (``V_LOCATION_PLACEMENT``), so a slot predicts a handful of
+  terminals instead of every word of every phrase: that made parsing several times faster.
+  A phrase made only of command words (none in the default arena) stays a sequence of literals.
+  The cost: a phrase is always read whole, even where a shorter reading would also parse.
+
+The dropped designs: one word-level grammar with a rule per phrase (the same language, several
+times slower), and matching each frame's regular expression in turn with hand-written scoring,
+which shares no work between frames and needs a pattern per paraphrase.
 """
 from __future__ import annotations
 

@@ -22,7 +22,7 @@ MAX_WORDS = 60
 
 
 class FrameParser:
-    """Parse sentences into frames for one arena (see the module doc). Thread-safe."""
+    """Parse sentences into frames for one arena (see the module doc)."""
 
     def __init__(self, arena: Arena | None = None, grammar: CommandGrammar | None = None) -> None:
         self.grammar = grammar or CommandGrammar(arena or load_arena())

@@ -15,7 +15,9 @@ from sim_robots.gpsr.cli import main
 
 
 def run(capsys, *argv, stdin=None):
-    if stdin is not None:
+    if isinstance(stdin, bytes):
+        sys.stdin = io.TextIOWrapper(io.BytesIO(stdin), encoding="utf-8")
+    elif stdin is not None:
         sys.stdin = io.StringIO(stdin)
     try:
         code = main(list(argv))
@@ -46,6 +48,13 @@ def test_batch_prints_one_line_per_input_line(capsys):
     assert code == 0 and len(frames) == len(lines)
     assert [f["raw"] for f in frames] == lines
     assert [f["frame"] for f in frames] == ["retrieveobj", None, None, "deliverobjname", None]
+
+
+def test_batch_survives_bytes_that_are_not_utf8(capsys):
+    code, out, _ = run(capsys, "parse", "--frameset", "yesno", "-",
+                       stdin=b"yes\n\xff\xfe\n\xffno\xfe way\nyeah sure\r\n")
+    frames = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and [f["frame"] for f in frames] == ["yes", None, "no", "yes"]
 
 
 def test_bad_arena_exits_2_naming_the_file(capsys, tmp_path):

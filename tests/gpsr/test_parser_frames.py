@@ -307,6 +307,13 @@ def test_grammar_frames_are_the_contract(parser):
     assert set(CONTRACT) == {f for frames in FRAMESETS.values() for f in frames}
 
 
+def test_every_slot_reports_under_a_contract_key(parser):
+    from taig_interfaces_py.messages import FRAME_PARAMETER_KEYS
+
+    keys = {meaning.key for meaning in parser.grammar.slot_rules.values()}
+    assert keys <= FRAME_PARAMETER_KEYS
+
+
 def test_thesis_examples(parser):
     f = parser.parse("find the largest apple in the bedroom")
     assert (f.frame, f.parameters, f.incomplete) == (
