@@ -28,7 +28,7 @@ from sim_robots.matching_game import GameState
 from sim_robots.vision import CameraCalibration, CameraFrame, to_rgb
 from taig_core import BaseMemory, SetupContext, TaigError
 
-CAMERA_IDLE_S = 5.0
+CAMERA_IDLE_S = 2.0
 """A camera no primitive asked an image of for this long is unsubscribed, so its simulator
 stops rendering for nobody (host parameter ``camera_idle_s``); the next request subscribes
 again and waits for an image taken after it."""
