@@ -337,3 +337,28 @@ def test_parsing_is_deterministic(arena, parser):
     other = FrameParser(arena)
     for text, *_ in COMMANDS:
         assert other.parse(text) == parser.parse(text) == parser.parse(text)
+
+
+FIGURE_4_3 = [
+    ("navigate to the living room find a waving person and say what day is today", "talkggpplace"),
+    ("tell me the gender of the person at the entrance", "ngpperson"),
+    ("tell me the name of the person in the living room", "nameperson"),
+    ("tell me how many people in the dining room are boys", "countgp"),
+    ("find the lightest cutlery in the kitchen", "findobjcatextreme"),
+    ("tell me how many fruits there are on the side table", "count_objcat"),
+    ("pick up the grape juice and place it on the storage table", "takeplaceobj"),
+    ("bring me the orange", "retrieveobj"),
+    ("deliver the fork to the person raising their right arm in the corridor", "deliverobjgesture"),
+    ("navigate to the counter locate the paprika and deliver it to robin at the desk",
+     "deliverobjfrom"),
+    ("follow robert from the bed to the corridor", "follow"),
+    ("lead charlie to the bookcase you will find them at the couch", "guide"),
+    ("go to the dining table find the crackers and bring it to Charlie at the sink",
+     "deliverobjfrom"),  # section 4.2.4
+]
+
+
+@pytest.mark.parametrize(("text", "frame"), FIGURE_4_3, ids=lambda v: str(v)[:50])
+def test_the_thesis_commands_are_complete_frames(parser, text, frame):
+    got = parser.parse(text)
+    assert (got.frame, got.incomplete) == (frame, False), got
