@@ -1,21 +1,36 @@
-"""ROS round-trip benchmark: raw Trigger service vs. a proxied primitive call vs. a dialogue turn.
+"""ROS round trips of the TAIG nodes beside plain rclpy, every path between separate processes.
 
-One run, two processes. The *server* process (this script with ``--serve``) spins, on one
-MultiThreadedExecutor: a primitive server for the fake Pepper in ``/bench``, a plain
-``std_srvs/Trigger`` service, and an interactive manager over ``/bench``. The *client* process
-(this script) measures, interleaving the three in rounds so both see the same machine load:
+Processes (all started here, all on loopback in one private ROS domain):
 
-(a) a raw ``std_srvs/Trigger`` round trip (call_async + event, no spin_until_future_complete);
-(b) a remote primitive call through :class:`taig_ros.remote_library.LibraryClient` (what the
-    executor's proxy library does for every node);
-(c) an utterance ("say hello") to the interactive manager until its reply arrives — the IM
-    matches the utterance, runs the primitive remotely and answers. The speech side here takes
-    replies on a private node it spins itself, as the proxy does.
+* a plain-rclpy *baseline* server (this script with ``--baseline-server``): a String echo and a
+  ``std_srvs/Trigger`` service on one SingleThreadedExecutor — what a careful rclpy user writes;
+* a ``primitive_server`` (the real node) serving the fake Pepper in ``/bench``;
+* an ``interactive_manager`` (the real node) over ``/bench``;
+* for the halt measurement: a ``primitive_server`` in ``/bench_pepper`` hosting the simulated
+  Pepper's memory (``sim_robots.pepper:PepperMemory``) with a ``drive_for`` primitive, and an
+  ``executor`` pointed at it;
+* with ``--load N``: N CPU-bound processes (busy loops), as a robot computer running perception
+  and a simulator has.
 
-It prints the median and p99 of each, and the ratio of medians b/a. Targets: b/a <= 1.5 and
-(c) median <= 10 ms.
+The client (this process) spins one SingleThreadedExecutor in a background thread and measures
+from its main thread, interleaving the paths round by round so all see the same machine:
 
-    .venv/bin/python benchmarks/ros_bench.py [--rounds 400]
+(a) plain rclpy String ping-pong (publish, wait for the echo);
+(b) plain rclpy Trigger call (``call_async`` + an event);
+(c) a proxied primitive call (:class:`taig_ros.remote_library.LibraryClient`, what the
+    executor's proxy library does for every node of a graph);
+(d) utterance -> reply ("increment the counter": the manager matches it, calls the primitive
+    on the server and answers);
+(e) the same primitive call while a 60 s primitive runs on the same server (long primitives
+    must not block other calls);
+(f) halt -> stopped: ``executor/halt`` during a 60 s ``drive_for`` of the simulated Pepper,
+    until the base is commanded to zero velocity on ``cmd_vel`` (what the simulated base obeys
+    at its next physics step), and until the run is reported cancelled.
+
+Targets (issue 14): (c) median <= 1.5x the raw round trip (b), (d) <= 2x (b), each p99 <= 5x
+its own median, (f) <= 200 ms. It takes about a minute (more under load).
+
+    .venv/bin/python benchmarks/ros_bench.py [--rounds 300] [--load 2] [--halts 5]
 """
 from __future__ import annotations
 
@@ -27,197 +42,387 @@ import sys
 import tempfile
 import threading
 import time
+from pathlib import Path
+from typing import Any
 
-NAMESPACE = "/bench"
-TRIGGER = "/bench_trigger"
-READY = "BENCH SERVER READY"
+from taig_core import ActionPrimitive, BasePrimitiveLibrary
+
+HERE = Path(__file__).resolve().parent
+NS = "/bench"
+PEPPER_NS = "/bench_pepper"
+EXEC_NS = "/bench_exec"
+ECHO_IN, ECHO_OUT, TRIGGER = "/bench_ping", "/bench_pong", "/bench_trigger"
+READY = "BASELINE READY"
+FAKES = "taig_ros.testing.fake_robots"
+START_TIMEOUT = 120.0
 
 
-def _env() -> None:
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    os.environ.pop("ROS_LOCALHOST_ONLY", None)
-    os.environ.setdefault("ROS_DOMAIN_ID", str(160 + os.getpid() % 60))
+class DriveLibrary(BasePrimitiveLibrary):
+    """The simulated Pepper's base as one primitive, ``drive_for seconds vx wz``; halt aware,
+    as :meth:`sim_robots.pepper.PepperMemory.drive_for` follows the call's cancel token."""
+
+    def library_name(self) -> str:
+        return "Bench_Drive_Library"
+
+    def list_action_primitives(self) -> list:
+        return [ActionPrimitive("drive_for", self.drive_for, "Drive For",
+                                "Drive the base with a constant twist for some seconds.")]
+
+    def list_conditional_primitives(self) -> list:
+        return []
+
+    @staticmethod
+    def drive_for(memory: Any, seconds: Any, vx: Any = 0.0, wz: Any = 0.0) -> None:
+        memory.drive_for(float(seconds), vx=float(vx), wz=float(wz))
 
 
-def serve(graph_dir: str) -> None:
-    """The server process: primitive server + Trigger service + interactive manager."""
-    from taig_ros.runtime import configure_environment
+def _environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    env.setdefault("ROS_DOMAIN_ID", str(160 + os.getpid() % 60))
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(HERE), env.get("PYTHONPATH")]))
+    os.environ.update(env)
+    return env
 
-    configure_environment()
+
+def baseline_server() -> None:
+    """Plain rclpy: a String echo and a Trigger service, one SingleThreadedExecutor."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
-    from rclpy.parameter import Parameter
+    from std_msgs.msg import String
     from std_srvs.srv import Trigger
 
-    from taig_ros.interactive_manager_node import InteractiveManagerNode
-    from taig_ros.primitive_server import PrimitiveServer
-    from taig_ros.testing.fake_robots import FakePepperLibrary, FakeRobotMemory
-
     rclpy.init()
-    server = PrimitiveServer(FakePepperLibrary(), FakeRobotMemory(), namespace=NAMESPACE)
-    trigger = Node("bench_trigger_server")
+    node = Node("bench_baseline")
+    pong = node.create_publisher(String, ECHO_OUT, 10)
+    node.create_subscription(String, ECHO_IN, pong.publish, 10)
 
-    def on_trigger(request, response):
+    def on_trigger(_request: Any, response: Any) -> Any:
         response.success = True
-        response.message = "ok"
         return response
 
-    trigger.create_service(Trigger, TRIGGER, on_trigger)
-    im = InteractiveManagerNode(namespace=NAMESPACE, parameter_overrides=[
-        Parameter("library", value=NAMESPACE), Parameter("graph_dir", value=graph_dir)])
-    executor = MultiThreadedExecutor(num_threads=8)
-    for node in (server, trigger, im):
-        executor.add_node(node)
+    node.create_service(Trigger, TRIGGER, on_trigger)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     print(READY, flush=True)
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        im.close()
-        executor.shutdown(timeout_sec=2)
         rclpy.try_shutdown()
 
 
-def _summary(name: str, samples: list[float]) -> tuple[float, float]:
+def _write_graphs(directory: Path) -> None:
+    from taig_core import Graph, save_graph
+
+    g = Graph("drive60")
+    g.add_action("drive_for", args=[60.0, 0.0, 0.5])
+    save_graph(directory / "drive60.yaml", g)
+
+
+def _stats(samples: list[float]) -> tuple[float, float]:
     ordered = sorted(samples)
-    median = statistics.median(ordered)
-    p99 = ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))]
-    print(f"{name:<44} median {median * 1e3:7.3f} ms   p99 {p99 * 1e3:7.3f} ms   n={len(ordered)}")
-    return median, p99
+    return statistics.median(ordered), ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))]
 
 
-def measure(rounds: int) -> int:
-    """The client process."""
-    from taig_ros.runtime import SpinThread, configure_environment
+class Client:
+    """The measuring side: one node, one spinning thread; waits on events."""
 
-    configure_environment()
-    import rclpy
-    from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    from std_msgs.msg import String
-    from std_srvs.srv import Trigger
+    def __init__(self) -> None:
+        import rclpy
+        from geometry_msgs.msg import Twist
+        from rclpy.node import Node
+        from std_msgs.msg import String
+        from std_srvs.srv import Trigger
 
-    from taig_interfaces_py import names
-    from taig_ros.remote_library import LibraryClient
+        from taig_interfaces_py import names
+        from taig_ros.remote_library import LibraryClient
+        from taig_ros.runtime import SpinThread
+        from taig_ros.testing.probe import Probe
 
-    rclpy.init()
-    node = Node("bench_client")
-    group = ReentrantCallbackGroup()
-    trigger = node.create_client(Trigger, TRIGGER, callback_group=group)
-    client = LibraryClient(node, NAMESPACE, call_timeout=5.0, callback_group=group)
-    replies: list[str] = []
-    got_reply = threading.Event()
+        rclpy.init()
+        self.String, self.Trigger = String, Trigger
+        self.node = Node("bench_client")
+        self.echo = self.node.create_publisher(String, ECHO_IN, 10)
+        self.echoed = threading.Event()
+        self.node.create_subscription(String, ECHO_OUT, lambda _m: self.echoed.set(), 10)
+        self.trigger = self.node.create_client(Trigger, TRIGGER)
+        self.library = LibraryClient(self.node, NS, call_timeout=10.0)
+        self.utter = self.node.create_publisher(String, f"{NS}/{names.DIALOGUE_UTTERANCE.name}",
+                                                names.DIALOGUE_UTTERANCE.qos.to_profile())
+        self.replied = threading.Event()
+        self.replies: list[str] = []
+        self.node.create_subscription(String, f"{NS}/{names.DIALOGUE_REPLY.name}",
+                                      self._on_reply, names.DIALOGUE_REPLY.qos.to_profile())
+        self.twists: list[tuple[float, float]] = []  # (time, |velocity|)
+        self.twist_cond = threading.Condition()
+        self.node.create_subscription(Twist, f"{PEPPER_NS}/cmd_vel", self._on_twist, 10)
+        self.spin = SpinThread([self.node])
+        self.probe = Probe(int(os.environ["ROS_DOMAIN_ID"]), EXEC_NS)
 
-    def on_reply(msg: String) -> None:
-        replies.append(msg.data)
-        got_reply.set()
+    def _on_reply(self, msg: Any) -> None:
+        self.replies.append(msg.data)
+        self.replied.set()
 
-    utter = node.create_publisher(String, f"{NAMESPACE}/{names.DIALOGUE_UTTERANCE.name}",
-                                  names.DIALOGUE_UTTERANCE.qos.to_profile())
-    # like the proxy, the speech side takes its replies itself: a private node it spins
-    inbox = Node("_bench_replies", context=node.context, start_parameter_services=False)
-    reply_sub = inbox.create_subscription(
-        String, f"{NAMESPACE}/{names.DIALOGUE_REPLY.name}", on_reply,
-        names.DIALOGUE_REPLY.qos.to_profile())
-    inbox_executor = SingleThreadedExecutor(context=node.context)
-    inbox_executor.add_node(inbox)
-    spin = SpinThread([node], num_threads=4)
-    try:
-        if not trigger.wait_for_service(timeout_sec=20.0):
-            print("error: the Trigger service did not appear", file=sys.stderr)
-            return 1
-        if client.wait_for_description(20.0) is None:
-            print("error: no library description from the server", file=sys.stderr)
-            return 1
-        deadline = time.monotonic() + 20.0
-        while (utter.get_subscription_count() == 0 or reply_sub.get_publisher_count() == 0
-               or not client.server_present()) and time.monotonic() < deadline:
-            time.sleep(0.05)
+    def _on_twist(self, msg: Any) -> None:
+        speed = abs(msg.linear.x) + abs(msg.linear.y) + abs(msg.angular.z)
+        with self.twist_cond:
+            self.twists.append((time.perf_counter(), speed))
+            self.twist_cond.notify_all()
 
-        def call_trigger() -> None:
-            done = threading.Event()
-            future = trigger.call_async(Trigger.Request())
-            future.add_done_callback(lambda _f: done.set())
-            if not done.wait(5.0):
-                raise RuntimeError("Trigger call timed out")
+    def wait_ready(self) -> None:
+        deadline = time.monotonic() + START_TIMEOUT
+        checks = {
+            "the baseline echo": lambda: self.echo.get_subscription_count() > 0,
+            "the baseline Trigger": lambda: self.trigger.service_is_ready(),
+            "the primitive server": lambda: self.library.description is not None
+            and self.library.server_present(),
+            "the interactive manager": lambda: self.utter.get_subscription_count() > 0,
+        }
+        for what, ready in checks.items():
+            while not ready():
+                if time.monotonic() > deadline:
+                    raise SystemExit(f"error: {what} did not come up")
+                time.sleep(0.05)
 
-        def call_primitive() -> None:
-            client.call("inc_counter", ())
+    # --- the measured paths ----------------------------------------------------------------
+    def ping(self) -> None:
+        self.echoed.clear()
+        self.echo.publish(self.String(data="ping"))
+        if not self.echoed.wait(10):
+            raise RuntimeError("no echo")
 
-        def dialogue_turn() -> None:
-            got_reply.clear()
-            replies.clear()
-            utter.publish(String(data="say hello"))
-            end = time.monotonic() + 5.0
-            while not got_reply.is_set():
-                if time.monotonic() > end:
-                    raise RuntimeError("no reply from the interactive manager")
-                inbox_executor.spin_once(timeout_sec=0.1)
+    def trigger_call(self) -> None:
+        done = threading.Event()
+        future = self.trigger.call_async(self.Trigger.Request())
+        future.add_done_callback(lambda _f: done.set())
+        if not done.wait(10):
+            raise RuntimeError("Trigger call timed out")
 
-        # warm up every path (discovery, first-call costs)
-        for _ in range(20):
-            call_trigger()
-            call_primitive()
-            dialogue_turn()
-        if not replies or "say" not in replies[-1].lower():
-            print(f"error: unexpected reply {replies!r}", file=sys.stderr)
-            return 1
-        samples: dict[str, list[float]] = {"a": [], "b": [], "c": []}
-        for _ in range(rounds):
-            for key, fn in (("a", call_trigger), ("b", call_primitive), ("c", dialogue_turn)):
-                start = time.perf_counter()
-                fn()
-                samples[key].append(time.perf_counter() - start)
-        print(f"ROS round trips, {rounds} rounds, interleaved (RMW "
-              f"{os.environ.get('RMW_IMPLEMENTATION', 'default')}, domain "
-              f"{os.environ['ROS_DOMAIN_ID']})")
-        a, _ = _summary("(a) raw std_srvs/Trigger round trip", samples["a"])
-        b, _ = _summary("(b) remote primitive call via the proxy", samples["b"])
-        c, _ = _summary("(c) utterance -> reply (interactive manager)", samples["c"])
-        ratio = b / a
-        print(f"ratio b/a (medians): {ratio:.2f}   target <= 1.5: {'met' if ratio <= 1.5 else 'MISSED'}")
-        print(f"(c) median {c * 1e3:.3f} ms   target <= 10 ms: {'met' if c <= 0.010 else 'MISSED'}"
-              f"   (c/a = {c / a:.2f}: two round trips, utterance->reply and the primitive call)")
-        if hasattr(os, "getloadavg"):
-            print(f"machine load while measuring: {os.getloadavg()[0]:.2f} (1 min) on "
-                  f"{os.cpu_count()} cores")
-        return 0
-    finally:
-        spin.stop()
-        inbox_executor.shutdown(timeout_sec=1.0)
-        inbox.destroy_node()
-        node.destroy_node()
+    def primitive(self) -> None:
+        self.library.call("inc_counter", ())
+
+    def utterance(self) -> None:
+        self.replied.clear()
+        self.replies.clear()
+        self.utter.publish(self.String(data="increment the counter"))
+        if not self.replied.wait(10):
+            raise RuntimeError("no reply from the interactive manager")
+
+    def close(self) -> None:
+        self.probe.close()
+        self.spin.stop()
+        self.library.close()
+        self.node.destroy_node()
+        import rclpy
+
         rclpy.try_shutdown()
+
+
+def measure_round_trips(client: Client, rounds: int) -> dict[str, list[float]]:
+    paths = {"a": client.ping, "b": client.trigger_call, "c": client.primitive,
+             "d": client.utterance}
+    for _ in range(20):  # warm up every path (discovery, first-call costs)
+        for fn in paths.values():
+            fn()
+    if not client.replies or "Executed" not in client.replies[-1]:
+        raise SystemExit(f"error: unexpected reply {client.replies!r}")
+    samples: dict[str, list[float]] = {key: [] for key in paths}
+    for _ in range(rounds):
+        for key, fn in paths.items():
+            start = time.perf_counter()
+            fn()
+            samples[key].append(time.perf_counter() - start)
+    return samples
+
+
+def measure_during_long_primitive(client: Client, rounds: int) -> list[float]:
+    """Primitive calls while a 60 s primitive runs on the same server (then cancelled)."""
+    from taig_core import CancelToken
+    from taig_core.cancel import reset_current, set_current
+
+    token = CancelToken()
+    started = threading.Event()
+    outcome: list[Any] = []
+
+    def long_call() -> None:
+        previous = set_current(token)
+        started.set()
+        try:
+            outcome.append(client.library.call("sleep", (60.0,), timeout=70.0))
+        except Exception as exc:  # noqa: BLE001 - the cancel ends it
+            outcome.append(exc)
+        finally:
+            reset_current(previous)
+
+    thread = threading.Thread(target=long_call, daemon=True)
+    thread.start()
+    started.wait()
+    time.sleep(0.2)
+    samples = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        client.primitive()
+        samples.append(time.perf_counter() - start)
+    token.cancel("cancelled", "benchmark done")
+    thread.join(10)
+    if thread.is_alive():
+        raise SystemExit("error: the 60 s primitive was not cancelled on the server")
+    return samples
+
+
+def measure_halt(client: Client, halts: int) -> tuple[list[float], list[float]]:
+    """executor/halt during a 60 s drive_for: until cmd_vel is zero, until the run ended."""
+    probe = client.probe
+    to_zero: list[float] = []
+    to_end: list[float] = []
+    for _ in range(halts):
+        with client.twist_cond:
+            client.twists.clear()
+        after = probe.run("drive60")
+        running = probe.wait_status(lambda s, a=after: s.seq > a[0] and s.state == "running"
+                                    and s.graph == "drive60", 30.0)
+        if running is None:
+            raise SystemExit(f"error: drive60 did not start: {probe.latest_status()}")
+        with client.twist_cond:
+            if not client.twist_cond.wait_for(lambda: any(v > 0 for _, v in client.twists), 20):
+                raise SystemExit("error: the base was never commanded to move")
+        time.sleep(0.3)
+        halted = time.perf_counter()
+        response = probe.halt()
+        if response is None or not response.success:
+            raise SystemExit(f"error: halt refused: {response}")
+        with client.twist_cond:
+            if not client.twist_cond.wait_for(
+                    lambda h=halted: any(t > h and v == 0 for t, v in client.twists), 10):
+                raise SystemExit("error: the base was not stopped within 10 s of the halt")
+            stopped = next(t for t, v in client.twists if t > halted and v == 0)
+        status = probe.wait_outcome(run_id=running.run_id, timeout=10.0)
+        ended = time.perf_counter()
+        if status is None or status.last_outcome != "cancelled":
+            raise SystemExit(f"error: the halted run ended as {status}")
+        to_zero.append(stopped - halted)
+        to_end.append(ended - halted)
+    return to_zero, to_end
+
+
+def report(samples: dict[str, list[float]], during: list[float], halt: tuple | None,
+           rounds: int, load: int) -> None:
+    rows = [
+        ("a", "plain rclpy String ping-pong (ST both sides)"),
+        ("b", "plain rclpy std_srvs/Trigger (ST both sides)"),
+        ("c", "proxied primitive call (LibraryClient -> server)"),
+        ("d", "utterance -> reply (interactive manager)"),
+        ("e", "(c) while a 60 s primitive runs on the server"),
+    ]
+    stats = {key: _stats(samples[key]) for key in "abcd"}
+    stats["e"] = _stats(during)
+    ping, trig = stats["a"][0], stats["b"][0]
+    load_text = f"{load} CPU-bound processes started by the benchmark" if load else "no added load"
+    print(f"\nROS round trips, separate processes, {rounds} interleaved rounds ({load_text}; "
+          f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'default')}, domain "
+          f"{os.environ['ROS_DOMAIN_ID']})")
+    print(f"{'path':<52} {'median ms':>9} {'p99 ms':>8} {'p99/med':>7} {'/ ping':>7} "
+          f"{'/ Trig':>7}")
+    for key, label in rows:
+        median, p99 = stats[key]
+        print(f"({key}) {label:<48} {median * 1e3:9.3f} {p99 * 1e3:8.3f} {p99 / median:7.1f} "
+              f"{median / ping:7.2f} {median / trig:7.2f}")
+
+    def verdict(ok: bool) -> str:
+        return "met" if ok else "MISSED"
+
+    c, d = stats["c"][0], stats["d"][0]
+    print(f"targets: (c) <= 1.5x Trigger: {c / trig:.2f} {verdict(c / trig <= 1.5)};  "
+          f"(d) <= 2x Trigger: {d / trig:.2f} {verdict(d / trig <= 2.0)};  p99 <= 5x median: "
+          + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f} {verdict(stats[k][1] <= 5 * stats[k][0])}"
+                      for k in "cd"))
+    if halt is not None:
+        to_zero, to_end = halt
+        print(f"(f) halt -> base commanded to zero velocity: median {statistics.median(to_zero) * 1e3:.0f} ms, "
+              f"max {max(to_zero) * 1e3:.0f} ms (n={len(to_zero)}; target <= 200 ms: "
+              f"{verdict(max(to_zero) <= 0.2)})")
+        print(f"    halt -> run reported cancelled:        median {statistics.median(to_end) * 1e3:.0f} ms, "
+              f"max {max(to_end) * 1e3:.0f} ms")
+    if hasattr(os, "getloadavg"):
+        print(f"machine load while measuring: {os.getloadavg()[0]:.2f} (1 min) on "
+              f"{os.cpu_count()} cores")
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=400)
-    parser.add_argument("--serve", metavar="GRAPH_DIR", help=argparse.SUPPRESS)
+    parser.add_argument("--rounds", type=int, default=300, help="interleaved rounds (300)")
+    parser.add_argument("--load", type=int, default=0, metavar="N",
+                        help="start N CPU-bound processes while measuring (0)")
+    parser.add_argument("--halts", type=int, default=5, help="halt measurements (5; 0 skips)")
+    parser.add_argument("--baseline-server", action="store_true", help=argparse.SUPPRESS)
     options = parser.parse_args()
-    _env()
-    if options.serve:
-        serve(options.serve)
+    env = _environment()
+    if options.baseline_server:
+        baseline_server()
         return 0
-    with tempfile.TemporaryDirectory(prefix="ros_bench_") as graph_dir:
-        server = subprocess.Popen(
-            [sys.executable, os.path.abspath(__file__), "--serve", graph_dir],
-            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=os.environ.copy())
+    from taig_ros.runtime import configure_environment
+    from taig_ros.supervisor import NodeSpec, Supervisor
+
+    configure_environment()
+    env = dict(os.environ)
+    children: list[Any] = []
+    client = None
+    with tempfile.TemporaryDirectory(prefix="ros_bench_") as tmp:
+        graph_dir, logs = Path(tmp) / "graphs", Path(tmp)
+        graph_dir.mkdir()
+        _write_graphs(graph_dir)
+        supervisor = Supervisor(logs, domain_id=int(env["ROS_DOMAIN_ID"]), handle_signals=False,
+                                env={"PYTHONPATH": env["PYTHONPATH"]})
+
+        def node(label: str, executable: str, namespace: str, **params: Any) -> None:
+            supervisor.start(NodeSpec(label, executable, namespace, params), wait=False)
+
         try:
-            line = server.stdout.readline()
-            if READY not in line:
-                print("error: the server process did not start", file=sys.stderr)
+            baseline = subprocess.Popen([sys.executable, __file__, "--baseline-server"],
+                                        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                        text=True, env=env)
+            children.append(baseline)
+            node("server", "primitive_server", NS, library=f"{FAKES}:FakePepperLibrary",
+                 memory=f"{FAKES}:FakeRobotMemory")
+            node("im", "interactive_manager", NS, library=NS, graph_dir=str(graph_dir))
+            if options.halts:
+                node("pepper", "primitive_server", PEPPER_NS, library="ros_bench:DriveLibrary",
+                     memory="sim_robots.pepper:PepperMemory")
+                node("executor", "executor", EXEC_NS, library=PEPPER_NS,
+                     graph_dir=str(graph_dir))
+            if READY not in baseline.stdout.readline():
+                print("error: the baseline server did not start", file=sys.stderr)
                 return 1
-            return measure(options.rounds)
+            client = Client()
+            client.wait_ready()
+            for _ in range(options.load):
+                children.append(subprocess.Popen([sys.executable, "-c", "while True: pass"]))
+            if options.load:
+                time.sleep(1.0)
+            samples = measure_round_trips(client, options.rounds)
+            during = measure_during_long_primitive(client, max(20, options.rounds // 5))
+            halt = measure_halt(client, options.halts) if options.halts else None
+            report(samples, during, halt, options.rounds, options.load)
+            return 0
+        except SystemExit as exc:
+            for label, process in supervisor.processes.items():
+                print(f"--- {label} ---\n{process.log()[-2000:]}", file=sys.stderr)
+            raise exc
         finally:
-            server.terminate()
-            try:
-                server.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                server.kill()
+            if client is not None:
+                client.close()
+            supervisor.shutdown()
+            for child in children:
+                child.terminate()
+            for child in children:
+                try:
+                    child.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    child.kill()
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from sim_robots.matching_game import format_with_fields
 from sim_robots.memory_parts import Pointing, Speaking
 from sim_robots.robot_memory import RobotMemory
 from taig_core import ActionPrimitive as Action
+from taig_core import current_token
 
 
 class PepperMemory(RobotMemory, Speaking, Pointing):
@@ -51,13 +52,21 @@ class PepperMemory(RobotMemory, Speaking, Pointing):
 
     def drive_for(self, seconds: float, vx: float = 0.0, vy: float = 0.0,
                   wz: float = 0.0) -> None:
-        """Drive with a constant twist for ``seconds`` (re-sent at 20 Hz), then stop."""
+        """Drive with a constant twist for ``seconds`` (re-sent at 20 Hz), then stop.
+
+        Halt aware: when the running call's cancel token (:func:`taig_core.current_token`)
+        fires, the base is stopped at once."""
         if seconds < 0 or seconds > 60:
             raise ValueError(f"drive duration must be within 0..60 s, got {seconds}")
+        token = current_token()
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             self.drive(vx, vy, wz)
-            time.sleep(min(0.05, max(0.0, end - time.monotonic())))
+            pause = min(0.05, max(0.0, end - time.monotonic()))
+            if token is not None and token.wait(pause):
+                break
+            if token is None:
+                time.sleep(pause)
         for _ in range(3):
             self.drive()
 
