@@ -76,8 +76,20 @@ the bugs they decide which splits happen:
   truncated (bit ``INTEGER_BOUNDS``, set when the tree is given integer ``low``/``high``; the
   training runner does that for environments whose observations are integers).
 
-With all of it the tree learned from a transition sequence is the reference's ``qtree.py``
-tree, split for split (checked against the reference code for 100,000 Vehicle Intersection
+``reference_bugs="cpp"`` adds what the reference's C++ port (``cqi_cpp/src``, which the
+published ``cqi-rl`` package shipped) does besides: ``QTreeLeaf::update`` and
+``LeafSplit::update`` take the Q-learning target as ``int target``, and the root's candidate
+values are stored in an ``int``; both truncate towards zero (bits ``BUG_INT_TARGET``,
+``BUG_INT_ROOT_CANDIDATES``). On Robot Navigation B with ``n_S = 6`` the ``past`` flag's root
+candidates (1/6 … 5/6) all become 0, a split no state falls left of. What that does to the
+thesis's Robot Navigation α ≤ 0.001 rows is recorded in results/README.md.
+
+Size control, beyond the thesis (``CQIParams.max_leaves`` / ``size_penalty``, off by default;
+they extend the parameter vector like the emulation, so the default kernels are unchanged): a
+leaf budget, and the size-regularised split value §9.2 proposes, ``Π visits · EU − 2λ``.
+
+With all of reference_bugs=True the tree learned from a transition sequence is the reference's
+``qtree.py`` tree, split for split (checked against the reference code for 100,000 Vehicle Intersection
 steps, float and integer bounds). The default kernels are unchanged; what the emulation does
 to the Table 7.1 figures is in tests/learning/test_cqi_table_7_1.py.
 """
