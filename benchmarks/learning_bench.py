@@ -7,14 +7,21 @@ step rate measured in the same run (the ceiling on this machine). The issue's ta
 CQI on Robot Navigation A >= 100,000 steps/s; CQI2 on Vehicle Intersection (V = 2, 408 features,
 n_S = 9) >= 10,000 steps/s.
 
-    .venv/bin/python benchmarks/learning_bench.py [--quick]
+Gymnasium tasks (``CartPole-v1``, ...) train through ``gymnasium.vector`` with the tree update
+in numba; for them the script prints the random-action transition rate of the same vector
+environment (8 copies) beside the training rate: their ratio is the share of the time the
+environment itself takes.
+
+    .venv/bin/python benchmarks/learning_bench.py [--quick] [--gym-only]
 """
 from __future__ import annotations
 
 import argparse
 import time
 
+from cqi_learning.experiments.interpretable import CQI_SETUPS, default_envs
 from cqi_learning.training import TrainConfig, make_env_spec, random_step_rate, train
+from cqi_learning.training.gym_runner import gym_random_step_rate
 
 CASES = [
     # (env, method, hyper-parameters, steps, target steps/s or None)
@@ -46,10 +53,33 @@ def measure(env: str, method: str, hp: dict, steps: int) -> tuple[float, float, 
     return steps / wall, steps / cpu, res.tree_size
 
 
+def gym_rates(quick: bool) -> None:
+    """Training rate against the bare vector environment's rate, per gymnasium task."""
+    print(f"\n{'gymnasium task':16s} {'method':7s} {'steps':>8s} {'tree':>6s} "
+          f"{'env random/s':>13s} {'train steps/s':>14s} {'train/env':>10s}")
+    for env in default_envs():
+        setup = {k: v for k, v in CQI_SETUPS[env].items() if k != "steps"}
+        steps = 10_000 if quick else 40_000
+        cfg = TrainConfig(env=env, steps=2_000, warmup_steps=1_000, **setup)
+        train(cfg)  # warm-up: compile / load the kernels
+        env_rate = gym_random_step_rate(make_env_spec(env), steps)
+        t0 = time.perf_counter()
+        res = train(cfg.with_(steps=steps))
+        rate = steps / (time.perf_counter() - t0)  # includes the bounds warm-up
+        print(f"{env:16s} {setup['method']:7s} {steps:8,d} {res.tree_size:6d} {env_rate:13,.0f} "
+              f"{rate:14,.0f} {rate / env_rate:10.2f}", flush=True)
+    print("'env random/s' = random-action transitions per second of the same 8-copy "
+          "SyncVectorEnv; 'train/env' near 1 means training runs at the speed of the task.")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="a tenth of the steps")
+    ap.add_argument("--gym-only", action="store_true", help="only the gymnasium tasks")
     args = ap.parse_args()
+    if args.gym_only:
+        gym_rates(args.quick)
+        return
     env_rates = {}
     print(f"{'environment':24s} {'method':7s} {'steps':>9s} {'tree':>6s} {'wall steps/s':>13s} "
           f"{'cpu steps/s':>12s} {'env random/s':>13s} {'vs env':>7s} {'target':>8s}")
@@ -67,6 +97,7 @@ def main() -> None:
               flush=True)
     print("\n'vs env' = training rate / random-action rate of the same environment kernels; "
           "'cpu' rates use this process's CPU time (the machine may be shared).")
+    gym_rates(args.quick)
 
 
 if __name__ == "__main__":

@@ -169,6 +169,7 @@ class Block:
         self.node = node
         self.fn: Callable[..., Any] | None = None
         self.token_kw = False
+        self.plain = False  # an instance attribute: the executor reads it for every step
 
     # --- node rules -------------------------------------------------------------------------
     @classmethod
@@ -215,9 +216,11 @@ class Block:
         """Run the block. ``run`` is the :class:`~taig_core.executor.Executor`, whose block API
         is ``run.run_sequence(seq, frame)``, ``run.act(block, frame)`` (an action primitive),
         ``run.evaluate(block, frame) -> bool`` (a condition, negation applied),
-        ``run.count(frame, node, result)`` (a step without a primitive), ``run.check(frame,
-        node)`` (halt/cancel between iterations) and ``run.idle(frame, node)`` (wait one
-        ``poll_period``); ``frame`` is the running graph, passed through unchanged."""
+        ``run.count(frame, node, result)`` (a step without a primitive), ``run.idle(frame,
+        node)`` (wait one ``poll_period``) and ``run.check(frame, node)``; ``frame`` is the
+        running graph, passed through unchanged. ``act``, ``evaluate`` and ``count`` check
+        cancel and the halt condition first, so a block that goes through them is halted
+        before each of its nodes, as the built-in blocks are."""
         raise NotImplementedError(f"block {self.kind} does not say how it runs")
 
     # --- description ------------------------------------------------------------------------
@@ -275,8 +278,7 @@ class ActionBlock(Block):
     def __init__(self, node: Node) -> None:
         super().__init__(node)
         self.nested = False
-        self.args = node.args
-        self.plain = False  # set by the executor when binding: no token, not nested
+        self.args = node.args  # plain is set by the executor when binding: no token, not nested
 
     def execute(self, run: Any, frame: Any) -> None:
         run.act(self, frame)
@@ -362,9 +364,8 @@ class WhileBlock(Block):
     def execute(self, run: Any, frame: Any) -> None:
         node, body = self.node, self.body
         if body.steps:
-            while run.evaluate(self, frame):
+            while run.evaluate(self, frame):  # checks halt and cancel before each evaluation
                 run.run_sequence(body, frame)
-                run.check(frame, node)
         else:
             while run.evaluate(self, frame):
                 run.idle(frame, node)

@@ -54,11 +54,12 @@ class CancelToken:
     """
 
     __slots__ = ("_event", "_lock", "_callbacks", "_children", "_parent", "reason", "message",
-                 "is_set")
+                 "fired")
 
     def __init__(self, parent: CancelToken | None = None) -> None:
         self._event = threading.Event()
-        self.is_set = self._event.is_set  # the executor's per-node check: one call, no property
+        self.fired = False
+        """True once fired: a plain attribute, as the executor reads it before every node."""
         self._lock = threading.Lock()
         self._callbacks: list[Callable[[CancelToken], Any]] = []
         self._children: list[CancelToken] = []
@@ -75,7 +76,7 @@ class CancelToken:
     @property
     def cancelled(self) -> bool:
         """True once the token has fired."""
-        return self._event.is_set()
+        return self.fired
 
     def wait(self, timeout: float | None) -> bool:
         """Block until the token fires or ``timeout`` seconds pass; True when it fired.
@@ -86,7 +87,7 @@ class CancelToken:
 
     def raise_if_cancelled(self) -> None:
         """Raise :class:`PrimitiveCancelled` when the token has fired."""
-        if self._event.is_set():
+        if self.fired:
             raise PrimitiveCancelled(self.message or self.reason or CANCELLED)
 
     def add_callback(self, callback: Callable[[CancelToken], Any]) -> Callable[[], None]:
@@ -108,6 +109,7 @@ class CancelToken:
             if self.reason is not None:
                 return False
             self.reason, self.message = reason, message
+            self.fired = True
             callbacks, self._callbacks = self._callbacks, []
             children, self._children = self._children, []
         self._event.set()

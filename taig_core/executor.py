@@ -282,16 +282,18 @@ class Executor:
 
     # --- the API blocks run with (see taig_core.blocks.Block.execute) ----------------------
     def run_sequence(self, seq: Sequence, frame: _Frame) -> None:
-        """Run ``seq``'s steps in order, checking cancel and the halt condition before each."""
-        cancelled = frame.token.is_set
+        """Run ``seq``'s steps in order. Each node is checked (cancel, halt condition) right
+        before it runs — by :meth:`act`, :meth:`evaluate` and :meth:`count`, and here for the
+        inlined plain action."""
+        token = frame.token
         halting = frame.halt is not None
         fast = not self._observers
         memory = self.memory
         for step in seq.steps:
             node = step.node
-            if halting or cancelled():
-                self.check(frame, node)
             if fast and step.plain:  # ActionBlock.execute -> act(), inlined: most of a graph
+                if halting or token.fired:
+                    self.check(frame, node)
                 self._steps += 1
                 frame.running = node
                 try:
@@ -312,8 +314,10 @@ class Executor:
                                 node.id) from exc
 
     def act(self, block: Block, frame: _Frame) -> None:
-        """Run an ACTION block's primitive (a nested graph for ``run_ig``), with its events."""
+        """Check, then run an ACTION block's primitive (a nested graph for ``run_ig``)."""
         node = block.node
+        if frame.halt is not None or frame.token.fired:
+            self.check(frame, node)
         observed = bool(self._observers)
         if observed:
             self._emit(EventKind.NODE_STARTED, frame, node)
@@ -326,14 +330,26 @@ class Executor:
             self._emit(EventKind.NODE_FINISHED, frame, node)
 
     def evaluate(self, block: Block, frame: _Frame) -> bool:
-        """Evaluate a block's condition primitive: ``result XOR negate``, with its events."""
+        """Check, then evaluate a block's condition primitive: ``result XOR negate``."""
         node = block.node
-        observed = bool(self._observers)
+        if frame.halt is not None or frame.token.fired:
+            self.check(frame, node)
+        observed = self._observers
         if observed:
             self._emit(EventKind.NODE_STARTED, frame, node)
         self._steps += 1
-        value = self._call(block, frame)
-        if not isinstance(value, _BOOL_TYPES):
+        frame.running = node  # _call(), inlined: a loop evaluates its condition every turn
+        try:
+            if block.token_kw:
+                value = block.fn(self.memory, *node.args, token=frame.token)
+            else:
+                value = block.fn(self.memory, *node.args)
+        except Exception as exc:  # noqa: BLE001
+            raise self._raised(frame, node, exc) from exc
+        frame.running = None
+        if frame.polling:
+            self._after_poll(frame)
+        if value is not True and value is not False and not isinstance(value, _BOOL_TYPES):
             raise _Stop(Outcome.FAILED, self._non_bool(frame, node, value), node.id)
         result = bool(value) ^ node.negate
         if observed:
@@ -341,7 +357,9 @@ class Executor:
         return result
 
     def count(self, frame: _Frame, node: Node, result: Any = None) -> None:
-        """Count a step that runs no primitive (a plug-in block's own node), with its events."""
+        """Check, then count a step that runs no primitive (e.g. a plug-in block's own node)."""
+        if frame.halt is not None or frame.token.fired:
+            self.check(frame, node)
         self._steps += 1
         if self._observers:
             self._emit(EventKind.NODE_STARTED, frame, node)
@@ -349,7 +367,7 @@ class Executor:
 
     def check(self, frame: _Frame, node: Node) -> None:
         """Stop here if the run was cancelled or the graph halted (token or halt condition)."""
-        if frame.token.is_set():
+        if frame.token.fired:
             raise self._token_stop(frame, node.id)
         if frame.halt is not None:
             try:
@@ -366,10 +384,9 @@ class Executor:
                             node.id)
 
     def idle(self, frame: _Frame, node: Node) -> None:
-        """Wait one ``poll_period`` (waking at once on cancel or halt), then :meth:`check`."""
+        """Wait one ``poll_period``; stop at once if the run is cancelled or halted meanwhile."""
         if frame.token.wait(self.poll_period):
             raise self._token_stop(frame, node.id)
-        self.check(frame, node)
 
     # --- internals -------------------------------------------------------------------------
     def _prepare(self, graph: Graph) -> CompiledGraph:
@@ -415,14 +432,17 @@ class Executor:
             result,
             message,
         )
-        for observer in list(self._observers):
+        failed = None
+        for observer in self._observers:
             try:
                 observer(event)
             except Exception:  # noqa: BLE001 - an observer must not change the run
-                self._observer_errors += 1
-                self._observers.remove(observer)
                 _log.exception("observer %r raised on %s; it gets no more events of this run",
                                observer, kind.value)
+                failed = [observer] if failed is None else failed + [observer]
+        if failed is not None:
+            self._observer_errors += len(failed)
+            self._observers = [o for o in self._observers if o not in failed]
 
     def _run_graph(self, compiled: CompiledGraph, name: str, depth: int, parent: CancelToken):
         frame = _Frame(name, depth, compiled.graph.halt_condition, self.library,
@@ -436,7 +456,7 @@ class Executor:
             self._emit(EventKind.GRAPH_STARTED, frame)
         try:
             self.run_sequence(compiled.root, frame)
-            if frame.token.is_set():  # fired while the last primitive ran
+            if frame.token.fired:  # fired while the last primitive ran
                 raise self._token_stop(frame, None)
         except _Stop as stop:
             return self._stopped(frame, stop)
@@ -475,7 +495,7 @@ class Executor:
         except IndexError:
             return
         node = frame.running
-        if node is None or frame.halt is None or frame.token.is_set():
+        if node is None or frame.halt is None or frame.token.fired:
             return
         with frame.lock:
             frame.polling = True
@@ -522,7 +542,7 @@ class Executor:
     def _raised(self, frame: _Frame, node: Node, exc: Exception) -> _Stop:
         """The stop for a primitive that raised: failed — or the halt/cancel it was told of."""
         frame.running = None
-        if frame.token.is_set():
+        if frame.token.fired:
             return self._token_stop(frame, node.id, exc)
         return _Stop(Outcome.FAILED, self._failure(frame, node, exc), node.id)
 

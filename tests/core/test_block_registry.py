@@ -68,9 +68,8 @@ class RepeatBlock(Block):
 
     def execute(self, run, frame) -> None:
         for i in range(self.times):
-            run.count(frame, self.node, i + 1)
+            run.count(frame, self.node, i + 1)  # checks halt and cancel first
             run.run_sequence(self.body, frame)
-            run.check(frame, self.node)
 
     @classmethod
     def describe(cls, node, what: str) -> str:
