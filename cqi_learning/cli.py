@@ -7,6 +7,7 @@ Sub-commands::
     taig-learn export-tree policy.json -o tree.svg           (--format svg|png|dot|py|json|txt)
     taig-learn export-taig policy.json --out-dir DIR         (graph YAML + listing + run file)
     taig-learn reproduce table-7.1|table-8.1|size-control [--full] [--out-dir results/...]
+    taig-learn reproduce interpretable [--envs CartPole-v1 ...] [--trials 5]  (CQI vs VIPER)
     taig-learn sweep --env vi --method cqi2 [--address ray://...] [--backend serial]
 """
 from __future__ import annotations
@@ -343,7 +344,31 @@ def cmd_export_taig(args) -> int:
     return EXIT_OK
 
 
+def cmd_reproduce_interpretable(args) -> int:
+    """CQI against VIPER on gymnasium tasks at matched leaf budgets."""
+    from .experiments.interpretable import reproduce_interpretable
+
+    unused = [flag for flag, value in (("--full", args.full), ("--labels", args.labels),
+                                       ("--config", args.config), ("--address", args.address))
+              if value]
+    if unused or args.backend != "serial":
+        raise ValueError(f"reproduce interpretable runs serially and takes --envs, --trials, "
+                         f"--scale, --out-dir, --quiet; not {', '.join(unused) or '--backend'}")
+    kwargs = {"out_dir": args.out_dir or os.path.join("results", "interpretable"),
+              "seeds": args.trials or 5, "progress": not args.quiet}
+    if args.envs:
+        kwargs["envs"] = args.envs
+    if args.scale is not None:
+        kwargs["scale"] = args.scale
+    summary = reproduce_interpretable(**kwargs)
+    print(summary["text"], end="")
+    print("written: " + ", ".join(summary["paths"]))
+    return EXIT_OK
+
+
 def cmd_reproduce(args) -> int:
+    if args.table == "interpretable":
+        return cmd_reproduce_interpretable(args)
     from .experiments.reproduce import reproduce_table_7_1, reproduce_table_8_1
 
     out_dir = args.out_dir or os.path.join("results", args.table.replace("-", "_").replace(".", "_")
@@ -494,8 +519,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--svg", action="store_true", help="also render the graph (needs dot)")
     g.set_defaults(fn=cmd_export_taig)
 
-    r = sub.add_parser("reproduce", help="reproduce Table 7.1 or Table 8.1")
-    r.add_argument("table", choices=("table-7.1", "table-8.1", "size-control"))
+    r = sub.add_parser("reproduce", help="reproduce Table 7.1 or Table 8.1, the size-control "
+                       "measurements, or compare CQI with VIPER (interpretable)")
+    r.add_argument("table", choices=("table-7.1", "table-8.1", "size-control", "interpretable"))
     r.add_argument("--full", action="store_true", help="the thesis's scale (steps, 10 trials)")
     r.add_argument("--scale", type=SCALE, help="override the step scale (default 0.1, full 1.0)")
     r.add_argument("--trials", type=POSITIVE_INT)
