@@ -49,6 +49,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/executor_bench.py
+	$(BIN)/python benchmarks/preempt_bench.py
 	$(BIN)/python benchmarks/ros_bench.py
 	$(BIN)/python benchmarks/sim_bench.py
 	$(BIN)/python benchmarks/env_bench.py
