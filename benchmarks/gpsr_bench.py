@@ -25,18 +25,19 @@ def _percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, int(q * len(ordered)))]
 
 
-def _time_each(fn, texts: list[str]) -> tuple[list[float], float, float]:
-    """Per-sentence wall times (s), total wall and total CPU time (s)."""
-    times = []
-    cpu0, wall0 = time.process_time(), time.perf_counter()
+def _time_each(fn, texts: list[str]) -> tuple[list[float], list[float], float]:
+    """Per-sentence wall and CPU times (s), and the total wall time (s)."""
+    walls, cpus = [], []
+    wall0 = time.perf_counter()
     for text in texts:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn(text)
-        times.append(time.perf_counter() - t0)
-    return times, time.perf_counter() - wall0, time.process_time() - cpu0
+        cpus.append(time.process_time() - c0)
+        walls.append(time.perf_counter() - t0)
+    return walls, cpus, time.perf_counter() - wall0
 
 
-def _best(fn, texts: list[str], repeat: int) -> tuple[list[float], float, float]:
+def _best(fn, texts: list[str], repeat: int) -> tuple[list[float], list[float], float]:
     runs = [_time_each(fn, texts) for _ in range(repeat)]
     return min(runs, key=lambda run: run[1])
 
@@ -63,16 +64,19 @@ def main(argv: list[str] | None = None) -> int:
         parser.grammar.tokens(normalise(text))
 
     print(f"grammar built in {build * 1000:.0f} ms (arena {parser.arena.directory})")
-    print(f"{'workload':<11} {'sentences/s':>11} {'p50 ms':>7} {'p99 ms':>7} {'max ms':>7} "
-          f"{'cpu ms/sent':>11} {'lex-only ms':>11} {'parse/lex':>9} {'frames':>7}")
+    print("wall: elapsed time; cpu: this process's CPU time (what a busy machine does not "
+          "inflate)")
+    print(f"{'workload':<11} {'sentences/s':>11} {'wall p50':>8} {'wall p99':>8} {'cpu p50':>8} "
+          f"{'cpu p99':>8} {'cpu max':>8} {'lex-only':>8} {'parse/lex':>9} {'frames':>7}  (ms)")
     for name, texts in workloads.items():
-        times, wall, cpu = _best(parser.parse, texts, args.repeat)
-        peer_times, peer_wall, _ = _best(lex_only, texts, args.repeat)
+        walls, cpus, wall = _best(parser.parse, texts, args.repeat)
+        _, _, peer_wall = _best(lex_only, texts, args.repeat)
         found = sum(parser.parse(t).frame is not None for t in texts)
-        print(f"{name:<11} {len(texts) / wall:>11.0f} {_percentile(times, 0.5) * 1e3:>7.2f} "
-              f"{_percentile(times, 0.99) * 1e3:>7.2f} {max(times) * 1e3:>7.2f} "
-              f"{cpu / len(texts) * 1e3:>11.2f} {peer_wall / len(texts) * 1e3:>11.3f} "
-              f"{wall / peer_wall:>9.0f} {found:>7}")
+        ms = [_percentile(walls, 0.5), _percentile(walls, 0.99), _percentile(cpus, 0.5),
+              _percentile(cpus, 0.99), max(cpus), peer_wall / len(texts)]
+        print(f"{name:<11} {len(texts) / wall:>11.0f} "
+              + " ".join(f"{v * 1e3:>8.2f}" for v in ms)
+              + f" {wall / peer_wall:>9.0f} {found:>7}")
     return 0
 
 

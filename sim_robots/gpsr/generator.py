@@ -27,6 +27,8 @@ from .vocabulary import DIALOGUE_CLASSES
 
 MAX_DEPTH = 40
 """Below this depth a recursive rule takes a non-recursive expansion."""
+RECURSION = 0.25
+"""How often a recursive rule (``yes: v_yes+``) takes its recursive expansion."""
 _CONSONANTS, _VOWELS = "bdfgklmnprstvz", "aeiou"
 
 
@@ -128,8 +130,9 @@ class CommandGenerator:
             options = [r for r in options if self._leads_to(r, target, rules)] or options
         drops = [r for r in options if any(s.name.startswith("no_") for s in r.expansion)]
         keep = [r for r in options if r not in drops] or options
-        if depth > MAX_DEPTH:
-            keep = [r for r in keep if NonTerminal(name) not in r.expansion] or keep
+        plain = [r for r in keep if NonTerminal(name) not in r.expansion]
+        if plain and (depth > MAX_DEPTH or self.rng.random() > RECURSION):
+            keep = plain
         pieces = self._expand(self.rng.choice(keep), rules, depth, target)
         if drops:
             slot = next(s.name[3:] for s in drops[0].expansion if s.name.startswith("no_"))
