@@ -40,7 +40,11 @@ def _lines(stream: Any) -> Iterator[str]:
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="taig-gpsr", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(
+        prog="taig-gpsr", description="Parse GPSR commands into frames, or generate commands "
+        "with the frames they parse to (thesis section 4.2.2).",
+        epilog="Exit status: 0 a frame was found (always, in batch mode); 3 no frame matched; "
+        "2 bad arena or arguments.")
     sub = ap.add_subparsers(dest="command", required=True)
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--arena", default=None, metavar="DIR",

@@ -74,6 +74,8 @@ class CommandGenerator:
             for phrase in phrases:
                 self._classes_of.setdefault(phrase, set()).add(cls)
         self._known_words = vocabulary.words() | grammar.template_words
+        self._words: dict[str, str] = {}
+        self._wrong: dict[str, list[str]] = {}
 
     # --- public -----------------------------------------------------------------------------
     def generate(self, frameset: str = "gpsr", incomplete: bool = False,
@@ -84,6 +86,7 @@ class CommandGenerator:
             raise ValueError(f"unknown frameset {frameset!r} (known: {', '.join(FRAMESETS)})")
         rules = self.grammar.rules(frameset)
         frames = self.grammar.frames(frameset)
+        self._words = self.grammar.literals(frameset)
         if frame is not None and frame not in frames:
             raise ValueError(f"frameset {frameset!r} has no frame {frame!r}")
         for _ in range(attempts):
@@ -95,7 +98,8 @@ class CommandGenerator:
                 return self._render(name, pieces)
             except LookupError:  # a slot whose classes have no phrase in this arena
                 continue
-        raise ValueError(f"frameset {frameset!r} has no incomplete command"
+        what = "incomplete command" if incomplete else "command the arena can fill"
+        raise ValueError(f"frameset {frameset!r} has no {what}"
                          + (f" of frame {frame!r}" if frame else ""))
 
     def generate_many(self, n: int, frameset: str = "gpsr", incomplete: bool = False
@@ -152,20 +156,10 @@ class CommandGenerator:
         return False
 
     def _literal(self, terminal: str) -> str:
-        word = self._literal_words.get(terminal)
+        word = self._words.get(terminal)
         if word is None:
             raise ValueError(f"the generator cannot spell terminal {terminal}")
         return word
-
-    @property
-    def _literal_words(self) -> dict[str, str]:
-        cache = getattr(self, "_literal_cache", None)
-        if cache is None:
-            cache = {}
-            for frameset in FRAMESETS:
-                cache.update(self.grammar.literals(frameset))
-            self._literal_cache = cache
-        return cache
 
     # --- spoiling and filling -----------------------------------------------------------------
     def _spoil(self, pieces: list[Any]) -> bool:
@@ -191,10 +185,13 @@ class CommandGenerator:
         return True
 
     def _wrong_phrases(self, slot: str) -> list[str]:
-        accepted = {cls for cls, _key in SLOTS[slot].accepts}
-        return sorted(p for p, classes in self._classes_of.items()
-                      if not classes & (accepted | DIALOGUE_CLASSES)
-                      and not set(p.split()) & self.grammar.template_words)
+        """Phrases of classes ``slot`` does not accept, made of no command word."""
+        if slot not in self._wrong:
+            accepted = {cls for cls, _key in SLOTS[slot].accepts} | DIALOGUE_CLASSES
+            self._wrong[slot] = sorted(
+                p for p, classes in self._classes_of.items()
+                if not classes & accepted and not set(p.split()) & self.grammar.template_words)
+        return self._wrong[slot]
 
     def _unknown_word(self) -> str:
         while True:

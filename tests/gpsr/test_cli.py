@@ -80,20 +80,22 @@ def test_generate_is_seeded_json_lines(capsys, tmp_path):
 
 
 def test_console_script_is_deterministic_across_processes(tmp_path):
-    """Generate in one process and parse the batch in two others with different hash seeds:
-    every line agrees with the generated frame."""
+    """Generate and parse in processes with different hash seeds: the same commands, and every
+    parsed line agrees with its generated frame."""
     script = Path(sys.executable).with_name("taig-gpsr")
     if not script.exists():
         pytest.skip("taig-gpsr is not installed in this environment")
-    env = dict(os.environ)
-    generated = subprocess.run([str(script), "generate", "-n", "60", "--seed", "1"],
-                               capture_output=True, text=True, env=env, check=True, timeout=120)
-    commands = [json.loads(line) for line in generated.stdout.splitlines()]
+
+    def run_script(hash_seed, *argv, text=None):
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        return subprocess.run([str(script), *argv], input=text, capture_output=True, text=True,
+                              env=env, check=True, timeout=120).stdout
+
+    generated = [run_script(seed, "generate", "-n", "60", "--seed", "1", "--incomplete")
+                 for seed in ("1", "2")]
+    assert generated[0] == generated[1]
+    commands = [json.loads(line) for line in generated[0].splitlines()]
     texts = "".join(c["text"] + "\n" for c in commands)
-    outputs = []
-    for seed in ("1", "2"):
-        env["PYTHONHASHSEED"] = seed
-        done = subprocess.run([str(script), "parse", "-"], input=texts, capture_output=True,
-                              text=True, env=env, check=True, timeout=120)
-        outputs.append([json.loads(line) for line in done.stdout.splitlines()])
+    outputs = [[json.loads(line) for line in run_script(seed, "parse", "-", text=texts).splitlines()]
+               for seed in ("1", "2")]
     assert outputs[0] == outputs[1] == [c["frame"] for c in commands]
