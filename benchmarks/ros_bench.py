@@ -19,8 +19,8 @@ from its main thread, interleaving the paths round by round so all see the same 
 (b) plain rclpy Trigger call (``call_async`` + an event);
 (c) a proxied primitive call (:class:`taig_ros.remote_library.LibraryClient`, what the
     executor's proxy library does for every node of a graph);
-(d) utterance -> reply ("increment the counter": the manager matches it, calls the primitive
-    on the server and answers);
+(d) utterance -> reply ("say hello": the manager matches it, calls the fake robot's ``say`` on
+    the server and answers);
 (e) the same primitive call while a 60 s primitive runs on the same server (long primitives
     must not block other calls);
 (f) halt -> stopped: ``executor/halt`` during a 60 s ``drive_for`` of the simulated Pepper,
@@ -157,6 +157,8 @@ class Client:
         self.replies: list[str] = []
         self.node.create_subscription(String, f"{NS}/{names.DIALOGUE_REPLY.name}",
                                       self._on_reply, names.DIALOGUE_REPLY.qos.to_profile())
+        # the fake robot speaks on <ns>/said (and waits for a listener): listen
+        self.node.create_subscription(String, f"{NS}/said", lambda _m: None, 100)
         self.twists: list[tuple[float, float]] = []  # (time, |velocity|)
         self.twist_cond = threading.Condition()
         self.node.create_subscription(Twist, f"{PEPPER_NS}/cmd_vel", self._on_twist, 10)
@@ -208,7 +210,7 @@ class Client:
     def utterance(self) -> None:
         self.replied.clear()
         self.replies.clear()
-        self.utter.publish(self.String(data="increment the counter"))
+        self.utter.publish(self.String(data="say hello"))
         if not self.replied.wait(10):
             raise RuntimeError("no reply from the interactive manager")
 

@@ -54,7 +54,7 @@ class Backend:
         if self.client.description is None:
             return (f"no library description from a primitive server at {self.target} yet "
                     "(is it running?)")
-        return None
+        return self.client.gone_reason()
 
     def wait_ready(self, timeout: float, on_spin_thread: bool = False) -> str | None:
         """Wait up to ``timeout`` s for a remote server; the reason it is not ready, or None.

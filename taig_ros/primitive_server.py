@@ -234,6 +234,8 @@ class PrimitiveServer(Node):
             return False, None, f"{type(exc).__name__}: {exc}"
         finally:
             reset_current(previous)
+        if token.cancelled:  # it stopped early: its value is not a result
+            return False, None, f"{token.reason}: {token.message}; the primitive stopped early"
         return True, to_json_value(value), None
 
     # --- text matching ---------------------------------------------------------------------

@@ -98,12 +98,13 @@ def valid_namespace(namespace: str) -> bool:
 
 
 class _Waiter:
-    __slots__ = ("event", "message", "stopped")
+    __slots__ = ("event", "message", "stopped", "lost")
 
     def __init__(self) -> None:
         self.event = threading.Event()
         self.message: Any = None
         self.stopped: CancelToken | None = None
+        self.lost: str | None = None  # why the server that had the request is gone
 
     def stop(self, token: CancelToken) -> None:
         """The caller's token fired (runs on the firing thread: only wake the caller)."""
@@ -157,10 +158,10 @@ class LibraryClient:
             self._gone = None
             if previous is not None and previous.instance_id != description.instance_id:
                 # a restart, or a second server: calls waiting on the old instance are lost
-                self._gone = (f"the primitive server at {self.namespace} went away (instance "
-                              f"{previous.instance_id[:8]} replaced by "
-                              f"{description.instance_id[:8]})")
+                lost = (f"the primitive server at {self.namespace} went away (instance "
+                        f"{previous.instance_id[:8]} replaced by {description.instance_id[:8]})")
                 for waiter in self._pending.values():
+                    waiter.lost = lost
                     waiter.event.set()
             listeners = list(self.description_listeners)
         self._described.set()
@@ -182,6 +183,7 @@ class LibraryClient:
                 self._gone = (f"the primitive server at {self.namespace} went away (its "
                               "liveliness lapsed)")
                 for waiter in self._pending.values():
+                    waiter.lost = self._gone
                     waiter.event.set()
 
     def poll_description(self, timeout: float) -> LibraryDescription | None:
@@ -265,7 +267,7 @@ class LibraryClient:
             while True:
                 remaining = message.deadline - time.time()
                 if remaining <= 0:
-                    gone = self.gone_reason()
+                    gone = waiter.lost or self.gone_reason()
                     if cancellable:
                         self._cancel(message, "timed out")
                     if gone:
@@ -279,7 +281,7 @@ class LibraryClient:
                     return waiter.message
                 if waiter.stopped is not None:
                     return self._stop_call(message, waiter, what)
-                gone = self.gone_reason()
+                gone = waiter.lost or self.gone_reason()
                 if gone:
                     raise ServerUnavailable(f"{gone} during {what}")
                 if not self._matched(publisher, subscription):
@@ -303,7 +305,7 @@ class LibraryClient:
             waiter.event.clear()
             if waiter.message is None:
                 waiter.event.wait(min(LIVENESS_POLL, max(0.0, end - time.monotonic())))
-            if self.gone_reason():
+            if waiter.lost or self.gone_reason():
                 break
         if waiter.message is not None:
             return waiter.message

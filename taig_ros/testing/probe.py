@@ -37,6 +37,7 @@ class Probe:
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
         self.events: list[Any] = []
+        self.answers: list[Any] = []
         self.replies: list[str] = []
         self.said: dict[str, list[str]] = {}
         self._subs: list[Any] = []
@@ -45,6 +46,8 @@ class Probe:
         self._watch(f"{self.ns}/{names.EXECUTOR_STATUS.name}", names.EXECUTOR_STATUS,
                     self.statuses)
         self._watch(f"{self.ns}/{names.EXECUTOR_EVENTS.name}", names.EXECUTOR_EVENTS, self.events)
+        self._watch(f"{self.ns}/{names.EXECUTOR_RUN_ANSWER.name}", names.EXECUTOR_RUN_ANSWER,
+                    self.answers)
         self._text_watch(f"{self.ns}/{names.DIALOGUE_REPLY.name}", self.replies)
         self.spin = SpinThread([self.node], num_threads=4, context=self.context)
 
@@ -177,11 +180,16 @@ class Probe:
             return None
         return future.result()
 
-    def halt(self, timeout: float = 10.0) -> Any:
-        """Call ``executor/halt``; the Trigger response."""
+    def halt(self, timeout: float = 10.0, subtask: bool = False) -> Any:
+        """Call ``executor/halt`` (``executor/halt_subtask`` with ``subtask``); the Trigger
+        response."""
         from std_srvs.srv import Trigger
 
-        return self.call_service(Trigger, f"{self.ns}/executor/halt", Trigger.Request(), timeout)
+        from taig_interfaces_py import names
+
+        endpoint = names.EXECUTOR_HALT_SUBTASK if subtask else names.EXECUTOR_HALT
+        return self.call_service(Trigger, f"{self.ns}/{endpoint.name}", Trigger.Request(),
+                                 timeout)
 
     def set_parameter(self, node: str, name: str, value: Any, timeout: float = 15.0) -> Any:
         """Set one parameter through the node's SetParameters service (as ``ros2 param set``)."""

@@ -90,6 +90,24 @@ def write_graphs(directory: Path) -> None:
     g.add_action("teleport", args=["mars"])
     save_graph(directory / "unknown_pid.yaml", g)
 
+    g = Graph("long_nap")  # a 60 s primitive: only a halt ends it early
+    g.add_action("sleep", args=[60.0])
+    g.add_action("say", args=["woke up"])
+    save_graph(directory / "long_nap.yaml", g)
+
+    g = Graph("subtask_parent")  # a parent that goes on after its child is halted
+    g.add_action("say", args=["parent started"])
+    g.add_action("run_ig", args=["long_nap"])
+    g.add_action("say", args=["parent continued"])
+    save_graph(directory / "subtask_parent.yaml", g)
+
+    g = Graph("nap_until_counted")  # halts when someone else sets the counter to 1000
+    g.add_action("set_counter", args=[0])
+    g.add_action("sleep", args=[60.0])
+    g.add_action("say", args=["nap not halted"])
+    g.set_halt_condition("counter_less", args=[1000], negation=True)
+    save_graph(directory / "nap_until_counted.yaml", g)
+
 
 @dataclass
 class Fleet:

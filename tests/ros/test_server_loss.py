@@ -54,7 +54,10 @@ def test_killed_server_fails_the_run_within_call_timeout_and_the_executor_recove
     assert status is not None, f.logs()
     assert status.last_outcome == "failed"
     assert f"primitive server at {f.ns}/robot" in status.last_error
-    assert "call_timeout" in status.last_error or "went away" in status.last_error
+    # the description's liveliness lease (2 s) lapses before call_timeout: an honest reason
+    assert "went away" in status.last_error, status.last_error
+    refused = f.run_until_done("noop")  # and it stays honest until a server is back
+    assert refused.last_outcome == "rejected" and "went away" in refused.last_error, refused
     # bounded by call_timeout, not by DDS's 20 s liveliness lease (the slack is for a loaded
     # machine: the run's status still has to be published and delivered)
     assert elapsed <= CALL_TIMEOUT + 5.0, (elapsed, status.last_error)
@@ -125,3 +128,23 @@ def test_a_killed_executor_is_noticed_long_before_dds_forgets_it(watched):
     assert reply.startswith("Could not find or run graph spin_forever"), reply
     assert "has not been heard from" in reply, reply
     assert f.probe.say("say hi") is not None  # the manager is free for the next request
+
+
+def test_a_second_server_in_the_namespace_is_reported_and_primitives_run_once(lonely):
+    f = lonely
+    said = f.probe.said[f"{f.ns}/robot"]
+    f.server("twin", f"{f.ns}/robot", PEPPER)
+
+    def logged(label: str, text: str, timeout: float) -> bool:
+        return bool(f.probe.wait_for(lambda: text in f.procs[label].log(), timeout))
+
+    assert logged("twin", "another primitive server serves this namespace", START_TIMEOUT), \
+        f.logs()
+    assert logged("robot", "another primitive server serves this namespace", 30.0), f.logs()
+    assert logged("executor", "two primitive servers serve", 30.0), f.logs()
+    count = said.count("pepper: ready")
+    assert f.run_until_done("noop").last_outcome == "completed"
+    assert f.probe.wait_for(lambda: said.count("pepper: ready") > count, 10.0)
+    assert f.probe.wait_for(lambda: "addressed to another server instance" in
+                            f.procs["robot"].log(), 10.0), f.logs()
+    assert said.count("pepper: ready") == count + 1, said  # one robot said it, not two
