@@ -6,6 +6,7 @@ Pure Python (stdlib + PyYAML): no ROS, no simulator, no learning code. The thesi
 from here, beside typed modern ones (``Graph``, ``Executor``, ``GraphStore``, ``validate``).
 See ``docs/semantics.md`` for the execution rules.
 """
+from .blocks import Block, NodeForm, Role, UnknownNodeType, register_block, unregister_block
 from .cancel import CancelToken, PrimitiveCancelled, current_token
 from .compiler import CompiledGraph, compile_graph
 from .errors import (
