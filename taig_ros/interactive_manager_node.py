@@ -24,8 +24,8 @@ status every ``heartbeat_period`` — before the run is given up as lost).
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
 "stop" halts it and anything else is answered with "I am busy running X". Every utterance gets
 exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and the spinning
-thread only queues each utterance for the dialogue thread); replies are published by an outbox
-thread in the order they were made. An utterance whose handling raises (a graph nested too
+thread only queues each utterance for the dialogue thread); replies are published, under one
+lock, in the order they were made, by the thread that made them (no hand-off on the way out). An utterance whose handling raises (a graph nested too
 deeply, say) is answered with the reason and logged; the node lives on. The executor's answer
 to a run request (``executor/run_answer``) ends a refused run at once, by request id.
 """
@@ -55,7 +55,6 @@ from taig_interfaces_py import ExecutorStatus, RunAnswer, RunRequest, names, new
 
 from .backends import Backends
 from .endpoints import (
-    Outbox,
     Rejections,
     envelope_subscription,
     publish,
@@ -285,7 +284,7 @@ class InteractiveManagerNode(Node):
         self._answer_sub = envelope_subscription(self, names.EXECUTOR_RUN_ANSWER,
                                                  self.runner.on_answer, self.rejections,
                                                  self._group, topic(names.EXECUTOR_RUN_ANSWER))
-        self._outbox = Outbox(self, "dialogue-replies")
+        self._reply_lock = threading.Lock()
         # The spinning thread only queues utterances; the dialogue thread takes them in order.
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._utterance_sub = self.create_subscription(
@@ -302,13 +301,12 @@ class InteractiveManagerNode(Node):
 
     # --- dialogue --------------------------------------------------------------------------
     def say(self, text: str) -> None:
-        """Queue one reply; the outbox publishes replies in order (waiting up to
-        ``REPLY_READER_WAIT`` for a listener when nobody is subscribed yet, as a just-started
-        speech front end may not have matched)."""
-        def reply() -> str:
+        """Publish one reply, in order with the others (waiting up to ``REPLY_READER_WAIT`` for
+        a listener only when nobody is subscribed yet, as a just-started speech front end may
+        not have matched)."""
+        with self._reply_lock:
             wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
-            return text
-        self._outbox.put(self._reply_pub, reply)
+            self._reply_pub.publish(String(data=text))
 
     def _on_utterance(self, text: Any) -> None:
         # on the dialogue thread: one at a time, in order; never blocks for a run
@@ -362,7 +360,6 @@ class InteractiveManagerNode(Node):
         self.closing.set()
         self._utterances.put(None)
         self._dialogue.join(timeout=5.0)
-        self._outbox.close()
         self._backends.close()
 
     # --- parameters ------------------------------------------------------------------------
