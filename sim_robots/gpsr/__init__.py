@@ -12,7 +12,9 @@
 """
 from .arena import Arena, ArenaError, load_arena, normalise
 from .frames import CONTRACT, FRAMESETS, contract_problems, frame_to_json
+from .generator import CommandGenerator, GeneratedCommand
 from .parser import FrameParser
 
 __all__ = ["Arena", "ArenaError", "load_arena", "normalise", "CONTRACT", "FRAMESETS",
-           "contract_problems", "frame_to_json", "FrameParser"]
+           "contract_problems", "frame_to_json", "CommandGenerator", "GeneratedCommand",
+           "FrameParser"]
