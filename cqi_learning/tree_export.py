@@ -200,6 +200,9 @@ class TreeClassifier:
         return Tags(estimator_type="classifier", target_tags=TargetTags(required=False),
                     classifier_tags=ClassifierTags())
 
+    def __sklearn_is_fitted__(self) -> bool:  # the tree is learned already
+        return self.policy is not None
+
     def get_params(self, deep: bool = True) -> dict:
         return {"policy": self.policy}
 

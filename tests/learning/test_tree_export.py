@@ -105,6 +105,12 @@ def test_scikit_learn_compatible_predictor(cqi2_policy):
     assert list(clf.classes_) == [0, 1, 2] and clf.n_features_in_ == 5
     with pytest.raises(ValueError, match="5 columns"):
         clf.predict(np.zeros((3, 4)))
+    from sklearn.base import is_classifier
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import FunctionTransformer
+
+    assert is_classifier(clf)
+    assert make_pipeline(FunctionTransformer(), TreeClassifier(policy)).score(X, pred) == 1.0
 
 
 def test_json_and_annotated_picture(cqi2_policy, tmp_path, capsys):
