@@ -54,6 +54,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/sim_bench.py
 	$(BIN)/python benchmarks/env_bench.py
 	$(BIN)/python benchmarks/learning_bench.py
+	$(BIN)/python benchmarks/gpsr_bench.py
 
 clean:
 	rm -rf $(VENV) out build install log .pytest_cache
