@@ -62,14 +62,18 @@ def gym_rates(quick: bool) -> None:
         steps = 10_000 if quick else 40_000
         cfg = TrainConfig(env=env, steps=2_000, warmup_steps=1_000, **setup)
         train(cfg)  # warm-up: compile / load the kernels
-        env_rate = gym_random_step_rate(make_env_spec(env), steps)
-        t0 = time.perf_counter()
-        res = train(cfg.with_(steps=steps))
-        rate = steps / (time.perf_counter() - t0)  # includes the bounds warm-up
+        spec = make_env_spec(env)
+        env_rate, rate = 0.0, 0.0
+        for _ in range(3):  # interleaved, best of three: the machine's load drifts
+            env_rate = max(env_rate, gym_random_step_rate(spec, steps))
+            t0 = time.perf_counter()
+            res = train(cfg.with_(steps=steps))
+            rate = max(rate, steps / (time.perf_counter() - t0))  # incl. the bounds warm-up
         print(f"{env:16s} {setup['method']:7s} {steps:8,d} {res.tree_size:6d} {env_rate:13,.0f} "
               f"{rate:14,.0f} {rate / env_rate:10.2f}", flush=True)
     print("'env random/s' = random-action transitions per second of the same 8-copy "
-          "SyncVectorEnv; 'train/env' near 1 means training runs at the speed of the task.")
+          "SyncVectorEnv; 'train/env' near 1 means training runs at the speed of the task "
+          "(best of three interleaved runs each).")
 
 
 def main() -> None:

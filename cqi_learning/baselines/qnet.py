@@ -8,7 +8,8 @@ stray unpinned ``torch`` requirement can pull a multi-GB CUDA build. Inputs are 
 [-1, 1] from the task's (warm-up) bounds, so one learning rate serves all tasks.
 
 DQN is the usual one (Mnih et al. 2015): ε-greedy acting with a linear ε schedule, a replay
-buffer, a target network copied every ``target_update`` steps, Double-DQN targets.
+buffer, a target network copied every ``target_update`` steps, Double-DQN targets; the weights
+kept are those with the best greedy return in periodic evaluations (as rl-zoo's EvalCallback).
 """
 from __future__ import annotations
 
@@ -16,8 +17,9 @@ import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
-from ..envs.gym_adapter import GymEnvSpec
+from ..envs.gym_adapter import GymEnvSpec, rollouts
 
 
 class QNetwork:
@@ -118,6 +120,10 @@ class DQNConfig:
     exploration_fraction: float = 0.2
     final_eps: float = 0.05
     hidden: tuple[int, ...] = (64, 64)
+    #: Every ``eval_every`` steps the greedy network runs ``eval_episodes`` episodes; the best
+    #: weights so far are the result (DQN's greedy return often collapses late in training).
+    eval_every: int = 5_000
+    eval_episodes: int = 5
 
 
 #: Per-task DQN settings, after the tuned values of rl-baselines3-zoo for these tasks (smaller
@@ -148,9 +154,11 @@ class DQNResult:
     config: DQNConfig
     seconds: float
     episode_returns: np.ndarray
+    best_eval_return: float = float("nan")
 
     def info(self) -> dict:
         return {"config": asdict(self.config), "seconds": self.seconds,
+                "best_periodic_eval_return": self.best_eval_return,
                 "episodes": int(self.episode_returns.size),
                 "last_100_training_return": float(self.episode_returns[-100:].mean())
                 if self.episode_returns.size else None}
@@ -173,7 +181,10 @@ def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
     r_buf, d_buf = np.zeros(cap), np.zeros(cap)
     env = spec.make_gym()
     rets, ret = [], 0.0
+    best = (-np.inf, None)
     t0 = time.perf_counter()
+    # BLAS threads only cost time on matrices this small (and spin on a busy machine)
+    limit = threadpool_limits(limits=1)
     try:
         obs, _ = env.reset(seed=seed)
         s = spec.features(obs, 1)[0]
@@ -205,6 +216,14 @@ def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
                     opt.step(grads)
             if (t + 1) % cfg.target_update == 0:
                 target = [w.copy() for w in net.weights]
+            if (t + 1) % cfg.eval_every == 0 or t + 1 == cfg.steps:
+                score = rollouts(spec, net.act, episodes=cfg.eval_episodes,
+                                 seed=seed + 104_729 + t)[0].mean()
+                if score > best[0]:
+                    best = (score, [w.copy() for w in net.weights])
     finally:
         env.close()
-    return DQNResult(net, cfg, time.perf_counter() - t0, np.array(rets))
+        limit.restore_original_limits()
+    if best[1] is not None:
+        net.weights[:] = best[1]
+    return DQNResult(net, cfg, time.perf_counter() - t0, np.array(rets), float(best[0]))

@@ -20,7 +20,6 @@ classic-control tasks its inter-process traffic costs more than a step, and it n
 """
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -60,26 +59,18 @@ def _factory(name: str) -> tuple[Callable[..., object], bool]:
     if ":" not in name:
         raise ValueError(f"unknown environment {name!r}: not a built-in environment, not a "
                          f"registered gymnasium id, and not 'module:Attr' for your own class")
-    module_name, _, attr = name.partition(":")
-    if not module_name or not attr:
-        raise ValueError(f"environment {name!r}: expected 'module:Attr'")
+    from taig_core.errors import TaigError
+    from taig_core.loading import import_object
+
     try:
-        module = importlib.import_module(module_name)
-    except ImportError as exc:
-        raise ValueError(f"environment {name!r}: cannot import module {module_name!r} "
-                         f"({exc})") from None
-    obj = module
-    for part in attr.split("."):
-        obj = getattr(obj, part, None)
-        if obj is None:
-            break
-    if obj is None:
+        obj = import_object(name)
+    except TaigError as exc:
+        attr = name.partition(":")[2]
         if attr in gym.registry:  # the module registered it on import
             return (lambda **settings: gym.make(attr, **settings)), True
-        raise ValueError(f"environment {name!r}: module {module_name!r} has no attribute "
-                         f"{attr!r} and registers no gymnasium id of that name")
+        raise ValueError(f"environment {name!r}: {exc}") from None
     if not callable(obj):
-        raise ValueError(f"environment {name!r}: {attr!r} is not a class or factory")
+        raise ValueError(f"environment {name!r} is not a class or factory")
     return obj, False
 
 

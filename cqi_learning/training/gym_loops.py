@@ -11,25 +11,15 @@ from numba import njit
 from ..envs.kernels import rng_integers, rng_random
 from ..trees import _jit  # noqa: F401  (cache locator; before any @njit)
 from ..trees.cqi import C_NODES, C_SLOTS, take_tuple
-from ..trees.fcf import expand_into
 from ..trees.pyeatt import pyeatt_take_tuple
-from .loops import _greedy
-
-
-@njit(cache=True)
-def _features(raw, plan, out):
-    if plan.shape[0] > 0:
-        expand_into(raw, plan, out)
-    else:
-        for i in range(raw.shape[0]):
-            out[i] = raw[i]
+from .loops import _greedy, features_into
 
 
 @njit(cache=True)
 def expand_batch(raw, plan, out):
     """Row by row: ``out[i]`` = the (CQI2-expanded) features of ``raw[i]``."""
     for i in range(raw.shape[0]):
-        _features(raw[i], plan, out[i])
+        features_into(raw[i], plan, out[i])
 
 
 @njit(cache=True)

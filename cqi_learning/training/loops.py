@@ -24,13 +24,19 @@ S_EPS_MIN, S_EPS_D, S_MAX_LEN = range(3)
 
 
 @njit(cache=True)
-def _observe(kind, fstate, istate, eparams, raw, plan, out):
-    env_obs(kind, fstate, istate, eparams, raw)
+def features_into(raw, plan, out):
+    """The learner's features of observation ``raw``: CQI2's expansion, else a copy."""
     if plan.shape[0] > 0:
         expand_into(raw, plan, out)
     else:
         for i in range(raw.shape[0]):
             out[i] = raw[i]
+
+
+@njit(cache=True)
+def _observe(kind, fstate, istate, eparams, raw, plan, out):
+    env_obs(kind, fstate, istate, eparams, raw)
+    features_into(raw, plan, out)
 
 
 @njit(cache=True)
