@@ -72,14 +72,15 @@ class FrameClient:
             time.sleep(0.1)
         return answer
 
-    def set_frameset_parameter(self, value: str):
+    def set_parameter(self, name: str, value: str):
+        """Set one parameter of the node (as ``ros2 param set``); the SetParametersResult."""
         from rcl_interfaces.srv import SetParameters
         from rclpy.parameter import Parameter
 
         client = self.node.create_client(SetParameters, f"{self.ns}/frame_parser/set_parameters")
         assert client.wait_for_service(timeout_sec=WAIT)
         request = SetParameters.Request(
-            parameters=[Parameter("frameset", value=value).to_parameter_msg()])
+            parameters=[Parameter(name, value=value).to_parameter_msg()])
         done = threading.Event()
         future = client.call_async(request)
         future.add_done_callback(lambda _f: done.set())
@@ -130,9 +131,9 @@ def test_frameset_switches_by_topic_and_by_parameter(running):
     while "ignored speech/frameset gossip" not in managed.output():
         assert time.monotonic() < deadline, managed.log_tail()
         time.sleep(0.1)
-    refused = client.set_frameset_parameter("gossip")
+    refused = client.set_parameter("frameset", "gossip")
     assert not refused.successful and "unknown frameset 'gossip'" in refused.reason
-    assert client.set_frameset_parameter("names").successful
+    assert client.set_parameter("frameset", "names").successful
     assert client.ask("my name is Robin").parameters == {"name": "robin"}
     client.frameset.publish(client.String(data="gpsr"))
     assert client.ask_until("bring me the", "retrieveobj").missing == ("object",)
@@ -147,6 +148,22 @@ def test_bad_input_gets_a_null_frame_and_the_node_stays_up(running):
         assert frame is not None and frame.frame is None and frame.raw == text, repr(text[:20])
     supervisor.check()
     assert client.ask_until("meet charlie and guide them", "guidenothing") is not None
+
+
+def test_the_arena_parameter_reloads_the_vocabulary(running, tmp_path):
+    from arenas import TINY, write_arena
+
+    _supervisor, client = running
+    client.frameset.publish(client.String(data="gpsr"))
+    assert client.ask_until("bring me the orange", "retrieveobj").parameters == {"object": "orange"}
+    refused = client.set_parameter("arena", str(tmp_path / "missing"))
+    assert not refused.successful and "not an arena directory" in refused.reason
+    assert client.ask("bring me the orange").parameters == {"object": "orange"}  # kept the old
+    assert client.set_parameter("arena", str(write_arena(tmp_path / "tiny", TINY))).successful
+    assert client.ask("bring me the spatula").parameters == {"object": "spatula"}
+    assert client.ask("bring me the orange").unexpected == {"object": "orange"}
+    assert client.set_parameter("arena", "").successful  # back to the default arena
+    assert client.ask("bring me the orange").parameters == {"object": "orange"}
 
 
 def test_a_bad_arena_stops_the_node_at_start_up(tmp_path):
