@@ -104,9 +104,14 @@ def test_endpoints_are_relative_and_unique():
         seen.add(ep.name)
         if ep.kind == "topic":
             assert ep.qos is not None
-    assert names.LIBRARY_DESCRIPTION.qos is LATCHED
+    described = names.LIBRARY_DESCRIPTION.qos
+    assert described.durability == LATCHED.durability and described.depth == LATCHED.depth
+    assert described.liveliness_lease > 0  # a killed server is noticed within the lease
     assert names.EXECUTOR_STATUS.qos.durability == "transient_local"
-    assert names.EXECUTOR_EVENTS.qos is RELIABLE and names.DIALOGUE_REPLY.qos is RELIABLE
+    assert names.EXECUTOR_EVENTS.qos is RELIABLE
+    for burst in (names.EXECUTOR_RUN, names.EXECUTOR_RUN_ANSWER, names.DIALOGUE_UTTERANCE,
+                  names.DIALOGUE_REPLY):
+        assert burst.qos.reliability == "reliable" and burst.qos.depth >= 1000, burst
     assert names.LIBRARY_CALL.resolve("/pepper") == "/pepper/library/call"
     assert names.LIBRARY_CALL.resolve("pepper/") == "/pepper/library/call"
     assert names.LIBRARY_CALL.resolve("") == "/library/call"
