@@ -68,6 +68,13 @@ class Probe:
             self._String, topic, on_message, endpoint.qos.to_profile(),
             callback_group=self.group))
 
+    def watch(self, topic: str, endpoint: Any) -> list[Any]:
+        """Collect every envelope of ``endpoint``'s payload type arriving on ``topic`` from
+        now on (the list fills as they come)."""
+        into: list[Any] = []
+        self._watch(topic, endpoint, into)
+        return into
+
     def _text_watch(self, topic: str, into: list[str], qos: Any = None) -> None:
         from taig_interfaces_py import names
 

@@ -6,10 +6,12 @@ interactive manager. Every wait is an event wait with a timeout; no test measure
 from __future__ import annotations
 
 import threading
+import time
 
 import pytest
 
-from taig_interfaces_py import BURST, PrimitiveResult, RunRequest, WireError, decode, new_request_id
+from taig_interfaces_py import BURST, RunRequest, encode, new_request_id
+from taig_ros.endpoints import wait_for_reader
 
 pytestmark = pytest.mark.ros
 
@@ -21,27 +23,11 @@ def _said(fleet, robot: str = "pepper") -> list[str]:
 
 
 def _results(fleet, robot: str = "pepper") -> list:
-    """Every primitive result the robot's server publishes from now on (a test-side watcher)."""
-    from std_msgs.msg import String
-
+    """Every primitive result the robot's server publishes from now on."""
     from taig_interfaces_py import names
 
-    results: list = []
-    probe = fleet.probe
-
-    def on_result(msg) -> None:
-        try:
-            result = decode(msg.data, PrimitiveResult)
-        except WireError:
-            return
-        with probe._cond:
-            results.append(result)
-            probe._cond.notify_all()
-
-    probe._subs.append(probe.node.create_subscription(
-        String, f"{fleet.ns}/{robot}/{names.LIBRARY_RESULT.name}", on_result,
-        names.LIBRARY_RESULT.qos.to_profile(), callback_group=probe.group))
-    return results
+    return fleet.probe.watch(f"{fleet.ns}/{robot}/{names.LIBRARY_RESULT.name}",
+                             names.LIBRARY_RESULT)
 
 
 def _start(fleet, graph: str):
@@ -52,7 +38,8 @@ def _start(fleet, graph: str):
     return running
 
 
-def _sleeping(fleet, run_id: str, depth: int = 0) -> bool:
+def _sleeping(fleet, run_id: str) -> bool:
+    """Wait until run ``run_id`` has started its ``sleep`` primitive."""
     return bool(fleet.probe.wait_for(lambda: any(
         e.run_id == run_id and e.kind == "node_started" and e.pid == "sleep"
         for e in fleet.probe.events), 20.0))
@@ -62,15 +49,9 @@ def _sleeping(fleet, run_id: str, depth: int = 0) -> bool:
 
 
 def test_a_burst_of_utterances_gets_one_reply_each_in_order(fleet):
-    from rclpy.qos import QoSProfile  # noqa: F401 - rclpy is there (ros marker)
-
     probe = fleet.probe
     topic = f"{fleet.ns}/dialogue/utterance"
     publisher = probe.node.create_publisher(probe._String, topic, BURST.to_profile())
-    import time
-
-    from taig_ros.endpoints import wait_for_reader
-
     assert wait_for_reader(publisher, time.time() + 20)
     with probe._cond:
         start = len(probe.replies)
@@ -85,15 +66,9 @@ def test_a_burst_of_utterances_gets_one_reply_each_in_order(fleet):
 
 
 def test_every_run_request_of_a_burst_is_answered_by_request_id(fleet):
-    from taig_interfaces_py import encode
-
     probe = fleet.probe
     publisher = probe.node.create_publisher(probe._String, f"{fleet.ns}/executor/run",
                                             BURST.to_profile())
-    import time
-
-    from taig_ros.endpoints import wait_for_reader
-
     assert wait_for_reader(publisher, time.time() + 20)
     ids = [new_request_id("burst-") for _ in range(300)]
     for rid in ids:
@@ -196,7 +171,6 @@ def test_halt_stops_the_whole_run_and_halt_subtask_needs_a_nested_graph(fleet):
     assert _sleeping(fleet, running.run_id)
     refused = fleet.probe.halt(subtask=True)
     assert not refused.success and "executor/halt" in refused.message
-    running_parent = None
     assert fleet.probe.halt().success
     assert fleet.probe.wait_outcome(run_id=running.run_id, timeout=20.0).last_outcome == \
         "cancelled"
