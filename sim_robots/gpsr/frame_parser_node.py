@@ -27,7 +27,7 @@ from taig_ros.endpoints import envelope_publisher, publish, short
 from taig_ros.parameters import string_param
 
 from .arena import ArenaError, default_arena_dir, load_arena
-from .frames import FRAMESETS, null_frame
+from .frames import FRAMESETS, frameset_problem, null_frame
 from .parser import FrameParser
 
 
@@ -52,9 +52,8 @@ class FrameParserNode:
             f"arena directory (empty: {default_arena_dir()})")).value
         frameset = node.declare_parameter("frameset", "gpsr", string_param(
             f"the frameset matched: {', '.join(FRAMESETS)}")).value
-        if frameset not in FRAMESETS:
-            raise ValueError(f"parameter 'frameset': unknown frameset {frameset!r} "
-                             f"(known: {', '.join(FRAMESETS)})")
+        if frameset_problem(frameset):
+            raise ValueError(f"parameter 'frameset': {frameset_problem(frameset)}")
         self.parser = _build_parser(arena)
         self.frameset = frameset
         node.add_on_set_parameters_callback(self._on_set_parameters)
@@ -71,9 +70,9 @@ class FrameParserNode:
         changes: dict[str, Any] = {}
         for param in params:
             if param.name == "frameset":
-                if param.value not in FRAMESETS:
-                    return self._result(successful=False, reason=(
-                        f"unknown frameset {param.value!r} (known: {', '.join(FRAMESETS)})"))
+                problem = frameset_problem(param.value)
+                if problem:
+                    return self._result(successful=False, reason=problem)
                 changes["frameset"] = param.value
             elif param.name == "arena":
                 try:

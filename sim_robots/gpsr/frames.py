@@ -73,6 +73,20 @@ FRAMESETS: dict[str, tuple[str, ...]] = {
 """Each frameset and its frames (the command frameset ``gpsr`` and the dialogue ones)."""
 
 
+def frameset_problem(name: object) -> str | None:
+    """Why ``name`` is not a frameset, or None when it is one."""
+    if name in FRAMESETS:
+        return None
+    return f"unknown frameset {name!r} (known: {', '.join(FRAMESETS)})"
+
+
+def check_frameset(name: str) -> None:
+    """Raise ValueError (:func:`frameset_problem`) unless ``name`` is a frameset."""
+    problem = frameset_problem(name)
+    if problem:
+        raise ValueError(problem)
+
+
 def null_frame(raw: str) -> Frame:
     """The frame of text that matched nothing."""
     return Frame(frame=None, raw=raw)

@@ -21,7 +21,7 @@ from lark.grammar import NonTerminal, Rule
 
 from taig_interfaces_py import Frame
 
-from .frames import FRAMESETS, frame_to_json
+from .frames import check_frameset, frame_to_json
 from .grammar import SLOTS, CommandGrammar
 from .vocabulary import DIALOGUE_CLASSES
 
@@ -82,8 +82,7 @@ class CommandGenerator:
                  frame: str | None = None, attempts: int = 50) -> GeneratedCommand:
         """One command of ``frameset`` (of ``frame`` when given); ``incomplete`` spoils one
         place. Raises ValueError when the frameset (or frame) has no such command."""
-        if frameset not in FRAMESETS:
-            raise ValueError(f"unknown frameset {frameset!r} (known: {', '.join(FRAMESETS)})")
+        check_frameset(frameset)
         rules = self.grammar.rules(frameset)
         frames = self.grammar.frames(frameset)
         self._words = self.grammar.literals(frameset)

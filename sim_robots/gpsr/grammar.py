@@ -43,7 +43,7 @@ from lark.lexer import Lexer
 from lark.parsers.earley import Parser as EarleyParser
 
 from .arena import Arena
-from .frames import FRAMESETS
+from .frames import check_frameset
 from .vocabulary import DIALOGUE_CLASSES, Vocabulary
 
 TEMPLATE = Path(__file__).with_name("commands.lark")
@@ -261,9 +261,7 @@ class CommandGrammar:
         with self._lock:
             lark = self._parsers.get(frameset)
             if lark is None:
-                if frameset not in FRAMESETS:
-                    raise ValueError(f"unknown frameset {frameset!r} "
-                                     f"(known: {', '.join(FRAMESETS)})")
+                check_frameset(frameset)
                 text, phrases = self.grammar_text(frameset)
                 lexer = type(f"PhraseLexer_{frameset}", (PhraseLexer,), {
                     "phrases": phrases,

@@ -14,7 +14,7 @@ from lark.exceptions import LarkError
 from taig_interfaces_py import Frame
 
 from .arena import Arena, load_arena, normalise
-from .frames import FRAMESETS, null_frame
+from .frames import FRAMESETS, check_frameset, null_frame
 from .grammar import CommandGrammar
 
 MAX_WORDS = 60
@@ -38,8 +38,7 @@ class FrameParser:
 
         Raises ValueError for an unknown frameset (text is never an error).
         """
-        if frameset not in FRAMESETS:
-            raise ValueError(f"unknown frameset {frameset!r} (known: {', '.join(FRAMESETS)})")
+        check_frameset(frameset)
         words = normalise(text)
         if not words or words.count(" ") >= MAX_WORDS:
             return null_frame(text)
