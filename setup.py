@@ -35,7 +35,8 @@ setup(
     packages=find_packages(
         include=["taig_core*", "taig_ros*", "taig_interfaces_py*", "sim_robots*", "cqi_learning*"]
     ),
-    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["gpsr/*.lark"]},
+    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["gpsr/*.lark"],
+                  "taig_ros": ["inspector/static/*"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
@@ -44,6 +45,7 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
+        "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5"],
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7"],
         "learn": [
             "gymnasium>=1.0",
@@ -60,6 +62,7 @@ setup(
             "ruff>=0.5",
             "py_trees>=2.2",
             "colcon-common-extensions",
+            "playwright>=1.40",
         ],
     },
     entry_points={
@@ -73,7 +76,9 @@ setup(
             "taig-learn = cqi_learning.cli:main",
             "taig-gpsr = sim_robots.gpsr.cli:main",
             "frame_parser = sim_robots.gpsr.frame_parser_node:main",
+            "taig-replay = taig_ros.recording.replay:main",
         ],
+        "taig.commands": ["replay = taig_ros.recording.replay:main"],
     },
     zip_safe=True,
 )

@@ -4,6 +4,11 @@
     taig render FILE -o out.svg [--library module:Class]
     taig convert FILE -o other.yaml|.json|.listing
     taig run FILE --library module:Class [--memory module:Class] [--graph-dir DIR] [--trace]
+    taig NAME ...   (a subcommand another installed package registers, e.g. ``taig replay``)
+
+Subcommands beyond these come from the entry-point group ``taig.commands`` (each entry point a
+``main(argv) -> int``), so packages that depend on the core add commands without the core
+importing them (ARCHITECTURE.md: the core imports nothing of the other packages).
 
 Exit status: 0 on success, 1 when the graph is invalid or its run did not complete, 2 on bad
 usage or unreadable input.
@@ -13,6 +18,7 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 from .errors import TaigError, ValidationError
@@ -25,9 +31,20 @@ from .render import render_graph
 from .store import GraphStore
 from .validation import validate
 
+COMMAND_GROUP = "taig.commands"
+"""Entry-point group of the subcommands other packages add to ``taig``."""
 
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="taig", description=__doc__.split("\n\n")[0])
+
+def _plugin_commands() -> dict[str, EntryPoint]:
+    return {ep.name: ep for ep in entry_points(group=COMMAND_GROUP)}
+
+
+def _parser(plugins: dict[str, EntryPoint] | None = None) -> argparse.ArgumentParser:
+    epilog = None
+    if plugins:
+        epilog = "more commands (from installed packages): " + ", ".join(sorted(plugins))
+    parser = argparse.ArgumentParser(prog="taig", description=__doc__.split("\n\n")[0],
+                                     epilog=epilog)
     sub = parser.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a graph against a primitive library")
     v.add_argument("file", type=Path)
@@ -53,7 +70,12 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``taig`` console script."""
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    plugins = _plugin_commands()
+    builtin = {"validate", "render", "convert", "run"}
+    if argv and argv[0] in plugins and argv[0] not in builtin:
+        return int(plugins[argv[0]].load()(argv[1:]))
+    args = _parser(plugins).parse_args(argv)
     try:
         graph = load_graph(args.file)
         if args.command == "validate":

@@ -386,6 +386,34 @@ class ExecutorStatus(Message):
                  "a failed outcome must carry last_error")
 
 
+# ----------------------------------------------------------------------------- memory snapshot
+
+
+@dataclass(frozen=True)
+class MemorySnapshot(Message):
+    """A summary of a primitive server's memory: its public attributes, each as JSON.
+
+    ``values`` maps attribute names to JSON values the publisher has already summarised (long
+    lists, arrays and strings shortened, with a note saying what was left out); ``truncated``
+    is true when attributes were left out to keep the message small. ``seq`` grows with every
+    snapshot of one server instance.
+    """
+
+    TYPE: ClassVar[str] = "memory_snapshot"
+    server: str
+    memory: str
+    seq: int
+    values: dict[str, JsonValue] = field(default_factory=dict)
+    truncated: bool = False
+    stamp: float = field(default_factory=time.time)
+
+    def __post_init__(self) -> None:
+        _require(self.seq >= 0, "seq must be >= 0")
+        _require(isinstance(self.values, dict) and all(isinstance(k, str) for k in self.values),
+                 "values must map attribute names to JSON values")
+        _set(self, "values", check_json_value(dict(self.values), "values"))
+
+
 # ----------------------------------------------------------------------------- GPSR frame
 
 
@@ -462,5 +490,6 @@ MESSAGE_TYPES: tuple[type[Message], ...] = (
     ExecutionEvent,
     ExecutorStatus,
     Frame,
+    MemorySnapshot,
 )
 """Every top-level message type (the ones that travel in an envelope)."""

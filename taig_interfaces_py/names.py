@@ -27,6 +27,7 @@ from .messages import (
     ExecutorStatus,
     Frame,
     LibraryDescription,
+    MemorySnapshot,
     Message,
     PrimitiveCall,
     PrimitiveResult,
@@ -123,6 +124,11 @@ LIBRARY_MATCH_RESULT = Endpoint(
     "library/match_result", "topic", STRING, RELIABLE, TextMatchResult,
     "answers to text-matching requests, matched by request_id")
 
+MEMORY_SNAPSHOT = Endpoint(
+    "memory/snapshot", "topic", STRING, LATCHED, MemorySnapshot,
+    "a summary of the served memory's public attributes (latched; throttled, sent while "
+    "someone listens and the memory changed)")
+
 # --- executor ----------------------------------------------------------------------------------
 EXECUTOR_RUN = Endpoint(
     "executor/run", "topic", STRING, BURST, RunRequest,
@@ -165,6 +171,7 @@ SPEECH_FRAME = Endpoint(
 
 ENDPOINTS: tuple[Endpoint, ...] = (
     LIBRARY_DESCRIPTION, LIBRARY_CALL, LIBRARY_RESULT, LIBRARY_MATCH, LIBRARY_MATCH_RESULT,
+    MEMORY_SNAPSHOT,
     EXECUTOR_RUN, EXECUTOR_RUN_ANSWER, EXECUTOR_HALT, EXECUTOR_HALT_SUBTASK, EXECUTOR_STATUS,
     EXECUTOR_EVENTS,
     DIALOGUE_UTTERANCE, DIALOGUE_REPLY, SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,

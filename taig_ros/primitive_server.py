@@ -65,6 +65,7 @@ from .endpoints import (
     wait_for_reader,
 )
 from .library_description import describe_library, to_json_value
+from .memory_snapshot import MemorySnapshotPublisher
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
 from .runtime import PoolFull, WorkerPool
 
@@ -114,6 +115,7 @@ class PrimitiveServer(Node):
                                   self.rejections),
         ]
         self._deadline_timer = self.create_timer(DEADLINE_CHECK, self._expire)
+        self._snapshots = MemorySnapshotPublisher(self, memory)  # memory/snapshot, throttled
         publish(self._description_pub, self.description)
         self.get_logger().info(
             f"serving {self.description.library} ({len(self.description.primitives)} primitives) "

@@ -13,6 +13,7 @@ from taig_interfaces_py import (
     ExecutorStatus,
     Frame,
     LibraryDescription,
+    MemorySnapshot,
     ParameterSpec,
     PrimitiveCall,
     PrimitiveDescription,
@@ -84,6 +85,9 @@ def _samples():
         Frame(frame="findobjcatextreme", raw="find the largest apple in the bed",
               parameters={"obj_property": "largest", "object": "apple"}, incomplete=True,
               unexpected={"room": "bed"}),
+        MemorySnapshot(server="/pepper/primitive_server", memory="PepperMemory", seq=2,
+                       values={"counter": 3, "image": "ndarray float32 (480, 640, 3)"},
+                       truncated=True),
     ]
 
 

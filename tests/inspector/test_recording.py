@@ -1,0 +1,170 @@
+"""Recording a real run to MCAP and reading it back (topics, types, counts, times, replay)."""
+from __future__ import annotations
+
+import time
+
+import pytest
+from ros_fleet import MEMORY, PEPPER, make_fleet
+
+from taig_core import Graph, save_graph
+from taig_interfaces_py import ExecutionEvent, decode
+from taig_ros.recording.replay import format_timeline, read_timeline
+from taig_ros.recording.replay import main as replay_main
+
+pytestmark = pytest.mark.ros
+
+
+class _Host:
+    """A recorder on its own node and context in this process, beside the probe."""
+
+    def __init__(self, fleet, record_dir, robot_ns):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.node import Node
+        from sensor_msgs.msg import Image, JointState
+
+        from taig_ros.recording.recorder import RunRecorder
+        from taig_ros.runtime import SpinThread
+
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=fleet.domain_id)
+        self.node = Node("recorder_host", context=self.context)
+        self.recorder = RunRecorder(self.node, record_dir, executor_ns=fleet.ns,
+                                    robot_ns=robot_ns, linger=0.3)
+        # the test stands in for the robot's camera and joints
+        self.image_pub = self.node.create_publisher(Image, f"{robot_ns}/camera/image_raw", 2)
+        self.joint_pub = self.node.create_publisher(JointState, f"{robot_ns}/joint_states", 10)
+        self.spin = SpinThread([self.node], context=self.context)
+
+    def publish_sensors(self):
+        from sensor_msgs.msg import Image, JointState
+
+        img = Image(height=2, width=2, encoding="rgb8", step=6, data=bytes(range(12)))
+        self.image_pub.publish(img)
+        self.joint_pub.publish(JointState(name=["head"], position=[0.5]))
+
+    def close(self):
+        self.recorder.close()
+        self.spin.stop()
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """Run ``recorded`` (count nested in it, then a sleep) with a recorder on; the fleet, the recorder
+    host and the run's final status."""
+    tmp = tmp_path_factory.mktemp("rec")
+    fleet = make_fleet(tmp)
+    g = Graph("recorded")  # nested graphs, then a pause during which the "camera" publishes
+    g.add_action("run_ig", args=["count"])
+    g.add_action("sleep", args=[1.0])
+    g.add_action("say", args=["recorded"])
+    save_graph(fleet.graph_dir / "recorded.yaml", g)
+    pepper = f"{fleet.ns}/pepper"
+    fleet.server("pepper", pepper, PEPPER)
+    fleet.start("executor", "executor", namespace=fleet.ns,
+                params={"library": pepper, "graph_dir": str(fleet.graph_dir), "memory": MEMORY})
+    fleet.ready_or_stopped()
+    host = _Host(fleet, tmp / "record", pepper)
+    events = fleet.probe.events
+    try:
+        # wait until the recorder hears the executor (its status heartbeat), then run
+        assert host.recorder.node.count_publishers(f"{fleet.ns}/executor/status") or \
+            fleet.probe.wait_for(
+                lambda: host.node.count_publishers(f"{fleet.ns}/executor/status"), 30)
+        time.sleep(1.0)  # discovery of the recorder's readers by the executor's writers
+        start = len(events)
+        after = fleet.probe.run("recorded")
+        assert fleet.probe.wait_for(lambda: any(e.pid == "sleep" for e in events[start:]), 30)
+        for _ in range(3):  # spaced: the camera's queue keeps 2, as a camera's would
+            host.publish_sensors()
+            time.sleep(0.15)
+        status = fleet.probe.wait_outcome(graph="recorded", after=after, timeout=30)
+        assert status is not None and status.last_outcome == "completed", fleet.logs()
+        path = host.recorder.wait_for_file(status.last_run_id, timeout=15)
+        assert path is not None, f"no recording; files {host.recorder.files}"
+        run_events = [e for e in events[start:] if e.run_id == status.last_run_id]
+        yield fleet, host, status, path, run_events
+    finally:
+        host.close()
+        fleet.stop_all()
+
+
+def test_the_file_is_named_by_run_id_and_holds_the_run(recorded):
+    from mcap.reader import make_reader
+
+    fleet, host, status, path, run_events = recorded
+    assert path.name == f"{status.last_run_id}.mcap"
+    assert not list(path.parent.glob(".*.part")), "a partial file was left"
+    with open(path, "rb") as stream:
+        reader = make_reader(stream)
+        summary = reader.get_summary()
+        assert summary.statistics is not None
+        channels = {c.id: c for c in summary.channels.values()}
+        schemas = {s.id: s for s in summary.schemas.values()}
+        by_topic = {c.topic: schemas[c.schema_id].name for c in channels.values()}
+        counts = {channels[cid].topic: n
+                  for cid, n in summary.statistics.channel_message_counts.items()}
+        assert all(c.message_encoding == "cdr" for c in channels.values())
+        assert all(s.encoding == "ros2msg" for s in schemas.values())
+        times = [msg.log_time for _s, _c, msg in reader.iter_messages(log_time_order=False)]
+    ns, pepper = fleet.ns, f"{fleet.ns}/pepper"
+    assert by_topic[f"{ns}/executor/events"] == "std_msgs/msg/String"
+    assert by_topic[f"{ns}/executor/status"] == "std_msgs/msg/String"
+    assert by_topic[f"{pepper}/camera/image_raw"] == "sensor_msgs/msg/Image"
+    assert by_topic[f"{pepper}/joint_states"] == "sensor_msgs/msg/JointState"
+    assert counts[f"{ns}/executor/events"] == len(run_events) > 10
+    assert counts[f"{pepper}/camera/image_raw"] == 3 and counts[f"{pepper}/joint_states"] == 3
+    assert times == sorted(times), "log times go backwards"
+    assert times[0] >= int(host.recorder.started * 1e9)
+
+
+def test_messages_decode_with_their_ros_types(recorded):
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    fleet, _host, status, path, run_events = recorded
+    seen_events = []
+    images = []
+    with open(path, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for _schema, channel, _message, ros_msg in reader.iter_decoded_messages():
+            if channel.topic.endswith("/executor/events"):
+                seen_events.append(decode(ros_msg.data, ExecutionEvent))
+            if channel.topic.endswith("/camera/image_raw"):
+                images.append(ros_msg)
+    assert sorted(e.seq for e in seen_events) == [e.seq for e in run_events]
+    assert images[0].encoding == "rgb8" and bytes(images[0].data) == bytes(range(12))
+
+
+def test_replay_reproduces_the_node_sequence(recorded, capsys):
+    _fleet, _host, status, path, run_events = recorded
+    expected = [(e.graph, e.node_index, e.pid) for e in sorted(run_events, key=lambda e: e.seq)
+                if e.kind == "node_started"]
+    timeline = read_timeline(path)
+    assert timeline.node_sequence() == expected
+    assert [pid for _g, _i, pid in expected][:3] == ["run_ig", "set_counter", "counter_less"]
+    assert expected[-2:] == [("recorded", 1, "sleep"), ("recorded", 2, "say")]
+    assert timeline.outcome == "completed" and timeline.run_id == status.last_run_id
+    assert all(s.duration is not None and s.duration >= 0 for s in timeline.steps)
+    assert replay_main([str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.strip() == format_timeline(timeline)
+    assert "outcome: completed" in out and "[count] #" in out
+
+
+def test_replay_of_a_file_that_is_not_mcap_says_so(tmp_path, capsys):
+    bad = tmp_path / "bad.mcap"
+    bad.write_text("not a recording")
+    assert replay_main([str(bad)]) == 2
+    assert "not a readable MCAP recording" in capsys.readouterr().err
+
+
+def test_taig_cli_dispatches_replay_through_its_entry_point(tmp_path, capsys):
+    from taig_core.cli import main as taig_main
+
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(b"\x89MCAP0\r\n")
+    assert taig_main(["replay", str(bad)]) == 2
+    assert "taig replay:" in capsys.readouterr().err
