@@ -12,7 +12,14 @@ hand-off waits for a core and the GIL. Dropped: the MultiThreadedExecutor with a
 (the previous design), and a private inbox node spun by each waiting caller (two wait-set builds
 per call, and one more spinning thread). ``rclpy.experimental.EventsExecutor`` was measured
 too: with the PyPI Jazzy wheels here, spinning it in a background thread delivered no message
-and spun a core (it ignored SIGTERM), so it is not used.
+and spun a core (it ignored SIGTERM), so it is not used. Node processes also shorten Python's
+GIL switch interval (:data:`GIL_SWITCH_INTERVAL`), so a worker woken by the spinning thread does
+not wait 5 ms for the GIL while that thread rebuilds its wait set.
+
+Known remaining cost: a server publishes every result on one ``library/result`` topic, so every
+client in the namespace (executor, interactive manager) wakes up to decode results meant for
+others. rclpy Jazzy has no content-filtered subscriptions; per-caller reply topics would be the
+next step.
 
 Other pitfalls this module avoids:
 
@@ -32,6 +39,9 @@ from typing import Any
 
 DEFAULT_THREADS = 1
 """Spinning threads per node process: one (callbacks never block; workers do the work)."""
+GIL_SWITCH_INTERVAL = 0.0005
+"""Seconds a thread waiting for the GIL waits before asking for it (Python's default, 5 ms, is
+what a worker waited behind the spinning thread's wait-set rebuild under CPU load)."""
 MAX_WORKERS = 64
 """Most jobs a :class:`WorkerPool` runs at once; more are refused, loudly, by the caller."""
 
@@ -185,6 +195,7 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
     configure_environment()
     import rclpy
 
+    sys.setswitchinterval(GIL_SWITCH_INTERVAL)
     rclpy.init(args=sys.argv if args is None else args)
     node = None
     executor = None
