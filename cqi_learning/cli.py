@@ -445,9 +445,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--env", help="RobotNavigationA-v0 / RobotNavigationB-v0 / VehicleIntersection-v0 "
                    "or rn-a / rn-b / vi (numba kernels), any registered gymnasium id such as "
                    "CartPole-v1, or module:Class for your own environment")
-    t.add_argument("--num-envs", type=int,
+    t.add_argument("--num-envs", type=POSITIVE_INT,
                    help="gymnasium tasks: copies stepped together by gymnasium.vector (default 8)")
-    t.add_argument("--warmup-steps", type=int,
+    t.add_argument("--warmup-steps", type=COUNT,
                    help="gymnasium tasks: random steps whose observed range bounds the unbounded "
                         "observation dimensions (default 10000)")
     t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))

@@ -225,6 +225,8 @@ def test_a_bad_config_file_is_a_clear_error(tmp_path, capsys):
     (["train", "--size-penalty", "-1"], "--size-penalty", "must be >= 0.0"),
     (["train", "--eval-steps", "-5"], "--eval-steps", "must be >= 0"),
     (["train", "--checkpoint-seconds", "-1"], "--checkpoint-seconds", "must be >= 0.0"),
+    (["train", "--num-envs", "0"], "--num-envs", "must be >= 1"),
+    (["train", "--warmup-steps", "-1"], "--warmup-steps", "must be >= 0"),
     (["export-taig", "p.json", "--out-dir", "d", "--episodes", "0"], "--episodes", ">= 1"),
     (["export-tree", "p.json", "-o", "t.svg", "--visit-steps", "-1"], "--visit-steps", ">= 0"),
     (["reproduce", "table-7.1", "--scale", "0"], "--scale", "must be in (0.0, 10.0]"),
