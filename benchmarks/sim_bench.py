@@ -12,7 +12,8 @@ Two measurements in the same run, so the figures can be compared:
    per second; 1.0 is real time), physics steps/s (the target is the robot's ``sim_rate_hz``),
    camera images/s published while the camera streams, and how many of them were rendered
    (a still scene reuses its last image), plus the largest physics lag and what the *other*
-   robots' simulators rendered meanwhile (work nobody looks at).
+   robots' simulators rendered meanwhile (work nobody looks at), and the card recognition
+   accuracy of the game (slot readings that matched the simulator's truth).
 
     .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5] [--robots pepper,baxter]
 
@@ -121,6 +122,7 @@ def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
                     rates = {other: window_rates(list(statuses[other]), t0, t0 + wall + 0.6)
                              for other in robots}
                 results[robot] = {"wall": wall, "own": rates[robot],
+                                  "accuracy": observer.scores[robot].accuracy,
                                   "others": {o: r for o, r in rates.items() if o != robot}}
         finally:
             observer.close()
@@ -157,7 +159,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{steps:>8.0f} {images:>9.1f}   bare, this process")
     print()
     print(f"{'robot':<8} {'game s':>6} {'RTF':>5} {'steps/s':>8} {'images/s':>9} "
-          f"{'rendered/s':>10} {'of bare':>7} {'max lag':>8}   others' renders/s meanwhile")
+          f"{'rendered/s':>10} {'of bare':>7} {'max lag':>8} {'recog':>6}   "
+          f"others' renders/s meanwhile")
     for robot, result in in_game(robots, args.pairs, args.seed).items():
         config = RobotConfig.load(robot)
         own = result["own"]
@@ -166,11 +169,12 @@ def main(argv: list[str] | None = None) -> int:
             continue
         peer = bare_rates.get((robot, own["renderer"]))
         ratio = f"{own['images'] / peer:>7.2f}" if peer else f"{'-':>7}"
+        accuracy = "-" if result["accuracy"] is None else f"{result['accuracy']:.1%}"
         others = ", ".join(f"{o} {r['idle_renders']:.1f}" for o, r in result["others"].items()
                            if r is not None)
         print(f"{robot:<8} {result['wall']:>6.0f} {own['rtf']:>5.2f} {own['steps']:>8.1f} "
               f"{own['images']:>9.1f} {own['rendered']:>10.1f} {ratio} "
-              f"{1000 * own['lag']:>6.0f}ms   {others}")
+              f"{1000 * own['lag']:>6.0f}ms {accuracy:>6}   {others}")
         print(f"{'':<8} target {config.sim_rate_hz:.0f} steps/s (RTF 1.00), camera "
               f"{config.camera.rate_hz:.0f} images/s; bare {own['renderer']} renderer "
               f"{peer or 0:.1f} images/s")
