@@ -155,13 +155,20 @@ class DQNResult:
     seconds: float
     episode_returns: np.ndarray
     best_eval_return: float = float("nan")
+    #: The training step after which the kept weights were evaluated.
+    best_step: int = 0
 
     def info(self) -> dict:
         return {"config": asdict(self.config), "seconds": self.seconds,
-                "best_periodic_eval_return": self.best_eval_return,
+                "best_periodic_eval_return": self.best_eval_return, "best_step": self.best_step,
                 "episodes": int(self.episode_returns.size),
                 "last_100_training_return": float(self.episode_returns[-100:].mean())
                 if self.episode_returns.size else None}
+
+
+def eval_seed(seed: int, step: int) -> int:
+    """Seed of the periodic evaluation after ``step`` training steps."""
+    return seed + 104_729 + step
 
 
 def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
@@ -181,7 +188,7 @@ def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
     r_buf, d_buf = np.zeros(cap), np.zeros(cap)
     env = spec.make_gym()
     rets, ret = [], 0.0
-    best = (-np.inf, None)
+    best = (-np.inf, None, 0)
     t0 = time.perf_counter()
     # BLAS threads only cost time on matrices this small (and spin on a busy machine)
     limit = threadpool_limits(limits=1)
@@ -209,8 +216,8 @@ def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
                     j = rng.integers(0, size, cfg.batch)
                     q_next = net.q(s2_buf[j])
                     q_targ = net._forward(s2_buf[j], target)[0]
-                    best = q_targ[np.arange(cfg.batch), q_next.argmax(axis=1)]
-                    y = r_buf[j] + cfg.gamma * (1.0 - d_buf[j]) * best
+                    chosen = q_targ[np.arange(cfg.batch), q_next.argmax(axis=1)]  # Double DQN
+                    y = r_buf[j] + cfg.gamma * (1.0 - d_buf[j]) * chosen
                     grads, _ = net.gradients(s_buf[j], a_buf[j], y)
                     grads = [np.clip(g, -10.0, 10.0) for g in grads]
                     opt.step(grads)
@@ -218,12 +225,12 @@ def train_dqn(spec: GymEnvSpec, config: DQNConfig | None = None, seed: int = 0,
                 target = [w.copy() for w in net.weights]
             if (t + 1) % cfg.eval_every == 0 or t + 1 == cfg.steps:
                 score = rollouts(spec, net.act, episodes=cfg.eval_episodes,
-                                 seed=seed + 104_729 + t)[0].mean()
+                                 seed=eval_seed(seed, t + 1))[0].mean()
                 if score > best[0]:
-                    best = (score, [w.copy() for w in net.weights])
+                    best = (score, [w.copy() for w in net.weights], t + 1)
     finally:
         env.close()
         limit.restore_original_limits()
     if best[1] is not None:
         net.weights[:] = best[1]
-    return DQNResult(net, cfg, time.perf_counter() - t0, np.array(rets), float(best[0]))
+    return DQNResult(net, cfg, time.perf_counter() - t0, np.array(rets), float(best[0]), best[2])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
-from cqi_learning.baselines.qnet import Adam, DQNConfig, QNetwork, train_dqn
+from cqi_learning.baselines.qnet import Adam, DQNConfig, QNetwork, eval_seed, train_dqn
 from cqi_learning.baselines.viper import q_gap, resample, sklearn_to_decision_tree, viper
 from cqi_learning.cli import main
 from cqi_learning.envs.gym_adapter import GymEnvSpec, rollouts
@@ -155,13 +155,19 @@ def test_adam_descends_a_quadratic():
 def test_dqn_learns_the_two_exits_task(two_exits):
     cfg = DQNConfig(steps=3_000, lr=3e-3, gamma=0.99, batch=32, buffer=3_000,
                     learning_starts=200, train_freq=1, gradient_steps=1, target_update=100,
-                    exploration_fraction=0.3, final_eps=0.05, hidden=(16, 16))
+                    exploration_fraction=0.3, final_eps=0.05, hidden=(16, 16),
+                    eval_every=1_000, eval_episodes=5)
     res = train_dqn(two_exits, cfg, seed=0)
     dqn = rollouts(two_exits, res.net.act, episodes=20, seed=3)[0].mean()
     best = rollouts(two_exits, ExactOracle().act, episodes=20, seed=3)[0].mean()
     rng = np.random.default_rng(0)
     rand = rollouts(two_exits, lambda x: rng.integers(2), episodes=20, seed=3)[0].mean()
     assert dqn >= best - 0.5 and dqn > rand + 3
+    # the weights kept are the best periodic evaluation's, and they still earn its return
+    assert res.best_step % 1_000 == 0 and res.best_step > 0
+    again = rollouts(two_exits, res.net.act, episodes=cfg.eval_episodes,
+                     seed=eval_seed(0, res.best_step))[0].mean()
+    assert again == res.best_eval_return
     doc = json.loads(json.dumps(res.net.to_dict()))
     again = QNetwork.from_dict(doc)
     np.testing.assert_allclose(again.q([[2.0], [7.0]]), res.net.q([[2.0], [7.0]]))
