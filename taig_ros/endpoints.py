@@ -97,6 +97,34 @@ def envelope_subscription(
                                     event_callbacks=event_callbacks)
 
 
+def guarded(node: Any, what: str, callback: Callable[..., Any],
+            refuse: Callable[..., Any]) -> Callable[..., Any]:
+    """``callback`` whose unexpected errors become ``refuse(reason, *args)`` plus a log line
+    (for service and parameter callbacks, which must answer)."""
+    def wrapper(*args: Any) -> Any:
+        try:
+            return callback(*args)
+        except Exception as exc:  # noqa: BLE001 - a callback boundary: refuse, never crash
+            reason = f"{what} failed: {type(exc).__name__}: {short(str(exc))}"
+            node.get_logger().error(reason)
+            return refuse(reason, *args)
+    return wrapper
+
+
+def refuse_trigger(reason: str, _request: Any, response: Any) -> Any:
+    """A ``std_srvs/Trigger`` refusal (for :func:`guarded`)."""
+    response.success = False
+    response.message = reason
+    return response
+
+
+def refuse_parameters(reason: str, _params: Any) -> Any:
+    """A refused parameter change (for :func:`guarded`)."""
+    from rcl_interfaces.msg import SetParametersResult
+
+    return SetParametersResult(successful=False, reason=reason)
+
+
 def wait_for_reader(publisher: Any, deadline: float, poll: float = 0.002) -> bool:
     """Wait until ``publisher`` has a matched subscriber or ``time.time()`` passes ``deadline``.
 

@@ -73,7 +73,15 @@ from taig_interfaces_py import (
 )
 
 from .backends import Backend, Backends
-from .endpoints import Outbox, Rejections, envelope_publisher, reject
+from .endpoints import (
+    Outbox,
+    Rejections,
+    envelope_publisher,
+    guarded,
+    refuse_parameters,
+    refuse_trigger,
+    reject,
+)
 from .library_description import to_json_value
 from .parameters import (
     declare_library_parameters,
@@ -144,12 +152,15 @@ class ExecutorNode(Node):
         self._run_sub = self.create_subscription(
             String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
             callback_group=self._group)
-        self._halt_srv = self.create_service(Trigger, names.EXECUTOR_HALT.name, self._on_halt,
-                                             callback_group=self._group)
+        self._halt_srv = self.create_service(
+            Trigger, names.EXECUTOR_HALT.name,
+            guarded(self, "halt", self._on_halt, refuse_trigger), callback_group=self._group)
         self._halt_subtask_srv = self.create_service(
-            Trigger, names.EXECUTOR_HALT_SUBTASK.name, self._on_halt_subtask,
+            Trigger, names.EXECUTOR_HALT_SUBTASK.name,
+            guarded(self, "halt_subtask", self._on_halt_subtask, refuse_trigger),
             callback_group=self._group)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_on_set_parameters_callback(
+            guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._publish_status()
         self._heartbeat = self.create_timer(self.get_parameter("heartbeat_period").value,
                                             self._beat, callback_group=self._group)

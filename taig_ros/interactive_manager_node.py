@@ -57,7 +57,9 @@ from .backends import Backends
 from .endpoints import (
     Rejections,
     envelope_subscription,
+    guarded,
     publish,
+    refuse_parameters,
     reject,
     short,
     wait_for_reader,
@@ -290,7 +292,8 @@ class InteractiveManagerNode(Node):
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, lambda msg: self._utterances.put(msg.data),
             names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_on_set_parameters_callback(
+            guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,
                                            callback_group=self._group)
         self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue",

@@ -62,11 +62,13 @@ def configure_environment(environ: dict[str, str] | None = None) -> None:
             env["AMENT_PREFIX_PATH"] = sys.prefix
 
 
-def spin_until_shutdown(executor: Any) -> None:
+def spin_until_shutdown(executor: Any,
+                        on_error: Callable[[Exception], None] | None = None) -> None:
     """Spin ``executor`` until it or its context shuts down, surviving concurrent destruction.
 
     Returns on shutdown (``ExternalShutdownException``, ``KeyboardInterrupt``, or an error raised
-    while the context is going down); any other error propagates.
+    while the context is going down). Any other error — a callback that raised — is given to
+    ``on_error`` and spinning goes on; without ``on_error`` it propagates.
     """
     from rclpy.executors import ExternalShutdownException
     from rclpy.impl.implementation_singleton import rclpy_implementation
@@ -81,10 +83,12 @@ def spin_until_shutdown(executor: Any) -> None:
                 return
         except (ExternalShutdownException, KeyboardInterrupt):
             return
-        except Exception:  # noqa: BLE001 - shutting the context down mid-wait raises RCLError
-            if context.ok():
+        except Exception as exc:  # noqa: BLE001 - shutting down mid-wait raises RCLError
+            if not context.ok():
+                return
+            if on_error is None:
                 raise
-            return
+            on_error(exc)
 
 
 def make_executor(num_threads: int = DEFAULT_THREADS, context: Any = None) -> Any:
@@ -207,7 +211,9 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
             return 2
         executor = make_executor(num_threads)
         executor.add_node(node)
-        spin_until_shutdown(executor)
+        logger = node.get_logger()
+        spin_until_shutdown(executor, lambda exc: logger.error(
+            f"a callback raised {type(exc).__name__}: {exc} (the node goes on)"))
         return 0
     finally:
         if node is not None:
