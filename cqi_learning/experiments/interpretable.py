@@ -25,8 +25,8 @@ from ..envs.gym_adapter import make_gym_spec, rollouts
 from ..training import TrainConfig, evaluate, train
 
 #: CQI's settings per task, picked on seed 0's greedy return by a small grid (CartPole and
-#: MountainCar: α ∈ {0.01, 0.05, 0.2} × H_S ∈ {0.01, 0.1, 1, 10}; Acrobot and LunarLander:
-#: α ∈ {0.05, 0.2} × H_S ∈ {0.1, 1}; n_S = 4); see results/interpretable/README.md.
+#: MountainCar: α ∈ {0.01, 0.05, 0.2} × H_S ∈ {0.01, 0.1, 1, 10}; Acrobot: α ∈ {0.05, 0.2} ×
+#: H_S ∈ {0.1, 1}; LunarLander: three settings, results/lunarlander/README.md; n_S = 4).
 CQI_SETUPS = {
     "CartPole-v1": {"method": "cqi", "n_splits": 4, "alpha": 0.01, "split_threshold_max": 0.1,
                     "steps": 100_000},
@@ -34,7 +34,7 @@ CQI_SETUPS = {
                        "steps": 200_000},
     "Acrobot-v1": {"method": "cqi", "n_splits": 4, "alpha": 0.2, "split_threshold_max": 1.0,
                    "steps": 200_000},
-    "LunarLander-v3": {"method": "cqi", "n_splits": 4, "alpha": 0.05, "split_threshold_max": 1.0,
+    "LunarLander-v3": {"method": "cqi", "n_splits": 4, "alpha": 0.01, "split_threshold_max": 10.0,
                        "steps": 200_000},
 }
 #: VIPER's settings (the paper's defaults are 80 iterations of 20 roll-outs; cut for time).
