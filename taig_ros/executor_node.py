@@ -37,6 +37,7 @@ log line; no input ends the process.
 """
 from __future__ import annotations
 
+import json
 import queue
 import threading
 import time
@@ -281,7 +282,7 @@ class ExecutorNode(Node):
                 return decode(text, RunRequest)
             except WireError as exc:
                 reject(self, self.rejections, names.EXECUTOR_RUN.name, exc.reason, text)
-                self._refuse(RunRequest(request_id=new_request_id("bad-"), graph="?"),
+                self._refuse(RunRequest(request_id=_sender_id(text), graph="?"),
                              f"invalid run request: {exc.reason}")
                 return None
         try:
@@ -504,6 +505,17 @@ class ExecutorNode(Node):
             if "library" in changes:
                 self._publish_status()
         return SetParametersResult(successful=True)
+
+
+def _sender_id(text: str) -> str:
+    """The request id of an envelope that did not decode, when it has a usable one (so the
+    sender can match the refusal), else a fresh one."""
+    try:
+        candidate = json.loads(text)["body"]["request_id"]
+        RunRequest(request_id=candidate, graph="?")  # checks the id's form
+        return candidate
+    except Exception:  # noqa: BLE001 - anything unusable: a fresh id
+        return new_request_id("bad-")
 
 
 def _event_maker(job: _Job, seq: int, event: CoreEvent, robot: str) -> Any:

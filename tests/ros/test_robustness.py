@@ -91,6 +91,16 @@ def test_every_run_request_of_a_burst_is_answered_by_request_id(fleet):
     probe.node.destroy_publisher(publisher)
 
 
+def test_an_invalid_run_request_is_refused_under_its_own_request_id(fleet):
+    rid = new_request_id("broken-")
+    fleet.probe.publish_text(f"{fleet.ns}/executor/run",
+                             '{"taig": 1, "type": "run_request", "body": {"request_id": "'
+                             + rid + '", "graph": 7}}')
+    refused = fleet.probe.wait_for(
+        lambda: [a for a in fleet.probe.answers if a.request_id == rid], 20.0)
+    assert refused and not refused[0].accepted and "invalid run request" in refused[0].reason
+
+
 # --- preemption over ROS, orphans -------------------------------------------------------------
 
 
