@@ -498,8 +498,9 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("-o", "--out", required=True, help="output file")
     x.add_argument("--format", choices=("svg", "png", "dot", "py", "json", "txt"),
                    help="default: from the output file's extension")
-    x.add_argument("--simplify", action="store_true",
-                   help="merge sibling leaves that take the same action (same policy, fewer nodes)")
+    x.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
+                   help="merge sibling leaves that take the same action: the same policy with "
+                        "fewer nodes (default; --no-simplify writes the tree as learned)")
     x.add_argument("--visit-steps", type=COUNT, default=10_000,
                    help="steps run to measure each leaf's visit share for the picture and JSON "
                         "(0: Q-gaps only)")

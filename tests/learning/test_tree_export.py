@@ -122,6 +122,12 @@ def test_json_and_annotated_picture(cqi2_policy, tmp_path, capsys):
     assert sum(shares) == pytest.approx(1.0) and doc["simplified"] is True
     assert all(leaf["q_gap"] >= 0 for leaf in doc["leaves"])
     assert DecisionTree.from_dict(doc["tree"]).n_nodes == doc["n_nodes"]
+    policy, _ = load_policy(str(cqi2_policy))
+    assert main(["export-tree", str(cqi2_policy), "-o", str(out), "--visit-steps", "0",
+                 "--no-simplify"]) == 0
+    raw = json.loads(out.read_text())
+    assert raw["simplified"] is False and raw["n_nodes"] == policy.n_nodes >= doc["n_nodes"]
+    assert all(leaf["visit_share"] is None for leaf in raw["leaves"])
     dot = tmp_path / "tree.txt"
     assert main(["export-tree", str(cqi2_policy), "-o", str(dot), "--format", "dot",
                  "--visit-steps", "500"]) == 0
