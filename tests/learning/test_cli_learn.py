@@ -270,3 +270,18 @@ def test_export_taig_prints_the_run_command(policy_file, tmp_path, capsys):
     assert "--library cqi_learning.taig_run:Library --memory cqi_learning.taig_run:Memory" in line
     run = json.loads((tmp_path / "learned_taig.run.json").read_text())
     assert run["policy"] == str(policy_file.resolve()) and run["max_steps"] == 500
+
+
+def test_progress_bar_rate_and_eta_leave_the_compiling_chunk_out(monkeypatch, capsys):
+    import cqi_learning.cli as cli
+
+    clock = iter([130.0, 132.0])  # the first chunk ends at 130 s (compiling), the next 2 s later
+    monkeypatch.setattr(cli.time, "monotonic", lambda: next(clock))
+    bar = cli._ProgressBar(1_000_000, "cqi on test")
+    bar.advance(10_000, tree=3, ret="-20.0")
+    assert "compiling" in bar.bar.postfix
+    bar.advance(210_000, tree=5, ret="-19.0")
+    # 200,000 steps in 2 s: 100,000 steps/s, 790,000 steps left: 7.9 s
+    assert "100,000 steps/s" in bar.bar.postfix and "ETA 00:07" in bar.bar.postfix
+    assert bar.bar.n == 210_000
+    bar.close()
