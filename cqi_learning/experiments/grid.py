@@ -83,6 +83,8 @@ def grid(env: str, method: str, scale: float = 1.0) -> list[dict]:
         raise ValueError(f"no grid for method {method!r}; known: pcqi, cqi, cqi2, pyeatt")
     (a_lo, a_hi), (t_lo, t_hi), ns = TABLE_D1[env][method]
     n_values = [2] if ns is None else list(range(ns[0], ns[1] + 1))
+    if method == "cqi":  # Table D.1's n_S = 2 for CQI is pCQI, which has its own grid
+        n_values = [n for n in n_values if n >= 3]
     return [{"alpha": a, "split_threshold_max": t, "n_splits": n}
             for a, t, n in itertools.product(alpha_values(a_lo, a_hi),
                                              threshold_values(t_lo, t_hi), n_values)]

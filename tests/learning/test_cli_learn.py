@@ -115,6 +115,7 @@ def test_grid_covers_the_table_d1_and_d2_bounds():
     assert min(p["split_threshold_max"] for p in g) == 0.00001
     assert max(p["split_threshold_max"] for p in g) == 10_000
     assert {p["n_splits"] for p in grid("rn-a", "pcqi")} == {2}
+    assert {p["n_splits"] for p in grid("rn-b", "cqi")} == set(range(3, 8))  # n_S 2 is pCQI
     assert history_values(1000, 25_000)[0] == 1000 and history_values(1000, 25_000)[-1] == 25_000
     # reduced scale shrinks the history bounds with the steps
     assert {p["history_min"] for p in grid("rn-b", "pyeatt", scale=0.1)} >= {500, 3000}
