@@ -2,7 +2,9 @@
 # Per file: nodes = number of nodes excluding START GRAPH, END GRAPH and the HALT CONDITION line
 # (IF/ELSE/END IF/WHILE/END LOOP lines count); primitives = sorted distinct pids used, the halt
 # condition's included; conditions = the pids used as IF/WHILE/halt conditions; complete = false
-# when the seed's extraction lost part of the listing. Strings keep the thesis's own typos.
+# when the seed's extraction lost part of the listing; reconstructed = the nodes that the seed
+# lost and that were rebuilt from sibling listings (their strings are ours, not the thesis's).
+# Strings keep the thesis's own typos.
 listings:
   - listing: "4.2"
     title: "TAIG for GPSR"
@@ -69,13 +71,14 @@ listings:
   - listing: "E.5"
     title: "TAIG for \"Find an object in a room.\" (\"findobjcat\") GPSR Subtask."
     file: findobjcat.listing
-    nodes: 20
+    nodes: 26
     halt_condition: false
-    complete: false
+    complete: true
+    reconstructed: "The ELSE branch of IF catobj_found and the closing END IF (6 nodes): say_with_args, put_down_arm, init_head, go_to_location ``designated_start'', say_with_args."
     primitives: [catobj_found, go_to_location, init_head, is_cat, put_down_arm, queue_subtask_statement, say_with_args, search_for_catobj]
     conditions: [catobj_found, is_cat]
     notes:
-      - "INCOMPLETE: the seed's extraction stops after the inner END IF (page break); whatever followed (probably an ELSE branch of IF catobj_found) is lost. Closed with END IF / END GRAPH."
+      - "REPAIRED: the seed's extraction stops after the inner END IF (page break). The not-found branch is rebuilt after the sibling listings' not-found branches (E.4, E.6, E.8)."
       - "is_cat is not listed in Appendix F."
   - listing: "E.6"
     title: "TAIG for \"Report Which Object or Object-in-a-Category has a Certain Property at a Location\" (\"findobjcatextreme\") GPSR Subtask."
@@ -101,6 +104,17 @@ listings:
     complete: true
     primitives: [find_any_person, go_to_location, person_of_interest_found, queue_subtask_statement, say_with_args]
     conditions: [person_of_interest_found]
+  - listing: "E.9"
+    title: "TAIG for \"Report how many people in a room satisfy certain criteria.\" (\"countgp\") GPSR Subtask."
+    file: countgp.listing
+    nodes: 8
+    halt_condition: false
+    complete: true
+    reconstructed: "The first six nodes (queue_subtask_statement .. init_head); the seed keeps only the last two, go_to_location ``designated_start'' and say_with_args ``I have found %s who are %s in the %s.''."
+    primitives: [count_ppl_with_attr, go_to_location, init_head, queue_subtask_statement, say_with_args]
+    conditions: []
+    notes:
+      - "REPAIRED: the seed's extraction runs the last two nodes into the E.10 caption and loses the rest. The graph is rebuilt after E.14 (count_objcat) with Appendix F's count_ppl_with_attr (Count People With Attribute)."
   - listing: "E.10"
     title: "TAIG for \"Take an Object From You, and Deliver It to a Location\" (\"placeobj\") GPSR Subtask."
     file: placeobj.listing
@@ -181,6 +195,18 @@ listings:
     complete: true
     primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [frame_heard, person_found, positive_response]
+  - listing: "E.19"
+    title: "TAIG for \"Guide a Person to Somewhere, Knowing Where They are to Go But Not Where They Start\" (\"guidenostart\") GPSR Subtask."
+    file: guidenostart.listing
+    nodes: 31
+    halt_condition: false
+    complete: true
+    reconstructed: "From the inner ELSE's say to END GRAPH (8 nodes): the say ``Alright. Thanks for letting me know. I will go back now.'', go_to_location ``designated_start'', END IF, the ELSE of IF person_found (say, go_to_location, say_with_args) and END IF."
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_found, positive_response]
+    notes:
+      - "REPAIRED: the seed's extraction stops in the middle of the inner ELSE's say string (page break); the tail is rebuilt from E.18 (guidenothing), which this listing follows node for node up to the break."
+      - "Extraction artifacts fixed: sav -> say, vesno -> yesno. Kept as printed: ``FOr example, the sofa.''."
   - listing: "E.20"
     title: "TAIG for \"Meet a Person at a Beacon and Guide, not Told to Where to Guide\" (\"guidenoend\") GPSR Subtask."
     file: guidenoend.listing
@@ -201,10 +227,4 @@ listings:
     conditions: [helper_response_heard, person_of_interest_found, positive_response]
     notes:
       - "find_any_person is printed without arguments here (elsewhere [None, None])."
-not_transcribed:
-  - listing: "E.9"
-    title: "TAIG for \"Report how many people in a room satisfy certain criteria.\" (\"countgp\") GPSR Subtask."
-    reason: "The seed's extraction keeps only the listing's last two nodes (go_to_location ``designated_start'', say_with_args ``I have found %s who are %s in the %s.'') run together with the E.10 caption; the rest is lost."
-  - listing: "E.19"
-    title: "TAIG for \"Guide a Person to Somewhere, Knowing Where They are to Go But Not Where They Start\" (\"guidenostart\") GPSR Subtask."
-    reason: "The seed's extraction stops in the middle of a say string inside the inner ELSE branch (page break); the rest of the listing is lost."
+not_transcribed: []
