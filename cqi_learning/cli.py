@@ -377,6 +377,8 @@ def cmd_reproduce(args) -> int:
               "backend": args.backend, "address": args.address, "progress": not args.quiet}
     if args.scale is not None:
         kwargs["scale"] = args.scale
+    if args.variants and args.table != "size-control":
+        raise ValueError("--variants applies to size-control only")
     if args.rerender:
         from .experiments.reproduce import rerender
 
@@ -391,6 +393,8 @@ def cmd_reproduce(args) -> int:
 
         if args.labels:
             kwargs["labels"] = args.labels
+        if args.variants:
+            kwargs["variants"] = tuple(_size_variant(v) for v in args.variants)
         for key in ("backend", "address"):
             kwargs.pop(key)
         summary = reproduce_size_control(**kwargs)
@@ -409,6 +413,26 @@ def cmd_reproduce(args) -> int:
     print(summary["text"])
     print("written: " + ", ".join(summary["paths"]))
     return EXIT_OK
+
+
+def _size_variant(text: str) -> dict:
+    """``none``, ``max_leaves=N``, ``size_penalty=λ`` or both joined by a comma (a
+    size-control variant of ``reproduce size-control``)."""
+    if text == "none":
+        return {}
+    kinds = {"max_leaves": int, "size_penalty": float}
+    out = {}
+    for item in text.split(","):
+        key, _, value = item.partition("=")
+        if key not in kinds or not value:
+            raise ValueError(f"a size-control variant is 'none', 'max_leaves=N', "
+                             f"'size_penalty=LAMBDA' or both joined by ',', got {text!r}")
+        try:
+            out[key] = kinds[key](value)
+        except ValueError:
+            raise ValueError(f"{key} needs {'an integer' if kinds[key] is int else 'a number'}"
+                             f", got {value!r}") from None
+    return out
 
 
 def cmd_sweep(args) -> int:
@@ -529,6 +553,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--envs", nargs="+", help="Table 7.1 environments to run")
     r.add_argument("--labels", nargs="+", metavar="LABEL",
                    help="Table 7.1 entries to run, e.g. 'CQI2 (R)' (default: all)")
+    r.add_argument("--variants", nargs="+", metavar="VARIANT",
+                   help="size-control variants: none, max_leaves=N, size_penalty=LAMBDA "
+                        "(default: a leaf-budget and a penalty series)")
     r.add_argument("--config", metavar="FILE",
                    help="Table 7.1 hyper-parameters: a Table-D.3-style YAML file, or the name of "
                         "one in config/learning (default: table_d3 with --full, else "

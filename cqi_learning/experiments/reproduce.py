@@ -401,6 +401,9 @@ def reproduce_size_control(full: bool = False, out_dir: str = "results/size_cont
                   else f" --trials {trials}")
                + ("" if tuple(labels) == SIZE_CONTROL_LABELS
                   else " --labels " + " ".join(shlex.quote(x) for x in labels))
+               + ("" if tuple(variants) == SIZE_CONTROL_VARIANTS else " --variants " + " ".join(
+                   "none" if not v else ",".join(f"{k}={x:g}" for k, x in v.items())
+                   for v in variants))
                + f" --out-dir {shlex.quote(out_dir)}")
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
             "eval_steps": eval_steps, "seconds": round(time.perf_counter() - t0, 1)}

@@ -101,6 +101,16 @@ def test_size_control_tiny_run(tmp_path, capsys):
     assert by["max_leaves 4"]["size_mean"] <= 7
     assert all(s["simplified_size_mean"] <= s["size_mean"] for s in summ)
     assert "size-control" in (tmp_path / "size_control.md").read_text()
+    assert main(["reproduce", "size-control", "--scale", "0.002", "--trials", "1", "--labels",
+                 "CQI (R)", "--variants", "none", "max_leaves=3,size_penalty=0.5", "--out-dir",
+                 str(tmp_path / "v"), "--quiet"]) == 0
+    md = (tmp_path / "v" / "size_control.md").read_text()
+    assert "--variants none max_leaves=3,size_penalty=0.5" in md
+    assert "max_leaves 3, size_penalty 0.5" in md
+    capsys.readouterr()
+    assert main(["reproduce", "size-control", "--variants", "leaves=3", "--out-dir",
+                 str(tmp_path / "w")]) == 1
+    assert "max_leaves=N" in capsys.readouterr().err and not (tmp_path / "w").exists()
 
 
 def test_figure_curves_leave_jumps_in_size_undrawn():
