@@ -35,6 +35,8 @@
 * :class:`EnvPrimitiveLibrary` and :class:`EnvMemory` run such a graph in the gymnasium
   environment with :class:`taig_core.Executor`; :func:`run_taig_episode` does one episode and
   :func:`run_tree_episode` runs the tree itself on the same seed, for comparison.
+  :mod:`cqi_learning.taig_run` wraps both for the ``taig run`` command (no-argument
+  constructors that read the run file ``taig-learn export-taig`` writes).
 """
 from __future__ import annotations
 
