@@ -41,6 +41,8 @@ CQI_SETUPS = {
 VIPER_SETTINGS = {"iterations": 8, "episodes_per_iteration": 10, "max_samples": 20_000,
                   "validation_episodes": 10}
 EVAL_EPISODES = 20
+#: Fixed leaf budgets at which VIPER also runs, to show the smallest tree that holds its return.
+FIXED_BUDGETS = (2, 4, 8)
 EVAL_SEED = 20_260_000
 ORACLE_SEED = 0
 
@@ -127,6 +129,10 @@ def run_env(env: str, seeds: int, out_dir: str, scale: float = 1.0,
         if all(done.get(k) == v for k, v in key.items()):
             if log:
                 log(f"{env}: reusing {path} (same settings)")
+            if list(done.get("fixed_budgets", {})) != [str(b) for b in FIXED_BUDGETS]:
+                done["fixed_budgets"] = _fixed_budgets(env, out_dir, seeds, vs, eval_episodes,
+                                                       log)
+                _write(path, json.dumps(done, indent=1) + "\n")
             return done
     spec = make_gym_spec(env)
     oracle, odoc = load_or_train_oracle(env, out_dir, log)
@@ -161,8 +167,31 @@ def run_env(env: str, seeds: int, out_dir: str, scale: float = 1.0,
                                                                     "seconds")}
     summary["verdict"] = verdict(summary["cqi"]["return"]["values"],
                                  summary["viper"]["return"]["values"])
+    summary["fixed_budgets"] = _fixed_budgets(env, out_dir, seeds, vs, eval_episodes, log)
     _write(path, json.dumps(summary, indent=1) + "\n")
     return summary
+
+
+def _fixed_budgets(env, out_dir, seeds, vs, eval_episodes, log) -> dict:
+    """VIPER at each of :data:`FIXED_BUDGETS` leaves over the same seeds: return and wall time."""
+    spec = make_gym_spec(env)
+    oracle, _ = load_or_train_oracle(env, out_dir, log)
+    out = {}
+    for budget in FIXED_BUDGETS:
+        rets, secs, leaves = [], [], []
+        for seed in range(seeds):
+            t = time.perf_counter()
+            vr = viper(spec, oracle, max_leaves=budget, seed=seed, **vs)
+            rets.append(float(rollouts(spec, vr.act, episodes=eval_episodes,
+                                       seed=EVAL_SEED)[0].mean()))
+            secs.append(time.perf_counter() - t)
+            leaves.append(vr.n_leaves)
+        out[str(budget)] = {"return": _stats(rets), "leaves": _stats(leaves),
+                            "seconds": _stats(secs)}
+        if log:
+            log(f"{env}: VIPER at {budget} leaves: {np.mean(rets):.1f} ± "
+                f"{np.std(rets, ddof=1):.1f}")
+    return out
 
 
 def _write(path: str, text: str) -> None:
@@ -192,6 +221,11 @@ def format_table(summaries: list[dict], command: str) -> str:
         lines.append(f"{'':16s} {'oracle':6s} {o['eval_return_mean']:8.1f} ± "
                      f"{o['eval_return_sd']:<6.1f}  DQN {o['dqn']['config']['hidden']}, trained "
                      f"once in {o['dqn']['seconds']:.0f} s (not in VIPER's wall time)")
+        fixed = s.get("fixed_budgets", {})
+        if fixed:
+            lines.append(f"{'':16s} VIPER at fixed budgets: " + "; ".join(
+                f"{b} leaves {ms(f['return'])} ({f['seconds']['mean']:.1f} s)"
+                for b, f in fixed.items()))
         lines.append(f"{'':16s} verdict: {s['verdict']}")
     return "\n".join(lines) + "\n"
 

@@ -195,11 +195,20 @@ def test_reproduce_interpretable_prints_both_methods_with_sizes_and_wall_times(t
     text = capsys.readouterr().out
     assert "CartPole-v1      CQI" in text and "CartPole-v1      VIPER" in text
     assert "verdict:" in text and "Made by: taig-learn reproduce interpretable" in text
+    assert "VIPER at fixed budgets: 2 leaves" in text
     doc = json.loads((out / "comparison.json").read_text())
     s = doc["summaries"][0]
     for run_c, run_v in zip(s["runs"]["cqi"], s["runs"]["viper"]):
         assert run_v["budget"] == max(2, run_c["leaves"])  # matched leaf budgets
         assert run_v["leaves"] <= run_v["budget"] and run_c["seconds"] > 0
+    assert set(s["fixed_budgets"]) == {"2", "4", "8"}
+    assert all(b["leaves"]["mean"] <= int(k) for k, b in s["fixed_budgets"].items())
+    # a second run with the same settings reuses the run file instead of training again
+    before = (out / "runs" / "CartPole-v1.json").read_text()
+    assert main(["reproduce", "interpretable", "--envs", "CartPole-v1", "--trials", "2",
+                 "--scale", "0.05", "--out-dir", str(out)]) == 0
+    assert "reusing" in capsys.readouterr().err
+    assert (out / "runs" / "CartPole-v1.json").read_text() == before
     assert main(["reproduce", "interpretable", "--envs", "Pong-v5", "--out-dir",
                  str(out), "--quiet"]) == 1
     assert "no CQI setup for 'Pong-v5'" in capsys.readouterr().err
