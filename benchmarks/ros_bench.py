@@ -13,7 +13,8 @@ Processes (all started here, all on loopback in one private ROS domain):
   and a simulator has.
 
 The client (this process) spins one SingleThreadedExecutor in a background thread and measures
-from its main thread, interleaving the paths round by round so all see the same machine:
+from its main thread, interleaving the paths round by round (in a shuffled order each round) so
+all see the same machine:
 
 (a) plain rclpy String ping-pong (publish, wait for the echo);
 (b) plain rclpy Trigger call (``call_async`` + an event);
@@ -36,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import random
 import statistics
 import subprocess
 import sys
@@ -233,10 +235,13 @@ def measure_round_trips(client: Client, rounds: int) -> dict[str, list[float]]:
     if not client.replies or "Executed" not in client.replies[-1]:
         raise SystemExit(f"error: unexpected reply {client.replies!r}")
     samples: dict[str, list[float]] = {key: [] for key in paths}
+    order = list(paths)
+    shuffle = random.Random(14).shuffle
     for _ in range(rounds):
-        for key, fn in paths.items():
+        shuffle(order)  # no path always runs right after the dialogue turn's leftover work
+        for key in order:
             start = time.perf_counter()
-            fn()
+            paths[key]()
             samples[key].append(time.perf_counter() - start)
     return samples
 

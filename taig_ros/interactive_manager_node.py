@@ -66,6 +66,7 @@ from .endpoints import (
 )
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
+from .runtime import hand_over
 
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
@@ -290,7 +291,7 @@ class InteractiveManagerNode(Node):
         # The spinning thread only queues utterances; the dialogue thread takes them in order.
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._utterance_sub = self.create_subscription(
-            String, names.DIALOGUE_UTTERANCE.name, lambda msg: self._utterances.put(msg.data),
+            String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
             names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
         self.add_on_set_parameters_callback(
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
@@ -310,6 +311,11 @@ class InteractiveManagerNode(Node):
         with self._reply_lock:
             wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
             self._reply_pub.publish(String(data=text))
+
+    def _queue_utterance(self, msg: String) -> None:
+        # on the spinning thread: hand over to the dialogue thread, in order
+        self._utterances.put(msg.data)
+        hand_over()
 
     def _on_utterance(self, text: Any) -> None:
         # on the dialogue thread: one at a time, in order; never blocks for a run

@@ -67,7 +67,7 @@ from .endpoints import (
 from .library_description import describe_library, to_json_value
 from .memory_snapshot import MemorySnapshotPublisher
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
-from .runtime import PoolFull, WorkerPool
+from .runtime import PoolFull, WorkerPool, hand_over
 
 DEADLINE_CHECK = 0.25
 """How often (s) running calls are checked for a passed deadline."""
@@ -173,6 +173,7 @@ class PrimitiveServer(Node):
             self._running[call.request_id] = (token, call.deadline)
         try:
             self.workers.submit(lambda: self._serve(call, token, started))
+            hand_over()
         except PoolFull as exc:
             with self._running_lock:
                 self._running.pop(call.request_id, None)
@@ -244,6 +245,7 @@ class PrimitiveServer(Node):
     def _on_match(self, request: TextMatchRequest) -> None:
         try:
             self.workers.submit(lambda: self._match(request))
+            hand_over()
         except PoolFull as exc:
             self._answer_match(TextMatchResult(
                 request_id=request.request_id, ok=False,

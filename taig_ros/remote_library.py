@@ -59,6 +59,7 @@ from taig_interfaces_py import (
 )
 
 from .endpoints import Rejections, envelope_publisher, envelope_subscription
+from .runtime import hand_over
 
 LIVENESS_POLL = 0.1
 """While waiting for an answer, how often to check that the server is still matched (s)."""
@@ -233,6 +234,7 @@ class LibraryClient:
         if waiter is not None:  # answers to others, or to requests given up on, are ignored
             waiter.message = message
             waiter.event.set()
+            hand_over()
 
     def _matched(self, publisher: Any, subscription: Any) -> bool:
         return publisher.get_subscription_count() > 0 and subscription.get_publisher_count() > 0

@@ -34,6 +34,7 @@ import os
 import queue
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -89,6 +90,16 @@ def spin_until_shutdown(executor: Any,
             if on_error is None:
                 raise
             on_error(exc)
+
+
+def hand_over() -> None:
+    """Yield the GIL right after handing work to another thread (from a callback).
+
+    Without it the spinning thread goes on to rebuild its wait set — Python work holding the
+    GIL — while the thread just woken (a worker, a waiting caller) waits for it; measured, the
+    yield takes about a tenth off a proxied call's round trip. It never blocks.
+    """
+    time.sleep(0)
 
 
 def make_executor(num_threads: int = DEFAULT_THREADS, context: Any = None) -> Any:
