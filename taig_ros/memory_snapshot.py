@@ -96,8 +96,8 @@ def summarise(value: Any, depth: int = 0) -> Any:
 def _shown(name: str, value: Any) -> bool:
     if name.startswith("_") or callable(value):
         return False
-    module = type(value).__module__ or ""
-    return not (module.startswith("rclpy") or module.startswith("threading"))
+    return not any((cls.__module__ or "").startswith(("rclpy", "threading"))
+                   for cls in type(value).__mro__)
 
 
 def snapshot_values(memory: Any) -> tuple[dict[str, Any], bool]:

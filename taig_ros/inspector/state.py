@@ -1,0 +1,185 @@
+"""What the inspector page shows, as plain data: the live view of one executor and dialogue.
+
+:class:`InspectorState` is updated only on the web server's event loop (by
+:meth:`InspectorState.apply`, from the batches the ROS side hands over) and turned into the
+JSON the page reads. It knows nothing of ROS or of HTTP, so it is tested on its own. Every value
+it hands out is data for the page to show as *text*: the page never interprets it as HTML.
+"""
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import dataclass
+from typing import Any
+
+from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot, RunAnswer
+from taig_interfaces_py.schema import to_json
+
+HISTORY = 50
+"""Runs kept in the run history."""
+TRANSCRIPT = 200
+"""Dialogue lines kept."""
+EVENTS_KEPT = 200
+"""Events of the current run kept for a page that opens mid-run."""
+
+
+@dataclass
+class Item:
+    """One thing the ROS side received: ``kind`` (status, event, answer, utterance, reply,
+    memory, malformed, service, presence: how many nodes publish the executor's status) and its
+    payload (a decoded message, text, or a dict)."""
+
+    kind: str
+    payload: Any
+    stamp: float = 0.0
+
+
+class InspectorState:
+    """The live view.
+
+    The executor is *gone* when nothing publishes its status (DDS discovery: at once for a
+    process that exited, within the participant lease for one that was killed), or when it is
+    running but has sent no status for ``dead_after`` s (its heartbeat is 1 s while it runs).
+    """
+
+    def __init__(self, executor_ns: str, manager_ns: str, dead_after: float = 3.5) -> None:
+        self.executor_ns = executor_ns
+        self.manager_ns = manager_ns
+        self.dead_after = dead_after
+        self.started = time.monotonic()
+        self.status: ExecutorStatus | None = None
+        self.status_at: float | None = None
+        self.history: deque[dict[str, Any]] = deque(maxlen=HISTORY)
+        self.transcript: deque[dict[str, Any]] = deque(maxlen=TRANSCRIPT)
+        self.events: deque[dict[str, Any]] = deque(maxlen=EVENTS_KEPT)
+        self.conditions: dict[str, Any] = {}
+        """Last value per condition node, keyed ``graph#node_index``."""
+        self.memory: dict[str, Any] | None = None
+        self.malformed = 0
+        self.last_malformed = ""
+        self.run_starts: dict[str, float] = {}
+        self.event_count = 0
+        self.publishers: int | None = None
+        self._seen_runs: set[str] = set()
+
+    # --- updates (event loop only) -------------------------------------------------------------
+    def apply(self, item: Item) -> dict[str, Any] | None:
+        """Take one item; the JSON update for the page, or None when nothing shows."""
+        handler = self._HANDLERS.get(item.kind)
+        if handler is None:
+            raise ValueError(f"unknown inspector item kind {item.kind!r}")
+        return handler(self, item)
+
+    def _on_status(self, item: Item) -> dict[str, Any]:
+        status: ExecutorStatus = item.payload
+        self.status_at = time.monotonic()
+        if self.status is not None and status.seq < self.status.seq and \
+                status.stamp <= self.status.stamp:
+            return {"type": "status", "status": self.status_json()}  # an older one, late
+        self.status = status
+        if status.run_id and status.run_id not in self.run_starts:
+            self.run_starts[status.run_id] = status.stamp
+            self.events.clear()
+            self.conditions.clear()
+        run_id = status.last_run_id
+        if run_id and status.last_outcome and run_id not in self._seen_runs:
+            self._seen_runs.add(run_id)
+            start = self.run_starts.pop(run_id, None)
+            self.history.appendleft({
+                "run_id": run_id, "graph": status.last_graph, "outcome": status.last_outcome,
+                "steps": status.last_steps, "error": status.last_error,
+                "duration": None if start is None else round(status.stamp - start, 3),
+                "ended": status.stamp})
+        return {"type": "status", "status": self.status_json(), "history": list(self.history)}
+
+    def _on_event(self, item: Item) -> dict[str, Any]:
+        event: ExecutionEvent = item.payload
+        self.event_count += 1
+        if event.kind == "graph_started" and event.depth == 0:
+            if event.run_id not in self.run_starts:
+                self.events.clear()
+                self.conditions.clear()
+            self.run_starts.setdefault(event.run_id, event.stamp)
+        data = to_json(event)
+        if event.kind == "node_finished" and event.node_type in ("IF", "WHILE"):
+            self.conditions[f"{event.graph}#{event.node_index}"] = event.result
+        self.events.append(data)
+        return {"type": "event", "event": data}
+
+    def _on_answer(self, item: Item) -> dict[str, Any]:
+        answer: RunAnswer = item.payload
+        return {"type": "answer", "answer": to_json(answer)}
+
+    def _dialogue(self, who: str, item: Item) -> dict[str, Any]:
+        line = {"who": who, "text": str(item.payload), "stamp": item.stamp or time.time()}
+        self.transcript.append(line)
+        return {"type": "dialogue", "line": line}
+
+    def _on_utterance(self, item: Item) -> dict[str, Any]:
+        return self._dialogue("person", item)
+
+    def _on_reply(self, item: Item) -> dict[str, Any]:
+        return self._dialogue("robot", item)
+
+    def _on_memory(self, item: Item) -> dict[str, Any]:
+        snapshot: MemorySnapshot = item.payload
+        self.memory = to_json(snapshot)
+        return {"type": "memory", "memory": self.memory}
+
+    def _on_malformed(self, item: Item) -> dict[str, Any]:
+        self.malformed += 1
+        self.last_malformed = str(item.payload)
+        return {"type": "banner", "banner": self.banner()}
+
+    def _on_service(self, item: Item) -> dict[str, Any]:
+        return {"type": "notice", "notice": dict(item.payload)}
+
+    def _on_presence(self, item: Item) -> None:
+        self.publishers = int(item.payload)
+        return None
+
+    _HANDLERS = {"status": _on_status, "event": _on_event, "answer": _on_answer,
+                 "utterance": _on_utterance, "reply": _on_reply, "memory": _on_memory,
+                 "malformed": _on_malformed, "service": _on_service, "presence": _on_presence}
+
+    # --- views -----------------------------------------------------------------------------------
+    def status_json(self) -> dict[str, Any] | None:
+        return None if self.status is None else to_json(self.status)
+
+    def executor_problem(self) -> dict[str, Any] | None:
+        """Why the executor looks absent (a banner), or None when it looks alive."""
+        where = self.executor_ns or "/"
+        now = time.monotonic()
+        if self.publishers is None or (self.publishers == 0 and self.status_at is None):
+            if now - self.started < self.dead_after:
+                return {"level": "info", "text": f"waiting for the executor in '{where}'..."}
+            return {"level": "error", "text": f"no executor answers in '{where}' (nothing "
+                    "publishes its status): is it running, in this namespace and ROS domain?"}
+        if self.publishers == 0:
+            return {"level": "error", "text": f"the executor in '{where}' is gone (nothing "
+                    "publishes its status any more): it stopped or died"}
+        status = self.status
+        if status is not None and status.state != "idle" and self.status_at is not None and \
+                now - self.status_at > self.dead_after:
+            return {"level": "error", "text": f"the executor in '{where}' is running "
+                    f"'{status.graph}' but has sent no status for {now - self.status_at:.0f} s: "
+                    "it may be stuck or dead"}
+        return None
+
+    def banner(self) -> dict[str, Any] | None:
+        """The warning the page shows at its top, or None when all is well."""
+        problem = self.executor_problem()
+        if problem is not None:
+            return problem
+        if self.malformed:
+            return {"level": "warning", "text": f"{self.malformed} malformed message(s) ignored; "
+                    f"last: {self.last_malformed}"}
+        return None
+
+    def snapshot(self) -> dict[str, Any]:
+        """Everything, for a page that just connected."""
+        return {"type": "hello", "executor_ns": self.executor_ns, "manager_ns": self.manager_ns,
+                "status": self.status_json(), "history": list(self.history),
+                "transcript": list(self.transcript), "events": list(self.events),
+                "conditions": dict(self.conditions), "memory": self.memory,
+                "banner": self.banner()}
