@@ -538,4 +538,4 @@ def test_bad_input_is_rejected_clearly():
     with pytest.raises(ValueError, match="pCQI"):
         TrainConfig(method="pcqi", n_splits=3)
     with pytest.raises(ValueError, match="unknown environment"):
-        TrainConfig(env="CartPole-v1")
+        TrainConfig(env="NoSuchTask-v9")  # CartPole-v1 and other gymnasium ids are known
