@@ -192,3 +192,12 @@ def test_cli_trains_saves_and_evaluates_a_gymnasium_task(tmp_path, capsys):
                  "--out", str(tmp_path / "x.json")]) == 1
     assert "not a registered gymnasium id" in capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
+
+
+def test_the_leaf_budget_holds_on_the_gymnasium_path_too():
+    common = dict(method="cqi", env="CartPole-v1", steps=20_000, alpha=0.2, n_splits=4,
+                  split_threshold_max=0.01, num_envs=4, warmup_steps=500)
+    free = train(TrainConfig(**common))
+    capped = train(TrainConfig(**common, max_leaves=3))
+    assert (free.tree_size + 1) // 2 > 3  # without the budget it grows past it
+    assert (capped.tree_size + 1) // 2 == 3
