@@ -37,6 +37,19 @@ def _url(proc, timeout: float = 60.0) -> str:
     raise AssertionError(f"the inspector printed no URL:\n{proc.log()}")
 
 
+def _run_and_wait(page, graph: str, outcome: str) -> None:
+    """Run ``graph`` from the page and wait until its run heads the history with ``outcome``."""
+    before = page.eval_on_selector_all("#history tbody tr", "rows => rows.length")
+    page.select_option("#graph-select", graph)
+    page.click("#run-button")
+    page.wait_for_function(
+        "([before, graph, outcome]) => { const rows = document.querySelectorAll("
+        "'#history tbody tr'); if (rows.length <= before) return false;"
+        " const cells = rows[0].querySelectorAll('td');"
+        " return cells[0].textContent === graph && cells[1].textContent === outcome; }",
+        arg=[before, graph, outcome])
+
+
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory):
     """A fleet (pepper, executor, interactive manager), an inspector recording to a directory,
@@ -76,10 +89,6 @@ def setup(tmp_path_factory):
     assert codes.get("inspector") == 0, f"inspector exit {codes}\n{fleet.logs()}"
 
 
-def _current(page) -> str:
-    return page.evaluate("document.body.dataset.currentNode || ''")
-
-
 def test_the_page_lists_the_graphs_and_the_live_executor(setup):
     fleet, page, errors, _rec = setup
     try:
@@ -100,11 +109,12 @@ def test_the_highlighted_node_follows_the_run_and_halt_stops_it(setup):
     seen = set()
     deadline = time.monotonic() + 30
     while len(seen) < 2 and time.monotonic() < deadline:
-        current = _current(page)
+        # read the page's current node and the lit SVG node in one go (the run moves on)
+        current, lit = page.evaluate(
+            "[document.body.dataset.currentNode || '', Array.from(document.querySelectorAll("
+            "'#graphs g.node.current title')).map(t => t.textContent)]")
         if current.startswith("spin_forever#"):
             seen.add(current)
-            lit = page.eval_on_selector_all(
-                "#graphs g.node.current title", "ts => ts.map(t => t.textContent)")
             assert lit in ([], [f"n{current.split('#')[1]}"])
         time.sleep(0.02)
     assert seen == {"spin_forever#0", "spin_forever#1"}, (seen, fleet.logs())
@@ -124,12 +134,26 @@ def test_the_highlighted_node_follows_the_run_and_halt_stops_it(setup):
     assert not errors
 
 
+def test_halt_subtask_stops_the_nested_graph_and_the_parent_goes_on(setup):
+    fleet, page, errors, _rec = setup
+    page.select_option("#graph-select", "subtask_parent")
+    page.click("#run-button")
+    # subtask_parent runs long_nap (a 60 s sleep, node 0 of long_nap) as its node 1
+    page.wait_for_function("document.body.dataset.currentNode === 'long_nap#0'")
+    page.wait_for_selector("#graphs details[data-graph='long_nap'][open].active")
+    page.click("#halt-subtask-button")
+    page.wait_for_function("document.body.dataset.currentNode === 'subtask_parent#2'")
+    page.wait_for_function(
+        "() => { const cells = document.querySelectorAll('#history tbody tr:first-child td');"
+        " return cells.length && cells[0].textContent === 'subtask_parent'"
+        " && cells[1].textContent === 'completed'; }")
+    assert "halting subtask 'long_nap'" in page.text_content("#notice")
+    assert not errors
+
+
 def test_a_finished_run_shows_in_the_history_with_its_conditions(setup):
     fleet, page, errors, _rec = setup
-    page.select_option("#graph-select", "count")
-    page.click("#run-button")
-    page.wait_for_selector("#history tbody tr:first-child td.outcome-completed")
-    assert page.text_content("#history tbody tr:first-child td:first-child") == "count"
+    _run_and_wait(page, "count", "completed")
     # count: WHILE counter_less 5 (node 1) ends false; the page shows it on the node
     page.wait_for_function(
         "Array.from(document.querySelectorAll('text.cond-value')).some(t => t.textContent === '= false')")
@@ -140,9 +164,7 @@ def test_a_finished_run_shows_in_the_history_with_its_conditions(setup):
 
 def test_nested_graphs_expand_as_they_run(setup):
     fleet, page, errors, _rec = setup
-    page.select_option("#graph-select", "nested")
-    page.click("#run-button")
-    page.wait_for_selector("#history tbody tr:first-child td.outcome-completed")
+    _run_and_wait(page, "nested", "completed")
     page.wait_for_function("document.querySelector('#graphs .graph-panel.top').dataset.graph "
                            "=== 'nested'")
     opened = page.wait_for_selector("#graphs details[data-graph='count'][open] svg")
