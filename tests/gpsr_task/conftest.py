@@ -1,0 +1,55 @@
+"""Shared fixtures of the GPSR task tests: the default arena, its parser (built once), and a
+small house scenario for the fake world."""
+from __future__ import annotations
+
+import pytest
+
+from sim_robots.gpsr import FrameParser, load_arena
+from sim_robots.gpsr_task import GpsrLibrary, gpsr_memory, gpsr_store
+from sim_robots.gpsr_task.fake_world import FakeObject, FakePerson, FakeWorld
+
+
+@pytest.fixture(scope="session")
+def arena():
+    return load_arena()
+
+
+@pytest.fixture(scope="session")
+def parser(arena):
+    return FrameParser(arena)
+
+
+@pytest.fixture(scope="session")
+def library():
+    return GpsrLibrary()
+
+
+@pytest.fixture(scope="session")
+def store():
+    return gpsr_store()
+
+
+def small_house(arena, parser, operator=(), **person):
+    """Two fruits on the kitchen counter, a can on the sink, Robin sitting on the couch."""
+    robin = dict(name="Robin", gender="female", location="couch", pose="sitting",
+                 gesture="waving", shirt_colour="red")
+    robin.update(person)
+    return FakeWorld(
+        arena, parser, operator=list(operator),
+        objects=[FakeObject("apple", "fruit", "counter", size=(0.08, 0.08, 0.08), mass=0.2),
+                 FakeObject("orange", "fruit", "counter", size=(0.1, 0.1, 0.1), mass=0.25),
+                 FakeObject("coke", "drink", "sink", size=(0.07, 0.07, 0.12), mass=0.35)],
+        people=[FakePerson(**robin),
+                FakePerson("James", "male", "bed", pose="lying", shirt_colour="green")])
+
+
+@pytest.fixture
+def make_house(arena, parser):
+    """``make_house(operator=[...], **robin's settings)``: a fresh :func:`small_house`."""
+    return lambda operator=(), **person: small_house(arena, parser, operator, **person)
+
+
+@pytest.fixture
+def house(make_house, arena):
+    world = make_house()
+    return world, gpsr_memory(world, arena)
