@@ -19,6 +19,8 @@ import time
 
 import numpy as np
 
+from taig_core import atomic_write_text
+
 from ..baselines.qnet import DQN_SETTINGS, QNetwork, train_dqn
 from ..baselines.viper import viper
 from ..envs.gym_adapter import make_gym_spec, rollouts
@@ -84,7 +86,7 @@ def load_or_train_oracle(env: str, out_dir: str, log=None) -> tuple[QNetwork, di
     doc = {"env": env, "seed": ORACLE_SEED, "dqn": res.info(),
            "eval_return_mean": float(ret.mean()), "eval_return_sd": float(ret.std()),
            "net": res.net.to_dict()}
-    _write(path, json.dumps(doc))
+    atomic_write_text(path, json.dumps(doc))
     return res.net, doc
 
 
@@ -132,7 +134,7 @@ def run_env(env: str, seeds: int, out_dir: str, scale: float = 1.0,
             if list(done.get("fixed_budgets", {})) != [str(b) for b in FIXED_BUDGETS]:
                 done["fixed_budgets"] = _fixed_budgets(env, out_dir, seeds, vs, eval_episodes,
                                                        log)
-                _write(path, json.dumps(done, indent=1) + "\n")
+                atomic_write_text(path, json.dumps(done, indent=1) + "\n")
             return done
     spec = make_gym_spec(env)
     oracle, odoc = load_or_train_oracle(env, out_dir, log)
@@ -168,7 +170,7 @@ def run_env(env: str, seeds: int, out_dir: str, scale: float = 1.0,
     summary["verdict"] = verdict(summary["cqi"]["return"]["values"],
                                  summary["viper"]["return"]["values"])
     summary["fixed_budgets"] = _fixed_budgets(env, out_dir, seeds, vs, eval_episodes, log)
-    _write(path, json.dumps(summary, indent=1) + "\n")
+    atomic_write_text(path, json.dumps(summary, indent=1) + "\n")
     return summary
 
 
@@ -192,14 +194,6 @@ def _fixed_budgets(env, out_dir, seeds, vs, eval_episodes, log) -> dict:
             log(f"{env}: VIPER at {budget} leaves: {np.mean(rets):.1f} ± "
                 f"{np.std(rets, ddof=1):.1f}")
     return out
-
-
-def _write(path: str, text: str) -> None:
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
 
 
 def format_table(summaries: list[dict], command: str) -> str:
@@ -259,7 +253,7 @@ def reproduce_interpretable(envs=None, seeds: int = 5, out_dir: str = "results/i
     text += ("Wall times are per seed, measured on a shared 2-core machine (other jobs running); "
              "each task's run file in runs/ names the command that made it.\n")
     paths = [os.path.join(out_dir, "comparison.txt"), os.path.join(out_dir, "comparison.json")]
-    _write(paths[0], text)
-    _write(paths[1], json.dumps({"command": command, "summaries": summaries}, indent=1) + "\n")
+    atomic_write_text(paths[0], text)
+    atomic_write_text(paths[1], json.dumps({"command": command, "summaries": summaries}, indent=1) + "\n")
     return {"text": text, "paths": paths + [run_path(out_dir, e) for e in envs],
             "summaries": summaries}
