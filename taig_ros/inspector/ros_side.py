@@ -20,6 +20,7 @@ from collections import deque
 from typing import Any
 
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -29,8 +30,16 @@ from ..parameters import double_param, int_param, node_kwargs, string_param
 from .state import Item
 
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
+FED = frozenset({names.EXECUTOR_STATUS.name, names.EXECUTOR_EVENTS.name,
+                 names.EXECUTOR_RUN_ANSWER.name, names.DIALOGUE_UTTERANCE.name,
+                 names.DIALOGUE_REPLY.name, names.MEMORY_SNAPSHOT.name})
+"""Topics the inspector subscribes to anyway and hands to its recorder (one reader each)."""
 PRESENCE_PERIOD = 0.5
 """Seconds between checks that something publishes the executor's status."""
+DRAIN_MAX = 500
+"""Most waiting messages one callback takes before the spin thread serves others."""
+READER_DEPTH = 5000
+"""Messages each of the inspector's readers holds while its spin thread catches up."""
 
 
 def _join(namespace: str, name: str) -> str:
@@ -75,6 +84,13 @@ class InspectorNode(Node):
             raise ValueError(f"parameter 'host' {self.host!r} is not a loopback address; set "
                              "allow_remote:=true to serve the inspector on another interface")
         self.items: deque[Item] = deque()
+        self.recorder = None
+        record_dir = value("record_dir")
+        if record_dir:
+            from ..recording.recorder import RunRecorder
+
+            self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
+                                        fed=FED)
         self.latest_image: Any = None
         self._robot_lock = threading.Lock()
         self._robot_subs: list[Any] = []
@@ -101,12 +117,6 @@ class InspectorNode(Node):
         }
         self._status_topic = _join(ex, names.EXECUTOR_STATUS.name)
         self._presence = self.create_timer(PRESENCE_PERIOD, self._check_presence)
-        self.recorder = None
-        record_dir = value("record_dir")
-        if record_dir:
-            from ..recording.recorder import RunRecorder
-
-            self.recorder = RunRecorder(self, record_dir, ex, im, "")
         if self.robot_ns:
             self.follow_robot(self.robot_ns)
 
@@ -118,13 +128,42 @@ class InspectorNode(Node):
                                time.time()))
 
     # --- subscriptions (spin thread) ----------------------------------------------------------
+    def _raw(self, topic: str, endpoint: Any, handle: Any) -> Any:
+        """A raw subscription: the CDR bytes go to the recorder (if any), the text to
+        ``handle``. The reader keeps up to :data:`READER_DEPTH` messages, so a burst waits for
+        the spin thread instead of being dropped."""
+        recorder = self.recorder
+        qos = endpoint.qos.to_profile()
+        qos.depth = max(qos.depth, READER_DEPTH)
+        holder: list[Any] = []
+
+        def take(data: bytes) -> None:
+            if recorder is not None:
+                recorder.record(topic, names.STRING, data)
+            handle(deserialize_message(data, String).data)
+
+        def on_message(data: bytes) -> None:
+            take(data)
+            # drain what else is waiting in this reader: the executor takes one message per
+            # wait-set rebuild, which caps a Python spin thread far below a burst's rate
+            rcl_sub = holder[0].handle
+            for _ in range(DRAIN_MAX):
+                with rcl_sub:
+                    taken = rcl_sub.take_message(String, True)
+                if taken is None:
+                    return
+                take(taken[0])
+
+        holder.append(self.create_subscription(String, topic, on_message, qos, raw=True))
+        return holder[0]
+
     def _envelope(self, topic: str, endpoint: Any, kind: str) -> Any:
         expected = endpoint.payload
         append = self.items.append
 
-        def on_message(msg: String) -> None:
+        def on_message(text: str) -> None:
             try:
-                message = decode(msg.data, expected)
+                message = decode(text, expected)
             except WireError as exc:
                 append(Item("malformed", f"{topic}: {exc.reason}", time.time()))
                 return
@@ -135,15 +174,15 @@ class InspectorNode(Node):
             if kind == "status" and not self.robot_ns and message.robot.startswith("/"):
                 self.follow_robot(message.robot)
 
-        return self.create_subscription(String, topic, on_message, endpoint.qos.to_profile())
+        return self._raw(topic, endpoint, on_message)
 
     def _text(self, topic: str, endpoint: Any, kind: str) -> Any:
         append = self.items.append
 
-        def on_message(msg: String) -> None:
-            append(Item(kind, msg.data, time.time()))
+        def on_message(text: str) -> None:
+            append(Item(kind, text, time.time()))
 
-        return self.create_subscription(String, topic, on_message, endpoint.qos.to_profile())
+        return self._raw(topic, endpoint, on_message)
 
     def follow_robot(self, robot_ns: str) -> None:
         """Show (and record) the memory and camera of the robot in ``robot_ns``."""

@@ -59,6 +59,7 @@ class InspectorState:
         self.last_malformed = ""
         self.run_starts: dict[str, float] = {}
         self.event_count = 0
+        self.status_count = 0
         self.publishers: int | None = None
         self._seen_runs: set[str] = set()
 
@@ -73,6 +74,7 @@ class InspectorState:
     def _on_status(self, item: Item) -> dict[str, Any]:
         status: ExecutorStatus = item.payload
         self.status_at = time.monotonic()
+        self.status_count += 1
         if self.status is not None and status.seq < self.status.seq and \
                 status.stamp <= self.status.stamp:
             return {"type": "status", "status": self.status_json()}  # an older one, late
@@ -182,4 +184,6 @@ class InspectorState:
                 "status": self.status_json(), "history": list(self.history),
                 "transcript": list(self.transcript), "events": list(self.events),
                 "conditions": dict(self.conditions), "memory": self.memory,
-                "banner": self.banner()}
+                "banner": self.banner(),
+                "counters": {"events": self.event_count, "statuses": self.status_count,
+                             "malformed": self.malformed}}

@@ -133,12 +133,15 @@ class RunRecorder:
     """Records each run seen on ``executor_ns`` into ``record_dir`` (see the module docstring).
 
     ``robot_ns`` may be set later (:meth:`follow_robot`) when it is learned from the executor's
-    status. :attr:`files` lists the finished files, oldest first.
+    status. :attr:`files` lists the finished files, oldest first. A host that subscribes to
+    some of the topics anyway names them (relative names of :data:`RECORDED_TOPICS`) in
+    ``fed`` and hands their bytes to :meth:`record` itself: one subscription serves both, so
+    the writers have one reader fewer to send to.
     """
 
     def __init__(self, node: Any, record_dir: str | Path, executor_ns: str = "",
                  manager_ns: str | None = None, robot_ns: str = "", callback_group: Any = None,
-                 linger: float = LINGER) -> None:
+                 linger: float = LINGER, fed: frozenset[str] = frozenset()) -> None:
         self.node = node
         self.directory = Path(record_dir)
         try:
@@ -151,6 +154,7 @@ class RunRecorder:
         self._scopes = {"executor": executor_ns,
                         "manager": executor_ns if manager_ns is None else manager_ns}
         self._group = callback_group
+        self._fed = fed
         self._queue: queue.SimpleQueue[tuple[str, str, bytes, int] | None] = queue.SimpleQueue()
         self._subs: list[Any] = []
         self._robot = ""
@@ -158,7 +162,7 @@ class RunRecorder:
         self._done = threading.Condition(self._lock)
         self._finished_runs: set[str] = set()
         for topic in RECORDED_TOPICS:
-            if topic.scope != "robot":
+            if topic.scope != "robot" and topic.name not in fed:
                 self._subscribe(topic, self._scopes[topic.scope])
         self._thread = threading.Thread(target=self._loop, name="recorder", daemon=True)
         self._thread.start()
@@ -188,8 +192,13 @@ class RunRecorder:
                 return
             self._robot = robot_ns
         for topic in RECORDED_TOPICS:
-            if topic.scope == "robot":
+            if topic.scope == "robot" and topic.name not in self._fed:
                 self._subscribe(topic, robot_ns)
+
+    def record(self, topic: str, ros_type: str, data: bytes) -> None:
+        """Record one message (CDR ``data``) of absolute ``topic`` now (any thread; a queue
+        append)."""
+        self._queue.put((topic, ros_type, data, time.time_ns()))
 
     # --- writer thread ----------------------------------------------------------------------
     def _loop(self) -> None:
