@@ -46,7 +46,8 @@ setup(
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
         "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5"],
-        "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7"],
+        "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
+                "networkx>=3.0"],
         "learn": [
             "gymnasium>=1.0",
             "scikit-learn>=1.3",

@@ -22,7 +22,7 @@ doors:
   - {rooms: [kitchen, dining room], at: [6.0, 2.0], width: 1.0}
   - {rooms: [kitchen, living room], at: [4.0, 4.0], width: 1.0}
   - {rooms: [living room, bedroom], at: [6.0, 6.0], width: 1.0}
-  - {rooms: [bedroom, bathroom], at: [10.0, 6.0], width: 0.9}
+  - {rooms: [bedroom, bathroom], at: [10.0, 6.0], width: 1.0}
 locations:
   entrance: {pose: [1.0, 7.3, 0.0], size: [0.8, 0.8, 0.0], spot: [1.0, 7.3]}
   coat rack: {pose: [0.3, 4.0, 0.0], size: [0.4, 0.4, 1.7]}
@@ -33,11 +33,11 @@ locations:
   storage table: {pose: [11.6, 2.0, 1.5708], size: [1.2, 0.5, 0.75]}
   couch: {pose: [4.0, 7.5, 0.0], size: [2.0, 0.9, 0.45], spot: [4.0, 6.6]}
   side table: {pose: [2.5, 7.5, 0.0], size: [0.5, 0.5, 0.5]}
-  bookcase: {pose: [5.75, 5.2, 1.5708], size: [1.0, 0.35, 1.8], spot: [5.0, 5.2]}
+  bookcase: {pose: [5.75, 4.9, 1.5708], size: [1.0, 0.35, 1.8], spot: [5.0, 5.1]}
   tv stand: {pose: [5.0, 4.3, 0.0], size: [1.0, 0.4, 0.5]}
-  bed: {pose: [8.5, 7.1, 0.0], size: [2.0, 1.6, 0.5], spot: [8.5, 5.9]}
+  bed: {pose: [8.3, 7.15, 0.0], size: [2.0, 1.6, 0.5], spot: [8.3, 5.9]}
   desk: {pose: [9.3, 4.35, 0.0], size: [1.2, 0.6, 0.75], spot: [9.3, 5.1]}
-  nightstand: {pose: [7.2, 7.7, 0.0], size: [0.45, 0.45, 0.55]}
+  nightstand: {pose: [6.8, 7.7, 0.0], size: [0.45, 0.45, 0.55]}
   cabinet: {pose: [11.5, 7.75, 0.0], size: [0.8, 0.4, 0.8], spot: [11.5, 7.0]}
 objects:
   apple: {size: [0.08, 0.08, 0.08], mass: 0.2, rgba: [0.8, 0.1, 0.1, 1]}
