@@ -53,15 +53,19 @@ class Detector:
     """Finds objects and people in the camera image of a :class:`HouseWorld` (module doc)."""
 
     def __init__(self, house: HouseWorld, camera: CameraSpec = DEFAULT_CAMERA,
-                 min_pixels: int = 6, height: float = CAMERA_HEIGHT) -> None:
+                 min_pixels: int = 6, height: float = CAMERA_HEIGHT, ahead: float = 0.0) -> None:
         self.house = house
         self.camera = camera
         self.min_pixels = min_pixels
         self.height = height
+        self.ahead = ahead
+        """How far in front of the base centre the camera sits, m (a robot body is behind its
+        head camera, never in its view)."""
         self._people = {q.name: q for q in house.scenario.people}
 
     def _matrices(self, x: float, y: float, yaw: float) -> tuple[list[float], list[float]]:
         pitch = self.camera.pitch_rad
+        x, y = x + math.cos(yaw) * self.ahead, y + math.sin(yaw) * self.ahead
         eye = [x, y, self.height]
         ahead = [x + math.cos(yaw) * math.cos(pitch), y + math.sin(yaw) * math.cos(pitch),
                  self.height + math.sin(pitch)]

@@ -93,6 +93,8 @@ class HouseWorld:
         self.scenario = scenario
         self.client = p.connect(p.DIRECT)
         self._tmp = tempfile.TemporaryDirectory(prefix="taig_house_")
+        self.urdf_dir = Path(self._tmp.name)
+        """Where the house's generated URDF files live (for bodies added later, e.g. a robot)."""
         self.bodies: dict[int, Body] = {}
         self.renderer: Renderer | None = None
         try:
@@ -169,7 +171,7 @@ class HouseWorld:
             xy = (place.pose[0] + math.cos(facing) * 0.85, place.pose[1]
                   + math.sin(facing) * 0.85)
         z = (place.size[2] if place.furniture else 0.0) + 0.2 if person.pose == "lying" else 0.0
-        path = Path(self._tmp.name) / f"person_{person.name}.urdf"
+        path = self.urdf_dir / f"person_{person.name}.urdf"
         path.write_text(person_urdf(person.pose, person.gesture, SHIRT_COLOURS[person.shirt],
                                     seat), encoding="utf-8")
         body = p.loadURDF(str(path), [xy[0], xy[1], z], _quat(facing, base_pitch(person.pose)),
@@ -188,6 +190,12 @@ class HouseWorld:
         """Where ``body`` is now."""
         xyz, _ = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
         return tuple(xyz)
+
+    def move_body(self, body: int, xy: tuple[float, float]) -> None:
+        """Put ``body`` at ``xy`` keeping its height and orientation (a guided person)."""
+        (_, _, z), quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(body, [xy[0], xy[1], z], quat,
+                                          physicsClientId=self.client)
 
     def where_is(self, obj: str) -> str | None:
         """The location the object lies on now (the furniture under it), or None."""

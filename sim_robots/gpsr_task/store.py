@@ -3,7 +3,8 @@
 :class:`LayeredStore` reads graphs from several :class:`~taig_core.GraphStore` directories, the
 first that holds a name winning; it is read-only (the thesis graphs are data, and a graph the
 operator teaches goes to a store of its own). :func:`gpsr_store` layers
-``config/graphs/thesis/`` over ``config/gpsr/graphs/`` (which holds ``gpsr_not_served``).
+``config/graphs/thesis/`` over ``config/gpsr/graphs/`` (which holds ``gpsr_not_served``), and gives every
+subtask graph the Stop Subtask halt condition.
 Dropped: copying the listings into a task directory (two copies to keep in step).
 """
 from __future__ import annotations
@@ -17,12 +18,20 @@ from taig_core.errors import GraphNotFoundError
 
 
 class LayeredStore:
-    """Read-only graph store over several stores (see the module doc)."""
+    """Read-only graph store over several stores (see the module doc).
 
-    def __init__(self, stores: Sequence[GraphStore]) -> None:
+    ``halt`` = (pid, args) gives every loaded graph without a halt condition that one, except
+    the graphs named in ``keep``: the thesis (§4.2.3) makes Stop Subtask every subtask's halt
+    condition, though only Listing 4.3 prints it.
+    """
+
+    def __init__(self, stores: Sequence[GraphStore], halt: tuple[str, list] | None = None,
+                 keep: Sequence[str] = ()) -> None:
         if not stores:
             raise ValueError("a layered store needs one store at least")
         self.stores = tuple(stores)
+        self.halt = halt
+        self.keep = frozenset(keep)
         self.directory = " + ".join(str(s.directory) for s in self.stores)
 
     def __repr__(self) -> str:
@@ -40,7 +49,10 @@ class LayeredStore:
         holder = self._holder(name)
         if holder is None:
             raise GraphNotFoundError(f"no graph named '{name}' in {self.directory}")
-        return holder.load(name)
+        graph = holder.load(name)
+        if self.halt is not None and graph.halt_condition is None and name not in self.keep:
+            graph.set_halt_condition(self.halt[0], self.halt[1])
+        return graph
 
     def names(self) -> list[str]:
         """Every graph name of every layer, sorted."""
@@ -57,6 +69,14 @@ def task_graphs_dir() -> Path:
     return config_dir() / "gpsr" / "graphs"
 
 
-def gpsr_store() -> LayeredStore:
-    """The thesis listings over the task's own graphs."""
-    return LayeredStore([GraphStore(thesis_graphs_dir()), GraphStore(task_graphs_dir())])
+PARENT_GRAPH = "gpsr"
+"""The GPSR parent graph (Listing 4.2): it runs the subtasks and has no halt condition."""
+STOP_SUBTASK_HALT = ("button_is_pressed", ["Stop Subtask"])
+"""The halt condition of every subtask graph (Listing 4.3's)."""
+
+
+def gpsr_store(stop_subtask: bool = True) -> LayeredStore:
+    """The thesis listings over the task's own graphs; with ``stop_subtask`` every subtask
+    graph is halted by the tablet's Stop Subtask button, as in the thesis's §4.2.3."""
+    return LayeredStore([GraphStore(thesis_graphs_dir()), GraphStore(task_graphs_dir())],
+                        halt=STOP_SUBTASK_HALT if stop_subtask else None, keep=[PARENT_GRAPH])
