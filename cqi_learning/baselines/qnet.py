@@ -139,7 +139,7 @@ DQN_SETTINGS = {
     "Acrobot-v1": DQNConfig(steps=60_000, lr=6.3e-4, batch=128, buffer=50_000,
                             learning_starts=0, train_freq=4, gradient_steps=4,
                             target_update=250, exploration_fraction=0.12, final_eps=0.1),
-    "LunarLander-v3": DQNConfig(steps=150_000, lr=6.3e-4, batch=128, buffer=50_000,
+    "LunarLander-v3": DQNConfig(steps=100_000, lr=6.3e-4, batch=128, buffer=50_000,
                                 learning_starts=0, train_freq=4, gradient_steps=4,
                                 target_update=250, exploration_fraction=0.12, final_eps=0.1,
                                 hidden=(128, 128)),
