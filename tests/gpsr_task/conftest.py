@@ -7,6 +7,8 @@ import pytest
 from sim_robots.gpsr import FrameParser, load_arena
 from sim_robots.gpsr_task import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.gpsr_task.fake_world import FakeObject, FakePerson, FakeWorld
+from sim_robots.gpsr_task.house_map import load_house_map
+from sim_robots.gpsr_task.navigation import Planner
 
 
 @pytest.fixture(scope="session")
@@ -27,6 +29,16 @@ def library():
 @pytest.fixture(scope="session")
 def store():
     return gpsr_store()
+
+
+@pytest.fixture(scope="session")
+def house_map(arena):
+    return load_house_map(arena)
+
+
+@pytest.fixture(scope="session")
+def planner(house_map):
+    return Planner(house_map)
 
 
 def small_house(arena, parser, operator=(), **person):

@@ -14,11 +14,6 @@ from sim_robots.gpsr_task.house_map import MapError, default_map_path, load_hous
 from sim_robots.gpsr_task.scenario import ScenarioError, load_scenario, scenarios_dir
 
 
-@pytest.fixture(scope="module")
-def house_map(arena):
-    return load_house_map(arena)
-
-
 def _edited_map(tmp_path, edit):
     data = yaml.safe_load(default_map_path().read_text(encoding="utf-8"))
     edit(data)

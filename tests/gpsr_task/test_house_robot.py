@@ -7,7 +7,6 @@ import pytest
 
 from sim_robots.gpsr_task import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.house_robot import HouseRobotWorld
 from sim_robots.gpsr_task.navigation import Planner
 from sim_robots.gpsr_task.primitives import STOP_SUBTASK
@@ -16,16 +15,6 @@ from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame
 
 NEXT = "Please give me a task to perform"
-
-
-@pytest.fixture(scope="module")
-def house_map(arena):
-    return load_house_map(arena)
-
-
-@pytest.fixture(scope="module")
-def planner(house_map):
-    return Planner(house_map)
 
 
 @pytest.fixture

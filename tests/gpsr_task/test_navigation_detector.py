@@ -8,19 +8,8 @@ import pytest
 
 from sim_robots.gpsr_task.detector import Detector
 from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
 from sim_robots.gpsr_task.scenario import load_scenario
-
-
-@pytest.fixture(scope="module")
-def house_map(arena):
-    return load_house_map(arena)
-
-
-@pytest.fixture(scope="module")
-def planner(house_map):
-    return Planner(house_map)
 
 
 @pytest.fixture(scope="module")
