@@ -163,6 +163,14 @@ class Vocabulary:
                                          f"{old.value!r} and {value!r}")
                     phrases[phrase] = Entry(value, dict(extra))
             self.classes[cls] = phrases
+        self.plural_of: dict[str, dict[str, str]] = {
+            "object": {_lower(o.name): normalise(o.plural or _plural_of(_lower(o.name)))
+                       for o in arena.objects},
+            "category": {_lower(c.name): normalise(_plural_of(_lower(c.name)))
+                         for c in arena.categories},
+        }
+        """Each object's and category's plural phrase (``apple`` -> ``apples``; a name that
+        is already plural, ``crackers``, is its own plural), for the generator."""
         for group in EXCLUSIVE:
             owner: dict[str, str] = {}
             for cls in group:
