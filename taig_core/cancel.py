@@ -32,12 +32,16 @@ from collections.abc import Callable
 from typing import Any
 
 from .errors import TaigError
+from .outcome import Outcome
 
 _log = logging.getLogger(__name__)
 
-CANCELLED = "cancelled"
-HALTED = "halted"
-FAILED = "failed"
+CANCELLED = Outcome.CANCELLED
+HALTED = Outcome.HALTED
+FAILED = Outcome.FAILED
+"""The reasons a token fires for: the outcomes a run reports when it stops for that reason."""
+
+_REASONS = (CANCELLED, HALTED, FAILED)
 
 TOKEN_PARAMETER = "token"
 
@@ -49,8 +53,9 @@ class PrimitiveCancelled(TaigError):
 class CancelToken:
     """A one-shot stop signal, thread-safe. Fired once; later :meth:`cancel` calls are ignored.
 
-    ``reason`` is ``"cancelled"``, ``"halted"`` or ``"failed"`` (a halt condition that could not be
-    evaluated) once fired, None before; ``message`` says why in words.
+    ``reason`` is :attr:`Outcome.CANCELLED`, :attr:`Outcome.HALTED` or :attr:`Outcome.FAILED`
+    (a halt condition that could not be evaluated) once fired, None before; ``message`` says why
+    in words.
     """
 
     __slots__ = ("_event", "_lock", "_callbacks", "_children", "_parent", "reason", "message",
@@ -64,7 +69,7 @@ class CancelToken:
         self._callbacks: list[Callable[[CancelToken], Any]] = []
         self._children: list[CancelToken] = []
         self._parent = parent
-        self.reason: str | None = None
+        self.reason: Outcome | None = None
         self.message = ""
         if parent is not None:
             with parent._lock:
@@ -103,8 +108,16 @@ class CancelToken:
         self._call(callback)
         return lambda: None
 
-    def cancel(self, reason: str = CANCELLED, message: str = "") -> bool:
-        """Fire the token and its descendants; False when it had fired already."""
+    def cancel(self, reason: Outcome | str = CANCELLED, message: str = "") -> bool:
+        """Fire the token and its descendants; False when it had fired already.
+
+        ``reason`` is one of :data:`CANCELLED`, :data:`HALTED` or :data:`FAILED` (or its value);
+        anything else raises ValueError.
+        """
+        reason = Outcome(reason)
+        if reason not in _REASONS:
+            raise ValueError(f"a cancel token fires for one of {[r.value for r in _REASONS]}, "
+                             f"not {reason.value!r}")
         with self._lock:
             if self.reason is not None:
                 return False

@@ -41,9 +41,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from .blocks import ActionBlock, Block, Sequence
-from .cancel import CANCELLED, FAILED, HALTED, CancelToken, reset_current, set_current, takes_token
+from .cancel import CANCELLED, FAILED, HALTED, CancelToken, reset_current, set_current
 from .compiler import CompiledGraph, compile_graph
-from .errors import PrimitiveError, TaigError, ValidationError
+from .errors import GraphStructureError, PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
 from .library import PrimitiveLibraryLike
 from .memory import queued_graph
@@ -76,8 +76,8 @@ class RunResult:
 
     @property
     def ok(self) -> bool:
-        """True when the run completed or was halted by its halt condition."""
-        return self.outcome in (Outcome.COMPLETED, Outcome.HALTED)
+        """True when the run completed or was halted by its halt condition (:attr:`Outcome.ok`)."""
+        return self.outcome.ok
 
 
 class _Stop(Exception):
@@ -323,7 +323,13 @@ class Executor:
             self._emit(EventKind.NODE_STARTED, frame, node)
         self._steps += 1
         if block.nested:
-            self._run_nested(node, frame)
+            frame.running = node  # its halt condition is polled while the child runs
+            try:
+                self._run_nested(node, frame)
+            finally:
+                frame.running = None
+                if frame.polling:
+                    self._after_poll(frame)
         else:
             self._call(block, frame)
         if observed:
@@ -390,18 +396,28 @@ class Executor:
 
     # --- internals -------------------------------------------------------------------------
     def _prepare(self, graph: Graph) -> CompiledGraph:
-        compiled = compile_graph(graph)
+        """Compile, validate and bind; every problem (unbalanced blocks too) is a
+        :class:`ValidationError`, so :meth:`run` keeps its promise."""
+        try:
+            compiled: CompiledGraph | None = compile_graph(graph)
+        except GraphStructureError as exc:
+            if not self.validate_first:
+                raise ValidationError([Problem("structure", str(exc), exc.index)]) from exc
+            compiled = None  # validate() reports it, beside every other problem
         if self.validate_first:
-            problems = validate(graph, self.library, self.store)
+            problems = validate(graph, self.library, self.store, compiled=compiled)
             if problems:
                 raise ValidationError(problems)
+        assert compiled is not None  # a structure problem was reported above
         self._bind(compiled.root)
         compiled.library = self.library
         return compiled
 
-    def _bind(self, seq: Sequence, wants_token: dict[Any, bool] | None = None) -> None:
+    def _bind(self, seq: Sequence) -> None:
+        """Give each step its primitive's function and declared shape (``takes_token``,
+        ``runs_graph``): the executor reads the :class:`~taig_core.primitives.Primitive`,
+        never the function's signature."""
         get = self.library.get
-        wants_token = {} if wants_token is None else wants_token  # signatures read once per fn
         for step in seq.steps:
             pid = step.node.pid
             if pid is not None:
@@ -409,15 +425,13 @@ class Executor:
                 if prim is None:
                     raise ValidationError([Problem("unknown_pid", f"node {step.node.id}: unknown "
                                                    f"primitive '{pid}'", step.node.id)])
-                fn = step.fn = prim.fn
-                if fn not in wants_token:
-                    wants_token[fn] = takes_token(fn)
-                step.token_kw = wants_token[fn]
+                step.fn = prim.fn
+                step.token_kw = prim.takes_token
                 if type(step) is ActionBlock:
                     step.nested = prim.runs_graph
                     step.plain = not (step.nested or step.token_kw)
             for child in step.sequences():
-                self._bind(child, wants_token)
+                self._bind(child)
 
     def _emit(self, kind: EventKind, frame: _Frame, node: Node | None = None, result: Any = None,
               message: str = "") -> None:
@@ -476,8 +490,6 @@ class Executor:
             self._emit(EventKind.GRAPH_FINISHED, frame, result=stop.outcome.value)
         return stop.outcome, (stop.message or None), stop.node_index
 
-    _REASONS = {CANCELLED: Outcome.CANCELLED, HALTED: Outcome.HALTED, FAILED: Outcome.FAILED}
-
     def _token_stop(self, frame: _Frame, index: int | None, exc: BaseException | None = None
                     ) -> _Stop:
         """The stop for a fired token: its reason and message, and where the graph stopped."""
@@ -486,17 +498,18 @@ class Executor:
         message = f"{token.message}; graph '{frame.name}' stopped {where}"
         if exc is not None:
             message += f" (its primitive then raised {type(exc).__name__}: {exc})"
-        return _Stop(self._REASONS[token.reason or CANCELLED], message, index)
+        return _Stop(token.reason or CANCELLED, message, index)
 
     def _poll_halt(self) -> None:
-        """On the poller thread: while a primitive runs, evaluate its graph's halt condition."""
-        try:
-            frame = self._frames[-1]
-        except IndexError:
-            return
-        node = frame.running
-        if node is None or frame.halt is None or frame.token.fired:
-            return
+        """On the poller thread: evaluate the halt condition of every running graph whose node
+        runs now — the innermost graph's primitive, and each parent's ``run_ig`` node — the
+        outermost first (its token fires its children's too)."""
+        for frame in list(self._frames):
+            node = frame.running
+            if node is not None and frame.halt is not None and not frame.token.fired:
+                self._poll_frame(frame, node)
+
+    def _poll_frame(self, frame: _Frame, node: Node) -> None:
         with frame.lock:
             frame.polling = True
             try:
@@ -514,8 +527,8 @@ class Executor:
                 frame.token.cancel(FAILED, self._non_bool(frame, frame.halt, value,
                                                           "halt condition"))
             elif bool(value) ^ frame.halt_neg:
-                frame.token.cancel(HALTED, f"halt condition {frame.halt.describe()} held while "
-                                           f"node {node.id} ran")
+                frame.token.cancel(HALTED, f"halt condition {frame.halt.describe()} of graph "
+                                           f"'{frame.name}' held while its node {node.id} ran")
 
     @staticmethod
     def _after_poll(frame: _Frame) -> None:

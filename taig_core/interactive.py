@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from .blocks import node_spec
+from .cancel import CANCELLED, CancelToken, reset_current, set_current
 from .errors import GraphNameError, TaigError
 from .executor import Outcome, RunResult
 from .library import PrimitiveLibraryLike
@@ -121,6 +122,7 @@ class InteractiveManager(Manager):
         self._editing = False
         self._state_lock = threading.RLock()
         self._running_name: str | None = None
+        self._direct: tuple[str, CancelToken] | None = None  # a primitive said in dialogue, running
         self._running_lock = threading.Lock()
 
     # thesis alias
@@ -241,12 +243,11 @@ class InteractiveManager(Manager):
         self.pt_q = None
         self._editing = False
 
+    _UNCLEAR = {IMState.WAITING: "unclear_waiting", IMState.CONFIRM_LEARN: "unclear_confirm",
+                IMState.LEARN_WAITING: "unclear_learn", IMState.CONFIRM_ADD: "unclear_confirm"}
+
     def _unclear(self, text: str) -> str:
-        if self.state is IMState.WAITING:
-            return self.p.reply("unclear_waiting", text=text)
-        if self.state is IMState.LEARN_WAITING:
-            return self.p.unclear_learn
-        return self.p.unclear_confirm
+        return self.p.reply(self._UNCLEAR[self.state], text=text)
 
     def _graph_name(self, spoken: str) -> str:
         return normalize_graph_name(_strip_quotes(spoken.strip()).lower())
@@ -292,19 +293,27 @@ class InteractiveManager(Manager):
             with self._running_lock:
                 self._running_name = None
 
+    _RESULT_REPLIES: dict[Outcome, Callable[[BuilderPhrases, str, RunResult], str]] = {
+        Outcome.COMPLETED: lambda p, name, r: p.reply("exec_graph_success", name=name,
+                                                      outcome=r.outcome.value),
+        Outcome.HALTED: lambda p, name, r: f"{name} was halted: {r.error}.",
+        Outcome.CANCELLED: lambda p, name, r: f"I stopped running {name}.",
+        Outcome.FAILED: lambda p, name, r: p.reply("exec_graph_fail", prim_id=name)
+        + f" ({r.error})",
+        Outcome.REJECTED: lambda p, name, r: p.reply("exec_graph_fail", prim_id=name)
+        + f" (refused: {r.error})",
+    }
+    """The reply for each way a run can end (a table: a new outcome without one is a KeyError)."""
+
     def describe_result(self, name: str, result: RunResult) -> str:
         """The reply for a finished run."""
-        if result.outcome is Outcome.FAILED:
-            return self.p.reply("exec_graph_fail", prim_id=name) + f" ({result.error})"
-        if result.outcome is Outcome.CANCELLED:
-            return f"I stopped running {name}."
-        if result.outcome is Outcome.HALTED:
-            return f"{name} was halted: {result.error}."
-        return self.p.reply("exec_graph_success", name=name, outcome=result.outcome.value)
+        return self._RESULT_REPLIES[result.outcome](self.p, name, result)
 
     def _stop(self) -> str:
         with self._running_lock:
-            name = self._running_name
+            name, direct = self._running_name, self._direct
+        if direct is not None and direct[1].cancel(CANCELLED, "stopped from dialogue"):
+            return self.p.reply("stopping", name=direct[0])
         if self.runner.stop():
             return self.p.reply("stopping", name=name or "the graph")
         return self.p.nothing_running
@@ -321,12 +330,34 @@ class InteractiveManager(Manager):
         if prim.runs_graph:
             return self._run_graph(str(args[0])) if args else self.p.unclear_waiting
         try:
-            value = prim.fn(self.memory, *args)
+            value = self._call_primitive(prim, args, desc)
         except Exception as exc:  # noqa: BLE001 - reported to the speaker
             return self.p.reply("primitive_raised", desc=desc, error=f"{type(exc).__name__}: {exc}")
-        if prim.kind is PrimitiveKind.CONDITION:
-            return self.p.reply("exec_cond_result", desc=desc, result="yes" if value else "no")
-        return self.p.reply("exec_prim_success", desc=desc)
+        return self._PRIMITIVE_REPLIES[prim.kind](self.p, desc, value)
+
+    _PRIMITIVE_REPLIES: dict[PrimitiveKind, Callable[[BuilderPhrases, str, Any], str]] = {
+        PrimitiveKind.ACTION: lambda p, desc, value: p.reply("exec_prim_success", desc=desc),
+        PrimitiveKind.CONDITION: lambda p, desc, value: p.reply(
+            "exec_cond_result", desc=desc, result="yes" if value else "no"),
+    }
+
+    def _call_primitive(self, prim: Primitive, args: tuple[Any, ...], desc: str) -> Any:
+        """Call a primitive said in dialogue, as the executor would: with a cancel token that
+        "stop" fires — passed as ``token=`` when the primitive declares it
+        (``prim.takes_token``), and current (:func:`~taig_core.cancel.current_token`) for
+        primitives that ask for it, such as a remote library's."""
+        token = CancelToken()
+        with self._running_lock:
+            self._direct = (desc, token)
+        current = set_current(token)
+        try:
+            if prim.takes_token:
+                return prim.fn(self.memory, *args, token=token)
+            return prim.fn(self.memory, *args)
+        finally:
+            reset_current(current)
+            with self._running_lock:
+                self._direct = None
 
     # --- understanding steps ----------------------------------------------------------------
     def _match_primitive(self, text: str, kind: PrimitiveKind | None) -> Primitive | None:
@@ -482,7 +513,8 @@ class InteractiveManager(Manager):
         for prim in self.library.primitives():
             entry = f"{prim.human_name} ({prim.human_description})" if prim.human_description \
                 else prim.human_name
-            (conditions if prim.kind is PrimitiveKind.CONDITION else actions).append(entry)
+            {PrimitiveKind.ACTION: actions, PrimitiveKind.CONDITION: conditions}[prim.kind].append(
+                entry)
         text = "I can: " + "; ".join(actions) + "."
         if conditions:
             text += " I can check: " + "; ".join(conditions) + "."

@@ -49,33 +49,103 @@ def value_problem(value: Any, max_depth: int = MAX_DEPTH,
     values too long to send). Other types are left to the caller. Shared sub-lists count every
     time they appear, as they would when sent.
     """
+    return _walk(value, max_depth, max_values)[0]
+
+
+_INT_BOUND = 10**18
+"""Integers of fewer digits take at most 20 characters as JSON."""
+_SCALAR_CHARS = {bool: 5, type(None): 4, float: 24}
+"""The most characters a value of these types takes as JSON (``false``, ``null``,
+``-1.2345678901234567e-308``; ``Infinity`` and ``NaN`` are shorter)."""
+
+
+def _walk(value: Any, max_depth: int, max_values: int) -> tuple[str | None, int | None]:
+    """(the problem, or None; an upper bound on ``value``'s length as compact JSON, or None
+    when some value's type has no known bound) — one pass, with an explicit stack."""
     stack: list[tuple[Any, int]] = [(value, 0)]
     visited = 0
+    bound: int | None = 0
     while stack:
         item, depth = stack.pop()
         visited += 1
         if visited > max_values:
-            return f"more than {max_values} values in all"
+            return f"more than {max_values} values in all", None
         if depth > max_depth:
-            return f"nested deeper than {max_depth} levels"
-        if isinstance(item, str):
+            return f"nested deeper than {max_depth} levels", None
+        kind = type(item)
+        if kind is str or isinstance(item, str):
             if len(item) > MAX_STRING:
-                return f"a string of {len(item)} characters, more than {MAX_STRING}"
+                return f"a string of {len(item)} characters, more than {MAX_STRING}", None
+            if bound is not None:
+                bound += 6 * len(item) + 2  # every character escaped as \uXXXX at worst
         elif isinstance(item, (list, tuple, dict)):
             if len(item) > MAX_ITEMS:
-                return f"a {type(item).__name__} of {len(item)} items, more than {MAX_ITEMS}"
-            children = item.values() if isinstance(item, dict) else item
-            stack.extend((child, depth + 1) for child in children)
-    return None
+                return f"a {kind.__name__} of {len(item)} items, more than {MAX_ITEMS}", None
+            if isinstance(item, dict):
+                if bound is not None:  # braces, commas, colons, and the keys as strings
+                    bound += 2 + 2 * len(item)
+                    for key in item:
+                        if type(key) is str:
+                            bound += 6 * len(key) + 2
+                        else:
+                            bound = None
+                            break
+                stack.extend((child, depth + 1) for child in item.values())
+            else:
+                if bound is not None:
+                    bound += 2 + len(item)  # brackets and commas
+                stack.extend((child, depth + 1) for child in item)
+        elif bound is not None:
+            chars = _SCALAR_CHARS.get(kind)
+            if chars is not None:
+                bound += chars
+            elif kind is int and -_INT_BOUND < item < _INT_BOUND:
+                bound += 20
+            else:
+                bound = None  # a huge int, a subclass, a foreign type: measured exactly
+    return None, bound
+
+
+def _flat_bound(args: Any) -> int:
+    """An upper bound on the JSON length of a flat list of small scalars; past the limit
+    (:data:`MAX_ARGS_CHARS` + 1) as soon as one value is not such a scalar."""
+    bound = 2 + len(args)
+    for item in args:
+        kind = type(item)
+        if kind is str:
+            if len(item) > MAX_STRING:
+                return MAX_ARGS_CHARS + 1
+            bound += 6 * len(item) + 2
+        else:
+            chars = _SCALAR_CHARS.get(kind)
+            if chars is None:
+                if kind is not int or not -_INT_BOUND < item < _INT_BOUND:
+                    return MAX_ARGS_CHARS + 1
+                chars = 20
+            bound += chars
+    return bound
 
 
 def args_problem(args: Any) -> str | None:
-    """Why a node's argument list does not fit a message, or None when it does."""
-    problem = value_problem(list(args))
+    """Why a node's argument list does not fit a message, or None when it does.
+
+    One pass over the values checks nesting, counts and string sizes and bounds the JSON size
+    from above; the arguments are encoded as JSON to measure them exactly only when that bound
+    exceeds :data:`MAX_ARGS_CHARS` (or some value's size is unknown), so the usual small
+    arguments cost no encoding.
+    """
+    if not args:
+        return None
+    if len(args) <= MAX_ITEMS and _flat_bound(args) <= MAX_ARGS_CHARS:
+        return None  # the usual case: a few small scalars
+    args = list(args)
+    problem, bound = _walk(args, MAX_DEPTH, MAX_ARGS_CHARS)
     if problem is not None:
         return problem
+    if bound is not None and bound <= MAX_ARGS_CHARS:
+        return None
     try:
-        size = len(json.dumps(list(args), ensure_ascii=False, separators=(",", ":")))
+        size = len(json.dumps(args, ensure_ascii=False, separators=(",", ":")))
     except (TypeError, ValueError):
         return None  # not JSON: the argument-type rules report it
     if size > MAX_ARGS_CHARS:

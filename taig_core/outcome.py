@@ -11,8 +11,9 @@ from __future__ import annotations
 import enum
 
 
-class Outcome(str, enum.Enum):
-    """How a run ended (or why it never started)."""
+class Outcome(enum.StrEnum):
+    """How a run ended (or why it never started). A ``str``: it compares, formats and encodes
+    as its value (``f"{Outcome.HALTED}"`` is ``halted``)."""
 
     COMPLETED = "completed"
     """Every node ran; the graph reached its end."""

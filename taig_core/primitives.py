@@ -11,7 +11,8 @@ condition), its arity (``min_args``/``max_args``/``param_names``, :meth:`Primiti
 :meth:`Primitive.arity_text`), ``runs_graph`` (True only for the built-in ``run_ig``, whose
 "function" is the executor itself) and its halt behaviour, ``takes_token``: True when its
 function declares the keyword-only ``token`` parameter through which a long primitive learns of
-a halt or cancel (:mod:`taig_core.cancel`). A primitive holds no resources of its own — those
+a halt or cancel (:mod:`taig_core.cancel`), or the constructor says so (``takes_token=True``
+for a ``**kwargs`` wrapper). A primitive holds no resources of its own — those
 belong to the library's and the memory's lifecycle (:mod:`taig_core.lifecycle`) — so it has no
 close hook.
 """
@@ -23,7 +24,7 @@ import re
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from .cancel import takes_token
+from .cancel import takes_token as _takes_token
 from .errors import LibraryError
 
 MatchSpec = str | re.Pattern | Callable[[str], bool] | None
@@ -90,6 +91,7 @@ class Primitive:
         *,
         min_args: int | None = None,
         max_args: int | None = -1,
+        takes_token: bool | None = None,
     ) -> None:
         if not isinstance(fn_name, str) or not fn_name.strip():
             raise LibraryError(f"a primitive id must be a non-empty string, got {fn_name!r}")
@@ -110,8 +112,10 @@ class Primitive:
         self.min_args = lo if min_args is None else min_args
         self.max_args = hi if max_args == -1 else max_args
         self.param_names: tuple[str, ...] = names
-        self.takes_token = takes_token(fn)
-        """True when ``fn`` takes the cancel token (a keyword-only ``token`` parameter)."""
+        self.takes_token = _takes_token(fn) if takes_token is None else bool(takes_token)
+        """True when the executor passes ``fn`` the cancel token as ``token=``: declared by the
+        constructor's ``takes_token`` or, by default, read once from ``fn``'s signature (a
+        keyword-only ``token`` parameter). Callers read this, never the signature."""
 
     # thesis attribute names
     @property

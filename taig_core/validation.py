@@ -11,7 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .compiler import compile_graph
+from .blocks import node_spec
+from .compiler import CompiledGraph, compile_graph
 from .errors import GraphStructureError
 from .library import PrimitiveLibraryLike
 from .limits import args_problem
@@ -38,56 +39,69 @@ def _where(node: Node, index: int | None) -> str:
     return "halt condition" if index is None else f"node {index} ({node.type.value})"
 
 
-def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None) -> list[Problem]:
-    """Every reason ``graph`` cannot run with ``library`` (empty when it can)."""
+def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None, *,
+             compiled: CompiledGraph | None = None) -> list[Problem]:
+    """Every reason ``graph`` cannot run with ``library`` (empty when it can).
+
+    ``compiled`` is the graph's compiled structure when the caller has it already (an executor
+    preparing the graph): its blocks are then known to balance and are not compiled again.
+    """
     problems: list[Problem] = []
-    try:
-        compile_graph(graph)
-    except GraphStructureError as exc:
-        problems.append(Problem("structure", str(exc), exc.index))
-    checks: list[tuple[Node, int | None]] = [(n, i) for i, n in enumerate(graph.nodes)]
+    if compiled is None:
+        try:
+            compile_graph(graph)
+        except GraphStructureError as exc:
+            problems.append(Problem("structure", str(exc), exc.index))
+    checks: list[tuple[Node, int | None]] = list(enumerate(graph.nodes))  # type: ignore[arg-type]
     if graph.halt_condition is not None:
-        checks.append((graph.halt_condition, None))
-    for node, index in checks:
-        if not node.type.takes_primitive:
+        checks.append((None, graph.halt_condition))  # type: ignore[arg-type]
+    forms: dict[Any, Any] = {}  # node type -> its form, looked up once per type
+    get = library.get
+    for index, node in checks:
+        form = forms.get(node.type)
+        if form is None:
+            form = forms[node.type] = node_spec(node.type).form
+        if not form.takes_primitive:
             continue
-        where = _where(node, index)
         too_big = args_problem(node.args)
         if too_big is not None:
             problems.append(Problem(
-                "limits", f"{where}: arguments {too_big}, beyond what a message can carry",
-                index))
-        prim = library.get(node.pid)
+                "limits", f"{_where(node, index)}: arguments {too_big}, beyond what a message "
+                "can carry", index))
+        prim = get(node.pid)
         if prim is None:
             problems.append(Problem(
-                "unknown_pid",
-                f"{where}: unknown primitive '{node.pid}' in library {library.library_name()}",
-                index))
+                "unknown_pid", f"{_where(node, index)}: unknown primitive '{node.pid}' in "
+                f"library {library.library_name()}", index))
             continue
-        wants = PrimitiveKind.CONDITION if (index is None or node.type.takes_condition) \
+        wants = PrimitiveKind.CONDITION if (index is None or form.takes_condition) \
             else PrimitiveKind.ACTION
         if prim.kind is not wants:
             problems.append(Problem(
                 "wrong_kind",
-                f"{where}: '{node.pid}' is {_ARTICLE[prim.kind]} primitive, used as "
-                f"{_ARTICLE[wants]}", index))
+                f"{_where(node, index)}: '{node.pid}' is {_ARTICLE[prim.kind]} primitive, used "
+                f"as {_ARTICLE[wants]}", index))
         if not prim.accepts(len(node.args)):
             problems.append(Problem(
                 "arity",
-                f"{where}: '{node.pid}' takes {prim.arity_text()} argument(s), given "
-                f"{len(node.args)} {list(node.args)!r}",
+                f"{_where(node, index)}: '{node.pid}' takes {prim.arity_text()} argument(s), "
+                f"given {len(node.args)} {list(node.args)!r}",
                 index))
         if prim.runs_graph and node.args and store is not None:
-            child = node.args[0]
-            try:
-                exists = store.exists(str(child))
-            except Exception as exc:  # noqa: BLE001 - a bad name is a problem to report
-                problems.append(Problem("child_graph", f"{where}: graph name {child!r}: {exc}",
-                                        index))
-                continue
-            if not exists:
-                problems.append(Problem(
-                    "child_graph", f"{where}: nested graph '{child}' is not in the graph store "
-                    f"{getattr(store, 'directory', '')}".rstrip(), index))
+            problem = _child_problem(node, index, store)
+            if problem is not None:
+                problems.append(problem)
     return problems
 
+
+def _child_problem(node: Node, index: int | None, store: Any) -> Problem | None:
+    """Why the nested graph a ``run_ig`` node names cannot be found in ``store``, or None."""
+    child = node.args[0]
+    try:
+        exists = store.exists(str(child))
+    except Exception as exc:  # noqa: BLE001 - a bad name is a problem to report
+        return Problem("child_graph", f"{_where(node, index)}: graph name {child!r}: {exc}", index)
+    if exists:
+        return None
+    return Problem("child_graph", f"{_where(node, index)}: nested graph '{child}' is not in the "
+                   f"graph store {getattr(store, 'directory', '')}".rstrip(), index)

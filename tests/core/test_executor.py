@@ -89,6 +89,22 @@ def test_invalid_graph_runs_nothing(library, memory):
     assert memory.calls == []
 
 
+@pytest.mark.parametrize("validate_first", [True, False])
+def test_unbalanced_graph_is_a_validation_error_from_run(library, memory, validate_first):
+    """run() raises only ValidationError: an unbalanced graph is one too (its problem is the
+    structure), with every other problem beside it when validation runs."""
+    g = Graph("unbalanced")
+    g.add_action("log", args=["first"])
+    g.add_action("no_such_primitive")
+    g.add_if("flag", args=["x"])
+    with pytest.raises(ValidationError) as info:
+        Executor(library, memory, validate_first=validate_first).run(g)
+    codes = [p.code for p in info.value.problems]
+    assert codes == (["structure", "unknown_pid"] if validate_first else ["structure"])
+    assert "never closed" in str(info.value)
+    assert memory.calls == []
+
+
 def test_condition_returning_non_bool_fails(library, memory):
     g = Graph("nb")
     g.add_if("not_bool")

@@ -107,7 +107,11 @@ def test_loading_refuses_arguments_too_large_for_a_message():
     (["key", "z" * (MAX_STRING + 1)], f"more than {MAX_STRING}"),
     (["key", list(range(MAX_ITEMS + 1))], f"more than {MAX_ITEMS}"),
     (["a" * 600_000, "b" * 600_000], f"more than the {MAX_ARGS_CHARS} a message may carry"),
-], ids=["depth", "string", "items", "total"])
+    (["key", "\x00" * 200_000], f"more than the {MAX_ARGS_CHARS} a message may carry"),
+    (["key", ["a" * 600_000, ["b" * 600_000]]], f"more than the {MAX_ARGS_CHARS} a message"),
+    (["key", {"k" * 600_000: 1, "j" * 600_000: 2}], f"more than the {MAX_ARGS_CHARS} a message"),
+    (["key", [10**300] * 4000], f"more than the {MAX_ARGS_CHARS} a message may carry"),
+], ids=["depth", "string", "items", "total", "escapes", "nested-total", "keys", "big-ints"])
 def test_validation_reports_arguments_beyond_the_wire_limits_before_any_node_runs(
         library, memory, store, args, problem):
     graph = Graph("too_big")
@@ -120,6 +124,20 @@ def test_validation_reports_arguments_beyond_the_wire_limits_before_any_node_run
     with pytest.raises(ValidationError):
         Executor(library, memory, store).run(graph)
     assert memory.calls == []  # node 0 never ran
+
+
+@pytest.mark.parametrize("args", [
+    ["a" * (MAX_ARGS_CHARS - 4)],  # 2 quotes and 2 brackets: exactly the limit
+    ["\x00" * (MAX_ARGS_CHARS // 6 - 1)],  # escaped 6 to 1, just within
+    [{"k" * 1000: [1.5, None, True, -(10**17)]}] * 100,
+    [10**300, "x" * 1000],
+], ids=["at-limit", "escapes-within", "maps", "big-int"])
+def test_arguments_within_the_limits_pass_validation(library, store, args):
+    """The cheap size bound never refuses what fits: near the limit it measures exactly."""
+    graph = Graph("fits")
+    graph.add_action("log", args=["first"])
+    graph.add_node("ACTION", "log", args)
+    assert [p.code for p in validate(graph, library, store) if p.code == "limits"] == []
 
 
 def test_validation_checks_the_halt_condition_arguments_too(library, store):

@@ -189,6 +189,42 @@ def test_stop_from_another_thread_halts_a_dialogue_run(tmp_path):
     assert im.parse_input_text("stop") == "Nothing is running."
 
 
+@pytest.mark.timeout(30)
+def test_a_primitive_said_in_dialogue_gets_a_token_that_stop_fires(tmp_path):
+    """A cooperative primitive called straight from WAITING is given the cancel token, as the
+    executor would give it (thesis-style ones are called as before), and "stop" interrupts it."""
+    from taig_core import ActionPrimitive, PrimitiveLibrary, current_token
+
+    started, seen = threading.Event(), []
+
+    def drive(memory, *, token):
+        seen.append(token is current_token())
+        started.set()
+        seen.append(token.wait(60.0))  # True: woken by "stop", long before its 60 s
+
+    library = PrimitiveLibrary([ActionPrimitive("drive", drive, "Drive", "drive for a minute",
+                                                match_re_or_fn="drive")])
+    im = InteractiveManager(library=library, memory=DefaultMemory(), ig_dir=tmp_path)
+    replies: list[str] = []
+    speaker = threading.Thread(target=lambda: replies.append(im.parse_input_text("drive")))
+    speaker.start()
+    assert started.wait(10)
+    assert im.parse_input_text("stop") == "Stopping drive for a minute."
+    speaker.join(10)
+    assert seen == [True, True] and replies == ["Executed 'drive for a minute'."]
+    assert im.parse_input_text("stop") == "Nothing is running."
+
+
+def test_every_outcome_has_its_reply(tmp_path):
+    from taig_core import Outcome, RunResult
+
+    im = InteractiveManager(library=ExamplePrimitiveLibrary(), ig_dir=tmp_path)
+    replies = {o: im.describe_result("g", RunResult(o, "g", error="why")) for o in Outcome}
+    assert replies[Outcome.COMPLETED] == "Finished running g (completed)."
+    assert replies[Outcome.REJECTED] == "Could not find or run graph g. (refused: why)"
+    assert len(set(replies.values())) == len(Outcome)
+
+
 def test_builder_phrases_are_configurable(tmp_path):
     path = tmp_path / "phrases.yaml"
     path.write_text("builder_phrases:\n  confirm_pos: 'righty-o'\n  yes_learn: 'Go ahead.'\n")

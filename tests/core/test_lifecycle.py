@@ -302,6 +302,31 @@ def test_primitives_declare_whether_they_take_the_cancel_token():
     assert not RunIgPrimitive().takes_token
 
 
+def test_the_executor_reads_the_declared_token_flag_not_the_signature():
+    """``Primitive.takes_token`` is the one source: a ``**kwargs`` wrapper declared to take the
+    token gets it, and a function with a ``token`` keyword declared not to take it does not."""
+    from taig_core import Executor, Graph, PrimitiveLibrary
+
+    seen: list[object] = []
+
+    def wrapper(memory, **kwargs):
+        seen.append(type(kwargs.get("token")).__name__)
+
+    def opted_out(memory, *, token="not given"):
+        seen.append(token)
+
+    wrapped = ActionPrimitive("wrapped", wrapper, takes_token=True)
+    plain = ActionPrimitive("opted_out", opted_out, takes_token=False)
+    assert wrapped.takes_token and not plain.takes_token
+    assert ActionPrimitive("default", opted_out).takes_token  # read from the signature
+    g = Graph("g")
+    g.add_action("wrapped")
+    g.add_action("opted_out")
+    result = Executor(PrimitiveLibrary([wrapped, plain]), DefaultMemory()).run(g)
+    assert result.outcome is Outcome.COMPLETED
+    assert seen == ["CancelToken", "not given"]
+
+
 CLI_JOURNAL = Journal()
 
 

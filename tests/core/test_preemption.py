@@ -142,7 +142,7 @@ def test_halt_condition_interrupts_a_60s_cooperative_primitive(library, robot):
     assert robot.interrupted == [True]  # token.wait returned because the token fired
     assert robot.tokens[0].reason == "halted"
     assert robot.log == ["before"]
-    assert "held while node 1 ran" in result.error
+    assert "held while its node 1 ran" in result.error
     halted = [e for e in recorder.events if e.kind is EventKind.HALTED]
     assert len(halted) == 1 and halted[0].graph == "drive"
 
@@ -179,6 +179,34 @@ def test_nested_childs_primitive_halted_and_parent_continues(library, robot, tmp
     halted = [e for e in recorder.events if e.kind is EventKind.HALTED]
     assert [(e.graph, e.depth) for e in halted] == [("child", 1)]
     assert not executor.token.cancelled  # the run itself was never cancelled
+
+
+@pytest.mark.timeout(30)
+@pytest.mark.parametrize("after", [True, False])
+def test_parents_halt_condition_interrupts_a_nested_childs_primitive(library, robot, tmp_path,
+                                                                     after):
+    """The parent's run_ig node is one of its primitives: its halt condition (an e-stop, say) is
+    polled while the child runs, the child's primitive is told, and the parent halts too —
+    also when run_ig was its last node."""
+    store = GraphStore(tmp_path)
+    child = Graph("child")
+    child.add_action("drive", args=[LONG])
+    child.add_action("log", args=["child never"])
+    store.save("child", child)
+    parent = Graph("parent")
+    parent.set_halt_condition("flag", args=["estop"])
+    parent.add_action(library.run_ig_name, args=["child"])
+    if after:
+        parent.add_action("log", args=["parent never"])
+    recorder = TraceRecorder()
+    executor = Executor(library, robot, store, poll_period=0.01, observers=[recorder])
+    result = run_while(executor, parent, robot, lambda: robot.info.__setitem__("estop", True))
+    assert result.outcome is Outcome.HALTED
+    assert robot.interrupted == [True] and robot.tokens[0].reason is Outcome.HALTED
+    assert robot.log == []
+    assert "graph 'parent' held while its node 0 ran" in result.error
+    halted = [(e.graph, e.depth) for e in recorder.events if e.kind is EventKind.HALTED]
+    assert halted == [("child", 1), ("parent", 0)]
 
 
 @pytest.mark.timeout(30)
