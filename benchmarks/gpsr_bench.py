@@ -1,23 +1,35 @@
-"""GPSR frame parser speed: sentences per second and the p99 parse time (target: well under
-10 ms per sentence), in one process.
+"""GPSR frame parser speed: sentences per second and the p50/p99 parse time per sentence
+(target: well under 10 ms), in one process.
 
 Workloads, from the default arena's seeded generator: complete commands, incomplete commands
 (one missing or unexpected parameter each), and sentences that match nothing (the null frame).
-The peer, run on the same sentences in the same process, is the parser's own first stage alone
-(normalising and lexing into words and arena phrases), so the ratio says what the grammar itself
-costs. Each figure is the best of ``--repeat`` runs; CPU time is printed beside wall time, as
-the machine may be shared. The grammar's build time (once per arena and frameset) is printed
-separately.
+Two peers run on the same sentences in the same process:
+
+* ``lex only``: the parser's first stage alone (normalising and lexing into words and arena
+  phrases), so the ratio says what the grammar itself costs;
+* ``gc as is``: the same parse with the cyclic collector left to itself (without
+  :mod:`sim_robots.gpsr.parser`'s collection of each parse's forest), which is where the tail
+  came from.
+
+Each figure is the best of ``--repeat`` runs (by total CPU time). CPU time (this process's) is
+the headline, as the machine may be shared; wall time is printed beside it. The grammar's build
+time (once per arena and frameset) is printed separately.
 
 Run: .venv/bin/python benchmarks/gpsr_bench.py [--sentences N] [--repeat R] [--arena DIR]
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import time
+from collections.abc import Callable
+from unittest import mock
 
 from sim_robots.gpsr import FrameParser, load_arena, normalise
+from sim_robots.gpsr import parser as parser_module
 from sim_robots.gpsr.generator import CommandGenerator
+
+TARGET_MS = 10.0
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -25,21 +37,25 @@ def _percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, int(q * len(ordered)))]
 
 
-def _time_each(fn, texts: list[str]) -> tuple[list[float], list[float], float]:
-    """Per-sentence wall and CPU times (s), and the total wall time (s)."""
-    walls, cpus = [], []
-    wall0 = time.perf_counter()
-    for text in texts:
-        t0, c0 = time.perf_counter(), time.process_time()
-        fn(text)
-        cpus.append(time.process_time() - c0)
-        walls.append(time.perf_counter() - t0)
-    return walls, cpus, time.perf_counter() - wall0
+class Run:
+    """Per-sentence CPU and wall times (s) of one pass over the sentences."""
+
+    def __init__(self, fn: Callable[[str], object], texts: list[str]) -> None:
+        self.cpus: list[float] = []
+        self.walls: list[float] = []
+        for text in texts:
+            t0, c0 = time.perf_counter(), time.process_time()
+            fn(text)
+            self.cpus.append(time.process_time() - c0)
+            self.walls.append(time.perf_counter() - t0)
+        self.cpu = sum(self.cpus)
+
+    def ms(self, values: list[float], q: float) -> float:
+        return _percentile(values, q) * 1e3
 
 
-def _best(fn, texts: list[str], repeat: int) -> tuple[list[float], list[float], float]:
-    runs = [_time_each(fn, texts) for _ in range(repeat)]
-    return min(runs, key=lambda run: run[1])
+def _best(fn: Callable[[str], object], texts: list[str], repeat: int) -> Run:
+    return min((Run(fn, texts) for _ in range(repeat)), key=lambda run: run.cpu)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -60,23 +76,34 @@ def main(argv: list[str] | None = None) -> int:
         "no frame": [" ".join(generator.generate().text.split()[::-1])
                      for _ in range(args.sentences)],
     }
-    def lex_only(text: str) -> None:  # the peer: the parser's first stage alone
+
+    def lex_only(text: str) -> None:
         parser.grammar.tokens(normalise(text))
 
     print(f"grammar built in {build * 1000:.0f} ms (arena {parser.arena.directory})")
-    print("wall: elapsed time; cpu: this process's CPU time (what a busy machine does not "
-          "inflate)")
-    print(f"{'workload':<11} {'sentences/s':>11} {'wall p50':>8} {'wall p99':>8} {'cpu p50':>8} "
-          f"{'cpu p99':>8} {'cpu max':>8} {'lex-only':>8} {'parse/lex':>9} {'frames':>7}  (ms)")
+    print(f"{args.sentences} sentences per workload, best of {args.repeat} runs; times in ms "
+          f"per sentence; cpu: this process's CPU time, wall: elapsed; sent/s by cpu")
+    head = (f"{'workload':<11} {'sent/s':>7} {'cpu p50':>8} {'cpu p99':>8} {'cpu max':>8} "
+            f"{'wall p50':>8} {'wall p99':>8} | {'gc as is: p50':>13} {'p99':>6} {'max':>6} "
+            f"| {'lex only':>8} {'parse/lex':>9} {'frames':>6}")
+    print(head)
+    print("-" * len(head))
+    tail = []
     for name, texts in workloads.items():
-        walls, cpus, wall = _best(parser.parse, texts, args.repeat)
-        _, _, peer_wall = _best(lex_only, texts, args.repeat)
+        run = _best(parser.parse, texts, args.repeat)
+        with mock.patch.object(parser_module, "_young_garbage", contextlib.nullcontext):
+            peer = _best(parser.parse, texts, args.repeat)
+        lex = _best(lex_only, texts, args.repeat)
         found = sum(parser.parse(t).frame is not None for t in texts)
-        ms = [_percentile(walls, 0.5), _percentile(walls, 0.99), _percentile(cpus, 0.5),
-              _percentile(cpus, 0.99), max(cpus), peer_wall / len(texts)]
-        print(f"{name:<11} {len(texts) / wall:>11.0f} "
-              + " ".join(f"{v * 1e3:>8.2f}" for v in ms)
-              + f" {wall / peer_wall:>9.0f} {found:>7}")
+        tail.append(run.ms(run.cpus, 0.99))
+        print(f"{name:<11} {len(texts) / run.cpu:>7.0f} {run.ms(run.cpus, .5):>8.2f} "
+              f"{run.ms(run.cpus, .99):>8.2f} {max(run.cpus) * 1e3:>8.2f} "
+              f"{run.ms(run.walls, .5):>8.2f} {run.ms(run.walls, .99):>8.2f} | "
+              f"{peer.ms(peer.cpus, .5):>13.2f} {peer.ms(peer.cpus, .99):>6.2f} "
+              f"{max(peer.cpus) * 1e3:>6.2f} | {lex.cpu / len(texts) * 1e3:>8.3f} "
+              f"{run.cpu / lex.cpu:>9.0f} {found:>6}")
+    print(f"p99 parse time (cpu): {max(tail):.2f} ms at worst over the workloads "
+          f"(target: well under {TARGET_MS:.0f} ms)")
     return 0
 
 

@@ -5,8 +5,23 @@ start rule of the arena's :class:`~sim_robots.gpsr.grammar.CommandGrammar`, and 
 derivation is read slot by slot: a value of the right class goes to ``parameters`` (as the
 arena spells it), a wrong or unknown one to ``unexpected``, an empty one to ``missing`` — in the
 order of the sentence. Text that no frame of the frameset fits gives the null frame.
+
+Garbage: Lark's Earley forest is a web of cycles (symbol nodes and their packed nodes point at
+each other), about a thousand objects a sentence, which only the cyclic collector frees. Left to
+itself, the collector runs mid-parse, finds the forest still alive and ages it; aged garbage
+then triggers full collections, each of which walks every object of the process (the grammar
+alone is ~45,000) — that was the p99 of the parse time (8-30 ms where the median is 3-4 ms).
+So :meth:`FrameParser.parse` holds the collector off while Lark parses and then collects the
+youngest generation, which holds just that forest: the cost is paid in the parse, bounded by
+the sentence, and nothing a parse leaves behind ever ages. (Dropped: ``gc.freeze()`` after the
+build, which hides the grammar from full collections but changes the whole process's collector
+and still lets the forests age.)
 """
 from __future__ import annotations
+
+import gc
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from lark import Tree
 from lark.exceptions import LarkError
@@ -19,6 +34,21 @@ from .grammar import CommandGrammar
 
 MAX_WORDS = 60
 """Longer text is not parsed (a spoken command is a sentence; Earley time grows with length)."""
+
+
+@contextmanager
+def _young_garbage() -> Iterator[None]:
+    """Hold the cyclic collector off for the block, then collect the youngest generation (the
+    parse's forest: see the module doc). A collector that was off stays off."""
+    if not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+        gc.collect(0)
 
 
 class FrameParser:
@@ -42,11 +72,13 @@ class FrameParser:
         words = normalise(text)
         if not words or words.count(" ") >= MAX_WORDS:
             return null_frame(text)
-        try:
-            tree = self.grammar.parser(frameset).parse(words)
-        except LarkError:
-            return null_frame(text)
-        return self._read(tree, words, text)
+        lark = self.grammar.parser(frameset)
+        with _young_garbage():
+            try:
+                tree = lark.parse(words)
+            except LarkError:
+                return null_frame(text)
+            return self._read(tree, words, text)
 
     def _read(self, tree: Tree, words: str, raw: str) -> Frame:
         frame = next(child for child in tree.children if isinstance(child, Tree))
