@@ -27,6 +27,7 @@ from taig_core import (
     Executor,
     Graph,
     Manager,
+    Outcome,
     PrimitiveLibrary,
     TraceRecorder,
 )
@@ -126,7 +127,7 @@ def time_manager(graph: Graph, repeat: int) -> tuple[float, float]:
         t0 = time.perf_counter()
         result = m.run()
         elapsed = time.perf_counter() - t0
-        assert result.outcome.value == "completed"
+        assert result.outcome is Outcome.COMPLETED
         best = min(best, elapsed * 1e6 / result.steps)
     return best, first_us
 

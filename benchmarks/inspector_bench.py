@@ -42,7 +42,7 @@ os.environ.pop("ROS_LOCALHOST_ONLY", None)
 DOMAIN = 100 + os.getpid() % 100
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN)
 
-from taig_core import Graph, save_graph  # noqa: E402
+from taig_core import Graph, Outcome, save_graph  # noqa: E402
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, encode  # noqa: E402
 from taig_ros.supervisor import NodeSpec, Supervisor  # noqa: E402
 from taig_ros.testing.probe import Probe  # noqa: E402
@@ -103,7 +103,7 @@ def run_once(probe: Probe, graph: str, timeout: float = 120.0) -> float:
     start = len(probe.events)
     after = probe.run(graph)
     status = probe.wait_outcome(graph=graph, after=after, timeout=timeout)
-    if status is None or status.last_outcome != "completed":
+    if status is None or status.last_outcome != Outcome.COMPLETED:
         raise SystemExit(f"{graph} on {probe.ns}: {status}")
     run_id = status.last_run_id
     got = probe.wait_for(lambda: [e for e in probe.events[start:] if e.run_id == run_id
@@ -173,7 +173,7 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
         if ahead > 0:
             time.sleep(ahead)
     elapsed = time.perf_counter() - t0
-    status(state="idle", last_run_id=run_id, last_graph="flood", last_outcome="completed",
+    status(state="idle", last_run_id=run_id, last_graph="flood", last_outcome=Outcome.COMPLETED,
            last_steps=events)
     deadline = time.monotonic() + 30
     after = _state(url)

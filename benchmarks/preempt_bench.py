@@ -24,6 +24,7 @@ from taig_core import (
     DefaultMemory,
     Executor,
     Graph,
+    Outcome,
     PrimitiveLibrary,
 )
 from taig_core.cancel import CancelToken
@@ -88,7 +89,7 @@ def one_run(pid: str, how: str, poll_period: float, settle: float) -> float:
     result = executor.run(graph(pid, how == "halt"))
     done = time.perf_counter()
     thread.join()
-    assert result.outcome.value == ("cancelled" if how == "cancel" else "halted"), result
+    assert result.outcome is (Outcome.CANCELLED if how == "cancel" else Outcome.HALTED), result
     return (done - stamp[0]) * 1e3
 
 

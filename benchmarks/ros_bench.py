@@ -47,7 +47,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from taig_core import ActionPrimitive, BasePrimitiveLibrary
+from taig_core import ActionPrimitive, BasePrimitiveLibrary, Outcome
 
 HERE = Path(__file__).resolve().parent
 NS = "/bench"
@@ -274,7 +274,7 @@ def measure_during_long_primitive(client: Client, rounds: int) -> list[float]:
         start = time.perf_counter()
         client.primitive()
         samples.append(time.perf_counter() - start)
-    token.cancel("cancelled", "benchmark done")
+    token.cancel(Outcome.CANCELLED, "benchmark done")
     thread.join(10)
     if thread.is_alive():
         raise SystemExit("error: the 60 s primitive was not cancelled on the server")
@@ -309,7 +309,7 @@ def measure_halt(client: Client, halts: int) -> tuple[list[float], list[float]]:
             stopped = next(t for t, v in client.twists if t > halted and v == 0)
         status = probe.wait_outcome(run_id=running.run_id, timeout=10.0)
         ended = time.perf_counter()
-        if status is None or status.last_outcome != "cancelled":
+        if status is None or status.last_outcome != Outcome.CANCELLED:
             raise SystemExit(f"error: the halted run ended as {status}")
         to_zero.append(stopped - halted)
         to_end.append(ended - halted)

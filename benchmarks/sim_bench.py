@@ -83,6 +83,7 @@ def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
     from std_msgs.msg import String
 
     from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
+    from taig_core import Outcome
     from taig_ros.supervisor import Supervisor
 
     out = Path(tempfile.mkdtemp(prefix="sim_bench_"))
@@ -116,7 +117,7 @@ def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
                 status = observer.run_graph("matching_game", timeout=300.0)
                 wall = time.monotonic() - t0
                 time.sleep(0.6)  # the status of the game's last moments
-                if status.last_outcome != "completed":
+                if status.last_outcome != Outcome.COMPLETED:
                     print(f"warning: {robot} game {status.last_outcome}: {status.last_error}")
                 with lock:
                     rates = {other: window_rates(list(statuses[other]), t0, t0 + wall + 0.6)

@@ -47,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
     from sim_robots.matching_game_graph import reuse_count
     from sim_robots.profiles import profile, robot_names
-    from taig_core import load_graph, render_graph
+    from taig_core import Outcome, load_graph, render_graph
     from taig_ros.supervisor import Supervisor, SupervisorError
 
     robots = robot_names()
@@ -126,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
                     if not snapshot_done:
                         pictures += observer.snapshot(robot)
                     score = observer.scores[robot]
-                    if status.last_outcome == "completed":
+                    if status.last_outcome == Outcome.COMPLETED:
                         observer.wait_game_over(robot)
                     results[robot] = {"outcome": status.last_outcome, "error": status.last_error,
                                       "wall": time.monotonic() - t0, "final": score.final,
@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         pairs = final.get("pairs", {})
         acc = res["accuracy"]
         acc_text = f"{100 * acc:.2f}%" if acc is not None else "n/a"
-        done = res["outcome"] == "completed" and final.get("over")
+        done = res["outcome"] == Outcome.COMPLETED and final.get("over")
         finished += bool(done)
         print(f"{about} {res['outcome'] or '?':<10} "
               f"{final.get('turns', 0):>5} {pairs.get('robot', 0):>11} "

@@ -1,12 +1,14 @@
 """Cancel tokens: how a running primitive learns that it should stop.
 
 The executor gives every running graph a :class:`CancelToken`. The token fires when
-:meth:`Executor.cancel` is called (reason ``"cancelled"``) or when the graph's halt condition is
-found true while one of its primitives runs (reason ``"halted"``). A primitive receives it in one
-of two ways, both optional — a thesis-style ``fn(memory, *args)`` never sees a token:
+:meth:`Executor.cancel` is called (reason :attr:`Outcome.CANCELLED`) or when the graph's halt
+condition is found true while one of its primitives runs (reason :attr:`Outcome.HALTED`). A
+primitive receives it in one of two ways, both optional — a thesis-style ``fn(memory, *args)``
+never sees a token:
 
-* it declares a keyword-only parameter named ``token``: ``def drive(memory, speed, *, token)``;
-  the executor then calls ``fn(memory, *args, token=token)``;
+* it declares a keyword-only parameter named ``token``: ``def drive(memory, speed, *, token)``
+  (or its primitive is built with ``takes_token=True``); the executor then calls
+  ``fn(memory, *args, token=token)``;
 * it calls :func:`current_token` (the token of the innermost graph running on this thread), e.g.
   a proxy whose signature it cannot change.
 

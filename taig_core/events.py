@@ -11,6 +11,8 @@ from collections.abc import Callable
 from time import time as _now
 from typing import Any
 
+from .outcome import Outcome
+
 
 class EventKind(str, enum.Enum):
     """What happened."""
@@ -19,9 +21,9 @@ class EventKind(str, enum.Enum):
     GRAPH_FINISHED = "graph_finished"
     NODE_STARTED = "node_started"
     NODE_FINISHED = "node_finished"
-    HALTED = "halted"
-    CANCELLED = "cancelled"
-    FAILED = "failed"
+    HALTED = Outcome.HALTED.value  # a graph stopped with that outcome (the outcome's own value)
+    CANCELLED = Outcome.CANCELLED.value
+    FAILED = Outcome.FAILED.value
 
 
 class ExecutionEvent:

@@ -17,8 +17,11 @@ Execution rules (each is tested in ``tests/core/test_executor.py``):
   at once; the run stops before its next node in any case (outcome CANCELLED).
 * While one of a graph's primitives runs, that graph's halt condition is polled every
   ``poll_period`` seconds on a shared poller thread; when it holds, the graph's token fires
-  (reason "halted") and the graph stops as soon as the primitive returns — a halted child still
-  returns control to its parent. A primitive that ignores its token runs to its end first.
+  (reason :attr:`Outcome.HALTED`) and the graph stops as soon as the primitive returns — a
+  halted child still returns control to its parent. A parent's ``run_ig`` node is one of its
+  primitives: the parent's halt condition is polled while the child runs, and when it holds
+  the child's primitive is told too (its token descends from the parent's), the child stops,
+  and so does the parent. A primitive that ignores its token runs to its end first.
 * A WHILE with an empty body is a wait: its condition is polled every ``poll_period`` seconds and
   the wait wakes at once on cancel. Loops with a body run at full speed; nothing sleeps otherwise.
 * What each block does is the block's own rule (:meth:`taig_core.blocks.Block.execute`); the
@@ -222,7 +225,7 @@ class Executor:
 
     def halt_subtask(self, message: str = "halted by request") -> str | None:
         """Halt only the innermost running nested graph (thread-safe), as its halt condition
-        would: its token fires (reason "halted"), it stops, and its parent goes on (thesis
+        would: its token fires (reason :attr:`Outcome.HALTED`), it stops, and its parent goes on (thesis
         §4.2.3 "Stop Subtask"). The halted graph's name, or None when no nested graph runs."""
         frames = list(self._frames)
         if len(frames) < 2:
