@@ -49,7 +49,7 @@ setup(
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
                 "networkx>=3.0"],
         "learn": [
-            "gymnasium>=1.0",
+            "gymnasium[box2d]>=1.0",  # Box2D for LunarLander-v3: wheels, no build (Python < 3.14)
             "scikit-learn>=1.3",
             "tqdm>=4.60",
             "matplotlib>=3.7",

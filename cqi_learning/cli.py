@@ -149,7 +149,10 @@ def cmd_train(args) -> int:
         save_policy(args.out, policy_document(
             res.policy(), config.env, config.env_settings, config.method,
             config.hyper_parameters(), config.seed,
-            extra={"train_seconds": res.seconds, "train_steps_per_second": res.steps_per_second,
+            extra={"train_seconds": res.seconds,
+                   "train_steps_per_second": res.steady_steps_per_second or res.steps_per_second,
+                   "train_steps_per_second_with_compiling": res.steps_per_second,
+                   "first_chunk_seconds": res.first_chunk[1] if res.first_chunk else None,
                    "steps_done": res.steps_done, "complete": res.steps_done >= config.steps,
                    "eval_avg_reward": ev.mean_return if ev else None,
                    "eval_steps": args.eval_steps if ev else 0}))
@@ -176,12 +179,23 @@ def cmd_train(args) -> int:
     ev = evaluate(res, steps=args.eval_steps) if args.eval_steps > 0 else None
     save(res, ev)
     line = (f"trained {config.method} on {config.env}: {config.steps} steps in "
-            f"{res.seconds:.1f} s ({res.steps_per_second:,.0f} steps/s), tree size {res.tree_size}")
+            f"{res.seconds:.1f} s ({_rate_text(res)}), tree size {res.tree_size}")
     if ev:
         line += f", avg reward {ev.mean_return:.3f} over {ev.n_episodes} evaluation episodes"
     print(line)
     print(f"policy written to {args.out}")
     return EXIT_OK
+
+
+def _rate_text(res) -> str:
+    """The training rate without compiling (measured after the first chunk, as the progress bar
+    does) beside the whole run's, which includes compiling or loading the numba kernels."""
+    steady = res.steady_steps_per_second
+    if steady is None:
+        return f"{res.steps_per_second:,.0f} steps/s, compiling the kernels included"
+    return (f"{steady:,.0f} steps/s after the first {res.first_chunk[0]:,}-step chunk, which "
+            f"took {res.first_chunk[1]:.1f} s with compiling; {res.steps_per_second:,.0f} "
+            f"steps/s overall")
 
 
 class _ProgressBar:
@@ -243,13 +257,21 @@ def _render_dot(dot_text: str, path: str, fmt: str) -> None:
     if exe is None:
         raise RuntimeError(f"writing .{fmt} needs Graphviz's 'dot' program; install graphviz or "
                            f"write .dot instead")
-    proc = subprocess.run([exe, f"-T{fmt}", "-o", path], input=dot_text.encode(),
-                          capture_output=True, timeout=120, check=False)
-    if proc.returncode != 0:
-        raise RuntimeError(f"dot failed: {proc.stderr.decode(errors='replace').strip()}")
+    tmp = f"{path}.tmp{os.getpid()}"  # renamed into place only once dot has succeeded
+    try:
+        proc = subprocess.run([exe, f"-T{fmt}", "-o", tmp], input=dot_text.encode(),
+                              capture_output=True, timeout=120, check=False)
+        if proc.returncode != 0:
+            raise RuntimeError(f"dot failed: {proc.stderr.decode(errors='replace').strip()}")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def cmd_export_tree(args) -> int:
+    from taig_core import atomic_write_text
+
     from .training.policy_file import load_policy, spec_of
     from .tree_export import FORMATS, leaf_notes, leaf_visits, tree_json, tree_to_python
 
@@ -281,11 +303,13 @@ def cmd_export_tree(args) -> int:
     if fmt in ("svg", "png"):
         _render_dot(text, args.out, fmt)
     else:
-        tmp = f"{args.out}.tmp{os.getpid()}"
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, args.out)
-    merged = f" (simplified from {policy.n_nodes})" if args.simplify else ""
+        atomic_write_text(args.out, text)
+    if not args.simplify:
+        merged = ", as learned"
+    elif tree.n_nodes < policy.n_nodes:
+        merged = f", simplified from {policy.n_nodes}: same-action sibling leaves merged"
+    else:
+        merged = ", no same-action sibling leaves to merge"
     print(f"tree ({tree.n_nodes} nodes{merged}) written to {args.out}")
     return EXIT_OK
 

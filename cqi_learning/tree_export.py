@@ -109,6 +109,15 @@ class TreePolicyClassifier:
         self.classes_ = list(range(len(ACTIONS)))
         self.n_features_in_ = N_FEATURES
 
+    def __sklearn_tags__(self):  # scikit-learn >= 1.6 (Pipeline etc.); imported only when asked
+        from sklearn.utils import ClassifierTags, Tags, TargetTags
+
+        return Tags(estimator_type="classifier", target_tags=TargetTags(required=False),
+                    classifier_tags=ClassifierTags())
+
+    def __sklearn_is_fitted__(self):  # the tree is learned already
+        return True
+
     def get_params(self, deep=True):
         return {}
 
@@ -153,7 +162,8 @@ def tree_to_python(tree: DecisionTree, expander=None, n_features: int | None = N
     out = [f'"""{doc}', "",
            "act(obs) returns the action index (ACTIONS names it) for one raw observation;",
            "predict(X) does it for many; TreePolicyClassifier wraps both for scikit-learn.",
-           "Plain Python, no imports: s[f] < u goes to the first branch.", '"""', "",
+           "Plain Python, no imports (scikit-learn's tags only when scikit-learn asks): s[f] < u "
+           "goes to the first branch.", '"""', "",
            f"FEATURES = {raw_names!r}", f"ACTIONS = {actions!r}", f"N_FEATURES = {raw}", "", "",
            "def act(obs):", '    """The tree\'s action for one observation (a sequence of '
            f'{raw} numbers)."""']

@@ -104,7 +104,26 @@ def verdict(cqi_returns, viper_returns) -> str:
     diff = a.mean() - b.mean()
     if abs(diff) <= 2 * se or diff == 0:
         return f"tie (difference {diff:+.1f} within 2 s.e. {2 * se:.1f})"
-    return (f"{'CQI' if diff > 0 else 'VIPER'} earns more ({diff:+.1f}, 2 s.e. {2 * se:.1f})")
+    return (f"{'CQI' if diff > 0 else 'VIPER'} earns more at matched leaves, by {abs(diff):.1f} "
+            f"(2 s.e. {2 * se:.1f})")
+
+
+def leaves_verdict(summary: dict) -> str:
+    """The other half of the comparison: the smallest fixed VIPER budget whose mean return is at
+    least CQI's, against CQI's mean leaf count (VIPER holding CQI's return with fewer leaves)."""
+    cqi_ret = summary["cqi"]["return"]["mean"]
+    cqi_leaves = summary["cqi"]["leaves"]["mean"]
+    fixed = summary.get("fixed_budgets") or {}
+    holding = [int(b) for b, f in fixed.items() if f["return"]["mean"] >= cqi_ret]
+    if not fixed:
+        return "no fixed-budget VIPER runs"
+    if not holding:
+        return (f"no VIPER tree of {'/'.join(fixed)} leaves reaches CQI's return "
+                f"({cqi_ret:.1f} with {cqi_leaves:.1f} leaves)")
+    b = min(holding)
+    who = "VIPER wins" if b < cqi_leaves else "CQI wins" if b > cqi_leaves else "tie"
+    return (f"at fewer leaves: {who} (VIPER reaches CQI's {cqi_ret:.1f} with {b} leaves; "
+            f"CQI used {cqi_leaves:.1f})")
 
 
 def run_path(out_dir: str, env: str) -> str:
@@ -147,7 +166,8 @@ def run_env(env: str, seeds: int, out_dir: str, scale: float = 1.0,
         leaves = (res.tree_size + 1) // 2
         rows["cqi"].append({"seed": seed, "return": ev.mean_return, "leaves": leaves,
                             "nodes": res.tree_size, "seconds": cqi_wall,
-                            "train_steps_per_second": res.steps_per_second})
+                            "train_steps_per_second": res.steady_steps_per_second
+                            or res.steps_per_second})
         t = time.perf_counter()
         vr = viper(spec, oracle, max_leaves=max(2, leaves), seed=seed, **vs)
         ret = rollouts(spec, vr.act, episodes=eval_episodes, seed=EVAL_SEED)[0]
@@ -221,6 +241,7 @@ def format_table(summaries: list[dict], command: str) -> str:
                 f"{b} leaves {ms(f['return'])} ({f['seconds']['mean']:.1f} s)"
                 for b, f in fixed.items()))
         lines.append(f"{'':16s} verdict: {s['verdict']}")
+        lines.append(f"{'':16s}          {leaves_verdict(s)}")
     return "\n".join(lines) + "\n"
 
 
@@ -247,11 +268,12 @@ def reproduce_interpretable(envs=None, seeds: int = 5, out_dir: str = "results/i
     for e in envs:
         one = (f"taig-learn reproduce interpretable --trials {seeds} --envs {e} --out-dir "
                f"{out_dir}" + (f" --scale {scale:g}" if scale != 1.0 else ""))
-        summaries.append(run_env(e, seeds, out_dir, scale, eval_episodes, viper_settings, log,
-                                 one))
+        s = run_env(e, seeds, out_dir, scale, eval_episodes, viper_settings, log, one)
+        s["verdict"] = verdict(s["cqi"]["return"]["values"], s["viper"]["return"]["values"])
+        summaries.append(s)
     text = format_table(summaries, command)
-    text += ("Wall times are per seed, measured on a shared 2-core machine (other jobs running); "
-             "each task's run file in runs/ names the command that made it.\n")
+    text += ("Wall times are per seed, on the machine that ran each task; each task's run file "
+             "in runs/ names the command that made it.\n")
     paths = [os.path.join(out_dir, "comparison.txt"), os.path.join(out_dir, "comparison.json")]
     atomic_write_text(paths[0], text)
     atomic_write_text(paths[1], json.dumps({"command": command, "summaries": summaries}, indent=1) + "\n")

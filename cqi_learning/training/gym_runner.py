@@ -49,12 +49,13 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
     rets, sizes, ends = [], [], []
     total, done, next_report = int(config.steps), 0, chunk_steps
     venv = spec.make_vector(n, config.max_episode_steps)
+    first = None  # (steps, seconds) when the first chunk ended: it includes compiling
     t0 = time.perf_counter()
 
     def result(steps_done=-1):
         return TrainResult(config, learner, expander, spec, np.array(rets),
                            np.array(sizes, dtype=np.int64), np.array(ends, dtype=np.int64),
-                           time.perf_counter() - t0, steps_done)
+                           time.perf_counter() - t0, steps_done, first_chunk=first)
 
     try:
         venv.action_space.seed(config.seed)
@@ -91,9 +92,11 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
                 ends.append(done)
                 ep_ret[j], ep_len[j] = 0.0, 0
             expand_batch(raw_next, plan, cur)
-            if progress is not None and (done >= next_report or done >= total):
+            if done >= next_report or done >= total:
                 next_report += chunk_steps
-                progress(done, result(done))
+                first = first or (done, time.perf_counter() - t0)
+                if progress is not None:
+                    progress(done, result(done))
     except KeyboardInterrupt:
         return replace(result(done), interrupted=True)
     finally:

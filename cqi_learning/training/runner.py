@@ -213,6 +213,9 @@ class TrainResult:
     seconds: float
     steps_done: int = -1
     interrupted: bool = False
+    #: ``(steps, seconds)`` at the end of the first chunk, which includes compiling (or loading)
+    #: the numba kernels; None until it ended.
+    first_chunk: tuple[int, float] | None = None
 
     def __post_init__(self):
         if self.steps_done < 0:
@@ -220,7 +223,19 @@ class TrainResult:
 
     @property
     def steps_per_second(self) -> float:
+        """Steps per second over the whole run, compiling the kernels included."""
         return self.steps_done / self.seconds if self.seconds > 0 else math.inf
+
+    @property
+    def steady_steps_per_second(self) -> float | None:
+        """Steps per second after the first chunk (the training rate without compiling);
+        None when the run was a single chunk."""
+        if self.first_chunk is None:
+            return None
+        steps, seconds = self.first_chunk
+        if self.steps_done <= steps or self.seconds <= seconds:
+            return None
+        return (self.steps_done - steps) / (self.seconds - seconds)
 
     @property
     def tree_size(self) -> int:
@@ -316,6 +331,7 @@ def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> Trai
     method = M_PYEATT if config.method == "pyeatt" else M_CQI
     total = int(config.steps)
     done = 0
+    first = None
     t0 = time.perf_counter()
     try:
         while done < total:
@@ -337,23 +353,27 @@ def train(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> Trai
             sizes.append(log_size[:k].copy())
             ends.append(log_step[:k].copy())
             done += n
+            first = first or (done, time.perf_counter() - t0)
             if progress is not None:
                 progress(done, _result(config, learner, expander, spec, rets, sizes, ends,
-                                       time.perf_counter() - t0, done))
+                                       time.perf_counter() - t0, done, first))
     except KeyboardInterrupt:
         # numba defers the signal to the end of the running kernel: the tree is consistent
         return replace(_result(config, learner, expander, spec, rets, sizes, ends,
-                               time.perf_counter() - t0, int(loop[L_STEP])), interrupted=True)
-    return _result(config, learner, expander, spec, rets, sizes, ends, time.perf_counter() - t0)
+                               time.perf_counter() - t0, int(loop[L_STEP]), first),
+                       interrupted=True)
+    return _result(config, learner, expander, spec, rets, sizes, ends, time.perf_counter() - t0,
+                   first_chunk=first)
 
 
 def _result(config, learner, expander, spec, rets, sizes, ends, seconds,
-            steps_done=-1) -> TrainResult:
+            steps_done=-1, first_chunk=None) -> TrainResult:
     cat = np.concatenate
     return TrainResult(config, learner, expander, spec,
                        cat(rets) if rets else np.zeros(0),
                        cat(sizes) if sizes else np.zeros(0, dtype=np.int64),
-                       cat(ends) if ends else np.zeros(0, dtype=np.int64), seconds, steps_done)
+                       cat(ends) if ends else np.zeros(0, dtype=np.int64), seconds, steps_done,
+                       first_chunk=first_chunk)
 
 
 @dataclass

@@ -6,6 +6,7 @@ import shutil
 import sys
 import types
 
+import numpy as np
 import pytest
 
 from cqi_learning.cli import main
@@ -174,7 +175,10 @@ def test_training_checkpoints_and_ctrl_c_keeps_what_was_learned(tmp_path):
                                "sys.exit(main(sys.argv[1:]))",
          "train", "--env", "rn-a", "--method", "cqi", "--steps", str(steps), "--alpha", "0.05",
          "--checkpoint-seconds", "0.3", "--eval-steps", "0", "--no-progress", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        # a suite started in the background by a non-interactive shell ignores SIGINT, and the
+        # child would inherit that (Python then installs no KeyboardInterrupt handler)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 120
         while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
@@ -286,3 +290,27 @@ def test_progress_bar_rate_and_eta_leave_the_compiling_chunk_out(monkeypatch, ca
     assert "100,000 steps/s" in bar.bar.postfix and "ETA 00:07" in bar.bar.postfix
     assert bar.bar.n == 210_000
     bar.close()
+
+
+def test_the_reported_training_rate_leaves_the_compiling_chunk_out(tmp_path, capsys):
+    """``train``'s final line and the policy file give the rate after the first chunk (which
+    compiles or loads the numba kernels) beside the whole run's, and say which is which."""
+    from cqi_learning.training.runner import TrainResult
+
+    res = TrainResult(None, None, None, None, np.zeros(0), np.zeros(0), np.zeros(0),
+                      seconds=12.0, steps_done=1_010_000, first_chunk=(10_000, 10.0))
+    assert res.steady_steps_per_second == 500_000  # 1,000,000 steps in the last 2 s
+    assert res.steps_per_second == pytest.approx(1_010_000 / 12)
+    one_chunk = TrainResult(None, None, None, None, np.zeros(0), np.zeros(0), np.zeros(0),
+                            seconds=1.0, steps_done=1_000, first_chunk=(1_000, 1.0))
+    assert one_chunk.steady_steps_per_second is None
+
+    out = tmp_path / "p.json"
+    assert main(["train", "--env", "rn-a", "--method", "pcqi", "--steps", "6000", "--H-S", "1",
+                 "--eval-steps", "0", "--no-progress", "--out", str(out)]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert "steps/s after the first 1,000-step chunk" in line and "steps/s overall" in line
+    doc = json.loads(out.read_text())
+    steady, overall = doc["train_steps_per_second"], doc["train_steps_per_second_with_compiling"]
+    assert steady == pytest.approx(5_000 / (doc["train_seconds"] - doc["first_chunk_seconds"]))
+    assert overall == pytest.approx(6_000 / doc["train_seconds"]) and steady > overall

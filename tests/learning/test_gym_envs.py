@@ -201,3 +201,16 @@ def test_the_leaf_budget_holds_on_the_gymnasium_path_too():
     capped = train(TrainConfig(**common, max_leaves=3))
     assert (free.tree_size + 1) // 2 > 3  # without the budget it grows past it
     assert (capped.tree_size + 1) // 2 == 3
+
+
+def test_lunar_lander_trains_with_box2d_from_the_learn_extra():
+    """LunarLander-v3 (Box2D, from the ``learn`` extra's ``gymnasium[box2d]`` wheels) trains on
+    the generic path: its eight features are named, its bounds are its space's, and the tree
+    splits."""
+    spec = make_gym_spec("LunarLander-v3")
+    assert spec.obs_size == 8 and spec.n_actions == 4
+    assert spec.feature_names[6:] == ["left_leg_contact", "right_leg_contact"]
+    res = train(TrainConfig(method="cqi", env="LunarLander-v3", steps=3_000, alpha=0.2,
+                            n_splits=4, split_threshold_max=0.01, num_envs=2, warmup_steps=300))
+    np.testing.assert_array_equal(res.spec.low, spec.low)
+    assert res.steps_done == 3_000 and res.tree_size > 1

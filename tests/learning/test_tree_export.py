@@ -86,6 +86,13 @@ def test_python_export_is_importable_and_acts_as_the_tree_on_raw_observations(cq
     assert [mod.act(list(o)) for o in obs] == [policy.act(o) for o in obs]
     clf = mod.TreePolicyClassifier().fit(obs)
     assert clf.predict(obs) == mod.predict(obs) and clf.n_features_in_ == 5
+    from sklearn.base import clone, is_classifier
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import FunctionTransformer
+
+    # the exported class also works where scikit-learn checks tags and fittedness
+    assert is_classifier(clf) and clone(clf).predict(obs[:5]) == mod.predict(obs[:5])
+    assert make_pipeline(FunctionTransformer(), clf).score(obs, mod.predict(obs)) == 1.0
     assert mod.ACTIONS[0] == "move_toward_goal"
 
 

@@ -13,7 +13,7 @@ from cqi_learning.baselines.qnet import Adam, DQNConfig, QNetwork, eval_seed, tr
 from cqi_learning.baselines.viper import q_gap, resample, sklearn_to_decision_tree, viper
 from cqi_learning.cli import main
 from cqi_learning.envs.gym_adapter import GymEnvSpec, rollouts
-from cqi_learning.experiments.interpretable import oracle_path, verdict
+from cqi_learning.experiments.interpretable import leaves_verdict, oracle_path, verdict
 
 
 class TwoExits(gym.Env):
@@ -173,6 +173,21 @@ def test_dqn_learns_the_two_exits_task(two_exits):
     np.testing.assert_allclose(again.q([[2.0], [7.0]]), res.net.q([[2.0], [7.0]]))
 
 
+def test_the_leaves_verdict_finds_the_smallest_viper_tree_that_holds_cqis_return():
+    def summary(cqi_return, cqi_leaves, fixed):
+        return {"cqi": {"return": {"mean": cqi_return}, "leaves": {"mean": cqi_leaves}},
+                "fixed_budgets": {str(b): {"return": {"mean": r}} for b, r in fixed.items()}}
+
+    text = leaves_verdict(summary(130.0, 12.0, {2: 205.0, 4: 496.0, 8: 450.0}))
+    assert text.startswith("at fewer leaves: VIPER wins") and "with 2 leaves" in text
+    text = leaves_verdict(summary(300.0, 3.0, {2: 205.0, 4: 496.0, 8: 450.0}))
+    assert text.startswith("at fewer leaves: CQI wins") and "with 4 leaves" in text
+    assert leaves_verdict(summary(300.0, 4.0, {2: 205.0, 4: 496.0})).startswith(
+        "at fewer leaves: tie")
+    assert leaves_verdict(summary(-400.0, 19.4, {2: -500.0, 4: -500.0})).startswith(
+        "no VIPER tree of 2/4 leaves reaches CQI's return")
+
+
 def test_verdict_needs_more_than_two_standard_errors():
     assert verdict([10, 11, 12], [10.5, 11.5, 11]).startswith("tie")
     assert verdict([100, 101, 99], [10, 11, 12]).startswith("CQI earns more")
@@ -195,6 +210,7 @@ def test_reproduce_interpretable_prints_both_methods_with_sizes_and_wall_times(t
     text = capsys.readouterr().out
     assert "CartPole-v1      CQI" in text and "CartPole-v1      VIPER" in text
     assert "verdict:" in text and "Made by: taig-learn reproduce interpretable" in text
+    assert "at fewer leaves: " in text or "no VIPER tree of 2/4/8 leaves" in text
     assert "VIPER at fixed budgets: 2 leaves" in text
     doc = json.loads((out / "comparison.json").read_text())
     s = doc["summaries"][0]
@@ -212,3 +228,24 @@ def test_reproduce_interpretable_prints_both_methods_with_sizes_and_wall_times(t
     assert main(["reproduce", "interpretable", "--envs", "Pong-v5", "--out-dir",
                  str(out), "--quiet"]) == 1
     assert "no CQI setup for 'Pong-v5'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("results, args", [
+    ("interpretable", []),
+    ("interpretable_lunarlander", ["--envs", "LunarLander-v3", "--scale", "0.5"]),
+])
+def test_the_committed_comparison_is_what_its_run_files_print(tmp_path, capsys, results, args):
+    """The committed table and verdicts are the ones the committed per-task run files give: the
+    command in comparison.txt, re-run on a copy, reuses every run file and prints the same text."""
+    import shutil
+    from pathlib import Path
+
+    committed = Path(__file__).resolve().parents[2] / "results" / results
+    copy = tmp_path / results
+    shutil.copytree(committed, copy)
+    assert main(["reproduce", "interpretable", "--trials", "5", *args, "--out-dir", str(copy),
+                 "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    expected = (committed / "comparison.txt").read_text().replace(f"results/{results}", str(copy))
+    assert expected.strip() in printed
+    assert "verdict: " in printed
