@@ -115,12 +115,15 @@ def time_taig(graph: Graph, repeat: int, observers=()) -> tuple[float, float]:
 
 
 def time_manager(graph: Graph, repeat: int) -> tuple[float, float]:
-    """(best µs per node of Manager.run() after the first run, µs of the first run per node)."""
-    m = Manager(library=taig_library(), memory=Counter())
-    m.ig = graph
-    t0 = time.perf_counter()
-    first = m.run()
-    first_us = (time.perf_counter() - t0) * 1e6 / first.steps
+    """(best µs per node of Manager.run() after the first run, best µs per node of a first run
+    — a fresh Manager each time, so it validates, compiles, binds and sets up)."""
+    first_us = float("inf")
+    for _ in range(repeat):
+        m = Manager(library=taig_library(), memory=Counter())
+        m.ig = graph
+        t0 = time.perf_counter()
+        first = m.run()
+        first_us = min(first_us, (time.perf_counter() - t0) * 1e6 / first.steps)
     best = float("inf")
     for _ in range(repeat):
         m.memory.n = 0
