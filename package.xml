@@ -6,7 +6,7 @@
   <description>
     Transferable Augmented Instruction Graphs (TAIG) for ROS 2: the Memory-Library-Graph paradigm,
     a graph executor, an interactive manager and per-robot primitive-library servers, simulated
-    Pepper-like and Baxter-like robots, and decision-tree reinforcement learning that exports TAIGs.
+    Pepper-like, Baxter-like and TIAGo-like robots, and decision-tree reinforcement learning that exports TAIGs.
   </description>
   <maintainer email="taig@example.org">TAIG maintainers</maintainer>
   <license>BSD-3-Clause</license>
@@ -15,6 +15,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

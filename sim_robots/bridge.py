@@ -13,7 +13,9 @@ Every robot
   Baxter 640x480 bgr8, TIAGo 400x300 rgba8), ``camera/camera_info`` (same stamp),
   ``joint_states`` (sensor_msgs/JointState).
 A moving base (Pepper holonomic, TIAGo differential)
-  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one).
+  ``cmd_vel`` (geometry_msgs/Twist, in; the base stops 0.5 s after the last one),
+  ``odom`` (nav_msgs/Odometry, out at ``odom_rate_hz`` while someone subscribes: the base's
+  pose in ``<robot>/odom`` and the twist it really moves with, in ``<robot>/base_link``).
 A voice (Pepper ``speech``, TIAGo ``tts``)
   std_msgs/String, in: what it says; spoken to a WAV with espeak-ng in the profile's voice
   when installed; Pepper's arms gesture while it talks (:mod:`sim_robots.gestures`).
@@ -45,6 +47,7 @@ camera's view to ``snapshot_dir``.
 from __future__ import annotations
 
 import json
+import math
 import sys
 import threading
 import time
@@ -132,7 +135,12 @@ class RobotSimNode:
         self.status_pub = node.create_publisher(String, "sim/status", latched)
         robot_profile = self.profile
         if robot_profile.base.moves:
+            from nav_msgs.msg import Odometry
+
             node.create_subscription(Twist, robot_profile.base.cmd_vel_topic, self._on_cmd_vel, 10)
+            self._msg["Odometry"] = Odometry
+            self.odom_pub = node.create_publisher(Odometry, robot_profile.base.odom_topic, 10)
+            node.create_timer(1.0 / self.config.odom_rate_hz, self._on_odom)
         self.voice: Voice | None = None
         if robot_profile.speaker is not None:
             node.create_subscription(String, robot_profile.speaker.topic, self._on_speech, 10)
@@ -259,6 +267,22 @@ class RobotSimNode:
         msg.header.stamp = self._stamp()
         msg.name, msg.position, msg.velocity = names, positions, velocities
         self.joint_pub.publish(msg)
+
+    def _on_odom(self) -> None:
+        if self.odom_pub.get_subscription_count() == 0:
+            return
+        with self.lock:
+            (x, y, yaw), (vx, vy, wz) = self.world.robot.pose, self.world.robot.twist
+        msg = self._msg["Odometry"]()
+        msg.header.stamp = self._stamp()
+        msg.header.frame_id = f"{self.config.robot}/odom"
+        msg.child_frame_id = f"{self.config.robot}/base_link"
+        msg.pose.pose.position.x, msg.pose.pose.position.y = float(x), float(y)
+        msg.pose.pose.orientation.z = math.sin(yaw / 2.0)
+        msg.pose.pose.orientation.w = math.cos(yaw / 2.0)
+        msg.twist.twist.linear.x, msg.twist.twist.linear.y = vx, vy
+        msg.twist.twist.angular.z = wz
+        self.odom_pub.publish(msg)
 
     def _publish_view(self) -> None:
         if self.world.table is None:

@@ -135,7 +135,8 @@ class CameraSpec:
 @dataclass(frozen=True)
 class RobotConfig:
     """One robot's configuration (``config/sim/<robot>.yaml``): the numbers of a registered
-    robot profile (:mod:`sim_robots.profiles`) — base pose, rest joints, camera, rates."""
+    robot profile (:mod:`sim_robots.profiles`) — base pose, rest joints, camera, rates
+    (physics, joint states, and odometry for a moving base)."""
 
     robot: str
     namespace: str
@@ -144,7 +145,14 @@ class RobotConfig:
     camera: CameraSpec
     joint_state_rate_hz: float = 20.0
     sim_rate_hz: float = 100.0
+    odom_rate_hz: float = 50.0
     extra: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for key in ("joint_state_rate_hz", "sim_rate_hz", "odom_rate_hz"):
+            if getattr(self, key) <= 0:
+                raise SimConfigError(f"{self.robot}: {key} must be positive, "
+                                     f"got {getattr(self, key)}")
 
     @property
     def profile(self) -> RobotProfile:
@@ -167,7 +175,7 @@ class RobotConfig:
             if not isinstance(value, (int, float)) or isinstance(value, bool):
                 raise SimConfigError(f"{where}: joint {name!r} must be a number, got {value!r}")
         known = {"robot", "namespace", "base_pose", "joints", "camera", "joint_state_rate_hz",
-                 "sim_rate_hz"}
+                 "sim_rate_hz", "odom_rate_hz"}
         return cls(
             robot=robot,
             namespace=_get(data, "namespace", where, str, "/" + robot),
@@ -176,6 +184,7 @@ class RobotConfig:
             camera=CameraSpec.from_dict(_get(data, "camera", where, dict), where + ": camera"),
             joint_state_rate_hz=_get(data, "joint_state_rate_hz", where, float, 20.0),
             sim_rate_hz=_get(data, "sim_rate_hz", where, float, 100.0),
+            odom_rate_hz=_get(data, "odom_rate_hz", where, float, 50.0),
             extra={k: v for k, v in data.items() if k not in known},
         )
 

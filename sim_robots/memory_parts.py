@@ -10,21 +10,16 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from sim_robots.profiles import RobotProfile, profile
+from sim_robots.profiles import RobotProfile
 
 
 class _Part:
-    """Base of the parts; ``ROBOT``, ``game``, ``_node`` and ``publish_text`` come from
+    """Base of the parts; ``profile``, ``game``, ``_node`` and ``publish_text`` come from
     :class:`~sim_robots.robot_memory.RobotMemory`."""
 
-    ROBOT: str
+    profile: RobotProfile
     game: Any
     _node: Any
-
-    @property
-    def profile(self) -> RobotProfile:
-        """This robot's profile."""
-        return profile(self.ROBOT)
 
 
 class Speaking(_Part):

@@ -45,17 +45,22 @@ angular.z (linear.y is ignored, as a differential-drive controller does)."""
 
 @dataclass(frozen=True)
 class Base:
-    """How the robot's base moves, and the topic that moves it (None for a fixed base)."""
+    """How the robot's base moves, the topic that moves it and the one its odometry
+    (nav_msgs/Odometry: pose and the twist the simulated base really has) goes out on; both
+    None for a fixed base."""
 
     kind: str
     cmd_vel_topic: str | None = "cmd_vel"
+    odom_topic: str | None = "odom"
 
     def __post_init__(self) -> None:
         if self.kind not in BASE_KINDS:
             raise ValueError(f"base kind must be one of {', '.join(BASE_KINDS)}, "
                              f"got {self.kind!r}")
-        if (self.kind == "fixed") != (self.cmd_vel_topic is None):
-            raise ValueError("a fixed base has no cmd_vel topic and a moving base needs one")
+        fixed = self.kind == "fixed"
+        if fixed != (self.cmd_vel_topic is None) or fixed != (self.odom_topic is None):
+            raise ValueError("a fixed base has no cmd_vel or odom topic and a moving base "
+                             "needs both")
 
     @property
     def moves(self) -> bool:
@@ -146,6 +151,7 @@ class RobotProfile:
                  "joint_states": self.joint_states_topic}
         optional = {
             "cmd_vel": self.base.cmd_vel_topic,
+            "odom": self.base.odom_topic,
             "speaker": self.speaker and self.speaker.topic,
             "display_text": self.screen and self.screen.text_topic,
             "display_image": self.screen and self.screen.image_topic,
@@ -208,7 +214,8 @@ PEPPER = register(RobotProfile(
 
 BAXTER = register(RobotProfile(
     name="baxter", title="Baxter-like", model=models.baxter_urdf,
-    camera_link=models.BAXTER_CAMERA_LINK, base=Base("fixed", cmd_vel_topic=None),
+    camera_link=models.BAXTER_CAMERA_LINK,
+    base=Base("fixed", cmd_vel_topic=None, odom_topic=None),
     library="sim_robots.baxter:BaxterGameLibrary", memory="sim_robots.baxter:BaxterMemory",
     screen=Screen("head", models.BAXTER_SCREEN_OFFSET, models.BAXTER_SCREEN_HALF_SIZE),
     joint_command_topic="joint_command"))

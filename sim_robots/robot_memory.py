@@ -1,8 +1,8 @@
 """Memory objects of the simulated robots: ROS subscriptions behind the shared game fields.
 
-A :class:`RobotMemory` subscribes to its robot's ``camera/image_raw`` and
-``camera/camera_info`` (on first use, i.e. when ``initialize`` asks for the camera) and
-``joint_states`` and keeps the newest image in the common format
+A :class:`RobotMemory` subscribes to its robot's camera image and camera info (on first use,
+i.e. when ``initialize`` asks for the camera) and joint states — the topics its profile
+(:mod:`sim_robots.profiles`) names — and keeps the newest image in the common format
 of :mod:`sim_robots.vision` — RGB, whatever the camera's encoding — together with the camera's
 calibration. The shared game primitives only ever see that. Subclasses add what differs per
 robot (Pepper's speech and base, Baxter's screen and arms).
@@ -25,6 +25,7 @@ from typing import Any
 
 from sim_robots.config import GameConfig
 from sim_robots.matching_game import GameState
+from sim_robots.profiles import RobotProfile, profile
 from sim_robots.vision import CameraCalibration, CameraFrame, to_rgb
 from taig_core import BaseMemory, SetupContext, TaigError
 
@@ -73,6 +74,11 @@ class RobotMemory(BaseMemory):
         self._camera_idle_s = CAMERA_IDLE_S
         self._idle_timer: Any = None
 
+    @property
+    def profile(self) -> RobotProfile:
+        """This robot's profile (by :attr:`ROBOT`): the topics the memory and its parts use."""
+        return profile(self.ROBOT)
+
     # ---- lifecycle ---------------------------------------------------------------------------
     def setup(self, context: SetupContext) -> None:
         """Subscribe and publish on the host's node (``context.node``); load the game config."""
@@ -111,8 +117,8 @@ class RobotMemory(BaseMemory):
         self._group = MutuallyExclusiveCallbackGroup()
         # Reliable, newest only: best-effort loses fragments of 900 kB images.
         self._camera_types = (Image, CameraInfo, QoSProfile(depth=1))
-        node.create_subscription(JointState, "joint_states", self._on_joints, 10,
-                                 callback_group=self._group)
+        node.create_subscription(JointState, self.profile.joint_states_topic, self._on_joints,
+                                 10, callback_group=self._group)
         self._report_pub = node.create_publisher(String, "game/report", QoSProfile(depth=50))
         self._string = String
         self._setup(node)
@@ -185,8 +191,9 @@ class RobotMemory(BaseMemory):
                 return
             self._camera_subscribed = True
         image, info, qos = self._camera_types
-        for msg_type, topic, callback in ((image, "camera/image_raw", self._on_image),
-                                          (info, "camera/camera_info", self._on_info)):
+        image_topic, info_topic = self.profile.camera_topics
+        for msg_type, topic, callback in ((image, image_topic, self._on_image),
+                                          (info, info_topic, self._on_info)):
             subscription = node.create_subscription(msg_type, topic, callback, qos,
                                                     callback_group=self._group)
             self._subscriptions.append(subscription)
@@ -221,8 +228,8 @@ class RobotMemory(BaseMemory):
             while self._image_msg is None or self._camera_info is None:
                 left = deadline - time.monotonic()
                 if left <= 0:
-                    raise TimeoutError(f"no camera image and camera_info on "
-                                       f"{self.namespace}/camera within "
+                    raise TimeoutError(f"no camera image and camera info on "
+                                       f"{self._camera_where()} within "
                                        f"{timeout or self.frame_timeout:.1f} s")
                 self._frame_event.wait(min(left, 0.1))
                 self._camera_used = time.monotonic()
@@ -245,8 +252,8 @@ class RobotMemory(BaseMemory):
                         break
                 left = deadline - time.monotonic()
                 if left <= 0:
-                    raise TimeoutError(f"no camera image on {self.namespace}/camera/image_raw "
-                                       f"within {self.frame_timeout:.1f} s")
+                    raise TimeoutError(f"no camera image on {self._camera_where(info=False)}"
+                                       f" within {self.frame_timeout:.1f} s")
                 self._frame_event.wait(min(left, 0.1))
                 self._camera_used = time.monotonic()
             if self._frame is None:
@@ -254,6 +261,10 @@ class RobotMemory(BaseMemory):
                     to_rgb(msg.data, msg.width, msg.height, msg.encoding, msg.step), stamp,
                     self.calibration)
             return self._frame
+
+    def _camera_where(self, info: bool = True) -> str:
+        topics = self.profile.camera_topics if info else self.profile.camera_topics[:1]
+        return " and ".join(f"{self.namespace.rstrip('/')}/{topic}" for topic in topics)
 
     def now(self) -> float:
         """The ROS clock, in seconds."""

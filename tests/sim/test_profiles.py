@@ -37,13 +37,13 @@ def test_each_profile_serves_the_topics_of_what_the_robot_has():
     topics = {name: profile(name).topics() for name in ROBOTS}
     common = {"camera_image": "camera/image_raw", "camera_info": "camera/camera_info",
               "joint_states": "joint_states"}
-    assert topics["pepper"] == {**common, "cmd_vel": "cmd_vel", "speaker": "speech",
-                                "tablet_touch": "tablet/touch", "tablet_buttons": "tablet/buttons",
+    assert topics["pepper"] == {**common, "cmd_vel": "cmd_vel", "odom": "odom",
+                                "speaker": "speech", "tablet_touch": "tablet/touch", "tablet_buttons": "tablet/buttons",
                                 "gesture": "gesture"}
     assert topics["baxter"] == {**common, "display_text": "display/text",
                                 "display_image": "display/image",
                                 "joint_command": "joint_command"}
-    assert topics["tiago"] == {**common, "cmd_vel": "cmd_vel", "speaker": "tts",
+    assert topics["tiago"] == {**common, "cmd_vel": "cmd_vel", "odom": "odom", "speaker": "tts",
                                "gesture": "gesture", "joint_command": "joint_command"}
     assert [profile(n).talk_topic for n in ROBOTS] == ["speech", "display/text", "tts"]
 
@@ -65,11 +65,14 @@ def test_an_unknown_robot_is_a_clear_error_everywhere(tmp_path):
 
 def test_a_profile_is_checked_when_it_is_made_and_registered():
     with pytest.raises(ValueError, match="needs a speaker or a screen"):
-        RobotProfile("mute", "Mute", lambda: "", "camera", Base("fixed", None), "m:L", "m:M")
+        RobotProfile("mute", "Mute", lambda: "", "camera", Base("fixed", None, None), "m:L",
+                     "m:M")
     with pytest.raises(ValueError, match="base kind must be one of fixed, holonomic"):
         Base("legged")
-    with pytest.raises(ValueError, match="fixed base has no cmd_vel topic"):
+    with pytest.raises(ValueError, match="fixed base has no cmd_vel or odom topic"):
         Base("fixed")
+    with pytest.raises(ValueError, match="moving base needs both"):
+        Base("holonomic", odom_topic=None)
     with pytest.raises(ValueError, match="'pepper' is already registered"):
         profiles.register(RobotProfile("pepper", "Again", lambda: "", "camera",
                                        Base("holonomic"), "m:L", "m:M", speaker=Speaker("speech")))

@@ -85,3 +85,27 @@ def test_the_teaching_memory_passes_its_lifecycle_on(host):
     memory.shutdown()
     with pytest.raises(TaigError, match="not set up"):
         memory.pepper.latest_frame()
+
+
+def test_the_memory_listens_on_the_topics_of_its_robots_profile(host):
+    from dataclasses import replace
+
+    from sim_robots.profiles import profile
+
+    moved = replace(profile("pepper"), camera_topics=("head/rgb/image", "head/rgb/info"),
+                    joint_states_topic="state/joints")
+
+    class Relabelled(PepperMemory):
+        @property
+        def profile(self):
+            return moved
+
+    memory = Relabelled()
+    memory.setup(SetupContext(node=host))
+    memory._ensure_camera()
+    topics = {s.topic_name for s in host.subscriptions}
+    assert {"/pepper/head/rgb/image", "/pepper/head/rgb/info", "/pepper/state/joints"} <= topics
+    assert not topics & {"/pepper/camera/image_raw", "/pepper/joint_states"}
+    with pytest.raises(TimeoutError, match="/pepper/head/rgb/image and /pepper/head/rgb/info"):
+        memory.wait_for_camera(timeout=0.05)
+    memory.shutdown()
