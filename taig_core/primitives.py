@@ -71,6 +71,16 @@ def _arity(fn: Callable) -> tuple[int, int | None, tuple[str, ...]]:
     return minimum, maximum, tuple(p.name for p in rest)
 
 
+def _accepts_token_keyword(fn: Callable) -> bool:
+    """True when ``fn`` can be called with ``token=`` (or its signature cannot be read)."""
+    try:
+        params = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return True
+    return any(p.kind is p.VAR_KEYWORD or (p.name == "token" and p.kind in (
+        p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)) for p in params)
+
+
 class Primitive:
     """A primitive tuple. Use :class:`ActionPrimitive` or :class:`ConditionalPrimitive`."""
 
@@ -112,6 +122,9 @@ class Primitive:
         self.min_args = lo if min_args is None else min_args
         self.max_args = hi if max_args == -1 else max_args
         self.param_names: tuple[str, ...] = names
+        if takes_token and not _accepts_token_keyword(fn):
+            raise LibraryError(f"primitive {fn_name!r}: takes_token=True, but its function has "
+                               "no 'token' keyword parameter and no **kwargs to receive it")
         self.takes_token = _takes_token(fn) if takes_token is None else bool(takes_token)
         """True when the executor passes ``fn`` the cancel token as ``token=``: declared by the
         constructor's ``takes_token`` or, by default, read once from ``fn``'s signature (a

@@ -11,6 +11,7 @@ from taig_core import (
     ConditionalPrimitive,
     DefaultMemory,
     ExamplePrimitiveLibrary,
+    LibraryError,
     Lifecycle,
     LifecycleError,
     Manager,
@@ -319,6 +320,8 @@ def test_the_executor_reads_the_declared_token_flag_not_the_signature():
     plain = ActionPrimitive("opted_out", opted_out, takes_token=False)
     assert wrapped.takes_token and not plain.takes_token
     assert ActionPrimitive("default", opted_out).takes_token  # read from the signature
+    with pytest.raises(LibraryError, match="'deaf': takes_token=True, but its function has no"):
+        ActionPrimitive("deaf", lambda memory: None, takes_token=True)
     g = Graph("g")
     g.add_action("wrapped")
     g.add_action("opted_out")
