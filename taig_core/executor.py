@@ -255,8 +255,10 @@ class Executor:
         """Run ``graph`` to its end and say how it ended.
 
         Raises :class:`ValidationError` (before anything runs) when the graph does not fit the
-        library; every other problem is reported in the result, never raised. A compiled graph
-        bound to another library is prepared again for this one.
+        library — unbalanced blocks included; every problem of the run is reported in the
+        result, never raised. (Calling ``run`` while this executor runs another graph is a
+        programming error: :class:`TaigError`.) A compiled graph bound to another library is
+        prepared again for this one.
         """
         if isinstance(graph, CompiledGraph):
             compiled = graph

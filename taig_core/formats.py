@@ -580,14 +580,10 @@ def dumps(graph: Graph, fmt: str) -> str:
 
 def loads(text: str, fmt: str, source: str | None = None, name: str | None = None) -> Graph:
     """Parse text in format ``fmt``; ``name`` is used when the text names no graph."""
-    if fmt == "yaml":
-        graph = graph_from_yaml(text, source)
-    elif fmt == "json":
-        graph = graph_from_json(text, source)
-    elif fmt == "listing":
-        graph = graph_from_listing(text, source)
-    else:
+    readers = {"yaml": graph_from_yaml, "json": graph_from_json, "listing": graph_from_listing}
+    if fmt not in readers:
         raise GraphFormatError(f"unknown graph format {fmt!r} (yaml, json or listing)", source)
+    graph = readers[fmt](text, source)
     if graph.name is None:
         graph.name = name
     return graph

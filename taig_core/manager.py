@@ -201,7 +201,9 @@ class Manager:
         the library or the store changed (see the module docstring).
 
         The memory and the library are set up once the graph validated, on the first run
-        (:meth:`setup`).
+        (:meth:`setup`). Raises :class:`~taig_core.errors.ValidationError` for a graph that
+        cannot run and :class:`~taig_core.lifecycle.LifecycleError` when a setup hook fails;
+        in both cases no node runs. Everything that happens during the run is in the result.
         """
         graph = graph if graph is not None else self.ig
         if graph is None:
