@@ -13,3 +13,57 @@ def out_dir(tmp_path):
     path = tmp_path / "out"
     path.mkdir()
     return path
+
+
+class SimListener:
+    """A spun rclpy node beside a simulator: ``keep`` appends a message to a list under one
+    condition, ``wait`` blocks (with a timeout) until a predicate over the lists holds."""
+
+    def __init__(self) -> None:
+        import threading
+
+        import rclpy
+        from rclpy.context import Context
+
+        from taig_ros.runtime import SpinThread
+
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("sim_listener", context=self.context)
+        self.changed = threading.Condition()
+        self._spin = SpinThread([self.node], context=self.context)
+
+    def keep(self, into: list, value) -> None:
+        with self.changed:
+            into.append(value)
+            self.changed.notify_all()
+
+    def wait(self, predicate, timeout: float = 30.0, what=None):
+        """``predicate()``'s first truthy value; fails the test (showing ``what()``) when
+        none comes within ``timeout``."""
+        with self.changed:
+            value = self.changed.wait_for(predicate, timeout)
+            assert value, what() if what is not None else "timed out"
+            return value
+
+    def close(self) -> None:
+        self._spin.stop()
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
+@pytest.fixture
+def pepper_sim(out_dir):
+    """The simulated Pepper at its table (``robot_sim`` under the supervisor) and a
+    :class:`SimListener` beside it."""
+    from sim_robots.game_runner import game_node_specs
+    from taig_ros.supervisor import Supervisor
+
+    sim = game_node_specs("pepper", seed=3, out_dir=str(out_dir))[0]
+    with Supervisor(out_dir / "logs", handle_signals=False) as supervisor:
+        supervisor.start(sim)
+        listener = SimListener()
+        try:
+            yield listener
+        finally:
+            listener.close()
