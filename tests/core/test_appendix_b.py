@@ -170,5 +170,5 @@ def test_run_ig_is_renamed_when_a_library_defines_its_own():
 
     lib = Clash()
     assert lib.run_ig_name == "run_ig_1"
-    assert getattr(lib.get("run_ig_1"), "runs_graph", False)
-    assert not getattr(lib.get("run_ig"), "runs_graph", False)
+    assert lib.get("run_ig_1").runs_graph  # declared on every primitive: no probing
+    assert not lib.get("run_ig").runs_graph
