@@ -14,12 +14,12 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from .blocks import Sequence
+from .blocks import Sequence, node_spec
 from .compiler import compile_graph
 from .errors import TaigError
 from .formats import atomic_write_text
 from .library import PrimitiveLibraryLike
-from .model import Graph, Node, NodeType
+from .model import Graph, Node
 
 
 def _quote(text: str) -> str:
@@ -44,9 +44,10 @@ class _DotWriter:
             if len(args) > 40:
                 args = args[:37] + "..."
             text += f"\n[{args}]"
-        if node.type is not NodeType.ACTION:
+        head = node_spec(node.type).form.listing_word  # "" for ACTION: its label is the call
+        if head:
             text = ("NOT " if node.negate else "") + text
-            text = f"{node.type.value} {text}".strip()
+            text = f"{head} {text}".strip()
         return f"{node.id}: {text}"
 
     _SHAPES = {"action": ("box", "rounded,filled", "#e8f5e9"),
