@@ -137,10 +137,11 @@ def _table_d3_defaults(cfg: dict) -> None:
 
 
 def cmd_train(args) -> int:
-    from .training import evaluate, train
+    from .training import evaluate, make_env_spec, train
     from .training.policy_file import policy_document, save_policy
 
     config = _train_config(args)
+    make_env_spec(config.env, **config.env_settings)  # an unusable task fails before the bar
     bar = None if args.no_progress else _ProgressBar(config.steps,
                                                      f"{config.method} on {config.env}")
     state = {"saved": time.monotonic()}
@@ -498,22 +499,29 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--warmup-steps", type=COUNT,
                    help="gymnasium tasks: random steps whose observed range bounds the unbounded "
                         "observation dimensions (default 10000)")
-    t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))
+    t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"),
+                   help="learner (default cqi); pyeatt is the Pyeatt Method baseline")
     t.add_argument("--steps", type=POSITIVE_INT,
                    help="training steps (default: the thesis's for the environment)")
-    t.add_argument("--seed", type=COUNT)
+    t.add_argument("--seed", type=COUNT, help="seed of the environment and the agent (default 0)")
     t.add_argument("--alpha", type=RATE, help="learning rate α in (0, 1]; unset hyper-parameters "
                    "of a built-in environment come from Table D.3's (R) entry of the method")
-    t.add_argument("--gamma", type=PROBABILITY)
-    t.add_argument("--split-threshold-max", "--H-S", dest="split_threshold_max", type=POSITIVE)
+    t.add_argument("--gamma", type=PROBABILITY, help="discount factor γ in [0, 1]")
+    t.add_argument("--split-threshold-max", "--H-S", dest="split_threshold_max", type=POSITIVE,
+                   help="H_S: the split threshold at the start (CQI family), > 0")
     t.add_argument("--n-splits", "--n-S", dest="n_splits", type=N_SPLITS,
                    help="n_S: n_S - 1 candidate splits per dimension (pCQI: 2; CQI: >= 3)")
-    t.add_argument("--visit-decay", type=DECAY)
-    t.add_argument("--split-threshold-decay", type=RATE)
-    t.add_argument("--history-min", type=POSITIVE_INT)
-    t.add_argument("--significance", type=DECAY)
-    t.add_argument("--eps-min", type=PROBABILITY)
-    t.add_argument("--eps-decay-steps", type=POSITIVE_INT)
+    t.add_argument("--visit-decay", type=DECAY, help="decay of the leaves' visit counts, in (0, 1)")
+    t.add_argument("--split-threshold-decay", type=RATE,
+                   help="H_S's decay per step, in (0, 1]")
+    t.add_argument("--history-min", type=POSITIVE_INT,
+                   help="Pyeatt Method: entries a leaf's history list holds before its split "
+                        "test (>= 4)")
+    t.add_argument("--significance", type=DECAY,
+                   help="Pyeatt Method: the split test's significance level, in (0, 1)")
+    t.add_argument("--eps-min", type=PROBABILITY, help="exploration ε after its decay")
+    t.add_argument("--eps-decay-steps", type=POSITIVE_INT,
+                   help="steps over which ε falls linearly from 1 to --eps-min")
     t.add_argument("--max-episode-steps", type=COUNT, help="0: the environment's own limit")
     t.add_argument("--max-leaves", type=LEAF_BUDGET,
                    help="CQI family: stop splitting at this many leaves (0: no budget)")
@@ -524,20 +532,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help="environment setting (JSON value), repeatable")
     t.add_argument("--eval-steps", type=COUNT, default=50_000,
                    help="evaluation steps after training (0 to skip)")
-    t.add_argument("--out", default="policy.json")
+    t.add_argument("--out", default="policy.json", help="policy file to write (default policy.json)")
     t.add_argument("--checkpoint-seconds", type=NON_NEGATIVE, default=60.0,
                    help="write the policy learned so far to --out this often (0: only at the "
                         "end); Ctrl-C also writes it")
-    t.add_argument("--no-progress", action="store_true")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     t.set_defaults(fn=cmd_train)
 
     e = sub.add_parser("evaluate", help="evaluate a saved policy")
-    e.add_argument("policy")
-    e.add_argument("--steps", type=POSITIVE_INT, default=50_000)
-    e.add_argument("--epsilon", type=PROBABILITY, default=0.05)
-    e.add_argument("--seed", type=COUNT, default=1_000_003)
-    e.add_argument("--max-episode-steps", type=COUNT, default=0)
-    e.add_argument("--json", action="store_true")
+    e.add_argument("policy", help="policy file written by train")
+    e.add_argument("--steps", type=POSITIVE_INT, default=50_000,
+                   help="environment steps to run (default 50000); the mean is over the episodes")
+    e.add_argument("--epsilon", type=PROBABILITY, default=0.05,
+                   help="ε of the ε-greedy evaluation (default 0.05, the thesis's; 0: greedy)")
+    e.add_argument("--seed", type=COUNT, default=1_000_003, help="seed of the first episode")
+    e.add_argument("--max-episode-steps", type=COUNT, default=0,
+                   help="0: the environment's own limit")
+    e.add_argument("--json", action="store_true", help="print one JSON object")
     e.set_defaults(fn=cmd_evaluate)
 
     x = sub.add_parser("export-tree", help="write a policy's tree as a picture (SVG, PNG, DOT), "
