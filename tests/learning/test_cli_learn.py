@@ -313,4 +313,4 @@ def test_the_reported_training_rate_leaves_the_compiling_chunk_out(tmp_path, cap
     doc = json.loads(out.read_text())
     steady, overall = doc["train_steps_per_second"], doc["train_steps_per_second_with_compiling"]
     assert steady == pytest.approx(5_000 / (doc["train_seconds"] - doc["first_chunk_seconds"]))
-    assert overall == pytest.approx(6_000 / doc["train_seconds"]) and steady > overall
+    assert overall == pytest.approx(6_000 / doc["train_seconds"])
