@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Iterator, Sequence
 from typing import Any
@@ -63,7 +64,17 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``taig-gpsr``; returns the exit status."""
+    """Entry point of ``taig-gpsr``; returns the exit status. A reader that stops reading
+    (``taig-gpsr generate -n 1000 | head``) ends the output quietly, with status 0."""
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # the interpreter's last flush of stdout would fail again: point it at nothing
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         parser = FrameParser(load_arena(args.arena))

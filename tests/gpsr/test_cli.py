@@ -99,3 +99,16 @@ def test_console_script_is_deterministic_across_processes(tmp_path):
     outputs = [[json.loads(line) for line in run_script(seed, "parse", "-", text=texts).splitlines()]
                for seed in ("1", "2")]
     assert outputs[0] == outputs[1] == [c["frame"] for c in commands]
+
+
+def test_a_reader_that_stops_reading_ends_the_output_quietly():
+    """``taig-gpsr generate -n 5000 | head -1``: no traceback, status 0."""
+    script = Path(sys.executable).with_name("taig-gpsr")
+    if not script.exists():
+        pytest.skip("taig-gpsr is not installed in this environment")
+    proc = subprocess.Popen([str(script), "generate", "-n", "5000", "--seed", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert json.loads(proc.stdout.readline())["text"]
+    proc.stdout.close()
+    _, err = proc.communicate(timeout=120)
+    assert (proc.returncode, err) == (0, b"")

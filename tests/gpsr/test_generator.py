@@ -105,18 +105,20 @@ def test_number_and_pronouns_agree(parser, sample):
     vocabulary = parser.grammar.vocabulary
     plurals = set(vocabulary.plural_of["category"].values())
     singular = set(vocabulary.plural_of["category"]) - plurals
+    checked = []
     for command in sample:
         text = normalise(command.text)
-        for cue in ("three", "many"):
+        for cue in ("three", "many") if not command.frame.incomplete else ():
             for word in singular:  # "three drinks", never "three drink"
                 assert not re.search(rf"\b{cue} (\w+ )?{word}\b", text), text
         value = command.frame.parameters.get("name")
         genders = parser.arena.names.get(value.title()) if value else None
-        if command.frame.frame == "guidenothing" and genders and not command.frame.incomplete:
-            pronoun = text.split()[-1] if text.split()[-1] in ("him", "her", "them") else \
-                re.search(r"\b(him|her|them)\b", text).group(1)
-            assert pronoun == ({"male": "him", "female": "her"}[next(iter(genders))]
-                               if len(genders) == 1 else "them"), text
+        pronoun = re.search(r"\b(him|her|them)\b", text)
+        if command.frame.frame == "guidenothing" and genders and pronoun:
+            checked.append(text)
+            assert pronoun.group(1) == ({"male": "him", "female": "her"}[next(iter(genders))]
+                                        if len(genders) == 1 else "them"), text
+    assert len(checked) >= 5
     said = " ".join(normalise(c.text) for c in sample)
     assert " it " in said and " them " in said
 

@@ -240,7 +240,42 @@ COMMANDS = [
      {"destination": "spoon"}),
 ]
 
+# forms a team member says that the first grammar missed (one row each)
+COMMANDS += [
+    ("tell me the biggest fruit on the counter", "findobjcatextreme",
+     {"obj_property": "biggest", "category": "fruit", "placement": "counter"}, [], {}),
+    ("What is the smallest drink in the kitchen?", "findobjcatextreme",
+     {"obj_property": "smallest", "category": "drink", "room": "kitchen"}, [], {}),
+    ("how many apples are on the counter", "count_objcat",
+     {"object": "apple", "placement": "counter"}, [], {}),
+    ("what's the name of the person at the entrance", "nameperson", {"beacon": "entrance"},
+     [], {}),
+    ("who is the person in the kitchen", "nameperson", {"room": "kitchen"}, [], {}),
+    ("tell me the name of the person on the couch", "nameperson", {"beacon": "couch"}, [], {}),
+    ("say the time to charlie next to the couch", "talk_nameplace",
+     {"talk": "the time", "name": "charlie", "beacon": "couch"}, [], {}),
+    ("deliver the fork to robin near the desk", "deliverobjname",
+     {"object": "fork", "name": "robin", "beacon": "desk"}, [], {}),
+    ("fetch the orange", "retrieveobj", {"object": "orange"}, [], {}),
+    ("take the orange from the counter and bring it to me", "retrieveobjfrom",
+     {"object": "orange", "placement": "counter"}, [], {}),
+    ("guide charlie", "guidenothing", {"name": "charlie"}, [], {}),
+    ("follow robert", "follow", {"name": "robert"}, ["beacon"], {}),
+    ("follow robert to the corridor", "follow", {"name": "robert", "destination": "corridor"},
+     ["beacon"], {}),
+    # "on/at the X" where the form wants a room: the frame, with the place unexpected as room
+    ("find the apple on the counter", "findobjcat", {"object": "apple"}, [], {"room": "counter"}),
+    ("find a waving person at the couch", "find_person_attr", {"gesture": "waving"}, [],
+     {"room": "couch"}),
+]
+
 DIALOGUE = [
+    ("names", "hi, I am robin", "name", {"name": "robin"}, [], {}),
+    ("names", "Hello! My name's Charlie.", "name", {"name": "charlie"}, [], {}),
+    ("names", "good morning, call me bob", "name", {}, [], {"name": "bob"}),
+    ("questions", "do you know which room has the bookcase", "question",
+     {"question": "Which room has the bookcase?", "answer": "The bookcase is in the living room."},
+     [], {}),
     ("yesno", "yes", "yes", {}, [], {}),
     ("yesno", "Yeah!", "yes", {}, [], {}),
     ("yesno", "of course", "yes", {}, [], {}),
