@@ -15,7 +15,9 @@ Two measurements in the same run, so the figures can be compared:
    robots' simulators rendered meanwhile (work nobody looks at), and the card recognition
    accuracy of the game (slot readings that matched the simulator's truth).
 
-    .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5] [--robots pepper,baxter]
+    .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5] [--robots pepper,baxter,tiago]
+
+``--robots`` defaults to every registered robot (:func:`sim_robots.profiles.robot_names`).
 
 The figures depend on the machine and on what else runs on it: compare the ratios to the
 bare renderer measured in the same run.
