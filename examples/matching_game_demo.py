@@ -37,6 +37,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--game-timeout", type=float, default=120.0,
                         help="seconds one game may take")
     parser.add_argument("--renderer", default="auto", choices=("auto", "egl", "tiny"))
+    parser.add_argument("--inspector-port", type=int, default=8080,
+                        help="port of the inspector page (0: any free port)")
+    parser.add_argument("--keep-inspector", action="store_true",
+                        help="keep the inspector (and the nodes) up after the games, until Ctrl-C")
     args = parser.parse_args(argv)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.pop("ROS_LOCALHOST_ONLY", None)
@@ -48,6 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     from sim_robots.matching_game_graph import reuse_count
     from sim_robots.profiles import profile, robot_names
     from taig_core import Outcome, load_graph, render_graph
+    from taig_ros.inspector.demo import inspector_spec, inspector_url, keep_up
     from taig_ros.supervisor import Supervisor, SupervisorError
 
     robots = robot_names()
@@ -77,6 +82,7 @@ def main(argv: list[str] | None = None) -> int:
              for spec in game_node_specs(robot, seed=args.seed, n_pairs=args.pairs,
                                          out_dir=str(out), renderer=args.renderer)]
     specs.append(executor_spec("/" + robots[0], str(GRAPH_FILE.parent)))
+    specs.append(inspector_spec("/", GRAPH_FILE.parent, out, args.inspector_port))  # MCAP per game
     print("\nequivalent commands on a ROS 2 Jazzy install:")
     for spec in specs:
         print("  " + spec.ros2_run_line())
@@ -87,6 +93,9 @@ def main(argv: list[str] | None = None) -> int:
                 took = supervisor.wait_ready(supervisor.start(spec, wait=False))
                 print(f"up  {spec.name:<14} {took:5.1f} s   log {out / 'logs' / (spec.name + '.log')}",
                       flush=True)
+            url = inspector_url(supervisor.processes["inspector"])
+            print(f"\ninspector: open {url} to watch the games (every run is recorded to "
+                  f"{out}/<run_id>.mcap)", flush=True)
             observer = GameObserver()
             try:
                 for previous, robot in zip((None, *robots), robots):
@@ -135,6 +144,8 @@ def main(argv: list[str] | None = None) -> int:
                           + (f" ({status.last_error})" if status.last_error else ""))
             finally:
                 observer.close()
+            if args.keep_inspector:
+                keep_up(supervisor, url)
     except (SupervisorError, TimeoutError, RuntimeError) as exc:
         print(f"\nerror: {exc}", file=sys.stderr)
     except KeyboardInterrupt:

@@ -63,6 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "out"))
     parser.add_argument("--reply-timeout", type=float, default=60.0)
+    parser.add_argument("--inspector-port", type=int, default=8080,
+                        help="port of the inspector page (0: any free port)")
+    parser.add_argument("--keep-inspector", action="store_true",
+                        help="keep the inspector (and the nodes) up after the dialogue")
     args = parser.parse_args(argv)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.pop("ROS_LOCALHOST_ONLY", None)
@@ -73,6 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     from std_msgs.msg import String
 
     from taig_ros.endpoints import wait_for_reader
+    from taig_ros.inspector.demo import inspector_spec, inspector_url, keep_up
     from taig_ros.runtime import SpinThread, configure_environment
     from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError
 
@@ -97,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
         NodeSpec("teach_im", "interactive_manager", ns,
                  {"library": library, "graph_dir": str(graph_dir), "call_timeout": 30.0,
                   "run_timeout": 120.0}, ready_log="interactive manager ready", ready_timeout=60),
+        inspector_spec(ns, graph_dir, out, args.inspector_port, name="teach_inspector"),
     ]
     print("equivalent commands on a ROS 2 Jazzy install:")
     for spec in specs:
@@ -108,6 +114,9 @@ def main(argv: list[str] | None = None) -> int:
             for spec in specs:
                 took = supervisor.wait_ready(supervisor.start(spec, wait=False))
                 print(f"up  {spec.name:<15} {took:5.1f} s", flush=True)
+            url = inspector_url(supervisor.processes["teach_inspector"])
+            print(f"\ninspector: open {url} to watch the dialogue and the runs",
+                  flush=True)
             configure_environment()
             rclpy.init()
             node = rclpy.create_node("teach_demo")
@@ -163,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
                 spin.stop()
                 node.destroy_node()
                 rclpy.try_shutdown()
+            if args.keep_inspector:
+                keep_up(supervisor, url)
     except (SupervisorError, queue.Empty) as exc:
         print(f"\nerror: {exc or 'no reply in time'}", file=sys.stderr)
     except KeyboardInterrupt:

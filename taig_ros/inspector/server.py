@@ -111,7 +111,7 @@ class InspectorServer:
         await ws.prepare(request)
         self.sockets.add(ws)
         try:
-            await ws.send_json(self.state.snapshot())
+            await ws.send_json(self.hello())
             async for message in ws:
                 if message.type != WSMsgType.TEXT:
                     continue
@@ -119,6 +119,10 @@ class InspectorServer:
         finally:
             self.sockets.discard(ws)
         return ws
+
+    def hello(self) -> dict[str, Any]:
+        """The first message a page gets: everything the view holds now."""
+        return self.state.snapshot()
 
     def _command(self, text: str) -> dict[str, Any]:
         try:

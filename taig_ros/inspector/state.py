@@ -42,7 +42,10 @@ class InspectorState:
     running but has sent no status for ``dead_after`` s (its heartbeat is 1 s while it runs).
     """
 
-    def __init__(self, executor_ns: str, manager_ns: str, dead_after: float = 3.5) -> None:
+    def __init__(self, executor_ns: str, manager_ns: str, dead_after: float = 3.5,
+                 live: bool = True) -> None:
+        self.live = live
+        """False for a recording: an executor long gone is no news then."""
         self.executor_ns = executor_ns
         self.manager_ns = manager_ns
         self.dead_after = dead_after
@@ -150,6 +153,8 @@ class InspectorState:
 
     def executor_problem(self) -> dict[str, Any] | None:
         """Why the executor looks absent (a banner), or None when it looks alive."""
+        if not self.live:
+            return None
         where = self.executor_ns or "/"
         now = time.monotonic()
         if self.publishers is None or (self.publishers == 0 and self.status_at is None):

@@ -4,6 +4,7 @@
 
     taig replay out/<run_id>.mcap            # also: taig-replay out/<run_id>.mcap
     taig replay out/<run_id>.mcap --json     # one JSON object per step
+    taig replay out/<run_id>.mcap --serve --graph-dir config/graphs   # the page, time slider
 
 How ``taig replay`` reaches this module: ``taig_core`` imports nothing of ROS or of the other
 packages (ARCHITECTURE.md), so its CLI cannot import this. It looks subcommands it does not
@@ -156,12 +157,31 @@ def main(argv: list[str] | None = None) -> int:
         "node with its start time and duration, and the run's outcome.")
     parser.add_argument("file", type=Path, help="an MCAP file recorded by the inspector")
     parser.add_argument("--json", action="store_true", help="print one JSON object per step")
+    parser.add_argument("--serve", action="store_true",
+                        help="open the inspector page on the recording, with a time slider")
+    parser.add_argument("--graph-dir", type=Path, default=Path("graphs"),
+                        help="where the recorded run's graph files are (for the drawing)")
+    parser.add_argument("--port", type=int, default=8080, help="port of the page (--serve)")
     args = parser.parse_args(argv)
     try:
         timeline = read_timeline(args.file)
     except ValueError as exc:
         print(f"taig replay: {exc}", file=sys.stderr)
         return 2
+    if args.serve:
+        import asyncio
+
+        from taig_ros.inspector.replay_server import serve
+
+        print(format_timeline(timeline))
+        try:
+            asyncio.run(serve(args.file, args.graph_dir, "127.0.0.1", args.port))
+        except KeyboardInterrupt:
+            return 0
+        except OSError as exc:
+            print(f"taig replay: cannot serve on port {args.port}: {exc}", file=sys.stderr)
+            return 2
+        return 0
     if args.json:
         for step in timeline.steps:
             print(json.dumps(asdict(step)))

@@ -151,6 +151,43 @@ def test_halt_subtask_stops_the_nested_graph_and_the_parent_goes_on(setup):
     assert not errors
 
 
+def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
+    import subprocess
+    import sys
+
+    fleet, page, errors, recordings = setup
+    files = sorted(recordings.glob("*.mcap"), key=lambda p: p.stat().st_mtime)
+    assert files, "no recording yet"
+    log = tmp_path / "replay.log"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "taig_ros.recording.replay", str(files[-1]), "--serve",
+             "--port", "0", "--graph-dir", str(fleet.graph_dir)], stdout=out, stderr=out)
+    other = page.context.new_page()
+    try:
+        deadline = time.monotonic() + 60
+        while not re.search(r"serving (http://\S+/)", log.read_text()):
+            assert proc.poll() is None and time.monotonic() < deadline, log.read_text()
+            time.sleep(0.2)
+        url = re.search(r"serving (http://\S+/)", log.read_text()).group(1)
+        other.goto(url)
+        other.wait_for_selector("#replay:not([hidden])")
+        assert other.is_disabled("#run-button")
+        other.wait_for_selector("#history tbody tr td.outcome-completed")
+        other.eval_on_selector("#time-slider", "s => { s.value = '0'; "
+                               "s.dispatchEvent(new Event('input')); }")
+        other.wait_for_function("document.body.dataset.replayT === '0'")
+        other.wait_for_function("document.body.dataset.state === 'running'")
+        other.eval_on_selector("#time-slider", "s => { s.value = '1000'; "
+                               "s.dispatchEvent(new Event('input')); }")
+        other.wait_for_function("document.body.dataset.state === 'idle'")
+    finally:
+        other.close()
+        proc.terminate()
+        proc.wait(10)
+    assert not errors
+
+
 def test_a_finished_run_shows_in_the_history_with_its_conditions(setup):
     fleet, page, errors, _rec = setup
     _run_and_wait(page, "count", "completed")

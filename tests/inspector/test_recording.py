@@ -168,3 +168,22 @@ def test_taig_cli_dispatches_replay_through_its_entry_point(tmp_path, capsys):
     bad.write_bytes(b"\x89MCAP0\r\n")
     assert taig_main(["replay", str(bad)]) == 2
     assert "taig replay:" in capsys.readouterr().err
+
+
+def test_the_replay_server_rebuilds_the_view_at_any_time(recorded):
+    from taig_ros.inspector.replay_server import ReplayServer
+
+    fleet, _host, status, path, run_events = recorded
+    server = ReplayServer(path, fleet.graph_dir)
+    end = server.seek(server.end)
+    assert end["replay"]["t"] == server.end
+    assert end["history"][0]["run_id"] == status.last_run_id
+    assert end["history"][0]["outcome"] == "completed" and end["banner"] is None
+    middle = server.seek(server.start + (server.end - server.start) / 2)
+    assert middle["status"]["state"] == "running"
+    assert status.last_run_id not in [run["run_id"] for run in middle["history"]]
+    seen = [e["seq"] for e in middle["events"]]
+    assert seen and max(seen) < max(e.seq for e in run_events)
+    notice = server._command('{"op": "run", "graph": "count"}')["notice"]
+    assert not notice["success"] and "recording" in notice["message"]
+    assert server._command('{"op": "seek", "t": "soon"}')["notice"]["success"] is False

@@ -213,11 +213,17 @@ function renderHistory(history) {
   }
 }
 
+function resetMarks() {
+  conditions = {};
+  for (const label of document.querySelectorAll("#graphs text.cond-value")) label.remove();
+  for (const g of document.querySelectorAll("#graphs g.node.visited, #graphs g.node.current")) {
+    g.classList.remove("visited", "current");
+  }
+}
+
 function onEvent(event) {
   if (event.kind === "graph_started" && event.depth === 0) {
-    conditions = {};
-    for (const label of document.querySelectorAll("#graphs text.cond-value")) label.remove();
-    for (const g of document.querySelectorAll("#graphs g.node.visited")) g.classList.remove("visited");
+    resetMarks();
     showTopGraph(event.graph);
   }
   if (event.kind === "node_started") highlight(event.graph, event.node_index);
@@ -258,10 +264,14 @@ function onMemory(memory) {
 const handlers = {
   hello(m) {
     text($("target"), `executor ${m.executor_ns || "/"} · dialogue ${m.manager_ns || "/"}`);
+    $("transcript").replaceChildren();
+    if (m.replay) showReplay(m.replay);
+    resetMarks();
     onStatus(m.status, m.history);
     for (const line of m.transcript) addLine(line);
-    conditions = m.conditions || {};
     for (const e of m.events) onEvent(e);
+    conditions = {...(m.conditions || {}), ...conditions};
+    applyConditions();
     onMemory(m.memory);
     showBanner(m.banner);
   },
@@ -284,6 +294,19 @@ const handlers = {
     $("camera-none").hidden = true;
   },
 };
+
+let replay = null;
+function showReplay(r) {
+  replay = r;
+  $("replay").hidden = false;
+  for (const id of ["run-button", "halt-button", "halt-subtask-button"]) $(id).disabled = true;
+  $("say-text").disabled = true;
+  const span = r.end - r.start;
+  const slider = $("time-slider");
+  slider.value = String(span > 0 ? Math.round(1000 * (r.t - r.start) / span) : 1000);
+  text($("replay-time"), `${(r.t - r.start).toFixed(2)} s of ${span.toFixed(2)} s`);
+  document.body.dataset.replayT = String(r.t - r.start);
+}
 
 function dispatch(message) {
   const handler = handlers[message.type];
@@ -339,6 +362,11 @@ window.addEventListener("DOMContentLoaded", () => {
   $("run-button").addEventListener("click", () => send({op: "run", graph: $("graph-select").value}));
   $("halt-button").addEventListener("click", () => send({op: "halt"}));
   $("halt-subtask-button").addEventListener("click", () => send({op: "halt_subtask"}));
+  $("time-slider").addEventListener("input", () => {
+    if (!replay) return;
+    const t = replay.start + (replay.end - replay.start) * Number($("time-slider").value) / 1000;
+    send({op: "seek", t});
+  });
   $("say-form").addEventListener("submit", (e) => {
     e.preventDefault();
     const input = $("say-text");
