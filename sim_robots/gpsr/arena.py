@@ -411,9 +411,17 @@ def load_arena(directory: str | Path | None = None, lists_dir: str | Path | None
         lists[filename] = reader(path, _load_yaml(path))
         sources[filename] = path
     yesno = lists["yesno.yaml"]
+    names = _read_names(directory)
+    genders = lists["genders.yaml"]
+    for name, listed in names.items():
+        unknown = sorted(g for g in listed if g not in genders)
+        if unknown:
+            raise ArenaError(f"{directory / 'Names.xml'}: <name>{name}</name> has gender "
+                             f"{unknown[0]!r}, not one of {', '.join(genders)} (from "
+                             f"{sources['genders.yaml']})")
     return Arena(
         directory=directory, rooms=rooms, locations=locations, categories=categories,
-        objects=objects, names=_read_names(directory), gestures=_read_gestures(directory),
+        objects=objects, names=names, gestures=_read_gestures(directory),
         questions=_read_questions(directory), talk=lists["talk.yaml"],
         obj_properties=lists["obj_properties.yaml"], poses=lists["poses.yaml"],
         genders=lists["genders.yaml"], person_attributes=lists["person_attributes.yaml"],

@@ -73,6 +73,8 @@ def test_an_arena_list_overrides_the_default(tmp_path):
      "<object name='apple'/></category></categories>", "'apple' is both a category and an object"),
     ("Names.xml", "<names><name>Ann</name></names>", "needs a gender attribute"),
     ("Names.xml", "<names/>", "no <name> listed"),
+    ("Names.xml", "<names><name gender='robot'>Ann</name></names>",
+     "<name>Ann</name> has gender 'robot', not one of male, female"),
     ("Questions.xml", "<questions><question><q>Why?</q></question></questions>",
      "exactly one <q> and one <a>"),
     ("Gestures.xml", "<gestures><gesture name='wave'/><gesture name='Wave'/></gestures>",
