@@ -27,6 +27,7 @@ from std_srvs.srv import Trigger
 from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id
 
 from ..parameters import double_param, int_param, node_kwargs, string_param
+from ..recording.recorder import topic_name
 from .state import Item
 
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
@@ -40,11 +41,6 @@ DRAIN_MAX = 500
 """Most waiting messages one callback takes before the spin thread serves others."""
 READER_DEPTH = 5000
 """Messages each of the inspector's readers holds while its spin thread catches up."""
-
-
-def _join(namespace: str, name: str) -> str:
-    ns = namespace.strip("/")
-    return f"/{ns}/{name}" if ns else f"/{name}"
 
 
 class InspectorNode(Node):
@@ -87,7 +83,7 @@ class InspectorNode(Node):
         self.recorder = None
         record_dir = value("record_dir")
         if record_dir:
-            from ..recording.recorder import RunRecorder
+            from ..recording.recorder import RunRecorder  # mcap only when recording
 
             self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
                                         fed=FED)
@@ -97,25 +93,25 @@ class InspectorNode(Node):
         self._followed = ""
         ex, im = self.executor_ns, self.manager_ns
         self._subs = [
-            self._envelope(_join(ex, names.EXECUTOR_STATUS.name), names.EXECUTOR_STATUS,
+            self._envelope(topic_name(ex, names.EXECUTOR_STATUS.name), names.EXECUTOR_STATUS,
                            "status"),
-            self._envelope(_join(ex, names.EXECUTOR_EVENTS.name), names.EXECUTOR_EVENTS, "event"),
-            self._envelope(_join(ex, names.EXECUTOR_RUN_ANSWER.name), names.EXECUTOR_RUN_ANSWER,
+            self._envelope(topic_name(ex, names.EXECUTOR_EVENTS.name), names.EXECUTOR_EVENTS, "event"),
+            self._envelope(topic_name(ex, names.EXECUTOR_RUN_ANSWER.name), names.EXECUTOR_RUN_ANSWER,
                            "answer"),
-            self._text(_join(im, names.DIALOGUE_UTTERANCE.name), names.DIALOGUE_UTTERANCE,
+            self._text(topic_name(im, names.DIALOGUE_UTTERANCE.name), names.DIALOGUE_UTTERANCE,
                        "utterance"),
-            self._text(_join(im, names.DIALOGUE_REPLY.name), names.DIALOGUE_REPLY, "reply"),
+            self._text(topic_name(im, names.DIALOGUE_REPLY.name), names.DIALOGUE_REPLY, "reply"),
         ]
-        self._run_pub = self.create_publisher(String, _join(ex, names.EXECUTOR_RUN.name),
+        self._run_pub = self.create_publisher(String, topic_name(ex, names.EXECUTOR_RUN.name),
                                               names.EXECUTOR_RUN.qos.to_profile())
-        self._say_pub = self.create_publisher(String, _join(im, names.DIALOGUE_UTTERANCE.name),
+        self._say_pub = self.create_publisher(String, topic_name(im, names.DIALOGUE_UTTERANCE.name),
                                               names.DIALOGUE_UTTERANCE.qos.to_profile())
         self._halt = {
-            "halt": self.create_client(Trigger, _join(ex, names.EXECUTOR_HALT.name)),
+            "halt": self.create_client(Trigger, topic_name(ex, names.EXECUTOR_HALT.name)),
             "halt_subtask": self.create_client(Trigger,
-                                               _join(ex, names.EXECUTOR_HALT_SUBTASK.name)),
+                                               topic_name(ex, names.EXECUTOR_HALT_SUBTASK.name)),
         }
-        self._status_topic = _join(ex, names.EXECUTOR_STATUS.name)
+        self._status_topic = topic_name(ex, names.EXECUTOR_STATUS.name)
         self._presence = self.create_timer(PRESENCE_PERIOD, self._check_presence)
         if self.robot_ns:
             self.follow_robot(self.robot_ns)
@@ -192,7 +188,7 @@ class InspectorNode(Node):
             self._followed = robot_ns
             for sub in self._robot_subs:
                 self.destroy_subscription(sub)
-            self._robot_subs = [self._envelope(_join(robot_ns, names.MEMORY_SNAPSHOT.name),
+            self._robot_subs = [self._envelope(topic_name(robot_ns, names.MEMORY_SNAPSHOT.name),
                                                names.MEMORY_SNAPSHOT, "memory")]
             if self.camera_rate > 0:
                 from rclpy.qos import qos_profile_sensor_data
@@ -202,7 +198,7 @@ class InspectorNode(Node):
                     self.latest_image = msg
 
                 self._robot_subs.append(self.create_subscription(
-                    Image, _join(robot_ns, "camera/image_raw"), on_image,
+                    Image, topic_name(robot_ns, "camera/image_raw"), on_image,
                     qos_profile_sensor_data))
         if self.recorder is not None:
             self.recorder.follow_robot(robot_ns)

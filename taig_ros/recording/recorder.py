@@ -76,7 +76,8 @@ def message_class(ros_type: str) -> Any:
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
-def _join(namespace: str, name: str) -> str:
+def topic_name(namespace: str, name: str) -> str:
+    """The absolute name of relative topic ``name`` in ``namespace`` ('' or '/' for the root)."""
     ns = namespace.strip("/")
     return f"/{ns}/{name}" if ns else f"/{name}"
 
@@ -173,7 +174,7 @@ class RunRecorder:
     def _subscribe(self, topic: RecordedTopic, namespace: str) -> None:
         from rclpy.qos import QoSProfile
 
-        full = _join(namespace, topic.name)
+        full = topic_name(namespace, topic.name)
         qos = QoSProfile(depth=topic.qos) if isinstance(topic.qos, int) else topic.qos.to_profile()
         put = self._queue.put
 
@@ -205,8 +206,8 @@ class RunRecorder:
         from rclpy.serialization import deserialize_message
         from std_msgs.msg import String
 
-        status_topic = _join(self._scopes["executor"], names.EXECUTOR_STATUS.name)
-        events_topic = _join(self._scopes["executor"], names.EXECUTOR_EVENTS.name)
+        status_topic = topic_name(self._scopes["executor"], names.EXECUTOR_STATUS.name)
+        events_topic = topic_name(self._scopes["executor"], names.EXECUTOR_EVENTS.name)
         current: _RunFile | None = None
         while True:
             timeout = None
