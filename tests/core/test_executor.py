@@ -218,32 +218,58 @@ def test_cancel_from_another_thread_stops_before_next_node(library, memory):
     assert memory.info["n"] > 0
 
 
-def test_empty_while_polls_at_period_and_wakes_on_cancel(library, memory):
+def _flag_polls(memory) -> int:
+    return sum(1 for c in memory.calls if c[0] == "flag")
+
+
+def _when(predicate, then) -> threading.Thread:
+    """Run ``then()`` on a thread once ``predicate()`` holds (checked every 5 ms, for at most 30 s)."""
+
+    def watch():
+        for _ in range(6000):
+            if predicate():
+                then()
+                return
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread
+
+
+def test_empty_while_repolls_at_its_period_until_the_condition_holds(library, memory):
     g = Graph("wait")
     g.add_loop("flag", args=["heard"], negation=True)
     g.add_end_loop()
     g.add_action("log", args=["heard it"])
-    executor = Executor(library, memory, poll_period=0.02)
-
-    def later():
-        time.sleep(0.15)
-        memory.info["heard"] = True
-
-    threading.Thread(target=later).start()
-    result = executor.run(g)
+    # The condition turns true only after it was polled twice: the wait re-polls.
+    _when(lambda: _flag_polls(memory) >= 2, lambda: memory.info.__setitem__("heard", True))
+    result = Executor(library, memory, poll_period=0.01).run(g)
     assert result.outcome is Outcome.COMPLETED
-    polls = [c for c in memory.calls if c[0] == "flag"]
-    # polled at ~50 Hz for ~0.15 s: a handful of polls, not a busy spin
-    assert 3 <= len(polls) <= 30
+    assert _flag_polls(memory) >= 3
     assert memory.calls[-1] == ("log", "heard it")
 
-    memory.info["heard"] = False
-    slow = Executor(library, memory, poll_period=30.0)
-    threading.Timer(0.05, slow.cancel).start()
-    started = time.monotonic()
+
+def test_empty_while_waits_out_its_period_and_wakes_on_cancel(library, memory):
+    g = Graph("wait")
+    g.add_loop("flag", args=["heard"], negation=True)
+    g.add_end_loop()
+    g.add_action("log", args=["never"])
+    # An hour-long period: a busy spin would poll again at once, and a wait that ignored cancel
+    # would hang until the suite's timeout fails the test.
+    slow = Executor(library, memory, poll_period=3600.0)
+    polls_at_cancel: list[int] = []
+
+    def cancel_after_a_pause():
+        time.sleep(0.2)
+        polls_at_cancel.append(_flag_polls(memory))
+        slow.cancel()
+
+    _when(lambda: _flag_polls(memory) >= 1, cancel_after_a_pause)
     result = slow.run(g)
     assert result.outcome is Outcome.CANCELLED
-    assert time.monotonic() - started < 5.0  # woke long before the 30 s poll period
+    assert polls_at_cancel == [1]
+    assert ("log", "never") not in memory.calls
 
 
 def test_observers_get_every_step_with_depth_and_graph(library, memory, store):
