@@ -18,6 +18,8 @@ Parameters:
 * ``startup_timeout`` — how long ``graph`` waits for the library's server (read-only).
 * ``heartbeat_period`` — while a graph runs, the status is republished at least this often
   (seconds, read-only), so a watcher can tell a long primitive from a dead executor.
+* ``record_dir`` — record every run to ``<record_dir>/<run_id>.mcap`` (read-only; empty: none;
+  see :mod:`taig_ros.recording`).
 
 Interfaces (relative names): ``executor/run`` (std_msgs/String: a graph name, or a
 ``run_request`` envelope), ``executor/run_answer`` (one ``run_answer`` per request: accepted,
@@ -91,6 +93,7 @@ from .parameters import (
     node_kwargs,
     string_param,
 )
+from .recording.recorder import attach_recorder
 
 STATUS_NODE_PERIOD = 0.05
 """Node-progress status updates are published at most this often (state changes always)."""
@@ -129,6 +132,8 @@ class ExecutorNode(Node):
         self.declare_parameter("heartbeat_period", 1.0, double_param(
             "seconds between status republications while a graph runs", 0.05, 60.0,
             read_only=True))
+        self.declare_parameter("record_dir", "", string_param(
+            "record every run to <record_dir>/<run_id>.mcap (empty: none)", read_only=True))
 
         self._lock = threading.RLock()
         self._seq = 0
@@ -165,6 +170,7 @@ class ExecutorNode(Node):
         self._publish_status()
         self._heartbeat = self.create_timer(self.get_parameter("heartbeat_period").value,
                                             self._beat, callback_group=self._group)
+        self._recorder = attach_recorder(self, self.get_parameter("record_dir").value, self._group)
 
         self._worker = threading.Thread(target=self._work, name="graph-runner", daemon=True)
         self._worker.start()
@@ -254,6 +260,8 @@ class ExecutorNode(Node):
         self._dispatcher.join(timeout=2.0)
         self._backends.close()
         self._outbox.close()
+        if self._recorder is not None:
+            self._recorder.close()
 
     # --- run requests ----------------------------------------------------------------------
     def _on_run(self, msg: String) -> None:

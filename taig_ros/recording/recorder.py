@@ -293,3 +293,15 @@ class RunRecorder:
         self._subs.clear()
         self._queue.put(None)
         self._thread.join(timeout)
+
+
+def attach_recorder(node: Any, record_dir: str, callback_group: Any = None) -> RunRecorder | None:
+    """A :class:`RunRecorder` on an executor ``node`` when ``record_dir`` is set (its
+    ``record_dir`` parameter), else None: the executor's own topics, the dialogue in its
+    namespace, and the robot its ``library`` parameter names (when that is a namespace)."""
+    if not record_dir:
+        return None
+    library = str(node.get_parameter("library").value)
+    return RunRecorder(node, record_dir, executor_ns=node.get_namespace(),
+                       robot_ns=library if library.startswith("/") else "",
+                       callback_group=callback_group)

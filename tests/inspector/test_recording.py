@@ -64,7 +64,8 @@ def recorded(tmp_path_factory):
     pepper = f"{fleet.ns}/pepper"
     fleet.server("pepper", pepper, PEPPER)
     fleet.start("executor", "executor", namespace=fleet.ns,
-                params={"library": pepper, "graph_dir": str(fleet.graph_dir), "memory": MEMORY})
+                params={"library": pepper, "graph_dir": str(fleet.graph_dir), "memory": MEMORY,
+                        "record_dir": str(tmp / "by_executor")})
     fleet.ready_or_stopped()
     host = _Host(fleet, tmp / "record", pepper)
     events = fleet.probe.events
@@ -187,3 +188,10 @@ def test_the_replay_server_rebuilds_the_view_at_any_time(recorded):
     notice = server._command('{"op": "run", "graph": "count"}')["notice"]
     assert not notice["success"] and "recording" in notice["message"]
     assert server._command('{"op": "seek", "t": "soon"}')["notice"]["success"] is False
+
+
+def test_the_executor_records_too_when_its_record_dir_is_set(recorded):
+    fleet, _host, status, path, run_events = recorded
+    own = path.parent.parent / "by_executor" / path.name
+    assert fleet.probe.wait_for(own.exists, 15), sorted(own.parent.glob("*"))
+    assert read_timeline(own).node_sequence() == read_timeline(path).node_sequence()
