@@ -52,6 +52,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/executor_bench.py
 	$(BIN)/python benchmarks/preempt_bench.py
 	$(BIN)/python benchmarks/ros_bench.py
+	$(BIN)/python benchmarks/inspector_bench.py
 	$(BIN)/python benchmarks/halt_bench.py
 	$(BIN)/python benchmarks/sim_bench.py
 	$(BIN)/python benchmarks/env_bench.py
