@@ -2,7 +2,8 @@
 
 :class:`FakeWorld` implements :class:`~sim_robots.gpsr_task.world_api.GpsrWorld` over plain
 records: the arena's rooms and locations, :class:`FakeObject` and :class:`FakePerson` placed at
-map locations, and an operator who speaks the commands in order. Moving is instant (a fired
+map locations, and an operator who speaks the commands (``operator``) in order and answers
+the robot's other questions at the start (``operator_replies``, e.g. where a person is). Moving is instant (a fired
 token stops it before it starts); a scan sees everything in the robot's room. Whoever the robot
 listens to answers at once: the operator at the start position, else the first person in the
 room (a person scripted ``answers=False`` never answers; ``helpful=False`` says no). A person
@@ -63,6 +64,7 @@ class FakeWorld:
     objects: list[FakeObject] = field(default_factory=list)
     people: list[FakePerson] = field(default_factory=list)
     operator: list[str | Frame] = field(default_factory=list)
+    operator_replies: list[str | Frame] = field(default_factory=list)
     start_room: str = "corridor"
     place: str = START
     said: list[str] = field(default_factory=list)
@@ -161,7 +163,8 @@ class FakeWorld:
 
     def _reply(self, frameset: str) -> str | Frame | None:
         if self.place.lower() == START:
-            return self.operator.pop(0) if self.operator else None
+            queue = self.operator if frameset == "gpsr" else self.operator_replies
+            return queue.pop(0) if queue else None
         person = next(iter(self.present()), None)
         if person is None or not person.answers:
             return None

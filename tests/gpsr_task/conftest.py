@@ -41,13 +41,13 @@ def planner(house_map):
     return Planner(house_map)
 
 
-def small_house(arena, parser, operator=(), **person):
+def small_house(arena, parser, operator=(), replies=(), **person):
     """Two fruits on the kitchen counter, a can on the sink, Robin sitting on the couch."""
     robin = dict(name="Robin", gender="female", location="couch", pose="sitting",
                  gesture="waving", shirt_colour="red")
     robin.update(person)
     return FakeWorld(
-        arena, parser, operator=list(operator),
+        arena, parser, operator=list(operator), operator_replies=list(replies),
         objects=[FakeObject("apple", "fruit", "counter", size=(0.08, 0.08, 0.08), mass=0.2),
                  FakeObject("orange", "fruit", "counter", size=(0.1, 0.1, 0.1), mass=0.25),
                  FakeObject("coke", "drink", "sink", size=(0.07, 0.07, 0.12), mass=0.35)],
@@ -57,8 +57,10 @@ def small_house(arena, parser, operator=(), **person):
 
 @pytest.fixture
 def make_house(arena, parser):
-    """``make_house(operator=[...], **robin's settings)``: a fresh :func:`small_house`."""
-    return lambda operator=(), **person: small_house(arena, parser, operator, **person)
+    """``make_house(operator=[...], replies=[...], **robin's settings)``: a fresh
+    :func:`small_house`."""
+    return lambda operator=(), replies=(), **person: small_house(arena, parser, operator,
+                                                                 replies, **person)
 
 
 @pytest.fixture

@@ -96,11 +96,11 @@ def test_people_count_attributes_and_names(house):
 
 def test_listening_switches_the_frameset_and_forgets_the_last_frame(house):
     world, memory = house
-    world.operator.append("the bedroom please")
+    world.operator_replies.append("the bedroom please")
     p.begin_frame_listen(memory, "location")
     assert memory.frameset == "location"
     assert memory.frame.parameters == {"room": "bedroom"}
-    p.begin_frame_listen(memory, "gpsr_category_2")  # the operator has nothing more to say
+    p.begin_frame_listen(memory, "gpsr_category_2")  # the operator gives no command
     assert memory.frameset == "gpsr" and not p.frame_heard(memory)
     with pytest.raises(GpsrTaskError, match="unknown frameset 'gossip'"):
         p.begin_frame_listen(memory, "gossip")

@@ -104,7 +104,7 @@ def test_stop_subtask_halts_a_stuck_subtask_and_the_parent_goes_on(
     "yes", "no", "name", "question", "follow")))
 @pytest.mark.parametrize("helpful", [True, False])
 def test_every_subtask_graph_runs_to_its_end(frame, helpful, arena, make_house, library, store):
-    world = make_house(operator=["she is at the couch", "the bed"],
+    world = make_house(replies=["she is at the couch", "the bed"],
                         helpful=helpful)
     memory = gpsr_memory(world, arena, store)
     parameters = {g.keys[0]: VALUES[g.keys[0]] for g in CONTRACT[frame]}
