@@ -326,15 +326,15 @@ class CommandGenerator:
             place = "attributive"
         else:
             place = before[-1] if before and before[-1] in ("is", "are") else "plain"
-        fitting = [(c, k, ps) for c, k in usable if (ps := self._phrases_at(c, place))]
-        cls, key, phrases = self.rng.choice(fitting) if fitting else (
-            *self.rng.choice(usable), None)
-        phrase = self.rng.choice(phrases or sorted(vocabulary.classes[cls]))
+        fitting = [(c, k, ps) for c, k in usable if (ps := self._phrases_at(c, place))] or [
+            (c, k, sorted(vocabulary.classes[c])) for c, k in usable]
+        cls, key, phrases = self.rng.choice(fitting)
+        phrase = self.rng.choice(phrases)
         return _Filled(site, phrase, cls, key, phrase in self._plurals)
 
     def _phrases_at(self, cls: str, place: str) -> list[str]:
-        """The phrases of ``cls`` that read well at ``place`` (plural, attributive: before
-        "person", is/are: after it, plain), or every phrase of the class."""
+        """The phrases of ``cls`` that read well at ``place`` ("plural"; "attributive": before
+        "person"; "is"/"are": after the word; "plain"): maybe none (no pose is a plural noun)."""
         vocabulary = self.grammar.vocabulary
         if cls in vocabulary.plural_of:
             forms = vocabulary.plural_of[cls]
