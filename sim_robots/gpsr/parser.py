@@ -39,7 +39,9 @@ MAX_WORDS = 60
 @contextmanager
 def _young_garbage() -> Iterator[None]:
     """Hold the cyclic collector off for the block, then collect the youngest generation (the
-    parse's forest: see the module doc). A collector that was off stays off."""
+    parse's forest: see the module doc). A collector that was off stays off. The switch is the
+    process's: parses in two threads at once are still correct, the later one may just leave
+    its forest to age."""
     if not gc.isenabled():
         yield
         return
