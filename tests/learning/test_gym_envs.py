@@ -206,6 +206,7 @@ def test_the_leaf_budget_holds_on_the_gymnasium_path_too():
     assert (capped.tree_size + 1) // 2 == 3
 
 
+@pytest.mark.filterwarnings("ignore:builtin type .* has no __module__:DeprecationWarning")
 def test_lunar_lander_trains_with_box2d_from_the_learn_extra():
     """LunarLander-v3 (Box2D, from the ``learn`` extra's ``gymnasium[box2d]`` wheels) trains on
     the generic path: its eight features are named, its bounds are its space's, and the tree
