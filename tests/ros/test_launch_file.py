@@ -228,8 +228,17 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         assert len(_processes_mentioning(ns)) == 2
         probe = Probe(domain, ns)
         said = probe.watch_said(f"{ns}/pepper")
-        after = probe.run("noop")
-        status = probe.wait_outcome(graph="noop", after=after, timeout=60.0)
+        # "up" is the server's node in the graph; its description may reach the executor a
+        # little later, and a run sent before that is refused: send again until one completes
+        deadline = time.monotonic() + 60.0
+        while True:
+            after = probe.run("noop")
+            status = probe.wait_outcome(graph="noop", after=after, timeout=10.0)
+            if status is not None and status.last_outcome == "completed" \
+                    or time.monotonic() > deadline:
+                break
+            assert status is None or "no description" in status.last_error, status
+            time.sleep(0.3)
         assert status is not None and status.last_outcome == "completed", status
         assert probe.wait_for(lambda: "pepper: ready" in said, 10.0), said
     finally:
