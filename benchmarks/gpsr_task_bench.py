@@ -34,6 +34,7 @@ from sim_robots.gpsr_task.scenario import load_scenario
 from taig_core import Executor
 
 MARK = "The task (task "
+NEXT = ("Please give me a task", "GPSR has been completed")
 
 
 def _episode(arena, house_map, planner, scenario, parser, texts, stuck_after):
@@ -74,6 +75,7 @@ def _episode(arena, house_map, planner, scenario, parser, texts, stuck_after):
     for i, text in enumerate(texts):
         start = marks[i][0] if i < len(marks) else len(world.said)
         end = marks[i + 1][0] if i + 1 < len(marks) else len(world.said)
+        end = next((j for j in range(start + 1, end) if world.said[j].startswith(NEXT)), end)
         before = marks[i][1] if i < len(marks) else final
         after = marks[i + 1][1] if i + 1 < len(marks) else final
         frame = parser.parse(text)

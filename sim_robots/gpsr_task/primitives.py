@@ -242,6 +242,10 @@ def queue_subtask_statement(memory: GpsrMemory, _param_path: Any = None) -> None
     parameters = dict(frame.parameters)
     if parameters.get("name"):
         parameters["name"] = _spelled(memory, parameters["name"])
+    if "placement" in (*say_specs, *dest_specs) and not parameters.get("placement"):
+        home = default_location(memory.arena, parameters.get("object"))
+        if home is not None:  # an optional placement left out: where the object usually is
+            parameters["placement"] = home
     subtask = Subtask(frame.frame, parameters)
     subtask.destinations = [v for v in (_param(subtask, s) for s in dest_specs) if v]
     memory.subtask = subtask
@@ -347,13 +351,18 @@ def add_location(memory: GpsrMemory, index: Any) -> None:
     memory.say_args = ([name] if name else []) + list(subtask.destinations)
 
 
+def default_location(arena: Arena, objcat: str | None) -> str | None:
+    """Where the object (or category) usually is (Objects.xml), or None."""
+    key = normalise(objcat or "")
+    return next((c.default_location for c in arena.categories
+                 if key == normalise(c.name) or key in (normalise(o) for o in c.objects)), None)
+
+
 def get_obj_loc(memory: GpsrMemory, objcat: Any = None) -> None:
     """Route to the default location of the object (or category) and queue say_args
     (object, location)."""
     target = _target(memory, objcat)
-    key = normalise(target or "")
-    home = next((c.default_location for c in memory.arena.categories
-                 if key == normalise(c.name) or key in (normalise(o) for o in c.objects)), None)
+    home = default_location(memory.arena, target)
     if memory.subtask is None or home is None:
         raise GpsrTaskError(f"get_obj_loc: no default location known for {target!r}")
     memory.subtask.destinations.insert(memory.subtask.next_destination, home)
@@ -399,7 +408,7 @@ def search_for_catobj(memory: GpsrMemory, objcat: Any = None, *,
             *([seen.name, seen.category] if is_cat(memory) else [seen.name]),
             _where(memory, scan)])
     else:
-        memory.say_args = [target or "object", _where(memory, scan)]
+        memory.say_args = _then_the_rest(memory, [target or "object", _where(memory, scan)])
 
 
 def catobj_found(memory: GpsrMemory) -> bool:

@@ -123,3 +123,19 @@ def test_button_is_pressed_only_for_a_shown_button(house):
     world.press(p.STOP_SUBTASK)
     assert p.button_is_pressed(memory, p.STOP_SUBTASK)
     assert not p.button_is_pressed(memory, "Other")
+
+
+def test_an_optional_placement_left_out_is_the_objects_default_location(house):
+    _, memory = house
+    _serve(memory, "takeplaceobj", object="apple", destination="bed")
+    assert memory.subtask.destinations == ["counter", "bed"]
+    assert memory.say_args == ["apple", "counter", "bed"]
+
+
+def test_not_finding_the_object_still_queues_the_rest_of_the_command(house):
+    _, memory = house
+    _serve(memory, "deliverobjfrom", placement="sink", object="apple", name="robin",
+           beacon="couch")
+    p.go_to_location(memory, None)
+    p.search_for_catobj(memory)
+    assert memory.say_args == ["apple", "sink", "Robin", "couch"]
