@@ -3,8 +3,8 @@
 Processes, all under the project's supervisor, on loopback in one private ROS domain: the
 simulated Pepper (``robot_sim``, the demo's game scene), a ``primitive_server`` in ``/pepper``
 hosting Pepper's memory (:class:`sim_robots.pepper.PepperMemory`, whose ``drive_for`` follows the
-call's cancel token) with one ``drive_for seconds vx wz`` primitive (``ros_bench``'s
-``DriveLibrary``), and an ``executor`` bound to it; with ``--load N``, N CPU-bound processes.
+call's cancel token) with one ``drive_for seconds vx wz`` primitive
+(:class:`sim_robots.pepper.PepperDriveLibrary`), and an ``executor`` bound to it; with ``--load N``, N CPU-bound processes.
 
 Each round runs a one-node graph that drives the base for 60 s, waits until the simulator's
 odometry shows the base moving, lets it drive a random 0.3-0.8 s more, calls ``executor/halt``
@@ -37,8 +37,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
+ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 NS = "/pepper"
@@ -107,7 +106,7 @@ def start_fleet(supervisor: Any, graph_dir: Path, load: int) -> None:
 
     sim = game_node_specs("pepper", seed=3, out_dir=str(graph_dir.parent))[0]
     server = NodeSpec("pepper_server", "primitive_server", NS,
-                      {"library": "ros_bench:DriveLibrary",
+                      {"library": "sim_robots.pepper:PepperDriveLibrary",
                        "memory": "sim_robots.pepper:PepperMemory"},
                       node_name="primitive_server", ready_timeout=START_TIMEOUT)
     executor = executor_spec(NS, str(graph_dir))
@@ -199,7 +198,6 @@ def main(argv: list[str] | None = None) -> int:
     from taig_core import Graph, save_graph
     from taig_ros.supervisor import Supervisor, SupervisorError
 
-    pythonpath = os.pathsep.join(filter(None, [str(HERE), os.environ.get("PYTHONPATH")]))
     with tempfile.TemporaryDirectory(prefix="halt_bench_") as tmp:
         graph_dir = Path(tmp) / "graphs"
         graph_dir.mkdir()
@@ -209,8 +207,7 @@ def main(argv: list[str] | None = None) -> int:
             save_graph(graph_dir / f"{name}.yaml", graph)
         watcher = None
         try:
-            with Supervisor(Path(tmp) / "logs", domain_id=domain_id,
-                            env={"PYTHONPATH": pythonpath}) as supervisor:
+            with Supervisor(Path(tmp) / "logs", domain_id=domain_id) as supervisor:
                 try:
                     start_fleet(supervisor, graph_dir, options.load)
                     watcher = Watcher(domain_id)

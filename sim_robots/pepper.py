@@ -16,7 +16,7 @@ from sim_robots.matching_game import format_with_fields
 from sim_robots.memory_parts import Pointing, Speaking
 from sim_robots.robot_memory import RobotMemory
 from taig_core import ActionPrimitive as Action
-from taig_core import current_token
+from taig_core import BasePrimitiveLibrary, current_token
 
 
 class PepperMemory(RobotMemory, Speaking, Pointing):
@@ -106,3 +106,24 @@ class PepperGameLibrary(MatchingGameLibrary):
             Action("say_with_args", say_with_args, "Say With Args",
                    "Speak a template filled in with game fields."),
         ]
+
+
+def drive_for(memory: PepperMemory, seconds: Any, vx: Any = 0.0, wz: Any = 0.0) -> None:
+    """Pepper: drive with a constant twist (m/s forward, rad/s turning) for ``seconds``
+    (at most 60); a halt stops the base at once (:meth:`PepperMemory.drive_for`)."""
+    memory.drive_for(float(seconds), vx=float(vx), wz=float(wz))
+
+
+class PepperDriveLibrary(BasePrimitiveLibrary):
+    """Pepper's base as one primitive, ``drive_for seconds vx wz``: what the halt benchmarks
+    (``benchmarks/halt_bench.py``) and the halt-over-ROS tests drive."""
+
+    def library_name(self) -> str:
+        return "Pepper_Drive_Library"
+
+    def list_action_primitives(self) -> list[Action]:
+        return [Action("drive_for", drive_for, "Drive For",
+                       "Drive the base with a constant twist for some seconds.")]
+
+    def list_conditional_primitives(self) -> list:
+        return []
