@@ -308,9 +308,9 @@ def cmd_export_tree(args) -> int:
     if not args.simplify:
         merged = ", as learned"
     elif tree.n_nodes < policy.n_nodes:
-        merged = f", simplified from {policy.n_nodes}: same-action sibling leaves merged"
+        merged = f", simplified from {policy.n_nodes}: redundant splits removed"
     else:
-        merged = ", no same-action sibling leaves to merge"
+        merged = ", no redundant split to remove"
     print(f"tree ({tree.n_nodes} nodes{merged}) written to {args.out}")
     return EXIT_OK
 
@@ -558,8 +558,8 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--format", choices=("svg", "png", "dot", "py", "json", "txt"),
                    help="default: from the output file's extension")
     x.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
-                   help="merge sibling leaves that take the same action: the same policy with "
-                        "fewer nodes (default; --no-simplify writes the tree as learned)")
+                   help="remove redundant splits (same-action sibling leaves, same-feature "
+                        "chains that keep one action): the same policy with fewer nodes (default; --no-simplify writes the tree as learned)")
     x.add_argument("--visit-steps", type=COUNT, default=10_000,
                    help="steps run to measure each leaf's visit share for the picture and JSON "
                         "(0: Q-gaps only)")

@@ -354,7 +354,7 @@ def reproduce_size_control(full: bool = False, out_dir: str = "results/size_cont
                            labels=SIZE_CONTROL_LABELS, variants=SIZE_CONTROL_VARIANTS,
                            progress: bool = True) -> dict:
     """Table D.3's RN-B entries (``labels``) trained with each size-control ``variant``: tree
-    size before and after merging same-action sibling leaves (:meth:`DecisionTree.simplified`,
+    size before and after removing redundant splits (:meth:`DecisionTree.simplified`,
     which leaves the greedy policy and so the reward unchanged), and reward."""
     from .trials import run_trial
 

@@ -142,18 +142,24 @@ class DecisionTree:
                             self.action_names)
 
     def simplified(self, weights=None) -> DecisionTree:
-        """A copy in which every branch whose two children are leaves with the same greedy action
-        becomes one leaf, bottom-up (so whole subtrees that always take one action collapse).
+        """A copy with the same greedy policy and no redundant splits, built bottom-up:
 
-        The greedy policy is unchanged: if both children's Q vectors have their (first) maximum at
-        ``a``, so does any positive combination of them. The merged leaf's Q vector is the
-        children's average weighted by ``weights[node]`` (e.g. visit counts; equal weights when
-        ``None`` or when both weights are 0).
+        * a branch whose two children are leaves with the same greedy action becomes one leaf
+          (so whole subtrees that always take one action collapse);
+        * a chain of splits on one feature that keeps taking the same action on one side
+          becomes one split: ``s[f] < u: a | (s[f] < v: a | T)`` with ``v > u`` is
+          ``s[f] < v: a | T`` (and the mirror image, ``(s[f] < v: T | a) | a`` with ``v < u``
+          is ``s[f] < v: T | a``).
+
+        The greedy policy is unchanged: if two leaves' Q vectors have their (first) maximum at
+        ``a``, so does any positive combination of them. A merged leaf's Q vector is the leaves'
+        average weighted by ``weights[node]`` (e.g. visit counts; equal weights when ``None`` or
+        when both weights are 0).
         """
         w = np.ones(self.feature.shape[0]) if weights is None else np.asarray(weights, float)
-        feats = self.feature.copy()
-        q = self.q.copy()
-        weight = w.copy()
+        feats, thr = self.feature.copy(), self.threshold.astype(float).copy()
+        left, right = self.left.copy(), self.right.copy()
+        q, weight = self.q.copy(), w.copy()
 
         def post_order(n: int):
             stack, out = [n], []
@@ -161,23 +167,43 @@ class DecisionTree:
                 m = stack.pop()
                 out.append(m)
                 if feats[m] >= 0:
-                    stack.extend((int(self.left[m]), int(self.right[m])))
+                    stack.extend((int(left[m]), int(right[m])))
             return reversed(out)
 
+        def leaf_action(n: int) -> int | None:
+            return None if feats[n] >= 0 else int(np.argmax(q[n]))
+
+        def merge_into(keep: int, other: int) -> None:
+            wk, wo = weight[keep], weight[other]
+            if wk + wo <= 0:
+                wk = wo = 1.0
+            q[keep] = (wk * q[keep] + wo * q[other]) / (wk + wo)
+            weight[keep] = weight[keep] + weight[other]
+
+        def step(n: int) -> bool:
+            """One simplification at branch ``n``; False when none applies."""
+            lc, rc = int(left[n]), int(right[n])
+            la, ra = leaf_action(lc), leaf_action(rc)
+            if la is not None and la == ra:
+                merge_into(lc, rc)
+                q[n], weight[n], feats[n] = q[lc], weight[lc], -1
+                return True
+            if la is not None and feats[rc] == feats[n] and thr[rc] > thr[n] \
+                    and leaf_action(int(left[rc])) == la:
+                merge_into(lc, int(left[rc]))
+                thr[n], right[n] = thr[rc], right[rc]
+                return True
+            if ra is not None and feats[lc] == feats[n] and thr[lc] < thr[n] \
+                    and leaf_action(int(right[lc])) == ra:
+                merge_into(rc, int(right[lc]))
+                thr[n], left[n] = thr[lc], left[lc]
+                return True
+            return False
+
         for n in post_order(0):
-            if feats[n] < 0:
-                continue
-            lc, rc = int(self.left[n]), int(self.right[n])
-            if feats[lc] >= 0 or feats[rc] >= 0 or np.argmax(q[lc]) != np.argmax(q[rc]):
-                continue
-            wl, wr = weight[lc], weight[rc]
-            if wl + wr <= 0:
-                wl = wr = 1.0
-            q[n] = (wl * q[lc] + wr * q[rc]) / (wl + wr)
-            weight[n] = weight[lc] + weight[rc]
-            feats[n] = -1
-        merged = DecisionTree(feats, self.threshold, self.left, self.right, q, self.feature_names,
-                              self.action_names)
+            while feats[n] >= 0 and step(n):
+                pass
+        merged = DecisionTree(feats, thr, left, right, q, self.feature_names, self.action_names)
         return merged.rebuilt(lambda n: None)
 
     def q_gap(self, node: int) -> float:

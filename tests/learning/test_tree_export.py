@@ -45,6 +45,43 @@ def test_simplification_merges_same_action_siblings_bottom_up_and_keeps_the_poli
     assert merged.q[merged.leaf_of([0.0, 0.0])][0] == pytest.approx((1 * 1 + 3 * 3) / 4)
 
 
+def test_simplification_folds_same_feature_chains_that_keep_one_action():
+    """x < 0.8: (x < -1.3: a | (x < -0.8: a | (x < -0.4: a | b))) | b is x < -0.4: a | b (the
+    shape CQI grows on CartPole's pole velocity); thresholds out of order are left alone."""
+    feature = [0, 0, -1, 0, -1, 0, -1, -1, -1]
+    threshold = [0.8, -1.3, 0, -0.8, 0, -0.4, 0, 0, 0]
+    left = [1, 2, -1, 4, -1, 6, -1, -1, -1]
+    right = [8, 3, -1, 5, -1, 7, -1, -1, -1]
+    q = np.zeros((9, 2))
+    for node, a, v in ((2, 0, 1.0), (4, 0, 2.0), (6, 0, 3.0), (7, 1, 1.0), (8, 1, 5.0)):
+        q[node, a] = v
+    tree = DecisionTree(feature, threshold, left, right, q, ["x"], ["a", "b"])
+    simple = tree.simplified()
+    assert simple.n_nodes == 3 and simple.threshold[0] == -0.4
+    assert simple.q[simple.leaf_of([-2.0])][0] == pytest.approx(2.0)  # mean of the three a's
+    xs = np.concatenate([np.linspace(-2, 2, 401), threshold])
+    assert all(simple.act([x]) == tree.act([x]) for x in xs)
+    # x < 1: a | (x < 0.5: a | b): the inner split never sees x < 1's left side; not folded
+    odd = DecisionTree([0, -1, 0, -1, -1], [1, 0, 0.5, 0, 0], [1, -1, 3, -1, -1],
+                       [2, -1, 4, -1, -1], np.array([[0, 0], [1, 0], [0, 0], [1, 0], [0, 1]]),
+                       ["x"], ["a", "b"])
+    assert odd.simplified().n_nodes == 5
+    assert all(odd.simplified().act([x]) == odd.act([x]) for x in np.linspace(-1, 2, 301))
+
+
+def test_simplified_learned_trees_act_as_the_learned_ones(cqi2_policy):
+    policy, _ = load_policy(str(cqi2_policy))
+    tree = policy.tree
+    simple = tree.simplified()
+    assert simple.n_nodes <= tree.n_nodes
+    rng = np.random.default_rng(5)
+    n_feat = int(max(tree.split_features()) + 1)
+    lo = tree.threshold[tree.feature >= 0].min() - 1
+    hi = tree.threshold[tree.feature >= 0].max() + 1
+    for s in rng.uniform(lo, hi, size=(3000, n_feat)):
+        assert simple.act(s) == tree.act(s)
+
+
 def test_q_gap_is_best_minus_second_best():
     tree = redundant_tree()
     assert tree.q_gap(4) == 3.0 and tree.q_gap(7) == 1.0
