@@ -157,6 +157,11 @@ DIALOGUE_REPLY = Endpoint(
     "dialogue/reply", "topic", STRING, BURST, None,
     "what the interactive manager answers, as plain text")
 
+DIALOGUE_TEACHING = Endpoint(
+    "dialogue/teaching", "topic", STRING, LATCHED, None,
+    "the graph the interactive manager is being taught, as graph YAML, as it grows (latched; "
+    "empty text when it is not teaching)")
+
 # --- speech understanding (GPSR, thesis section 4.2.2) -------------------------------------------
 SPEECH_TEXT = Endpoint(
     "speech/text", "topic", STRING, RELIABLE, None,
@@ -174,6 +179,7 @@ ENDPOINTS: tuple[Endpoint, ...] = (
     MEMORY_SNAPSHOT,
     EXECUTOR_RUN, EXECUTOR_RUN_ANSWER, EXECUTOR_HALT, EXECUTOR_HALT_SUBTASK, EXECUTOR_STATUS,
     EXECUTOR_EVENTS,
-    DIALOGUE_UTTERANCE, DIALOGUE_REPLY, SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
+    DIALOGUE_UTTERANCE, DIALOGUE_REPLY, DIALOGUE_TEACHING,
+    SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
 )
 """Every endpoint, for documentation and checks."""

@@ -67,6 +67,7 @@ from .endpoints import (
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
 from .runtime import hand_over
+from .teaching import TeachingPublisher
 
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
@@ -277,6 +278,7 @@ class InteractiveManagerNode(Node):
 
         self._reply_pub = self.create_publisher(String, names.DIALOGUE_REPLY.name,
                                                 names.DIALOGUE_REPLY.qos.to_profile())
+        self._teaching = TeachingPublisher(self)  # dialogue/teaching: the graph being taught
         self.run_publisher = self.create_publisher(String, topic(names.EXECUTOR_RUN),
                                                    names.EXECUTOR_RUN.qos.to_profile())
         self.halt_client = self.create_client(Trigger, topic(names.EXECUTOR_HALT),
@@ -352,6 +354,7 @@ class InteractiveManagerNode(Node):
         reply = self.im.parse_input_text(text)
         self.get_logger().debug(f"heard {short(text)!r}, replied {short(reply)!r}")
         self.say(reply)
+        self._teaching.update(self.im)
 
     def _on_status(self, status: ExecutorStatus) -> None:
         self.latest_status = status

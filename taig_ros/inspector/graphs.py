@@ -14,7 +14,8 @@ import threading
 from pathlib import Path
 from typing import Any
 
-from taig_core import GraphNotFoundError, GraphStore, TaigError
+from taig_core import Graph, GraphNotFoundError, GraphStore, TaigError
+from taig_core.formats import graph_from_yaml
 from taig_core.render import dot_available, graph_to_dot, render_graph
 
 RUN_IG = "run_ig"
@@ -46,25 +47,7 @@ class GraphCatalog:
             cached = self._cache.get(name)
         if cached is not None and cached[0] == mtime:
             return cached[1]
-        graph = self.store.load(name)
-        nodes = [{"id": n.id, "type": n.type.value, "pid": n.pid, "args": list(n.args),
-                  "negate": n.negate} for n in graph.nodes]
-        nested = []
-        for node in graph.nodes:
-            if node.pid == RUN_IG and node.args and isinstance(node.args[0], str) and \
-                    node.args[0] not in nested:
-                nested.append(node.args[0])
-        info: dict[str, Any] = {
-            "name": name, "nodes": nodes, "nested": nested,
-            "runs_queued": any(n.pid == RUN_IG and not n.args for n in graph.nodes),
-            "halt": None if graph.halt_condition is None else _words(graph.halt_condition)}
-        if dot_available():
-            with tempfile.TemporaryDirectory(prefix="taig-inspector-") as tmp:
-                out = render_graph(graph, Path(tmp) / "graph.svg")
-                info["svg"] = out.read_text(encoding="utf-8")
-        else:
-            info["dot"] = graph_to_dot(graph)
-            info["problem"] = "Graphviz 'dot' is not installed: showing the node list"
+        info = _draw(self.store.load(name), name)
         with self._lock:
             self._cache[name] = (mtime, info)
         return info
@@ -78,3 +61,57 @@ class GraphCatalog:
                                                                           "error": str(exc)}
         except (OSError, ValueError) as exc:
             return 400, {"name": name, "error": f"{type(exc).__name__}: {exc}"}
+
+
+_CLOSERS = {"IF": "END_IF", "WHILE": "END_WHILE"}
+
+
+def describe_teaching(text: str) -> dict[str, Any]:
+    """The drawing of a graph being taught (graph YAML, maybe with blocks still open: they are
+    closed for the drawing, and ``open_blocks`` says how many)."""
+    try:
+        graph = graph_from_yaml(text, "dialogue/teaching")
+    except TaigError as exc:
+        return {"name": None, "error": str(exc), "nodes": [], "nested": []}
+    drawn = graph.copy()
+    drawn.nodes = list(graph.nodes)
+    open_blocks: list[str] = []
+    for node in graph.nodes:
+        kind = node.type.value
+        if kind in _CLOSERS:
+            open_blocks.append(kind)
+        elif kind in _CLOSERS.values() and open_blocks:
+            open_blocks.pop()
+    for kind in reversed(open_blocks):
+        drawn.add_node(_CLOSERS[kind])
+    name = graph.name or "(being taught)"
+    try:
+        info = _draw(drawn, name)
+    except TaigError as exc:
+        info = {"name": name, "error": str(exc), "nodes": [], "nested": []}
+    info["open_blocks"] = len(open_blocks)
+    info["taught_nodes"] = len(graph.nodes)
+    return info
+
+
+def _draw(graph: Graph, name: str) -> dict[str, Any]:
+    """What the page needs of ``graph``: nodes, nested graphs, halt condition, drawing."""
+    nodes = [{"id": n.id, "type": n.type.value, "pid": n.pid, "args": list(n.args),
+              "negate": n.negate} for n in graph.nodes]
+    nested = []
+    for node in graph.nodes:
+        if node.pid == RUN_IG and node.args and isinstance(node.args[0], str) and \
+                node.args[0] not in nested:
+            nested.append(node.args[0])
+    info: dict[str, Any] = {
+        "name": name, "nodes": nodes, "nested": nested,
+        "runs_queued": any(n.pid == RUN_IG and not n.args for n in graph.nodes),
+        "halt": None if graph.halt_condition is None else _words(graph.halt_condition)}
+    if dot_available():
+        with tempfile.TemporaryDirectory(prefix="taig-inspector-") as tmp:
+            out = render_graph(graph, Path(tmp) / "graph.svg")
+            info["svg"] = out.read_text(encoding="utf-8")
+    else:
+        info["dot"] = graph_to_dot(graph)
+        info["problem"] = "Graphviz 'dot' is not installed: showing the node list"
+    return info

@@ -33,7 +33,8 @@ from .state import Item
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
 FED = frozenset({names.EXECUTOR_STATUS.name, names.EXECUTOR_EVENTS.name,
                  names.EXECUTOR_RUN_ANSWER.name, names.DIALOGUE_UTTERANCE.name,
-                 names.DIALOGUE_REPLY.name, names.MEMORY_SNAPSHOT.name})
+                 names.DIALOGUE_REPLY.name, names.DIALOGUE_TEACHING.name,
+                 names.MEMORY_SNAPSHOT.name})
 """Topics the inspector subscribes to anyway and hands to its recorder (one reader each)."""
 PRESENCE_PERIOD = 0.5
 """Seconds between checks that something publishes the executor's status."""
@@ -101,6 +102,8 @@ class InspectorNode(Node):
             self._text(topic_name(im, names.DIALOGUE_UTTERANCE.name), names.DIALOGUE_UTTERANCE,
                        "utterance"),
             self._text(topic_name(im, names.DIALOGUE_REPLY.name), names.DIALOGUE_REPLY, "reply"),
+            self._text(topic_name(im, names.DIALOGUE_TEACHING.name), names.DIALOGUE_TEACHING,
+                       "teaching"),
         ]
         self._run_pub = self.create_publisher(String, topic_name(ex, names.EXECUTOR_RUN.name),
                                               names.EXECUTOR_RUN.qos.to_profile())

@@ -9,7 +9,7 @@ Server-Sent Events (the page also sends: run, halt, utterances).
 
 Routes: ``/`` the page; ``/static/<file>`` its script and style (shipped in the package, no CDN);
 ``/api/graphs`` the graph names of ``graph_dir``; ``/api/graph/<name>`` one graph drawn
-(:mod:`.graphs`); ``/ws`` the live feed. The page sends ``{"op": ...}`` objects on the WebSocket:
+(:mod:`.graphs`); ``/api/teaching`` the graph the interactive manager is being taught, drawn; ``/ws`` the live feed. The page sends ``{"op": ...}`` objects on the WebSocket:
 ``run`` (``graph``), ``halt``, ``halt_subtask``, ``say`` (``text``); anything else is answered
 with an error notice naming the known ops.
 """
@@ -25,7 +25,7 @@ from typing import Any
 
 from aiohttp import WSMsgType, web
 
-from .graphs import GraphCatalog
+from .graphs import GraphCatalog, describe_teaching
 from .state import InspectorState
 
 STATIC = Path(__file__).with_name("static")
@@ -72,6 +72,7 @@ class InspectorServer:
             web.get("/api/graphs", self._graphs),
             web.get("/api/graph/{name}", self._graph),
             web.get("/api/state", self._state),
+            web.get("/api/teaching", self._teaching),
             web.get("/ws", self._socket),
         ])
         self.app.on_startup.append(self._start_tasks)
@@ -101,6 +102,13 @@ class InspectorServer:
         status, body = await asyncio.get_running_loop().run_in_executor(
             None, self.catalog.describe_or_error, name)
         return web.json_response(body, status=status)
+
+    async def _teaching(self, request: web.Request) -> web.Response:
+        text = self.state.teaching
+        if not text:
+            return web.json_response({"active": False})
+        body = await asyncio.get_running_loop().run_in_executor(None, describe_teaching, text)
+        return web.json_response({"active": True, **body})
 
     async def _state(self, request: web.Request) -> web.Response:
         return web.json_response(self.state.snapshot())

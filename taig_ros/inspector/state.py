@@ -26,7 +26,7 @@ EVENTS_KEPT = 200
 @dataclass
 class Item:
     """One thing the ROS side received: ``kind`` (status, event, answer, utterance, reply,
-    memory, malformed, service, presence: how many nodes publish the executor's status) and its
+    memory, teaching: the graph being taught, malformed, service, presence: how many nodes publish the executor's status) and its
     payload (a decoded message, text, or a dict)."""
 
     kind: str
@@ -58,6 +58,8 @@ class InspectorState:
         self.conditions: dict[str, Any] = {}
         """Last value per condition node, keyed ``graph#node_index``."""
         self.memory: dict[str, Any] | None = None
+        self.teaching = ""
+        """The graph the interactive manager is being taught (graph YAML; '' when none)."""
         self.malformed = 0
         self.last_malformed = ""
         self.run_starts: dict[str, float] = {}
@@ -131,6 +133,10 @@ class InspectorState:
         self.memory = to_json(snapshot)
         return {"type": "memory", "memory": self.memory}
 
+    def _on_teaching(self, item: Item) -> dict[str, Any]:
+        self.teaching = str(item.payload)
+        return {"type": "teaching", "active": bool(self.teaching)}
+
     def _on_malformed(self, item: Item) -> dict[str, Any]:
         self.malformed += 1
         self.last_malformed = str(item.payload)
@@ -145,6 +151,7 @@ class InspectorState:
 
     _HANDLERS = {"status": _on_status, "event": _on_event, "answer": _on_answer,
                  "utterance": _on_utterance, "reply": _on_reply, "memory": _on_memory,
+                 "teaching": _on_teaching,
                  "malformed": _on_malformed, "service": _on_service, "presence": _on_presence}
 
     # --- views -----------------------------------------------------------------------------------
@@ -189,6 +196,7 @@ class InspectorState:
                 "status": self.status_json(), "history": list(self.history),
                 "transcript": list(self.transcript), "events": list(self.events),
                 "conditions": dict(self.conditions), "memory": self.memory,
+                "teaching": bool(self.teaching),
                 "banner": self.banner(),
                 "counters": {"events": self.event_count, "statuses": self.status_count,
                              "malformed": self.malformed}}

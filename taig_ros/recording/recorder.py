@@ -61,6 +61,8 @@ RECORDED_TOPICS: tuple[RecordedTopic, ...] = (
     RecordedTopic(names.DIALOGUE_UTTERANCE.name, "manager", names.STRING,
                   names.DIALOGUE_UTTERANCE.qos),
     RecordedTopic(names.DIALOGUE_REPLY.name, "manager", names.STRING, names.DIALOGUE_REPLY.qos),
+    RecordedTopic(names.DIALOGUE_TEACHING.name, "manager", names.STRING,
+                  names.DIALOGUE_TEACHING.qos),
     RecordedTopic(names.MEMORY_SNAPSHOT.name, "robot", names.STRING, names.MEMORY_SNAPSHOT.qos),
     RecordedTopic("camera/image_raw", "robot", IMAGE, 2),
     RecordedTopic("joint_states", "robot", JOINT_STATE, 10),

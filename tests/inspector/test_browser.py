@@ -230,6 +230,26 @@ def test_an_utterance_gets_its_reply_and_html_stays_text(setup):
     assert not errors
 
 
+def test_the_graph_being_taught_is_drawn_as_it_grows(setup):
+    fleet, page, errors, _rec = setup
+    for line in ("I will teach you to wave twice", "yes", "greet Bob", "yes"):
+        assert fleet.probe.say(line), line
+    page.wait_for_function("document.body.dataset.teaching === 'wave_twice:1'")
+    for line in ("while counter is less than 2", "yes"):
+        assert fleet.probe.say(line), line
+    page.wait_for_function("document.body.dataset.teaching === 'wave_twice:2'")
+    assert "1 block(s) still open" in page.text_content("#teaching-note")
+    titles = page.eval_on_selector_all("#teaching-graph svg g.node title",
+                                       "ts => ts.map(t => t.textContent)")
+    assert {"n0", "n1"} <= set(titles), titles
+    assert "greet" in page.text_content("#teaching-graph svg")
+    for line in ("end loop", "yes", "done learning"):
+        assert fleet.probe.say(line), line
+    page.wait_for_selector("#teaching", state="hidden")
+    assert (fleet.graph_dir / "wave_twice.yaml").is_file()
+    assert not errors
+
+
 def test_malformed_messages_show_a_banner(setup):
     fleet, page, errors, _rec = setup
     fleet.probe.publish_text(f"{fleet.ns}/executor/events", "{not json")

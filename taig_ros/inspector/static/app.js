@@ -261,6 +261,19 @@ function onMemory(memory) {
   }
 }
 
+async function showTeaching(active) {
+  const section = $("teaching");
+  if (!active) { section.hidden = true; document.body.dataset.teaching = ""; return; }
+  const info = await (await fetch("/api/teaching")).json();
+  if (!info.active) { section.hidden = true; return; }
+  section.hidden = false;
+  text($("teaching-name"), info.name);
+  text($("teaching-note"), `${info.taught_nodes} node(s) so far` +
+       (info.open_blocks ? `, ${info.open_blocks} block(s) still open (closed in the drawing)` : ""));
+  fillPanel($("teaching-graph"), {...info, nested: []});
+  document.body.dataset.teaching = `${info.name}:${info.taught_nodes}`;
+}
+
 const handlers = {
   hello(m) {
     text($("target"), `executor ${m.executor_ns || "/"} · dialogue ${m.manager_ns || "/"}`);
@@ -273,6 +286,7 @@ const handlers = {
     conditions = {...(m.conditions || {}), ...conditions};
     applyConditions();
     onMemory(m.memory);
+    showTeaching(m.teaching);
     showBanner(m.banner);
   },
   batch(m) { for (const u of m.updates) dispatch(u); },
@@ -285,6 +299,7 @@ const handlers = {
   },
   dialogue(m) { addLine(m.line); },
   memory(m) { onMemory(m.memory); },
+  teaching(m) { showTeaching(m.active); },
   banner(m) { showBanner(m.banner); },
   notice(m) { notice(m.notice); },
   skipped(m) { document.body.dataset.skipped = String(Number(document.body.dataset.skipped || 0) + m.count); },
