@@ -28,7 +28,7 @@ locations:
   coat rack: {pose: [0.3, 4.0, 0.0], size: [0.4, 0.4, 1.7]}
   counter: {pose: [3.8, 0.35, 0.0], size: [2.0, 0.6, 0.9], spot: [3.8, 1.2]}
   sink: {pose: [5.3, 0.35, 0.0], size: [0.8, 0.6, 0.9], spot: [5.3, 1.2]}
-  fridge: {pose: [2.45, 3.5, 0.0], size: [0.7, 0.7, 1.8]}
+  fridge: {pose: [2.45, 3.5, 0.0], size: [0.7, 0.7, 0.85]}  # under the counter: its top is seen
   dining table: {pose: [9.0, 2.0, 0.0], size: [1.6, 0.9, 0.75], spot: [9.0, 3.0]}
   storage table: {pose: [11.6, 2.0, 1.5708], size: [1.2, 0.5, 0.75]}
   couch: {pose: [4.0, 7.5, 0.0], size: [2.0, 0.9, 0.45], spot: [4.0, 6.6]}

@@ -120,6 +120,15 @@ def _matches(obj: SeenObject, target: str | None) -> bool:
                    normalise(plural(obj.category)))
 
 
+def _here(memory: GpsrMemory, scan: Scan) -> list[SeenObject]:
+    """The objects of ``scan`` where the command sent the robot: on that placement when it went
+    to a location (the desk, not anywhere in the bedroom), else anywhere in the room."""
+    place = memory.place
+    if place is None or memory.arena.location(place) is None:
+        return list(scan.objects)
+    return [o for o in scan.objects if normalise(o.location) == normalise(place)]
+
+
 def _where(memory: GpsrMemory, scan: Scan | None = None) -> str:
     """Where the robot is, as the command named it (the place it went to), else its room."""
     if memory.place is not None:
@@ -401,7 +410,7 @@ def search_for_catobj(memory: GpsrMemory, objcat: Any = None, *,
     [category,] where) when found."""
     target = _target(memory, objcat)
     scan = memory.world.scan(token=token)
-    memory.found_objects = [o for o in scan.objects if _matches(o, target)]
+    memory.found_objects = [o for o in _here(memory, scan) if _matches(o, target)]
     if memory.found_objects:
         seen = memory.found_objects[0]
         memory.say_args = _then_the_rest(memory, [
@@ -427,7 +436,7 @@ def count_objcats(memory: GpsrMemory, objcat: Any = None, *,
     """Count the objects of the object or category here; queue say_args (count, what, where)."""
     target = _target(memory, objcat)
     scan = memory.world.scan(token=token)
-    found = [o for o in scan.objects if _matches(o, target)]
+    found = [o for o in _here(memory, scan) if _matches(o, target)]
     memory.found_objects = found
     memory.count = len(found)
     what = target or "object"
@@ -445,7 +454,7 @@ def search_extreme_objcat(memory: GpsrMemory, prop: Any = None, objcat: Any = No
     measure, largest = EXTREMES[normalise(prop)]
     target = _target(memory, objcat)
     scan = memory.world.scan(token=token)
-    found = sorted((o for o in scan.objects if _matches(o, target)), key=measure,
+    found = sorted((o for o in _here(memory, scan) if _matches(o, target)), key=measure,
                    reverse=largest)
     keep = EXTREME_COUNT.get(memory.subtask.frame if memory.subtask else "", 1)
     memory.found_objects = found[:keep]

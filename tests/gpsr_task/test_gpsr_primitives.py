@@ -139,3 +139,13 @@ def test_not_finding_the_object_still_queues_the_rest_of_the_command(house):
     p.go_to_location(memory, None)
     p.search_for_catobj(memory)
     assert memory.say_args == ["apple", "sink", "Robin", "couch"]
+
+
+def test_a_search_at_a_placement_looks_on_that_placement_only(house):
+    world, memory = house
+    _serve(memory, "count_objcat", category="fruit", placement="sink")
+    p.go_to_location(memory, None)
+    p.count_objcats(memory)
+    assert memory.say_args == [0, "fruits", "sink"]  # the fruits lie on the counter
+    p.search_for_catobj(memory, "coke")
+    assert p.catobj_found(memory)
