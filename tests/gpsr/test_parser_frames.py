@@ -263,6 +263,10 @@ COMMANDS += [
     ("follow robert", "follow", {"name": "robert"}, ["beacon"], {}),
     ("follow robert to the corridor", "follow", {"name": "robert", "destination": "corridor"},
      ["beacon"], {}),
+    ("please robot, bring me the orange", "retrieveobj", {"object": "orange"}, [], {}),
+    ("OK robot: bring me the orange, thank you very much", "retrieveobj", {"object": "orange"},
+     [], {}),
+    ("bring me the orange please robot", "retrieveobj", {"object": "orange"}, [], {}),
     # "on/at the X" where the form wants a room: the frame, with the place unexpected as room
     ("find the apple on the counter", "findobjcat", {"object": "apple"}, [], {"room": "counter"}),
     ("find a waving person at the couch", "find_person_attr", {"gesture": "waving"}, [],
@@ -271,6 +275,8 @@ COMMANDS += [
 
 DIALOGUE = [
     ("names", "hi, I am robin", "name", {"name": "robin"}, [], {}),
+    ("yesno", "okay", "yes", {}, [], {}),
+    ("yesno", "ok robot, yes", "yes", {}, [], {}),
     ("names", "Hello! My name's Charlie.", "name", {"name": "charlie"}, [], {}),
     ("names", "good morning, call me bob", "name", {}, [], {"name": "bob"}),
     ("questions", "do you know which room has the bookcase", "question",
