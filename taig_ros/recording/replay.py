@@ -182,11 +182,14 @@ def main(argv: list[str] | None = None) -> int:
             print(f"taig replay: cannot serve on port {args.port}: {exc}", file=sys.stderr)
             return 2
         return 0
-    if args.json:
-        for step in timeline.steps:
-            print(json.dumps(asdict(step)))
-    else:
-        print(format_timeline(timeline))
+    try:
+        if args.json:
+            for step in timeline.steps:
+                print(json.dumps(asdict(step)))
+        else:
+            print(format_timeline(timeline))
+    except BrokenPipeError:  # `taig replay FILE | head`: the reader has all it wanted
+        sys.stderr.close()
     return 0
 
 
