@@ -32,6 +32,7 @@ TextOp = Literal["match", "parse_args", "describe"]
 CallOp = Literal["call", "get_queued_ig", "cancel"]
 
 _IDENT = re.compile(r"^[A-Za-z0-9_.:/\-]{1,200}$")
+_REPLY_TO = re.compile(r"^[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*){0,7}$")
 
 
 def new_request_id(prefix: str = "") -> str:
@@ -56,6 +57,13 @@ def _set(obj: Any, name: str, value: Any) -> None:
 def _check_id(value: str, what: str) -> None:
     _require(isinstance(value, str) and _IDENT.match(value) is not None,
              f"{what} must be 1-200 characters of letters, digits and _.:/- (got {value!r})")
+
+
+def _check_reply_to(value: str) -> None:
+    _require(isinstance(value, str) and (value == "" or (
+        len(value) <= 200 and _REPLY_TO.match(value) is not None)),
+        "reply_to must be '' or a relative ROS name of at most 8 tokens (letters, digits, _; "
+        f"each token starting with a letter), got {value!r}")
 
 
 def _check_text(value: str | None, what: str, allow_none: bool = True) -> None:
@@ -193,6 +201,11 @@ class PrimitiveCall(Message):
 
     ``server_instance``, when given, addresses one server instance (the ``instance_id`` of the
     description the caller follows): another server in the same namespace does not act on it.
+
+    ``reply_to`` names the caller (a relative ROS name, e.g. ``fleet/executor``): the result goes
+    to the caller's own topic, ``library/result/<reply_to>`` under the server's namespace
+    (:func:`taig_interfaces_py.names.reply_topic`), so no other client wakes for it; ``''``
+    answers on the shared ``library/result``.
     """
 
     TYPE: ClassVar[str] = "primitive_call"
@@ -202,9 +215,11 @@ class PrimitiveCall(Message):
     deadline: float = 0.0
     op: CallOp = "call"
     server_instance: str = ""
+    reply_to: str = ""
 
     def __post_init__(self) -> None:
         _check_id(self.request_id, "request_id")
+        _check_reply_to(self.reply_to)
         _require(isinstance(self.pid, str), "pid must be a string")
         _require(self.op != "call" or self.pid.strip() != "", "pid must be non-empty for a call")
         _freeze_args(self, "args")
@@ -238,7 +253,8 @@ class PrimitiveResult(Message):
 class TextMatchRequest(Message):
     """Ask a server to run a primitive's match, argparse or parameterised-description function.
 
-    ``match`` and ``parse_args`` read ``text``; ``describe`` reads ``args``.
+    ``match`` and ``parse_args`` read ``text``; ``describe`` reads ``args``. ``reply_to`` names
+    the caller as in :class:`PrimitiveCall` (answers on ``library/match_result/<reply_to>``).
     """
 
     TYPE: ClassVar[str] = "text_match_request"
@@ -248,9 +264,11 @@ class TextMatchRequest(Message):
     text: str = ""
     args: tuple[JsonValue, ...] = ()
     deadline: float = 0.0
+    reply_to: str = ""
 
     def __post_init__(self) -> None:
         _check_id(self.request_id, "request_id")
+        _check_reply_to(self.reply_to)
         _require(isinstance(self.pid, str) and self.pid.strip() != "", "pid must be non-empty")
         _freeze_args(self, "args")
         _require(self.deadline > 0, "deadline must be a positive UNIX time")

@@ -116,13 +116,22 @@ LIBRARY_CALL = Endpoint(
     "primitive calls to the server, and cancels of running calls (op 'cancel')")
 LIBRARY_RESULT = Endpoint(
     "library/result", "topic", STRING, RELIABLE, PrimitiveResult,
-    "results of primitive calls, matched to calls by request_id")
+    "results of primitive calls, matched to calls by request_id; a call with reply_to is "
+    "answered on the caller's own library/result/<reply_to> (reply_topic)")
 LIBRARY_MATCH = Endpoint(
     "library/match", "topic", STRING, RELIABLE, TextMatchRequest,
     "text-matching requests (match / parse_args / describe) for function-based primitives")
 LIBRARY_MATCH_RESULT = Endpoint(
     "library/match_result", "topic", STRING, RELIABLE, TextMatchResult,
-    "answers to text-matching requests, matched by request_id")
+    "answers to text-matching requests, matched by request_id; per caller as library/result")
+
+
+def reply_topic(endpoint: Endpoint, namespace: str, reply_to: str) -> str:
+    """A caller's own answer topic: ``endpoint`` (``library/result`` or ``library/match_result``)
+    under the server's ``namespace``, then the caller's name ``reply_to`` (a request's field):
+    ``/pepper`` + ``library/result`` + ``fleet/executor`` is ``/pepper/library/result/fleet/executor``.
+    Only the caller subscribes to it, so it wakes for its own answers only."""
+    return f"{endpoint.resolve(namespace)}/{reply_to}"
 
 MEMORY_SNAPSHOT = Endpoint(
     "memory/snapshot", "topic", STRING, LATCHED, MemorySnapshot,

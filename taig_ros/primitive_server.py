@@ -22,6 +22,15 @@ Interfaces (relative, so the namespace applies — see :mod:`taig_interfaces_py.
 argument count or a request already past its deadline is answered with an error result; the
 server stays up.
 
+Answers are addressed: a request's ``reply_to`` (the caller's name) sends its answer on the
+caller's own ``library/result/<reply_to>`` (``library/match_result/<reply_to>``), whose
+publisher the spinning thread creates when the caller first asks and destroys once its reader
+has been gone for ``REPLY_IDLE`` s; so a client wakes only for its own answers. At most
+``MAX_REPLY_TOPICS`` callers are served at once; a request from one more is logged and not run.
+Dropped: one shared result topic that every client in the namespace (executor, interactive
+manager, tools) woke up for and decoded — under CPU load, each of those wake-ups delayed the
+caller's own. Requests without ``reply_to`` are answered on the shared topic.
+
 Threads: the node's one spinning thread only decodes a call, registers it and hands it to a
 :class:`~taig_ros.runtime.WorkerPool` thread, which runs the primitive and publishes its result.
 A long primitive holds one worker and never the others, so a condition polled while a 60 s
@@ -70,7 +79,22 @@ from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
 from .runtime import PoolFull, WorkerPool, hand_over
 
 DEADLINE_CHECK = 0.25
-"""How often (s) running calls are checked for a passed deadline."""
+"""How often (s) running calls are checked for a passed deadline (and idle reply topics)."""
+REPLY_IDLE = 10.0
+"""Seconds a caller's reply topic stays after its reader is gone and its last answer is sent."""
+MAX_REPLY_TOPICS = 256
+"""Most callers with their own reply topic at once."""
+
+
+class _Reply:
+    """A caller's reply publisher, the requests it still has to answer, and when it was used."""
+
+    __slots__ = ("publisher", "pending", "used")
+
+    def __init__(self, publisher: Any) -> None:
+        self.publisher = publisher
+        self.pending = 0
+        self.used = time.monotonic()
 
 
 class PrimitiveServer(Node):
@@ -108,6 +132,9 @@ class PrimitiveServer(Node):
         self._description_pub = envelope_publisher(self, names.LIBRARY_DESCRIPTION)
         self._result_pub = envelope_publisher(self, names.LIBRARY_RESULT)
         self._match_result_pub = envelope_publisher(self, names.LIBRARY_MATCH_RESULT)
+        self._replies: dict[tuple[str, str], _Reply] = {}  # (endpoint name, reply_to)
+        self._replies_lock = threading.RLock()  # _reply_for drops idle replies when full
+        self._reply_refusals = 0
         self._subs = [
             envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections),
             envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections),
@@ -161,9 +188,12 @@ class PrimitiveServer(Node):
             if entry is not None:
                 entry[0].cancel(CANCELLED, "cancelled by its caller")
             return
+        reply = self._reply_for(names.LIBRARY_RESULT, call.reply_to)
+        if reply is None:
+            return
         started = time.time()
         if started > call.deadline:
-            self._answer(PrimitiveResult(
+            self._answer(reply, PrimitiveResult(
                 request_id=call.request_id, ok=False, pid=call.pid,
                 error=f"request arrived {started - call.deadline:.3f} s after its deadline; "
                       "not run", server_instance=self.instance_id), call.deadline)
@@ -172,27 +202,67 @@ class PrimitiveServer(Node):
         with self._running_lock:
             self._running[call.request_id] = (token, call.deadline)
         try:
-            self.workers.submit(lambda: self._serve(call, token, started))
+            self.workers.submit(lambda: self._serve(call, token, started, reply))
             hand_over()
         except PoolFull as exc:
             with self._running_lock:
                 self._running.pop(call.request_id, None)
             self.get_logger().error(f"refused primitive '{call.pid}': {exc}")
-            self._answer(PrimitiveResult(
+            self._answer(reply, PrimitiveResult(
                 request_id=call.request_id, ok=False, pid=call.pid,
                 error=f"the primitive server is busy: {exc}; not run",
                 server_instance=self.instance_id), call.deadline)
 
     def _expire(self) -> None:
-        """Fire the tokens of calls whose deadline has passed (their callers gave up)."""
+        """Fire the tokens of calls whose deadline has passed (their callers gave up); drop
+        reply topics whose caller has gone."""
         now = time.time()
         with self._running_lock:
             late = [token for token, deadline in self._running.values() if deadline < now]
         for token in late:
             token.cancel(CANCELLED, "its deadline passed")
+        self._drop_idle_replies(time.monotonic() - REPLY_IDLE)
+
+    # --- reply topics (created and destroyed on the spinning thread) -----------------------
+    def _reply_for(self, endpoint: Any, reply_to: str) -> _Reply | None:
+        """The reply publisher for one more answer to ``reply_to``; None when refused."""
+        if not reply_to:
+            publisher = (self._result_pub if endpoint is names.LIBRARY_RESULT
+                         else self._match_result_pub)
+            shared = _Reply(publisher)
+            shared.pending = 1
+            return shared
+        key = (endpoint.name, reply_to)
+        with self._replies_lock:
+            reply = self._replies.get(key)
+            if reply is None and len(self._replies) >= MAX_REPLY_TOPICS:
+                self._drop_idle_replies(time.monotonic() - 1.0)
+            if reply is None and len(self._replies) >= MAX_REPLY_TOPICS:
+                self._reply_refusals += 1
+                if self._reply_refusals in (1, 10, 100) or self._reply_refusals % 1000 == 0:
+                    self.get_logger().error(
+                        f"refused {self._reply_refusals} request(s): {MAX_REPLY_TOPICS} callers "
+                        f"already have a reply topic (this one is {reply_to!r})")
+                return None
+            if reply is None:
+                topic = names.reply_topic(endpoint, self.get_namespace(), reply_to)
+                reply = self._replies[key] = _Reply(envelope_publisher(self, endpoint, topic))
+            reply.pending += 1
+            reply.used = time.monotonic()
+            return reply
+
+    def _drop_idle_replies(self, idle_since: float) -> None:
+        with self._replies_lock:
+            idle = [key for key, reply in self._replies.items()
+                    if reply.pending == 0 and reply.used < idle_since
+                    and reply.publisher.get_subscription_count() == 0]
+            dropped = [self._replies.pop(key).publisher for key in idle]
+        for publisher in dropped:
+            self.destroy_publisher(publisher)
 
     # --- calls (on a worker) ---------------------------------------------------------------
-    def _serve(self, call: PrimitiveCall, token: CancelToken, started: float) -> None:
+    def _serve(self, call: PrimitiveCall, token: CancelToken, started: float,
+               reply: _Reply) -> None:
         try:
             ok, value, error = self._execute(call, token)
         except Exception as exc:  # noqa: BLE001 - every call gets an answer
@@ -208,7 +278,7 @@ class PrimitiveServer(Node):
             result = PrimitiveResult(
                 request_id=call.request_id, ok=False, pid=call.pid,
                 error=f"the result cannot be sent: {exc}", server_instance=self.instance_id)
-        self._answer(result, call.deadline)
+        self._answer(reply, result, call.deadline)
 
     def _execute(self, call: PrimitiveCall, token: CancelToken) -> tuple[bool, Any, str | None]:
         if call.op == "get_queued_ig":
@@ -243,18 +313,21 @@ class PrimitiveServer(Node):
 
     # --- text matching ---------------------------------------------------------------------
     def _on_match(self, request: TextMatchRequest) -> None:
+        reply = self._reply_for(names.LIBRARY_MATCH_RESULT, request.reply_to)
+        if reply is None:
+            return
         try:
-            self.workers.submit(lambda: self._match(request))
+            self.workers.submit(lambda: self._match(request, reply))
             hand_over()
         except PoolFull as exc:
-            self._answer_match(TextMatchResult(
+            self._answer(reply, TextMatchResult(
                 request_id=request.request_id, ok=False,
                 error=f"the primitive server is busy: {exc}"), request.deadline)
 
-    def _match(self, request: TextMatchRequest) -> None:
+    def _match(self, request: TextMatchRequest, reply: _Reply) -> None:
         now = time.time()
         if now > request.deadline:
-            self._answer_match(TextMatchResult(
+            self._answer(reply, TextMatchResult(
                 request_id=request.request_id, ok=False,
                 error=f"request arrived {now - request.deadline:.3f} s after its deadline"),
                 request.deadline)
@@ -278,16 +351,20 @@ class PrimitiveServer(Node):
                 result = TextMatchResult(request_id=request.request_id, ok=False,
                                          error=f"{request.op} of '{request.pid}' raised "
                                                f"{type(exc).__name__}: {exc}")
-        self._answer_match(result, request.deadline)
+        self._answer(reply, result, request.deadline)
 
     # --- replies ---------------------------------------------------------------------------
-    def _answer(self, result: PrimitiveResult, deadline: float) -> None:
-        wait_for_reader(self._result_pub, deadline)
-        publish(self._result_pub, result)
-
-    def _answer_match(self, result: TextMatchResult, deadline: float) -> None:
-        wait_for_reader(self._match_result_pub, deadline)
-        publish(self._match_result_pub, result)
+    def _answer(self, reply: _Reply, result: PrimitiveResult | TextMatchResult,
+                deadline: float) -> None:
+        """Publish ``result`` on the caller's reply topic (waiting, until the request's deadline,
+        for the caller's reader of a just-created topic)."""
+        try:
+            wait_for_reader(reply.publisher, deadline)
+            publish(reply.publisher, result)
+        finally:
+            with self._replies_lock:
+                reply.pending -= 1
+                reply.used = time.monotonic()
 
 
 def main(args: list[str] | None = None) -> int:

@@ -2,8 +2,12 @@
 
 :class:`LibraryClient` talks to one primitive server (by namespace): it keeps the server's
 latched description, and sends calls and text-matching requests with correlation ids and
-absolute deadlines, addressed to the server instance of that description. Answers arrive on the
-owning node's one spinning thread, whose callback only wakes the waiting caller (one hand-off).
+absolute deadlines, addressed to the server instance of that description. Each request names
+the client (``reply_to``, its node's full name), and the server answers on the client's own
+``library/result/<name>`` and ``library/match_result/<name>``, so a client wakes only for its
+own answers (a second client of the same node and namespace adds ``_2``, ``_3``...). Answers
+arrive on the owning node's one spinning thread, whose callback only wakes the waiting caller
+(one hand-off).
 Dropped: a private inbox node spun by each waiting caller — two wait-set builds per call and a
 second spinning thread per process, and slower than the hand-off under load.
 
@@ -117,6 +121,8 @@ class LibraryClient:
     """A connection from ``node`` to the primitive server in ``namespace``."""
 
     _ids = itertools.count()
+    _names: dict[tuple[int, str], int] = {}  # (id(node), namespace) -> clients made
+    _names_lock = threading.Lock()
 
     def __init__(self, node: Any, namespace: str, *, call_timeout: float = 5.0,
                  callback_group: Any = None, rejections: Rejections | None = None) -> None:
@@ -129,6 +135,9 @@ class LibraryClient:
         self._prefix = f"c{next(self._ids)}-"
         ns = "" if self.namespace == "/" else self.namespace
         self.call_topic = names.LIBRARY_CALL.resolve(ns)
+        self.reply_to = self._caller_name(node, self.namespace)
+        """This client's name in requests; its answers come on ``library/result/<reply_to>``."""
+        self.result_topic = names.reply_topic(names.LIBRARY_RESULT, ns, self.reply_to)
         self._pending: dict[str, _Waiter] = {}
         self._lock = threading.Lock()
         self._description: LibraryDescription | None = None
@@ -142,14 +151,23 @@ class LibraryClient:
         self._gone: str | None = None  # why the followed server is known to be gone
         self._result_sub = envelope_subscription(
             node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
-            names.LIBRARY_RESULT.resolve(ns))
+            self.result_topic)
         self._match_result_sub = envelope_subscription(
             node, names.LIBRARY_MATCH_RESULT, self._on_answer, self.rejections, callback_group,
-            names.LIBRARY_MATCH_RESULT.resolve(ns))
+            names.reply_topic(names.LIBRARY_MATCH_RESULT, ns, self.reply_to))
         self._description_sub = envelope_subscription(
             node, names.LIBRARY_DESCRIPTION, self._on_description, self.rejections,
             callback_group, names.LIBRARY_DESCRIPTION.resolve(ns),
             event_callbacks=_liveliness_callbacks(self._on_liveliness))
+
+    @classmethod
+    def _caller_name(cls, node: Any, namespace: str) -> str:
+        """The node's full name without the leading ``/``; ``_2``... for a further client."""
+        with cls._names_lock:
+            key = (id(node), namespace)
+            count = cls._names[key] = cls._names.get(key, 0) + 1
+        base = node.get_fully_qualified_name().lstrip("/")
+        return base if count == 1 else f"{base}_{count}"
 
     # --- description -----------------------------------------------------------------------
     def _on_description(self, description: LibraryDescription) -> None:
@@ -217,10 +235,10 @@ class LibraryClient:
         return self.description
 
     def server_present(self) -> bool:
-        """True while a server subscribes to our calls, publishes results to us, and (once
-        known) asserts its liveliness."""
-        return (self._alive is not False and self._call_pub.get_subscription_count() > 0
-                and self._result_sub.get_publisher_count() > 0)
+        """True while a server subscribes to our calls, publishes its description, and (once
+        known) asserts its liveliness. (Its publisher of our reply topic appears with our first
+        request; the server waits for our reader before answering.)"""
+        return self._alive is not False and self._matched(self._call_pub)
 
     def gone_reason(self) -> str | None:
         """Why the followed server is known to be gone (liveliness lapsed, replaced), or None."""
@@ -236,20 +254,21 @@ class LibraryClient:
             waiter.event.set()
             hand_over()
 
-    def _matched(self, publisher: Any, subscription: Any) -> bool:
-        return publisher.get_subscription_count() > 0 and subscription.get_publisher_count() > 0
+    def _matched(self, publisher: Any) -> bool:
+        return (publisher.get_subscription_count() > 0
+                and self._description_sub.get_publisher_count() > 0)
 
     def _cancel(self, call: PrimitiveCall, why: str) -> None:
         """Ask the server to fire the token of ``call`` (it answers the call itself)."""
         try:
             self._call_pub.publish(String(data=encode(PrimitiveCall(
                 request_id=call.request_id, pid=call.pid, op="cancel",
-                deadline=time.time() + CANCEL_GRACE, server_instance=call.server_instance))))
+                deadline=time.time() + CANCEL_GRACE, server_instance=call.server_instance,
+                reply_to=call.reply_to))))
         except Exception as exc:  # noqa: BLE001 - shutting down; the server's deadline cancels it
             self.node.get_logger().warning(f"could not cancel {call.request_id} ({why}): {exc}")
 
-    def _request(self, publisher: Any, subscription: Any, message: Any, what: str,
-                 timeout: float) -> Any:
+    def _request(self, publisher: Any, message: Any, what: str, timeout: float) -> Any:
         waiter = _Waiter()
         token = current_token()
         cancellable = isinstance(message, PrimitiveCall)
@@ -257,7 +276,7 @@ class LibraryClient:
             self._pending[message.request_id] = waiter
         remove = token.add_callback(waiter.stop) if token is not None and cancellable else None
         try:
-            while not self._matched(publisher, subscription) or self._alive is False:
+            while not self._matched(publisher) or self._alive is False:
                 if time.time() >= message.deadline:
                     raise ServerUnavailable(self.gone_reason() or (
                         f"no primitive server at {self.namespace}: nothing answers on "
@@ -286,7 +305,7 @@ class LibraryClient:
                 gone = waiter.lost or self.gone_reason()
                 if gone:
                     raise ServerUnavailable(f"{gone} during {what}")
-                if not self._matched(publisher, subscription):
+                if not self._matched(publisher):
                     raise ServerUnavailable(
                         f"the primitive server at {self.namespace} went away during {what}")
                 waiter.event.clear()
@@ -323,9 +342,10 @@ class LibraryClient:
         """Call primitive ``pid`` on the server; its JSON value, or :class:`RemoteCallError`."""
         timeout = self.call_timeout if timeout is None else float(timeout)
         call = PrimitiveCall(request_id=new_request_id(self._prefix), pid=pid, args=tuple(args),
-                             deadline=time.time() + timeout, server_instance=self._instance())
-        result: PrimitiveResult = self._request(self._call_pub, self._result_sub, call,
-                                                f"primitive '{pid}'", timeout)
+                             deadline=time.time() + timeout, server_instance=self._instance(),
+                             reply_to=self.reply_to)
+        result: PrimitiveResult = self._request(self._call_pub, call, f"primitive '{pid}'",
+                                                timeout)
         if not result.ok:
             raise RemotePrimitiveError(f"{result.error} (on the primitive server at "
                                        f"{self.namespace})")
@@ -336,9 +356,8 @@ class LibraryClient:
         timeout = self.call_timeout if timeout is None else float(timeout)
         call = PrimitiveCall(request_id=new_request_id(self._prefix), pid="",
                              op="get_queued_ig", deadline=time.time() + timeout,
-                             server_instance=self._instance())
-        result: PrimitiveResult = self._request(self._call_pub, self._result_sub, call,
-                                                "the queued graph", timeout)
+                             server_instance=self._instance(), reply_to=self.reply_to)
+        result: PrimitiveResult = self._request(self._call_pub, call, "the queued graph", timeout)
         if not result.ok:
             raise RemotePrimitiveError(f"{result.error} (on the primitive server at "
                                        f"{self.namespace})")
@@ -349,9 +368,10 @@ class LibraryClient:
         """Run primitive ``pid``'s match / parse_args / describe function on the server."""
         timeout = self.call_timeout if timeout is None else float(timeout)
         request = TextMatchRequest(request_id=new_request_id(self._prefix), op=op, pid=pid,
-                                   text=text, args=tuple(args), deadline=time.time() + timeout)
-        result: TextMatchResult = self._request(self._match_pub, self._match_result_sub, request,
-                                                f"{op} of '{pid}'", timeout)
+                                   text=text, args=tuple(args), deadline=time.time() + timeout,
+                                   reply_to=self.reply_to)
+        result: TextMatchResult = self._request(self._match_pub, request, f"{op} of '{pid}'",
+                                                timeout)
         if not result.ok:
             raise RemotePrimitiveError(f"{result.error} (on the primitive server at "
                                        f"{self.namespace})")

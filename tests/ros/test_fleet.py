@@ -293,8 +293,9 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
         f"{ns}/executor/run": [*garbage, "../../etc/passwd", wrong_type, missing],
         f"{pepper}/library/call": [*garbage, mistyped],
         f"{pepper}/library/match": [*garbage, wrong_type],
-        f"{pepper}/library/result": [*garbage, wrong_type],
-        f"{pepper}/library/match_result": [*garbage, wrong_type],
+        # the executor's own reply topics (library/result/<its node name>)
+        f"{pepper}/library/result{ns}/executor": [*garbage, wrong_type],
+        f"{pepper}/library/match_result{ns}/executor": [*garbage, wrong_type],
         f"{ns}/dialogue/utterance": ["\x07 beep \x1b[2J", "y" * 5000],
     }
     latched_inputs = {
@@ -329,8 +330,8 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
 
     assert probe.wait_for(lambda: logged("executor", "rejected message", "on executor/run",
                                          "unsupported wire version 99", "not JSON",
-                                         f"on {pepper}/library/result",
-                                         f"on {pepper}/library/match_result",
+                                         f"on {pepper}/library/result{ns}/executor",
+                                         f"on {pepper}/library/match_result{ns}/executor",
                                          f"on {pepper}/library/description"), 10.0), \
         fleet.procs["executor"].log()[-3000:]
     assert probe.wait_for(lambda: logged("pepper", "on library/call", "on library/match",

@@ -178,3 +178,41 @@ def test_no_server_in_a_namespace_is_a_clear_error(remote):
         assert ProxyLibrary(lonely).library_name() == f"<no library at {NS}/nobody>"
     finally:
         lonely.close()
+
+
+def test_a_regex_matched_utterance_needs_no_matching_round_trip(remote):
+    """The interactive manager matches regexes itself: only function matchers go to the server
+    (here ``greet``, matched by a function), so "say hello" sends no ``library/match`` request."""
+    client, node, _ = remote
+    from std_msgs.msg import String
+
+    from taig_core import InteractiveManager
+
+    seen: list = []
+    arrived = threading.Event()
+
+    def on_request(msg):
+        request = decode(msg.data)
+        seen.append((request.op, request.pid, request.text))
+        arrived.set()
+
+    sub = node.create_subscription(String, f"{NS}/pepper/{names.LIBRARY_MATCH.name}",
+                                   on_request, names.RELIABLE.to_profile())
+    try:
+        deadline = time.monotonic() + 20
+        while sub.get_publisher_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        manager = InteractiveManager(ProxyLibrary(client), RemoteMemory(client))
+        assert manager.parse_input_text("say hello") == "Executed 'say 'hello''."
+        # a function-matched utterance does go to the server, after the first (same writer,
+        # reliable: in order), so the observer would have seen the first's requests by then
+        assert manager.parse_input_text("greet Ada") == "Executed 'greet Ada'."
+        assert arrived.wait(10.0)
+        deadline = time.monotonic() + 5
+        while len(seen) < 3 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        # greet's match, parse_args and parameterised description are functions: remote
+        assert seen == [("match", "greet", "greet Ada"), ("parse_args", "greet", "greet Ada"),
+                        ("describe", "greet", "")], seen
+    finally:
+        node.destroy_subscription(sub)

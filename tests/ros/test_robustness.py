@@ -23,11 +23,13 @@ def _said(fleet, robot: str = "pepper") -> list[str]:
 
 
 def _results(fleet, robot: str = "pepper") -> list:
-    """Every primitive result the robot's server publishes from now on."""
+    """Every primitive result the robot's server sends the executor from now on (on the
+    executor's own reply topic)."""
     from taig_interfaces_py import names
 
-    return fleet.probe.watch(f"{fleet.ns}/{robot}/{names.LIBRARY_RESULT.name}",
-                             names.LIBRARY_RESULT)
+    topic = names.reply_topic(names.LIBRARY_RESULT, f"{fleet.ns}/{robot}",
+                              f"{fleet.ns.strip('/')}/executor")
+    return fleet.probe.watch(topic, names.LIBRARY_RESULT)
 
 
 def _start(fleet, graph: str):
@@ -227,11 +229,12 @@ def test_deeply_nested_arguments_never_end_the_executor(fleet):
 
 
 def test_timed_out_calls_are_cancelled_on_the_server_which_answers_new_calls(fleet):
+    from taig_interfaces_py import names
     from taig_ros.remote_library import LibraryClient, RemoteTimeout
 
-    results = _results(fleet)
     client = LibraryClient(fleet.probe.node, f"{fleet.ns}/pepper", call_timeout=1.0,
                            callback_group=fleet.probe.group)
+    results = fleet.probe.watch(client.result_topic, names.LIBRARY_RESULT)  # its own answers
     try:
         assert client.wait_for_description(20.0) is not None
         errors: list = []
