@@ -7,46 +7,27 @@ them), and an abandoned game ended by the halt condition.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import shutil
 import threading
 import time
-from pathlib import Path
 
 import pytest
+from game_stack import GAME_GRAPH, game_stack, sha256
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
 
-ROOT = Path(__file__).resolve().parents[2]
-GRAPH_FILE = ROOT / "config" / "graphs" / "matching_game.yaml"
 PAIRS = 3
 SEED = 5
 
 
-def _sha(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 @pytest.fixture(scope="module")
 def stack(tmp_path_factory):
-    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
-    from taig_ros.supervisor import Supervisor
-
     out = tmp_path_factory.mktemp("game")
-    specs = [*game_node_specs("pepper", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
-                              abandon_after_s=6.0, out_dir=str(out)),
-             *game_node_specs("baxter", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
-                              abandon_after_s=6.0, out_dir=str(out)),
-             executor_spec("/pepper", str(GRAPH_FILE.parent), call_timeout=20.0)]
-    with Supervisor(out / "logs") as supervisor:
-        supervisor.start_all(specs)
-        observer = GameObserver()
-        try:
-            yield supervisor, observer, out
-        finally:
-            observer.close()
+    with game_stack(out, ("pepper", "baxter"), seed=SEED, n_pairs=PAIRS,
+                    abandon_after_s=6.0) as (supervisor, observer):
+        yield supervisor, observer, out
 
 
 class Collector:
@@ -182,7 +163,7 @@ def test_one_graph_file_plays_a_full_seeded_game_on_each_robot(stack):
     from sensor_msgs.msg import Image
 
     supervisor, observer, _ = stack
-    before = _sha(GRAPH_FILE)
+    before = sha256(GAME_GRAPH)
     screen = Collector(observer.node, Image, "/baxter/display/image", keep=1)
     results = {}
     for robot in ("pepper", "baxter"):
@@ -192,7 +173,7 @@ def test_one_graph_file_plays_a_full_seeded_game_on_each_robot(stack):
         status, score = _play(observer, robot)
         supervisor.check()
         results[robot] = (status, score)
-    assert _sha(GRAPH_FILE) == before
+    assert sha256(GAME_GRAPH) == before
     for robot, (status, score) in results.items():
         assert status.last_outcome == "completed", f"{robot}: {status.last_error}"
         final = score.final

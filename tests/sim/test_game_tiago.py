@@ -6,39 +6,25 @@ which its partner listens to), and a seeded full game scored against the simulat
 """
 from __future__ import annotations
 
-import hashlib
 import shutil
 import threading
 import time
-from pathlib import Path
 
 import pytest
+from game_stack import GAME_GRAPH, game_stack, sha256
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
 
-ROOT = Path(__file__).resolve().parents[2]
-GRAPH_FILE = ROOT / "config" / "graphs" / "matching_game.yaml"
 PAIRS = 3
 SEED = 8
 
 
 @pytest.fixture(scope="module")
 def stack(tmp_path_factory):
-    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
-    from taig_ros.supervisor import Supervisor
-
     out = tmp_path_factory.mktemp("tiago")
-    specs = [*game_node_specs("tiago", seed=SEED, n_pairs=PAIRS, reaction_s=0.05,
-                              out_dir=str(out)),
-             executor_spec("/tiago", str(GRAPH_FILE.parent), call_timeout=20.0)]
-    with Supervisor(out / "logs") as supervisor:
-        supervisor.start_all(specs)
-        observer = GameObserver(("tiago",))
-        try:
-            yield supervisor, observer, out
-        finally:
-            observer.close()
+    with game_stack(out, ("tiago",), seed=SEED, n_pairs=PAIRS) as (supervisor, observer):
+        yield supervisor, observer, out
 
 
 def _first(node, msg_type, topic, timeout=20.0):
@@ -77,7 +63,7 @@ def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
     heard: list[str] = []
     sub = observer.node.create_subscription(String, "/tiago/tts", lambda m: heard.append(m.data),
                                             50)
-    before = hashlib.sha256(GRAPH_FILE.read_bytes()).hexdigest()
+    before = sha256(GAME_GRAPH)
     observer.wait_status(lambda s: s.robot == "/tiago" and s.state == "idle", 30)
     status = observer.run_graph("matching_game", timeout=150.0)
     supervisor.check()
@@ -87,7 +73,7 @@ def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
     assert final["over"] is True and sum(final["pairs"].values()) == PAIRS
     assert sorted(final["removed"]) == list(range(1, 2 * PAIRS + 1))
     assert score.slots > 0 and score.accuracy >= 0.99, score.accuracy
-    assert hashlib.sha256(GRAPH_FILE.read_bytes()).hexdigest() == before
+    assert sha256(GAME_GRAPH) == before
     # it talked on its own topic, and its partner (who listens there) played along
     assert any("turn over card" in text for text in heard)
     assert any("won the game" in text for text in heard)
