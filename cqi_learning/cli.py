@@ -585,7 +585,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--full", action="store_true", help="the thesis's scale (steps, 10 trials)")
     r.add_argument("--scale", type=SCALE, help="override the step scale (default 0.1, full 1.0)")
     r.add_argument("--trials", type=POSITIVE_INT)
-    r.add_argument("--envs", nargs="+", help="Table 7.1 environments to run")
+    r.add_argument("--envs", nargs="+",
+                   help="environments to run: Table 7.1's (table-7.1), or gymnasium tasks "
+                        "(interpretable: CartPole-v1 MountainCar-v0 Acrobot-v1 by default, "
+                        "LunarLander-v3 when named)")
     r.add_argument("--labels", nargs="+", metavar="LABEL",
                    help="Table 7.1 entries to run, e.g. 'CQI2 (R)' (default: all)")
     r.add_argument("--variants", nargs="+", metavar="VARIANT",
