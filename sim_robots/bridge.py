@@ -309,9 +309,13 @@ class RobotSimNode:
 
     # ---- subscriptions ---------------------------------------------------------------------
     def _on_cmd_vel(self, msg: Any) -> None:
+        try:
+            with self.lock:
+                self.world.robot.set_twist(msg.linear.x, msg.linear.y, msg.angular.z)
+        except WorldError as exc:
+            self.node.get_logger().error(f"cmd_vel rejected: {exc}")
+            return
         self._last_cmd_vel = time.monotonic()
-        with self.lock:
-            self.world.robot.set_twist(msg.linear.x, msg.linear.y, msg.angular.z)
 
     def _on_speech(self, msg: Any) -> None:
         self.spoken.append(msg.data)

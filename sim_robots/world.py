@@ -294,10 +294,13 @@ class SimRobot:
 
     def set_twist(self, vx: float, vy: float, wz: float) -> None:
         """Base velocity in the robot frame, as the profile's base takes it (a differential
-        base drops ``vy``); a fixed base raises :class:`WorldError`."""
+        base drops ``vy``); a fixed base or a value that is not finite raises
+        :class:`WorldError`."""
         base = self.profile.base
         if not base.moves:
             raise WorldError(f"the {self.profile.title} robot's base is fixed; it has no cmd_vel")
+        if not all(math.isfinite(v) for v in (vx, vy, wz)):
+            raise WorldError(f"a twist must be finite, got ({vx}, {vy}, {wz})")
         self.twist = (float(vx), float(vy) if base.kind == "holonomic" else 0.0, float(wz))
 
     def integrate(self, dt: float) -> None:

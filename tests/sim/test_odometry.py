@@ -6,6 +6,7 @@ The simulated Pepper under the supervisor; a probe drives it on ``cmd_vel`` and 
 from __future__ import annotations
 
 import math
+import time
 
 import pytest
 
@@ -15,6 +16,8 @@ pytestmark = pytest.mark.ros
 def test_odometry_reports_the_twist_the_base_moves_with_and_its_stop(pepper_sim):
     from geometry_msgs.msg import Twist
     from nav_msgs.msg import Odometry
+
+    from taig_ros.endpoints import wait_for_reader
 
     sim, node = pepper_sim, pepper_sim.node
     odoms: list = []
@@ -34,6 +37,14 @@ def test_odometry_reports_the_twist_the_base_moves_with_and_its_stop(pepper_sim)
     assert (still.header.frame_id, still.child_frame_id) == ("pepper/odom", "pepper/base_link")
     assert still.twist.twist.linear.x == 0.0
     start = still.pose.pose.position
+    hostile = Twist()
+    hostile.linear.x, hostile.angular.z = math.nan, math.inf
+    assert wait_for_reader(cmd, time.time() + 20)
+    clear()
+    cmd.publish(hostile)  # refused with a log line; the physics goes on (checked below)
+    sim.wait(lambda: len(odoms) >= 5, what=lambda: odoms)  # a few physics steps later
+    assert all(m.twist.twist.linear.x == 0.0 and m.twist.twist.angular.z == 0.0
+               for m in odoms), odoms
     twist = Twist()
     twist.linear.x, twist.linear.y, twist.angular.z = 0.2, 0.1, 0.3
 
@@ -44,7 +55,7 @@ def test_odometry_reports_the_twist_the_base_moves_with_and_its_stop(pepper_sim)
 
     first(moving)
     clear()
-    first(lambda m: cmd.publish(twist) or m.pose.pose.position.x > start.x + 0.02)
+    first(lambda m: cmd.publish(twist) or m.pose.pose.position.x > start.x + 0.02)  # it moves
     cmd.publish(Twist())
     stopped = first(lambda m: m.twist.twist.linear.x == 0.0)
     t = stopped.twist.twist

@@ -139,6 +139,11 @@ def test_the_base_moves_as_its_profile_says():
         world.robot.set_twist(0.0, 0.5, 0.0)  # holonomic
         world.step(10)
         assert world.robot.pose[1] == pytest.approx(0.05)
+        for bad in ((math.nan, 0.0, 0.0), (0.0, 0.0, math.inf)):  # would end the physics
+            with pytest.raises(WorldError, match="twist must be finite"):
+                world.robot.set_twist(*bad)
+        assert world.robot.twist == (0.0, 0.5, 0.0)  # the refused twist changed nothing
+        world.step(1)
     with World(RobotConfig.load("baxter"), renderer="tiny") as world, \
             pytest.raises(WorldError, match="Baxter-like robot's base is fixed"):
         world.robot.set_twist(0.1, 0.0, 0.0)
