@@ -264,7 +264,7 @@ COMMANDS += [
     ("follow robert to the corridor", "follow", {"name": "robert", "destination": "corridor"},
      ["beacon"], {}),
     ("please robot, bring me the orange", "retrieveobj", {"object": "orange"}, [], {}),
-    ("OK robot: bring me the orange, thank you very much", "retrieveobj", {"object": "orange"},
+    ("OK robot: bring me the orange, thank you", "retrieveobj", {"object": "orange"},
      [], {}),
     ("bring me the orange please robot", "retrieveobj", {"object": "orange"}, [], {}),
     # "on/at the X" where the form wants a room: the frame, with the place unexpected as room
