@@ -8,7 +8,10 @@ from ros_fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 
-CALL_TIMEOUT = 4.0  # generous: right after start-up, DDS discovery on a loaded CI machine is slow
+CALL_TIMEOUT = 6.0
+"""Generous: right after start-up, DDS discovery on a loaded machine is slow; and three times the
+description's 2 s liveliness lease, so a killed server's lapse is noticed before a call times out
+even when the machine is busy (at 4 s, 2 CPUs at load 7 once reported "still there")."""
 
 
 @pytest.fixture
