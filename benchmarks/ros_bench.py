@@ -20,8 +20,9 @@ all see the same machine:
 (b) plain rclpy Trigger call (``call_async`` + an event);
 (c) a proxied primitive call (:class:`taig_ros.remote_library.LibraryClient`, what the
     executor's proxy library does for every node of a graph);
-(d) utterance -> reply ("say hello": the manager matches it, calls the fake robot's ``say`` on
-    the server and answers);
+(d) utterance -> reply ("say hello": the manager matches it with the regex the server's
+    description carries, calls the fake robot's ``say`` on the server and answers — two round
+    trips, so (a)+(c) is printed as its floor);
 (e) the same primitive call while a 60 s primitive runs on the same server (long primitives
     must not block other calls);
 (f) halt -> stopped: ``executor/halt`` during a 60 s ``drive_for`` of the simulated Pepper,
@@ -347,6 +348,10 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
           f"(d) <= 2x Trigger: {d / trig:.2f} {verdict(d / trig <= 2.0)};  p99 <= 5x median: "
           + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f} {verdict(stats[k][1] <= 5 * stats[k][0])}"
                       for k in "cd"))
+    a = stats["a"][0]
+    print(f"(d) is two round trips, the utterance's and the primitive's: (a)+(c) = "
+          f"{(a + c) * 1e3:.3f} ms = {(a + c) / trig:.2f}x Trigger is its floor here; the turn's "
+          f"own cost beyond them, (d)-(a)-(c): {(d - a - c) * 1e3:.3f} ms")
     if halt is not None:
         to_zero, to_end = halt
         print(f"(f) halt -> base commanded to zero velocity: median {statistics.median(to_zero) * 1e3:.0f} ms, "

@@ -24,7 +24,10 @@ status every ``heartbeat_period`` — before the run is given up as lost).
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
 "stop" halts it and anything else is answered with "I am busy running X". Every utterance gets
 exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and the spinning
-thread only queues each utterance for the dialogue thread); replies are published, under one
+thread queues each utterance). Turns are taken from that queue one at a time, under one lock,
+by the thread that took the utterance from DDS once it has handed the spinning on
+(:func:`~taig_ros.runtime.detach`), so a turn starts with no thread hand-off; the dialogue thread
+takes them outside a relay spinner. Replies are published, under one
 lock, in the order they were made, by the thread that made them (no hand-off on the way out). An utterance whose handling raises (a graph nested too
 deeply, say) is answered with the reason and logged; the node lives on. The executor's answer
 to a run request (``executor/run_answer``) ends a refused run at once, by request id.
@@ -66,7 +69,7 @@ from .endpoints import (
 )
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
-from .runtime import hand_over
+from .runtime import detach, hand_over
 from .teaching import TeachingPublisher
 
 MAX_UTTERANCE = 2000
@@ -290,8 +293,10 @@ class InteractiveManagerNode(Node):
                                                  self.runner.on_answer, self.rejections,
                                                  self._group, topic(names.EXECUTOR_RUN_ANSWER))
         self._reply_lock = threading.Lock()
-        # The spinning thread only queues utterances; the dialogue thread takes them in order.
+        # The spinning thread queues utterances; turns are taken in order under _turn.
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
+        self._turn = threading.Lock()
+        self._pending = threading.Event()  # wakes the dialogue thread
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
             names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
@@ -315,9 +320,30 @@ class InteractiveManagerNode(Node):
             self._reply_pub.publish(String(data=text))
 
     def _queue_utterance(self, msg: String) -> None:
-        # on the spinning thread: hand over to the dialogue thread, in order
+        # on the spinning thread: queue; a turn already being taken will take this one too
         self._utterances.put(msg.data)
-        hand_over()
+        if self._turn.locked():
+            return
+        if detach():
+            self._take_turns()
+        else:
+            self._pending.set()
+            hand_over()
+
+    def _take_turns(self) -> None:
+        """Handle queued utterances in order until none is left (one taker at a time)."""
+        while not self._utterances.empty() and self._turn.acquire(blocking=False):
+            try:
+                while not self.closing.is_set():
+                    try:
+                        text = self._utterances.get_nowait()
+                    except queue.Empty:
+                        break
+                    self._on_utterance(text)
+            finally:
+                self._turn.release()
+            # an utterance queued after our last look, by a thread that saw us taking turns,
+            # is taken by the next round
 
     def _on_utterance(self, text: Any) -> None:
         # on the dialogue thread: one at a time, in order; never blocks for a run
@@ -362,15 +388,15 @@ class InteractiveManagerNode(Node):
 
     def _dialogue_loop(self) -> None:
         while not self.closing.is_set():
-            text = self._utterances.get()
-            if text is None:
-                return
-            self._on_utterance(text)
+            self._pending.wait(1.0)
+            self._pending.clear()
+            if not self.closing.is_set():
+                self._take_turns()
 
     def close(self) -> None:
         """Stop the dialogue thread; shut down in-process libraries and memories."""
         self.closing.set()
-        self._utterances.put(None)
+        self._pending.set()
         self._dialogue.join(timeout=5.0)
         self._backends.close()
 

@@ -31,10 +31,13 @@ Dropped: one shared result topic that every client in the namespace (executor, i
 manager, tools) woke up for and decoded — under CPU load, each of those wake-ups delayed the
 caller's own. Requests without ``reply_to`` are answered on the shared topic.
 
-Threads: the node's one spinning thread only decodes a call, registers it and hands it to a
-:class:`~taig_ros.runtime.WorkerPool` thread, which runs the primitive and publishes its result.
-A long primitive holds one worker and never the others, so a condition polled while a 60 s
-action runs is answered at once; when every worker is busy, a call is refused with the reason.
+Threads: the thread that takes a call from DDS decodes and registers it, hands the spinning
+on (:func:`~taig_ros.runtime.detach`: a standby thread spins the node from then on) and runs
+the primitive and publishes its result itself, with no hand-off on the way. A long primitive
+holds one thread and never the others, so a condition polled while a 60 s action runs is
+answered at once. Outside a relay spinner (an executor of a test's own) calls go to a
+:class:`~taig_ros.runtime.WorkerPool`; when every thread is busy, a call is refused with the
+reason.
 
 Cancel: each call gets a :class:`taig_core.CancelToken`, handed to a primitive that declares a
 keyword-only ``token`` and made current (:func:`taig_core.current_token`) for one that asks.
@@ -51,6 +54,7 @@ import time
 import uuid
 from typing import Any
 
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
 from taig_core import CancelToken, LifecycleError, TaigError, queued_graph
@@ -76,7 +80,7 @@ from .endpoints import (
 from .library_description import describe_library, to_json_value
 from .memory_snapshot import MemorySnapshotPublisher
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
-from .runtime import PoolFull, WorkerPool, hand_over
+from .runtime import PoolFull, WorkerPool, detach, hand_over
 
 DEADLINE_CHECK = 0.25
 """How often (s) running calls are checked for a passed deadline (and idle reply topics)."""
@@ -135,9 +139,12 @@ class PrimitiveServer(Node):
         self._replies: dict[tuple[str, str], _Reply] = {}  # (endpoint name, reply_to)
         self._replies_lock = threading.RLock()  # _reply_for drops idle replies when full
         self._reply_refusals = 0
+        calls = ReentrantCallbackGroup()  # detached calls run on while new ones arrive
         self._subs = [
-            envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections),
-            envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections),
+            envelope_subscription(self, names.LIBRARY_CALL, self._on_call, self.rejections,
+                                  calls),
+            envelope_subscription(self, names.LIBRARY_MATCH, self._on_match, self.rejections,
+                                  calls),
             envelope_subscription(self, names.LIBRARY_DESCRIPTION, self._on_description,
                                   self.rejections),
         ]
@@ -173,7 +180,7 @@ class PrimitiveServer(Node):
             f"{self.instance_id[:8]}. Clients call only the instance they follow, but stop one "
             "of the two")
 
-    # --- calls (on the spinning thread: never blocks) --------------------------------------
+    # --- calls (on the spinning thread until detached: never blocks before) ----------------
     def _on_call(self, call: PrimitiveCall) -> None:
         if call.server_instance and call.server_instance != self.instance_id:
             self._misaddressed += 1
@@ -201,6 +208,9 @@ class PrimitiveServer(Node):
         token = CancelToken()
         with self._running_lock:
             self._running[call.request_id] = (token, call.deadline)
+        if detach():
+            self._serve(call, token, started, reply)
+            return
         try:
             self.workers.submit(lambda: self._serve(call, token, started, reply))
             hand_over()
@@ -260,7 +270,7 @@ class PrimitiveServer(Node):
         for publisher in dropped:
             self.destroy_publisher(publisher)
 
-    # --- calls (on a worker) ---------------------------------------------------------------
+    # --- calls (detached, or on a worker) --------------------------------------------------
     def _serve(self, call: PrimitiveCall, token: CancelToken, started: float,
                reply: _Reply) -> None:
         try:
@@ -315,6 +325,9 @@ class PrimitiveServer(Node):
     def _on_match(self, request: TextMatchRequest) -> None:
         reply = self._reply_for(names.LIBRARY_MATCH_RESULT, request.reply_to)
         if reply is None:
+            return
+        if detach():
+            self._match(request, reply)
             return
         try:
             self.workers.submit(lambda: self._match(request, reply))

@@ -16,10 +16,20 @@ and spun a core (it ignored SIGTERM), so it is not used. Node processes also sho
 GIL switch interval (:data:`GIL_SWITCH_INTERVAL`), so a worker woken by the spinning thread does
 not wait 5 ms for the GIL while that thread rebuilds its wait set.
 
-Known remaining cost: a server publishes every result on one ``library/result`` topic, so every
-client in the namespace (executor, interactive manager) wakes up to decode results meant for
-others. rclpy Jazzy has no content-filtered subscriptions; per-caller reply topics would be the
-next step.
+**Relay spinning** (:func:`spin_until_shutdown`): a callback that would hand its work to another
+thread can instead :func:`detach` — the spinning is handed to a standby thread (started when
+there is none) and the callback runs the work on, in the thread that already holds the GIL and
+a CPU. Under CPU load, waking a worker cost a scheduling delay on the critical path of every
+call; waking the standby happens while the work runs. So a primitive server runs a call in the
+thread that took it from DDS, and the interactive manager a dialogue turn in the thread that
+took the utterance. Each thread spins only while it holds the relay's baton, so one thread
+spins at a time, and a thread that finished its detached work stands by (or ends, when
+``SPARE_THREADS`` already do). Dropped: a worker thread per call behind a queue (one more thread
+wake-up per hop), and the MultiThreadedExecutor (above). Outside a relay (a
+MultiThreadedExecutor, a test's own executor) :func:`detach` says no and callers hand over.
+
+Results are addressed per caller (:mod:`taig_ros.primitive_server`), so a client wakes only for
+its own answers (rclpy Jazzy has no content-filtered subscriptions).
 
 Other pitfalls this module avoids:
 
@@ -45,6 +55,11 @@ GIL_SWITCH_INTERVAL = 0.0005
 what a worker waited behind the spinning thread's wait-set rebuild under CPU load)."""
 MAX_WORKERS = 64
 """Most jobs a :class:`WorkerPool` runs at once; more are refused, loudly, by the caller."""
+STANDBY_PERIOD = 1.0
+"""How often (s) a standby thread of a relay checks for shutdown while it waits for the baton."""
+SPARE_THREADS = 2
+"""Standby threads a relay keeps (one to take over the spinning, one more because a thread
+that has just finished its detached work is often not back yet when the next call detaches)."""
 
 
 def configure_environment(environ: dict[str, str] | None = None) -> None:
@@ -63,33 +78,148 @@ def configure_environment(environ: dict[str, str] | None = None) -> None:
             env["AMENT_PREFIX_PATH"] = sys.prefix
 
 
-def spin_until_shutdown(executor: Any,
-                        on_error: Callable[[Exception], None] | None = None) -> None:
-    """Spin ``executor`` until it or its context shuts down, surviving concurrent destruction.
+_spinning = threading.local()
+"""``relay``: the :class:`_Relay` whose baton this thread holds while it spins."""
 
-    Returns on shutdown (``ExternalShutdownException``, ``KeyboardInterrupt``, or an error raised
-    while the context is going down). Any other error — a callback that raised — is given to
-    ``on_error`` and spinning goes on; without ``on_error`` it propagates.
-    """
-    from rclpy.executors import ExternalShutdownException
-    from rclpy.impl.implementation_singleton import rclpy_implementation
 
-    invalid_handle = rclpy_implementation.InvalidHandle
-    context = executor.context
-    while context.ok() and not executor._is_shutdown:  # noqa: SLF001 - what spin() itself tests
+class _Relay:
+    """Leader/follower spinning of one executor (see the module docstring)."""
+
+    def __init__(self, executor: Any, on_error: Callable[[Exception], None] | None,
+                 max_threads: int) -> None:
+        self.executor = executor
+        self.on_error = on_error
+        self.max_threads = max_threads
+        self.baton = threading.Lock()
+        self.holder: threading.Thread | None = None
+        self._lock = threading.Lock()
+        self._threads = 1
+        self._standby = 0
+        self._started: list[threading.Thread] = []
+
+    def ended(self) -> bool:
+        return not self.executor.context.ok() or self.executor._is_shutdown  # noqa: SLF001
+
+    def loop(self, first: bool) -> None:
+        """Spin while holding the baton; after detached work, stand by (or end when enough do;
+        ``first`` stays, so :func:`spin_until_shutdown` returns only at shutdown, or at
+        ``KeyboardInterrupt``, which only the main thread gets, wherever it is)."""
+        me = threading.current_thread()
         try:
-            executor.spin_once()  # as spin() waits; shutdown and new work wake it
-        except invalid_handle:
-            if not context.ok():
-                return
-        except (ExternalShutdownException, KeyboardInterrupt):
+            while not self.ended():
+                with self._lock:
+                    self._standby += 1
+                try:
+                    if not self.baton.acquire(timeout=STANDBY_PERIOD):
+                        continue
+                    self.holder = me
+                finally:
+                    with self._lock:
+                        self._standby -= 1
+                try:
+                    if self.ended():
+                        return
+                    _spinning.relay = self
+                    if self._spin_once():
+                        return
+                finally:
+                    _spinning.relay = None
+                    detached = self.holder is not me
+                    if not detached:
+                        self.holder = None
+                        self.baton.release()
+                if detached and not first:
+                    with self._lock:
+                        if self._standby >= SPARE_THREADS:
+                            return
+        except KeyboardInterrupt:
             return
+        finally:
+            if not first:
+                with self._lock:
+                    self._threads -= 1
+
+    def _spin_once(self) -> bool:
+        """One ``spin_once``; True when spinning must end."""
+        from rclpy.executors import ExternalShutdownException
+        from rclpy.impl.implementation_singleton import rclpy_implementation
+
+        context = self.executor.context
+        try:
+            self.executor.spin_once()  # as spin() waits; shutdown and new work wake it
+        except rclpy_implementation.InvalidHandle:
+            return not context.ok()
+        except (ExternalShutdownException, KeyboardInterrupt):
+            return True
         except Exception as exc:  # noqa: BLE001 - shutting down mid-wait raises RCLError
             if not context.ok():
-                return
-            if on_error is None:
+                return True
+            if self.on_error is None:
                 raise
-            on_error(exc)
+            self.on_error(exc)
+        return False
+
+    def join(self, timeout: float) -> None:
+        """Wait (at most ``timeout`` s in all) for the threads this relay started to end (the
+        executor is shut down): none may be inside rclpy when the context is destroyed."""
+        end = time.monotonic() + timeout
+        with self._lock:
+            threads = list(self._started)
+        for thread in threads:
+            if thread is not threading.current_thread():
+                thread.join(max(0.0, end - time.monotonic()))
+
+    def detach(self) -> bool:
+        with self._lock:
+            if self._standby == 0:
+                if self._threads >= self.max_threads:
+                    return False
+                self._threads += 1
+                thread = threading.Thread(target=self.loop, args=(False,), name="ros-spin",
+                                          daemon=True)
+                self._started = [t for t in self._started if t.is_alive()] + [thread]
+                thread.start()
+            self.holder = None
+        self.baton.release()
+        return True
+
+
+def detach() -> bool:
+    """From a callback: hand the spinning to a standby thread and go on in this one.
+
+    True when this callback now runs outside the executor (it may block; the node is spun by
+    another thread meanwhile). False when it cannot: not a relay's spinning thread (a
+    MultiThreadedExecutor's callback), or ``MAX_WORKERS`` threads are busy — the caller then
+    hands over its work or refuses it.
+    """
+    relay = getattr(_spinning, "relay", None)
+    if relay is None or relay.holder is not threading.current_thread():
+        return False
+    _spinning.relay = None
+    return relay.detach()
+
+
+def spin_until_shutdown(executor: Any,
+                        on_error: Callable[[Exception], None] | None = None,
+                        max_threads: int = MAX_WORKERS) -> None:
+    """Spin ``executor`` until it or its context shuts down, surviving concurrent destruction.
+
+    Callbacks may :func:`detach` (at most ``max_threads`` threads in all). Returns on shutdown
+    (``ExternalShutdownException``, ``KeyboardInterrupt``, or an error raised while the context
+    is going down). Any other error — a callback that raised — is given to ``on_error`` and
+    spinning goes on; without ``on_error`` it propagates.
+    """
+    relay = _Relay(executor, on_error, max_threads)
+    executor.taig_relay = relay  # for shutdown_executor
+    relay.loop(first=True)
+
+
+def shutdown_executor(executor: Any, timeout: float = 5.0) -> None:
+    """Shut ``executor`` down and wait (bounded) for every thread spinning it to leave rclpy."""
+    executor.shutdown(timeout_sec=timeout)
+    relay = getattr(executor, "taig_relay", None)
+    if relay is not None:
+        relay.join(timeout)
 
 
 def hand_over() -> None:
@@ -129,7 +259,7 @@ class SpinThread:
 
     def stop(self, timeout: float = 5.0) -> None:
         """Stop spinning and wait (at most ``timeout`` s) for the spin thread."""
-        self.executor.shutdown(timeout_sec=timeout)
+        shutdown_executor(self.executor, timeout)
         self._thread.join(timeout)
 
 
@@ -232,7 +362,7 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
             if close is not None:
                 close()
         if executor is not None:
-            executor.shutdown(timeout_sec=5.0)
+            shutdown_executor(executor, 5.0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -41,3 +41,75 @@ def test_spinning_survives_subscriptions_destroyed_from_another_thread():
         spin.stop()
         node.destroy_node()
         context.try_shutdown()
+
+
+def test_a_detached_callback_blocks_while_another_thread_spins_on():
+    """runtime.detach: a callback hands the spinning on and may then block; later callbacks
+    are served meanwhile (on a standby thread), by a relay that reuses its threads, and a
+    MultiThreadedExecutor's callback cannot detach."""
+    import rclpy
+    from rclpy.callback_groups import ReentrantCallbackGroup
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from std_msgs.msg import String
+
+    from taig_ros.runtime import detach
+
+    context = Context()
+    rclpy.init(context=context, domain_id=next_domain_id())
+    node = Node("relay", context=context)
+    release = threading.Event()
+    served: list[tuple[str, bool, int]] = []
+    second = threading.Event()
+
+    def on_message(msg):
+        text = msg.data
+        detached = detach()
+        served.append((text, detached, threading.get_ident()))
+        if text == "block":
+            release.wait(10)
+        else:
+            second.set()
+
+    group = ReentrantCallbackGroup()
+    node.create_subscription(String, "relay", on_message, 10, callback_group=group)
+    pub = node.create_publisher(String, "relay", 10)
+    spin = SpinThread([node], context=context)
+    try:
+        deadline = time.monotonic() + 10
+        while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        pub.publish(String(data="block"))
+        pub.publish(String(data="next"))
+        assert second.wait(10), served  # served while the first callback still blocks
+        assert not release.is_set()
+        assert [(text, detached) for text, detached, _ in served] == [("block", True),
+                                                                        ("next", True)]
+        assert served[0][2] != served[1][2]  # by another thread
+        release.set()
+        for i in range(20):  # the relay reuses its standbys, not a new thread per message
+            second.clear()
+            pub.publish(String(data=f"m{i}"))
+            assert second.wait(10)
+        # at most the spinner and its SPARE_THREADS standbys ever ran a callback
+        assert len({thread for _, _, thread in served}) <= 3, served
+    finally:
+        release.set()
+        spin.stop()
+        node.destroy_node()
+        context.try_shutdown()
+
+    context = Context()
+    rclpy.init(context=context, domain_id=next_domain_id())
+    node = Node("pool", context=context)
+    answers: list[bool] = []
+    done = threading.Event()
+    node.create_timer(0.01, lambda: (answers.append(detach()), done.set()))
+    spin = SpinThread([node], num_threads=2, context=context)
+    try:
+        assert done.wait(10)
+        assert answers[0] is False
+    finally:
+        spin.stop()
+        node.destroy_node()
+        context.try_shutdown()
