@@ -255,8 +255,9 @@ def test_graph_built_by_dialogue_is_saved_and_run_by_the_executor(fleet):
     assert replies == ["Running greet_twice.", "Finished running greet_twice (completed)."]
     assert fleet.probe.wait_for(lambda: "pepper: bye" in said, 5.0)
     assert "pepper: Hello Bob, nice to meet you!" in said
-    status = fleet.probe.latest_status()
-    assert status.last_graph == "greet_twice" and status.last_steps == 8
+    # the manager replied from the executor's status; the probe hears that status on its own
+    status = fleet.probe.wait_status(lambda s: s.last_graph == "greet_twice", 10.0)
+    assert status is not None and status.last_steps == 8, fleet.probe.latest_status()
 
     assert fleet.probe.say("run no such graph") == ["Could not find or run graph no_such_graph."]
 
