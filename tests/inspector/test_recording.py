@@ -135,7 +135,7 @@ def test_messages_decode_with_their_ros_types(recorded):
                 seen_events.append(decode(ros_msg.data, ExecutionEvent))
             if channel.topic.endswith("/camera/image_raw"):
                 images.append(ros_msg)
-    assert sorted(e.seq for e in seen_events) == [e.seq for e in run_events]
+    assert sorted(e.seq for e in seen_events) == sorted(e.seq for e in run_events)
     assert images[0].encoding == "rgb8" and bytes(images[0].data) == bytes(range(12))
 
 

@@ -261,10 +261,13 @@ function onMemory(memory) {
   }
 }
 
+let teachingShown = 0;   // the latest update wins over a slower fetch made before it
 async function showTeaching(active) {
   const section = $("teaching");
+  const mine = ++teachingShown;
   if (!active) { section.hidden = true; document.body.dataset.teaching = ""; return; }
   const info = await (await fetch("/api/teaching")).json();
+  if (mine !== teachingShown) return;
   if (!info.active) { section.hidden = true; return; }
   section.hidden = false;
   text($("teaching-name"), info.name);
