@@ -4,20 +4,21 @@ Processes, all under the project's supervisor, on loopback in one private ROS do
 simulated Pepper (``robot_sim``, the demo's game scene), a ``primitive_server`` in ``/pepper``
 hosting Pepper's memory (:class:`sim_robots.pepper.PepperMemory`, whose ``drive_for`` follows the
 call's cancel token) with one ``drive_for seconds vx wz`` primitive
-(:class:`sim_robots.pepper.PepperDriveLibrary`), and an ``executor`` bound to it; with ``--load N``, N CPU-bound processes.
+(:class:`sim_robots.pepper.PepperDriveLibrary`), and an ``executor`` bound to it; with
+``--load N``, N CPU-bound processes.
 
 Each round runs a one-node graph that drives the base for 60 s, waits until the simulator's
 odometry shows the base moving, lets it drive a random 0.3-0.8 s more, calls ``executor/halt``
 and records, from the moment the halt request is sent:
 
-* *cmd_vel 0*: until the memory commands the base to zero velocity (seen on ``cmd_vel``);
-* *sim stopped*: until the simulator's base has stopped — the stamp of the first ``odom``
-  message (nav_msgs/Odometry, sampled from the physics at ``odom_rate_hz``, 50 Hz) whose twist
-  is zero; its resolution is the odometry period;
-* *run ended*: until the executor reports the run cancelled;
+* *cmd_vel 0*: until the memory's zero command to the base arrives here (on ``cmd_vel``);
+* *sim stopped*: until the simulator's base has stopped for good — the stamp of the first
+  ``odom`` message (nav_msgs/Odometry, sampled from the physics at ``odom_rate_hz``, 50 Hz) with
+  a zero twist after the last moving one, once the base has stayed still for 0.5 s; its
+  resolution is the odometry period;
+* *run ended*: until the executor reports the run cancelled.
 
-and checks that the base then stays where it stopped (its pose over the next 0.5 s). Target
-(issue 14): halt -> stopped <= 200 ms. A base whose commands go quiet stops by itself after
+Target (issue 14): halt -> stopped <= 200 ms. A base whose commands go quiet stops by itself after
 0.5 s (the simulator's cmd_vel timeout); a figure near that means the halt did not reach it.
 
     .venv/bin/python benchmarks/halt_bench.py [--halts 10] [--load 2]
@@ -92,6 +93,21 @@ class Watcher:
             raise SystemExit(f"error: no {what} message as expected within {timeout:.0f} s")
         return found
 
+    def still_since(self, after: float) -> float | None:
+        """The stamp after ``after`` from which every odometry received is still (the one after
+        the last moving one); None while the newest one moves. Call under :attr:`cond`."""
+        if not self.odoms or self.odoms[-1][1] > 0:
+            return None
+        moving = [stamp for stamp, speed, _ in self.odoms if speed > 0 and stamp > after]
+        return next(stamp for stamp, speed, _ in self.odoms
+                    if stamp > max(moving, default=after) and speed == 0)
+
+    def restarts(self, after: float) -> bool:
+        """Whether the base was still, then moved again, after ``after``."""
+        with self.cond:
+            speeds = [speed for stamp, speed, _ in self.odoms if stamp > after]
+        return any(a == 0 and b > 0 for a, b in zip(speeds, speeds[1:]))
+
     def clear(self) -> None:
         with self.cond:
             self.commands.clear()
@@ -135,6 +151,7 @@ def measure(watcher: Watcher, halts: int) -> list[dict[str, float]]:
     """One row of latencies (s) per halt."""
     probe = watcher.probe
     rows = []
+    restarts = 0
     for _ in range(halts):
         watcher.clear()
         after = probe.run(GRAPH)
@@ -149,17 +166,28 @@ def measure(watcher: Watcher, halts: int) -> list[dict[str, float]]:
         if response is None or not response.success:
             raise SystemExit(f"error: halt refused: {response}")
         command = watcher.first("commands", lambda m, h=halted: m[0] > h and m[1] == 0, 10.0)
-        stopped = watcher.first("odoms", lambda m, h=halted: m[0] > h and m[1] == 0, 10.0)
         status = probe.wait_outcome(run_id=running.run_id, timeout=10.0)
         ended = time.time()
         if status is None or status.last_outcome != "cancelled":
             raise SystemExit(f"error: the halted run ended as {status}")
-        late = watcher.first("odoms", lambda m, s=stopped: m[0] > s[0] + 0.5, 5.0)
-        drift = max(abs(late[2][0] - stopped[2][0]), abs(late[2][1] - stopped[2][1]))
-        if late[1] != 0 or drift > 1e-9:
-            raise SystemExit(f"error: the base moved again after it stopped ({drift:.3f} m)")
-        rows.append({"command": command[0] - halted, "stopped": stopped[0] - halted,
+        # Stopped for good: the first still odometry after the last moving one, once the base
+        # has been still for the simulator's cmd_vel timeout. (A memory starved of the CPU for
+        # longer than that lets the simulator stop the base by itself before the halt's own
+        # zero arrives; its next command moves it again, and that earlier stop does not count.)
+        def settled(m: Any, h: float = halted) -> bool:
+            since = watcher.still_since(h)
+            return since is not None and m[0] >= since + COMMAND_TIMEOUT_S
+
+        watcher.first("odoms", settled, 10.0)
+        with watcher.cond:
+            stopped = watcher.still_since(halted)
+        if watcher.restarts(halted):
+            restarts += 1
+        rows.append({"command": command[0] - halted, "stopped": stopped - halted,
                      "ended": ended - halted})
+    if restarts:
+        print(f"note: in {restarts} of {halts} halts the simulator had stopped the starved base "
+              f"by itself ({COMMAND_TIMEOUT_S} s without cmd_vel) before it moved again")
     return rows
 
 
