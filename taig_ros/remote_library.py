@@ -38,6 +38,7 @@ import itertools
 import re
 import threading
 import time
+import uuid
 from typing import Any
 
 from std_msgs.msg import String
@@ -59,7 +60,6 @@ from taig_interfaces_py import (
     TextMatchResult,
     encode,
     names,
-    new_request_id,
 )
 
 from .endpoints import Rejections, envelope_publisher, envelope_subscription
@@ -132,7 +132,10 @@ class LibraryClient:
             raise TaigError(f"'{namespace}' is not a valid ROS namespace (e.g. /pepper)")
         self.call_timeout = float(call_timeout)
         self.rejections = rejections or Rejections()
-        self._prefix = f"c{next(self._ids)}-"
+        # ids unique across processes (a random part drawn once), then a counter: a uuid4 per
+        # request read os.urandom, a tenth of the manager's CPU per dialogue turn under load
+        self._prefix = f"c{next(self._ids)}-{uuid.uuid4().hex[:16]}-"
+        self._seq = itertools.count(1)
         ns = "" if self.namespace == "/" else self.namespace
         self.call_topic = names.LIBRARY_CALL.resolve(ns)
         self.reply_to = self._caller_name(node, self.namespace)
@@ -159,6 +162,9 @@ class LibraryClient:
             node, names.LIBRARY_DESCRIPTION, self._on_description, self.rejections,
             callback_group, names.LIBRARY_DESCRIPTION.resolve(ns),
             event_callbacks=_liveliness_callbacks(self._on_liveliness))
+
+    def _new_id(self) -> str:
+        return f"{self._prefix}{next(self._seq)}"
 
     @classmethod
     def _caller_name(cls, node: Any, namespace: str) -> str:
@@ -341,7 +347,7 @@ class LibraryClient:
     def call(self, pid: str, args: tuple | list = (), timeout: float | None = None) -> Any:
         """Call primitive ``pid`` on the server; its JSON value, or :class:`RemoteCallError`."""
         timeout = self.call_timeout if timeout is None else float(timeout)
-        call = PrimitiveCall(request_id=new_request_id(self._prefix), pid=pid, args=tuple(args),
+        call = PrimitiveCall(request_id=self._new_id(), pid=pid, args=tuple(args),
                              deadline=time.time() + timeout, server_instance=self._instance(),
                              reply_to=self.reply_to)
         result: PrimitiveResult = self._request(self._call_pub, call, f"primitive '{pid}'",
@@ -354,7 +360,7 @@ class LibraryClient:
     def get_queued_ig(self, timeout: float | None = None) -> Any:
         """The graph name queued in the server's memory (None when none)."""
         timeout = self.call_timeout if timeout is None else float(timeout)
-        call = PrimitiveCall(request_id=new_request_id(self._prefix), pid="",
+        call = PrimitiveCall(request_id=self._new_id(), pid="",
                              op="get_queued_ig", deadline=time.time() + timeout,
                              server_instance=self._instance(), reply_to=self.reply_to)
         result: PrimitiveResult = self._request(self._call_pub, call, "the queued graph", timeout)
@@ -367,7 +373,7 @@ class LibraryClient:
              timeout: float | None = None) -> TextMatchResult:
         """Run primitive ``pid``'s match / parse_args / describe function on the server."""
         timeout = self.call_timeout if timeout is None else float(timeout)
-        request = TextMatchRequest(request_id=new_request_id(self._prefix), op=op, pid=pid,
+        request = TextMatchRequest(request_id=self._new_id(), op=op, pid=pid,
                                    text=text, args=tuple(args), deadline=time.time() + timeout,
                                    reply_to=self.reply_to)
         result: TextMatchResult = self._request(self._match_pub, request, f"{op} of '{pid}'",
