@@ -27,6 +27,10 @@ spins at a time, and a thread that finished its detached work stands by (or ends
 ``SPARE_THREADS`` already do). Dropped: a worker thread per call behind a queue (one more thread
 wake-up per hop), and the MultiThreadedExecutor (above). Outside a relay (a
 MultiThreadedExecutor, a test's own executor) :func:`detach` says no and callers hand over.
+Measured with ros_bench ``--load 2`` on this shared 2-core machine (load average 8-9, the same
+code with detach switched off in alternate runs): proxied call 1.97x and 2.89x Trigger with
+the relay against 3.76x and 3.79x with worker hand-offs; dialogue turn 4.8x and 5.7x against
+6.1x and 6.9x.
 
 Results are addressed per caller (:mod:`taig_ros.primitive_server`), so a client wakes only for
 its own answers (rclpy Jazzy has no content-filtered subscriptions).
