@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 # DDS traffic stays on this machine.
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: demo teach core-demo test lint bench venv system-deps clean
+.PHONY: demo teach gpsr core-demo test lint bench venv system-deps clean
 
 venv: $(STAMP)
 
@@ -37,6 +37,10 @@ demo: $(STAMP)
 # Teaching the Pepper-like robot by dialogue over ROS (thesis §5.2).
 teach: $(STAMP)
 	$(BIN)/python examples/teach_pepper_demo.py --out out
+
+# GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case.
+gpsr: $(STAMP)
+	$(BIN)/python examples/gpsr_demo.py --out out
 
 # The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
 core-demo: $(STAMP)

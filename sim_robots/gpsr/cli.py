@@ -5,6 +5,7 @@
     taig-gpsr parse --arena DIR [--frameset gpsr|yesno|names|questions] TEXT   # one JSON frame
     taig-gpsr parse --arena DIR -                # one sentence per stdin line, one frame per line
     taig-gpsr generate --arena DIR -n N --seed S [--incomplete] [--frameset F]
+    taig-gpsr run --arena DIR --scenario FILE --commands FILE   # sim_robots.gpsr_task.run_cli
 
 Exit status: 0 when a frame (complete or incomplete) was found — always 0 in batch mode, which
 prints a line for every input line, null frames included; 3 when a single TEXT matched nothing;
@@ -60,6 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     generate.add_argument("--seed", type=int, default=None, help="random seed")
     generate.add_argument("--incomplete", action="store_true",
                           help="each command has one missing or unexpected parameter")
+    sub.add_parser("run", add_help=False, help="serve commands on the simulated robot in the "
+                   "house, one JSON result per command (taig-gpsr run --help)")
     return ap
 
 
@@ -75,6 +78,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["run"]:  # the task package, imported only here: gpsr never depends on it
+        from sim_robots.gpsr_task.run_cli import main as run_main
+        return run_main(argv[1:])
     args = _parser().parse_args(argv)
     try:
         parser = FrameParser(load_arena(args.arena))

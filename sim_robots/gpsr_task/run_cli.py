@@ -1,0 +1,84 @@
+"""``taig-gpsr run``: serve given commands on the simulated robot in the house, one JSON
+result per command.
+
+::
+
+    taig-gpsr run [--arena DIR] [--map FILE] --scenario FILE|NAME --commands FILE
+                  [--stuck-after S]
+
+Each command (one per line of FILE; blank lines and ``#`` comments skipped) is served by the
+thesis's parent graph on the Pepper-like robot in the PyBullet house
+(:func:`~sim_robots.gpsr_task.episode.run_commands`, in process: the ROS topics of the house
+are still to come), and one line is printed as soon as its run ends::
+
+    {"command": ..., "frame": {...}, "subtask_graph": ..., "outcome": ..., "score": {...},
+     "said": [...]}
+
+Exit status: 0 when every command was taken and finished (done, stopped by Stop Subtask, or
+explained as not served); 1 when a run ended before a command was taken; 2 for a bad arena,
+map, scenario or commands file (the message names the file and the entry) or bad arguments.
+
+``taig-gpsr`` (:mod:`sim_robots.gpsr.cli`) hands ``run`` to :func:`main` here, importing this
+module only then: the language package never imports the task package.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from sim_robots.gpsr.arena import ArenaError, default_arena_dir, load_arena
+from sim_robots.gpsr_task.episode import CommandResult, read_commands, run_commands
+from sim_robots.gpsr_task.house_map import MapError, load_house_map
+from sim_robots.gpsr_task.scenario import ScenarioError, load_scenario, scenarios_dir
+
+EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="taig-gpsr run", description="Serve GPSR commands on the simulated Pepper-like "
+        "robot in the PyBullet house (in process) and print one JSON result per command.",
+        epilog="Exit status: 0 every command finished; 1 a run ended before a command was "
+        "taken; 2 bad arena, map, scenario, commands file or arguments.")
+    ap.add_argument("--arena", default=None, metavar="DIR",
+                    help=f"arena directory (default: {default_arena_dir()})")
+    ap.add_argument("--map", default=None, metavar="FILE",
+                    help="house map (default: config/gpsr/map.yaml)")
+    ap.add_argument("--scenario", required=True, metavar="FILE",
+                    help=f"scenario file, or a name in {scenarios_dir()}")
+    ap.add_argument("--commands", required=True, metavar="FILE",
+                    help="the commands, one per line")
+    ap.add_argument("--stuck-after", type=float, default=5.0, metavar="S",
+                    help="wall seconds without progress before the operator presses Stop "
+                    "Subtask (default 5)")
+    return ap
+
+
+def _print(result: CommandResult) -> None:
+    print(json.dumps(result.to_json(), ensure_ascii=False, separators=(",", ":")), flush=True)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``taig-gpsr run``; returns the exit status."""
+    args = _parser().parse_args(argv)
+    if args.stuck_after <= 0:
+        print("taig-gpsr run: --stuck-after must be positive", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        arena = load_arena(args.arena)
+        house_map = load_house_map(arena, args.map)
+        scenario = load_scenario(arena, args.scenario)
+        commands = read_commands(args.commands)
+    except (ArenaError, MapError, ScenarioError, ValueError) as exc:
+        kind = {ArenaError: "arena", MapError: "map", ScenarioError: "scenario"}.get(
+            type(exc), "commands")
+        print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    episode = run_commands(arena, house_map, scenario, commands,
+                           stuck_after=args.stuck_after, on_result=_print)
+    for i, run in enumerate(episode.runs, 1):
+        if run not in ("completed", "ended"):
+            print(f"taig-gpsr run: parent run {i}: {run}", file=sys.stderr)
+    return EXIT_OK if episode.all_finished else EXIT_UNFINISHED
