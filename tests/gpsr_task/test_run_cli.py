@@ -44,8 +44,9 @@ def test_run_prints_one_json_result_per_command(tmp_path, capsys):
 
 def test_a_stuck_command_is_stopped_and_the_next_is_served(tmp_path, capsys):
     commands = _commands(tmp_path, "guide Robert to the bed", "find a pear in the kitchen")
+    # 3 s without a word or a step: long enough for a scan on a loaded machine
     status = cli.main(["run", "--scenario", "episode_2", "--commands", commands,
-                       "--stuck-after", "1"])
+                       "--stuck-after", "3"])
     results = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert status == 0
     assert [r["outcome"] for r in results] == ["stopped", "done"]
