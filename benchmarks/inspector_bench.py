@@ -12,14 +12,20 @@ Processes (all started here, on loopback, in one private ROS domain):
     both robots, in a shuffled order, and takes the executor's own duration (its
     ``graph_started`` to ``graph_finished`` event stamps). Two graphs: ``hot`` (a counting loop
     of 300 iterations, ~1,800 events, no waiting: the worst case per event) and ``paced``
-    (20 robot actions of 20 ms each, like a game's turns). The fake robots stand in for the
-    matching game's robots here (the PyBullet game's run time is dominated by simulated
-    motions, which the inspector does not touch). Target (issue 13): at most +5 %.
+    (20 robot actions of 20 ms each, like a game's turns). Target (issue 13): at most +5 %
+    (the game itself is part 3).
 (2) Event path: this process publishes ``--events`` events at ``--rate`` events/s as one run,
-    with a status every 100 events, and reads back what the inspector counted (``/api/state``)
-    and what the recorder wrote. Target: >= 10,000 events/s sustained, no status dropped.
+    with a status every 100 events, through the executor's own outbox (which packs the events
+    that queued up since its last publish into one ``execution_event_batch``), and reads back
+    what the inspector counted (``/api/state``) and what the recorder wrote. Target: >= 10,000
+    events/s sustained, no event or status dropped.
+(3) ``--part game``: the matching game on the simulated Pepper (PyBullet), the same seeded game
+    (fresh deal, partner and server each time) ``--rounds`` times with and without an inspector
+    that records, alternating which goes first; prints each game's executor duration and the
+    median ratio.
 
     .venv/bin/python benchmarks/inspector_bench.py [--rounds 15] [--events 50000] [--rate 12000]
+        [--part fake|flood|game ...] [--pairs 3] [--seed 3]
 
 Figures taken on a shared 2-core machine vary with its load; compare the ratios, not the ms.
 """
@@ -43,7 +49,7 @@ DOMAIN = 100 + os.getpid() % 100
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN)
 
 from taig_core import Graph, Outcome, save_graph  # noqa: E402
-from taig_interfaces_py import ExecutionEvent, ExecutorStatus, encode  # noqa: E402
+from taig_interfaces_py import ExecutionEvent, ExecutorStatus  # noqa: E402
 from taig_ros.supervisor import NodeSpec, Supervisor  # noqa: E402
 from taig_ros.testing.probe import Probe  # noqa: E402
 
@@ -137,10 +143,11 @@ def _state(url: str) -> dict:
 
 
 def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> None:
-    from std_msgs.msg import String
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
 
-    from taig_interfaces_py import names
-    from taig_ros.endpoints import wait_for_reader
+    from taig_interfaces_py import EventBatch, decode, names, unbatch
+    from taig_ros.endpoints import Outbox, wait_for_reader
 
     status_pub = probe.publisher(f"{FLOOD}/executor/status", names.EXECUTOR_STATUS.qos.to_profile())
     events_pub = probe.publisher(f"{FLOOD}/executor/events", names.EXECUTOR_EVENTS.qos.to_profile())
@@ -148,6 +155,9 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
         if not wait_for_reader(pub, time.time() + 30):
             raise SystemExit("the flood inspector does not subscribe")
     time.sleep(1.0)  # both inspectors' readers (page and recorder) matched
+    # the executor's own publishing path: an outbox that packs queued-up events into batches
+    outbox = Outbox(probe.node, "flood-outbox")
+    outbox.batch(events_pub, EventBatch)
     run_id = f"flood-{os.getpid()}"
     seq = 0
     sent_statuses = 0
@@ -156,7 +166,7 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
         nonlocal seq, sent_statuses
         seq += 1
         sent_statuses += 1
-        status_pub.publish(String(data=encode(ExecutorStatus(seq=seq, robot="/flood", **kw))))
+        outbox.put(status_pub, ExecutorStatus(seq=seq, robot="/flood", **kw))
 
     before = _state(url)["counters"]
     status(state="running", graph="flood", run_id=run_id)
@@ -164,17 +174,18 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
     batch = 100
     for i in range(0, events, batch):
         for j in range(i, min(i + batch, events)):
-            events_pub.publish(String(data=encode(ExecutionEvent(
+            outbox.put(events_pub, ExecutionEvent(
                 run_id=run_id, seq=j + 1, kind="node_started", graph="flood", node_index=j % 7,
-                node_type="ACTION", pid="inc_counter"))))
+                node_type="ACTION", pid="inc_counter"))
         status(state="running", graph="flood", run_id=run_id, node_index=i % 7,
                pid="inc_counter")
         ahead = (i + batch) / rate - (time.perf_counter() - t0)
         if ahead > 0:
             time.sleep(ahead)
-    elapsed = time.perf_counter() - t0
     status(state="idle", last_run_id=run_id, last_graph="flood", last_outcome=Outcome.COMPLETED,
            last_steps=events)
+    outbox.close(timeout=60)  # everything put is published
+    elapsed = time.perf_counter() - t0
     deadline = time.monotonic() + 30
     after = _state(url)
     while time.monotonic() < deadline:
@@ -189,25 +200,107 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
     deadline = time.monotonic() + 30
     while not path.exists() and time.monotonic() < deadline:
         time.sleep(0.2)
-    recorded = {}
+    messages = recorded_events = recorded_statuses = 0
+    in_order = True
     if path.exists():
-        from mcap.reader import make_reader
-
+        last_seq = 0
         with open(path, "rb") as stream:
-            summary = make_reader(stream).get_summary()
-        channels = {c.id: c.topic for c in summary.channels.values()}
-        recorded = {channels[k].rsplit("/", 1)[-1]: v
-                    for k, v in summary.statistics.channel_message_counts.items()}
-    print("(2) event path: one flooded run into an inspector that records")
+            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+            for _s, channel, _m, ros_msg in reader.iter_decoded_messages(log_time_order=True):
+                if channel.topic.endswith("/" + names.EXECUTOR_STATUS.name):
+                    recorded_statuses += 1
+                elif channel.topic.endswith("/" + names.EXECUTOR_EVENTS.name):
+                    messages += 1
+                    for event in unbatch(decode(ros_msg.data, names.EXECUTOR_EVENTS.payload)):
+                        recorded_events += 1
+                        in_order = in_order and event.seq == last_seq + 1
+                        last_seq = event.seq
+    print("(2) event path: one flooded run (through the executor's batching outbox) into an "
+          "inspector that records")
     print(f"  sent {events} events in {elapsed:.2f} s = {events / elapsed:,.0f} events/s "
           f"(asked {rate:,.0f}), {sent_statuses} statuses")
     print(f"  inspector took {got_events} events ({got_events / events:.1%}), "
           f"{got_statuses} statuses ({got_statuses / sent_statuses:.1%}); last status seq "
           f"{after['status']['seq'] if after['status'] else None} of {seq}")
-    print(f"  recorder wrote {recorded.get('events', 0)} events, {recorded.get('status', 0)} "
-          f"statuses to {path.name if path.exists() else '(no file)'}")
-    ok = events / elapsed >= 10_000 and got_statuses == sent_statuses
-    print(f"  target >= 10,000 events/s with no status dropped: {'met' if ok else 'NOT met'}")
+    print(f"  recorder wrote {recorded_events} events in {messages} messages "
+          f"({recorded_events / max(messages, 1):.0f} events a message; seqs "
+          f"{'in order, none missing' if in_order else 'OUT OF ORDER or missing'}), "
+          f"{recorded_statuses} statuses to {path.name if path.exists() else '(no file)'}")
+    ok = events / elapsed >= 10_000 and got_statuses == sent_statuses and got_events == events
+    print(f"  target >= 10,000 events/s, every event and status taken: {'met' if ok else 'NOT met'}")
+
+
+def game(rounds: int, pairs: int, seed: int, game_timeout: float) -> int:
+    """(3) The matching game on the simulated Pepper, with vs without inspector + recording."""
+    root_dir = Path(__file__).resolve().parent.parent
+    sys.path.insert(0, str(root_dir))
+    import json as json_
+
+    from std_msgs.msg import String
+
+    from sim_robots.game_runner import executor_spec, game_node_specs
+    from taig_ros.inspector.demo import inspector_spec
+
+    graphs = root_dir / "config" / "graphs"
+    robot = "pepper"
+    with tempfile.TemporaryDirectory(prefix="inspector-game-") as tmp:
+        root = Path(tmp)
+        specs = {spec.name: spec for spec in game_node_specs(
+            robot, seed=seed, n_pairs=pairs, out_dir=str(root / "out"))}
+        specs["executor"] = executor_spec("/" + robot, str(graphs))
+        inspector = inspector_spec("/", graphs, root / "rec", port=0)
+        with Supervisor(root / "logs", domain_id=DOMAIN, stop_timeout=10.0) as sup:
+            sup.start_all(list(specs.values()))
+            probe = Probe(DOMAIN, "")
+            hand = probe.publisher(f"/{robot}/table/hand", 20)
+            try:
+                times: dict[bool, list[float]] = {True: [], False: []}
+                steps: dict[bool, list[int]] = {True: [], False: []}
+
+                def play(watched: bool) -> None:
+                    # the same seeded game each time: a fresh deal, a fresh partner and server
+                    # (their coin toss and memory start from the seed again)
+                    for name in (f"{robot}_human", f"{robot}_server"):
+                        sup.stop(name, forget=True)
+                    hand.publish(String(data=json_.dumps({"action": "deal", "seed": seed})))
+                    if watched:
+                        sup.start(inspector)
+                    elif "inspector" in sup.processes:
+                        sup.stop("inspector", forget=True)
+                    sup.start_all([specs[f"{robot}_server"], specs[f"{robot}_human"]])
+                    time.sleep(1.0)  # the executor sees the server's description again
+                    start = len(probe.events)
+                    after = probe.run("matching_game")
+                    status = probe.wait_outcome(graph="matching_game", after=after,
+                                                timeout=game_timeout)
+                    if status is None or status.last_outcome != Outcome.COMPLETED:
+                        raise SystemExit(f"game ({'with' if watched else 'without'} "
+                                         f"inspector): {status}")
+                    run = [e for e in probe.events[start:] if e.run_id == status.last_run_id]
+                    times[watched].append(run[-1].stamp - run[0].stamp)
+                    steps[watched].append(status.last_steps)
+                    print(f"  {'with   ' if watched else 'without'} {times[watched][-1]:7.2f} s"
+                          f"  {status.last_steps} steps", flush=True)
+
+                print(f"(3) matching game (pepper, {pairs} pairs, seed {seed}), inspector + "
+                      "recording attached vs not, alternating (executor's own clock)")
+                for i in range(rounds):
+                    for watched in ((True, False) if i % 2 == 0 else (False, True)):
+                        play(watched)
+                    if "inspector" in sup.processes:
+                        sup.stop("inspector", forget=True)
+                recorded = len(list((root / "rec").glob("*.mcap")))
+                print(f"  recordings written: {recorded} (one per game with the inspector)")
+            finally:
+                probe.close()
+        ratios = [w / o for w, o in zip(times[True], times[False])]
+        with_, without = statistics.median(times[True]), statistics.median(times[False])
+        print(f"  games {rounds} each; median with {with_:.2f} s, without {without:.2f} s, "
+              f"ratio of medians {with_ / without:.3f}; median of the {len(ratios)} paired "
+              f"ratios {statistics.median(ratios):.3f} (range {min(ratios):.3f}-"
+              f"{max(ratios):.3f}); steps with {sorted(set(steps[True]))}, without "
+              f"{sorted(set(steps[False]))}; target <= 1.05")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -215,7 +308,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=15)
     parser.add_argument("--events", type=int, default=50_000)
     parser.add_argument("--rate", type=float, default=12_000.0)
+    parser.add_argument("--part", choices=("fake", "flood", "game"), action="append",
+                        help="run only these parts (repeatable; default: fake and flood)")
+    parser.add_argument("--pairs", type=int, default=3, help="card pairs of the game (--part game)")
+    parser.add_argument("--seed", type=int, default=3, help="the game's seed (--part game)")
+    parser.add_argument("--game-timeout", type=float, default=180.0)
     args = parser.parse_args(argv)
+    parts = set(args.part or ("fake", "flood"))
+    if "game" in parts:
+        game(args.rounds, args.pairs, args.seed, args.game_timeout)
+        parts.discard("game")
+        if not parts:
+            return 0
     with tempfile.TemporaryDirectory(prefix="inspector-bench-") as tmp:
         root = Path(tmp)
         graphs = root / "graphs"
@@ -235,8 +339,11 @@ def main(argv: list[str] | None = None) -> int:
                         if time.monotonic() > deadline:
                             raise SystemExit(f"{probe.ns} not ready")
                 print(f"inspector: {urls['inspector_a']} (watching /bench_a, recording)")
-                wall_times(probes, args.rounds)
-                flood(flood_probe, urls["inspector_flood"], root / "rec", args.events, args.rate)
+                if "fake" in parts:
+                    wall_times(probes, args.rounds)
+                if "flood" in parts:
+                    flood(flood_probe, urls["inspector_flood"], root / "rec", args.events,
+                          args.rate)
                 files = sorted((root / "rec" / "a").glob("*.mcap"))
                 print(f"recordings of /bench_a: {len(files)} files")
             finally:

@@ -6,7 +6,9 @@ Typed message schemas (:mod:`.messages`), their versioned JSON wire encoding car
 decoding and validation.
 """
 from .messages import (
+    MAX_BATCH_EVENTS,
     MESSAGE_TYPES,
+    EventBatch,
     ExecutionEvent,
     ExecutorStatus,
     Frame,
@@ -35,7 +37,7 @@ from .names import (
     QosPreset,
 )
 from .schema import SchemaError
-from .wire import WIRE_VERSION, WireError, decode, encode, peek_type
+from .wire import WIRE_VERSION, WireError, decode, encode, peek_type, unbatch
 
 __all__ = [
     "BURST",
@@ -43,10 +45,12 @@ __all__ = [
     "ENDPOINTS",
     "LATCHED",
     "LATCHED_HISTORY",
+    "MAX_BATCH_EVENTS",
     "MESSAGE_TYPES",
     "RELIABLE",
     "WIRE_VERSION",
     "Endpoint",
+    "EventBatch",
     "ExecutionEvent",
     "ExecutorStatus",
     "Frame",
@@ -69,4 +73,5 @@ __all__ = [
     "encode",
     "new_request_id",
     "peek_type",
+    "unbatch",
 ]

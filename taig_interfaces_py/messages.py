@@ -371,6 +371,31 @@ class ExecutionEvent(Message):
         _set(self, "result", check_json_value(self.result, "result"))
 
 
+MAX_BATCH_EVENTS = 500
+"""Most events one :class:`EventBatch` carries."""
+
+
+@dataclass(frozen=True)
+class EventBatch(Message):
+    """Consecutive :class:`ExecutionEvent` s in one envelope, in the order they happened.
+
+    The executor's outbox packs the events that queued up since its last publish, so a flood of
+    steps is a few hundred messages a second instead of thousands (a Python subscriber takes
+    each ROS message at a cost of tens of microseconds). Read either form with
+    :func:`taig_interfaces_py.wire.unbatch`.
+    """
+
+    TYPE: ClassVar[str] = "execution_event_batch"
+    events: tuple[ExecutionEvent, ...]
+
+    def __post_init__(self) -> None:
+        _set(self, "events", tuple(self.events))
+        _require(0 < len(self.events) <= MAX_BATCH_EVENTS,
+                 f"a batch holds 1 to {MAX_BATCH_EVENTS} events (got {len(self.events)})")
+        _require(all(isinstance(e, ExecutionEvent) for e in self.events),
+                 "a batch holds execution events only")
+
+
 @dataclass(frozen=True)
 class ExecutorStatus(Message):
     """The executor's state, republished (latched) on every change.
@@ -506,6 +531,7 @@ MESSAGE_TYPES: tuple[type[Message], ...] = (
     RunRequest,
     RunAnswer,
     ExecutionEvent,
+    EventBatch,
     ExecutorStatus,
     Frame,
     MemorySnapshot,

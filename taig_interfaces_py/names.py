@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from .messages import (
+    EventBatch,
     ExecutionEvent,
     ExecutorStatus,
     Frame,
@@ -95,7 +96,8 @@ class Endpoint:
     kind: Literal["topic", "service"]
     ros_type: str
     qos: QosPreset | None
-    payload: type[Message] | None
+    payload: type[Message] | tuple[type[Message], ...] | None
+    """The message type(s) the topic carries (decode with it; several: read with ``unbatch``)."""
     description: str
 
     def resolve(self, namespace: str) -> str:
@@ -155,8 +157,9 @@ EXECUTOR_STATUS = Endpoint(
     "executor/status", "topic", STRING, LATCHED_HISTORY, ExecutorStatus,
     "executor state, current graph and node, last outcome (latched, last 20)")
 EXECUTOR_EVENTS = Endpoint(
-    "executor/events", "topic", STRING, RELIABLE, ExecutionEvent,
-    "one execution event per step")
+    "executor/events", "topic", STRING, RELIABLE, (ExecutionEvent, EventBatch),
+    "one execution event per step; events that queued up are sent as one event batch "
+    "(read both with unbatch)")
 
 # --- dialogue (plain text, not envelopes) --------------------------------------------------------
 DIALOGUE_UTTERANCE = Endpoint(

@@ -13,7 +13,7 @@ from typing import Any, TypeVar
 
 from taig_core.limits import MAX_MESSAGE_CHARS
 
-from .messages import MESSAGE_TYPES, Message
+from .messages import MESSAGE_TYPES, EventBatch, Message
 from .schema import SchemaError, from_json, to_json
 
 WIRE_VERSION = 1
@@ -111,3 +111,8 @@ def decode(text: Any, expected: type[M] | tuple[type[M], ...] | None = None) -> 
         raise WireError(f"invalid {type_name}{where}: {exc.problem}") from exc
     except RecursionError:
         raise WireError(f"invalid {type_name}: nested too deeply") from None
+
+
+def unbatch(message: Message) -> tuple[Message, ...]:
+    """The messages a decoded envelope carries, in order: a batch's events, else the message."""
+    return message.events if isinstance(message, EventBatch) else (message,)

@@ -15,7 +15,8 @@ from typing import Any
 
 from std_msgs.msg import String
 
-from taig_interfaces_py import Endpoint, Message, WireError, decode, encode
+from taig_interfaces_py import Endpoint, Message, WireError, decode, encode, unbatch
+from taig_interfaces_py.wire import MAX_WIRE_BYTES
 
 
 def short(text: Any, limit: int = 160) -> str:
@@ -87,7 +88,8 @@ def envelope_subscription(
             reject(node, rejections, topic, f"undecodable: {type(exc).__name__}: {exc}", msg.data)
             return
         try:
-            callback(message)
+            for one in unbatch(message):
+                callback(one)
         except Exception as exc:  # noqa: BLE001 - one bad message must not stop the node
             node.get_logger().error(
                 f"handling {message.TYPE} on {topic} failed: {type(exc).__name__}: {exc}")
@@ -144,11 +146,19 @@ class Outbox:
     :meth:`put` costs a queue append; the thread builds each message (``make()`` may be a
     closure, so even the message object is made off the caller's thread), encodes it and
     publishes it. A message that cannot be built or encoded is logged and skipped.
+
+    A publisher registered with :meth:`batch` gets the messages that queued up for it packed
+    into one: when its last publish was less than ``interval`` ago, the thread collects what
+    comes for it until then (or until a message for another publisher, or ``limit`` messages),
+    and publishes ``pack(messages)``. A lone message goes out as it is, at once; a flood becomes
+    at most ``1/interval`` messages a second, each taken by a subscriber at the cost of one.
+    (Dropped design: a fixed batching delay — it would hold every lone event back too.)
     """
 
     def __init__(self, node: Any, name: str = "outbox") -> None:
         self.node = node
         self._items: queue.SimpleQueue[tuple[Any, Any] | None] = queue.SimpleQueue()
+        self._packers: dict[int, tuple[Callable[[list[Any]], Any], float, int]] = {}
         self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self._thread.start()
 
@@ -157,23 +167,77 @@ class Outbox:
         on ``publisher`` soon, after everything put before it."""
         self._items.put((publisher, message))
 
+    def batch(self, publisher: Any, pack: Callable[[list[Any]], Any], interval: float = 0.002,
+              limit: int = 500) -> None:
+        """Pack ``publisher``'s queued-up messages with ``pack`` (a list of built messages ->
+        one message), publishing it at most once per ``interval`` s (call before :meth:`put`)."""
+        self._packers[id(publisher)] = (pack, interval, limit)
+
     def _loop(self) -> None:
+        waiting: list[Any] = []  # the item read past a batch, published next
+        last: dict[int, float] = {}
         while True:
-            item = self._items.get()
+            item = waiting.pop() if waiting else self._items.get()
             if item is None:
                 return
             publisher, message = item
-            try:
-                if callable(message):
-                    message = message()
-                data = message if isinstance(message, str) else encode(message)
-                publisher.publish(String(data=data))
-            except Exception as exc:  # noqa: BLE001 - one bad message must not stop the others
+            packer = self._packers.get(id(publisher))
+            if packer is None:
+                self._publish(publisher, message)
+                continue
+            pack, interval, limit = packer
+            group = [message]
+            until = last.get(id(publisher), 0.0) + interval
+            while len(group) < limit:
                 try:
-                    self.node.get_logger().warning(
-                        f"could not publish a message: {type(exc).__name__}: {short(str(exc))}")
-                except Exception:  # noqa: BLE001 - the node is gone (shutting down)
-                    pass
+                    wait = until - time.monotonic()
+                    following = self._items.get(timeout=wait) if wait > 0 else \
+                        self._items.get_nowait()
+                except queue.Empty:
+                    break
+                if following is None or following[0] is not publisher:
+                    waiting.append(following)
+                    break
+                group.append(following[1])
+            self._publish_group(publisher, pack, group)
+            last[id(publisher)] = time.monotonic()
+
+    def _publish_group(self, publisher: Any, pack: Callable[[list[Any]], Any],
+                       group: list[Any]) -> None:
+        """Publish ``group`` packed; one at a time if packing fails or is too large to decode."""
+        built = []
+        for message in group:
+            try:
+                built.append(message() if callable(message) else message)
+            except Exception as exc:  # noqa: BLE001 - one bad message must not stop the others
+                self._warn(exc)
+        data = None
+        if len(built) > 1:
+            try:
+                data = encode(pack(built))
+            except Exception as exc:  # noqa: BLE001 - sent unpacked instead
+                self._warn(exc)
+        if data is None or len(data) > MAX_WIRE_BYTES:
+            for message in built:
+                self._publish(publisher, message)
+        else:
+            self._publish(publisher, data)
+
+    def _warn(self, exc: Exception) -> None:
+        try:
+            self.node.get_logger().warning(
+                f"could not publish a message: {type(exc).__name__}: {short(str(exc))}")
+        except Exception:  # noqa: BLE001 - the node is gone (shutting down)
+            pass
+
+    def _publish(self, publisher: Any, message: Any) -> None:
+        try:
+            if callable(message):
+                message = message()
+            data = message if isinstance(message, str) else encode(message)
+            publisher.publish(String(data=data))
+        except Exception as exc:  # noqa: BLE001 - one bad message must not stop the others
+            self._warn(exc)
 
     def close(self, timeout: float = 2.0) -> None:
         """Publish what is queued (waiting at most ``timeout`` s), then stop the thread."""

@@ -27,7 +27,8 @@ or refused with the reason, by request id), ``executor/halt`` (std_srvs/Trigger:
 run — the running primitive's cancel token fires, on its primitive server too),
 ``executor/halt_subtask`` (std_srvs/Trigger: halt only the innermost running nested graph; its
 parent goes on, as when the child's halt condition holds), ``executor/status`` (latched
-``executor_status``), ``executor/events`` (one ``execution_event`` per step).
+``executor_status``), ``executor/events`` (one ``execution_event`` per step; those that queued
+up in the outbox go as one ``execution_event_batch``).
 
 A graph is loaded and validated against the selected library before anything runs; a refusal
 is answered on ``executor/run_answer`` and published as a status with ``last_outcome: rejected``
@@ -65,6 +66,7 @@ from taig_core import (
 )
 from taig_core import ExecutionEvent as CoreEvent
 from taig_interfaces_py import (
+    EventBatch,
     ExecutionEvent,
     ExecutorStatus,
     RunAnswer,
@@ -154,6 +156,7 @@ class ExecutorNode(Node):
 
         self._status_pub = envelope_publisher(self, names.EXECUTOR_STATUS)
         self._events_pub = envelope_publisher(self, names.EXECUTOR_EVENTS)
+        self._outbox.batch(self._events_pub, EventBatch)  # a flood of steps: a few batches
         self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
         self._run_sub = self.create_subscription(
             String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),

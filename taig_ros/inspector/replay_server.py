@@ -19,7 +19,7 @@ from typing import Any
 
 from aiohttp import web
 
-from taig_interfaces_py import WireError, decode, names
+from taig_interfaces_py import WireError, decode, names, unbatch
 
 from .server import InspectorServer, _notice
 from .state import InspectorState, Item
@@ -52,14 +52,15 @@ def read_items(path: str | Path) -> tuple[list[float], list[Item], str]:
                 if kind == "status":
                     executor_ns = channel.topic[:-len(suffix)] or "/"
                 if endpoint.payload is None:
-                    item = Item(kind, ros_msg.data, stamp)
+                    found = [Item(kind, ros_msg.data, stamp)]
                 else:
                     try:
-                        item = Item(kind, decode(ros_msg.data, endpoint.payload), stamp)
+                        found = [Item(kind, one, stamp)
+                                 for one in unbatch(decode(ros_msg.data, endpoint.payload))]
                     except WireError as exc:
-                        item = Item("malformed", f"{channel.topic}: {exc.reason}", stamp)
-                times.append(stamp)
-                items.append(item)
+                        found = [Item("malformed", f"{channel.topic}: {exc.reason}", stamp)]
+                times.extend(stamp for _ in found)
+                items.extend(found)
                 break
     return times, items, executor_ns
 

@@ -24,7 +24,7 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id
+from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id, unbatch
 
 from ..parameters import double_param, int_param, node_kwargs, string_param
 from ..recording.recorder import topic_name
@@ -169,7 +169,9 @@ class InspectorNode(Node):
             except Exception as exc:  # noqa: BLE001 - any undecodable input is a banner
                 append(Item("malformed", f"{topic}: {type(exc).__name__}", time.time()))
                 return
-            append(Item(kind, message, time.time()))
+            stamp = time.time()
+            for one in unbatch(message):
+                append(Item(kind, one, stamp))
             if kind == "status" and not self.robot_ns and message.robot.startswith("/"):
                 self.follow_robot(message.robot)
 

@@ -234,7 +234,9 @@ class RunRecorder:
                     body = json.loads(deserialize_message(data, String).data)["body"]
                 except (ValueError, KeyError, TypeError):
                     body = {}
-                current = self._track(current, topic == status_topic, body)
+                # a batch (events that queued up in the executor's outbox) tracks as its events
+                for one in body.get("events", ()) if topic == events_topic else (body,):
+                    current = self._track(current, topic == status_topic, one)
             if current is not None:
                 try:
                     current.write(topic, ros_type, data, stamp)

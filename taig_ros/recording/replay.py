@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from taig_interfaces_py import ExecutionEvent, ExecutorStatus, WireError, decode, names
+from taig_interfaces_py import ExecutionEvent, ExecutorStatus, WireError, decode, names, unbatch
 
 
 @dataclass
@@ -81,7 +81,7 @@ def read_timeline(path: str | Path) -> Timeline:
                 topic = channel.topic
                 topics[topic] = topics.get(topic, 0) + 1
                 if topic.endswith("/" + names.EXECUTOR_EVENTS.name):
-                    kind: Any = ExecutionEvent
+                    kind: Any = names.EXECUTOR_EVENTS.payload
                 elif topic.endswith("/" + names.EXECUTOR_STATUS.name):
                     kind = ExecutorStatus
                 else:
@@ -91,7 +91,7 @@ def read_timeline(path: str | Path) -> Timeline:
                 except WireError:
                     undecodable += 1
                     continue
-                (events if kind is ExecutionEvent else statuses).append(message)
+                (statuses if kind is ExecutorStatus else events).extend(unbatch(message))
     except (McapError, OSError, ValueError) as exc:
         raise ValueError(f"{path}: not a readable MCAP recording: {exc}") from exc
     events.sort(key=lambda e: e.seq)

@@ -53,7 +53,7 @@ class Probe:
 
     # --- watching --------------------------------------------------------------------------
     def _watch(self, topic: str, endpoint: Any, into: list[Any]) -> None:
-        from taig_interfaces_py import WireError, decode
+        from taig_interfaces_py import WireError, decode, unbatch
 
         def on_message(msg: Any) -> None:
             try:
@@ -61,7 +61,7 @@ class Probe:
             except WireError:
                 return
             with self._cond:
-                into.append(message)
+                into.extend(unbatch(message))
                 self._cond.notify_all()
 
         self._subs.append(self.node.create_subscription(

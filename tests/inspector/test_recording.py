@@ -7,7 +7,7 @@ import pytest
 from ros_fleet import MEMORY, PEPPER, make_fleet
 
 from taig_core import Graph, save_graph
-from taig_interfaces_py import ExecutionEvent, decode
+from taig_interfaces_py import decode, names, unbatch
 from taig_ros.recording.replay import format_timeline, read_timeline
 from taig_ros.recording.replay import main as replay_main
 
@@ -115,7 +115,8 @@ def test_the_file_is_named_by_run_id_and_holds_the_run(recorded):
     assert by_topic[f"{ns}/executor/status"] == "std_msgs/msg/String"
     assert by_topic[f"{pepper}/camera/image_raw"] == "sensor_msgs/msg/Image"
     assert by_topic[f"{pepper}/joint_states"] == "sensor_msgs/msg/JointState"
-    assert counts[f"{ns}/executor/events"] == len(run_events) > 10
+    assert len(run_events) > 10  # events that queued up in the outbox are one batch message
+    assert 0 < counts[f"{ns}/executor/events"] <= len(run_events)
     assert counts[f"{pepper}/camera/image_raw"] == 3 and counts[f"{pepper}/joint_states"] == 3
     assert times == sorted(times), "log times go backwards"
     assert times[0] >= int(host.recorder.started * 1e9)
@@ -132,7 +133,7 @@ def test_messages_decode_with_their_ros_types(recorded):
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
         for _schema, channel, _message, ros_msg in reader.iter_decoded_messages():
             if channel.topic.endswith("/executor/events"):
-                seen_events.append(decode(ros_msg.data, ExecutionEvent))
+                seen_events.extend(unbatch(decode(ros_msg.data, names.EXECUTOR_EVENTS.payload)))
             if channel.topic.endswith("/camera/image_raw"):
                 images.append(ros_msg)
     assert sorted(e.seq for e in seen_events) == sorted(e.seq for e in run_events)

@@ -9,6 +9,7 @@ import pytest
 from taig_interfaces_py import (
     MESSAGE_TYPES,
     WIRE_VERSION,
+    EventBatch,
     ExecutionEvent,
     ExecutorStatus,
     Frame,
@@ -75,6 +76,8 @@ def _samples():
         ExecutionEvent(run_id=rid, seq=3, kind="node_finished", graph="g", depth=1,
                        node_index=4, node_type="WHILE", pid="counter_less", args=(3,),
                        result=True, message="", robot="/pepper"),
+        EventBatch([ExecutionEvent(run_id=rid, seq=4, kind="node_started", graph="g"),
+                    ExecutionEvent(run_id=rid, seq=5, kind="node_finished", graph="g")]),
         ExecutorStatus(state="idle", seq=0),
         ExecutorStatus(state="running", seq=7, robot="/pepper", library="PepperLibrary",
                        graph="g", run_id=rid, node_index=2, pid="say",
