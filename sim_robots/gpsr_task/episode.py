@@ -8,7 +8,8 @@ in the same house (the robot's path and the people it moved carry over). When th
 out in the middle of a run, the operator ends that run at the robot's next "Please give me a
 task" (reported as ``ended``, not as a failure of a command).
 
-A scripted operator watches the robot. When neither its words nor its base changed for
+A scripted operator watches the robot. When neither its words, its base nor its camera scans
+changed for
 ``stuck_after`` wall seconds while a subtask runs (a person who never answers, a location
 nobody gives), it presses Stop Subtask, as the thesis's operator does; stuck with no subtask
 to stop, it cancels the run. Each command gets a :class:`CommandResult`: the text, its frame,
@@ -41,7 +42,8 @@ from sim_robots.gpsr_task.navigation import Planner
 from sim_robots.gpsr_task.primitives import NOT_SERVED_GRAPH, STOP_SUBTASK
 from sim_robots.gpsr_task.referee import Truth, Verdict, judge, take_truth
 from sim_robots.gpsr_task.scenario import Scenario
-from taig_core import Executor
+from sim_robots.gpsr_task.world_api import Scan
+from taig_core import CancelToken, Executor
 from taig_interfaces_py import Frame
 
 PER_RUN = 3
@@ -101,11 +103,21 @@ def subtask_graph_of(frame: Frame, store) -> str:
     return frame.frame
 
 
+class _WatchedRobot(HouseRobotWorld):
+    """The robot, counting its camera scans: a scan is progress, like a word or a step."""
+
+    scans = 0
+
+    def scan(self, *, token: CancelToken | None) -> Scan:
+        self.scans += 1
+        return super().scan(token=token)
+
+
 class _Operator:
     """Presses Stop Subtask when the robot is stuck in a subtask, and ends a run when the robot
     asks for a command and none is left (module doc)."""
 
-    def __init__(self, world: HouseRobotWorld, executor: Executor, stuck_after: float,
+    def __init__(self, world: _WatchedRobot, executor: Executor, stuck_after: float,
                  stops: list[int], marks: list) -> None:
         self.world, self.executor, self.stuck_after = world, executor, stuck_after
         self.stops, self.marks = stops, marks
@@ -113,8 +125,8 @@ class _Operator:
         self.done = threading.Event()
         self.thread = threading.Thread(target=self._watch, daemon=True, name="gpsr-operator")
 
-    def _state(self) -> tuple[int, int]:
-        return len(self.world.said), len(self.world.trace)
+    def _state(self) -> tuple[int, int, int]:
+        return len(self.world.said), len(self.world.trace), self.world.scans
 
     def _watch(self) -> None:
         seen, since = self._state(), time.monotonic()
@@ -163,7 +175,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
     results: list[CommandResult] = []
     runs: list[str] = []
     with HouseWorld(arena, house_map, scenario, renderer=renderer) as house:
-        world = HouseRobotWorld(house, parser, list(texts), planner=planner)
+        world = _WatchedRobot(house, parser, list(texts), planner=planner)
         people = lambda: {q.name: q.location for q in world.people}  # noqa: E731
         for first in range(0, len(texts), PER_RUN):
             batch = texts[first:first + PER_RUN]

@@ -16,7 +16,8 @@ are still to come), and one line is printed as soon as its run ends::
 
 Exit status: 0 when every command was taken and finished (done, stopped by Stop Subtask, or
 explained as not served); 1 when a run ended before a command was taken; 2 for a bad arena,
-map, scenario or commands file (the message names the file and the entry) or bad arguments.
+map, scenario or commands file (the message names the file and the entry) or bad arguments;
+130 when interrupted (Ctrl-C; the house is closed).
 
 ``taig-gpsr`` (:mod:`sim_robots.gpsr.cli`) hands ``run`` to :func:`main` here, importing this
 module only then: the language package never imports the task package.
@@ -33,7 +34,7 @@ from sim_robots.gpsr_task.episode import CommandResult, read_commands, run_comma
 from sim_robots.gpsr_task.house_map import MapError, load_house_map
 from sim_robots.gpsr_task.scenario import ScenarioError, load_scenario, scenarios_dir
 
-EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -76,8 +77,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             type(exc), "commands")
         print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    episode = run_commands(arena, house_map, scenario, commands,
-                           stuck_after=args.stuck_after, on_result=_print)
+    print("taig-gpsr run: in process (the house's ROS topics are still to come); "
+          f"{len(commands)} command(s) in {scenario.path.name}", file=sys.stderr)
+    try:
+        episode = run_commands(arena, house_map, scenario, commands,
+                               stuck_after=args.stuck_after, on_result=_print)
+    except KeyboardInterrupt:
+        print("taig-gpsr run: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     for i, run in enumerate(episode.runs, 1):
         if run not in ("completed", "ended"):
             print(f"taig-gpsr run: parent run {i}: {run}", file=sys.stderr)

@@ -73,6 +73,11 @@ def test_an_empty_commands_file_and_a_bad_scenario_entry_are_named(tmp_path, cap
     empty = _commands(tmp_path, "# nothing", "")
     assert cli.main(["run", "--scenario", "episode_1", "--commands", empty]) == 2
     assert "no command in the file" in capsys.readouterr().err
+    latin1 = tmp_path / "latin1.txt"
+    latin1.write_bytes("find the caf\xe9 in the kitchen\n".encode("latin-1"))
+    assert cli.main(["run", "--scenario", "episode_1", "--commands", str(latin1)]) == 2
+    err = capsys.readouterr().err
+    assert "bad commands" in err and "latin1.txt" in err
     scenario = tmp_path / "bad.yaml"
     scenario.write_text("taig_gpsr_scenario: 1\npeople:\n  - {name: Nobody, gender: male, "
                         "shirt: red, pose: standing, gesture: none, location: couch}\n"
