@@ -202,14 +202,24 @@ class LibraryClient:
 
     def _on_liveliness(self, info: Any) -> None:
         alive = info.alive_count > 0
+        lapsed = (f"the primitive server at {self.namespace} went away (its liveliness "
+                  "lapsed)")
         with self._lock:
-            self._alive = alive
+            was_alive, self._alive = self._alive, alive
             if not alive:
-                self._gone = (f"the primitive server at {self.namespace} went away (its "
-                              "liveliness lapsed)")
+                self._gone = lapsed
                 for waiter in self._pending.values():
                     waiter.lost = self._gone
                     waiter.event.set()
+            elif self._gone == lapsed:
+                # A lapse that ends (the writer asserted itself again, e.g. after its host was
+                # starved of CPU for a lease) is not a server gone for good.
+                self._gone = None
+        if was_alive is not None and was_alive != alive:
+            self.node.get_logger().warning(
+                f"primitive server at {self.namespace}: liveliness "
+                f"{'regained' if alive else 'lapsed'} ({info.alive_count} alive, "
+                f"{info.not_alive_count} not alive)")
 
     def poll_description(self, timeout: float) -> LibraryDescription | None:
         """The description, taking it from the subscription on *this* thread for up to

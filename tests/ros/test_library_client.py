@@ -216,3 +216,19 @@ def test_a_regex_matched_utterance_needs_no_matching_round_trip(remote):
                         ("describe", "greet", "")], seen
     finally:
         node.destroy_subscription(sub)
+
+
+def test_a_liveliness_lapse_that_ends_is_not_a_server_gone_for_good(remote):
+    """A writer starved of CPU for a lease lapses, then asserts itself again: the client says
+    "went away" only while the lapse lasts (a lasting lapse is test_server_loss's SIGKILL)."""
+    from types import SimpleNamespace
+
+    client, _, _ = remote
+    assert client.gone_reason() is None
+    client._on_liveliness(SimpleNamespace(alive_count=0, not_alive_count=1))
+    assert "went away" in (client.gone_reason() or "")
+    assert not client.server_present()
+    client._on_liveliness(SimpleNamespace(alive_count=1, not_alive_count=0))
+    assert client.gone_reason() is None
+    assert client.server_present()
+    client.call("say", ["still here"])  # raises ServerUnavailable while "gone"
