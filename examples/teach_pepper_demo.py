@@ -122,8 +122,8 @@ def main(argv: list[str] | None = None) -> int:
             node = rclpy.create_node("teach_demo")
             replies: queue.Queue[str] = queue.Queue()
             speech: list[str] = []
-            node.create_subscription(String, f"{ns}/dialogue/reply",
-                                     lambda m: replies.put(m.data), 50)
+            reply_sub = node.create_subscription(String, f"{ns}/dialogue/reply",
+                                                 lambda m: replies.put(m.data), 50)
             node.create_subscription(String, f"{ns}/speech", lambda m: speech.append(m.data), 50)
             latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
             sim_status: list[dict] = []
@@ -133,15 +133,30 @@ def main(argv: list[str] | None = None) -> int:
             spin = SpinThread([node], num_threads=2)
             try:
                 wait_for_reader(say, time.time() + 20)
+                # Both directions must be matched: a reply sent before our reader is known to
+                # the manager's writer is lost (volatile topic).
+                started = time.monotonic()
+                while reply_sub.get_publisher_count() == 0 and time.monotonic() - started < 20:
+                    time.sleep(0.01)
                 # The manager learns the library from the server's latched description; ask
                 # what it can do until the answer names the primitives.
-                deadline = time.monotonic() + 30
+                deadline = time.monotonic() + args.reply_timeout
                 while True:
                     say.publish(String(data="what can you do"))
-                    answer = replies.get(timeout=args.reply_timeout)
+                    try:
+                        answer = replies.get(timeout=5.0)
+                    except queue.Empty:
+                        if time.monotonic() > deadline:
+                            raise
+                        continue
                     if "What Time" in answer or time.monotonic() > deadline:
                         break
                     time.sleep(0.5)
+                try:  # answers to repeated questions must not pass for the dialogue's replies
+                    while True:
+                        replies.get(timeout=1.0)
+                except queue.Empty:
+                    pass
                 print(f"(the manager knows: {answer})\n")
                 final, final_speech = "", []
                 for line in DIALOGUE:
@@ -175,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.keep_inspector:
                 keep_up(supervisor, url)
     except (SupervisorError, queue.Empty) as exc:
-        print(f"\nerror: {exc or 'no reply in time'}", file=sys.stderr)
+        print(f"\nerror: {str(exc) or 'no reply in time'}", file=sys.stderr)
     except KeyboardInterrupt:
         return 130
     print("teaching demo finished" if ok else "FAILED: the taught task did not run through")
