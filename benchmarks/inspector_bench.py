@@ -15,7 +15,8 @@ Processes (all started here, on loopback, in one private ROS domain):
     (20 robot actions of 20 ms each, like a game's turns). Target (issue 13): at most +5 %
     (the game itself is part 3).
 (2) Event path: this process publishes ``--events`` events at ``--rate`` events/s as one run,
-    with a status every 100 events, through the executor's own outbox (which packs the events
+    with a running status at most every ``--status-period`` s (the executor's own throttle,
+    ``STATUS_NODE_PERIOD``, by default), through the executor's own outbox (which packs the events
     that queued up since its last publish into one ``execution_event_batch``), and reads back
     what the inspector counted (``/api/state``) and what the recorder wrote. Target: >= 10,000
     events/s sustained, no event or status dropped.
@@ -50,6 +51,7 @@ os.environ["ROS_DOMAIN_ID"] = str(DOMAIN)
 
 from taig_core import Graph, Outcome, save_graph  # noqa: E402
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus  # noqa: E402
+from taig_ros.executor_node import STATUS_NODE_PERIOD  # noqa: E402
 from taig_ros.supervisor import NodeSpec, Supervisor  # noqa: E402
 from taig_ros.testing.probe import Probe  # noqa: E402
 
@@ -142,7 +144,8 @@ def _state(url: str) -> dict:
         return json.load(response)
 
 
-def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> None:
+def flood(probe: Probe, url: str, record: Path, events: int, rate: float,
+          status_period: float) -> None:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
@@ -172,13 +175,16 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
     status(state="running", graph="flood", run_id=run_id)
     t0 = time.perf_counter()
     batch = 100
+    last_status = t0
     for i in range(0, events, batch):
         for j in range(i, min(i + batch, events)):
             outbox.put(events_pub, ExecutionEvent(
                 run_id=run_id, seq=j + 1, kind="node_started", graph="flood", node_index=j % 7,
                 node_type="ACTION", pid="inc_counter"))
-        status(state="running", graph="flood", run_id=run_id, node_index=i % 7,
-               pid="inc_counter")
+        if time.perf_counter() - last_status >= status_period:
+            last_status = time.perf_counter()
+            status(state="running", graph="flood", run_id=run_id, node_index=i % 7,
+                   pid="inc_counter")
         ahead = (i + batch) / rate - (time.perf_counter() - t0)
         if ahead > 0:
             time.sleep(ahead)
@@ -218,7 +224,8 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float) -> Non
     print("(2) event path: one flooded run (through the executor's batching outbox) into an "
           "inspector that records")
     print(f"  sent {events} events in {elapsed:.2f} s = {events / elapsed:,.0f} events/s "
-          f"(asked {rate:,.0f}), {sent_statuses} statuses")
+          f"(asked {rate:,.0f}), {sent_statuses} statuses (one per {status_period * 1e3:.0f} ms "
+          f"at most, between batches of 100 events)")
     print(f"  inspector took {got_events} events ({got_events / events:.1%}), "
           f"{got_statuses} statuses ({got_statuses / sent_statuses:.1%}); last status seq "
           f"{after['status']['seq'] if after['status'] else None} of {seq}")
@@ -308,6 +315,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=15)
     parser.add_argument("--events", type=int, default=50_000)
     parser.add_argument("--rate", type=float, default=12_000.0)
+    parser.add_argument("--status-period", type=float, default=STATUS_NODE_PERIOD,
+                        help="seconds between the flood's running statuses (default: the "
+                             "executor's own throttle; 0: one per 100 events)")
     parser.add_argument("--part", choices=("fake", "flood", "game"), action="append",
                         help="run only these parts (repeatable; default: fake and flood)")
     parser.add_argument("--pairs", type=int, default=3, help="card pairs of the game (--part game)")
@@ -343,7 +353,7 @@ def main(argv: list[str] | None = None) -> int:
                     wall_times(probes, args.rounds)
                 if "flood" in parts:
                     flood(flood_probe, urls["inspector_flood"], root / "rec", args.events,
-                          args.rate)
+                          args.rate, args.status_period)
                 files = sorted((root / "rec" / "a").glob("*.mcap"))
                 print(f"recordings of /bench_a: {len(files)} files")
             finally:
