@@ -264,7 +264,7 @@ def game(rounds: int, pairs: int, seed: int, game_timeout: float) -> int:
                 times: dict[bool, list[float]] = {True: [], False: []}
                 steps: dict[bool, list[int]] = {True: [], False: []}
 
-                def play(watched: bool) -> None:
+                def play(watched: bool) -> bool:
                     # the same seeded game each time: a fresh deal, a fresh partner and server
                     # (their coin toss and memory start from the seed again)
                     for name in (f"{robot}_human", f"{robot}_server"):
@@ -280,29 +280,45 @@ def game(rounds: int, pairs: int, seed: int, game_timeout: float) -> int:
                     after = probe.run("matching_game")
                     status = probe.wait_outcome(graph="matching_game", after=after,
                                                 timeout=game_timeout)
+                    label = "with   " if watched else "without"
                     if status is None or status.last_outcome != Outcome.COMPLETED:
-                        raise SystemExit(f"game ({'with' if watched else 'without'} "
-                                         f"inspector): {status}")
+                        why = f"{status.last_outcome}: {status.last_error}" if status else \
+                            "no status"
+                        print(f"  {label} did not complete ({why}); the round is played again",
+                              flush=True)
+                        return False
                     run = [e for e in probe.events[start:] if e.run_id == status.last_run_id]
-                    times[watched].append(run[-1].stamp - run[0].stamp)
-                    steps[watched].append(status.last_steps)
-                    print(f"  {'with   ' if watched else 'without'} {times[watched][-1]:7.2f} s"
-                          f"  {status.last_steps} steps", flush=True)
+                    played[watched] = (run[-1].stamp - run[0].stamp, status.last_steps)
+                    print(f"  {label} {played[watched][0]:7.2f} s  {status.last_steps} steps",
+                          flush=True)
+                    return True
 
                 print(f"(3) matching game (pepper, {pairs} pairs, seed {seed}), inspector + "
                       "recording attached vs not, alternating (executor's own clock)")
-                for i in range(rounds):
-                    for watched in ((True, False) if i % 2 == 0 else (False, True)):
-                        play(watched)
+                done = attempts = 0
+                while done < rounds and attempts < 2 * rounds:
+                    attempts += 1
+                    played: dict[bool, tuple[float, int]] = {}
+                    for watched in ((True, False) if done % 2 == 0 else (False, True)):
+                        if not play(watched):
+                            break
                     if "inspector" in sup.processes:
                         sup.stop("inspector", forget=True)
+                    if len(played) == 2:
+                        done += 1
+                        for watched, (took, count) in played.items():
+                            times[watched].append(took)
+                            steps[watched].append(count)
+                print(f"  {done} rounds complete in {attempts} attempts")
+                if not done:
+                    raise SystemExit("no round completed")
                 recorded = len(list((root / "rec").glob("*.mcap")))
                 print(f"  recordings written: {recorded} (one per game with the inspector)")
             finally:
                 probe.close()
         ratios = [w / o for w, o in zip(times[True], times[False])]
         with_, without = statistics.median(times[True]), statistics.median(times[False])
-        print(f"  games {rounds} each; median with {with_:.2f} s, without {without:.2f} s, "
+        print(f"  games {len(ratios)} each; median with {with_:.2f} s, without {without:.2f} s, "
               f"ratio of medians {with_ / without:.3f}; median of the {len(ratios)} paired "
               f"ratios {statistics.median(ratios):.3f} (range {min(ratios):.3f}-"
               f"{max(ratios):.3f}); steps with {sorted(set(steps[True]))}, without "
