@@ -237,7 +237,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
             if status is not None and status.last_outcome == "completed" \
                     or time.monotonic() > deadline:
                 break
-            assert status is None or "no description" in status.last_error, status
+            assert status is None or "no library description" in status.last_error, status
             time.sleep(0.3)
         assert status is not None and status.last_outcome == "completed", status
         assert probe.wait_for(lambda: "pepper: ready" in said, 10.0), said
