@@ -20,6 +20,8 @@ from __future__ import annotations
 import json
 import os
 
+from taig_core import atomic_write_text
+
 from .taig_export import EnvMemory, EnvPrimitiveLibrary, library_args
 
 RUN_ENV, SEED_ENV, EPSILON_ENV = "TAIG_LEARN_RUN", "TAIG_LEARN_SEED", "TAIG_LEARN_EPSILON"
@@ -33,11 +35,7 @@ def write_run_file(path: str, policy_path: str, condition_style: str, max_steps:
     data = {"format": "cqi_learning.taig_run", "version": 1,
             "policy": os.path.abspath(policy_path), "condition_style": condition_style,
             "max_steps": int(max_steps), "seed": int(seed), "epsilon": float(epsilon)}
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(data, indent=1) + "\n")
     return path
 
 

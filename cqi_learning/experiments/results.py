@@ -2,10 +2,13 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import sys
 import time
+
+from taig_core import atomic_write_text
 
 from ..training import versions
 
@@ -27,21 +30,16 @@ def write_csv(path: str, rows: list[dict]) -> str:
         for k in r:
             if k not in cols:
                 cols.append(k)
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=cols)
-        w.writeheader()
-        w.writerows(flat)
-    os.replace(tmp, path)
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=cols)
+    w.writeheader()
+    w.writerows(flat)
+    atomic_write_text(path, text.getvalue())
     return path
 
 
 def write_json(path: str, data) -> str:
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(data, fh, indent=1, default=_json_default)
-        fh.write("\n")
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(data, indent=1, default=_json_default) + "\n")
     return path
 
 

@@ -3,10 +3,11 @@ was learned, so ``evaluate``, ``export-tree`` and ``export-taig`` can work from 
 from __future__ import annotations
 
 import json
-import os
 from types import SimpleNamespace
 
 import numpy as np
+
+from taig_core import atomic_write_text
 
 from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
 from .env_spec import EnvSpec, make_env_spec
@@ -37,12 +38,7 @@ def policy_document(policy: TreePolicy, env: str, env_settings: dict, method: st
 
 def save_policy(path: str, document: dict) -> str:
     """Write a policy document atomically."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        json.dump(document, fh, indent=1)
-        fh.write("\n")
-    os.replace(tmp, path)
+    atomic_write_text(path, json.dumps(document, indent=1) + "\n")
     return path
 
 
