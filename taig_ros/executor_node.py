@@ -147,6 +147,9 @@ class ExecutorNode(Node):
         self._jobs: queue.Queue[_Job] = queue.Queue()
         self._requests: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._outbox = Outbox(self, "executor-outbox")
+        # A server's description may come while the backend below is chosen, before the status
+        # publisher exists: the first status then carries it.
+        self._status_ready = False
 
         self._backends = Backends(self, self.get_parameter("memory").value,
                                   self.get_parameter("call_timeout").value, self._group,
@@ -155,6 +158,7 @@ class ExecutorNode(Node):
         self._store = self._make_store(self.get_parameter("graph_dir").value)
 
         self._status_pub = envelope_publisher(self, names.EXECUTOR_STATUS)
+        self._status_ready = True
         self._events_pub = envelope_publisher(self, names.EXECUTOR_EVENTS)
         self._outbox.batch(self._events_pub, EventBatch)  # a flood of steps: a few batches
         self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
@@ -203,10 +207,10 @@ class ExecutorNode(Node):
 
     def _on_description(self, description: Any) -> None:
         with self._lock:
-            backend = getattr(self, "_backend", None)
-            current = backend is not None and backend.client is not None and \
-                backend.client.description is description
-            if current and hasattr(self, "_status_pub"):
+            if not self._status_ready:
+                return
+            client = self._backend.client
+            if client is not None and client.description is description:
                 self._publish_status()
 
     @property

@@ -47,6 +47,8 @@ from taig_core import (
     ActionPrimitive,
     CancelToken,
     ConditionalPrimitive,
+    Outcome,
+    PrimitiveKind,
     RunIgPrimitive,
     TaigError,
     current_token,
@@ -336,7 +338,7 @@ class LibraryClient:
     def _stop_call(self, call: PrimitiveCall, waiter: _Waiter, what: str) -> Any:
         """The caller's token fired: cancel on the server, wait for its answer (bounded)."""
         token = waiter.stopped
-        self._cancel(call, token.reason or "cancelled")
+        self._cancel(call, token.reason or Outcome.CANCELLED)
         end = time.monotonic() + min(CANCEL_GRACE, max(0.0, call.deadline - time.time()))
         while waiter.message is None and time.monotonic() < end:
             waiter.event.clear()
@@ -461,12 +463,16 @@ def _proxy_primitive(client: LibraryClient, d: PrimitiveDescription) -> Any:
         describe: Any = d.parsed_description
     else:
         describe = _RemoteDescribe(client, d.pid) if d.has_parsed_description else None
-    cls = ConditionalPrimitive if d.kind == "condition" else ActionPrimitive
-    prim = cls(d.pid, _RemoteFn(client, d.pid), d.name, d.description, match, argparse, describe,
+    prim = _PRIMITIVE_CLASSES[PrimitiveKind(d.kind)](d.pid, _RemoteFn(client, d.pid), d.name, d.description, match, argparse, describe,
                min_args=d.parameters.min_args, max_args=d.parameters.max_args)
     prim.param_names = tuple(d.parameters.names)
-    prim.remote = True
     return prim
+
+
+_PRIMITIVE_CLASSES = {PrimitiveKind.ACTION: ActionPrimitive,
+                      PrimitiveKind.CONDITION: ConditionalPrimitive}
+"""The core class that stands for a described primitive of each kind (the wire admits only
+these kinds; an unknown one is a ValueError, never a silent action)."""
 
 
 class ProxyLibrary:
