@@ -16,72 +16,16 @@ A benchmark, not a test: it prints a table and exits 0 whatever the rates are.
 from __future__ import annotations
 
 import argparse
-import threading
 import time
 from collections import defaultdict
 
 from sim_robots.gpsr import FrameParser, load_arena
 from sim_robots.gpsr.generator import CommandGenerator
 from sim_robots.gpsr.grammar import CommandGrammar
-from sim_robots.gpsr_task import GpsrLibrary, gpsr_memory, gpsr_store
-from sim_robots.gpsr_task.house import HouseWorld
+from sim_robots.gpsr_task.episode import run_commands
 from sim_robots.gpsr_task.house_map import load_house_map
-from sim_robots.gpsr_task.house_robot import HouseRobotWorld
 from sim_robots.gpsr_task.navigation import Planner
-from sim_robots.gpsr_task.primitives import STOP_SUBTASK
-from sim_robots.gpsr_task.referee import judge, take_truth
 from sim_robots.gpsr_task.scenario import load_scenario
-from taig_core import Executor
-
-MARK = "The task (task "
-NEXT = ("Please give me a task", "GPSR has been completed")
-
-
-def _episode(arena, house_map, planner, scenario, parser, texts, stuck_after):
-    with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
-        world = HouseRobotWorld(house, parser, list(texts), planner=planner)
-        marks: list[tuple[int, object]] = []
-        stops: list[int] = []
-
-        def on_say(text: str) -> None:
-            if text.startswith(MARK):
-                marks.append((len(world.said) - 1, take_truth(
-                    house, {q.name: q.location for q in world.people})))
-        world.on_say = on_say
-        store = gpsr_store()
-        executor = Executor(GpsrLibrary(), gpsr_memory(world, arena, store), store,
-                            poll_period=0.01)
-        done = threading.Event()
-
-        def operator() -> None:
-            seen, since = None, time.monotonic()
-            while not done.wait(0.2):
-                if len(marks) != seen:
-                    seen, since = len(marks), time.monotonic()
-                elif time.monotonic() - since > stuck_after:
-                    if STOP_SUBTASK not in world.shown:
-                        executor.cancel()
-                        return
-                    stops.append(len(marks))
-                    world.press(STOP_SUBTASK)
-                    since = time.monotonic()
-        watcher = threading.Thread(target=operator, daemon=True)
-        watcher.start()
-        result = executor.run(gpsr_store().load("gpsr"))
-        done.set()
-        watcher.join()
-        final = take_truth(house, {q.name: q.location for q in world.people})
-    verdicts = []
-    for i, text in enumerate(texts):
-        start = marks[i][0] if i < len(marks) else len(world.said)
-        end = marks[i + 1][0] if i + 1 < len(marks) else len(world.said)
-        end = next((j for j in range(start + 1, end) if world.said[j].startswith(NEXT)), end)
-        before = marks[i][1] if i < len(marks) else final
-        after = marks[i + 1][1] if i + 1 < len(marks) else final
-        frame = parser.parse(text)
-        verdict = judge(frame, world.said[start:end], before, after)
-        verdicts.append((text, frame, verdict, (i + 1) in stops))
-    return result, verdicts, world.sim_time
 
 
 def main() -> int:
@@ -103,24 +47,24 @@ def main() -> int:
     rows: dict[str, list[int]] = defaultdict(lambda: [0, 0, 0, 0])  # n, scored, ok, stopped
     started = time.perf_counter()
     sim_time = 0.0
-    for k in range(0, len(texts), 3):
-        batch = texts[k:k + 3]
-        while len(batch) < 3:  # the parent takes three commands
-            batch.append(texts[len(batch) % len(texts)])
-        result, verdicts, sim = _episode(arena, house_map, planner, scenario, parser, batch,
-                                         opts.stuck_after)
-        sim_time += sim
-        for text, frame, verdict, stopped in verdicts[:len(texts[k:k + 3])]:
-            row = rows[frame.frame or "(none)"]
+    for k in range(0, len(texts), 3):  # a fresh house for each parent run of three commands
+        episode = run_commands(arena, house_map, scenario, texts[k:k + 3], parser=parser,
+                               planner=planner, stuck_after=opts.stuck_after)
+        sim_time += episode.sim_time
+        for command in episode.commands:
+            verdict, stopped = command.verdict, command.outcome == "stopped"
+            row = rows[command.frame.frame or "(none)"]
             row[0] += 1
             row[1] += verdict.scored
             row[2] += verdict.scored and verdict.success
             row[3] += stopped
             mark = "OK " if verdict.success else "no " if verdict.scored else "-- "
             stop = " [Stop Subtask]" if stopped else ""
-            print(f"{mark}{frame.frame}: {text!r} -> {verdict.why}{stop}", flush=True)
-        if result.outcome.value != "completed":
-            print(f"   episode {k // 3 + 1}: {result.outcome.value}: {result.error}")
+            print(f"{mark}{command.frame.frame}: {command.command!r} -> {verdict.why}{stop}",
+                  flush=True)
+        for run in episode.runs:
+            if run not in ("completed", "ended"):
+                print(f"   episode {k // 3 + 1}: {run}")
     wall = time.perf_counter() - started
     print(f"\n{'frame':22s} {'n':>3s} {'scored':>6s} {'success':>7s} {'stopped':>7s}")
     totals = [0, 0, 0, 0]
