@@ -14,6 +14,7 @@ its deadline answers with an error instead of acting on it.
 """
 from __future__ import annotations
 
+import math
 import re
 import time
 import uuid
@@ -522,6 +523,176 @@ class Frame(Message):
             _require(not populated, "a complete frame has no missing or unexpected parameters")
 
 
+# ----------------------------------------------------------------------------- GPSR house (sim)
+
+
+def _check_vector(obj: Any, name: str, size: int = 3) -> None:
+    value = getattr(obj, name)
+    _require(isinstance(value, (list, tuple)) and len(value) == size
+             and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                     and math.isfinite(v) for v in value),
+             f"{name} must be {size} finite numbers (got {value!r})")
+    _set(obj, name, tuple(float(v) for v in value))
+
+
+def _check_name(value: Any, what: str) -> None:
+    _require(isinstance(value, str) and value.strip() != "", f"{what} must be a non-empty string")
+
+
+@dataclass(frozen=True)
+class DetectedObject(Message):
+    """An object the camera detector saw: its class (``name``, ``category``), the position
+    estimated from the depth of its pixels, and the map's ``size`` (x, y, z extents, m) and
+    ``mass`` (kg) for its class."""
+
+    TYPE: ClassVar[str] = "detected_object"
+    name: str
+    category: str
+    position: tuple[float, ...]
+    size: tuple[float, ...]
+    mass: float
+
+    def __post_init__(self) -> None:
+        _check_name(self.name, "name")
+        _check_name(self.category, "category")
+        _check_vector(self, "position")
+        _check_vector(self, "size")
+        _require(all(v > 0 for v in self.size), "size must be positive")
+        _require(math.isfinite(self.mass) and self.mass > 0, "mass must be positive")
+
+
+@dataclass(frozen=True)
+class DetectedPerson(Message):
+    """A person the camera detector saw, with what attribute classifiers read of them — never
+    their name (that is learned by asking). ``key`` is the simulator's handle for the body (a
+    stable id to tell two sightings apart), not something a real detector gives."""
+
+    TYPE: ClassVar[str] = "detected_person"
+    key: str
+    gender: str
+    pose: str
+    gesture: str | None
+    shirt_colour: str
+    position: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        for what in ("key", "gender", "pose", "shirt_colour"):
+            _check_name(getattr(self, what), what)
+        _require(self.gesture is None or (isinstance(self.gesture, str) and self.gesture != ""),
+                 "gesture must be a non-empty string or null")
+        _check_vector(self, "position")
+
+
+@dataclass(frozen=True)
+class Detections(Message):
+    """One frame of the house's camera detector (``camera/detections``): what the camera of a
+    robot at ``pose`` (x, y, yaw in the house frame) saw at sim time ``stamp`` (seconds)."""
+
+    TYPE: ClassVar[str] = "detections"
+    stamp: float
+    pose: tuple[float, ...]
+    objects: tuple[DetectedObject, ...] = ()
+    people: tuple[DetectedPerson, ...] = ()
+
+    def __post_init__(self) -> None:
+        _require(math.isfinite(self.stamp) and self.stamp >= 0, "stamp must be a sim time >= 0")
+        _check_vector(self, "pose")
+        _set(self, "objects", tuple(self.objects))
+        _set(self, "people", tuple(self.people))
+        _require(all(isinstance(o, DetectedObject) for o in self.objects),
+                 "objects must be detected objects")
+        _require(all(isinstance(q, DetectedPerson) for q in self.people),
+                 "people must be detected people")
+
+
+@dataclass(frozen=True)
+class HouseObject(Message):
+    """The truth of one object of the house: its class, the placement it lies on and that
+    placement's room (both null when it lies on no placement), where it is, and the map's
+    size and mass."""
+
+    TYPE: ClassVar[str] = "house_object"
+    name: str
+    category: str
+    placement: str | None
+    room: str | None
+    position: tuple[float, ...]
+    size: tuple[float, ...]
+    mass: float
+
+    def __post_init__(self) -> None:
+        _check_name(self.name, "name")
+        _check_name(self.category, "category")
+        _require((self.placement is None) == (self.room is None),
+                 "placement and room are given together (or both null)")
+        _check_vector(self, "position")
+        _check_vector(self, "size")
+        _require(math.isfinite(self.mass) and self.mass > 0, "mass must be positive")
+
+
+@dataclass(frozen=True)
+class HousePerson(Message):
+    """The truth of one person of the house: name, the map location they are at (their beacon,
+    or a room when they are at no location), its room, where they are, what they look like, and
+    whether they are following the robot."""
+
+    TYPE: ClassVar[str] = "house_person"
+    name: str
+    location: str
+    room: str
+    position: tuple[float, ...]
+    gender: str
+    pose: str
+    gesture: str | None
+    shirt_colour: str
+    following: bool = False
+
+    def __post_init__(self) -> None:
+        for what in ("name", "location", "room", "gender", "pose", "shirt_colour"):
+            _check_name(getattr(self, what), what)
+        _require(self.gesture is None or (isinstance(self.gesture, str) and self.gesture != ""),
+                 "gesture must be a non-empty string or null")
+        _check_vector(self, "position")
+
+
+@dataclass(frozen=True)
+class HouseTruth(Message):
+    """The house's ground truth (``sim/house_truth``, latched, republished on every change),
+    FOR SCORING ONLY: the robot's pose and room, every object, every person, the map's
+    location -> room table (``rooms``) and the room of the designated start (``start_room``).
+    ``seq`` grows with every change; ``stamp`` is sim time (seconds)."""
+
+    TYPE: ClassVar[str] = "house_truth"
+    seq: int
+    stamp: float
+    robot_pose: tuple[float, ...]
+    robot_room: str | None
+    start_room: str
+    rooms: dict[str, str] = field(default_factory=dict)
+    objects: tuple[HouseObject, ...] = ()
+    people: tuple[HousePerson, ...] = ()
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.seq, int) and self.seq >= 0, "seq must be >= 0")
+        _require(math.isfinite(self.stamp) and self.stamp >= 0, "stamp must be a sim time >= 0")
+        _check_vector(self, "robot_pose")
+        _check_name(self.start_room, "start_room")
+        _require(isinstance(self.rooms, dict) and all(
+            isinstance(k, str) and isinstance(v, str) for k, v in self.rooms.items()),
+            "rooms must map location names to room names")
+        _set(self, "rooms", dict(self.rooms))
+        _set(self, "objects", tuple(self.objects))
+        _set(self, "people", tuple(self.people))
+        _require(all(isinstance(o, HouseObject) for o in self.objects),
+                 "objects must be house objects")
+        _require(all(isinstance(q, HousePerson) for q in self.people),
+                 "people must be house people")
+        for what, items in (("object", self.objects), ("person", self.people)):
+            names = [i.name for i in items]
+            twice = sorted({n for n in names if names.count(n) > 1})
+            _require(not twice, f"{what} names must be unique (twice: {twice})")
+
+
 MESSAGE_TYPES: tuple[type[Message], ...] = (
     LibraryDescription,
     PrimitiveCall,
@@ -535,5 +706,7 @@ MESSAGE_TYPES: tuple[type[Message], ...] = (
     ExecutorStatus,
     Frame,
     MemorySnapshot,
+    Detections,
+    HouseTruth,
 )
 """Every top-level message type (the ones that travel in an envelope)."""

@@ -9,10 +9,16 @@ import pytest
 from taig_interfaces_py import (
     MESSAGE_TYPES,
     WIRE_VERSION,
+    DetectedObject,
+    DetectedPerson,
+    Detections,
     EventBatch,
     ExecutionEvent,
     ExecutorStatus,
     Frame,
+    HouseObject,
+    HousePerson,
+    HouseTruth,
     LibraryDescription,
     MemorySnapshot,
     ParameterSpec,
@@ -91,6 +97,15 @@ def _samples():
         MemorySnapshot(server="/pepper/primitive_server", memory="PepperMemory", seq=2,
                        values={"counter": 3, "image": "ndarray float32 (480, 640, 3)"},
                        truncated=True),
+        Detections(stamp=1.5, pose=(0.0, 1.0, 3.1),
+                   objects=(DetectedObject("coke", "drinks", (1, 2, 0.8), (0.1, 0.1, 0.2), 0.3),),
+                   people=(DetectedPerson("alex", "female", "sitting", None, "red", (2, 2, 1)),)),
+        HouseTruth(seq=1, stamp=2.0, robot_pose=(0, 0, 0), robot_room=None, start_room="hall",
+                   rooms={"sofa": "living room"},
+                   objects=(HouseObject("coke", "drinks", "sofa", "living room", (1, 1, 0.5),
+                                        (0.1, 0.1, 0.2), 0.3),),
+                   people=(HousePerson("Alex", "sofa", "living room", (1, 1, 0), "female",
+                                       "sitting", None, "red"),)),
     ]
 
 
