@@ -12,6 +12,9 @@ umask. A save killed between creating its temp file and renaming it leaves a hid
 ``.<name>.<random>.tmp`` behind; every :meth:`GraphStore.save` removes such files once they are
 older than :data:`STALE_TEMP_AGE` seconds (a younger one may be another process's save in
 progress), and :meth:`GraphStore.remove_stale_temp_files` does it on demand.
+
+A directory's ``MANIFEST.yaml`` (:data:`NOT_GRAPHS`) describes the graphs beside it and is not
+one of them: it is not listed, found or loaded as a graph, and no graph is saved over it.
 """
 from __future__ import annotations
 
@@ -27,6 +30,8 @@ from .model import Graph
 STALE_TEMP_AGE = 60.0
 """Seconds after which a save's leftover temp file counts as stale (no save takes that long)."""
 _MAX_NAME = 200
+NOT_GRAPHS = frozenset({"manifest.yaml"})
+"""File names (lower case) that a graph directory may hold beside its graphs."""
 _BAD_CHARS = re.compile(r"[\x00-\x1f\x7f/\\:*?\"<>|]")
 
 
@@ -57,6 +62,14 @@ def _split_suffix(name: str) -> tuple[str, str | None]:
     return name, None
 
 
+def _graph_path(path: Path) -> Path:
+    """``path``, unless it is a file that is not a graph (:data:`NOT_GRAPHS`)."""
+    if path.name.lower() in NOT_GRAPHS:
+        raise GraphNameError(f"{path.name!r} describes the graph directory; it cannot be a "
+                             "graph's name")
+    return path
+
+
 class GraphStore:
     """Graph files in one directory. The directory is created on the first save only."""
 
@@ -76,12 +89,13 @@ class GraphStore:
         stem, suffix = _split_suffix(safe)
         if suffix is None:
             suffix = {"yaml": ".yaml", "json": ".json", "listing": ".listing"}[self.default_format]
-        return self.directory / (stem + suffix)
+        return _graph_path(self.directory / (stem + suffix))
 
     def _find(self, name: str) -> Path | None:
         safe = normalize_graph_name(name)
         stem, suffix = _split_suffix(safe)
         candidates = [stem + suffix] if suffix else [stem + s for s in GRAPH_SUFFIXES]
+        candidates = [c for c in candidates if c.lower() not in NOT_GRAPHS]
         for candidate in candidates:
             path = self.directory / candidate
             if path.is_file():
@@ -119,7 +133,7 @@ class GraphStore:
             suffix = {"yaml": ".yaml", "json": ".json", "listing": ".listing"}.get(fmt)
             if suffix is None:
                 raise GraphFormatError(f"unknown graph format {fmt!r}")
-            path = self.directory / (stem + suffix)
+            path = _graph_path(self.directory / (stem + suffix))
         if graph.name is None:
             graph.name = stem
         text = dumps(graph, fmt)
@@ -164,6 +178,7 @@ class GraphStore:
         found = set()
         for path in self.directory.iterdir():
             stem, suffix = _split_suffix(path.name)
-            if suffix and path.is_file() and not path.name.startswith("."):
+            if suffix and path.is_file() and not path.name.startswith(".") \
+                    and path.name.lower() not in NOT_GRAPHS:
                 found.add(stem)
         return sorted(found)

@@ -11,7 +11,7 @@ template is filled from and the places ``go_to_location None`` visits in turn. A
 is a frame key or an alias of :data:`ALIASES` (``objcat`` = ``object`` or ``category``).
 
 ``say_with_args`` fills each ``%s`` / ``%d`` from ``memory.say_args`` in order (a ``%`` followed
-by anything else is printed, as the thesis's own ``I am looking for %.`` is); a template wanting
+by anything else is printed as it stands); a template wanting
 more arguments than are queued is an error naming both. A place the map does not know (the
 thesis's E.3 sends the robot to ``The task is done.``) is said aloud and the robot stays put.
 """

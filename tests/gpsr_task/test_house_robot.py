@@ -70,7 +70,7 @@ def test_stop_subtask_while_driving_halts_the_subtask_and_the_parent_goes_on(
     result = _run(world, arena)
     assert result.outcome is Outcome.COMPLETED, result.error
     assert all(house_map.room_at(x, y) != "bathroom" for x, y in world.trace)
-    halted = world.said.index("I am going to find the soap int he bathroom.")
+    halted = world.said.index("I am going to find the soap in the bathroom.")
     assert world.said[halted + 1].startswith(NEXT)  # nothing more of the halted subtask
     assert "I found the pear in the kitchen. The task is done." in world.said
     assert "I found the milk in the dining room. The task is done." in world.said

@@ -4,7 +4,8 @@
 # condition's included; conditions = the pids used as IF/WHILE/halt conditions; complete = false
 # when the seed's extraction lost part of the listing; reconstructed = the nodes that the seed
 # lost and that were rebuilt from sibling listings (their strings are ours, not the thesis's).
-# Strings keep the thesis's own typos.
+# Strings keep the thesis's wording; repairs = the typos repaired because they change what the
+# robot says or read badly (unfilled templates, split or swapped letters), each as printed -> here.
 listings:
   - listing: "4.2"
     title: "TAIG for GPSR"
@@ -36,6 +37,8 @@ listings:
     nodes: 23
     halt_condition: false
     complete: true
+    repairs:
+      - "``nice to met you'' -> ``nice to meet you''"
     primitives: [begin_frame_listen, find_any_person, frame_heard, go_to_location, learn_name_from_frame, person_found, queue_subtask_statement, say, say_with_args]
     conditions: [frame_heard, person_found]
   - listing: "E.2"
@@ -44,6 +47,8 @@ listings:
     nodes: 24
     halt_condition: false
     complete: true
+    repairs:
+      - "``Iam'' -> ``I am''"
     primitives: [answer_question_gpsr, begin_frame_listen, find_any_person, frame_heard, go_to_location, is_answer_question_gpsr, person_found, queue_subtask_statement, sa_question_gpsr, say, say_with_args, set_answer_gpsr]
     conditions: [frame_heard, is_answer_question_gpsr, person_found]
     notes:
@@ -64,6 +69,9 @@ listings:
     nodes: 37
     halt_condition: false
     complete: true
+    repairs:
+      - "``I am looking for %. I am in %s now.'' -> ``I am looking for %s. I am in %s now.'' (the thesis's unfilled template: the object was never said and the place took its argument)"
+      - "``helpl'' -> ``help'', ``teh'' -> ``the'', ``wehre'' -> ``where''"
     primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -75,6 +83,9 @@ listings:
     halt_condition: false
     complete: true
     reconstructed: "The ELSE branch of IF catobj_found and the closing END IF (6 nodes): say_with_args, put_down_arm, init_head, go_to_location ``designated_start'', say_with_args."
+    repairs:
+      - "``int he'' -> ``in the''"
+      - "``theh category'' -> ``the category''"
     primitives: [catobj_found, go_to_location, init_head, is_cat, put_down_arm, queue_subtask_statement, say_with_args, search_for_catobj]
     conditions: [catobj_found, is_cat]
     notes:
@@ -121,6 +132,8 @@ listings:
     nodes: 31
     halt_condition: false
     complete: true
+    repairs:
+      - "``brining'' -> ``bringing'', ``ehlp'' -> ``help'', ``Thank ou'' -> ``Thank you''"
     primitives: [begin_frame_listen, find_person_in_place, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args, set_helper_info]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
@@ -131,6 +144,8 @@ listings:
     nodes: 35
     halt_condition: false
     complete: true
+    repairs:
+      - "``tha tno one'' -> ``that no one''"
     primitives: [begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
   - listing: "E.12"
@@ -139,6 +154,8 @@ listings:
     nodes: 33
     halt_condition: false
     complete: true
+    repairs:
+      - "``going to a report a person's'' -> ``going to report a person's''"
     primitives: [begin_frame_listen, find_person_in_place, frame_heard, go_to_location, human_attr_found, is_report_name, learn_name_from_frame, person_found, queue_subtask_statement, report_human_attr, say, say_with_args]
     conditions: [frame_heard, human_attr_found, is_report_name, person_found]
     notes:
@@ -175,6 +192,8 @@ listings:
     nodes: 22
     halt_condition: false
     complete: true
+    repairs:
+      - "``find % and deliver the %s and the %s'' -> ``find %s and deliver the %s at the %s'' (the thesis's unfilled template)"
     primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
@@ -185,6 +204,8 @@ listings:
     nodes: 28
     halt_condition: false
     complete: true
+    repairs:
+      - "``cannto'' -> ``cannot'', ``wil lreturn'' -> ``will return''"
     primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [helper_response_heard, person_found, positive_response]
   - listing: "E.18"
@@ -202,17 +223,21 @@ listings:
     halt_condition: false
     complete: true
     reconstructed: "From the inner ELSE's say to END GRAPH (8 nodes): the say ``Alright. Thanks for letting me know. I will go back now.'', go_to_location ``designated_start'', END IF, the ELSE of IF person_found (say, go_to_location, say_with_args) and END IF."
+    repairs:
+      - "``FOr example'' -> ``For example''"
     primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [frame_heard, person_found, positive_response]
     notes:
       - "REPAIRED: the seed's extraction stops in the middle of the inner ELSE's say string (page break); the tail is rebuilt from E.18 (guidenothing), which this listing follows node for node up to the break."
-      - "Extraction artifacts fixed: sav -> say, vesno -> yesno. Kept as printed: ``FOr example, the sofa.''."
+      - "Extraction artifacts fixed: sav -> say, vesno -> yesno."
   - listing: "E.20"
     title: "TAIG for \"Meet a Person at a Beacon and Guide, not Told to Where to Guide\" (\"guidenoend\") GPSR Subtask."
     file: guidenoend.listing
     nodes: 31
     halt_condition: false
     complete: true
+    repairs:
+      - "``i will go back'' -> ``I will go back''"
     primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [frame_heard, person_found, positive_response]
     notes:
@@ -223,6 +248,8 @@ listings:
     nodes: 22
     halt_condition: false
     complete: true
+    repairs:
+      - "``deliver th %s'' -> ``deliver the %s'', ``becaue'' -> ``because''"
     primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_of_interest_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [helper_response_heard, person_of_interest_found, positive_response]
     notes:
