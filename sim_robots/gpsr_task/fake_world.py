@@ -22,6 +22,7 @@ from sim_robots.gpsr.arena import Arena, normalise
 from sim_robots.gpsr.parser import FrameParser
 from sim_robots.gpsr_task.primitives import DESIGNATED_START as START
 from sim_robots.gpsr_task.primitives import location_frame
+from sim_robots.gpsr_task.scenario import Person
 from sim_robots.gpsr_task.world_api import Position, Scan, SeenObject, SeenPerson
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
@@ -53,6 +54,31 @@ class FakePerson:
     answers: bool = True
     question: str | None = None
     position: Position = (0.0, 0.0, 0.0)
+
+    @classmethod
+    def of(cls, person: Person) -> FakePerson:
+        """The scenario's ``person`` at their beacon, as the dialogue rules know them."""
+        return cls(person.name, person.gender, person.location, person.pose, person.gesture,
+                   person.shirt, person.helpful, person.answers)
+
+    def answer(self, frameset: str) -> str | None:
+        """What this person says when the robot, listening in ``frameset``, asks them (None:
+        no answer): yes or no by ``helpful``, their name, their scripted question; nothing at
+        all when scripted ``answers=False``. The one dialogue rule of the fake world and the
+        simulated house's people (:mod:`sim_robots.gpsr_task.people_node`)."""
+        if not self.answers:
+            return None
+        if frameset == "yesno":
+            return "yes" if self.helpful else "no"
+        if frameset == "names":
+            return f"my name is {self.name}"
+        if frameset == "questions":
+            return self.question
+        return None
+
+    def follows(self, frameset: str) -> bool:
+        """True when answering in ``frameset`` means agreeing to follow the robot."""
+        return frameset == "yesno" and self.answers and self.helpful
 
 
 @dataclass
@@ -166,17 +192,11 @@ class FakeWorld:
             queue = self.operator if frameset == "gpsr" else self.operator_replies
             return queue.pop(0) if queue else None
         person = next(iter(self.present()), None)
-        if person is None or not person.answers:
+        if person is None:
             return None
-        if frameset == "yesno":
-            if person.helpful:
-                self.followers.append(person)
-            return "yes" if person.helpful else "no"
-        if frameset == "names":
-            return f"my name is {person.name}"
-        if frameset == "questions" and person.question:
-            return person.question
-        return None
+        if person.follows(frameset):
+            self.followers.append(person)
+        return person.answer(frameset)
 
     def present(self) -> Iterable[FakePerson]:
         """The people in the robot's room, those at its location first."""
