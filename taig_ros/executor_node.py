@@ -8,9 +8,15 @@ Parameters:
 
 * ``library`` — where the primitives live: a primitive server's namespace (``/pepper``) or an
   in-process library ``python:module:Class``. May be changed at runtime (``ros2 param set``):
-  accepted when idle and the target server answers, refused with the reason while a graph runs.
+  refused with the reason while a graph runs or for a malformed value, else accepted at once
+  (the callback never waits for the server); until the new server's description arrives, the
+  status names the new target with library ``<no library at …>`` and every run is refused
+  with the reason ("no library description from a primitive server at … yet").
 * ``memory`` — memory class for an in-process library (read-only; default DefaultMemory).
-* ``graph_dir`` — the directory graphs (nested ``run_ig`` graphs too) are loaded from.
+* ``graph_dir`` — the directory graphs (nested ``run_ig`` graphs too) are loaded from; or
+  ``python:module:function``, a function returning a graph store (``load``, ``exists``,
+  ``names``; e.g. ``python:sim_robots.gpsr_task.store:gpsr_store``, the GPSR listings layered
+  over the task's graphs).
 * ``graph`` — a graph to run once the library is ready (read-only; empty for none).
 * ``poll_period`` — seconds between condition checks of an empty WHILE (0.001–60).
 * ``call_timeout`` — seconds a remote primitive call may take before the run fails (0.01–3600).
@@ -78,6 +84,7 @@ from taig_interfaces_py import (
 )
 
 from .backends import Backend, Backends
+from .construction import build
 from .endpoints import (
     Outbox,
     Rejections,
@@ -193,9 +200,15 @@ class ExecutorNode(Node):
 
     # --- helpers ---------------------------------------------------------------------------
     @staticmethod
-    def _make_store(graph_dir: Any) -> GraphStore:
+    def _make_store(graph_dir: Any) -> Any:
         if not isinstance(graph_dir, str) or not graph_dir.strip():
             raise TaigError("parameter 'graph_dir' must be a directory path")
+        if graph_dir.strip().startswith("python:"):
+            store = build(graph_dir.strip(), None, "graph store")
+            if not all(callable(getattr(store, op, None)) for op in ("load", "exists", "names")):
+                raise TaigError(f"'{graph_dir}' is not a graph store (it needs load(), exists() "
+                                "and names())")
+            return store
         return GraphStore(graph_dir.strip())
 
     def _use(self, backend: Backend) -> Backend:
@@ -494,7 +507,7 @@ class ExecutorNode(Node):
                                "halt it first (executor/halt)")
             if param.name == "library":
                 try:
-                    backend = self._backends.switch(param.value)
+                    backend = self._backends.get(param.value)  # never waits for its server
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
                 changes["library"] = backend
@@ -511,8 +524,11 @@ class ExecutorNode(Node):
                                            reason="a graph started meanwhile; halt it first")
             if "library" in changes:
                 self._backend = self._use(changes["library"])
-                self.get_logger().info(f"library is now {self._backend.target} "
-                                       f"({self._backend.library.library_name()})")
+                waiting = self._backend.unavailable_reason()
+                self.get_logger().info(
+                    f"library is now {self._backend.target} "
+                    f"({self._backend.library.library_name()})"
+                    + (f"; runs are refused until it is ready: {waiting}" if waiting else ""))
             if "graph_dir" in changes:
                 self._store = changes["graph_dir"]
             if "call_timeout" in changes:

@@ -4,12 +4,14 @@ result per command.
 ::
 
     taig-gpsr run [--arena DIR] [--map FILE] --scenario FILE|NAME --commands FILE
-                  [--stuck-after S]
+                  [--stuck-after S] [--ros [--time-scale X] [--out DIR]]
 
 Each command (one per line of FILE; blank lines and ``#`` comments skipped) is served by the
-thesis's parent graph on the Pepper-like robot in the PyBullet house
-(:func:`~sim_robots.gpsr_task.episode.run_commands`, in process: the ROS topics of the house
-are still to come), and one line is printed as soon as its run ends::
+thesis's parent graph on the Pepper-like robot in the PyBullet house, and one line is printed
+as soon as its run ends. In process by default
+(:func:`~sim_robots.gpsr_task.episode.run_commands`); with ``--ros``, over the ROS topics of
+the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor, logs in
+``--out``/logs (:func:`~sim_robots.gpsr_task.ros_episode.run_commands_ros`)::
 
     {"command": ..., "frame": {...}, "subtask_graph": ..., "outcome": ..., "score": {...},
      "said": [...]}
@@ -28,6 +30,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from sim_robots.gpsr.arena import ArenaError, default_arena_dir, load_arena
 from sim_robots.gpsr_task.episode import CommandResult, read_commands, run_commands
@@ -40,7 +43,8 @@ EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="taig-gpsr run", description="Serve GPSR commands on the simulated Pepper-like "
-        "robot in the PyBullet house (in process) and print one JSON result per command.",
+        "robot in the PyBullet house (in process, or over ROS with --ros) and print one JSON "
+        "result per command.",
         epilog="Exit status: 0 every command finished; 1 a run ended before a command was "
         "taken; 2 bad arena, map, scenario, commands file or arguments.")
     ap.add_argument("--arena", default=None, metavar="DIR",
@@ -54,6 +58,13 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--stuck-after", type=float, default=5.0, metavar="S",
                     help="wall seconds without progress before the operator presses Stop "
                     "Subtask (default 5)")
+    ap.add_argument("--ros", action="store_true",
+                    help="run over ROS: the house simulator, frame parser, primitive server "
+                    "and executor as nodes (config/launch/gpsr.launch.yaml)")
+    ap.add_argument("--time-scale", type=float, default=1.0, metavar="X",
+                    help="with --ros: sim seconds per wall second (default 1)")
+    ap.add_argument("--out", default="out", metavar="DIR",
+                    help="with --ros: where the nodes' logs (DIR/logs) go (default out)")
     return ap
 
 
@@ -64,9 +75,10 @@ def _print(result: CommandResult) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``taig-gpsr run``; returns the exit status."""
     args = _parser().parse_args(argv)
-    if args.stuck_after <= 0:
-        print("taig-gpsr run: --stuck-after must be positive", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    for flag, value in (("--stuck-after", args.stuck_after), ("--time-scale", args.time_scale)):
+        if not value > 0:
+            print(f"taig-gpsr run: {flag} must be positive", file=sys.stderr)
+            return EXIT_BAD_INPUT
     try:
         arena = load_arena(args.arena)
         house_map = load_house_map(arena, args.map)
@@ -77,11 +89,25 @@ def main(argv: Sequence[str] | None = None) -> int:
             type(exc), "commands")
         print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    print("taig-gpsr run: in process (the house's ROS topics are still to come); "
-          f"{len(commands)} command(s) in {scenario.path.name}", file=sys.stderr)
+    where = "over ROS" if args.ros else "in process (--ros: over the house's ROS topics)"
+    print(f"taig-gpsr run: {where}; {len(commands)} command(s) in {scenario.path.name}",
+          file=sys.stderr)
     try:
-        episode = run_commands(arena, house_map, scenario, commands,
-                               stuck_after=args.stuck_after, on_result=_print)
+        if args.ros:
+            from sim_robots.gpsr_task.ros_episode import RosSettings, run_commands_ros
+            from taig_ros.supervisor import SupervisorError
+
+            settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out))
+            try:
+                episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
+                                           stuck_after=args.stuck_after, settings=settings,
+                                           on_result=_print)
+            except (SupervisorError, TimeoutError) as exc:
+                print(f"taig-gpsr run: the ROS fleet failed: {exc}", file=sys.stderr)
+                return EXIT_UNFINISHED
+        else:
+            episode = run_commands(arena, house_map, scenario, commands,
+                                   stuck_after=args.stuck_after, on_result=_print)
     except KeyboardInterrupt:
         print("taig-gpsr run: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

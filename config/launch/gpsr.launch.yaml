@@ -1,0 +1,71 @@
+# GPSR in simulation (thesis section 4.2, issue 12): the house simulator, the speech front end,
+# the Pepper-like robot's GPSR primitive server and the executor, all in /pepper but the
+# executor, which runs the thesis's graphs (the listings of config/graphs/thesis/ layered over
+# config/gpsr/graphs/, every subtask graph halted by the tablet's Stop Subtask button).
+#
+#   .venv/bin/python -m taig_ros.supervisor config/launch/gpsr.launch.yaml scenario:=episode_2
+#   ros2 launch taig_ros gpsr.launch.yaml scenario:=episode_2      # on a ROS 2 Jazzy install
+#
+# Then publish each command on /pepper/speech/text when the robot says "Please give me a task"
+# and run the parent graph: `{"type": "run_request", ..., "graph": "gpsr"}` on /executor/run
+# (sim_robots/gpsr_task/ros_episode.py plays that operator and scores each command).
+# No `name` on the primitive server and the executor: it would rename their second node too.
+launch:
+- arg: {name: arena, default: "$(find-pkg-share taig_ros)/config/gpsr/arena",
+        description: "arena directory"}
+- arg: {name: map, default: "$(find-pkg-share taig_ros)/config/gpsr/map.yaml",
+        description: "house map"}
+- arg: {name: scenario, default: episode_1, description: "scenario file or name"}
+- arg: {name: time_scale, default: "1.0", description: "sim seconds per wall second"}
+- arg: {name: out_dir, default: out, description: "where sim/snapshot writes its pictures"}
+- arg: {name: graph_store, default: "python:sim_robots.gpsr_task.store:gpsr_store",
+        description: "the executor's graphs: a directory or python:module:function"}
+
+- node:
+    pkg: taig_ros
+    exec: gpsr_sim
+    name: gpsr_sim
+    namespace: pepper
+    param:
+    - {name: robot, value: pepper}
+    - {name: arena, value: $(var arena)}
+    - {name: map, value: $(var map)}
+    - {name: scenario, value: $(var scenario)}
+    - {name: time_scale, value: $(var time_scale)}
+    - {name: snapshot_dir, value: $(var out_dir)}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: topic sim/house_truth}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
+- node:
+    pkg: taig_ros
+    exec: frame_parser
+    name: frame_parser
+    namespace: pepper
+    param:
+    - {name: arena, value: $(var arena)}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: topic speech/frame}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
+- node:
+    pkg: taig_ros
+    exec: primitive_server
+    namespace: pepper
+    param:
+    - {name: library, value: "sim_robots.gpsr_task:GpsrLibrary"}
+    - {name: memory, value: "sim_robots.gpsr_task.ros_memory:GpsrRosMemory"}
+    - {name: arena, value: $(var arena)}
+    - {name: map, value: $(var map)}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: node primitive_server}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
+- node:
+    pkg: taig_ros
+    exec: executor
+    param:
+    - {name: library, value: /pepper}
+    - {name: graph_dir, value: $(var graph_store)}
+    - {name: poll_period, value: 0.05}
+    - {name: call_timeout, value: 300.0}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: topic /executor/status}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}

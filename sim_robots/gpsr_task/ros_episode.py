@@ -1,0 +1,335 @@
+"""Run given GPSR commands on the simulated robot over ROS, and score each: the fleet of
+``config/launch/gpsr.launch.yaml`` and a scripted operator.
+
+:func:`run_commands_ros` starts the fleet through the project's one launcher
+(:class:`~taig_ros.supervisor.Supervisor` with the launch file: the house simulator
+``gpsr_sim``, ``frame_parser``, the primitive server with
+:class:`~sim_robots.gpsr_task.ros_memory.GpsrRosMemory` and the executor over the thesis's
+graph store), then runs the thesis's parent graph (Listing 4.2) on the executor as often as
+the commands take — three per run, as in process. Its own node (a
+:class:`~taig_ros.testing.probe.Probe`, in the fleet's ROS domain) plays the operator:
+
+- when the robot says "Please give me a task" and then listens in the ``gpsr`` frameset (its
+  ``speech/frameset``), the next command is published on ``speech/text``, where people's
+  answers come too — so the command goes through the same frame parser as any speech;
+- stuck in a subtask (nothing said, the base still, for ``stuck_after`` wall seconds), it
+  presses Stop Subtask on ``tablet/touch``; stuck with no subtask to stop, and when the robot
+  asks for a command and none is left, it halts the run (``executor/halt``). That decision is
+  :class:`~sim_robots.gpsr_task.episode._Operator`'s, watching this module's view of the robot
+  (:class:`_RobotOverRos`), not a second copy of it.
+
+Each command's :class:`~sim_robots.gpsr_task.episode.CommandResult` is made as the in-process
+runner makes it (:func:`~sim_robots.gpsr_task.episode._served`), the referee
+(:func:`~sim_robots.gpsr_task.referee.judge`) judging against the truths of ``sim/house_truth``
+(:func:`~sim_robots.gpsr_task.truth_wire.referee_truth`): the latest one when the robot starts
+to serve a command, and the one when it starts the next (or when the run ends).
+
+Design: the operator and the referee read the robot's topics and the house's truth topic, as
+people beside a real robot would; nothing reads the robot's memory. Dropped: starting the
+nodes with ``subprocess`` here (one launcher: the supervisor).
+"""
+from __future__ import annotations
+
+import math
+import threading
+import time
+import uuid
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sim_robots.config import config_dir
+from sim_robots.gpsr.arena import Arena
+from sim_robots.gpsr.parser import FrameParser
+from sim_robots.gpsr_task import topics
+from sim_robots.gpsr_task.episode import (
+    MARK,
+    NEXT,
+    PER_RUN,
+    CommandResult,
+    EpisodeResult,
+    _Operator,
+    _served,
+    subtask_graph_of,
+)
+from sim_robots.gpsr_task.referee import Truth, judge
+from sim_robots.gpsr_task.store import PARENT_GRAPH, gpsr_store
+from sim_robots.gpsr_task.truth_wire import referee_truth
+from taig_interfaces_py import HouseTruth, RunRequest, WireError, decode, names
+
+LAUNCH_FILE = config_dir() / "launch" / "gpsr.launch.yaml"
+"""The GPSR fleet's launch file."""
+MOVED = 0.01
+"""Odometry that moved the base less than this (m, or rad of heading) is not progress."""
+
+
+@dataclass(frozen=True)
+class RosSettings:
+    """How the fleet runs: the launch file and its arguments beyond arena, map and scenario;
+    where logs and pictures go; the ROS domain; how long a parent run may take (wall s)."""
+
+    launch_file: Path = LAUNCH_FILE
+    time_scale: float = 1.0
+    out_dir: Path = Path("out")
+    log_dir: Path | None = None
+    domain_id: int | None = None
+    run_timeout: float = 900.0
+    ready_timeout: float = 120.0
+
+
+class _RobotOverRos:
+    """The robot as the scripted operator sees it over ROS: what it said, where its base went,
+    what its tablet shows; the commands still to give; and the house's latest truth. The
+    attribute names are the ones :class:`~sim_robots.gpsr_task.episode._Operator` reads."""
+
+    scans = 0
+    """Scans turn the base, so they show in :attr:`trace`."""
+
+    def __init__(self, probe: Any, ns: str, commands: Sequence[str]) -> None:
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import String
+
+        self.probe, self.ns = probe, ns.rstrip("/")
+        self.operator: list[str] = list(commands)
+        self.said: list[str] = []
+        self.trace: list[tuple[float, float]] = []
+        self.shown: tuple[str, ...] = ()
+        self.on_say: Callable[[str], None] | None = None
+        self.heard_commands: list[str] = []
+        self._lock = threading.Lock()
+        self._asked = self._listening = False
+        self._last: tuple[float, float, float] | None = None
+        self._stamps: list[float] = []
+        self._truth: HouseTruth | None = None
+        self._truth_seen = threading.Event()
+        node, group = probe.node, probe.group
+
+        def sub(endpoint: names.Endpoint, callback: Callable[[Any], None],
+                msg_type: Any = String) -> None:
+            node.create_subscription(msg_type, self._topic(endpoint), callback,
+                                     endpoint.qos.to_profile(), callback_group=group)
+
+        sub(topics.SPEECH, self._on_speech)
+        sub(names.SPEECH_FRAMESET, self._on_frameset)
+        sub(topics.TABLET_SHOW, self._on_tablet)
+        sub(topics.ODOM, self._on_odom, Odometry)
+        sub(topics.HOUSE_TRUTH, self._on_truth)
+        self._text = probe.publisher(self._topic(topics.SPEECH_TEXT),
+                                     topics.SPEECH_TEXT.qos.to_profile())
+        self._touch = probe.publisher(self._topic(topics.TABLET_TOUCH),
+                                      topics.TABLET_TOUCH.qos.to_profile())
+        self._string = String
+
+    def _topic(self, endpoint: names.Endpoint) -> str:
+        return endpoint.resolve(self.ns)
+
+    # --- callbacks -----------------------------------------------------------------------------
+    def _on_speech(self, msg: Any) -> None:
+        text = msg.data
+        with self._lock:
+            self.said.append(text)
+            if text.startswith(NEXT[0]):
+                self._asked, self._listening = True, False
+        if self.on_say is not None:
+            self.on_say(text)
+        self._give_command()
+
+    def _on_frameset(self, msg: Any) -> None:
+        with self._lock:
+            if msg.data.strip() == "gpsr" and self._asked:
+                self._listening = True
+        self._give_command()
+
+    def _give_command(self) -> None:
+        """Say the next command once the robot asked for one and listens for it."""
+        with self._lock:
+            if not (self._asked and self._listening and self.operator):
+                return
+            self._asked = self._listening = False
+            command = self.operator.pop(0)
+            self.heard_commands.append(command)
+        self._text.publish(self._string(data=command))
+
+    def _on_tablet(self, msg: Any) -> None:
+        import json
+
+        try:
+            labels = json.loads(msg.data)
+        except ValueError:
+            return
+        if isinstance(labels, list):
+            self.shown = tuple(str(label) for label in labels)
+
+    def _on_odom(self, msg: Any) -> None:
+        from sim_robots.gpsr_task.ros_world import yaw_of
+
+        p = msg.pose.pose
+        pose = (p.position.x, p.position.y, yaw_of(p.orientation))
+        self._stamps[1:] = []
+        self._stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+        last = self._last
+        if last is None or math.dist(last[:2], pose[:2]) >= MOVED or \
+                abs(math.remainder(pose[2] - last[2], math.tau)) >= MOVED:
+            self._last = pose
+            self.trace.append(pose[:2])
+
+    def _on_truth(self, msg: Any) -> None:
+        try:
+            truth = decode(msg.data, HouseTruth)
+        except WireError:
+            return
+        with self._lock:
+            if self._truth is None or truth.seq >= self._truth.seq:
+                self._truth = truth
+        self._truth_seen.set()
+
+    # --- what the runner asks ------------------------------------------------------------------
+    def press(self, label: str) -> None:
+        """The operator touches ``label`` on the tablet."""
+        self._touch.publish(self._string(data=label))
+
+    def truth(self) -> Truth:
+        """The referee's truth of the latest ``sim/house_truth``."""
+        with self._lock:
+            truth = self._truth
+        if truth is None:
+            raise RuntimeError("no sim/house_truth has come from the house")
+        return referee_truth(truth)
+
+    def wait_truth(self, timeout: float) -> bool:
+        """Wait until the house's first truth came; True when it did."""
+        return self._truth_seen.wait(timeout)
+
+    @property
+    def sim_time(self) -> float:
+        """The latest odometry stamp (sim seconds since the house started)."""
+        return self._stamps[-1] if self._stamps else 0.0
+
+
+class _Halt:
+    """What the operator's ``executor.cancel()`` does over ROS: ``executor/halt``."""
+
+    def __init__(self, probe: Any) -> None:
+        self.probe = probe
+
+    def cancel(self) -> None:
+        self.probe.halt()
+
+
+def fleet_arguments(arena: Arena, house_map_path: Path, scenario: str | Path,
+                    settings: RosSettings) -> dict[str, str]:
+    """The launch arguments of one episode."""
+    return {"arena": str(arena.directory), "map": str(house_map_path),
+            "scenario": str(scenario), "time_scale": str(settings.time_scale),
+            "out_dir": str(settings.out_dir)}
+
+
+def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
+                     commands: Sequence[str], *, parser: FrameParser | None = None,
+                     stuck_after: float = 5.0, settings: RosSettings = RosSettings(),
+                     on_result: Callable[[CommandResult], None] | None = None,
+                     on_fleet: Callable[[Any, _RobotOverRos], None] | None = None
+                     ) -> EpisodeResult:
+    """Serve ``commands`` in order in one simulated house over ROS (module doc) and return the
+    same results as :func:`~sim_robots.gpsr_task.episode.run_commands`. ``on_result`` gets each
+    command's result as soon as its run ended; ``on_fleet`` the probe and the robot's view
+    before the fleet is stopped (to take pictures). Raises
+    :class:`~taig_ros.supervisor.SupervisorError` when a node does not come up or dies, and
+    TimeoutError when the fleet is not ready in time."""
+    from taig_ros.launch_file import load_launch
+    from taig_ros.supervisor import Supervisor
+    from taig_ros.testing.probe import Probe
+
+    if stuck_after <= 0:
+        raise ValueError(f"stuck_after must be positive, got {stuck_after}")
+    parser = parser or FrameParser(arena)
+    store = gpsr_store()
+    texts = list(commands)
+    launch = load_launch(settings.launch_file,
+                         fleet_arguments(arena, house_map_path, scenario, settings))
+    domain = settings.domain_id if settings.domain_id is not None else _domain_id()
+    ns = next(spec.namespace for spec in launch.nodes if spec.executable == "primitive_server")
+    results: list[CommandResult] = []
+    runs: list[str] = []
+    with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
+        probe = Probe(domain)
+        try:
+            robot = _RobotOverRos(probe, ns, texts)
+            fleet.start_all(launch.nodes)
+            _wait_ready(probe, robot, fleet, settings.ready_timeout)
+            for first in range(0, len(texts), PER_RUN):
+                batch = texts[first:first + PER_RUN]
+                runs.append(_run_batch(probe, fleet, robot, batch, parser, store, stuck_after,
+                                       settings, results, on_result))
+            if on_fleet is not None:
+                on_fleet(probe, robot)
+            return EpisodeResult(results, runs, list(robot.trace), robot.sim_time)
+        finally:
+            probe.close()
+
+
+def _domain_id() -> int:
+    import os
+
+    return int(os.environ.get("ROS_DOMAIN_ID", str(10 + os.getpid() % 150)))
+
+
+def _wait_ready(probe: Any, robot: _RobotOverRos, fleet: Any, timeout: float) -> None:
+    """Until the executor has the robot's library description and the house its truth."""
+    deadline = time.monotonic() + timeout
+    while probe.wait_status(lambda s: not s.library.startswith("<no library"), 1.0) is None \
+            or not robot.wait_truth(0.0):
+        fleet.check()
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"the GPSR fleet was not ready within {timeout:.0f} s "
+                               f"(executor status: {probe.latest_status()})")
+
+
+def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str],
+               parser: FrameParser, store: Any, stuck_after: float, settings: RosSettings,
+               results: list[CommandResult],
+               on_result: Callable[[CommandResult], None] | None) -> str:
+    """One run of the parent graph serving ``batch``; how it ended (``EpisodeResult.runs``)."""
+    marks: list[tuple[int, Truth]] = []
+    stops: list[int] = []
+
+    def on_say(text: str) -> None:
+        if text.startswith(MARK):
+            marks.append((len(robot.said) - 1, robot.truth()))
+    robot.on_say = on_say
+    request_id = uuid.uuid4().hex
+    operator = _Operator(robot, _Halt(probe), stuck_after, stops, marks)
+    with operator:
+        probe.run_request(RunRequest(request_id=request_id, graph=PARENT_GRAPH))
+        deadline = time.monotonic() + settings.run_timeout
+        status = None
+        while status is None:
+            status = probe.wait_status(lambda s: s.last_run_id == request_id
+                                       and s.state == "idle", 1.0)
+            fleet.check()
+            if status is None and time.monotonic() > deadline:
+                probe.halt()
+                status = probe.wait_status(lambda s: s.last_run_id == request_id
+                                           and s.state == "idle", 30.0)
+                if status is None:
+                    raise TimeoutError(f"the parent run did not end within "
+                                       f"{settings.run_timeout:.0f} s, nor when halted")
+    robot.on_say = None
+    outcome = status.last_outcome
+    run = "ended" if operator.ended else outcome if outcome == "completed" \
+        else f"{outcome}: {status.last_error}"
+    final = robot.truth()
+    said = list(robot.said)
+    for i, text in enumerate(batch):
+        frame = parser.parse(text)
+        graph = subtask_graph_of(frame, store)
+        if i >= len(marks):
+            result = CommandResult(text, frame, graph, "not reached",
+                                   judge(frame, [], final, final), ())
+        else:
+            result = _served(said, marks, i, stops, text, frame, graph, final)
+        results.append(result)
+        if on_result is not None:
+            on_result(result)
+    return run
