@@ -8,10 +8,7 @@ Parameters:
 
 * ``library`` — where the primitives live: a primitive server's namespace (``/pepper``) or an
   in-process library ``python:module:Class``. May be changed at runtime (``ros2 param set``):
-  refused with the reason while a graph runs or for a malformed value, else accepted at once
-  (the callback never waits for the server); until the new server's description arrives, the
-  status names the new target with library ``<no library at …>`` and every run is refused
-  with the reason ("no library description from a primitive server at … yet").
+  accepted when idle and the target server answers, refused with the reason while a graph runs.
 * ``memory`` — memory class for an in-process library (read-only; default DefaultMemory).
 * ``graph_dir`` — the directory graphs (nested ``run_ig`` graphs too) are loaded from; or
   ``python:module:function``, a function returning a graph store (``load``, ``exists``,
@@ -507,7 +504,7 @@ class ExecutorNode(Node):
                                "halt it first (executor/halt)")
             if param.name == "library":
                 try:
-                    backend = self._backends.get(param.value)  # never waits for its server
+                    backend = self._backends.switch(param.value)
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
                 changes["library"] = backend
@@ -524,11 +521,8 @@ class ExecutorNode(Node):
                                            reason="a graph started meanwhile; halt it first")
             if "library" in changes:
                 self._backend = self._use(changes["library"])
-                waiting = self._backend.unavailable_reason()
-                self.get_logger().info(
-                    f"library is now {self._backend.target} "
-                    f"({self._backend.library.library_name()})"
-                    + (f"; runs are refused until it is ready: {waiting}" if waiting else ""))
+                self.get_logger().info(f"library is now {self._backend.target} "
+                                       f"({self._backend.library.library_name()})")
             if "graph_dir" in changes:
                 self._store = changes["graph_dir"]
             if "call_timeout" in changes:
