@@ -77,6 +77,7 @@ setup(
             "taig-learn = cqi_learning.cli:main",
             "taig-gpsr = sim_robots.gpsr.cli:main",
             "frame_parser = sim_robots.gpsr.frame_parser_node:main",
+            "gpsr_sim = sim_robots.gpsr_task.house_node:main",
             "inspector = taig_ros.inspector.node:main",
             "taig-replay = taig_ros.recording.replay:main",
         ],

@@ -75,6 +75,12 @@ class Detector:
                                             self.camera.near, self.camera.far)
         return view, proj
 
+    def render(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """The camera's picture (height x width x 3, uint8 RGB) of a robot at (x, y) facing
+        ``yaw``: the view :meth:`detect` reads."""
+        view, _ = self._matrices(x, y, yaw)
+        return self.house.renderer.render(self.camera, view, self.house.light)
+
     def detect(self, x: float, y: float, yaw: float) -> list[Detection]:
         """The objects and people seen by the camera of a robot at (x, y) facing ``yaw``."""
         spec = self.camera

@@ -1,0 +1,287 @@
+"""The GPSR house simulator on ROS (``gpsr_sim``, sim side of issue 12): driven and read over
+its topics by a probe node in the same process, in a context of its own.
+
+Every wait is on a message (a condition with a generous timeout), never on a stopwatch.
+"""
+from __future__ import annotations
+
+import json
+import math
+import threading
+
+import numpy  # noqa: F401 - the pybullet wheel needs numpy imported first
+import pytest
+
+pytest.importorskip("pybullet")
+pytest.importorskip("rclpy")
+
+from sim_robots.gpsr_task import topics  # noqa: E402
+from taig_interfaces_py import Detections, HouseTruth, decode, names  # noqa: E402
+
+WAIT = 30.0
+"""Seconds any one wait may take on a busy machine."""
+
+
+class Probe:
+    """A probe node beside the house: publishers and lists of what arrived, and ``wait``."""
+
+    def __init__(self, node) -> None:
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import String
+
+        self.node = node
+        self.changed = threading.Condition()
+        self.odom: list = []
+        self.detections: list[Detections] = []
+        self.truths: list[HouseTruth] = []
+        self.heard: list[str] = []
+        self.buttons: list[str] = []
+        self.String, self.Twist = String, Twist
+        qos = lambda e: e.qos.to_profile()  # noqa: E731
+        self._pubs = {e.name: node.create_publisher(Twist if e is topics.CMD_VEL else String,
+                                                    e.name, qos(e))
+                      for e in (topics.CMD_VEL, topics.SPEECH, topics.TABLET_SHOW,
+                                topics.TABLET_TOUCH, topics.GESTURE, names.SPEECH_FRAMESET)}
+        node.create_subscription(Odometry, topics.ODOM.name, lambda m: self._keep(self.odom, m),
+                                 qos(topics.ODOM))
+        node.create_subscription(String, topics.DETECTIONS.name, lambda m: self._keep(
+            self.detections, decode(m.data, Detections)), qos(topics.DETECTIONS))
+        node.create_subscription(String, topics.SPEECH_TEXT.name,
+                                 lambda m: self._keep(self.heard, m.data), qos(topics.SPEECH_TEXT))
+        node.create_subscription(String, topics.TABLET_BUTTONS.name,
+                                 lambda m: self._keep(self.buttons, m.data),
+                                 qos(topics.TABLET_BUTTONS))
+
+    def watch_truth(self) -> None:
+        """Subscribe to the latched truth (late, on purpose)."""
+        self.node.create_subscription(self.String, topics.HOUSE_TRUTH.name, lambda m: self._keep(
+            self.truths, decode(m.data, HouseTruth)), topics.HOUSE_TRUTH.qos.to_profile())
+
+    def _keep(self, into: list, value) -> None:
+        with self.changed:
+            into.append(value)
+            self.changed.notify_all()
+
+    def wait(self, predicate, what: str, timeout: float = WAIT):
+        """``predicate()``'s first truthy value. It is checked whenever a message arrives;
+        odometry comes every tick, so a predicate over the house's own state is checked often
+        too."""
+        with self.changed:
+            value = self.changed.wait_for(predicate, timeout)
+        assert value, f"timed out waiting for {what}"
+        return value
+
+    def send(self, endpoint, data) -> None:
+        self._pubs[endpoint.name].publish(self.String(data=data))
+
+    def twist(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
+        msg = self.Twist()
+        msg.linear.x, msg.linear.y, msg.angular.z = vx, vy, wz
+        self._pubs[topics.CMD_VEL.name].publish(msg)
+
+    def wait_matched(self, endpoint) -> None:
+        """Until the house's subscription to ``endpoint`` matched our publisher."""
+        pub = self._pubs[endpoint.name]
+        with self.changed:
+            assert self.changed.wait_for(lambda: pub.get_subscription_count() > 0, WAIT), \
+                f"the house never subscribed to {endpoint.name}"
+
+
+@pytest.fixture(scope="module")
+def house(tmp_path_factory):
+    """The house of episode_1 at 4x real time, its people node, and a probe, all in /pepper."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.parameter import Parameter
+
+    from sim_robots.gpsr_task.house_node import HouseSimNode
+    from taig_ros.runtime import SpinThread, configure_environment
+
+    configure_environment()
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("gpsr_sim", namespace="/pepper", context=context,
+                             parameter_overrides=[
+                                 Parameter("scenario", value="episode_1"),
+                                 Parameter("time_scale", value=4.0),
+                                 Parameter("snapshot_dir",
+                                           value=str(tmp_path_factory.mktemp("snap")))])
+    sim = HouseSimNode(node)
+    probe_node = rclpy.create_node("probe", namespace="/pepper", context=context)
+    probe = Probe(probe_node)
+    spin = SpinThread([node, probe_node], context=context)
+    try:
+        yield sim, probe
+    finally:
+        spin.stop()
+        sim.close()
+        probe_node.destroy_node()
+        node.destroy_node()
+        context.try_shutdown()
+
+
+def _x(odom) -> float:
+    return odom.pose.pose.position.x
+
+
+def test_cmd_vel_drives_the_base_and_odometry_follows_in_sim_time(house):
+    sim, probe = house
+    sim.place_robot(1.0, 1.0, 0.0)
+    probe.wait_matched(topics.CMD_VEL)
+    first = probe.wait(lambda: probe.odom[-1] if probe.odom else None, "odometry")
+    start = _x(first)
+    # keep sending (the base stops 0.5 sim-s after the last twist) until it moved 0.3 m
+    moved = None
+    while moved is None:
+        probe.twist(vx=0.3)
+        with probe.changed:
+            probe.changed.wait_for(lambda: _x(probe.odom[-1]) > start + 0.3, 0.05)
+            moved = probe.odom[-1] if _x(probe.odom[-1]) > start + 0.3 else None
+        assert len(probe.odom) < 20000, "the base never moved 0.3 m"
+    assert moved.header.frame_id == topics.MAP_FRAME
+    assert moved.twist.twist.linear.x == pytest.approx(0.3)
+    stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in probe.odom[-20:]]
+    assert stamps == sorted(stamps) and stamps[-1] <= sim.sim_time + 1e-6
+    # quiet: the base stops on its own, and a stopped base reports no twist
+    n = len(probe.odom)
+    stopped = probe.wait(lambda: next((m for m in probe.odom[n:]
+                                       if m.twist.twist.linear.x == 0.0), None), "the base to stop")
+    assert _x(stopped) > start + 0.3
+
+
+def _facing(sim, x: float, y: float, target) -> float:
+    return math.atan2(target[1] - y, target[0] - x)
+
+
+def _seen(probe, after: int, pose, obj: str):
+    """The first detection frame taken at ``pose`` after frame ``after``, and whether ``obj`` is
+    in it."""
+    def frame():
+        return next((d for d in probe.detections[after:]
+                     if all(abs(a - b) < 1e-6 for a, b in zip(d.pose, pose))), None)
+    found = probe.wait(frame, f"a detection frame at {pose}")
+    return obj in {o.name for o in found.objects}, found
+
+
+def test_detections_see_a_faced_object_and_not_through_a_wall(house):
+    sim, probe = house
+    apple = sim.house.position(sim.house.body_of("object", "apple"))  # on the dining table
+    # as far from it in the dining room as behind the wall it shares with the bedroom
+    views = {"facing": (6.1, 2.0), "behind the bedroom wall": (8.0, 4.4)}
+    assert abs(math.dist(views["facing"], apple[:2])
+               - math.dist(views["behind the bedroom wall"], apple[:2])) < 0.1
+    results = {}
+    for what, (x, y) in views.items():
+        pose = (x, y, _facing(sim, x, y, apple))
+        n = len(probe.detections)
+        sim.place_robot(*pose)
+        results[what] = _seen(probe, n, pose, "apple")
+    seen, frame = results["facing"]
+    assert seen, f"the apple was not detected facing it: {frame}"
+    apple_seen = next(o for o in frame.objects if o.name == "apple")
+    assert apple_seen.category and math.dist(apple_seen.position, apple) < 0.15
+    assert apple_seen.size == sim.house.map.objects["apple"].size
+    seen, frame = results["behind the bedroom wall"]
+    assert not seen, f"the apple was detected through a wall: {frame}"
+
+
+def test_a_shown_button_is_pressed_and_another_refused(house):
+    sim, probe = house
+    probe.wait_matched(topics.TABLET_SHOW)
+    probe.wait_matched(topics.TABLET_TOUCH)
+    refused = sim.rejections.count(topics.TABLET_TOUCH.name)
+    probe.send(topics.TABLET_SHOW, json.dumps(["Stop Subtask"]))
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: sim.shown == ("Stop Subtask",), WAIT)
+    probe.send(topics.TABLET_TOUCH, "Continue")
+    probe.send(topics.TABLET_TOUCH, "Stop Subtask")
+    probe.wait(lambda: "Stop Subtask" in probe.buttons, "the pressed button")
+    assert "Continue" not in probe.buttons
+    with probe.changed:
+        assert probe.changed.wait_for(
+            lambda: sim.rejections.count(topics.TABLET_TOUCH.name) > refused, WAIT)
+
+
+def test_the_addressed_person_answers_their_name_and_follows_after_yes(house):
+    sim, probe = house
+    people = sim.people
+    probe.wait_matched(topics.SPEECH)
+    probe.wait_matched(names.SPEECH_FRAMESET)
+    sim.place_robot(4.0, 5.6, math.pi / 2)  # living room, facing Robin on the couch
+    n = len(probe.heard)
+    probe.send(names.SPEECH_FRAMESET, "names")
+    probe.send(topics.SPEECH, "Hello human, what is your name?")
+    probe.wait(lambda: probe.heard[n:], "an answer")
+    assert probe.heard[n:] == ["my name is Robin"]
+    # "would you follow me?" said before listening: still one answer
+    probe.send(topics.SPEECH, "Would you follow me? Please answer yes or no.")
+    probe.send(names.SPEECH_FRAMESET, "yesno")
+    probe.wait(lambda: probe.heard[n + 1:], "a yes")
+    assert probe.heard[n + 1:] == ["yes"]
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: "Robin" in sim.followers, WAIT)
+    probe.watch_truth()
+    probe.wait(lambda: any(p.name == "Robin" and p.following for t in probe.truths
+                           for p in t.people), "the truth to show Robin following")
+    # led to the bedroom, she stays there once the robot speaks again
+    sim.place_robot(8.0, 6.0, 0.0)
+    led = probe.wait(lambda: next((t for t in probe.truths if any(
+        p.name == "Robin" and p.room == "bedroom" and p.following for p in t.people)), None),
+        "Robin following into the bedroom")
+    probe.send(topics.SPEECH, "We have reached our destination.")
+    last = probe.wait(lambda: next((t for t in probe.truths if t.seq > led.seq and any(
+        p.name == "Robin" and not p.following for p in t.people)), None), "Robin released")
+    robin = next(p for p in last.people if p.name == "Robin")
+    assert robin.room == "bedroom" and "Robin" not in sim.followers
+    assert people.answered[-2:] == [("Robin", "my name is Robin"), ("Robin", "yes")]
+
+
+def test_malformed_messages_are_refused_and_the_house_goes_on(house):
+    sim, probe = house
+    bad = {
+        topics.TABLET_SHOW: ["not json", json.dumps({"labels": ["a"]}), json.dumps([1, 2]),
+                             json.dumps([""])],
+        topics.GESTURE: ["{", json.dumps({"gesture": "dance"}), json.dumps({"gesture": "point"}),
+                         json.dumps({"gesture": "point", "target": [1, "x", 2]}),
+                         json.dumps({"gesture": "rest", "target": [1, 2, 3]}), json.dumps([])],
+        topics.TABLET_TOUCH: ["no such button"],
+    }
+    for endpoint, messages in bad.items():
+        probe.wait_matched(endpoint)
+        topic, goal = endpoint.name, sim.rejections.count(endpoint.name) + len(messages)
+        for text in messages:
+            probe.send(endpoint, text)
+        with probe.changed:
+            assert probe.changed.wait_for(
+                lambda t=topic, g=goal: sim.rejections.count(t) == g, WAIT), \
+                f"{topic}: {sim.rejections.count(topic)} refused, {goal} expected"
+    probe.twist(vx=float("nan"))
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: sim.rejections.count(topics.CMD_VEL.name), WAIT)
+    # still alive: a good gesture is played, odometry goes on
+    probe.send(topics.GESTURE, json.dumps({"gesture": "point", "target": [3.0, 1.0, 0.9]}))
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: sim.gestures.playing, WAIT)
+    n = len(probe.odom)
+    probe.wait(lambda: len(probe.odom) > n + 5, "more odometry")
+
+
+def test_snapshot_writes_the_map_and_camera_pictures(house):
+    from PIL import Image
+    from std_srvs.srv import Trigger
+
+    sim, probe = house
+    client = probe.node.create_client(Trigger, topics.SNAPSHOT.name)
+    assert client.wait_for_service(timeout_sec=WAIT)
+    done = threading.Event()
+    future = client.call_async(Trigger.Request())
+    future.add_done_callback(lambda _: done.set())
+    assert done.wait(WAIT)
+    answer = future.result()
+    assert answer.success, answer.message
+    paths = answer.message.split()
+    assert [p.rsplit("/", 1)[-1] for p in paths] == ["gpsr_map.png", "gpsr_camera.png"]
+    camera = Image.open(paths[1])
+    assert camera.size == (4 * sim.detector.camera.width, sim.detector.camera.height)
+    assert Image.open(paths[0]).size[0] > 300
