@@ -167,18 +167,8 @@ class HouseSimNode:
     """The house simulator (module doc). Build it with an rclpy node; :meth:`close` it."""
 
     def __init__(self, node: Any, *, people: bool = True) -> None:
-        from geometry_msgs.msg import Twist
-        from nav_msgs.msg import Odometry
-        from sensor_msgs.msg import CameraInfo, Image
-        from std_msgs.msg import String
-        from std_srvs.srv import Trigger
-
-        from taig_ros.endpoints import Rejections, envelope_publisher
-
         self.node = node
         self.params = params = HouseParameters.declare(node)
-        self._msg = {"Odometry": Odometry, "Image": Image, "CameraInfo": CameraInfo,
-                     "String": String}
         arena = load_arena(params.arena or None)
         house_map = load_house_map(arena, params.map or None)
         scenario = load_scenario(arena, params.scenario)
@@ -187,11 +177,28 @@ class HouseSimNode:
             raise ParameterError(f"parameter 'robot': the house needs a holonomic base and a "
                                  f"tablet (Pepper-like), {params.robot!r} has not")
         self.house = HouseWorld(arena, house_map, scenario, renderer=params.renderer)
+        self.people: Any = None
         try:
-            self.robot = SimRobot(self.house.client, self.config, self.house.urdf_dir)
+            self._start(people)
         except Exception:
+            if self.people is not None:
+                self.people.close()
             self.house.close()
             raise
+
+    def _start(self, people: bool) -> None:
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import CameraInfo, Image
+        from std_msgs.msg import String
+        from std_srvs.srv import Trigger
+
+        from taig_ros.endpoints import Rejections, envelope_publisher
+
+        node, params, house_map = self.node, self.params, self.house.map
+        self._msg = {"Odometry": Odometry, "Image": Image, "CameraInfo": CameraInfo,
+                     "String": String}
+        self.robot = SimRobot(self.house.client, self.config, self.house.urdf_dir)
         self.detector = Detector(self.house, ahead=0.3)
         self.lock = threading.RLock()
         """Held for every read or change of the simulated state (physics, ROS, people)."""
@@ -231,7 +238,6 @@ class HouseSimNode:
         sub(topics.GESTURE, self._guard(topics.GESTURE, self._on_gesture))
         node.create_service(Trigger, topics.SNAPSHOT.name, self._on_snapshot)
         self._camera_info = self._make_camera_info()
-        self.people = None
         if people:
             from sim_robots.gpsr_task.people_node import PeopleNode
 
@@ -241,8 +247,8 @@ class HouseSimNode:
                                          daemon=True)
         self._stepper.start()
         node.get_logger().info(
-            f"GPSR house up: scenario {scenario.path.name}, {len(house_map.rooms)} rooms, "
-            f"{len(scenario.people)} people, renderer {self.house.renderer.name}, "
+            f"GPSR house up: scenario {self.house.scenario.path.name}, {len(house_map.rooms)} "
+            f"rooms, {len(self.house.scenario.people)} people, renderer {self.house.renderer.name}, "
             f"time_scale {params.time_scale}, camera {params.camera_rate} Hz (sim)")
 
     # ---- the physics thread -----------------------------------------------------------------

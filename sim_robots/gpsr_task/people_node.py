@@ -56,6 +56,8 @@ class PeopleNode:
         """What the robot said, in order."""
         self.answered: list[tuple[str, str]] = []
         """(person, answer) for every answer given, in order."""
+        self.unanswered: list[tuple[str | None, str]] = []
+        """(person or None for nobody near, frameset) for every question left unanswered."""
         self._lock = threading.Lock()
         self._frameset: str | None = None
         self._listening = False  # the robot began listening since the last answer
@@ -113,6 +115,8 @@ class PeopleNode:
         name = self.sim.addressed_person(self.sim.params.hearing_distance)
         if name is None:
             self.node.get_logger().info(f"nobody is near enough to answer ({frameset})")
+            with self._lock:
+                self.unanswered.append((None, frameset))
             return
         person = self.people[name]
         if person.follows(frameset):
@@ -120,6 +124,8 @@ class PeopleNode:
         reply = person.answer(frameset)
         if reply is None:
             self.node.get_logger().info(f"{name} does not answer ({frameset})")
+            with self._lock:
+                self.unanswered.append((name, frameset))
             return
         with self._lock:
             self._due.append((self.sim.sim_time + self.sim.params.answer_delay, name, reply))

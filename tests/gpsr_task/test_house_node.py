@@ -16,6 +16,7 @@ pytest.importorskip("pybullet")
 pytest.importorskip("rclpy")
 
 from sim_robots.gpsr_task import topics  # noqa: E402
+from sim_robots.gpsr_task.scenario import scenarios_dir  # noqa: E402
 from taig_interfaces_py import Detections, HouseTruth, decode, names  # noqa: E402
 
 WAIT = 30.0
@@ -90,7 +91,8 @@ class Probe:
 
 @pytest.fixture(scope="module")
 def house(tmp_path_factory):
-    """The house of episode_1 at 4x real time, its people node, and a probe, all in /pepper."""
+    """The house of episode_1 (Mary scripted never to answer) at 4x real time, its people
+    node, and a probe, all in /pepper."""
     import rclpy
     from rclpy.context import Context
     from rclpy.parameter import Parameter
@@ -101,9 +103,12 @@ def house(tmp_path_factory):
     configure_environment()
     context = Context()
     rclpy.init(context=context)
+    scenario = tmp_path_factory.mktemp("scenario") / "silent_mary.yaml"
+    scenario.write_text((scenarios_dir() / "episode_1.yaml").read_text(encoding="utf-8").replace(
+        "location: bed}", "location: bed, answers: false}"), encoding="utf-8")
     node = rclpy.create_node("gpsr_sim", namespace="/pepper", context=context,
                              parameter_overrides=[
-                                 Parameter("scenario", value="episode_1"),
+                                 Parameter("scenario", value=str(scenario)),
                                  Parameter("time_scale", value=4.0),
                                  Parameter("snapshot_dir",
                                            value=str(tmp_path_factory.mktemp("snap")))])
@@ -209,6 +214,7 @@ def test_the_addressed_person_answers_their_name_and_follows_after_yes(house):
     probe.wait_matched(topics.SPEECH)
     probe.wait_matched(names.SPEECH_FRAMESET)
     sim.place_robot(4.0, 5.6, math.pi / 2)  # living room, facing Robin on the couch
+    couch = sim.house.position(sim.house.body_of("person", "Robin"))[:2]
     n = len(probe.heard)
     probe.send(names.SPEECH_FRAMESET, "names")
     probe.send(topics.SPEECH, "Hello human, what is your name?")
@@ -235,6 +241,35 @@ def test_the_addressed_person_answers_their_name_and_follows_after_yes(house):
     robin = next(p for p in last.people if p.name == "Robin")
     assert robin.room == "bedroom" and "Robin" not in sim.followers
     assert people.answered[-2:] == [("Robin", "my name is Robin"), ("Robin", "yes")]
+    with sim.lock:  # back to the couch for the other tests
+        sim.house.move_body(sim.house.body_of("person", "Robin"), couch)
+
+
+def _ask(probe, frameset: str, question: str) -> None:
+    probe.send(names.SPEECH_FRAMESET, frameset)
+    probe.send(topics.SPEECH, question)
+
+
+def test_an_unhelpful_person_says_no_and_a_silent_one_nothing(house):
+    sim, probe = house
+    people = sim.people
+    probe.wait_matched(topics.SPEECH)
+    probe.wait_matched(names.SPEECH_FRAMESET)
+    sim.place_robot(9.0, 3.6, -math.pi / 2)  # dining room, facing John at the table
+    n = len(probe.heard)
+    _ask(probe, "yesno", "Would you follow me? Please answer yes or no.")
+    probe.wait(lambda: probe.heard[n:], "John's answer")
+    assert probe.heard[n:] == ["no"] and "John" not in sim.followers
+    sim.place_robot(9.6, 5.9, math.pi / 2)  # bedroom, at Mary's bed
+    silent = len(people.unanswered)
+    _ask(probe, "names", "Hello human, what is your name?")
+    probe.wait(lambda: people.unanswered[silent:], "Mary's silence")
+    assert people.unanswered[silent:] == [("Mary", "names")]
+    sim.place_robot(1.0, 1.0, 0.0)  # the start: nobody near
+    _ask(probe, "names", "Hello human, what is your name?")
+    probe.wait(lambda: people.unanswered[silent + 1:], "nobody's answer")
+    assert people.unanswered[silent + 1:] == [(None, "names")]
+    assert probe.heard[n:] == ["no"]
 
 
 def test_malformed_messages_are_refused_and_the_house_goes_on(house):
