@@ -56,7 +56,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from sim_robots.config import GameConfig, RobotConfig, load_yaml, resolve_config
+from sim_robots.config import CameraSpec, GameConfig, RobotConfig, load_yaml, resolve_config
 from sim_robots.gestures import GesturePlayer, point_gesture
 from sim_robots.image_encoding import EncodingError, from_rgb, to_rgb
 from sim_robots.profiles import profile
@@ -67,6 +67,22 @@ CMD_VEL_TIMEOUT_S = 0.5
 """A base whose last cmd_vel is older than this stops."""
 MAX_STEPS_PER_TICK = 25
 """Physics steps taken at most under one hold of the world's lock when catching up."""
+
+
+def camera_info(camera: CameraSpec) -> Any:
+    """The sensor_msgs/CameraInfo of ``camera`` (pinhole, no distortion; the stamp unset)."""
+    from sensor_msgs.msg import CameraInfo
+
+    info = CameraInfo()
+    info.header.frame_id = camera.frame_id
+    info.width, info.height = camera.width, camera.height
+    info.distortion_model = "plumb_bob"
+    info.d = [0.0] * 5
+    k = camera.k_matrix()
+    info.k = k
+    info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+    return info
 
 
 class RobotSimNode:
@@ -229,17 +245,7 @@ class RobotSimNode:
         return image, info
 
     def _camera_info(self) -> Any:
-        camera = self.config.camera
-        info = self._msg["CameraInfo"]()
-        info.header.frame_id = camera.frame_id
-        info.width, info.height = camera.width, camera.height
-        info.distortion_model = "plumb_bob"
-        info.d = [0.0] * 5
-        k = camera.k_matrix()
-        info.k = k
-        info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
-        return info
+        return camera_info(self.config.camera)
 
     def _on_camera(self) -> None:
         if (self.image_pub.get_subscription_count() == 0
@@ -408,8 +414,6 @@ class RobotSimNode:
         """Save a picture of the robot at its table (a third-person view) and what its camera
         sees, as ``<snapshot_dir>/<robot>_scene.png`` and ``<robot>_camera.png``."""
         from PIL import Image as PILImage
-
-        from sim_robots.config import CameraSpec
 
         robot = self.config.robot
         x, y, _ = self.world.robot.pose

@@ -69,6 +69,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
+from sim_robots.bridge import camera_info
 from sim_robots.config import RobotConfig
 from sim_robots.gestures import POINT_REACH_S, Gesture, GesturePlayer
 from sim_robots.gpsr.arena import load_arena
@@ -204,6 +205,8 @@ class HouseSimNode:
         """Held for every read or change of the simulated state (physics, ROS, people)."""
         self.rejections = Rejections()
         self.sim_time = 0.0
+        self.frames = 0
+        """Camera images rendered and published."""
         self.dt = 1.0 / params.odom_rate
         self.trail: list[tuple[float, float]] = [tuple(self.config.base_pose[:2])]
         self.shown: tuple[str, ...] = ()
@@ -237,7 +240,7 @@ class HouseSimNode:
         sub(topics.TABLET_TOUCH, self._guard(topics.TABLET_TOUCH, self._on_touch))
         sub(topics.GESTURE, self._guard(topics.GESTURE, self._on_gesture))
         node.create_service(Trigger, topics.SNAPSHOT.name, self._on_snapshot)
-        self._camera_info = self._make_camera_info()
+        self._camera_info = camera_info(self.detector.camera)
         if people:
             from sim_robots.gpsr_task.people_node import PeopleNode
 
@@ -340,19 +343,6 @@ class HouseSimNode:
         return msg
 
     # ---- camera, detector, truth -----------------------------------------------------------
-    def _make_camera_info(self) -> Any:
-        camera = self.detector.camera
-        info = self._msg["CameraInfo"]()
-        info.header.frame_id = camera.frame_id
-        info.width, info.height = camera.width, camera.height
-        info.distortion_model = "plumb_bob"
-        info.d = [0.0] * 5
-        k = camera.k_matrix()
-        info.k = k
-        info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
-        return info
-
     def _publish_frames(self) -> None:
         from sim_robots.image_encoding import from_rgb
         from taig_ros.endpoints import publish
@@ -377,6 +367,7 @@ class HouseSimNode:
             image.data, image.step = from_rgb(rgb, "rgb8")
             self.image_pub.publish(image)
             self.info_pub.publish(self._camera_info)
+            self.frames += 1
 
     def detections(self, x: float, y: float, yaw: float) -> dict[str, tuple]:
         """The objects and people the detector sees from (x, y, yaw), as the fields of a

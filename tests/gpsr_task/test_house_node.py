@@ -320,3 +320,53 @@ def test_snapshot_writes_the_map_and_camera_pictures(house):
     camera = Image.open(paths[1])
     assert camera.size == (4 * sim.detector.camera.width, sim.detector.camera.height)
     assert Image.open(paths[0]).size[0] > 300
+
+
+def test_the_camera_is_rendered_only_while_someone_watches(house):
+    from sensor_msgs.msg import CameraInfo, Image
+
+    sim, probe = house
+    images: list = []
+    infos: list = []
+    qos = topics.CAMERA_IMAGE.qos.to_profile()
+    image_sub = probe.node.create_subscription(Image, topics.CAMERA_IMAGE.name,
+                                               lambda m: probe._keep(images, m), qos)
+    info_sub = probe.node.create_subscription(CameraInfo, topics.CAMERA_INFO.name,
+                                              lambda m: probe._keep(infos, m), qos)
+    image = probe.wait(lambda: images[-1] if images else None, "a camera image")
+    info = probe.wait(lambda: infos[-1] if infos else None, "its camera info")
+    camera = sim.detector.camera
+    assert (image.width, image.height, image.encoding) == (camera.width, camera.height, "rgb8")
+    assert len(image.data) == image.step * image.height == camera.width * camera.height * 3
+    assert info.k[0] == pytest.approx(camera.fy) and info.width == camera.width
+    probe.node.destroy_subscription(image_sub)
+    probe.node.destroy_subscription(info_sub)
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: sim.image_pub.get_subscription_count() == 0
+                                      and sim.info_pub.get_subscription_count() == 0, WAIT)
+    period = sim.params.odom_rate / sim.params.camera_rate  # odometry messages per frame
+    n = len(probe.odom)
+    probe.wait(lambda: len(probe.odom) > n + period, "a camera period (a frame under way ends)")
+    renders, n = sim.frames, len(probe.odom)
+    probe.wait(lambda: len(probe.odom) > n + 3 * period, "three camera periods of odometry")
+    assert sim.frames == renders, "the camera was rendered with nobody watching"
+
+
+def test_point_raises_the_arm_towards_the_target_and_rest_lowers_it(house):
+    sim, probe = house
+    probe.wait_matched(topics.GESTURE)
+    sim.place_robot(1.0, 1.0, 0.0)
+    rest = sim.config.joints["RShoulderPitch"]
+    target = [3.0, 1.0, 1.2]  # ahead, at shoulder height
+    probe.send(topics.GESTURE, json.dumps({"gesture": "point", "target": target}))
+    with probe.changed:
+        assert probe.changed.wait_for(
+            lambda: sim.robot.targets["RShoulderPitch"] < rest - 0.5 and not sim.gestures.playing,
+            WAIT), "the arm was not raised"
+    with sim.lock:  # near horizontal: the target is at about shoulder height
+        assert abs(sim.robot.targets["RShoulderPitch"]) < 0.3
+    probe.send(topics.GESTURE, json.dumps({"gesture": "rest"}))
+    with probe.changed:
+        assert probe.changed.wait_for(
+            lambda: sim.robot.targets["RShoulderPitch"] == pytest.approx(rest)
+            and not sim.gestures.playing, WAIT), "the arm was not lowered"
