@@ -14,7 +14,8 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
   robot's own room is reported;
 - talking: ``say`` publishes on ``speech``; ``listen`` sets the frame parser's frameset on
   ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on; the
-  ``location`` frameset, which the parser does not have, is read from ``speech/text`` with
+  ``location`` frameset, which the parser does not have (it logs that it ignores the name;
+  whoever answers still sees that the robot listens), is read from ``speech/text`` with
   :func:`~sim_robots.gpsr_task.primitives.location_frame`;
 - the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``).
 
@@ -171,7 +172,7 @@ class RosGpsrWorld:
         """Stop the base and remove this world's subscriptions and publishers from the node."""
         subscriptions, self._subscriptions = self._subscriptions, []
         publishers, self._publishers = self._publishers, []
-        if publishers:
+        if publishers and self.node.context.ok():
             self._stop_base()
         for subscription in subscriptions:
             self.node.destroy_subscription(subscription)
@@ -329,8 +330,7 @@ class RosGpsrWorld:
     def listen(self, frameset: str, deliver: Callable[[Frame], None]) -> None:
         with self._cond:
             self._listening = (frameset, deliver)
-        if frameset != "location":
-            self._frameset.publish(self._string(data=frameset))
+        self._frameset.publish(self._string(data=frameset))
 
     def knows(self, place: str) -> bool:
         if place.strip().lower() == START:
@@ -383,7 +383,12 @@ class RosGpsrWorld:
                 self._stop_base()
                 with self._cond:
                     frames, self._scan_frames = self._scan_frames or [], None
-        return scan_of(self.map, room, frames)
+        scan = scan_of(self.map, room, frames)
+        self.node.get_logger().info(
+            f"scan in the {room} at ({got[0][0]:.2f}, {got[0][1]:.2f}): {len(frames)} detector "
+            f"frames; objects {[o.name for o in scan.objects]}, "
+            f"{len(scan.people)} people {[q.key for q in scan.people]}")
+        return scan
 
     def point_at(self, position: Position) -> None:
         self._gesture.publish(self._string(data=json.dumps(

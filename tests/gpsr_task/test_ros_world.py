@@ -242,7 +242,7 @@ def test_listen_sets_the_frameset_and_delivers_frames_from_then_on(rig):
     _wait(lambda: len(heard) > 1)
     assert heard[1] == Frame(frame="location", raw="she is at the bed",
                              parameters={"beacon": "bed"})
-    assert house.heard["frameset"] == ["gpsr"]
+    assert house.heard["frameset"] == ["gpsr", "location"]
 
 
 def test_say_buttons_and_gestures_go_out_on_their_topics(rig):
