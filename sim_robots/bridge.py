@@ -51,6 +51,7 @@ import math
 import sys
 import threading
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
@@ -83,6 +84,18 @@ def camera_info(camera: CameraSpec) -> Any:
     info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     info.p = [k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0]
     return info
+
+
+def answer_snapshot(save: Callable[[], list[Path]], response: Any) -> Any:
+    """The ``sim/snapshot`` answer (std_srvs/Trigger): ``save()``'s paths, space-separated, or
+    why they could not be written."""
+    try:
+        paths = save()
+    except OSError as exc:
+        response.success, response.message = False, f"cannot save the snapshot: {exc}"
+        return response
+    response.success, response.message = True, " ".join(str(p) for p in paths)
+    return response
 
 
 class RobotSimNode:
@@ -428,13 +441,7 @@ class RobotSimNode:
         return paths
 
     def _on_snapshot(self, request: Any, response: Any) -> Any:
-        try:
-            paths = self.snapshot()
-        except OSError as exc:
-            response.success, response.message = False, f"cannot save the snapshot: {exc}"
-            return response
-        response.success, response.message = True, " ".join(str(p) for p in paths)
-        return response
+        return answer_snapshot(self.snapshot, response)
 
     def close(self) -> None:
         """Stop the physics thread and the voice, and release the simulator."""

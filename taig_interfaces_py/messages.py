@@ -539,6 +539,16 @@ def _check_name(value: Any, what: str) -> None:
     _require(isinstance(value, str) and value.strip() != "", f"{what} must be a non-empty string")
 
 
+def _check_person(obj: Any, names: tuple[str, ...]) -> None:
+    """A person's ``names`` fields are non-empty strings, ``gesture`` one or null, and
+    ``position`` three finite numbers."""
+    for what in names:
+        _check_name(getattr(obj, what), what)
+    _require(obj.gesture is None or (isinstance(obj.gesture, str) and obj.gesture != ""),
+             "gesture must be a non-empty string or null")
+    _check_vector(obj, "position")
+
+
 @dataclass(frozen=True)
 class DetectedObject(Message):
     """An object the camera detector saw: its class (``name``, ``category``), the position
@@ -576,11 +586,7 @@ class DetectedPerson(Message):
     position: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        for what in ("key", "gender", "pose", "shirt_colour"):
-            _check_name(getattr(self, what), what)
-        _require(self.gesture is None or (isinstance(self.gesture, str) and self.gesture != ""),
-                 "gesture must be a non-empty string or null")
-        _check_vector(self, "position")
+        _check_person(self, ("key", "gender", "pose", "shirt_colour"))
 
 
 @dataclass(frozen=True)
@@ -648,11 +654,7 @@ class HousePerson(Message):
     following: bool = False
 
     def __post_init__(self) -> None:
-        for what in ("name", "location", "room", "gender", "pose", "shirt_colour"):
-            _check_name(getattr(self, what), what)
-        _require(self.gesture is None or (isinstance(self.gesture, str) and self.gesture != ""),
-                 "gesture must be a non-empty string or null")
-        _check_vector(self, "position")
+        _check_person(self, ("name", "location", "room", "gender", "pose", "shirt_colour"))
 
 
 @dataclass(frozen=True)

@@ -67,9 +67,10 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
-from sim_robots.bridge import camera_info
+from sim_robots.bridge import answer_snapshot, camera_info
 from sim_robots.config import RobotConfig
 from sim_robots.gestures import POINT_REACH_S, Gesture, GesturePlayer
 from sim_robots.gpsr.arena import load_arena
@@ -529,16 +530,15 @@ class HouseSimNode:
     def _head_pose(self, command: dict) -> dict[str, float]:
         return {j: v for j, v in HEAD_FORWARD.items() if j in self.robot.joint_index}
 
+    def snapshot(self) -> list[Path]:
+        """Write the map with the robot's trail and the camera's views to ``snapshot_dir``
+        (:func:`~sim_robots.gpsr_task.pictures.save_pictures`); their paths."""
+        with self.lock:
+            return save_pictures(self.detector, list(self.trail), tuple(self.robot.pose),
+                                 self.params.snapshot_dir)
+
     def _on_snapshot(self, request: Any, response: Any) -> Any:
-        try:
-            with self.lock:
-                paths = save_pictures(self.detector, list(self.trail), tuple(self.robot.pose),
-                                      self.params.snapshot_dir)
-        except OSError as exc:
-            response.success, response.message = False, f"cannot save the snapshot: {exc}"
-            return response
-        response.success, response.message = True, " ".join(str(p) for p in paths)
-        return response
+        return answer_snapshot(self.snapshot, response)
 
     def close(self) -> None:
         """Stop the people and the physics thread, and release the simulator (idempotent)."""
