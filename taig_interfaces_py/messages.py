@@ -662,6 +662,10 @@ class HouseTruth(Message):
     """The house's ground truth (``sim/house_truth``, latched, republished on every change),
     FOR SCORING ONLY: the robot's pose and room, every object, every person, the map's
     location -> room table (``rooms``) and the room of the designated start (``start_room``).
+    ``held`` maps what people carry for the robot (an object, or the operator's own object)
+    to who carries it (a person's name, or ``operator``); a carried object lies on no placement.
+    ``operator_room`` is where the operator is (null: at the start), ``operator_object`` the
+    placement the operator's own object was put on (null: not put down).
     ``seq`` grows with every change; ``stamp`` is sim time (seconds)."""
 
     TYPE: ClassVar[str] = "house_truth"
@@ -673,6 +677,9 @@ class HouseTruth(Message):
     rooms: dict[str, str] = field(default_factory=dict)
     objects: tuple[HouseObject, ...] = ()
     people: tuple[HousePerson, ...] = ()
+    held: dict[str, str] = field(default_factory=dict)
+    operator_room: str | None = None
+    operator_object: str | None = None
 
     def __post_init__(self) -> None:
         _require(isinstance(self.seq, int) and self.seq >= 0, "seq must be >= 0")
@@ -693,6 +700,16 @@ class HouseTruth(Message):
             names = [i.name for i in items]
             twice = sorted({n for n in names if names.count(n) > 1})
             _require(not twice, f"{what} names must be unique (twice: {twice})")
+        _require(isinstance(self.held, dict) and all(
+            isinstance(k, str) and k and isinstance(v, str) and v for k, v in self.held.items()),
+            "held must map objects to their holders (non-empty strings)")
+        _set(self, "held", dict(self.held))
+        lying = sorted(o.name for o in self.objects if o.name in self.held and o.placement)
+        _require(not lying, f"a held object lies on no placement (held and placed: {lying})")
+        for what in ("operator_room", "operator_object"):
+            value = getattr(self, what)
+            _require(value is None or (isinstance(value, str) and value.strip() != ""),
+                     f"{what} must be a non-empty string or null")
 
 
 MESSAGE_TYPES: tuple[type[Message], ...] = (

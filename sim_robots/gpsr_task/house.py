@@ -197,6 +197,15 @@ class HouseWorld:
         p.resetBasePositionAndOrientation(body, [xy[0], xy[1], z], quat,
                                           physicsClientId=self.client)
 
+    def put_on(self, obj: str, placement: str) -> None:
+        """Lay the object on the middle of ``placement``'s top (put down by whoever carried
+        it); KeyError naming an unknown one."""
+        place, body = self.map.places[placement], self.body_of("object", obj)
+        _, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        top = place.size[2] + self.map.objects[obj].size[2] / 2
+        p.resetBasePositionAndOrientation(body, [place.pose[0], place.pose[1], top], quat,
+                                          physicsClientId=self.client)
+
     def where_is(self, obj: str) -> str | None:
         """The location the object lies on now (the furniture under it), or None."""
         x, y, _ = self.position(self.body_of("object", obj))

@@ -35,7 +35,8 @@ def _truth() -> HouseTruth:
                  HouseObject("apple", "fruits", None, None, (1, 2, 0.0), (0.08, 0.08, 0.08),
                              0.2)),
         people=(HousePerson("Alex", "kitchen table", "kitchen", (3, 1, 0), "male", "standing",
-                            None, "red", following=True),))
+                            None, "red", following=True),),
+        held={"apple": "Alex", "the operator's object": "operator"}, operator_room="kitchen")
 
 
 def test_detections_and_truth_round_trip_through_the_wire():
@@ -60,6 +61,13 @@ def test_detections_and_truth_round_trip_through_the_wire():
     (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,
                         start_room="corridor", people=(_truth().people[0],) * 2),
      "person names must be unique"),
+    (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,
+                        start_room="corridor", objects=_truth().objects, held={"coke": "Alex"}),
+     "a held object lies on no placement"),
+    (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,
+                        start_room="corridor", held={"coke": ""}), "held must map objects"),
+    (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,
+                        start_room="corridor", operator_room=" "), "operator_room must be"),
 ])
 def test_invariants_are_checked_however_the_message_is_made(build, problem):
     with pytest.raises(ValueError, match=problem):
