@@ -8,6 +8,10 @@ The ``library`` parameter of the executor and the interactive manager names one 
   class as its memory).
 
 :class:`Backends` keeps one client per namespace, so switching back and forth is immediate.
+A runtime change to a server's namespace is taken at once and never waits for that server in a
+callback: until its description arrives, :meth:`Backend.unavailable_reason` says so, and runs
+are refused with that reason. (Dropped: waiting, up to 3 s, in the parameter callback for the
+description — it held the node's spinning thread.)
 An in-process library and its memory are set up (``setup(context)`` with the owning node, see
 :mod:`taig_core.lifecycle`) when first built, and shut down by :meth:`Backends.close`.
 """
@@ -30,6 +34,7 @@ from .remote_library import (
     normalize_namespace,
     valid_namespace,
 )
+from .runtime import wait_until
 
 PYTHON_PREFIX = "python:"
 
@@ -56,31 +61,21 @@ class Backend:
                     "(is it running?)")
         return self.client.gone_reason()
 
-    def wait_ready(self, timeout: float, on_spin_thread: bool = False) -> str | None:
+    def wait_ready(self, timeout: float) -> str | None:
         """Wait up to ``timeout`` s for a remote server; the reason it is not ready, or None.
 
-        ``on_spin_thread``: the caller is the node's spinning thread (a parameter callback), so
-        the description is taken from the subscription here instead of waited for.
+        On the node's spinning thread the node is spun meanwhile
+        (:func:`~taig_ros.runtime.wait_until`), so the description can arrive.
         """
         if self.client is None:
             return None
         deadline = time.monotonic() + timeout
-        if on_spin_thread:
-            described = self.client.poll_description(timeout)
-        else:
-            described = self.client.wait_for_description(timeout)
-        if described is None:
+        if self.client.wait_for_description(timeout) is None:
             return (f"no primitive server at {self.target} answered (no library description "
                     f"within {timeout:.1f} s)")
-        while not self.client.server_present():
-            if time.monotonic() >= deadline:
-                return f"the primitive server at {self.target} is not running"
-            time.sleep(0.01)
+        if not wait_until(self.client.server_present, deadline - time.monotonic()):
+            return f"the primitive server at {self.target} is not running"
         return None
-
-
-SWITCH_TIMEOUT = 3.0
-"""Seconds a runtime ``library`` change waits for the new server to answer."""
 
 
 def check_library_spec(spec: Any) -> str | None:
@@ -141,16 +136,6 @@ class Backends:
                 self._clients[namespace] = client
             client.call_timeout = self.call_timeout
             return Backend(namespace, ProxyLibrary(client), RemoteMemory(client), client)
-
-    def switch(self, spec: str, timeout: float = SWITCH_TIMEOUT) -> Backend:
-        """The backend for a runtime ``library`` change, once its server answers (within
-        ``timeout``); TaigError with the reason otherwise. Called from parameter callbacks, on
-        the node's spinning thread."""
-        backend = self.get(spec)
-        reason = backend.wait_ready(timeout, on_spin_thread=True)
-        if reason:
-            raise TaigError(reason)
-        return backend
 
     def close(self) -> None:
         """Shut down every in-process library and memory set up here (newest first); a failing

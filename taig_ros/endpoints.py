@@ -4,6 +4,15 @@ A subscription made here decodes strictly and hands the callback a typed message
 does not decode is counted, logged with the reason, and dropped — the node carries on.
 An :class:`Outbox` encodes and publishes on its own thread, in order, so a graph worker or a
 callback never pays for encoding or for DDS writes of events and statuses.
+
+The project's publishers and subscriptions are made without rclpy's default QoS event handlers
+(:func:`publisher_events`, :func:`subscription_events`): rclpy adds two per endpoint
+(incompatible QoS, incompatible type), each a waitable that the executor walks in Python at
+every wait-set rebuild — and a SingleThreadedExecutor rebuilds at least twice per message.
+Measured on this machine, 10 publishers + 10 subscriptions: 935 µs per ``spin_once`` with
+them, 364 µs without; a node of ours has 10–15 endpoints. What is lost is a log line when a
+foreign endpoint asks for an incompatible QoS; every endpoint of ours takes its QoS from
+:mod:`taig_interfaces_py.names`.
 """
 from __future__ import annotations
 
@@ -51,9 +60,25 @@ def reject(node: Any, rejections: Rejections, topic: str, reason: str, raw: Any)
     node.get_logger().warning(f"rejected message #{n} on {topic}: {reason} (got {short(raw)})")
 
 
+def publisher_events() -> Any:
+    """Event callbacks for a publisher: none, not even rclpy's defaults (module docstring)."""
+    from rclpy.event_handler import PublisherEventCallbacks
+
+    return PublisherEventCallbacks(use_default_callbacks=False)
+
+
+def subscription_events(**callbacks: Any) -> Any:
+    """Event callbacks for a subscription: only ``callbacks`` (e.g. ``liveliness=``), not
+    rclpy's defaults (module docstring)."""
+    from rclpy.event_handler import SubscriptionEventCallbacks
+
+    return SubscriptionEventCallbacks(use_default_callbacks=False, **callbacks)
+
+
 def envelope_publisher(node: Any, endpoint: Endpoint, name: str | None = None) -> Any:
     """A ``std_msgs/String`` publisher on ``endpoint`` (or the absolute ``name``), its QoS preset."""
-    return node.create_publisher(String, name or endpoint.name, endpoint.qos.to_profile())
+    return node.create_publisher(String, name or endpoint.name, endpoint.qos.to_profile(),
+                                 event_callbacks=publisher_events())
 
 
 def publish(publisher: Any, message: Message) -> None:
@@ -73,7 +98,7 @@ def envelope_subscription(
     """Subscribe to ``endpoint`` (or the absolute ``name``); ``callback`` gets decoded messages.
 
     Garbage is rejected with a logged reason. An exception from ``callback`` is logged too,
-    never propagated into the executor.
+    never propagated into the executor. ``event_callbacks``: a :func:`subscription_events`.
     """
     topic = name or endpoint.name
     expected = endpoint.payload
@@ -96,7 +121,7 @@ def envelope_subscription(
 
     return node.create_subscription(String, topic, on_message, endpoint.qos.to_profile(),
                                     callback_group=callback_group,
-                                    event_callbacks=event_callbacks)
+                                    event_callbacks=event_callbacks or subscription_events())
 
 
 def guarded(node: Any, what: str, callback: Callable[..., Any],

@@ -8,7 +8,11 @@ Parameters:
 
 * ``library`` — where the primitives live: a primitive server's namespace (``/pepper``) or an
   in-process library ``python:module:Class``. May be changed at runtime (``ros2 param set``):
-  accepted when idle and the target server answers, refused with the reason while a graph runs.
+  refused with the reason while a graph runs or for a malformed value, else accepted at once
+  (the callback never waits for the server). Until the new server's description arrives, the
+  status names the new target with library ``<no library at …>``; a run request waits for it
+  (on the dispatcher thread, up to ``call_timeout``) and is refused with the reason ("no
+  library description from a primitive server at … yet") if it does not come.
 * ``memory`` — memory class for an in-process library (read-only; default DefaultMemory).
 * ``graph_dir`` — the directory graphs (nested ``run_ig`` graphs too) are loaded from; or
   ``python:module:function``, a function returning a graph store (``load``, ``exists``,
@@ -90,6 +94,7 @@ from .endpoints import (
     refuse_parameters,
     refuse_trigger,
     reject,
+    subscription_events,
 )
 from .library_description import to_json_value
 from .parameters import (
@@ -168,7 +173,7 @@ class ExecutorNode(Node):
         self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
         self._run_sub = self.create_subscription(
             String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
-            callback_group=self._group)
+            callback_group=self._group, event_callbacks=subscription_events())
         self._halt_srv = self.create_service(
             Trigger, names.EXECUTOR_HALT.name,
             guarded(self, "halt", self._on_halt, refuse_trigger), callback_group=self._group)
@@ -336,6 +341,11 @@ class ExecutorNode(Node):
                                          f"{type(exc).__name__}: {exc}")
 
     def _submit(self, request: RunRequest) -> str | None:
+        backend = self.backend
+        if backend.client is not None and backend.client.description is None:
+            # just switched to this server, or starting: its latched description may be on
+            # its way. Wait for it here (the dispatcher), never in a callback.
+            backend.wait_ready(self.get_parameter("call_timeout").value)
         with self._lock:
             if self._job is not None:
                 return self._refuse(request, f"busy: graph '{self._job.name}' is running "
@@ -504,7 +514,7 @@ class ExecutorNode(Node):
                                "halt it first (executor/halt)")
             if param.name == "library":
                 try:
-                    backend = self._backends.switch(param.value)
+                    backend = self._backends.get(param.value)  # never waits for its server
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
                 changes["library"] = backend
@@ -521,8 +531,11 @@ class ExecutorNode(Node):
                                            reason="a graph started meanwhile; halt it first")
             if "library" in changes:
                 self._backend = self._use(changes["library"])
-                self.get_logger().info(f"library is now {self._backend.target} "
-                                       f"({self._backend.library.library_name()})")
+                waiting = self._backend.unavailable_reason()
+                self.get_logger().info(
+                    f"library is now {self._backend.target} "
+                    f"({self._backend.library.library_name()})"
+                    + (f"; runs are refused until it is ready: {waiting}" if waiting else ""))
             if "graph_dir" in changes:
                 self._store = changes["graph_dir"]
             if "call_timeout" in changes:

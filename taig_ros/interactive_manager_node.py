@@ -13,8 +13,9 @@ the same directory). Graphs are not run here: "run X" sends a run request to the
 halted, stopped, failed or refused); "stop" calls ``executor/halt``. Single primitives asked
 for in the WAITING state run directly on the library (a remote call for a server's library).
 
-Parameters: ``library`` (``/ns`` or ``python:module:Class``; changeable at runtime when the
-target answers), ``memory`` (for a python: library; read-only), ``graph_dir``, ``phrases``
+Parameters: ``library`` (``/ns`` or ``python:module:Class``; changeable at runtime, taken at
+once — until a new server's description arrives, an utterance waits ``call_timeout`` for it and
+is then answered "I cannot reach my primitive library yet: …"), ``memory`` (for a python: library; read-only), ``graph_dir``, ``phrases``
 (a Builder Phrases YAML file, read-only; '' for the defaults), ``executor`` (namespace of the
 executor node; '' = this node's namespace), ``call_timeout`` (seconds per remote call and for
 the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for),
@@ -24,13 +25,24 @@ status every ``heartbeat_period`` — before the run is given up as lost).
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
 "stop" halts it and anything else is answered with "I am busy running X". Every utterance gets
 exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and the spinning
-thread queues each utterance). Turns are taken from that queue one at a time, under one lock,
-by the thread that took the utterance from DDS once it has handed the spinning on
-(:func:`~taig_ros.runtime.detach`), so a turn starts with no thread hand-off; the dialogue thread
-takes them outside a relay spinner. Replies are published, under one
-lock, in the order they were made, by the thread that made them (no hand-off on the way out). An utterance whose handling raises (a graph nested too
-deeply, say) is answered with the reason and logged; the node lives on. The executor's answer
-to a run request (``executor/run_answer``) ends a refused run at once, by request id.
+thread queues each utterance). Replies are published, under one lock, in the order they were
+made, by the thread that made them (no hand-off on the way out). An utterance whose handling
+raises (a graph nested too deeply, say) is answered with the reason and logged; the node lives
+on. The executor's answer to a run request (``executor/run_answer``) ends a refused run at once,
+by request id.
+
+Threads: a turn is taken on the spinning thread that took its utterance from DDS, and every
+wait inside it — a remote match or primitive call, the first description of a server, an
+executor to listen — goes through :func:`~taig_ros.runtime.wait_until`, which spins the node
+while it waits, one callback at a time: the answer is delivered on the turn's own thread, the
+turn continues right in the callback that delivered it, and the node's other callbacks (status,
+"stop", parameters) are served meanwhile. Utterances that come during a turn are queued and
+taken, in order, once it ends. So a dialogue turn costs no thread hand-off and no GIL contention
+between threads. Dropped: detaching the turn from the spinning (a standby thread spins while the
+turn thread waits for the answer on an event; py-spy and timestamps showed the standby's
+wait-set rebuilds and the wake-up of the turn thread on the turn's critical path), and before
+that a dialogue worker fed by the spinning thread (one more hand-off per utterance). Outside a
+relay spinner (a MultiThreadedExecutor, a test's own executor) the dialogue thread takes turns.
 """
 from __future__ import annotations
 
@@ -62,14 +74,15 @@ from .endpoints import (
     envelope_subscription,
     guarded,
     publish,
+    publisher_events,
     refuse_parameters,
     reject,
     short,
-    wait_for_reader,
+    subscription_events,
 )
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
-from .runtime import detach, hand_over
+from .runtime import hand_over, on_spinning_thread, wait_until
 from .teaching import TeachingPublisher
 
 MAX_UTTERANCE = 2000
@@ -123,12 +136,10 @@ class ExecutorRunner:
         node = self.node
         im = node.im
         timeout = node.get_parameter("call_timeout").value
-        deadline = time.monotonic() + timeout
-        while node.run_publisher.get_subscription_count() == 0:
-            if time.monotonic() >= deadline or node.closing.is_set():
-                return (im.p.reply("exec_graph_fail", prim_id=name)
-                        + f" (no executor listens on {node.run_publisher.topic_name})")
-            time.sleep(0.01)
+        if not wait_until(lambda: node.run_publisher.get_subscription_count() > 0
+                          or node.closing.is_set(), timeout) or node.closing.is_set():
+            return (im.p.reply("exec_graph_fail", prim_id=name)
+                    + f" (no executor listens on {node.run_publisher.topic_name})")
         request = RunRequest(request_id=new_request_id("im-"), graph=name,
                              source=node.get_fully_qualified_name())
         run = _ActiveRun(request, name)
@@ -280,10 +291,12 @@ class InteractiveManagerNode(Node):
         self.latest_status: ExecutorStatus | None = None
 
         self._reply_pub = self.create_publisher(String, names.DIALOGUE_REPLY.name,
-                                                names.DIALOGUE_REPLY.qos.to_profile())
+                                                names.DIALOGUE_REPLY.qos.to_profile(),
+                                                event_callbacks=publisher_events())
         self._teaching = TeachingPublisher(self)  # dialogue/teaching: the graph being taught
         self.run_publisher = self.create_publisher(String, topic(names.EXECUTOR_RUN),
-                                                   names.EXECUTOR_RUN.qos.to_profile())
+                                                   names.EXECUTOR_RUN.qos.to_profile(),
+                                                   event_callbacks=publisher_events())
         self.halt_client = self.create_client(Trigger, topic(names.EXECUTOR_HALT),
                                               callback_group=self._group)
         self._status_sub = envelope_subscription(self, names.EXECUTOR_STATUS, self._on_status,
@@ -299,7 +312,8 @@ class InteractiveManagerNode(Node):
         self._pending = threading.Event()  # wakes the dialogue thread
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
-            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
+            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group,
+            event_callbacks=subscription_events())
         self.add_on_set_parameters_callback(
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,
@@ -315,17 +329,19 @@ class InteractiveManagerNode(Node):
         """Publish one reply, in order with the others (waiting up to ``REPLY_READER_WAIT`` for
         a listener only when nobody is subscribed yet, as a just-started speech front end may
         not have matched)."""
+        publisher = self._reply_pub
+        if publisher.get_subscription_count() == 0:  # outside the lock: this wait may spin
+            wait_until(lambda: publisher.get_subscription_count() > 0, REPLY_READER_WAIT)
         with self._reply_lock:
-            wait_for_reader(self._reply_pub, time.time() + REPLY_READER_WAIT)
-            self._reply_pub.publish(String(data=text))
+            publisher.publish(String(data=text))
 
     def _queue_utterance(self, msg: String) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
         self._utterances.put(msg.data)
         if self._turn.locked():
             return
-        if detach():
-            self._take_turns()
+        if on_spinning_thread():
+            self._take_turns()  # here: its waits spin the node (runtime.wait_until)
         else:
             self._pending.set()
             hand_over()
@@ -405,7 +421,7 @@ class InteractiveManagerNode(Node):
         for param in params:
             if param.name == "library":
                 try:
-                    backend = self._backends.switch(param.value)
+                    backend = self._backends.get(param.value)  # never waits for its server
                 except TaigError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
                 self.backend = backend

@@ -7,7 +7,9 @@ the client (``reply_to``, its node's full name), and the server answers on the c
 ``library/result/<name>`` and ``library/match_result/<name>``, so a client wakes only for its
 own answers (a second client of the same node and namespace adds ``_2``, ``_3``...). Answers
 arrive on the owning node's one spinning thread, whose callback only wakes the waiting caller
-(one hand-off).
+(one hand-off). A caller that is itself a callback on that spinning thread (the interactive
+manager's dialogue turn) spins the node while it waits (:func:`taig_ros.runtime.wait_until`),
+so its answer is delivered on its own thread and the turn goes on with no hand-off at all.
 Dropped: a private inbox node spun by each waiting caller — two wait-set builds per call and a
 second spinning thread per process, and slower than the hand-off under load.
 
@@ -64,8 +66,13 @@ from taig_interfaces_py import (
     names,
 )
 
-from .endpoints import Rejections, envelope_publisher, envelope_subscription
-from .runtime import hand_over
+from .endpoints import (
+    Rejections,
+    envelope_publisher,
+    envelope_subscription,
+    subscription_events,
+)
+from .runtime import hand_over, on_spinning_thread, wait_until
 
 LIVENESS_POLL = 0.1
 """While waiting for an answer, how often to check that the server is still matched (s)."""
@@ -105,13 +112,18 @@ def valid_namespace(namespace: str) -> bool:
 
 
 class _Waiter:
-    __slots__ = ("event", "message", "stopped", "lost")
+    __slots__ = ("event", "message", "stopped", "lost", "spinning")
 
     def __init__(self) -> None:
         self.event = threading.Event()
         self.message: Any = None
         self.stopped: CancelToken | None = None
         self.lost: str | None = None  # why the server that had the request is gone
+        self.spinning = on_spinning_thread()  # the answer is delivered on the waiting thread
+
+    def wait(self, timeout: float) -> None:
+        """Wait (at most ``timeout`` s) until something happens to the request."""
+        wait_until(self.event.is_set, timeout, self.event, LIVENESS_POLL)
 
     def stop(self, token: CancelToken) -> None:
         """The caller's token fired (runs on the firing thread: only wake the caller)."""
@@ -163,7 +175,7 @@ class LibraryClient:
         self._description_sub = envelope_subscription(
             node, names.LIBRARY_DESCRIPTION, self._on_description, self.rejections,
             callback_group, names.LIBRARY_DESCRIPTION.resolve(ns),
-            event_callbacks=_liveliness_callbacks(self._on_liveliness))
+            event_callbacks=subscription_events(liveliness=self._on_liveliness))
 
     def _new_id(self) -> str:
         return f"{self._prefix}{next(self._seq)}"
@@ -223,24 +235,6 @@ class LibraryClient:
                 f"{'regained' if alive else 'lapsed'} ({info.alive_count} alive, "
                 f"{info.not_alive_count} not alive)")
 
-    def poll_description(self, timeout: float) -> LibraryDescription | None:
-        """The description, taking it from the subscription on *this* thread for up to
-        ``timeout`` s when it has not come yet.
-
-        For code that runs on the node's own spinning thread (a parameter callback switching
-        libraries), which cannot wait for the spin thread to deliver it.
-        """
-        deadline = time.monotonic() + timeout
-        sub = self._description_sub
-        while self.description is None and time.monotonic() < deadline:
-            with sub.handle:
-                taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is not None:
-                sub.callback(taken[0])
-                continue
-            time.sleep(MATCH_POLL)
-        return self.description
-
     @property
     def description(self) -> LibraryDescription | None:
         """The latest description the server published (None before the first)."""
@@ -248,8 +242,9 @@ class LibraryClient:
             return self._description
 
     def wait_for_description(self, timeout: float) -> LibraryDescription | None:
-        """The description, waiting up to ``timeout`` s for the first one."""
-        self._described.wait(max(0.0, timeout))
+        """The description, waiting up to ``timeout`` s for the first one (on the node's
+        spinning thread, spinning it meanwhile: :func:`~taig_ros.runtime.wait_until`)."""
+        wait_until(self._described.is_set, timeout, self._described)
         return self.description
 
     def server_present(self) -> bool:
@@ -270,7 +265,8 @@ class LibraryClient:
         if waiter is not None:  # answers to others, or to requests given up on, are ignored
             waiter.message = message
             waiter.event.set()
-            hand_over()
+            if not waiter.spinning:
+                hand_over()
 
     def _matched(self, publisher: Any) -> bool:
         return (publisher.get_subscription_count() > 0
@@ -301,7 +297,7 @@ class LibraryClient:
                         f"{self.call_topic} (waited {timeout:.2f} s for {what})"))
                 if waiter.stopped is not None:
                     raise RemoteCallError(f"{what} was not sent: {waiter.stopped.reason}")
-                time.sleep(MATCH_POLL)
+                wait_until(lambda: False, MATCH_POLL)  # spins the node on its spinning thread
             publisher.publish(String(data=encode(message)))
             while True:
                 remaining = message.deadline - time.time()
@@ -315,7 +311,7 @@ class LibraryClient:
                         f"no answer from the primitive server at {self.namespace} for {what} "
                         f"within {timeout:.2f} s (call_timeout); the server is still there, so "
                         "the call was cancelled on it")
-                waiter.event.wait(min(remaining, LIVENESS_POLL))
+                waiter.wait(min(remaining, LIVENESS_POLL))
                 if waiter.message is not None:
                     return waiter.message
                 if waiter.stopped is not None:
@@ -343,7 +339,7 @@ class LibraryClient:
         while waiter.message is None and time.monotonic() < end:
             waiter.event.clear()
             if waiter.message is None:
-                waiter.event.wait(min(LIVENESS_POLL, max(0.0, end - time.monotonic())))
+                waiter.wait(min(LIVENESS_POLL, max(0.0, end - time.monotonic())))
             if waiter.lost or self.gone_reason():
                 break
         if waiter.message is not None:
@@ -403,10 +399,6 @@ class LibraryClient:
             self.node.destroy_subscription(sub)
 
 
-def _liveliness_callbacks(on_liveliness: Any) -> Any:
-    from rclpy.event_handler import SubscriptionEventCallbacks
-
-    return SubscriptionEventCallbacks(liveliness=on_liveliness)
 
 
 # ----------------------------------------------------------------------------- proxy objects

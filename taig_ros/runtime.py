@@ -12,7 +12,9 @@ hand-off waits for a core and the GIL. Dropped: the MultiThreadedExecutor with a
 (the previous design), and a private inbox node spun by each waiting caller (two wait-set builds
 per call, and one more spinning thread). ``rclpy.experimental.EventsExecutor`` was measured
 too: with the PyPI Jazzy wheels here, spinning it in a background thread delivered no message
-and spun a core (it ignored SIGTERM), so it is not used. Node processes also shorten Python's
+and spun a core (it ignored SIGTERM), so it is not used. (Re-checked for issue 14: a plain
+String ping-pong with an EventsExecutor on either side, spun in the main or a background
+thread, never delivered its first message, and the process ignored SIGTERM.) Node processes also shorten Python's
 GIL switch interval (:data:`GIL_SWITCH_INTERVAL`), so a worker woken by the spinning thread does
 not wait 5 ms for the GIL while that thread rebuilds its wait set.
 
@@ -31,6 +33,19 @@ Measured with ros_bench ``--load 2`` on this shared 2-core machine (load average
 code with detach switched off in alternate runs): proxied call 1.97x and 2.89x Trigger with
 the relay against 3.76x and 3.79x with worker hand-offs; dialogue turn 4.8x and 5.7x against
 6.1x and 6.9x.
+
+**Waiting inside a callback** (:func:`wait_until`): a callback on the relay's spinning thread
+that must wait for an answer — the interactive manager's dialogue turn waiting for a remote
+primitive — spins the executor meanwhile, one callback at a time, on its own thread (nested
+``spin_once``). The answer's callback runs right there, and the waiting callback continues
+with no thread hand-off, as if the turn were continued by the callback that delivered its
+answer. Meanwhile every other callback of the node is served, so the node is never blocked.
+Nested callbacks cannot :func:`detach` (the waiting callback holds the spinning), and nesting
+is bounded (``MAX_NESTING``). Measured with timestamps in every process of ros_bench's
+dialogue turn: the hand-off from the standby spinner to the waiting turn thread cost 0.1–0.2 ms
+and the standby's wait-set rebuilds competed with the turn for the GIL; both are gone.
+Dropped: continuation-passing callbacks (the core's :class:`~taig_core.InteractiveManager` is
+synchronous: a turn calls primitives and uses their values on one call stack).
 
 Results are addressed per caller (:mod:`taig_ros.primitive_server`), so a client wakes only for
 its own answers (rclpy Jazzy has no content-filtered subscriptions).
@@ -61,6 +76,13 @@ MAX_WORKERS = 64
 """Most jobs a :class:`WorkerPool` runs at once; more are refused, loudly, by the caller."""
 STANDBY_PERIOD = 1.0
 """How often (s) a standby thread of a relay checks for shutdown while it waits for the baton."""
+WAIT_PERIOD = 0.1
+"""Longest gap (s) between two checks of a :func:`wait_until` condition."""
+POLL_PERIOD = 0.005
+"""How often (s) :func:`wait_until` polls a condition that has no event."""
+MAX_NESTING = 16
+"""Deepest nesting of :func:`wait_until` spinning on one thread (a callback waiting while a
+callback it let run waits...); deeper waits are plain waits."""
 SPARE_THREADS = 2
 """Standby threads a relay keeps (one to take over the spinning, one more because a thread
 that has just finished its detached work is often not back yet when the next call detaches)."""
@@ -100,6 +122,8 @@ class _Relay:
         self._threads = 1
         self._standby = 0
         self._started: list[threading.Thread] = []
+        self.nesting = 0
+        """Callbacks of the holder now waiting in :func:`wait_until` (nested spinning)."""
 
     def ended(self) -> bool:
         return not self.executor.context.ok() or self.executor._is_shutdown  # noqa: SLF001
@@ -173,6 +197,32 @@ class _Relay:
             if thread is not threading.current_thread():
                 thread.join(max(0.0, end - time.monotonic()))
 
+    def spin_nested(self, timeout: float) -> bool:
+        """From a callback of this relay's spinning thread: run at most one more callback (or
+        wait ``timeout`` s); False when spinning must end (shutdown)."""
+        if self.ended():
+            return False
+        self.nesting += 1
+        try:
+            from rclpy.executors import ExternalShutdownException
+            from rclpy.impl.implementation_singleton import rclpy_implementation
+
+            try:
+                self.executor.spin_once(timeout_sec=max(0.0, timeout))
+            except rclpy_implementation.InvalidHandle:
+                pass
+            except ExternalShutdownException:
+                return False
+            except Exception as exc:  # noqa: BLE001 - a nested callback raised: as spin does
+                if self.ended():
+                    return False
+                if self.on_error is None:
+                    raise
+                self.on_error(exc)
+            return not self.ended()
+        finally:
+            self.nesting -= 1
+
     def detach(self) -> bool:
         with self._lock:
             if self._standby == 0:
@@ -196,11 +246,52 @@ def detach() -> bool:
     MultiThreadedExecutor's callback), or ``MAX_WORKERS`` threads are busy — the caller then
     hands over its work or refuses it.
     """
-    relay = getattr(_spinning, "relay", None)
-    if relay is None or relay.holder is not threading.current_thread():
-        return False
+    relay = _holding()
+    if relay is None or relay.nesting:
+        return False  # a nested callback cannot take the spinning from the waiting one
     _spinning.relay = None
     return relay.detach()
+
+
+def _holding() -> _Relay | None:
+    relay = getattr(_spinning, "relay", None)
+    if relay is None or relay.holder is not threading.current_thread():
+        return None
+    return relay
+
+
+def on_spinning_thread() -> bool:
+    """True in a callback run by a relay's spinning thread (not detached): there
+    :func:`wait_until` spins the executor while it waits."""
+    return _holding() is not None
+
+
+def wait_until(ready: Callable[[], bool], timeout: float,
+               event: threading.Event | None = None, period: float = WAIT_PERIOD) -> bool:
+    """Wait up to ``timeout`` s for ``ready()``; True once it holds.
+
+    In a callback of a relay's spinning thread (:func:`on_spinning_thread`) the executor is spun
+    meanwhile, one callback at a time, on this very thread (nested in the waiting callback): the
+    awaited answer is delivered here and the wait ends with no thread hand-off, and the node goes
+    on being served — this callback waits but does not block the node. Nesting deeper than
+    ``MAX_NESTING`` waits plainly instead. Elsewhere ``event`` (set when ``ready()`` may have
+    become true) is waited on, or ``ready()`` polled, at least every ``period`` s.
+    """
+    end = time.monotonic() + max(0.0, timeout)
+    relay = _holding()
+    nested = relay is not None and relay.nesting < MAX_NESTING
+    while not ready():
+        remaining = end - time.monotonic()
+        if remaining <= 0:
+            return False
+        if nested:
+            if not relay.spin_nested(min(remaining, period)):
+                return ready()  # shutting down: nothing more will be delivered
+        elif event is not None:
+            event.wait(min(remaining, period))
+        else:
+            time.sleep(min(remaining, period, POLL_PERIOD))
+    return True
 
 
 def spin_until_shutdown(executor: Any,

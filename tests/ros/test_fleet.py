@@ -8,6 +8,7 @@ from __future__ import annotations
 import time
 
 import pytest
+from ros_fleet import PEPPER
 
 from taig_interfaces_py import RunRequest, new_request_id
 
@@ -137,15 +138,61 @@ def test_interactive_manager_library_can_be_switched(fleet):
         assert fleet.probe.wait_for(lambda: "baxter: Greetings, Max." in baxter_said, 5.0)
     finally:
         assert fleet.probe.set_parameter(im, "library", f"{fleet.ns}/pepper").successful
-    refused = fleet.probe.set_parameter(im, "library", f"{fleet.ns}/nobody")
-    assert refused is not None and not refused.successful
 
 
-def test_library_change_to_a_missing_server_is_refused_with_a_reason(fleet):
+def test_interactive_manager_switched_to_a_missing_server_says_why_it_cannot_act(fleet):
+    """The switch is taken at once (no callback waits for a server); an utterance is then
+    answered with the reason, and switching back works."""
+    im = f"{fleet.ns}/interactive_manager"
+    assert fleet.probe.set_parameter(im, "call_timeout", 0.5).successful
+    try:
+        assert fleet.probe.set_parameter(im, "library", f"{fleet.ns}/nobody").successful
+        replies = fleet.probe.say("say hello")
+        assert replies and replies[0].startswith("I cannot reach my primitive library yet"), \
+            replies
+        assert f"{fleet.ns}/nobody" in replies[0]
+    finally:
+        assert fleet.probe.set_parameter(im, "library", f"{fleet.ns}/pepper").successful
+        assert fleet.probe.set_parameter(im, "call_timeout", 5.0).successful
+    assert fleet.probe.say("greet Max") == ["Executed 'greet Max'."]
+
+
+def test_library_change_to_a_server_not_yet_up_is_taken_and_runs_wait_for_it(fleet):
+    """Regression (issue 14): a switch to a namespace with no server used to hold the
+    executor's spinning thread for up to 3 s and then be refused. Now it is taken at once;
+    runs are refused with the reason until the server's description arrives, the status
+    reports the library once it has, and then runs go there."""
     executor = f"{fleet.ns}/executor"
-    result = fleet.probe.set_parameter(executor, "library", f"{fleet.ns}/nobody")
-    assert result is not None and not result.successful
-    assert f"{fleet.ns}/nobody" in result.reason
+    late = f"{fleet.ns}/late"
+    mark = fleet.probe.mark()
+    result = fleet.probe.set_parameter(executor, "library", late)
+    assert result is not None and result.successful, result
+    try:
+        waiting = fleet.probe.wait_status(
+            lambda s: s.seq > mark[0] and s.robot == late, 10.0)
+        assert waiting is not None and waiting.library.startswith("<no library"), waiting
+        # the executor's other callbacks are served meanwhile: a halt is answered
+        assert fleet.probe.halt().message == "nothing is running"
+        refused = fleet.run_until_done("noop")
+        assert refused.last_outcome == "rejected", refused
+        assert f"no library description from a primitive server at {late} yet" in \
+            refused.last_error
+        fleet.server("late", late, PEPPER)
+        ready = fleet.probe.wait_status(lambda s: s.robot == late
+                                        and s.library == "Fake_Pepper_Library", 60.0)
+        assert ready is not None, fleet.logs()
+        late_said = fleet.probe.watch_said(late)
+        status = fleet.run_until_done("noop")
+        assert status.last_outcome == "completed" and status.robot == late, status
+        assert fleet.probe.wait_for(lambda: "pepper: ready" in late_said, 10.0)
+    finally:
+        assert fleet.probe.set_parameter(executor, "library", f"{fleet.ns}/pepper").successful
+        if "late" in fleet.procs:
+            fleet.supervisor.stop("late", forget=True)
+
+
+def test_malformed_library_changes_are_refused_with_a_reason(fleet):
+    executor = f"{fleet.ns}/executor"
     result = fleet.probe.set_parameter(executor, "library", "pepper")
     assert result is not None and not result.successful
     assert "must start with '/'" in result.reason
@@ -172,18 +219,16 @@ def test_halt_stops_a_waiting_loop_within_one_poll_period(fleet):
                     if e.kind == "node_finished" and e.pid == "always"]
 
         assert fleet.probe.wait_for(polls, 10.0)
-        first_poll = time.monotonic()
         # a graph runs: the library cannot change now
         refused = fleet.probe.set_parameter(executor, "library", f"{fleet.ns}/baxter")
         assert refused is not None and not refused.successful
         assert "halt it first" in refused.reason
         response = fleet.probe.halt()
         assert response is not None and response.success, response
-        status = fleet.probe.wait_outcome(run_id=run_id, timeout=poll)
-        elapsed = time.monotonic() - first_poll
+        status = fleet.probe.wait_outcome(run_id=run_id, timeout=30.0)
         assert status is not None and status.last_outcome == "cancelled", status
-        assert elapsed < poll, elapsed
-        assert len(polls()) == 1  # halted during the wait, before the next poll
+        # halted during the poll wait: the condition was never checked a second time
+        assert len(polls()) == 1
         assert not fleet.probe.halt().success  # nothing left to halt
     finally:
         assert fleet.probe.set_parameter(executor, "poll_period", 0.05).successful

@@ -92,12 +92,30 @@ def test_calls_return_values_and_errors(remote):
 
 
 def test_a_late_answer_times_out_and_is_then_ignored(remote):
-    client, _, _ = remote
-    start = time.monotonic()
-    with pytest.raises(RemoteTimeout, match="within 0.30 s"):
-        client.call("sleep", [5.0], timeout=0.3)
-    assert time.monotonic() - start < 3.0  # at the deadline, not when the 5 s answer comes
-    assert client.call("echo", ["after"]) == "after"  # the late answer did not get in the way
+    """At its deadline the call gives up and cancels the 5 s primitive on the server (whose
+    answer then says it was cancelled, instead of a result 5 s later); that late answer is
+    ignored."""
+    from taig_ros.endpoints import Rejections, envelope_subscription
+
+    client, node, _ = remote
+    answers: list = []
+    cancelled = threading.Event()
+
+    def on_result(result: PrimitiveResult) -> None:
+        answers.append(result)
+        if result.pid == "sleep" and not result.ok and "cancelled" in (result.error or ""):
+            cancelled.set()
+
+    watcher = envelope_subscription(node, names.LIBRARY_RESULT, on_result, Rejections(),
+                                    name=client.result_topic)
+    try:
+        with pytest.raises(RemoteTimeout, match="within 0.30 s.*cancelled on it"):
+            client.call("sleep", [5.0], timeout=0.3)
+        assert cancelled.wait(10.0), answers  # the server's sleep was cut short
+        assert not any(a.pid == "sleep" and a.ok for a in answers)
+        assert client.call("echo", ["after"]) == "after"  # the late answer did not interfere
+    finally:
+        node.destroy_subscription(watcher)
 
 
 def test_concurrent_callers_each_get_their_own_answer(remote):

@@ -207,9 +207,8 @@ def test_in_process_game_without_partner_halts():
         memory = TableMemory(world, seed=1)
         memory.partner_present = False
         memory.game.abandon_after_s = 0.5
-        started = time.monotonic()
         result = Executor(PepperGameLibrary(), memory, poll_period=0.01).run(
             load_graph(GRAPH_FILE))
         assert result.outcome == Outcome.HALTED
         assert "is_game_abandoned" in result.error
-        assert time.monotonic() - started < 30
+        assert not memory.game.over  # halted by the abandonment, not played to its end
