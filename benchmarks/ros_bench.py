@@ -1,6 +1,7 @@
 """ROS round trips of the TAIG nodes beside plain rclpy, every path between separate processes.
 
-Processes (all started here, all on loopback in one private ROS domain):
+Processes (all started here through the project's one launcher, :mod:`taig_ros.supervisor`,
+all on loopback in one private ROS domain):
 
 * a plain-rclpy *baseline* server (this script with ``--baseline-server``): a String echo and a
   ``std_srvs/Trigger`` service on one SingleThreadedExecutor — what a careful rclpy user writes;
@@ -40,7 +41,6 @@ import argparse
 import os
 import random
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
@@ -371,7 +371,7 @@ def main() -> int:
                         help="start N CPU-bound processes while measuring (0)")
     parser.add_argument("--halts", type=int, default=5, help="halt measurements (5; 0 skips)")
     parser.add_argument("--baseline-server", action="store_true", help=argparse.SUPPRESS)
-    options = parser.parse_args()
+    options, _ros_args = parser.parse_known_args()  # the launcher appends --ros-args
     env = _environment()
     if options.baseline_server:
         baseline_server()
@@ -381,7 +381,6 @@ def main() -> int:
 
     configure_environment()
     env = dict(os.environ)
-    children: list[Any] = []
     client = None
     with tempfile.TemporaryDirectory(prefix="ros_bench_") as tmp:
         graph_dir, logs = Path(tmp) / "graphs", Path(tmp)
@@ -394,10 +393,9 @@ def main() -> int:
             supervisor.start(NodeSpec(label, executable, namespace, params), wait=False)
 
         try:
-            baseline = subprocess.Popen([sys.executable, __file__, "--baseline-server"],
-                                        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                        text=True, env=env)
-            children.append(baseline)
+            baseline = supervisor.start(NodeSpec(
+                "baseline", [sys.executable, __file__, "--baseline-server"],
+                ready_log=READY, ready_timeout=START_TIMEOUT), wait=False)
             node("server", "primitive_server", NS, library=f"{FAKES}:FakePepperLibrary",
                  memory=f"{FAKES}:FakeRobotMemory")
             node("im", "interactive_manager", NS, library=NS, graph_dir=str(graph_dir))
@@ -406,13 +404,12 @@ def main() -> int:
                      memory="sim_robots.pepper:PepperMemory")
                 node("executor", "executor", EXEC_NS, library=PEPPER_NS,
                      graph_dir=str(graph_dir))
-            if READY not in baseline.stdout.readline():
-                print("error: the baseline server did not start", file=sys.stderr)
-                return 1
+            supervisor.wait_ready(baseline)
             client = Client()
             client.wait_ready()
-            for _ in range(options.load):
-                children.append(subprocess.Popen([sys.executable, "-c", "while True: pass"]))
+            for i in range(options.load):  # CPU-bound: SIGINT from the launcher ends them
+                supervisor.start(NodeSpec(f"load{i + 1}",
+                                          [sys.executable, "-c", "while True: pass"]))
             if options.load:
                 time.sleep(1.0)
             samples = measure_round_trips(client, options.rounds)
@@ -428,13 +425,6 @@ def main() -> int:
             if client is not None:
                 client.close()
             supervisor.shutdown()
-            for child in children:
-                child.terminate()
-            for child in children:
-                try:
-                    child.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    child.kill()
 
 
 if __name__ == "__main__":

@@ -113,3 +113,66 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
         spin.stop()
         node.destroy_node()
         context.try_shutdown()
+
+
+def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread():
+    """runtime.wait_until on the spinning thread: the waiting callback spins the node, so the
+    answer's callback runs on the same thread (no hand-off) and other callbacks (a timer) are
+    served during the wait; a nested callback cannot detach; off the spinning thread it is a
+    plain wait."""
+    import rclpy
+    from rclpy.callback_groups import ReentrantCallbackGroup
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from std_msgs.msg import String
+
+    from taig_ros.runtime import detach, on_spinning_thread, wait_until
+
+    context = Context()
+    rclpy.init(context=context, domain_id=next_domain_id())
+    node = Node("waiter", context=context)
+    group = ReentrantCallbackGroup()
+    answered = threading.Event()
+    record: dict = {"ticks_during_wait": 0, "waiting": False}
+    finished = threading.Event()
+
+    def on_answer(_msg):
+        record["answer_thread"] = threading.get_ident()
+        record["answer_could_detach"] = detach()
+        answered.set()
+
+    def on_tick():
+        if record["waiting"]:
+            record["ticks_during_wait"] += 1
+
+    def on_ask(_msg):
+        record["ask_thread"] = threading.get_ident()
+        record["on_spinning_thread"] = on_spinning_thread()
+        record["waiting"] = True
+        answer_pub.publish(String(data="answer"))
+        record["got"] = wait_until(answered.is_set, 10.0, answered)
+        # stay a moment more (the node is still served: the timer ticks)
+        wait_until(lambda: record["ticks_during_wait"] >= 3, 10.0)
+        record["waiting"] = False
+        finished.set()
+
+    node.create_subscription(String, "ask", on_ask, 10, callback_group=group)
+    node.create_subscription(String, "answer", on_answer, 10, callback_group=group)
+    node.create_timer(0.01, on_tick, callback_group=group)
+    answer_pub = node.create_publisher(String, "answer", 10)
+    ask_pub = node.create_publisher(String, "ask", 10)
+    spin = SpinThread([node], context=context)
+    try:
+        assert wait_until(lambda: ask_pub.get_subscription_count() > 0
+                          and answer_pub.get_subscription_count() > 0, 10.0)
+        assert not on_spinning_thread()  # the test's thread: plain waits
+        ask_pub.publish(String(data="ask"))
+        assert finished.wait(20), record
+        assert record["on_spinning_thread"] and record["got"], record
+        assert record["answer_thread"] == record["ask_thread"], record
+        assert record["answer_could_detach"] is False
+        assert record["ticks_during_wait"] >= 3
+    finally:
+        spin.stop()
+        node.destroy_node()
+        context.try_shutdown()
