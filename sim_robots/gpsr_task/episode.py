@@ -8,7 +8,14 @@ in the same house (the robot's path and the people it moved carry over). When th
 out in the middle of a run, the operator ends that run at the robot's next "Please give me a
 task" (reported as ``ended``, not as a failure of a command).
 
-A scripted operator watches the robot. When neither its words, its base nor its camera scans
+The scripted operator answers what the robot asks at the start (:data:`OPERATOR_ANSWERS`): yes
+when asked to help carry or hold something, where the person named is (the truth), where to
+take them (a beacon of another room, the same for the same command); asked where someone who
+is not in the house is, it says nothing (the robot waits: a stuck case for Stop Subtask). The frame the referee
+judges carries those answers (the ``beacon`` and ``destination`` the command left out); it is
+back at the start, without the object of its own it gave, when the next command is given.
+
+The scripted operator also watches the robot. When neither its words, its base nor its camera scans
 changed for
 ``stuck_after`` wall seconds while a subtask runs (a person who never answers, a location
 nobody gives), it presses Stop Subtask, as the thesis's operator does; stuck with no subtask
@@ -27,19 +34,21 @@ from __future__ import annotations
 
 import threading
 import time
+import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sim_robots.gpsr.arena import Arena
+from sim_robots.gpsr.arena import Arena, normalise
 from sim_robots.gpsr.frames import frame_to_json
 from sim_robots.gpsr.parser import FrameParser
 from sim_robots.gpsr_task import GpsrLibrary, gpsr_memory, gpsr_store
+from sim_robots.gpsr_task.fake_world import OPERATOR_OBJECT
 from sim_robots.gpsr_task.house import HouseWorld
 from sim_robots.gpsr_task.house_map import HouseMap
 from sim_robots.gpsr_task.house_robot import HouseRobotWorld
 from sim_robots.gpsr_task.navigation import Planner
-from sim_robots.gpsr_task.primitives import NOT_SERVED_GRAPH, STOP_SUBTASK
+from sim_robots.gpsr_task.primitives import DESIGNATED_START, NOT_SERVED_GRAPH, STOP_SUBTASK
 from sim_robots.gpsr_task.referee import Truth, Verdict, judge, take_truth
 from sim_robots.gpsr_task.scenario import Scenario
 from sim_robots.gpsr_task.world_api import Scan
@@ -55,6 +64,43 @@ OUTCOMES = ("done", "stopped", "not served", "not reached")
 """``done``: its subtask graph ran to its end; ``stopped``: Stop Subtask halted it; ``not
 served``: the robot said what it understood and what was missing; ``not reached``: the run
 ended (cancelled, failed) before the parent took it."""
+
+
+OPERATOR_ANSWERS: dict[str, tuple[str, ...]] = {
+    "placeobj": ("yes",), "deliverobjname": ("yes",), "deliverobjgesture": ("yes",),
+    "guidenostart": ("where",), "guidenothing": ("where", "destination"),
+    "guidenoend": ("destination",),
+}
+"""What the operator answers at the start, in order, per command frame: ``yes`` to a request
+for help; ``where`` the person named is; ``destination``, where to take them."""
+
+
+def operator_answers(arena: Arena, frame: Frame, truth: Truth) -> tuple[list[str], Frame]:
+    """The operator's answers to the robot serving ``frame`` (:data:`OPERATOR_ANSWERS`) in a
+    house of ``truth``, and the frame completed with them (what the referee judges)."""
+    wanted = OPERATOR_ANSWERS.get(frame.frame or "", ())
+    person = next((q for q in truth.people
+                   if normalise(q.name) == normalise(frame.parameters.get("name", ""))), None)
+    replies, completed = [], dict(frame.parameters)
+    for what in wanted:
+        if what == "yes":
+            replies.append("yes")
+        elif what == "where":
+            where = person.location if person is not None and arena.location(
+                person.location) is not None else person.room if person is not None else None
+            if where is None:  # nobody of that name in the house: the operator is silent
+                break
+            replies.append(f"the {where}")
+            completed.setdefault("beacon", where)
+        else:
+            away = sorted(loc.name for loc in arena.locations if loc.beacon
+                          and (person is None or loc.room != person.room))
+            goal = away[zlib.crc32(frame.raw.encode("utf-8")) % len(away)]
+            replies.append(f"the {goal}")
+            completed.setdefault("destination", goal)
+    return replies, Frame(frame=frame.frame, raw=frame.raw, parameters=completed,
+                          incomplete=frame.incomplete, missing=frame.missing,
+                          unexpected=frame.unexpected)
 
 
 @dataclass(frozen=True)
@@ -176,15 +222,28 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
     runs: list[str] = []
     with HouseWorld(arena, house_map, scenario, renderer=renderer) as house:
         world = _WatchedRobot(house, parser, list(texts), planner=planner)
-        people = lambda: {q.name: q.location for q in world.people}  # noqa: E731
+
+        def truth() -> Truth:
+            return take_truth(house, {q.name: q.location for q in world.people},
+                              held=world.held, operator_at=world.operator_at,
+                              operator_object=world.operator_object_at)
         for first in range(0, len(texts), PER_RUN):
             batch = texts[first:first + PER_RUN]
             marks: list[tuple[int, Truth]] = []
             stops: list[int] = []
+            judged: list[Frame] = []
 
-            def on_say(text: str, marks=marks) -> None:
+            def on_say(text: str, marks=marks, batch=batch, judged=judged) -> None:
                 if text.startswith(MARK):
-                    marks.append((len(world.said) - 1, take_truth(house, people())))
+                    now = truth()
+                    marks.append((len(world.said) - 1, now))
+                    world.operator_at, world.operator_object_at = DESIGNATED_START, None
+                    world.held.pop(OPERATOR_OBJECT, None)
+                    if len(marks) <= len(batch):
+                        replies, frame = operator_answers(arena, parser.parse(
+                            batch[len(marks) - 1]), now)
+                        world.operator_replies = replies
+                        judged.append(frame)
             world.on_say = on_say
             executor = Executor(GpsrLibrary(), gpsr_memory(world, arena, store), store,
                                 poll_period=0.01)
@@ -194,7 +253,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
             outcome = result.outcome.value
             runs.append("ended" if operator.ended else outcome if outcome == "completed"
                         else f"{outcome}: {result.error}")
-            final = take_truth(house, people())
+            final = truth()
             for i, text in enumerate(batch):
                 frame = parser.parse(text)
                 graph = subtask_graph_of(frame, store)
@@ -203,7 +262,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
                                                  judge(frame, [], final, final), ()))
                 else:
                     results.append(_served(world.said, marks, i, stops, text, frame, graph,
-                                           final))
+                                           final, judged[i]))
                 if on_result is not None:
                     on_result(results[-1])
         world.on_say = None
@@ -213,7 +272,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
 
 
 def _served(said_all: list[str], marks: list, i: int, stops: list[int], text: str,
-            frame: Frame, graph: str, final: Truth) -> CommandResult:
+            frame: Frame, graph: str, final: Truth, judged: Frame) -> CommandResult:
     """The result of the ``i``-th command of a run, which the parent took."""
     start = marks[i][0]
     end = marks[i + 1][0] if i + 1 < len(marks) else len(said_all)
@@ -223,7 +282,7 @@ def _served(said_all: list[str], marks: list, i: int, stops: list[int], text: st
     said = said_all[start:end]
     outcome = "not reached" if not finished else "stopped" if (i + 1) in stops \
         else "not served" if graph == NOT_SERVED_GRAPH else "done"
-    return CommandResult(text, frame, graph, outcome, judge(frame, said, marks[i][1], after),
+    return CommandResult(text, frame, graph, outcome, judge(judged, said, marks[i][1], after),
                          tuple(said))
 
 

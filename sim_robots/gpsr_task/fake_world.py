@@ -9,6 +9,16 @@ listens to answers at once: the operator at the start position, else the first p
 room (a person scripted ``answers=False`` never answers; ``helpful=False`` says no). A person
 who says yes follows the robot on its next move (guided, or carrying the object).
 
+Carrying (the thesis's robot cannot pick things up; people carry for it): whoever says yes to
+the robot takes up the object the robot named since it last listened (:func:`named_object`) —
+a person only one lying in the robot's room, the operator one anywhere in the house (asked to
+bring it, the operator knows where it is), else the operator's own object
+(:data:`OPERATOR_OBJECT`, "take this object from me"). Carried objects go where their carrier
+follows the robot. There the carrier gives them to the person the robot asks to take them
+(:data:`HAND_OVER`: "please take it from my operator"), to the operator at the start, or
+leaves them on the placement when the robot moves on; elsewhere keeps them. :attr:`FakeWorld.held`
+says who holds what; the referee reads it with the house's bodies.
+
 Speech is parsed as the robot's front end parses it: :class:`~sim_robots.gpsr.parser.FrameParser`
 for the command and dialogue framesets, :func:`~sim_robots.gpsr_task.primitives.location_frame`
 for ``location``. A reply may also be given as a ready :class:`Frame`.
@@ -26,6 +36,26 @@ from sim_robots.gpsr_task.scenario import Person
 from sim_robots.gpsr_task.world_api import Position, Scan, SeenObject, SeenPerson
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
+
+OPERATOR = "operator"
+"""The holder name of the operator (who has no body in the house)."""
+HAND_OVER = ("take it from my", "take the object from my")
+"""What the robot says (normalised) to ask the person it is with to take what was brought."""
+OPERATOR_OBJECT = "the operator's object"
+"""The object the operator hands over for "take this object from me" (``placeobj``)."""
+
+
+def named_object(arena: Arena, words: Iterable[str]) -> str | None:
+    """The arena object the robot named last in ``words`` (the longest name at that place),
+    or None."""
+    names = sorted((o.name for o in arena.objects), key=len, reverse=True)
+    for text in reversed(list(words)):
+        padded = f" {normalise(text)} "
+        found = [(padded.rfind(f" {normalise(n)} "), n) for n in names]
+        found = [(at, n) for at, n in found if at >= 0]
+        if found:
+            return max(found, key=lambda f: (f[0] + len(f[1]), len(f[1])))[1]
+    return None
 
 
 @dataclass
@@ -100,6 +130,15 @@ class FakeWorld:
     pressed: set[str] = field(default_factory=set)
     followers: list[FakePerson] = field(default_factory=list)
     on_say: Callable[[str], None] | None = None
+    held: dict[str, str] = field(default_factory=dict)
+    """object -> who holds it (a person's name or :data:`OPERATOR`)."""
+    operator_follows: bool = False
+    operator_at: str = START
+    """Where the operator is (they follow the robot when they agreed to help)."""
+    operator_object_at: str | None = None
+    """The placement the operator's own object was put on (None: not given up)."""
+    _asked_from: int = field(default=0, init=False, repr=False)
+    _brought: tuple[str, set[str]] | None = field(default=None, init=False, repr=False)
 
     # --- map ---------------------------------------------------------------------------------
     def _room_of(self, place: str) -> str | None:
@@ -123,6 +162,8 @@ class FakeWorld:
     # --- abilities ---------------------------------------------------------------------------
     def say(self, text: str) -> None:
         self.said.append(text)
+        if self._brought is not None and any(h in normalise(text) for h in HAND_OVER):
+            self._hand_over()
         if self.on_say is not None:
             self.on_say(text)
 
@@ -131,17 +172,83 @@ class FakeWorld:
             return False
         if not self.knows(place):
             return False
+        self._leave()
         self.place = place
         self.path.append(place)
         location = self.arena.location(place)
+        carriers = {p.name for p in self.followers} | (
+            {OPERATOR} if self.operator_follows else set())
         for person in self.followers:
             person.location = location.name if location is not None else place
+        if self.operator_follows:
+            self.operator_at = location.name if location is not None else place
         self.followers = []
+        self.operator_follows = False
+        self._arrive(place, carriers)
         return True
+
+    # --- carrying (module doc) -----------------------------------------------------------------
+    def _arrive(self, place: str, carriers: set[str]) -> None:
+        """Carriers followed the robot to ``place``: at the start the operator takes what they
+        carry; elsewhere they wait to be told whom to give it to (:data:`HAND_OVER`), else
+        leave it on the placement when the robot moves on (:meth:`_leave`)."""
+        carried = [o for o, holder in self.held.items() if holder in carriers]
+        if place.lower() == START:
+            for obj in carried:
+                self.held[obj] = OPERATOR
+        elif carried:
+            self._brought = (place, carriers)
+
+    def _hand_over(self) -> None:
+        """The robot asked the person here to take what its carriers brought."""
+        place, carriers = self._brought or ("", set())
+        taker = next((p.name for p in self.present() if p.name not in carriers), None)
+        if taker is not None:
+            for obj, holder in list(self.held.items()):
+                if holder in carriers:
+                    self.held[obj] = taker
+
+    def _leave(self) -> None:
+        """The robot moves on: what its carriers still hold is left on the placement there."""
+        place, carriers = self._brought or ("", set())
+        self._brought = None
+        location = self.arena.location(place)
+        if location is None or not location.placement:
+            return
+        for obj, holder in list(self.held.items()):
+            if holder in carriers:
+                del self.held[obj]
+                if obj == OPERATOR_OBJECT:
+                    self.operator_object_at = location.name
+                else:
+                    self._put_object(obj, location.name)
+
+    def _take_up(self, holder: str) -> None:
+        """``holder`` agreed to help: they take up the object the robot asked about."""
+        obj = named_object(self.arena, self.said[self._asked_from:])
+        if obj is not None and obj not in self.held and (
+                holder == OPERATOR or self._object_room(obj) == self.current_room()):
+            self.held[obj] = holder
+        elif holder == OPERATOR and OPERATOR_OBJECT not in self.held:
+            self.held[OPERATOR_OBJECT] = OPERATOR
+
+    def _object_room(self, obj: str) -> str | None:
+        """The room the object lies in (None when held or absent)."""
+        if obj in self.held:
+            return None
+        lying = next((o for o in self.objects if o.name == obj), None)
+        return self._room_of(lying.location) if lying is not None else None
+
+    def _put_object(self, obj: str, placement: str) -> None:
+        """Lay ``obj`` on ``placement``."""
+        for lying in self.objects:
+            if lying.name == obj:
+                lying.location = placement
 
     def scan(self, *, token: CancelToken | None) -> Scan:
         room = self.current_room()
-        here = [o for o in self.objects if self._room_of(o.location) == room]
+        here = [o for o in self.objects
+                if o.name not in self.held and self._room_of(o.location) == room]
         people = [p for p in self.people if self._room_of(p.location) == room]
         return Scan(room=room, objects=tuple(
             SeenObject(o.name, o.category, o.location, o.position, o.size, o.mass) for o in here),
@@ -174,9 +281,17 @@ class FakeWorld:
 
     # --- dialogue ----------------------------------------------------------------------------
     def listen(self, frameset: str, deliver: Callable[[Frame], None]) -> None:
+        at_start = self.place.lower() == START
+        speaker = None if at_start else next(iter(self.present()), None)
         reply = self._reply(frameset)
         if reply is not None:
-            deliver(reply if isinstance(reply, Frame) else self.parse(reply, frameset))
+            frame = reply if isinstance(reply, Frame) else self.parse(reply, frameset)
+            if frameset == "yesno" and frame.frame == "yes" and (at_start or speaker):
+                if at_start:
+                    self.operator_follows = True
+                self._take_up(OPERATOR if at_start else speaker.name)
+            self._asked_from = len(self.said)
+            deliver(frame)
 
     def parse(self, text: str, frameset: str) -> Frame:
         """``text`` as the robot's front end hears it in ``frameset``."""

@@ -8,7 +8,10 @@ and config) with the follower's twists, a step of ``dt`` simulated seconds at a 
 the cancel token every step; ``scan`` turns the camera detector
 (:class:`~sim_robots.gpsr_task.detector.Detector`) around where the robot stands. Dialogue,
 the tablet and the operator are the fake world's, its people made from the scenario's; a person
-who agreed to follow is moved to the robot's destination. ``pace`` wall seconds are waited
+who agreed to follow is moved to the robot's destination, and what people carry for the robot
+(:attr:`~sim_robots.gpsr_task.fake_world.FakeWorld.held`) moves with them: a held object's body
+is put beside its holder (the operator's beside the robot), one put down on the placement's
+top. ``pace`` wall seconds are waited
 (on the token, so a stop wakes it) per step: 0 runs as fast as the machine allows.
 
 Dropped for now: driving through the ROS ``cmd_vel`` topic (the ROS bridge of issue 12 item 2
@@ -20,10 +23,12 @@ import dataclasses
 import math
 from collections.abc import Callable
 
+import pybullet as p
+
 from sim_robots.config import RobotConfig
 from sim_robots.gpsr.parser import FrameParser
 from sim_robots.gpsr_task.detector import Detector
-from sim_robots.gpsr_task.fake_world import FakePerson, FakeWorld
+from sim_robots.gpsr_task.fake_world import OPERATOR, FakePerson, FakeWorld
 from sim_robots.gpsr_task.house import HouseWorld
 from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
 from sim_robots.gpsr_task.world_api import Position, Scan
@@ -33,6 +38,9 @@ from taig_interfaces_py import Frame
 
 ARRIVED = 0.1
 """Distance (m) at which a waypoint counts as reached (the last one: a quarter of it)."""
+STAND_OFF = 0.8
+"""How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
+front of its camera, not under it."""
 MAX_STEPS = 20000
 """Most follower steps one move may take (a stuck follower ends the move as failed)."""
 
@@ -43,8 +51,7 @@ class HouseRobotWorld(FakeWorld):
     def __init__(self, house: HouseWorld, parser: FrameParser | None = None,
                  operator: list[str | Frame] | None = None, *, robot: str = "pepper",
                  dt: float = 0.05, pace: float = 0.0, planner: Planner | None = None) -> None:
-        people = [FakePerson(q.name, q.gender, q.location, q.pose, q.gesture, q.shirt,
-                             q.helpful, q.answers) for q in house.scenario.people]
+        people = [FakePerson.of(q) for q in house.scenario.people]
         super().__init__(house.arena, parser, people=people, operator=list(operator or []),
                          start_room=house.map.start_room)
         self.house = house
@@ -94,18 +101,57 @@ class HouseRobotWorld(FakeWorld):
         if (token is not None and token.cancelled) or not self.knows(place):
             return False
         try:
-            path = self.planner.path_to(self.xy, place)
+            path = self._stand_off(self.planner.path_to(self.xy, place), place)
         except NavigationError:
             return False
         if not self._drive(path, token):
             return False
         guided = list(self.followers)
         super().go_to(place, token=token)
+        behind = (self.xy[0] - 0.6 * math.cos(self.robot.pose[2]),
+                  self.xy[1] - 0.6 * math.sin(self.robot.pose[2]))
         for person in guided:
-            self.house.move_body(self.house.body_of("person", person.name),
-                                 (self.xy[0] - 0.6 * math.cos(self.robot.pose[2]),
-                                  self.xy[1] - 0.6 * math.sin(self.robot.pose[2])))
+            self.house.move_body(self.house.body_of("person", person.name), behind)
+        for obj, holder in self.held.items():
+            if obj in self.house.scenario.object_locations:
+                at = behind if holder == OPERATOR else self.house.position(
+                    self.house.body_of("person", holder))[:2]
+                self.house.move_body(self.house.body_of("object", obj), at)
         return True
+
+    def _stand_off(self, path: list[tuple[float, float]], place: str
+                   ) -> list[tuple[float, float]]:
+        """``path`` cut :data:`STAND_OFF` short of ``place``'s waiting spot (a beacon whose
+        spot is the goal), so the robot faces it, when the path is long enough and the stop is
+        free."""
+        spot = next((pl.spot for name, pl in self.house.map.places.items()
+                     if name.lower() == place.strip().lower() and pl.spot), None)
+        if spot is None or len(path) < 2 or math.dist(path[-1], spot) > 1e-6:
+            return path
+        left = STAND_OFF
+        for i in range(len(path) - 1, 0, -1):
+            (ax, ay), (bx, by) = path[i - 1], path[i]
+            leg = math.hypot(bx - ax, by - ay)
+            if leg >= left:
+                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
+                if math.dist(stop, path[0]) < ARRIVED or not self.planner.is_free(*stop):
+                    return path
+                return [*path[:i], stop]
+            left -= leg
+        return path
+
+    def _object_room(self, obj: str) -> str | None:
+        if obj in self.held or obj not in self.house.scenario.object_locations:
+            return None
+        where = self.house.where_is(obj)
+        return self.house.map.places[where].room if where is not None else None
+
+    def _put_object(self, obj: str, placement: str) -> None:
+        place, body = self.house.map.places[placement], self.house.body_of("object", obj)
+        _, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.house.client)
+        top = place.size[2] + self.house.map.objects[obj].size[2] / 2
+        p.resetBasePositionAndOrientation(body, [place.pose[0], place.pose[1], top], quat,
+                                          physicsClientId=self.house.client)
 
     def scan(self, *, token: CancelToken | None) -> Scan:
         return self.detector.scan(*self.xy)

@@ -1,35 +1,58 @@
-"""A referee for GPSR commands in the house: what the robot reported, against the ground truth.
+"""A referee for GPSR commands in the house: what the robot reported, and where things and
+people ended, against the ground truth.
 
 :func:`judge` takes a command's frame, the lines the robot said while serving it, and the house
-as it was when the command was given (:class:`Truth`, taken by :func:`take_truth`), and gives a
-:class:`Verdict`. Each family of frames has its rule (:data:`RULES`):
+as it was when the command was given and after it (:class:`Truth`, taken by
+:func:`take_truth`), and gives a :class:`Verdict`. Each family of frames has its rule
+(:data:`RULES`):
 
-- *find* (``findobjcat``, ``retrieveobjfrom``, ``retrieveobj``): did the robot say it found the
-  object (or one of the category) exactly when one was there?
+- *find* (``findobjcat``): did the robot say it found the object (or one of the category)
+  exactly when one was there?
+- *bring* (``retrieveobj``, ``retrieveobjfrom``): did the object end with the operator (held in
+  the start's room, or lying there)? When it was not there: did the robot say so?
+- *deliver* (``deliverobjfrom``, ``deliverobjname``, ``deliverobjgesture``): did the object end
+  in the hands of the person named (of a person with the gesture in the room)?
+- *place* (``placeobj``, ``takeplaceobj``): did the object (the operator's own, for
+  ``placeobj``) end on the destination?
 - *count* (``count_objcat``, ``find_threecat``, ``countgp``): is the number it reported the
   number there?
-- *extreme* (``findobjcatextreme``): did it name the object with the property, by the map's
-  sizes and masses?
+- *extreme* (``findobjcatextreme``, ``findthreecatextreme``): did it name the object(s) with
+  the property, by the map's sizes and masses (ties count either way)?
 - *person* (``find_person_attr``): did it say it found a person with the attribute exactly when
   one was there? ``ngpperson`` (pose or gender): did it report the true value?
-- *guide* (``guide``): is the person who waited at the beacon now in the destination's room?
+- *name* (``nameperson``, ``ngpperson`` asking the name): is the name it told last that of a
+  person at the place?
+- *talk* (``talk_nameplace``, ``talkggpplace``): did it say the talk phrase's answer
+  (talk.yaml at the command's time; numbers masked, the clock moves) exactly when the person
+  was there?
+- *guide* (``guide``, ``guidenostart``, ``guidenoend``, ``guidenothing``, ``follow``): did the
+  person named — not just anyone at the beacon — end in the destination's room? The operator
+  answers a ``guidenoend`` or ``guidenothing`` robot's questions; the caller puts those answers
+  in the frame it judges, else the command is not scored.
 
-Every other frame is reported unscored, with the reason. Design: the referee reads the robot's
-words and the simulator's bodies, never the robot's memory, as a human referee would.
+Wherever the thing or person was not where the command said, the right report is that the
+robot could not find it. A frame without a rule is listed in :data:`NOT_SCORED` with the
+reason; a rule can also find a command unscorable (the why says what is missing). Design: the
+referee reads the robot's words and the simulator's bodies (and what people hold), never the
+robot's memory, as a human referee would.
 """
 from __future__ import annotations
 
 import re
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from datetime import datetime
 
 from sim_robots.gpsr.arena import normalise
 from sim_robots.gpsr.vocabulary import plural
-from sim_robots.gpsr_task.primitives import DESIGNATED_START, EXTREMES
+from sim_robots.gpsr_task.fake_world import OPERATOR
+from sim_robots.gpsr_task.primitives import DESIGNATED_START, EXTREME_COUNT, EXTREMES
 from sim_robots.gpsr_task.world_api import SeenObject
 from taig_interfaces_py import Frame
 
 _NUMBER = re.compile(r"\b(\d+)\b")
+Outcome = tuple[bool | None, str]
+"""A rule's finding: success (None: cannot be scored) and why."""
 _FOUND = ("i found", "i see", "i have found")
 _NOT_FOUND = ("cannot find", "could not find", "did not find", "couldn't find")
 
@@ -58,6 +81,15 @@ class Truth:
     people: tuple[PersonTruth, ...]
     rooms: dict[str, str]
     """location -> room"""
+    held: dict[str, tuple[str, str]] = field(default_factory=dict)
+    """object -> (who holds it, their room): what people carry (left out of ``objects``);
+    the holder is a person's name or ``operator``"""
+    operator_object: str | None = None
+    """The placement the operator's own object was put on ("take this object from me")."""
+    talk: dict[str, str] = field(default_factory=dict)
+    """talk phrase -> what the robot should answer at the time (talk.yaml, filled in)"""
+    start_room: str | None = None
+    """The designated start's room (where the operator takes what is brought)."""
 
 
 @dataclass(frozen=True)
@@ -71,14 +103,20 @@ class Verdict:
     why: str
 
 
-def take_truth(house, people_locations: dict[str, str]) -> Truth:
+def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] | None = None,
+               operator_at: str = DESIGNATED_START, operator_object: str | None = None,
+               now: datetime | None = None) -> Truth:
     """The ground truth of a :class:`~sim_robots.gpsr_task.house.HouseWorld` now;
-    ``people_locations`` maps each person to the location they are at."""
+    ``people_locations`` maps each person to the location they are at, ``held`` each carried
+    object to its holder (a person, or ``operator`` at ``operator_at``),
+    ``operator_object`` is where the operator's own object was put; the talk answers are
+    those of ``now`` (default: the clock's)."""
     rooms = {name: place.room for name, place in house.map.places.items()}
+    held = dict(held or {})
     objects = {}
     for obj in house.scenario.object_locations:
         where = house.where_is(obj)
-        if where is not None:
+        if where is not None and obj not in held:
             objects[obj] = (where, rooms[where])
 
     def room_of(where: str) -> str:  # a location, a room, or the start (a guided person)
@@ -88,8 +126,14 @@ def take_truth(house, people_locations: dict[str, str]) -> Truth:
 
     people = tuple(PersonTruth(q.name, people_locations[q.name], room_of(people_locations[q.name]),
                                q.gender, q.pose, q.gesture) for q in house.scenario.people)
+    holders = {**{q.name: q.room for q in people}, OPERATOR: room_of(operator_at)}
     return Truth(objects, {o.name: o.category for o in house.arena.objects},
-                 {n: (s.size, s.mass) for n, s in house.map.objects.items()}, people, rooms)
+                 {n: (s.size, s.mass) for n, s in house.map.objects.items()}, people, rooms,
+                 held={o: (h, holders.get(h, "")) for o, h in held.items()
+                       if o in house.scenario.object_locations},
+                 operator_object=operator_object,
+                 talk={t.phrase: t.say(now) for t in house.arena.talk},
+                 start_room=house.map.start_room)
 
 
 def _at(truth: Truth, where: str) -> list[str]:
@@ -126,7 +170,7 @@ def _target(params: dict[str, str]) -> str:
     return params.get("object") or params.get("category") or ""
 
 
-def _find(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
+def _find(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
     params = frame.parameters
     where = params.get("room") or params.get("placement")
     if where is None:  # retrieveobj: its default location
@@ -138,7 +182,7 @@ def _find(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
         f"robot said {'found' if claim else 'not found' if claim is False else 'nothing'}"
 
 
-def _count(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
+def _count(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
     params = frame.parameters
     if frame.frame == "countgp":
         value = params.get("gender") or params.get("pose")
@@ -153,7 +197,7 @@ def _count(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
     return claim == n, f"{what}: {n} there, robot said {claim}"
 
 
-def _extreme(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
+def _extreme(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
     params = frame.parameters
     where = params.get("placement") or params.get("room")
     measure, largest = EXTREMES[normalise(params["obj_property"])]
@@ -162,15 +206,20 @@ def _extreme(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
     if not candidates:
         claim = _claims_found(said)
         return claim is False, f"nothing to compare at {where}; robot said {claim}"
-    def seen(o: str) -> SeenObject:
+
+    def value(o: str) -> float:
         size, mass = truth.shapes[o]
-        return SeenObject(o, truth.categories[o], where, (0, 0, 0), size, mass)
-    best = (max if largest else min)(candidates, key=lambda o: measure(seen(o)))
-    return bool(said) and best in said[-1], f"the {params['obj_property']} at {where} is " \
-        f"{best}; robot said {said[-1] if said else 'nothing'!r}"
+        return measure(SeenObject(o, truth.categories[o], where, (0, 0, 0), size, mass))
+    ranked = sorted(candidates, key=value, reverse=largest)
+    keep = min(EXTREME_COUNT.get(frame.frame, 1), len(ranked))
+    bar = value(ranked[keep - 1])
+    told = _named_in(said[-1] if said else "", candidates)
+    good = all((value(o) >= bar) if largest else (value(o) <= bar) for o in told)
+    return len(told) == keep and good, f"the {params['obj_property']} at {where}: " \
+        f"{ranked[:keep]}; robot said {said[-1] if said else 'nothing'!r}"
 
 
-def _person(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
+def _person(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
     params = frame.parameters
     value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
     there = [q for q in truth.people if normalise(q.room) == normalise(params["room"])
@@ -180,14 +229,14 @@ def _person(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
         f"there, robot said {claim}"
 
 
-def _attribute(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
+def _gender_or_pose(frame: Frame, said, truth: Truth) -> Outcome:
     params = frame.parameters
     attr = normalise(params.get("person_attr", ""))
     where = params.get("beacon") or params.get("room") or ""
     there = [q for q in truth.people if normalise(where) in (normalise(q.location),
                                                              normalise(q.room))]
     if attr not in ("gender", "pose"):
-        return False, f"attribute {attr!r} has no rule"
+        return None, f"attribute {attr!r} has no rule"
     if not there:
         claim = _claims_found(said)
         return claim is False, f"nobody at {where}; robot said {claim}"
@@ -197,23 +246,195 @@ def _attribute(frame: Frame, said, truth: Truth) -> tuple[bool, str]:
         f"{told!r}"
 
 
-def _guide(frame: Frame, said, truth: Truth, after: Truth) -> tuple[bool, str]:
+def _the_person(truth: Truth, name: str) -> PersonTruth | None:
+    return next((q for q in truth.people if normalise(q.name) == normalise(name)), None)
+
+
+def _is_at(q: PersonTruth | None, where: str | None) -> bool:
+    return q is not None and (where is None or normalise(where) in (normalise(q.location),
+                                                                   normalise(q.room)))
+
+
+def _room(truth: Truth, where: str) -> str:
+    """The room of a location, or ``where`` itself (a room)."""
+    key = normalise(where)
+    return next((room for place, room in truth.rooms.items() if normalise(place) == key), where)
+
+
+def _named_in(line: str, names: Sequence[str]) -> list[str]:
+    words = f" {normalise(line)} "
+    return [n for n in names if f" {normalise(n)} " in words]
+
+
+def _ended(after: Truth, obj: str) -> str:
+    """Where ``obj`` is after the command, in words."""
+    if obj in after.held:
+        holder, room = after.held[obj]
+        return f"held by {holder} in the {room}"
+    if obj in after.objects:
+        return f"on the {after.objects[obj][0]}"
+    return "nowhere in the house"
+
+
+def _bring(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """retrieveobj, retrieveobjfrom: the object was there and ended with the operator (held in
+    the start's room, or lying there); not there: the robot said it could not find it."""
+    obj = frame.parameters.get("object", "")
+    where = frame.parameters.get("placement") or next(
+        (before.objects[o][0] for o in before.objects if _is(before, o, obj)), "")
+    there = [o for o in _at(before, where) if _is(before, o, obj)]
+    if not there:
+        claim = _claims_found(said)
+        return claim is False, f"no {obj} at {where}; robot said " \
+            f"{'not found' if claim is False else claim}"
+    home = before.start_room
+    held = after.held.get(there[0])
+    ok = (held is not None and (held[0] == OPERATOR or held[1] == home)) or (
+        there[0] in after.objects and after.objects[there[0]][1] == home)
+    return ok, f"{there[0]} was at {where}, ended {_ended(after, there[0])} (start: {home})"
+
+
+def _deliver(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """deliverobjfrom, deliverobjname, deliverobjgesture: the object ended in the hands of the
+    person named (or one with the gesture in the room); when the object or the person was not
+    there, the robot said it could not find them."""
     params = frame.parameters
-    waiting = [q.name for q in truth.people if normalise(q.location) == normalise(
-        params["beacon"])]
-    goal_room = truth.rooms.get(params["destination"], params["destination"])
-    arrived = [q.name for q in after.people if q.name in waiting and q.room == goal_room]
-    return bool(waiting) == bool(arrived) and (not waiting or arrived == waiting), \
-        f"waiting at {params['beacon']}: {waiting}; in the {goal_room} after: {arrived}"
+    obj = params.get("object", "")
+    if frame.frame == "deliverobjfrom":
+        there = [o for o in _at(before, params["placement"]) if _is(before, o, obj)]
+    else:  # anywhere in the house
+        there = [o for o in [*before.objects, *before.held] if _is(before, o, obj)]
+    if "gesture" in params:
+        gesture = normalise(params["gesture"])
+        takers = [q.name for q in before.people if normalise(q.gesture or "") == gesture
+                  and normalise(q.room) == normalise(params["room"])]
+        whom = f"a person {params['gesture']} in the {params['room']}"
+    else:
+        q = _the_person(before, params["name"])
+        takers = [q.name] if _is_at(q, params["beacon"]) else []
+        whom = f"{params['name']} at the {params['beacon']}"
+    if not there or not takers:
+        claim = _claims_found(said)
+        missing = f"no {obj}" if not there else f"nobody like {whom}"
+        return claim is False, f"{missing}; robot said {'not found' if claim is False else claim}"
+    held = after.held.get(there[0])
+    ok = held is not None and held[0] in takers
+    return ok, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"
 
 
-Rule = Callable[..., tuple[bool, str]]
+def _place(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """placeobj: the operator's object ended on the destination; takeplaceobj: the object
+    ended on the destination (not where it was: the robot said it could not find it)."""
+    params = frame.parameters
+    goal = normalise(params["destination"])
+    if frame.frame == "placeobj":
+        ended = after.operator_object
+        return ended is not None and goal in (normalise(ended), normalise(_room(after, ended))), \
+            f"the operator's object ended on {ended or 'nothing (still held)'}"
+    obj = params.get("object", "")
+    where = params.get("placement") or next(
+        (before.objects[o][0] for o in before.objects if _is(before, o, obj)), "")
+    there = [o for o in _at(before, where) if _is(before, o, obj)]
+    if not there:
+        claim = _claims_found(said)
+        return claim is False, f"no {obj} at {where}; robot said " \
+            f"{'not found' if claim is False else claim}"
+    lying = after.objects.get(there[0])
+    ok = lying is not None and there[0] not in after.held and goal in (
+        normalise(lying[0]), normalise(lying[1]))
+    return ok, f"{there[0]} from {where} to {params['destination']}: ended " \
+        f"{_ended(after, there[0])}"
+
+
+_DIGITS = re.compile(r"\d+")
+
+
+def _told(said: Sequence[str], answer: str) -> bool:
+    """Whether a line said holds ``answer`` (numbers masked: the time may have moved on)."""
+    key = _DIGITS.sub("#", normalise(answer))
+    return any(key in _DIGITS.sub("#", normalise(line)) for line in said)
+
+
+def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """talk_nameplace, talkggpplace: the robot said the talk phrase's answer (talk.yaml, at the
+    command's time) exactly when the person was there."""
+    params = frame.parameters
+    answer = next((a for t, a in before.talk.items()
+                   if normalise(t) == normalise(params["talk"])), None)
+    if answer is None:
+        return None, f"the truth has no answer for {params['talk']!r} (talk.yaml)"
+    if frame.frame == "talk_nameplace":
+        there = _is_at(_the_person(before, params["name"]), params["beacon"])
+        whom = f"{params['name']} at the {params['beacon']}"
+    else:
+        value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
+        there = any(normalise(q.room) == normalise(params["room"])
+                    and normalise(value) in (q.gender, q.pose, normalise(q.gesture or ""))
+                    for q in before.people)
+        whom = f"a person {value} in the {params['room']}"
+    told = _told(said, answer)
+    return told is there, f"{whom}: {'there' if there else 'not there'}; the answer " \
+        f"{answer!r} {'was' if told else 'was not'} said"
+
+
+def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """nameperson (and ngpperson asking the name): the name told last is the name of a person
+    at the place; nobody there: the robot said it found nobody."""
+    where = frame.parameters.get("beacon") or frame.parameters.get("room") or ""
+    there = [q.name for q in before.people if _is_at(q, where)]
+    if not there:
+        claim = _claims_found(said)
+        return claim is False, f"nobody at {where}; robot said " \
+            f"{'not found' if claim is False else claim}"
+    told = _named_in(said[-1] if said else "", [q.name for q in before.people])
+    return bool(told) and set(told) <= set(there), f"at {where}: {there}; robot told " \
+        f"{told or 'no name'}"
+
+
+def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """guide, guidenostart, guidenoend, guidenothing, follow: the person named, where the
+    command (or the operator) said they were, ended in the destination's room. Not there: the
+    robot said it could not find them."""
+    params = frame.parameters
+    if not params.get("destination"):
+        return None, "no destination to check (the operator's answer was not given)"
+    q = _the_person(before, params["name"])
+    beacon = params.get("beacon")
+    if not _is_at(q, beacon):
+        claim = _claims_found(said)
+        return claim is False, f"{params['name']} was not at {beacon or 'any place'}; robot " \
+            f"said {'not found' if claim is False else claim}"
+    goal = normalise(_room(before, params["destination"]))
+    moved = _the_person(after, params["name"])
+    ok = moved is not None and normalise(moved.room) == goal
+    return ok, f"{q.name} was at the {q.location}; after: in the " \
+        f"{moved.room if moved else '?'} (goal: the {goal})"
+
+
+def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> Outcome:
+    if normalise(frame.parameters.get("person_attr", "")) == "name":
+        return _name(frame, said, truth, after)
+    return _gender_or_pose(frame, said, truth)
+
+
+Rule = Callable[[Frame, Sequence[str], Truth, Truth], Outcome]
 RULES: dict[str, Rule] = {
-    "findobjcat": _find, "retrieveobjfrom": _find, "retrieveobj": _find,
+    "findobjcat": _find, "retrieveobjfrom": _bring, "retrieveobj": _bring,
     "count_objcat": _count, "find_threecat": _count, "countgp": _count,
-    "findobjcatextreme": _extreme, "find_person_attr": _person, "ngpperson": _attribute,
+    "findobjcatextreme": _extreme, "findthreecatextreme": _extreme,
+    "find_person_attr": _person, "ngpperson": _attribute, "nameperson": _name,
+    "deliverobjfrom": _deliver, "deliverobjname": _deliver, "deliverobjgesture": _deliver,
+    "placeobj": _place, "takeplaceobj": _place,
+    "talk_nameplace": _talk, "talkggpplace": _talk,
+    "guide": _guide, "guidenostart": _guide, "guidenoend": _guide, "guidenothing": _guide,
+    "follow": _guide,
 }
-"""Each scored frame's rule (``guide`` also needs the house after the command: :func:`judge`)."""
+"""Each scored frame's rule: (frame, said, truth before, truth after) -> (success, why), the
+success None when this command cannot be scored (the why says what is missing)."""
+
+NOT_SCORED: dict[str, str] = {}
+"""Command frames the referee does not score, and why (every frame of the command grammar is
+in :data:`RULES` or here; ``tests/gpsr_task/test_referee.py`` checks it)."""
 
 
 def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Verdict:
@@ -221,10 +442,11 @@ def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Ver
     name = frame.frame
     if name is None or frame.incomplete:
         return Verdict(name, False, False, "the command was not understood or incomplete")
-    if name == "guide":
-        ok, why = _guide(frame, said, before, after)
-    elif name in RULES:
-        ok, why = RULES[name](frame, said, before)
-    else:
-        return Verdict(name, False, False, f"no referee rule for {name!r} yet")
+    rule = RULES.get(name)
+    if rule is None:
+        why = NOT_SCORED.get(name, f"no referee rule for {name!r}")
+        return Verdict(name, False, False, why)
+    ok, why = rule(frame, list(said), before, after)
+    if ok is None:
+        return Verdict(name, False, False, why)
     return Verdict(name, True, ok, why)

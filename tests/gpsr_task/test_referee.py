@@ -2,10 +2,14 @@
 and says which frames it does not score."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
+from sim_robots.gpsr.frames import FRAMESETS
+from sim_robots.gpsr.grammar import CommandGrammar
 from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.referee import PersonTruth, Truth, judge, take_truth
+from sim_robots.gpsr_task.referee import NOT_SCORED, RULES, PersonTruth, Truth, judge, take_truth
 from sim_robots.gpsr_task.scenario import load_scenario
 from taig_interfaces_py import Frame
 
@@ -15,8 +19,12 @@ TRUTH = Truth(
     categories={"apple": "fruit", "orange": "fruit", "coke": "drink"},
     shapes={"apple": ((0.08, 0.08, 0.08), 0.2), "orange": ((0.1, 0.1, 0.1), 0.25),
             "coke": ((0.07, 0.07, 0.12), 0.35)},
-    people=(PersonTruth("Robin", "couch", "living room", "female", "sitting", "waving"),),
-    rooms={"couch": "living room", "bed": "bedroom", "counter": "kitchen"})
+    people=(PersonTruth("Robin", "couch", "living room", "female", "sitting", "waving"),
+            PersonTruth("James", "bed", "bedroom", "male", "lying", None)),
+    rooms={"couch": "living room", "bed": "bedroom", "counter": "kitchen", "sink": "kitchen",
+           "desk": "bedroom", "entrance": "corridor"},
+    talk={"the day of the week": "It is Tuesday.", "the time": "It is 16:05."},
+    start_room="corridor")
 
 
 def _f(frame_name, **parameters):
@@ -50,26 +58,153 @@ def test_rules(frame, said, success):
     assert verdict.scored and verdict.success is success, verdict.why
 
 
-def test_guide_is_scored_on_where_the_person_ended():
-    frame = _f("guide", name="robin", beacon="couch", destination="bed")
-    moved = Truth(TRUTH.objects, TRUTH.categories, TRUTH.shapes,
-                  (PersonTruth("Robin", "bed", "bedroom", "female", "sitting", "waving"),),
-                  TRUTH.rooms)
-    assert judge(frame, [], TRUTH, moved).success
-    assert not judge(frame, [], TRUTH, TRUTH).success
+def _after(**changes) -> Truth:
+    """TRUTH with some objects held (``held={obj: holder}``), some moved (``moved={obj:
+    placement}``), people moved (``people={name: location}``) or other fields changed."""
+    held = {o: (h, {"operator": "corridor", "Robin": "living room",
+                    "James": "bedroom"}[h]) for o, h in changes.pop("held", {}).items()}
+    objects = {o: v for o, v in TRUTH.objects.items() if o not in held}
+    objects.update({o: (pl, TRUTH.rooms[pl]) for o, pl in changes.pop("moved", {}).items()})
+    people = tuple(replace(q, location=loc, room=TRUTH.rooms.get(loc, loc))
+                   if (loc := changes.get("people", {}).get(q.name)) else q
+                   for q in TRUTH.people)
+    changes.pop("people", None)
+    return replace(TRUTH, objects=objects, held=held, people=people, **changes)
+
+
+FOUND_ROBIN = "I went to the room you asked me to go to and I found Robin."
+TOLD = "Hello! Nice to meet you. My operator asked me to tell you It is Tuesday.."
+
+
+@pytest.mark.parametrize("frame, said, after, success", [
+    # bring: the object ends with the operator; absent, the robot says it is not found
+    (_f("retrieveobj", object="coke"), [], _after(held={"coke": "operator"}), True),
+    (_f("retrieveobj", object="coke"), [], _after(held={"coke": "James"}), False),
+    (_f("retrieveobj", object="coke"), [], _after(), False),
+    (_f("retrieveobjfrom", object="coke", placement="counter"),
+     ["I cannot find the object here. I will go back."], _after(), True),
+    (_f("retrieveobjfrom", object="coke", placement="counter"), ["I found coke in counter."],
+     _after(), False),
+    # deliver: the object ends in the named person's hands
+    (_f("deliverobjname", object="coke", name="robin", beacon="couch"), [],
+     _after(held={"coke": "Robin"}), True),
+    (_f("deliverobjname", object="coke", name="robin", beacon="couch"), [],
+     _after(held={"coke": "James"}), False),
+    (_f("deliverobjfrom", object="apple", placement="counter", name="robin", beacon="couch"),
+     [], _after(held={"apple": "Robin"}), True),
+    (_f("deliverobjfrom", object="apple", placement="counter", name="robin", beacon="couch"),
+     [], _after(), False),
+    (_f("deliverobjname", object="coke", name="james", beacon="couch"),
+     ["I cannot find james here to deliver the coke to."], _after(), True),
+    (_f("deliverobjname", object="coke", name="james", beacon="couch"),
+     ["Hello! You must be james."], _after(held={"coke": "Robin"}), False),
+    (_f("deliverobjgesture", object="coke", gesture="waving", room="living room"), [],
+     _after(held={"coke": "Robin"}), True),
+    (_f("deliverobjgesture", object="coke", gesture="waving", room="living room"), [],
+     _after(held={"coke": "operator"}), False),
+    # place: the object ends on the destination
+    (_f("placeobj", destination="desk"), [], _after(operator_object="desk"), True),
+    (_f("placeobj", destination="desk"), [], _after(), False),
+    (_f("placeobj", destination="desk"), [], _after(operator_object="bed"), False),
+    (_f("takeplaceobj", object="coke", destination="desk"), [], _after(moved={"coke": "desk"}),
+     True),
+    (_f("takeplaceobj", object="coke", placement="sink", destination="desk"), [],
+     _after(held={"coke": "James"}), False),
+    (_f("takeplaceobj", object="coke", placement="counter", destination="desk"),
+     ["I cannot find the object here. I will go back"], _after(), True),
+    # talk: the talk phrase's answer is said exactly when the person is there
+    (_f("talk_nameplace", name="robin", beacon="couch", talk="the day of the week"), [TOLD],
+     _after(), True),
+    (_f("talk_nameplace", name="robin", beacon="couch", talk="the day of the week"),
+     ["I will go back now."], _after(), False),
+    (_f("talk_nameplace", name="james", beacon="couch", talk="the day of the week"), [TOLD],
+     _after(), False),
+    (_f("talkggpplace", room="living room", gesture="waving", talk="the time"),
+     ["My operator asked me to tell you It is 16:06."], _after(), True),
+    (_f("talkggpplace", room="bedroom", gesture="waving", talk="the time"),
+     ["My operator asked me to tell you It is 16:06."], _after(), False),
+    # name: the name told is that of the person there
+    (_f("nameperson", beacon="couch"), [FOUND_ROBIN], _after(), True),
+    (_f("nameperson", beacon="couch"), [FOUND_ROBIN.replace("Robin", "James")], _after(),
+     False),
+    (_f("nameperson", beacon="couch"), [FOUND_ROBIN.replace("Robin", "someone")], _after(),
+     False),
+    (_f("nameperson", room="kitchen"), ["I did not find anyone at kitchen."], _after(), True),
+    (_f("ngpperson", person_attr="name", room="bedroom"),
+     [FOUND_ROBIN.replace("Robin", "James")], _after(), True),
+    # guide and follow: the person named ends in the destination's room
+    (_f("guide", name="robin", beacon="couch", destination="bed"), [],
+     _after(people={"Robin": "bed"}), True),
+    (_f("guide", name="robin", beacon="couch", destination="bed"), [], _after(), False),
+    (_f("guide", name="james", beacon="couch", destination="kitchen"), [],
+     _after(people={"Robin": "counter"}), False),  # someone else was guided
+    (_f("guide", name="james", beacon="couch", destination="kitchen"),
+     ["I cannot find james here to guide from couch to kitchen. I will return."], _after(),
+     True),
+    (_f("guidenostart", name="robin", destination="bedroom"), [],
+     _after(people={"Robin": "bed"}), True),
+    (_f("guidenostart", name="robin", destination="kitchen"), [],
+     _after(people={"Robin": "bed"}), False),
+    (_f("guidenoend", name="james", beacon="bed", destination="kitchen"), [],
+     _after(people={"James": "counter"}), True),
+    (_f("guidenothing", name="james", beacon="bed", destination="kitchen"), [], _after(),
+     False),
+    (_f("follow", name="robin", beacon="couch", destination="kitchen"), [],
+     _after(people={"Robin": "counter"}), True),
+    (_f("follow", name="robin", beacon="couch", destination="kitchen"), [], _after(), False),
+    # three extremes: all of the three (here: both) best, ties either way
+    (_f("findthreecatextreme", obj_property="lightest", placement="counter"),
+     ["I have found the lightest apple and orange in the counter."], _after(), True),
+    (_f("findthreecatextreme", obj_property="lightest", placement="counter"),
+     ["I have found the lightest apple in the counter."], _after(), False),
+])
+def test_rules_on_where_things_ended(frame, said, after, success):
+    verdict = judge(frame, said, TRUTH, after)
+    assert verdict.scored and verdict.success is success, verdict.why
+
+
+def test_guide_without_a_destination_is_not_scored():
+    verdict = judge(_f("guidenoend", name="robin", beacon="couch"), [], TRUTH, TRUTH)
+    assert not verdict.scored and "destination" in verdict.why
+    verdict = judge(_f("follow", name="robin", beacon="couch"), [], TRUTH, TRUTH)
+    assert not verdict.scored
+
+
+def test_talk_without_answers_in_the_truth_is_not_scored():
+    frame = _f("talk_nameplace", name="robin", beacon="couch", talk="the day of the week")
+    bare = replace(TRUTH, talk={})
+    verdict = judge(frame, [TOLD], bare, bare)
+    assert not verdict.scored and "talk.yaml" in verdict.why
+
+
+def test_every_frame_of_the_generator_has_a_rule_or_a_reason(arena):
+    frames = set(CommandGrammar(arena).frames("gpsr"))
+    assert frames == set(FRAMESETS["gpsr"])
+    assert frames <= set(RULES) | set(NOT_SCORED)
+    assert set(RULES) | set(NOT_SCORED) <= frames  # no rule for a frame that is not said
+    assert all(NOT_SCORED.values())
+    for name, why in NOT_SCORED.items():
+        assert judge(_f(name), [], TRUTH, TRUTH).why == why
 
 
 def test_unscored_frames_say_why():
-    verdict = judge(_f("placeobj", destination="bed"), ["..."], TRUTH, TRUTH)
-    assert (verdict.scored, verdict.why) == (False, "no referee rule for 'placeobj' yet")
     incomplete = Frame(frame="findobjcat", raw="", parameters={"object": "apple"},
                        incomplete=True, missing=("room",))
-    assert not judge(incomplete, [], TRUTH, TRUTH).scored
+    verdict = judge(incomplete, [], TRUTH, TRUTH)
+    assert not verdict.scored and "incomplete" in verdict.why
+    assert not judge(Frame(frame=None, raw="sing a song"), [], TRUTH, TRUTH).scored
 
 
 def test_truth_is_read_from_the_house(arena, house_map):
     scenario = load_scenario(arena, "episode_1")
     with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
-        truth = take_truth(house, {q.name: q.location for q in scenario.people})
+        people = {q.name: q.location for q in scenario.people}
+        truth = take_truth(house, people)
+        carried = take_truth(house, people, held={"apple": "Mary", "cup": "operator"},
+                             operator_at="designated_start", operator_object="desk")
     assert truth.objects["apple"] == ("dining table", "dining room")
     assert {q.name: q.room for q in truth.people}["Mary"] == "bedroom"
+    assert truth.start_room == "corridor" and truth.held == {}
+    assert set(truth.talk) == {t.phrase for t in arena.talk}
+    assert carried.held == {"apple": ("Mary", "bedroom"), "cup": ("operator", "corridor")}
+    assert "apple" not in carried.objects and carried.operator_object == "desk"

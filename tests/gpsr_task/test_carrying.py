@@ -1,0 +1,91 @@
+"""People carry for the robot: whoever agrees takes up the object the robot named, goes where
+the robot leads and puts it on the placement, hands it to the person there or to the operator;
+the scripted operator answers the robot's questions at the start."""
+from __future__ import annotations
+
+from sim_robots.gpsr_task import gpsr_memory
+from sim_robots.gpsr_task.episode import operator_answers
+from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT, named_object
+from sim_robots.gpsr_task.referee import PersonTruth, Truth
+from taig_core import Executor, Outcome
+from taig_interfaces_py import Frame
+
+
+def _serve(world, arena, library, store, parser, text):
+    """Run the subtask graph of command ``text`` (as the parent would, from the start)."""
+    memory = gpsr_memory(world, arena, store)
+    memory.last_question_frame = frame = parser.parse(text)
+    result = Executor(library, memory, store, poll_period=0.005).run(store.load(frame.frame))
+    assert result.outcome is Outcome.COMPLETED, result.error
+
+
+def _coke(world):
+    return next(o for o in world.objects if o.name == "coke")
+
+
+def test_a_helper_takes_the_object_to_the_placement(arena, make_house, library, store, parser):
+    world = make_house(location="counter")
+    _serve(world, arena, library, store, parser, "take the coke from the sink to the desk")
+    assert world.place == "desk" and world.held == {"coke": "Robin"}  # brought here
+    world.go_to("designated_start", token=None)  # the parent goes back: Robin leaves it
+    assert _coke(world).location == "desk" and world.held == {}
+    world.place = "desk"
+    assert ("coke", "desk") in {(o.name, o.location) for o in world.scan(token=None).objects}
+
+
+def test_a_helper_brings_the_object_to_the_operator(arena, make_house, library, store, parser):
+    world = make_house(location="counter")
+    _serve(world, arena, library, store, parser, "bring me the coke from the sink")
+    assert world.held == {"coke": OPERATOR}
+    assert world.place == "designated_start"
+    world.place = "sink"
+    assert "coke" not in {o.name for o in world.scan(token=None).objects}
+
+
+def test_an_unhelpful_person_carries_nothing(arena, make_house, library, store, parser):
+    world = make_house(location="counter", helpful=False)
+    _serve(world, arena, library, store, parser, "bring me the coke from the sink")
+    assert world.held == {} and _coke(world).location == "sink"
+
+
+def test_the_operator_carries_to_the_person_named(arena, make_house, library, store, parser):
+    world = make_house(replies=["yes"])
+    _serve(world, arena, library, store, parser, "bring the coke to james at the bed")
+    assert world.held == {"coke": "James"}
+
+
+def test_the_operator_puts_their_own_object_on_the_destination(arena, make_house, library,
+                                                               store, parser):
+    world = make_house(replies=["yes"])
+    _serve(world, arena, library, store, parser, "put this object on the desk")
+    assert world.operator_at == "desk" and world.held == {OPERATOR_OBJECT: OPERATOR}
+    world.go_to("designated_start", token=None)
+    assert world.operator_object_at == "desk" and OPERATOR_OBJECT not in world.held
+
+
+def test_named_object_is_the_last_one_named(arena):
+    assert named_object(arena, ["I found the coke.", "Would you pick up the apple here?"]) \
+        == "apple"
+    assert named_object(arena, ["Where is the grape juice?"]) == "grape juice"
+    assert named_object(arena, ["Would you follow me?"]) is None
+
+
+TRUTH = Truth(objects={}, categories={}, shapes={}, rooms={"couch": "living room"},
+              people=(PersonTruth("Robin", "couch", "living room", "female", "sitting", None),))
+
+
+def test_the_operator_answers_where_and_where_to(arena):
+    frame = Frame(frame="guidenothing", raw="guide robin", parameters={"name": "robin"})
+    replies, judged = operator_answers(arena, frame, TRUTH)
+    goal = judged.parameters["destination"]
+    assert replies == ["the couch", f"the {goal}"]
+    assert judged.parameters["beacon"] == "couch"
+    assert arena.location(goal).beacon and arena.location(goal).room != "living room"
+    assert operator_answers(arena, frame, TRUTH) == (replies, judged)  # the same each time
+    assert operator_answers(arena, Frame(frame="placeobj", raw="", parameters={}), TRUTH)[0] \
+        == ["yes"]
+    stranger = Frame(frame="guidenostart", raw="", parameters={"name": "mary",
+                                                               "destination": "bed"})
+    assert operator_answers(arena, stranger, TRUTH)[0] == []  # nobody tells: the stuck case
+    assert operator_answers(arena, Frame(frame="findobjcat", raw="", parameters={}),
+                            TRUTH)[0] == []
