@@ -196,6 +196,7 @@ class FakeWorld:
         if place.lower() == START:
             for obj in carried:
                 self.held[obj] = OPERATOR
+            self._brought = None
         elif carried:
             self._brought = (place, carriers)
 
@@ -209,12 +210,13 @@ class FakeWorld:
                     self.held[obj] = taker
 
     def _leave(self) -> None:
-        """The robot moves on: what its carriers still hold is left on the placement there."""
+        """The robot moves on: what its carriers still hold is left on the placement there (in
+        a room they stay with it, as the robot searches the room)."""
         place, carriers = self._brought or ("", set())
-        self._brought = None
         location = self.arena.location(place)
         if location is None or not location.placement:
             return
+        self._brought = None
         for obj, holder in list(self.held.items()):
             if holder in carriers:
                 del self.held[obj]

@@ -14,6 +14,12 @@ is a frame key or an alias of :data:`ALIASES` (``objcat`` = ``object`` or ``cate
 by anything else is printed as it stands); a template wanting
 more arguments than are queued is an error naming both. A place the map does not know (the
 thesis's E.3 sends the robot to ``The task is done.``) is said aloud and the robot stays put.
+
+A search of a room (the command named a room, not a location: "find the apple in the kitchen")
+looks around where the robot stands, then from each location of that room in turn, as the
+thesis's ``search_for_catobj`` describes for a large room; a find stops at the first spot that
+shows what it looks for, a count or an extreme visits them all. A search at a location, or at
+the start, is one look around.
 """
 from __future__ import annotations
 
@@ -127,6 +133,41 @@ def _here(memory: GpsrMemory, scan: Scan) -> list[SeenObject]:
     if place is None or memory.arena.location(place) is None:
         return list(scan.objects)
     return [o for o in scan.objects if normalise(o.location) == normalise(place)]
+
+
+def _room_named(memory: GpsrMemory) -> str | None:
+    """The room the command sent the robot to, when it named a room (not a location)."""
+    place = memory.place
+    if place is None or memory.arena.location(place) is not None:
+        return None
+    return next((r for r in memory.arena.rooms if normalise(r) == normalise(place)), None)
+
+
+def _search(memory: GpsrMemory, token: CancelToken | None,
+            done: Callable[[Scan], bool] | None = None) -> Scan:
+    """Look around where the robot is; when the command named only a room, also from each of
+    the room's locations in turn (the arena's), until ``done`` is true of what was seen so
+    far. The scans' union (each object and person once, as first seen)."""
+    world = memory.world
+    scan = world.scan(token=token)
+    room = _room_named(memory)
+    if room is None:
+        return scan
+    spots = [loc.name for loc in memory.arena.locations
+             if normalise(loc.room) == normalise(room) and world.knows(loc.name)]
+    for spot in spots:
+        if (done is not None and done(scan)) or (token is not None and token.cancelled):
+            break
+        if world.go_to(spot, token=token):
+            scan = _union(scan, world.scan(token=token))
+    return scan
+
+
+def _union(a: Scan, b: Scan) -> Scan:
+    names = {o.name for o in a.objects}
+    keys = {q.key or q.position for q in a.people}
+    return Scan(a.room, a.objects + tuple(o for o in b.objects if o.name not in names),
+                a.people + tuple(q for q in b.people if (q.key or q.position) not in keys))
 
 
 def _where(memory: GpsrMemory, scan: Scan | None = None) -> str:
@@ -409,7 +450,7 @@ def search_for_catobj(memory: GpsrMemory, objcat: Any = None, *,
     """Look around for the object (or any object of the category); queue say_args (object,
     [category,] where) when found."""
     target = _target(memory, objcat)
-    scan = memory.world.scan(token=token)
+    scan = _search(memory, token, lambda s: any(_matches(o, target) for o in _here(memory, s)))
     memory.found_objects = [o for o in _here(memory, scan) if _matches(o, target)]
     if memory.found_objects:
         seen = memory.found_objects[0]
@@ -435,7 +476,7 @@ def count_objcats(memory: GpsrMemory, objcat: Any = None, *,
                   token: CancelToken | None = None) -> None:
     """Count the objects of the object or category here; queue say_args (count, what, where)."""
     target = _target(memory, objcat)
-    scan = memory.world.scan(token=token)
+    scan = _search(memory, token)
     found = [o for o in _here(memory, scan) if _matches(o, target)]
     memory.found_objects = found
     memory.count = len(found)
@@ -453,7 +494,7 @@ def search_extreme_objcat(memory: GpsrMemory, prop: Any = None, objcat: Any = No
                             f"{', '.join(EXTREMES)})")
     measure, largest = EXTREMES[normalise(prop)]
     target = _target(memory, objcat)
-    scan = memory.world.scan(token=token)
+    scan = _search(memory, token)
     found = sorted((o for o in _here(memory, scan) if _matches(o, target)), key=measure,
                    reverse=largest)
     keep = EXTREME_COUNT.get(memory.subtask.frame if memory.subtask else "", 1)
@@ -469,8 +510,12 @@ def found_objcat_extreme(memory: GpsrMemory) -> bool:
 
 
 # --- people ------------------------------------------------------------------------------------
-def _look_for_people(memory: GpsrMemory, value: str | None, token: CancelToken | None) -> Scan:
-    scan = memory.world.scan(token=token)
+def _look_for_people(memory: GpsrMemory, value: str | None, token: CancelToken | None,
+                     everyone: bool = False) -> Scan:
+    """Search for people (:func:`_search`: until one with ``value`` is seen, or the whole room
+    when counting ``everyone``)."""
+    scan = _search(memory, token, None if everyone else
+                   lambda s: any(_person_has(q, value) for q in s.people))
     memory.found_people = list(scan.people)
     memory.persons_of_interest = [p for p in scan.people if _person_has(p, value)]
     return scan
@@ -504,7 +549,7 @@ def count_ppl_with_attr(memory: GpsrMemory, value: Any = None, *,
     """Count the people here with the subtask's gender or pose; queue say_args
     (count, attribute, where)."""
     wanted = str(value) if value is not None else _param(memory.subtask, "genderpose")
-    scan = _look_for_people(memory, wanted, token)
+    scan = _look_for_people(memory, wanted, token, everyone=True)
     memory.count = len(memory.persons_of_interest)
     memory.say_args = [_count_words(memory.count, "person").replace("persons", "people"),
                        wanted, _where(memory, scan)]
