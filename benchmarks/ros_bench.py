@@ -21,9 +21,11 @@ all see the same machine:
 (b) plain rclpy Trigger call (``call_async`` + an event);
 (c) a proxied primitive call (:class:`taig_ros.remote_library.LibraryClient`, what the
     executor's proxy library does for every node of a graph);
+(c') the proxied call the utterance below makes: ``say hello`` (the fake robot publishes
+    what it says on ``<ns>/said``, which this client hears, as a speech listener would);
 (d) utterance -> reply ("say hello": the manager matches it with the regex the server's
     description carries, calls the fake robot's ``say`` on the server and answers — two round
-    trips, so (a)+(c) is printed as its floor);
+    trips, so (a)+(c') is printed as its floor);
 (e) the same primitive call while a 60 s primitive runs on the same server (long primitives
     must not block other calls);
 (f) halt -> stopped: ``executor/halt`` during a 60 s ``drive_for`` of the simulated Pepper,
@@ -210,6 +212,9 @@ class Client:
     def primitive(self) -> None:
         self.library.call("inc_counter", ())
 
+    def say(self) -> None:
+        self.library.call("say", ("hello",))
+
     def utterance(self) -> None:
         self.replied.clear()
         self.replies.clear()
@@ -229,7 +234,7 @@ class Client:
 
 def measure_round_trips(client: Client, rounds: int) -> dict[str, list[float]]:
     paths = {"a": client.ping, "b": client.trigger_call, "c": client.primitive,
-             "d": client.utterance}
+             "c'": client.say, "d": client.utterance}
     for _ in range(20):  # warm up every path (discovery, first-call costs)
         for fn in paths.values():
             fn()
@@ -323,10 +328,11 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
         ("a", "plain rclpy String ping-pong (ST both sides)"),
         ("b", "plain rclpy std_srvs/Trigger (ST both sides)"),
         ("c", "proxied primitive call (LibraryClient -> server)"),
+        ("c'", "(c) of say hello, the utterance's primitive"),
         ("d", "utterance -> reply (interactive manager)"),
         ("e", "(c) while a 60 s primitive runs on the server"),
     ]
-    stats = {key: _stats(samples[key]) for key in "abcd"}
+    stats = {key: _stats(samples[key]) for key in samples}
     stats["e"] = _stats(during)
     ping, trig = stats["a"][0], stats["b"][0]
     load_text = f"{load} CPU-bound processes started by the benchmark" if load else "no added load"
@@ -337,7 +343,7 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
           f"{'/ Trig':>7}")
     for key, label in rows:
         median, p99 = stats[key]
-        print(f"({key}) {label:<48} {median * 1e3:9.3f} {p99 * 1e3:8.3f} {p99 / median:7.1f} "
+        print(f"{'(' + key + ')':<4} {label:<47} {median * 1e3:9.3f} {p99 * 1e3:8.3f} {p99 / median:7.1f} "
               f"{median / ping:7.2f} {median / trig:7.2f}")
 
     def verdict(ok: bool) -> str:
@@ -347,11 +353,13 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
     print(f"targets: (c) <= 1.5x Trigger: {c / trig:.2f} {verdict(c / trig <= 1.5)};  "
           f"(d) <= 2x Trigger: {d / trig:.2f} {verdict(d / trig <= 2.0)};  p99 <= 5x median: "
           + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f} {verdict(stats[k][1] <= 5 * stats[k][0])}"
-                      for k in "cd"))
-    a = stats["a"][0]
-    print(f"(d) is two round trips, the utterance's and the primitive's: (a)+(c) = "
-          f"{(a + c) * 1e3:.3f} ms = {(a + c) / trig:.2f}x Trigger is its floor here; the turn's "
-          f"own cost beyond them, (d)-(a)-(c): {(d - a - c) * 1e3:.3f} ms")
+                      for k in "cd")
+          + "  (plain rclpy here: " + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f}"
+                                              for k in "ab") + ")")
+    a, say = stats["a"][0], stats["c'"][0]
+    print(f"(d) is two round trips, the utterance's and its primitive's: (a)+(c') = "
+          f"{(a + say) * 1e3:.3f} ms = {(a + say) / trig:.2f}x Trigger is its floor here; the "
+          f"turn's own cost beyond them, (d)-(a)-(c'): {(d - a - say) * 1e3:.3f} ms")
     if halt is not None:
         to_zero, to_end = halt
         print(f"(f) halt -> base commanded to zero velocity: median {statistics.median(to_zero) * 1e3:.0f} ms, "
