@@ -38,9 +38,6 @@ from taig_interfaces_py import Frame
 
 ARRIVED = 0.1
 """Distance (m) at which a waypoint counts as reached (the last one: a quarter of it)."""
-STAND_OFF = 0.8
-"""How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
-front of its camera, not under it."""
 MAX_STEPS = 20000
 """Most follower steps one move may take (a stuck follower ends the move as failed)."""
 
@@ -101,7 +98,8 @@ class HouseRobotWorld(FakeWorld):
         if (token is not None and token.cancelled) or not self.knows(place):
             return False
         try:
-            path = self._stand_off(self.planner.path_to(self.xy, place), place)
+            path = self.planner.stand_off(self.planner.path_to(self.xy, place), place,
+                                          near=ARRIVED)
         except NavigationError:
             return False
         if not self._drive(path, token):
@@ -118,27 +116,6 @@ class HouseRobotWorld(FakeWorld):
                     self.house.body_of("person", holder))[:2]
                 self.house.move_body(self.house.body_of("object", obj), at)
         return True
-
-    def _stand_off(self, path: list[tuple[float, float]], place: str
-                   ) -> list[tuple[float, float]]:
-        """``path`` cut :data:`STAND_OFF` short of ``place``'s waiting spot (a beacon whose
-        spot is the goal), so the robot faces it, when the path is long enough and the stop is
-        free."""
-        spot = next((pl.spot for name, pl in self.house.map.places.items()
-                     if name.lower() == place.strip().lower() and pl.spot), None)
-        if spot is None or len(path) < 2 or math.dist(path[-1], spot) > 1e-6:
-            return path
-        left = STAND_OFF
-        for i in range(len(path) - 1, 0, -1):
-            (ax, ay), (bx, by) = path[i - 1], path[i]
-            leg = math.hypot(bx - ax, by - ay)
-            if leg >= left:
-                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
-                if math.dist(stop, path[0]) < ARRIVED or not self.planner.is_free(*stop):
-                    return path
-                return [*path[:i], stop]
-            left -= leg
-        return path
 
     def _object_room(self, obj: str) -> str | None:
         if obj in self.held or obj not in self.house.scenario.object_locations:

@@ -31,6 +31,9 @@ START_NAME = "designated_start"
 
 TURN_IN_PLACE = math.radians(15)
 """Heading error (rad) beyond which the follower turns on the spot instead of driving."""
+STAND_OFF = 0.8
+"""How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
+front of its camera, not under it."""
 
 
 class NavigationError(RuntimeError):
@@ -174,6 +177,29 @@ class Planner:
     def path_to(self, start: tuple[float, float], place: str) -> list[tuple[float, float]]:
         """Waypoints from ``start`` to the named ``place``."""
         return self.plan(start, self.goal(place))
+
+    def stand_off(self, path: list[tuple[float, float]], place: str,
+                  distance: float = STAND_OFF, *, near: float = 0.1
+                  ) -> list[tuple[float, float]]:
+        """``path`` cut ``distance`` short of ``place``'s waiting spot (a beacon whose spot is
+        the goal), so the robot faces it — unless the cut path would end within ``near`` of its
+        start, or the stop is not free: then ``path`` as it is."""
+        key = normalise(place)
+        spot = next((pl.spot for pl in self.map.places.values()
+                     if normalise(pl.name) == key and pl.spot), None)
+        if spot is None or len(path) < 2 or math.dist(path[-1], spot) > 1e-6:
+            return path
+        left = distance
+        for i in range(len(path) - 1, 0, -1):
+            (ax, ay), (bx, by) = path[i - 1], path[i]
+            leg = math.hypot(bx - ax, by - ay)
+            if leg >= left:
+                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
+                if math.dist(stop, path[0]) < near or not self.is_free(*stop):
+                    return path
+                return [*path[:i], stop]
+            left -= leg
+        return path
 
     def path_is_clear(self, points: Iterable[tuple[float, float]], step: float = 0.05) -> bool:
         """True when every point along the polyline ``points`` is free."""

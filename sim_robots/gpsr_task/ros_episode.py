@@ -51,17 +51,24 @@ from sim_robots.gpsr_task.episode import (
     EpisodeResult,
     _Operator,
     _served,
+    operator_answers,
     subtask_graph_of,
 )
+from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.referee import Truth, judge
 from sim_robots.gpsr_task.store import PARENT_GRAPH, gpsr_store
 from sim_robots.gpsr_task.truth_wire import referee_truth
-from taig_interfaces_py import HouseTruth, RunRequest, WireError, decode, names
+from taig_interfaces_py import Frame, HouseTruth, RunRequest, WireError, decode, names
 
 LAUNCH_FILE = config_dir() / "launch" / "gpsr.launch.yaml"
 """The GPSR fleet's launch file."""
 MOVED = 0.01
 """Odometry that moved the base less than this (m, or rad of heading) is not progress."""
+SPEAK_DELAY = 0.3
+"""Wall seconds the operator waits, once the robot listens, before speaking: the frame parser
+hears the frameset and the words on two topics, and must switch before the words come."""
+AT_START = 0.5
+"""Metres from the designated start within which the robot is beside the operator."""
 
 
 @dataclass(frozen=True)
@@ -86,24 +93,34 @@ class _RobotOverRos:
     scans = 0
     """Scans turn the base, so they show in :attr:`trace`."""
 
-    def __init__(self, probe: Any, ns: str, commands: Sequence[str]) -> None:
+    def __init__(self, probe: Any, ns: str, commands: Sequence[str],
+                 start: tuple[float, float]) -> None:
         from nav_msgs.msg import Odometry
         from std_msgs.msg import String
 
-        self.probe, self.ns = probe, ns.rstrip("/")
-        self.operator: list[str] = list(commands)
+        self.probe, self.ns, self.start = probe, ns.rstrip("/"), start
+        self._commands: list[str] = list(commands)
+        self._given: str | None = None
+        """The command said last, until the robot starts to serve it (says :data:`MARK`)."""
+        self.replies: list[str] = []
+        """What the operator answers, in order, when the robot listens beside it (set when the
+        robot starts to serve a command: :func:`~sim_robots.gpsr_task.episode.operator_answers`)."""
         self.said: list[str] = []
         self.trace: list[tuple[float, float]] = []
         self.shown: tuple[str, ...] = ()
         self.on_say: Callable[[str], None] | None = None
-        self.heard_commands: list[str] = []
         self._lock = threading.Lock()
         self._asked = self._listening = False
         self._last: tuple[float, float, float] | None = None
-        self._stamps: list[float] = []
+        self.sim_time = 0.0
+        """The latest odometry stamp (sim seconds since the house started)."""
         self._truth: HouseTruth | None = None
         self._truth_seen = threading.Event()
-        node, group = probe.node, probe.group
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+
+        # One at a time, in the order they came: the operator's answers follow the robot's
+        # words, never overtake them.
+        node, group = probe.node, MutuallyExclusiveCallbackGroup()
 
         def sub(endpoint: names.Endpoint, callback: Callable[[Any], None],
                 msg_type: Any = String) -> None:
@@ -124,32 +141,53 @@ class _RobotOverRos:
     def _topic(self, endpoint: names.Endpoint) -> str:
         return endpoint.resolve(self.ns)
 
+    @property
+    def operator(self) -> list[str]:
+        """The commands the robot has not taken yet: those still to say, and the one said
+        until the robot acknowledges it (so the operator never takes a command in flight for
+        none left)."""
+        with self._lock:
+            return ([self._given] if self._given is not None else []) + list(self._commands)
+
     # --- callbacks -----------------------------------------------------------------------------
     def _on_speech(self, msg: Any) -> None:
         text = msg.data
         with self._lock:
             self.said.append(text)
             if text.startswith(NEXT[0]):
-                self._asked, self._listening = True, False
+                self._asked = True
+            elif text.startswith(MARK):
+                self._given = None
         if self.on_say is not None:
             self.on_say(text)
         self._give_command()
 
     def _on_frameset(self, msg: Any) -> None:
+        # The ask and the frameset travel on two topics: either may come first.
+        frameset = msg.data.strip()
         with self._lock:
-            if msg.data.strip() == "gpsr" and self._asked:
-                self._listening = True
+            self._listening = frameset == "gpsr"
+            reply = self.replies.pop(0) if frameset != "gpsr" and self.replies and \
+                self._last is not None and math.dist(self._last[:2], self.start) <= AT_START \
+                else None
+        if reply is not None:
+            self._speak(reply)
         self._give_command()
+
+    def _speak(self, text: str) -> None:
+        """Say ``text`` on ``speech/text`` after :data:`SPEAK_DELAY` (never in a callback)."""
+        timer = threading.Timer(SPEAK_DELAY, self._text.publish, (self._string(data=text),))
+        timer.daemon = True
+        timer.start()
 
     def _give_command(self) -> None:
         """Say the next command once the robot asked for one and listens for it."""
         with self._lock:
-            if not (self._asked and self._listening and self.operator):
+            if not (self._asked and self._listening and self._commands):
                 return
             self._asked = self._listening = False
-            command = self.operator.pop(0)
-            self.heard_commands.append(command)
-        self._text.publish(self._string(data=command))
+            command = self._given = self._commands.pop(0)
+        self._speak(command)
 
     def _on_tablet(self, msg: Any) -> None:
         import json
@@ -166,8 +204,7 @@ class _RobotOverRos:
 
         p = msg.pose.pose
         pose = (p.position.x, p.position.y, yaw_of(p.orientation))
-        self._stamps[1:] = []
-        self._stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+        self.sim_time = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         last = self._last
         if last is None or math.dist(last[:2], pose[:2]) >= MOVED or \
                 abs(math.remainder(pose[2] - last[2], math.tau)) >= MOVED:
@@ -201,11 +238,6 @@ class _RobotOverRos:
         """Wait until the house's first truth came; True when it did."""
         return self._truth_seen.wait(timeout)
 
-    @property
-    def sim_time(self) -> float:
-        """The latest odometry stamp (sim seconds since the house started)."""
-        return self._stamps[-1] if self._stamps else 0.0
-
 
 class _Halt:
     """What the operator's ``executor.cancel()`` does over ROS: ``executor/halt``."""
@@ -221,7 +253,7 @@ def fleet_arguments(arena: Arena, house_map_path: Path, scenario: str | Path,
                     settings: RosSettings) -> dict[str, str]:
     """The launch arguments of one episode."""
     return {"arena": str(arena.directory), "map": str(house_map_path),
-            "scenario": str(scenario), "time_scale": str(settings.time_scale),
+            "scenario": str(scenario), "time_scale": repr(float(settings.time_scale)),
             "out_dir": str(settings.out_dir)}
 
 
@@ -255,13 +287,14 @@ def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
     with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
         probe = Probe(domain)
         try:
-            robot = _RobotOverRos(probe, ns, texts)
+            start = load_house_map(arena, house_map_path).start_pose[:2]
+            robot = _RobotOverRos(probe, ns, texts, start)
             fleet.start_all(launch.nodes)
             _wait_ready(probe, robot, fleet, settings.ready_timeout)
             for first in range(0, len(texts), PER_RUN):
                 batch = texts[first:first + PER_RUN]
-                runs.append(_run_batch(probe, fleet, robot, batch, parser, store, stuck_after,
-                                       settings, results, on_result))
+                runs.append(_run_batch(probe, fleet, robot, batch, arena, parser, store,
+                                       stuck_after, settings, results, on_result))
             if on_fleet is not None:
                 on_fleet(probe, robot)
             return EpisodeResult(results, runs, list(robot.trace), robot.sim_time)
@@ -286,17 +319,24 @@ def _wait_ready(probe: Any, robot: _RobotOverRos, fleet: Any, timeout: float) ->
                                f"(executor status: {probe.latest_status()})")
 
 
-def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str],
+def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], arena: Arena,
                parser: FrameParser, store: Any, stuck_after: float, settings: RosSettings,
                results: list[CommandResult],
                on_result: Callable[[CommandResult], None] | None) -> str:
     """One run of the parent graph serving ``batch``; how it ended (``EpisodeResult.runs``)."""
     marks: list[tuple[int, Truth]] = []
     stops: list[int] = []
+    judged: list[Frame] = []
+    frames = [parser.parse(text) for text in batch]
 
     def on_say(text: str) -> None:
         if text.startswith(MARK):
-            marks.append((len(robot.said) - 1, robot.truth()))
+            now = robot.truth()
+            marks.append((len(robot.said) - 1, now))
+            if len(marks) <= len(batch):
+                replies, frame = operator_answers(arena, frames[len(marks) - 1], now)
+                robot.replies = replies
+                judged.append(frame)
     robot.on_say = on_say
     request_id = uuid.uuid4().hex
     operator = _Operator(robot, _Halt(probe), stuck_after, stops, marks)
@@ -321,14 +361,13 @@ def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str],
         else f"{outcome}: {status.last_error}"
     final = robot.truth()
     said = list(robot.said)
-    for i, text in enumerate(batch):
-        frame = parser.parse(text)
+    for i, (text, frame) in enumerate(zip(batch, frames)):
         graph = subtask_graph_of(frame, store)
         if i >= len(marks):
             result = CommandResult(text, frame, graph, "not reached",
                                    judge(frame, [], final, final), ())
         else:
-            result = _served(said, marks, i, stops, text, frame, graph, final)
+            result = _served(said, marks, i, stops, text, frame, graph, final, judged[i])
         results.append(result)
         if on_result is not None:
             on_result(result)

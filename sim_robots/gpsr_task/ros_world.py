@@ -5,7 +5,8 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
 :mod:`sim_robots.gpsr_task.topics`, all relative to the node's namespace:
 
 - moving: the robot knows the house from its map (``map.yaml``, loaded by the caller), plans
-  with :class:`~sim_robots.gpsr_task.navigation.Planner` and follows the path with
+  with :class:`~sim_robots.gpsr_task.navigation.Planner` (stopping short of a beacon's waiting
+  spot, so whoever waits there is in view) and follows the path with
   :func:`~sim_robots.gpsr_task.navigation.twist_towards`, one ``cmd_vel`` per new ``odom``
   message (20 Hz of sim time, so a faster-than-real-time house is followed as closely);
 - looking: ``scan`` turns the base once on the spot and unions the ``camera/detections`` that
@@ -342,7 +343,9 @@ class RosGpsrWorld:
     def go_to(self, place: str, *, token: CancelToken | None) -> bool:
         if not self.knows(place):
             return False
-        return self._plan(lambda here: self.planner.path_to(here, place), token)
+        planner = self.planner
+        return self._plan(lambda here: planner.stand_off(planner.path_to(here, place), place,
+                                                         near=ARRIVED), token)
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         planner = self.planner

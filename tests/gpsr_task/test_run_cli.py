@@ -96,7 +96,7 @@ def test_the_language_package_does_not_import_the_task_package():
 
 def test_the_episode_script_exits_0_when_every_command_finished(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(sys, "argv", ["gpsr_demo.py", "--out", str(tmp_path), "--generated",
-                                      "1", "--stuck-after", "1"])
+                                      "1", "--stuck-after", "1", "--in-process"])
     with pytest.raises(SystemExit) as exit_:
         runpy.run_path(str(ROOT / "examples" / "gpsr_demo.py"), run_name="__main__")
     out = capsys.readouterr().out
