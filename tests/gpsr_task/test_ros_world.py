@@ -276,3 +276,31 @@ def _wait(predicate, timeout=20.0):
             return
         done.wait(0.02)
     raise AssertionError("condition not reached")
+
+
+def test_the_memory_builds_its_world_on_the_host_node_and_hears_frames(ros):
+    from sim_robots.gpsr_task.primitives import begin_frame_listen, frame_heard
+    from sim_robots.gpsr_task.ros_memory import GpsrRosMemory
+    from sim_robots.gpsr_task.ros_world import RosGpsrWorld
+    from taig_core import SetupContext, TaigError
+
+    memory = GpsrRosMemory()
+    with pytest.raises(TaigError, match="needs a ROS node"):
+        memory.setup(SetupContext())
+    host, house = ros("server", "/mem/pepper"), FakeHouse(ros("house", "/mem/pepper"))
+    before = len(list(host.subscriptions))
+    memory = GpsrRosMemory()
+    memory.setup(SetupContext(node=host))
+    try:
+        assert isinstance(memory.world, RosGpsrWorld) and memory.store.exists("findobjcat")
+        assert host.get_parameter("arena").value == ""  # declared, the default arena used
+        begin_frame_listen(memory, "yesno")
+        assert not frame_heard(memory)
+        _publisher_matched(house.frames)
+        yes = Frame(frame="yes", raw="yes")
+        house.frames.publish(house.string(data=encode(yes)))
+        _wait(lambda: frame_heard(memory) and house.heard["frameset"])
+        assert memory.frame == yes and house.heard["frameset"] == ["yesno"]
+    finally:
+        memory.shutdown()
+    assert len(list(host.subscriptions)) == before and memory.world is None
