@@ -285,9 +285,10 @@ def wait_until(ready: Callable[[], bool], timeout: float,
         if remaining <= 0:
             return False
         if nested:
-            if not relay.spin_nested(min(remaining, period)):
-                return ready()  # shutting down: nothing more will be delivered
-        elif event is not None:
+            if relay.spin_nested(min(remaining, period)):
+                continue
+            nested = False  # shutting down: wait plainly (spinning would return at once)
+        if event is not None:
             event.wait(min(remaining, period))
         else:
             time.sleep(min(remaining, period, POLL_PERIOD))
