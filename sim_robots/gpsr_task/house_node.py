@@ -20,7 +20,8 @@ node's namespace (``-r __ns:=/pepper``):
 ``camera/detections`` (:class:`~taig_interfaces_py.Detections`, out)
   what the detector finds in the same view, at ``camera_rate``, while someone subscribes.
 ``speech`` (in), ``speech/text`` (out)
-  the robot's words; the people's answers (:mod:`~sim_robots.gpsr_task.people_node`).
+  the robot's words; the people's answers (:mod:`~sim_robots.gpsr_task.people_node`: who
+  follows the robot, and who carries what for it).
 ``tablet/show`` (JSON list of labels, in), ``tablet/touch`` (a label, in), ``tablet/buttons``
   (a label, out): a touch of a shown button is published; any other is refused with a warning.
 ``gesture`` (JSON, in)
@@ -30,7 +31,8 @@ node's namespace (``-r __ns:=/pepper``):
 ``sim/house_truth`` (:class:`~taig_interfaces_py.HouseTruth`, out, latched)
   the ground truth for scoring, republished on every change: a person's location, room or
   following changes, the robot enters another room, or comes to rest somewhere new (not while
-  it drives: its pose then changes every tick). Objects do not move in this house.
+  it drives: its pose then changes every tick), or what people hold changes. An object moves
+  only in a carrier's hands (it is then not detected: the detector reports what lies about).
 ``sim/snapshot`` (std_srvs/Trigger)
   writes ``gpsr_map.png`` (top-down, the robot's trail) and ``gpsr_camera.png`` (four
   headings) to ``snapshot_dir`` (:mod:`sim_robots.gpsr_task.pictures`).
@@ -65,7 +67,7 @@ import math
 import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -76,6 +78,7 @@ from sim_robots.gestures import POINT_REACH_S, Gesture, GesturePlayer
 from sim_robots.gpsr.arena import load_arena
 from sim_robots.gpsr_task import topics
 from sim_robots.gpsr_task.detector import Detector
+from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT
 from sim_robots.gpsr_task.house import HouseWorld, wall_segments
 from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.pictures import save_pictures
@@ -90,6 +93,15 @@ BASE_RADIUS = 0.22
 """The base's footprint radius, m: it does not drive closer than this to a wall."""
 FOLLOW_BEHIND = 0.7
 """How far behind the robot a follower walks, m."""
+START_REACH = 1.0
+"""Within this distance (m) of the map's start pose the robot is at the designated start, where
+the operator (not a person of the house) answers it."""
+PLACE_REACH = 1.0
+"""Carriers who stopped following the robot leave what they hold on the placement whose
+footprint is within this distance (m) of the robot."""
+LEAVE_AFTER = 0.5
+"""Metres the robot moves on from where carriers stopped before they leave what they still
+hold on the placement there."""
 SETTLE_S = 1.0
 """Sim seconds physics keeps stepping after a gesture, so the arm reaches its last pose."""
 MAX_LAG_S = 1.0
@@ -212,7 +224,16 @@ class HouseSimNode:
         self.trail: list[tuple[float, float]] = [tuple(self.config.base_pose[:2])]
         self.shown: tuple[str, ...] = ()
         self.followers: dict[str, tuple[float, float]] = {}
-        """Who follows the robot, with where the robot was when they began to."""
+        """Who follows the robot (a person, or :data:`OPERATOR`), with where the robot was
+        when they began to."""
+        self.held: dict[str, str] = {}
+        """What people carry for the robot: object (or :data:`OPERATOR_OBJECT`) -> holder."""
+        self.operator_room: str | None = None
+        """Where the operator is when not at the start (they followed the robot there)."""
+        self.operator_object_at: str | None = None
+        """The placement the operator's own object was put on."""
+        self._brought: tuple[tuple[float, float], str | None, set[str]] | None = None
+        """Where carriers stopped following, the placement at hand there, and who they are."""
         self.gestures = GesturePlayer()
         self._walls = wall_segments(house_map)
         self._last_cmd_vel = -math.inf
@@ -277,6 +298,9 @@ class HouseSimNode:
             self._move_base()
             self.sim_time += self.dt
             self._move_followers()
+            if self._brought is not None and math.dist(
+                    self._brought[0], self.robot.pose[:2]) >= LEAVE_AFTER:
+                self._leave()
             pose = self.gestures.targets(self.sim_time)
             if pose is not None:
                 self.robot.set_joint_targets(pose)
@@ -323,12 +347,20 @@ class HouseSimNode:
             self.trail.append((x, y))
 
     def _move_followers(self) -> None:
-        if not self.followers:
+        if not (self.followers or self.held):
             return
         x, y, yaw = self.robot.pose
         behind = (x - FOLLOW_BEHIND * math.cos(yaw), y - FOLLOW_BEHIND * math.sin(yaw))
         for name in self.followers:
-            self.house.move_body(self.house.body_of("person", name), behind)
+            if name != OPERATOR:
+                self.house.move_body(self.house.body_of("person", name), behind)
+        for obj, holder in self.held.items():  # in the carrier's hands
+            if obj not in self.house.scenario.object_locations or (
+                    holder == OPERATOR and OPERATOR not in self.followers):
+                continue  # the operator's own object, or the operator stays put
+            at = behind if holder == OPERATOR else self.house.position(
+                self.house.body_of("person", holder))[:2]
+            self.house.move_body(self.house.body_of("object", obj), at)
 
     def _odometry(self) -> Any:
         (x, y, yaw), (vx, vy, wz) = self.robot.pose, self.robot.twist
@@ -378,6 +410,8 @@ class HouseSimNode:
         people = {q.name: q for q in house.scenario.people}
         objects, seen = [], []
         for d in self.detector.detect(x, y, yaw):
+            if d.kind == "object" and d.name in self.held:
+                continue  # in someone's hands: the detector reports what lies about
             if d.kind == "object":
                 shape = house.map.objects[d.name]
                 objects.append(DetectedObject(d.name, categories[d.name], d.position,
@@ -397,8 +431,14 @@ class HouseSimNode:
             people.append((q.name, person_location(self.house.map, px, py),
                            q.name in self.followers))
         key = (self.house.map.room_at(x, y), None if moving else (round(x, 2), round(y, 2),
-                                                                   round(yaw, 2)), tuple(people))
+                                                                   round(yaw, 2)), tuple(people),
+               tuple(sorted(self.held.items())), self._operator_room(), self.operator_object_at)
         return key, (x, y, yaw)
+
+    def _operator_room(self) -> str | None:
+        if OPERATOR in self.followers:
+            return self.house.map.room_at(*self.robot.pose[:2])
+        return self.operator_room
 
     def _publish_truth(self, force: bool = False) -> None:
         from taig_ros.endpoints import publish
@@ -410,7 +450,10 @@ class HouseSimNode:
             self._truth_key = key
             self._truth_seq += 1
             truth = house_truth(self.house, seq=self._truth_seq, stamp=self.sim_time,
-                                robot_pose=pose, following=tuple(self.followers))
+                                robot_pose=pose,
+                                following=tuple(n for n in self.followers if n != OPERATOR),
+                                held=self.held, operator_room=self._operator_room(),
+                                operator_object=self.operator_object_at)
         publish(self.truth_pub, truth)
 
     def place_robot(self, x: float, y: float, yaw: float) -> None:
@@ -429,13 +472,14 @@ class HouseSimNode:
             self.trail.append((float(x), float(y)))
 
     # ---- what the people node uses ---------------------------------------------------------
-    def addressed_person(self, reach: float) -> str | None:
-        """The scenario person nearest the robot in its room, within ``reach`` m (None)."""
+    def addressed_person(self, reach: float, besides: Collection[str] = ()) -> str | None:
+        """The scenario person nearest the robot in its room, within ``reach`` m, but those
+        named in ``besides`` (None)."""
         with self.lock:
             x, y, _ = self.robot.pose
             room = self.house.map.room_at(x, y)
             best = None
-            for q in self.house.scenario.people:
+            for q in (q for q in self.house.scenario.people if q.name not in besides):
                 px, py, _ = self.house.position(self.house.body_of("person", q.name))
                 d = math.dist((x, y), (px, py))
                 if d <= reach and self.house.map.room_at(px, py) == room \
@@ -450,15 +494,102 @@ class HouseSimNode:
             self.node.get_logger().info(f"{name} follows the robot")
 
     def release_followers(self, after: float) -> list[str]:
-        """Stop the people who have followed the robot for at least ``after`` m (straight
-        line from where they began) following it; their names."""
+        """Stop the people (and the operator) who have followed the robot for at least
+        ``after`` m (straight line from where they began) following it; they keep what they
+        carry for the robot to hand over (:meth:`_arrive`). Their names."""
         with self.lock:
             here = tuple(self.robot.pose[:2])
             done = [n for n, start in self.followers.items() if math.dist(start, here) >= after]
             for name in done:
                 del self.followers[name]
                 self.node.get_logger().info(f"{name} stops following the robot")
+            if OPERATOR in done:
+                self.operator_room = None if self.at_start() else self.house.map.room_at(*here)
+            if done:
+                self._arrive(set(done))
         return done
+
+    def at_start(self) -> bool:
+        """True when the robot is at the designated start (within :data:`START_REACH`)."""
+        with self.lock:
+            return math.dist(self.robot.pose[:2], self.house.map.start_pose[:2]) <= START_REACH
+
+    def operator_back(self) -> None:
+        """The operator is at the start again (to give the next command)."""
+        with self.lock:
+            self.followers.pop(OPERATOR, None)
+            self.operator_room = None
+
+    def take_up(self, holder: str, obj: str | None) -> None:
+        """``holder`` (a person, or :data:`OPERATOR`) agreed to help: they take up ``obj``,
+        the object the robot asked about, when it lies in the robot's room (the operator knows
+        where everything is); else the operator hands over their own object."""
+        with self.lock:
+            hmap = self.house.map
+            lying = obj in self.house.scenario.object_locations and obj not in self.held
+            where = self.house.where_is(obj) if lying else None
+            here = hmap.room_at(*self.robot.pose[:2])
+            if where is not None and (holder == OPERATOR or hmap.places[where].room == here):
+                taken = obj
+            elif holder == OPERATOR and OPERATOR_OBJECT not in self.held:
+                taken = OPERATOR_OBJECT
+            else:
+                return
+            self.held[taken] = holder
+            self.node.get_logger().info(f"{holder} takes up {taken}")
+
+    def placement_here(self) -> str | None:
+        """The placement nearest the robot within :data:`PLACE_REACH` of its footprint."""
+        x, y, _ = self.robot.pose
+        near = []
+        for place in self.house.map.places.values():
+            if place.placement and place.furniture:
+                corners = place.corners()
+                gap = 0.0 if place.covers(x, y) else min(
+                    _point_distance(x, y, a, b) for a, b in zip(corners, corners[1:] + corners[:1]))
+                if gap <= PLACE_REACH:
+                    near.append((gap, place.name))
+        return min(near)[1] if near else None
+
+    def _arrive(self, carriers: set[str]) -> None:
+        """``carriers`` followed the robot here: at the start the operator takes what they
+        carry; elsewhere they wait to be asked to hand it over (:meth:`hand_over`), else leave
+        it on the placement at hand when the robot moves on (the fake world's rules)."""
+        carried = [o for o, holder in self.held.items() if holder in carriers]
+        if self.at_start():
+            for obj in carried:
+                self.held[obj] = OPERATOR
+            self._brought = None
+        elif carried:
+            self._brought = (tuple(self.robot.pose[:2]), self.placement_here(), carriers)
+
+    def hand_over(self) -> None:
+        """The robot asked the person it is with to take what its carriers brought."""
+        with self.lock:
+            if self._brought is None:
+                return
+            _, _, carriers = self._brought
+            taker = self.addressed_person(self.params.hearing_distance, besides=carriers)
+            for obj, holder in list(self.held.items()):
+                if taker is not None and holder in carriers:
+                    self.held[obj] = taker
+                    self.node.get_logger().info(f"{holder} hands {obj} to {taker}")
+
+    def _leave(self) -> None:
+        """The robot moved on from where carriers stopped: what they still hold is left on the
+        placement there (elsewhere they keep it)."""
+        _, placement, carriers = self._brought
+        self._brought = None
+        if placement is None:
+            return
+        for obj, holder in list(self.held.items()):
+            if holder in carriers:
+                del self.held[obj]
+                if obj == OPERATOR_OBJECT:
+                    self.operator_object_at = placement
+                else:
+                    self.house.put_on(obj, placement)
+                self.node.get_logger().info(f"{holder} leaves {obj} on the {placement}")
 
     # ---- subscriptions ---------------------------------------------------------------------
     def _guard(self, endpoint: topics.Endpoint,

@@ -12,9 +12,10 @@ as there, whichever spot they were left on.
 from __future__ import annotations
 
 import math
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 from sim_robots.gpsr_task.detector import BEACON_REACH
+from sim_robots.gpsr_task.fake_world import OPERATOR
 from sim_robots.gpsr_task.house import HouseWorld
 from sim_robots.gpsr_task.house_map import HouseMap
 from sim_robots.gpsr_task.referee import PersonTruth, Truth
@@ -41,16 +42,21 @@ def person_location(house_map: HouseMap, x: float, y: float) -> tuple[str, str] 
 
 
 def house_truth(house: HouseWorld, *, seq: int, stamp: float, robot_pose: Sequence[float],
-                following: Collection[str] = ()) -> HouseTruth:
-    """The truth of ``house`` now, with the robot at ``robot_pose`` (x, y, yaw) and the people
-    named in ``following`` following it. A person outside every room (never, unless a test
-    moved them there) is at the designated start's room."""
+                following: Collection[str] = (), held: Mapping[str, str] | None = None,
+                operator_room: str | None = None,
+                operator_object: str | None = None) -> HouseTruth:
+    """The truth of ``house`` now, with the robot at ``robot_pose`` (x, y, yaw), the people
+    named in ``following`` following it, ``held`` what people carry (object -> holder), the
+    operator in ``operator_room`` (None: at the start) and their own object put on
+    ``operator_object``. A person outside every room (never, unless a test moved them there)
+    is at the designated start's room."""
     hmap = house.map
+    held = dict(held or {})
     categories = {o.name: o.category for o in house.arena.objects}
     objects = []
     for name in sorted(house.scenario.object_locations):
         position = house.position(house.body_of("object", name))
-        placement = house.where_is(name)
+        placement = None if name in held else house.where_is(name)
         shape = hmap.objects[name]
         objects.append(HouseObject(name, categories[name], placement,
                                    hmap.places[placement].room if placement else None,
@@ -66,16 +72,23 @@ def house_truth(house: HouseWorld, *, seq: int, stamp: float, robot_pose: Sequen
                       robot_room=hmap.room_at(robot_pose[0], robot_pose[1]),
                       start_room=hmap.start_room,
                       rooms={name: pl.room for name, pl in hmap.places.items()},
-                      objects=tuple(objects), people=tuple(people))
+                      objects=tuple(objects), people=tuple(people), held=held,
+                      operator_room=operator_room, operator_object=operator_object)
 
 
 def referee_truth(truth: HouseTruth) -> Truth:
     """The referee's :class:`Truth` of a received :class:`HouseTruth` (objects on no placement
-    are left out of ``objects``, as :func:`~sim_robots.gpsr_task.referee.take_truth` does)."""
+    are left out of ``objects``, as :func:`~sim_robots.gpsr_task.referee.take_truth` does; a
+    held object is with its holder, in the holder's room)."""
+    rooms = {q.name: q.room for q in truth.people}
+    rooms[OPERATOR] = truth.operator_room or truth.start_room
     return Truth(
         objects={o.name: (o.placement, o.room) for o in truth.objects if o.placement},
         categories={o.name: o.category for o in truth.objects},
         shapes={o.name: (o.size, o.mass) for o in truth.objects},
         people=tuple(PersonTruth(name=q.name, location=q.location, room=q.room, gender=q.gender,
                                  pose=q.pose, gesture=q.gesture) for q in truth.people),
-        rooms=dict(truth.rooms))
+        rooms=dict(truth.rooms),
+        held={obj: (holder, rooms.get(holder, truth.start_room))
+              for obj, holder in truth.held.items()},
+        operator_object=truth.operator_object, start_room=truth.start_room)

@@ -43,7 +43,8 @@ class Probe:
         self._pubs = {e.name: node.create_publisher(Twist if e is topics.CMD_VEL else String,
                                                     e.name, qos(e))
                       for e in (topics.CMD_VEL, topics.SPEECH, topics.TABLET_SHOW,
-                                topics.TABLET_TOUCH, topics.GESTURE, names.SPEECH_FRAMESET)}
+                                topics.TABLET_TOUCH, topics.GESTURE, names.SPEECH_FRAMESET,
+                                topics.SPEECH_TEXT)}
         node.create_subscription(Odometry, topics.ODOM.name, lambda m: self._keep(self.odom, m),
                                  qos(topics.ODOM))
         node.create_subscription(String, topics.DETECTIONS.name, lambda m: self._keep(
@@ -370,3 +371,67 @@ def test_point_raises_the_arm_towards_the_target_and_rest_lowers_it(house):
         assert probe.changed.wait_for(
             lambda: sim.robot.targets["RShoulderPitch"] == pytest.approx(rest)
             and not sim.gestures.playing, WAIT), "the arm was not lowered"
+
+
+def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
+    """James, at the kitchen counter, agrees to take the bowl from the sink; he follows the
+    robot with it to Robin at the couch and gives it to her when the robot asks her to take it
+    from him."""
+    from sim_robots.gpsr_task.truth_wire import referee_truth
+
+    sim, probe = house
+    probe.wait_matched(topics.SPEECH)
+    probe.wait_matched(names.SPEECH_FRAMESET)
+    probe.watch_truth()
+    sim.place_robot(4.6, 1.6, -math.pi / 2)  # kitchen, between the counter and the sink
+    n = len(probe.heard)
+    probe.send(topics.SPEECH, "I need the bowl at the couch.")
+    _ask(probe, "yesno", "Could you carry it for me? Please answer yes or no.")
+    probe.wait(lambda: probe.heard[n:], "James's answer")
+    assert probe.heard[n:] == ["yes"] and sim.held == {"bowl": "James"}
+    held = probe.wait(lambda: next((t for t in probe.truths if t.held == {"bowl": "James"}),
+                                   None), "the truth to show James holding the bowl")
+    bowl = next(o for o in held.objects if o.name == "bowl")
+    assert bowl.placement is None and bowl.room is None
+    assert referee_truth(held).held == {"bowl": ("James", "kitchen")}
+    assert not any(o.name == "bowl" for d in probe.detections[-3:] for o in d.objects)
+    sim.place_robot(4.0, 5.6, math.pi / 2)  # living room, facing Robin on the couch
+    probe.send(topics.SPEECH, "Hello Robin, I have brought you the bowl.")
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: "James" not in sim.followers, WAIT)
+    assert sim.held == {"bowl": "James"}  # not given before the robot asks
+    probe.send(topics.SPEECH, "Please take it from my helper.")
+    given = probe.wait(lambda: next((t for t in probe.truths if t.held == {"bowl": "Robin"}),
+                                    None), "Robin holding the bowl")
+    assert referee_truth(given).held == {"bowl": ("Robin", "living room")}
+
+
+def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
+    from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT
+
+    sim, probe = house
+    for endpoint in (topics.SPEECH, names.SPEECH_FRAMESET, topics.SPEECH_TEXT):
+        probe.wait_matched(endpoint)
+    probe.watch_truth()
+    sim.place_robot(*sim.house.map.start_pose)
+    answered = len(sim.people.answered)
+    _ask(probe, "yesno", "Would you give me your object? Please answer yes or no.")
+    probe.send(topics.SPEECH_TEXT, "yes")  # the operator (the episode runner) answers
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: sim.held.get(OPERATOR_OBJECT) == OPERATOR, WAIT)
+    assert OPERATOR in sim.followers and len(sim.people.answered) == answered
+    sim.place_robot(9.3, 5.3, -math.pi / 2)  # bedroom, at the desk
+    probe.wait(lambda: any(t.operator_room == "bedroom" for t in probe.truths),
+               "the operator following into the bedroom")
+    probe.send(topics.SPEECH, "Here is the desk.")
+    with probe.changed:
+        assert probe.changed.wait_for(lambda: OPERATOR not in sim.followers, WAIT)
+    sim.place_robot(9.3, 6.2, math.pi / 2)  # the robot moves on: the object stays on the desk
+    put = probe.wait(lambda: next((t for t in probe.truths if t.operator_object == "desk"),
+                                  None), "the operator's object on the desk")
+    assert OPERATOR_OBJECT not in put.held and put.operator_room == "bedroom"
+    sim.place_robot(*sim.house.map.start_pose)
+    probe.send(names.SPEECH_FRAMESET, "gpsr")  # "please give me a task": the operator is back
+    back = probe.wait(lambda: next((t for t in probe.truths if t.seq > put.seq
+                                    and t.operator_room is None), None), "the operator back")
+    assert back.operator_object == "desk"
