@@ -539,6 +539,18 @@ def _check_name(value: Any, what: str) -> None:
     _require(isinstance(value, str) and value.strip() != "", f"{what} must be a non-empty string")
 
 
+def _check_object(obj: Any) -> None:
+    """An object's ``name`` and ``category`` are non-empty, ``position`` three finite numbers,
+    ``size`` three positive ones and ``mass`` positive."""
+    _check_name(obj.name, "name")
+    _check_name(obj.category, "category")
+    _check_vector(obj, "position")
+    _check_vector(obj, "size")
+    _require(all(v > 0 for v in obj.size), "size must be positive")
+    _require(isinstance(obj.mass, (int, float)) and math.isfinite(obj.mass) and obj.mass > 0,
+             "mass must be positive")
+
+
 def _check_person(obj: Any, names: tuple[str, ...]) -> None:
     """A person's ``names`` fields are non-empty strings, ``gesture`` one or null, and
     ``position`` three finite numbers."""
@@ -563,12 +575,7 @@ class DetectedObject(Message):
     mass: float
 
     def __post_init__(self) -> None:
-        _check_name(self.name, "name")
-        _check_name(self.category, "category")
-        _check_vector(self, "position")
-        _check_vector(self, "size")
-        _require(all(v > 0 for v in self.size), "size must be positive")
-        _require(math.isfinite(self.mass) and self.mass > 0, "mass must be positive")
+        _check_object(self)
 
 
 @dataclass(frozen=True)
@@ -627,13 +634,9 @@ class HouseObject(Message):
     mass: float
 
     def __post_init__(self) -> None:
-        _check_name(self.name, "name")
-        _check_name(self.category, "category")
+        _check_object(self)
         _require((self.placement is None) == (self.room is None),
                  "placement and room are given together (or both null)")
-        _check_vector(self, "position")
-        _check_vector(self, "size")
-        _require(math.isfinite(self.mass) and self.mass > 0, "mass must be positive")
 
 
 @dataclass(frozen=True)
