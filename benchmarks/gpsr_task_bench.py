@@ -1,31 +1,110 @@
 """Per-frame success of the GPSR task on seeded generated commands, in the PyBullet house.
 
 Commands come from the arena's generator (:mod:`sim_robots.gpsr.generator`, seeded), three per
-episode as the thesis's parent graph (Listing 4.2) takes them, each episode in a fresh house of
-the given scenario. The robot is :class:`~sim_robots.gpsr_task.house_robot.HouseRobotWorld`
-(in process, no ROS). A scripted operator presses Stop Subtask when a subtask has run for
-``--stuck-after`` wall seconds (a person who never answers, a location nobody gives), and
-ends the episode when the robot is stuck with no subtask to stop. The
-referee (:mod:`sim_robots.gpsr_task.referee`) scores each command against the ground truth of
-the house when it was given. Usage::
+episode as the thesis's parent graph (Listing 4.2) takes them, each episode in a fresh house.
+The house is the given scenario fitted to the episode's commands (:func:`fit_scenario`, seeded
+by the same seed): a person a command names waits where the command says; a person a command
+describes by a gesture, pose or gender in a room is put there half the time; an object a
+command looks for at a placement lies there most of the time — so a command is not right just
+because what it asks about is absent. The robot is
+:class:`~sim_robots.gpsr_task.house_robot.HouseRobotWorld` (in process, no ROS), the scripted
+operator that of :func:`~sim_robots.gpsr_task.episode.run_commands`: it answers the robot's
+questions at the start, presses Stop Subtask when a subtask has made no progress for
+``--stuck-after`` wall seconds, and ends the run when the robot is stuck with no subtask to
+stop. The referee (:mod:`sim_robots.gpsr_task.referee`) scores each command against the
+ground truth of the house before and after it. Usage::
 
     .venv/bin/python benchmarks/gpsr_task_bench.py [--commands 30] [--seed 1] [--scenario episode_1]
 
-A benchmark, not a test: it prints a table and exits 0 whatever the rates are.
+A benchmark, not a test: it prints one line per command, then a table frame -> family, n,
+scored, success, rate, Stop Subtask presses, the overall rate and the wall time, and exits 0
+whatever the rates are.
 """
 from __future__ import annotations
 
 import argparse
+import random
 import time
 from collections import defaultdict
+from dataclasses import replace
 
 from sim_robots.gpsr import FrameParser, load_arena
+from sim_robots.gpsr.arena import Arena, normalise
 from sim_robots.gpsr.generator import CommandGenerator
 from sim_robots.gpsr.grammar import CommandGrammar
 from sim_robots.gpsr_task.episode import run_commands
 from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.navigation import Planner
-from sim_robots.gpsr_task.scenario import load_scenario
+from sim_robots.gpsr_task.referee import RULES
+from sim_robots.gpsr_task.scenario import SHIRT_COLOURS, Person, Scenario, load_scenario
+from taig_interfaces_py import Frame
+
+PUT_OBJECT = 0.7
+"""How often an object a command looks for at a placement (or in a room) is put there."""
+PUT_PERSON = 0.5
+"""How often a person with the gesture, pose or gender a command describes is put in the room."""
+
+
+def _spelled(arena: Arena, name: str) -> str:
+    return next((n for n in arena.names if normalise(n) == normalise(name)), name)
+
+
+def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.Random
+                 ) -> Scenario:
+    """``base`` with the people and objects ``frames`` ask about put where they ask (module
+    doc). A person moved off a beacon another needs goes to a free beacon."""
+    people = {q.name: q for q in base.people}
+    objects = dict(base.object_locations)
+    beacons = [loc for loc in arena.locations if loc.beacon]
+    needed: set[str] = set()
+
+    def free_beacon(room: str | None = None) -> str:
+        taken = {q.location for q in people.values()}
+        pool = [b.name for b in beacons if (room is None or b.room == room)
+                and b.name not in taken] or [b.name for b in beacons
+                                             if room is None or b.room == room]
+        return rng.choice(pool)
+
+    def place(name: str, where: str, **looks) -> None:
+        for other in list(people.values()):  # one person per beacon
+            if other.location == where and other.name != name:
+                people[other.name] = replace(other, location=free_beacon())
+        if name in people:
+            people[name] = replace(people[name], location=where, **looks)
+        else:
+            gender = looks.pop("gender", None) or rng.choice(sorted(arena.names[name]))
+            people[name] = Person(name, gender, rng.choice(sorted(SHIRT_COLOURS)),
+                                  looks.pop("pose", None) or rng.choice(sorted(arena.poses)),
+                                  looks.pop("gesture", None), where)
+        needed.add(name)
+
+    # people the commands say where they are first, then those they only name
+    for frame in sorted(frames, key=lambda f: not f.parameters.get("beacon")):
+        params = frame.parameters
+        if params.get("name"):
+            name = _spelled(arena, params["name"])
+            if name not in needed:
+                beacon = params.get("beacon")
+                place(name, beacon if beacon and arena.location(beacon) else
+                      people[name].location if name in people else free_beacon())
+        described = {k: params[k] for k in ("gesture", "pose", "gender") if params.get(k)}
+        if described and params.get("room") and rng.random() < PUT_PERSON:
+            genders = [g for g in ("female", "male") if described.get("gender") in (None, g)]
+            gender = rng.choice(genders)
+            pool = sorted(n for n, gs in arena.names.items() if gender in gs
+                          and n not in people)
+            if pool:
+                place(rng.choice(pool), free_beacon(params["room"]), gender=gender,
+                      **{k: v for k, v in described.items() if k != "gender"})
+        obj = params.get("object")
+        where = params.get("placement") or params.get("room")
+        if obj and where and rng.random() < PUT_OBJECT:
+            spots = [loc.name for loc in arena.locations if loc.placement
+                     and normalise(where) in (normalise(loc.name), normalise(loc.room))]
+            if spots and any(normalise(o.name) == normalise(obj) for o in arena.objects):
+                objects[next(o.name for o in arena.objects
+                             if normalise(o.name) == normalise(obj))] = rng.choice(spots)
+    return Scenario(base.path, tuple(people.values()), objects)
 
 
 def main() -> int:
@@ -41,15 +120,18 @@ def main() -> int:
     parser = FrameParser(arena)
     house_map = load_house_map(arena)
     planner = Planner(house_map)
-    scenario = load_scenario(arena, opts.scenario)
+    base = load_scenario(arena, opts.scenario)
     generator = CommandGenerator(CommandGrammar(arena), seed=opts.seed)
-    texts = [c.text for c in generator.generate_many(opts.commands)]
+    rng = random.Random(opts.seed)
+    generated = generator.generate_many(opts.commands)
     rows: dict[str, list[int]] = defaultdict(lambda: [0, 0, 0, 0])  # n, scored, ok, stopped
     started = time.perf_counter()
     sim_time = 0.0
-    for k in range(0, len(texts), 3):  # a fresh house for each parent run of three commands
-        episode = run_commands(arena, house_map, scenario, texts[k:k + 3], parser=parser,
-                               planner=planner, stuck_after=opts.stuck_after)
+    for k in range(0, len(generated), 3):  # a fresh house for each parent run of three
+        batch = generated[k:k + 3]
+        scenario = fit_scenario(arena, base, [c.frame for c in batch], rng)
+        episode = run_commands(arena, house_map, scenario, [c.text for c in batch],
+                               parser=parser, planner=planner, stuck_after=opts.stuck_after)
         sim_time += episode.sim_time
         for command in episode.commands:
             verdict, stopped = command.verdict, command.outcome == "stopped"
@@ -60,23 +142,27 @@ def main() -> int:
             row[3] += stopped
             mark = "OK " if verdict.success else "no " if verdict.scored else "-- "
             stop = " [Stop Subtask]" if stopped else ""
-            print(f"{mark}{command.frame.frame}: {command.command!r} -> {verdict.why}{stop}",
-                  flush=True)
+            print(f"{mark}{command.frame.frame}: {command.command!r} ({command.outcome}) -> "
+                  f"{verdict.why}{stop}", flush=True)
         for run in episode.runs:
             if run not in ("completed", "ended"):
                 print(f"   episode {k // 3 + 1}: {run}")
     wall = time.perf_counter() - started
-    print(f"\n{'frame':22s} {'n':>3s} {'scored':>6s} {'success':>7s} {'stopped':>7s}")
+    print(f"\n{'frame':20s} {'family':8s} {'n':>3s} {'scored':>6s} {'success':>7s} "
+          f"{'rate':>5s} {'stopped':>7s}")
     totals = [0, 0, 0, 0]
     for name in sorted(rows):
         n, scored, ok, stopped = rows[name]
         totals = [a + b for a, b in zip(totals, rows[name])]
-        rate = f"{ok}/{scored}" if scored else "-"
-        print(f"{name:22s} {n:3d} {scored:6d} {rate:>7s} {stopped:7d}")
+        family = RULES[name].__name__.strip("_") if name in RULES else "-"
+        rate = f"{100 * ok / scored:4.0f}%" if scored else "    -"
+        print(f"{name:20s} {family:8s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
     n, scored, ok, stopped = totals
-    print(f"{'all':22s} {n:3d} {scored:6d} {f'{ok}/{scored}':>7s} {stopped:7d}")
-    print(f"\n{len(texts)} commands, seed {opts.seed}, scenario {opts.scenario}: "
-          f"{wall:.1f} s wall, {sim_time:.0f} s simulated driving")
+    rate = f"{100 * ok / scored:4.0f}%" if scored else "    -"
+    print(f"{'all':20s} {'':8s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
+    print(f"\n{len(generated)} commands, seed {opts.seed}, scenario {opts.scenario} (fitted per "
+          f"episode), --stuck-after {opts.stuck_after:g}: {wall:.1f} s wall, {sim_time:.0f} s "
+          "simulated driving")
     return 0
 
 

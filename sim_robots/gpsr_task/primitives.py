@@ -159,11 +159,13 @@ def _search(memory: GpsrMemory, token: CancelToken | None,
         if (done is not None and done(scan)) or (token is not None and token.cancelled):
             break
         if world.go_to(spot, token=token):
-            scan = _union(scan, world.scan(token=token))
+            scan = union_scans(scan, world.scan(token=token))
     return scan
 
 
-def _union(a: Scan, b: Scan) -> Scan:
+def union_scans(a: Scan, b: Scan) -> Scan:
+    """What ``a`` and ``b`` saw (in ``a``'s room), each object and person once, as ``a`` saw
+    them when both did."""
     names = {o.name for o in a.objects}
     keys = {q.key or q.position for q in a.people}
     return Scan(a.room, a.objects + tuple(o for o in b.objects if o.name not in names),

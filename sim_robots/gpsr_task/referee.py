@@ -296,8 +296,9 @@ def _bring(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
 
 def _deliver(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     """deliverobjfrom, deliverobjname, deliverobjgesture: the object ended in the hands of the
-    person named (or one with the gesture in the room); when the object or the person was not
-    there, the robot said it could not find them."""
+    person named (wherever they were: they may have moved on) or of one with the gesture in
+    the room; when the object or the person was not there, the robot said it could not find
+    them."""
     params = frame.parameters
     obj = params.get("object", "")
     if frame.frame == "deliverobjfrom":
@@ -313,11 +314,13 @@ def _deliver(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
         q = _the_person(before, params["name"])
         takers = [q.name] if _is_at(q, params["beacon"]) else []
         whom = f"{params['name']} at the {params['beacon']}"
+    held = after.held.get(there[0]) if there else None
+    if held is not None and normalise(held[0]) == normalise(params.get("name", "")):
+        return True, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"  # moved nearby
     if not there or not takers:
         claim = _claims_found(said)
         missing = f"no {obj}" if not there else f"nobody like {whom}"
         return claim is False, f"{missing}; robot said {'not found' if claim is False else claim}"
-    held = after.held.get(there[0])
     ok = held is not None and held[0] in takers
     return ok, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"
 
@@ -378,15 +381,17 @@ def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Out
 
 
 def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
-    """nameperson (and ngpperson asking the name): the name told last is the name of a person
-    at the place; nobody there: the robot said it found nobody."""
+    """nameperson (and ngpperson asking the name): the last name the robot said (its report to
+    the operator) is the name of a person at the place; nobody there: the robot said it found
+    nobody."""
     where = frame.parameters.get("beacon") or frame.parameters.get("room") or ""
     there = [q.name for q in before.people if _is_at(q, where)]
     if not there:
         claim = _claims_found(said)
         return claim is False, f"nobody at {where}; robot said " \
             f"{'not found' if claim is False else claim}"
-    told = _named_in(said[-1] if said else "", [q.name for q in before.people])
+    names = [q.name for q in before.people]
+    told = next((found for line in reversed(said) if (found := _named_in(line, names))), [])
     return bool(told) and set(told) <= set(there), f"at {where}: {there}; robot told " \
         f"{told or 'no name'}"
 

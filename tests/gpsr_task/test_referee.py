@@ -98,6 +98,8 @@ TOLD = "Hello! Nice to meet you. My operator asked me to tell you It is Tuesday.
      ["I cannot find james here to deliver the coke to."], _after(), True),
     (_f("deliverobjname", object="coke", name="james", beacon="couch"),
      ["Hello! You must be james."], _after(held={"coke": "Robin"}), False),
+    (_f("deliverobjname", object="coke", name="james", beacon="couch"), [],
+     _after(held={"coke": "James"}), True),  # James was not at the couch, but has it
     (_f("deliverobjgesture", object="coke", gesture="waving", room="living room"), [],
      _after(held={"coke": "Robin"}), True),
     (_f("deliverobjgesture", object="coke", gesture="waving", room="living room"), [],
@@ -125,6 +127,10 @@ TOLD = "Hello! Nice to meet you. My operator asked me to tell you It is Tuesday.
      ["My operator asked me to tell you It is 16:06."], _after(), False),
     # name: the name told is that of the person there
     (_f("nameperson", beacon="couch"), [FOUND_ROBIN], _after(), True),
+    (_f("nameperson", beacon="couch"), ["Your name is James.", FOUND_ROBIN, "Task Complete"],
+     _after(), True),
+    (_f("nameperson", beacon="couch"), ["Hello Robin.", "I found James.", "Task Complete"],
+     _after(), False),
     (_f("nameperson", beacon="couch"), [FOUND_ROBIN.replace("Robin", "James")], _after(),
      False),
     (_f("nameperson", beacon="couch"), [FOUND_ROBIN.replace("Robin", "someone")], _after(),

@@ -1,0 +1,56 @@
+"""In the PyBullet house: a scan looks at several head pitches (low furniture close by), and what people carry for the robot moves with them — the referee's truth sees it in
+their hands or on the placement it was left on."""
+from __future__ import annotations
+
+import pytest
+
+from sim_robots.gpsr_task.episode import run_commands
+from sim_robots.gpsr_task.house import HouseWorld
+from sim_robots.gpsr_task.house_robot import HouseRobotWorld
+from sim_robots.gpsr_task.scenario import Person, Scenario, load_scenario
+
+
+@pytest.fixture
+def scenario(arena):
+    return load_scenario(arena, "episode_1")
+
+
+def test_a_scan_sees_low_and_high_furniture_close_by(arena, parser, house_map, scenario):
+    objects = {**scenario.object_locations, "teddy bear": "nightstand", "puzzle": "nightstand",
+               "chocolate bar": "side table"}
+    with HouseWorld(arena, house_map, Scenario(scenario.path, (), objects),
+                    renderer="tiny") as house:
+        world = HouseRobotWorld(house, parser)
+        for place, wanted in (("nightstand", {"teddy bear", "puzzle"}),
+                              ("side table", {"chocolate bar"})):
+            assert world.go_to(place, token=None)
+            seen = {o.name for o in world.scan(token=None).objects if o.location == place}
+            ahead = {o.name for o in world.detector.scan(*world.xy).objects
+                     if o.location == place}
+            assert wanted <= seen, place
+            assert not wanted <= ahead, place  # the head had to move to see them
+
+
+def test_a_helper_carries_the_object_to_the_destination(arena, parser, house_map, planner,
+                                                        scenario):
+    people = (*scenario.people,
+              Person("Linda", "female", "white", "standing", None, "desk"))
+    objects = {**scenario.object_locations, "coke": "desk"}
+    houses = []
+    episode = run_commands(arena, house_map, Scenario(scenario.path, people, objects),
+                           ["take the coke from the desk to the dining table"], parser=parser,
+                           planner=planner, on_house=lambda h, w: houses.append(
+                               (h.where_is("coke"), dict(w.held))))
+    result = episode.commands[0]
+    assert result.outcome == "done", result.said
+    assert result.verdict.scored and result.verdict.success, result.verdict.why
+    assert houses == [("dining table", {})]  # its body lies on the table
+
+
+def test_the_operator_hands_the_object_to_the_person_named(arena, parser, house_map, planner,
+                                                           scenario):
+    episode = run_commands(arena, house_map, scenario,
+                           ["bring the cup to mary at the bed"], parser=parser, planner=planner)
+    result = episode.commands[0]
+    assert result.verdict.scored and result.verdict.success, (result.verdict.why, result.said)
+    assert "held by Mary" in result.verdict.why
