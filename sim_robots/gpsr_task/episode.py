@@ -167,9 +167,19 @@ class _Operator:
                  stops: list[int], marks: list) -> None:
         self.world, self.executor, self.stuck_after = world, executor, stuck_after
         self.stops, self.marks = stops, marks
+        self.expected = len(marks) + min(PER_RUN, len(world.operator))
+        """How many commands this run takes: those left, at most the parent's three. Counted
+        from the marks, not read off the operator's queue: the last command is off the queue
+        before the robot says it takes it."""
         self.ended = False
         self.done = threading.Event()
         self.thread = threading.Thread(target=self._watch, daemon=True, name="gpsr-operator")
+
+    def none_left(self) -> bool:
+        """True when the robot asks for a command and this run's commands were all taken."""
+        said = self.world.said
+        return bool(said) and said[-1].startswith(NEXT[0]) \
+            and len(self.marks) >= self.expected and self.expected % PER_RUN != 0
 
     def _state(self) -> tuple[int, int, int]:
         return len(self.world.said), len(self.world.trace), self.world.scans
@@ -178,8 +188,7 @@ class _Operator:
         seen, since = self._state(), time.monotonic()
         while not self.done.wait(0.1):
             world = self.world
-            if not world.operator and world.said and world.said[-1].startswith(NEXT[0]) \
-                    and len(self.marks) % PER_RUN:
+            if self.none_left():
                 self.ended = True  # nothing left to say to it
                 self.executor.cancel()
                 return

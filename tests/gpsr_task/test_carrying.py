@@ -89,3 +89,29 @@ def test_the_operator_answers_where_and_where_to(arena):
     assert operator_answers(arena, stranger, TRUTH)[0] == []  # nobody tells: the stuck case
     assert operator_answers(arena, Frame(frame="findobjcat", raw="", parameters={}),
                             TRUTH)[0] == []
+
+
+class _Seen:
+    """What the scripted operator watches of a robot."""
+
+    def __init__(self, commands):
+        self.operator, self.said, self.trace, self.scans, self.shown = commands, [], [], 0, ()
+
+
+def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
+    from sim_robots.gpsr_task.episode import MARK, NEXT, _Operator
+    robot, marks = _Seen(["find the apple in the kitchen", "count the fruits on the counter"]), []
+    operator = _Operator(robot, executor=None, stuck_after=5.0, stops=[], marks=marks)
+    assert operator.expected == 2
+    robot.said.append(NEXT[0] + ", and ...")
+    robot.operator.pop(0)
+    marks.append((0, None))
+    robot.said += [MARK + "1) ...", NEXT[0] + ", and ..."]
+    robot.operator.pop(0)  # the robot took the last command, and has not said it takes it yet
+    assert not operator.none_left()
+    marks.append((3, None))
+    robot.said += [MARK + "2) ...", "The task is done.", NEXT[0] + ", and ..."]
+    assert operator.none_left()
+    full = _Operator(_Seen(["a", "b", "c", "d"]), executor=None, stuck_after=5.0, stops=[],
+                     marks=[])
+    assert full.expected == 3 and not full.none_left()  # the parent ends a run of three itself
