@@ -90,7 +90,8 @@ from taig_interfaces_py import DetectedObject, DetectedPerson, Detections
 CMD_VEL_TIMEOUT_S = 0.5
 """A base whose last cmd_vel is older than this (sim seconds) stops."""
 BASE_RADIUS = 0.22
-"""The base's footprint radius, m: it does not drive closer than this to a wall."""
+"""The base's footprint radius, m: it does not drive closer than this to a wall (a base put
+closer may still drive away)."""
 FOLLOW_BEHIND = 0.7
 """How far behind the robot a follower walks, m."""
 START_REACH = 1.0
@@ -331,8 +332,9 @@ class HouseSimNode:
         before = list(robot.pose)
         robot.integrate(self.dt)
         x, y, _ = robot.pose
-        if any(_point_distance(x, y, a, b) < BASE_RADIUS for a, b in self._walls) \
-                or self.house.map.room_at(x, y) is None:
+        clearance = self._clearance(x, y)
+        if (clearance < BASE_RADIUS and clearance < self._clearance(*before[:2])) \
+                or self.house.map.room_at(x, y) is None:  # into a wall, or out of the house
             robot.pose = before
             robot.integrate(0.0)  # puts the body back at the pose before the step
             robot.set_twist(0.0, 0.0, 0.0)
@@ -345,6 +347,10 @@ class HouseSimNode:
         self._bumped = False
         if math.dist(self.trail[-1], (x, y)) >= 0.05:
             self.trail.append((x, y))
+
+    def _clearance(self, x: float, y: float) -> float:
+        """Distance (m) from (x, y) to the nearest wall."""
+        return min(_point_distance(x, y, a, b) for a, b in self._walls)
 
     def _move_followers(self) -> None:
         if not (self.followers or self.held):

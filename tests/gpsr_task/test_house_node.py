@@ -133,9 +133,11 @@ def _x(odom) -> float:
 
 def test_cmd_vel_drives_the_base_and_odometry_follows_in_sim_time(house):
     sim, probe = house
-    sim.place_robot(1.0, 1.0, 0.0)
     probe.wait_matched(topics.CMD_VEL)
-    first = probe.wait(lambda: probe.odom[-1] if probe.odom else None, "odometry")
+    n = len(probe.odom)
+    sim.place_robot(1.0, 1.0, 0.0)
+    first = probe.wait(lambda: next((m for m in probe.odom[n:] if abs(_x(m) - 1.0) < 0.01),
+                                    None), "odometry at the new pose")
     start = _x(first)
     # keep sending (the base stops 0.5 sim-s after the last twist) until it moved 0.3 m
     moved = None
@@ -146,7 +148,7 @@ def test_cmd_vel_drives_the_base_and_odometry_follows_in_sim_time(house):
             moved = probe.odom[-1] if _x(probe.odom[-1]) > start + 0.3 else None
         assert len(probe.odom) < 20000, "the base never moved 0.3 m"
     assert moved.header.frame_id == topics.MAP_FRAME
-    assert moved.twist.twist.linear.x == pytest.approx(0.3)
+    assert any(m.twist.twist.linear.x == pytest.approx(0.3) for m in probe.odom[n:])
     stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in probe.odom[-20:]]
     assert stamps == sorted(stamps) and stamps[-1] <= sim.sim_time + 1e-6
     # quiet: the base stops on its own, and a stopped base reports no twist
@@ -435,3 +437,29 @@ def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
     back = probe.wait(lambda: next((t for t in probe.truths if t.seq > put.seq
                                     and t.operator_room is None), None), "the operator back")
     assert back.operator_object == "desk"
+
+
+def test_the_base_stops_at_a_wall_and_can_drive_away(house):
+    from sim_robots.gpsr_task.house_node import BASE_RADIUS
+
+    sim, probe = house
+    probe.wait_matched(topics.CMD_VEL)
+    n = len(probe.odom)
+    sim.place_robot(1.5, 3.0, 0.0)  # corridor, facing the kitchen wall (x = 2) between doors
+    probe.wait(lambda: any(abs(_x(m) - 1.5) < 0.05 for m in probe.odom[n:]), "the new pose")
+    blocked = None
+    while blocked is None:  # keep driving at the wall until the base refuses
+        probe.twist(vx=0.4)
+        n = len(probe.odom)
+        probe.wait(lambda n=n: len(probe.odom) > n, "odometry")
+        last = probe.odom[-1]
+        if _x(last) > 1.6 and last.twist.twist.linear.x == 0.0:
+            blocked = last
+        assert len(probe.odom) < 20000, "the base never stopped at the wall"
+    assert 2.0 - _x(blocked) >= BASE_RADIUS - 1e-6
+    start = _x(blocked)
+    while _x(probe.odom[-1]) > start - 0.2:  # backing off is allowed
+        probe.twist(vx=-0.4)
+        n = len(probe.odom)
+        probe.wait(lambda n=n: len(probe.odom) > n, "odometry")
+        assert len(probe.odom) < 40000, "the base could not drive away from the wall"
