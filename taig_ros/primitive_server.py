@@ -37,7 +37,11 @@ the primitive and publishes its result itself, with no hand-off on the way. A lo
 holds one thread and never the others, so a condition polled while a 60 s action runs is
 answered at once. Outside a relay spinner (an executor of a test's own) calls go to a
 :class:`~taig_ros.runtime.WorkerPool`; when every thread is busy, a call is refused with the
-reason.
+reason. Measured for issue 14 (ros_bench's proxied call, alternating runs on this shared
+2-core machine): running calls on the spinning thread without detaching at all gave the same
+medians, quiet (0.93–0.95 against 0.96–1.01 ms) and with two CPU-bound processes (1.09–1.20
+against 1.10–1.47 ms), so handing the spinning on costs a call nothing measurable and keeps
+long primitives from blocking the node.
 
 Cancel: each call gets a :class:`taig_core.CancelToken`, handed to a primitive that declares a
 keyword-only ``token`` and made current (:func:`taig_core.current_token`) for one that asks.
