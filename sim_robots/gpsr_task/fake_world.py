@@ -139,6 +139,7 @@ class FakeWorld:
     """The placement the operator's own object was put on (None: not given up)."""
     _asked_from: int = field(default=0, init=False, repr=False)
     _brought: tuple[str, set[str]] | None = field(default=None, init=False, repr=False)
+    _brought_at: int = field(default=0, init=False, repr=False)
 
     # --- map ---------------------------------------------------------------------------------
     def _room_of(self, place: str) -> str | None:
@@ -199,11 +200,20 @@ class FakeWorld:
             self._brought = None
         elif carried:
             self._brought = (place, carriers)
+            self._brought_at = len(self.said)
 
     def _hand_over(self) -> None:
-        """The robot asked the person here to take what its carriers brought."""
+        """The robot asked the person here to take what its carriers brought: the one its words
+        since they came name or describe (name, gesture, pose), else the first one here."""
         place, carriers = self._brought or ("", set())
-        taker = next((p.name for p in self.present() if p.name not in carriers), None)
+        words = f" {normalise(' '.join(self.said[self._brought_at:]))} "
+        here = [p for p in self.present() if p.name not in carriers]
+
+        def said(phrase: str | None) -> bool:
+            return bool(phrase) and f" {normalise(phrase)} " in words
+        taker = next((p.name for p in here if said(p.name)), None) or next(
+            (p.name for p in here if said(p.gesture) or said(p.pose)),
+            here[0].name if here else None)
         if taker is not None:
             for obj, holder in list(self.held.items()):
                 if holder in carriers:

@@ -187,7 +187,7 @@ class Planner:
         key = normalise(place)
         spot = next((pl.spot for pl in self.map.places.values()
                      if normalise(pl.name) == key and pl.spot), None)
-        if spot is None or len(path) < 2 or math.dist(path[-1], spot) > 1e-6:
+        if spot is None or len(path) < 2 or math.dist(path[-1], self.goal(place)) > 1e-6:
             return path
         left = distance
         for i in range(len(path) - 1, 0, -1):

@@ -172,6 +172,19 @@ def union_scans(a: Scan, b: Scan) -> Scan:
                 a.people + tuple(q for q in b.people if (q.key or q.position) not in keys))
 
 
+def _people_here(memory: GpsrMemory, scan: Scan) -> list[SeenPerson]:
+    """The people of ``scan`` the robot is looking for: at the command's beacon when it is
+    there ("the person at the bookcase", not the one on the couch beside it; a person the
+    detector placed at no location counts), else anyone in the room (a helper for an object
+    at a placement, "or anyone in this room")."""
+    place = memory.place
+    beacon = _param(memory.subtask, "beacon")
+    if place is None or beacon is None or normalise(beacon) != normalise(place):
+        return list(scan.people)
+    return [q for q in scan.people if q.location is None
+            or normalise(q.location) == normalise(place)]
+
+
 def _where(memory: GpsrMemory, scan: Scan | None = None) -> str:
     """Where the robot is, as the command named it (the place it went to), else its room."""
     if memory.place is not None:
@@ -515,11 +528,11 @@ def found_objcat_extreme(memory: GpsrMemory) -> bool:
 def _look_for_people(memory: GpsrMemory, value: str | None, token: CancelToken | None,
                      everyone: bool = False) -> Scan:
     """Search for people (:func:`_search`: until one with ``value`` is seen, or the whole room
-    when counting ``everyone``)."""
+    when counting ``everyone``); at a location, those at it (:func:`_people_here`)."""
     scan = _search(memory, token, None if everyone else
                    lambda s: any(_person_has(q, value) for q in s.people))
-    memory.found_people = list(scan.people)
-    memory.persons_of_interest = [p for p in scan.people if _person_has(p, value)]
+    memory.found_people = _people_here(memory, scan)
+    memory.persons_of_interest = [p for p in memory.found_people if _person_has(p, value)]
     return scan
 
 

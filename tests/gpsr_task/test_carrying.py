@@ -115,3 +115,13 @@ def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
     full = _Operator(_Seen(["a", "b", "c", "d"]), executor=None, stuck_after=5.0, stops=[],
                      marks=[])
     assert full.expected == 3 and not full.none_left()  # the parent ends a run of three itself
+
+
+def test_the_object_goes_to_the_person_the_robot_describes(arena, make_house, library, store,
+                                                          parser):
+    from sim_robots.gpsr_task.fake_world import FakePerson
+    world = make_house(replies=["yes"])
+    world.people.insert(0, FakePerson("Jennifer", "female", "bookcase", gesture=None))
+    _serve(world, arena, library, store, parser,
+           "bring the coke to the waving person in the living room")
+    assert world.held == {"coke": "Robin"}  # not Jennifer, the first one there

@@ -72,3 +72,28 @@ def test_a_room_search_stops_when_cancelled(make_house, arena, parser):
     token.cancel()
     p.search_for_catobj(memory, token=token)
     assert world.path == ["kitchen"] and not p.catobj_found(memory)
+
+
+def test_at_the_commands_beacon_only_the_people_there_count(make_house, arena, parser):
+    world = make_house()
+    memory = gpsr_memory(world, arena)
+    memory.last_question_frame = parser.parse("tell me the pose of the person at the bookcase")
+    p.queue_subtask_statement(memory)
+    p.go_to_location(memory)
+    p.find_person_in_place(memory)
+    assert not p.person_found(memory)  # Robin sits on the couch, not at the bookcase
+    memory.last_question_frame = parser.parse("tell me the pose of the person at the couch")
+    p.queue_subtask_statement(memory)
+    p.go_to_location(memory)
+    p.find_person_in_place(memory)
+    assert [q.key for q in memory.found_people] == ["Robin"]
+
+
+def test_a_helper_is_anyone_in_the_room(make_house, arena, parser):
+    world = make_house(location="sink")
+    memory = gpsr_memory(world, arena)
+    memory.last_question_frame = parser.parse("bring me the apple from the counter")
+    p.queue_subtask_statement(memory)
+    p.go_to_location(memory)
+    p.find_person_in_place(memory)
+    assert [q.key for q in memory.found_people] == ["Robin"]  # at the sink, still a helper
