@@ -2,6 +2,8 @@
 their hands or on the placement it was left on."""
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from sim_robots.gpsr_task.episode import run_commands
@@ -54,3 +56,11 @@ def test_the_operator_hands_the_object_to_the_person_named(arena, parser, house_
     result = episode.commands[0]
     assert result.verdict.scored and result.verdict.success, (result.verdict.why, result.said)
     assert "held by Mary" in result.verdict.why
+
+
+def test_the_robot_stops_short_of_a_spot_that_is_not_free(planner, house_map):
+    spot = house_map.places["cabinet"].spot
+    assert not planner.is_free(*spot)  # the goal is its nearest free cell
+    path = planner.path_to((9.1, 6.0), "cabinet")
+    cut = planner.stand_off(path, "cabinet")
+    assert 0.7 < math.dist(cut[-1], spot) < 1.0
