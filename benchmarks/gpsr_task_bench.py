@@ -148,7 +148,7 @@ def main() -> int:
             if run not in ("completed", "ended"):
                 print(f"   episode {k // 3 + 1}: {run}")
     wall = time.perf_counter() - started
-    print(f"\n{'frame':20s} {'family':8s} {'n':>3s} {'scored':>6s} {'success':>7s} "
+    print(f"\n{'frame':20s} {'family':9s} {'n':>3s} {'scored':>6s} {'success':>7s} "
           f"{'rate':>5s} {'stopped':>7s}")
     totals = [0, 0, 0, 0]
     for name in sorted(rows):
@@ -156,10 +156,10 @@ def main() -> int:
         totals = [a + b for a, b in zip(totals, rows[name])]
         family = RULES[name].__name__.strip("_") if name in RULES else "-"
         rate = f"{100 * ok / scored:4.0f}%" if scored else "    -"
-        print(f"{name:20s} {family:8s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
+        print(f"{name:20s} {family:9s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
     n, scored, ok, stopped = totals
     rate = f"{100 * ok / scored:4.0f}%" if scored else "    -"
-    print(f"{'all':20s} {'':8s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
+    print(f"{'all':20s} {'':9s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
     print(f"\n{len(generated)} commands, seed {opts.seed}, scenario {opts.scenario} (fitted per "
           f"episode), --stuck-after {opts.stuck_after:g}: {wall:.1f} s wall, {sim_time:.0f} s "
           "simulated driving")
