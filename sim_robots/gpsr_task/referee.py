@@ -157,6 +157,25 @@ def _claims_found(said: Sequence[str]) -> bool | None:
     return None
 
 
+def _claim_words(claim: bool | None) -> str:
+    return "found" if claim else "not found" if claim is False else "nothing"
+
+
+def _reported_missing(said: Sequence[str], what: str) -> Outcome:
+    """Right when the robot said it could not find what was not there (``what``, in words)."""
+    claim = _claims_found(said)
+    return claim is False, f"{what}; robot said {_claim_words(claim)}"
+
+
+def _objects_asked(frame: Frame, truth: Truth) -> tuple[str, str, list[str]]:
+    """The object a bring or take command names, where it says it is (else where it lies),
+    and the objects of that name there."""
+    obj = frame.parameters.get("object", "")
+    where = frame.parameters.get("placement") or next(
+        (truth.objects[o][0] for o in truth.objects if _is(truth, o, obj)), "")
+    return obj, where, [o for o in _at(truth, where) if _is(truth, o, obj)]
+
+
 def _last_number(said: Sequence[str]) -> int | None:
     for line in reversed(said):
         if "found" in line.lower():
@@ -179,7 +198,7 @@ def _find(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outc
     there = [o for o in _at(truth, where) if _is(truth, o, _target(params))]
     claim = _claims_found(said)
     return claim is bool(there), f"{_target(params)} at {where}: {len(there)} there, " \
-        f"robot said {'found' if claim else 'not found' if claim is False else 'nothing'}"
+        f"robot said {_claim_words(claim)}"
 
 
 def _count(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
@@ -204,8 +223,7 @@ def _extreme(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> O
     candidates = [o for o in _at(truth, where)
                   if not _target(params) or _is(truth, o, _target(params))]
     if not candidates:
-        claim = _claims_found(said)
-        return claim is False, f"nothing to compare at {where}; robot said {claim}"
+        return _reported_missing(said, f"nothing to compare at {where}")
 
     def value(o: str) -> float:
         size, mass = truth.shapes[o]
@@ -238,8 +256,7 @@ def _gender_or_pose(frame: Frame, said, truth: Truth) -> Outcome:
     if attr not in ("gender", "pose"):
         return None, f"attribute {attr!r} has no rule"
     if not there:
-        claim = _claims_found(said)
-        return claim is False, f"nobody at {where}; robot said {claim}"
+        return _reported_missing(said, f"nobody at {where}")
     values = {getattr(q, attr) for q in there}
     told = said[-1].lower() if said else ""
     return any(v in told for v in values), f"{attr} at {where}: {sorted(values)}; robot said " \
@@ -279,14 +296,9 @@ def _ended(after: Truth, obj: str) -> str:
 def _bring(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     """retrieveobj, retrieveobjfrom: the object was there and ended with the operator (held in
     the start's room, or lying there); not there: the robot said it could not find it."""
-    obj = frame.parameters.get("object", "")
-    where = frame.parameters.get("placement") or next(
-        (before.objects[o][0] for o in before.objects if _is(before, o, obj)), "")
-    there = [o for o in _at(before, where) if _is(before, o, obj)]
+    obj, where, there = _objects_asked(frame, before)
     if not there:
-        claim = _claims_found(said)
-        return claim is False, f"no {obj} at {where}; robot said " \
-            f"{'not found' if claim is False else claim}"
+        return _reported_missing(said, f"no {obj} at {where}")
     home = before.start_room
     held = after.held.get(there[0])
     ok = (held is not None and (held[0] == OPERATOR or held[1] == home)) or (
@@ -318,9 +330,7 @@ def _deliver(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     if held is not None and normalise(held[0]) == normalise(params.get("name", "")):
         return True, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"  # moved nearby
     if not there or not takers:
-        claim = _claims_found(said)
-        missing = f"no {obj}" if not there else f"nobody like {whom}"
-        return claim is False, f"{missing}; robot said {'not found' if claim is False else claim}"
+        return _reported_missing(said, f"no {obj}" if not there else f"nobody like {whom}")
     ok = held is not None and held[0] in takers
     return ok, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"
 
@@ -334,14 +344,9 @@ def _place(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
         ended = after.operator_object
         return ended is not None and goal in (normalise(ended), normalise(_room(after, ended))), \
             f"the operator's object ended on {ended or 'nothing (still held)'}"
-    obj = params.get("object", "")
-    where = params.get("placement") or next(
-        (before.objects[o][0] for o in before.objects if _is(before, o, obj)), "")
-    there = [o for o in _at(before, where) if _is(before, o, obj)]
+    obj, where, there = _objects_asked(frame, before)
     if not there:
-        claim = _claims_found(said)
-        return claim is False, f"no {obj} at {where}; robot said " \
-            f"{'not found' if claim is False else claim}"
+        return _reported_missing(said, f"no {obj} at {where}")
     lying = after.objects.get(there[0])
     ok = lying is not None and there[0] not in after.held and goal in (
         normalise(lying[0]), normalise(lying[1]))
@@ -387,9 +392,7 @@ def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Out
     where = frame.parameters.get("beacon") or frame.parameters.get("room") or ""
     there = [q.name for q in before.people if _is_at(q, where)]
     if not there:
-        claim = _claims_found(said)
-        return claim is False, f"nobody at {where}; robot said " \
-            f"{'not found' if claim is False else claim}"
+        return _reported_missing(said, f"nobody at {where}")
     names = [q.name for q in before.people]
     told = next((found for line in reversed(said) if (found := _named_in(line, names))), [])
     return bool(told) and set(told) <= set(there), f"at {where}: {there}; robot told " \
@@ -406,9 +409,7 @@ def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     q = _the_person(before, params["name"])
     beacon = params.get("beacon")
     if not _is_at(q, beacon):
-        claim = _claims_found(said)
-        return claim is False, f"{params['name']} was not at {beacon or 'any place'}; robot " \
-            f"said {'not found' if claim is False else claim}"
+        return _reported_missing(said, f"{params['name']} was not at {beacon or 'any place'}")
     goal = normalise(_room(before, params["destination"]))
     moved = _the_person(after, params["name"])
     ok = moved is not None and normalise(moved.room) == goal
