@@ -52,6 +52,24 @@ def _f(frame_name, **parameters):
      ["I found a person waving in the living room. The task is done."], True),
     (_f("ngpperson", person_attr="pose", beacon="couch"),
      ["The person I found at the couch was sitting. The task is done."], True),
+    # the negative of each rule above
+    (_f("countgp", room="living room", pose="sitting"),
+     ["I have found 2 people who are sitting in the living room."], False),
+    (_f("find_threecat", category="fruit", room="kitchen"),
+     ["I found 2 fruits at the kitchen in total. The task is done."], True),
+    (_f("find_threecat", category="fruit", room="kitchen"),
+     ["I found 3 fruits at the kitchen in total. The task is done."], False),
+    (_f("find_person_attr", room="bedroom", gesture="waving"),
+     ["I found a person waving in the bedroom. The task is done."], False),
+    (_f("find_person_attr", room="bedroom", gesture="waving"),
+     ["I did not find any person waving in the bedroom. The task is done."], True),
+    (_f("ngpperson", person_attr="pose", beacon="couch"),
+     ["The person I found at the couch was standing. The task is done."], False),
+    (_f("ngpperson", person_attr="gender", beacon="bed"),
+     ["The person I found at the bed was male. The task is done."], True),
+    (_f("ngpperson", person_attr="gender", beacon="desk"),
+     ["The person I found at the desk was male. The task is done."], False),
+    (_f("findobjcat", object="coke", room="kitchen"), ["I cannot find the coke here."], False),
 ])
 def test_rules(frame, said, success):
     verdict = judge(frame, said, TRUTH, TRUTH)
