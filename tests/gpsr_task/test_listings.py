@@ -46,3 +46,21 @@ def test_graph_names_leave_the_manifest_out():
     assert "MANIFEST" not in names and "gpsr" in names
     assert "MANIFEST" not in gpsr_store().names()
     assert not gpsr_store().exists("MANIFEST")
+
+
+def test_deliverobjfrom_greets_the_receiver_with_its_template_filled(arena, make_house, library,
+                                                                     parser):
+    from sim_robots.gpsr_task import gpsr_memory
+    from taig_core import Executor, Outcome
+    world = make_house(location="counter")
+    store = gpsr_store()
+    memory = gpsr_memory(world, arena, store)
+    memory.last_question_frame = parser.parse("bring the apple from the counter to james at "
+                                              "the bed")
+    result = Executor(library, memory, store, poll_period=0.005).run(
+        store.load("deliverobjfrom"))
+    assert result.outcome is Outcome.COMPLETED, result.error
+    assert "I see a person here. Excuse me, the person wearing a red helped me bring the apple " \
+        "at the counter over. You must be James at the bed. Please take the object from my " \
+        "helper." in world.said
+    assert world.held == {"apple": "James"}

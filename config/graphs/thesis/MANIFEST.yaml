@@ -23,6 +23,8 @@ listings:
     nodes: 50
     halt_condition: true
     complete: true
+    repairs:
+      - "The node say ``I see a person here. Excuse me, the person wearing a %s ...'' is say_with_args: as printed the robot said its five %s aloud (the say_args queued then, shirt, object, placement, name and beacon, fit them)."
     primitives: [approach_obj, begin_qframe_listen, button_is_pressed, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info, set_say_args_deliver_obj_from]
     conditions: [button_is_pressed, catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -30,7 +32,7 @@ listings:
       - "The seed garbles the middle into running text; nesting rebuilt from the branch contents (same shape as E.4 and E.15)."
       - "begin_qframe_listen is printed here (Figure 4.5 and Appendix F list begin_frame_listen)."
       - "button_is_pressed is listed in Figure 4.5 (condition), not in Appendix F."
-      - "Kept as printed: say (not say_with_args) with %s templates; location ``Designated_start'' with a capital D."
+      - "Kept as printed: location ``Designated_start'' with a capital D."
   - listing: "E.1"
     title: "TAIG for \"Discover the Name of a Person in a Location and Report it\" (\"nameperson\") GPSR Subtask."
     file: nameperson.listing
@@ -137,6 +139,7 @@ listings:
     primitives: [begin_frame_listen, find_person_in_place, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args, set_helper_info]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
+      - "Kept as printed: the last node, say ``I could not find anyone to help me take the %s to the %s. Sorry.'', says its %s aloud (the say_args queued then, the helper's shirt first, would not fill it right)."
       - "The seed shows two END IF lines for three IFs; the ELSE is taken as the inner IF positive_response's (its nodes answer a refusal) and one END IF is added to close IF person_found."
   - listing: "E.11"
     title: "TAIG for \"Find an Object in a Location, and Take it to Another Location\" (\"takeplaceobj\") GPSR Subtask."
