@@ -5,8 +5,10 @@
 (:class:`~taig_ros.supervisor.Supervisor` with the launch file: the house simulator
 ``gpsr_sim``, ``frame_parser``, the primitive server with
 :class:`~sim_robots.gpsr_task.ros_memory.GpsrRosMemory` and the executor over the thesis's
-graph store), then runs the thesis's parent graph (Listing 4.2) on the executor as often as
-the commands take — three per run, as in process. Its own node (a
+graph store), waits until its own topics are matched both ways, then runs the thesis's parent
+graph (Listing 4.2) on the executor as often as the commands take — three per run, as in
+process; each run is given its own three (one it did not take is ``not reached``, and is not
+given to the next run). Its own node (a
 :class:`~taig_ros.testing.probe.Probe`, in the fleet's ROS domain) plays the operator:
 
 - when the robot says "Please give me a task" and then listens in the ``gpsr`` frameset (its
@@ -35,7 +37,8 @@ import threading
 import time
 import uuid
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -93,13 +96,12 @@ class _RobotOverRos:
     scans = 0
     """Scans turn the base, so they show in :attr:`trace`."""
 
-    def __init__(self, probe: Any, ns: str, commands: Sequence[str],
-                 start: tuple[float, float]) -> None:
+    def __init__(self, probe: Any, ns: str, start: tuple[float, float]) -> None:
         from nav_msgs.msg import Odometry
         from std_msgs.msg import String
 
         self.probe, self.ns, self.start = probe, ns.rstrip("/"), start
-        self._commands: list[str] = list(commands)
+        self._commands: list[str] = []
         self._given: str | None = None
         """The command said last, until the robot starts to serve it (says :data:`MARK`)."""
         self.replies: list[str] = []
@@ -123,15 +125,14 @@ class _RobotOverRos:
         node, group = probe.node, MutuallyExclusiveCallbackGroup()
 
         def sub(endpoint: names.Endpoint, callback: Callable[[Any], None],
-                msg_type: Any = String) -> None:
-            node.create_subscription(msg_type, self._topic(endpoint), callback,
-                                     endpoint.qos.to_profile(), callback_group=group)
+                msg_type: Any = String) -> Any:
+            return node.create_subscription(msg_type, self._topic(endpoint), callback,
+                                            endpoint.qos.to_profile(), callback_group=group)
 
-        sub(topics.SPEECH, self._on_speech)
-        sub(names.SPEECH_FRAMESET, self._on_frameset)
-        sub(topics.TABLET_SHOW, self._on_tablet)
-        sub(topics.ODOM, self._on_odom, Odometry)
-        sub(topics.HOUSE_TRUTH, self._on_truth)
+        self._subscriptions = [
+            sub(topics.SPEECH, self._on_speech), sub(names.SPEECH_FRAMESET, self._on_frameset),
+            sub(topics.TABLET_SHOW, self._on_tablet), sub(topics.ODOM, self._on_odom, Odometry),
+            sub(topics.HOUSE_TRUTH, self._on_truth)]
         self._text = probe.publisher(self._topic(topics.SPEECH_TEXT),
                                      topics.SPEECH_TEXT.qos.to_profile())
         self._touch = probe.publisher(self._topic(topics.TABLET_TOUCH),
@@ -222,17 +223,32 @@ class _RobotOverRos:
         self._truth_seen.set()
 
     # --- what the runner asks ------------------------------------------------------------------
+    def give(self, commands: Sequence[str]) -> None:
+        """The commands of the next parent run (what is left of the last one is dropped: each
+        run's results are those of its own commands)."""
+        with self._lock:
+            self._commands, self._given = list(commands), None
+            self._asked = self._listening = False
+
+    def connected(self) -> bool:
+        """True once every topic the operator watches has its publisher matched, and the
+        robot hears what the operator says and touches (a volatile message sent before that is
+        lost: a first ask unheard would look like a stuck robot)."""
+        return all(s.get_publisher_count() > 0 for s in self._subscriptions) and \
+            self._text.get_subscription_count() > 0 and self._touch.get_subscription_count() > 0
     def press(self, label: str) -> None:
         """The operator touches ``label`` on the tablet."""
         self._touch.publish(self._string(data=label))
 
-    def truth(self) -> Truth:
-        """The referee's truth of the latest ``sim/house_truth``."""
+    def truth(self, arena: Arena) -> Truth:
+        """The referee's truth of the latest ``sim/house_truth``, with the answers to
+        ``arena``'s talk phrases now (the house does not know the clock's words)."""
         with self._lock:
             truth = self._truth
         if truth is None:
             raise RuntimeError("no sim/house_truth has come from the house")
-        return referee_truth(truth)
+        now = datetime.now()
+        return replace(referee_truth(truth), talk={t.phrase: t.say(now) for t in arena.talk})
 
     def wait_truth(self, timeout: float) -> bool:
         """Wait until the house's first truth came; True when it did."""
@@ -288,7 +304,7 @@ def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
         probe = Probe(domain)
         try:
             start = load_house_map(arena, house_map_path).start_pose[:2]
-            robot = _RobotOverRos(probe, ns, texts, start)
+            robot = _RobotOverRos(probe, ns, start)
             fleet.start_all(launch.nodes)
             _wait_ready(probe, robot, fleet, settings.ready_timeout)
             for first in range(0, len(texts), PER_RUN):
@@ -309,10 +325,11 @@ def _domain_id() -> int:
 
 
 def _wait_ready(probe: Any, robot: _RobotOverRos, fleet: Any, timeout: float) -> None:
-    """Until the executor has the robot's library description and the house its truth."""
+    """Until the executor has the robot's library description, the house its truth, and the
+    operator's topics are matched both ways."""
     deadline = time.monotonic() + timeout
     while probe.wait_status(lambda s: not s.library.startswith("<no library"), 1.0) is None \
-            or not robot.wait_truth(0.0):
+            or not robot.wait_truth(0.0) or not robot.connected():
         fleet.check()
         if time.monotonic() > deadline:
             raise TimeoutError(f"the GPSR fleet was not ready within {timeout:.0f} s "
@@ -331,13 +348,14 @@ def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], a
 
     def on_say(text: str) -> None:
         if text.startswith(MARK):
-            now = robot.truth()
+            now = robot.truth(arena)
             marks.append((len(robot.said) - 1, now))
             if len(marks) <= len(batch):
                 replies, frame = operator_answers(arena, frames[len(marks) - 1], now)
                 robot.replies = replies
                 judged.append(frame)
     robot.on_say = on_say
+    robot.give(batch)
     request_id = uuid.uuid4().hex
     operator = _Operator(robot, _Halt(probe), stuck_after, stops, marks)
     with operator:
@@ -359,7 +377,7 @@ def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], a
     outcome = status.last_outcome
     run = "ended" if operator.ended else outcome if outcome == "completed" \
         else f"{outcome}: {status.last_error}"
-    final = robot.truth()
+    final = robot.truth(arena)
     said = list(robot.said)
     for i, (text, frame) in enumerate(zip(batch, frames)):
         graph = subtask_graph_of(frame, store)

@@ -54,6 +54,8 @@ ARRIVED = 0.1
 ARRIVED_FINAL = 0.05
 """Distance (m) at which the path's end counts as reached (a twist acts a little after the
 odometry it answers, so closer than this the follower would circle)."""
+MAX_SPEED = 0.5
+"""The follower's top speed, m/s (a move may take three times its length at it, plus slack)."""
 SCAN_TURN = 0.8
 """Turn rate of a scan, rad/s (sim time): a full turn takes about 8 s."""
 SETTLE = 0.5
@@ -279,7 +281,7 @@ class RosGpsrWorld:
     def _follow(self, path: list[tuple[float, float]], token: CancelToken | None) -> bool:
         """Drive along ``path`` (from where the robot stands); True when at its end."""
         length = sum(math.dist(a, b) for a, b in zip(path, path[1:]))
-        budget = 3.0 * length / 0.5 + self.move_slack
+        budget = 3.0 * length / MAX_SPEED + self.move_slack
         target, seen, started = 1, 0, None
         with self._woken_by(token):
             try:
@@ -302,7 +304,8 @@ class RosGpsrWorld:
                         if final:
                             return True
                         target += 1
-                    self._send(*twist_towards(pose, path[target], final=final))
+                    self._send(*twist_towards(pose, path[target], max_speed=MAX_SPEED,
+                                              final=final))
             finally:
                 self._stop_base()
 
@@ -349,8 +352,8 @@ class RosGpsrWorld:
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         planner = self.planner
-        goal = planner.centre(planner._nearest_free(position[0], position[1]))
-        return self._plan(lambda here: planner.plan(here, goal), token)
+        return self._plan(lambda here: planner.plan(here, planner.centre(
+            planner._nearest_free(position[0], position[1]))), token)
 
     def current_room(self) -> str:
         with self._cond:
