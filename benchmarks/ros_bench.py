@@ -5,6 +5,11 @@ all on loopback in one private ROS domain):
 
 * a plain-rclpy *baseline* server (this script with ``--baseline-server``): a String echo and a
   ``std_srvs/Trigger`` service on one SingleThreadedExecutor — what a careful rclpy user writes;
+* a plain-rclpy *relay* (``--baseline-relay``), one SingleThreadedExecutor: on a String it
+  publishes one to the baseline's second echo, and on that echo's answer it replies — the hops
+  of a dialogue turn (client -> relay -> server -> relay -> client), with the continuation in
+  the callback that delivers the answer, as a careful rclpy user writes a node that must ask
+  another before it answers;
 * a ``primitive_server`` (the real node) serving the fake Pepper in ``/bench``;
 * an ``interactive_manager`` (the real node) over ``/bench``;
 * for the halt measurement: a ``primitive_server`` in ``/bench_pepper`` hosting the simulated
@@ -26,6 +31,8 @@ all see the same machine:
 (d) utterance -> reply ("say hello": the manager matches it with the regex the server's
     description carries, calls the fake robot's ``say`` on the server and answers — two round
     trips, so (a)+(c') is printed as its floor);
+(g) plain rclpy through the relay (the dialogue turn's four hops and three processes, with no
+    dialogue, matching or JSON: the plain-rclpy counterpart of (d));
 (e) the same primitive call while a 60 s primitive runs on the same server (long primitives
     must not block other calls);
 (f) halt -> stopped: ``executor/halt`` during a 60 s ``drive_for`` of the simulated Pepper,
@@ -33,7 +40,7 @@ all see the same machine:
     at its next physics step), and until the run is reported cancelled.
 
 Targets (issue 14): (c) median <= 1.5x the raw round trip (b), (d) <= 2x (b), each p99 <= 5x
-its own median, (f) <= 200 ms. It takes about a minute (more under load).
+its own median, (f) <= 200 ms. (g)/(b) shows what plain rclpy itself reaches on the turn's hops. It takes about a minute (more under load).
 
     .venv/bin/python benchmarks/ros_bench.py [--rounds 300] [--load 2] [--halts 5]
 """
@@ -57,6 +64,8 @@ NS = "/bench"
 PEPPER_NS = "/bench_pepper"
 EXEC_NS = "/bench_exec"
 ECHO_IN, ECHO_OUT, TRIGGER = "/bench_ping", "/bench_pong", "/bench_trigger"
+RELAY_IN, RELAY_OUT = "/bench_relay_in", "/bench_relay_out"
+RELAYED_IN, RELAYED_OUT = "/bench_relayed_ping", "/bench_relayed_pong"
 READY = "BASELINE READY"
 FAKES = "taig_ros.testing.fake_robots"
 START_TIMEOUT = 120.0
@@ -101,14 +110,39 @@ def baseline_server() -> None:
 
     rclpy.init()
     node = Node("bench_baseline")
-    pong = node.create_publisher(String, ECHO_OUT, 10)
-    node.create_subscription(String, ECHO_IN, pong.publish, 10)
+    for inbox, outbox in ((ECHO_IN, ECHO_OUT), (RELAYED_IN, RELAYED_OUT)):
+        pong = node.create_publisher(String, outbox, 10)
+        node.create_subscription(String, inbox, pong.publish, 10)
 
     def on_trigger(_request: Any, response: Any) -> Any:
         response.success = True
         return response
 
     node.create_service(Trigger, TRIGGER, on_trigger)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    print(READY, flush=True)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+
+
+def baseline_relay() -> None:
+    """Plain rclpy: ask the baseline's second echo on each message, answer on its echo."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.node import Node
+    from std_msgs.msg import String
+
+    rclpy.init()
+    node = Node("bench_relay")
+    ask = node.create_publisher(String, RELAYED_IN, 10)
+    answer = node.create_publisher(String, RELAY_OUT, 10)
+    node.create_subscription(String, RELAY_IN, ask.publish, 10)
+    node.create_subscription(String, RELAYED_OUT, answer.publish, 10)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     print(READY, flush=True)
@@ -154,6 +188,9 @@ class Client:
         self.echo = self.node.create_publisher(String, ECHO_IN, 10)
         self.echoed = threading.Event()
         self.node.create_subscription(String, ECHO_OUT, lambda _m: self.echoed.set(), 10)
+        self.relay = self.node.create_publisher(String, RELAY_IN, 10)
+        self.relayed = threading.Event()
+        self.node.create_subscription(String, RELAY_OUT, lambda _m: self.relayed.set(), 10)
         self.trigger = self.node.create_client(Trigger, TRIGGER)
         self.library = LibraryClient(self.node, NS, call_timeout=10.0)
         self.utter = self.node.create_publisher(String, f"{NS}/{names.DIALOGUE_UTTERANCE.name}",
@@ -185,6 +222,8 @@ class Client:
         checks = {
             "the baseline echo": lambda: self.echo.get_subscription_count() > 0,
             "the baseline Trigger": lambda: self.trigger.service_is_ready(),
+            "the baseline relay": lambda: self.relay.get_subscription_count() > 0
+            and self.relayed_ready(),
             "the primitive server": lambda: self.library.description is not None
             and self.library.server_present(),
             "the interactive manager": lambda: self.utter.get_subscription_count() > 0,
@@ -201,6 +240,18 @@ class Client:
         self.echo.publish(self.String(data="ping"))
         if not self.echoed.wait(10):
             raise RuntimeError("no echo")
+
+    def relayed_ready(self) -> bool:
+        """True once a message goes through the relay and back (all its hops matched)."""
+        self.relayed.clear()
+        self.relay.publish(self.String(data="ping"))
+        return self.relayed.wait(0.5)
+
+    def relayed_ping(self) -> None:
+        self.relayed.clear()
+        self.relay.publish(self.String(data="ping"))
+        if not self.relayed.wait(10):
+            raise RuntimeError("no answer through the relay")
 
     def trigger_call(self) -> None:
         done = threading.Event()
@@ -234,7 +285,7 @@ class Client:
 
 def measure_round_trips(client: Client, rounds: int) -> dict[str, list[float]]:
     paths = {"a": client.ping, "b": client.trigger_call, "c": client.primitive,
-             "c'": client.say, "d": client.utterance}
+             "c'": client.say, "d": client.utterance, "g": client.relayed_ping}
     for _ in range(20):  # warm up every path (discovery, first-call costs)
         for fn in paths.values():
             fn()
@@ -330,6 +381,7 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
         ("c", "proxied primitive call (LibraryClient -> server)"),
         ("c'", "(c) of say hello, the utterance's primitive"),
         ("d", "utterance -> reply (interactive manager)"),
+        ("g", "plain rclpy relay: (d)'s hops, no dialogue"),
         ("e", "(c) while a 60 s primitive runs on the server"),
     ]
     stats = {key: _stats(samples[key]) for key in samples}
@@ -356,10 +408,12 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
                       for k in "cd")
           + "  (plain rclpy here: " + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f}"
                                               for k in "ab") + ")")
-    a, say = stats["a"][0], stats["c'"][0]
+    a, say, g = stats["a"][0], stats["c'"][0], stats["g"][0]
     print(f"(d) is two round trips, the utterance's and its primitive's: (a)+(c') = "
-          f"{(a + say) * 1e3:.3f} ms = {(a + say) / trig:.2f}x Trigger is its floor here; the "
-          f"turn's own cost beyond them, (d)-(a)-(c'): {(d - a - say) * 1e3:.3f} ms")
+          f"{(a + say) * 1e3:.3f} ms = {(a + say) / trig:.2f}x Trigger; plain rclpy on the same "
+          f"four hops, (g), takes {g / trig:.2f}x Trigger; the dialogue turn costs "
+          f"{(d - g) * 1e3:.3f} ms ({d / g:.2f}x) beyond it, of which (c')-(c) = "
+          f"{(say - c) * 1e3:.3f} ms is the say primitive's own (its speech message)")
     if halt is not None:
         to_zero, to_end = halt
         print(f"(f) halt -> base commanded to zero velocity: median {statistics.median(to_zero) * 1e3:.0f} ms, "
@@ -379,10 +433,14 @@ def main() -> int:
                         help="start N CPU-bound processes while measuring (0)")
     parser.add_argument("--halts", type=int, default=5, help="halt measurements (5; 0 skips)")
     parser.add_argument("--baseline-server", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--baseline-relay", action="store_true", help=argparse.SUPPRESS)
     options, _ros_args = parser.parse_known_args()  # the launcher appends --ros-args
     env = _environment()
     if options.baseline_server:
         baseline_server()
+        return 0
+    if options.baseline_relay:
+        baseline_relay()
         return 0
     from taig_ros.runtime import configure_environment
     from taig_ros.supervisor import NodeSpec, Supervisor
@@ -404,6 +462,9 @@ def main() -> int:
             baseline = supervisor.start(NodeSpec(
                 "baseline", [sys.executable, __file__, "--baseline-server"],
                 ready_log=READY, ready_timeout=START_TIMEOUT), wait=False)
+            relay = supervisor.start(NodeSpec(
+                "relay", [sys.executable, __file__, "--baseline-relay"],
+                ready_log=READY, ready_timeout=START_TIMEOUT), wait=False)
             node("server", "primitive_server", NS, library=f"{FAKES}:FakePepperLibrary",
                  memory=f"{FAKES}:FakeRobotMemory")
             node("im", "interactive_manager", NS, library=NS, graph_dir=str(graph_dir))
@@ -413,6 +474,7 @@ def main() -> int:
                 node("executor", "executor", EXEC_NS, library=PEPPER_NS,
                      graph_dir=str(graph_dir))
             supervisor.wait_ready(baseline)
+            supervisor.wait_ready(relay)
             client = Client()
             client.wait_ready()
             for i in range(options.load):  # CPU-bound: SIGINT from the launcher ends them
