@@ -205,7 +205,7 @@ class FakeWorld:
     def _hand_over(self) -> None:
         """The robot asked the person here to take what its carriers brought: the one its words
         since they came name or describe (name, gesture, pose), else the first one here."""
-        place, carriers = self._brought or ("", set())
+        _, carriers = self._brought or ("", set())
         words = f" {normalise(' '.join(self.said[self._brought_at:]))} "
         here = [p for p in self.present() if p.name not in carriers]
 
