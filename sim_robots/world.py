@@ -81,17 +81,32 @@ class Renderer:
             elif kind == "egl":
                 raise WorldError("the EGL renderer plugin did not load")
 
-    def render(self, spec: CameraSpec, view: list[float], light: Light) -> np.ndarray:
-        """An RGB ``uint8`` image of shape (height, width, 3)."""
+    def render(self, spec: CameraSpec, view: list[float], light: Light, *,
+               textures_in_view: bool = True) -> np.ndarray:
+        """An RGB ``uint8`` image of shape (height, width, 3).
+
+        ``textures_in_view=False`` (the caller knows no textured surface can be in the image)
+        lets EGL skip its shadow-map pass when ``light`` casts no shadow: EGL draws a shadow
+        map for every image, ``shadow=0`` or not (on llvmpipe a fixed ~20 ms, most of a
+        320x240 image's cost, and its acne stripes show on the unshadowed surfaces). Its
+        projective-texture mode, given the camera's own view and projection, draws the same
+        geometry, colours and lights without that pass; a textured surface would get its
+        texture projected from the camera instead of its own mapping, hence the flag.
+        TinyRenderer ignores it.
+        """
         proj = p.computeProjectionMatrixFOV(spec.vfov_deg, spec.width / spec.height,
                                             spec.near, spec.far)
         renderer = p.ER_BULLET_HARDWARE_OPENGL if self.name == "egl" else p.ER_TINY_RENDERER
+        flags, extra = p.ER_NO_SEGMENTATION_MASK, {}
+        if self.name == "egl" and not light.shadow and not textures_in_view:
+            flags |= p.ER_USE_PROJECTIVE_TEXTURE
+            extra = {"projectiveTextureView": view, "projectiveTextureProj": proj}
         _, _, rgba, _, _ = p.getCameraImage(
             spec.width, spec.height, view, proj, renderer=renderer,
             lightDirection=list(light.direction), lightColor=list(light.colour),
             lightAmbientCoeff=light.ambient, lightDiffuseCoeff=light.diffuse,
             lightSpecularCoeff=light.specular, shadow=int(light.shadow),
-            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self._client)
+            flags=flags, physicsClientId=self._client, **extra)
         image = np.asarray(rgba, dtype=np.uint8).reshape(spec.height, spec.width, 4)
         return np.ascontiguousarray(image[:, :, :3])
 
@@ -476,7 +491,10 @@ class World:
                 and cached[1].shape == state.shape \
                 and float(np.max(np.abs(cached[1] - state))) <= SCENE_TOLERANCE:
             return cached[2]
-        image = self.renderer.render(self.robot.config.camera, self.robot.camera_view(), light)
+        # The only textured surface in these worlds is a head screen, which faces away from its
+        # robot's camera.
+        image = self.renderer.render(self.robot.config.camera, self.robot.camera_view(), light,
+                                     textures_in_view=False)
         image.setflags(write=False)
         self.renders += 1
         self._camera_cache = (light, state, image)
