@@ -111,7 +111,7 @@ class _RobotOverRos:
         self.trace: list[tuple[float, float]] = []
         self.shown: tuple[str, ...] = ()
         self.on_say: Callable[[str], None] | None = None
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
         self._asked = self._listening = False
         self._last: tuple[float, float, float] | None = None
         self.sim_time = 0.0
@@ -155,6 +155,7 @@ class _RobotOverRos:
         text = msg.data
         with self._lock:
             self.said.append(text)
+            self._lock.notify_all()
             if text.startswith(NEXT[0]):
                 self._asked = True
             elif text.startswith(MARK):
@@ -249,6 +250,17 @@ class _RobotOverRos:
             raise RuntimeError("no sim/house_truth has come from the house")
         now = datetime.now()
         return replace(referee_truth(truth), talk={t.phrase: t.say(now) for t in arena.talk})
+
+    def wait_said(self, prefix: str, timeout: float) -> bool:
+        """Wait (at most ``timeout`` s) until the robot's last words start with ``prefix``."""
+        deadline = time.monotonic() + timeout
+        with self._lock:
+            while not (self.said and self.said[-1].startswith(prefix)):
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._lock.wait(min(left, 0.5))
+            return True
 
     def wait_truth(self, timeout: float) -> bool:
         """Wait until the house's first truth came; True when it did."""
@@ -373,8 +385,10 @@ def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], a
                 if status is None:
                     raise TimeoutError(f"the parent run did not end within "
                                        f"{settings.run_timeout:.0f} s, nor when halted")
-    robot.on_say = None
     outcome = status.last_outcome
+    if outcome == "completed":  # its last words and the executor's status come on two topics
+        robot.wait_said(NEXT[1], 10.0)
+    robot.on_say = None
     run = "ended" if operator.ended else outcome if outcome == "completed" \
         else f"{outcome}: {status.last_error}"
     final = robot.truth(arena)
