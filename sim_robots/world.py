@@ -448,12 +448,13 @@ class World:
         if self.screen is not None:
             self.screen.follow()
 
-    def scene_state(self) -> np.ndarray:
+    def scene_state(self, *, screen: bool = True) -> np.ndarray:
         """Everything a camera image of this world depends on besides the camera and the light,
         as one flat array: each body's pose, each link's pose, and the head screen's picture.
 
         Whatever changes how a body looks without moving it must show up here (the head
-        screen's :attr:`~sim_robots.screen.HeadScreen.version` does)."""
+        screen's :attr:`~sim_robots.screen.HeadScreen.version` does; ``screen=False`` leaves
+        the picture out, for a camera that cannot see the screen's face)."""
         client = self.client
         values: list[float] = []
         for index in range(p.getNumBodies(physicsClientId=client)):
@@ -469,7 +470,7 @@ class World:
                                              physicsClientId=client):
                     values += state[4]
                     values += state[5]
-        if self.screen is not None:
+        if screen and self.screen is not None:
             values.append(float(self.screen.version))
         return np.asarray(values)
 
@@ -481,18 +482,20 @@ class World:
         image (and the light is the same), that image is returned again: the renderer is
         deterministic, so it would draw the same pixels (EGL on llvmpipe: within one
         intensity level). ``reuse=False`` always renders.
+
+        A robot's head screen faces away from its own camera, so a new picture on it is not
+        a change for this camera, and the image is drawn as one without textured surfaces
+        (:meth:`Renderer.render`); the screen is the only textured surface in these worlds.
         """
         if self.robot is None:
             raise WorldError("this world has no robot")
         light = light or self.light
-        state = self.scene_state()
+        state = self.scene_state(screen=False)
         cached = self._camera_cache
         if reuse and cached is not None and cached[0] == light \
                 and cached[1].shape == state.shape \
                 and float(np.max(np.abs(cached[1] - state))) <= SCENE_TOLERANCE:
             return cached[2]
-        # The only textured surface in these worlds is a head screen, which faces away from its
-        # robot's camera.
         image = self.renderer.render(self.robot.config.camera, self.robot.camera_view(), light,
                                      textures_in_view=False)
         image.setflags(write=False)

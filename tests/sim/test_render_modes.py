@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sim_robots.config import RobotConfig
+from sim_robots.profiles import profile, robot_names
 from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
 from sim_robots.world import World, WorldError
 
@@ -43,14 +44,17 @@ def test_the_camera_path_reads_the_board_as_the_full_path_does(robot):
             [e["colour"] for e in truth if e["state"] == "face_up"]
 
 
-def test_the_head_screen_is_not_in_its_robots_camera_view():
-    # the premise of rendering the robot camera with textures_in_view=False
+@pytest.mark.parametrize("robot", [r for r in robot_names() if profile(r).screen is not None])
+def test_the_head_screen_is_not_in_its_robots_camera_view(robot):
+    # the premise of the robot camera's textures_in_view=False and scene_state(screen=False)
     picture = np.zeros((60, 100, 3), np.uint8)
     picture[:, :50] = (250, 20, 20)
-    with _egl_world("baxter") as world:
+    with _egl_world(robot) as world:
         before_fast, before_full = world.render_robot_camera(reuse=False), _full_path(world)
         assert world.screen.show(picture)
         world.step()
-        assert world.render_robot_camera() is not before_fast  # the screen counts as a change
-        assert np.array_equal(world.render_robot_camera(), before_fast)
+        assert np.array_equal(world.render_robot_camera(reuse=False), before_fast)
         assert np.array_equal(_full_path(world), before_full)
+        renders = world.renders
+        world.render_robot_camera()
+        assert world.renders == renders  # nothing the camera sees changed: reused
