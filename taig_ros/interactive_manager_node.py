@@ -44,8 +44,8 @@ wait-set rebuilds and the wake-up of the turn thread on the turn's critical path
 that a dialogue worker fed by the spinning thread (one more hand-off per utterance). Outside a
 relay spinner (a MultiThreadedExecutor, a test's own executor) the dialogue thread takes turns.
 Measured with ros_bench, alternating runs of the two designs on this shared 2-core machine: the
-turn's own cost beyond its two round trips, (d)-(a)-(c), went from 1.18–1.53 ms to 0.50–0.72 ms
-(quiet), and (d) from 3.23–3.40x to 2.59–2.68x a plain Trigger; plain rclpy itself, relaying
+turn's own cost beyond its two round trips, (d)-(a)-(c), went from 1.18–1.53 ms to 0.67–0.94 ms
+(no added load), and (d) from 3.23–3.40x to 2.59–2.68x a plain Trigger; plain rclpy itself, relaying
 the same four hops through three processes (ros_bench (g)), takes 1.75–2.03x.
 """
 from __future__ import annotations
