@@ -7,6 +7,13 @@ The ``library`` parameter of the executor and the interactive manager names one 
 * ``python:module:Class`` — a library built in this process (with the ``memory`` parameter's
   class as its memory).
 
+A namespace whose primitive server runs in this very process (``hosted``: the robot process of
+``primitive_server --ros-args -p dialogue:=true``, :mod:`taig_ros.primitive_server`) is used
+directly instead: the server's own library (a
+:class:`~taig_ros.primitive_server.HostedLibrary`, whose calls run off the spinning thread) and
+its own memory object — one memory per robot still, and no DDS hop. Any other namespace is a
+remote library, as above.
+
 :class:`Backends` keeps one client per namespace, so switching back and forth is immediate.
 A runtime change to a server's namespace is taken at once and never waits for that server in a
 callback: until its description arrives, :meth:`Backend.unavailable_reason` says so, and runs
@@ -19,6 +26,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -101,8 +109,11 @@ class Backends:
     """Builds and caches backends for one node."""
 
     def __init__(self, node: Any, memory_spec: str, call_timeout: float, callback_group: Any,
-                 rejections: Rejections) -> None:
+                 rejections: Rejections, hosted: Iterable[Any] = ()) -> None:
         self.node = node
+        self._hosted = {normalize_namespace(server.get_namespace()): server.hosted_library()
+                        for server in hosted}
+        """Libraries of the primitive servers in this process, by namespace."""
         self.memory_spec = memory_spec
         self.call_timeout = call_timeout
         self.group = callback_group
@@ -129,6 +140,10 @@ class Backends:
                     self._local[spec] = backend
                 return backend
             namespace = normalize_namespace(spec)
+            hosted = self._hosted.get(namespace)
+            if hosted is not None:
+                hosted.call_timeout = self.call_timeout
+                return Backend(namespace, hosted, hosted.server.memory)
             client = self._clients.get(namespace)
             if client is None:
                 client = LibraryClient(self.node, namespace, call_timeout=self.call_timeout,
@@ -153,3 +168,10 @@ class Backends:
             self.call_timeout = float(value)
             for client in self._clients.values():
                 client.call_timeout = float(value)
+            for hosted in self._hosted.values():
+                hosted.call_timeout = float(value)
+
+    def stop_hosted_calls(self, message: str) -> list[str]:
+        """Fire the cancel tokens of the primitives running now on a hosted library (a "stop"
+        said while the dialogue runs one); the description of each stopped call."""
+        return [desc for hosted in self._hosted.values() for desc in hosted.stop_calls(message)]

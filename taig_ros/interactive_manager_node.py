@@ -53,6 +53,7 @@ from __future__ import annotations
 import queue
 import threading
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -89,6 +90,11 @@ from .remote_library import normalize_namespace, valid_namespace
 from .runtime import hand_over, on_spinning_thread, wait_until
 from .teaching import TeachingPublisher
 
+HOSTED_PARAMETERS: dict[str, type] = {
+    "library": str, "memory": str, "graph_dir": str, "phrases": str, "executor": str,
+    "call_timeout": float, "run_timeout": float, "executor_timeout": float}
+"""This node's parameters and their types: a robot process hosting it takes them as
+``dialogue.<name>`` (:func:`hosted_parameters`)."""
 MAX_UTTERANCE = 2000
 """Longest utterance accepted (characters)."""
 REPLY_READER_WAIT = 1.0
@@ -104,6 +110,32 @@ def _unreadable(text: Any) -> str | None:
     if any((ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127 for c in text):
         return "it contains control characters"
     return None
+
+
+def hosted_parameters(values: dict[str, Any]) -> list[Any]:
+    """``values`` (name -> value, given as ``dialogue.<name>``) as this node's parameter
+    overrides, each of its declared type (``3`` for a float is 3.0); TaigError naming the
+    parameter otherwise."""
+    from rclpy.parameter import Parameter
+
+    overrides = []
+    for name, value in values.items():
+        kind = HOSTED_PARAMETERS[name]
+        if kind is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise TaigError(f"parameter 'dialogue.{name}' must be a {kind.__name__}, got "
+                            f"{value!r}")
+        overrides.append(Parameter(name, value=value))
+    return overrides
+
+
+@dataclass(frozen=True)
+class _Answered:
+    """An utterance already answered when it came (a "stop" that stopped the turn's primitive):
+    its reply waits for its turn, so replies stay in order."""
+
+    reply: str
 
 
 @dataclass
@@ -252,7 +284,7 @@ class InteractiveManagerNode(Node):
     """The interactive manager node (see the module docstring)."""
 
     def __init__(self, *, node_name: str = "interactive_manager", namespace: str | None = None,
-                 **node_options: Any) -> None:
+                 hosted: Iterable[Any] = (), **node_options: Any) -> None:
         super().__init__(node_name, **node_kwargs(namespace, node_options))
         self.rejections = Rejections()
         self.closing = threading.Event()
@@ -286,7 +318,7 @@ class InteractiveManagerNode(Node):
 
         self._backends = Backends(self, self.get_parameter("memory").value,
                                   self.get_parameter("call_timeout").value, self._group,
-                                  self.rejections)
+                                  self.rejections, hosted)
         backend = self._backends.get(spec)
         self.runner = ExecutorRunner(self)
         self.im = InteractiveManager(backend.library, backend.memory, phrases,
@@ -341,14 +373,25 @@ class InteractiveManagerNode(Node):
 
     def _queue_utterance(self, msg: String) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
-        self._utterances.put(msg.data)
         if self._turn.locked():
+            self._utterances.put(self._stop_hosted_call(msg.data) or msg.data)
             return
+        self._utterances.put(msg.data)
         if on_spinning_thread():
             self._take_turns()  # here: its waits spin the node (runtime.wait_until)
         else:
             self._pending.set()
             hand_over()
+
+    def _stop_hosted_call(self, text: Any) -> _Answered | None:
+        """During a turn: a "stop" fires the token of the hosted primitive the turn runs (the
+        turn cannot take the utterance before its primitive ends); its reply, or None."""
+        if not isinstance(text, str) or not self.im.p.match("stop", normalize_utterance(text)):
+            return None
+        stopped = self._backends.stop_hosted_calls("stopped from dialogue")
+        if not stopped:
+            return None
+        return _Answered(self.im.p.reply("stopping", name=", ".join(stopped)))
 
     def _take_turns(self) -> None:
         """Handle queued utterances in order until none is left (one taker at a time)."""
@@ -367,6 +410,9 @@ class InteractiveManagerNode(Node):
 
     def _on_utterance(self, text: Any) -> None:
         # on the dialogue thread: one at a time, in order; never blocks for a run
+        if isinstance(text, _Answered):
+            self.say(text.reply)
+            return
         try:
             self._hear(text)
         except Exception as exc:  # noqa: BLE001 - no utterance may end the node

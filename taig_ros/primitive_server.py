@@ -53,15 +53,18 @@ addressed to the other instance (``server_instance``) are not run here.
 """
 from __future__ import annotations
 
+import copy
+import itertools
 import threading
 import time
 import uuid
 from typing import Any
 
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 
-from taig_core import CancelToken, LifecycleError, TaigError, queued_graph
+from taig_core import CancelToken, LifecycleError, TaigError, current_token, queued_graph
 from taig_core.cancel import CANCELLED, reset_current, set_current
 from taig_core.lifecycle import Lifecycles
 from taig_interfaces_py import (
@@ -84,14 +87,29 @@ from .endpoints import (
 from .library_description import describe_library, to_json_value
 from .memory_snapshot import MemorySnapshotPublisher
 from .parameters import DEFAULT_MEMORY, node_kwargs, string_param
-from .runtime import PoolFull, WorkerPool, detach, hand_over
+from .runtime import PoolFull, WorkerPool, detach, hand_over, on_spinning_thread, wait_until
 
 DEADLINE_CHECK = 0.25
 """How often (s) running calls are checked for a passed deadline (and idle reply topics)."""
 REPLY_IDLE = 10.0
 """Seconds a caller's reply topic stays after its reader is gone and its last answer is sent."""
+DIALOGUE = "dialogue"
+"""The parameter that hosts the robot's interactive manager in this process, and the prefix of
+that manager's parameters (``dialogue.graph_dir``...)."""
 MAX_REPLY_TOPICS = 256
 """Most callers with their own reply topic at once."""
+CANCEL_GRACE = 2.0
+"""After a hosted call's deadline fired its token, how long it may take to stop (s)."""
+
+
+class HostedCallError(TaigError):
+    """A primitive called by a node of the server's own process did not succeed."""
+
+
+def _dialogue_parameter_names() -> tuple[str, ...]:
+    from .interactive_manager_node import HOSTED_PARAMETERS
+
+    return HOSTED_PARAMETERS
 
 
 class _Reply:
@@ -117,6 +135,14 @@ class PrimitiveServer(Node):
         self.declare_parameter("memory", DEFAULT_MEMORY, string_param(
             "memory class, module:Class (its setup(context) gets this node)",
             read_only=True))
+        self.declare_parameter(DIALOGUE, False, ParameterDescriptor(
+            type=ParameterType.PARAMETER_BOOL, read_only=True,
+            description="host the robot's interactive manager in this process "
+                        "(its parameters: dialogue.<name>)"))
+        for name in _dialogue_parameter_names():
+            self.declare_parameter(f"{DIALOGUE}.{name}", None, ParameterDescriptor(
+                dynamic_typing=True, read_only=True,
+                description=f"the hosted interactive manager's '{name}' (with dialogue:=true)"))
         if library is None:
             spec = self.get_parameter("library").value
             if not spec:
@@ -133,6 +159,8 @@ class PrimitiveServer(Node):
         self.description = describe_library(library, memory, self.get_fully_qualified_name(),
                                             self.instance_id)
         self.workers = WorkerPool("primitive")
+        self._hosted_ids = itertools.count(1)
+        self._wake = self.create_guard_condition(lambda: None)  # a hosted call's worker is done
         self._running: dict[str, tuple[CancelToken, float]] = {}
         self._running_lock = threading.Lock()
         self._others: set[str] = set()
@@ -307,23 +335,89 @@ class PrimitiveServer(Node):
             arity = prim.arity_text()
             return False, None, (f"primitive '{call.pid}' takes {arity} argument(s), given "
                                  f"{len(call.args)} {list(call.args)!r}")
+        ok, value, error = self._invoke(prim, tuple(call.args), token)
+        return ok, to_json_value(value) if ok else None, error
+
+    def _invoke(self, prim: Any, args: tuple, token: CancelToken) -> tuple[bool, Any, str | None]:
+        """Run ``prim`` on this server's memory with ``token`` (passed and made current): its
+        value, or why it failed — the same for a remote call and a hosted node's call."""
         previous = set_current(token)
         try:
             if prim.takes_token:
-                value = prim.fn(self.memory, *call.args, token=token)
+                value = prim.fn(self.memory, *args, token=token)
             else:
-                value = prim.fn(self.memory, *call.args)
+                value = prim.fn(self.memory, *args)
         except Exception as exc:  # noqa: BLE001 - reported to the caller, the server stays up
             if token.cancelled:
                 return False, None, f"{token.reason}: {token.message}"
             self.get_logger().warning(
-                f"primitive '{call.pid}' {list(call.args)!r} raised {type(exc).__name__}: {exc}")
+                f"primitive '{prim.pid}' {list(args)!r} raised {type(exc).__name__}: {exc}")
             return False, None, f"{type(exc).__name__}: {exc}"
         finally:
             reset_current(previous)
         if token.cancelled:  # it stopped early: its value is not a result
             return False, None, f"{token.reason}: {token.message}; the primitive stopped early"
-        return True, to_json_value(value), None
+        return True, value, None
+
+    # --- calls from a node hosted in this process (no DDS) ---------------------------------
+    def hosted_library(self) -> HostedLibrary:
+        """This server's library for a node of this process (the robot's interactive manager):
+        the same primitives and memory, called through :meth:`call_here`."""
+        return HostedLibrary(self)
+
+    def call_here(self, prim: Any, args: tuple, token: CancelToken | None,
+                  timeout: float) -> Any:
+        """Run ``prim`` of this server's library for a node of this process; its value, or
+        :class:`HostedCallError` with the reason (as a remote call would fail).
+
+        As a remote call: registered with ``token`` (a fresh one when None) and a deadline
+        ``timeout`` s away, so the deadline, a cancel and :meth:`close` fire its token. Never
+        on the spinning thread: a caller holding it hands the spinning on
+        (:func:`~taig_ros.runtime.detach`) and runs the primitive itself, or, when it cannot
+        (a nested callback), gives it to a worker and waits with
+        :func:`~taig_ros.runtime.wait_until`, which serves callbacks meanwhile.
+        """
+        token = token if token is not None else CancelToken()
+        key = f"hosted-{next(self._hosted_ids)}"
+        deadline = time.time() + timeout
+        with self._running_lock:
+            self._running[key] = (token, deadline)
+        try:
+            if not on_spinning_thread() or detach():
+                ok, value, error = self._invoke(prim, args, token)
+            else:
+                ok, value, error = self._on_worker(prim, args, token, deadline)
+        finally:
+            with self._running_lock:
+                self._running.pop(key, None)
+        if not ok:
+            raise HostedCallError(f"{error} (on the primitive server "
+                                  f"{self.get_fully_qualified_name()}, in this process)")
+        return value
+
+    def _on_worker(self, prim: Any, args: tuple, token: CancelToken,
+                   deadline: float) -> tuple[bool, Any, str | None]:
+        done = threading.Event()
+        outcome: list[tuple[bool, Any, str | None]] = []
+
+        def job() -> None:
+            try:
+                outcome.append(self._invoke(prim, args, token))
+            finally:
+                done.set()
+                self._wake.trigger()  # ends the caller's wait_until at once
+
+        try:
+            self.workers.submit(job)
+        except PoolFull as exc:
+            return False, None, f"the primitive server is busy: {exc}; not run"
+        # the deadline fires the token (_expire); then the primitive has CANCEL_GRACE to stop
+        grace = max(0.0, deadline - time.time()) + CANCEL_GRACE
+        if not wait_until(done.is_set, grace, done):
+            token.cancel(CANCELLED, "its caller stopped waiting")
+            return False, None, (f"'{prim.pid}' did not stop within {CANCEL_GRACE:.1f} s of its "
+                                 "deadline")
+        return outcome[0]
 
     # --- text matching ---------------------------------------------------------------------
     def _on_match(self, request: TextMatchRequest) -> None:
@@ -384,11 +478,124 @@ class PrimitiveServer(Node):
                 reply.used = time.monotonic()
 
 
+class _HostedFn:
+    """A primitive's function as a node of the server's process calls it: through
+    :meth:`PrimitiveServer.call_here` (the memory argument is the server's own)."""
+
+    def __init__(self, library: HostedLibrary, prim: Any) -> None:
+        self.library, self.prim = library, prim
+        self.__name__ = prim.pid
+
+    def __call__(self, memory: Any, *args: Any) -> Any:
+        return self.library.call(self.prim, args)
+
+
+class HostedLibrary:
+    """A :class:`PrimitiveServer`'s library for a node of the same process (duck-typed
+    :class:`~taig_core.PrimitiveLibraryLike`).
+
+    Its primitives are copies of the server's own — the same match, argument parsing and
+    description functions, run in the caller's thread (they are text functions) — whose function
+    runs the server's primitive on the server's memory through :meth:`PrimitiveServer.call_here`,
+    with the caller's current cancel token (:func:`taig_core.current_token`). The built-in
+    ``run_ig`` stays as it is. :meth:`stop_calls` fires the tokens of the calls running now (a
+    "stop" said while the dialogue runs a primitive). ``call_timeout`` is each call's deadline, as
+    a remote call's.
+    """
+
+    def __init__(self, server: PrimitiveServer, call_timeout: float = 5.0) -> None:
+        self.server = server
+        self.call_timeout = float(call_timeout)
+        self.run_ig_name = server.library.run_ig_name
+        self._calls: dict[int, tuple[Any, tuple, CancelToken]] = {}
+        self._lock = threading.Lock()
+        self._ordered = [self._hosted(prim) for prim in server.library.primitives()]
+        self._by_pid = {prim.pid: prim for prim in self._ordered}
+
+    def _hosted(self, prim: Any) -> Any:
+        if prim.runs_graph:
+            return prim
+        hosted = copy.copy(prim)
+        hosted.fn = _HostedFn(self, prim)
+        hosted.takes_token = False  # the token is the current one (call reads it)
+        return hosted
+
+    @property
+    def target(self) -> str:
+        """The server's namespace."""
+        return self.server.get_namespace()
+
+    def library_name(self) -> str:
+        """The served library's name."""
+        return self.server.library.library_name()
+
+    def primitives(self) -> list[Any]:
+        """Every primitive, in the served library's order."""
+        return list(self._ordered)
+
+    def get(self, pid: str) -> Any:
+        """The primitive with id ``pid``, or None."""
+        return self._by_pid.get(pid)
+
+    def call(self, prim: Any, args: tuple) -> Any:
+        """Run the server's ``prim`` (see :meth:`PrimitiveServer.call_here`)."""
+        token = current_token() or CancelToken()
+        key = id(token)
+        with self._lock:
+            self._calls[key] = (prim, tuple(args), token)
+        try:
+            return self.server.call_here(prim, tuple(args), token, self.call_timeout)
+        finally:
+            with self._lock:
+                self._calls.pop(key, None)
+
+    def stop_calls(self, message: str) -> list[str]:
+        """Fire the token of every call running through this library now; the description of
+        each call stopped (empty when none was running)."""
+        with self._lock:
+            calls = list(self._calls.values())
+        return [prim.describe(list(args)) for prim, args, token in calls
+                if token.cancel(CANCELLED, message)]
+
+
+def _hosted_dialogue(server: PrimitiveServer) -> Any:
+    """The interactive manager hosted beside ``server`` (``dialogue:=true``): in the server's
+    namespace, with the server's ``dialogue.*`` parameters as its own, and this process's
+    servers as in-process libraries."""
+    from .interactive_manager_node import (
+        HOSTED_PARAMETERS,
+        InteractiveManagerNode,
+        hosted_parameters,
+    )
+
+    values = {name: server.get_parameter(f"{DIALOGUE}.{name}").value
+              for name in HOSTED_PARAMETERS}
+    values = {name: value for name, value in values.items() if value is not None}
+    values.setdefault("library", server.get_namespace())
+    return InteractiveManagerNode(
+        namespace=server.get_namespace(), hosted=[server], use_global_arguments=False,
+        parameter_overrides=hosted_parameters(values))
+
+
+def robot_nodes() -> list[Any]:
+    """The nodes of a ``primitive_server`` process: the server, and with ``dialogue:=true`` the
+    robot's interactive manager (hosted, see the module docstring)."""
+    server = PrimitiveServer()
+    if not server.get_parameter(DIALOGUE).value:
+        return [server]
+    try:
+        return [server, _hosted_dialogue(server)]
+    except BaseException:
+        server.close()
+        server.destroy_node()
+        raise
+
+
 def main(args: list[str] | None = None) -> int:
     """Entry point ``primitive_server``."""
     from .runtime import run_node
 
-    return run_node(PrimitiveServer, args)
+    return run_node(robot_nodes, args)
 
 
 if __name__ == "__main__":

@@ -430,35 +430,39 @@ def run_node(make_node: Callable[[], Any], args: list[str] | None = None,
              num_threads: int = DEFAULT_THREADS) -> int:
     """The body of a node's ``main``: init, build, spin until SIGINT/SIGTERM, clean up.
 
-    ``make_node`` builds the node after ``rclpy.init``; when it raises (a bad parameter, a
-    library that cannot be imported) the reason is printed and the exit status is 2.
+    ``make_node`` builds the node after ``rclpy.init`` — or a list of nodes, all spun by the
+    process's one executor and spinning thread (as a component container holds its
+    components); they are closed and destroyed in reverse order. When it raises (a bad
+    parameter, a library that cannot be imported) the reason is printed and the exit status is 2.
     """
     configure_environment()
     import rclpy
 
     sys.setswitchinterval(GIL_SWITCH_INTERVAL)
     rclpy.init(args=sys.argv if args is None else args)
-    node = None
+    nodes: list[Any] = []
     executor = None
     try:
         try:
-            node = make_node()
+            made = make_node()
         except Exception as exc:  # noqa: BLE001 - startup errors end the process with a reason
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
             return 2
+        nodes = list(made) if isinstance(made, (list, tuple)) else [made]
         executor = make_executor(num_threads)
-        executor.add_node(node)
-        logger = node.get_logger()
+        for node in nodes:
+            executor.add_node(node)
+        logger = nodes[0].get_logger()
         spin_until_shutdown(executor, lambda exc: logger.error(
             f"a callback raised {type(exc).__name__}: {exc} (the node goes on)"))
         return 0
     finally:
-        if node is not None:
+        for node in reversed(nodes):
             close = getattr(node, "close", None)
             if close is not None:
                 close()
         if executor is not None:
             shutdown_executor(executor, 5.0)
-        if node is not None:
+        for node in reversed(nodes):
             node.destroy_node()
         rclpy.try_shutdown()
