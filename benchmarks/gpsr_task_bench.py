@@ -15,6 +15,12 @@ stop. The referee (:mod:`sim_robots.gpsr_task.referee`) scores each command agai
 ground truth of the house before and after it. Usage::
 
     .venv/bin/python benchmarks/gpsr_task_bench.py [--commands 30] [--seed 1] [--scenario episode_1]
+        [--ros [--time-scale 6]]
+
+With ``--ros`` each episode runs over ROS instead: the fleet of ``config/launch/gpsr.launch.yaml``
+(house simulator, frame parser, primitive server, executor) with the fitted scenario written to
+a file, the operator and referee of :func:`~sim_robots.gpsr_task.ros_episode.run_commands_ros`
+— the same table, from the robot's topics.
 
 A benchmark, not a test: it prints one line per command, then a table frame -> family, n,
 scored, success, rate, Stop Subtask presses, the overall rate and the wall time, and exits 0
@@ -23,16 +29,21 @@ whatever the rates are.
 from __future__ import annotations
 
 import argparse
+import os
 import random
+import tempfile
 import time
 from collections import defaultdict
 from dataclasses import replace
+from pathlib import Path
+
+import yaml
 
 from sim_robots.gpsr import FrameParser, load_arena
 from sim_robots.gpsr.arena import Arena, normalise
 from sim_robots.gpsr.generator import CommandGenerator
 from sim_robots.gpsr.grammar import CommandGrammar
-from sim_robots.gpsr_task.episode import run_commands
+from sim_robots.gpsr_task.episode import EpisodeResult, run_commands
 from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.navigation import Planner
 from sim_robots.gpsr_task.referee import RULES
@@ -107,15 +118,48 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
     return Scenario(base.path, tuple(people.values()), objects)
 
 
+def scenario_yaml(arena: Arena, scenario: Scenario) -> str:
+    """``scenario`` as a scenario file (for the house simulator, which reads one)."""
+    people = [{"name": q.name, "gender": q.gender, "shirt": q.shirt, "pose": q.pose,
+               "gesture": q.gesture or "none", "location": q.location, "helpful": q.helpful,
+               "answers": q.answers} for q in scenario.people]
+    absent = sorted(o.name for o in arena.objects if o.name not in scenario.object_locations)
+    return yaml.safe_dump({"taig_gpsr_scenario": 1, "people": people,
+                           "objects": dict(scenario.object_locations), "absent": absent},
+                          sort_keys=False)
+
+
+def _over_ros(arena: Arena, house_map, scenario: Scenario, commands: list[str],
+              parser: FrameParser, opts) -> EpisodeResult:
+    """One episode over ROS: ``scenario`` written to a file for the fleet."""
+    from sim_robots.gpsr_task.ros_episode import RosSettings, run_commands_ros
+
+    with tempfile.TemporaryDirectory(prefix="gpsr_bench_") as tmp:
+        path = Path(tmp) / "scenario.yaml"
+        path.write_text(scenario_yaml(arena, scenario), encoding="utf-8")
+        return run_commands_ros(arena, house_map.path, path, commands, parser=parser,
+                                stuck_after=opts.stuck_after,
+                                settings=RosSettings(time_scale=opts.time_scale,
+                                                     out_dir=Path(tmp)))
+
+
 def main() -> int:
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     args.add_argument("--commands", type=int, default=30)
     args.add_argument("--seed", type=int, default=1)
     args.add_argument("--scenario", default="episode_1")
     args.add_argument("--stuck-after", type=float, default=5.0)
+    args.add_argument("--ros", action="store_true",
+                      help="run each episode over ROS (a fleet per episode)")
+    args.add_argument("--time-scale", type=float, default=6.0,
+                      help="with --ros: sim seconds per wall second (default 6)")
     opts = args.parse_args()
-    if opts.commands < 1 or opts.stuck_after <= 0:
-        args.error("--commands must be at least 1 and --stuck-after positive")
+    if opts.commands < 1 or opts.stuck_after <= 0 or opts.time_scale <= 0:
+        args.error("--commands must be at least 1, --stuck-after and --time-scale positive")
+    if opts.ros:  # DDS on this machine, a domain of this run's own
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        os.environ.pop("ROS_LOCALHOST_ONLY", None)
+        os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
     arena = load_arena()
     parser = FrameParser(arena)
     house_map = load_house_map(arena)
@@ -130,8 +174,13 @@ def main() -> int:
     for k in range(0, len(generated), 3):  # a fresh house for each parent run of three
         batch = generated[k:k + 3]
         scenario = fit_scenario(arena, base, [c.frame for c in batch], rng)
-        episode = run_commands(arena, house_map, scenario, [c.text for c in batch],
-                               parser=parser, planner=planner, stuck_after=opts.stuck_after)
+        if opts.ros:
+            episode = _over_ros(arena, house_map, scenario, [c.text for c in batch], parser,
+                                opts)
+        else:
+            episode = run_commands(arena, house_map, scenario, [c.text for c in batch],
+                                   parser=parser, planner=planner,
+                                   stuck_after=opts.stuck_after)
         sim_time += episode.sim_time
         for command in episode.commands:
             verdict, stopped = command.verdict, command.outcome == "stopped"
@@ -160,9 +209,10 @@ def main() -> int:
     n, scored, ok, stopped = totals
     rate = f"{100 * ok / scored:4.0f}%" if scored else "    -"
     print(f"{'all':20s} {'':9s} {n:3d} {scored:6d} {ok:7d} {rate} {stopped:7d}")
+    how = f"over ROS, time scale {opts.time_scale:g}" if opts.ros else "in process"
     print(f"\n{len(generated)} commands, seed {opts.seed}, scenario {opts.scenario} (fitted per "
-          f"episode), --stuck-after {opts.stuck_after:g}: {wall:.1f} s wall, {sim_time:.0f} s "
-          "simulated driving")
+          f"episode), --stuck-after {opts.stuck_after:g}, {how}: {wall:.1f} s wall, "
+          f"{sim_time:.0f} s simulated")
     return 0
 
 

@@ -14,11 +14,18 @@ given to the next run). Its own node (a
 - when the robot says "Please give me a task" and then listens in the ``gpsr`` frameset (its
   ``speech/frameset``), the next command is published on ``speech/text``, where people's
   answers come too — so the command goes through the same frame parser as any speech;
+- when the robot, beside it at the start, listens in another frameset, it answers as in
+  process (:func:`~sim_robots.gpsr_task.episode.operator_answers`: yes, where the person is,
+  where to take them); it always speaks :data:`SPEAK_DELAY` after the robot began to listen;
 - stuck in a subtask (nothing said, the base still, for ``stuck_after`` wall seconds), it
   presses Stop Subtask on ``tablet/touch``; stuck with no subtask to stop, and when the robot
   asks for a command and none is left, it halts the run (``executor/halt``). That decision is
   :class:`~sim_robots.gpsr_task.episode._Operator`'s, watching this module's view of the robot
-  (:class:`_RobotOverRos`), not a second copy of it.
+  (:class:`RobotOverRos`), not a second copy of it.
+
+:func:`gpsr_fleet` (a context manager: the fleet up and ready, stopped on the way out) and
+:func:`serve_batch` (one parent run) are the two halves, for callers that act on the fleet
+between or during runs.
 
 Each command's :class:`~sim_robots.gpsr_task.episode.CommandResult` is made as the in-process
 runner makes it (:func:`~sim_robots.gpsr_task.episode._served`), the referee
@@ -36,7 +43,8 @@ import math
 import threading
 import time
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
@@ -88,7 +96,7 @@ class RosSettings:
     ready_timeout: float = 120.0
 
 
-class _RobotOverRos:
+class RobotOverRos:
     """The robot as the scripted operator sees it over ROS: what it said, where its base went,
     what its tablet shows; the commands still to give; and the house's latest truth. The
     attribute names are the ones :class:`~sim_robots.gpsr_task.episode._Operator` reads."""
@@ -285,49 +293,67 @@ def fleet_arguments(arena: Arena, house_map_path: Path, scenario: str | Path,
             "out_dir": str(settings.out_dir)}
 
 
-def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
-                     commands: Sequence[str], *, parser: FrameParser | None = None,
-                     stuck_after: float = 5.0, settings: RosSettings = RosSettings(),
-                     on_result: Callable[[CommandResult], None] | None = None,
-                     on_fleet: Callable[[Any, _RobotOverRos], None] | None = None
-                     ) -> EpisodeResult:
-    """Serve ``commands`` in order in one simulated house over ROS (module doc) and return the
-    same results as :func:`~sim_robots.gpsr_task.episode.run_commands`. ``on_result`` gets each
-    command's result as soon as its run ended; ``on_fleet`` the probe and the robot's view
-    before the fleet is stopped (to take pictures). Raises
-    :class:`~taig_ros.supervisor.SupervisorError` when a node does not come up or dies, and
-    TimeoutError when the fleet is not ready in time."""
+@dataclass
+class GpsrFleet:
+    """A running GPSR fleet: its supervisor, the operator's node (a
+    :class:`~taig_ros.testing.probe.Probe`) and the operator's view of the robot."""
+
+    supervisor: Any
+    probe: Any
+    robot: RobotOverRos
+
+
+@contextmanager
+def gpsr_fleet(arena: Arena, house_map_path: Path, scenario: str | Path,
+               settings: RosSettings = RosSettings()) -> Iterator[GpsrFleet]:
+    """Start the fleet of ``settings.launch_file`` for this house, wait until it is ready (the
+    executor has the robot's library, the house its truth, the operator's topics are matched),
+    and stop every node on the way out. Raises :class:`~taig_ros.supervisor.SupervisorError`
+    when a node does not come up or dies, TimeoutError when it is not ready in time."""
     from taig_ros.launch_file import load_launch
     from taig_ros.supervisor import Supervisor
     from taig_ros.testing.probe import Probe
 
-    if stuck_after <= 0:
-        raise ValueError(f"stuck_after must be positive, got {stuck_after}")
-    parser = parser or FrameParser(arena)
-    store = gpsr_store()
-    texts = list(commands)
     launch = load_launch(settings.launch_file,
                          fleet_arguments(arena, house_map_path, scenario, settings))
     domain = settings.domain_id if settings.domain_id is not None else _domain_id()
     ns = next(spec.namespace for spec in launch.nodes if spec.executable == "primitive_server")
-    results: list[CommandResult] = []
-    runs: list[str] = []
+    start = load_house_map(arena, house_map_path).start_pose[:2]
     with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
         probe = Probe(domain)
         try:
-            start = load_house_map(arena, house_map_path).start_pose[:2]
-            robot = _RobotOverRos(probe, ns, start)
+            robot = RobotOverRos(probe, ns, start)
             fleet.start_all(launch.nodes)
             _wait_ready(probe, robot, fleet, settings.ready_timeout)
-            for first in range(0, len(texts), PER_RUN):
-                batch = texts[first:first + PER_RUN]
-                runs.append(_run_batch(probe, fleet, robot, batch, arena, parser, store,
-                                       stuck_after, settings, results, on_result))
-            if on_fleet is not None:
-                on_fleet(probe, robot)
-            return EpisodeResult(results, runs, list(robot.trace), robot.sim_time)
+            yield GpsrFleet(fleet, probe, robot)
         finally:
             probe.close()
+
+
+def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
+                     commands: Sequence[str], *, parser: FrameParser | None = None,
+                     stuck_after: float = 5.0, settings: RosSettings = RosSettings(),
+                     on_result: Callable[[CommandResult], None] | None = None,
+                     on_fleet: Callable[[Any, RobotOverRos], None] | None = None
+                     ) -> EpisodeResult:
+    """Serve ``commands`` in order in one simulated house over ROS (module doc) and return the
+    same results as :func:`~sim_robots.gpsr_task.episode.run_commands`. ``on_result`` gets each
+    command's result as soon as its run ended; ``on_fleet`` the probe and the robot's view
+    before the fleet is stopped (to take pictures). Raises as :func:`gpsr_fleet`."""
+    if stuck_after <= 0:
+        raise ValueError(f"stuck_after must be positive, got {stuck_after}")
+    parser = parser or FrameParser(arena)
+    texts = list(commands)
+    results: list[CommandResult] = []
+    runs: list[str] = []
+    with gpsr_fleet(arena, house_map_path, scenario, settings) as fleet:
+        for first in range(0, len(texts), PER_RUN):
+            runs.append(serve_batch(fleet, texts[first:first + PER_RUN], arena, parser,
+                                    stuck_after=stuck_after, run_timeout=settings.run_timeout,
+                                    results=results, on_result=on_result))
+        if on_fleet is not None:
+            on_fleet(fleet.probe, fleet.robot)
+        return EpisodeResult(results, runs, list(fleet.robot.trace), fleet.robot.sim_time)
 
 
 def _domain_id() -> int:
@@ -336,7 +362,7 @@ def _domain_id() -> int:
     return int(os.environ.get("ROS_DOMAIN_ID", str(10 + os.getpid() % 150)))
 
 
-def _wait_ready(probe: Any, robot: _RobotOverRos, fleet: Any, timeout: float) -> None:
+def _wait_ready(probe: Any, robot: RobotOverRos, fleet: Any, timeout: float) -> None:
     """Until the executor has the robot's library description, the house its truth, and the
     operator's topics are matched both ways."""
     deadline = time.monotonic() + timeout
@@ -348,11 +374,17 @@ def _wait_ready(probe: Any, robot: _RobotOverRos, fleet: Any, timeout: float) ->
                                f"(executor status: {probe.latest_status()})")
 
 
-def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], arena: Arena,
-               parser: FrameParser, store: Any, stuck_after: float, settings: RosSettings,
-               results: list[CommandResult],
-               on_result: Callable[[CommandResult], None] | None) -> str:
-    """One run of the parent graph serving ``batch``; how it ended (``EpisodeResult.runs``)."""
+def serve_batch(fleet: GpsrFleet, batch: Sequence[str], arena: Arena, parser: FrameParser, *,
+                stuck_after: float = 5.0, run_timeout: float = 900.0,
+                results: list[CommandResult] | None = None,
+                on_result: Callable[[CommandResult], None] | None = None) -> str:
+    """One run of the parent graph on ``fleet`` serving ``batch`` (at most three commands):
+    each command's result is appended to ``results`` and passed to ``on_result``; returns how
+    the run ended (an entry of ``EpisodeResult.runs``)."""
+    probe, supervisor, robot = fleet.probe, fleet.supervisor, fleet.robot
+    batch = list(batch)
+    results = results if results is not None else []
+    store = gpsr_store()
     marks: list[tuple[int, Truth]] = []
     stops: list[int] = []
     judged: list[Frame] = []
@@ -372,19 +404,19 @@ def _run_batch(probe: Any, fleet: Any, robot: _RobotOverRos, batch: list[str], a
     operator = _Operator(robot, _Halt(probe), stuck_after, stops, marks)
     with operator:
         probe.run_request(RunRequest(request_id=request_id, graph=PARENT_GRAPH))
-        deadline = time.monotonic() + settings.run_timeout
+        deadline = time.monotonic() + run_timeout
         status = None
         while status is None:
             status = probe.wait_status(lambda s: s.last_run_id == request_id
                                        and s.state == "idle", 1.0)
-            fleet.check()
+            supervisor.check()
             if status is None and time.monotonic() > deadline:
                 probe.halt()
                 status = probe.wait_status(lambda s: s.last_run_id == request_id
                                            and s.state == "idle", 30.0)
                 if status is None:
                     raise TimeoutError(f"the parent run did not end within "
-                                       f"{settings.run_timeout:.0f} s, nor when halted")
+                                       f"{run_timeout:.0f} s, nor when halted")
     outcome = status.last_outcome
     if outcome == "completed":  # its last words and the executor's status come on two topics
         robot.wait_said(NEXT[1], 10.0)

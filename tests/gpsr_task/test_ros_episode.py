@@ -97,3 +97,54 @@ def test_the_make_gpsr_script_runs_its_episode_over_ros(tmp_path, capsys, monkey
     assert "subtask graph: guidenostart" in out
     for picture in ("gpsr_map.png", "gpsr_camera.png"):
         assert (tmp_path / picture).stat().st_size > 1000
+
+
+def test_stop_subtask_pressed_while_driving_stops_the_base_and_the_parent_goes_on(
+        arena, parser, house_map, tmp_path):
+    """A touch of Stop Subtask on the tablet while the robot drives to the bathroom: the
+    subtask halts on the way (a zero twist comes after the touch, the robot never gets
+    there) and the parent goes back to the start and asks for the next command."""
+    import threading
+
+    from geometry_msgs.msg import Twist
+
+    from sim_robots.gpsr_task import topics
+    from sim_robots.gpsr_task.episode import MARK, NEXT
+    from sim_robots.gpsr_task.primitives import STOP_SUBTASK
+    from sim_robots.gpsr_task.ros_episode import RosSettings, gpsr_fleet, serve_batch
+    from sim_robots.gpsr_task.scenario import load_scenario
+
+    twists = []
+    pressed = threading.Event()
+    with gpsr_fleet(arena, house_map.path, load_scenario(arena, "episode_1").path,
+                    RosSettings(time_scale=4.0, out_dir=tmp_path)) as fleet:
+        robot = fleet.robot
+        fleet.probe.node.create_subscription(
+            Twist, topics.CMD_VEL.resolve(robot.ns),
+            lambda m: twists.append((pressed.is_set(), m.linear.x, m.angular.z)),
+            topics.CMD_VEL.qos.to_profile())
+
+        def press_while_driving():
+            marked = fleet.probe.wait_for(
+                lambda: next((i for i, t in enumerate(robot.said) if t.startswith(MARK)),
+                             None) is not None and STOP_SUBTASK in robot.shown, 120.0)
+            if not marked:
+                return
+            moving_from = len(robot.trace)
+            if fleet.probe.wait_for(lambda: len(robot.trace) > moving_from + 20, 60.0):
+                pressed.set()
+                robot.press(STOP_SUBTASK)
+        presser = threading.Thread(target=press_while_driving, daemon=True)
+        presser.start()
+        results = []
+        run = serve_batch(fleet, ["find the soap in the bathroom"], arena, parser,
+                          stuck_after=10.0, results=results)
+        presser.join(5.0)
+    assert pressed.is_set(), robot.said
+    (result,) = results
+    assert result.subtask_graph == "findobjcat" and result.outcome != "not reached"
+    assert not any("I am looking for the soap" in line for line in result.said), result.said
+    assert not any(house_map.room_at(x, y) == "bathroom" for x, y in robot.trace)
+    assert (True, 0.0, 0.0) in twists  # the base was stopped after the touch
+    assert robot.said[-1].startswith(NEXT[0])  # back at the start, asking for a command
+    assert run == "ended"  # the operator, with no command left, ended the parent run
