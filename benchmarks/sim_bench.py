@@ -4,7 +4,9 @@ Two measurements in the same run, so the figures can be compared:
 
 1. *bare*: one robot's world in this process, no ROS — stepping as fast as it goes, and
    rendering its camera as fast as it goes (every image drawn anew), with each renderer
-   that loads: the peer the game figures are divided by;
+   that loads: the peer the game figures are divided by (``images/s``, the camera's own
+   path, which the simulator uses), beside the renderer's general path (``general``: with
+   textures in view, so EGL draws its shadow-map pass too);
 2. *in the game*: every robot's nodes (simulator, human partner, primitive server) and the
    executor under the supervisor, the whole fleet running while the matching game is played on
    each robot in turn (smaller deck). Rates come from the simulators' ``sim/status``, whose
@@ -39,8 +41,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
-def bare(robot: str, renderer: str, steps: int = 500, images: int = 15) -> tuple[float, float]:
-    """(steps/s, images/s) of one world in this process, every image rendered."""
+def bare(robot: str, renderer: str, steps: int = 500,
+         images: int = 15) -> tuple[float, float, float]:
+    """(steps/s, images/s, images/s of the renderer's general path) of one world in this
+    process, every image rendered: the robot camera's own path
+    (:meth:`~sim_robots.world.World.render_robot_camera`, which the game uses) and
+    :meth:`~sim_robots.world.Renderer.render` with textures in view (EGL's shadow-map pass
+    included)."""
     from sim_robots.config import RobotConfig
     from sim_robots.world import World
 
@@ -50,12 +57,16 @@ def bare(robot: str, renderer: str, steps: int = 500, images: int = 15) -> tuple
         t0 = time.perf_counter()
         world.step(steps)
         step_rate = steps / (time.perf_counter() - t0)
-        world.render_robot_camera(reuse=False)
-        t0 = time.perf_counter()
-        for _ in range(images):
-            world.render_robot_camera(reuse=False)
-        image_rate = images / (time.perf_counter() - t0)
-    return step_rate, image_rate
+        rates = []
+        camera, view = world.robot.config.camera, world.robot.camera_view()
+        for draw in (lambda: world.render_robot_camera(reuse=False),
+                     lambda: world.renderer.render(camera, view, world.light)):
+            draw()
+            t0 = time.perf_counter()
+            for _ in range(images):
+                draw()
+            rates.append(images / (time.perf_counter() - t0))
+    return step_rate, rates[0], rates[1]
 
 
 def window_rates(statuses: list[dict], start: float, end: float) -> dict[str, float] | None:
@@ -147,19 +158,20 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.pop("ROS_LOCALHOST_ONLY", None)
     os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
 
-    print(f"{'robot':<8} {'camera':<16} {'renderer':<9} {'steps/s':>8} {'images/s':>9}")
+    print(f"{'robot':<8} {'camera':<16} {'renderer':<9} {'steps/s':>8} {'images/s':>9} "
+          f"{'general':>8}")
     bare_rates = {}
     for robot in robots:
         cam = RobotConfig.load(robot).camera
         for renderer in ("egl", "tiny"):
             try:
-                steps, images = bare(robot, renderer)
+                steps, images, general = bare(robot, renderer)
             except Exception as exc:  # noqa: BLE001 - a renderer that does not load is reported
                 print(f"{robot:<8} {'':<16} {renderer:<9} ({exc})")
                 continue
             bare_rates[(robot, renderer)] = images
             print(f"{robot:<8} {cam.width}x{cam.height} {cam.encoding:<7} {renderer:<9} "
-                  f"{steps:>8.0f} {images:>9.1f}   bare, this process")
+                  f"{steps:>8.0f} {images:>9.1f} {general:>8.1f}   bare, this process")
     print()
     print(f"{'robot':<8} {'game s':>6} {'RTF':>5} {'steps/s':>8} {'images/s':>9} "
           f"{'rendered/s':>10} {'of bare':>7} {'max lag':>8} {'recog':>6}   "

@@ -4,7 +4,10 @@ The node owns a headless PyBullet :class:`~sim_robots.world.World` and steps it 
 on a physics thread of its own (an executor timer at the physics rate cost the node a ROS
 wake-up per step and let every callback delay the physics); the executor renders the camera
 at its rate, only while someone subscribes, and re-sends the last image while the scene is
-still (:meth:`~sim_robots.world.World.render_robot_camera`).
+still (:meth:`~sim_robots.world.World.render_robot_camera`). The camera's and the odometry's
+timers run only while their topics have a subscriber (the publishers' matched events start
+and stop them): a timer that woke to find nobody listening cost an idle Pepper 65 executor
+wake-ups a second.
 Which topics it serves follows from the robot's profile (:mod:`sim_robots.profiles`); names are
 relative to the node's namespace (``-r __ns:=/pepper``, ``/baxter`` or ``/tiago``):
 
@@ -155,8 +158,9 @@ class RobotSimNode:
         camera = self.config.camera
         self.camera_rate = camera_rate or camera.rate_hz
         image_topic, info_topic = self.profile.camera_topics
-        self.image_pub = node.create_publisher(Image, image_topic, 2)
-        self.info_pub = node.create_publisher(CameraInfo, info_topic, 2)
+        camera_timer = node.create_timer(1.0 / self.camera_rate, self._on_camera)
+        self.image_pub, self.info_pub = self._publish_on_demand(
+            camera_timer, (Image, image_topic, 2), (CameraInfo, info_topic, 2))
         self.joint_pub = node.create_publisher(JointState, self.profile.joint_states_topic, 10)
         latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
         self.view_pub = node.create_publisher(String, "table/view", latched)
@@ -168,8 +172,9 @@ class RobotSimNode:
 
             node.create_subscription(Twist, robot_profile.base.cmd_vel_topic, self._on_cmd_vel, 10)
             self._msg["Odometry"] = Odometry
-            self.odom_pub = node.create_publisher(Odometry, robot_profile.base.odom_topic, 10)
-            node.create_timer(1.0 / self.config.odom_rate_hz, self._on_odom)
+            odom_timer = node.create_timer(1.0 / self.config.odom_rate_hz, self._on_odom)
+            self.odom_pub, = self._publish_on_demand(
+                odom_timer, (Odometry, robot_profile.base.odom_topic, 10))
         self.voice: Voice | None = None
         if robot_profile.speaker is not None:
             node.create_subscription(String, robot_profile.speaker.topic, self._on_speech, 10)
@@ -202,7 +207,6 @@ class RobotSimNode:
 
         self.snapshot_dir = Path(declare("snapshot_dir", "out").value)
         node.create_service(Trigger, "sim/snapshot", self._on_snapshot)
-        node.create_timer(1.0 / self.camera_rate, self._on_camera)
         node.create_timer(1.0 / self.config.joint_state_rate_hz, self._on_joints)
         node.create_timer(0.5, self._publish_status)
         self._publish_view()
@@ -212,6 +216,26 @@ class RobotSimNode:
         node.get_logger().info(
             f"{robot} simulation up: scene {scene}, renderer {self.world.renderer.name}, "
             f"camera {camera.width}x{camera.height} {camera.encoding} at {self.camera_rate} Hz")
+
+    def _publish_on_demand(self, timer: Any, *topics: tuple[Any, str, int]) -> list[Any]:
+        """Publishers of ``topics`` ((type, name, depth) each) and ``timer``, which feeds
+        them, running only while one of them has a subscriber."""
+        from rclpy.event_handler import PublisherEventCallbacks
+
+        publishers: list[Any] = []
+
+        def follow(_info: Any = None) -> None:
+            wanted = any(p.get_subscription_count() for p in publishers)
+            if wanted and timer.is_canceled():
+                timer.reset()
+            elif not wanted and not timer.is_canceled():
+                timer.cancel()
+
+        events = PublisherEventCallbacks(matched=follow)
+        publishers += [self.node.create_publisher(msg_type, name, depth, event_callbacks=events)
+                       for msg_type, name, depth in topics]
+        follow()
+        return publishers
 
     # ---- timers -----------------------------------------------------------------------------
     def _stamp(self) -> Any:
