@@ -11,7 +11,10 @@ all on loopback in one private ROS domain):
   the callback that delivers the answer, as a careful rclpy user writes a node that must ask
   another before it answers;
 * a ``primitive_server`` (the real node) serving the fake Pepper in ``/bench``;
-* an ``interactive_manager`` (the real node) over ``/bench``;
+* an ``interactive_manager`` (the real node) over ``/bench``, in a process of its own;
+* the composed *robot process* (``primitive_server --ros-args -p dialogue:=true``) in
+  ``/bench_robot``: a second fake Pepper server with the robot's interactive manager hosted on
+  the same executor, using the server's library and memory directly;
 * for the halt measurement: a ``primitive_server`` in ``/bench_pepper`` hosting the simulated
   Pepper's memory (``sim_robots.pepper:PepperMemory``) with a ``drive_for`` primitive, and an
   ``executor`` pointed at it;
@@ -30,7 +33,10 @@ all see the same machine:
     what it says on ``<ns>/said``, which this client hears, as a speech listener would);
 (d) utterance -> reply ("say hello": the manager matches it with the regex the server's
     description carries, calls the fake robot's ``say`` on the server and answers — two round
-    trips, so (a)+(c') is printed as its floor);
+    trips, so (a)+(c') is printed as its floor), manager and server in separate processes;
+(r) the same utterance -> reply to the robot process: one round trip between processes (the
+    client and the robot), the primitive called in-process — its floor is (a) plus the say
+    primitive's own work;
 (g) plain rclpy through the relay (the dialogue turn's four hops and three processes, with no
     dialogue, matching or JSON: the plain-rclpy counterpart of (d));
 (e) the same primitive call while a 60 s primitive runs on the same server (long primitives
@@ -39,8 +45,8 @@ all see the same machine:
     until the base is commanded to zero velocity on ``cmd_vel`` (what the simulated base obeys
     at its next physics step), and until the run is reported cancelled.
 
-Targets (issue 14): (c) median <= 1.5x the raw round trip (b), (d) <= 2x (b), each p99 <= 5x
-its own median, (f) <= 200 ms. (g)/(b) shows what plain rclpy itself reaches on the turn's hops. It takes about a minute (more under load).
+Targets (issue 14): (c) median <= 1.5x the raw round trip (b), (d) <= 2x (b) — met by (r), the
+composed robot process — each p99 <= 5x its own median, (f) <= 200 ms. (g)/(b) shows what plain rclpy itself reaches on the turn's hops. It takes about a minute (more under load).
 
     .venv/bin/python benchmarks/ros_bench.py [--rounds 300] [--load 2] [--halts 5]
 """
@@ -61,6 +67,7 @@ from taig_core import ActionPrimitive, BasePrimitiveLibrary, Outcome
 
 HERE = Path(__file__).resolve().parent
 NS = "/bench"
+ROBOT_NS = "/bench_robot"
 PEPPER_NS = "/bench_pepper"
 EXEC_NS = "/bench_exec"
 ECHO_IN, ECHO_OUT, TRIGGER = "/bench_ping", "/bench_pong", "/bench_trigger"
@@ -193,14 +200,17 @@ class Client:
         self.node.create_subscription(String, RELAY_OUT, lambda _m: self.relayed.set(), 10)
         self.trigger = self.node.create_client(Trigger, TRIGGER)
         self.library = LibraryClient(self.node, NS, call_timeout=10.0)
-        self.utter = self.node.create_publisher(String, f"{NS}/{names.DIALOGUE_UTTERANCE.name}",
-                                                names.DIALOGUE_UTTERANCE.qos.to_profile())
         self.replied = threading.Event()
         self.replies: list[str] = []
-        self.node.create_subscription(String, f"{NS}/{names.DIALOGUE_REPLY.name}",
-                                      self._on_reply, names.DIALOGUE_REPLY.qos.to_profile())
-        # the fake robot speaks on <ns>/said (and waits for a listener): listen
-        self.node.create_subscription(String, f"{NS}/said", lambda _m: None, 100)
+        self.utter = {}  # namespace -> utterance publisher
+        for ns in (NS, ROBOT_NS):
+            self.utter[ns] = self.node.create_publisher(
+                String, f"{ns}/{names.DIALOGUE_UTTERANCE.name}",
+                names.DIALOGUE_UTTERANCE.qos.to_profile())
+            self.node.create_subscription(String, f"{ns}/{names.DIALOGUE_REPLY.name}",
+                                          self._on_reply, names.DIALOGUE_REPLY.qos.to_profile())
+            # the fake robot speaks on <ns>/said (and waits for a listener): listen
+            self.node.create_subscription(String, f"{ns}/said", lambda _m: None, 100)
         self.twists: list[tuple[float, float]] = []  # (time, |velocity|)
         self.twist_cond = threading.Condition()
         self.node.create_subscription(Twist, f"{PEPPER_NS}/cmd_vel", self._on_twist, 10)
@@ -226,7 +236,8 @@ class Client:
             and self.relayed_ready(),
             "the primitive server": lambda: self.library.description is not None
             and self.library.server_present(),
-            "the interactive manager": lambda: self.utter.get_subscription_count() > 0,
+            "the interactive manager": lambda: self.utter[NS].get_subscription_count() > 0,
+            "the robot process": lambda: self.utter[ROBOT_NS].get_subscription_count() > 0,
         }
         for what, ready in checks.items():
             while not ready():
@@ -266,12 +277,15 @@ class Client:
     def say(self) -> None:
         self.library.call("say", ("hello",))
 
-    def utterance(self) -> None:
+    def utterance(self, ns: str = NS) -> None:
         self.replied.clear()
         self.replies.clear()
-        self.utter.publish(self.String(data="say hello"))
+        self.utter[ns].publish(self.String(data="say hello"))
         if not self.replied.wait(10):
-            raise RuntimeError("no reply from the interactive manager")
+            raise RuntimeError(f"no reply from the interactive manager in {ns}")
+
+    def robot_utterance(self) -> None:
+        self.utterance(ROBOT_NS)
 
     def close(self) -> None:
         self.probe.close()
@@ -285,12 +299,13 @@ class Client:
 
 def measure_round_trips(client: Client, rounds: int) -> dict[str, list[float]]:
     paths = {"a": client.ping, "b": client.trigger_call, "c": client.primitive,
-             "c'": client.say, "d": client.utterance, "g": client.relayed_ping}
+             "c'": client.say, "d": client.utterance, "r": client.robot_utterance,
+             "g": client.relayed_ping}
     for _ in range(20):  # warm up every path (discovery, first-call costs)
-        for fn in paths.values():
+        for key, fn in paths.items():
             fn()
-    if not client.replies or "Executed" not in client.replies[-1]:
-        raise SystemExit(f"error: unexpected reply {client.replies!r}")
+            if key in "dr" and (not client.replies or "Executed" not in client.replies[-1]):
+                raise SystemExit(f"error: unexpected reply to ({key}) {client.replies!r}")
     samples: dict[str, list[float]] = {key: [] for key in paths}
     order = list(paths)
     shuffle = random.Random(14).shuffle
@@ -380,7 +395,8 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
         ("b", "plain rclpy std_srvs/Trigger (ST both sides)"),
         ("c", "proxied primitive call (LibraryClient -> server)"),
         ("c'", "(c) of say hello, the utterance's primitive"),
-        ("d", "utterance -> reply (interactive manager)"),
+        ("d", "utterance -> reply, IM and server 2 processes"),
+        ("r", "utterance -> reply, robot process (IM+server)"),
         ("g", "plain rclpy relay: (d)'s hops, no dialogue"),
         ("e", "(c) while a 60 s primitive runs on the server"),
     ]
@@ -401,11 +417,12 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
     def verdict(ok: bool) -> str:
         return "met" if ok else "MISSED"
 
-    c, d = stats["c"][0], stats["d"][0]
+    c, d, r = stats["c"][0], stats["d"][0], stats["r"][0]
     print(f"targets: (c) <= 1.5x Trigger: {c / trig:.2f} {verdict(c / trig <= 1.5)};  "
-          f"(d) <= 2x Trigger: {d / trig:.2f} {verdict(d / trig <= 2.0)};  p99 <= 5x median: "
+          f"utterance <= 2x Trigger: (r) robot process {r / trig:.2f} {verdict(r / trig <= 2.0)}, "
+          f"(d) separate processes {d / trig:.2f} {verdict(d / trig <= 2.0)};  p99 <= 5x median: "
           + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f} {verdict(stats[k][1] <= 5 * stats[k][0])}"
-                      for k in "cd")
+                      for k in "cdr")
           + "  (plain rclpy here: " + ", ".join(f"({k}) {stats[k][1] / stats[k][0]:.1f}"
                                               for k in "ab") + ")")
     a, say, g = stats["a"][0], stats["c'"][0], stats["g"][0]
@@ -414,6 +431,8 @@ def report(samples: dict[str, list[float]], during: list[float], halt: tuple | N
           f"four hops, (g), takes {g / trig:.2f}x Trigger; the dialogue turn costs "
           f"{(d - g) * 1e3:.3f} ms ({d / g:.2f}x) beyond it, of which (c')-(c) = "
           f"{(say - c) * 1e3:.3f} ms is the say primitive's own (its speech message)")
+    print(f"(r) is one round trip between processes: (r)-(a) = {(r - a) * 1e3:.3f} ms is the "
+          f"turn in the robot process, the say primitive's own work included")
     if halt is not None:
         to_zero, to_end = halt
         print(f"(f) halt -> base commanded to zero velocity: median {statistics.median(to_zero) * 1e3:.0f} ms, "
@@ -468,6 +487,9 @@ def main() -> int:
             node("server", "primitive_server", NS, library=f"{FAKES}:FakePepperLibrary",
                  memory=f"{FAKES}:FakeRobotMemory")
             node("im", "interactive_manager", NS, library=NS, graph_dir=str(graph_dir))
+            node("robot", "primitive_server", ROBOT_NS, library=f"{FAKES}:FakePepperLibrary",
+                 memory=f"{FAKES}:FakeRobotMemory", dialogue=True,
+                 **{"dialogue.graph_dir": str(graph_dir)})
             if options.halts:
                 node("pepper", "primitive_server", PEPPER_NS, library="ros_bench:DriveLibrary",
                      memory="sim_robots.pepper:PepperMemory")

@@ -47,6 +47,16 @@ Measured with ros_bench, alternating runs of the two designs on this shared 2-co
 turn's own cost beyond its two round trips, (d)-(a)-(c), went from 1.18–1.53 ms to 0.67–0.94 ms
 (no added load), and (d) from 3.23–3.40x to 2.59–2.68x a plain Trigger; plain rclpy itself, relaying
 the same four hops through three processes (ros_bench (g)), takes 1.75–2.03x.
+
+**In the robot process** (``primitive_server --ros-args -p dialogue:=true``, see
+:mod:`taig_ros.primitive_server`) this node is built beside the robot's server, with the
+server's ``dialogue.<name>`` parameters as its own (:data:`HOSTED_PARAMETERS`), and a
+``library`` naming that server's namespace uses the server's own library and memory (no DDS
+hop; the primitive runs off the spinning thread), so an utterance costs one round trip between
+processes: ros_bench (r) is 1.5–1.8x a plain Trigger where (d), this node in a process of its
+own, is 2.4–2.8x. A "stop" that comes while a turn runs such a hosted primitive fires its
+cancel token at once (its reply, "Stopping ...", is said after the turn's, in order); a stop
+during a remote primitive waits for its turn, as before.
 """
 from __future__ import annotations
 

@@ -50,6 +50,42 @@ call's deadline has passed (its caller gave up or died).
 
 A server in the same namespace as another one logs an error naming both instances; calls
 addressed to the other instance (``server_instance``) are not run here.
+
+**The robot process** (ROS 2 composition, as a component container holds a robot's nodes)::
+
+    primitive_server --ros-args -r __ns:=/pepper -p library:=module:Class -p memory:=module:Class \
+        -p dialogue:=true -p dialogue.graph_dir:=config/graphs [-p dialogue.executor:=/]
+
+``dialogue:=true`` hosts the robot's interactive manager (:mod:`taig_ros.interactive_manager_node`)
+in this process, in the server's namespace, on the process's one executor and spinning thread.
+Its parameters are the server's ``dialogue.<name>`` (``dialogue.library`` defaults to the
+server's own namespace; the rest to the manager's defaults, e.g. ``dialogue.executor`` '' = this
+namespace); the command line's other parameters and remappings are the server's only (the
+manager is built without the process's global arguments: ``library`` means a class to the
+server and a namespace to the manager). When the manager's ``library`` names this server's
+namespace it uses this server's library and memory objects directly
+(:class:`HostedLibrary`: the very objects remote calls run on, so still one memory per robot,
+and no DDS hop); any other namespace is a remote library, as for a manager of its own process.
+A hosted call is registered as a remote one is (:meth:`PrimitiveServer.call_here`): its token
+fires at its deadline (the manager's ``call_timeout``), on "stop" and at shutdown, and it runs
+off the spinning thread — the dialogue turn hands the spinning on
+(:func:`~taig_ros.runtime.detach`) and runs the primitive itself, exactly as a remote call is
+served, or, when it cannot (a nested callback), a worker runs it while the turn waits in
+:func:`~taig_ros.runtime.wait_until` (which goes on serving callbacks; a guard condition ends
+the wait). Remote calls (the executor's) are served meanwhile, on threads of their own, so a
+memory called at once by the dialogue and the executor sees what two remote callers cause
+today: concurrent calls, no lock.
+
+Measured (ros_bench, utterance -> reply in the robot process, (r), against a plain Trigger, 200
+alternating rounds per run on this shared 2-core machine, load average 3.4-6.3): handing the
+spinning on, 1.79x and 1.58x quiet, 1.58x and 1.47x with ``--load 2``; a worker per hosted
+call (one hand-off there and one back), 1.83x and 1.53x quiet, 2.02x and 1.90x under load;
+running it on the spinning thread with no hand-off at all (which blocks every callback of the
+process while a primitive runs), 1.61x and 1.55x quiet, 1.61x and 1.25x under load. So
+detaching costs a call next to nothing and keeps long primitives from blocking; the worker is
+only the fallback. Dropped: a separate ``robot_container`` executable (one more entry point for
+the same process, and a second way to start a server), and the manager calling its own server
+over DDS in the same process (two more hops and the JSON for each).
 """
 from __future__ import annotations
 

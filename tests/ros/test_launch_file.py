@@ -176,6 +176,8 @@ def _processes_mentioning(text: str) -> list[int]:
 
 @pytest.mark.ros
 def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
+    """A YAML launch file starts a robot process (primitive server with its dialogue hosted)
+    and an executor under the supervisor; both answer, and Ctrl-C leaves no process."""
     import signal
     import subprocess
     import sys
@@ -199,8 +201,11 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
             param:
             - {{name: library, value: "{PEPPER}"}}
             - {{name: memory, value: "{MEMORY}"}}
+            - {{name: dialogue, value: true}}
+            - {{name: dialogue.graph_dir, value: {tmp_path / "graphs"}}}
+            - {{name: dialogue.executor, value: $(var ns)}}
             env:
-            - {{name: TAIG_SUPERVISOR_READY, value: node primitive_server}}
+            - {{name: TAIG_SUPERVISOR_READY, value: log interactive manager ready}}
             - {{name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}}
         - node:
             pkg: taig_ros
@@ -241,6 +246,15 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
             time.sleep(0.3)
         assert status is not None and status.last_outcome == "completed", status
         assert probe.wait_for(lambda: "pepper: ready" in said, 10.0), said
+        # the robot process hosts pepper's dialogue: its primitive runs there, its run here
+        robot = Probe(domain, f"{ns}/pepper")
+        try:
+            assert robot.wait_for(lambda: robot.say("say hi", timeout=3.0), 30.0)
+            assert probe.wait_for(lambda: "pepper: hi" in said, 10.0), said
+            assert robot.say("run noop", replies=2, timeout=30.0) == [
+                "Running noop.", "Finished running noop (completed)."]
+        finally:
+            robot.close()
     finally:
         if probe is not None:
             probe.close()
