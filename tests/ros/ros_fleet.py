@@ -159,6 +159,21 @@ class Fleet:
             time.sleep(0.3)
         raise AssertionError(f"fleet not ready: last status {last}\n{self.logs()}")
 
+    def teach_and_run(self, spoken: str, name: str, steps: list[tuple[str, str]]) -> None:
+        """Teach graph ``name`` ("I will teach you to <spoken>") by dialogue, each step
+        ``(utterance, the manager's question)`` confirmed with "yes"; check it is saved, then
+        run it by dialogue to completion."""
+        dialogue = [(f"I will teach you to {spoken}", f"I will learn to {spoken}?"),
+                    ("yes", "Ok, I am ready to learn. What is first?")]
+        for step in steps:
+            dialogue += [step, ("yes", "Ok, what's next?")]
+        dialogue.append(("done learning", f"I have learned {name}."))
+        for utterance, expected in dialogue:
+            assert self.probe.say(utterance) == [expected], utterance
+        assert (self.graph_dir / f"{name}.yaml").is_file()
+        replies = self.probe.say(f"run {spoken}", replies=2, timeout=30.0)
+        assert replies == [f"Running {name}.", f"Finished running {name} (completed)."], replies
+
     def wait_for_dialogue(self, timeout: float = START_TIMEOUT) -> None:
         """Ask the interactive manager something until it answers."""
         deadline = time.monotonic() + timeout

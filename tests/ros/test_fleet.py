@@ -274,30 +274,15 @@ def test_dialogue_runs_a_primitive_remotely(fleet):
 
 def test_graph_built_by_dialogue_is_saved_and_run_by_the_executor(fleet):
     said = _said(fleet, "pepper")
-    dialogue = [
-        ("I will teach you to greet twice", "I will learn to greet twice?"),
-        ("yes", "Ok, I am ready to learn. What is first?"),
+    fleet.teach_and_run("greet twice", "greet_twice", [
         ("greet Bob", "I should greet Bob?"),
-        ("yes", "Ok, what's next?"),
         ("set the counter to 0", "I should set the counter to 0?"),
-        ("yes", "Ok, what's next?"),
         ("while counter is less than 2",
          "I should start a while loop with condition 'the counter is less than 2'?"),
-        ("yes", "Ok, what's next?"),
         ("increment the counter", "I should increment the counter?"),
-        ("yes", "Ok, what's next?"),
         ("end loop", "I should end the loop?"),
-        ("yes", "Ok, what's next?"),
         ("say bye", "I should say 'bye'?"),
-        ("yes", "Ok, what's next?"),
-        ("done learning", "I have learned greet_twice."),
-    ]
-    for utterance, expected in dialogue:
-        assert fleet.probe.say(utterance) == [expected], utterance
-    assert (fleet.graph_dir / "greet_twice.yaml").is_file()
-
-    replies = fleet.probe.say("run greet twice", replies=2, timeout=30.0)
-    assert replies == ["Running greet_twice.", "Finished running greet_twice (completed)."]
+    ])
     assert fleet.probe.wait_for(lambda: "pepper: bye" in said, 5.0)
     assert "pepper: Hello Bob, nice to meet you!" in said
     # the manager replied from the executor's status; the probe hears that status on its own

@@ -113,20 +113,8 @@ def test_a_library_switch_away_from_the_local_namespace_goes_remote(robot):
 
 def test_teaching_by_dialogue_in_the_robot_process(robot):
     said = _said(robot)
-    dialogue = [
-        ("I will teach you to welcome", "I will learn to welcome?"),
-        ("yes", "Ok, I am ready to learn. What is first?"),
-        ("greet Bob", "I should greet Bob?"),
-        ("yes", "Ok, what's next?"),
-        ("say bye", "I should say 'bye'?"),
-        ("yes", "Ok, what's next?"),
-        ("done learning", "I have learned welcome."),
-    ]
-    for utterance, expected in dialogue:
-        assert robot.probe.say(utterance) == [expected], utterance
-    assert (robot.graph_dir / "welcome.yaml").is_file()
-    replies = robot.probe.say("run welcome", replies=2, timeout=30.0)
-    assert replies == ["Running welcome.", "Finished running welcome (completed)."], replies
+    robot.teach_and_run("welcome", "welcome", [("greet Bob", "I should greet Bob?"),
+                                                ("say bye", "I should say 'bye'?")])
     assert robot.probe.wait_for(lambda: "pepper: bye" in said, 5.0)
 
 
