@@ -17,6 +17,11 @@ top-level ``launch:`` list of ``arg`` and ``node`` entities::
         env:
         - {name: TAIG_SUPERVISOR_READY, value: topic sim/status}
 
+A robot process — a primitive server with the robot's interactive manager hosted beside it
+(:mod:`taig_ros.primitive_server`) — is one ``node`` whose ``param`` list adds
+``{name: dialogue, value: true}`` and the manager's ``dialogue.<name>`` parameters (dotted names,
+as ``ros2 launch`` passes them too).
+
 Node keys: ``pkg`` (must be ``taig_ros``), ``exec`` (one of its entry points), ``name``,
 ``namespace``, ``param`` (``name``/``value`` pairs), ``remap`` (``from``/``to``), ``env``
 (``name``/``value``), ``ros_args`` (a string of more ``--ros-args``), ``output`` (accepted;
