@@ -13,7 +13,9 @@ Two measurements in the same run, so the figures can be compared:
    ``time`` is the node's own clock, over each game: the real-time factor (simulated seconds
    per second; 1.0 is real time), physics steps/s (the target is the robot's ``sim_rate_hz``),
    camera images/s published while the camera streams, and how many of them were rendered
-   (a still scene reuses its last image), plus the largest physics lag and what the *other*
+   (a still scene reuses its last image), the camera's duty cycle (``busy``: the share of
+   the time the simulator spent producing images; the rest is the camera's headroom),
+   plus the largest physics lag and what the *other*
    robots' simulators rendered meanwhile (work nobody looks at), and the card recognition
    accuracy of the game (slot readings that matched the simulator's truth).
 
@@ -81,10 +83,12 @@ def window_rates(statuses: list[dict], start: float, end: float) -> dict[str, fl
     camera_span = last["time"] - streaming["time"] if streaming is not None else 0.0
     images = last["images"] - streaming["images"] if streaming is not None else 0
     renders = last["renders"] - streaming["renders"] if streaming is not None else 0
+    busy = last["camera_busy_s"] - streaming["camera_busy_s"] if streaming is not None else 0.0
     return {"rtf": (last["sim_time"] - first["sim_time"]) / span,
             "steps": (last["sim_steps"] - first["sim_steps"]) / span,
             "images": images / camera_span if camera_span > 0 else 0.0,
             "rendered": renders / camera_span if camera_span > 0 else 0.0,
+            "camera_busy": busy / camera_span if camera_span > 0 else 0.0,
             "idle_renders": (last["renders"] - first["renders"]) / span,
             "lag": max(s["lag_max_s"] for s in inside[1:]), "span": span,
             "renderer": last["renderer"]}
@@ -174,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{steps:>8.0f} {images:>9.1f} {general:>8.1f}   bare, this process")
     print()
     print(f"{'robot':<8} {'game s':>6} {'RTF':>5} {'steps/s':>8} {'images/s':>9} "
-          f"{'rendered/s':>10} {'of bare':>7} {'max lag':>8} {'recog':>6}   "
+          f"{'rendered/s':>10} {'of bare':>7} {'busy':>5} {'max lag':>8} {'recog':>6}   "
           f"others' renders/s meanwhile")
     for robot, result in in_game(robots, args.pairs, args.seed).items():
         config = RobotConfig.load(robot)
@@ -189,6 +193,7 @@ def main(argv: list[str] | None = None) -> int:
                            if r is not None)
         print(f"{robot:<8} {result['wall']:>6.0f} {own['rtf']:>5.2f} {own['steps']:>8.1f} "
               f"{own['images']:>9.1f} {own['rendered']:>10.1f} {ratio} "
+              f"{own['camera_busy']:>5.0%} "
               f"{1000 * own['lag']:>6.0f}ms {accuracy:>6}   {others}")
         print(f"{'':<8} target {config.sim_rate_hz:.0f} steps/s (RTF 1.00), camera "
               f"{config.camera.rate_hz:.0f} images/s; bare {own['renderer']} renderer "

@@ -147,6 +147,8 @@ class RobotSimNode:
                            time_step=1.0 / self.config.sim_rate_hz, **kwargs)
         self.lock = threading.Lock()
         self.frames = 0
+        self.camera_busy_s = 0.0
+        """Wall time spent producing camera images (render, conversion, publishing)."""
         self.started = time.monotonic()
         self._lag_max = 0.0
         self._stop = threading.Event()
@@ -288,6 +290,7 @@ class RobotSimNode:
         if (self.image_pub.get_subscription_count() == 0
                 and self.info_pub.get_subscription_count() == 0):
             return
+        began = time.perf_counter()
         with self.lock:
             rgb = self.world.render_robot_camera()
             truth = self.world.table.view() if self.world.table is not None else None
@@ -302,6 +305,7 @@ class RobotSimNode:
             secs = stamp.sec + stamp.nanosec * 1e-9
             self.truth_pub.publish(self._msg["String"](data=json.dumps(
                 {"stamp": secs, "slots": truth})))
+        self.camera_busy_s += time.perf_counter() - began
 
     def _on_joints(self) -> None:
         with self.lock:
@@ -337,14 +341,15 @@ class RobotSimNode:
     def _publish_status(self) -> None:
         # "time" is this node's own clock (s since the physics started) and "sim_time" the
         # simulated time: their ratio over any interval is the real-time factor. "lag_max_s"
-        # is the largest step debt since the last status (how late physics ran).
+        # is the largest step debt since the last status (how late physics ran);
+        # "camera_busy_s" over "time" is the camera's duty cycle (its headroom is the rest).
         elapsed = max(1e-6, time.monotonic() - self.started)
         lag, self._lag_max = self._lag_max, 0.0
         status = {"robot": self.config.robot, "renderer": self.world.renderer.name,
                   "time": elapsed, "sim_time": self.world.sim_time, "lag_max_s": lag,
                   "real_time_factor": self.world.sim_time / elapsed,
                   "sim_steps": self.world.steps, "images": self.frames,
-                  "renders": self.world.renders,
+                  "renders": self.world.renders, "camera_busy_s": self.camera_busy_s,
                   "steps_per_s": self.world.steps / elapsed, "images_per_s": self.frames / elapsed,
                   "spoken": len(self.spoken), "display_text": self.display_text,
                   "base_pose": list(self.world.robot.pose)}

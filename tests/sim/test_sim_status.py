@@ -30,6 +30,7 @@ def test_the_status_tells_simulated_from_wall_time_and_renders_only_for_a_subscr
     assert last["sim_steps"] > first["sim_steps"] and last["real_time_factor"] > 0
     assert last["lag_max_s"] >= 0
     assert last["images"] == last["renders"] == 0  # nobody subscribed: nothing drawn
+    assert last["camera_busy_s"] == 0.0
     node.create_subscription(Image, "/pepper/camera/image_raw",
                              lambda m: sim.keep(images, m.header.stamp.sec), 2)
     wait(lambda: len(images) >= 5)
@@ -38,6 +39,7 @@ def test_the_status_tells_simulated_from_wall_time_and_renders_only_for_a_subscr
     streaming = statuses[-1]
     # a still table: the first image is drawn, the ones after it are re-sent
     assert streaming["images"] >= 5 and 1 <= streaming["renders"] < streaming["images"]
+    assert 0.0 < streaming["camera_busy_s"] < streaming["time"]
 
 
 def test_the_camera_stops_when_its_last_subscriber_leaves_and_starts_for_the_next(pepper_sim):
