@@ -81,6 +81,7 @@ from sim_robots.gpsr_task.detector import Detector
 from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT
 from sim_robots.gpsr_task.house import HouseWorld, wall_segments
 from sim_robots.gpsr_task.house_map import load_house_map
+from sim_robots.gpsr_task.navigation import STAND_OFF
 from sim_robots.gpsr_task.pictures import save_pictures
 from sim_robots.gpsr_task.scenario import load_scenario, scenarios_dir
 from sim_robots.gpsr_task.truth_wire import house_truth, person_location
@@ -479,17 +480,20 @@ class HouseSimNode:
 
     # ---- what the people node uses ---------------------------------------------------------
     def addressed_person(self, reach: float, besides: Collection[str] = ()) -> str | None:
-        """The scenario person nearest the robot in its room, within ``reach`` m, but those
-        named in ``besides`` (None)."""
+        """The scenario person in the robot's room, within ``reach`` m of it, nearest the spot
+        it faces (:data:`~sim_robots.gpsr_task.navigation.STAND_OFF` ahead: where it stops to
+        talk to whoever waits at a beacon), but those named in ``besides`` (None)."""
         with self.lock:
-            x, y, _ = self.robot.pose
+            x, y, yaw = self.robot.pose
             room = self.house.map.room_at(x, y)
+            faced = (x + STAND_OFF * math.cos(yaw), y + STAND_OFF * math.sin(yaw))
             best = None
             for q in (q for q in self.house.scenario.people if q.name not in besides):
                 px, py, _ = self.house.position(self.house.body_of("person", q.name))
-                d = math.dist((x, y), (px, py))
-                if d <= reach and self.house.map.room_at(px, py) == room \
-                        and (best is None or d < best[0]):
+                if math.dist((x, y), (px, py)) > reach:
+                    continue
+                d = math.dist(faced, (px, py))
+                if self.house.map.room_at(px, py) == room and (best is None or d < best[0]):
                     best = (d, q.name)
             return best[1] if best else None
 
