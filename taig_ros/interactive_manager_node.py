@@ -53,8 +53,8 @@ the same four hops through three processes (ros_bench (g)), takes 1.75–2.03x.
 server's ``dialogue.<name>`` parameters as its own (:data:`HOSTED_PARAMETERS`), and a
 ``library`` naming that server's namespace uses the server's own library and memory (no DDS
 hop; the primitive runs off the spinning thread), so an utterance costs one round trip between
-processes: ros_bench (r) is 1.5–1.8x a plain Trigger where (d), this node in a process of its
-own, is 2.4–2.8x. A "stop" that comes while a turn runs such a hosted primitive fires its
+processes: ros_bench (r) is 1.4–1.6x a plain Trigger where (d), this node in a process of its
+own, is 2.3–2.8x. A "stop" that comes while a turn runs such a hosted primitive fires its
 cancel token at once (its reply, "Stopping ...", is said after the turn's, in order); a stop
 during a remote primitive waits for its turn, as before.
 """
@@ -383,10 +383,10 @@ class InteractiveManagerNode(Node):
 
     def _queue_utterance(self, msg: String) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
-        if self._turn.locked():
-            self._utterances.put(self._stop_hosted_call(msg.data) or msg.data)
+        answered = self._stop_hosted_call(msg.data) if self._turn.locked() else None
+        self._utterances.put(answered or msg.data)
+        if self._turn.locked():  # after the put: a taker that just ended sees the item
             return
-        self._utterances.put(msg.data)
         if on_spinning_thread():
             self._take_turns()  # here: its waits spin the node (runtime.wait_until)
         else:
