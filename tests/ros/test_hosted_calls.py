@@ -162,3 +162,27 @@ def test_the_server_closing_fires_a_running_hosted_call(hosted):
     assert not thread.is_alive()
     assert "the primitive server is shutting down" in record["error"], record
     assert library.threads == [record["thread"]]
+
+
+def test_the_hosted_parameters_are_the_managers_own(tmp_path):
+    """The robot process passes ``dialogue.<name>`` for each of HOSTED_PARAMETERS: the table
+    must name every parameter the manager declares, with its type."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.parameter import Parameter
+
+    from taig_ros.interactive_manager_node import HOSTED_PARAMETERS, InteractiveManagerNode
+
+    context = Context()
+    rclpy.init(context=context, domain_id=next_domain_id())
+    node = InteractiveManagerNode(namespace="/table", context=context, parameter_overrides=[
+        Parameter("library", value="/table"), Parameter("graph_dir", value=str(tmp_path))])
+    try:
+        rclpys_own = {"use_sim_time", "start_type_description_service"}
+        names = set(node.list_parameters([], 0).names) - rclpys_own
+        declared = {name: type(node.get_parameter(name).value) for name in names}
+        assert declared == HOSTED_PARAMETERS
+    finally:
+        node.close()
+        node.destroy_node()
+        context.try_shutdown()
