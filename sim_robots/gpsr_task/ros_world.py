@@ -390,10 +390,10 @@ class RosGpsrWorld:
                 with self._cond:
                     frames, self._scan_frames = self._scan_frames or [], None
         scan = scan_of(self.map, room, frames)
+        people = [(q.key, q.location, [round(v, 2) for v in q.position]) for q in scan.people]
         self.node.get_logger().info(
             f"scan in the {room} at ({got[0][0]:.2f}, {got[0][1]:.2f}): {len(frames)} detector "
-            f"frames; objects {[o.name for o in scan.objects]}, "
-            f"{len(scan.people)} people {[q.key for q in scan.people]}")
+            f"frames; objects {[o.name for o in scan.objects]}, people {people}")
         return scan
 
     def point_at(self, position: Position) -> None:
