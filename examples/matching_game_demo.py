@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import os
 import sys
 import threading
 import time
@@ -42,9 +41,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--keep-inspector", action="store_true",
                         help="keep the inspector (and the nodes) up after the games, until Ctrl-C")
     args = parser.parse_args(argv)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    os.environ.pop("ROS_LOCALHOST_ONLY", None)
     sys.path.insert(0, str(ROOT))
+    from taig_ros.runtime import choose_domain, configure_environment
+
+    configure_environment()
+    domain = choose_domain()
 
     from sim_robots.config import RobotConfig
     from sim_robots.game_library import shared_primitives
@@ -83,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
                                          out_dir=str(out), renderer=args.renderer)]
     specs.append(executor_spec("/" + robots[0], str(GRAPH_FILE.parent)))
     specs.append(inspector_spec("/", GRAPH_FILE.parent, out, args.inspector_port))  # MCAP per game
-    print("\nequivalent commands on a ROS 2 Jazzy install:")
+    print(f"\nequivalent commands on a ROS 2 Jazzy install (ROS_DOMAIN_ID={domain}):")
     for spec in specs:
         print("  " + spec.ros2_run_line())
     print()

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import queue
 import shutil
 import sys
@@ -68,9 +67,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--keep-inspector", action="store_true",
                         help="keep the inspector (and the nodes) up after the dialogue")
     args = parser.parse_args(argv)
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    os.environ.pop("ROS_LOCALHOST_ONLY", None)
     sys.path.insert(0, str(ROOT))
+    from taig_ros.runtime import choose_domain, configure_environment
+
+    configure_environment()
+    domain = choose_domain()
 
     import rclpy
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
                   "run_timeout": 120.0}, ready_log="interactive manager ready", ready_timeout=60),
         inspector_spec(ns, graph_dir, out, args.inspector_port, name="teach_inspector"),
     ]
-    print("equivalent commands on a ROS 2 Jazzy install:")
+    print(f"equivalent commands on a ROS 2 Jazzy install (ROS_DOMAIN_ID={domain}):")
     for spec in specs:
         print("  " + spec.ros2_run_line())
     print()

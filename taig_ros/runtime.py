@@ -104,6 +104,16 @@ def configure_environment(environ: dict[str, str] | None = None) -> None:
             env["AMENT_PREFIX_PATH"] = sys.prefix
 
 
+def choose_domain(environ: dict[str, str] | None = None) -> int:
+    """The ROS domain for a demo or benchmark fleet: ``ROS_DOMAIN_ID`` when it is set (the
+    user's choice, e.g. to watch the fleet with their own tools), otherwise one derived from
+    this process's id (10–159), so that two fleets started on one machine do not meet. The
+    choice is written back to ``environ`` (default: this process's environment)."""
+    env = os.environ if environ is None else environ
+    env.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+    return int(env["ROS_DOMAIN_ID"])
+
+
 _spinning = threading.local()
 """``relay``: the :class:`_Relay` whose baton this thread holds while it spins."""
 
