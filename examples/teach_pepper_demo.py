@@ -1,8 +1,9 @@
 """Teaching the Pepper-like robot by dialogue (thesis §5.2, Figures 5.2-5.4).
 
 Starts, through the project's supervisor, the Pepper-like robot in a room with a person standing
-where it does not look, a primitive server with the Figure 5.2 library, the executor and the
-interactive manager (all in ``/pepper``). Then publishes the Figure 5.4 dialogue line by line on
+where it does not look, the robot process (the primitive server with the Figure 5.2 library and,
+on the same executor, the interactive manager: ``primitive_server -p dialogue:=true``) and the
+executor (all in ``/pepper``). Then publishes the Figure 5.4 dialogue line by line on
 ``/pepper/dialogue/utterance`` and prints each reply from ``/pepper/dialogue/reply``: the robot
 learns ``spin_search`` and ``find_me_and_remind_me_of_a_meeting`` (Figure 5.3) and, told to run
 the latter, turns until the person is in view and says when the meeting is.
@@ -93,16 +94,18 @@ def main(argv: list[str] | None = None) -> int:
                  {"robot": "pepper", "scene": "room", "snapshot_dir": str(out / "teach"),
                   "speech_dir": str(out / "speech_teach")}, ready_topic="sim/status",
                  ready_timeout=60),
-        NodeSpec("teach_server", "primitive_server", ns,
+        # the robot process: the server and its dialogue in one process (README "The robot
+        # process"), so a dialogue turn calls the robot's primitives without a DDS hop
+        NodeSpec("teach_robot", "primitive_server", ns,
                  {"library": "sim_robots.search_and_deliver:SearchAndDeliverLibrary",
-                  "memory": "sim_robots.teach:PepperSearchMemory"},
-                 node_name="primitive_server", ready_timeout=60),
+                  "memory": "sim_robots.teach:PepperSearchMemory",
+                  "dialogue": True, "dialogue.graph_dir": str(graph_dir),
+                  "dialogue.call_timeout": 30.0, "dialogue.run_timeout": 120.0},
+                 node_name="primitive_server", ready_log="interactive manager ready",
+                 ready_timeout=60),
         NodeSpec("teach_executor", "executor", ns,
                  {"library": library, "graph_dir": str(graph_dir), "call_timeout": 30.0},
                  ready_log="executor ready", ready_timeout=60),
-        NodeSpec("teach_im", "interactive_manager", ns,
-                 {"library": library, "graph_dir": str(graph_dir), "call_timeout": 30.0,
-                  "run_timeout": 120.0}, ready_log="interactive manager ready", ready_timeout=60),
         inspector_spec(ns, graph_dir, out, args.inspector_port, name="teach_inspector"),
     ]
     print(f"equivalent commands on a ROS 2 Jazzy install (ROS_DOMAIN_ID={domain}):")
