@@ -30,6 +30,12 @@ from sim_robots.gpsr_task.world_api import Scan, SeenObject, SeenPerson
 DEFAULT_CAMERA = CameraSpec(width=160, height=120, vfov_deg=45.0, near=0.05, far=8.0,
                             frame_id="camera_link", pitch_rad=-0.25)
 """A small head camera: enough pixels to find a can at a few metres, cheap to render."""
+HEAD_PITCHES = (DEFAULT_CAMERA.pitch_rad, -0.7, 0.35)
+"""Head-camera pitches (rad, up positive) a scan turns a full circle at: ahead, down at low
+furniture close by (a nightstand, a side table), up at high shelves (the bookcase's top). The
+in-process robot and the robot over ROS (``gesture`` ``head``) scan at the same ones."""
+HEAD_PITCH_RANGE = (-0.75, 0.5)
+"""The head camera's pitch range (rad): what the head's joint reaches."""
 CAMERA_HEIGHT = 1.15
 """Height of the head camera above the floor, m (Pepper's is about there)."""
 BEACON_REACH = 1.5

@@ -26,8 +26,12 @@ node's namespace (``-r __ns:=/pepper``):
   (a label, out): a touch of a shown button is published; any other is refused with a warning.
 ``gesture`` (JSON, in)
   ``{"gesture": "point", "target": [x, y, z]}`` raises the pointing arm at a house-frame point
-  and holds it; ``{"gesture": "rest"}`` lowers the arms; ``{"gesture": "head_init"}`` faces the
-  head forward.
+  and holds it; ``{"gesture": "rest"}`` lowers the arms; ``{"gesture": "head", "pitch": rad}``
+  pitches the head camera to ``pitch`` (up positive, within
+  :data:`~sim_robots.gpsr_task.detector.HEAD_PITCH_RANGE`; the camera's default is
+  :data:`~sim_robots.gpsr_task.detector.DEFAULT_CAMERA`'s): camera frames and detections from
+  the next frame on are taken at it, while the ``HeadPitch`` joint moves there;
+  ``{"gesture": "head_init"}`` faces the head forward (the default pitch).
 ``sim/house_truth`` (:class:`~taig_interfaces_py.HouseTruth`, out, latched)
   the ground truth for scoring, republished on every change: a person's location, room or
   following changes, the robot enters another room, or comes to rest somewhere new (not while
@@ -77,7 +81,7 @@ from sim_robots.config import RobotConfig
 from sim_robots.gestures import POINT_REACH_S, Gesture, GesturePlayer
 from sim_robots.gpsr.arena import load_arena
 from sim_robots.gpsr_task import topics
-from sim_robots.gpsr_task.detector import Detector
+from sim_robots.gpsr_task.detector import DEFAULT_CAMERA, HEAD_PITCH_RANGE, Detector
 from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT
 from sim_robots.gpsr_task.house import HouseWorld, wall_segments
 from sim_robots.gpsr_task.house_map import load_house_map
@@ -647,7 +651,7 @@ class HouseSimNode:
         if not isinstance(command, dict) or command.get("gesture") not in GESTURES:
             raise ValueError(f"expected {{\"gesture\": one of {', '.join(GESTURES)}, ...}}")
         name = command["gesture"]
-        extra = set(command) - {"gesture"} - ({"target"} if name == "point" else set())
+        extra = set(command) - {"gesture"} - GESTURE_FIELDS.get(name, set())
         if extra:
             raise ValueError(f"unknown field(s) {sorted(extra)} for gesture {name!r}")
         with self.lock:
@@ -669,7 +673,25 @@ class HouseSimNode:
         return {j: float(rest.get(j, 0.0)) for j in ARM_JOINTS if j in self.robot.joint_index}
 
     def _head_pose(self, command: dict) -> dict[str, float]:
+        self.detector.camera = replace(self.detector.camera, pitch_rad=DEFAULT_CAMERA.pitch_rad)
         return {j: v for j, v in HEAD_FORWARD.items() if j in self.robot.joint_index}
+
+    def _head_pitch_pose(self, command: dict) -> dict[str, float]:
+        pitch = command.get("pitch")
+        low, high = HEAD_PITCH_RANGE
+        if not (isinstance(pitch, (int, float)) and not isinstance(pitch, bool)
+                and math.isfinite(pitch) and low <= pitch <= high):
+            raise ValueError(f"head needs a pitch (rad) in [{low}, {high}], got {pitch!r}")
+        self.detector.camera = replace(self.detector.camera, pitch_rad=float(pitch))
+        # Pepper's HeadPitch is positive looking down; 0 is the camera's default pitch.
+        joint = {"HeadPitch": DEFAULT_CAMERA.pitch_rad - float(pitch)}
+        return {j: v for j, v in joint.items() if j in self.robot.joint_index}
+
+    @property
+    def head_pitch(self) -> float:
+        """The head camera's pitch now (rad, up positive)."""
+        with self.lock:
+            return self.detector.camera.pitch_rad
 
     def snapshot(self) -> list[Path]:
         """Write the map with the robot's trail and the camera's views to ``snapshot_dir``
@@ -697,8 +719,11 @@ GESTURES: dict[str, Callable[[HouseSimNode, dict], dict[str, float]]] = {
     "point": HouseSimNode._point_pose,
     "rest": HouseSimNode._rest_pose,
     "head_init": HouseSimNode._head_pose,
+    "head": HouseSimNode._head_pitch_pose,
 }
 """The gestures of the ``gesture`` topic, and the joint targets each moves to (held)."""
+GESTURE_FIELDS: dict[str, set[str]] = {"point": {"target"}, "head": {"pitch"}}
+"""The fields a gesture takes besides ``gesture`` (none where not named)."""
 
 
 def main(argv: Sequence[str] | None = None) -> int:

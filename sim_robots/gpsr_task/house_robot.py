@@ -7,7 +7,7 @@ and drives the robot's kinematic base (:class:`sim_robots.world.SimRobot`, the r
 and config) with the follower's twists, a step of ``dt`` simulated seconds at a time, checking
 the cancel token every step; ``scan`` turns the camera detector
 (:class:`~sim_robots.gpsr_task.detector.Detector`) around where the robot stands, once per head
-pitch of :data:`HEAD_PITCHES` (at one pitch the camera sees over a nightstand next to it and
+pitch of :data:`~sim_robots.gpsr_task.detector.HEAD_PITCHES` (at one pitch the camera sees over a nightstand next to it and
 under a bookcase's top). Dialogue,
 the tablet and the operator are the fake world's, its people made from the scenario's; a person
 who agreed to follow is moved to the robot's destination, and what people carry for the robot
@@ -29,7 +29,7 @@ import pybullet as p
 
 from sim_robots.config import RobotConfig
 from sim_robots.gpsr.parser import FrameParser
-from sim_robots.gpsr_task.detector import DEFAULT_CAMERA, Detector
+from sim_robots.gpsr_task.detector import DEFAULT_CAMERA, HEAD_PITCHES, Detector
 from sim_robots.gpsr_task.fake_world import OPERATOR, FakePerson, FakeWorld
 from sim_robots.gpsr_task.house import HouseWorld
 from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
@@ -41,9 +41,6 @@ from taig_interfaces_py import Frame
 
 ARRIVED = 0.1
 """Distance (m) at which a waypoint counts as reached (the last one: a quarter of it)."""
-HEAD_PITCHES = (DEFAULT_CAMERA.pitch_rad, -0.7, 0.35)
-"""Head pitches (rad) a scan turns a full circle at: ahead, down at low furniture close by (a
-nightstand, a side table), up at high shelves (the bookcase's top)."""
 MAX_STEPS = 20000
 """Most follower steps one move may take (a stuck follower ends the move as failed)."""
 
@@ -62,7 +59,7 @@ class HouseRobotWorld(FakeWorld):
         self.detector = Detector(house, ahead=0.3)
         self.head_detectors = [Detector(house, dataclasses.replace(DEFAULT_CAMERA, pitch_rad=pitch),
                                         ahead=0.3) for pitch in HEAD_PITCHES[1:]]
-        """The detector at the other head pitches of a scan (:data:`HEAD_PITCHES`)."""
+        """The detector at the other head pitches of a scan (:data:`~sim_robots.gpsr_task.detector.HEAD_PITCHES`)."""
         config = dataclasses.replace(RobotConfig.load(robot), base_pose=house.map.start_pose)
         self.robot = SimRobot(house.client, config, house.urdf_dir)
         self.dt = dt

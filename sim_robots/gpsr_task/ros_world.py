@@ -9,8 +9,9 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
   spot, so whoever waits there is in view) and follows the path with
   :func:`~sim_robots.gpsr_task.navigation.twist_towards`, one ``cmd_vel`` per new ``odom``
   message (20 Hz of sim time, so a faster-than-real-time house is followed as closely);
-- looking: ``scan`` turns the base once on the spot and unions the ``camera/detections`` that
-  came while it turned; objects get the map location they lie on, people the beacon they stand
+- looking: ``scan`` turns the base a full circle on the spot at each head pitch of
+  :data:`~sim_robots.gpsr_task.detector.HEAD_PITCHES` (``gesture`` ``head``; the in-process
+  robot's pitches) and unions the ``camera/detections`` that came while it turned; objects get the map location they lie on, people the beacon they stand
   near (the rules of :class:`~sim_robots.gpsr_task.detector.Detector`), and only what is in the
   robot's own room is reported;
 - talking: ``say`` publishes on ``speech``; ``listen`` sets the frame parser's frameset on
@@ -40,7 +41,7 @@ from typing import Any
 
 from sim_robots.gpsr.arena import Arena, normalise
 from sim_robots.gpsr_task import topics
-from sim_robots.gpsr_task.detector import BEACON_REACH
+from sim_robots.gpsr_task.detector import BEACON_REACH, HEAD_PITCHES
 from sim_robots.gpsr_task.house_map import HouseMap
 from sim_robots.gpsr_task.navigation import START_NAME as START
 from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
@@ -59,7 +60,8 @@ MAX_SPEED = 0.5
 SCAN_TURN = 0.8
 """Turn rate of a scan, rad/s (sim time): a full turn takes about 8 s."""
 SETTLE = 0.5
-"""Sim seconds the detector gets after a scan's turn, so the last heading is seen too."""
+"""Sim seconds the detector gets after a scan's turn, so the last heading is seen too (and
+after a head command, before its frames count)."""
 
 
 def yaw_of(q: Any) -> float:
@@ -364,37 +366,63 @@ class RosGpsrWorld:
         got = self._next_odom(-1, token)
         if got is None:
             return Scan(room)
-        (_, _, yaw), since, seen = got
-        with self._cond:
-            self._scan_frames, self._scan_since = [], since
-        turned, budget = 0.0, 2 * (2 * math.pi / SCAN_TURN) + self.move_slack
-        settled = None
+        frames: list[Detections] = []
         with self._woken_by(token):
             try:
-                while True:
-                    got = self._next_odom(seen, token)
-                    if got is None:
+                for pitch in HEAD_PITCHES:
+                    if not self._turn_at(pitch, token, frames):
                         break
-                    (_, _, now), stamp, seen = got
-                    turned += abs(math.atan2(math.sin(now - yaw), math.cos(now - yaw)))
-                    yaw = now
-                    if turned >= 2 * math.pi or stamp - since > budget:
-                        self._stop_base()
-                        settled = stamp if settled is None else settled
-                        if stamp - settled >= SETTLE:
-                            break
-                    else:
-                        self._send(0.0, SCAN_TURN)
             finally:
                 self._stop_base()
-                with self._cond:
-                    frames, self._scan_frames = self._scan_frames or [], None
+                self._look(HEAD_PITCHES[0])
         scan = scan_of(self.map, room, frames)
         people = [(q.key, q.location, [round(v, 2) for v in q.position]) for q in scan.people]
         self.node.get_logger().info(
             f"scan in the {room} at ({got[0][0]:.2f}, {got[0][1]:.2f}): {len(frames)} detector "
             f"frames; objects {[o.name for o in scan.objects]}, people {people}")
         return scan
+
+    def _look(self, pitch: float) -> None:
+        self._gesture.publish(self._string(data=json.dumps({"gesture": "head",
+                                                            "pitch": float(pitch)})))
+
+    def _turn_at(self, pitch: float, token: CancelToken | None,
+                 frames: list[Detections]) -> bool:
+        """Pitch the head to ``pitch`` and turn the base a full circle on the spot, adding the
+        detector frames taken meanwhile to ``frames``; False when the token fired or odometry
+        stopped. Frames count from :data:`SETTLE` s after the head command: the house has it by
+        then (it is a reliable topic on loopback) and the detector looks at the new pitch."""
+        self._look(pitch)
+        got = self._next_odom(-1, token)
+        if got is None:
+            return False
+        (_, _, yaw), stamp, seen = got
+        since = stamp + SETTLE
+        with self._cond:
+            self._scan_frames, self._scan_since = [], since
+        turned, budget, settled = 0.0, 2 * (2 * math.pi / SCAN_TURN) + self.move_slack, None
+        try:
+            while True:
+                got = self._next_odom(seen, token)
+                if got is None:
+                    return False
+                (_, _, now), stamp, seen = got
+                turned += abs(math.atan2(math.sin(now - yaw), math.cos(now - yaw)))
+                yaw = now
+                if stamp < since:
+                    continue
+                if turned >= 2 * math.pi or stamp - since > budget:
+                    self._stop_base()
+                    settled = stamp if settled is None else settled
+                    if stamp - settled >= SETTLE:
+                        return True
+                else:
+                    self._send(0.0, SCAN_TURN)
+        finally:
+            self._stop_base()
+            with self._cond:
+                frames.extend(self._scan_frames or [])
+                self._scan_frames = None
 
     def point_at(self, position: Position) -> None:
         self._gesture.publish(self._string(data=json.dumps(

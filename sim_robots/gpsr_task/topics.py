@@ -81,7 +81,8 @@ TABLET_BUTTONS = Endpoint(
 GESTURE = Endpoint(
     "gesture", "topic", STRING, RELIABLE, None,
     'in: JSON {"gesture": "point", "target": [x, y, z]} (house frame), {"gesture": "rest"} '
-    '(lower the arms) or {"gesture": "head_init"}')
+    '(lower the arms), {"gesture": "head", "pitch": rad} (the head camera\'s pitch, up '
+    'positive; detections follow it) or {"gesture": "head_init"}')
 HOUSE_TRUTH = Endpoint(
     "sim/house_truth", "topic", STRING, LATCHED_HISTORY, HouseTruth,
     "out, latched, on every change: the house's ground truth FOR SCORING ONLY (no robot code "

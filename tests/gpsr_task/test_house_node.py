@@ -463,3 +463,49 @@ def test_the_base_stops_at_a_wall_and_can_drive_away(house):
         n = len(probe.odom)
         probe.wait(lambda n=n: len(probe.odom) > n, "odometry")
         assert len(probe.odom) < 40000, "the base could not drive away from the wall"
+
+
+def test_head_pitch_command_moves_the_camera_and_the_detections_follow_it(house):
+    """A teddy bear on the nightstand beside the robot is under the camera's default view; after
+    ``{"gesture": "head", "pitch": -0.7}`` the detector sees it, and ``head_init`` looks ahead
+    again. A pitch out of range is refused."""
+    from sim_robots.gpsr_task.detector import DEFAULT_CAMERA, HEAD_PITCHES
+    from sim_robots.gpsr_task.navigation import Planner
+
+    sim, probe = house
+    probe.wait_matched(topics.GESTURE)
+    with sim.lock:
+        before = sim.house.where_is("teddy bear")
+        sim.house.put_on("teddy bear", "nightstand")
+        planner = Planner(sim.house.map)
+        x, y = planner.stand_off(planner.path_to(sim.house.map.start_pose[:2], "nightstand"),
+                                 "nightstand")[-1]
+        target = sim.house.position(sim.house.body_of("object", "teddy bear"))
+    try:
+        pose = (x, y, _facing(sim, x, y, target))
+        n = len(probe.detections)
+        sim.place_robot(*pose)
+        seen, frame = _seen(probe, n, pose, "teddy bear")
+        assert not seen, f"the bear was seen at the default pitch: {frame}"
+        down = min(HEAD_PITCHES)
+        probe.send(topics.GESTURE, json.dumps({"gesture": "head", "pitch": down}))
+        probe.wait(lambda: sim.head_pitch == down, "the head to pitch down")
+        probe.wait(lambda: sim.robot.targets.get("HeadPitch", 0.0) > 0.0,
+                   "the HeadPitch joint to look down")
+        n = len(probe.detections)
+        seen, frame = _seen(probe, n, pose, "teddy bear")
+        assert seen, f"the bear was not seen looking down: {frame}"
+        refused = sim.rejections.count(topics.GESTURE.name)
+        for bad in ({"gesture": "head"}, {"gesture": "head", "pitch": 3.0},
+                    {"gesture": "head", "pitch": True}, {"gesture": "head", "pitch": -0.2,
+                                                         "target": [1, 2, 3]}):
+            probe.send(topics.GESTURE, json.dumps(bad))
+        probe.wait(lambda: sim.rejections.count(topics.GESTURE.name) == refused + 4,
+                   "four bad head commands refused")
+        assert sim.head_pitch == down
+        probe.send(topics.GESTURE, json.dumps({"gesture": "head_init"}))
+        probe.wait(lambda: sim.head_pitch == DEFAULT_CAMERA.pitch_rad, "the head to look ahead")
+    finally:
+        with sim.lock:
+            if before is not None:
+                sim.house.put_on("teddy bear", before)

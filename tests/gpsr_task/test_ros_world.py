@@ -22,6 +22,10 @@ WALL_PERIOD = 0.01
 """Wall seconds between them (five times real time)."""
 KITCHEN_COKE = ("coke", "drinks", (3.8, 0.35, 0.95))
 LIVING_APPLE = ("apple", "fruits", (4.0, 7.5, 0.5))
+LOW = 0.4
+"""Objects lower than this (m) are seen only with the head pitched down..."""
+LOOKING_DOWN = -0.5
+"""... to this pitch (rad) or lower."""
 
 
 class FakeHouse:
@@ -97,10 +101,19 @@ class FakeHouse:
         if self.ticks % 4 == 0:
             self.detections.publish(self.string(data=encode(self._seen(x, y, yaw, t))))
 
+    def head_pitch(self):
+        """The pitch of the last ``head`` gesture heard (0 before any)."""
+        heads = [g for g in map(json.loads, list(self.heard["gesture"]))
+                 if g.get("gesture") == "head"]
+        return heads[-1]["pitch"] if heads else 0.0
+
     def _seen(self, x, y, yaw, t):
+        low = self.head_pitch() <= LOOKING_DOWN
+
         def in_view(position):
             bearing = math.atan2(position[1] - y, position[0] - x) - yaw
-            return abs(math.atan2(math.sin(bearing), math.cos(bearing))) < math.radians(30)
+            return (abs(math.atan2(math.sin(bearing), math.cos(bearing))) < math.radians(30)
+                    and (position[2] >= LOW or low))
         return Detections(stamp=t, pose=(x, y, yaw),
                           objects=tuple(DetectedObject(n, c, p, (0.07, 0.07, 0.12), 0.35)
                                         for n, c, p in self.objects if in_view(p)),
@@ -202,10 +215,13 @@ def test_without_odometry_a_move_gives_up_after_the_timeout(ros, arena, house_ma
 
 @pytest.mark.parametrize("rig", [{
     "start": (4.0, 2.0, 0.0),
-    "objects": (KITCHEN_COKE, LIVING_APPLE, ("pear", "fruits", (4.0, 3.6, 0.9))),
+    "objects": (KITCHEN_COKE, LIVING_APPLE, ("pear", "fruits", (4.0, 3.6, 0.9)),
+                ("sponge", "cleaning supplies", (3.0, 2.5, 0.2))),
     "people": (DetectedPerson("p1", "female", "sitting", None, "white", (5.2, 1.4, 1.0)),)}],
     indirect=True)
-def test_scan_turns_once_and_unions_what_it_saw_in_its_room(rig):
+def test_scan_turns_once_per_head_pitch_and_unions_what_it_saw_in_its_room(rig):
+    from sim_robots.gpsr_task.detector import HEAD_PITCHES
+
     house, world = rig
     with house.lock:
         yaw0 = house.pose[2]
@@ -213,10 +229,14 @@ def test_scan_turns_once_and_unions_what_it_saw_in_its_room(rig):
     house.wait_stopped()
     with house.lock:
         turned = house.pose[2] - yaw0
-    assert turned >= 2 * math.pi - 0.2
+    assert turned >= len(HEAD_PITCHES) * 2 * math.pi - 0.5
+    _wait(lambda: len(house.heard["gesture"]) == len(HEAD_PITCHES) + 1)
+    assert [json.loads(g) for g in house.heard["gesture"]] == [
+        {"gesture": "head", "pitch": pitch} for pitch in (*HEAD_PITCHES, HEAD_PITCHES[0])]
     assert scan.room == "kitchen"
-    # behind, ahead and to the side of the start heading: only a full turn sees all three
-    assert [o.name for o in scan.objects] == ["coke", "pear"]  # the apple is in the living room
+    # behind, ahead and to the side of the start heading: only a full turn sees all three; the
+    # sponge on the floor only with the head down
+    assert [o.name for o in scan.objects] == ["coke", "pear", "sponge"]  # apple: living room
     coke = scan.objects[0]
     assert coke.location == "counter" and coke.category == "drinks"
     assert scan.objects[1].location == "kitchen"  # on no furniture: the room
