@@ -103,6 +103,12 @@ class Verdict:
     why: str
 
 
+def talk_answers(arena, now: datetime | None = None) -> dict[str, str]:
+    """talk phrase -> what the robot should answer at ``now`` (default: the clock's), from
+    ``arena``'s talk.yaml: :attr:`Truth.talk`, wherever the truth comes from."""
+    return {t.phrase: t.say(now) for t in arena.talk}
+
+
 def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] | None = None,
                operator_at: str = DESIGNATED_START, operator_object: str | None = None,
                now: datetime | None = None) -> Truth:
@@ -132,7 +138,7 @@ def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] 
                  held={o: (h, holders.get(h, "")) for o, h in held.items()
                        if o in house.scenario.object_locations},
                  operator_object=operator_object,
-                 talk={t.phrase: t.say(now) for t in house.arena.talk},
+                 talk=talk_answers(house.arena, now),
                  start_room=house.map.start_room)
 
 

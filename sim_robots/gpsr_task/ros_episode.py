@@ -45,8 +45,7 @@ import time
 import uuid
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, replace
-from datetime import datetime
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -251,13 +250,12 @@ class RobotOverRos:
 
     def truth(self, arena: Arena) -> Truth:
         """The referee's truth of the latest ``sim/house_truth``, with the answers to
-        ``arena``'s talk phrases now (the house does not know the clock's words)."""
+        ``arena``'s talk phrases now (:func:`~sim_robots.gpsr_task.truth_wire.referee_truth`)."""
         with self._lock:
             truth = self._truth
         if truth is None:
             raise RuntimeError("no sim/house_truth has come from the house")
-        now = datetime.now()
-        return replace(referee_truth(truth), talk={t.phrase: t.say(now) for t in arena.talk})
+        return referee_truth(truth, arena)
 
     def wait_said(self, prefix: str, timeout: float) -> bool:
         """Wait (at most ``timeout`` s) until the robot's last words start with ``prefix``."""

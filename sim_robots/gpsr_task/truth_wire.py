@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection, Mapping, Sequence
+from datetime import datetime
 
+from sim_robots.gpsr.arena import Arena
 from sim_robots.gpsr_task.detector import BEACON_REACH
 from sim_robots.gpsr_task.fake_world import OPERATOR
 from sim_robots.gpsr_task.house import HouseWorld
 from sim_robots.gpsr_task.house_map import HouseMap
-from sim_robots.gpsr_task.referee import PersonTruth, Truth
+from sim_robots.gpsr_task.referee import PersonTruth, Truth, talk_answers
 from taig_interfaces_py import HouseObject, HousePerson, HouseTruth
 
 
@@ -76,10 +78,12 @@ def house_truth(house: HouseWorld, *, seq: int, stamp: float, robot_pose: Sequen
                       operator_room=operator_room, operator_object=operator_object)
 
 
-def referee_truth(truth: HouseTruth) -> Truth:
+def referee_truth(truth: HouseTruth, arena: Arena, now: datetime | None = None) -> Truth:
     """The referee's :class:`Truth` of a received :class:`HouseTruth` (objects on no placement
     are left out of ``objects``, as :func:`~sim_robots.gpsr_task.referee.take_truth` does; a
-    held object is with its holder, in the holder's room)."""
+    held object is with its holder, in the holder's room), with the answers to ``arena``'s
+    talk phrases at ``now`` (default: the clock's; the house does not know the clock's
+    words)."""
     rooms = {q.name: q.room for q in truth.people}
     rooms[OPERATOR] = truth.operator_room or truth.start_room
     return Truth(
@@ -91,4 +95,5 @@ def referee_truth(truth: HouseTruth) -> Truth:
         rooms=dict(truth.rooms),
         held={obj: (holder, rooms.get(holder, truth.start_room))
               for obj, holder in truth.held.items()},
-        operator_object=truth.operator_object, start_room=truth.start_room)
+        operator_object=truth.operator_object, talk=talk_answers(arena, now),
+        start_room=truth.start_room)

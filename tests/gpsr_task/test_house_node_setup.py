@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from datetime import datetime
 from pathlib import Path
 
 import numpy  # noqa: F401 - the pybullet wheel needs numpy imported first
@@ -90,11 +91,13 @@ def test_the_wire_truth_is_the_referees_truth(arena, house_map, scenario):
     with HouseWorld(arena, house_map, loaded, renderer="tiny") as house:
         sent = house_truth(house, seq=1, stamp=0.0, robot_pose=house_map.start_pose)
         received = decode(encode(sent), HouseTruth)
-        ours = referee_truth(received)
-        theirs = take_truth(house, {q.name: q.location for q in loaded.people})
+        now = datetime(2026, 12, 15, 9, 30)
+        ours = referee_truth(received, arena, now)
+        theirs = take_truth(house, {q.name: q.location for q in loaded.people}, now=now)
     assert ours.objects == theirs.objects
     assert ours.people == theirs.people
     assert ours.rooms == theirs.rooms
+    assert ours.talk == theirs.talk and ours.talk  # the talk answers of the arena, at now
     assert all(theirs.categories[o] == c for o, c in ours.categories.items())
     assert set(ours.objects) <= set(ours.shapes)
     assert received.robot_room == house_map.start_room
