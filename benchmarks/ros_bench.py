@@ -107,10 +107,25 @@ def _environment() -> dict[str, str]:
     return env
 
 
+def _spin_plain(node: Any) -> None:
+    """Say ready, then spin ``node`` on one SingleThreadedExecutor until shut down."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    print(READY, flush=True)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+
+
 def baseline_server() -> None:
     """Plain rclpy: a String echo and a Trigger service, one SingleThreadedExecutor."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import String
     from std_srvs.srv import Trigger
@@ -126,21 +141,12 @@ def baseline_server() -> None:
         return response
 
     node.create_service(Trigger, TRIGGER, on_trigger)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    print(READY, flush=True)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        rclpy.try_shutdown()
+    _spin_plain(node)
 
 
 def baseline_relay() -> None:
     """Plain rclpy: ask the baseline's second echo on each message, answer on its echo."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import String
 
@@ -150,15 +156,7 @@ def baseline_relay() -> None:
     answer = node.create_publisher(String, RELAY_OUT, 10)
     node.create_subscription(String, RELAY_IN, ask.publish, 10)
     node.create_subscription(String, RELAYED_OUT, answer.publish, 10)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    print(READY, flush=True)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        rclpy.try_shutdown()
+    _spin_plain(node)
 
 
 def _write_graphs(directory: Path) -> None:
