@@ -105,6 +105,9 @@ the operator (not a person of the house) answers it."""
 PLACE_REACH = 1.0
 """Carriers who stopped following the robot leave what they hold on the placement whose
 footprint is within this distance (m) of the robot."""
+SPOT_REACH = 0.4
+"""A beacon placement whose waiting spot is this close (m) to where the robot faces is the
+placement at hand."""
 LEAVE_AFTER = 0.5
 """Metres the robot moves on from where carriers stopped before they leave what they still
 hold on the placement there."""
@@ -553,8 +556,20 @@ class HouseSimNode:
             self.node.get_logger().info(f"{holder} takes up {taken}")
 
     def placement_here(self) -> str | None:
-        """The placement nearest the robot within :data:`PLACE_REACH` of its footprint."""
-        x, y, _ = self.robot.pose
+        """The placement the robot is at: a beacon placement whose waiting spot it faces from
+        :data:`~sim_robots.gpsr_task.navigation.STAND_OFF` short (where ``go_to`` it stops),
+        within :data:`SPOT_REACH`; else the placement nearest the robot within
+        :data:`PLACE_REACH` of its footprint. So a robot sent to the bookcase that stops
+        nearer the tv stand's edge leaves things on the bookcase, as the fake world leaves
+        them on the location it went to."""
+        x, y, yaw = self.robot.pose
+        faced = (x + STAND_OFF * math.cos(yaw), y + STAND_OFF * math.sin(yaw))
+        spots = [(math.dist(place.spot, faced), place.name)
+                 for place in self.house.map.places.values()
+                 if place.placement and place.spot is not None]
+        spots = [s for s in spots if s[0] <= SPOT_REACH]
+        if spots:
+            return min(spots)[1]
         near = []
         for place in self.house.map.places.values():
             if place.placement and place.furniture:

@@ -395,7 +395,7 @@ def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
                                    None), "the truth to show James holding the bowl")
     bowl = next(o for o in held.objects if o.name == "bowl")
     assert bowl.placement is None and bowl.room is None
-    assert referee_truth(held).held == {"bowl": ("James", "kitchen")}
+    assert referee_truth(held, sim.house.arena).held == {"bowl": ("James", "kitchen")}
     assert not any(o.name == "bowl" for d in probe.detections[-3:] for o in d.objects)
     sim.place_robot(4.0, 5.6, math.pi / 2)  # living room, facing Robin on the couch
     probe.send(topics.SPEECH, "Hello Robin, I have brought you the bowl.")
@@ -405,7 +405,7 @@ def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
     probe.send(topics.SPEECH, "Please take it from my helper.")
     given = probe.wait(lambda: next((t for t in probe.truths if t.held == {"bowl": "Robin"}),
                                     None), "Robin holding the bowl")
-    assert referee_truth(given).held == {"bowl": ("Robin", "living room")}
+    assert referee_truth(given, sim.house.arena).held == {"bowl": ("Robin", "living room")}
 
 
 def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
@@ -509,3 +509,19 @@ def test_head_pitch_command_moves_the_camera_and_the_detections_follow_it(house)
         with sim.lock:
             if before is not None:
                 sim.house.put_on("teddy bear", before)
+
+
+@pytest.mark.parametrize("place", ["bookcase", "tv stand", "nightstand", "cabinet", "side table",
+                                   "couch"])
+def test_the_placement_at_hand_is_the_one_the_robot_went_to(house, place):
+    """Where ``go_to`` stops the robot (short of a beacon's spot, facing it), what carriers
+    leave goes on that placement — at the bookcase, not on the nearer tv stand's edge."""
+    from sim_robots.gpsr_task.navigation import Planner
+
+    sim, _ = house
+    planner = Planner(sim.house.map)
+    path = planner.stand_off(planner.path_to(sim.house.map.start_pose[:2], place), place)
+    (ax, ay), (bx, by) = path[-2], path[-1]
+    sim.place_robot(bx, by, math.atan2(by - ay, bx - ax))
+    with sim.lock:
+        assert sim.placement_here() == place
