@@ -9,8 +9,9 @@ Topics, relative to the node's namespace (:mod:`taig_interfaces_py.names`):
     Text that matches nothing, or any input that cannot be parsed, gives a frame whose ``frame``
     is null; the node stays up.
 ``speech/frameset`` (std_msgs/String, in, latched)
-    switches the frameset (``gpsr``, ``yesno``, ``names``, ``questions``), as the thesis's
-    ``begin_frame_listen "yesno"`` primitive does. An unknown name is logged and ignored.
+    switches the frameset (``gpsr``, ``yesno``, ``names``, ``questions``, ``location``), as
+    the thesis's ``begin_frame_listen "yesno"`` primitive does. An unknown name is logged and
+    ignored.
 
 Parameters: ``frameset`` (the current frameset; settable at run time, and set by the topic),
 ``arena`` (the arena directory; empty: the project's ``config/gpsr/arena``; a change reloads
@@ -27,8 +28,16 @@ from taig_ros.endpoints import envelope_publisher, publish, short
 from taig_ros.parameters import string_param
 
 from .arena import ArenaError, default_arena_dir, load_arena
-from .frames import FRAMESETS, frameset_problem, null_frame
+from .frames import FRAMESETS, null_frame
+from .parser import SERVED_FRAMESETS as SERVED
 from .parser import FrameParser
+
+
+def frameset_problem(name: object) -> str | None:
+    """Why the node cannot answer in ``name``, or None when it can."""
+    if name in SERVED:
+        return None
+    return f"unknown frameset {name!r} (known: {', '.join(SERVED)})"
 
 
 def _build_parser(arena: str) -> FrameParser:
@@ -51,7 +60,7 @@ class FrameParserNode:
         arena = node.declare_parameter("arena", "", string_param(
             f"arena directory (empty: {default_arena_dir()})")).value
         frameset = node.declare_parameter("frameset", "gpsr", string_param(
-            f"the frameset matched: {', '.join(FRAMESETS)}")).value
+            f"the frameset matched: {', '.join(SERVED)}")).value
         if frameset_problem(frameset):
             raise ValueError(f"parameter 'frameset': {frameset_problem(frameset)}")
         self.parser = _build_parser(arena)

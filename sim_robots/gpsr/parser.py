@@ -31,7 +31,10 @@ from taig_interfaces_py import Frame
 from .arena import Arena, load_arena, normalise
 from .frames import FRAMESETS, check_frameset, null_frame
 from .grammar import CommandGrammar
+from .location import LOCATION_FRAMESET, location_frame
 
+SERVED_FRAMESETS = (*FRAMESETS, LOCATION_FRAMESET)
+"""Every frameset :meth:`FrameParser.parse` answers in: the grammar's and ``location``."""
 MAX_WORDS = 60
 """Longer text is not parsed (a spoken command is a sentence; Earley time grows with length)."""
 
@@ -62,14 +65,17 @@ class FrameParser:
 
     @property
     def framesets(self) -> tuple[str, ...]:
-        """The framesets this parser knows."""
-        return tuple(FRAMESETS)
+        """The framesets this parser knows: the grammar's and ``location``
+        (:mod:`~sim_robots.gpsr.location`)."""
+        return SERVED_FRAMESETS
 
     def parse(self, text: str, frameset: str = "gpsr") -> Frame:
         """The frame of ``text`` in ``frameset``; the null frame when nothing matches.
 
         Raises ValueError for an unknown frameset (text is never an error).
         """
+        if frameset == LOCATION_FRAMESET:
+            return location_frame(self.arena, text)
         check_frameset(frameset)
         words = normalise(text)
         if not words or words.count(" ") >= MAX_WORDS:

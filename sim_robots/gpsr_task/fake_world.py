@@ -20,7 +20,7 @@ leaves them on the placement when the robot moves on; elsewhere keeps them. :att
 says who holds what; the referee reads it with the house's bodies.
 
 Speech is parsed as the robot's front end parses it: :class:`~sim_robots.gpsr.parser.FrameParser`
-for the command and dialogue framesets, :func:`~sim_robots.gpsr_task.primitives.location_frame`
+for the command and dialogue framesets, :func:`~sim_robots.gpsr.location.location_frame`
 for ``location``. A reply may also be given as a ready :class:`Frame`.
 """
 from __future__ import annotations
@@ -29,9 +29,9 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from sim_robots.gpsr.arena import Arena, normalise
+from sim_robots.gpsr.location import location_frame
 from sim_robots.gpsr.parser import FrameParser
 from sim_robots.gpsr_task.primitives import DESIGNATED_START as START
-from sim_robots.gpsr_task.primitives import location_frame
 from sim_robots.gpsr_task.scenario import Person
 from sim_robots.gpsr_task.world_api import Position, Scan, SeenObject, SeenPerson
 from taig_core import CancelToken

@@ -239,7 +239,8 @@ FRAMESETS: dict[str, str] = {
     "predefined": "questions", "predfined": "questions", "location": "location",
 }
 """The framesets the thesis's graphs listen in, and the front end's frameset for each
-(``location`` is answered by :func:`location_frame`, not by the command grammar)."""
+(``location`` is answered by :func:`sim_robots.gpsr.location.location_frame`, not by the
+command grammar)."""
 
 
 def begin_frame_listen(memory: GpsrMemory, frameset: Any) -> None:
@@ -249,21 +250,6 @@ def begin_frame_listen(memory: GpsrMemory, frameset: Any) -> None:
         raise GpsrTaskError(f"begin_frame_listen: unknown frameset {frameset!r} (known: "
                             f"{', '.join(FRAMESETS)})")
     memory.begin_listening(name)
-
-
-def location_frame(arena: Arena, raw: str) -> Frame:
-    """The ``location`` frame of an answer naming a map location or a room of ``arena`` (the
-    null frame when it names neither)."""
-    words = f" {normalise(raw)} "
-    rooms = sorted(arena.rooms, key=len, reverse=True)
-    room = next((r for r in rooms if f" {normalise(r)} " in words), None)
-    places = sorted((loc.name for loc in arena.locations), key=len, reverse=True)
-    place = next((p for p in places if f" {normalise(p)} " in words), None)
-    if place is not None:
-        return Frame(frame="location", raw=raw, parameters={"beacon": place})
-    if room is not None:
-        return Frame(frame="location", raw=raw, parameters={"room": room})
-    return Frame(frame=None, raw=raw)
 
 
 def frame_heard(memory: GpsrMemory) -> bool:

@@ -15,10 +15,8 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
   near (the rules of :class:`~sim_robots.gpsr_task.detector.Detector`), and only what is in the
   robot's own room is reported;
 - talking: ``say`` publishes on ``speech``; ``listen`` sets the frame parser's frameset on
-  ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on; the
-  ``location`` frameset, which the parser does not have (it logs that it ignores the name;
-  whoever answers still sees that the robot listens), is read from ``speech/text`` with
-  :func:`~sim_robots.gpsr_task.primitives.location_frame`;
+  ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on (``location``
+  too: the parser serves it, :mod:`sim_robots.gpsr.location`);
 - the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``).
 
 Threads: the callbacks only store what arrived and notify one condition; every wait happens on
@@ -45,7 +43,6 @@ from sim_robots.gpsr_task.detector import BEACON_REACH, HEAD_PITCHES
 from sim_robots.gpsr_task.house_map import HouseMap
 from sim_robots.gpsr_task.navigation import START_NAME as START
 from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
-from sim_robots.gpsr_task.primitives import location_frame
 from sim_robots.gpsr_task.world_api import Position, Scan, SeenObject, SeenPerson
 from taig_core import CancelToken
 from taig_interfaces_py import Detections, Frame, names
@@ -165,7 +162,6 @@ class RosGpsrWorld:
         self._gesture = pub(topics.GESTURE)
         sub(topics.ODOM, self._on_odom, Odometry)
         sub(topics.TABLET_BUTTONS, self._on_button)
-        sub(topics.SPEECH_TEXT, self._on_text)
         envelope_subscription(node, topics.DETECTIONS, self._on_detections, self.rejections,
                               callback_group=group)
         envelope_subscription(node, names.SPEECH_FRAME, self._on_frame, self.rejections,
@@ -208,21 +204,11 @@ class RosGpsrWorld:
             if label in self._shown:
                 self._pressed.add(label)
 
-    def _listener(self, location: bool) -> Callable[[Frame], None] | None:
-        with self._cond:
-            if self._listening is None or (self._listening[0] == "location") != location:
-                return None
-            return self._listening[1]
-
     def _on_frame(self, frame: Frame) -> None:
-        deliver = self._listener(location=False)
+        with self._cond:
+            deliver = self._listening[1] if self._listening is not None else None
         if deliver is not None:
             deliver(frame)
-
-    def _on_text(self, msg: Any) -> None:
-        deliver = self._listener(location=True)
-        if deliver is not None:
-            deliver(location_frame(self.arena, msg.data))
 
     # --- waiting -----------------------------------------------------------------------------------
     @contextmanager

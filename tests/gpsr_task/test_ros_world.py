@@ -255,13 +255,11 @@ def test_listen_sets_the_frameset_and_delivers_frames_from_then_on(rig):
     _wait(lambda: heard and house.heard["frameset"])
     assert heard == [gpsr] and house.heard["frameset"] == ["gpsr"]
 
-    world.listen("location", heard.append)  # the parser has no such frameset: read the text
-    _publisher_matched(house.text)
-    house.frames.publish(house.string(data=encode(gpsr)))  # the parser's frame is not it
-    house.text.publish(house.string(data="she is at the bed"))
+    world.listen("location", heard.append)  # the parser serves it too: its frame comes
+    where = Frame(frame="location", raw="she is at the bed", parameters={"beacon": "bed"})
+    house.frames.publish(house.string(data=encode(where)))
     _wait(lambda: len(heard) > 1)
-    assert heard[1] == Frame(frame="location", raw="she is at the bed",
-                             parameters={"beacon": "bed"})
+    assert heard[1] == where
     assert house.heard["frameset"] == ["gpsr", "location"]
 
 
