@@ -159,7 +159,7 @@ class _WatchedRobot(HouseRobotWorld):
         return super().scan(token=token)
 
 
-class _Operator:
+class Operator:
     """Presses Stop Subtask when the robot is stuck in a subtask, and ends a run when the robot
     asks for a command and none is left (module doc)."""
 
@@ -203,7 +203,7 @@ class _Operator:
                 world.press(STOP_SUBTASK)
                 since = time.monotonic()
 
-    def __enter__(self) -> _Operator:
+    def __enter__(self) -> Operator:
         self.thread.start()
         return self
 
@@ -230,7 +230,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
     results: list[CommandResult] = []
     runs: list[str] = []
     with HouseWorld(arena, house_map, scenario, renderer=renderer) as house:
-        world = _WatchedRobot(house, parser, list(texts), planner=planner)
+        world = _WatchedRobot(house, parser, [], planner=planner)
 
         def truth() -> Truth:
             return take_truth(house, {q.name: q.location for q in world.people},
@@ -238,6 +238,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
                               operator_object=world.operator_object_at)
         for first in range(0, len(texts), PER_RUN):
             batch = texts[first:first + PER_RUN]
+            world.operator = list(batch)  # what a cancelled run left is not the next run's
             marks: list[tuple[int, Truth]] = []
             stops: list[int] = []
             judged: list[Frame] = []
@@ -256,7 +257,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
             world.on_say = on_say
             executor = Executor(GpsrLibrary(), gpsr_memory(world, arena, store), store,
                                 poll_period=0.01)
-            operator = _Operator(world, executor, stuck_after, stops, marks)
+            operator = Operator(world, executor, stuck_after, stops, marks)
             with operator:
                 result = executor.run(store.load("gpsr"))
             outcome = result.outcome.value
@@ -270,7 +271,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
                     results.append(CommandResult(text, frame, graph, "not reached",
                                                  judge(frame, [], final, final), ()))
                 else:
-                    results.append(_served(world.said, marks, i, stops, text, frame, graph,
+                    results.append(served(world.said, marks, i, stops, text, frame, graph,
                                            final, judged[i]))
                 if on_result is not None:
                     on_result(results[-1])
@@ -280,7 +281,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
         return EpisodeResult(results, runs, list(world.trace), world.sim_time)
 
 
-def _served(said_all: list[str], marks: list, i: int, stops: list[int], text: str,
+def served(said_all: list[str], marks: list, i: int, stops: list[int], text: str,
             frame: Frame, graph: str, final: Truth, judged: Frame) -> CommandResult:
     """The result of the ``i``-th command of a run, which the parent took."""
     start = marks[i][0]

@@ -20,7 +20,7 @@ given to the next run). Its own node (a
 - stuck in a subtask (nothing said, the base still, for ``stuck_after`` wall seconds), it
   presses Stop Subtask on ``tablet/touch``; stuck with no subtask to stop, and when the robot
   asks for a command and none is left, it halts the run (``executor/halt``). That decision is
-  :class:`~sim_robots.gpsr_task.episode._Operator`'s, watching this module's view of the robot
+  :class:`~sim_robots.gpsr_task.episode.Operator`'s, watching this module's view of the robot
   (:class:`RobotOverRos`), not a second copy of it.
 
 :func:`gpsr_fleet` (a context manager: the fleet up and ready, stopped on the way out) and
@@ -28,7 +28,7 @@ given to the next run). Its own node (a
 between or during runs.
 
 Each command's :class:`~sim_robots.gpsr_task.episode.CommandResult` is made as the in-process
-runner makes it (:func:`~sim_robots.gpsr_task.episode._served`), the referee
+runner makes it (:func:`~sim_robots.gpsr_task.episode.served`), the referee
 (:func:`~sim_robots.gpsr_task.referee.judge`) judging against the truths of ``sim/house_truth``
 (:func:`~sim_robots.gpsr_task.truth_wire.referee_truth`): the latest one when the robot starts
 to serve a command, and the one when it starts the next (or when the run ends).
@@ -59,9 +59,9 @@ from sim_robots.gpsr_task.episode import (
     PER_RUN,
     CommandResult,
     EpisodeResult,
-    _Operator,
-    _served,
+    Operator,
     operator_answers,
+    served,
     subtask_graph_of,
 )
 from sim_robots.gpsr_task.house_map import load_house_map
@@ -98,7 +98,7 @@ class RosSettings:
 class RobotOverRos:
     """The robot as the scripted operator sees it over ROS: what it said, where its base went,
     what its tablet shows; the commands still to give; and the house's latest truth. The
-    attribute names are the ones :class:`~sim_robots.gpsr_task.episode._Operator` reads."""
+    attribute names are the ones :class:`~sim_robots.gpsr_task.episode.Operator` reads."""
 
     scans = 0
     """Scans turn the base, so they show in :attr:`trace`."""
@@ -399,7 +399,7 @@ def serve_batch(fleet: GpsrFleet, batch: Sequence[str], arena: Arena, parser: Fr
     robot.on_say = on_say
     robot.give(batch)
     request_id = uuid.uuid4().hex
-    operator = _Operator(robot, _Halt(probe), stuck_after, stops, marks)
+    operator = Operator(robot, _Halt(probe), stuck_after, stops, marks)
     with operator:
         probe.run_request(RunRequest(request_id=request_id, graph=PARENT_GRAPH))
         deadline = time.monotonic() + run_timeout
@@ -429,7 +429,7 @@ def serve_batch(fleet: GpsrFleet, batch: Sequence[str], arena: Arena, parser: Fr
             result = CommandResult(text, frame, graph, "not reached",
                                    judge(frame, [], final, final), ())
         else:
-            result = _served(said, marks, i, stops, text, frame, graph, final, judged[i])
+            result = served(said, marks, i, stops, text, frame, graph, final, judged[i])
         results.append(result)
         if on_result is not None:
             on_result(result)

@@ -99,9 +99,9 @@ class _Seen:
 
 
 def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
-    from sim_robots.gpsr_task.episode import MARK, NEXT, _Operator
+    from sim_robots.gpsr_task.episode import MARK, NEXT, Operator
     robot, marks = _Seen(["find the apple in the kitchen", "count the fruits on the counter"]), []
-    operator = _Operator(robot, executor=None, stuck_after=5.0, stops=[], marks=marks)
+    operator = Operator(robot, executor=None, stuck_after=5.0, stops=[], marks=marks)
     assert operator.expected == 2
     robot.said.append(NEXT[0] + ", and ...")
     robot.operator.pop(0)
@@ -112,8 +112,8 @@ def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
     marks.append((3, None))
     robot.said += [MARK + "2) ...", "The task is done.", NEXT[0] + ", and ..."]
     assert operator.none_left()
-    full = _Operator(_Seen(["a", "b", "c", "d"]), executor=None, stuck_after=5.0, stops=[],
-                     marks=[])
+    full = Operator(_Seen(["a", "b", "c", "d"]), executor=None, stuck_after=5.0, stops=[],
+                    marks=[])
     assert full.expected == 3 and not full.none_left()  # the parent ends a run of three itself
 
 

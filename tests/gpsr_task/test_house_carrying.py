@@ -64,3 +64,34 @@ def test_the_robot_stops_short_of_a_spot_that_is_not_free(planner, house_map):
     path = planner.path_to((9.1, 6.0), "cabinet")
     cut = planner.stand_off(path, "cabinet")
     assert 0.7 < math.dist(cut[-1], spot) < 1.0
+
+
+def test_each_parent_run_is_given_its_own_commands(arena, parser, house_map, planner, scenario,
+                                                   monkeypatch):
+    """A run cancelled before it took its commands does not shift them into the next run: the
+    second run starts with the fourth command (as over ROS, where the operator is given each
+    run's three)."""
+    from types import SimpleNamespace
+
+    from sim_robots.gpsr_task import episode
+
+    given: list[list[str]] = []
+
+    class Cancelled:
+        """An executor whose run is cancelled at once, having taken no command."""
+
+        def __init__(self, _library, memory, _store, **_kwargs) -> None:
+            given.append(list(memory.world.operator))
+
+        def run(self, _graph):
+            return SimpleNamespace(outcome=SimpleNamespace(value="cancelled"), error="test")
+
+        def cancel(self) -> None:
+            """Nothing runs."""
+
+    monkeypatch.setattr(episode, "Executor", Cancelled)
+    commands = ["find the apple in the kitchen", "count the fruits on the counter",
+                "tell me the name of the person at the bed", "find the cup in the office"]
+    result = run_commands(arena, house_map, scenario, commands, parser=parser, planner=planner)
+    assert given == [commands[:3], commands[3:]]
+    assert [r.outcome for r in result.commands] == ["not reached"] * 4
