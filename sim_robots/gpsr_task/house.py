@@ -31,6 +31,10 @@ WALL_RGBA = (0.9, 0.88, 0.82, 1.0)
 FURNITURE_RGBA = (0.55, 0.4, 0.25, 1.0)
 FLOOR_RGBA = (0.3, 0.28, 0.26, 1.0)
 KINDS = ("wall", "furniture", "object", "person")
+LYING_HALF = 0.85
+"""How far (m) a lying person's body origin is from the middle of what they lie on: half their
+length, so they lie centred on it — less on furniture shorter than that, so the origin (where
+the ground truth says they are) stays over it, never past a wall behind a short desk."""
 
 
 @dataclass(frozen=True)
@@ -166,10 +170,11 @@ class HouseWorld:
             reach = place.size[1] / 2 - 0.25 if person.pose == "sitting" else -0.85
             xy = (place.pose[0] + math.cos(facing) * reach, place.pose[1]
                   + math.sin(facing) * reach)
-        if person.pose == "lying":
+        if person.pose == "lying":  # centred along it, the body's origin kept over it
             facing = place.pose[2]
-            xy = (place.pose[0] + math.cos(facing) * 0.85, place.pose[1]
-                  + math.sin(facing) * 0.85)
+            along = min(LYING_HALF, place.size[0] / 2 - 0.05) if place.furniture else LYING_HALF
+            xy = (place.pose[0] + math.cos(facing) * along, place.pose[1]
+                  + math.sin(facing) * along)
         z = (place.size[2] if place.furniture else 0.0) + 0.2 if person.pose == "lying" else 0.0
         path = self.urdf_dir / f"person_{person.name}.urdf"
         path.write_text(person_urdf(person.pose, person.gesture, SHIRT_COLOURS[person.shirt],

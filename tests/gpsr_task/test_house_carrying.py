@@ -95,3 +95,20 @@ def test_each_parent_run_is_given_its_own_commands(arena, parser, house_map, pla
     result = run_commands(arena, house_map, scenario, commands, parser=parser, planner=planner)
     assert given == [commands[:3], commands[3:]]
     assert [r.outcome for r in result.commands] == ["not reached"] * 4
+
+
+def test_a_person_lying_on_any_beacon_furniture_is_at_that_beacon(arena, house_map, scenario):
+    """A lying person's body stays over what they lie on (at the desk, whose end is near the
+    bathroom wall, they were once put in the bathroom)."""
+    from sim_robots.gpsr_task.truth_wire import person_location
+
+    beacons = [pl for pl in house_map.places.values() if pl.beacon and pl.furniture]
+    names = sorted(arena.names)[:len(beacons)]
+    people = tuple(Person(n, sorted(arena.names[n])[0], "white", "lying", None, pl.name)
+                   for n, pl in zip(names, beacons))
+    with HouseWorld(arena, house_map, Scenario(scenario.path, people,
+                                               scenario.object_locations),
+                    renderer="tiny") as house:
+        for q, pl in zip(people, beacons):
+            x, y, _ = house.position(house.body_of("person", q.name))
+            assert person_location(house_map, x, y) == (pl.name, pl.room), q.location
