@@ -62,6 +62,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/env_bench.py
 	$(BIN)/python benchmarks/learning_bench.py
 	$(BIN)/python benchmarks/gpsr_bench.py
+	$(BIN)/python benchmarks/gpsr_task_bench.py --commands 30 --seed 1
 
 clean:
 	rm -rf $(VENV) out build install log .pytest_cache
