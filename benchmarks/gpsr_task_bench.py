@@ -34,99 +34,18 @@ import random
 import tempfile
 import time
 from collections import defaultdict
-from dataclasses import replace
 from pathlib import Path
 
-import yaml
-
 from sim_robots.gpsr import FrameParser, load_arena
-from sim_robots.gpsr.arena import Arena, normalise
+from sim_robots.gpsr.arena import Arena
 from sim_robots.gpsr.generator import CommandGenerator
 from sim_robots.gpsr.grammar import CommandGrammar
 from sim_robots.gpsr_task.episode import EpisodeResult, run_commands
+from sim_robots.gpsr_task.fitting import fit_scenario, scenario_yaml
 from sim_robots.gpsr_task.house_map import load_house_map
 from sim_robots.gpsr_task.navigation import Planner
 from sim_robots.gpsr_task.referee import RULES
-from sim_robots.gpsr_task.scenario import SHIRT_COLOURS, Person, Scenario, load_scenario
-from taig_interfaces_py import Frame
-
-PUT_OBJECT = 0.7
-"""How often an object a command looks for at a placement (or in a room) is put there."""
-PUT_PERSON = 0.5
-"""How often a person with the gesture, pose or gender a command describes is put in the room."""
-
-
-def _spelled(arena: Arena, name: str) -> str:
-    return next((n for n in arena.names if normalise(n) == normalise(name)), name)
-
-
-def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.Random
-                 ) -> Scenario:
-    """``base`` with the people and objects ``frames`` ask about put where they ask (module
-    doc). A person moved off a beacon another needs goes to a free beacon."""
-    people = {q.name: q for q in base.people}
-    objects = dict(base.object_locations)
-    beacons = [loc for loc in arena.locations if loc.beacon]
-    needed: set[str] = set()
-
-    def free_beacon(room: str | None = None) -> str:
-        taken = {q.location for q in people.values()}
-        pool = [b.name for b in beacons if (room is None or b.room == room)
-                and b.name not in taken] or [b.name for b in beacons
-                                             if room is None or b.room == room]
-        return rng.choice(pool)
-
-    def place(name: str, where: str, **looks) -> None:
-        for other in list(people.values()):  # one person per beacon
-            if other.location == where and other.name != name:
-                people[other.name] = replace(other, location=free_beacon())
-        if name in people:
-            people[name] = replace(people[name], location=where, **looks)
-        else:
-            gender = looks.pop("gender", None) or rng.choice(sorted(arena.names[name]))
-            people[name] = Person(name, gender, rng.choice(sorted(SHIRT_COLOURS)),
-                                  looks.pop("pose", None) or rng.choice(sorted(arena.poses)),
-                                  looks.pop("gesture", None), where)
-        needed.add(name)
-
-    # people the commands say where they are first, then those they only name
-    for frame in sorted(frames, key=lambda f: not f.parameters.get("beacon")):
-        params = frame.parameters
-        if params.get("name"):
-            name = _spelled(arena, params["name"])
-            if name not in needed:
-                beacon = params.get("beacon")
-                place(name, beacon if beacon and arena.location(beacon) else
-                      people[name].location if name in people else free_beacon())
-        described = {k: params[k] for k in ("gesture", "pose", "gender") if params.get(k)}
-        if described and params.get("room") and rng.random() < PUT_PERSON:
-            genders = [g for g in ("female", "male") if described.get("gender") in (None, g)]
-            gender = rng.choice(genders)
-            pool = sorted(n for n, gs in arena.names.items() if gender in gs
-                          and n not in people)
-            if pool:
-                place(rng.choice(pool), free_beacon(params["room"]), gender=gender,
-                      **{k: v for k, v in described.items() if k != "gender"})
-        obj = params.get("object")
-        where = params.get("placement") or params.get("room")
-        if obj and where and rng.random() < PUT_OBJECT:
-            spots = [loc.name for loc in arena.locations if loc.placement
-                     and normalise(where) in (normalise(loc.name), normalise(loc.room))]
-            if spots and any(normalise(o.name) == normalise(obj) for o in arena.objects):
-                objects[next(o.name for o in arena.objects
-                             if normalise(o.name) == normalise(obj))] = rng.choice(spots)
-    return Scenario(base.path, tuple(people.values()), objects)
-
-
-def scenario_yaml(arena: Arena, scenario: Scenario) -> str:
-    """``scenario`` as a scenario file (for the house simulator, which reads one)."""
-    people = [{"name": q.name, "gender": q.gender, "shirt": q.shirt, "pose": q.pose,
-               "gesture": q.gesture or "none", "location": q.location, "helpful": q.helpful,
-               "answers": q.answers} for q in scenario.people]
-    absent = sorted(o.name for o in arena.objects if o.name not in scenario.object_locations)
-    return yaml.safe_dump({"taig_gpsr_scenario": 1, "people": people,
-                           "objects": dict(scenario.object_locations), "absent": absent},
-                          sort_keys=False)
+from sim_robots.gpsr_task.scenario import Scenario, load_scenario
 
 
 def _over_ros(arena: Arena, house_map, scenario: Scenario, commands: list[str],

@@ -4,7 +4,9 @@ The Pepper-like robot in the PyBullet house (config/gpsr/map.yaml, a scenario of
 config/gpsr/scenarios/) serves three commands from the arena's generator (seeded) and one
 scripted stuck case: a guide command whose start nobody tells it (the person is not in the
 house), so the robot waits for an answer until the scripted operator presses Stop Subtask and
-the parent goes on. For each
+the parent goes on. The scenario is fitted to the generated commands
+(:mod:`sim_robots.gpsr_task.fitting`, seeded; ``--no-fit`` plays it as it is): the people and
+objects they ask about are put where they ask, most of the time. For each
 command it prints the command, its frame, the subtask graph, the outcome and the referee's
 score; it writes ``gpsr_map.png`` (the house from above with the robot's path) and
 ``gpsr_camera.png`` (the robot camera's final views, four headings) to ``--out``.
@@ -20,7 +22,9 @@ explained) and the stuck case was stopped, 1 otherwise.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
+import random
 import sys
 import time
 from pathlib import Path
@@ -32,13 +36,17 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
 from sim_robots.gpsr import FrameParser, load_arena  # noqa: E402
 from sim_robots.gpsr.generator import CommandGenerator  # noqa: E402
 from sim_robots.gpsr_task.episode import CommandResult, EpisodeResult  # noqa: E402
+from sim_robots.gpsr_task.fitting import fit_scenario, scenario_yaml  # noqa: E402
 from sim_robots.gpsr_task.house_map import load_house_map  # noqa: E402
 from sim_robots.gpsr_task.scenario import load_scenario  # noqa: E402
 from sim_robots.gpsr_task.store import gpsr_store  # noqa: E402
+from taig_core import atomic_write_text  # noqa: E402
 
 STUCK_COMMAND = "guide Jennifer to the bed"
 """The scripted stuck case: guidenostart asks the operator where Jennifer is; she is not in the
 house, so nobody says, and the robot waits until Stop Subtask."""
+STUCK_PERSON = "jennifer"
+"""Who the stuck case asks for: nobody of that name is in the house."""
 
 
 def _print_result(index: int, result: CommandResult, store) -> None:
@@ -106,6 +114,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="wall seconds without progress before Stop Subtask is pressed")
     ap.add_argument("--time-scale", type=float, default=4.0,
                     help="sim seconds per wall second of the house over ROS (default 4)")
+    ap.add_argument("--no-fit", action="store_true",
+                    help="play the scenario as it is (default: the people and objects the "
+                         "generated commands ask about are put where they ask)")
     ap.add_argument("--in-process", action="store_true",
                     help="run in one process, no ROS (the house, robot and operator in process)")
     args = ap.parse_args(argv)
@@ -116,9 +127,19 @@ def main(argv: list[str] | None = None) -> int:
     house_map = load_house_map(arena)
     scenario = load_scenario(arena, args.scenario)
     generator = CommandGenerator(parser.grammar, seed=args.seed)
-    commands = [c.text for c in generator.generate_many(args.generated)]
-    commands.insert(min(1, len(commands)), STUCK_COMMAND)
+    generated = generator.generate_many(args.generated)
     args.out.mkdir(parents=True, exist_ok=True)
+    if not args.no_fit:
+        fitted = fit_scenario(arena, scenario, [c.frame for c in generated],
+                              random.Random(args.seed))
+        # the stuck case stays stuck only while its person is not in the house
+        people = tuple(q for q in fitted.people if q.name.lower() != STUCK_PERSON)
+        path = args.out / "gpsr_scenario.yaml"  # the house simulator reads a file
+        fitted = dataclasses.replace(fitted, path=path, people=people)
+        atomic_write_text(path, scenario_yaml(arena, fitted))
+        scenario = fitted
+    commands = [c.text for c in generated]
+    commands.insert(min(1, len(commands)), STUCK_COMMAND)
     store = gpsr_store()
     how = "in process, no ROS" if args.in_process else \
         f"over ROS (config/launch/gpsr.launch.yaml, time scale {args.time_scale:g})"
