@@ -76,9 +76,11 @@ def main() -> int:
     if opts.commands < 1 or opts.stuck_after <= 0 or opts.time_scale <= 0:
         args.error("--commands must be at least 1, --stuck-after and --time-scale positive")
     if opts.ros:  # DDS on this machine, a domain of this run's own
+        from taig_ros.runtime import choose_domain
+
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         os.environ.pop("ROS_LOCALHOST_ONLY", None)
-        os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+        choose_domain()
     arena = load_arena()
     parser = FrameParser(arena)
     house_map = load_house_map(arena)

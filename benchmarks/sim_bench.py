@@ -158,9 +158,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="comma-separated; every robot's nodes run, the games in this order")
     args = parser.parse_args(argv)
     robots = [r.strip() for r in args.robots.split(",") if r.strip()]
+    from taig_ros.runtime import choose_domain
+
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.pop("ROS_LOCALHOST_ONLY", None)
-    os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+    choose_domain()
 
     print(f"{'robot':<8} {'camera':<16} {'renderer':<9} {'steps/s':>8} {'images/s':>9} "
           f"{'general':>8}")

@@ -309,12 +309,13 @@ def gpsr_fleet(arena: Arena, house_map_path: Path, scenario: str | Path,
     and stop every node on the way out. Raises :class:`~taig_ros.supervisor.SupervisorError`
     when a node does not come up or dies, TimeoutError when it is not ready in time."""
     from taig_ros.launch_file import load_launch
+    from taig_ros.runtime import choose_domain
     from taig_ros.supervisor import Supervisor
     from taig_ros.testing.probe import Probe
 
     launch = load_launch(settings.launch_file,
                          fleet_arguments(arena, house_map_path, scenario, settings))
-    domain = settings.domain_id if settings.domain_id is not None else _domain_id()
+    domain = settings.domain_id if settings.domain_id is not None else choose_domain()
     ns = next(spec.namespace for spec in launch.nodes if spec.executable == "primitive_server")
     start = load_house_map(arena, house_map_path).start_pose[:2]
     with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
@@ -352,12 +353,6 @@ def run_commands_ros(arena: Arena, house_map_path: Path, scenario: str | Path,
         if on_fleet is not None:
             on_fleet(fleet.probe, fleet.robot)
         return EpisodeResult(results, runs, list(fleet.robot.trace), fleet.robot.sim_time)
-
-
-def _domain_id() -> int:
-    import os
-
-    return int(os.environ.get("ROS_DOMAIN_ID", str(10 + os.getpid() % 150)))
 
 
 def _wait_ready(probe: Any, robot: RobotOverRos, fleet: Any, timeout: float) -> None:
