@@ -119,62 +119,84 @@ _spinning = threading.local()
 
 
 class _Relay:
-    """Leader/follower spinning of one executor (see the module docstring)."""
+    """Leader/follower spinning of one executor (see the module docstring).
+
+    The baton is ``holder`` under one condition variable that also guards the counts, so taking
+    the baton and leaving the standby count happen together: ``_standby`` is exact, a
+    :meth:`detach` that sees a standby hands over to it rather than starting a thread, and a
+    thread that finished its detached work ends only when ``SPARE_THREADS`` really stand by.
+    (A plain lock as the baton left a window in which a thread had taken it but still counted as
+    standing by, and threads ended and were started again under load.)
+    """
 
     def __init__(self, executor: Any, on_error: Callable[[Exception], None] | None,
                  max_threads: int) -> None:
         self.executor = executor
         self.on_error = on_error
         self.max_threads = max_threads
-        self.baton = threading.Lock()
         self.holder: threading.Thread | None = None
-        self._lock = threading.Lock()
+        self._cond = threading.Condition()
         self._threads = 1
         self._standby = 0
         self._started: list[threading.Thread] = []
         self.nesting = 0
         """Callbacks of the holder now waiting in :func:`wait_until` (nested spinning)."""
 
+    @property
+    def standing_by(self) -> int:
+        """Threads now waiting for the baton (a detach hands the spinning to one of them)."""
+        with self._cond:
+            return self._standby
+
     def ended(self) -> bool:
         return not self.executor.context.ok() or self.executor._is_shutdown  # noqa: SLF001
 
+    def wake(self) -> None:
+        """Wake every standby thread (at shutdown, so that they end now)."""
+        with self._cond:
+            self._cond.notify_all()
+
     def loop(self, first: bool) -> None:
-        """Spin while holding the baton; after detached work, stand by (or end when enough do;
-        ``first`` stays, so :func:`spin_until_shutdown` returns only at shutdown, or at
-        ``KeyboardInterrupt``, which only the main thread gets, wherever it is)."""
+        """Stand by for the baton, then spin while holding it, until a callback detaches; after
+        the detached work, stand by again (or end when enough do; ``first`` stays, so
+        :func:`spin_until_shutdown` returns only at shutdown, or at ``KeyboardInterrupt``, which
+        only the main thread gets, wherever it is). The holder keeps the baton from one
+        ``spin_once`` to the next."""
         me = threading.current_thread()
         try:
             while not self.ended():
-                with self._lock:
+                with self._cond:
                     self._standby += 1
-                try:
-                    if not self.baton.acquire(timeout=STANDBY_PERIOD):
-                        continue
-                    self.holder = me
-                finally:
-                    with self._lock:
+                    try:
+                        while self.holder is not None:
+                            if self.ended():
+                                return
+                            self._cond.wait(STANDBY_PERIOD)
+                    finally:
                         self._standby -= 1
-                try:
                     if self.ended():
                         return
-                    _spinning.relay = self
-                    if self._spin_once():
-                        return
+                    self.holder = me
+                _spinning.relay = self
+                try:
+                    while self.holder is me:
+                        if self.ended() or self._spin_once():
+                            return
                 finally:
                     _spinning.relay = None
-                    detached = self.holder is not me
-                    if not detached:
-                        self.holder = None
-                        self.baton.release()
-                if detached and not first:
-                    with self._lock:
+                    with self._cond:
+                        if self.holder is me:
+                            self.holder = None
+                            self._cond.notify()
+                if not first:  # the detached work is done
+                    with self._cond:
                         if self._standby >= SPARE_THREADS:
                             return
         except KeyboardInterrupt:
             return
         finally:
             if not first:
-                with self._lock:
+                with self._cond:
                     self._threads -= 1
 
     def _spin_once(self) -> bool:
@@ -201,7 +223,7 @@ class _Relay:
         """Wait (at most ``timeout`` s in all) for the threads this relay started to end (the
         executor is shut down): none may be inside rclpy when the context is destroyed."""
         end = time.monotonic() + timeout
-        with self._lock:
+        with self._cond:
             threads = list(self._started)
         for thread in threads:
             if thread is not threading.current_thread():
@@ -234,7 +256,7 @@ class _Relay:
             self.nesting -= 1
 
     def detach(self) -> bool:
-        with self._lock:
+        with self._cond:
             if self._standby == 0:
                 if self._threads >= self.max_threads:
                     return False
@@ -244,7 +266,7 @@ class _Relay:
                 self._started = [t for t in self._started if t.is_alive()] + [thread]
                 thread.start()
             self.holder = None
-        self.baton.release()
+            self._cond.notify()
         return True
 
 
@@ -325,6 +347,7 @@ def shutdown_executor(executor: Any, timeout: float = 5.0) -> None:
     executor.shutdown(timeout_sec=timeout)
     relay = getattr(executor, "taig_relay", None)
     if relay is not None:
+        relay.wake()
         relay.join(timeout)
 
 

@@ -162,12 +162,12 @@ def _facing(sim, x: float, y: float, target) -> float:
     return math.atan2(target[1] - y, target[0] - x)
 
 
-def _seen(probe, after: int, pose, obj: str):
-    """The first detection frame taken at ``pose`` after frame ``after``, and whether ``obj`` is
-    in it."""
+def _seen(probe, after: int, pose, obj: str, since: float = -math.inf):
+    """The first detection frame taken at ``pose`` after frame ``after`` and stamped later than
+    ``since`` (sim time), and whether ``obj`` is in it."""
     def frame():
-        return next((d for d in probe.detections[after:]
-                     if all(abs(a - b) < 1e-6 for a, b in zip(d.pose, pose))), None)
+        return next((d for d in probe.detections[after:] if d.stamp > since
+                     and all(abs(a - b) < 1e-6 for a, b in zip(d.pose, pose))), None)
     found = probe.wait(frame, f"a detection frame at {pose}")
     return obj in {o.name for o in found.objects}, found
 
@@ -492,8 +492,11 @@ def test_head_pitch_command_moves_the_camera_and_the_detections_follow_it(house)
         probe.wait(lambda: sim.head_pitch == down, "the head to pitch down")
         probe.wait(lambda: sim.robot.targets.get("HeadPitch", 0.0) > 0.0,
                    "the HeadPitch joint to look down")
-        n = len(probe.detections)
-        seen, frame = _seen(probe, n, pose, "teddy bear")
+        # a frame computed at the old pitch may still be on its way: only a later sim time is
+        # surely taken looking down
+        with sim.lock:
+            pitched_at = sim.sim_time
+        seen, frame = _seen(probe, len(probe.detections), pose, "teddy bear", pitched_at)
         assert seen, f"the bear was not seen looking down: {frame}"
         refused = sim.rejections.count(topics.GESTURE.name)
         for bad in ({"gesture": "head"}, {"gesture": "head", "pitch": 3.0},

@@ -59,13 +59,13 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
     rclpy.init(context=context, domain_id=next_domain_id())
     node = Node("relay", context=context)
     release = threading.Event()
-    served: list[tuple[str, bool, int]] = []
+    served: list[tuple[str, bool, threading.Thread]] = []
     second = threading.Event()
 
     def on_message(msg):
         text = msg.data
         detached = detach()
-        served.append((text, detached, threading.get_ident()))
+        served.append((text, detached, threading.current_thread()))  # objects: idents get reused
         if text == "block":
             release.wait(10)
         else:
@@ -87,12 +87,21 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
                                                                         ("next", True)]
         assert served[0][2] != served[1][2]  # by another thread
         release.set()
+        relay = spin.executor.taig_relay
         for i in range(20):  # the relay reuses its standbys, not a new thread per message
+            # A thread whose callback has just returned is briefly not standing by yet; a
+            # detach in that window starts one more thread (bounded by max_threads, and the
+            # surplus ends). Publishing once a standby is back makes the count exact.
+            deadline = time.monotonic() + 10
+            while relay.standing_by == 0 and time.monotonic() < deadline:
+                time.sleep(0.001)
             second.clear()
             pub.publish(String(data=f"m{i}"))
             assert second.wait(10)
         # at most the spinner and its SPARE_THREADS standbys ever ran a callback
-        assert len({thread for _, _, thread in served}) <= 3, served
+        ids = {}
+        trace = [(t, ids.setdefault(th, len(ids))) for t, _, th in served]
+        assert len(ids) <= 3, " ".join(f"{t}:{i}" for t, i in trace)
     finally:
         release.set()
         spin.stop()
