@@ -92,7 +92,9 @@ class GameObserver:
         if not rclpy.ok():
             rclpy.init()
         self._string = String
-        self.node = rclpy.create_node(f"game_observer_{uuid.uuid4().hex[:6]}")
+        from taig_ros.endpoints import LeanNode
+
+        self.node = LeanNode(f"game_observer_{uuid.uuid4().hex[:6]}")
         robots = robot_names() if robots is None else tuple(profile(r).name for r in robots)
         self.scores = {robot: RobotScore() for robot in robots}
         self._truth: dict[str, dict[float, list]] = {robot: {} for robot in robots}

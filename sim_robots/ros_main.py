@@ -15,8 +15,10 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
+    from taig_ros.endpoints import LeanNode
+
     rclpy.init(args=sys.argv if argv is None else argv)
-    node = rclpy.create_node(node_name)
+    node = LeanNode(node_name)
     wrapper = None
     executor = SingleThreadedExecutor()
     try:

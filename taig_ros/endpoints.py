@@ -6,7 +6,8 @@ An :class:`Outbox` encodes and publishes on its own thread, in order, so a graph
 callback never pays for encoding or for DDS writes of events and statuses.
 
 The project's publishers and subscriptions are made without rclpy's default QoS event handlers
-(:func:`publisher_events`, :func:`subscription_events`): rclpy adds two per endpoint
+(:func:`publisher_events`, :func:`subscription_events`; every node of ours is a
+:class:`LeanNode`, which makes that its default): rclpy adds two per endpoint
 (incompatible QoS, incompatible type), each a waitable that the executor walks in Python at
 every wait-set rebuild — and a SingleThreadedExecutor rebuilds at least twice per message.
 Measured on this machine, 10 publishers + 10 subscriptions: 935 µs per ``spin_once`` with
@@ -22,6 +23,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from rclpy.node import Node
 from std_msgs.msg import String
 
 from taig_interfaces_py import Endpoint, Message, WireError, decode, encode, unbatch
@@ -73,6 +75,21 @@ def subscription_events(**callbacks: Any) -> Any:
     from rclpy.event_handler import SubscriptionEventCallbacks
 
     return SubscriptionEventCallbacks(use_default_callbacks=False, **callbacks)
+
+
+class LeanNode(Node):
+    """An rclpy node whose publishers and subscriptions get no default QoS event handlers
+    (module docstring) unless the caller passes ``event_callbacks`` of its own. Every node of
+    the project is one; only the plain-rclpy baselines of the benchmarks are not."""
+
+    def create_publisher(self, *args: Any, event_callbacks: Any = None, **kwargs: Any) -> Any:
+        return super().create_publisher(
+            *args, event_callbacks=event_callbacks or publisher_events(), **kwargs)
+
+    def create_subscription(self, *args: Any, event_callbacks: Any = None,
+                            **kwargs: Any) -> Any:
+        return super().create_subscription(
+            *args, event_callbacks=event_callbacks or subscription_events(), **kwargs)
 
 
 def envelope_publisher(node: Any, endpoint: Endpoint, name: str | None = None) -> Any:

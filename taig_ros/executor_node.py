@@ -56,7 +56,6 @@ from typing import Any
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -87,6 +86,7 @@ from taig_interfaces_py import (
 from .backends import Backend, Backends
 from .construction import build
 from .endpoints import (
+    LeanNode,
     Outbox,
     Rejections,
     envelope_publisher,
@@ -94,7 +94,6 @@ from .endpoints import (
     refuse_parameters,
     refuse_trigger,
     reject,
-    subscription_events,
 )
 from .library_description import to_json_value
 from .parameters import (
@@ -120,7 +119,7 @@ class _Job:
     executor: Executor | None = None
 
 
-class ExecutorNode(Node):
+class ExecutorNode(LeanNode):
     """The executor node (see the module docstring)."""
 
     def __init__(self, *, node_name: str = "executor", namespace: str | None = None,
@@ -173,7 +172,7 @@ class ExecutorNode(Node):
         self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
         self._run_sub = self.create_subscription(
             String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
-            callback_group=self._group, event_callbacks=subscription_events())
+            callback_group=self._group)
         self._halt_srv = self.create_service(
             Trigger, names.EXECUTOR_HALT.name,
             guarded(self, "halt", self._on_halt, refuse_trigger), callback_group=self._group)

@@ -69,7 +69,6 @@ from typing import Any
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -85,15 +84,14 @@ from taig_interfaces_py import ExecutorStatus, RunAnswer, RunRequest, names, new
 
 from .backends import Backends
 from .endpoints import (
+    LeanNode,
     Rejections,
     envelope_subscription,
     guarded,
     publish,
-    publisher_events,
     refuse_parameters,
     reject,
     short,
-    subscription_events,
 )
 from .parameters import declare_library_parameters, double_param, node_kwargs, string_param
 from .remote_library import normalize_namespace, valid_namespace
@@ -290,7 +288,7 @@ class ExecutorRunner:
             self.abandon(f"the executor has not been heard from for {silent:.0f} s")
 
 
-class InteractiveManagerNode(Node):
+class InteractiveManagerNode(LeanNode):
     """The interactive manager node (see the module docstring)."""
 
     def __init__(self, *, node_name: str = "interactive_manager", namespace: str | None = None,
@@ -337,12 +335,10 @@ class InteractiveManagerNode(Node):
         self.latest_status: ExecutorStatus | None = None
 
         self._reply_pub = self.create_publisher(String, names.DIALOGUE_REPLY.name,
-                                                names.DIALOGUE_REPLY.qos.to_profile(),
-                                                event_callbacks=publisher_events())
+                                                names.DIALOGUE_REPLY.qos.to_profile())
         self._teaching = TeachingPublisher(self)  # dialogue/teaching: the graph being taught
         self.run_publisher = self.create_publisher(String, topic(names.EXECUTOR_RUN),
-                                                   names.EXECUTOR_RUN.qos.to_profile(),
-                                                   event_callbacks=publisher_events())
+                                                   names.EXECUTOR_RUN.qos.to_profile())
         self.halt_client = self.create_client(Trigger, topic(names.EXECUTOR_HALT),
                                               callback_group=self._group)
         self._status_sub = envelope_subscription(self, names.EXECUTOR_STATUS, self._on_status,
@@ -358,8 +354,7 @@ class InteractiveManagerNode(Node):
         self._pending = threading.Event()  # wakes the dialogue thread
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
-            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group,
-            event_callbacks=subscription_events())
+            names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
         self.add_on_set_parameters_callback(
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,

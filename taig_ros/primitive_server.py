@@ -98,7 +98,6 @@ from typing import Any
 
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.node import Node
 
 from taig_core import CancelToken, LifecycleError, TaigError, current_token, queued_graph
 from taig_core.cancel import CANCELLED, reset_current, set_current
@@ -114,6 +113,7 @@ from taig_interfaces_py import (
 
 from .construction import build, build_library, setup_context
 from .endpoints import (
+    LeanNode,
     Rejections,
     envelope_publisher,
     envelope_subscription,
@@ -159,7 +159,7 @@ class _Reply:
         self.used = time.monotonic()
 
 
-class PrimitiveServer(Node):
+class PrimitiveServer(LeanNode):
     """A node serving one library and one memory (both built with this node when they ask)."""
 
     def __init__(self, library: Any = None, memory: Any = None, *, node_name: str = "primitive_server",

@@ -399,7 +399,9 @@ class Supervisor:
 
             context = Context()
             rclpy.init(context=context, args=[], domain_id=self.domain_id)
-            self._probe = rclpy.create_node(f"supervisor_probe_{os.getpid()}", context=context)
+            from .endpoints import LeanNode
+
+            self._probe = LeanNode(f"supervisor_probe_{os.getpid()}", context=context)
         return self._probe
 
     def check(self) -> None:

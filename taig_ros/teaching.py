@@ -17,8 +17,6 @@ from taig_core.formats import graph_to_yaml
 from taig_core.interactive import IMState
 from taig_interfaces_py import names
 
-from .endpoints import publisher_events
-
 TEACHING_STATES = frozenset({IMState.LEARN_WAITING, IMState.CONFIRM_ADD})
 
 
@@ -27,8 +25,7 @@ class TeachingPublisher:
 
     def __init__(self, node: Any) -> None:
         self._pub = node.create_publisher(String, names.DIALOGUE_TEACHING.name,
-                                          names.DIALOGUE_TEACHING.qos.to_profile(),
-                                          event_callbacks=publisher_events())
+                                          names.DIALOGUE_TEACHING.qos.to_profile())
         self._last: str | None = None
 
     def update(self, im: Any) -> None:

@@ -98,13 +98,11 @@ class PeopleNode:
     def start(cls, sim: HouseSimNode) -> PeopleNode:
         """A people node beside ``sim``'s node (same context and namespace), spun on a thread
         of its own."""
-        import rclpy
-
+        from taig_ros.endpoints import LeanNode
         from taig_ros.runtime import SpinThread
 
         host = sim.node
-        node = rclpy.create_node("gpsr_people", namespace=host.get_namespace(),
-                                 context=host.context)
+        node = LeanNode("gpsr_people", namespace=host.get_namespace(), context=host.context)
         people = cls(node, sim)
         people._spin = SpinThread([node], num_threads=1, context=host.context)
         return people

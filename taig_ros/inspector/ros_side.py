@@ -19,13 +19,13 @@ import time
 from collections import deque
 from typing import Any
 
-from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id, unbatch
 
+from ..endpoints import LeanNode
 from ..parameters import double_param, int_param, node_kwargs, string_param
 from ..recording.recorder import topic_name
 from .state import Item
@@ -44,7 +44,7 @@ READER_DEPTH = 5000
 """Messages each of the inspector's readers holds while its spin thread catches up."""
 
 
-class InspectorNode(Node):
+class InspectorNode(LeanNode):
     """Watches one executor (``executor_ns``) and interactive manager (``manager_ns``)."""
 
     def __init__(self, **node_options: Any) -> None:

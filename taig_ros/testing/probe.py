@@ -23,16 +23,16 @@ class Probe:
         import rclpy
         from rclpy.callback_groups import ReentrantCallbackGroup
         from rclpy.context import Context
-        from rclpy.node import Node
         from std_msgs.msg import String
 
         from taig_interfaces_py import names
+        from taig_ros.endpoints import LeanNode
 
         self.ns = ns.rstrip("/")
         self._String = String
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = Node("probe", context=self.context)
+        self.node = LeanNode("probe", context=self.context)
         self.group = ReentrantCallbackGroup()
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
