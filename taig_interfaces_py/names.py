@@ -101,7 +101,10 @@ class Endpoint:
     description: str
 
     def resolve(self, namespace: str) -> str:
-        """The absolute name under ``namespace`` (``/pepper`` + ``library/call``)."""
+        """The absolute name under ``namespace`` (``/pepper`` + ``library/call``); an absolute
+        name (``/clock``) is itself."""
+        if self.name.startswith("/"):
+            return self.name
         ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
         return f"{ns}/{self.name}"
 

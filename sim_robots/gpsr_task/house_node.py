@@ -14,6 +14,9 @@ node's namespace (``-r __ns:=/pepper``):
 ``odom`` (nav_msgs/Odometry, out)
   once per physics tick (``odom_rate`` Hz of sim time): the base pose in ``map``, the twist in
   ``base_link``, stamped in sim time.
+``/clock`` (rosgraph_msgs/Clock, out)
+  the sim time at every physics tick, for nodes run with ``use_sim_time:=true`` (parameter
+  ``publish_clock``).
 ``camera/image_raw``, ``camera/camera_info`` (sensor_msgs, out)
   the head camera (the detector's view, rgb8), at ``camera_rate`` Hz of sim time, rendered only
   while someone subscribes.
@@ -51,7 +54,8 @@ default 1.0), ``odom_rate`` (physics ticks and odometry per sim second, 20), ``c
 (camera and detector frames per sim second, 5), ``snapshot_dir`` (out), ``renderer``
 (tiny|egl|auto; default tiny: for the detector's 160x120 frames PyBullet's TinyRenderer took
 about 7 ms a frame where EGL on a software GL took 34), ``hearing_distance`` (m, 3.0) and
-``answer_delay`` (sim s, 0.3) of the people.
+``answer_delay`` (sim s, 0.3) of the people, and ``publish_clock`` (true: the sim time on
+``/clock``, for nodes run with ``use_sim_time:=true``).
 A parameter or file that does not fit ends start-up with a clear error (exit status 2).
 
 Time: the physics thread advances the sim clock one tick of ``1/odom_rate`` s at a time and
@@ -141,6 +145,7 @@ class HouseParameters:
     renderer: str
     hearing_distance: float
     answer_delay: float
+    publish_clock: bool = True
 
     def __post_init__(self) -> None:
         if not self.scenario.strip():
@@ -164,11 +169,14 @@ class HouseParameters:
         defaults: dict[str, Any] = {
             "arena": "", "map": "", "scenario": "", "robot": "pepper", "time_scale": 1.0,
             "odom_rate": 20.0, "camera_rate": 5.0, "snapshot_dir": "out", "renderer": "tiny",
-            "hearing_distance": 3.0, "answer_delay": 0.3}
-        values = {}
+            "hearing_distance": 3.0, "answer_delay": 0.3, "publish_clock": True}
+        values: dict[str, Any] = {}
         for name, default in defaults.items():
             value = node.declare_parameter(name, default).value
-            values[name] = float(value) if isinstance(default, float) else str(value)
+            if isinstance(default, bool):
+                values[name] = value  # rclpy refuses a value of another type, naming it
+            else:
+                values[name] = float(value) if isinstance(default, float) else str(value)
         return cls(**values)
 
 
@@ -212,6 +220,7 @@ class HouseSimNode:
     def _start(self, people: bool) -> None:
         from geometry_msgs.msg import Twist
         from nav_msgs.msg import Odometry
+        from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import CameraInfo, Image
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
@@ -220,7 +229,7 @@ class HouseSimNode:
 
         node, params, house_map = self.node, self.params, self.house.map
         self._msg = {"Odometry": Odometry, "Image": Image, "CameraInfo": CameraInfo,
-                     "String": String}
+                     "String": String, "Clock": Clock}
         self.robot = SimRobot(self.house.client, self.config, self.house.urdf_dir)
         self.detector = Detector(self.house, ahead=0.3)
         self.lock = threading.RLock()
@@ -266,6 +275,7 @@ class HouseSimNode:
         self.detections_pub = envelope_publisher(node, topics.DETECTIONS)
         self.truth_pub = envelope_publisher(node, topics.HOUSE_TRUTH)
         self.buttons_pub = pub(topics.TABLET_BUTTONS)
+        self.clock_pub = pub(topics.CLOCK, Clock) if params.publish_clock else None
         sub(topics.CMD_VEL, self._on_cmd_vel, Twist)
         sub(topics.TABLET_SHOW, self._guard(topics.TABLET_SHOW, self._on_show))
         sub(topics.TABLET_TOUCH, self._guard(topics.TABLET_TOUCH, self._on_touch))
@@ -317,6 +327,8 @@ class HouseSimNode:
             if self.sim_time <= self._settle_until:
                 self.house_step()
             odom = self._odometry()
+        if self.clock_pub is not None:
+            self.clock_pub.publish(self._msg["Clock"](clock=odom.header.stamp))
         self.odom_pub.publish(odom)
         if self.sim_time + 1e-9 >= self._next_frame:
             self._next_frame = self.sim_time + 1.0 / self.params.camera_rate

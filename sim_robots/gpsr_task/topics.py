@@ -1,7 +1,8 @@
 """The GPSR house's ROS endpoints: the one table the house simulator (``gpsr_sim``) serves and
 the robot side (``RosGpsrWorld``) uses, after the topic contract of issue 12.
 
-Every name is relative to the robot's namespace (``/pepper``): ``odom`` is ``/pepper/odom``.
+Every name is relative to the robot's namespace (``/pepper``): ``odom`` is ``/pepper/odom``;
+only ``/clock`` is absolute, as ROS time sources read it.
 JSON topics carry one typed message of :mod:`taig_interfaces_py.messages` in a wire envelope
 (``payload``; read with :func:`taig_interfaces_py.wire.decode`); ``payload`` None is plain text
 (or, for the ROS message types, the message itself).
@@ -11,6 +12,7 @@ QoS choices (presets of :mod:`taig_interfaces_py.names`, plus two for sensor str
 * ``cmd_vel`` and ``odom`` are a keep-last-10 reliable stream (:data:`STREAM`): a reader that is
   slow for a moment gets the newest, a twist is never silently lost on loopback;
 * the camera image and its info keep only 2 (:data:`FRAMES`): an old picture is worth nothing;
+* ``/clock`` is best effort, keep-last 1 (:data:`CLOCK_QOS`), as ROS simulators publish it;
 * detections, speech, the tablet and gestures are reliable and volatile
   (:data:`~taig_interfaces_py.names.RELIABLE`): every utterance, touch and gesture counts;
 * ``sim/house_truth`` is latched (:data:`~taig_interfaces_py.names.LATCHED_HISTORY`, keep-last
@@ -36,6 +38,8 @@ STREAM = QosPreset("stream", "reliable", "volatile", 10)
 """Velocity commands and odometry: the newest counts, keep the last 10."""
 FRAMES = QosPreset("frames", "reliable", "volatile", 2)
 """Camera images and their info: keep the last 2."""
+CLOCK_QOS = QosPreset("clock", "best_effort", "volatile", 1)
+"""The sim clock: only the newest counts (rclpy's time source reads ``/clock`` this way)."""
 
 NAMESPACE = "/pepper"
 """The robot namespace the house serves by default (the sim's ``-r __ns:=``)."""
@@ -87,6 +91,10 @@ HOUSE_TRUTH = Endpoint(
     "sim/house_truth", "topic", STRING, LATCHED_HISTORY, HouseTruth,
     "out, latched, on every change: the house's ground truth FOR SCORING ONLY (no robot code "
     "reads it); referee.Truth via sim_robots.gpsr_task.truth_wire")
+CLOCK = Endpoint(
+    "/clock", "topic", "rosgraph_msgs/msg/Clock", CLOCK_QOS, None,
+    "out, every physics tick (odom_rate per sim second): the sim time, for nodes run with "
+    "use_sim_time:=true (parameter publish_clock; off when another simulator owns /clock)")
 SNAPSHOT = Endpoint(
     "sim/snapshot", "service", "std_srvs/srv/Trigger", None, None,
     "write the top-down map with the robot's trail and the current camera view (PNGs) to the "
@@ -94,6 +102,6 @@ SNAPSHOT = Endpoint(
 
 HOUSE_ENDPOINTS: tuple[Endpoint, ...] = (
     CMD_VEL, ODOM, CAMERA_IMAGE, CAMERA_INFO, DETECTIONS, SPEECH, SPEECH_TEXT, TABLET_SHOW,
-    TABLET_TOUCH, TABLET_BUTTONS, GESTURE, HOUSE_TRUTH, SNAPSHOT,
+    TABLET_TOUCH, TABLET_BUTTONS, GESTURE, HOUSE_TRUTH, CLOCK, SNAPSHOT,
 )
 """Every endpoint of the house simulator, for documentation and checks."""

@@ -158,6 +158,45 @@ def test_cmd_vel_drives_the_base_and_odometry_follows_in_sim_time(house):
     assert _x(stopped) > start + 0.3
 
 
+def test_the_sim_time_is_on_clock_for_a_node_that_uses_sim_time(house):
+    """``/clock`` carries the sim time: a node run with ``use_sim_time`` reads it, not the wall
+    clock, and it moves on with the simulation."""
+    import time
+
+    import rclpy
+    from rclpy.clock import ClockType
+    from rclpy.parameter import Parameter
+
+    from taig_ros.runtime import SpinThread
+
+    sim, probe = house
+    context = probe.node.context
+    reader = rclpy.create_node("sim_time_reader", namespace="/pepper", context=context,
+                               parameter_overrides=[Parameter("use_sim_time", value=True)])
+    spin = SpinThread([reader], context=context)
+    try:
+        clock = reader.get_clock()
+        assert clock.clock_type == ClockType.ROS_TIME
+
+        def now_after(earlier: float) -> float:
+            deadline = time.monotonic() + WAIT
+            while time.monotonic() < deadline:
+                now = clock.now().nanoseconds * 1e-9
+                if now > earlier:
+                    return now
+                time.sleep(0.01)
+            raise AssertionError(f"the ROS clock never passed {earlier} s")
+
+        first = now_after(0.0)
+        with sim.lock:
+            assert first <= sim.sim_time + 1e-6  # the sim's time, never ahead of it
+        assert first < time.time() - 1e6  # not the wall clock (seconds since 1970)
+        assert now_after(first) > first
+    finally:
+        spin.stop()
+        reader.destroy_node()
+
+
 def _facing(sim, x: float, y: float, target) -> float:
     return math.atan2(target[1] - y, target[0] - x)
 
@@ -347,11 +386,17 @@ def test_the_camera_is_rendered_only_while_someone_watches(house):
     with probe.changed:
         assert probe.changed.wait_for(lambda: sim.image_pub.get_subscription_count() == 0
                                       and sim.info_pub.get_subscription_count() == 0, WAIT)
-    period = sim.params.odom_rate / sim.params.camera_rate  # odometry messages per frame
-    n = len(probe.odom)
-    probe.wait(lambda: len(probe.odom) > n + period, "a camera period (a frame under way ends)")
-    renders, n = sim.frames, len(probe.odom)
-    probe.wait(lambda: len(probe.odom) > n + 3 * period, "three camera periods of odometry")
+    # Frames are rendered on the physics thread after its tick: once the sim clock has moved
+    # on two ticks, a frame that was under way when the last reader left has been counted.
+    def sim_time() -> float:
+        with sim.lock:
+            return sim.sim_time
+
+    left = sim_time()
+    probe.wait(lambda: sim_time() >= left + 2 * sim.dt - 1e-9, "two ticks after the last reader")
+    renders, since = sim.frames, sim_time()
+    period = 1.0 / sim.params.camera_rate
+    probe.wait(lambda: sim_time() >= since + 3 * period, "three camera periods of sim time")
     assert sim.frames == renders, "the camera was rendered with nobody watching"
 
 
@@ -396,7 +441,15 @@ def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
     bowl = next(o for o in held.objects if o.name == "bowl")
     assert bowl.placement is None and bowl.room is None
     assert referee_truth(held, sim.house.arena).held == {"bowl": ("James", "kitchen")}
-    assert not any(o.name == "bowl" for d in probe.detections[-3:] for o in d.objects)
+    with sim.lock:  # frames taken from now on: the bowl is in James's hands, not detected
+        taken = sim.sim_time
+
+    def three_later():
+        later = [d for d in probe.detections if d.stamp > taken]
+        return later if len(later) >= 3 else None
+
+    frames = probe.wait(three_later, "three detection frames after that")
+    assert not any(o.name == "bowl" for d in frames for o in d.objects)
     sim.place_robot(4.0, 5.6, math.pi / 2)  # living room, facing Robin on the couch
     probe.send(topics.SPEECH, "Hello Robin, I have brought you the bowl.")
     with probe.changed:

@@ -15,6 +15,8 @@ import pytest
 pytest.importorskip("pybullet")
 pytest.importorskip("rclpy")
 
+from rclpy.exceptions import InvalidParameterTypeException  # noqa: E402
+
 from sim_robots.gpsr_task.house import HouseWorld  # noqa: E402
 from sim_robots.gpsr_task.house_node import HouseSimNode, ParameterError  # noqa: E402
 from sim_robots.gpsr_task.referee import take_truth  # noqa: E402
@@ -63,6 +65,8 @@ def _bad_scenario(tmp_path: Path) -> Path:
     ({"scenario": "episode_1", "robot": "baxter"}, ParameterError, "holonomic base"),
     ({"scenario": "episode_1", "map": "/nonexistent/map.yaml"}, ValueError,
      "/nonexistent/map.yaml"),
+    ({"scenario": "episode_1", "publish_clock": "yes"}, InvalidParameterTypeException,
+     "'publish_clock' to 'yes' of type 'STRING', expecting type 'BOOL'"),
 ])
 def test_bad_parameters_are_named(make_node, parameters, error, words):
     with pytest.raises(error, match=words):

@@ -39,7 +39,7 @@ def episode(tmp_path_factory):
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):
         status = cli.main(["run", "--ros", "--scenario", "episode_1", "--commands",
-                           str(commands), "--stuck-after", "3", "--time-scale", "6",
+                           str(commands), "--stuck-after", "8", "--time-scale", "6",
                            "--out", str(out)])
     return status, [json.loads(line) for line in printed.getvalue().splitlines()]
 

@@ -86,7 +86,8 @@ def test_the_wire_refuses_a_broken_house_truth_with_the_field():
 def test_house_endpoints_are_unique_relative_and_typed():
     names = [e.name for e in topics.HOUSE_ENDPOINTS]
     assert len(set(names)) == len(names)
-    assert all(not n.startswith("/") for n in names)
+    assert [n for n in names if n.startswith("/")] == ["/clock"]  # what ROS time sources read
+    assert topics.CLOCK.resolve("/pepper") == "/clock"
     assert topics.DETECTIONS.payload is Detections and topics.HOUSE_TRUTH.payload is HouseTruth
     assert topics.HOUSE_TRUTH.qos.durability == "transient_local"
     assert topics.ODOM.resolve("/pepper") == "/pepper/odom"
