@@ -581,6 +581,11 @@ class Executor:
             raise _Stop(Outcome.FAILED,
                         f"node {node.id} of '{frame.name}': cannot run graph '{child_name}': "
                         "this executor has no graph store", node.id)
+        # Loaded, validated and bound again on every run: an edited or newly taught graph takes
+        # effect at its next run_ig, and a library whose primitives changed (a remote server
+        # restarted) is checked anew. Dropped: a cache of compiled nested graphs — load and
+        # prepare measured 0.4-0.8 ms for the GPSR subtask graphs, and the cache would have to
+        # track file edits and library changes.
         try:
             child = self.store.load(str(child_name))
             compiled = self._prepare(child)
