@@ -220,12 +220,12 @@ def main(argv: list[str] | None = None) -> int:
     options = parser.parse_args(argv)
     if options.halts < 1 or options.load < 0:
         parser.error("--halts must be at least 1 and --load at least 0")
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    os.environ.pop("ROS_LOCALHOST_ONLY", None)
-    domain_id = int(os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 60)))
     from taig_core import Graph, save_graph
+    from taig_ros.runtime import choose_domain, configure_environment
     from taig_ros.supervisor import Supervisor, SupervisorError
 
+    configure_environment()
+    domain_id = choose_domain()
     with tempfile.TemporaryDirectory(prefix="halt_bench_") as tmp:
         graph_dir = Path(tmp) / "graphs"
         graph_dir.mkdir()

@@ -44,10 +44,10 @@ import time
 import urllib.request
 from pathlib import Path
 
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.pop("ROS_LOCALHOST_ONLY", None)
-DOMAIN = 100 + os.getpid() % 100
-os.environ["ROS_DOMAIN_ID"] = str(DOMAIN)
+from taig_ros.runtime import choose_domain, configure_environment  # noqa: E402 - before rclpy
+
+configure_environment()
+DOMAIN = choose_domain()
 
 from taig_core import Graph, Outcome, save_graph  # noqa: E402
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus  # noqa: E402

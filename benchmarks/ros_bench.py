@@ -64,6 +64,7 @@ from pathlib import Path
 from typing import Any
 
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, Outcome
+from taig_ros.runtime import choose_domain, configure_environment
 
 HERE = Path(__file__).resolve().parent
 NS = "/bench"
@@ -99,9 +100,8 @@ class DriveLibrary(BasePrimitiveLibrary):
 
 def _environment() -> dict[str, str]:
     env = dict(os.environ)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env.pop("ROS_LOCALHOST_ONLY", None)
-    env.setdefault("ROS_DOMAIN_ID", str(160 + os.getpid() % 60))
+    configure_environment(env)
+    choose_domain(env)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(HERE), env.get("PYTHONPATH")]))
     os.environ.update(env)
     return env
@@ -459,11 +459,8 @@ def main() -> int:
     if options.baseline_relay:
         baseline_relay()
         return 0
-    from taig_ros.runtime import configure_environment
     from taig_ros.supervisor import NodeSpec, Supervisor
 
-    configure_environment()
-    env = dict(os.environ)
     client = None
     with tempfile.TemporaryDirectory(prefix="ros_bench_") as tmp:
         graph_dir, logs = Path(tmp) / "graphs", Path(tmp)

@@ -1,8 +1,9 @@
 """Suite-wide settings: DDS traffic stays on this machine, one ROS domain per test process."""
 import os
 
+from taig_ros.runtime import choose_domain
+
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_LOCALHOST_ONLY", None)
-# Fast DDS supports domain ids 0..232 on Linux; keep well inside and away from 0 (the default).
-os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+choose_domain()  # one per test process (the given ROS_DOMAIN_ID wins)
 os.environ.setdefault("MPLBACKEND", "Agg")

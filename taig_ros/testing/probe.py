@@ -6,6 +6,7 @@ Every wait has a timeout.
 """
 from __future__ import annotations
 
+import itertools
 import threading
 import time
 from collections.abc import Callable
@@ -13,6 +14,9 @@ from typing import Any
 
 from taig_ros.endpoints import wait_for_reader
 from taig_ros.runtime import SpinThread, configure_environment
+
+_NUMBERS = itertools.count(1)
+"""Probes of one process get node names of their own (rosout warns of a name used twice)."""
 
 
 class Probe:
@@ -32,7 +36,7 @@ class Probe:
         self._String = String
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = LeanNode("probe", context=self.context)
+        self.node = LeanNode(f"probe_{next(_NUMBERS)}", context=self.context)
         self.group = ReentrantCallbackGroup()
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
