@@ -309,11 +309,25 @@ class InteractiveManager(Manager):
         """The reply for a finished run."""
         return self._RESULT_REPLIES[result.outcome](self.p, name, result)
 
-    def _stop(self) -> str:
+    def stop_direct_call(self, message: str = "stopped from dialogue") -> str | None:
+        """Fire the cancel token of the primitive a turn is running now (one said in dialogue,
+        such as "sleep 60"); the "Stopping ..." reply, or None when no such call runs.
+
+        Thread-safe: a node that hears "stop" while the turn waits for its primitive calls this
+        from the thread that heard it, as the turn cannot take the utterance before it ends.
+        """
         with self._running_lock:
-            name, direct = self._running_name, self._direct
-        if direct is not None and direct[1].cancel(CANCELLED, "stopped from dialogue"):
+            direct = self._direct
+        if direct is not None and direct[1].cancel(CANCELLED, message):
             return self.p.reply("stopping", name=direct[0])
+        return None
+
+    def _stop(self) -> str:
+        stopping = self.stop_direct_call()
+        if stopping is not None:
+            return stopping
+        with self._running_lock:
+            name = self._running_name
         if self.runner.stop():
             return self.p.reply("stopping", name=name or "the graph")
         return self.p.nothing_running

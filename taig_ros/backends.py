@@ -170,8 +170,3 @@ class Backends:
                 client.call_timeout = float(value)
             for hosted in self._hosted.values():
                 hosted.call_timeout = float(value)
-
-    def stop_hosted_calls(self, message: str) -> list[str]:
-        """Fire the cancel tokens of the primitives running now on a hosted library (a "stop"
-        said while the dialogue runs one); the description of each stopped call."""
-        return [desc for hosted in self._hosted.values() for desc in hosted.stop_calls(message)]

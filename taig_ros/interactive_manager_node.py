@@ -54,9 +54,12 @@ server's ``dialogue.<name>`` parameters as its own (:data:`HOSTED_PARAMETERS`), 
 ``library`` naming that server's namespace uses the server's own library and memory (no DDS
 hop; the primitive runs off the spinning thread), so an utterance costs one round trip between
 processes: ros_bench (r) is 1.4–1.6x a plain Trigger where (d), this node in a process of its
-own, is 2.3–2.8x. A "stop" that comes while a turn runs such a hosted primitive fires its
-cancel token at once (its reply, "Stopping ...", is said after the turn's, in order); a stop
-during a remote primitive waits for its turn, as before.
+own, is 2.3–2.8x.
+
+A "stop" that comes while a turn runs a primitive said in dialogue ("sleep 60") fires that
+call's cancel token at once (:meth:`~taig_core.InteractiveManager.stop_direct_call`): a hosted
+primitive's token fires in this process, and a remote call sends its cancel to the server, as
+a halted graph's call does. The reply, "Stopping ...", is said after the turn's, in order.
 """
 from __future__ import annotations
 
@@ -378,7 +381,7 @@ class InteractiveManagerNode(LeanNode):
 
     def _queue_utterance(self, msg: String) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
-        answered = self._stop_hosted_call(msg.data) if self._turn.locked() else None
+        answered = self._stop_turn_call(msg.data) if self._turn.locked() else None
         self._utterances.put(answered or msg.data)
         if self._turn.locked():  # after the put: a taker that just ended sees the item
             return
@@ -388,15 +391,14 @@ class InteractiveManagerNode(LeanNode):
             self._pending.set()
             hand_over()
 
-    def _stop_hosted_call(self, text: Any) -> _Answered | None:
-        """During a turn: a "stop" fires the token of the hosted primitive the turn runs (the
-        turn cannot take the utterance before its primitive ends); its reply, or None."""
+    def _stop_turn_call(self, text: Any) -> _Answered | None:
+        """During a turn: a "stop" fires the token of the primitive the turn runs, hosted or
+        remote (the turn cannot take the utterance before its primitive ends; a remote call
+        then cancels on its server); its reply, or None."""
         if not isinstance(text, str) or not self.im.p.match("stop", normalize_utterance(text)):
             return None
-        stopped = self._backends.stop_hosted_calls("stopped from dialogue")
-        if not stopped:
-            return None
-        return _Answered(self.im.p.reply("stopping", name=", ".join(stopped)))
+        stopping = self.im.stop_direct_call()
+        return None if stopping is None else _Answered(stopping)
 
     def _take_turns(self) -> None:
         """Handle queued utterances in order until none is left (one taker at a time)."""

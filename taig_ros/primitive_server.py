@@ -533,18 +533,15 @@ class HostedLibrary:
     Its primitives are copies of the server's own — the same match, argument parsing and
     description functions, run in the caller's thread (they are text functions) — whose function
     runs the server's primitive on the server's memory through :meth:`PrimitiveServer.call_here`,
-    with the caller's current cancel token (:func:`taig_core.current_token`). The built-in
-    ``run_ig`` stays as it is. :meth:`stop_calls` fires the tokens of the calls running now (a
-    "stop" said while the dialogue runs a primitive). ``call_timeout`` is each call's deadline, as
-    a remote call's.
+    with the caller's current cancel token (:func:`taig_core.current_token`; a "stop" said while
+    the dialogue runs a primitive fires it). The built-in ``run_ig`` stays as it is.
+    ``call_timeout`` is each call's deadline, as a remote call's.
     """
 
     def __init__(self, server: PrimitiveServer, call_timeout: float = 5.0) -> None:
         self.server = server
         self.call_timeout = float(call_timeout)
         self.run_ig_name = server.library.run_ig_name
-        self._calls: dict[int, tuple[Any, tuple, CancelToken]] = {}
-        self._lock = threading.Lock()
         self._ordered = [self._hosted(prim) for prim in server.library.primitives()]
         self._by_pid = {prim.pid: prim for prim in self._ordered}
 
@@ -576,22 +573,7 @@ class HostedLibrary:
     def call(self, prim: Any, args: tuple) -> Any:
         """Run the server's ``prim`` (see :meth:`PrimitiveServer.call_here`)."""
         token = current_token() or CancelToken()
-        key = id(token)
-        with self._lock:
-            self._calls[key] = (prim, tuple(args), token)
-        try:
-            return self.server.call_here(prim, tuple(args), token, self.call_timeout)
-        finally:
-            with self._lock:
-                self._calls.pop(key, None)
-
-    def stop_calls(self, message: str) -> list[str]:
-        """Fire the token of every call running through this library now; the description of
-        each call stopped (empty when none was running)."""
-        with self._lock:
-            calls = list(self._calls.values())
-        return [prim.describe(list(args)) for prim, args, token in calls
-                if token.cancel(CANCELLED, message)]
+        return self.server.call_here(prim, tuple(args), token, self.call_timeout)
 
 
 def _hosted_dialogue(server: PrimitiveServer) -> Any:

@@ -1,9 +1,9 @@
 """Hosted calls (PrimitiveServer.call_here): a node of the server's process runs the server's
 primitives on the server's memory, never on the spinning thread, while callbacks are served.
 
-Each primitive here waits for its cancel token, which a timer callback of the same executor
-fires: a call that held the spinning thread would never end (the wait would time out), so the
-tests need no clock.
+Each primitive here waits for its cancel token — the caller's current token, as a dialogue
+turn's — which a timer callback of the same executor fires: a call that held the spinning
+thread would never end (the wait would time out), so the tests need no clock.
 """
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ import threading
 import pytest
 from ros_fleet import next_domain_id
 
-from taig_core import ActionPrimitive, BasePrimitiveLibrary, DefaultMemory
+from taig_core import ActionPrimitive, BasePrimitiveLibrary, CancelToken, DefaultMemory
+from taig_core.cancel import CANCELLED, reset_current, set_current
 
 pytestmark = pytest.mark.ros
 
@@ -44,7 +45,7 @@ class BlockingLibrary(BasePrimitiveLibrary):
 @pytest.fixture
 def hosted():
     """A primitive server and a caller node on one relay-spun executor (as in the robot
-    process); the timer fires the running call's token once the primitive runs."""
+    process), and the caller's token, which the timer fires once the primitive runs."""
     import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
     from rclpy.context import Context
@@ -59,17 +60,18 @@ def hosted():
     server = PrimitiveServer(library, memory, namespace="/hosted", context=context)
     caller = Node("caller", namespace="/hosted", context=context)
     hosted = server.hosted_library()
-    stopped: list[list[str]] = []
+    stopped: list[bool] = []
+    token = CancelToken()
 
     def fire() -> None:
         if library.running.is_set() and not stopped:
-            stopped.append(hosted.stop_calls("stopped by a callback"))
+            stopped.append(token.cancel(CANCELLED, "stopped by a callback"))
 
     caller.group = ReentrantCallbackGroup()  # as the manager's: its callbacks overlap
     caller.create_timer(0.01, fire, callback_group=caller.group)
     spin = SpinThread([server, caller], context=context)
     try:
-        yield server, caller, hosted, library, memory, stopped
+        yield server, caller, hosted, library, memory, stopped, token
     finally:
         spin.stop()
         server.close()
@@ -78,15 +80,18 @@ def hosted():
         context.try_shutdown()
 
 
-def _call(hosted, record: dict) -> None:
+def _call(hosted, record: dict, token: CancelToken) -> None:
     from taig_ros.runtime import on_spinning_thread
 
     record["thread"] = threading.get_ident()
     record["on_spinning_thread"] = on_spinning_thread()
+    previous = set_current(token)
     try:
         hosted.get("block").fn(None)
     except Exception as exc:  # noqa: BLE001 - recorded for the test
         record["error"] = f"{type(exc).__name__}: {exc}"
+    finally:
+        reset_current(previous)
     record["still_spinning"] = on_spinning_thread()
 
 
@@ -95,12 +100,12 @@ def test_a_callback_hands_the_spinning_on_and_runs_the_primitive_itself(hosted):
 
     from taig_ros.runtime import wait_until
 
-    server, caller, hosted_library, library, memory, stopped = hosted
+    server, caller, hosted_library, library, memory, stopped, token = hosted
     record: dict = {}
     done = threading.Event()
 
     def on_ask(_msg) -> None:
-        _call(hosted_library, record)
+        _call(hosted_library, record, token)
         done.set()
 
     caller.create_subscription(String, "ask", on_ask, 10, callback_group=caller.group)
@@ -110,7 +115,7 @@ def test_a_callback_hands_the_spinning_on_and_runs_the_primitive_itself(hosted):
     assert done.wait(40), record
     assert record["on_spinning_thread"] and not record["still_spinning"], record  # detached
     assert library.threads == [record["thread"]]  # no hand-off: the callback's own thread
-    assert stopped == [["Wait for the cancel token."]], stopped  # the timer ran while the primitive did
+    assert stopped == [True], stopped  # the timer ran while the primitive did
     assert "stopped by a callback" in record["error"] and "stopped early" in record["error"]
     assert "in this process" in record["error"], record
     assert memory.get("blocked") is True  # the server's own memory object
@@ -121,7 +126,7 @@ def test_a_nested_callback_gives_the_primitive_to_a_worker_and_waits_serving_cal
 
     from taig_ros.runtime import wait_until
 
-    server, caller, hosted_library, library, memory, stopped = hosted
+    server, caller, hosted_library, library, memory, stopped, token = hosted
     record: dict = {}
     done = threading.Event()
 
@@ -130,7 +135,7 @@ def test_a_nested_callback_gives_the_primitive_to_a_worker_and_waits_serving_cal
         record["outer_done"] = wait_until(done.is_set, 40.0, done)
 
     def on_inner(_msg) -> None:
-        _call(hosted_library, record)
+        _call(hosted_library, record, token)
         done.set()
 
     caller.create_subscription(String, "outer", on_outer, 10, callback_group=caller.group)
@@ -143,7 +148,7 @@ def test_a_nested_callback_gives_the_primitive_to_a_worker_and_waits_serving_cal
     assert done.wait(40), record
     assert record["on_spinning_thread"] and record["still_spinning"], record  # nested: no detach
     assert library.threads and library.threads != [record["thread"]]  # a worker ran it
-    assert stopped == [["Wait for the cancel token."]], stopped
+    assert stopped == [True], stopped
     assert "stopped early" in record["error"], record
     assert wait_until(lambda: "outer_done" in record, 10.0) and record["outer_done"]
 
@@ -151,10 +156,10 @@ def test_a_nested_callback_gives_the_primitive_to_a_worker_and_waits_serving_cal
 def test_the_server_closing_fires_a_running_hosted_call(hosted):
     from taig_ros.runtime import wait_until
 
-    server, caller, hosted_library, library, memory, stopped = hosted
-    stopped.append(["(the timer is off for this test)"])
+    server, caller, hosted_library, library, memory, stopped, token = hosted
+    stopped.append(False)  # the timer is off for this test
     record: dict = {}
-    thread = threading.Thread(target=_call, args=(hosted_library, record), daemon=True)
+    thread = threading.Thread(target=_call, args=(hosted_library, record, token), daemon=True)
     thread.start()  # not a callback: the primitive runs right in this thread
     assert wait_until(library.running.is_set, 20.0, library.running)
     server.close()
