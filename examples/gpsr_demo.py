@@ -23,15 +23,15 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import random
 import sys
 import time
 from pathlib import Path
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.pop("ROS_LOCALHOST_ONLY", None)
-os.environ.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+from taig_ros.runtime import choose_domain, configure_environment  # before rclpy loads
+
+configure_environment()
+choose_domain()
 
 from sim_robots.gpsr import FrameParser, load_arena  # noqa: E402
 from sim_robots.gpsr.generator import CommandGenerator  # noqa: E402

@@ -104,13 +104,24 @@ def configure_environment(environ: dict[str, str] | None = None) -> None:
             env["AMENT_PREFIX_PATH"] = sys.prefix
 
 
+SAFE_DOMAINS = range(10, 102)
+"""The ROS domain ids the project picks by itself. ROS 2 advises 0–101 on Linux: above that,
+DDS's ports (7400 + 250 per domain) reach the kernel's ephemeral range (from 32768), and a
+port taken by some connection makes discovery fail now and then. 0–9 are left to people."""
+
+
+def domain_for(seed: int) -> int:
+    """A domain id of :data:`SAFE_DOMAINS` for ``seed`` (e.g. a process id and a counter)."""
+    return SAFE_DOMAINS[seed % len(SAFE_DOMAINS)]
+
+
 def choose_domain(environ: dict[str, str] | None = None) -> int:
     """The ROS domain for a demo or benchmark fleet: ``ROS_DOMAIN_ID`` when it is set (the
     user's choice, e.g. to watch the fleet with their own tools), otherwise one derived from
-    this process's id (10–159), so that two fleets started on one machine do not meet. The
-    choice is written back to ``environ`` (default: this process's environment)."""
+    this process's id (:func:`domain_for`), so that two fleets started on one machine do not
+    meet. The choice is written back to ``environ`` (default: this process's environment)."""
     env = os.environ if environ is None else environ
-    env.setdefault("ROS_DOMAIN_ID", str(10 + os.getpid() % 150))
+    env.setdefault("ROS_DOMAIN_ID", str(domain_for(os.getpid())))
     return int(env["ROS_DOMAIN_ID"])
 
 

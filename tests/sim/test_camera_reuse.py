@@ -12,6 +12,7 @@ import pytest
 from sim_robots.config import GameConfig, RobotConfig
 from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
 from sim_robots.world import Light, World
+from taig_ros.runtime import domain_for
 
 
 @pytest.fixture(params=["pepper", "baxter"])
@@ -87,7 +88,7 @@ def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again(
     from taig_core import SetupContext
 
     context = Context()
-    rclpy.init(context=context, domain_id=20 + (os.getpid() * 13) % 180)
+    rclpy.init(context=context, domain_id=domain_for(os.getpid() * 13))
     host = rclpy.create_node("primitive_server", namespace="/pepper", context=context)
     camera = {"/pepper/camera/image_raw", "/pepper/camera/camera_info"}
     try:

@@ -10,6 +10,7 @@ from sim_robots.baxter import BaxterMemory
 from sim_robots.pepper import PepperMemory
 from sim_robots.teach import PepperSearchMemory
 from taig_core import SetupContext, TaigError
+from taig_ros.runtime import domain_for
 
 pytestmark = pytest.mark.ros
 
@@ -23,7 +24,7 @@ def host():
     from rclpy.context import Context
 
     context = Context()
-    rclpy.init(context=context, domain_id=20 + (os.getpid() * 11 + 17 * next(_domains)) % 180)
+    rclpy.init(context=context, domain_id=domain_for(os.getpid() * 11 + 17 * next(_domains)))
     node = rclpy.create_node("primitive_server", namespace="/pepper", context=context)
     try:
         yield node
