@@ -50,6 +50,52 @@ class _Host:
         self.context.try_shutdown()
 
 
+def _recorded_events(path):
+    """The topics of the file at ``path`` and the execution events on its events topic."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    topics, events = set(), []
+    with open(path, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for _schema, channel, _message, ros_msg in reader.iter_decoded_messages():
+            topics.add(channel.topic)
+            if channel.topic.endswith("/executor/events"):
+                events.extend(unbatch(decode(ros_msg.data, names.EXECUTOR_EVENTS.payload)))
+    return topics, events
+
+
+def _warm_up(fleet, host, timeout=90.0):
+    """Run ``noop`` until its recording holds the run from its first event (seq 1) and the
+    executor's status, and the probe heard that first event too: the executor's status and
+    events writers have then matched the recorder's readers (and the probe's), so no event of
+    a later run is lost to discovery. (That the recorder's node sees the executor's status
+    publisher says only that the recorder discovered the executor, not the reverse.)"""
+    events = fleet.probe.events
+    status_topic = f"{fleet.ns}/executor/status"
+    deadline = time.monotonic() + timeout
+    last = None
+    while time.monotonic() < deadline:
+        after = fleet.probe.run("noop")
+        status = fleet.probe.wait_outcome(graph="noop", after=after, timeout=30)
+        if status is None:
+            continue
+        run_id = status.last_run_id
+        path = host.recorder.wait_for_file(run_id, timeout=15)
+        heard_first = fleet.probe.wait_for(
+            lambda r=run_id: any(e.run_id == r and e.seq == 1 for e in events), 15)
+        if path is None:
+            last = f"no recording of warm-up run {run_id}"
+            continue
+        topics, recorded = _recorded_events(path)
+        if heard_first and status_topic in topics and \
+                any(e.run_id == run_id and e.seq == 1 for e in recorded):
+            return
+        last = f"warm-up run {run_id}: topics {sorted(topics)}, seqs " \
+               f"{sorted(e.seq for e in recorded)}, probe heard seq 1: {bool(heard_first)}"
+    raise AssertionError(f"the recorder never recorded a whole run: {last}\n{fleet.logs()}")
+
+
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     """Run ``recorded`` (count nested in it, then a sleep) with a recorder on; the fleet, the recorder
@@ -58,7 +104,7 @@ def recorded(tmp_path_factory):
     fleet = make_fleet(tmp)
     g = Graph("recorded")  # nested graphs, then a pause during which the "camera" publishes
     g.add_action("run_ig", args=["count"])
-    g.add_action("sleep", args=[1.0])
+    g.add_action("sleep", args=[2.0])  # the window in which the test publishes its sensors
     g.add_action("say", args=["recorded"])
     save_graph(fleet.graph_dir / "recorded.yaml", g)
     pepper = f"{fleet.ns}/pepper"
@@ -70,11 +116,10 @@ def recorded(tmp_path_factory):
     host = _Host(fleet, tmp / "record", pepper)
     events = fleet.probe.events
     try:
-        # wait until the recorder hears the executor (its status heartbeat), then run
-        assert host.recorder.node.count_publishers(f"{fleet.ns}/executor/status") or \
-            fleet.probe.wait_for(
-                lambda: host.node.count_publishers(f"{fleet.ns}/executor/status"), 30)
-        time.sleep(1.0)  # discovery of the recorder's readers by the executor's writers
+        _warm_up(fleet, host)
+        # the "camera" and "joints" are the recorder's own node's publishers: matched locally
+        assert fleet.probe.wait_for(lambda: host.image_pub.get_subscription_count() and
+                                    host.joint_pub.get_subscription_count(), 30)
         start = len(events)
         after = fleet.probe.run("recorded")
         assert fleet.probe.wait_for(lambda: any(e.pid == "sleep" for e in events[start:]), 30)
@@ -83,6 +128,11 @@ def recorded(tmp_path_factory):
             time.sleep(0.15)
         status = fleet.probe.wait_outcome(graph="recorded", after=after, timeout=30)
         assert status is not None and status.last_outcome == "completed", fleet.logs()
+        # the events travel on their own topic: the run's last one may reach the probe after
+        # the status that ends the run
+        assert fleet.probe.wait_for(lambda: any(
+            e.run_id == status.last_run_id and e.kind == "graph_finished" and e.depth == 0
+            for e in events[start:]), 30), "the probe missed the run's last event"
         path = host.recorder.wait_for_file(status.last_run_id, timeout=15)
         assert path is not None, f"no recording; files {host.recorder.files}"
         run_events = [e for e in events[start:] if e.run_id == status.last_run_id]

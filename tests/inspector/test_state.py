@@ -45,20 +45,33 @@ def test_a_run_goes_into_the_history_once_with_its_duration():
     json.dumps(hello)  # the page gets it as JSON
 
 
-def test_banners_for_a_missing_a_gone_and_a_silent_executor_and_for_garbage():
-    state = InspectorState("/ns", "/ns", dead_after=0.05)
+def test_banners_for_a_missing_a_gone_and_a_silent_executor_and_for_garbage(monkeypatch):
+    # the state's clock is faked: whether dead_after has passed is then the test's say, not the
+    # scheduler's (a thread descheduled for dead_after on a loaded machine)
+    from types import SimpleNamespace
+
+    from taig_ros.inspector import state as state_module
+
+    now = [1000.0]
+    monkeypatch.setattr(state_module, "time",
+                        SimpleNamespace(monotonic=lambda: now[0], time=time.time))
+    state = InspectorState("/ns", "/ns", dead_after=3.5)
+    now[0] += 3.4
     assert state.banner()["level"] == "info"
-    time.sleep(0.06)
+    now[0] += 0.2
     assert "no executor answers in '/ns'" in state.banner()["text"]
     state.apply(Item("presence", 1))
     state.apply(_status(1, "running", run_id="r1", graph="g"))
+    now[0] += 3.4
     assert state.banner() is None
-    time.sleep(0.06)
+    now[0] += 0.2
     assert "has sent no status" in state.banner()["text"]
     state.apply(Item("presence", 0))
     assert "is gone" in state.banner()["text"]
     state.apply(Item("presence", 1))
     state.apply(_status(2, last_run_id="r1", last_outcome="completed"))
+    now[0] += 60.0  # idle: silence is no news
+    assert state.banner() is None
     state.apply(Item("malformed", "/ns/executor/events: not JSON"))
     assert state.banner() == {"level": "warning", "text": "1 malformed message(s) ignored; "
                               "last: /ns/executor/events: not JSON"}

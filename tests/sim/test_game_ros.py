@@ -8,6 +8,7 @@ them), and an abandoned game ended by the halt condition.
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import threading
 import time
@@ -17,6 +18,8 @@ from game_stack import GAME_GRAPH, game_stack, sha256
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
+
+from taig_ros.endpoints import wait_for_reader  # noqa: E402 - needs rclpy, checked above
 
 PAIRS = 3
 SEED = 5
@@ -96,9 +99,12 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     node = observer.node
     speech = node.create_publisher(String, "/pepper/speech", 5)
     command = node.create_publisher(JointState, "/baxter/joint_command", 5)
-    joints = Collector(node, JointState, "/baxter/joint_states", keep=1000)
-    pepper_joints = Collector(node, JointState, "/pepper/joint_states", keep=1000)
-    time.sleep(0.5)
+    joints = Collector(node, JointState, "/baxter/joint_states", keep=100_000)
+    pepper_joints = Collector(node, JointState, "/pepper/joint_states", keep=100_000)
+    # what is sent before the simulator's subscription matched is lost; and the talking
+    # gesture shows only in joint states that reach us
+    assert wait_for_reader(speech, time.time() + 30), "nobody subscribes to /pepper/speech"
+    pepper_joints.wait(30)
     speech.publish(String(data="Hello there, shall we play a game of cards?"))
     target = JointState(name=["left_w1"], position=[0.5])
     deadline = time.monotonic() + 15
@@ -125,7 +131,7 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     assert abs(shoulder(pepper_joints.messages[-1]) - 1.3) < 0.05
     # a pointing command (malformed ones are refused and the bridge carries on)
     gesture = node.create_publisher(String, "/pepper/gesture", 5)
-    time.sleep(0.5)
+    assert wait_for_reader(gesture, time.time() + 30), "nobody subscribes to /pepper/gesture"
     gesture.publish(String(data="not json"))
     gesture.publish(String(data=json.dumps({"gesture": "wave"})))
     count = len(pepper_joints.messages)
@@ -187,14 +193,49 @@ def test_one_graph_file_plays_a_full_seeded_game_on_each_robot(stack):
 
 
 def test_a_partner_walking_away_ends_the_game_through_the_halt_condition(stack):
+    from rclpy.qos import QoSDurabilityPolicy, QoSProfile
+    from sensor_msgs.msg import Image
     from std_msgs.msg import String
 
     supervisor, observer, _ = stack
     observer.set_library("/pepper")
-    hand = observer.node.create_publisher(String, "/pepper/table/hand", 5)
-    time.sleep(0.5)
-    hand.publish(String(data=json.dumps({"action": "deal", "seed": 99})))
-    time.sleep(1.0)
+    node = observer.node
+    hand = node.create_publisher(String, "/pepper/table/hand", 5)
+    latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
+    view = Collector(node, String, "/pepper/table/view", qos=latched, keep=100_000)
+    truth = Collector(node, String, "/pepper/sim/table_truth", qos=20, keep=100_000)
+    camera = Collector(node, Image, "/pepper/camera/image_raw", qos=2, keep=1)
+    try:
+        assert wait_for_reader(hand, time.time() + 30), "nobody subscribes to /pepper/table/hand"
+        view.wait(30)  # the latched view of the table as it is, before the deal
+        seen = len(view.messages)
+        hand.publish(String(data=json.dumps({"action": "deal", "seed": 99})))
+
+        def fresh(data):
+            slots = json.loads(data)
+            slots = slots["slots"] if isinstance(slots, dict) else slots
+            return bool(slots) and all(entry["state"] == "face_down" for entry in slots)
+
+        # the simulator publishes its view once it has dealt ...
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not (
+                len(view.messages) > seen and fresh(view.messages[-1].data)):
+            time.sleep(0.05)
+        assert len(view.messages) > seen and fresh(view.messages[-1].data), "no fresh deal"
+        dealt = time.time()
+        # ... and its camera (kept rendering by our subscription) shows the fresh cards in an
+        # image taken after that: no stale picture of the old table is the newest any more
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not any(
+                json.loads(m.data)["stamp"] > dealt and fresh(m.data)
+                for m in truth.messages[-20:]):
+            time.sleep(0.05)
+        assert any(json.loads(m.data)["stamp"] > dealt and fresh(m.data)
+                   for m in truth.messages[-20:]), "the camera never showed the fresh deal"
+    finally:
+        for collector in (view, truth, camera):
+            node.destroy_subscription(collector.sub)
+        node.destroy_publisher(hand)
     observer.scores["pepper"].__init__()
     box = {}
     runner = threading.Thread(
@@ -222,17 +263,30 @@ def test_pepper_base_follows_cmd_vel(stack):
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
 
     latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-    status = Collector(node, String, "/pepper/sim/status", qos=latched, keep=10_000)
+    status = Collector(node, String, "/pepper/sim/status", qos=latched, keep=100_000)
     cmd = node.create_publisher(Twist, "/pepper/cmd_vel", 5)
-    start = json.loads(status.wait(10)[0].data)["base_pose"]
-    twist = Twist()
-    twist.angular.z = 0.5
-    end = time.monotonic() + 1.5
-    while time.monotonic() < end:
-        cmd.publish(twist)
-        time.sleep(0.05)
-    cmd.publish(Twist())
-    time.sleep(1.2)
-    pose = json.loads(status.messages[-1].data)["base_pose"]
-    assert pose[2] - start[2] > 0.3, (start, pose)
+    try:
+        start = json.loads(status.wait(30)[-1].data)["base_pose"]
+        # a command sent before the simulator's subscription matched would be lost
+        assert wait_for_reader(cmd, time.time() + 30), "nobody subscribes to /pepper/cmd_vel"
+        twist = Twist()
+        twist.angular.z = 0.5
+
+        def turned(pose):  # yaw is reported in (-pi, pi]
+            return math.atan2(math.sin(pose[2] - start[2]), math.cos(pose[2] - start[2]))
+
+        # keep commanding until the reported pose has turned: the base stops 0.5 s (wall time)
+        # after the last command, and on a loaded machine physics may run behind the wall clock
+        deadline = time.monotonic() + 30
+        pose = start
+        while turned(pose) <= 0.3 and time.monotonic() < deadline:
+            cmd.publish(twist)
+            time.sleep(0.05)
+            pose = json.loads(status.messages[-1].data)["base_pose"]
+        cmd.publish(Twist())
+    finally:
+        node.destroy_subscription(status.sub)
+        node.destroy_publisher(cmd)
+    assert turned(pose) > 0.3, (start, pose)
+    # turning in place: the base does not drift
     assert abs(pose[0] - start[0]) < 1e-6 and abs(pose[1] - start[1]) < 1e-6

@@ -102,27 +102,42 @@ def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
+    from taig_ros.endpoints import wait_for_reader
+
     _, observer, _ = stack
     node = observer.node
     statuses: list[dict] = []
+    arrived = threading.Condition()
+
+    def keep(msg):
+        with arrived:
+            statuses.append(json.loads(msg.data))
+            arrived.notify_all()
+
     latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
-    sub = node.create_subscription(String, "/tiago/sim/status",
-                                   lambda m: statuses.append(json.loads(m.data)), latched)
+    sub = node.create_subscription(String, "/tiago/sim/status", keep, latched)
     cmd = node.create_publisher(Twist, "/tiago/cmd_vel", 5)
-    deadline = time.monotonic() + 10
-    while not statuses and time.monotonic() < deadline:
-        time.sleep(0.05)
-    start = statuses[-1]["base_pose"]
-    twist = Twist()
-    twist.linear.x, twist.linear.y = 0.1, 0.3
-    end = time.monotonic() + 1.0
-    while time.monotonic() < end:
-        cmd.publish(twist)
-        time.sleep(0.05)
-    cmd.publish(Twist())
-    time.sleep(1.2)
-    pose = statuses[-1]["base_pose"]
-    node.destroy_subscription(sub)
-    node.destroy_publisher(cmd)
+    try:
+        with arrived:
+            assert arrived.wait_for(lambda: statuses, 30), "no /tiago/sim/status"
+            start = statuses[-1]["base_pose"]
+        # a command sent before the simulator's subscription matched would be lost
+        assert wait_for_reader(cmd, time.time() + 30), "nobody subscribes to /tiago/cmd_vel"
+        twist = Twist()
+        twist.linear.x, twist.linear.y = 0.1, 0.3
+        # keep commanding until the reported pose has moved: the base stops 0.5 s (wall time)
+        # after the last command, and on a loaded machine physics may run behind the wall clock
+        deadline = time.monotonic() + 30
+        with arrived:
+            while statuses[-1]["base_pose"][0] - start[0] <= 0.05 and \
+                    time.monotonic() < deadline:
+                cmd.publish(twist)
+                arrived.wait(0.05)
+            pose = statuses[-1]["base_pose"]
+        cmd.publish(Twist())
+    finally:
+        node.destroy_subscription(sub)
+        node.destroy_publisher(cmd)
     assert pose[0] - start[0] > 0.05, (start, pose)
+    # a differential base drops the sideways command, and a straight drive does not turn
     assert abs(pose[1] - start[1]) < 1e-6 and abs(pose[2] - start[2]) < 1e-6
