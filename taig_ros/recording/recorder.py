@@ -7,8 +7,11 @@ gets the message's CDR bytes as they came off the wire and only queues them, so 
 the spin thread one queue append per message and no deserialisation. A writer thread owns the
 files. It opens ``<record_dir>/<run_id>.mcap`` when the executor reports a run (a ``running``
 status, or an event, carrying a run id it has not recorded), writes every message that arrives
-while the run goes, and closes the file a short linger after the status that ends the run (so
-events still in flight on their own topic land in it). A file is written as ``.<name>.part``
+while the run goes, and closes the file a short linger (:data:`LINGER`) after both the status
+that ends the run and the run's last event (``graph_finished`` of its top graph) have come:
+events travel on their own topic and may come after the status, later still on a busy
+machine. A run that ends with no events of its own (refused before its first node) closes
+:data:`MAX_LINGER` after its status, or when the next run begins. A file is written as ``.<name>.part``
 and renamed when complete: nothing half-written carries the final name.
 
 Times: ``log_time`` is the arrival time (UNIX ns), never earlier than the one before it in the
@@ -38,7 +41,10 @@ from .schemas import msgdef
 IMAGE = "sensor_msgs/msg/Image"
 JOINT_STATE = "sensor_msgs/msg/JointState"
 LINGER = 0.5
-"""Seconds a file stays open after the status that ends its run."""
+"""Seconds a file stays open once its run has ended (status and last event), for the messages
+that trail a run (replies, memory snapshots)."""
+MAX_LINGER = 10.0
+"""Longest a file waits, after the status that ends its run, for the run's last event."""
 _SAFE_RUN_ID = re.compile(r"^[A-Za-z0-9_.:\-]{1,200}$")
 
 
@@ -102,6 +108,8 @@ class _RunFile:
         self.last_time = 0
         self.count = 0
         self.ending_at: float | None = None
+        self.status_ended = False  # the status that ends the run came
+        self.events_ended = False  # the top graph's graph_finished came
 
     def write(self, topic: str, ros_type: str, data: bytes, log_time: int) -> None:
         channel = self._channels.get(topic)
@@ -234,8 +242,10 @@ class RunRecorder:
                     body = json.loads(deserialize_message(data, String).data)["body"]
                 except (ValueError, KeyError, TypeError):
                     body = {}
-                # a batch (events that queued up in the executor's outbox) tracks as its events
-                for one in body.get("events", ()) if topic == events_topic else (body,):
+                # a batch (events that queued up in the executor's outbox) tracks as its events;
+                # an event that came alone, as itself
+                batch = body.get("events", (body,)) if topic == events_topic else (body,)
+                for one in batch:
                     current = self._track(current, topic == status_topic, one)
             if current is not None:
                 try:
@@ -250,9 +260,18 @@ class RunRecorder:
         if not isinstance(body, dict) or float(body.get("stamp") or 0) < self.started:
             return current
         run_id = body.get("run_id") if (not is_status or body.get("state") != "idle") else None
-        if is_status and current is not None and current.ending_at is None and \
-                body.get("last_run_id") == current.run_id and run_id != current.run_id:
-            current.ending_at = time.monotonic() + self.linger
+        if current is not None:
+            if is_status and body.get("last_run_id") == current.run_id and \
+                    run_id != current.run_id:
+                current.status_ended = True
+            elif not is_status and run_id == current.run_id and body.get("depth") == 0 and \
+                    body.get("kind") == "graph_finished":
+                current.events_ended = True
+            if current.status_ended:
+                wait = self.linger if current.events_ended else max(self.linger, MAX_LINGER)
+                ending = time.monotonic() + wait
+                current.ending_at = ending if current.ending_at is None else \
+                    min(current.ending_at, ending)
         if not isinstance(run_id, str) or not _SAFE_RUN_ID.match(run_id) or \
                 (current is not None and run_id == current.run_id) or \
                 run_id in self._finished_runs:
