@@ -185,3 +185,36 @@ def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread():
         spin.stop()
         node.destroy_node()
         context.try_shutdown()
+
+
+def test_shutdown_takes_the_errors_it_caused_and_prints_the_others(capsys):
+    """A MultiThreadedExecutor raises a callback's error at its next spin; at shutdown there is
+    none, so rclpy would print "exception was never retrieved" at exit. shutdown_executor takes
+    the ones the shutdown caused (InvalidHandle) and names any other."""
+    import gc
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.exceptions import InvalidHandle
+    from rclpy.executors import MultiThreadedExecutor
+    from rclpy.task import Future
+
+    from taig_ros.runtime import shutdown_executor
+
+    context = Context()
+    rclpy.init(context=context, domain_id=next_domain_id())
+    try:
+        executor = MultiThreadedExecutor(num_threads=2, context=context)
+        cut_short, failed = Future(), Future()
+        cut_short.set_exception(InvalidHandle("cannot use Destroyable because destruction was "
+                                              "requested"))
+        failed.set_exception(ValueError("a real bug"))
+        executor._futures.extend([cut_short, failed])  # noqa: SLF001 - as a spin leaves them
+        shutdown_executor(executor)
+        del cut_short, failed, executor
+        gc.collect()
+    finally:
+        context.try_shutdown()
+    err = capsys.readouterr().err
+    assert "never retrieved" not in err, err
+    assert "a ROS callback failed as its executor shut down: ValueError: a real bug" in err, err
