@@ -10,8 +10,10 @@ import itertools
 import os
 import time
 import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from taig_core import Graph, save_graph
 from taig_ros.supervisor import ManagedProcess, NodeSpec, Supervisor
@@ -68,8 +70,8 @@ def write_graphs(directory: Path) -> None:
     g.add_end_loop()
     save_graph(directory / "spin_forever.yaml", g)
 
-    g = Graph("nap")
-    g.add_action("sleep", args=[4.0])
+    g = Graph("nap")  # one 15 s primitive: three times the executor_timeout it must outlast
+    g.add_action("sleep", args=[15.0])
     g.add_action("say", args=["rested"])
     save_graph(directory / "nap.yaml", g)
 
@@ -175,12 +177,10 @@ class Fleet:
         assert replies == [f"Running {name}.", f"Finished running {name} (completed)."], replies
 
     def wait_for_dialogue(self, timeout: float = START_TIMEOUT) -> None:
-        """Ask the interactive manager something until it answers."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if self.probe.say("what can you do", timeout=3.0):
-                return
-        raise AssertionError(f"the interactive manager does not answer\n{self.logs()}")
+        """Ask the interactive manager something until it answers (every question asked
+        answered, so no late reply is left over for a test: :func:`say_until_answered`)."""
+        if say_until_answered(self.probe, "what can you do", timeout) is None:
+            raise AssertionError(f"the interactive manager does not answer\n{self.logs()}")
 
     def ready_or_stopped(self, dialogue: bool = False) -> None:
         """Wait until the executor (and, with ``dialogue``, the interactive manager) answers;
@@ -201,6 +201,80 @@ class Fleet:
             self.probe.close()
 
 
+ANSWER_WAIT = 30.0
+"""Seconds :func:`say_until_answered` waits for a reply before it says its utterance again:
+well over a first dialogue turn (which may wait ``call_timeout`` for the library's description)
+on a busy machine, so it says it again only when the utterance or its reply was lost."""
+SETTLE_WAIT = 30.0
+"""Seconds :func:`say_until_answered` waits, once answered, for the replies still owed."""
+
+
+def say_until_answered(probe: Probe, text: str, timeout: float = START_TIMEOUT) -> str | None:
+    """Say ``text`` to the interactive manager behind ``probe`` until it answers; the first
+    reply (None when none came within ``timeout``).
+
+    It is said only once the manager listens and its reply publisher is seen, and said again
+    only after ``ANSWER_WAIT`` s without a reply. Every utterance gets exactly one reply, in
+    order, so once answered this waits (up to ``SETTLE_WAIT`` s) until each time ``text`` was
+    said has had its reply: none is left to arrive later, where a test would take it for the
+    reply to an utterance of its own."""
+    publisher = probe.publisher(f"{probe.ns}/dialogue/utterance")
+    reply_topic = f"{probe.ns}/dialogue/reply"
+    readers = [sub for sub in probe._subs if sub.topic_name == reply_topic]
+
+    def matched() -> bool:
+        return publisher.get_subscription_count() > 0 and all(
+            sub.get_publisher_count() > 0 for sub in readers)
+
+    with probe._cond:
+        start = len(probe.replies)
+    said = 0
+    deadline = time.monotonic() + timeout
+    while True:
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return None
+        if not probe.wait_for(matched, min(remaining, 10.0)):
+            continue
+        publisher.publish(probe._String(data=text))
+        said += 1
+        if probe.wait_for(lambda: len(probe.replies) > start,
+                          min(ANSWER_WAIT, max(deadline - time.monotonic(), 0.1))):
+            break
+    probe.wait_for(lambda: len(probe.replies) >= start + said, SETTLE_WAIT)
+    with probe._cond:
+        return probe.replies[start]
+
+
+class OrderedProbe(Probe):
+    """A :class:`Probe` that takes each topic's messages in the order they came.
+
+    The probe spins a MultiThreadedExecutor, and its subscriptions share one reentrant callback
+    group: rclpy lets a subscription's next message be taken as soon as the previous one is,
+    so under CPU load a later message's callback can append before an earlier one's (seen: a
+    burst's reply 212 recorded before 211, event seq 23 before 21). Here every subscription
+    gets a mutually exclusive group of its own: one message at a time per topic, taken in
+    order; other topics, clients and services still run in parallel."""
+
+    def _watch(self, topic: str, endpoint: Any, into: list[Any]) -> None:
+        with self._own_group():
+            super()._watch(topic, endpoint, into)
+
+    def _text_watch(self, topic: str, into: list[str], qos: Any = None) -> None:
+        with self._own_group():
+            super()._text_watch(topic, into, qos)
+
+    @contextmanager
+    def _own_group(self):
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+
+        shared, self.group = self.group, MutuallyExclusiveCallbackGroup()
+        try:
+            yield
+        finally:
+            self.group = shared
+
+
 def make_fleet(tmp_path: Path) -> Fleet:
     domain = next_domain_id()
     ns = f"/t{uuid.uuid4().hex[:8]}"
@@ -209,5 +283,5 @@ def make_fleet(tmp_path: Path) -> Fleet:
     log_dir = tmp_path / "logs"
     log_dir.mkdir(exist_ok=True)
     supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
-    probe = Probe(domain, ns)
+    probe = OrderedProbe(domain, ns)
     return Fleet(domain, ns, graph_dir, log_dir, supervisor, probe)

@@ -142,12 +142,13 @@ def test_server_refuses_requests_past_their_deadline(remote):
     client, node, _ = remote
     from std_msgs.msg import String
 
+    prefix = f"late-{uuid.uuid4().hex[:8]}-"
     got: list = []
     done = threading.Event()
 
     def on_result(msg):
         result = decode(msg.data, PrimitiveResult)
-        if result.request_id == "late-1":
+        if result.request_id.startswith(prefix):
             got.append(result)
             done.set()
 
@@ -155,14 +156,25 @@ def test_server_refuses_requests_past_their_deadline(remote):
                                    names.RELIABLE.to_profile())
     pub = node.create_publisher(String, f"{NS}/pepper/library/call",
                                 names.RELIABLE.to_profile())
-    deadline = time.monotonic() + 20
+    deadline = time.monotonic() + 30
     while (pub.get_subscription_count() == 0 or sub.get_publisher_count() == 0) and \
             time.monotonic() < deadline:
         time.sleep(0.02)
-    pub.publish(String(data=encode(PrimitiveCall(request_id="late-1", pid="say", args=("x",),
-                                                 deadline=time.time() - 1.0))))
-    assert done.wait(10.0)
-    assert not got[0].ok and "after its deadline" in got[0].error
+    assert pub.get_subscription_count() > 0 and sub.get_publisher_count() > 0
+    # The refusal goes out at once on the shared result topic, whose writer on the server may
+    # not have matched this new reader yet (then it is lost): send late calls, each under a new
+    # request id, until one is answered.
+    sent: list[str] = []
+    deadline = time.monotonic() + 30
+    while not done.is_set() and time.monotonic() < deadline:
+        sent.append(f"{prefix}{len(sent)}")
+        pub.publish(String(data=encode(PrimitiveCall(request_id=sent[-1], pid="say",
+                                                     args=("x",), deadline=time.time() - 1.0))))
+        done.wait(2.0)
+    assert got, f"none of {len(sent)} late calls was answered"
+    for result in list(got):
+        assert result.request_id in sent
+        assert not result.ok and "after its deadline" in result.error, result
 
 
 def test_executor_runs_over_the_proxy_with_the_remote_memory(remote, tmp_path):

@@ -48,10 +48,10 @@ def _node_names(fleet, topic: str, publishers: bool = True) -> set[str]:
 def test_an_utterance_runs_the_primitive_on_the_servers_own_memory(robot):
     said = _said(robot)
     assert robot.probe.say("say hello there") == ["Executed 'say 'hello there''."]
-    assert robot.probe.wait_for(lambda: "pepper: hello there" in said, 5.0)
+    assert robot.probe.wait_for(lambda: "pepper: hello there" in said, 30.0)
     # greet is matched by functions: remotely that takes round trips on library/match
     assert robot.probe.say("greet Zoe") == ["Executed 'greet Zoe'."]
-    assert robot.probe.wait_for(lambda: "pepper: Hello Zoe, nice to meet you!" in said, 5.0)
+    assert robot.probe.wait_for(lambda: "pepper: Hello Zoe, nice to meet you!" in said, 30.0)
     # the dialogue's state is the memory the executor's graphs see: one memory per robot
     assert robot.probe.say("set the counter to 2") == ["Executed 'set the counter to 2'."]
     status = robot.run_until_done("count")  # counts from 0 to 5 on the server's memory
@@ -100,7 +100,7 @@ def test_a_library_switch_away_from_the_local_namespace_goes_remote(robot):
     assert robot.probe.set_parameter(im, "library", f"{robot.ns}/baxter").successful
     try:
         assert robot.probe.say("greet Max") == ["Executed 'greet Max'."]
-        assert robot.probe.wait_for(lambda: "baxter: Greetings, Max." in baxter_said, 5.0)
+        assert robot.probe.wait_for(lambda: "baxter: Greetings, Max." in baxter_said, 30.0)
         # remote now: the manager calls baxter's server over DDS
         call_topic = names.LIBRARY_CALL.resolve(f"{robot.ns}/baxter")
         assert "interactive_manager" in _node_names(robot, call_topic)
@@ -108,14 +108,14 @@ def test_a_library_switch_away_from_the_local_namespace_goes_remote(robot):
         assert robot.probe.set_parameter(im, "library", robot.ns).successful
     said = _said(robot)
     assert robot.probe.say("greet Ann") == ["Executed 'greet Ann'."]
-    assert robot.probe.wait_for(lambda: "pepper: Hello Ann, nice to meet you!" in said, 5.0)
+    assert robot.probe.wait_for(lambda: "pepper: Hello Ann, nice to meet you!" in said, 30.0)
 
 
 def test_teaching_by_dialogue_in_the_robot_process(robot):
     said = _said(robot)
     robot.teach_and_run("welcome", "welcome", [("greet Bob", "I should greet Bob?"),
                                                 ("say bye", "I should say 'bye'?")])
-    assert robot.probe.wait_for(lambda: "pepper: bye" in said, 5.0)
+    assert robot.probe.wait_for(lambda: "pepper: bye" in said, 30.0)
 
 
 def test_bad_dialogue_parameters_stop_the_robot_process_with_the_reason(tmp_path):

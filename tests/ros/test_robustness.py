@@ -115,7 +115,7 @@ def test_halt_cancels_the_running_primitive_on_its_server(fleet):
     assert status is not None and status.last_outcome == "cancelled", status
     # the server's sleep ended on its token, long before its 60 s: nothing is left sleeping
     cancelled = fleet.probe.wait_for(
-        lambda: [r for r in results if r.pid == "sleep" and not r.ok], 10.0)
+        lambda: [r for r in results if r.pid == "sleep" and not r.ok], 30.0)
     assert cancelled and "cancelled" in cancelled[0].error, results
     assert "pepper: woke up" not in _said(fleet)
 
@@ -136,7 +136,7 @@ def test_a_halt_condition_becoming_true_cancels_the_remote_primitive(fleet):
     status = fleet.probe.wait_outcome(run_id=running.run_id, timeout=20.0)
     assert status is not None and status.last_outcome == "halted", status
     assert fleet.probe.wait_for(lambda: [r for r in results if r.pid == "sleep" and not r.ok],
-                                10.0), results
+                                30.0), results
     assert "pepper: nap not halted" not in _said(fleet)
 
 
@@ -150,7 +150,7 @@ def test_after_stop_in_dialogue_nothing_the_run_started_still_sleeps(fleet):
     replies = fleet.probe.say("stop", replies=2, timeout=30.0)
     assert replies is not None and "I stopped running long_nap." in replies, replies
     # by the time the run is reported stopped, the server's sleep has answered (cancelled)
-    assert fleet.probe.wait_for(lambda: [r for r in results if r.pid == "sleep"], 5.0), results
+    assert fleet.probe.wait_for(lambda: [r for r in results if r.pid == "sleep"], 30.0), results
     assert fleet.probe.say("stop") == ["Nothing is running."]
 
 
@@ -168,7 +168,7 @@ def test_halt_subtask_stops_only_the_nested_graph_and_the_parent_goes_on(fleet):
     assert "long_nap" in response.message
     status = fleet.probe.wait_outcome(run_id=running.run_id, timeout=20.0)
     assert status is not None and status.last_outcome == "completed", status
-    assert fleet.probe.wait_for(lambda: "pepper: parent continued" in said, 10.0)
+    assert fleet.probe.wait_for(lambda: "pepper: parent continued" in said, 30.0)
     assert "pepper: woke up" not in said
     events = [e for e in fleet.probe.events if e.run_id == running.run_id]
     assert any(e.kind == "halted" and e.graph == "long_nap" for e in events)
@@ -193,7 +193,7 @@ def test_halt_stops_the_whole_run_and_halt_subtask_needs_a_nested_graph(fleet):
     assert fleet.probe.halt().success
     status = fleet.probe.wait_outcome(run_id=running_parent.run_id, timeout=20.0)
     assert status.last_outcome == "cancelled", status
-    assert fleet.probe.wait_for(lambda: "pepper: parent started" in said, 5.0)
+    assert fleet.probe.wait_for(lambda: "pepper: parent started" in said, 30.0)
     assert said.count("pepper: parent continued") == 1  # only the earlier subtask test's
 
 
@@ -214,7 +214,7 @@ def test_deeply_nested_arguments_never_end_the_executor(fleet):
     inline = fleet.probe.wait_outcome(run_id=rid, timeout=20.0)
     assert inline is not None and inline.last_outcome == "rejected" and inline.last_error
     assert fleet.probe.wait_for(lambda: [a for a in fleet.probe.answers
-                                         if a.request_id == rid and not a.accepted], 10.0)
+                                         if a.request_id == rid and not a.accepted], 30.0)
     reply = fleet.probe.say("run deep")
     assert reply and reply[0], reply
     if reply[0].startswith("Running"):

@@ -6,15 +6,20 @@ from ros_fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 
-CALL_TIMEOUT = 6.0
-"""Generous: right after start-up, DDS discovery on a loaded machine is slow; and three times the
+CALL_TIMEOUT = 10.0
+"""Generous: right after start-up, DDS discovery on a loaded machine is slow; and five times the
 description's 2 s liveliness lease, so a killed server's lapse is noticed before a call times out
-even when the machine is busy (at 4 s, 2 CPUs at load 7 once reported "still there")."""
+even when the machine is busy (at 4 s, 2 CPUs at load 7 once reported "still there"). A longer
+call_timeout only widens the margin for the lapse to be seen and delivered: the tests tell a
+lapse ("went away") from a timeout ("call_timeout") by the reason given, not by the time."""
+EXECUTOR_TIMEOUT = 5.0
+"""The watched manager's executor_timeout: ten heartbeats (0.5 s) and five watchdog ticks, so
+neither process starved of CPU for a few seconds is taken for a dead executor."""
 
 
 @pytest.fixture
 def lonely(tmp_path):
-    """An executor with a short call_timeout and a start-up graph, then its server
+    """An executor with call_timeout ``CALL_TIMEOUT`` and a start-up graph, then its server
     (``<ns>/robot``)."""
     f = make_fleet(tmp_path)
     f.probe.watch_said(f"{f.ns}/robot")
@@ -41,7 +46,7 @@ def _start_spinning(f):
         lambda s: s.seq > after[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
     assert running is not None, f.logs()
     assert f.probe.wait_for(
-        lambda: len([e for e in f.probe.events if e.run_id == running.run_id]) > 6, 10.0)
+        lambda: len([e for e in f.probe.events if e.run_id == running.run_id]) > 6, 30.0)
     return running
 
 
@@ -92,14 +97,17 @@ def test_startup_graph_runs_once_its_server_is_up(lonely):
 
 @pytest.fixture
 def watched(tmp_path):
-    """An executor with a fast heartbeat and an interactive manager that gives a silent
-    executor 2 s; their server is ``<ns>/robot``."""
+    """An executor with a fast heartbeat (0.5 s) and an interactive manager that gives a silent
+    executor ``EXECUTOR_TIMEOUT``; their server is ``<ns>/robot``. (The executor's call_timeout
+    is long: the nap's primitive is a call that outlasts executor_timeout.)"""
     f = make_fleet(tmp_path)
     f.server("robot", f"{f.ns}/robot", PEPPER)
     common = ["-r", f"__ns:={f.ns}", "-p", f"library:={f.ns}/robot",
               "-p", f"graph_dir:={f.graph_dir}"]
-    f.start("executor", "executor", [*common, "-p", "heartbeat_period:=0.5"])
-    f.start("im", "interactive_manager", [*common, "-p", "executor_timeout:=2.0"])
+    f.start("executor", "executor", [*common, "-p", "heartbeat_period:=0.5",
+                                     "-p", "call_timeout:=60.0"])
+    f.start("im", "interactive_manager", [*common, "-p", f"executor_timeout:={EXECUTOR_TIMEOUT}",
+                                          "-p", "call_timeout:=30.0"])  # to acknowledge a run
     f.ready_or_stopped(dialogue=True)
     yield f
     f.stop_all()
@@ -109,8 +117,8 @@ def test_a_long_primitive_is_not_mistaken_for_a_dead_executor(watched):
     f = watched
     count = len(f.probe.replies)
     assert f.probe.say("run nap") == ["Running nap."]
-    # the nap's one primitive takes 4 s, twice executor_timeout: the heartbeat covers it
-    assert f.probe.wait_for(lambda: len(f.probe.replies) > count + 1, 20.0), f.logs()
+    # the nap's one primitive takes 15 s, three times executor_timeout: the heartbeat covers it
+    assert f.probe.wait_for(lambda: len(f.probe.replies) > count + 1, 60.0), f.logs()
     assert f.probe.replies[count + 1] == "Finished running nap (completed).", f.probe.replies
 
 
@@ -122,7 +130,9 @@ def test_a_killed_executor_is_noticed_long_before_dds_forgets_it(watched):
         lambda s: s.seq > before[0] and s.state == "running" and s.graph == "spin_forever", 20.0)
     count = len(f.probe.replies)
     f.procs["executor"].kill()  # SIGKILL: its DDS participant lingers for the 20 s lease
-    assert f.probe.wait_for(lambda: len(f.probe.replies) > count, 15.0), f.logs()
+    # noticed by the heartbeat's silence (EXECUTOR_TIMEOUT), not by DDS forgetting the
+    # executor: then the reason would be "the executor went away"
+    assert f.probe.wait_for(lambda: len(f.probe.replies) > count, 30.0), f.logs()
     reply = f.probe.replies[count]
     assert reply.startswith("Could not find or run graph spin_forever"), reply
     assert "has not been heard from" in reply, reply
