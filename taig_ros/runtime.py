@@ -356,15 +356,20 @@ def spin_until_shutdown(executor: Any,
 def shutdown_executor(executor: Any, timeout: float = 5.0) -> None:
     """Shut ``executor`` down and wait (bounded) for every thread spinning it to leave rclpy.
 
-    A MultiThreadedExecutor raises its callbacks' errors at its next ``spin_once``; one cut
-    short by the shutdown itself (rclpy's "cannot use Destroyable because destruction was
-    requested") would be printed at exit as an exception "never retrieved", so it is taken
-    here: the shutdown is what ended it. Any other error is printed with what it is.
+    A MultiThreadedExecutor's callbacks may still be running when ``shutdown`` returns (rclpy
+    7.1 does not wait for them), and it raises their errors only at its next ``spin_once``: one
+    cut short by the shutdown (rclpy's "cannot use Destroyable because destruction was
+    requested") would be printed at exit as an exception "never retrieved". So the callbacks
+    are waited for (within ``timeout``) and their errors taken here; any error other than
+    that one is printed with what it is.
     """
     from rclpy.exceptions import InvalidHandle
 
+    end = time.monotonic() + timeout
     executor.shutdown(timeout_sec=timeout)
     for task in list(getattr(executor, "_futures", ())):  # MultiThreadedExecutor's callbacks
+        while not task.done() and time.monotonic() < end:
+            time.sleep(0.005)
         error = task.exception() if task.done() else None
         if error is not None and not isinstance(error, InvalidHandle):
             print(f"a ROS callback failed as its executor shut down: {type(error).__name__}: "
