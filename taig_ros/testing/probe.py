@@ -19,6 +19,17 @@ _NUMBERS = itertools.count(1)
 """Probes of one process get node names of their own (rosout warns of a name used twice)."""
 
 
+def _in_order() -> Any:
+    """A callback group for one watched topic: its messages are taken one at a time, in the
+    order they came. (The probe spins a MultiThreadedExecutor, and rclpy lets a subscription's
+    next message be taken as soon as the previous one is: in a shared reentrant group, a later
+    message's callback could append before an earlier one's under CPU load — seen: a burst's
+    reply 212 recorded before 211. Other topics, clients and services still run in parallel.)"""
+    from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+
+    return MutuallyExclusiveCallbackGroup()
+
+
 class Probe:
     """Drive an executor (namespace ``ns``) and interactive manager, watch robots' ``said``."""
 
@@ -70,7 +81,7 @@ class Probe:
 
         self._subs.append(self.node.create_subscription(
             self._String, topic, on_message, endpoint.qos.to_profile(),
-            callback_group=self.group))
+            callback_group=_in_order()))
 
     def watch(self, topic: str, endpoint: Any) -> list[Any]:
         """Collect every envelope of ``endpoint``'s payload type arriving on ``topic`` from
@@ -89,7 +100,7 @@ class Probe:
 
         self._subs.append(self.node.create_subscription(
             self._String, topic, on_message, qos or names.DIALOGUE_REPLY.qos.to_profile(),
-            callback_group=self.group))
+            callback_group=_in_order()))
 
     def watch_said(self, robot_ns: str) -> list[str]:
         """Collect what the fake robot in ``robot_ns`` says (its ``said`` topic)."""

@@ -10,12 +10,11 @@ import itertools
 import os
 import time
 import uuid
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from taig_core import Graph, save_graph
+from taig_ros.runtime import domain_for
 from taig_ros.supervisor import ManagedProcess, NodeSpec, Supervisor
 from taig_ros.testing.probe import Probe
 
@@ -30,8 +29,8 @@ _domains = itertools.count()
 
 
 def next_domain_id() -> int:
-    """A ROS domain id for one fixture (Fast DDS allows 0..232 on Linux)."""
-    return 10 + (os.getpid() * 7 + 31 * next(_domains)) % 200
+    """A ROS domain id for one fixture (one of runtime.SAFE_DOMAINS)."""
+    return domain_for(os.getpid() * 7 + 31 * next(_domains))
 
 
 def write_graphs(directory: Path) -> None:
@@ -246,35 +245,6 @@ def say_until_answered(probe: Probe, text: str, timeout: float = START_TIMEOUT) 
         return probe.replies[start]
 
 
-class OrderedProbe(Probe):
-    """A :class:`Probe` that takes each topic's messages in the order they came.
-
-    The probe spins a MultiThreadedExecutor, and its subscriptions share one reentrant callback
-    group: rclpy lets a subscription's next message be taken as soon as the previous one is,
-    so under CPU load a later message's callback can append before an earlier one's (seen: a
-    burst's reply 212 recorded before 211, event seq 23 before 21). Here every subscription
-    gets a mutually exclusive group of its own: one message at a time per topic, taken in
-    order; other topics, clients and services still run in parallel."""
-
-    def _watch(self, topic: str, endpoint: Any, into: list[Any]) -> None:
-        with self._own_group():
-            super()._watch(topic, endpoint, into)
-
-    def _text_watch(self, topic: str, into: list[str], qos: Any = None) -> None:
-        with self._own_group():
-            super()._text_watch(topic, into, qos)
-
-    @contextmanager
-    def _own_group(self):
-        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-
-        shared, self.group = self.group, MutuallyExclusiveCallbackGroup()
-        try:
-            yield
-        finally:
-            self.group = shared
-
-
 def make_fleet(tmp_path: Path) -> Fleet:
     domain = next_domain_id()
     ns = f"/t{uuid.uuid4().hex[:8]}"
@@ -283,5 +253,5 @@ def make_fleet(tmp_path: Path) -> Fleet:
     log_dir = tmp_path / "logs"
     log_dir.mkdir(exist_ok=True)
     supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
-    probe = OrderedProbe(domain, ns)
+    probe = Probe(domain, ns)
     return Fleet(domain, ns, graph_dir, log_dir, supervisor, probe)

@@ -187,13 +187,13 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
     from ros_fleet import (
         MEMORY,
         PEPPER,
-        OrderedProbe,
         next_domain_id,
         say_until_answered,
         write_graphs,
     )
 
     from taig_ros.supervisor import node_environment
+    from taig_ros.testing.probe import Probe
 
     ns = f"/launch{uuid.uuid4().hex[:8]}"
     write_graphs(tmp_path / "graphs")
@@ -237,7 +237,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         assert [line.split()[1] for line in ups] == [
             f"{ns[1:]}.pepper.primitive_server", f"{ns[1:]}.executor"]
         assert len(_processes_mentioning(ns)) == 2
-        probe = OrderedProbe(domain, ns)
+        probe = Probe(domain, ns)
         said = probe.watch_said(f"{ns}/pepper")
         # "up" is the server's node in the graph; its description may reach the executor a
         # little later, and a run sent before that is refused: send again until one completes
@@ -253,7 +253,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         assert status is not None and status.last_outcome == "completed", status
         assert probe.wait_for(lambda: "pepper: ready" in said, 10.0), said
         # the robot process hosts pepper's dialogue: its primitive runs there, its run here
-        robot = OrderedProbe(domain, f"{ns}/pepper")
+        robot = Probe(domain, f"{ns}/pepper")
         try:
             # said again only if unanswered for long, and every "say hi" answered before
             # "run noop", so its replies are that utterance's
