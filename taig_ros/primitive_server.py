@@ -48,8 +48,10 @@ keyword-only ``token`` and made current (:func:`taig_core.current_token`) for on
 It fires when the caller sends ``op: cancel`` for the call (halt, cancel, timeout) or when the
 call's deadline has passed (its caller gave up or died).
 
-A server in the same namespace as another one logs an error naming both instances; calls
-addressed to the other instance (``server_instance``) are not run here.
+A server in the same namespace as another one logs an error naming both instances, and
+publishes its description once more, so that the other one learns of it even if it missed the
+latched copy; calls addressed to the other instance (``server_instance``) are not run here.
+Clients follow the newest instance (:class:`~taig_ros.remote_library.LibraryClient`).
 
 **The robot process** (ROS 2 composition, as a component container holds a robot's nodes)::
 
@@ -242,6 +244,10 @@ class PrimitiveServer(LeanNode):
         if description.instance_id == self.instance_id or description.instance_id in self._others:
             return
         self._others.add(description.instance_id)
+        # Announce ourselves again, live: a server that started after us may have missed our
+        # latched description (a late joiner does not always get it), and must learn of us too.
+        # Its clients keep following the newer one (LibraryClient ignores an older instance).
+        publish(self._description_pub, self.description)
         self.get_logger().error(
             f"another primitive server serves this namespace: {description.server} (instance "
             f"{description.instance_id[:8]}, library {description.library}); this is instance "

@@ -158,6 +158,7 @@ class LibraryClient:
         self._pending: dict[str, _Waiter] = {}
         self._lock = threading.Lock()
         self._description: LibraryDescription | None = None
+        self._instances: set[str] = set()  # every server instance described so far
         self.description_listeners: list[Any] = []
         """Callables given each new description (on an executor thread of ``node``)."""
         self._described = threading.Event()
@@ -193,6 +194,10 @@ class LibraryClient:
     def _on_description(self, description: LibraryDescription) -> None:
         with self._lock:
             previous = self._description
+            if previous is not None and description.instance_id != previous.instance_id and \
+                    description.instance_id in self._instances:
+                return  # an older server of two re-announcing itself: keep the newest
+            self._instances.add(description.instance_id)
             self._description = description
             self._gone = None
             if previous is not None and previous.instance_id != description.instance_id:
