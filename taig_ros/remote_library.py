@@ -77,6 +77,12 @@ from .runtime import hand_over, on_spinning_thread, wait_until
 LIVENESS_POLL = 0.1
 """While waiting for an answer, how often to check that the server is still matched (s)."""
 MATCH_POLL = 0.005
+LAPSE_GRACE = 2.0
+"""Seconds a liveliness lapse must last before the server counts as gone (calls in flight fail
+with "went away", new runs are refused). A live server may lapse for a moment and assert
+itself again — seen: a 70 ms lapse right after the executor switched to a server that had run
+for 35 s, which failed the demo's first call — while a dead one stays lapsed: with the 2 s
+lease, a killed server is given up on about 4 s after it died, well inside ``call_timeout``."""
 CANCEL_GRACE = 2.0
 """After cancelling a call, how long to wait for the server's answer before giving up (s)."""
 
@@ -167,6 +173,7 @@ class LibraryClient:
                                              names.LIBRARY_MATCH.resolve(ns))
         self._alive: bool | None = None  # the description writer's liveliness (None: unknown)
         self._gone: str | None = None  # why the followed server is known to be gone
+        self._lapsed_since: float | None = None  # monotonic time its liveliness lapsed
         self._result_sub = envelope_subscription(
             node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
             self.result_topic)
@@ -199,7 +206,7 @@ class LibraryClient:
                 return  # an older server of two re-announcing itself: keep the newest
             self._instances.add(description.instance_id)
             self._description = description
-            self._gone = None
+            self._gone, self._lapsed_since = None, None
             if previous is not None and previous.instance_id != description.instance_id:
                 # a restart, or a second server: calls waiting on the old instance are lost
                 lost = (f"the primitive server at {self.namespace} went away (instance "
@@ -226,14 +233,15 @@ class LibraryClient:
         with self._lock:
             was_alive, self._alive = self._alive, alive
             if not alive:
+                # gone only once the lapse has lasted LAPSE_GRACE (gone_reason); waiting calls
+                # look again every LIVENESS_POLL
                 self._gone = lapsed
-                for waiter in self._pending.values():
-                    waiter.lost = self._gone
-                    waiter.event.set()
+                if self._lapsed_since is None:
+                    self._lapsed_since = time.monotonic()
             elif self._gone == lapsed:
                 # A lapse that ends (the writer asserted itself again, e.g. after its host was
                 # starved of CPU for a lease) is not a server gone for good.
-                self._gone = None
+                self._gone, self._lapsed_since = None, None
         if was_alive is not None and was_alive != alive:
             self.node.get_logger().warning(
                 f"primitive server at {self.namespace}: liveliness "
@@ -256,11 +264,15 @@ class LibraryClient:
         """True while a server subscribes to our calls, publishes its description, and (once
         known) asserts its liveliness. (Its publisher of our reply topic appears with our first
         request; the server waits for our reader before answering.)"""
-        return self._alive is not False and self._matched(self._call_pub)
+        return self.gone_reason() is None and self._matched(self._call_pub)
 
     def gone_reason(self) -> str | None:
-        """Why the followed server is known to be gone (liveliness lapsed, replaced), or None."""
+        """Why the followed server is known to be gone (liveliness lapsed for ``LAPSE_GRACE``,
+        replaced), or None."""
         with self._lock:
+            if self._lapsed_since is not None and \
+                    time.monotonic() - self._lapsed_since < LAPSE_GRACE:
+                return None  # a moment's lapse: it may come back
             return self._gone
 
     # --- requests --------------------------------------------------------------------------

@@ -248,17 +248,47 @@ def test_a_regex_matched_utterance_needs_no_matching_round_trip(remote):
         node.destroy_subscription(sub)
 
 
-def test_a_liveliness_lapse_that_ends_is_not_a_server_gone_for_good(remote):
-    """A writer starved of CPU for a lease lapses, then asserts itself again: the client says
-    "went away" only while the lapse lasts (a lasting lapse is test_server_loss's SIGKILL)."""
+def test_a_liveliness_lapse_that_ends_is_not_a_server_gone_for_good(remote, monkeypatch):
+    """A writer starved of CPU for a lease lapses, then asserts itself again: a moment's lapse
+    is not "gone" at all, and the client says "went away" only once it has lasted LAPSE_GRACE
+    and while it lasts (a lasting lapse is test_server_loss's SIGKILL)."""
     from types import SimpleNamespace
 
+    from taig_ros import remote_library
+
+    monkeypatch.setattr(remote_library, "LAPSE_GRACE", 0.3)
     client, _, _ = remote
     assert client.gone_reason() is None
     client._on_liveliness(SimpleNamespace(alive_count=0, not_alive_count=1))
+    assert client.gone_reason() is None and client.server_present()  # it may come back
+    time.sleep(0.4)  # past the grace, still lapsed
     assert "went away" in (client.gone_reason() or "")
     assert not client.server_present()
     client._on_liveliness(SimpleNamespace(alive_count=1, not_alive_count=0))
     assert client.gone_reason() is None
     assert client.server_present()
     client.call("say", ["still here"])  # raises ServerUnavailable while "gone"
+
+
+def test_a_call_in_flight_outlives_a_moments_lapse(remote):
+    """A lapse that ends within LAPSE_GRACE (seen: 70 ms, just after a client matched a
+    server) does not fail the call that is waiting for its answer."""
+    from types import SimpleNamespace
+
+    client, _, _ = remote
+    outcome: dict = {}
+
+    def call() -> None:
+        try:
+            outcome["value"] = client.call("sleep", [1.0], timeout=30.0)
+        except Exception as exc:  # noqa: BLE001 - recorded for the test
+            outcome["error"] = f"{type(exc).__name__}: {exc}"
+
+    caller = threading.Thread(target=call, daemon=True)
+    caller.start()
+    time.sleep(0.2)  # the call is under way (it sleeps 1 s on the server)
+    client._on_liveliness(SimpleNamespace(alive_count=0, not_alive_count=1))
+    time.sleep(0.2)
+    client._on_liveliness(SimpleNamespace(alive_count=1, not_alive_count=0))
+    caller.join(40)
+    assert "error" not in outcome and "value" in outcome, outcome
