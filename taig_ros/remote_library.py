@@ -172,7 +172,6 @@ class LibraryClient:
         self._match_pub = envelope_publisher(node, names.LIBRARY_MATCH,
                                              names.LIBRARY_MATCH.resolve(ns))
         self._alive: bool | None = None  # the description writer's liveliness (None: unknown)
-        self._gone: str | None = None  # why the followed server is known to be gone
         self._lapsed_since: float | None = None  # monotonic time its liveliness lapsed
         self._result_sub = envelope_subscription(
             node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
@@ -206,7 +205,7 @@ class LibraryClient:
                 return  # an older server of two re-announcing itself: keep the newest
             self._instances.add(description.instance_id)
             self._description = description
-            self._gone, self._lapsed_since = None, None
+            self._lapsed_since = None
             if previous is not None and previous.instance_id != description.instance_id:
                 # a restart, or a second server: calls waiting on the old instance are lost
                 lost = (f"the primitive server at {self.namespace} went away (instance "
@@ -228,20 +227,17 @@ class LibraryClient:
 
     def _on_liveliness(self, info: Any) -> None:
         alive = info.alive_count > 0
-        lapsed = (f"the primitive server at {self.namespace} went away (its liveliness "
-                  "lapsed)")
         with self._lock:
             was_alive, self._alive = self._alive, alive
             if not alive:
                 # gone only once the lapse has lasted LAPSE_GRACE (gone_reason); waiting calls
                 # look again every LIVENESS_POLL
-                self._gone = lapsed
                 if self._lapsed_since is None:
                     self._lapsed_since = time.monotonic()
-            elif self._gone == lapsed:
+            else:
                 # A lapse that ends (the writer asserted itself again, e.g. after its host was
                 # starved of CPU for a lease) is not a server gone for good.
-                self._gone, self._lapsed_since = None, None
+                self._lapsed_since = None
         if was_alive is not None and was_alive != alive:
             self.node.get_logger().warning(
                 f"primitive server at {self.namespace}: liveliness "
@@ -267,13 +263,13 @@ class LibraryClient:
         return self.gone_reason() is None and self._matched(self._call_pub)
 
     def gone_reason(self) -> str | None:
-        """Why the followed server is known to be gone (liveliness lapsed for ``LAPSE_GRACE``,
-        replaced), or None."""
+        """Why the followed server is known to be gone (its liveliness has lapsed for
+        ``LAPSE_GRACE``), or None. (A replaced server fails its waiting calls directly.)"""
         with self._lock:
-            if self._lapsed_since is not None and \
+            if self._lapsed_since is None or \
                     time.monotonic() - self._lapsed_since < LAPSE_GRACE:
-                return None  # a moment's lapse: it may come back
-            return self._gone
+                return None  # alive, or a moment's lapse: it may come back
+        return f"the primitive server at {self.namespace} went away (its liveliness lapsed)"
 
     # --- requests --------------------------------------------------------------------------
     def _on_answer(self, message: PrimitiveResult | TextMatchResult) -> None:
