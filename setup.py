@@ -35,8 +35,8 @@ setup(
     packages=find_packages(
         include=["taig_core*", "taig_ros*", "taig_interfaces_py*", "sim_robots*", "cqi_learning*"]
     ),
-    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["gpsr/*.lark"],
-                  "taig_ros": ["inspector/static/*"]},
+    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["tasks/gpsr/language/*.lark"],
+                  "taig_ros": ["tools/inspector/static/*"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
@@ -69,19 +69,19 @@ setup(
     entry_points={
         "console_scripts": [
             "taig = taig_core.cli:main",
-            "primitive_server = taig_ros.primitive_server:main",
-            "executor = taig_ros.executor_node:main",
-            "interactive_manager = taig_ros.interactive_manager_node:main",
-            "robot_sim = sim_robots.bridge:main",
-            "human_partner = sim_robots.human_partner:main",
+            "primitive_server = taig_ros.nodes.primitive_server:main",
+            "executor = taig_ros.nodes.executor:main",
+            "interactive_manager = taig_ros.nodes.interactive_manager:main",
+            "robot_sim = sim_robots.world.bridge:main",
+            "human_partner = sim_robots.tasks.matching_game.human_partner:main",
             "taig-learn = cqi_learning.cli:main",
-            "taig-gpsr = sim_robots.gpsr.cli:main",
-            "frame_parser = sim_robots.gpsr.frame_parser_node:main",
-            "gpsr_sim = sim_robots.gpsr_task.house_node:main",
-            "inspector = taig_ros.inspector.node:main",
-            "taig-replay = taig_ros.recording.replay:main",
+            "taig-gpsr = sim_robots.tasks.gpsr.cli:main",
+            "frame_parser = sim_robots.tasks.gpsr.language.frame_parser_node:main",
+            "gpsr_sim = sim_robots.tasks.gpsr.sim_node.node:main",
+            "inspector = taig_ros.tools.inspector.node:main",
+            "taig-replay = taig_ros.tools.recording.replay:main",
         ],
-        "taig.commands": ["replay = taig_ros.recording.replay:main"],
+        "taig.commands": ["replay = taig_ros.tools.recording.replay:main"],
     },
     zip_safe=True,
 )

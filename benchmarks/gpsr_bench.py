@@ -8,7 +8,7 @@ Two peers run on the same sentences in the same process:
 * ``lex only``: the parser's first stage alone (normalising and lexing into words and arena
   phrases), so the ratio says what the grammar itself costs;
 * ``gc as is``: the same parse with the cyclic collector left to itself (without
-  :mod:`sim_robots.gpsr.parser`'s collection of each parse's forest), which is where the tail
+  :mod:`sim_robots.tasks.gpsr.language.parser`'s collection of each parse's forest), which is where the tail
   came from.
 
 Each figure is the best of ``--repeat`` runs (by total CPU time). CPU time (this process's) is
@@ -25,9 +25,9 @@ import time
 from collections.abc import Callable
 from unittest import mock
 
-from sim_robots.gpsr import FrameParser, load_arena, normalise
-from sim_robots.gpsr import parser as parser_module
-from sim_robots.gpsr.generator import CommandGenerator
+from sim_robots.tasks.gpsr.language import FrameParser, load_arena, normalise
+from sim_robots.tasks.gpsr.language import parser as parser_module
+from sim_robots.tasks.gpsr.language.generator import CommandGenerator
 
 TARGET_MS = 10.0
 

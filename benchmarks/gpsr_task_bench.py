@@ -1,17 +1,17 @@
 """Per-frame success of the GPSR task on seeded generated commands, in the PyBullet house.
 
-Commands come from the arena's generator (:mod:`sim_robots.gpsr.generator`, seeded), three per
+Commands come from the arena's generator (:mod:`sim_robots.tasks.gpsr.language.generator`, seeded), three per
 episode as the thesis's parent graph (Listing 4.2) takes them, each episode in a fresh house.
 The house is the given scenario fitted to the episode's commands (:func:`fit_scenario`, seeded
 by the same seed): a person a command names waits where the command says; a person a command
 describes by a gesture, pose or gender in a room is put there half the time; an object a
 command looks for at a placement lies there most of the time — so a command is not right just
 because what it asks about is absent. The robot is
-:class:`~sim_robots.gpsr_task.house_robot.HouseRobotWorld` (in process, no ROS), the scripted
-operator that of :func:`~sim_robots.gpsr_task.episode.run_commands`: it answers the robot's
+:class:`~sim_robots.tasks.gpsr.house_robot.HouseRobotWorld` (in process, no ROS), the scripted
+operator that of :func:`~sim_robots.tasks.gpsr.episode.run_commands`: it answers the robot's
 questions at the start, presses Stop Subtask when a subtask has made no progress for
 ``--stuck-after`` wall seconds, and ends the run when the robot is stuck with no subtask to
-stop. The referee (:mod:`sim_robots.gpsr_task.referee`) scores each command against the
+stop. The referee (:mod:`sim_robots.tasks.gpsr.referee`) scores each command against the
 ground truth of the house before and after it. Usage::
 
     .venv/bin/python benchmarks/gpsr_task_bench.py [--commands 30] [--seed 1] [--scenario episode_1]
@@ -19,7 +19,7 @@ ground truth of the house before and after it. Usage::
 
 With ``--ros`` each episode runs over ROS instead: the fleet of ``config/launch/gpsr.launch.yaml``
 (house simulator, frame parser, primitive server, executor) with the fitted scenario written to
-a file, the operator and referee of :func:`~sim_robots.gpsr_task.ros_episode.run_commands_ros`
+a file, the operator and referee of :func:`~sim_robots.tasks.gpsr.ros_episode.run_commands_ros`
 — the same table, from the robot's topics.
 
 A benchmark, not a test: it prints one line per command, then a table frame -> family, n,
@@ -36,22 +36,22 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-from sim_robots.gpsr import FrameParser, load_arena
-from sim_robots.gpsr.arena import Arena
-from sim_robots.gpsr.generator import CommandGenerator
-from sim_robots.gpsr.grammar import CommandGrammar
-from sim_robots.gpsr_task.episode import EpisodeResult, run_commands
-from sim_robots.gpsr_task.fitting import fit_scenario, scenario_yaml
-from sim_robots.gpsr_task.house_map import load_house_map
-from sim_robots.gpsr_task.navigation import Planner
-from sim_robots.gpsr_task.referee import RULES
-from sim_robots.gpsr_task.scenario import Scenario, load_scenario
+from sim_robots.tasks.gpsr.episode import EpisodeResult, run_commands
+from sim_robots.tasks.gpsr.fitting import fit_scenario, scenario_yaml
+from sim_robots.tasks.gpsr.house_map import load_house_map
+from sim_robots.tasks.gpsr.language import FrameParser, load_arena
+from sim_robots.tasks.gpsr.language.arena import Arena
+from sim_robots.tasks.gpsr.language.generator import CommandGenerator
+from sim_robots.tasks.gpsr.language.grammar import CommandGrammar
+from sim_robots.tasks.gpsr.navigation import Planner
+from sim_robots.tasks.gpsr.referee import RULES
+from sim_robots.tasks.gpsr.scenario import Scenario, load_scenario
 
 
 def _over_ros(arena: Arena, house_map, scenario: Scenario, commands: list[str],
               parser: FrameParser, opts) -> EpisodeResult:
     """One episode over ROS: ``scenario`` written to a file for the fleet."""
-    from sim_robots.gpsr_task.ros_episode import RosSettings, run_commands_ros
+    from sim_robots.tasks.gpsr.ros_episode import RosSettings, run_commands_ros
 
     with tempfile.TemporaryDirectory(prefix="gpsr_bench_") as tmp:
         path = Path(tmp) / "scenario.yaml"

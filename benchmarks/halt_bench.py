@@ -2,9 +2,9 @@
 
 Processes, all under the project's supervisor, on loopback in one private ROS domain: the
 simulated Pepper (``robot_sim``, the demo's game scene), a ``primitive_server`` in ``/pepper``
-hosting Pepper's memory (:class:`sim_robots.pepper.PepperMemory`, whose ``drive_for`` follows the
+hosting Pepper's memory (:class:`sim_robots.tasks.matching_game.pepper.PepperMemory`, whose ``drive_for`` follows the
 call's cancel token) with one ``drive_for seconds vx wz`` primitive
-(:class:`sim_robots.pepper.PepperDriveLibrary`), and an ``executor`` bound to it; with
+(:class:`sim_robots.tasks.matching_game.pepper.PepperDriveLibrary`), and an ``executor`` bound to it; with
 ``--load N``, N CPU-bound processes.
 
 Each round runs a one-node graph that drives the base for 60 s, waits until the simulator's
@@ -117,13 +117,13 @@ class Watcher:
 def start_fleet(supervisor: Any, graph_dir: Path, load: int) -> None:
     """The simulated Pepper, its primitive server with the drive library, the executor and
     ``load`` busy loops, all under ``supervisor``; returns once each is up."""
-    from sim_robots.game_runner import executor_spec, game_node_specs
-    from taig_ros.supervisor import NodeSpec
+    from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
+    from taig_ros.tools.supervisor import NodeSpec
 
     sim = game_node_specs("pepper", seed=3, out_dir=str(graph_dir.parent))[0]
     server = NodeSpec("pepper_server", "primitive_server", NS,
-                      {"library": "sim_robots.pepper:PepperDriveLibrary",
-                       "memory": "sim_robots.pepper:PepperMemory"},
+                      {"library": "sim_robots.tasks.matching_game.pepper:PepperDriveLibrary",
+                       "memory": "sim_robots.tasks.matching_game.pepper:PepperMemory"},
                       node_name="primitive_server", ready_timeout=START_TIMEOUT)
     executor = executor_spec(NS, str(graph_dir))
     supervisor.start_all([sim, server, executor])
@@ -222,7 +222,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--halts must be at least 1 and --load at least 0")
     from taig_core import Graph, save_graph
     from taig_ros.runtime import choose_domain, configure_environment
-    from taig_ros.supervisor import Supervisor, SupervisorError
+    from taig_ros.tools.supervisor import Supervisor, SupervisorError
 
     configure_environment()
     domain_id = choose_domain()

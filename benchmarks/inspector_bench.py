@@ -51,9 +51,9 @@ DOMAIN = choose_domain()
 
 from taig_core import Graph, Outcome, save_graph  # noqa: E402
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus  # noqa: E402
-from taig_ros.executor_node import STATUS_NODE_PERIOD  # noqa: E402
-from taig_ros.supervisor import NodeSpec, Supervisor  # noqa: E402
+from taig_ros.nodes.executor import STATUS_NODE_PERIOD  # noqa: E402
 from taig_ros.testing.probe import Probe  # noqa: E402
+from taig_ros.tools.supervisor import NodeSpec, Supervisor  # noqa: E402
 
 FAKES = "taig_ros.testing.fake_robots"
 ROBOTS = {"/bench_a": True, "/bench_b": False}
@@ -150,7 +150,7 @@ def flood(probe: Probe, url: str, record: Path, events: int, rate: float,
     from mcap_ros2.decoder import DecoderFactory
 
     from taig_interfaces_py import EventBatch, decode, names, unbatch
-    from taig_ros.endpoints import Outbox, wait_for_reader
+    from taig_ros.transport.endpoints import Outbox, wait_for_reader
 
     status_pub = probe.publisher(f"{FLOOD}/executor/status", names.EXECUTOR_STATUS.qos.to_profile())
     events_pub = probe.publisher(f"{FLOOD}/executor/events", names.EXECUTOR_EVENTS.qos.to_profile())
@@ -245,8 +245,8 @@ def game(rounds: int, pairs: int, seed: int, game_timeout: float) -> int:
 
     from std_msgs.msg import String
 
-    from sim_robots.game_runner import executor_spec, game_node_specs
-    from taig_ros.inspector.demo import inspector_spec
+    from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
+    from taig_ros.tools.inspector.demo import inspector_spec
 
     graphs = root_dir / "config" / "graphs"
     robot = "pepper"

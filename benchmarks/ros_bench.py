@@ -1,6 +1,6 @@
 """ROS round trips of the TAIG nodes beside plain rclpy, every path between separate processes.
 
-Processes (all started here through the project's one launcher, :mod:`taig_ros.supervisor`,
+Processes (all started here through the project's one launcher, :mod:`taig_ros.tools.supervisor`,
 all on loopback in one private ROS domain):
 
 * a plain-rclpy *baseline* server (this script with ``--baseline-server``): a String echo and a
@@ -16,7 +16,7 @@ all on loopback in one private ROS domain):
   ``/bench_robot``: a second fake Pepper server with the robot's interactive manager hosted on
   the same executor, using the server's library and memory directly;
 * for the halt measurement: a ``primitive_server`` in ``/bench_pepper`` hosting the simulated
-  Pepper's memory (``sim_robots.pepper:PepperMemory``) with a ``drive_for`` primitive, and an
+  Pepper's memory (``sim_robots.tasks.matching_game.pepper:PepperMemory``) with a ``drive_for`` primitive, and an
   ``executor`` pointed at it;
 * with ``--load N``: N CPU-bound processes (busy loops), as a robot computer running perception
   and a simulator has.
@@ -27,7 +27,7 @@ all see the same machine:
 
 (a) plain rclpy String ping-pong (publish, wait for the echo);
 (b) plain rclpy Trigger call (``call_async`` + an event);
-(c) a proxied primitive call (:class:`taig_ros.remote_library.LibraryClient`, what the
+(c) a proxied primitive call (:class:`taig_ros.transport.remote_library.LibraryClient`, what the
     executor's proxy library does for every node of a graph);
 (c') the proxied call the utterance below makes: ``say hello`` (the fake robot publishes
     what it says on ``<ns>/said``, which this client hears, as a speech listener would);
@@ -81,7 +81,7 @@ START_TIMEOUT = 120.0
 
 class DriveLibrary(BasePrimitiveLibrary):
     """The simulated Pepper's base as one primitive, ``drive_for seconds vx wz``; halt aware,
-    as :meth:`sim_robots.pepper.PepperMemory.drive_for` follows the call's cancel token."""
+    as :meth:`sim_robots.tasks.matching_game.pepper.PepperMemory.drive_for` follows the call's cancel token."""
 
     def library_name(self) -> str:
         return "Bench_Drive_Library"
@@ -183,9 +183,9 @@ class Client:
         from std_srvs.srv import Trigger
 
         from taig_interfaces_py import names
-        from taig_ros.remote_library import LibraryClient
         from taig_ros.runtime import SpinThread
         from taig_ros.testing.probe import Probe
+        from taig_ros.transport.remote_library import LibraryClient
 
         rclpy.init()
         self.String, self.Trigger = String, Trigger
@@ -459,7 +459,7 @@ def main() -> int:
     if options.baseline_relay:
         baseline_relay()
         return 0
-    from taig_ros.supervisor import NodeSpec, Supervisor
+    from taig_ros.tools.supervisor import NodeSpec, Supervisor
 
     client = None
     with tempfile.TemporaryDirectory(prefix="ros_bench_") as tmp:
@@ -487,7 +487,7 @@ def main() -> int:
                  **{"dialogue.graph_dir": str(graph_dir)})
             if options.halts:
                 node("pepper", "primitive_server", PEPPER_NS, library="ros_bench:DriveLibrary",
-                     memory="sim_robots.pepper:PepperMemory")
+                     memory="sim_robots.tasks.matching_game.pepper:PepperMemory")
                 node("executor", "executor", EXEC_NS, library=PEPPER_NS,
                      graph_dir=str(graph_dir))
             supervisor.wait_ready(baseline)

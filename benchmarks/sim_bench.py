@@ -21,7 +21,7 @@ Two measurements in the same run, so the figures can be compared:
 
     .venv/bin/python benchmarks/sim_bench.py [--pairs 3] [--seed 5] [--robots pepper,baxter,tiago]
 
-``--robots`` defaults to every registered robot (:func:`sim_robots.profiles.robot_names`).
+``--robots`` defaults to every registered robot (:func:`sim_robots.robots.profiles.robot_names`).
 
 The figures depend on the machine and on what else runs on it: compare the ratios to the
 bare renderer measured in the same run.
@@ -47,11 +47,11 @@ def bare(robot: str, renderer: str, steps: int = 500,
          images: int = 15) -> tuple[float, float, float]:
     """(steps/s, images/s, images/s of the renderer's general path) of one world in this
     process, every image rendered: the robot camera's own path
-    (:meth:`~sim_robots.world.World.render_robot_camera`, which the game uses) and
-    :meth:`~sim_robots.world.Renderer.render` with textures in view (EGL's shadow-map pass
+    (:meth:`~sim_robots.world.world.World.render_robot_camera`, which the game uses) and
+    :meth:`~sim_robots.world.world.Renderer.render` with textures in view (EGL's shadow-map pass
     included)."""
-    from sim_robots.config import RobotConfig
-    from sim_robots.world import World
+    from sim_robots.world.config import RobotConfig
+    from sim_robots.world.world import World
 
     with World(RobotConfig.load(robot), renderer=renderer) as world:
         if world.renderer.name != renderer:
@@ -99,9 +99,9 @@ def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
-    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
+    from sim_robots.tasks.matching_game.runner import GameObserver, executor_spec, game_node_specs
     from taig_core import Outcome
-    from taig_ros.supervisor import Supervisor
+    from taig_ros.tools.supervisor import Supervisor
 
     out = Path(tempfile.mkdtemp(prefix="sim_bench_"))
     specs = [spec for robot in robots
@@ -148,8 +148,8 @@ def in_game(robots: list[str], pairs: int, seed: int) -> dict[str, dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from sim_robots.config import RobotConfig
-    from sim_robots.profiles import robot_names
+    from sim_robots.robots.profiles import robot_names
+    from sim_robots.world.config import RobotConfig
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pairs", type=int, default=3)

@@ -15,7 +15,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sim_robots.search_and_deliver import (  # noqa: E402
+from sim_robots.tasks.search_and_deliver.library import (  # noqa: E402
     FakeRobot,
     SearchAndDeliverLibrary,
     SearchAndDeliverMemory,

@@ -5,7 +5,7 @@ config/gpsr/scenarios/) serves three commands from the arena's generator (seeded
 scripted stuck case: a guide command whose start nobody tells it (the person is not in the
 house), so the robot waits for an answer until the scripted operator presses Stop Subtask and
 the parent goes on. The scenario is fitted to the generated commands
-(:mod:`sim_robots.gpsr_task.fitting`, seeded; ``--no-fit`` plays it as it is): the people and
+(:mod:`sim_robots.tasks.gpsr.fitting`, seeded; ``--no-fit`` plays it as it is): the people and
 objects they ask about are put where they ask, most of the time. For each
 command it prints the command, its frame, the subtask graph, the outcome and the referee's
 score; it writes ``gpsr_map.png`` (the house from above with the robot's path) and
@@ -33,13 +33,13 @@ from taig_ros.runtime import choose_domain, configure_environment  # before rclp
 configure_environment()
 choose_domain()
 
-from sim_robots.gpsr import FrameParser, load_arena  # noqa: E402
-from sim_robots.gpsr.generator import CommandGenerator  # noqa: E402
-from sim_robots.gpsr_task.episode import CommandResult, EpisodeResult  # noqa: E402
-from sim_robots.gpsr_task.fitting import fit_scenario, scenario_yaml  # noqa: E402
-from sim_robots.gpsr_task.house_map import load_house_map  # noqa: E402
-from sim_robots.gpsr_task.scenario import load_scenario  # noqa: E402
-from sim_robots.gpsr_task.store import gpsr_store  # noqa: E402
+from sim_robots.tasks.gpsr.episode import CommandResult, EpisodeResult  # noqa: E402
+from sim_robots.tasks.gpsr.fitting import fit_scenario, scenario_yaml  # noqa: E402
+from sim_robots.tasks.gpsr.house_map import load_house_map  # noqa: E402
+from sim_robots.tasks.gpsr.language import FrameParser, load_arena  # noqa: E402
+from sim_robots.tasks.gpsr.language.generator import CommandGenerator  # noqa: E402
+from sim_robots.tasks.gpsr.scenario import load_scenario  # noqa: E402
+from sim_robots.tasks.gpsr.store import gpsr_store  # noqa: E402
 from taig_core import atomic_write_text  # noqa: E402
 
 STUCK_COMMAND = "guide Jennifer to the bed"
@@ -67,8 +67,8 @@ def _print_result(index: int, result: CommandResult, store) -> None:
 
 def _in_process(args, arena, house_map, scenario, commands, on_result) -> tuple[EpisodeResult,
                                                                               list[Path]]:
-    from sim_robots.gpsr_task.episode import run_commands
-    from sim_robots.gpsr_task.pictures import save_pictures
+    from sim_robots.tasks.gpsr.episode import run_commands
+    from sim_robots.tasks.gpsr.pictures import save_pictures
 
     pictures: list[Path] = []
     episode = run_commands(
@@ -83,8 +83,8 @@ def _over_ros(args, arena, house_map, scenario, commands, on_result) -> tuple[Ep
                                                                            list[Path]]:
     from std_srvs.srv import Trigger
 
-    from sim_robots.gpsr_task import topics
-    from sim_robots.gpsr_task.ros_episode import RosSettings, run_commands_ros
+    from sim_robots.tasks.gpsr import topics
+    from sim_robots.tasks.gpsr.ros_episode import RosSettings, run_commands_ros
 
     pictures: list[Path] = []
 

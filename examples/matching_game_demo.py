@@ -1,7 +1,7 @@
 """The thesis's headline demonstration (§4.1): one graph file, three very different robots.
 
 Starts, through the project's process supervisor, the simulator of every registered robot (the
-Pepper-like, Baxter-like and TIAGo-like robots of :mod:`sim_robots.profiles`), a simulated
+Pepper-like, Baxter-like and TIAGo-like robots of :mod:`sim_robots.robots.profiles`), a simulated
 human partner for each, one primitive-library server per robot and the executor; plays a full
 matching game on the first robot; switches the executor's ``library`` parameter to the next
 robot's server and plays again from the very same graph file (whose SHA-256 is printed before
@@ -47,14 +47,14 @@ def main(argv: list[str] | None = None) -> int:
     configure_environment()
     domain = choose_domain()
 
-    from sim_robots.config import RobotConfig
-    from sim_robots.game_library import shared_primitives
-    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
-    from sim_robots.matching_game_graph import reuse_count
-    from sim_robots.profiles import profile, robot_names
+    from sim_robots.robots.profiles import profile, robot_names
+    from sim_robots.tasks.matching_game.graph import reuse_count
+    from sim_robots.tasks.matching_game.library import shared_primitives
+    from sim_robots.tasks.matching_game.runner import GameObserver, executor_spec, game_node_specs
+    from sim_robots.world.config import RobotConfig
     from taig_core import Outcome, load_graph, render_graph
-    from taig_ros.inspector.demo import inspector_spec, inspector_url, keep_up
-    from taig_ros.supervisor import Supervisor, SupervisorError
+    from taig_ros.tools.inspector.demo import inspector_spec, inspector_url, keep_up
+    from taig_ros.tools.supervisor import Supervisor, SupervisorError
 
     robots = robot_names()
     libraries = {robot: profile(robot).make_library() for robot in robots}

@@ -78,10 +78,10 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
-    from taig_ros.endpoints import wait_for_reader
-    from taig_ros.inspector.demo import inspector_spec, inspector_url, keep_up
     from taig_ros.runtime import SpinThread, configure_environment
-    from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError
+    from taig_ros.tools.inspector.demo import inspector_spec, inspector_url, keep_up
+    from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError
+    from taig_ros.transport.endpoints import wait_for_reader
 
     out = Path(args.out)
     graph_dir = out / "teach_graphs"
@@ -97,8 +97,8 @@ def main(argv: list[str] | None = None) -> int:
         # the robot process: the server and its dialogue in one process (README "The robot
         # process"), so a dialogue turn calls the robot's primitives without a DDS hop
         NodeSpec("teach_robot", "primitive_server", ns,
-                 {"library": "sim_robots.search_and_deliver:SearchAndDeliverLibrary",
-                  "memory": "sim_robots.teach:PepperSearchMemory",
+                 {"library": "sim_robots.tasks.search_and_deliver.library:SearchAndDeliverLibrary",
+                  "memory": "sim_robots.tasks.search_and_deliver.pepper:PepperSearchMemory",
                   "dialogue": True, "dialogue.graph_dir": str(graph_dir),
                   "dialogue.call_timeout": 30.0, "dialogue.run_timeout": 120.0},
                  node_name="primitive_server", ready_log="interactive manager ready",

@@ -3,7 +3,7 @@
 Design: **one spinning thread per process**, running a SingleThreadedExecutor, and callbacks
 that never block — they decode, hand the work to a worker thread (:class:`WorkerPool`, or a
 node's own queue) and return. Primitives and graphs run on workers; encoding and publishing of
-events and statuses happen on an :class:`~taig_ros.endpoints.Outbox` thread, off the hot path.
+events and statuses happen on an :class:`~taig_ros.transport.endpoints.Outbox` thread, off the hot path.
 
 Measured (benchmarks/ros_bench.py and a plain String ping-pong on this 2-core machine): a
 MultiThreadedExecutor costs 3–10× a SingleThreadedExecutor per round trip (it rebuilds its wait
@@ -47,7 +47,7 @@ and the standby's wait-set rebuilds competed with the turn for the GIL; both are
 Dropped: continuation-passing callbacks (the core's :class:`~taig_core.InteractiveManager` is
 synchronous: a turn calls primitives and uses their values on one call stack).
 
-Results are addressed per caller (:mod:`taig_ros.primitive_server`), so a client wakes only for
+Results are addressed per caller (:mod:`taig_ros.nodes.primitive_server`), so a client wakes only for
 its own answers (rclpy Jazzy has no content-filtered subscriptions).
 
 Other pitfalls this module avoids:

@@ -5,7 +5,7 @@
 # piece of furniture (`pose` [x, y, yaw] of its centre, `size` [length, depth, height]) or a
 # bare spot (size height 0); a beacon also gives `spot` [x, y]: where a person waits there.
 # `objects` gives each object of Objects.xml its size [x, y, z] (m), mass (kg) and colour.
-# sim_robots.gpsr_task.house_map checks all of it against the arena and names what does not fit.
+# sim_robots.tasks.gpsr.house_map checks all of it against the arena and names what does not fit.
 taig_house_map: 1
 wall: {thickness: 0.1, height: 1.2}
 start: {room: corridor, pose: [1.0, 1.0, 0.0]}

@@ -1,7 +1,7 @@
 # The card matching game (thesis Figure 4.1b, rebuilt from the primitive list of Figure 4.1a and
 # the flow of section 4.1.2). 33 nodes; 27 of them use a primitive that appears on more than one
 # node (an ELSE / END_IF / END_WHILE counts under the condition of the block it closes; see
-# sim_robots/matching_game_graph.py). It waits for the human with negated WHILEs on
+# sim_robots/tasks/matching_game/graph.py). It waits for the human with negated WHILEs on
 # are_num_cards_face_up, and the halt condition ends a game whose board stopped changing.
 # The same file is played, unchanged, by the Pepper-like and the Baxter-like robot.
 taig_graph: 1

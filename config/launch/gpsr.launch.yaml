@@ -3,12 +3,12 @@
 # executor, which runs the thesis's graphs (the listings of config/graphs/thesis/ layered over
 # config/gpsr/graphs/, every subtask graph halted by the tablet's Stop Subtask button).
 #
-#   .venv/bin/python -m taig_ros.supervisor config/launch/gpsr.launch.yaml scenario:=episode_2
+#   .venv/bin/python -m taig_ros.tools.supervisor config/launch/gpsr.launch.yaml scenario:=episode_2
 #   ros2 launch taig_ros gpsr.launch.yaml scenario:=episode_2      # on a ROS 2 Jazzy install
 #
 # Then publish each command on /pepper/speech/text when the robot says "Please give me a task"
 # and run the parent graph: `{"type": "run_request", ..., "graph": "gpsr"}` on /executor/run
-# (sim_robots/gpsr_task/ros_episode.py plays that operator and scores each command).
+# (sim_robots/tasks/gpsr/ros_episode.py plays that operator and scores each command).
 # No `name` on the primitive server and the executor: it would rename their second node too.
 launch:
 - arg: {name: arena, default: "$(find-pkg-share taig_ros)/config/gpsr/arena",
@@ -18,7 +18,7 @@ launch:
 - arg: {name: scenario, default: episode_1, description: "scenario file or name"}
 - arg: {name: time_scale, default: "1.0", description: "sim seconds per wall second"}
 - arg: {name: out_dir, default: out, description: "where sim/snapshot writes its pictures"}
-- arg: {name: graph_store, default: "python:sim_robots.gpsr_task.store:gpsr_store",
+- arg: {name: graph_store, default: "python:sim_robots.tasks.gpsr.store:gpsr_store",
         description: "the executor's graphs: a directory or python:module:function"}
 
 - node:
@@ -51,8 +51,8 @@ launch:
     exec: primitive_server
     namespace: pepper
     param:
-    - {name: library, value: "sim_robots.gpsr_task:GpsrLibrary"}
-    - {name: memory, value: "sim_robots.gpsr_task.ros_memory:GpsrRosMemory"}
+    - {name: library, value: "sim_robots.tasks.gpsr:GpsrLibrary"}
+    - {name: memory, value: "sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory"}
     - {name: arena, value: $(var arena)}
     - {name: map, value: $(var map)}
     env:

@@ -2,7 +2,7 @@
 # human partner and a primitive server, in the robot's namespace, and one executor bound to
 # Pepper's server (switch it with: ros2 param set /executor library /baxter).
 #
-#   .venv/bin/python -m taig_ros.supervisor config/launch/matching_game.launch.yaml seed:=3
+#   .venv/bin/python -m taig_ros.tools.supervisor config/launch/matching_game.launch.yaml seed:=3
 #   ros2 launch taig_ros matching_game.launch.yaml seed:=3        # on a ROS 2 Jazzy install
 #
 # The TAIG_SUPERVISOR_READY env entries tell the supervisor when a node is up; ros2 launch just
@@ -48,8 +48,8 @@ launch:
     exec: primitive_server
     namespace: pepper
     param:
-    - {name: library, value: "sim_robots.pepper:PepperGameLibrary"}
-    - {name: memory, value: "sim_robots.pepper:PepperMemory"}
+    - {name: library, value: "sim_robots.tasks.matching_game.pepper:PepperGameLibrary"}
+    - {name: memory, value: "sim_robots.tasks.matching_game.pepper:PepperMemory"}
     - {name: seed, value: $(var seed)}
     env:
     - {name: TAIG_SUPERVISOR_READY, value: node primitive_server}
@@ -86,8 +86,8 @@ launch:
     exec: primitive_server
     namespace: baxter
     param:
-    - {name: library, value: "sim_robots.baxter:BaxterGameLibrary"}
-    - {name: memory, value: "sim_robots.baxter:BaxterMemory"}
+    - {name: library, value: "sim_robots.tasks.matching_game.baxter:BaxterGameLibrary"}
+    - {name: memory, value: "sim_robots.tasks.matching_game.baxter:BaxterMemory"}
     - {name: seed, value: $(var seed)}
     env:
     - {name: TAIG_SUPERVISOR_READY, value: node primitive_server}
@@ -124,8 +124,8 @@ launch:
     exec: primitive_server
     namespace: tiago
     param:
-    - {name: library, value: "sim_robots.tiago:TiagoGameLibrary"}
-    - {name: memory, value: "sim_robots.tiago:TiagoMemory"}
+    - {name: library, value: "sim_robots.tasks.matching_game.tiago:TiagoGameLibrary"}
+    - {name: memory, value: "sim_robots.tasks.matching_game.tiago:TiagoMemory"}
     - {name: seed, value: $(var seed)}
     env:
     - {name: TAIG_SUPERVISOR_READY, value: node primitive_server}

@@ -59,7 +59,7 @@ class FakeRobotMemory(DefaultMemory):
             self.said.append(text)
         publisher = self._publisher
         if publisher is not None:
-            from taig_ros.endpoints import wait_for_reader
+            from taig_ros.transport.endpoints import wait_for_reader
 
             wait_for_reader(publisher, time.time() + 2.0)
             publisher.publish(self._msg_type(data=text))

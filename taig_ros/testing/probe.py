@@ -12,8 +12,8 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from taig_ros.endpoints import wait_for_reader
 from taig_ros.runtime import SpinThread, configure_environment
+from taig_ros.transport.endpoints import wait_for_reader
 
 _NUMBERS = itertools.count(1)
 """Probes of one process get node names of their own (rosout warns of a name used twice)."""
@@ -41,7 +41,7 @@ class Probe:
         from std_msgs.msg import String
 
         from taig_interfaces_py import names
-        from taig_ros.endpoints import LeanNode
+        from taig_ros.transport.endpoints import LeanNode
 
         self.ns = ns.rstrip("/")
         self._String = String

@@ -6,7 +6,11 @@ import time
 
 import pytest
 
-from sim_robots.search_and_deliver import FakeRobot, SearchAndDeliverLibrary, SearchAndDeliverMemory
+from sim_robots.tasks.search_and_deliver.library import (
+    FakeRobot,
+    SearchAndDeliverLibrary,
+    SearchAndDeliverMemory,
+)
 from taig_core import (
     BuilderPhrases,
     DefaultMemory,

@@ -4,7 +4,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from sim_robots.gpsr.arena import XML_FILES, default_arena_dir
+from sim_robots.tasks.gpsr.language.arena import XML_FILES, default_arena_dir
 
 TINY = {
     "Locations.xml": """<rooms>

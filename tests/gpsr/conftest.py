@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.gpsr import FrameParser, load_arena
+from sim_robots.tasks.gpsr.language import FrameParser, load_arena
 
 
 @pytest.fixture(scope="session")

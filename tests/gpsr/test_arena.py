@@ -4,8 +4,8 @@ from __future__ import annotations
 import pytest
 from arenas import TINY, copy_default, write_arena
 
-from sim_robots.gpsr import ArenaError, FrameParser, load_arena
-from sim_robots.gpsr.arena import XML_FILES, default_lists_dir, normalise
+from sim_robots.tasks.gpsr.language import ArenaError, FrameParser, load_arena
+from sim_robots.tasks.gpsr.language.arena import XML_FILES, default_lists_dir, normalise
 
 
 def test_default_arena_has_the_size_the_issue_asks_for(arena):

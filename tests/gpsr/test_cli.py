@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from arenas import TINY, write_arena
 
-from sim_robots.gpsr.cli import main
+from sim_robots.tasks.gpsr.cli import main
 
 
 def run(capsys, *argv, stdin=None):

@@ -13,7 +13,7 @@ pytest.importorskip("rclpy")
 
 from taig_interfaces_py import decode, names  # noqa: E402
 from taig_ros.runtime import SpinThread, configure_environment  # noqa: E402
-from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError  # noqa: E402
+from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError  # noqa: E402
 
 pytestmark = pytest.mark.ros
 WAIT = 15.0

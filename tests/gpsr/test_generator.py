@@ -5,8 +5,8 @@ import re
 
 import pytest
 
-from sim_robots.gpsr import FRAMESETS, contract_problems, normalise
-from sim_robots.gpsr.generator import CommandGenerator, indefinite
+from sim_robots.tasks.gpsr.language import FRAMESETS, contract_problems, normalise
+from sim_robots.tasks.gpsr.language.generator import CommandGenerator, indefinite
 
 ROUND_TRIP = 2000
 REQUIRED = 0.995

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.gpsr import CONTRACT, FRAMESETS, contract_problems
+from sim_robots.tasks.gpsr.language import CONTRACT, FRAMESETS, contract_problems
 
 # (text, frame, parameters, missing, unexpected); frameset gpsr
 COMMANDS = [
@@ -381,7 +381,7 @@ def test_unknown_frameset_is_an_error(parser):
 
 
 def test_parsing_is_deterministic(arena, parser):
-    from sim_robots.gpsr import FrameParser
+    from sim_robots.tasks.gpsr.language import FrameParser
 
     other = FrameParser(arena)
     for text, *_ in COMMANDS:

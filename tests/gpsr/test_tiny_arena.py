@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from arenas import TINY, write_arena
 
-from sim_robots.gpsr import FrameParser, load_arena
-from sim_robots.gpsr.generator import CommandGenerator
+from sim_robots.tasks.gpsr.language import FrameParser, load_arena
+from sim_robots.tasks.gpsr.language.generator import CommandGenerator
 
 
 def test_a_second_tiny_arena_changes_the_vocabulary(tmp_path, parser):

@@ -3,10 +3,10 @@ the robot leads and puts it on the placement, hands it to the person there or to
 the scripted operator answers the robot's questions at the start."""
 from __future__ import annotations
 
-from sim_robots.gpsr_task import gpsr_memory
-from sim_robots.gpsr_task.episode import operator_answers
-from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT, named_object
-from sim_robots.gpsr_task.referee import PersonTruth, Truth
+from sim_robots.tasks.gpsr import gpsr_memory
+from sim_robots.tasks.gpsr.episode import operator_answers
+from sim_robots.tasks.gpsr.fake_world import OPERATOR, OPERATOR_OBJECT, named_object
+from sim_robots.tasks.gpsr.referee import PersonTruth, Truth
 from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame
 
@@ -99,7 +99,7 @@ class _Seen:
 
 
 def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
-    from sim_robots.gpsr_task.episode import MARK, NEXT, Operator
+    from sim_robots.tasks.gpsr.episode import MARK, NEXT, Operator
     robot, marks = _Seen(["find the apple in the kitchen", "count the fruits on the counter"]), []
     operator = Operator(robot, executor=None, stuck_after=5.0, stops=[], marks=marks)
     assert operator.expected == 2
@@ -119,7 +119,7 @@ def test_the_operator_ends_a_run_only_when_its_commands_were_all_taken():
 
 def test_the_object_goes_to_the_person_the_robot_describes(arena, make_house, library, store,
                                                           parser):
-    from sim_robots.gpsr_task.fake_world import FakePerson
+    from sim_robots.tasks.gpsr.fake_world import FakePerson
     world = make_house(replies=["yes"])
     world.people.insert(0, FakePerson("Jennifer", "female", "bookcase", gesture=None))
     _serve(world, arena, library, store, parser,

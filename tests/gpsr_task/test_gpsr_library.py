@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sim_robots.gpsr.frames import CONTRACT, FRAMESETS
-from sim_robots.gpsr_task.library import NOT_IN_APPENDIX_F, SPELLING_ALIASES, frame_titles
-from sim_robots.gpsr_task.primitives import ALIASES, FALLBACKS, NOT_SERVED_GRAPH, SUBTASKS
-from sim_robots.gpsr_task.store import thesis_graphs_dir
+from sim_robots.tasks.gpsr.language.frames import CONTRACT, FRAMESETS
+from sim_robots.tasks.gpsr.library import NOT_IN_APPENDIX_F, SPELLING_ALIASES, frame_titles
+from sim_robots.tasks.gpsr.primitives import ALIASES, FALLBACKS, NOT_SERVED_GRAPH, SUBTASKS
+from sim_robots.tasks.gpsr.store import thesis_graphs_dir
 from taig_core import PrimitiveKind, graph_from_listing, validate
 
 THESIS = thesis_graphs_dir()

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.gpsr_task import primitives as p
-from sim_robots.gpsr_task.primitives import GpsrTaskError
+from sim_robots.tasks.gpsr import primitives as p
+from sim_robots.tasks.gpsr.primitives import GpsrTaskError
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
 

@@ -9,9 +9,9 @@ import pybullet as p
 import pytest
 import yaml
 
-from sim_robots.gpsr_task.house import HouseWorld, wall_segments
-from sim_robots.gpsr_task.house_map import MapError, default_map_path, load_house_map
-from sim_robots.gpsr_task.scenario import ScenarioError, load_scenario, scenarios_dir
+from sim_robots.tasks.gpsr.house import HouseWorld, wall_segments
+from sim_robots.tasks.gpsr.house_map import MapError, default_map_path, load_house_map
+from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir
 
 
 def _edited_map(tmp_path, edit):

@@ -6,10 +6,10 @@ import math
 
 import pytest
 
-from sim_robots.gpsr_task.episode import run_commands
-from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.house_robot import HouseRobotWorld
-from sim_robots.gpsr_task.scenario import Person, Scenario, load_scenario
+from sim_robots.tasks.gpsr.episode import run_commands
+from sim_robots.tasks.gpsr.house import HouseWorld
+from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
+from sim_robots.tasks.gpsr.scenario import Person, Scenario, load_scenario
 
 
 @pytest.fixture
@@ -73,8 +73,7 @@ def test_each_parent_run_is_given_its_own_commands(arena, parser, house_map, pla
     run's three)."""
     from types import SimpleNamespace
 
-    from sim_robots.gpsr_task import episode
-
+    from sim_robots.tasks.gpsr import episode
     given: list[list[str]] = []
 
     class Cancelled:
@@ -100,7 +99,7 @@ def test_each_parent_run_is_given_its_own_commands(arena, parser, house_map, pla
 def test_a_person_lying_on_any_beacon_furniture_is_at_that_beacon(arena, house_map, scenario):
     """A lying person's body stays over what they lie on (at the desk, whose end is near the
     bathroom wall, they were once put in the bathroom)."""
-    from sim_robots.gpsr_task.truth_wire import person_location
+    from sim_robots.tasks.gpsr.truth_wire import person_location
 
     beacons = [pl for pl in house_map.places.values() if pl.beacon and pl.furniture]
     names = sorted(arena.names)[:len(beacons)]

@@ -15,8 +15,8 @@ import pytest
 pytest.importorskip("pybullet")
 pytest.importorskip("rclpy")
 
-from sim_robots.gpsr_task import topics  # noqa: E402
-from sim_robots.gpsr_task.scenario import scenarios_dir  # noqa: E402
+from sim_robots.tasks.gpsr import topics  # noqa: E402
+from sim_robots.tasks.gpsr.scenario import scenarios_dir  # noqa: E402
 from taig_interfaces_py import Detections, HouseTruth, decode, names  # noqa: E402
 
 WAIT = 30.0
@@ -98,7 +98,7 @@ def house(tmp_path_factory):
     from rclpy.context import Context
     from rclpy.parameter import Parameter
 
-    from sim_robots.gpsr_task.house_node import HouseSimNode
+    from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode
     from taig_ros.runtime import SpinThread, configure_environment
 
     configure_environment()
@@ -424,7 +424,7 @@ def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
     """James, at the kitchen counter, agrees to take the bowl from the sink; he follows the
     robot with it to Robin at the couch and gives it to her when the robot asks her to take it
     from him."""
-    from sim_robots.gpsr_task.truth_wire import referee_truth
+    from sim_robots.tasks.gpsr.truth_wire import referee_truth
 
     sim, probe = house
     probe.wait_matched(topics.SPEECH)
@@ -462,7 +462,7 @@ def test_a_helper_carries_the_named_object_and_hands_it_over_when_asked(house):
 
 
 def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
-    from sim_robots.gpsr_task.fake_world import OPERATOR, OPERATOR_OBJECT
+    from sim_robots.tasks.gpsr.fake_world import OPERATOR, OPERATOR_OBJECT
 
     sim, probe = house
     for endpoint in (topics.SPEECH, names.SPEECH_FRAMESET, topics.SPEECH_TEXT):
@@ -493,7 +493,7 @@ def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
 
 
 def test_the_base_stops_at_a_wall_and_can_drive_away(house):
-    from sim_robots.gpsr_task.house_node import BASE_RADIUS
+    from sim_robots.tasks.gpsr.sim_node.node import BASE_RADIUS
 
     sim, probe = house
     probe.wait_matched(topics.CMD_VEL)
@@ -522,8 +522,8 @@ def test_head_pitch_command_moves_the_camera_and_the_detections_follow_it(house)
     """A teddy bear on the nightstand beside the robot is under the camera's default view; after
     ``{"gesture": "head", "pitch": -0.7}`` the detector sees it, and ``head_init`` looks ahead
     again. A pitch out of range is refused."""
-    from sim_robots.gpsr_task.detector import DEFAULT_CAMERA, HEAD_PITCHES
-    from sim_robots.gpsr_task.navigation import Planner
+    from sim_robots.tasks.gpsr.detector import DEFAULT_CAMERA, HEAD_PITCHES
+    from sim_robots.tasks.gpsr.navigation import Planner
 
     sim, probe = house
     probe.wait_matched(topics.GESTURE)
@@ -572,7 +572,7 @@ def test_head_pitch_command_moves_the_camera_and_the_detections_follow_it(house)
 def test_the_placement_at_hand_is_the_one_the_robot_went_to(house, place):
     """Where ``go_to`` stops the robot (short of a beacon's spot, facing it), what carriers
     leave goes on that placement — at the bookcase, not on the nearer tv stand's edge."""
-    from sim_robots.gpsr_task.navigation import Planner
+    from sim_robots.tasks.gpsr.navigation import Planner
 
     sim, _ = house
     planner = Planner(sim.house.map)

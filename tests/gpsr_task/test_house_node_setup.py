@@ -17,11 +17,11 @@ pytest.importorskip("rclpy")
 
 from rclpy.exceptions import InvalidParameterTypeException  # noqa: E402
 
-from sim_robots.gpsr_task.house import HouseWorld  # noqa: E402
-from sim_robots.gpsr_task.house_node import HouseSimNode, ParameterError  # noqa: E402
-from sim_robots.gpsr_task.referee import take_truth  # noqa: E402
-from sim_robots.gpsr_task.scenario import ScenarioError, load_scenario, scenarios_dir  # noqa: E402
-from sim_robots.gpsr_task.truth_wire import house_truth, referee_truth  # noqa: E402
+from sim_robots.tasks.gpsr.house import HouseWorld  # noqa: E402
+from sim_robots.tasks.gpsr.referee import take_truth  # noqa: E402
+from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir  # noqa: E402
+from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode, ParameterError  # noqa: E402
+from sim_robots.tasks.gpsr.truth_wire import house_truth, referee_truth  # noqa: E402
 from taig_interfaces_py import HouseTruth, decode, encode  # noqa: E402
 
 
@@ -81,7 +81,7 @@ def test_a_scenario_entry_not_in_the_arena_is_named(make_node, tmp_path):
 def test_gpsr_sim_exits_2_with_the_reason(tmp_path):
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     result = subprocess.run(
-        [sys.executable, "-m", "sim_robots.gpsr_task.house_node", "--ros-args", "-p",
+        [sys.executable, "-m", "sim_robots.tasks.gpsr.sim_node.node", "--ros-args", "-p",
          f"scenario:={_bad_scenario(tmp_path)}"],
         capture_output=True, text=True, timeout=120, env=env)
     assert result.returncode == 2, result.stderr

@@ -1,9 +1,9 @@
-"""The ``location`` frameset is the frame parser's (:mod:`sim_robots.gpsr.location`): the
+"""The ``location`` frameset is the frame parser's (:mod:`sim_robots.tasks.gpsr.language.location`): the
 robot over ROS hears it on ``speech/frame`` like the other framesets, and the frame_parser node
 switches to it without a warning."""
 from __future__ import annotations
 
-from sim_robots.gpsr.frame_parser_node import frameset_problem
+from sim_robots.tasks.gpsr.language.frame_parser_node import frameset_problem
 from taig_interfaces_py import Frame
 
 

@@ -6,10 +6,10 @@ import math
 
 import pytest
 
-from sim_robots.gpsr_task.detector import Detector
-from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.navigation import NavigationError, Planner, twist_towards
-from sim_robots.gpsr_task.scenario import load_scenario
+from sim_robots.tasks.gpsr.detector import Detector
+from sim_robots.tasks.gpsr.house import HouseWorld
+from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, twist_towards
+from sim_robots.tasks.gpsr.scenario import load_scenario
 
 
 @pytest.fixture(scope="module")

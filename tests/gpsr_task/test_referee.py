@@ -6,11 +6,11 @@ from dataclasses import replace
 
 import pytest
 
-from sim_robots.gpsr.frames import FRAMESETS
-from sim_robots.gpsr.grammar import CommandGrammar
-from sim_robots.gpsr_task.house import HouseWorld
-from sim_robots.gpsr_task.referee import NOT_SCORED, RULES, PersonTruth, Truth, judge, take_truth
-from sim_robots.gpsr_task.scenario import load_scenario
+from sim_robots.tasks.gpsr.house import HouseWorld
+from sim_robots.tasks.gpsr.language.frames import FRAMESETS
+from sim_robots.tasks.gpsr.language.grammar import CommandGrammar
+from sim_robots.tasks.gpsr.referee import NOT_SCORED, RULES, PersonTruth, Truth, judge, take_truth
+from sim_robots.tasks.gpsr.scenario import load_scenario
 from taig_interfaces_py import Frame
 
 TRUTH = Truth(

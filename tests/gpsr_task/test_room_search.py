@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim_robots.gpsr_task import gpsr_memory
-from sim_robots.gpsr_task import primitives as p
-from sim_robots.gpsr_task.fake_world import FakeWorld
-from sim_robots.gpsr_task.world_api import Scan
+from sim_robots.tasks.gpsr import gpsr_memory
+from sim_robots.tasks.gpsr import primitives as p
+from sim_robots.tasks.gpsr.fake_world import FakeWorld
+from sim_robots.tasks.gpsr.world_api import Scan
 
 
 @dataclass

@@ -15,7 +15,7 @@ import json
 
 import pytest
 
-from sim_robots.gpsr import cli
+from sim_robots.tasks.gpsr import cli
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timeout(280)]
 
@@ -108,11 +108,11 @@ def test_stop_subtask_pressed_while_driving_stops_the_base_and_the_parent_goes_o
 
     from geometry_msgs.msg import Twist
 
-    from sim_robots.gpsr_task import topics
-    from sim_robots.gpsr_task.episode import MARK, NEXT
-    from sim_robots.gpsr_task.primitives import STOP_SUBTASK
-    from sim_robots.gpsr_task.ros_episode import RosSettings, gpsr_fleet, serve_batch
-    from sim_robots.gpsr_task.scenario import load_scenario
+    from sim_robots.tasks.gpsr import topics
+    from sim_robots.tasks.gpsr.episode import MARK, NEXT
+    from sim_robots.tasks.gpsr.primitives import STOP_SUBTASK
+    from sim_robots.tasks.gpsr.ros_episode import RosSettings, gpsr_fleet, serve_batch
+    from sim_robots.tasks.gpsr.scenario import load_scenario
 
     twists = []
     pressed = threading.Event()

@@ -10,7 +10,7 @@ import threading
 
 import pytest
 
-from sim_robots.gpsr_task import topics
+from sim_robots.tasks.gpsr import topics
 from taig_core import CancelToken
 from taig_interfaces_py import DetectedObject, DetectedPerson, Detections, Frame, encode, names
 
@@ -150,7 +150,7 @@ def ros():
 @pytest.fixture()
 def rig(ros, arena, house_map, planner, request):
     """A fake house and a world on a robot node, in a namespace of the test's own."""
-    from sim_robots.gpsr_task.ros_world import RosGpsrWorld
+    from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
 
     ns = f"/t{abs(hash(request.node.name)) % 10**8}/pepper"
     kwargs = getattr(request, "param", {})
@@ -164,7 +164,7 @@ def rig(ros, arena, house_map, planner, request):
 def _publisher_matched(publisher, subscribers=1, timeout=10.0):
     import time
 
-    from taig_ros.endpoints import wait_for_reader
+    from taig_ros.transport.endpoints import wait_for_reader
     assert wait_for_reader(publisher, time.time() + timeout)
 
 
@@ -202,7 +202,7 @@ def test_a_cancel_during_a_long_go_to_stops_the_base_with_a_zero_twist(rig):
 
 
 def test_without_odometry_a_move_gives_up_after_the_timeout(ros, arena, house_map, planner):
-    from sim_robots.gpsr_task.ros_world import RosGpsrWorld
+    from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
 
     world = RosGpsrWorld(ros("lonely", "/nohouse/pepper"), arena, house_map, planner=planner,
                          odom_timeout=0.2)
@@ -220,7 +220,7 @@ def test_without_odometry_a_move_gives_up_after_the_timeout(ros, arena, house_ma
     "people": (DetectedPerson("p1", "female", "sitting", None, "white", (5.2, 1.4, 1.0)),)}],
     indirect=True)
 def test_scan_turns_once_per_head_pitch_and_unions_what_it_saw_in_its_room(rig):
-    from sim_robots.gpsr_task.detector import HEAD_PITCHES
+    from sim_robots.tasks.gpsr.detector import HEAD_PITCHES
 
     house, world = rig
     with house.lock:
@@ -297,9 +297,9 @@ def _wait(predicate, timeout=20.0):
 
 
 def test_the_memory_builds_its_world_on_the_host_node_and_hears_frames(ros):
-    from sim_robots.gpsr_task.primitives import begin_frame_listen, frame_heard
-    from sim_robots.gpsr_task.ros_memory import GpsrRosMemory
-    from sim_robots.gpsr_task.ros_world import RosGpsrWorld
+    from sim_robots.tasks.gpsr.primitives import begin_frame_listen, frame_heard
+    from sim_robots.tasks.gpsr.ros_memory import GpsrRosMemory
+    from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
     from taig_core import SetupContext, TaigError
 
     memory = GpsrRosMemory()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_robots.gpsr import cli
+from sim_robots.tasks.gpsr import cli
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -89,8 +89,8 @@ def test_an_empty_commands_file_and_a_bad_scenario_entry_are_named(tmp_path, cap
 
 
 def test_the_language_package_does_not_import_the_task_package():
-    code = ("import sys, sim_robots.gpsr.cli, sim_robots.gpsr.frame_parser_node; "
-            "sys.exit('sim_robots.gpsr_task' in sys.modules)")
+    code = ("import sys, sim_robots.tasks.gpsr.cli, sim_robots.tasks.gpsr.language.frame_parser_node; "
+            "sys.exit('sim_robots.tasks.gpsr' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
 
 

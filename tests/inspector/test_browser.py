@@ -161,7 +161,7 @@ def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
     log = tmp_path / "replay.log"
     with open(log, "w") as out:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "taig_ros.recording.replay", str(files[-1]), "--serve",
+            [sys.executable, "-m", "taig_ros.tools.recording.replay", str(files[-1]), "--serve",
              "--port", "0", "--graph-dir", str(fleet.graph_dir)], stdout=out, stderr=out)
     other = page.context.new_page()
     try:

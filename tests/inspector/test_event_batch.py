@@ -16,7 +16,7 @@ from taig_interfaces_py import (
     names,
     unbatch,
 )
-from taig_ros.endpoints import Outbox
+from taig_ros.transport.endpoints import Outbox
 
 
 def _event(seq: int, run_id: str = "r1") -> ExecutionEvent:

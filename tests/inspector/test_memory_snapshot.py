@@ -7,7 +7,7 @@ import numpy as np
 
 from taig_core import DefaultMemory
 from taig_interfaces_py import MemorySnapshot, decode, encode
-from taig_ros.memory_snapshot import MAX_CHARS, snapshot_values, summarise
+from taig_ros.nodes.memory_snapshot import MAX_CHARS, snapshot_values, summarise
 
 
 class _Robot(DefaultMemory):

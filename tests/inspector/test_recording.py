@@ -8,8 +8,8 @@ from ros_fleet import MEMORY, PEPPER, make_fleet
 
 from taig_core import Graph, save_graph
 from taig_interfaces_py import decode, names, unbatch
-from taig_ros.recording.replay import format_timeline, read_timeline
-from taig_ros.recording.replay import main as replay_main
+from taig_ros.tools.recording.replay import format_timeline, read_timeline
+from taig_ros.tools.recording.replay import main as replay_main
 
 pytestmark = pytest.mark.ros
 
@@ -23,8 +23,8 @@ class _Host:
         from rclpy.node import Node
         from sensor_msgs.msg import Image, JointState
 
-        from taig_ros.recording.recorder import RunRecorder
         from taig_ros.runtime import SpinThread
+        from taig_ros.tools.recording.recorder import RunRecorder
 
         self.context = Context()
         rclpy.init(context=self.context, domain_id=fleet.domain_id)
@@ -223,7 +223,7 @@ def test_taig_cli_dispatches_replay_through_its_entry_point(tmp_path, capsys):
 
 
 def test_the_replay_server_rebuilds_the_view_at_any_time(recorded):
-    from taig_ros.inspector.replay_server import ReplayServer
+    from taig_ros.tools.inspector.replay_server import ReplayServer
 
     fleet, _host, status, path, run_events = recorded
     server = ReplayServer(path, fleet.graph_dir)

@@ -11,8 +11,8 @@ import time
 import pytest
 
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot
-from taig_ros.inspector.server import InspectorServer, image_to_jpeg
-from taig_ros.inspector.state import InspectorState, Item
+from taig_ros.tools.inspector.server import InspectorServer, image_to_jpeg
+from taig_ros.tools.inspector.state import InspectorState, Item
 
 
 def _status(seq, state="idle", **kw):
@@ -50,8 +50,7 @@ def test_banners_for_a_missing_a_gone_and_a_silent_executor_and_for_garbage(monk
     # scheduler's (a thread descheduled for dead_after on a loaded machine)
     from types import SimpleNamespace
 
-    from taig_ros.inspector import state as state_module
-
+    from taig_ros.tools.inspector import state as state_module
     now = [1000.0]
     monkeypatch.setattr(state_module, "time",
                         SimpleNamespace(monotonic=lambda: now[0], time=time.time))
@@ -150,7 +149,7 @@ def test_camera_images_become_jpeg():
 def test_the_inspector_refuses_a_public_address_unless_allowed():
     env = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
     proc = subprocess.run(
-        [sys.executable, "-c", "import sys; from taig_ros.inspector.node import main; "
+        [sys.executable, "-c", "import sys; from taig_ros.tools.inspector.node import main; "
          "sys.exit(main())", "--ros-args", "-p", "host:=0.0.0.0"],
         capture_output=True, text=True, timeout=60, env=env)
     assert proc.returncode == 2

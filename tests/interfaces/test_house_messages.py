@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from sim_robots.gpsr_task import topics
+from sim_robots.tasks.gpsr import topics
 from taig_interfaces_py import (
     DetectedObject,
     DetectedPerson,

@@ -2,7 +2,7 @@
 
 Every fleet picks its own ROS domain id and a random namespace prefix, so fleets of
 different tests (and of other test runs on this machine) do not hear each other. The nodes
-run under the project's supervisor (:mod:`taig_ros.supervisor`), as the demo's do.
+run under the project's supervisor (:mod:`taig_ros.tools.supervisor`), as the demo's do.
 """
 from __future__ import annotations
 
@@ -15,8 +15,8 @@ from pathlib import Path
 
 from taig_core import Graph, save_graph
 from taig_ros.runtime import domain_for
-from taig_ros.supervisor import ManagedProcess, NodeSpec, Supervisor
 from taig_ros.testing.probe import Probe
+from taig_ros.tools.supervisor import ManagedProcess, NodeSpec, Supervisor
 
 FAKES = "taig_ros.testing.fake_robots"
 PEPPER = f"{FAKES}:FakePepperLibrary"

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from ros_fleet import next_domain_id
 
-from taig_ros.supervisor import node_environment
+from taig_ros.tools.supervisor import node_environment
 
 pytestmark = pytest.mark.ros
 

@@ -390,8 +390,8 @@ def test_a_just_started_listener_gets_its_first_reply(fleet):
     from rclpy.node import Node
     from std_msgs.msg import String
 
-    from taig_ros.endpoints import wait_for_reader
     from taig_ros.runtime import SpinThread
+    from taig_ros.transport.endpoints import wait_for_reader
 
     context = Context()
     rclpy.init(context=context, domain_id=fleet.domain_id)

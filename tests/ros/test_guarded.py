@@ -5,7 +5,7 @@ from types import SimpleNamespace
 
 from std_srvs.srv import Trigger
 
-from taig_ros.endpoints import guarded, refuse_parameters, refuse_trigger
+from taig_ros.transport.endpoints import guarded, refuse_parameters, refuse_trigger
 
 
 class _Logger:

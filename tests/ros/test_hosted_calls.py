@@ -51,7 +51,7 @@ def hosted():
     from rclpy.context import Context
     from rclpy.node import Node
 
-    from taig_ros.primitive_server import PrimitiveServer
+    from taig_ros.nodes.primitive_server import PrimitiveServer
     from taig_ros.runtime import SpinThread
 
     context = Context()
@@ -176,7 +176,7 @@ def test_the_hosted_parameters_are_the_managers_own(tmp_path):
     from rclpy.context import Context
     from rclpy.parameter import Parameter
 
-    from taig_ros.interactive_manager_node import HOSTED_PARAMETERS, InteractiveManagerNode
+    from taig_ros.nodes.interactive_manager import HOSTED_PARAMETERS, InteractiveManagerNode
 
     context = Context()
     rclpy.init(context=context, domain_id=next_domain_id())

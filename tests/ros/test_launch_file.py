@@ -6,8 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from taig_ros.launch_file import LaunchError, load_launch, package_share, split_launch_arguments
-from taig_ros.supervisor import entry_points, main
+from taig_ros.tools.launch_file import (
+    LaunchError,
+    load_launch,
+    package_share,
+    split_launch_arguments,
+)
+from taig_ros.tools.supervisor import entry_points, main
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "config" / "launch" / "matching_game.launch.yaml"
@@ -31,8 +36,8 @@ def test_the_entry_points_are_the_package_metadata():
 
 def test_the_shipped_demo_fleet_is_the_one_the_game_runner_starts():
     pytest.importorskip("pybullet")
-    from sim_robots.game_runner import executor_spec, game_node_specs
-    from sim_robots.profiles import robot_names
+    from sim_robots.robots.profiles import robot_names
+    from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
 
     launched = load_launch(DEMO, {"seed": "5", "human_seed": "6", "pairs": "3",
                                   "out_dir": "outdir"})
@@ -192,8 +197,8 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         write_graphs,
     )
 
-    from taig_ros.supervisor import node_environment
     from taig_ros.testing.probe import Probe
+    from taig_ros.tools.supervisor import node_environment
 
     ns = f"/launch{uuid.uuid4().hex[:8]}"
     write_graphs(tmp_path / "graphs")
@@ -226,7 +231,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         """)
     domain = next_domain_id()
     supervisor = subprocess.Popen(
-        [sys.executable, "-m", "taig_ros.supervisor", str(path), "--log-dir",
+        [sys.executable, "-m", "taig_ros.tools.supervisor", str(path), "--log-dir",
          str(tmp_path / "logs"), "--domain-id", str(domain)],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT,
         env=node_environment())

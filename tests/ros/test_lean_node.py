@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 from ros_fleet import next_domain_id
 
-from taig_ros.endpoints import LeanNode, subscription_events
+from taig_ros.transport.endpoints import LeanNode, subscription_events
 
 
 @pytest.fixture

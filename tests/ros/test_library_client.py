@@ -10,7 +10,9 @@ from ros_fleet import MEMORY, PEPPER, START_TIMEOUT, next_domain_id
 
 from taig_core import Executor, Graph, PrimitiveKind
 from taig_interfaces_py import PrimitiveCall, PrimitiveResult, decode, encode, names
-from taig_ros.remote_library import (
+from taig_ros.runtime import SpinThread
+from taig_ros.tools.supervisor import NodeSpec, Supervisor
+from taig_ros.transport.remote_library import (
     LibraryClient,
     ProxyLibrary,
     RemoteMemory,
@@ -18,8 +20,6 @@ from taig_ros.remote_library import (
     RemoteTimeout,
     ServerUnavailable,
 )
-from taig_ros.runtime import SpinThread
-from taig_ros.supervisor import NodeSpec, Supervisor
 
 pytestmark = pytest.mark.ros
 
@@ -95,7 +95,7 @@ def test_a_late_answer_times_out_and_is_then_ignored(remote):
     """At its deadline the call gives up and cancels the 5 s primitive on the server (whose
     answer then says it was cancelled, instead of a result 5 s later); that late answer is
     ignored."""
-    from taig_ros.endpoints import Rejections, envelope_subscription
+    from taig_ros.transport.endpoints import Rejections, envelope_subscription
 
     client, node, _ = remote
     answers: list = []
@@ -254,8 +254,7 @@ def test_a_liveliness_lapse_that_ends_is_not_a_server_gone_for_good(remote, monk
     and while it lasts (a lasting lapse is test_server_loss's SIGKILL)."""
     from types import SimpleNamespace
 
-    from taig_ros import remote_library
-
+    from taig_ros.transport import remote_library
     monkeypatch.setattr(remote_library, "LAPSE_GRACE", 0.3)
     client, _, _ = remote
     assert client.gone_reason() is None

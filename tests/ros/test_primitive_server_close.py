@@ -61,7 +61,7 @@ def context():
 
 
 def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(context):
-    from taig_ros.primitive_server import PrimitiveServer
+    from taig_ros.nodes.primitive_server import PrimitiveServer
 
     journal = Journal()
     memory = NodeMemory(journal)
@@ -79,7 +79,7 @@ def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(co
 
 
 def test_a_failing_setup_stops_the_server_and_shuts_down_what_was_set_up(context):
-    from taig_ros.primitive_server import PrimitiveServer
+    from taig_ros.nodes.primitive_server import PrimitiveServer
 
     journal = Journal()
     with pytest.raises(LifecycleError, match="arm controller unreachable"):
@@ -104,8 +104,8 @@ class InProcessLibrary(HookedLibrary):
 def test_in_process_backends_are_set_up_with_the_node_and_shut_down_on_close(context):
     from rclpy.node import Node
 
-    from taig_ros.backends import Backends
-    from taig_ros.endpoints import Rejections
+    from taig_ros.nodes.backends import Backends
+    from taig_ros.transport.endpoints import Rejections
 
     JOURNAL.clear()
     node = Node("backends_host", context=context)
@@ -129,8 +129,8 @@ class FailingInProcessLibrary(HookedLibrary):
 def test_an_in_process_backend_whose_setup_fails_is_refused_and_shut_down(context):
     from rclpy.node import Node
 
-    from taig_ros.backends import Backends
-    from taig_ros.endpoints import Rejections
+    from taig_ros.nodes.backends import Backends
+    from taig_ros.transport.endpoints import Rejections
 
     JOURNAL.clear()
     node = Node("backends_host_failing", context=context)

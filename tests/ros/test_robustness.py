@@ -11,7 +11,7 @@ import time
 import pytest
 
 from taig_interfaces_py import BURST, RunRequest, encode, new_request_id
-from taig_ros.endpoints import wait_for_reader
+from taig_ros.transport.endpoints import wait_for_reader
 
 pytestmark = pytest.mark.ros
 
@@ -121,7 +121,7 @@ def test_halt_cancels_the_running_primitive_on_its_server(fleet):
 
 
 def test_a_halt_condition_becoming_true_cancels_the_remote_primitive(fleet):
-    from taig_ros.remote_library import LibraryClient
+    from taig_ros.transport.remote_library import LibraryClient
 
     results = _results(fleet)
     running = _start(fleet, "nap_until_counted")
@@ -230,7 +230,7 @@ def test_deeply_nested_arguments_never_end_the_executor(fleet):
 
 def test_timed_out_calls_are_cancelled_on_the_server_which_answers_new_calls(fleet):
     from taig_interfaces_py import names
-    from taig_ros.remote_library import LibraryClient, RemoteTimeout
+    from taig_ros.transport.remote_library import LibraryClient, RemoteTimeout
 
     client = LibraryClient(fleet.probe.node, f"{fleet.ns}/pepper", call_timeout=1.0,
                            callback_group=fleet.probe.group)

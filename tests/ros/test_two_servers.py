@@ -19,8 +19,8 @@ def test_a_client_keeps_following_the_newest_of_two_servers():
     import rclpy
     from rclpy.context import Context
 
-    from taig_ros.endpoints import LeanNode
-    from taig_ros.remote_library import LibraryClient
+    from taig_ros.transport.endpoints import LeanNode
+    from taig_ros.transport.remote_library import LibraryClient
 
     context = Context()
     rclpy.init(context=context, domain_id=next_domain_id())

@@ -56,8 +56,8 @@ class SimListener:
 def pepper_sim(out_dir):
     """The simulated Pepper at its table (``robot_sim`` under the supervisor) and a
     :class:`SimListener` beside it."""
-    from sim_robots.game_runner import game_node_specs
-    from taig_ros.supervisor import Supervisor
+    from sim_robots.tasks.matching_game.runner import game_node_specs
+    from taig_ros.tools.supervisor import Supervisor
 
     sim = game_node_specs("pepper", seed=3, out_dir=str(out_dir))[0]
     with Supervisor(out_dir / "logs", handle_signals=False) as supervisor:

@@ -18,10 +18,10 @@ def sha256(path: Path) -> str:
 def game_stack(out: Path, robots: tuple[str, ...], *, seed: int, n_pairs: int,
                abandon_after_s: float | None = None):
     """Every node of ``robots``' games and the executor (bound to the first robot) under the
-    supervisor, and a :class:`~sim_robots.game_runner.GameObserver` of them: yields
+    supervisor, and a :class:`~sim_robots.tasks.matching_game.runner.GameObserver` of them: yields
     ``(supervisor, observer)``."""
-    from sim_robots.game_runner import GameObserver, executor_spec, game_node_specs
-    from taig_ros.supervisor import Supervisor
+    from sim_robots.tasks.matching_game.runner import GameObserver, executor_spec, game_node_specs
+    from taig_ros.tools.supervisor import Supervisor
 
     specs = [spec for robot in robots
              for spec in game_node_specs(robot, seed=seed, n_pairs=n_pairs, reaction_s=0.05,

@@ -9,9 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from sim_robots.config import GameConfig, RobotConfig
-from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
-from sim_robots.world import Light, World
+from sim_robots.world.config import GameConfig, RobotConfig
+from sim_robots.world.vision import BoardReader, CameraFrame, calibrate_board
+from sim_robots.world.world import Light, World
 from taig_ros.runtime import domain_for
 
 
@@ -84,7 +84,7 @@ def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again(
     import rclpy
     from rclpy.context import Context
 
-    from sim_robots.pepper import PepperMemory
+    from sim_robots.tasks.matching_game.pepper import PepperMemory
     from taig_core import SetupContext
 
     context = Context()

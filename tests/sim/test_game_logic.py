@@ -13,21 +13,25 @@ from pathlib import Path
 
 import pytest
 
-from sim_robots.baxter import BaxterGameLibrary
-from sim_robots.config import GameConfig, RobotConfig
-from sim_robots.game_library import shared_primitives
-from sim_robots.human_partner import PartnerMind
-from sim_robots.matching_game import (
+from sim_robots.tasks.matching_game.baxter import BaxterGameLibrary
+from sim_robots.tasks.matching_game.graph import (
+    build_matching_game_graph,
+    node_primitives,
+    reuse_count,
+)
+from sim_robots.tasks.matching_game.human_partner import PartnerMind
+from sim_robots.tasks.matching_game.library import shared_primitives
+from sim_robots.tasks.matching_game.pepper import PepperGameLibrary
+from sim_robots.tasks.matching_game.primitives import (
     GameError,
     GameState,
     choose_next_card_to_pick,
     format_with_fields,
 )
-from sim_robots.matching_game_graph import build_matching_game_graph, node_primitives, reuse_count
-from sim_robots.pepper import PepperGameLibrary
-from sim_robots.tiago import TiagoGameLibrary
-from sim_robots.vision import CameraFrame
-from sim_robots.world import World
+from sim_robots.tasks.matching_game.tiago import TiagoGameLibrary
+from sim_robots.world.config import GameConfig, RobotConfig
+from sim_robots.world.vision import CameraFrame
+from sim_robots.world.world import World
 from taig_core import Executor, Outcome, load_graph, validate
 
 GRAPH_FILE = Path(__file__).resolve().parents[2] / "config" / "graphs" / "matching_game.yaml"

@@ -19,7 +19,7 @@ from game_stack import GAME_GRAPH, game_stack, sha256
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
 
-from taig_ros.endpoints import wait_for_reader  # noqa: E402 - needs rclpy, checked above
+from taig_ros.transport.endpoints import wait_for_reader  # noqa: E402 - needs rclpy, checked above
 
 PAIRS = 3
 SEED = 5

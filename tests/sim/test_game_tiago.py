@@ -81,7 +81,7 @@ def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
     # initialize raised the torso and tilted the head at the table over joint_command
     from sensor_msgs.msg import JointState
 
-    from sim_robots.tiago import LOOK_AT_TABLE
+    from sim_robots.tasks.matching_game.tiago import LOOK_AT_TABLE
 
     joints = _first(observer.node, JointState, "/tiago/joint_states")
     positions = dict(zip(joints.name, joints.position))
@@ -102,7 +102,7 @@ def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
-    from taig_ros.endpoints import wait_for_reader
+    from taig_ros.transport.endpoints import wait_for_reader
 
     _, observer, _ = stack
     node = observer.node

@@ -3,7 +3,13 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.gestures import MAX_SPEECH_S, MIN_SPEECH_S, Gesture, GesturePlayer, speech_gesture
+from sim_robots.robots.gestures import (
+    MAX_SPEECH_S,
+    MIN_SPEECH_S,
+    Gesture,
+    GesturePlayer,
+    speech_gesture,
+)
 
 REST = {"RShoulderPitch": 1.3, "LShoulderPitch": 1.3}
 
@@ -53,7 +59,7 @@ def test_the_player_plays_one_gesture_to_its_end_then_idles():
 
 
 def test_pointing_reaches_the_pose_holds_it_and_returns_to_rest():
-    from sim_robots.gestures import POINT_HOLD_S, POINT_REACH_S, point_gesture
+    from sim_robots.robots.gestures import POINT_HOLD_S, POINT_REACH_S, point_gesture
 
     pose = {"RShoulderPitch": 0.3, "RElbowRoll": 0.5}
     g = point_gesture(pose, REST)

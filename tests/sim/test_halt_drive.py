@@ -1,7 +1,7 @@
 """Preemption reaches the simulated robot: a halt during a 60 s drive stops Pepper's base.
 
 The simulated Pepper, a primitive server hosting its memory with ``drive_for``
-(:class:`sim_robots.pepper.PepperDriveLibrary`) and an executor, under the supervisor. The
+(:class:`sim_robots.tasks.matching_game.pepper.PepperDriveLibrary`) and an executor, under the supervisor. The
 simulator's ``odom`` says whether the base moves. A ``drive_for`` that ignored its cancel token
 would keep commanding the base for the full 60 s, long past every wait here (the simulator's
 own cmd_vel timeout stops a base only once the commands go quiet). Event waits; nothing timed.
@@ -20,9 +20,9 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
 
     from nav_msgs.msg import Odometry
 
-    from sim_robots.game_runner import executor_spec, game_node_specs
-    from taig_ros.supervisor import NodeSpec, Supervisor
+    from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
     from taig_ros.testing.probe import Probe
+    from taig_ros.tools.supervisor import NodeSpec, Supervisor
 
     graphs = tmp_path / "graphs"
     graphs.mkdir()
@@ -36,8 +36,8 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
 
     specs = [game_node_specs("pepper", seed=3, out_dir=str(out_dir))[0],
              NodeSpec("pepper_server", "primitive_server", "/pepper",
-                      {"library": "sim_robots.pepper:PepperDriveLibrary",
-                       "memory": "sim_robots.pepper:PepperMemory"},
+                      {"library": "sim_robots.tasks.matching_game.pepper:PepperDriveLibrary",
+                       "memory": "sim_robots.tasks.matching_game.pepper:PepperMemory"},
                       node_name="primitive_server", ready_timeout=90.0),
              executor_spec("/pepper", str(graphs))]
     with Supervisor(out_dir / "logs", handle_signals=False) as supervisor:

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_robots.config import CameraSpec, RobotConfig
-from sim_robots.world import World
+from sim_robots.world.config import CameraSpec, RobotConfig
+from sim_robots.world.world import World
 
 VIEW = CameraSpec(width=96, height=72, encoding="rgb8", vfov_deg=40.0, near=0.02, far=3.0,
                   rate_hz=1.0, frame_id="test")

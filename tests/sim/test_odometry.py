@@ -17,7 +17,7 @@ def test_odometry_reports_the_twist_the_base_moves_with_and_its_stop(pepper_sim)
     from geometry_msgs.msg import Twist
     from nav_msgs.msg import Odometry
 
-    from taig_ros.endpoints import wait_for_reader
+    from taig_ros.transport.endpoints import wait_for_reader
 
     sim, node = pepper_sim, pepper_sim.node
     odoms: list = []

@@ -7,9 +7,9 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from sim_robots.config import RobotConfig
-from sim_robots.vision import CameraFrame, calibrate_board
-from sim_robots.world import World, WorldError
+from sim_robots.world.config import RobotConfig
+from sim_robots.world.vision import CameraFrame, calibrate_board
+from sim_robots.world.world import World, WorldError
 
 
 def _link(robot, name):

@@ -8,13 +8,13 @@ import sys
 import numpy as np
 import pytest
 
-from sim_robots import profiles
-from sim_robots.config import RobotConfig, SimConfigError
-from sim_robots.game_library import shared_primitives
-from sim_robots.image_encoding import ENCODINGS, EncodingError, from_rgb, to_rgb
-from sim_robots.profiles import Base, RobotProfile, Speaker, UnknownRobotError, profile
-from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
-from sim_robots.world import World, WorldError
+from sim_robots.robots import profiles
+from sim_robots.robots.profiles import Base, RobotProfile, Speaker, UnknownRobotError, profile
+from sim_robots.tasks.matching_game.library import shared_primitives
+from sim_robots.world.config import RobotConfig, SimConfigError
+from sim_robots.world.image_encoding import ENCODINGS, EncodingError, from_rgb, to_rgb
+from sim_robots.world.vision import BoardReader, CameraFrame, calibrate_board
+from sim_robots.world.world import World, WorldError
 from taig_core import import_object
 
 ROBOTS = ("pepper", "baxter", "tiago")
@@ -49,7 +49,7 @@ def test_each_profile_serves_the_topics_of_what_the_robot_has():
 
 
 def test_an_unknown_robot_is_a_clear_error_everywhere(tmp_path):
-    from sim_robots.game_runner import game_node_specs
+    from sim_robots.tasks.matching_game.runner import game_node_specs
 
     with pytest.raises(UnknownRobotError, match=r"unknown robot 'r2d2'; known robots: "
                                                 r"pepper, baxter, tiago"):
@@ -100,13 +100,13 @@ def test_encodings_put_the_channels_where_ros_says():
     with pytest.raises(EncodingError, match="too short for 2x2 rgba8"):
         to_rgb(b"\0" * 15, 2, 2, "rgba8")
     with pytest.raises(SimConfigError, match="camera encoding must be one of rgb8, bgr8"):
-        from sim_robots.config import CameraSpec
+        from sim_robots.world.config import CameraSpec
 
         CameraSpec(64, 48, 40.0, encoding="yuv422")
 
 
 def test_the_third_robot_sees_the_whole_board_through_its_own_camera():
-    from sim_robots.tiago import LOOK_AT_TABLE
+    from sim_robots.tasks.matching_game.tiago import LOOK_AT_TABLE
 
     config = RobotConfig.load("tiago")
     camera = config.camera
@@ -150,7 +150,7 @@ def test_the_base_moves_as_its_profile_says():
 
 
 def test_the_third_robots_arm_points_at_each_card_seen_in_its_camera_image():
-    from sim_robots.tiago import LOOK_AT_TABLE
+    from sim_robots.tasks.matching_game.tiago import LOOK_AT_TABLE
 
     with World(RobotConfig.load("tiago"), renderer="tiny") as world:
         robot = world.robot
@@ -177,7 +177,7 @@ def test_the_three_robots_share_every_task_primitive_and_differ_in_three():
 
 
 @pytest.mark.ros
-@pytest.mark.parametrize("module", ["sim_robots.bridge", "sim_robots.human_partner"])
+@pytest.mark.parametrize("module", ["sim_robots.world.bridge", "sim_robots.tasks.matching_game.human_partner"])
 @pytest.mark.parametrize("args,said", [(["-p", "robot:=r2d2"], "unknown robot 'r2d2'"),
                                        ([], "no robot given")])
 def test_a_node_for_an_unknown_robot_stops_at_start_up_and_says_why(module, args, said):

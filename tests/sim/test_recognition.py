@@ -15,10 +15,10 @@ import random
 import numpy as np
 import pytest
 
-from sim_robots.config import RobotConfig
-from sim_robots.image_encoding import from_rgb
-from sim_robots.vision import EMPTY, BoardReader, CameraFrame, calibrate_board, to_rgb
-from sim_robots.world import FACE_UP, REMOVED, Light, World
+from sim_robots.world.config import RobotConfig
+from sim_robots.world.image_encoding import from_rgb
+from sim_robots.world.vision import EMPTY, BoardReader, CameraFrame, calibrate_board, to_rgb
+from sim_robots.world.world import FACE_UP, REMOVED, Light, World
 
 TRUTH = {"face_down": "face_down", "face_up": "face_up", "removed": EMPTY}
 
@@ -155,8 +155,8 @@ def test_calibration_refuses_a_board_it_cannot_see():
 
 
 def test_a_person_is_seen_only_when_the_robot_faces_them():
-    from sim_robots.config import load_yaml, resolve_config
-    from sim_robots.vision import detect_colour_blob
+    from sim_robots.world.config import load_yaml, resolve_config
+    from sim_robots.world.vision import detect_colour_blob
 
     room = load_yaml(resolve_config("teach_room"))
     person = room["person"]

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_robots.config import RobotConfig
-from sim_robots.profiles import profile, robot_names
-from sim_robots.vision import BoardReader, CameraFrame, calibrate_board
-from sim_robots.world import World, WorldError
+from sim_robots.robots.profiles import profile, robot_names
+from sim_robots.world.config import RobotConfig
+from sim_robots.world.vision import BoardReader, CameraFrame, calibrate_board
+from sim_robots.world.world import World, WorldError
 
 
 def _egl_world(robot: str) -> World:

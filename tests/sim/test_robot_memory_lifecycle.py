@@ -6,9 +6,9 @@ import os
 
 import pytest
 
-from sim_robots.baxter import BaxterMemory
-from sim_robots.pepper import PepperMemory
-from sim_robots.teach import PepperSearchMemory
+from sim_robots.tasks.matching_game.baxter import BaxterMemory
+from sim_robots.tasks.matching_game.pepper import PepperMemory
+from sim_robots.tasks.search_and_deliver.pepper import PepperSearchMemory
 from taig_core import SetupContext, TaigError
 from taig_ros.runtime import domain_for
 
@@ -91,7 +91,7 @@ def test_the_teaching_memory_passes_its_lifecycle_on(host):
 def test_the_memory_listens_on_the_topics_of_its_robots_profile(host):
     from dataclasses import replace
 
-    from sim_robots.profiles import profile
+    from sim_robots.robots.profiles import profile
 
     moved = replace(profile("pepper"), camera_topics=("head/rgb/image", "head/rgb/info"),
                     joint_states_topic="state/joints")

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from taig_ros.supervisor import NodeSpec, Supervisor, SupervisorError
+from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError
 
 # A "node" that ignores SIGINT, starts a grandchild, and announces itself.
 STUBBORN = textwrap.dedent("""
@@ -76,7 +76,7 @@ def test_sigterm_to_the_supervisor_leaves_no_process_behind(tmp_path):
     script.write_text(textwrap.dedent(f"""
         import sys, time
         sys.path.insert(0, {str(os.getcwd())!r})
-        from taig_ros.supervisor import NodeSpec, Supervisor
+        from taig_ros.tools.supervisor import NodeSpec, Supervisor
         with Supervisor({str(tmp_path / 'logs')!r}, stop_timeout=1.0) as s:
             for name in ("a", "b"):
                 m = s.start(NodeSpec(name, [sys.executable, "-c", {STUBBORN!r}],
@@ -132,7 +132,7 @@ def test_an_entry_point_runs_with_this_interpreter_and_its_name_as_argv0(tmp_pat
 
 
 def test_the_environment_of_every_node(monkeypatch):
-    from taig_ros.supervisor import node_environment
+    from taig_ros.tools.supervisor import node_environment
 
     monkeypatch.setenv("ROS_LOCALHOST_ONLY", "1")
     monkeypatch.delenv("ROS_AUTOMATIC_DISCOVERY_RANGE", raising=False)

@@ -1,7 +1,7 @@
 # A GPSR episode in the default arena (config/gpsr/arena/ with config/gpsr/map.yaml): who is
 # where, doing what, and the objects not at their category's default location.
 # people: name (Names.xml; gender one of those it is listed under), gender, shirt (a colour of
-# sim_robots.gpsr_task.scenario.SHIRT_COLOURS), pose (poses.yaml), gesture (Gestures.xml, or
+# sim_robots.tasks.gpsr.scenario.SHIRT_COLOURS), pose (poses.yaml), gesture (Gestures.xml, or
 # none), location (a beacon); optional helpful (answers yes) and answers (answers at all).
 # objects: object -> placement, moving it from its default location; absent: objects left out.
 taig_gpsr_scenario: 1

@@ -1,0 +1,1 @@
+"""The Baxter-like robot: its body (:mod:`.model`) and its profile (:mod:`.profile`)."""

@@ -1,0 +1,1 @@
+"""The Pepper-like robot: its body (:mod:`.model`) and its profile (:mod:`.profile`)."""

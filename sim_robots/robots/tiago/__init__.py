@@ -1,0 +1,1 @@
+"""The TIAGo-like robot: its body (:mod:`.model`) and its profile (:mod:`.profile`)."""

@@ -1,0 +1,1 @@
+"""The tasks the simulated robots perform: the matching game, search-and-deliver, GPSR."""

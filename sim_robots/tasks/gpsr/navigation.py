@@ -1,0 +1,238 @@
+"""Navigation in the home world: plan a path between map poses around walls and furniture, and
+turn it into base velocity commands (what the robot sends on ``cmd_vel``).
+
+:class:`Planner` rasterises the :class:`~sim_robots.tasks.gpsr.house_map.HouseMap` — the robot's
+knowledge of the house, not the simulator's ground truth — into an occupancy grid (walls with
+the door gaps, furniture footprints, everything outside the rooms), grows every obstacle by the
+robot's radius, and searches the free cells with networkx's A* (8-connected, Euclidean costs and
+heuristic). The cell path is shortened to the waypoints that see each other in free space.
+:func:`twist_towards` is the follower: turn towards the next waypoint, drive when roughly
+facing it, slow down at the end.
+
+Goals are named: a room (its free cell nearest the centre), a location (its beacon spot, else
+the free cell nearest the furniture), or the start. Dropped: planning in PyBullet with ray
+casts — slow, and a robot plans on its map.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import networkx as nx
+import numpy as np
+
+from sim_robots.tasks.gpsr.house import wall_segments
+from sim_robots.tasks.gpsr.house_map import HouseMap
+from sim_robots.tasks.gpsr.language.arena import normalise
+
+Pose2 = tuple[float, float, float]
+START_NAME = "designated_start"
+
+
+TURN_IN_PLACE = math.radians(15)
+"""Heading error (rad) beyond which the follower turns on the spot instead of driving."""
+STAND_OFF = 0.8
+"""How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
+front of its camera, not under it."""
+
+
+class NavigationError(RuntimeError):
+    """No path: a goal the map does not know, or one the robot cannot reach (the message says
+    which)."""
+
+
+class Planner:
+    """Grid planner over one map (see the module doc). ``resolution`` m per cell; the robot is
+    a disc of ``robot_radius`` m, kept ``margin`` m further from every obstacle so that a
+    follower's small deviations from the path stay clear."""
+
+    def __init__(self, house: HouseMap, resolution: float = 0.1, robot_radius: float = 0.3,
+                 margin: float = 0.1) -> None:
+        if resolution <= 0 or robot_radius < 0 or margin < 0:
+            raise ValueError("resolution must be positive, robot_radius and margin "
+                             "non-negative")
+        self.map = house
+        self.resolution = resolution
+        self.robot_radius = robot_radius
+        self.clearance = robot_radius + margin
+        rooms = house.rooms.values()
+        self.origin = (min(r.x0 for r in rooms), min(r.y0 for r in rooms))
+        self.shape = (int(math.ceil((max(r.x1 for r in rooms) - self.origin[0]) / resolution)),
+                      int(math.ceil((max(r.y1 for r in rooms) - self.origin[1]) / resolution)))
+        self.free = self._free_cells()
+        self.graph = self._graph()
+
+    # --- grid ----------------------------------------------------------------------------------
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        """The grid cell holding (x, y)."""
+        return (int((x - self.origin[0]) / self.resolution),
+                int((y - self.origin[1]) / self.resolution))
+
+    def centre(self, cell: tuple[int, int]) -> tuple[float, float]:
+        """The middle of ``cell`` in the house frame."""
+        return (self.origin[0] + (cell[0] + 0.5) * self.resolution,
+                self.origin[1] + (cell[1] + 0.5) * self.resolution)
+
+    def _free_cells(self) -> np.ndarray:
+        nx_, ny_ = self.shape
+        xs = self.origin[0] + (np.arange(nx_) + 0.5) * self.resolution
+        ys = self.origin[1] + (np.arange(ny_) + 0.5) * self.resolution
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        clear = self.clearance
+        inside = np.zeros(self.shape, dtype=bool)
+        for r in self.map.rooms.values():
+            inside |= (gx >= r.x0) & (gx <= r.x1) & (gy >= r.y0) & (gy <= r.y1)
+        blocked = ~inside
+        half_wall = self.map.wall_thickness / 2 + clear
+        for (ax, ay), (bx, by) in wall_segments(self.map):
+            blocked |= _segment_distance(gx, gy, ax, ay, bx, by) <= half_wall
+        for place in self.map.places.values():
+            if not place.furniture:
+                continue
+            px, py, yaw = place.pose
+            c, s = math.cos(-yaw), math.sin(-yaw)
+            dx, dy = c * (gx - px) - s * (gy - py), s * (gx - px) + c * (gy - py)
+            ex = np.maximum(np.abs(dx) - place.size[0] / 2, 0)
+            ey = np.maximum(np.abs(dy) - place.size[1] / 2, 0)
+            blocked |= np.hypot(ex, ey) <= clear
+        return ~blocked
+
+    def _graph(self) -> nx.Graph:
+        graph = nx.Graph()
+        free = self.free
+        cells = list(zip(*np.nonzero(free)))
+        graph.add_nodes_from((int(i), int(j)) for i, j in cells)
+        for i, j in cells:
+            for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+                a, b = i + di, j + dj
+                if 0 <= a < self.shape[0] and 0 <= b < self.shape[1] and free[a, b] \
+                        and (di == 0 or dj == 0 or (free[a, j] and free[i, b])):
+                    graph.add_edge((int(i), int(j)), (int(a), int(b)),
+                                   weight=math.hypot(di, dj))
+        return graph
+
+    def is_free(self, x: float, y: float) -> bool:
+        """True when the robot fits at (x, y)."""
+        i, j = self.cell(x, y)
+        return 0 <= i < self.shape[0] and 0 <= j < self.shape[1] and bool(self.free[i, j])
+
+    def _nearest_free(self, x: float, y: float) -> tuple[int, int]:
+        target = np.array(self.cell(x, y))
+        cells = np.argwhere(self.free)
+        if len(cells) == 0:
+            raise NavigationError("the map leaves the robot no free space")
+        best = cells[np.argmin(np.sum((cells - target) ** 2, axis=1))]
+        return int(best[0]), int(best[1])
+
+    # --- goals and paths -------------------------------------------------------------------------
+    def goal(self, place: str) -> tuple[float, float]:
+        """Where the robot goes for ``place`` (a room, a location, or the start)."""
+        if place.strip().lower() == START_NAME:
+            return self.map.start_pose[:2]
+        key = normalise(place)
+        room = next((r for r in self.map.rooms.values() if normalise(r.name) == key), None)
+        if room is not None:
+            return self.centre(self._nearest_free(*room.centre))
+        location = next((pl for pl in self.map.places.values() if normalise(pl.name) == key),
+                        None)
+        if location is None:
+            raise NavigationError(f"{place!r} is neither a room nor a location of the map")
+        if location.spot is not None and self.is_free(*location.spot):
+            return location.spot
+        return self.centre(self._nearest_free(*location.pose[:2]))
+
+    def plan(self, start: tuple[float, float], goal: tuple[float, float]) -> list[tuple[float,
+                                                                                       float]]:
+        """Waypoints from ``start`` to ``goal`` (both included); NavigationError when none."""
+        a = self.cell(*start) if self.is_free(*start) else self._nearest_free(*start)
+        b = self.cell(*goal) if self.is_free(*goal) else None
+        if b is None:
+            raise NavigationError(
+                f"the goal ({goal[0]:.2f}, {goal[1]:.2f}) is not free: the robot (radius "
+                f"{self.robot_radius:g} m, kept {self.clearance - self.robot_radius:g} m clear) "
+                "does not fit there")
+        try:
+            cells = nx.astar_path(self.graph, a, b, heuristic=lambda u, v: math.dist(u, v),
+                                  weight="weight")
+        except nx.NetworkXNoPath as exc:
+            raise NavigationError(f"no path from ({start[0]:.2f}, {start[1]:.2f}) to "
+                                  f"({goal[0]:.2f}, {goal[1]:.2f})") from exc
+        return [tuple(start), *(self.centre(c) for c in self._shortcut(cells)[1:-1]),
+                tuple(goal)]
+
+    def _sees(self, a: tuple[int, int], b: tuple[int, int]) -> bool:
+        return self.path_is_clear([self.centre(a), self.centre(b)])
+
+    def _shortcut(self, cells: list[tuple[int, int]]) -> list[tuple[int, int]]:
+        kept = [cells[0]]
+        i = 0
+        while i < len(cells) - 1:
+            j = len(cells) - 1
+            while j > i + 1 and not self._sees(cells[i], cells[j]):
+                j -= 1
+            kept.append(cells[j])
+            i = j
+        return kept
+
+    def path_to(self, start: tuple[float, float], place: str) -> list[tuple[float, float]]:
+        """Waypoints from ``start`` to the named ``place``."""
+        return self.plan(start, self.goal(place))
+
+    def stand_off(self, path: list[tuple[float, float]], place: str,
+                  distance: float = STAND_OFF, *, near: float = 0.1
+                  ) -> list[tuple[float, float]]:
+        """``path`` cut ``distance`` short of ``place``'s waiting spot (a beacon whose spot is
+        the goal), so the robot faces it — unless the cut path would end within ``near`` of its
+        start, or the stop is not free: then ``path`` as it is."""
+        key = normalise(place)
+        spot = next((pl.spot for pl in self.map.places.values()
+                     if normalise(pl.name) == key and pl.spot), None)
+        if spot is None or len(path) < 2 or math.dist(path[-1], self.goal(place)) > 1e-6:
+            return path
+        left = distance
+        for i in range(len(path) - 1, 0, -1):
+            (ax, ay), (bx, by) = path[i - 1], path[i]
+            leg = math.hypot(bx - ax, by - ay)
+            if leg >= left:
+                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
+                if math.dist(stop, path[0]) < near or not self.is_free(*stop):
+                    return path
+                return [*path[:i], stop]
+            left -= leg
+        return path
+
+    def path_is_clear(self, points: Iterable[tuple[float, float]], step: float = 0.05) -> bool:
+        """True when every point along the polyline ``points`` is free."""
+        points = list(points)
+        for (ax, ay), (bx, by) in zip(points, points[1:]):
+            n = max(1, int(math.hypot(bx - ax, by - ay) / step))
+            if not all(self.is_free(ax + (bx - ax) * k / n, ay + (by - ay) * k / n)
+                       for k in range(n + 1)):
+                return False
+        return True
+
+
+def _segment_distance(gx: np.ndarray, gy: np.ndarray, ax: float, ay: float, bx: float,
+                      by: float) -> np.ndarray:
+    vx, vy = bx - ax, by - ay
+    length2 = vx * vx + vy * vy
+    t = np.clip(((gx - ax) * vx + (gy - ay) * vy) / length2, 0.0, 1.0) if length2 else 0.0
+    return np.hypot(gx - (ax + t * vx), gy - (ay + t * vy))
+
+
+def twist_towards(pose: Pose2, target: tuple[float, float], *, max_speed: float = 0.5,
+                  max_turn: float = 1.0, final: bool = False) -> tuple[float, float]:
+    """(forward m/s, turn rad/s) driving a differential base at ``pose`` towards ``target``:
+    turn on the spot when more than :data:`TURN_IN_PLACE` off, slow down within 0.5 m of the
+    last one (so the base stays near the straight segments the planner checked)."""
+    x, y, yaw = pose
+    distance = math.hypot(target[0] - x, target[1] - y)
+    error = math.atan2(target[1] - y, target[0] - x) - yaw
+    error = math.atan2(math.sin(error), math.cos(error))
+    turn = max(-max_turn, min(max_turn, 3.0 * error))
+    if abs(error) > TURN_IN_PLACE:
+        return 0.0, turn
+    speed = max_speed * math.cos(error)
+    if final:
+        speed = min(speed, max_speed * distance / 0.5)
+    return speed, turn

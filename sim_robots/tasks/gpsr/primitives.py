@@ -1,0 +1,650 @@
+"""The GPSR primitives of the thesis (Figures 4.4, 4.5 and Appendix F), as functions of a
+:class:`~sim_robots.tasks.gpsr.memory.GpsrMemory`.
+
+Every function takes the memory first and acts through ``memory.world`` (the robot's abilities,
+:mod:`sim_robots.tasks.gpsr.world_api`); the long ones (moving, scanning) take the cancel token
+keyword-only, so Stop Subtask or a cancel reaches them on the way.
+
+The per-frame knowledge the thesis kept in its ``queue_subtask_statement`` is data here:
+:data:`SUBTASKS` gives, for each command frame, the parameters its first ``say_with_args``
+template is filled from and the places ``go_to_location None`` visits in turn. A parameter spec
+is a frame key or an alias of :data:`ALIASES` (``objcat`` = ``object`` or ``category``).
+
+``say_with_args`` fills each ``%s`` / ``%d`` from ``memory.say_args`` in order (a ``%`` followed
+by anything else is printed as it stands); a template wanting
+more arguments than are queued is an error naming both. A place the map does not know (the
+thesis's E.3 sends the robot to ``The task is done.``) is said aloud and the robot stays put.
+
+A search of a room (the command named a room, not a location: "find the apple in the kitchen")
+looks around where the robot stands, then from each location of that room in turn, as the
+thesis's ``search_for_catobj`` describes for a large room; a find stops at the first spot that
+shows what it looks for, a count or an extreme visits them all. A search at a location, or at
+the start, is one look around.
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from sim_robots.tasks.gpsr.language.arena import Arena, normalise
+from sim_robots.tasks.gpsr.language.vocabulary import plural
+from sim_robots.tasks.gpsr.memory import GpsrMemory, Subtask
+from sim_robots.tasks.gpsr.world_api import Scan, SeenObject, SeenPerson
+from taig_core import CancelToken
+from taig_interfaces_py import Frame
+
+ALIASES: dict[str, tuple[str, ...]] = {
+    "objcat": ("object", "category"),
+    "gpg": ("gesture", "pose", "gender"),
+    "genderpose": ("gender", "pose"),
+    "where": ("beacon", "room"),
+    "place": ("placement", "room"),
+}
+"""Parameter specs that stand for whichever of several frame keys the frame carries."""
+
+FALLBACKS: dict[str, str] = {"object": "object", "category": "objects"}
+"""What a template says for an optional parameter the command left out."""
+
+SUBTASKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "findobjcat": (("objcat", "room"), ("room",)),
+    "findobjcatextreme": (("obj_property", "objcat", "place"), ("place",)),
+    "findthreecatextreme": (("obj_property", "category", "placement"), ("placement",)),
+    "find_threecat": (("category", "room"), ("room",)),
+    "count_objcat": (("objcat", "placement"), ("placement",)),
+    "nameperson": (("where",), ("where",)),
+    "ngpperson": (("person_attr", "where"), ("where",)),
+    "countgp": (("genderpose", "room"), ("room",)),
+    "find_person_attr": (("gpg", "room"), ("room",)),
+    "talk_nameplace": (("name", "beacon", "talk"), ("beacon",)),
+    "talkggpplace": (("gpg", "room", "talk"), ("room",)),
+    "retrieveobj": (("object",), ()),
+    "retrieveobjfrom": (("object", "placement"), ("placement",)),
+    "deliverobjfrom": (("object", "placement", "name", "beacon"), ("placement", "beacon")),
+    "deliverobjname": (("name", "object", "beacon"), ("beacon",)),
+    "deliverobjgesture": (("gesture", "object", "room"), ("room",)),
+    "placeobj": (("object", "destination"), ("destination",)),
+    "takeplaceobj": (("object", "placement", "destination"), ("placement", "destination")),
+    "guide": (("name", "beacon", "destination"), ("beacon", "destination")),
+    "guidenothing": (("name",), ()),
+    "guidenostart": (("name", "destination"), ("destination",)),
+    "guidenoend": (("name", "beacon"), ("beacon",)),
+    "follow": (("name", "beacon", "destination"), ("beacon", "destination")),
+}
+"""Each command frame: (say-argument specs, destination specs)."""
+
+EXTREMES: dict[str, tuple[Callable[[SeenObject], float], bool]] = {
+    "biggest": (lambda o: o.size[0] * o.size[1] * o.size[2], True),
+    "largest": (lambda o: o.size[0] * o.size[1] * o.size[2], True),
+    "smallest": (lambda o: o.size[0] * o.size[1] * o.size[2], False),
+    "heaviest": (lambda o: o.mass, True),
+    "lightest": (lambda o: o.mass, False),
+    "thinnest": (lambda o: min(o.size[0], o.size[1]), False),
+    "thickest": (lambda o: min(o.size[0], o.size[1]), True),
+    "tallest": (lambda o: o.size[2], True),
+    "shortest": (lambda o: o.size[2], False),
+}
+"""Each object property of ``obj_properties.yaml``: (measure, True when the largest wins)."""
+
+EXTREME_COUNT = {"findthreecatextreme": 3}
+"""How many objects an extreme search keeps, per frame (one unless listed)."""
+
+DESIGNATED_START = "designated_start"
+"""The place the listings send the robot back to between commands."""
+
+STOP_SUBTASK = "Stop Subtask"
+"""The tablet button that halts a subtask (thesis §4.2.3)."""
+
+_PLACEHOLDER = re.compile(r"%[sd]")
+
+
+class GpsrTaskError(RuntimeError):
+    """A GPSR primitive cannot do what the graph asks (the message says what and why)."""
+
+
+# --- helpers -----------------------------------------------------------------------------------
+def _param(subtask: Subtask | None, spec: str) -> str | None:
+    if subtask is None:
+        return None
+    for key in ALIASES.get(spec, (spec,)):
+        value = subtask.parameters.get(key)
+        if value:
+            return value
+    return FALLBACKS.get(spec)
+
+
+def _target(memory: GpsrMemory, given: Any) -> str | None:
+    """The object or category to look for: ``given``, else the subtask's."""
+    return str(given) if given is not None else _param(memory.subtask, "objcat")
+
+
+def _matches(obj: SeenObject, target: str | None) -> bool:
+    if target is None:
+        return True
+    key = normalise(target)
+    return key in (normalise(obj.name), normalise(obj.category), normalise(plural(obj.name)),
+                   normalise(plural(obj.category)))
+
+
+def _here(memory: GpsrMemory, scan: Scan) -> list[SeenObject]:
+    """The objects of ``scan`` where the command sent the robot: on that placement when it went
+    to a location (the desk, not anywhere in the bedroom), else anywhere in the room."""
+    place = memory.place
+    if place is None or memory.arena.location(place) is None:
+        return list(scan.objects)
+    return [o for o in scan.objects if normalise(o.location) == normalise(place)]
+
+
+def _room_named(memory: GpsrMemory) -> str | None:
+    """The room the command sent the robot to, when it named a room (not a location)."""
+    place = memory.place
+    if place is None or memory.arena.location(place) is not None:
+        return None
+    return next((r for r in memory.arena.rooms if normalise(r) == normalise(place)), None)
+
+
+def _search(memory: GpsrMemory, token: CancelToken | None,
+            done: Callable[[Scan], bool] | None = None) -> Scan:
+    """Look around where the robot is; when the command named only a room, also from each of
+    the room's locations in turn (the arena's), until ``done`` is true of what was seen so
+    far. The scans' union (each object and person once, as first seen)."""
+    world = memory.world
+    scan = world.scan(token=token)
+    room = _room_named(memory)
+    if room is None:
+        return scan
+    spots = [loc.name for loc in memory.arena.locations
+             if normalise(loc.room) == normalise(room) and world.knows(loc.name)]
+    for spot in spots:
+        if (done is not None and done(scan)) or (token is not None and token.cancelled):
+            break
+        if world.go_to(spot, token=token):
+            scan = union_scans(scan, world.scan(token=token))
+    return scan
+
+
+def union_scans(a: Scan, b: Scan) -> Scan:
+    """What ``a`` and ``b`` saw (in ``a``'s room), each object and person once, as ``a`` saw
+    them when both did."""
+    names = {o.name for o in a.objects}
+    keys = {q.key or q.position for q in a.people}
+    return Scan(a.room, a.objects + tuple(o for o in b.objects if o.name not in names),
+                a.people + tuple(q for q in b.people if (q.key or q.position) not in keys))
+
+
+def _people_here(memory: GpsrMemory, scan: Scan) -> list[SeenPerson]:
+    """The people of ``scan`` the robot is looking for: at the command's beacon when it is
+    there ("the person at the bookcase", not the one on the couch beside it; a person the
+    detector placed at no location counts), else anyone in the room (a helper for an object
+    at a placement, "or anyone in this room")."""
+    place = memory.place
+    beacon = _param(memory.subtask, "beacon")
+    if place is None or beacon is None or normalise(beacon) != normalise(place):
+        return list(scan.people)
+    return [q for q in scan.people if q.location is None
+            or normalise(q.location) == normalise(place)]
+
+
+def _where(memory: GpsrMemory, scan: Scan | None = None) -> str:
+    """Where the robot is, as the command named it (the place it went to), else its room."""
+    if memory.place is not None:
+        return memory.place
+    return scan.room if scan is not None else memory.world.current_room()
+
+
+def _then_the_rest(memory: GpsrMemory, head: list[Any]) -> list[Any]:
+    """``head`` (what was found and where) followed by the rest of the command after its
+    object and place: who and where to deliver to, or the destination."""
+    subtask = memory.subtask
+    later = SUBTASKS.get(subtask.frame, ((), ()))[0][2:] if subtask is not None else ()
+    return head + [v for v in (_param(subtask, s) for s in later) if v]
+
+
+def _person_has(person: SeenPerson, value: str | None) -> bool:
+    if value is None:
+        return True
+    key = normalise(value)
+    return key in (normalise(person.gender), normalise(person.pose),
+                   normalise(person.gesture or ""), normalise(person.shirt_colour))
+
+
+def _count_words(n: int, singular: str) -> str:
+    return f"{n} {singular if n == 1 else plural(singular)}"
+
+
+# --- speech and frames -------------------------------------------------------------------------
+def say(memory: GpsrMemory, text: Any = "") -> None:
+    """Say ``text``."""
+    memory.said.append(str(text))
+    memory.world.say(str(text))
+
+
+def fill_template(template: str, args: Sequence[Any]) -> str:
+    """``template`` with each ``%s``/``%d`` replaced by the next of ``args``."""
+    wanted = len(_PLACEHOLDER.findall(template))
+    if wanted > len(args):
+        raise GpsrTaskError(f"say_with_args {template!r} needs {wanted} argument(s), memory has "
+                            f"{len(args)}: {list(args)!r}")
+    values = iter(args)
+    return _PLACEHOLDER.sub(lambda _m: str(next(values)), template)
+
+
+def say_with_args(memory: GpsrMemory, template: Any) -> None:
+    """Say ``template`` filled from ``memory.say_args``."""
+    say(memory, fill_template(str(template), memory.say_args))
+
+
+FRAMESETS: dict[str, str] = {
+    "gpsr_category_2": "gpsr", "yesno": "yesno", "name": "names", "names": "names",
+    "predefined": "questions", "predfined": "questions", "location": "location",
+}
+"""The framesets the thesis's graphs listen in, and the front end's frameset for each
+(``location`` is answered by :func:`sim_robots.tasks.gpsr.language.location.location_frame`, not by the
+command grammar)."""
+
+
+def begin_frame_listen(memory: GpsrMemory, frameset: Any) -> None:
+    """Listen for a frame of the thesis's ``frameset`` (forgets the last one heard)."""
+    name = FRAMESETS.get(str(frameset))
+    if name is None:
+        raise GpsrTaskError(f"begin_frame_listen: unknown frameset {frameset!r} (known: "
+                            f"{', '.join(FRAMESETS)})")
+    memory.begin_listening(name)
+
+
+def frame_heard(memory: GpsrMemory) -> bool:
+    """True once a frame has been heard since listening began."""
+    return memory.frame is not None
+
+
+def match_frame(memory: GpsrMemory) -> None:
+    """Keep the frame just heard as ``memory.last_question_frame``."""
+    frame = memory.frame
+    if frame is None:
+        raise GpsrTaskError("match_frame: no frame has been heard")
+    memory.last_question_frame = frame
+
+
+def describe_frame(frame: Frame | None, titles: dict[str, str]) -> str:
+    """What the robot understood of ``frame``, in words."""
+    if frame is None or frame.frame is None:
+        return repr(frame.raw) if frame is not None else "nothing"
+    what = titles.get(frame.frame, f"to do the task {frame.frame!r}")
+    if not frame.parameters:
+        return what
+    details = ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in frame.parameters.items())
+    return f"{what} ({details})"
+
+
+def sa_frame(memory: GpsrMemory) -> None:
+    """Queue say_args (task number, what was understood) to repeat the command."""
+    memory.say_args = [memory.counter + 1,
+                       describe_frame(memory.last_question_frame, memory.frame_titles)]
+
+
+def queue_subtask_statement(memory: GpsrMemory, _param_path: Any = None) -> None:
+    """Read the command frame into ``memory.subtask`` (its parameters and route) and queue the
+    say_args of its first template. The argument is the thesis's parameter path (unused)."""
+    frame = memory.last_question_frame
+    if frame is None or frame.frame is None:
+        memory.subtask = None
+        return
+    say_specs, dest_specs = SUBTASKS.get(frame.frame, ((), ()))
+    parameters = dict(frame.parameters)
+    if parameters.get("name"):
+        parameters["name"] = _spelled(memory, parameters["name"])
+    if "placement" in (*say_specs, *dest_specs) and not parameters.get("placement"):
+        home = default_location(memory.arena, parameters.get("object"))
+        if home is not None:  # an optional placement left out: where the object usually is
+            parameters["placement"] = home
+    subtask = Subtask(frame.frame, parameters)
+    subtask.destinations = [v for v in (_param(subtask, s) for s in dest_specs) if v]
+    memory.subtask = subtask
+    memory.say_args = [v for v in (_param(subtask, s) for s in say_specs) if v is not None]
+
+
+def _spelled(memory: GpsrMemory, name: str) -> str:
+    """``name`` as the arena writes it (the parser reports names in lower case)."""
+    return next((n for n in memory.arena.names if normalise(n) == normalise(name)), name)
+
+
+def clear_subtask_info(memory: GpsrMemory, _param_path: Any = None) -> None:
+    """Forget the subtask just served and take the Stop Subtask button off the tablet."""
+    memory.clear_subtask()
+    memory.world.show_buttons(())
+
+
+def load_gpsr_by_frame(memory: GpsrMemory) -> None:
+    """Queue the subtask graph the command frame names (through the graph store).
+
+    A frame that matched nothing, one the parser found incomplete, or one without a subtask
+    graph queues :data:`NOT_SERVED_GRAPH` instead, with say_args saying what was understood and
+    what is missing; the parent then goes on to the next command."""
+    frame = memory.last_question_frame
+    understood = describe_frame(frame, memory.frame_titles)
+    problem = None
+    if frame is None or frame.frame is None:
+        problem = "I could not match it to any task I know"
+    elif frame.incomplete:
+        gaps = [f"the {k.replace('_', ' ')}" for k in frame.missing]
+        gaps += [f"a {k.replace('_', ' ')} instead of {v!r}" for k, v in frame.unexpected.items()]
+        problem = f"I am missing {' and '.join(gaps)}"
+    elif not memory.store.exists(frame.frame):
+        problem = f"I have no plan for the task {frame.frame!r}"
+    if problem is None:
+        memory.queue_ig_as_primitive(frame.frame)
+        memory.world.show_buttons((STOP_SUBTASK,))
+        return
+    memory.say_args = [understood, problem]
+    memory.queue_ig_as_primitive(NOT_SERVED_GRAPH)
+
+
+NOT_SERVED_GRAPH = "gpsr_not_served"
+"""The graph queued for a command the robot cannot serve (config/gpsr/graphs/)."""
+
+
+# --- counter -----------------------------------------------------------------------------------
+def set_counter(memory: GpsrMemory, value: Any) -> None:
+    """Set the counter to ``value``."""
+    memory.counter = int(value)
+
+
+def inc_counter(memory: GpsrMemory) -> None:
+    """Increment the counter by 1."""
+    memory.counter += 1
+
+
+def counter_less(memory: GpsrMemory, x: Any) -> bool:
+    """True while the counter is below ``x``."""
+    return memory.counter < int(x)
+
+
+# --- motion ------------------------------------------------------------------------------------
+def go_to_location(memory: GpsrMemory, location: Any = None, *,
+                   token: CancelToken | None = None) -> None:
+    """Go to ``location``; None: the subtask's next destination."""
+    if location is None:
+        subtask = memory.subtask
+        if subtask is None or subtask.next_destination >= len(subtask.destinations):
+            say(memory, "I do not know where to go.")
+            return
+        place = subtask.destinations[subtask.next_destination]
+        subtask.next_destination += 1
+    else:
+        place = str(location)
+        if place.strip().lower() == DESIGNATED_START:  # the listings print it either case
+            place = memory.start
+    if not memory.world.knows(place):
+        say(memory, f"I do not know the place '{place}'. I will stay here.")
+        return
+    if memory.world.go_to(place, token=token):
+        memory.place = None if place == memory.start else place
+    elif not (token and token.cancelled):
+        say(memory, f"I could not reach the {place}.")
+
+
+def add_location(memory: GpsrMemory, index: Any) -> None:
+    """Put the place named in the last frame at position ``index`` of the route, and queue
+    say_args (the person's name, then the route)."""
+    frame = memory.frame
+    subtask = memory.subtask
+    if subtask is None:
+        raise GpsrTaskError("add_location: no subtask is being served")
+    place = None
+    if frame is not None:
+        place = next((frame.parameters[k] for k in ("beacon", "placement", "room", "destination")
+                      if frame.parameters.get(k)), None)
+    if place is None:
+        say(memory, "I did not understand that place.")
+        return
+    subtask.destinations.insert(int(index), place)
+    name = _param(subtask, "name")
+    memory.say_args = ([name] if name else []) + list(subtask.destinations)
+
+
+def default_location(arena: Arena, objcat: str | None) -> str | None:
+    """Where the object (or category) usually is (Objects.xml), or None."""
+    key = normalise(objcat or "")
+    return next((c.default_location for c in arena.categories
+                 if key == normalise(c.name) or key in (normalise(o) for o in c.objects)), None)
+
+
+def get_obj_loc(memory: GpsrMemory, objcat: Any = None) -> None:
+    """Route to the default location of the object (or category) and queue say_args
+    (object, location)."""
+    target = _target(memory, objcat)
+    home = default_location(memory.arena, target)
+    if memory.subtask is None or home is None:
+        raise GpsrTaskError(f"get_obj_loc: no default location known for {target!r}")
+    memory.subtask.destinations.insert(memory.subtask.next_destination, home)
+    memory.say_args = [target, home]
+
+
+def approach_obj(memory: GpsrMemory, _which: Any = None, *,
+                 token: CancelToken | None = None) -> None:
+    """Approach the object found last (E.15 prints an argument, None)."""
+    if memory.found_objects:
+        memory.world.approach(memory.found_objects[0].position, token=token)
+
+
+def point(memory: GpsrMemory, target: Any = None) -> None:
+    """Point at ``target`` (x, y, z), else at the object found last."""
+    if target is not None:
+        memory.world.point_at(tuple(float(v) for v in target))
+    elif memory.found_objects:
+        memory.world.point_at(memory.found_objects[0].position)
+
+
+def put_down_arm(memory: GpsrMemory) -> None:
+    """Lower any raised arm."""
+    memory.world.lower_arms()
+
+
+def init_head(memory: GpsrMemory) -> None:
+    """Face the head forward and up."""
+    memory.world.init_head()
+
+
+# --- objects -----------------------------------------------------------------------------------
+def search_for_catobj(memory: GpsrMemory, objcat: Any = None, *,
+                      token: CancelToken | None = None) -> None:
+    """Look around for the object (or any object of the category); queue say_args (object,
+    [category,] where) when found."""
+    target = _target(memory, objcat)
+    scan = _search(memory, token, lambda s: any(_matches(o, target) for o in _here(memory, s)))
+    memory.found_objects = [o for o in _here(memory, scan) if _matches(o, target)]
+    if memory.found_objects:
+        seen = memory.found_objects[0]
+        memory.say_args = _then_the_rest(memory, [
+            *([seen.name, seen.category] if is_cat(memory) else [seen.name]),
+            _where(memory, scan)])
+    else:
+        memory.say_args = _then_the_rest(memory, [target or "object", _where(memory, scan)])
+
+
+def catobj_found(memory: GpsrMemory) -> bool:
+    """True when the last search found the object or category."""
+    return bool(memory.found_objects)
+
+
+def is_cat(memory: GpsrMemory) -> bool:
+    """True when the subtask names a category rather than an object."""
+    return memory.subtask is not None and bool(memory.subtask.parameters.get("category")) \
+        and not memory.subtask.parameters.get("object")
+
+
+def count_objcats(memory: GpsrMemory, objcat: Any = None, *,
+                  token: CancelToken | None = None) -> None:
+    """Count the objects of the object or category here; queue say_args (count, what, where)."""
+    target = _target(memory, objcat)
+    scan = _search(memory, token)
+    found = [o for o in _here(memory, scan) if _matches(o, target)]
+    memory.found_objects = found
+    memory.count = len(found)
+    what = target or "object"
+    memory.say_args = [len(found), what if len(found) == 1 else plural(what), _where(memory, scan)]
+
+
+def search_extreme_objcat(memory: GpsrMemory, prop: Any = None, objcat: Any = None, *,
+                          token: CancelToken | None = None) -> None:
+    """Find the object(s) with the property (``biggest`` ...) here; queue say_args
+    (property, object(s), where)."""
+    prop = str(prop) if prop is not None else _param(memory.subtask, "obj_property")
+    if prop is None or normalise(prop) not in EXTREMES:
+        raise GpsrTaskError(f"search_extreme_objcat: unknown property {prop!r} (known: "
+                            f"{', '.join(EXTREMES)})")
+    measure, largest = EXTREMES[normalise(prop)]
+    target = _target(memory, objcat)
+    scan = _search(memory, token)
+    found = sorted((o for o in _here(memory, scan) if _matches(o, target)), key=measure,
+                   reverse=largest)
+    keep = EXTREME_COUNT.get(memory.subtask.frame if memory.subtask else "", 1)
+    memory.found_objects = found[:keep]
+    memory.extreme = found[0] if found else None
+    names = " and ".join(o.name for o in memory.found_objects) or (target or "object")
+    memory.say_args = [prop, names, _where(memory, scan)]
+
+
+def found_objcat_extreme(memory: GpsrMemory) -> bool:
+    """True when the last extreme search found an object."""
+    return memory.extreme is not None
+
+
+# --- people ------------------------------------------------------------------------------------
+def _look_for_people(memory: GpsrMemory, value: str | None, token: CancelToken | None,
+                     everyone: bool = False) -> Scan:
+    """Search for people (:func:`_search`: until one with ``value`` is seen, or the whole room
+    when counting ``everyone``); at a location, those at it (:func:`_people_here`)."""
+    scan = _search(memory, token, None if everyone else
+                   lambda s: any(_person_has(q, value) for q in s.people))
+    memory.found_people = _people_here(memory, scan)
+    memory.persons_of_interest = [p for p in memory.found_people if _person_has(p, value)]
+    return scan
+
+
+def find_any_person(memory: GpsrMemory, _attr: Any = None, value: Any = None, *,
+                    token: CancelToken | None = None) -> None:
+    """Look around for people; those with the subtask's gesture, pose or gender (or ``value``)
+    are the persons of interest."""
+    wanted = str(value) if value is not None else _param(memory.subtask, "gpg")
+    _look_for_people(memory, wanted, token)
+
+
+def find_person_in_place(memory: GpsrMemory, *, token: CancelToken | None = None) -> None:
+    """Turn around where the robot is until it sees a person (one full turn)."""
+    _look_for_people(memory, None, token)
+
+
+def person_found(memory: GpsrMemory) -> bool:
+    """True when the last search saw a person."""
+    return bool(memory.found_people)
+
+
+def person_of_interest_found(memory: GpsrMemory) -> bool:
+    """True when the last search saw a person with the wanted attribute."""
+    return bool(memory.persons_of_interest)
+
+
+def count_ppl_with_attr(memory: GpsrMemory, value: Any = None, *,
+                        token: CancelToken | None = None) -> None:
+    """Count the people here with the subtask's gender or pose; queue say_args
+    (count, attribute, where)."""
+    wanted = str(value) if value is not None else _param(memory.subtask, "genderpose")
+    scan = _look_for_people(memory, wanted, token, everyone=True)
+    memory.count = len(memory.persons_of_interest)
+    memory.say_args = [_count_words(memory.count, "person").replace("persons", "people"),
+                       wanted, _where(memory, scan)]
+
+
+def set_helper_info(memory: GpsrMemory) -> None:
+    """Keep the person found last as the helper; queue say_args (shirt colour, object, where)."""
+    if not memory.found_people:
+        raise GpsrTaskError("set_helper_info: no person has been found")
+    memory.helper = memory.found_people[0]
+    obj = memory.found_objects[0] if memory.found_objects else None
+    memory.say_args = _then_the_rest(memory, [
+        memory.helper.shirt_colour, obj.name if obj else _param(memory.subtask, "object"),
+        _where(memory)])
+
+
+def set_say_args_deliver_obj_from(memory: GpsrMemory) -> None:
+    """Queue say_args (object, placement, name, beacon) of Deliver Object From."""
+    memory.say_args = [_param(memory.subtask, s) or s for s in
+                       ("object", "placement", "name", "beacon")]
+
+
+def helper_response_heard(memory: GpsrMemory) -> bool:
+    """True once the request for help has been answered (in any manner)."""
+    return memory.frame is not None
+
+
+def positive_response(memory: GpsrMemory) -> bool:
+    """True when the last frame was a yes."""
+    frame = memory.frame
+    return frame is not None and frame.frame == "yes"
+
+
+def learn_name_from_frame(memory: GpsrMemory) -> None:
+    """Keep the name from the last frame; queue say_args (name)."""
+    frame = memory.frame
+    name = frame.parameters.get("name") if frame is not None else None
+    memory.learned_name = _spelled(memory, name) if name else None
+    memory.say_args = [memory.learned_name or "someone"]
+
+
+def is_report_name(memory: GpsrMemory) -> bool:
+    """True when the robot is to report a person's name."""
+    return normalise(_param(memory.subtask, "person_attr") or "") == "name"
+
+
+ATTRIBUTE_FIELDS = {"gender": "gender", "pose": "pose", "gesture": "gesture",
+                    "shirt colour": "shirt_colour", "shirt color": "shirt_colour"}
+"""The person attributes a detector reads, and the :class:`SeenPerson` field of each."""
+
+
+def report_human_attribute(memory: GpsrMemory, attr: Any = None) -> None:
+    """Keep the attribute (gender, pose, gesture, shirt colour) of the person found last;
+    queue say_args (where, value)."""
+    attr = str(attr) if attr is not None else _param(memory.subtask, "person_attr")
+    field_name = ATTRIBUTE_FIELDS.get(normalise(attr or ""))
+    memory.human_attr = getattr(memory.found_people[0], field_name) \
+        if memory.found_people and field_name else None
+    memory.say_args = [_where(memory), memory.human_attr]
+
+
+def human_attr_found(memory: GpsrMemory) -> bool:
+    """True when the last report found the attribute."""
+    return memory.human_attr is not None
+
+
+# --- conversation ------------------------------------------------------------------------------
+def is_answer_question_gpsr(memory: GpsrMemory) -> bool:
+    """True when the robot was told to answer a person's question."""
+    return "question" in normalise(_param(memory.subtask, "talk") or "")
+
+
+def set_answer_gpsr(memory: GpsrMemory) -> None:
+    """Queue say_args with what the robot was told to say."""
+    talk = _param(memory.subtask, "talk") or ""
+    phrase = memory.arena.talk_phrase(talk)
+    memory.say_args = [phrase.say() if phrase is not None else talk]
+
+
+def sa_question_gpsr(memory: GpsrMemory) -> None:
+    """Queue say_args with the question just heard."""
+    frame = memory.frame
+    memory.say_args = [frame.parameters.get("question", frame.raw) if frame else "nothing"]
+
+
+def answer_question_gpsr(memory: GpsrMemory) -> None:
+    """Queue say_args with the answer to the question just heard."""
+    frame = memory.frame
+    answer = frame.parameters.get("answer") if frame else None
+    memory.answer = answer or "I do not know the answer to that"
+    memory.say_args = [memory.answer]
+
+
+# --- tablet ------------------------------------------------------------------------------------
+def button_is_pressed(memory: GpsrMemory, *labels: Any) -> bool:
+    """True when any of the buttons ``labels`` was pressed since shown."""
+    return bool(memory.world.pressed_buttons() & {str(label) for label in labels})

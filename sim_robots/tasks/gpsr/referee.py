@@ -1,0 +1,464 @@
+"""A referee for GPSR commands in the house: what the robot reported, and where things and
+people ended, against the ground truth.
+
+:func:`judge` takes a command's frame, the lines the robot said while serving it, and the house
+as it was when the command was given and after it (:class:`Truth`, taken by
+:func:`take_truth`), and gives a :class:`Verdict`. Each family of frames has its rule
+(:data:`RULES`):
+
+- *find* (``findobjcat``): did the robot say it found the object (or one of the category)
+  exactly when one was there?
+- *bring* (``retrieveobj``, ``retrieveobjfrom``): did the object end with the operator (held in
+  the start's room, or lying there)? When it was not there: did the robot say so?
+- *deliver* (``deliverobjfrom``, ``deliverobjname``, ``deliverobjgesture``): did the object end
+  in the hands of the person named (of a person with the gesture in the room)?
+- *place* (``placeobj``, ``takeplaceobj``): did the object (the operator's own, for
+  ``placeobj``) end on the destination?
+- *count* (``count_objcat``, ``find_threecat``, ``countgp``): is the number it reported the
+  number there?
+- *extreme* (``findobjcatextreme``, ``findthreecatextreme``): did it name the object(s) with
+  the property, by the map's sizes and masses (ties count either way)?
+- *person* (``find_person_attr``): did it say it found a person with the attribute exactly when
+  one was there? ``ngpperson`` (pose or gender): did it report the true value?
+- *name* (``nameperson``, ``ngpperson`` asking the name): is the name it told last that of a
+  person at the place?
+- *talk* (``talk_nameplace``, ``talkggpplace``): did it say the talk phrase's answer
+  (talk.yaml at the command's time; numbers masked, the clock moves) exactly when the person
+  was there?
+- *guide* (``guide``, ``guidenostart``, ``guidenoend``, ``guidenothing``, ``follow``): did the
+  person named — not just anyone at the beacon — end in the destination's room? The operator
+  answers a ``guidenoend`` or ``guidenothing`` robot's questions; the caller puts those answers
+  in the frame it judges, else the command is not scored.
+
+Wherever the thing or person was not where the command said, the right report is that the
+robot could not find it. A frame without a rule is listed in :data:`NOT_SCORED` with the
+reason; a rule can also find a command unscorable (the why says what is missing). Design: the
+referee reads the robot's words and the simulator's bodies (and what people hold), never the
+robot's memory, as a human referee would.
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime
+
+from sim_robots.tasks.gpsr.fake_world import OPERATOR
+from sim_robots.tasks.gpsr.language.arena import normalise
+from sim_robots.tasks.gpsr.language.vocabulary import plural
+from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, EXTREME_COUNT, EXTREMES
+from sim_robots.tasks.gpsr.world_api import SeenObject
+from taig_interfaces_py import Frame
+
+_NUMBER = re.compile(r"\b(\d+)\b")
+Outcome = tuple[bool | None, str]
+"""A rule's finding: success (None: cannot be scored) and why."""
+_FOUND = ("i found", "i see", "i have found")
+_NOT_FOUND = ("cannot find", "could not find", "did not find", "couldn't find")
+
+
+@dataclass(frozen=True)
+class PersonTruth:
+    """Where a person is and what they look like."""
+
+    name: str
+    location: str
+    room: str
+    gender: str
+    pose: str
+    gesture: str | None
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The house when a command was given: each object's placement and room, each person."""
+
+    objects: dict[str, tuple[str, str]]
+    """object -> (placement, room)"""
+    categories: dict[str, str]
+    shapes: dict[str, tuple[tuple[float, float, float], float]]
+    """object -> (size, mass), the map's"""
+    people: tuple[PersonTruth, ...]
+    rooms: dict[str, str]
+    """location -> room"""
+    held: dict[str, tuple[str, str]] = field(default_factory=dict)
+    """object -> (who holds it, their room): what people carry (left out of ``objects``);
+    the holder is a person's name or ``operator``"""
+    operator_object: str | None = None
+    """The placement the operator's own object was put on ("take this object from me")."""
+    talk: dict[str, str] = field(default_factory=dict)
+    """talk phrase -> what the robot should answer at the time (talk.yaml, filled in)"""
+    start_room: str | None = None
+    """The designated start's room (where the operator takes what is brought)."""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """A command's score: ``scored`` False when no rule covers its frame; ``success`` whether
+    the robot got it right; ``why`` in words."""
+
+    frame: str | None
+    scored: bool
+    success: bool
+    why: str
+
+
+def talk_answers(arena, now: datetime | None = None) -> dict[str, str]:
+    """talk phrase -> what the robot should answer at ``now`` (default: the clock's), from
+    ``arena``'s talk.yaml: :attr:`Truth.talk`, wherever the truth comes from."""
+    return {t.phrase: t.say(now) for t in arena.talk}
+
+
+def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] | None = None,
+               operator_at: str = DESIGNATED_START, operator_object: str | None = None,
+               now: datetime | None = None) -> Truth:
+    """The ground truth of a :class:`~sim_robots.tasks.gpsr.house.HouseWorld` now;
+    ``people_locations`` maps each person to the location they are at, ``held`` each carried
+    object to its holder (a person, or ``operator`` at ``operator_at``),
+    ``operator_object`` is where the operator's own object was put; the talk answers are
+    those of ``now`` (default: the clock's)."""
+    rooms = {name: place.room for name, place in house.map.places.items()}
+    held = dict(held or {})
+    objects = {}
+    for obj in house.scenario.object_locations:
+        where = house.where_is(obj)
+        if where is not None and obj not in held:
+            objects[obj] = (where, rooms[where])
+
+    def room_of(where: str) -> str:  # a location, a room, or the start (a guided person)
+        if where in rooms:
+            return rooms[where]
+        return house.map.start_room if where.lower() == DESIGNATED_START else where
+
+    people = tuple(PersonTruth(q.name, people_locations[q.name], room_of(people_locations[q.name]),
+                               q.gender, q.pose, q.gesture) for q in house.scenario.people)
+    holders = {**{q.name: q.room for q in people}, OPERATOR: room_of(operator_at)}
+    return Truth(objects, {o.name: o.category for o in house.arena.objects},
+                 {n: (s.size, s.mass) for n, s in house.map.objects.items()}, people, rooms,
+                 held={o: (h, holders.get(h, "")) for o, h in held.items()
+                       if o in house.scenario.object_locations},
+                 operator_object=operator_object,
+                 talk=talk_answers(house.arena, now),
+                 start_room=house.map.start_room)
+
+
+def _at(truth: Truth, where: str) -> list[str]:
+    key = normalise(where)
+    return [o for o, (place, room) in truth.objects.items()
+            if key in (normalise(place), normalise(room))]
+
+
+def _is(truth: Truth, obj: str, target: str) -> bool:
+    key = normalise(target)
+    return key in {normalise(obj), normalise(plural(obj)), normalise(truth.categories[obj]),
+                   normalise(plural(truth.categories[obj]))}
+
+
+def _claims_found(said: Sequence[str]) -> bool | None:
+    lowered = [s.lower() for s in said]
+    if any(n in s for s in lowered for n in _NOT_FOUND):
+        return False
+    if any(s.startswith(f) for s in lowered for f in _FOUND):
+        return True
+    return None
+
+
+def _claim_words(claim: bool | None) -> str:
+    return "found" if claim else "not found" if claim is False else "nothing"
+
+
+def _reported_missing(said: Sequence[str], what: str) -> Outcome:
+    """Right when the robot said it could not find what was not there (``what``, in words)."""
+    claim = _claims_found(said)
+    return claim is False, f"{what}; robot said {_claim_words(claim)}"
+
+
+def _objects_asked(frame: Frame, truth: Truth) -> tuple[str, str, list[str]]:
+    """The object a bring or take command names, where it says it is (else where it lies),
+    and the objects of that name there."""
+    obj = frame.parameters.get("object", "")
+    where = frame.parameters.get("placement") or next(
+        (truth.objects[o][0] for o in truth.objects if _is(truth, o, obj)), "")
+    return obj, where, [o for o in _at(truth, where) if _is(truth, o, obj)]
+
+
+def _last_number(said: Sequence[str]) -> int | None:
+    for line in reversed(said):
+        if "found" in line.lower():
+            numbers = _NUMBER.findall(line)
+            if numbers:
+                return int(numbers[0])
+    return None
+
+
+def _target(params: dict[str, str]) -> str:
+    return params.get("object") or params.get("category") or ""
+
+
+def _find(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
+    params = frame.parameters
+    where = params.get("room") or params.get("placement")
+    if where is None:  # retrieveobj: its default location
+        obj = params.get("object", "")
+        where = next((truth.objects[o][0] for o in truth.objects if _is(truth, o, obj)), "")
+    there = [o for o in _at(truth, where) if _is(truth, o, _target(params))]
+    claim = _claims_found(said)
+    return claim is bool(there), f"{_target(params)} at {where}: {len(there)} there, " \
+        f"robot said {_claim_words(claim)}"
+
+
+def _count(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
+    params = frame.parameters
+    if frame.frame == "countgp":
+        value = params.get("gender") or params.get("pose")
+        n = sum(1 for q in truth.people if normalise(q.room) == normalise(params["room"])
+                and normalise(value or "") in (q.gender, q.pose))
+        what = f"people {value} in the {params['room']}"
+    else:
+        where = params.get("placement") or params.get("room")
+        n = sum(1 for o in _at(truth, where) if _is(truth, o, _target(params)))
+        what = f"{_target(params)} at {where}"
+    claim = _last_number(said)
+    return claim == n, f"{what}: {n} there, robot said {claim}"
+
+
+def _extreme(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
+    params = frame.parameters
+    where = params.get("placement") or params.get("room")
+    measure, largest = EXTREMES[normalise(params["obj_property"])]
+    candidates = [o for o in _at(truth, where)
+                  if not _target(params) or _is(truth, o, _target(params))]
+    if not candidates:
+        return _reported_missing(said, f"nothing to compare at {where}")
+
+    def value(o: str) -> float:
+        size, mass = truth.shapes[o]
+        return measure(SeenObject(o, truth.categories[o], where, (0, 0, 0), size, mass))
+    ranked = sorted(candidates, key=value, reverse=largest)
+    keep = min(EXTREME_COUNT.get(frame.frame, 1), len(ranked))
+    bar = value(ranked[keep - 1])
+    told = _named_in(said[-1] if said else "", candidates)
+    good = all((value(o) >= bar) if largest else (value(o) <= bar) for o in told)
+    return len(told) == keep and good, f"the {params['obj_property']} at {where}: " \
+        f"{ranked[:keep]}; robot said {said[-1] if said else 'nothing'!r}"
+
+
+def _person(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
+    params = frame.parameters
+    value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
+    there = [q for q in truth.people if normalise(q.room) == normalise(params["room"])
+             and normalise(value) in (q.gender, q.pose, normalise(q.gesture or ""))]
+    claim = _claims_found(said)
+    return claim is bool(there), f"a person {value} in the {params['room']}: {len(there)} " \
+        f"there, robot said {claim}"
+
+
+def _gender_or_pose(frame: Frame, said, truth: Truth) -> Outcome:
+    params = frame.parameters
+    attr = normalise(params.get("person_attr", ""))
+    where = params.get("beacon") or params.get("room") or ""
+    there = [q for q in truth.people if normalise(where) in (normalise(q.location),
+                                                             normalise(q.room))]
+    if attr not in ("gender", "pose"):
+        return None, f"attribute {attr!r} has no rule"
+    if not there:
+        return _reported_missing(said, f"nobody at {where}")
+    values = {getattr(q, attr) for q in there}
+    told = said[-1].lower() if said else ""
+    return any(v in told for v in values), f"{attr} at {where}: {sorted(values)}; robot said " \
+        f"{told!r}"
+
+
+def _the_person(truth: Truth, name: str) -> PersonTruth | None:
+    return next((q for q in truth.people if normalise(q.name) == normalise(name)), None)
+
+
+def _is_at(q: PersonTruth | None, where: str | None) -> bool:
+    return q is not None and (where is None or normalise(where) in (normalise(q.location),
+                                                                   normalise(q.room)))
+
+
+def _room(truth: Truth, where: str) -> str:
+    """The room of a location, or ``where`` itself (a room)."""
+    key = normalise(where)
+    return next((room for place, room in truth.rooms.items() if normalise(place) == key), where)
+
+
+def _named_in(line: str, names: Sequence[str]) -> list[str]:
+    words = f" {normalise(line)} "
+    return [n for n in names if f" {normalise(n)} " in words]
+
+
+def _ended(after: Truth, obj: str) -> str:
+    """Where ``obj`` is after the command, in words."""
+    if obj in after.held:
+        holder, room = after.held[obj]
+        return f"held by {holder} in the {room}"
+    if obj in after.objects:
+        return f"on the {after.objects[obj][0]}"
+    return "nowhere in the house"
+
+
+def _bring(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """retrieveobj, retrieveobjfrom: the object was there and ended with the operator (held in
+    the start's room, or lying there); not there: the robot said it could not find it."""
+    obj, where, there = _objects_asked(frame, before)
+    if not there:
+        return _reported_missing(said, f"no {obj} at {where}")
+    home = before.start_room
+    held = after.held.get(there[0])
+    ok = (held is not None and (held[0] == OPERATOR or held[1] == home)) or (
+        there[0] in after.objects and after.objects[there[0]][1] == home)
+    return ok, f"{there[0]} was at {where}, ended {_ended(after, there[0])} (start: {home})"
+
+
+def _deliver(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """deliverobjfrom, deliverobjname, deliverobjgesture: the object ended in the hands of the
+    person named (wherever they were: they may have moved on) or of one with the gesture in
+    the room; when the object or the person was not there, the robot said it could not find
+    them."""
+    params = frame.parameters
+    obj = params.get("object", "")
+    if frame.frame == "deliverobjfrom":
+        there = [o for o in _at(before, params["placement"]) if _is(before, o, obj)]
+    else:  # anywhere in the house
+        there = [o for o in [*before.objects, *before.held] if _is(before, o, obj)]
+    if "gesture" in params:
+        gesture = normalise(params["gesture"])
+        takers = [q.name for q in before.people if normalise(q.gesture or "") == gesture
+                  and normalise(q.room) == normalise(params["room"])]
+        whom = f"a person {params['gesture']} in the {params['room']}"
+    else:
+        q = _the_person(before, params["name"])
+        takers = [q.name] if _is_at(q, params["beacon"]) else []
+        whom = f"{params['name']} at the {params['beacon']}"
+    held = after.held.get(there[0]) if there else None
+    if held is not None and normalise(held[0]) == normalise(params.get("name", "")):
+        return True, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"  # moved nearby
+    if not there or not takers:
+        return _reported_missing(said, f"no {obj}" if not there else f"nobody like {whom}")
+    ok = held is not None and held[0] in takers
+    return ok, f"{there[0]} for {whom}: ended {_ended(after, there[0])}"
+
+
+def _place(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """placeobj: the operator's object ended on the destination; takeplaceobj: the object
+    ended on the destination (not where it was: the robot said it could not find it)."""
+    params = frame.parameters
+    goal = normalise(params["destination"])
+    if frame.frame == "placeobj":
+        ended = after.operator_object
+        return ended is not None and goal in (normalise(ended), normalise(_room(after, ended))), \
+            f"the operator's object ended on {ended or 'nothing (still held)'}"
+    obj, where, there = _objects_asked(frame, before)
+    if not there:
+        return _reported_missing(said, f"no {obj} at {where}")
+    lying = after.objects.get(there[0])
+    ok = lying is not None and there[0] not in after.held and goal in (
+        normalise(lying[0]), normalise(lying[1]))
+    return ok, f"{there[0]} from {where} to {params['destination']}: ended " \
+        f"{_ended(after, there[0])}"
+
+
+_DIGITS = re.compile(r"\d+")
+
+
+def _told(said: Sequence[str], answer: str) -> bool:
+    """Whether a line said holds ``answer`` (numbers masked: the time may have moved on)."""
+    key = _DIGITS.sub("#", normalise(answer))
+    return any(key in _DIGITS.sub("#", normalise(line)) for line in said)
+
+
+def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """talk_nameplace, talkggpplace: the robot said the talk phrase's answer (talk.yaml, at the
+    command's time) exactly when the person was there."""
+    params = frame.parameters
+    answer = next((a for t, a in before.talk.items()
+                   if normalise(t) == normalise(params["talk"])), None)
+    if answer is None:
+        return None, f"the truth has no answer for {params['talk']!r} (talk.yaml)"
+    if frame.frame == "talk_nameplace":
+        there = _is_at(_the_person(before, params["name"]), params["beacon"])
+        whom = f"{params['name']} at the {params['beacon']}"
+    else:
+        value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
+        there = any(normalise(q.room) == normalise(params["room"])
+                    and normalise(value) in (q.gender, q.pose, normalise(q.gesture or ""))
+                    for q in before.people)
+        whom = f"a person {value} in the {params['room']}"
+    told = _told(said, answer)
+    return told is there, f"{whom}: {'there' if there else 'not there'}; the answer " \
+        f"{answer!r} {'was' if told else 'was not'} said"
+
+
+def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """nameperson (and ngpperson asking the name): the last name the robot said (its report to
+    the operator) is the name of a person at the place; nobody there: the robot said it found
+    nobody."""
+    where = frame.parameters.get("beacon") or frame.parameters.get("room") or ""
+    there = [q.name for q in before.people if _is_at(q, where)]
+    if not there:
+        return _reported_missing(said, f"nobody at {where}")
+    names = [q.name for q in before.people]
+    told = next((found for line in reversed(said) if (found := _named_in(line, names))), [])
+    return bool(told) and set(told) <= set(there), f"at {where}: {there}; robot told " \
+        f"{told or 'no name'}"
+
+
+def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """guide, guidenostart, guidenoend, guidenothing, follow: the person named, where the
+    command (or the operator) said they were, ended in the destination's room. Not there: the
+    robot said it could not find them."""
+    params = frame.parameters
+    if not params.get("destination"):
+        return None, "no destination to check (the operator's answer was not given)"
+    q = _the_person(before, params["name"])
+    beacon = params.get("beacon")
+    if not _is_at(q, beacon):
+        return _reported_missing(said, f"{params['name']} was not at {beacon or 'any place'}")
+    goal = normalise(_room(before, params["destination"]))
+    moved = _the_person(after, params["name"])
+    ok = moved is not None and normalise(moved.room) == goal
+    return ok, f"{q.name} was at the {q.location}; after: in the " \
+        f"{moved.room if moved else '?'} (goal: the {goal})"
+
+
+def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> Outcome:
+    if normalise(frame.parameters.get("person_attr", "")) == "name":
+        return _name(frame, said, truth, after)
+    return _gender_or_pose(frame, said, truth)
+
+
+Rule = Callable[[Frame, Sequence[str], Truth, Truth], Outcome]
+RULES: dict[str, Rule] = {
+    "findobjcat": _find, "retrieveobjfrom": _bring, "retrieveobj": _bring,
+    "count_objcat": _count, "find_threecat": _count, "countgp": _count,
+    "findobjcatextreme": _extreme, "findthreecatextreme": _extreme,
+    "find_person_attr": _person, "ngpperson": _attribute, "nameperson": _name,
+    "deliverobjfrom": _deliver, "deliverobjname": _deliver, "deliverobjgesture": _deliver,
+    "placeobj": _place, "takeplaceobj": _place,
+    "talk_nameplace": _talk, "talkggpplace": _talk,
+    "guide": _guide, "guidenostart": _guide, "guidenoend": _guide, "guidenothing": _guide,
+    "follow": _guide,
+}
+"""Each scored frame's rule: (frame, said, truth before, truth after) -> (success, why), the
+success None when this command cannot be scored (the why says what is missing)."""
+
+NOT_SCORED: dict[str, str] = {}
+"""Command frames the referee does not score, and why (every frame of the command grammar is
+in :data:`RULES` or here; ``tests/gpsr_task/test_referee.py`` checks it)."""
+
+
+def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Verdict:
+    """The verdict on one command (see the module doc)."""
+    name = frame.frame
+    if name is None or frame.incomplete:
+        return Verdict(name, False, False, "the command was not understood or incomplete")
+    rule = RULES.get(name)
+    if rule is None:
+        why = NOT_SCORED.get(name, f"no referee rule for {name!r}")
+        return Verdict(name, False, False, why)
+    ok, why = rule(frame, list(said), before, after)
+    if ok is None:
+        return Verdict(name, False, False, why)
+    return Verdict(name, True, ok, why)

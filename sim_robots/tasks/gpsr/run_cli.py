@@ -1,0 +1,117 @@
+"""``taig-gpsr run``: serve given commands on the simulated robot in the house, one JSON
+result per command.
+
+::
+
+    taig-gpsr run [--arena DIR] [--map FILE] --scenario FILE|NAME --commands FILE
+                  [--stuck-after S] [--ros [--time-scale X] [--out DIR]]
+
+Each command (one per line of FILE; blank lines and ``#`` comments skipped) is served by the
+thesis's parent graph on the Pepper-like robot in the PyBullet house, and one line is printed
+as soon as its run ends. In process by default
+(:func:`~sim_robots.tasks.gpsr.episode.run_commands`); with ``--ros``, over the ROS topics of
+the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor, logs in
+``--out``/logs (:func:`~sim_robots.tasks.gpsr.ros_episode.run_commands_ros`)::
+
+    {"command": ..., "frame": {...}, "subtask_graph": ..., "outcome": ..., "score": {...},
+     "said": [...]}
+
+Exit status: 0 when every command was taken and finished (done, stopped by Stop Subtask, or
+explained as not served); 1 when a run ended before a command was taken; 2 for a bad arena,
+map, scenario or commands file (the message names the file and the entry) or bad arguments;
+130 when interrupted (Ctrl-C; the house is closed).
+
+``taig-gpsr`` (:mod:`sim_robots.tasks.gpsr.cli`) hands ``run`` to :func:`main` here, importing this
+module only then: the language package never imports the task package.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from sim_robots.tasks.gpsr.episode import CommandResult, read_commands, run_commands
+from sim_robots.tasks.gpsr.house_map import MapError, load_house_map
+from sim_robots.tasks.gpsr.language.arena import ArenaError, default_arena_dir, load_arena
+from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir
+
+EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="taig-gpsr run", description="Serve GPSR commands on the simulated Pepper-like "
+        "robot in the PyBullet house (in process, or over ROS with --ros) and print one JSON "
+        "result per command.",
+        epilog="Exit status: 0 every command finished; 1 a run ended before a command was "
+        "taken; 2 bad arena, map, scenario, commands file or arguments.")
+    ap.add_argument("--arena", default=None, metavar="DIR",
+                    help=f"arena directory (default: {default_arena_dir()})")
+    ap.add_argument("--map", default=None, metavar="FILE",
+                    help="house map (default: config/gpsr/map.yaml)")
+    ap.add_argument("--scenario", required=True, metavar="FILE",
+                    help=f"scenario file, or a name in {scenarios_dir()}")
+    ap.add_argument("--commands", required=True, metavar="FILE",
+                    help="the commands, one per line")
+    ap.add_argument("--stuck-after", type=float, default=5.0, metavar="S",
+                    help="wall seconds without progress before the operator presses Stop "
+                    "Subtask (default 5)")
+    ap.add_argument("--ros", action="store_true",
+                    help="run over ROS: the house simulator, frame parser, primitive server "
+                    "and executor as nodes (config/launch/gpsr.launch.yaml)")
+    ap.add_argument("--time-scale", type=float, default=1.0, metavar="X",
+                    help="with --ros: sim seconds per wall second (default 1)")
+    ap.add_argument("--out", default="out", metavar="DIR",
+                    help="with --ros: where the nodes' logs (DIR/logs) go (default out)")
+    return ap
+
+
+def _print(result: CommandResult) -> None:
+    print(json.dumps(result.to_json(), ensure_ascii=False, separators=(",", ":")), flush=True)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``taig-gpsr run``; returns the exit status."""
+    args = _parser().parse_args(argv)
+    for flag, value in (("--stuck-after", args.stuck_after), ("--time-scale", args.time_scale)):
+        if not value > 0:
+            print(f"taig-gpsr run: {flag} must be positive", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    try:
+        arena = load_arena(args.arena)
+        house_map = load_house_map(arena, args.map)
+        scenario = load_scenario(arena, args.scenario)
+        commands = read_commands(args.commands)
+    except (ArenaError, MapError, ScenarioError, ValueError) as exc:
+        kind = {ArenaError: "arena", MapError: "map", ScenarioError: "scenario"}.get(
+            type(exc), "commands")
+        print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    where = "over ROS" if args.ros else "in process (--ros: over the house's ROS topics)"
+    print(f"taig-gpsr run: {where}; {len(commands)} command(s) in {scenario.path.name}",
+          file=sys.stderr)
+    try:
+        if args.ros:
+            from sim_robots.tasks.gpsr.ros_episode import RosSettings, run_commands_ros
+            from taig_ros.tools.supervisor import SupervisorError
+
+            settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out))
+            try:
+                episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
+                                           stuck_after=args.stuck_after, settings=settings,
+                                           on_result=_print)
+            except (SupervisorError, TimeoutError) as exc:
+                print(f"taig-gpsr run: the ROS fleet failed: {exc}", file=sys.stderr)
+                return EXIT_UNFINISHED
+        else:
+            episode = run_commands(arena, house_map, scenario, commands,
+                                   stuck_after=args.stuck_after, on_result=_print)
+    except KeyboardInterrupt:
+        print("taig-gpsr run: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    for i, run in enumerate(episode.runs, 1):
+        if run not in ("completed", "ended"):
+            print(f"taig-gpsr run: parent run {i}: {run}", file=sys.stderr)
+    return EXIT_OK if episode.all_finished else EXIT_UNFINISHED

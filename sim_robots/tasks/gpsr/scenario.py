@@ -1,0 +1,142 @@
+"""A GPSR episode: who is where in the house, and where the objects lie (a scenario file).
+
+Every object starts at its category's default location (Objects.xml); a scenario moves some
+(``objects``: object -> placement) and leaves some out (``absent``), and places the people:
+name, gender, shirt colour, pose, gesture and the beacon where they wait, and whether they
+answer and help. :func:`load_scenario` checks it all against the arena; every problem raises
+:class:`ScenarioError` naming the file and the entry. The same arena and map with another
+scenario is another episode. The format is documented at the top of
+``config/gpsr/scenarios/episode_1.yaml``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from sim_robots.tasks.gpsr.language.arena import Arena, normalise
+from sim_robots.world.config import SimConfigError, config_dir, load_yaml
+
+SCENARIO_VERSION = 1
+SHIRT_COLOURS: dict[str, tuple[float, float, float, float]] = {
+    "red": (0.8, 0.1, 0.1, 1.0), "blue": (0.1, 0.2, 0.8, 1.0), "green": (0.1, 0.6, 0.2, 1.0),
+    "yellow": (0.95, 0.85, 0.1, 1.0), "white": (0.95, 0.95, 0.95, 1.0),
+    "black": (0.05, 0.05, 0.05, 1.0), "orange": (1.0, 0.5, 0.0, 1.0),
+    "purple": (0.5, 0.1, 0.6, 1.0), "grey": (0.5, 0.5, 0.5, 1.0),
+}
+"""The shirt colours people may wear, and how they are drawn."""
+_PERSON_KEYS = {"name", "gender", "shirt", "pose", "gesture", "location", "helpful", "answers"}
+_TOP_KEYS = {"taig_gpsr_scenario", "people", "objects", "absent"}
+
+
+class ScenarioError(ValueError):
+    """A scenario file that cannot be read or does not fit its arena (the message says which
+    entry and why)."""
+
+
+@dataclass(frozen=True)
+class Person:
+    """One person of the episode."""
+
+    name: str
+    gender: str
+    shirt: str
+    pose: str
+    gesture: str | None
+    location: str
+    helpful: bool = True
+    answers: bool = True
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One episode: the people, and where each present object lies."""
+
+    path: Path
+    people: tuple[Person, ...]
+    object_locations: dict[str, str]
+    """Every object present, and the placement it lies on."""
+
+
+def scenarios_dir() -> Path:
+    """``config/gpsr/scenarios/``."""
+    return config_dir() / "gpsr" / "scenarios"
+
+
+def _error(path: Path, entry: str, problem: str) -> ScenarioError:
+    return ScenarioError(f"{path}: {entry}: {problem}")
+
+
+def _one_of(path: Path, entry: str, value: Any, known: list[str], what: str) -> str:
+    match = next((k for k in known if isinstance(value, str)
+                  and normalise(k) == normalise(value)), None)
+    if match is None:
+        raise _error(path, entry, f"{what} {value!r} is not one of {', '.join(known)}")
+    return match
+
+
+def _person(path: Path, index: int, value: Any, arena: Arena) -> Person:
+    entry = f"person {index}"
+    if not isinstance(value, dict):
+        raise _error(path, entry, f"expected a mapping, got {value!r}")
+    unknown = set(value) - _PERSON_KEYS
+    missing = (_PERSON_KEYS - {"helpful", "answers"}) - set(value)
+    if unknown or missing:
+        raise _error(path, entry, f"unknown field(s) {sorted(unknown)}" if unknown
+                     else f"missing field(s) {sorted(missing)}")
+    name = _one_of(path, entry, value["name"], list(arena.names), "name")
+    entry = f"person {name!r}"
+    gender = _one_of(path, entry, value["gender"], sorted(arena.names[name]),
+                     f"{name} is listed under no gender like")
+    shirt = _one_of(path, entry, value["shirt"], list(SHIRT_COLOURS), "shirt colour")
+    pose = _one_of(path, entry, value["pose"], list(arena.poses), "pose")
+    gesture = None if value["gesture"] in (None, "none") else _one_of(
+        path, entry, value["gesture"], list(arena.gestures), "gesture")
+    beacons = [loc.name for loc in arena.locations if loc.beacon]
+    location = _one_of(path, entry, value["location"], beacons, "location (a beacon)")
+    flags = {}
+    for flag in ("helpful", "answers"):
+        flags[flag] = value.get(flag, True)
+        if not isinstance(flags[flag], bool):
+            raise _error(path, entry, f"{flag} must be true or false, got {flags[flag]!r}")
+    return Person(name, gender, shirt, pose, gesture, location, **flags)
+
+
+def load_scenario(arena: Arena, path: str | Path) -> Scenario:
+    """Read the scenario at ``path`` (a file, or a name in :func:`scenarios_dir`) for
+    ``arena``."""
+    path = Path(path)
+    if not path.is_file() and not path.suffix:
+        path = scenarios_dir() / f"{path}.yaml"
+    try:
+        data = load_yaml(path)
+    except SimConfigError as exc:
+        raise ScenarioError(str(exc)) from exc
+    if set(data) != _TOP_KEYS:
+        raise _error(path, "top level", f"expected the fields {sorted(_TOP_KEYS)}, got "
+                     f"{sorted(data)}")
+    if data["taig_gpsr_scenario"] != SCENARIO_VERSION:
+        raise _error(path, "taig_gpsr_scenario", f"version {data['taig_gpsr_scenario']!r} is "
+                     f"not supported (this reader knows version {SCENARIO_VERSION})")
+    if not isinstance(data["people"], list):
+        raise _error(path, "people", f"expected a list, got {data['people']!r}")
+    people = tuple(_person(path, i, v, arena) for i, v in enumerate(data["people"]))
+    names = [p.name for p in people]
+    if len(set(names)) != len(names):
+        raise _error(path, "people", f"a name is used twice: {names}")
+    objects = [o.name for o in arena.objects]
+    homes = {o: c.default_location for c in arena.categories for o in c.objects}
+    placements = [loc.name for loc in arena.locations if loc.placement]
+    moved = data["objects"] or {}
+    if not isinstance(moved, dict):
+        raise _error(path, "objects", f"expected a mapping object -> placement, got {moved!r}")
+    for name, where in moved.items():
+        entry = f"object {name!r}"
+        homes[_one_of(path, entry, name, objects, "object")] = _one_of(
+            path, entry, where, placements, "placement")
+    absent = data["absent"] or []
+    if not isinstance(absent, list):
+        raise _error(path, "absent", f"expected a list of objects, got {absent!r}")
+    for name in absent:
+        homes.pop(_one_of(path, f"absent {name!r}", name, objects, "object"), None)
+    return Scenario(path, people, homes)

@@ -1,0 +1,202 @@
+"""The house's simulated people on ROS: they hear the robot and answer it on ``speech/text``.
+
+A node of its own (``gpsr_people``, in the robot's namespace) in the house simulator's process,
+sharing its :class:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode`: it hears what the robot
+says (``speech``) and which frameset the robot's front end listens in (``speech/frameset``,
+which the robot publishes each time it begins listening). The person the robot addresses is
+the one nearest to it in its room, within ``hearing_distance``; they answer by the one
+dialogue rule of :meth:`sim_robots.tasks.gpsr.fake_world.FakePerson.answer` — yes or no as
+scripted helpful, "my name is …", their question; nothing when scripted never to answer — after
+``answer_delay`` sim seconds (a person takes a moment), and at least
+:data:`MIN_WALL_DELAY_S` wall seconds (the robot's parser has its frameset by then).
+
+When a person answers: once the robot has both spoken and begun listening in a dialogue
+frameset (``yesno``, ``names``, ``questions``) since the last answer, in either order (the
+thesis's graphs do both: "what is your name?" after ``begin_frame_listen``, "would you follow
+me?" before it). One question gets one answer; what the robot says after it is not asked
+again until it listens anew. A person who says yes follows the robot
+(:meth:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode.follow`) until the first thing the robot
+says after leading them at least :data:`RELEASE_AFTER` m ("we have reached our destination"),
+as the fake world releases a follower after the next move.
+
+Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
+takes up the object the robot named since the last answer
+(:func:`~sim_robots.tasks.gpsr.fake_world.named_object`) when it lies in the robot's room;
+released, they hand it to the person the robot asks to take it
+(:data:`~sim_robots.tasks.gpsr.fake_world.HAND_OVER`: "please take it from my operator"), to
+the operator at the start, or leave it on the placement at hand when the robot moves on
+(:meth:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode.hand_over`). At the designated start the
+operator answers, not the house's people: a yes the operator says on ``speech/text`` (what
+arrives there that our people did not say) to a yes/no question makes the operator follow
+and take up the named object (anywhere), else hand over their own object; the operator is
+back at the start when the robot asks for the next command there (frameset ``gpsr``).
+
+Design: the frameset says what kind of answer is asked for, as in the fake world. Dropped:
+reading the kind of question from the robot's sentence (a second copy of the graphs' wording).
+"""
+from __future__ import annotations
+
+import collections
+import threading
+import time
+from typing import TYPE_CHECKING, Any
+
+from sim_robots.tasks.gpsr import topics
+from sim_robots.tasks.gpsr.fake_world import HAND_OVER, OPERATOR, FakePerson, named_object
+from sim_robots.tasks.gpsr.language.arena import normalise
+from taig_interfaces_py import names
+
+if TYPE_CHECKING:
+    from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode
+
+DIALOGUE_FRAMESETS = frozenset({"yesno", "names", "questions"})
+"""The framesets in which the robot listens to a person (the others are the operator's)."""
+RELEASE_AFTER = 1.0
+"""Metres a follower is led before the robot's next words release them."""
+MIN_WALL_DELAY_S = 0.1
+"""Wall seconds an answer waits at least, however fast the house runs: the robot's frame
+parser hears the frameset on another topic and must have switched before the words come."""
+CHECK_PERIOD_S = 0.02
+"""Wall seconds between checks for answers that are due."""
+
+
+class PeopleNode:
+    """The scenario's people as a ROS node (module doc)."""
+
+    def __init__(self, node: Any, sim: HouseSimNode) -> None:
+        from std_msgs.msg import String
+
+        self.node = node
+        self.sim = sim
+        self._string = String
+        self.people = {q.name: FakePerson.of(q) for q in sim.house.scenario.people}
+        self.heard: list[str] = []
+        """What the robot said, in order."""
+        self.answered: list[tuple[str, str]] = []
+        """(person, answer) for every answer given, in order."""
+        self.unanswered: list[tuple[str | None, str]] = []
+        """(person or None for nobody near, frameset) for every question left unanswered."""
+        self._lock = threading.Lock()
+        self._frameset: str | None = None
+        self._listening = False  # the robot began listening since the last answer
+        self._asked = False  # the robot spoke since the last answer
+        self._due: list[tuple[float, float, str, str]] = []  # (sim t, wall t, person, text)
+        self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
+        self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
+        self._spin: Any = None
+        self.text_pub = node.create_publisher(String, topics.SPEECH_TEXT.name,
+                                              topics.SPEECH_TEXT.qos.to_profile())
+        node.create_subscription(String, topics.SPEECH.name, self._on_speech,
+                                 topics.SPEECH.qos.to_profile())
+        node.create_subscription(String, topics.SPEECH_TEXT.name, self._on_heard,
+                                 topics.SPEECH_TEXT.qos.to_profile())
+        node.create_subscription(String, names.SPEECH_FRAMESET.name, self._on_frameset,
+                                 names.SPEECH_FRAMESET.qos.to_profile())
+        node.create_timer(CHECK_PERIOD_S, self._say_due)
+
+    @classmethod
+    def start(cls, sim: HouseSimNode) -> PeopleNode:
+        """A people node beside ``sim``'s node (same context and namespace), spun on a thread
+        of its own."""
+        from taig_ros.runtime import SpinThread
+        from taig_ros.transport.endpoints import LeanNode
+
+        host = sim.node
+        node = LeanNode("gpsr_people", namespace=host.get_namespace(), context=host.context)
+        people = cls(node, sim)
+        people._spin = SpinThread([node], num_threads=1, context=host.context)
+        return people
+
+    # ---- hearing ----------------------------------------------------------------------------
+    def _on_speech(self, msg: Any) -> None:
+        text = msg.data.strip()
+        if not text:
+            return
+        released = self.sim.release_followers(RELEASE_AFTER)
+        with self._lock:
+            self.heard.append(text)
+            self._asked = True
+        if any(phrase in normalise(text) for phrase in HAND_OVER):
+            self.sim.hand_over()
+        if released:
+            self.node.get_logger().info(f"released {', '.join(released)}")
+        self._consider()
+
+    def _on_frameset(self, msg: Any) -> None:
+        frameset = msg.data.strip()
+        with self._lock:
+            self._frameset = frameset
+            self._listening = True
+        if frameset == "gpsr" and self.sim.at_start():
+            self.sim.operator_back()  # the operator gives the next command from the start
+        self._consider()
+
+    def _on_heard(self, msg: Any) -> None:
+        """What the robot hears that is not our people's: the operator's words. A yes at the
+        start, to a yes/no question, is the operator agreeing to help."""
+        text = msg.data.strip()
+        with self._lock:
+            if self._ours and self._ours[0] == text:
+                self._ours.popleft()
+                return
+            frameset = self._frameset
+        if frameset == "yesno" and normalise(text) in self.sim.house.arena.yes \
+                and self.sim.at_start():
+            self.sim.follow(OPERATOR)
+            self.sim.take_up(OPERATOR, self._named())
+        with self._lock:  # an answer: what the robot says next asks about something new
+            self._asked_from = len(self.heard)
+
+    def _named(self) -> str | None:
+        """The object the robot named last since the last answer."""
+        with self._lock:
+            words = self.heard[self._asked_from:]
+        return named_object(self.sim.house.arena, words)
+
+    def _consider(self) -> None:
+        with self._lock:
+            frameset = self._frameset
+            if not (self._asked and self._listening and frameset in DIALOGUE_FRAMESETS):
+                return
+            self._asked = self._listening = False
+        name = None if self.sim.at_start() else self.sim.addressed_person(
+            self.sim.params.hearing_distance)  # at the start the operator answers
+        if name is None:
+            self.node.get_logger().info(f"nobody is near enough to answer ({frameset})")
+            with self._lock:
+                self.unanswered.append((None, frameset))
+            return
+        person = self.people[name]
+        if person.follows(frameset):
+            self.sim.follow(name)
+            self.sim.take_up(name, self._named())
+        reply = person.answer(frameset)
+        with self._lock:
+            self._asked_from = len(self.heard)
+        if reply is None:
+            self.node.get_logger().info(f"{name} does not answer ({frameset})")
+            with self._lock:
+                self.unanswered.append((name, frameset))
+            return
+        with self._lock:
+            self._due.append((self.sim.sim_time + self.sim.params.answer_delay,
+                              time.monotonic() + MIN_WALL_DELAY_S, name, reply))
+
+    def _say_due(self) -> None:
+        now, wall = self.sim.sim_time, time.monotonic()
+        with self._lock:
+            due = [d for d in self._due if d[0] <= now and d[1] <= wall]
+            self._due = [d for d in self._due if d not in due]
+        for _, _, name, reply in due:
+            with self._lock:
+                self._ours.append(reply)
+                self.answered.append((name, reply))
+            self.text_pub.publish(self._string(data=reply))
+            self.node.get_logger().info(f"{name} answers: {reply}")
+
+    def close(self) -> None:
+        """Stop spinning and destroy the node."""
+        if self._spin is not None:
+            self._spin.stop()
+            self._spin = None
+        self.node.destroy_node()

@@ -1,0 +1,104 @@
+"""What the GPSR primitives need of a robot in a house: the world interface.
+
+The primitives of :mod:`sim_robots.tasks.gpsr.primitives` never touch PyBullet, ROS or a fake
+directly: they call a :class:`GpsrWorld` held by the memory. The simulated robot implements it
+over its topics; :class:`~sim_robots.tasks.gpsr.fake_world.FakeWorld` implements it in process
+for tests that need no simulator. What the robot perceives comes back as :class:`SeenObject`
+and :class:`SeenPerson` records, with the attributes a detector can read (never a person's
+name: that is learned by asking).
+
+Design: one narrow protocol of robot abilities (speak, listen, move, scan, point, arms, head,
+tablet buttons), each long one taking the cancel token. Dropped: letting primitives query the
+world's ground truth (the referee does that; the robot must not).
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+from taig_core import CancelToken
+from taig_interfaces_py import Frame
+
+Position = tuple[float, float, float]
+"""A point in the house frame, metres."""
+
+
+@dataclass(frozen=True)
+class SeenObject:
+    """An object the robot's detector reported: its class, where it lies, and the size and
+    mass estimates the extreme-property searches compare (``size``: x, y, z extents, m)."""
+
+    name: str
+    category: str
+    location: str
+    position: Position
+    size: tuple[float, float, float]
+    mass: float
+
+
+@dataclass(frozen=True)
+class SeenPerson:
+    """A person the robot's detector reported, with what it can read of them."""
+
+    gender: str
+    pose: str
+    gesture: str | None
+    shirt_colour: str
+    position: Position
+    location: str | None = None
+    """The map location nearest to them (a beacon), when there is one."""
+    key: str = ""
+    """The world's handle for this person (to speak to them), not something the robot reads."""
+
+
+@dataclass(frozen=True)
+class Scan:
+    """What one look around (a full turn) saw in the current room."""
+
+    room: str
+    objects: tuple[SeenObject, ...] = ()
+    people: tuple[SeenPerson, ...] = ()
+
+
+@runtime_checkable
+class GpsrWorld(Protocol):
+    """The robot's abilities the GPSR primitives use."""
+
+    def say(self, text: str) -> None:
+        """Speak ``text`` (and let whoever is near hear it)."""
+
+    def listen(self, frameset: str, deliver: Callable[[Frame], None]) -> None:
+        """Listen for speech parsed in ``frameset`` (a front-end frameset, or ``location``);
+        each frame heard is passed to ``deliver``, possibly later and from another thread."""
+
+    def knows(self, place: str) -> bool:
+        """True when ``place`` is a room or a location of the map (any case)."""
+
+    def go_to(self, place: str, *, token: CancelToken | None) -> bool:
+        """Drive to ``place`` (a room or a location of the map); True when there, False when
+        it cannot be reached or the token fired on the way."""
+
+    def current_room(self) -> str:
+        """The room the robot is in."""
+
+    def scan(self, *, token: CancelToken | None) -> Scan:
+        """Turn around once where it stands and report what the detector saw."""
+
+    def approach(self, position: Position, *, token: CancelToken | None) -> bool:
+        """Drive up to ``position`` (an object in front of it); False when it could not."""
+
+    def point_at(self, position: Position) -> None:
+        """Point an arm at ``position``."""
+
+    def lower_arms(self) -> None:
+        """Lower any raised arm."""
+
+    def init_head(self) -> None:
+        """Face the head forward and up."""
+
+    def show_buttons(self, labels: Sequence[str]) -> None:
+        """Show buttons with these labels on the tablet (replacing the ones shown)."""
+
+    def pressed_buttons(self) -> frozenset[str]:
+        """Labels of the buttons pressed since they were shown."""

@@ -1,0 +1,1 @@
+"""The search-and-deliver-message task taught by dialogue (thesis §5.2)."""

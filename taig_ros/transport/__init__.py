@@ -1,0 +1,1 @@
+"""What carries TAIG messages between nodes: endpoints, the remote library client, library descriptions."""
