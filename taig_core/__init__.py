@@ -8,7 +8,6 @@ See ``docs/semantics.md`` for the execution rules.
 """
 from .blocks import Block, NodeForm, Role, UnknownNodeType, register_block, unregister_block
 from .cancel import CancelToken, PrimitiveCancelled, current_token
-from .compiler import CompiledGraph, compile_graph
 from .errors import (
     GraphFormatError,
     GraphNameError,
@@ -49,7 +48,7 @@ from .lifecycle import Lifecycle, LifecycleError, SetupContext
 from .loading import import_object, instantiate, load_library
 from .manager import Manager
 from .memory import BaseMemory, DefaultMemory, memory_name, queued_graph
-from .model import Graph, Node, NodeType
+from .model import CompiledGraph, Graph, Node, NodeType, compile_graph
 from .outcome import Outcome
 from .phrases import BuilderPhrases, normalize_utterance
 from .primitives import ActionPrimitive, ConditionalPrimitive, Primitive, PrimitiveKind

@@ -1,5 +1,7 @@
 """The block registry: every kind of block is one class, registered in one table.
 
+The :class:`Node` lives here too: a node is valid when the block owning its type says so.
+
 A *block kind* (ACTION; IF / ELSE / END_IF; WHILE / END_WHILE; or one you add) is a subclass of
 :class:`Block`. The class declares the node types it owns (:class:`NodeForm`: opener, middle,
 closer or leaf; what the node refers to; how files spell it) and owns every rule about them:
@@ -27,7 +29,7 @@ node types become members too (``NodeType("REPEAT")``), so ``node.type.value`` a
 Design notes. Chosen: one class per block kind holding *classmethods* for node-level rules and
 *instance* methods for the compiled block, so a kind is one place to read; the executor, the
 writer and the renderer hand a block their small public APIs (duck-typed, no imports back),
-which keeps this module free of cycles. The ACTION step has a fast path inside the executor's
+which keeps this module at the bottom of the core. The ACTION step has a fast path inside the executor's
 sequence loop (a plain primitive, nobody observing) — the same call :meth:`ActionBlock.execute`
 makes, inlined because it is most of every graph. Dropped: a visitor per concern (compile,
 run, render, describe each with a branch per type) — that is the seven-module spread this
@@ -40,13 +42,10 @@ from __future__ import annotations
 import enum
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
 from .errors import GraphStructureError, TaigError
 from .primitives import PrimitiveKind
-
-if TYPE_CHECKING:  # pragma: no cover - types only; these modules import this one
-    from .model import Node
 
 
 class UnknownNodeType(TaigError, ValueError):
@@ -140,6 +139,50 @@ _EXTRA_TYPES: dict[str, NodeType] = {}
 
 def _spelling(text: str) -> str:
     return text.strip().upper().replace(" ", "_")
+
+
+# --- the node ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Node:
+    """One node: ``<id, type, pid, args, negate>`` (thesis Eq. 3.3).
+
+    ``negate`` only has meaning on IF and WHILE nodes (and on a halt condition); it is kept
+    False on every other node.
+    """
+
+    id: int
+    type: NodeType
+    pid: str | None = None
+    args: tuple[Any, ...] = ()
+    negate: bool = False
+
+    def __post_init__(self) -> None:
+        try:
+            kind = NodeType(self.type)
+        except ValueError:
+            node_spec(str(self.type))  # raises UnknownNodeType, naming the known types
+            raise
+        object.__setattr__(self, "type", kind)
+        object.__setattr__(self, "args", tuple(self.args))
+        spec = node_spec(kind)
+        form = spec.form
+        if form.takes_primitive and not self.pid:
+            raise ValueError(f"a {kind.value} node needs a primitive id")
+        if not form.takes_primitive and self.pid is not None:
+            raise ValueError(f"a {kind.value} node takes no primitive")
+        if not form.carries_args and self.args:
+            raise ValueError(f"a {kind.value} node takes no arguments")
+        if self.negate and not form.negatable:
+            object.__setattr__(self, "negate", False)
+        spec.block.check_node(self)
+
+    def describe(self) -> str:
+        """A one-line human-readable form, e.g. ``WHILE NOT less ['count', 1]``."""
+        head = "" if self.type is NodeType.ACTION else self.type.value.replace("_", " ")
+        neg = "NOT " if self.negate else ""
+        args = f" {list(self.args)}" if self.args else ""
+        text = f"{head} {neg}{self.pid or ''}".strip() if self.pid else head
+        return f"{text}{args}".strip()
 
 
 # --- sequences ---------------------------------------------------------------------------------

@@ -1,5 +1,8 @@
 """Compile a flat node list into a block structure, once, before anything runs.
 
+:func:`compile_nodes` knows nodes and blocks only; :func:`taig_core.model.compile_graph` and
+``Graph.compile()`` wrap its result with the graph it came from.
+
 The structure is a tree of blocks (:mod:`taig_core.blocks`): a :class:`Sequence` of steps, each
 step a registered block — ``ActionBlock``, ``IfBlock`` (condition, then-branch, optional
 else-branch), ``WhileBlock`` (condition, body) or a plug-in kind. The compiler is generic: each
@@ -9,13 +12,13 @@ and the block's own compile rule accepts or rejects it. Unbalanced or misplaced 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Iterable
 
 from .blocks import (
     ActionBlock,
     Block,
     IfBlock,
+    Node,
     Role,
     Sequence,
     WhileBlock,
@@ -23,31 +26,17 @@ from .blocks import (
     node_spec,
 )
 from .errors import GraphStructureError
-from .model import Graph
 
 Action = ActionBlock  # the names these classes had before the block registry
 Step = Block
 
 
-@dataclass
-class CompiledGraph:
-    """A graph's block structure; ``graph`` is the source it was compiled from.
-
-    ``library`` is the library whose functions the blocks are bound to (None until an executor
-    prepares it); an executor over another library prepares the graph again rather than run it.
-    """
-
-    graph: Graph
-    root: Sequence
-    library: Any = None
-
-
-def compile_graph(graph: Graph) -> CompiledGraph:
-    """Compile ``graph`` into blocks or raise :class:`GraphStructureError`."""
+def compile_nodes(nodes: Iterable[Node]) -> Sequence:
+    """The block tree of a node list (its root sequence), or :class:`GraphStructureError`."""
     root = Sequence()
     # Each frame: (opening node index, open block or None for the root, current sequence).
     stack: list[tuple[int, Block | None, Sequence]] = [(-1, None, root)]
-    for index, node in enumerate(graph.nodes):
+    for index, node in enumerate(nodes):
         opened, block, current = stack[-1]
         spec = node_spec(node.type)
         role, cls = spec.form.role, spec.block
@@ -72,12 +61,11 @@ def compile_graph(graph: Graph) -> CompiledGraph:
         raise GraphStructureError(
             None, _expected(block), f"block opened at node {opened} is never closed"
         )
-    return CompiledGraph(graph, root)
+    return root
 
 
 def _expected(block: Block | None) -> str:
     return expected_step() if block is None else block.expected()
 
 
-__all__ = ["Action", "ActionBlock", "CompiledGraph", "IfBlock", "Sequence", "Step", "WhileBlock",
-           "compile_graph"]
+__all__ = ["Action", "ActionBlock", "IfBlock", "Sequence", "Step", "WhileBlock", "compile_nodes"]

@@ -45,12 +45,11 @@ from typing import Any
 
 from .blocks import ActionBlock, Block, Sequence
 from .cancel import CANCELLED, FAILED, HALTED, CancelToken, reset_current, set_current
-from .compiler import CompiledGraph, compile_graph
 from .errors import GraphStructureError, PrimitiveError, TaigError, ValidationError
 from .events import EventKind, ExecutionEvent, Observer
 from .library import PrimitiveLibraryLike
 from .memory import queued_graph
-from .model import Graph, Node
+from .model import CompiledGraph, Graph, Node, compile_graph
 from .outcome import Outcome  # defined there, re-exported here
 from .validation import Problem, validate
 

@@ -38,14 +38,13 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from .compiler import CompiledGraph
 from .errors import TaigError
 from .events import Observer
 from .executor import Executor, RunResult
 from .formats import load_graph, save_graph
 from .library import PrimitiveLibraryLike
 from .lifecycle import LifecycleError, Lifecycles, SetupContext
-from .model import Graph, Node
+from .model import CompiledGraph, Graph, Node
 from .store import GraphStore
 
 

@@ -1,9 +1,11 @@
-"""The graph model: the thesis's node tuple ``<id, type, pid, args, negate>`` and the Graph.
+"""The graph model: the Graph of thesis nodes ``<id, type, pid, args, negate>`` and its compiled form.
 
 A :class:`Graph` is a flat node list (exactly what is saved to disk) plus an optional halt
 condition. The builder methods keep the thesis's names (``add_action``, ``add_if``, ``add_loop``,
-``set_halt_condition`` ...). The list is turned into a block structure by
-:func:`taig_core.compiler.compile_graph`; that is where unbalanced blocks are rejected.
+``set_halt_condition`` ...). :func:`compile_graph` turns the list into a block structure
+(:mod:`taig_core.compiler`); that is where unbalanced blocks are rejected. :class:`Node` is
+defined with the block registry (:mod:`taig_core.blocks`) whose rules it checks, and is
+importable from here as before.
 """
 from __future__ import annotations
 
@@ -11,50 +13,9 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from .blocks import NodeType, node_spec
-
-
-@dataclass(frozen=True)
-class Node:
-    """One node: ``<id, type, pid, args, negate>`` (thesis Eq. 3.3).
-
-    ``negate`` only has meaning on IF and WHILE nodes (and on a halt condition); it is kept
-    False on every other node.
-    """
-
-    id: int
-    type: NodeType
-    pid: str | None = None
-    args: tuple[Any, ...] = ()
-    negate: bool = False
-
-    def __post_init__(self) -> None:
-        try:
-            kind = NodeType(self.type)
-        except ValueError:
-            node_spec(str(self.type))  # raises UnknownNodeType, naming the known types
-            raise
-        object.__setattr__(self, "type", kind)
-        object.__setattr__(self, "args", tuple(self.args))
-        spec = node_spec(kind)
-        form = spec.form
-        if form.takes_primitive and not self.pid:
-            raise ValueError(f"a {kind.value} node needs a primitive id")
-        if not form.takes_primitive and self.pid is not None:
-            raise ValueError(f"a {kind.value} node takes no primitive")
-        if not form.carries_args and self.args:
-            raise ValueError(f"a {kind.value} node takes no arguments")
-        if self.negate and not form.negatable:
-            object.__setattr__(self, "negate", False)
-        spec.block.check_node(self)
-
-    def describe(self) -> str:
-        """A one-line human-readable form, e.g. ``WHILE NOT less ['count', 1]``."""
-        head = "" if self.type is NodeType.ACTION else self.type.value.replace("_", " ")
-        neg = "NOT " if self.negate else ""
-        args = f" {list(self.args)}" if self.args else ""
-        text = f"{head} {neg}{self.pid or ''}".strip() if self.pid else head
-        return f"{text}{args}".strip()
+from .blocks import Node, NodeType
+from .blocks import Sequence as BlockSequence
+from .compiler import compile_nodes
 
 
 def _args(args: Iterable[Any] | None) -> tuple[Any, ...]:
@@ -141,10 +102,8 @@ class Graph:
         self.nodes.insert(index, node)
         self.nodes[:] = self.renumbered().nodes
 
-    def compile(self):
-        """Compile the node list into blocks (see :func:`taig_core.compiler.compile_graph`)."""
-        from .compiler import compile_graph
-
+    def compile(self) -> CompiledGraph:
+        """Compile the node list into blocks (see :func:`compile_graph`)."""
         return compile_graph(self)
 
     def copy(self) -> Graph:
@@ -157,3 +116,24 @@ class Graph:
     def same_structure(self, other: Graph) -> bool:
         """True when both graphs have the same nodes and halt condition (names may differ)."""
         return self.nodes == other.nodes and self.halt_condition == other.halt_condition
+
+
+@dataclass
+class CompiledGraph:
+    """A graph's block structure; ``graph`` is the source it was compiled from.
+
+    ``library`` is the library whose functions the blocks are bound to (None until an executor
+    prepares it); an executor over another library prepares the graph again rather than run it.
+    """
+
+    graph: Graph
+    root: BlockSequence
+    library: Any = None
+
+
+def compile_graph(graph: Graph) -> CompiledGraph:
+    """Compile ``graph`` into blocks or raise :class:`~taig_core.errors.GraphStructureError`."""
+    return CompiledGraph(graph, compile_nodes(graph.nodes))
+
+
+__all__ = ["CompiledGraph", "Graph", "Node", "NodeType", "compile_graph"]

@@ -15,11 +15,10 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from .blocks import Sequence, node_spec
-from .compiler import compile_graph
 from .errors import TaigError
 from .formats import atomic_write_text
 from .library import PrimitiveLibraryLike
-from .model import Graph, Node
+from .model import Graph, Node, compile_graph
 
 
 def _quote(text: str) -> str:

@@ -12,11 +12,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from .blocks import node_spec
-from .compiler import CompiledGraph, compile_graph
 from .errors import GraphStructureError
 from .library import PrimitiveLibraryLike
 from .limits import args_problem
-from .model import Graph, Node
+from .model import CompiledGraph, Graph, Node, compile_graph
 from .primitives import PrimitiveKind
 
 

@@ -1,4 +1,4 @@
-"""ROS 2 YAML launch files, read into :class:`~taig_ros.tools.supervisor.NodeSpec` lists.
+"""ROS 2 YAML launch files, read into :class:`~taig_ros.tools.node_spec.NodeSpec` lists.
 
 The file is the ``ros2 launch`` YAML format, restricted to what the supervisor runs: one
 top-level ``launch:`` list of ``arg`` and ``node`` entities::
@@ -53,7 +53,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from taig_ros.tools.supervisor import PACKAGE, NodeSpec, SupervisorError, entry_points
+from taig_ros.tools.node_spec import PACKAGE, NodeSpec, SupervisorError, entry_points
 
 READY_ENV = "TAIG_SUPERVISOR_READY"
 READY_TIMEOUT_ENV = "TAIG_SUPERVISOR_READY_TIMEOUT"
@@ -100,7 +100,7 @@ def split_launch_arguments(items: Iterable[str]) -> dict[str, str]:
 def package_share(package: str) -> Path:
     """The package's share directory: the ament index's, or for ``taig_ros`` installed from
     its source tree (``pip install -e``), that tree (which holds ``config/``)."""
-    try:
+    try:  # deferred: ament_index_python exists only on a ROS install
         from ament_index_python.packages import (
             PackageNotFoundError,
             get_package_share_directory,
@@ -164,7 +164,7 @@ class _Reader:
 
     # ---- entities --------------------------------------------------------------------------
     def read(self) -> LaunchDescription:
-        import yaml
+        import yaml  # deferred: start-up time, only when a file is read
 
         try:
             data = yaml.safe_load(self.path.read_text(encoding="utf-8"))

@@ -10,7 +10,8 @@ then SIGKILL; on Linux a child also dies with the supervisor if the supervisor i
 The demo, the benchmarks and the test fleets all start their nodes here, so there is one
 environment setup (:func:`node_environment`: DDS on loopback, the ROS domain id, unbuffered
 output) and one list of executables: the ``console_scripts`` entry points of the installed
-``taig_ros`` distribution (:func:`entry_points`), read from its package metadata — the same
+``taig_ros`` distribution (:func:`entry_points`, with :class:`NodeSpec` in
+:mod:`taig_ros.tools.node_spec`), read from its package metadata — the same
 list ``ros2 run taig_ros <exec>`` resolves on a ROS install.
 
 Command line, with a ROS 2 YAML launch file (:mod:`taig_ros.tools.launch_file`)::
@@ -28,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import ctypes
-import functools
 import os
 import re
 import shlex
@@ -37,29 +37,19 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-PACKAGE = "taig_ros"
-
-
-class SupervisorError(RuntimeError):
-    """A node could not be started, did not come up in time, or died."""
-
-
-@functools.cache
-def entry_points() -> dict[str, str]:
-    """The executables of the installed ``taig_ros``: console script name → ``module:function``
-    (from the distribution's metadata)."""
-    from importlib.metadata import PackageNotFoundError, distribution
-
-    try:
-        dist = distribution(PACKAGE)
-    except PackageNotFoundError as exc:
-        raise SupervisorError(f"the {PACKAGE} distribution is not installed "
-                              f"(pip install -e . or colcon build)") from exc
-    return {ep.name: ep.value for ep in dist.entry_points if ep.group == "console_scripts"}
+from taig_ros.runtime import configure_environment
+from taig_ros.tools.launch_file import LaunchError, load_launch, split_launch_arguments
+from taig_ros.tools.node_spec import (  # defined there, re-exported here
+    PACKAGE,
+    NodeSpec,
+    SupervisorError,
+    entry_points,
+    launcher_command,
+)
 
 
 def node_environment(domain_id: int | None = None,
@@ -67,8 +57,6 @@ def node_environment(domain_id: int | None = None,
     """A copy of ``base`` (default: this process's environment) for a node: DDS discovery on
     this machine, the ROS domain ``domain_id`` (when given), unbuffered and uncoloured output
     (it goes to a log file), and rclpy's prefix as the runtime sets it."""
-    from taig_ros.runtime import configure_environment
-
     env = dict(os.environ if base is None else base)
     configure_environment(env)
     if domain_id is not None:
@@ -76,108 +64,6 @@ def node_environment(domain_id: int | None = None,
     env["PYTHONUNBUFFERED"] = "1"
     env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
     return env
-
-
-def _format_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (list, tuple)):
-        return "[" + ",".join(_format_value(v) for v in value) + "]"
-    return str(value)
-
-
-@dataclass
-class NodeSpec:
-    """One node to run.
-
-    ``name`` labels the node's log file and its entry in :attr:`Supervisor.processes`.
-    ``executable`` is one of :func:`entry_points` or a full command list. ``ros_name``, when
-    given, renames the node (``-r __node:=``, as ``ros2 launch``'s ``name`` does — it renames
-    every node of the process). ``arguments`` are more ``--ros-args`` given as they are.
-    Readiness, checked in this order: ``ready_topic`` (a topic, relative to the namespace or
-    absolute, has a publisher), ``ready_log`` (a regular expression matched against the node's
-    log), ``node_name`` (the node's ROS name appears in the graph); with none, the node is up
-    once started. ``stop_timeout`` overrides the supervisor's for this node.
-    """
-
-    name: str
-    executable: str | list[str]
-    namespace: str | None = None
-    parameters: dict[str, Any] = field(default_factory=dict)
-    remappings: dict[str, str] = field(default_factory=dict)
-    node_name: str | None = None
-    ready_log: str | None = None
-    ready_topic: str | None = None
-    ready_timeout: float = 30.0
-    env: dict[str, str] = field(default_factory=dict)
-    arguments: list[str] = field(default_factory=list)
-    ros_name: str | None = None
-    stop_timeout: float | None = None
-
-    def __post_init__(self) -> None:
-        if not re.fullmatch(r"[A-Za-z0-9_.-]+", self.name):
-            raise SupervisorError(f"node label {self.name!r} must be letters, digits, _ . -")
-        if self.ready_timeout <= 0:
-            raise SupervisorError(f"{self.name}: ready_timeout must be positive")
-        if self.stop_timeout is not None and self.stop_timeout <= 0:
-            raise SupervisorError(f"{self.name}: stop_timeout must be positive")
-
-    def ros_args(self) -> list[str]:
-        """The ``--ros-args`` part of the command line."""
-        args = ["--ros-args"]
-        if self.ros_name:
-            args += ["-r", f"__node:={self.ros_name}"]
-        if self.namespace:
-            args += ["-r", f"__ns:={self.namespace}"]
-        for src, dst in self.remappings.items():
-            args += ["-r", f"{src}:={dst}"]
-        for key, value in self.parameters.items():
-            args += ["-p", f"{key}:={_format_value(value)}"]
-        return args + list(self.arguments)
-
-    def command(self) -> list[str]:
-        """The full command line; an executable that is not an entry point of ``taig_ros``
-        raises :class:`SupervisorError`."""
-        if isinstance(self.executable, list):
-            return list(self.executable) + self.ros_args()
-        return launcher_command(self.executable, self.name) + self.ros_args()
-
-    def ros2_run_line(self) -> str:
-        """The equivalent command on a ROS 2 install (``ros2 run taig_ros ...``)."""
-        exe = self.executable if isinstance(self.executable, str) else self.executable[-1]
-        return shlex.join(["ros2", "run", PACKAGE, exe, *self.ros_args()])
-
-    def full_topic(self) -> str | None:
-        """The readiness topic, resolved against the namespace."""
-        if not self.ready_topic:
-            return None
-        if self.ready_topic.startswith("/"):
-            return self.ready_topic
-        return f"{(self.namespace or '').rstrip('/')}/{self.ready_topic}"
-
-    def full_node_name(self) -> str | None:
-        """``/namespace/node_name``, when a node name is known."""
-        if not self.node_name:
-            return None
-        if self.node_name.startswith("/"):
-            return self.node_name
-        ns = (self.namespace or "/").rstrip("/")
-        return f"{ns}/{self.node_name}"
-
-
-def launcher_command(executable: str, label: str = "") -> list[str]:
-    """``python -c`` running ``executable``'s entry point, with ``sys.argv[0]`` its name."""
-    known = entry_points()
-    target = known.get(executable)
-    if target is None:
-        where = f"{label}: " if label else ""
-        raise SupervisorError(f"{where}unknown executable {executable!r}; {PACKAGE} provides "
-                              f"{', '.join(sorted(known))}")
-    module, _, function = target.partition(":")
-    head = function.split(".")[0]
-    code = (f"import sys; from {module} import {head}; sys.argv[0] = {executable!r}; "
-            f"sys.exit({function}())")
-    return [sys.executable, "-c", code]
 
 
 def _die_with_parent() -> None:  # runs in the child between fork and exec
@@ -391,15 +277,13 @@ class Supervisor:
 
     def _probe_node(self) -> Any:
         if self._probe is None:
-            from taig_ros.runtime import configure_environment
-
             configure_environment()
-            import rclpy
+            import rclpy  # deferred: rclpy only when probing, after configure_environment()
             from rclpy.context import Context
 
             context = Context()
             rclpy.init(context=context, args=[], domain_id=self.domain_id)
-            from taig_ros.transport.endpoints import LeanNode
+            from taig_ros.transport.endpoints import LeanNode  # deferred: imports rclpy
 
             self._probe = LeanNode(f"supervisor_probe_{os.getpid()}", context=context)
         return self._probe
@@ -463,8 +347,6 @@ def _group_alive(pgid: int) -> bool:
 def main(argv: list[str] | None = None) -> int:
     """``python -m taig_ros.tools.supervisor FILE.launch.yaml [name:=value ...]``: start the nodes,
     run until Ctrl-C (0) or until one of them dies (1); a bad launch file exits 2."""
-    from taig_ros.tools.launch_file import LaunchError, load_launch, split_launch_arguments
-
     parser = argparse.ArgumentParser(
         prog="python -m taig_ros.tools.supervisor",
         description="Run the nodes of a ROS 2 YAML launch file under the taig_ros supervisor.")
@@ -508,6 +390,10 @@ def main(argv: list[str] | None = None) -> int:
     except SupervisorError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+
+
+__all__ = ["PACKAGE", "ManagedProcess", "NodeSpec", "Supervisor", "SupervisorError", "entry_points",
+           "launcher_command", "main", "node_environment"]
 
 
 if __name__ == "__main__":
