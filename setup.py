@@ -59,6 +59,7 @@ setup(
         "dev": [
             "pytest>=8",
             "pytest-timeout>=2.2",
+            "import-linter>=2.18",  # tests/test_architecture.py; brings grimp
             "hypothesis>=6",
             "ruff>=0.5",
             "py_trees>=2.2",

@@ -77,13 +77,13 @@ SIZE_KEYS = ("max_leaves", "size_penalty")
 
 
 def _train_config(args):
-    from .training import TrainConfig
+    from .training import TrainConfig  # deferred: start-up time
 
     cfg: dict = {}
     if args.entry and not args.config:
         raise ValueError("--entry needs --config (a table file such as config/learning/table_d3.yaml)")
     if args.config:
-        from .experiments.configs import entry, load_config_file
+        from .training.hyperparameters import entry, load_config_file  # deferred: start-up time
 
         data = load_config_file(args.config)
         if args.entry:
@@ -122,8 +122,8 @@ D3_KEYS = ("alpha", "split_threshold_max", "n_splits", "history_min")
 def _table_d3_defaults(cfg: dict) -> None:
     """Fill the hyper-parameters the command line left out from Table D.3's reward-optimised
     entry of the method (built-in environments only), and say so on stderr."""
-    from .experiments.configs import table_d3_entry
-    from .training.env_spec import is_builtin_env
+    from .training.env_spec import is_builtin_env  # deferred: start-up time
+    from .training.hyperparameters import table_d3_entry  # deferred: start-up time
 
     if not is_builtin_env(cfg["env"]):
         return
@@ -137,8 +137,8 @@ def _table_d3_defaults(cfg: dict) -> None:
 
 
 def cmd_train(args) -> int:
-    from .training import evaluate, make_env_spec, train
-    from .training.policy_file import policy_document, save_policy
+    from .training import evaluate, make_env_spec, train  # deferred: start-up time
+    from .training.policy_file import policy_document, save_policy  # deferred: start-up time
 
     config = _train_config(args)
     make_env_spec(config.env, **config.env_settings)  # an unusable task fails before the bar
@@ -239,6 +239,7 @@ class _ProgressBar:
 
 
 def cmd_evaluate(args) -> int:
+    # deferred: start-up time
     from .training.policy_file import evaluate_policy, load_policy, spec_of
 
     policy, doc = load_policy(args.policy)
@@ -271,9 +272,11 @@ def _render_dot(dot_text: str, path: str, fmt: str) -> None:
 
 
 def cmd_export_tree(args) -> int:
-    from taig_core import atomic_write_text
+    from taig_core import atomic_write_text  # deferred: start-up time
 
-    from .training.policy_file import load_policy, spec_of
+    from .training.policy_file import load_policy, spec_of  # deferred: start-up time
+
+    # deferred: start-up time
     from .tree_export import FORMATS, leaf_notes, leaf_visits, tree_json, tree_to_python
 
     fmt = args.format or os.path.splitext(args.out)[1].lower().lstrip(".")
@@ -316,10 +319,11 @@ def cmd_export_tree(args) -> int:
 
 
 def cmd_export_taig(args) -> int:
-    from taig_core import graph_to_listing, render_graph, save_graph
+    from taig_core import graph_to_listing, render_graph, save_graph  # deferred: start-up time
 
+    # deferred: start-up time
     from .taig_export import learn_taig, library_for, taig_size, tree_to_graph
-    from .training.policy_file import load_policy, spec_of
+    from .training.policy_file import load_policy, spec_of  # deferred: start-up time
 
     policy, doc = load_policy(args.policy)
     spec = spec_of(doc)
@@ -357,6 +361,7 @@ def cmd_export_taig(args) -> int:
         written.append(svg)
     with open(os.path.join(args.out_dir, f"{args.name}.json"), "w", encoding="utf-8") as fh:
         json.dump({"policy": args.policy, **summary}, fh, indent=1)
+    # deferred: start-up time
     from .taig_run import LIBRARY_SPEC, MEMORY_SPEC, RUN_ENV, write_run_file
 
     run_file = write_run_file(os.path.join(args.out_dir, f"{args.name}.run.json"), args.policy,
@@ -371,7 +376,7 @@ def cmd_export_taig(args) -> int:
 
 def cmd_reproduce_interpretable(args) -> int:
     """CQI against VIPER on gymnasium tasks at matched leaf budgets."""
-    from .experiments.interpretable import reproduce_interpretable
+    from .experiments.interpretable import reproduce_interpretable  # deferred: start-up time
 
     unused = [flag for flag, value in (("--full", args.full), ("--labels", args.labels),
                                        ("--config", args.config), ("--address", args.address))
@@ -394,6 +399,7 @@ def cmd_reproduce_interpretable(args) -> int:
 def cmd_reproduce(args) -> int:
     if args.table == "interpretable":
         return cmd_reproduce_interpretable(args)
+    # deferred: start-up time
     from .experiments.reproduce import reproduce_table_7_1, reproduce_table_8_1
 
     out_dir = args.out_dir or os.path.join("results", args.table.replace("-", "_").replace(".", "_")
@@ -405,7 +411,7 @@ def cmd_reproduce(args) -> int:
     if args.variants and args.table != "size-control":
         raise ValueError("--variants applies to size-control only")
     if args.rerender:
-        from .experiments.reproduce import rerender
+        from .experiments.reproduce import rerender  # deferred: start-up time
 
         if not args.out_dir:
             raise ValueError("--rerender needs --out-dir (the directory of a finished run)")
@@ -414,7 +420,7 @@ def cmd_reproduce(args) -> int:
         if args.envs or args.config:
             raise ValueError("size-control runs Robot Navigation B's Table D.3 entries; --envs "
                              "and --config do not apply")
-        from .experiments.reproduce import reproduce_size_control
+        from .experiments.reproduce import reproduce_size_control  # deferred: start-up time
 
         if args.labels:
             kwargs["labels"] = args.labels
@@ -461,7 +467,7 @@ def _size_variant(text: str) -> dict:
 
 
 def cmd_sweep(args) -> int:
-    from .experiments.sweep import run_sweep
+    from .experiments.sweep import run_sweep  # deferred: start-up time
 
     fixed = {}
     for item in args.fix or []:

@@ -23,6 +23,7 @@ import os
 from taig_core import atomic_write_text
 
 from .taig_export import EnvMemory, EnvPrimitiveLibrary, library_args
+from .training.policy_file import load_policy, spec_of
 
 RUN_ENV, SEED_ENV, EPSILON_ENV = "TAIG_LEARN_RUN", "TAIG_LEARN_SEED", "TAIG_LEARN_EPSILON"
 LIBRARY_SPEC = "cqi_learning.taig_run:Library"
@@ -73,8 +74,6 @@ def run_settings() -> dict:
 
 
 def _policy(settings: dict):
-    from .training.policy_file import load_policy, spec_of
-
     policy, doc = load_policy(settings["policy"])
     return policy, spec_of(doc)
 

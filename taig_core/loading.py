@@ -9,6 +9,7 @@ import importlib
 from typing import Any
 
 from .errors import TaigError
+from .library import PrimitiveLibraryLike
 
 
 def import_object(spec: str) -> Any:
@@ -52,8 +53,6 @@ def instantiate(spec: str, *args: Any, **kwargs: Any) -> Any:
 
 def load_library(spec: str) -> Any:
     """Build the primitive library named ``spec`` and check that it is one."""
-    from .library import PrimitiveLibraryLike
-
     library = instantiate(spec)
     if not isinstance(library, PrimitiveLibraryLike):
         raise TaigError(f"'{spec}' is not a primitive library (it needs library_name(), "

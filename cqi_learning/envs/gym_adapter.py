@@ -25,6 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from taig_core.errors import TaigError
+from taig_core.loading import import_object
+
 #: A bound at least this large in magnitude means "unbounded" (float32's max is ~3.4e38).
 UNBOUNDED = 1e30
 #: Share of the observed range added on each side of a warm-up bound.
@@ -50,18 +53,13 @@ def _factory(name: str) -> tuple[Callable[..., object], bool]:
     """``(f, registered)``: ``f(**settings)`` makes the environment of a registered id or of
     ``module:Attr``; ``registered`` says whether ``f`` is ``gymnasium.make`` (which takes
     ``max_episode_steps``). ``module:EnvId`` for an id that the module registers also works."""
-    import gymnasium as gym
-
-    import cqi_learning  # noqa: F401  (registers the built-in environments)
+    import gymnasium as gym  # deferred: optional (the learn extra)
 
     if name in gym.registry:
         return (lambda **settings: gym.make(name, **settings)), True
     if ":" not in name:
         raise ValueError(f"unknown environment {name!r}: not a built-in environment, not a "
                          f"registered gymnasium id, and not 'module:Attr' for your own class")
-    from taig_core.errors import TaigError
-    from taig_core.loading import import_object
-
     try:
         obj = import_object(name)
     except TaigError as exc:

@@ -91,6 +91,8 @@ import math
 import numpy as np
 from numba import njit
 
+from cqi_learning.envs.vi_action_sets import resolve_action_set
+
 __all__ = [
     "RN_GOAL_RADIUS",
     "RN_GOAL_X",
@@ -413,8 +415,6 @@ def vi_make_params(
     (default car (4, 4), van (6, 6), truck (8, 12)); ``action_set`` is an
     :class:`~cqi_learning.envs.vi_action_sets.ActionSet`, its class or its name.
     """
-    from cqi_learning.envs.vi_action_sets import resolve_action_set
-
     aset = resolve_action_set(action_set)
     if vehicle_types is None:
         vehicle_types = {"car": (4, 4), "van": (6, 6), "truck": (8, 12)}

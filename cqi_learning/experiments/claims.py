@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .configs import load_config_file
+from ..training.hyperparameters import load_config_file
 
 RN = ("RobotNavigationA-v0", "RobotNavigationB-v0")
 VI = ("VehicleIntersection-v0",)

@@ -20,9 +20,19 @@ from dataclasses import asdict
 
 import numpy as np
 
-from ..training import canonical_env_name
+from taig_core import Executor, graph_to_listing, save_graph
+
+from ..taig_export import (
+    EnvMemory,
+    learn_taig,
+    library_for,
+    run_taig_episode,
+    run_tree_episode,
+)
+from ..training import TrainConfig, canonical_env_name, train
+from ..training.hyperparameters import load_config_file, table_entries
 from .claims import claims_block_7_1, claims_block_8_1, thesis_values
-from .configs import load_config_file, table_entries
+from .plots import plot_size_reward_curves
 from .results import run_metadata, write_csv, write_json, write_rows
 from .sweep import run_trials
 from .trials import (
@@ -31,6 +41,7 @@ from .trials import (
     REDUCED_EVAL_STEPS,
     REDUCED_SCALE,
     REDUCED_TRIALS,
+    run_trial,
     scaled_budget,
     summarize,
 )
@@ -138,8 +149,6 @@ def reproduce_table_7_1(full: bool = False, out_dir: str = "results/table_7_1_re
 def _figures(rows: list[dict], out_dir: str) -> list[str]:
     """Figures 7.5/7.6 (and the same view for the Robot Navigation environments): the first
     trial's reward-vs-size curve of every method."""
-    from .plots import plot_size_reward_curves
-
     paths = []
     for env in sorted({r["env"] for r in rows}):
         curves = {}
@@ -175,16 +184,6 @@ def taig_trial(config: dict, eval_episodes: int | None = None, observe_episodes:
     episodes, or as many as the tree needs to use up ``eval_steps`` steps (the thesis: 50,000)."""
     if (eval_episodes is None) == (eval_steps is None):
         raise ValueError("give exactly one of eval_episodes and eval_steps")
-    from taig_core import Executor
-
-    from ..taig_export import (
-        EnvMemory,
-        learn_taig,
-        library_for,
-        run_taig_episode,
-        run_tree_episode,
-    )
-    from ..training import TrainConfig, train
 
     cfg = TrainConfig(**config)
     res = train(cfg)
@@ -282,8 +281,6 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
     paths = _write_table(out_dir, "table_8_1", clean, summaries, meta, text)
     example = next((r for r in all_rows if r.get("transformed")), None)
     if example is not None:
-        from taig_core import graph_to_listing, save_graph
-
         save_graph(os.path.join(out_dir, "example_learned_taig.yaml"), example["graph"])
         with open(os.path.join(out_dir, "example_learned_taig.txt"), "w", encoding="utf-8") as fh:
             fh.write(graph_to_listing(example["graph"]))
@@ -356,8 +353,6 @@ def reproduce_size_control(full: bool = False, out_dir: str = "results/size_cont
     """Table D.3's RN-B entries (``labels``) trained with each size-control ``variant``: tree
     size before and after removing redundant splits (:meth:`DecisionTree.simplified`,
     which leaves the greedy policy and so the reward unchanged), and reward."""
-    from .trials import run_trial
-
     scale = (1.0 if full else REDUCED_SCALE) if scale is None else scale
     trials = (FULL_TRIALS if full else REDUCED_TRIALS) if trials is None else trials
     eval_steps = FULL_EVAL_STEPS if full else REDUCED_EVAL_STEPS

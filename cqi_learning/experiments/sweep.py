@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterable
 
 from ..training import canonical_env_name
 from .grid import grid
+from .plots import plot_sensitivity
 from .results import write_rows
 from .trials import REDUCED_EVAL_STEPS, run_trial, scaled_budget, summarize
 
@@ -131,8 +132,6 @@ def run_sweep(env: str, method: str, out_dir: str, seeds: Iterable[int] = (0, 1)
     paths = write_rows(out_dir, stem, rows, meta, extra={"summaries": summaries, "best": best},
                        curves=False)
     if plot and method != "pyeatt" and len(summaries) > 1:
-        from .plots import plot_sensitivity
-
         for param in ("n_splits", "split_threshold_max"):
             if len({s[param] for s in summaries}) > 1:
                 paths.append(plot_sensitivity(summaries, param,

@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..envs import kernels as _k
+from ..envs.gym_adapter import check_env_name, make_gym_spec
+from ..envs.vi_action_sets import resolve_action_set
 from .dispatch import ENV_RN_A, ENV_RN_B, ENV_VI
 
 #: Thesis settings per environment (§7.5.1): training steps, γ and the ε-decay length ``d``.
@@ -65,8 +67,6 @@ def env_defaults(name: str, steps: int | None = None) -> tuple[str, dict]:
     if is_builtin_env(name):
         name = canonical_env_name(name)
         return name, dict(ENV_DEFAULTS[name])
-    from ..envs.gym_adapter import check_env_name
-
     check_env_name(name)
     n = GYM_DEFAULTS["steps"] if steps is None else steps
     return name, {**GYM_DEFAULTS, "eps_decay_steps": max(1, int(n) // 5)}
@@ -102,10 +102,8 @@ class EnvSpec:
         return _k.robot_nav_new_state(), np.zeros(1, dtype=np.int64)
 
     def make_gym(self, **extra):
-        """The gymnasium environment with the same settings (imports :mod:`cqi_learning`)."""
-        import gymnasium as gym
-
-        import cqi_learning  # noqa: F401  (importing it registers the environments)
+        """The gymnasium environment with the same settings."""
+        import gymnasium as gym  # deferred: optional (the learn extra)
 
         return gym.make(self.name, **{**self.settings, **extra})
 
@@ -115,8 +113,6 @@ def make_env_spec(name: str, **settings):
     ``VehicleIntersection-v0`` or an alias) with its settings for the numba loops; any other
     gymnasium task gets a :class:`~cqi_learning.envs.gym_adapter.GymEnvSpec`."""
     if not is_builtin_env(name):
-        from ..envs.gym_adapter import make_gym_spec
-
         return make_gym_spec(name, **settings)
     name = canonical_env_name(name)
     settings = {**ENV_EXPERIMENT_SETTINGS[name], **settings}
@@ -139,8 +135,6 @@ def make_env_spec(name: str, **settings):
     names = ["light_left", "light_up", "light_right", "light_down"]
     for i in range(v):
         names += [f"v{i}_approach", f"v{i}_position", f"v{i}_length", f"v{i}_turn"]
-    from ..envs.vi_action_sets import resolve_action_set
-
     action_set = resolve_action_set(settings.get("action_set", "ToggleRoad"))
     return EnvSpec(name, ENV_VI, len(low), int(_k.vi_n_actions(params)), np.asarray(low, float),
                    np.asarray(high, float), params, names, list(action_set.action_names()),

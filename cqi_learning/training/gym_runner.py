@@ -19,16 +19,16 @@ import numpy as np
 from ..envs.gym_adapter import GymEnvSpec, make_gym_spec, rollouts
 from ..envs.kernels import rng_new
 from .gym_loops import act_batch, expand_batch, learn_batch
-from .runner import (
-    _DUMMIES,
+from .learners import (
+    LEARNER_DUMMIES,
     M_CQI,
     M_PYEATT,
     Evaluation,
     TrainConfig,
     TrainResult,
-    _build_learner,
-    _learner_arrays,
-    _plan,
+    build_learner,
+    feature_plan,
+    learner_arrays,
 )
 
 
@@ -38,8 +38,8 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
     n = int(config.num_envs)
     low, high = spec.warmup_bounds(config.warmup_steps, seed=config.seed + 7_919, num_envs=n)
     spec = replace(spec, low=low, high=high)
-    learner, expander, n_feat = _build_learner(config, spec)
-    plan = _plan(expander)
+    learner, expander, n_feat = build_learner(config, spec)
+    plan = feature_plan(expander)
     agent_rng = rng_new(config.seed + 0x5EED_0000_0001)
     method = M_PYEATT if config.method == "pyeatt" else M_CQI
     cur = np.zeros((n, n_feat))
@@ -80,7 +80,7 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
             while i < take:
                 if not learner.has_room():
                     learner.grow()
-                i = learn_batch(method, *_learner_arrays(learner, _DUMMIES), cur[:take],
+                i = learn_batch(method, *learner_arrays(learner, LEARNER_DUMMIES), cur[:take],
                                 actions[:take], reward[:take], nxt[:take],
                                 np.asarray(term[:take], dtype=np.bool_), i)
             ep_ret += reward
@@ -108,7 +108,7 @@ def evaluate_gym(learner, spec: GymEnvSpec, expander=None, *, steps: int = 50_00
                  episodes: int | None = None, seed: int = 1_000_003, max_episode_steps: int = 0,
                  epsilon: float = 0.0) -> Evaluation:
     """Run a tree (``node_int``/``node_real``/``leaf_q``) in the task without learning."""
-    plan = _plan(expander)
+    plan = feature_plan(expander)
     n_feat = expander.size if expander is not None else spec.obs_size
     feats = np.zeros((1, n_feat))
     out = np.zeros(1, dtype=np.int64)

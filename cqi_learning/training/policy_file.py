@@ -11,7 +11,7 @@ from taig_core import atomic_write_text
 
 from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
 from .env_spec import EnvSpec, make_env_spec
-from .runner import Evaluation, TreePolicy, versions
+from .runner import Evaluation, TreePolicy, evaluate, versions
 
 FORMAT = "cqi_learning.policy"
 VERSION = 1
@@ -85,8 +85,6 @@ def evaluate_policy(policy: TreePolicy, spec: EnvSpec, *, steps: int = 50_000,
                     episodes: int | None = None, seed: int = 1_000_003, epsilon: float = 0.05,
                     max_episode_steps: int = 0) -> Evaluation:
     """:func:`~cqi_learning.training.evaluate` for a saved (plain) tree policy."""
-    from .runner import evaluate
-
     node_int, node_real, leaf_q = tree_arrays(policy)
     frozen = SimpleNamespace(node_int=node_int, node_real=node_real, leaf_q=leaf_q)
     return evaluate(frozen, spec, policy.expander, steps=steps, episodes=episodes, seed=seed,

@@ -64,6 +64,7 @@ from sim_robots.robots.gestures import GesturePlayer, point_gesture
 from sim_robots.robots.profiles import profile
 from sim_robots.world.config import CameraSpec, GameConfig, RobotConfig, load_yaml, resolve_config
 from sim_robots.world.image_encoding import EncodingError, from_rgb, to_rgb
+from sim_robots.world.ros_main import run
 from sim_robots.world.speech import Voice
 from sim_robots.world.world import World, WorldError
 
@@ -484,8 +485,6 @@ class RobotSimNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``robot_sim``."""
-    from sim_robots.world.ros_main import run
-
     return run("robot_sim", RobotSimNode, argv)
 
 

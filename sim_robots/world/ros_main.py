@@ -5,16 +5,17 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from taig_ros.runtime import configure_environment
+
 
 def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = None) -> int:
     """Create node ``node_name``, wrap it with ``build(node)`` (an object with ``close()``) and
     spin until shutdown. A failing ``build`` prints its reason and returns 2."""
-    from taig_ros.runtime import configure_environment
-
     configure_environment()
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
+    # deferred: rclpy after configure_environment()
     from taig_ros.transport.endpoints import LeanNode
 
     rclpy.init(args=sys.argv if argv is None else argv)

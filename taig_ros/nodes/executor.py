@@ -91,7 +91,8 @@ from taig_ros.nodes.parameters import (
     node_kwargs,
     string_param,
 )
-from taig_ros.tools.recording.recorder import attach_recorder
+from taig_ros.nodes.recorder import attach_recorder
+from taig_ros.runtime import run_node
 from taig_ros.transport.endpoints import (
     LeanNode,
     Outbox,
@@ -568,8 +569,6 @@ def _event_maker(job: _Job, seq: int, event: CoreEvent, robot: str) -> Any:
 
 def main(args: list[str] | None = None) -> int:
     """Entry point ``executor``."""
-    from taig_ros.runtime import run_node
-
     return run_node(ExecutorNode, args)
 
 

@@ -92,7 +92,7 @@ from taig_ros.nodes.parameters import (
     string_param,
 )
 from taig_ros.nodes.teaching import TeachingPublisher
-from taig_ros.runtime import hand_over, on_spinning_thread, wait_until
+from taig_ros.runtime import hand_over, on_spinning_thread, run_node, wait_until
 from taig_ros.transport.endpoints import (
     LeanNode,
     Rejections,
@@ -500,8 +500,6 @@ class InteractiveManagerNode(LeanNode):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point ``interactive_manager``."""
-    from taig_ros.runtime import run_node
-
     return run_node(InteractiveManagerNode, args)
 
 

@@ -11,6 +11,7 @@ from rcl_interfaces.msg import (
 )
 
 from taig_core import TaigError
+from taig_ros.nodes.backends import check_library_spec
 
 DEFAULT_MEMORY = "taig_core:DefaultMemory"
 """The memory class a ``python:`` library is hosted with unless ``memory`` says otherwise."""
@@ -51,8 +52,6 @@ def declare_library_parameters(node: Any, graph_dir_description: str) -> str:
     Raises :class:`TaigError` naming the parameter when ``library`` is unusable (each node
     checks ``graph_dir`` where it uses it).
     """
-    from taig_ros.nodes.backends import check_library_spec
-
     node.declare_parameter("library", "", string_param(
         "primitive server namespace (/pepper) or python:module:Class"))
     node.declare_parameter("memory", DEFAULT_MEMORY, string_param(

@@ -113,9 +113,22 @@ from taig_interfaces_py import (
     names,
 )
 from taig_ros.nodes.construction import build, build_library, setup_context
+from taig_ros.nodes.interactive_manager import (
+    HOSTED_PARAMETERS,
+    InteractiveManagerNode,
+    hosted_parameters,
+)
 from taig_ros.nodes.memory_snapshot import MemorySnapshotPublisher
 from taig_ros.nodes.parameters import DEFAULT_MEMORY, node_kwargs, string_param
-from taig_ros.runtime import PoolFull, WorkerPool, detach, hand_over, on_spinning_thread, wait_until
+from taig_ros.runtime import (
+    PoolFull,
+    WorkerPool,
+    detach,
+    hand_over,
+    on_spinning_thread,
+    run_node,
+    wait_until,
+)
 from taig_ros.transport.endpoints import (
     LeanNode,
     Rejections,
@@ -144,8 +157,6 @@ class HostedCallError(TaigError):
 
 
 def _dialogue_parameter_names() -> tuple[str, ...]:
-    from taig_ros.nodes.interactive_manager import HOSTED_PARAMETERS
-
     return HOSTED_PARAMETERS
 
 
@@ -585,12 +596,6 @@ def _hosted_dialogue(server: PrimitiveServer) -> Any:
     """The interactive manager hosted beside ``server`` (``dialogue:=true``): in the server's
     namespace, with the server's ``dialogue.*`` parameters as its own, and this process's
     servers as in-process libraries."""
-    from taig_ros.nodes.interactive_manager import (
-        HOSTED_PARAMETERS,
-        InteractiveManagerNode,
-        hosted_parameters,
-    )
-
     values = {name: server.get_parameter(f"{DIALOGUE}.{name}").value
               for name in HOSTED_PARAMETERS}
     values = {name: value for name, value in values.items() if value is not None}
@@ -616,8 +621,6 @@ def robot_nodes() -> list[Any]:
 
 def main(args: list[str] | None = None) -> int:
     """Entry point ``primitive_server``."""
-    from taig_ros.runtime import run_node
-
     return run_node(robot_nodes, args)
 
 

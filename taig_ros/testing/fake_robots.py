@@ -59,6 +59,7 @@ class FakeRobotMemory(DefaultMemory):
             self.said.append(text)
         publisher = self._publisher
         if publisher is not None:
+            # deferred: rclpy only when publishing to ROS
             from taig_ros.transport.endpoints import wait_for_reader
 
             wait_for_reader(publisher, time.time() + 2.0)

@@ -12,8 +12,9 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from taig_interfaces_py import WireError, decode, encode, names, unbatch
 from taig_ros.runtime import SpinThread, configure_environment
-from taig_ros.transport.endpoints import wait_for_reader
+from taig_ros.transport.endpoints import LeanNode, wait_for_reader
 
 _NUMBERS = itertools.count(1)
 """Probes of one process get node names of their own (rosout warns of a name used twice)."""
@@ -40,9 +41,6 @@ class Probe:
         from rclpy.context import Context
         from std_msgs.msg import String
 
-        from taig_interfaces_py import names
-        from taig_ros.transport.endpoints import LeanNode
-
         self.ns = ns.rstrip("/")
         self._String = String
         self.context = Context()
@@ -68,8 +66,6 @@ class Probe:
 
     # --- watching --------------------------------------------------------------------------
     def _watch(self, topic: str, endpoint: Any, into: list[Any]) -> None:
-        from taig_interfaces_py import WireError, decode, unbatch
-
         def on_message(msg: Any) -> None:
             try:
                 message = decode(msg.data, endpoint.payload)
@@ -91,8 +87,6 @@ class Probe:
         return into
 
     def _text_watch(self, topic: str, into: list[str], qos: Any = None) -> None:
-        from taig_interfaces_py import names
-
         def on_message(msg: Any) -> None:
             with self._cond:
                 into.append(msg.data)
@@ -160,8 +154,6 @@ class Probe:
 
     # --- driving ---------------------------------------------------------------------------
     def publisher(self, topic: str, qos: Any = None) -> Any:
-        from taig_interfaces_py import names
-
         if topic not in self._pubs:
             self._pubs[topic] = self.node.create_publisher(
                 self._String, topic, qos or names.RELIABLE.to_profile())
@@ -180,8 +172,6 @@ class Probe:
         return token
 
     def run_request(self, request: Any) -> None:
-        from taig_interfaces_py import encode
-
         self.publish_text(f"{self.ns}/executor/run", encode(request))
 
     def _client(self, srv_type: Any, name: str) -> Any:
@@ -206,8 +196,6 @@ class Probe:
         """Call ``executor/halt`` (``executor/halt_subtask`` with ``subtask``); the Trigger
         response."""
         from std_srvs.srv import Trigger
-
-        from taig_interfaces_py import names
 
         endpoint = names.EXECUTOR_HALT_SUBTASK if subtask else names.EXECUTOR_HALT
         return self.call_service(Trigger, f"{self.ns}/{endpoint.name}", Trigger.Request(),

@@ -8,9 +8,9 @@ import time
 import pytest
 
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, encode, names
+from taig_ros.nodes import recorder as recorder_module
+from taig_ros.nodes.recorder import LINGER, RunRecorder, topic_name
 from taig_ros.runtime import domain_for
-from taig_ros.tools.recording import recorder as recorder_module
-from taig_ros.tools.recording.recorder import LINGER, RunRecorder, topic_name
 
 pytestmark = pytest.mark.ros
 NS = "/rec"

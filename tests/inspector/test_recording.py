@@ -23,8 +23,8 @@ class _Host:
         from rclpy.node import Node
         from sensor_msgs.msg import Image, JointState
 
+        from taig_ros.nodes.recorder import RunRecorder
         from taig_ros.runtime import SpinThread
-        from taig_ros.tools.recording.recorder import RunRecorder
 
         self.context = Context()
         rclpy.init(context=self.context, domain_id=fleet.domain_id)

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cqi_learning.experiments.configs import load_config_file, table_entries
 from cqi_learning.experiments.reproduce import trial_configs
 from cqi_learning.experiments.sweep import run_trials
+from cqi_learning.training.hyperparameters import load_config_file, table_entries
 
 SEEDS = 3
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cqi_learning.experiments.configs import load_config_file, table_entries
 from cqi_learning.training import TrainConfig, evaluate, make_env_spec, train
+from cqi_learning.training.hyperparameters import load_config_file, table_entries
 from cqi_learning.trees import CQIParams, CQITree
 
 PAST = 4

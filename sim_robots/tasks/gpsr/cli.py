@@ -80,6 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _main(argv: Sequence[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["run"]:  # the task package, imported only here: gpsr never depends on it
+        # deferred: start-up time (the simulator only for run)
         from sim_robots.tasks.gpsr.run_cli import main as run_main
         return run_main(argv[1:])
     args = _parser().parse_args(argv)

@@ -65,10 +65,14 @@ from sim_robots.tasks.gpsr.house_map import load_house_map
 from sim_robots.tasks.gpsr.language.arena import Arena
 from sim_robots.tasks.gpsr.language.parser import FrameParser
 from sim_robots.tasks.gpsr.referee import Truth, judge
+from sim_robots.tasks.gpsr.ros_world import yaw_of
 from sim_robots.tasks.gpsr.store import PARENT_GRAPH, gpsr_store
 from sim_robots.tasks.gpsr.truth_wire import referee_truth
 from sim_robots.world.config import config_dir
 from taig_interfaces_py import Frame, HouseTruth, RunRequest, WireError, decode, names
+from taig_ros.runtime import choose_domain
+from taig_ros.tools.launch_file import load_launch
+from taig_ros.tools.supervisor import Supervisor
 
 LAUNCH_FILE = config_dir() / "launch" / "gpsr.launch.yaml"
 """The GPSR fleet's launch file."""
@@ -209,8 +213,6 @@ class RobotOverRos:
             self.shown = tuple(str(label) for label in labels)
 
     def _on_odom(self, msg: Any) -> None:
-        from sim_robots.tasks.gpsr.ros_world import yaw_of
-
         p = msg.pose.pose
         pose = (p.position.x, p.position.y, yaw_of(p.orientation))
         self.sim_time = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
@@ -308,10 +310,7 @@ def gpsr_fleet(arena: Arena, house_map_path: Path, scenario: str | Path,
     executor has the robot's library, the house its truth, the operator's topics are matched),
     and stop every node on the way out. Raises :class:`~taig_ros.tools.supervisor.SupervisorError`
     when a node does not come up or dies, TimeoutError when it is not ready in time."""
-    from taig_ros.runtime import choose_domain
-    from taig_ros.testing.probe import Probe
-    from taig_ros.tools.launch_file import load_launch
-    from taig_ros.tools.supervisor import Supervisor
+    from taig_ros.testing.probe import Probe  # deferred: rclpy only when the fleet runs
 
     launch = load_launch(settings.launch_file,
                          fleet_arguments(arena, house_map_path, scenario, settings))

@@ -24,6 +24,7 @@ from sim_robots.tasks.gpsr.house_map import load_house_map
 from sim_robots.tasks.gpsr.language.arena import load_arena
 from sim_robots.tasks.gpsr.library import frame_titles
 from sim_robots.tasks.gpsr.memory import GpsrMemory
+from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
 from sim_robots.tasks.gpsr.store import gpsr_store, thesis_graphs_dir
 from taig_core import SetupContext, TaigError
 
@@ -43,8 +44,6 @@ class GpsrRosMemory(GpsrMemory):
             raise TaigError("GpsrRosMemory needs a ROS node: host it in a primitive server "
                             "(-p memory:=sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory)")
         from rclpy.callback_groups import ReentrantCallbackGroup
-
-        from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
 
         arena_dir = _parameter(node, "arena", self._settings[0])
         map_path = _parameter(node, "map", self._settings[1])

@@ -116,6 +116,7 @@ class RosGpsrWorld:
         from rclpy.callback_groups import ReentrantCallbackGroup
         from std_msgs.msg import String
 
+        # deferred: rclpy only in a ROS world
         from taig_ros.transport.endpoints import Rejections, envelope_subscription
 
         if odom_timeout <= 0 or move_slack < 0:

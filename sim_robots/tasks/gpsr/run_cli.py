@@ -94,8 +94,9 @@ def main(argv: Sequence[str] | None = None) -> int:
           file=sys.stderr)
     try:
         if args.ros:
+            # deferred: ROS only with --ros
             from sim_robots.tasks.gpsr.ros_episode import RosSettings, run_commands_ros
-            from taig_ros.tools.supervisor import SupervisorError
+            from taig_ros.tools.supervisor import SupervisorError  # deferred: ROS only with --ros
 
             settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out))
             try:

@@ -25,6 +25,7 @@ from typing import Any
 
 from sim_robots.robots.profiles import profile
 from sim_robots.world.config import GameConfig
+from sim_robots.world.ros_main import run
 
 TURN_OVER = re.compile(r"turn over card (\d+)", re.I)
 YOUR_TURN = re.compile(r"\byour turn\b", re.I)
@@ -221,8 +222,6 @@ class HumanPartnerNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``human_partner``."""
-    from sim_robots.world.ros_main import run
-
     return run("human_partner", HumanPartnerNode, argv)
 
 

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from sim_robots.robots.profiles import profile, robot_names
+from taig_interfaces_py import ExecutorStatus, RunRequest, decode, encode, names
+from taig_ros.runtime import SpinThread, configure_environment
 from taig_ros.tools.supervisor import NodeSpec
 
 TRUTH_STATE = {"face_down": "face_down", "face_up": "face_up", "removed": "empty"}
@@ -85,13 +87,11 @@ class GameObserver:
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
-        from taig_interfaces_py import names
-        from taig_ros.runtime import SpinThread, configure_environment
-
         configure_environment()
         if not rclpy.ok():
             rclpy.init()
         self._string = String
+        # deferred: rclpy after configure_environment()
         from taig_ros.transport.endpoints import LeanNode
 
         self.node = LeanNode(f"game_observer_{uuid.uuid4().hex[:6]}")
@@ -161,8 +161,6 @@ class GameObserver:
 
     # ---- executor --------------------------------------------------------------------------
     def _on_status(self, msg: Any) -> None:
-        from taig_interfaces_py import ExecutorStatus, decode
-
         status = decode(msg.data, ExecutorStatus)
         with self._status_cond:
             self._status = status
@@ -206,7 +204,7 @@ class GameObserver:
 
     def run_graph(self, graph: str, timeout: float) -> Any:
         """Ask the executor to run ``graph``; returns its final status."""
-        from taig_interfaces_py import RunRequest, encode
+        # deferred: rclpy only with a ROS observer
         from taig_ros.transport.endpoints import wait_for_reader
 
         request_id = uuid.uuid4().hex

@@ -29,6 +29,7 @@ import sys
 from aiohttp import web
 
 from taig_ros.runtime import SpinThread, configure_environment
+from taig_ros.tools.inspector.server import InspectorServer
 
 
 async def _serve(server, host: str, port: int) -> None:
@@ -55,8 +56,8 @@ def main(args: list[str] | None = None) -> int:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
+    # deferred: rclpy after configure_environment()
     from taig_ros.tools.inspector.ros_side import InspectorNode
-    from taig_ros.tools.inspector.server import InspectorServer
 
     rclpy.init(args=sys.argv if args is None else args,
                signal_handler_options=SignalHandlerOptions.NO)

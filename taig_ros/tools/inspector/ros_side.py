@@ -25,8 +25,8 @@ from std_srvs.srv import Trigger
 
 from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id, unbatch
 from taig_ros.nodes.parameters import double_param, int_param, node_kwargs, string_param
+from taig_ros.nodes.recorder import RunRecorder, topic_name
 from taig_ros.tools.inspector.state import Item
-from taig_ros.tools.recording.recorder import topic_name
 from taig_ros.transport.endpoints import LeanNode
 
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
@@ -83,8 +83,6 @@ class InspectorNode(LeanNode):
         self.recorder = None
         record_dir = value("record_dir")
         if record_dir:
-            from taig_ros.tools.recording.recorder import RunRecorder  # mcap only when recording
-
             self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
                                         fed=FED)
         self.latest_image: Any = None

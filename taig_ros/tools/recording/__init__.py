@@ -1,5 +1,6 @@
-"""Recording runs as MCAP (ROS 2 encoding) and reading them back.
+"""Reading recorded runs (MCAP, ROS 2 encoding) back: ``taig replay``.
 
-:class:`~taig_ros.tools.recording.recorder.RunRecorder` writes one file per run;
-:func:`~taig_ros.tools.recording.replay.read_timeline` reads one back, and ``taig replay`` prints it.
+:func:`~taig_ros.tools.recording.replay.read_timeline` reads one file; the files are written by
+:class:`~taig_ros.nodes.recorder.RunRecorder`, a node component (the executor and the inspector
+attach it).
 """

@@ -14,6 +14,12 @@ package that is not installed simply adds no subcommand. Dropped: a hard-coded
 ``import taig_ros`` inside the core's CLI (an arrow the architecture forbids, even if lazy),
 and a separate ``taig-replay`` only (kept as well, for users who look for it by that name).
 
+The arrow between recording and the inspector points one way, from here to the inspector:
+``--serve`` shows the inspector's own page over a recording
+(:mod:`taig_ros.tools.inspector.replay_server`), and the inspector needs nothing of this CLI.
+The writer, :class:`~taig_ros.nodes.recorder.RunRecorder`, is a node component below both
+(the executor and the inspector attach it).
+
 The file is read with the ``mcap`` reader and the ``mcap-ros2-support`` decoder; an event's
 JSON envelope is decoded with :mod:`taig_interfaces_py`, strictly, and a message that does not
 decode is counted and reported, not guessed at.
@@ -171,6 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.serve:
         import asyncio
 
+        # deferred: aiohttp (the inspector's page) only with --serve
         from taig_ros.tools.inspector.replay_server import serve
 
         print(format_timeline(timeline))

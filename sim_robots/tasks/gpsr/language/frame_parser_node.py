@@ -23,6 +23,7 @@ from __future__ import annotations
 import sys
 from typing import Any
 
+from sim_robots.world.ros_main import run
 from taig_interfaces_py import names
 from taig_ros.nodes.parameters import string_param
 from taig_ros.transport.endpoints import envelope_publisher, publish, short
@@ -121,8 +122,6 @@ class FrameParserNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``frame_parser``."""
-    from sim_robots.world.ros_main import run
-
     return run("frame_parser", FrameParserNode, argv)
 
 

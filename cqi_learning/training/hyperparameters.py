@@ -1,4 +1,7 @@
-"""Hyper-parameter files under ``config/learning/`` (Table D.3, Table 8.1, reduced scale)."""
+"""Hyper-parameter files under ``config/learning/`` (Table D.3, Table 8.1, reduced scale).
+
+In training, not experiments: a CQI run's default ``n_S`` is Table D.3's value.
+"""
 from __future__ import annotations
 
 import os
@@ -6,7 +9,7 @@ import sys
 
 import yaml
 
-from ..training import canonical_env_name
+from .env_spec import canonical_env_name
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 _CANDIDATES = (

@@ -35,7 +35,7 @@ from typing import Any
 
 from taig_core import TaigError
 from taig_interfaces_py import names
-from taig_ros.tools.recording.schemas import msgdef
+from taig_ros.nodes.mcap_schemas import msgdef
 
 IMAGE = "sensor_msgs/msg/Image"
 JOINT_STATE = "sensor_msgs/msg/JointState"
