@@ -11,7 +11,7 @@ rule                where
 ==================  ===========================================================================
 node shape          :class:`NodeForm` fields, :meth:`Block.check_node` (extra argument rules)
 compile rule        :meth:`Block.open` / :meth:`Block.middle` / :meth:`Block.close` /
-                    :meth:`Block.expected` (used by :func:`taig_core.compiler.compile_graph`)
+                    :meth:`Block.expected` (used by :func:`taig_core.compiler.compile_nodes`)
 execution           :meth:`Block.execute` (given the executor's run API)
 description         :meth:`Block.describe` ("show me", the step list of the dialogue)
 file form           :meth:`Block.to_listing`, :meth:`Block.node_to_dict` (YAML and JSON);

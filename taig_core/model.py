@@ -1,4 +1,4 @@
-"""The graph model: the Graph of thesis nodes ``<id, type, pid, args, negate>`` and its compiled form.
+"""The Graph of thesis nodes ``<id, type, pid, args, negate>`` and its compiled form.
 
 A :class:`Graph` is a flat node list (exactly what is saved to disk) plus an optional halt
 condition. The builder methods keep the thesis's names (``add_action``, ``add_if``, ``add_loop``,

@@ -11,7 +11,8 @@ from taig_core import atomic_write_text
 
 from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
 from .env_spec import EnvSpec, make_env_spec
-from .runner import Evaluation, TreePolicy, evaluate, versions
+from .learners import Evaluation, TreePolicy
+from .runner import evaluate, versions
 
 FORMAT = "cqi_learning.policy"
 VERSION = 1
