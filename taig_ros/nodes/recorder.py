@@ -93,7 +93,7 @@ class _RunFile:
     """One open MCAP file (writer thread only)."""
 
     def __init__(self, directory: Path, run_id: str) -> None:
-        from mcap.writer import CompressionType, Writer
+        from mcap.writer import CompressionType, Writer  # deferred: mcap only when recording
 
         self.run_id = run_id
         self.path = directory / f"{run_id}.mcap"
@@ -181,7 +181,7 @@ class RunRecorder:
 
     # --- subscriptions (spin thread) --------------------------------------------------------
     def _subscribe(self, topic: RecordedTopic, namespace: str) -> None:
-        from rclpy.qos import QoSProfile
+        from rclpy.qos import QoSProfile  # deferred: rclpy only on a node
 
         full = topic_name(namespace, topic.name)
         qos = QoSProfile(depth=topic.qos) if isinstance(topic.qos, int) else topic.qos.to_profile()
@@ -212,8 +212,8 @@ class RunRecorder:
 
     # --- writer thread ----------------------------------------------------------------------
     def _loop(self) -> None:
-        from rclpy.serialization import deserialize_message
-        from std_msgs.msg import String
+        from rclpy.serialization import deserialize_message  # deferred: rclpy only on a node
+        from std_msgs.msg import String  # deferred: rclpy only on a node
 
         status_topic = topic_name(self._scopes["executor"], names.EXECUTOR_STATUS.name)
         events_topic = topic_name(self._scopes["executor"], names.EXECUTOR_EVENTS.name)

@@ -33,8 +33,8 @@ _KINDS = (
 
 def read_items(path: str | Path) -> tuple[list[float], list[Item], str]:
     """(log times in s, items, executor namespace) of the recording at ``path``."""
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
+    from mcap.reader import make_reader  # deferred: optional (the inspector extra)
+    from mcap_ros2.decoder import DecoderFactory  # deferred: optional (the inspector extra)
 
     times: list[float] = []
     items: list[Item] = []

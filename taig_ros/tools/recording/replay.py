@@ -27,6 +27,7 @@ decode is counted and reported, not guessed at.
 from __future__ import annotations
 
 import argparse
+import asyncio
 import json
 import sys
 from dataclasses import asdict, dataclass
@@ -72,9 +73,9 @@ class Timeline:
 
 def read_timeline(path: str | Path) -> Timeline:
     """The :class:`Timeline` of the recording at ``path``."""
-    from mcap.exceptions import McapError
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
+    from mcap.exceptions import McapError  # deferred: optional (the inspector extra)
+    from mcap.reader import make_reader  # deferred: optional (the inspector extra)
+    from mcap_ros2.decoder import DecoderFactory  # deferred: optional (the inspector extra)
 
     topics: dict[str, int] = {}
     events: list[ExecutionEvent] = []
@@ -175,8 +176,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"taig replay: {exc}", file=sys.stderr)
         return 2
     if args.serve:
-        import asyncio
-
         # deferred: aiohttp (the inspector's page) only with --serve
         from taig_ros.tools.inspector.replay_server import serve
 
