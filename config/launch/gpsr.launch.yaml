@@ -51,7 +51,7 @@ launch:
     exec: primitive_server
     namespace: pepper
     param:
-    - {name: library, value: "sim_robots.tasks.gpsr:GpsrLibrary"}
+    - {name: library, value: "sim_robots.tasks.gpsr.library:GpsrLibrary"}
     - {name: memory, value: "sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory"}
     - {name: arena, value: $(var arena)}
     - {name: map, value: $(var map)}

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.tasks.gpsr.fake_world import FakeObject, FakePerson, FakeWorld
 from sim_robots.tasks.gpsr.house_map import load_house_map
 from sim_robots.tasks.gpsr.language import FrameParser, load_arena
+from sim_robots.tasks.gpsr.library import GpsrLibrary, gpsr_memory
 from sim_robots.tasks.gpsr.navigation import Planner
+from sim_robots.tasks.gpsr.store import gpsr_store
 
 
 @pytest.fixture(scope="session")

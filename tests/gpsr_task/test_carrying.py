@@ -3,9 +3,9 @@ the robot leads and puts it on the placement, hands it to the person there or to
 the scripted operator answers the robot's questions at the start."""
 from __future__ import annotations
 
-from sim_robots.tasks.gpsr import gpsr_memory
 from sim_robots.tasks.gpsr.episode import operator_answers
 from sim_robots.tasks.gpsr.fake_world import OPERATOR, OPERATOR_OBJECT, named_object
+from sim_robots.tasks.gpsr.library import gpsr_memory
 from sim_robots.tasks.gpsr.referee import PersonTruth, Truth
 from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame

@@ -7,8 +7,8 @@ import threading
 
 import pytest
 
-from sim_robots.tasks.gpsr import gpsr_memory
 from sim_robots.tasks.gpsr.language.frames import CONTRACT
+from sim_robots.tasks.gpsr.library import gpsr_memory
 from sim_robots.tasks.gpsr.primitives import STOP_SUBTASK
 from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame

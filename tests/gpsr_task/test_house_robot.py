@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
+from sim_robots.tasks.gpsr.library import GpsrLibrary, gpsr_memory
 from sim_robots.tasks.gpsr.navigation import Planner
 from sim_robots.tasks.gpsr.primitives import STOP_SUBTASK
 from sim_robots.tasks.gpsr.scenario import load_scenario
+from sim_robots.tasks.gpsr.store import gpsr_store
 from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame
 

@@ -50,7 +50,7 @@ def test_graph_names_leave_the_manifest_out():
 
 def test_deliverobjfrom_greets_the_receiver_with_its_template_filled(arena, make_house, library,
                                                                      parser):
-    from sim_robots.tasks.gpsr import gpsr_memory
+    from sim_robots.tasks.gpsr.library import gpsr_memory
     from taig_core import Executor, Outcome
     world = make_house(location="counter")
     store = gpsr_store()

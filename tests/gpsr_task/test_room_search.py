@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim_robots.tasks.gpsr import gpsr_memory
 from sim_robots.tasks.gpsr import primitives as p
 from sim_robots.tasks.gpsr.fake_world import FakeWorld
+from sim_robots.tasks.gpsr.library import gpsr_memory
 from sim_robots.tasks.gpsr.world_api import Scan
 
 

@@ -88,10 +88,14 @@ def test_an_empty_commands_file_and_a_bad_scenario_entry_are_named(tmp_path, cap
     assert "bad scenario" in err and "bad.yaml" in err and "person 0" in err
 
 
-def test_the_language_package_does_not_import_the_task_package():
+def test_the_language_package_and_the_cli_do_not_import_the_task_modules():
     code = ("import sys, sim_robots.tasks.gpsr.cli, sim_robots.tasks.gpsr.language.frame_parser_node; "
-            "sys.exit('sim_robots.tasks.gpsr' in sys.modules)")
-    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
+            "own = ('sim_robots.tasks.gpsr', 'sim_robots.tasks.gpsr.cli'); "
+            "task = [m for m in sys.modules if m.startswith('sim_robots.tasks.gpsr') and m not in own "
+            "and not m.startswith('sim_robots.tasks.gpsr.language')]; "
+            "print(task); sys.exit(bool(task))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
 
 
 def test_the_episode_script_exits_0_when_every_command_finished(tmp_path, capsys, monkeypatch):

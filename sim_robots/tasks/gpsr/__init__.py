@@ -7,20 +7,7 @@
 - :mod:`.fake_world` — an in-process house for tests that need no simulator.
 
 The language front end (arena files, frames, parser) is :mod:`sim_robots.tasks.gpsr.language`, reused here.
+
+This package file imports nothing, so the language front end (a subpackage) loads alone;
+:func:`~sim_robots.tasks.gpsr.library.gpsr_memory` wires a memory to the task's graphs.
 """
-from __future__ import annotations
-
-from sim_robots.tasks.gpsr.language.arena import Arena
-from sim_robots.tasks.gpsr.library import GpsrLibrary, frame_titles
-from sim_robots.tasks.gpsr.memory import GpsrMemory
-from sim_robots.tasks.gpsr.store import LayeredStore, gpsr_store, thesis_graphs_dir
-from sim_robots.tasks.gpsr.world_api import GpsrWorld
-
-__all__ = ["GpsrLibrary", "GpsrMemory", "LayeredStore", "gpsr_memory", "gpsr_store"]
-
-
-def gpsr_memory(world: GpsrWorld, arena: Arena, store: LayeredStore | None = None) -> GpsrMemory:
-    """A GPSR memory over ``world``, finding subtask graphs in ``store`` (default:
-    :func:`gpsr_store`) and saying the tasks' titles from the thesis MANIFEST."""
-    return GpsrMemory(world, arena, store if store is not None else gpsr_store(),
-                      frame_titles(thesis_graphs_dir()))

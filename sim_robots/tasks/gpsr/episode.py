@@ -39,7 +39,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.tasks.gpsr.fake_world import OPERATOR_OBJECT
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_map import HouseMap
@@ -47,10 +46,12 @@ from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
 from sim_robots.tasks.gpsr.language.frames import frame_to_json
 from sim_robots.tasks.gpsr.language.parser import FrameParser
+from sim_robots.tasks.gpsr.library import GpsrLibrary, gpsr_memory
 from sim_robots.tasks.gpsr.navigation import Planner
 from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, NOT_SERVED_GRAPH, STOP_SUBTASK
 from sim_robots.tasks.gpsr.referee import Truth, Verdict, judge, take_truth
 from sim_robots.tasks.gpsr.scenario import Scenario
+from sim_robots.tasks.gpsr.store import gpsr_store
 from sim_robots.tasks.gpsr.world_api import Scan
 from taig_core import CancelToken, Executor
 from taig_interfaces_py import Frame

@@ -18,6 +18,10 @@ from typing import Any
 import yaml
 
 from sim_robots.tasks.gpsr import primitives as p
+from sim_robots.tasks.gpsr.language.arena import Arena
+from sim_robots.tasks.gpsr.memory import GpsrMemory
+from sim_robots.tasks.gpsr.store import LayeredStore, gpsr_store, thesis_graphs_dir
+from sim_robots.tasks.gpsr.world_api import GpsrWorld
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, ConditionalPrimitive
 
 Row = tuple[str, Callable[..., Any], str, str]
@@ -184,3 +188,10 @@ def _with_aliases(rows: tuple[Row, ...]) -> list[Row]:
     by_pid = {row[0]: row for row in rows}
     return [*rows, *((alias, *by_pid[pid][1:]) for alias, pid in SPELLING_ALIASES.items()
                      if pid in by_pid)]
+
+
+def gpsr_memory(world: GpsrWorld, arena: Arena, store: LayeredStore | None = None) -> GpsrMemory:
+    """A GPSR memory over ``world``, finding subtask graphs in ``store`` (default:
+    :func:`gpsr_store`) and saying the tasks' titles from the thesis MANIFEST."""
+    return GpsrMemory(world, arena, store if store is not None else gpsr_store(),
+                      frame_titles(thesis_graphs_dir()))

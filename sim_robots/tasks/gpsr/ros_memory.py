@@ -3,7 +3,7 @@
 ::
 
     primitive_server --ros-args -r __ns:=/pepper \\
-        -p library:=sim_robots.tasks.gpsr:GpsrLibrary \\
+        -p library:=sim_robots.tasks.gpsr.library:GpsrLibrary \\
         -p memory:=sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory [-p arena:=DIR] [-p map:=FILE]
 
 :class:`GpsrRosMemory` is a :class:`~sim_robots.tasks.gpsr.memory.GpsrMemory` whose world is a
