@@ -493,7 +493,7 @@ def test_the_operator_at_the_start_hands_over_their_object_and_goes_back(house):
 
 
 def test_the_base_stops_at_a_wall_and_can_drive_away(house):
-    from sim_robots.tasks.gpsr.sim_node.node import BASE_RADIUS
+    from sim_robots.tasks.gpsr.sim_node.base import BASE_RADIUS
 
     sim, probe = house
     probe.wait_matched(topics.CMD_VEL)

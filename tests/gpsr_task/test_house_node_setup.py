@@ -20,7 +20,8 @@ from rclpy.exceptions import InvalidParameterTypeException  # noqa: E402
 from sim_robots.tasks.gpsr.house import HouseWorld  # noqa: E402
 from sim_robots.tasks.gpsr.referee import take_truth  # noqa: E402
 from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir  # noqa: E402
-from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode, ParameterError  # noqa: E402
+from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode  # noqa: E402
+from sim_robots.tasks.gpsr.sim_node.parameters import ParameterError  # noqa: E402
 from sim_robots.tasks.gpsr.truth_wire import house_truth, referee_truth  # noqa: E402
 from taig_interfaces_py import HouseTruth, decode, encode  # noqa: E402
 

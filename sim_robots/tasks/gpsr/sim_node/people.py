@@ -1,7 +1,7 @@
 """The house's simulated people on ROS: they hear the robot and answer it on ``speech/text``.
 
 A node of its own (``gpsr_people``, in the robot's namespace) in the house simulator's process,
-sharing its :class:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode`: it hears what the robot
+sharing its state and its people (:mod:`.followers`, :mod:`.handovers`): it hears what the robot
 says (``speech``) and which frameset the robot's front end listens in (``speech/frameset``,
 which the robot publishes each time it begins listening). The person the robot addresses is
 the one nearest to it in its room, within ``hearing_distance``; they answer by the one
@@ -15,7 +15,7 @@ frameset (``yesno``, ``names``, ``questions``) since the last answer, in either 
 thesis's graphs do both: "what is your name?" after ``begin_frame_listen``, "would you follow
 me?" before it). One question gets one answer; what the robot says after it is not asked
 again until it listens anew. A person who says yes follows the robot
-(:meth:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode.follow`) until the first thing the robot
+(:meth:`.followers.Followers.follow`) until the first thing the robot
 says after leading them at least :data:`RELEASE_AFTER` m ("we have reached our destination"),
 as the fake world releases a follower after the next move.
 
@@ -25,29 +25,30 @@ takes up the object the robot named since the last answer
 released, they hand it to the person the robot asks to take it
 (:data:`~sim_robots.tasks.gpsr.fake_world.HAND_OVER`: "please take it from my operator"), to
 the operator at the start, or leave it on the placement at hand when the robot moves on
-(:meth:`~sim_robots.tasks.gpsr.sim_node.node.HouseSimNode.hand_over`). At the designated start the
+(:meth:`.handovers.Handovers.hand_over`). At the designated start the
 operator answers, not the house's people: a yes the operator says on ``speech/text`` (what
 arrives there that our people did not say) to a yes/no question makes the operator follow
 and take up the named object (anywhere), else hand over their own object; the operator is
 back at the start when the robot asks for the next command there (frameset ``gpsr``).
 
-Design: the frameset says what kind of answer is asked for, as in the fake world. Dropped:
-reading the kind of question from the robot's sentence (a second copy of the graphs' wording).
+The frameset says what kind of answer is asked for, as in the fake world: the robot's sentence
+is not read for it (that would copy the graphs' wording).
 """
 from __future__ import annotations
 
 import collections
 import threading
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.fake_world import HAND_OVER, OPERATOR, FakePerson, named_object
 from sim_robots.tasks.gpsr.language.arena import normalise
+from sim_robots.tasks.gpsr.sim_node.followers import Followers
+from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
+from sim_robots.tasks.gpsr.sim_node.state import HouseState
+from sim_robots.tasks.gpsr.sim_node.wiring import publisher, subscription
 from taig_interfaces_py import names
-
-if TYPE_CHECKING:
-    from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode
 
 DIALOGUE_FRAMESETS = frozenset({"yesno", "names", "questions"})
 """The framesets in which the robot listens to a person (the others are the operator's)."""
@@ -61,15 +62,14 @@ CHECK_PERIOD_S = 0.02
 
 
 class PeopleNode:
-    """The scenario's people as a ROS node (module doc)."""
+    """The scenario's people as a ROS node (module doc): built from the house's parts,
+    :meth:`setup` beside the house's node, :meth:`shutdown` at the end."""
 
-    def __init__(self, node: Any, sim: HouseSimNode) -> None:
-        from std_msgs.msg import String
-
-        self.node = node
-        self.sim = sim
-        self._string = String
-        self.people = {q.name: FakePerson.of(q) for q in sim.house.scenario.people}
+    def __init__(self, state: HouseState, following: Followers, handovers: Handovers) -> None:
+        self.state = state
+        self.following = following
+        self.handovers = handovers
+        self.people = {q.name: FakePerson.of(q) for q in state.house.scenario.people}
         self.heard: list[str] = []
         """What the robot said, in order."""
         self.answered: list[tuple[str, str]] = []
@@ -83,41 +83,38 @@ class PeopleNode:
         self._due: list[tuple[float, float, str, str]] = []  # (sim t, wall t, person, text)
         self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
         self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
+        self.node: Any = None
         self._spin: Any = None
-        self.text_pub = node.create_publisher(String, topics.SPEECH_TEXT.name,
-                                              topics.SPEECH_TEXT.qos.to_profile())
-        node.create_subscription(String, topics.SPEECH.name, self._on_speech,
-                                 topics.SPEECH.qos.to_profile())
-        node.create_subscription(String, topics.SPEECH_TEXT.name, self._on_heard,
-                                 topics.SPEECH_TEXT.qos.to_profile())
-        node.create_subscription(String, names.SPEECH_FRAMESET.name, self._on_frameset,
-                                 names.SPEECH_FRAMESET.qos.to_profile())
-        node.create_timer(CHECK_PERIOD_S, self._say_due)
 
-    @classmethod
-    def start(cls, sim: HouseSimNode) -> PeopleNode:
-        """A people node beside ``sim``'s node (same context and namespace), spun on a thread
-        of its own."""
+    def setup(self, host: Any) -> None:
+        """Create the people's node beside ``host`` (same context and namespace), its
+        endpoints, and spin it on a thread of its own."""
+        from std_msgs.msg import String  # deferred: see wiring
+
         from taig_ros.runtime import SpinThread
         from taig_ros.transport.endpoints import LeanNode
 
-        host = sim.node
-        node = LeanNode("gpsr_people", namespace=host.get_namespace(), context=host.context)
-        people = cls(node, sim)
-        people._spin = SpinThread([node], num_threads=1, context=host.context)
-        return people
+        self._string = String
+        self.node = node = LeanNode("gpsr_people", namespace=host.get_namespace(),
+                                    context=host.context)
+        self.text_pub = publisher(node, topics.SPEECH_TEXT)
+        subscription(node, topics.SPEECH, self._on_speech)
+        subscription(node, topics.SPEECH_TEXT, self._on_heard)
+        subscription(node, names.SPEECH_FRAMESET, self._on_frameset)
+        node.create_timer(CHECK_PERIOD_S, self._say_due)
+        self._spin = SpinThread([node], num_threads=1, context=host.context)
 
     # ---- hearing ----------------------------------------------------------------------------
     def _on_speech(self, msg: Any) -> None:
         text = msg.data.strip()
         if not text:
             return
-        released = self.sim.release_followers(RELEASE_AFTER)
+        released = self.handovers.release_followers(RELEASE_AFTER)
         with self._lock:
             self.heard.append(text)
             self._asked = True
         if any(phrase in normalise(text) for phrase in HAND_OVER):
-            self.sim.hand_over()
+            self.handovers.hand_over()
         if released:
             self.node.get_logger().info(f"released {', '.join(released)}")
         self._consider()
@@ -127,8 +124,8 @@ class PeopleNode:
         with self._lock:
             self._frameset = frameset
             self._listening = True
-        if frameset == "gpsr" and self.sim.at_start():
-            self.sim.operator_back()  # the operator gives the next command from the start
+        if frameset == "gpsr" and self.following.at_start():
+            self.following.operator_back()  # the operator gives the next command from the start
         self._consider()
 
     def _on_heard(self, msg: Any) -> None:
@@ -140,10 +137,10 @@ class PeopleNode:
                 self._ours.popleft()
                 return
             frameset = self._frameset
-        if frameset == "yesno" and normalise(text) in self.sim.house.arena.yes \
-                and self.sim.at_start():
-            self.sim.follow(OPERATOR)
-            self.sim.take_up(OPERATOR, self._named())
+        if frameset == "yesno" and normalise(text) in self.state.house.arena.yes \
+                and self.following.at_start():
+            self.following.follow(OPERATOR)
+            self.handovers.take_up(OPERATOR, self._named())
         with self._lock:  # an answer: what the robot says next asks about something new
             self._asked_from = len(self.heard)
 
@@ -151,7 +148,7 @@ class PeopleNode:
         """The object the robot named last since the last answer."""
         with self._lock:
             words = self.heard[self._asked_from:]
-        return named_object(self.sim.house.arena, words)
+        return named_object(self.state.house.arena, words)
 
     def _consider(self) -> None:
         with self._lock:
@@ -159,8 +156,8 @@ class PeopleNode:
             if not (self._asked and self._listening and frameset in DIALOGUE_FRAMESETS):
                 return
             self._asked = self._listening = False
-        name = None if self.sim.at_start() else self.sim.addressed_person(
-            self.sim.params.hearing_distance)  # at the start the operator answers
+        name = None if self.following.at_start() else self.following.addressed_person(
+            self.state.params.hearing_distance)  # at the start the operator answers
         if name is None:
             self.node.get_logger().info(f"nobody is near enough to answer ({frameset})")
             with self._lock:
@@ -168,8 +165,8 @@ class PeopleNode:
             return
         person = self.people[name]
         if person.follows(frameset):
-            self.sim.follow(name)
-            self.sim.take_up(name, self._named())
+            self.following.follow(name)
+            self.handovers.take_up(name, self._named())
         reply = person.answer(frameset)
         with self._lock:
             self._asked_from = len(self.heard)
@@ -179,11 +176,11 @@ class PeopleNode:
                 self.unanswered.append((name, frameset))
             return
         with self._lock:
-            self._due.append((self.sim.sim_time + self.sim.params.answer_delay,
+            self._due.append((self.state.sim_time + self.state.params.answer_delay,
                               time.monotonic() + MIN_WALL_DELAY_S, name, reply))
 
     def _say_due(self) -> None:
-        now, wall = self.sim.sim_time, time.monotonic()
+        now, wall = self.state.sim_time, time.monotonic()
         with self._lock:
             due = [d for d in self._due if d[0] <= now and d[1] <= wall]
             self._due = [d for d in self._due if d not in due]
@@ -194,9 +191,11 @@ class PeopleNode:
             self.text_pub.publish(self._string(data=reply))
             self.node.get_logger().info(f"{name} answers: {reply}")
 
-    def close(self) -> None:
-        """Stop spinning and destroy the node."""
+    def shutdown(self) -> None:
+        """Stop spinning and destroy the node (what :meth:`setup` made of them; idempotent)."""
         if self._spin is not None:
             self._spin.stop()
             self._spin = None
-        self.node.destroy_node()
+        if self.node is not None:
+            self.node.destroy_node()
+            self.node = None

@@ -1,0 +1,104 @@
+"""Who is with the robot: the person it addresses, who follows it, where the operator is, and
+whether the robot is at the designated start (where the operator answers it).
+
+Followers are kinematic: each tick they are put :data:`FOLLOW_BEHIND` m behind the robot. The
+operator (:data:`~sim_robots.tasks.gpsr.fake_world.OPERATOR`) may follow too; they have no body.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Collection
+
+from sim_robots.tasks.gpsr.fake_world import OPERATOR
+from sim_robots.tasks.gpsr.navigation import STAND_OFF
+from sim_robots.tasks.gpsr.sim_node.state import HouseState
+
+FOLLOW_BEHIND = 0.7
+"""How far behind the robot a follower walks, m."""
+START_REACH = 1.0
+"""Within this distance (m) of the map's start pose the robot is at the designated start, where
+the operator (not a person of the house) answers it."""
+
+
+class Followers:
+    """The people with the robot in ``state.house`` (module doc)."""
+
+    def __init__(self, state: HouseState) -> None:
+        self.state = state
+        self.who: dict[str, tuple[float, float]] = {}
+        """Who follows the robot (a person, or :data:`OPERATOR`), with where the robot was
+        when they began to."""
+        self.operator_room: str | None = None
+        """Where the operator is when not at the start (they followed the robot there)."""
+
+    def behind(self) -> tuple[float, float]:
+        """Where a follower walks: :data:`FOLLOW_BEHIND` m behind the robot."""
+        x, y, yaw = self.state.robot.pose
+        return (x - FOLLOW_BEHIND * math.cos(yaw), y - FOLLOW_BEHIND * math.sin(yaw))
+
+    def on_tick(self) -> None:
+        """Put the followers behind the robot (lock held)."""
+        if not self.who:
+            return
+        house, behind = self.state.house, self.behind()
+        for name in self.who:
+            if name != OPERATOR:
+                house.move_body(house.body_of("person", name), behind)
+
+    def addressed_person(self, reach: float, besides: Collection[str] = ()) -> str | None:
+        """The scenario person in the robot's room, within ``reach`` m of it, nearest the spot
+        it faces (:data:`~sim_robots.tasks.gpsr.navigation.STAND_OFF` ahead: where it stops to
+        talk to whoever waits at a beacon), but those named in ``besides`` (None)."""
+        house = self.state.house
+        with self.state.lock:
+            x, y, yaw = self.state.robot.pose
+            room = house.map.room_at(x, y)
+            faced = (x + STAND_OFF * math.cos(yaw), y + STAND_OFF * math.sin(yaw))
+            best = None
+            for q in (q for q in house.scenario.people if q.name not in besides):
+                px, py, _ = house.position(house.body_of("person", q.name))
+                if math.dist((x, y), (px, py)) > reach:
+                    continue
+                d = math.dist(faced, (px, py))
+                if house.map.room_at(px, py) == room and (best is None or d < best[0]):
+                    best = (d, q.name)
+            return best[1] if best else None
+
+    def follow(self, name: str) -> None:
+        """``name`` follows the robot from now on, until :meth:`release`."""
+        with self.state.lock:
+            self.who[name] = tuple(self.state.robot.pose[:2])
+            self.state.logger.info(f"{name} follows the robot")
+
+    def release(self, after: float) -> list[str]:
+        """Stop the people (and the operator) who have followed the robot for at least
+        ``after`` m (straight line from where they began) following it. Their names."""
+        with self.state.lock:
+            here = tuple(self.state.robot.pose[:2])
+            done = [n for n, start in self.who.items() if math.dist(start, here) >= after]
+            for name in done:
+                del self.who[name]
+                self.state.logger.info(f"{name} stops following the robot")
+            if OPERATOR in done:
+                self.operator_room = (None if self.at_start()
+                                      else self.state.house.map.room_at(*here))
+        return done
+
+    def at_start(self) -> bool:
+        """True when the robot is at the designated start (within :data:`START_REACH`)."""
+        with self.state.lock:
+            start = self.state.house.map.start_pose
+            return math.dist(self.state.robot.pose[:2], start[:2]) <= START_REACH
+
+    def operator_back(self) -> None:
+        """The operator is at the start again (to give the next command)."""
+        with self.state.lock:
+            self.who.pop(OPERATOR, None)
+            self.operator_room = None
+
+    def operator_room_now(self) -> str | None:
+        """Where the operator is: the robot's room while they follow it, else where they
+        stayed (None: at the start)."""
+        if OPERATOR in self.who:
+            return self.state.house.map.room_at(*self.state.robot.pose[:2])
+        return self.operator_room
