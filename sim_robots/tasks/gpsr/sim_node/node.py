@@ -8,8 +8,11 @@ scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a node of its o
 process). :class:`HouseSimNode` assembles the parts, one module each — :mod:`.physics`
 (the clock and its thread), :mod:`.base` (driving and odometry), :mod:`.followers`,
 :mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`, :mod:`.tablet`,
-:mod:`.snapshots` — on one node. The endpoints are those of :mod:`sim_robots.tasks.gpsr.topics`, all relative to the
-node's namespace (``-r __ns:=/pepper``):
+:mod:`.snapshots` — on one node. A part is built from the shared :mod:`.state` and its
+settings only (no ROS); its ``setup(node)`` puts its endpoints on the node; its ``on_tick()``
+does its share of a physics tick, in the order :meth:`HouseSimNode.tick` gives.
+The endpoints are those of :mod:`sim_robots.tasks.gpsr.topics`, all relative to the node's
+namespace (``-r __ns:=/pepper``):
 
 ``cmd_vel`` (geometry_msgs/Twist, in)
   base velocity in the base frame (holonomic); the base stops 0.5 s (sim time) after the last

@@ -15,9 +15,9 @@ frameset (``yesno``, ``names``, ``questions``) since the last answer, in either 
 thesis's graphs do both: "what is your name?" after ``begin_frame_listen``, "would you follow
 me?" before it). One question gets one answer; what the robot says after it is not asked
 again until it listens anew. A person who says yes follows the robot
-(:meth:`.followers.Followers.follow`) until the first thing the robot
-says after leading them at least :data:`RELEASE_AFTER` m ("we have reached our destination"),
-as the fake world releases a follower after the next move.
+(:meth:`.followers.Followers.follow`) until the first thing the robot says after leading them
+at least :data:`RELEASE_AFTER` m ("we have reached our destination"), as the fake world
+releases a follower after the next move.
 
 Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
 takes up the object the robot named since the last answer
@@ -25,11 +25,11 @@ takes up the object the robot named since the last answer
 released, they hand it to the person the robot asks to take it
 (:data:`~sim_robots.tasks.gpsr.fake_world.HAND_OVER`: "please take it from my operator"), to
 the operator at the start, or leave it on the placement at hand when the robot moves on
-(:meth:`.handovers.Handovers.hand_over`). At the designated start the
-operator answers, not the house's people: a yes the operator says on ``speech/text`` (what
-arrives there that our people did not say) to a yes/no question makes the operator follow
-and take up the named object (anywhere), else hand over their own object; the operator is
-back at the start when the robot asks for the next command there (frameset ``gpsr``).
+(:meth:`.handovers.Handovers.hand_over`). At the designated start the operator answers, not
+the house's people: a yes the operator says on ``speech/text`` (what arrives there that our
+people did not say) to a yes/no question makes the operator follow and take up the named
+object (anywhere), else hand over their own object; the operator is back at the start when
+the robot asks for the next command there (frameset ``gpsr``).
 
 The frameset says what kind of answer is asked for, as in the fake world: the robot's sentence
 is not read for it (that would copy the graphs' wording).
