@@ -27,7 +27,7 @@ def client(supervisor, client_node):
 
     server = supervisor.start(NodeSpec("counter_server", "primitive_server", NS,
                                        {"library": LIBRARY, "memory": MEMORY},
-                                       node_name="primitive_server", ready_timeout=90.0))
+                                       ready_topic="library/description", ready_timeout=90.0))
     library = LibraryClient(client_node, NS, call_timeout=10.0,
                             callback_group=ReentrantCallbackGroup())
     try:
@@ -82,4 +82,4 @@ def test_a_library_that_cannot_be_imported_stops_the_server_with_the_reason(supe
                                               r"recipe_library.*NoSuchLibrary"):
         supervisor.start(NodeSpec("bad_server", "primitive_server", NS + "_bad",
                                   {"library": "recipe_library:NoSuchLibrary"},
-                                  node_name="primitive_server", ready_timeout=90.0))
+                                  ready_topic="library/description", ready_timeout=90.0))

@@ -1,6 +1,7 @@
 """docs/recipes.md, *A new node*, followed once: ``echo_node.py`` (an rclpy node whose ``main``
 is :func:`taig_ros.runtime.run_node`) starts under the supervisor, answers on its topic,
-stops cleanly on SIGTERM, and ends with status 2 and the reason on a bad parameter."""
+stops cleanly when the supervisor stops it (SIGINT), and ends with status 2 and the reason on
+a bad parameter."""
 from __future__ import annotations
 
 import sys

@@ -59,7 +59,7 @@ def test_the_registered_rover_is_a_robot_like_the_others(rover):
         profiles.register(rover)
 
 
-def test_the_rovers_node_topics_and_config_come_from_its_profile_and_yaml(rover):
+def test_the_rovers_yaml_configures_its_profile(rover):
     from sim_robots.world.config import RobotConfig
 
     config = RobotConfig.load(str(ROVER_YAML))

@@ -15,7 +15,7 @@ def tidy_node_specs(namespace: str) -> list[NodeSpec]:
     """Primitive server (the task's library and memory) and executor, both in ``namespace``."""
     return [
         NodeSpec("tidy_server", "primitive_server", namespace,
-                 {"library": LIBRARY, "memory": MEMORY}, node_name="primitive_server",
+                 {"library": LIBRARY, "memory": MEMORY}, ready_topic="library/description",
                  ready_timeout=90.0),
         NodeSpec("tidy_executor", "executor", namespace,
                  {"library": namespace, "graph_dir": str(GRAPH_DIR), "call_timeout": 10.0},
