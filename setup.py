@@ -35,7 +35,7 @@ setup(
     packages=find_packages(
         include=["taig_core*", "taig_ros*", "taig_interfaces_py*", "sim_robots*", "cqi_learning*"]
     ),
-    package_data={"taig_core": ["py.typed", "data/*.yaml"], "sim_robots": ["tasks/gpsr/language/*.lark"],
+    package_data={"taig_core": ["py.typed"], "sim_robots": ["tasks/gpsr/language/*.lark"],
                   "taig_ros": ["tools/inspector/static/*"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
