@@ -10,9 +10,9 @@
   observation.
 * :class:`TreeClassifier` is a scikit-learn-compatible predictor (``fit`` / ``predict`` /
   ``predict_proba`` / ``score``, ``classes_``, ``n_features_in_``, ``get_params``), exact to the
-  tree's own ``s[f] < u`` tests. Design note: building a real
-  ``sklearn.tree.DecisionTreeClassifier`` from the arrays was dropped: sklearn casts inputs to
-  float32 and tests ``x <= t``, so states near a threshold could take the other branch.
+  tree's own ``s[f] < u`` tests. It is not a real ``sklearn.tree.DecisionTreeClassifier``
+  built from the arrays: sklearn casts inputs to float32 and tests ``x <= t``, so states near
+  a threshold could take the other branch.
 """
 from __future__ import annotations
 

@@ -21,8 +21,8 @@ before the next node with the token's outcome.
 Design: a token tree (run → top graph → nested graph) built on :class:`threading.Event`, so
 ``wait`` wakes at once and costs nothing while idle. Cancelling a token cancels its descendants
 with the same reason; halting a nested graph fires only that graph's token, so its parent goes
-on. Dropped: a ``halt()`` method on each primitive (BT.CPP's way) — it must be written for every
-primitive, and a plain function has nowhere to put it; a token reaches functions as they are.
+on. A token, not a ``halt()`` method on each primitive (BT.CPP's way): a token reaches plain
+functions as they are (docs/decisions/design-notes.md).
 """
 from __future__ import annotations
 

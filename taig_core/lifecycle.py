@@ -33,9 +33,8 @@ When each hook runs (every host follows these rules):
 
 Design note: a small typed context rather than keyword arguments (py_trees' ``setup(**kwargs)``)
 — a memory written for ROS names what it reads (``context.node``), and the core stays free of
-ROS: ``node`` is typed ``Any`` and only hosts that have a node set it. Dropped: building the ROS
-node in the memory's constructor (as before), which made a memory unusable without ROS and
-hid its thread from the host that has to stop it.
+ROS: ``node`` is typed ``Any`` and only hosts that have a node set it. A memory never builds a
+node of its own, so it is usable without ROS and its host can stop everything it uses.
 """
 from __future__ import annotations
 

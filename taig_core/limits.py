@@ -8,8 +8,8 @@ its node is reached. These limits are defined here, once: the loaders refuse fil
 
 Design note: every check here walks values with an explicit stack, never by recursion, so a
 hostile value nested a million levels deep is refused with a message instead of raising
-:class:`RecursionError`. The dropped alternative — raising the recursion limit — only moves the
-crash (and risks the C stack).
+:class:`RecursionError` (raising the recursion limit would only move the crash, and risk the C
+stack).
 
 * :data:`MAX_DEPTH` — a JSON value may nest this many levels of lists/objects below the message
   field holding it (a node's argument list is level 0, its arguments level 1).

@@ -25,8 +25,8 @@ programs; names that come from dialogue always go through the store's safe-name 
 again while nothing it depends on changed (:class:`_Prepared`): the same graph object with the
 same nodes and halt condition (nodes are immutable, so any edit — a builder call or a change to
 ``ig.nodes`` itself — shows), the same library offering the same primitives, and the same store
-still holding the nested graphs the validation found. Dropped: a version counter bumped by the
-graph's mutating methods — ``ig.nodes`` is a public list, and edits to it would go unseen.
+still holding the nested graphs the validation found. Comparing those, not a version counter
+bumped by the graph's methods, sees edits to the public ``ig.nodes`` list too.
 """
 from __future__ import annotations
 

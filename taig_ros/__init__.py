@@ -1,7 +1,12 @@
 """taig_ros: the TAIG core adapted to ROS 2.
 
-Nodes (each with a ``main`` entry point): :mod:`.primitive_server` (serves one robot's library
-and memory), :mod:`.executor_node` (runs graphs against a selected library) and
-:mod:`.interactive_manager_node` (builds and runs graphs from dialogue). :mod:`.remote_library`
-holds the proxy that lets ``taig_core`` run a library served by another node.
+Layers, each importing only the ones below it (docs/architecture.md):
+
+* :mod:`taig_ros.tools` — the supervisor and launch files, the inspector, recording and replay;
+* :mod:`taig_ros.nodes` — the nodes, each with a ``main`` entry point: ``primitive_server``
+  (serves one robot's library and memory), ``executor`` (runs graphs against a selected
+  library) and ``interactive_manager`` (builds and runs graphs from dialogue);
+* :mod:`taig_ros.transport` — typed endpoints and the proxy that lets ``taig_core`` run a
+  library served by another node;
+* :mod:`taig_ros.runtime` — process plumbing and spinning.
 """

@@ -1,10 +1,9 @@
 """A small neural Q-function in numpy, trained by DQN: the oracle that VIPER distils.
 
-Design: a two-hidden-layer ReLU MLP with Adam and the Huber loss, written against numpy alone.
-PyTorch (or stable-baselines3 on top of it) was dropped for the oracle: the networks VIPER needs
-for classic-control tasks are a few thousand weights, where numpy's per-call cost is no worse
-than torch's, while torch would add a several-hundred-MB dependency to the ``learn`` extra, and a
-stray unpinned ``torch`` requirement can pull a multi-GB CUDA build. Inputs are scaled to about
+Design: a two-hidden-layer ReLU MLP with Adam and the Huber loss, written against numpy alone,
+not PyTorch: the networks VIPER needs for classic-control tasks are a few thousand weights,
+where numpy costs no more per call, and torch would add a several-hundred-MB dependency to the
+``learn`` extra (docs/decisions/design-notes.md). Inputs are scaled to about
 [-1, 1] from the task's (warm-up) bounds, so one learning rate serves all tasks.
 
 DQN is the usual one (Mnih et al. 2015): ε-greedy acting with a linear ε schedule, a replay

@@ -13,9 +13,9 @@ The algorithm, as in the paper's Algorithm 1 ("Q-DAgger"):
    leaf budget).
 
 After the iterations, the tree with the best mean return on validation roll-outs is returned.
-The design dropped: passing the Q-gap as ``sample_weight`` instead of resampling. It gives the
-same expected loss, but the paper resamples, and resampling keeps the tree's training-set size
-(``max_samples``) fixed whatever the aggregate's size.
+Resampling, as the paper does, rather than passing the Q-gap as ``sample_weight`` (the same
+expected loss): it keeps the tree's training-set size (``max_samples``) fixed whatever the
+aggregate's size.
 """
 from __future__ import annotations
 

@@ -15,8 +15,8 @@ the box only decides where thresholds can be placed.
 
 Design: the environments are stepped through ``gymnasium.vector.SyncVectorEnv`` with
 ``SAME_STEP`` autoreset (the final observation of an episode arrives in ``info["final_obs"]``,
-so no step is spent on a reset). ``AsyncVectorEnv`` was dropped as the default: with the small
-classic-control tasks its inter-process traffic costs more than a step, and it needs spare cores.
+so no step is spent on a reset), not ``AsyncVectorEnv``: with the small classic-control tasks
+its inter-process traffic costs more than a step, and it needs spare cores.
 """
 from __future__ import annotations
 

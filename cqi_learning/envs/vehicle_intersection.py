@@ -60,41 +60,20 @@ a red light are checked for collisions too; a red light holds vehicles at the li
 ``vehicle_speed`` is.
 
 Smaller differences from the reference, kept because neither the thesis nor Appendix C decides
-them, and measured not to change the Table 7.1 picture (thesis scale, 3 seeds each, pCQI / CQI /
-CQI2 (R) with Table D.3's values; unchanged environment −505 / −494 / −539):
+them (what each does to the Table 7.1 figures, and what the reference's own rules give:
+docs/decisions/vehicle-intersection-rules.md):
 
 * ties in position: the reference orders the vehicle slots by position only, with one bubble
-  pass per step that keeps the earlier order on a tie (the vehicle that got there first stays
-  first); here a tie goes to the lower approach number. With the reference's order:
-  −476 / −531 / −506.
+  pass per step that keeps the earlier order on a tie; here a tie goes to the lower approach
+  number.
 * spawning: the reference also closes a lane while a vehicle of it still covers the cell in
-  front of the spawn cell (one free cell between vehicles); here only the spawn cell must be
-  free. With the reference's rule: −530 / −573 / −575.
+  front of the spawn cell; here only the spawn cell must be free.
 * left turns: the reference lets a left turn conflict with every vehicle of the opposite
-  approach that moves in or into the intersection that step (so also one whose tail is left
-  only in cell 0); here it conflicts with whatever fills the opposite approach's cell 1. With
-  the reference's rule: −473 / −436 / −511.
+  approach that moves in or into the intersection that step; here it conflicts with whatever
+  fills the opposite approach's cell 1.
 * the reference checks the vehicle ahead, and counts a vehicle as waiting, only under a red
   light; at ``vehicle_speed`` 1 that is the same, since a vehicle on green never has a vehicle
   ahead that moves less than one cell.
-
-All of the reference's movement and collision rules at once (measured on a scratch copy of the
-kernel, not kept): a vehicle already in the intersection under a red light is left out of that
-step's collision check, a vehicle under a green light is not held behind the one ahead (so it
-runs into a vehicle turning in front of it), the reference's spawn gap, and its defaults
-``spawn_interval=(3, 7)`` and turn order (straight 0.33, left 0.34, right 0.33). The random policy
-then earns −617 (−713 here); 10 seeds, 1,000,000 steps, 20,000 evaluation steps: −452 / −484 /
-−507. CQI2 (R) is still last. (Seeds 0-2 alone gave −531 / −562 / −515, CQI2 first, which shows
-how little three seeds settle.)
-
-The learner explains it: the thesis's ordering (CQI2 (R) ahead of pCQI and CQI, which barely beat
-a random policy) is what the reference CQI code produces. Emulating its two tree bugs alone
-(``reference_bugs``, cqi_learning/trees/cqi.py) gave −397 / −441 / −529; with its candidate tie
-order and its integer-typed bounds too, the emulated tree is the reference's split for split, and
-in this environment (results/table_7_1_full_reference_bugs, 10 trials) pCQI (R) earns −663 with
-12.0k nodes (the reference code itself: −711, 11.7k-12.7k nodes, 3 seeds), CQI (R) −704 with
-21.6k (thesis −693, 21.9k) and CQI2 (R) −574 with 24.6k (thesis −468, 19.3k): CQI2 (R) ahead,
-as in the thesis. The environment's rule differences above do not matter for that.
 
 The observation itself is the reference's: the same slot layout, zeros in empty slots (an
 empty slot reads as length 0) and the same declared bounds (position ``0 .. road_length + 1``,

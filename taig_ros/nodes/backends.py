@@ -17,8 +17,7 @@ remote library, as above.
 :class:`Backends` keeps one client per namespace, so switching back and forth is immediate.
 A runtime change to a server's namespace is taken at once and never waits for that server in a
 callback: until its description arrives, :meth:`Backend.unavailable_reason` says so, and runs
-are refused with that reason. (Dropped: waiting, up to 3 s, in the parameter callback for the
-description — it held the node's spinning thread.)
+are refused with that reason.
 An in-process library and its memory are set up (``setup(context)`` with the owning node, see
 :mod:`taig_core.lifecycle`) when first built, and shut down by :meth:`Backends.close`.
 """

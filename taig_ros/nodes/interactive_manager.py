@@ -15,46 +15,33 @@ for in the WAITING state run directly on the library (a remote call for a server
 
 Parameters: ``library`` (``/ns`` or ``python:module:Class``; changeable at runtime, taken at
 once — until a new server's description arrives, an utterance waits ``call_timeout`` for it and
-is then answered "I cannot reach my primitive library yet: …"), ``memory`` (for a python: library; read-only), ``graph_dir``, ``phrases``
-(a Builder Phrases YAML file, read-only; '' for the defaults), ``executor`` (namespace of the
-executor node; '' = this node's namespace), ``call_timeout`` (seconds per remote call and for
-the executor to acknowledge a run), ``run_timeout`` (longest a run is waited for),
-``executor_timeout`` (how long a running executor may be silent — the executor republishes its
-status every ``heartbeat_period`` — before the run is given up as lost).
+is then answered "I cannot reach my primitive library yet: …"), ``memory`` (for a python:
+library; read-only), ``graph_dir``, ``phrases`` (a Builder Phrases YAML file, read-only; '' for
+the defaults), ``executor`` (namespace of the executor node; '' = this node's namespace),
+``call_timeout`` (seconds per remote call and for the executor to acknowledge a run),
+``run_timeout`` (longest a run is waited for), ``executor_timeout`` (how long a running
+executor may be silent — the executor republishes its status every ``heartbeat_period`` —
+before the run is given up as lost).
 
 Utterances are handled one at a time, in order, and never wait for a run: while a graph runs,
 "stop" halts it and anything else is answered with "I am busy running X". Every utterance gets
-exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and the spinning
-thread queues each utterance). Replies are published, under one lock, in the order they were
-made, by the thread that made them (no hand-off on the way out). An utterance whose handling
-raises (a graph nested too deeply, say) is answered with the reason and logged; the node lives
-on. The executor's answer to a run request (``executor/run_answer``) ends a refused run at once,
-by request id.
+exactly one reply, in order (a burst of 1,000 is held: the topic keeps 1,000, and each
+utterance is queued). Replies are published, under one lock, in the order they were made. An
+utterance whose handling raises (a graph nested too deeply, say) is answered with the reason
+and logged; the node lives on. The executor's answer to a run request (``executor/run_answer``)
+ends a refused run at once, by request id.
 
-Threads: a turn is taken on the spinning thread that took its utterance from DDS, and every
-wait inside it — a remote match or primitive call, the first description of a server, an
-executor to listen — goes through :func:`~taig_ros.runtime.wait_until`, which spins the node
-while it waits, one callback at a time: the answer is delivered on the turn's own thread, the
-turn continues right in the callback that delivered it, and the node's other callbacks (status,
-"stop", parameters) are served meanwhile. Utterances that come during a turn are queued and
-taken, in order, once it ends. So a dialogue turn costs no thread hand-off and no GIL contention
-between threads. Dropped: detaching the turn from the spinning (a standby thread spins while the
-turn thread waits for the answer on an event; py-spy and timestamps showed the standby's
-wait-set rebuilds and the wake-up of the turn thread on the turn's critical path), and before
-that a dialogue worker fed by the spinning thread (one more hand-off per utterance). Outside a
-relay spinner (a MultiThreadedExecutor, a test's own executor) the dialogue thread takes turns.
-Measured with ros_bench, alternating runs of the two designs on this shared 2-core machine: the
-turn's own cost beyond its two round trips, (d)-(a)-(c), went from 1.18–1.53 ms to 0.67–0.94 ms
-(no added load), and (d) from 3.23–3.40x to 2.59–2.68x a plain Trigger; plain rclpy itself, relaying
-the same four hops through three processes (ros_bench (g)), takes 1.75–2.03x.
+Threads: a turn waits for its remote answers (a match, a primitive call, a server's first
+description, the executor) without blocking the node's other callbacks (status, "stop",
+parameters), and utterances that come during a turn are taken, in order, once it ends. How,
+and what it costs: docs/decisions/threading.md.
 
 **In the robot process** (``primitive_server --ros-args -p dialogue:=true``, see
 :mod:`taig_ros.nodes.primitive_server`) this node is built beside the robot's server, with the
 server's ``dialogue.<name>`` parameters as its own (:data:`HOSTED_PARAMETERS`), and a
 ``library`` naming that server's namespace uses the server's own library and memory (no DDS
 hop; the primitive runs off the spinning thread), so an utterance costs one round trip between
-processes: ros_bench (r) is 1.4–1.6x a plain Trigger where (d), this node in a process of its
-own, is 2.3–2.8x.
+processes instead of two.
 
 A "stop" that comes while a turn runs a primitive said in dialogue ("sleep 60") fires that
 call's cancel token at once (:meth:`~taig_core.InteractiveManager.stop_direct_call`): a hosted

@@ -12,8 +12,8 @@ cut; arrays (anything with ``shape`` and ``dtype``, e.g. numpy) as their type, s
 unless tiny; long sequences and mappings cut after their first items, saying how many were left
 out; nesting cut at :data:`MAX_DEPTH`; a whole snapshot kept under :data:`MAX_CHARS`.
 
-Dropped: publishing from the primitive worker after each call (it would cost the hot path, and
-a memory changed by a robot's own subscriptions would never be shown).
+A timer rather than a publish after each call: the call path pays nothing, and a memory changed
+by its own subscriptions is shown too.
 """
 from __future__ import annotations
 

@@ -14,7 +14,7 @@ library's ``setup(context)`` run with ``context.node`` = this node (so a memory 
 the robot's topics on it), before the description is published; :meth:`PrimitiveServer.close`
 runs their ``shutdown()`` in reverse order when the node exits. A setup that raises stops the
 server from starting, after what was set up is shut down again. (A constructor with a ``node``
-parameter still gets ``node=<this node>``, for older classes.)
+parameter still gets ``node=<this node>``.)
 
 Interfaces (relative, so the namespace applies — see :mod:`taig_interfaces_py.names`):
 ``library/description`` (latched), ``library/call`` → ``library/result``, and
@@ -24,24 +24,16 @@ server stays up.
 
 Answers are addressed: a request's ``reply_to`` (the caller's name) sends its answer on the
 caller's own ``library/result/<reply_to>`` (``library/match_result/<reply_to>``), whose
-publisher the spinning thread creates when the caller first asks and destroys once its reader
-has been gone for ``REPLY_IDLE`` s; so a client wakes only for its own answers. At most
-``MAX_REPLY_TOPICS`` callers are served at once; a request from one more is logged and not run.
-Dropped: one shared result topic that every client in the namespace (executor, interactive
-manager, tools) woke up for and decoded — under CPU load, each of those wake-ups delayed the
-caller's own. Requests without ``reply_to`` are answered on the shared topic.
+publisher is created when the caller first asks and destroyed once its reader has been gone for
+``REPLY_IDLE`` s, so a client wakes only for its own answers. At most ``MAX_REPLY_TOPICS``
+callers are served at once; a request from one more is logged and not run. Requests without
+``reply_to`` are answered on the shared topic. Why our own RPC and not services or actions:
+docs/decisions/json-wire-and-rpc.md.
 
-Threads: the thread that takes a call from DDS decodes and registers it, hands the spinning
-on (:func:`~taig_ros.runtime.detach`: a standby thread spins the node from then on) and runs
-the primitive and publishes its result itself, with no hand-off on the way. A long primitive
-holds one thread and never the others, so a condition polled while a 60 s action runs is
-answered at once. Outside a relay spinner (an executor of a test's own) calls go to a
-:class:`~taig_ros.runtime.WorkerPool`; when every thread is busy, a call is refused with the
-reason. Measured for issue 14 (ros_bench's proxied call, alternating runs on this shared
-2-core machine): running calls on the spinning thread without detaching at all gave the same
-medians, quiet (0.93–0.95 against 0.96–1.01 ms) and with two CPU-bound processes (1.09–1.20
-against 1.10–1.47 ms), so handing the spinning on costs a call nothing measurable and keeps
-long primitives from blocking the node.
+Threads: each call runs off the spinning thread, on a thread of its own, so a long primitive
+never blocks the node or the other calls (a condition polled while a 60 s action runs is
+answered at once); when no thread is left, a call is refused with the reason. The model and
+its measurements: docs/decisions/threading.md.
 
 Cancel: each call gets a :class:`taig_core.CancelToken`, handed to a primitive that declares a
 keyword-only ``token`` and made current (:func:`taig_core.current_token`) for one that asks.
@@ -59,35 +51,19 @@ Clients follow the newest instance (:class:`~taig_ros.transport.remote_library.L
         -p dialogue:=true -p dialogue.graph_dir:=config/graphs [-p dialogue.executor:=/]
 
 ``dialogue:=true`` hosts the robot's interactive manager (:mod:`taig_ros.nodes.interactive_manager`)
-in this process, in the server's namespace, on the process's one executor and spinning thread.
-Its parameters are the server's ``dialogue.<name>`` (``dialogue.library`` defaults to the
-server's own namespace; the rest to the manager's defaults, e.g. ``dialogue.executor`` '' = this
-namespace); the command line's other parameters and remappings are the server's only (the
-manager is built without the process's global arguments: ``library`` means a class to the
-server and a namespace to the manager). When the manager's ``library`` names this server's
-namespace it uses this server's library and memory objects directly
-(:class:`HostedLibrary`: the very objects remote calls run on, so still one memory per robot,
-and no DDS hop); any other namespace is a remote library, as for a manager of its own process.
-A hosted call is registered as a remote one is (:meth:`PrimitiveServer.call_here`): its token
-fires at its deadline (the manager's ``call_timeout``), on "stop" and at shutdown, and it runs
-off the spinning thread — the dialogue turn hands the spinning on
-(:func:`~taig_ros.runtime.detach`) and runs the primitive itself, exactly as a remote call is
-served, or, when it cannot (a nested callback), a worker runs it while the turn waits in
-:func:`~taig_ros.runtime.wait_until` (which goes on serving callbacks; a guard condition ends
-the wait). Remote calls (the executor's) are served meanwhile, on threads of their own, so a
-memory called at once by the dialogue and the executor sees what two remote callers cause
-today: concurrent calls, no lock.
-
-Measured (ros_bench, utterance -> reply in the robot process, (r), against a plain Trigger, 200
-alternating rounds per run on this shared 2-core machine, load average 3.4-6.3): handing the
-spinning on, 1.79x and 1.58x quiet, 1.58x and 1.47x with ``--load 2``; a worker per hosted
-call (one hand-off there and one back), 1.83x and 1.53x quiet, 2.02x and 1.90x under load;
-running it on the spinning thread with no hand-off at all (which blocks every callback of the
-process while a primitive runs), 1.61x and 1.55x quiet, 1.61x and 1.25x under load. So
-detaching costs a call next to nothing and keeps long primitives from blocking; the worker is
-only the fallback. Dropped: a separate ``robot_container`` executable (one more entry point for
-the same process, and a second way to start a server), and the manager calling its own server
-over DDS in the same process (two more hops and the JSON for each).
+in this process, in the server's namespace, on the process's one executor. Its parameters are
+the server's ``dialogue.<name>`` (``dialogue.library`` defaults to the server's own namespace;
+the rest to the manager's defaults, e.g. ``dialogue.executor`` '' = this namespace); the
+command line's other parameters and remappings are the server's only (the manager is built
+without the process's global arguments: ``library`` means a class to the server and a
+namespace to the manager). When the manager's ``library`` names this server's namespace it uses
+this server's library and memory objects directly (:class:`HostedLibrary`: the very objects
+remote calls run on, so still one memory per robot, and no DDS hop); any other namespace is a
+remote library, as for a manager of its own process. A hosted call is registered as a remote
+one is (:meth:`PrimitiveServer.call_here`): its token fires at its deadline (the manager's
+``call_timeout``), on "stop" and at shutdown, and it runs off the spinning thread, as a remote
+call is served. Remote calls (the executor's) are served meanwhile, so a memory called at once
+by the dialogue and the executor sees what two remote callers cause: concurrent calls, no lock.
 """
 from __future__ import annotations
 

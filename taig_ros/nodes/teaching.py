@@ -4,8 +4,8 @@ After each utterance the interactive manager node calls :meth:`TeachingPublisher
 its dialogue state is building a graph (LEARN_WAITING, CONFIRM_ADD) the graph so far is
 published as graph YAML on ``dialogue/teaching`` (latched), and an empty text when teaching
 ends, only when it changed. The inspector draws it (closing blocks still open, so a half-taught
-loop can be drawn). Dropped: a node per step on a typed message (the graph file format already
-says it all, and every reader of graphs reads it).
+loop can be drawn). The graph travels in the graph file format, which every reader of graphs
+reads, not as a message type of its own.
 """
 from __future__ import annotations
 

@@ -7,13 +7,10 @@ callback never pays for encoding or for DDS writes of events and statuses.
 
 The project's publishers and subscriptions are made without rclpy's default QoS event handlers
 (:func:`publisher_events`, :func:`subscription_events`; every node of ours is a
-:class:`LeanNode`, which makes that its default): rclpy adds two per endpoint
-(incompatible QoS, incompatible type), each a waitable that the executor walks in Python at
-every wait-set rebuild — and a SingleThreadedExecutor rebuilds at least twice per message.
-Measured on this machine, 10 publishers + 10 subscriptions: 935 µs per ``spin_once`` with
-them, 364 µs without; a node of ours has 10–15 endpoints. What is lost is a log line when a
+:class:`LeanNode`, which makes that its default): rclpy adds two per endpoint, each a waitable
+the executor walks in Python at every wait-set rebuild. What is lost is a log line when a
 foreign endpoint asks for an incompatible QoS; every endpoint of ours takes its QoS from
-:mod:`taig_interfaces_py.names`.
+:mod:`taig_interfaces_py.names`. The wire and what we measured: docs/decisions/json-wire-and-rpc.md.
 """
 from __future__ import annotations
 

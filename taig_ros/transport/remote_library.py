@@ -6,12 +6,9 @@ absolute deadlines, addressed to the server instance of that description. Each r
 the client (``reply_to``, its node's full name), and the server answers on the client's own
 ``library/result/<name>`` and ``library/match_result/<name>``, so a client wakes only for its
 own answers (a second client of the same node and namespace adds ``_2``, ``_3``...). Answers
-arrive on the owning node's one spinning thread, whose callback only wakes the waiting caller
-(one hand-off). A caller that is itself a callback on that spinning thread (the interactive
-manager's dialogue turn) spins the node while it waits (:func:`taig_ros.runtime.wait_until`),
-so its answer is delivered on its own thread and the turn goes on with no hand-off at all.
-Dropped: a private inbox node spun by each waiting caller — two wait-set builds per call and a
-second spinning thread per process, and slower than the hand-off under load.
+arrive on the owning node's spinning thread, whose callback only wakes the waiting caller; a
+caller that is itself a callback of that node waits with :func:`taig_ros.runtime.wait_until`,
+which goes on serving the node (docs/decisions/threading.md).
 
 Preemption: a call made while a graph runs follows that graph's cancel token
 (:func:`taig_core.current_token`). When it fires (halt, cancel, a halt condition), or when the
@@ -20,9 +17,10 @@ on the server, and waits briefly (``CANCEL_GRACE``) for the server's answer, so 
 reported as ended has nothing still moving.
 
 Liveness: the description topic carries a liveliness lease; when the server's writer stops
-asserting it (a SIGKILLed server) or a description from a new instance replaces it (a
-restart), a waiting call fails at once with "went away" instead of waiting out call_timeout.
-Two live servers in one namespace are reported loudly; calls go to the newest instance only.
+asserting it (a SIGKILLed server) for longer than ``LAPSE_GRACE``, or a description from a new
+instance replaces it (a restart), a waiting call fails with "went away" instead of waiting out
+call_timeout. Two live servers in one namespace are reported loudly; calls go to the newest
+instance only. Why this protocol and not ROS 2 actions: docs/decisions/json-wire-and-rpc.md.
 
 :class:`ProxyLibrary` is a duck-typed primitive library built from that description: each
 primitive is a real ``taig_core`` primitive whose function, and whose match / argparse /

@@ -12,8 +12,7 @@ classifiers the thesis's team ran on each detected person. An object's size and 
 map's for its class (what the robot knows of apples, not a measurement).
 
 Design: render once per heading and read the mask, so occlusion and the field of view are the
-renderer's, not re-implemented here. Dropped: ray casts towards each body's centre — a body
-partly hidden would be all or nothing, and the rays ignore the camera's frustum.
+renderer's, not re-implemented here, and a body partly hidden counts by its visible pixels.
 """
 from __future__ import annotations
 

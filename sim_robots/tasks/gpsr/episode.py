@@ -26,9 +26,8 @@ when the command was given.
 
 Design: the subtask graph is named from the frame by the rule ``load_gpsr_by_frame`` applies
 (:func:`subtask_graph_of`), not read back from the executor, so the report does not depend on
-the executor's internals. Dropped: a ROS run (cmd_vel, camera and speech topics, the tablet's
-button topic) — the house's ROS bridge is still to come (issue 12, items 2 and 4); this runner
-is in process.
+the executor's internals. This runner is in process; the same episode over ROS is
+:mod:`sim_robots.tasks.gpsr.ros_episode`.
 """
 from __future__ import annotations
 

@@ -16,8 +16,8 @@ is put beside its holder (the operator's beside the robot), one put down on the 
 top. ``pace`` wall seconds are waited
 (on the token, so a stop wakes it) per step: 0 runs as fast as the machine allows.
 
-Dropped for now: driving through the ROS ``cmd_vel`` topic (the ROS bridge of issue 12 item 2
-comes next); this class is what that bridge's simulator side and the tests share.
+Over ROS the robot side is :class:`~sim_robots.tasks.gpsr.ros_world.RosGpsrWorld` and the
+house is the ``gpsr_sim`` node (:mod:`sim_robots.tasks.gpsr.sim_node`).
 """
 from __future__ import annotations
 

@@ -10,8 +10,8 @@ heuristic). The cell path is shortened to the waypoints that see each other in f
 facing it, slow down at the end.
 
 Goals are named: a room (its free cell nearest the centre), a location (its beacon spot, else
-the free cell nearest the furniture), or the start. Dropped: planning in PyBullet with ray
-casts — slow, and a robot plans on its map.
+the free cell nearest the furniture), or the start. Planning uses the map, not the
+simulator: a robot plans on what it knows.
 """
 from __future__ import annotations
 

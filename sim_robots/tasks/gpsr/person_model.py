@@ -4,8 +4,8 @@ arms in a gesture, in its shirt colour, built from primitive shapes (:mod:`sim_r
 The person faces +x of their frame, their left is +y. Each gesture of Gestures.xml is a pair of
 arm states (:data:`GESTURE_ARMS`); an arm state is the roll of the arm about the shoulder's x
 axis from hanging down (:data:`ARM_ROLL`). Lying is the standing body on its back (the caller
-turns the base, :func:`base_pitch`). Dropped: jointed arms driven at run time — people here
-hold one gesture per episode, so a fixed body is enough and costs no simulation steps.
+turns the base, :func:`base_pitch`). A fixed body, not jointed arms: people hold one gesture
+per episode, and a fixed body costs no simulation steps.
 """
 from __future__ import annotations
 

@@ -34,8 +34,8 @@ runner makes it (:func:`~sim_robots.tasks.gpsr.episode.served`), the referee
 to serve a command, and the one when it starts the next (or when the run ends).
 
 Design: the operator and the referee read the robot's topics and the house's truth topic, as
-people beside a real robot would; nothing reads the robot's memory. Dropped: starting the
-nodes with ``subprocess`` here (one launcher: the supervisor).
+people beside a real robot would; nothing reads the robot's memory. The nodes start through
+the project's one launcher (docs/decisions/supervisor.md).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The GPSR world interface over the house's ROS topics: the robot side of issue 12.
+"""The GPSR world interface over the house's ROS topics: the robot side of a GPSR episode over ROS.
 
 :class:`RosGpsrWorld` implements :class:`~sim_robots.tasks.gpsr.world_api.GpsrWorld` on a host
 rclpy node (the primitive server's, handed to the memory's ``setup``) with the endpoints of
@@ -23,9 +23,8 @@ Threads: the callbacks only store what arrived and notify one condition; every w
 the caller's thread (a primitive's), has a timeout, and returns when the cancel token fires.
 Any move that ends — arrived, cancelled, timed out — ends with a zero twist.
 
-Design: the controller runs in the primitive's thread, woken by odometry. Dropped: a ROS timer
-driving the base (a callback would then own the motion, and a stop would need a second path
-back to it).
+Design: the controller runs in the primitive's thread, woken by odometry, not in a ROS timer,
+so the primitive owns the motion and its cancel token stops it on the one path.
 """
 from __future__ import annotations
 

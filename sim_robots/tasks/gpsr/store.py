@@ -4,8 +4,8 @@
 first that holds a name winning; it is read-only (the thesis graphs are data, and a graph the
 operator teaches goes to a store of its own). :func:`gpsr_store` layers
 ``config/graphs/thesis/`` over ``config/gpsr/graphs/`` (which holds ``gpsr_not_served``), and gives every
-subtask graph the Stop Subtask halt condition.
-Dropped: copying the listings into a task directory (two copies to keep in step).
+subtask graph the Stop Subtask halt condition. The listings are read where they are, never
+copied (one copy to keep).
 """
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The GPSR house's ROS endpoints: the one table the house simulator (``gpsr_sim``) serves and
-the robot side (``RosGpsrWorld``) uses, after the topic contract of issue 12.
+the robot side (``RosGpsrWorld``) uses.
 
 Every name is relative to the robot's namespace (``/pepper``): ``odom`` is ``/pepper/odom``;
 only ``/clock`` is absolute, as ROS time sources read it.
@@ -19,8 +19,8 @@ QoS choices (presets of :mod:`taig_interfaces_py.names`, plus two for sensor str
   20): a late referee gets the current truth at once, and one that is slow for a moment does not
   lose a change under the ones that follow it.
 
-Design: one table module beside the robot, after ``taig_interfaces_py.names`` (the model).
-Dropped: adding these to ``names.ENDPOINTS`` — they are the GPSR house's, not the TAIG nodes'.
+Design: one table module beside the task, after ``taig_interfaces_py.names`` (the model), and
+not in ``names.ENDPOINTS``: these are the GPSR house's topics, not the TAIG nodes'.
 """
 from __future__ import annotations
 

@@ -8,8 +8,8 @@ and :class:`SeenPerson` records, with the attributes a detector can read (never 
 name: that is learned by asking).
 
 Design: one narrow protocol of robot abilities (speak, listen, move, scan, point, arms, head,
-tablet buttons), each long one taking the cancel token. Dropped: letting primitives query the
-world's ground truth (the referee does that; the robot must not).
+tablet buttons), each long one taking the cancel token. It offers no ground truth: the
+referee reads that, the robot must not.
 """
 from __future__ import annotations
 

@@ -13,8 +13,8 @@ parameters on it, loads the game config and creates the subscriptions and publis
 subscriptions in a callback group of their own, so they keep flowing on the host's
 multi-threaded executor while a primitive (in the server's call group) waits for a camera
 frame. ``shutdown()`` removes every subscription and publisher the memory (and its subclass's
-``_setup``) created on the node, so the host can go on without it. Dropped: a node and a spin thread of the
-memory's own, built in ``__init__`` — the host could neither see nor stop them.
+``_setup``) created on the node, so the host can go on without it. The memory has no node or
+thread of its own: its host sees and stops everything it uses.
 """
 from __future__ import annotations
 

@@ -4,8 +4,8 @@ Design: aiohttp (maintained, one dependency for HTTP and WebSocket, already in t
 asyncio loop in the main thread; the ROS node spins in its own thread (see
 :mod:`taig_ros.tools.inspector.ros_side`). A flush task drains the node's item deque every
 :data:`FLUSH_PERIOD` s, applies each item to the :class:`~.state.InspectorState` and sends every
-connected page one batch. Dropped: Starlette + uvicorn (two more dependencies for the same), and
-Server-Sent Events (the page also sends: run, halt, utterances).
+connected page one batch. A WebSocket, because the page sends too (run, halt, utterances).
+Alternatives weighed: docs/decisions/design-notes.md.
 
 Routes: ``/`` the page; ``/static/<file>`` its script and style (shipped in the package, no CDN);
 ``/api/graphs`` the graph names of ``graph_dir``; ``/api/graph/<name>`` one graph drawn

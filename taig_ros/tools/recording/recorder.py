@@ -18,9 +18,9 @@ Times: ``log_time`` is the arrival time (UNIX ns), never earlier than the one be
 same file, so a file's times are monotonic. Statuses and events older than the recorder (the
 latched status history a late joiner receives) do not open a file.
 
-Dropped design: writing from the executor itself (every run would pay for the file I/O on the
-executor's process, and the dialogue and camera are not its topics); a rosbag2 writer (no
-``rosbag2_py`` wheel on PyPI).
+Design: a recorder beside the executor, not in it (the executor pays no file I/O, and the
+dialogue and camera are not its topics); MCAP written with the ``mcap`` package, as there is no
+``rosbag2_py`` wheel on PyPI (docs/decisions/design-notes.md).
 """
 from __future__ import annotations
 

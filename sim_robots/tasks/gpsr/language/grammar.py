@@ -23,9 +23,7 @@ Design:
   A phrase made only of command words (none in the default arena) stays a sequence of literals.
   The cost: a phrase is always read whole, even where a shorter reading would also parse.
 
-The dropped designs: one word-level grammar with a rule per phrase (the same language, several
-times slower), and matching each frame's regular expression in turn with hand-written scoring,
-which shares no work between frames and needs a pattern per paraphrase.
+Why this design, the ones dropped and what they cost: docs/decisions/gpsr-grammar.md.
 """
 from __future__ import annotations
 

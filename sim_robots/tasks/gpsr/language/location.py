@@ -5,8 +5,8 @@ its words, so :func:`location_frame` looks for the names (the longest first) ins
 parsing a sentence form. :meth:`~sim_robots.tasks.gpsr.language.parser.FrameParser.parse` serves it beside
 the grammar's framesets, so the ``frame_parser`` node answers in it like in any other.
 
-Design: names found in the words. Dropped: a grammar of "he is at the …" answers (every
-phrasing would need a form, and a bare "the bed" is an answer too).
+Design: names found in the words, not a grammar of answers: every phrasing would need a form,
+and a bare "the bed" is an answer too (docs/decisions/gpsr-grammar.md).
 """
 from __future__ import annotations
 

@@ -6,16 +6,11 @@ derivation is read slot by slot: a value of the right class goes to ``parameters
 arena spells it), a wrong or unknown one to ``unexpected``, an empty one to ``missing`` — in the
 order of the sentence. Text that no frame of the frameset fits gives the null frame.
 
-Garbage: Lark's Earley forest is a web of cycles (symbol nodes and their packed nodes point at
-each other), about a thousand objects a sentence, which only the cyclic collector frees. Left to
-itself, the collector runs mid-parse, finds the forest still alive and ages it; aged garbage
-then triggers full collections, each of which walks every object of the process (the grammar
-alone is ~45,000) — that was the p99 of the parse time (8-30 ms where the median is 3-4 ms).
-So :meth:`FrameParser.parse` holds the collector off while Lark parses and then collects the
-youngest generation, which holds just that forest: the cost is paid in the parse, bounded by
-the sentence, and nothing a parse leaves behind ever ages. (Dropped: ``gc.freeze()`` after the
-build, which hides the grammar from full collections but changes the whole process's collector
-and still lets the forests age.)
+Garbage: Lark's Earley forest is a web of cycles, about a thousand objects a sentence, which
+only the cyclic collector frees. :meth:`FrameParser.parse` holds the collector off while Lark
+parses and then collects the youngest generation, which holds just that forest, so nothing a
+parse leaves behind ages into full collections of the whole heap (the p99 this removed:
+docs/decisions/gpsr-grammar.md).
 """
 from __future__ import annotations
 
