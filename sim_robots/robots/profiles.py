@@ -10,17 +10,18 @@ joints. World, bridge, config loader, human partner, game runner and demo all as
 :func:`profile` and never branch on a robot's name; a name nobody registered is an
 :class:`UnknownRobotError`.
 
-Design: one frozen dataclass per robot, registered in this module, over (a) subclasses of a
-robot base class with overridable hooks, or (b) everything in YAML. Subclasses spread one
-robot over the world, the bridge and the partner; YAML cannot hold the model builder or the
-kinematics. The camera's numbers stay in YAML, as a real camera's calibration file does in ROS:
-they change (a rate, a resolution) without code; :attr:`RobotConfig.profile
-<sim_robots.world.config.RobotConfig.profile>` joins the two. The memory and library are named as ``module:Class`` strings, as the primitive
-server's parameters take them, so reading a profile imports neither rclpy nor the game.
+Design: one frozen dataclass per robot, registered here by the robot's ``profile.py``, over
+(a) subclasses of a robot base class with overridable hooks, or (b) everything in YAML.
+Subclasses spread one robot over the world, the bridge and the partner; YAML cannot hold the
+model builder or the kinematics. The camera's numbers stay in YAML, as a real camera's
+calibration file does in ROS: they change (a rate, a resolution) without code;
+:attr:`RobotConfig.profile <sim_robots.world.config.RobotConfig.profile>` joins the two. The
+memory and library are named as ``module:Class`` strings, as the primitive server's parameters
+take them, so reading a profile imports neither rclpy nor the game.
 Adding a robot is a folder ``sim_robots/robots/<name>/``: ``model.py`` (its body), a solver
 in :mod:`sim_robots.robots.pointing` if it points, ``profile.py`` with one :func:`register`
 call, and one import line in :mod:`sim_robots.robots`; then a memory and library module for
-each task it plays and a YAML file (docs/architecture.md, *A new robot*).
+each task it plays and a YAML file (docs/recipes.md).
 """
 from __future__ import annotations
 

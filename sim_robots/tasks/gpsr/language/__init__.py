@@ -6,9 +6,10 @@
 * :mod:`sim_robots.tasks.gpsr.language.grammar` — the command grammar (``commands.lark`` plus the arena);
 * :mod:`sim_robots.tasks.gpsr.language.parser` — text to :class:`taig_interfaces_py.Frame`;
 * :mod:`sim_robots.tasks.gpsr.language.generator` — random commands with the frames they parse to;
-* :mod:`sim_robots.tasks.gpsr.cli` — ``taig-gpsr``;
 * :mod:`sim_robots.tasks.gpsr.language.frame_parser_node` — the ``frame_parser`` ROS node (the only module
   here that imports rclpy).
+
+The ``taig-gpsr`` command that drives it is :mod:`sim_robots.tasks.gpsr.cli`.
 """
 from .arena import Arena, ArenaError, load_arena, normalise
 from .frames import CONTRACT, FRAMESETS, contract_problems, frame_to_json
