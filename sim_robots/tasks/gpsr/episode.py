@@ -26,9 +26,8 @@ when the command was given.
 
 Design: the subtask graph is named from the frame by the rule ``load_gpsr_by_frame`` applies
 (:func:`subtask_graph_of`), not read back from the executor, so the report does not depend on
-the executor's internals. Dropped: a ROS run (cmd_vel, camera and speech topics, the tablet's
-button topic) — the house's ROS bridge is still to come (issue 12, items 2 and 4); this runner
-is in process.
+the executor's internals. This runner is in process; the same episode over ROS is
+:mod:`sim_robots.tasks.gpsr.ros_episode`.
 """
 from __future__ import annotations
 
@@ -39,7 +38,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.tasks.gpsr.fake_world import OPERATOR_OBJECT
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_map import HouseMap
@@ -47,10 +45,12 @@ from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
 from sim_robots.tasks.gpsr.language.frames import frame_to_json
 from sim_robots.tasks.gpsr.language.parser import FrameParser
+from sim_robots.tasks.gpsr.library import GpsrLibrary, gpsr_memory
 from sim_robots.tasks.gpsr.navigation import Planner
 from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, NOT_SERVED_GRAPH, STOP_SUBTASK
 from sim_robots.tasks.gpsr.referee import Truth, Verdict, judge, take_truth
 from sim_robots.tasks.gpsr.scenario import Scenario
+from sim_robots.tasks.gpsr.store import gpsr_store
 from sim_robots.tasks.gpsr.world_api import Scan
 from taig_core import CancelToken, Executor
 from taig_interfaces_py import Frame
