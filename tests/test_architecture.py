@@ -22,12 +22,9 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("taig_core", "taig_interfaces_py", "taig_ros", "sim_robots", "cqi_learning")
 DEFERRED = re.compile(r"#\s*deferred:\s*\S")
 
-# Being split by another change (issue 18, HouseSimNode); its imports and its circle with
-# people.py go with that split. Remove both entries when it lands.
-PENDING_DIRS = (Path("sim_robots/tasks/gpsr/sim_node"),)
-KNOWN_CYCLES = {
-    frozenset({"sim_robots.tasks.gpsr.sim_node.node", "sim_robots.tasks.gpsr.sim_node.people"}),
-}
+# Cycles tolerated for now, each with the reason and who removes it; the test fails once one is
+# gone, so the list only shrinks.
+KNOWN_CYCLES: set[frozenset[str]] = set()
 
 
 def _module_name(path: Path) -> str:
@@ -65,13 +62,8 @@ def _function_imports(root: Path, relative: Path) -> list[tuple[int, str]]:
 
 
 def _source_files() -> list[Path]:
-    files = []
-    for package in PACKAGES:
-        for path in sorted((ROOT / package).rglob("*.py")):
-            relative = path.relative_to(ROOT)
-            if not any(relative.is_relative_to(pending) for pending in PENDING_DIRS):
-                files.append(relative)
-    return files
+    return [path.relative_to(ROOT) for package in PACKAGES
+            for path in sorted((ROOT / package).rglob("*.py"))]
 
 
 def test_function_level_imports_of_ours_say_why_they_are_deferred():

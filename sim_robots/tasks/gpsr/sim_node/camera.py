@@ -35,7 +35,7 @@ class Camera:
         """Create the image, camera info and detections publishers."""
         from sensor_msgs.msg import CameraInfo, Image  # deferred: see wiring
 
-        from taig_ros.transport.endpoints import envelope_publisher
+        from taig_ros.transport.endpoints import envelope_publisher  # deferred: see wiring
 
         self._image = Image
         self.image_pub = publisher(node, topics.CAMERA_IMAGE, Image)

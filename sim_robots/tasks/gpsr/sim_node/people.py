@@ -49,6 +49,7 @@ from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 from sim_robots.tasks.gpsr.sim_node.wiring import publisher, subscription
 from taig_interfaces_py import names
+from taig_ros.runtime import SpinThread
 
 DIALOGUE_FRAMESETS = frozenset({"yesno", "names", "questions"})
 """The framesets in which the robot listens to a person (the others are the operator's)."""
@@ -91,8 +92,7 @@ class PeopleNode:
         endpoints, and spin it on a thread of its own."""
         from std_msgs.msg import String  # deferred: see wiring
 
-        from taig_ros.runtime import SpinThread
-        from taig_ros.transport.endpoints import LeanNode
+        from taig_ros.transport.endpoints import LeanNode  # deferred: see wiring
 
         self._string = String
         self.node = node = LeanNode("gpsr_people", namespace=host.get_namespace(),
