@@ -15,7 +15,15 @@ every run is recorded to ``<record_dir>/<run_id>.mcap`` (:mod:`taig_ros.tools.re
 Parameters: ``executor_ns``, ``manager_ns`` (default: executor_ns), ``robot_ns`` (default: the
 robot the executor's status names), ``graph_dir``, ``host`` (127.0.0.1; another address only with
 ``allow_remote:=true``), ``port`` (8080; 0 picks a free one), ``record_dir``, ``camera_rate``
-(images per second on the page, 2). The URL is printed on stdout once the page is served.
+(images per second on the page, 2), ``host_names`` (with ``allow_remote``: more names the page
+is reached by, comma-separated). The URL is printed on stdout once the page is served.
+
+Closed to other sites (:mod:`.access`): every request's ``Host`` must be an address served here
+(127.0.0.1, localhost, [::1] when bound there; with ``allow_remote`` also ``host``, this
+machine's names and ``host_names``), and the WebSocket and every non-GET request must come from
+the page's own origin. ``allow_remote:=true`` also asks a token, new at each start and printed
+with the URL (``http://host:port/?token=...``, as Jupyter does); opening that URL keeps it in an
+HttpOnly SameSite=Strict cookie. Anything else gets a 403 with the reason, logged once.
 
 Threads: rclpy spins the node in one background thread; aiohttp's event loop runs in the main
 thread (see :mod:`.ros_side` for the hand-off). SIGINT/SIGTERM stop both.
@@ -28,18 +36,32 @@ import sys
 
 from aiohttp import web
 
+from taig_ros.nodes.parameters import string_param
 from taig_ros.runtime import SpinThread, configure_environment
+from taig_ros.tools.inspector.access import new_token
 from taig_ros.tools.inspector.server import InspectorServer
 
 
-async def _serve(server, host: str, port: int) -> None:
+def _remote_access(node) -> dict:
+    """``access.configure``'s keywords from the node's parameters: a new token with
+    ``allow_remote``, and the extra ``host_names``."""
+    allow_remote = bool(node.get_parameter("allow_remote").value)
+    names = node.declare_parameter("host_names", "", string_param(
+        "with allow_remote: more names the page is reached by, comma-separated",
+        read_only=True)).value
+    return {"allow_remote": allow_remote, "token": new_token() if allow_remote else None,
+            "host_names": [n.strip() for n in names.split(",") if n.strip()],
+            "log": node.get_logger().warning}
+
+
+async def _serve(server, host: str, port: int, access: dict) -> None:
     runner = web.AppRunner(server.app, handle_signals=False, access_log=None)
     await runner.setup()
     site = web.TCPSite(runner, host, port)
     await site.start()
     bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
-    shown = f"[{host}]" if ":" in host else host
-    print(f"inspector: serving http://{shown}:{bound}/", flush=True)
+    server.access.configure(host, bound, **access)
+    print(f"inspector: serving {server.access.url()}", flush=True)
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -67,12 +89,13 @@ def main(args: list[str] | None = None) -> int:
         try:
             node = InspectorNode()
             server = InspectorServer(node)
+            access = _remote_access(node)
         except Exception as exc:  # noqa: BLE001 - bad parameters end the process with a reason
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
             return 2
         spin = SpinThread([node])
         try:
-            asyncio.run(_serve(server, node.host, node.port))
+            asyncio.run(_serve(server, node.host, node.port, access))
         except OSError as exc:
             print(f"error: cannot serve on {node.host}:{node.port}: {exc}", file=sys.stderr,
                   flush=True)

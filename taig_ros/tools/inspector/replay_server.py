@@ -6,8 +6,9 @@ recording's first and last time and the shown time), which makes it show a slide
 the controls. Moving the slider sends ``{"op": "seek", "t": seconds}``; the server rebuilds the
 view from the items up to that time and answers with a fresh ``hello``. No ROS is needed: the
 messages are decoded by the ``mcap-ros2-support`` decoder and :mod:`taig_interfaces_py`.
-Dropped: replaying the messages onto ROS topics for the live inspector (it would need a ROS
-domain and would drive a real executor's topics).
+The same admission checks as the live inspector (:mod:`.access`: Host, Origin) guard the page;
+it is served on loopback only, so no token. Dropped: replaying the messages onto ROS topics for
+the live inspector (it would need a ROS domain and would drive a real executor's topics).
 """
 from __future__ import annotations
 
@@ -130,7 +131,8 @@ async def serve(path: Path, graph_dir: Path, host: str, port: int) -> None:
     site = web.TCPSite(runner, host, port)
     await site.start()
     bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
-    print(f"inspector: serving http://{host}:{bound}/ (recording {path.name}, "
+    server.access.configure(host, bound)
+    print(f"inspector: serving {server.access.url()} (recording {path.name}, "
           f"{len(server.recorded)} messages)", flush=True)
     try:
         await asyncio.Event().wait()

@@ -5,7 +5,8 @@ asyncio loop in the main thread; the ROS node spins in its own thread (see
 :mod:`taig_ros.tools.inspector.ros_side`). A flush task drains the node's item deque every
 :data:`FLUSH_PERIOD` s, applies each item to the :class:`~.state.InspectorState` and sends every
 connected page one batch. A WebSocket, because the page sends too (run, halt, utterances).
-Alternatives weighed: docs/decisions/design-notes.md.
+Alternatives weighed: docs/decisions/design-notes.md. Every request passes the admission
+middleware of :mod:`.access` first (Host, Origin, and with ``allow_remote`` a token).
 
 Routes: ``/`` the page; ``/static/<file>`` its script and style (shipped in the package, no CDN);
 ``/api/graphs`` the graph names of ``graph_dir``; ``/api/graph/<name>`` one graph drawn
@@ -25,6 +26,7 @@ from typing import Any
 
 from aiohttp import WSMsgType, web
 
+from taig_ros.tools.inspector.access import AccessPolicy
 from taig_ros.tools.inspector.graphs import GraphCatalog, describe_teaching
 from taig_ros.tools.inspector.state import InspectorState
 
@@ -65,7 +67,10 @@ class InspectorServer:
         self.state = InspectorState(node.executor_ns, node.manager_ns)
         self.catalog = GraphCatalog(node.graph_dir)
         self.sockets: set[web.WebSocketResponse] = set()
-        self.app = web.Application()
+        self.access = AccessPolicy()
+        """Admission (Host, Origin, token) of every request; :mod:`.access`. Whoever serves the
+        app calls ``access.configure`` with the bound address, else every request is refused."""
+        self.app = web.Application(middlewares=[self.access.middleware])
         self.app.add_routes([
             web.get("/", self._page),
             web.get("/static/{name}", self._static),
