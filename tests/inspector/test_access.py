@@ -298,3 +298,55 @@ def test_replay_serve_gets_the_same_checks(tmp_path, capsys):
             with contextlib.suppress(asyncio.CancelledError):
                 await task
     run(scenario())
+
+
+@pytest.mark.ros
+def test_the_node_with_allow_remote_prints_a_token_url_and_asks_for_it(tmp_path):
+    import os
+    import re
+    import subprocess
+    import sys
+    import urllib.error
+    import urllib.request
+
+    env = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from taig_ros.tools.inspector.node import main; "
+         "sys.exit(main())", "--ros-args", "-p", "allow_remote:=true", "-p", "port:=0",
+         "-p", "host_names:=robot.example, other.example", "-p", "executor_ns:=/access_nobody",
+         "-p", f"graph_dir:={tmp_path}"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        lines = []
+        for line in proc.stdout:
+            lines.append(line)
+            found = re.search(r"inspector: serving (http://127\.0\.0\.1:(\d+)/)\?token=(\S+)$",
+                              line.strip())
+            if found or "serving" in line:
+                break
+        assert found, "".join(lines)
+        base, port, token = found.group(1), found.group(2), found.group(3)
+        assert len(token) >= 40
+
+        def status(path: str, **headers) -> int:
+            request = urllib.request.Request(base + path, headers=headers)
+            try:
+                with urllib.request.urlopen(request, timeout=10) as response:
+                    return response.status
+            except urllib.error.HTTPError as exc:
+                return exc.code
+
+        assert status("api/state") == 403
+        assert status("api/state", Authorization=f"token {token}") == 200
+        assert status("api/state", Authorization=f"token {token}x") == 403
+        assert status("api/state", Authorization=f"token {token}",
+                      Host=f"other.example:{port}") == 200
+        assert status("api/state", Authorization=f"token {token}",
+                      Host=f"{REBIND}:{port}") == 403
+        assert status(f"?token={token}", Origin=EVIL) == 403
+    finally:
+        proc.terminate()
+        out, _ = proc.communicate(timeout=30)
+    assert proc.returncode == 0, out
+    assert f"refused GET /?token={token}" not in out  # the log names the path, not the query
+    assert f"Origin '{EVIL}' is not this page's origin" in out
