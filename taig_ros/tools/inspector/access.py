@@ -22,9 +22,9 @@ import sys
 from collections import Counter
 from collections.abc import Callable, Iterable
 from typing import Any, NamedTuple
+from urllib.parse import urlsplit
 
 from aiohttp import hdrs, web
-from yarl import URL
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost")
 WILDCARDS = ("0.0.0.0", "::", "")
@@ -163,12 +163,11 @@ class AccessPolicy:
         if origin == "null":
             return f"Origin 'null' is not this page's origin ({own})"
         try:
-            url = URL(origin)
+            url = urlsplit(origin)
         except ValueError:
             url = None
-        if (url is None or url.scheme != "http" or url.path not in ("", "/") or url.query_string
-                or url.raw_host is None
-                or split_host(url.raw_authority) != host):
+        if (url is None or url.scheme != "http" or url.path or url.query or url.fragment
+                or "@" in url.netloc or split_host(url.netloc) != host):
             return f"Origin {origin!r} is not this page's origin ({own})"
         return None
 
