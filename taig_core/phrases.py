@@ -16,8 +16,6 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from .errors import TaigError
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
@@ -141,11 +139,13 @@ class BuilderPhrases:
     @classmethod
     def from_yaml(cls, path: str | os.PathLike) -> BuilderPhrases:
         """Defaults overridden by the mapping in a YAML file (key ``builder_phrases`` or top)."""
+        from .formats import read_yaml_file  # the graph files' safe loader: no aliases, limits
+
         path = Path(path)
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except (OSError, yaml.YAMLError) as exc:
-            raise TaigError(f"{path}: cannot read Builder Phrases: {exc}") from exc
+            data = read_yaml_file(path) or {}
+        except TaigError as exc:
+            raise TaigError(f"cannot read Builder Phrases: {exc}") from exc
         if isinstance(data, dict) and "builder_phrases" in data:
             data = data["builder_phrases"] or {}
         return cls.from_dict(data, str(path))

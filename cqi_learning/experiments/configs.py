@@ -4,8 +4,6 @@ from __future__ import annotations
 import os
 import sys
 
-import yaml
-
 from ..training import canonical_env_name
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
@@ -29,13 +27,15 @@ def load_config_file(name_or_path: str) -> dict:
     if not os.path.exists(path):
         path = os.path.join(config_dir(), name_or_path if name_or_path.endswith(".yaml")
                             else f"{name_or_path}.yaml")
+    from taig_core.errors import GraphFormatError
+    from taig_core.formats import read_yaml_file
+
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"no hyper-parameter file {name_or_path!r} (looked at {path})")
     try:
-        with open(path, encoding="utf-8") as fh:
-            data = yaml.safe_load(fh)
-    except FileNotFoundError:
-        raise FileNotFoundError(f"no hyper-parameter file {name_or_path!r} (looked at {path})") from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: invalid YAML ({exc})") from None
+        data = read_yaml_file(path)  # the graph files' safe loader: no aliases, size limited
+    except GraphFormatError as exc:
+        raise ValueError(str(exc)) from None
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping at the top level")
     return data

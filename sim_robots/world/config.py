@@ -11,8 +11,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from sim_robots.robots.profiles import RobotProfile, UnknownRobotError, profile
 from sim_robots.world.image_encoding import ENCODINGS
 
@@ -50,13 +48,16 @@ def resolve_config(name_or_path: str, subdir: str = "sim") -> Path:
 
 
 def load_yaml(path: Path) -> dict[str, Any]:
-    """Read a YAML mapping, raising :class:`SimConfigError` on any problem."""
+    """Read a YAML mapping, raising :class:`SimConfigError` on any problem. The file goes through
+    the graph files' safe loader (:func:`taig_core.formats.read_yaml_file`): aliases refused,
+    size and nesting limited, a file that is not UTF-8 a clear error."""
+    from taig_core.errors import GraphFormatError
+    from taig_core.formats import read_yaml_file
+
     try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise SimConfigError(f"{path}: cannot read: {exc.strerror}") from exc
-    except yaml.YAMLError as exc:
-        raise SimConfigError(f"{path}: not valid YAML: {exc}") from exc
+        data = read_yaml_file(path)
+    except GraphFormatError as exc:
+        raise SimConfigError(str(exc)) from exc
     if not isinstance(data, dict):
         raise SimConfigError(f"{path}: expected a mapping at the top level")
     return data

@@ -164,14 +164,13 @@ class _Reader:
 
     # ---- entities --------------------------------------------------------------------------
     def read(self) -> LaunchDescription:
-        import yaml
+        from taig_core.errors import GraphFormatError
+        from taig_core.formats import read_yaml_file
 
         try:
-            data = yaml.safe_load(self.path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise LaunchError(f"{self.path}: cannot read: {exc}") from exc
-        except yaml.YAMLError as exc:
-            raise LaunchError(f"{self.path}: not valid YAML: {exc}") from exc
+            data = read_yaml_file(self.path)  # the graph files' safe loader: no aliases, limits
+        except GraphFormatError as exc:
+            raise LaunchError(str(exc)) from exc
         if not isinstance(data, dict) or list(data) != ["launch"] \
                 or not isinstance(data["launch"], list):
             raise self.fail("expected exactly one top-level key, 'launch', holding a list of "

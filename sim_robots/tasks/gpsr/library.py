@@ -15,8 +15,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from sim_robots.tasks.gpsr import primitives as p
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, ConditionalPrimitive
 
@@ -156,7 +154,9 @@ _TITLE = re.compile(r'TAIG for "(?P<title>[^"]+)"')
 def frame_titles(thesis_dir: str | Path) -> dict[str, str]:
     """Each subtask graph's task in words (``findobjcat`` -> ``to find an object in a room``),
     from the listings' titles in the thesis directory's MANIFEST.yaml."""
-    manifest = yaml.safe_load((Path(thesis_dir) / "MANIFEST.yaml").read_text(encoding="utf-8"))
+    from taig_core.formats import read_yaml_file
+
+    manifest = read_yaml_file(Path(thesis_dir) / "MANIFEST.yaml")  # GraphFormatError if bad
     titles = {}
     for entry in manifest["listings"]:
         found = _TITLE.search(entry["title"])

@@ -305,10 +305,19 @@ def _load_yaml(path: Path) -> dict[str, Any]:
         raise ArenaError(str(exc)) from exc
 
 
+def _shown(value: Any) -> str:
+    """``value`` for an error message: a bounded repr (a big or deep value is abbreviated)."""
+    import reprlib
+
+    shown = reprlib.Repr(maxlevel=3, maxlist=6, maxdict=6, maxstring=60, maxother=60)
+    return shown.repr(value)
+
+
 def _phrases(path: Path, value: Any, what: str) -> tuple[str, ...]:
     if (not isinstance(value, list) or not value
             or not all(isinstance(v, str) and normalise(v) for v in value)):
-        raise ArenaError(f"{path}: {what} must be a non-empty list of phrases, got {value!r}")
+        raise ArenaError(f"{path}: {what} must be a non-empty list of phrases, "
+                         f"got {_shown(value)}")
     _unique(path, what, value)
     return tuple(" ".join(v.split()) for v in value)
 
@@ -347,7 +356,7 @@ def _read_talk(path: Path, data: dict[str, Any]) -> tuple[TalkPhrase, ...]:
         if (not isinstance(item, dict) or set(item) != {"phrase", "answer"}
                 or not all(isinstance(v, str) and v.strip() for v in item.values())):
             raise ArenaError(f"{path}: talk[{i}] must be {{phrase: text, answer: text}}, "
-                             f"got {item!r}")
+                             f"got {_shown(item)}")
         try:
             TalkPhrase(item["phrase"], item["answer"]).say()
         except (KeyError, IndexError, ValueError) as exc:
