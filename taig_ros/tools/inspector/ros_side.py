@@ -28,6 +28,7 @@ from taig_ros.nodes.parameters import double_param, int_param, node_kwargs, stri
 from taig_ros.tools.inspector.state import Item
 from taig_ros.tools.recording.recorder import topic_name
 from taig_ros.transport.endpoints import LeanNode
+from taig_ros.transport.plain_text import text_problem
 
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
 FED = frozenset({names.EXECUTOR_STATUS.name, names.EXECUTOR_EVENTS.name,
@@ -217,7 +218,11 @@ class InspectorNode(LeanNode):
         return request.request_id
 
     def say(self, text: str) -> None:
-        """Publish ``text`` as an utterance to the interactive manager."""
+        """Publish ``text`` as an utterance to the interactive manager; :class:`ValueError`
+        when ROS would not carry it whole (a NUL, a lone surrogate)."""
+        problem = text_problem(text)
+        if problem:
+            raise ValueError(f"cannot say that: {problem}")
         self._say_pub.publish(String(data=text))
 
     def call_halt(self, which: str) -> None:

@@ -27,6 +27,7 @@ from aiohttp import WSMsgType, web
 
 from taig_ros.tools.inspector.graphs import GraphCatalog, describe_teaching
 from taig_ros.tools.inspector.state import InspectorState
+from taig_ros.transport.plain_text import text_problem
 
 STATIC = Path(__file__).with_name("static")
 FLUSH_PERIOD = 0.05
@@ -99,15 +100,22 @@ class InspectorServer:
 
     async def _graph(self, request: web.Request) -> web.Response:
         name = request.match_info["name"]
-        status, body = await asyncio.get_running_loop().run_in_executor(
-            None, self.catalog.describe_or_error, name)
+        try:
+            status, body = await asyncio.get_running_loop().run_in_executor(
+                None, self.catalog.describe_or_error, name)
+        except RecursionError:  # a graph nested too deeply for the drawing code
+            status, body = 422, {"name": name, "error": "the graph is nested too deeply to draw"}
         return web.json_response(body, status=status)
 
     async def _teaching(self, request: web.Request) -> web.Response:
         text = self.state.teaching
         if not text:
             return web.json_response({"active": False})
-        body = await asyncio.get_running_loop().run_in_executor(None, describe_teaching, text)
+        try:
+            body = await asyncio.get_running_loop().run_in_executor(None, describe_teaching, text)
+        except RecursionError:
+            body = {"name": None, "error": "the graph is nested too deeply to draw", "nodes": [],
+                    "nested": []}
         return web.json_response({"active": True, **body})
 
     async def _state(self, request: web.Request) -> web.Response:
@@ -133,20 +141,29 @@ class InspectorServer:
         return self.state.snapshot()
 
     def _command(self, text: str) -> dict[str, Any]:
+        """The answer to one request; any request, however hostile, gets a notice."""
         try:
             command = json.loads(text)
         except ValueError:
             return _notice(False, "bad request", "not JSON")
+        except RecursionError:
+            return _notice(False, "bad request", "JSON nested too deeply")
         op = command.get("op") if isinstance(command, dict) else None
         handler = self._ops.get(op) if isinstance(op, str) else None
         if handler is None:
             return _notice(False, str(op), f"unknown op {op!r}; known: {', '.join(self._ops)}")
-        return handler(op, command)
+        try:
+            return handler(op, command)
+        except Exception as exc:  # noqa: BLE001 - a request must not end the connection
+            return _notice(False, op, f"failed: {type(exc).__name__}: {exc}"[:500])
 
     def _op_run(self, op: str, command: dict[str, Any]) -> dict[str, Any]:
         graph = command.get("graph")
         if not isinstance(graph, str) or not graph.strip():
             return _notice(False, op, "give the name of a graph to run")
+        problem = text_problem(graph)
+        if problem:
+            return _notice(False, op, f"cannot ask for that graph: {problem}")
         try:
             request_id = self.node.run_graph(graph)
         except ValueError as exc:
@@ -163,6 +180,9 @@ class InspectorServer:
             return _notice(False, op, "type something to say")
         if len(text) > MAX_UTTERANCE:
             return _notice(False, op, f"an utterance is at most {MAX_UTTERANCE} characters")
+        problem = text_problem(text)
+        if problem:
+            return _notice(False, op, f"cannot say that: {problem}")
         self.node.say(text)
         return _notice(True, op, "said")
 
