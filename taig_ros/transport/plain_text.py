@@ -27,10 +27,11 @@ def text_problem(text: str) -> str | None:
     return None
 
 
-def string_from_cdr(data: bytes) -> str:
+def string_from_cdr(data: bytes, errors: str = "replace") -> str:
     """The text of a serialized ``std_msgs/String``, every character kept (NULs too); bytes
-    that are not UTF-8 become U+FFFD, as rclpy does. :class:`ValueError` when ``data`` is not a
-    serialized string."""
+    that are not UTF-8 become U+FFFD, as rclpy does (``errors="strict"``: a
+    :class:`UnicodeDecodeError`). :class:`ValueError` when ``data`` is not a serialized
+    string."""
     if len(data) < 8 or data[0] != 0:
         raise ValueError("not a CDR-serialized std_msgs/String")
     order = "little" if data[1] & 1 else "big"  # encapsulation kind: odd is little-endian
@@ -40,7 +41,7 @@ def string_from_cdr(data: bytes) -> str:
         raise ValueError("the string's length does not match the message")
     if body.endswith(b"\0"):  # the terminator CDR writes
         body = body[:-1]
-    return body.decode("utf-8", "replace")
+    return body.decode("utf-8", errors)
 
 
 def text_subscription(node: Any, topic: str, callback: Callable[[str], None], qos: Any,

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -64,39 +65,196 @@ class Timeline:
         return [(s.graph, s.node_index, s.pid) for s in self.steps]
 
 
+MAX_CHUNK_BYTES = 64 * 1024 * 1024
+"""Most bytes a chunk may declare uncompressed (the recorder writes chunks of about 1 MiB)."""
+MAX_EXPANSION = 100
+"""All chunks together may declare at most this many times the file's size (plus one
+:data:`MAX_CHUNK_BYTES`): a few KB of zstd can claim gigabytes."""
+_RECORDED_STRINGS = tuple("/" + e.name for e in names.ENDPOINTS
+                          if e.kind == "topic" and e.ros_type == names.STRING)
+"""Topic suffixes the recording holds as std_msgs/String (statuses, events, dialogue, ...)."""
+
+
+class DamagedRecording(ValueError):
+    """A recording that cannot be read: the message names the file and what is wrong."""
+
+
 def read_timeline(path: str | Path) -> Timeline:
-    """The :class:`Timeline` of the recording at ``path``."""
-    from mcap.exceptions import McapError
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
+    """The :class:`Timeline` of the recording at ``path``; :class:`DamagedRecording` (one line
+    naming the file and the problem) for anything that is not a sound recording.
+
+    The file is read record by record, every CRC checked; a chunk is decompressed only when
+    its declared size is plausible (:data:`MAX_CHUNK_BYTES`, :data:`MAX_EXPANSION`) and never
+    past that size, so a damaged file cannot take unbounded memory. A message on a channel the
+    file never defines, or a project topic recorded with another schema than std_msgs/String
+    (or whose bytes are not one), is damage too.
+    """
+    try:
+        return _read_timeline(Path(path))
+    except DamagedRecording:
+        raise
+    except MemoryError:
+        raise DamagedRecording(f"{path}: not a readable MCAP recording: it does not fit in "
+                               "memory") from None
+    except Exception as exc:  # noqa: BLE001 - any damage is one clear line, never a traceback
+        raise DamagedRecording(f"{path}: not a readable MCAP recording: "
+                               f"{_damage(exc)}") from exc
+
+
+def _damage(exc: BaseException) -> str:
+    """What ``exc``, raised while reading, says about the file, in a few words."""
+    from mcap.exceptions import EndOfFile, InvalidMagic, RecordLengthLimitExceeded
+    from mcap.stream_reader import CRCValidationError
+
+    if isinstance(exc, InvalidMagic):
+        return "not an MCAP file (its first or last bytes are not the MCAP magic)"
+    if isinstance(exc, CRCValidationError):
+        return f"a CRC does not match ({type(exc.record).__name__}): the file is damaged"
+    if isinstance(exc, (EndOfFile, EOFError)):
+        return "it ends in the middle of a record (truncated or damaged)"
+    if isinstance(exc, RecordLengthLimitExceeded):
+        return "a record declares more bytes than the file holds"
+    if isinstance(exc, OSError):
+        return exc.strerror or str(exc)
+    text = " ".join(str(exc).split())[:200]
+    return f"damaged ({type(exc).__name__}{': ' + text if text else ''})"
+
+
+class _Damage(Exception):
+    """A problem found in the file's content (worded for the user)."""
+
+
+def _read_timeline(path: Path) -> Timeline:
+    from mcap.records import Channel, Chunk, Footer, Message, Schema
+    from mcap.stream_reader import StreamReader
 
     topics: dict[str, int] = {}
     events: list[ExecutionEvent] = []
     statuses: list[ExecutorStatus] = []
     undecodable = 0
-    try:
-        with open(path, "rb") as stream:
-            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
-            for _schema, channel, _message, ros_msg in reader.iter_decoded_messages():
-                topic = channel.topic
-                topics[topic] = topics.get(topic, 0) + 1
-                if topic.endswith("/" + names.EXECUTOR_EVENTS.name):
-                    kind: Any = names.EXECUTOR_EVENTS.payload
-                elif topic.endswith("/" + names.EXECUTOR_STATUS.name):
-                    kind = ExecutorStatus
-                else:
-                    continue
-                try:
-                    message = decode(ros_msg.data, kind)
-                except WireError:
-                    undecodable += 1
-                    continue
-                (statuses if kind is ExecutorStatus else events).extend(unbatch(message))
-    except (McapError, OSError, ValueError) as exc:
-        raise ValueError(f"{path}: not a readable MCAP recording: {exc}") from exc
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    footer = None
+    with open(path, "rb") as stream:
+        size = os.fstat(stream.fileno()).st_size
+        budget = MAX_CHUNK_BYTES + MAX_EXPANSION * size
+        reader = StreamReader(stream, emit_chunks=True, validate_crcs=True,
+                              record_size_limit=size)
+        for record in reader.records:
+            if isinstance(record, Chunk):
+                budget -= record.uncompressed_size
+                if budget < 0:
+                    raise _fail(path, "its chunks declare more data than a file of its size "
+                                      "can hold")
+                inner = _chunk_records(path, record)
+            else:
+                inner = [record]
+            for item in inner:
+                if isinstance(item, Schema):
+                    schemas[item.id] = item
+                elif isinstance(item, Footer):
+                    footer = item
+                elif isinstance(item, Channel):
+                    channels[item.id] = item
+                elif isinstance(item, Message):
+                    text = _string_message(path, item, channels, schemas)
+                    topic = channels[item.channel_id].topic
+                    topics[topic] = topics.get(topic, 0) + 1
+                    if topic.endswith("/" + names.EXECUTOR_EVENTS.name):
+                        kind: Any = names.EXECUTOR_EVENTS.payload
+                    elif topic.endswith("/" + names.EXECUTOR_STATUS.name):
+                        kind = ExecutorStatus
+                    else:
+                        continue
+                    try:
+                        message = decode(text, kind)
+                    except (WireError, ValueError, RecursionError):
+                        undecodable += 1
+                        continue
+                    (statuses if kind is ExecutorStatus else events).extend(unbatch(message))
+        _check_summary(path, stream, size, footer)
     events.sort(key=lambda e: e.seq)
     run_id = events[0].run_id if events else next((s.run_id for s in statuses if s.run_id), None)
     return _timeline(run_id, events, statuses, topics, undecodable)
+
+
+def _check_summary(path: Path, stream: Any, size: int, footer: Any) -> None:
+    """Damage when the summary section (the copy of the schemas and channels a seeking reader
+    uses, ``--serve``) does not match the footer's CRC."""
+    import zlib
+
+    if footer is None or not footer.summary_crc or not footer.summary_start:
+        return
+    end = size - 8 - 4  # the summary runs up to the footer's CRC field, then the magic
+    if not 0 < footer.summary_start < end:
+        raise _fail(path, "the footer points at a summary outside the file")
+    stream.seek(footer.summary_start)
+    if zlib.crc32(stream.read(end - footer.summary_start)) != footer.summary_crc:
+        raise _fail(path, "the summary section's CRC does not match: the file is damaged")
+
+
+def _fail(path: Path, problem: str) -> DamagedRecording:
+    return DamagedRecording(f"{path}: not a readable MCAP recording: {problem}")
+
+
+def _chunk_records(path: Path, chunk: Any) -> list[Any]:
+    """The records inside ``chunk``, decompressed at most to its declared size, CRC checked."""
+    import dataclasses
+    import zlib
+
+    from mcap.stream_reader import breakup_chunk
+
+    declared = chunk.uncompressed_size
+    if declared > MAX_CHUNK_BYTES:
+        raise _fail(path, f"a chunk declares {declared} bytes uncompressed (more than the "
+                          f"{MAX_CHUNK_BYTES} a recording's chunk may hold)")
+    if chunk.compression == "zstd":
+        import zstandard
+
+        data = b""
+        with zstandard.ZstdDecompressor().stream_reader(chunk.data) as source:
+            while len(data) <= declared and (part := source.read(declared + 1 - len(data))):
+                data += part
+    elif chunk.compression == "lz4":
+        import lz4.frame
+
+        data = lz4.frame.LZ4FrameDecompressor().decompress(chunk.data, max_length=declared + 1)
+    elif chunk.compression == "":
+        data = chunk.data
+    else:
+        raise _fail(path, f"a chunk is compressed with {chunk.compression[:40]!r}, which this "
+                          "reader does not know")
+    if len(data) != declared:
+        raise _fail(path, f"a chunk holds {'more than ' if len(data) > declared else ''}"
+                          f"{len(data)} bytes, but declares {declared}")
+    if chunk.uncompressed_crc and zlib.crc32(data) != chunk.uncompressed_crc:
+        raise _fail(path, "a chunk's CRC does not match its data: the file is damaged")
+    return breakup_chunk(dataclasses.replace(chunk, compression="", data=data))
+
+
+def _string_message(path: Path, message: Any, channels: dict[int, Any],
+                    schemas: dict[int, Any]) -> str | None:
+    """The text of ``message`` when its topic is one of the project's String topics (None for
+    other topics); damage when its channel is unknown, its schema another, or its bytes are not
+    a std_msgs/String."""
+    from taig_ros.transport.plain_text import string_from_cdr
+
+    channel = channels.get(message.channel_id)
+    if channel is None:
+        raise _fail(path, f"a message is on channel {message.channel_id}, which the file "
+                          "never defines")
+    if not channel.topic.endswith(_RECORDED_STRINGS):
+        return None
+    schema = schemas.get(channel.schema_id)
+    recorded = schema.name if schema is not None else "no schema"
+    if recorded != names.STRING or channel.message_encoding != "cdr":
+        raise _fail(path, f"topic {channel.topic[:100]!r} is recorded as {recorded[:100]!r} "
+                          f"({channel.message_encoding[:20]}), not {names.STRING} (cdr)")
+    try:
+        return string_from_cdr(message.data, errors="strict")
+    except ValueError as exc:  # UnicodeDecodeError too
+        raise _fail(path, f"a message on {channel.topic[:100]!r} is not a serialized "
+                          f"{names.STRING}: {exc}") from None
 
 
 def _timeline(run_id: str | None, events: list[ExecutionEvent], statuses: list[ExecutorStatus],
@@ -180,6 +338,9 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         except OSError as exc:
             print(f"taig replay: cannot serve on port {args.port}: {exc}", file=sys.stderr)
+            return 2
+        except Exception as exc:  # noqa: BLE001 - reading the file for the page: one line
+            print(f"taig replay: {args.file}: cannot show it: {_damage(exc)}", file=sys.stderr)
             return 2
         return 0
     try:
