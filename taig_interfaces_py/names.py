@@ -179,14 +179,14 @@ DIALOGUE_TEACHING = Endpoint(
 
 # --- speech understanding (GPSR, thesis section 4.2.2) -------------------------------------------
 SPEECH_TEXT = Endpoint(
-    "speech/text", "topic", STRING, RELIABLE, None,
+    "speech/text", "topic", STRING, BURST, None,
     "heard sentences, as plain text (the frame parser's input)")
 SPEECH_FRAMESET = Endpoint(
     "speech/frameset", "topic", STRING, LATCHED, None,
     "the frameset the frame parser matches, as plain text (gpsr, yesno, names, questions; "
     "latched)")
 SPEECH_FRAME = Endpoint(
-    "speech/frame", "topic", STRING, RELIABLE, Frame,
+    "speech/frame", "topic", STRING, BURST, Frame,
     "parsed spoken commands (GPSR frames; frame null when the text matched nothing)")
 
 ENDPOINTS: tuple[Endpoint, ...] = (

@@ -26,6 +26,7 @@ from typing import Any
 from taig_interfaces_py import names
 from taig_ros.nodes.parameters import string_param
 from taig_ros.transport.endpoints import envelope_publisher, publish, short
+from taig_ros.transport.plain_text import text_problem, text_subscription
 
 from .arena import ArenaError, default_arena_dir, load_arena
 from .frames import FRAMESETS, null_frame
@@ -67,8 +68,9 @@ class FrameParserNode:
         self.frameset = frameset
         node.add_on_set_parameters_callback(self._on_set_parameters)
         self._frames = envelope_publisher(node, names.SPEECH_FRAME)
-        self._text_sub = node.create_subscription(
-            String, names.SPEECH_TEXT.name, self._on_text, names.SPEECH_TEXT.qos.to_profile())
+        # whole texts (a NUL is seen, not cut at), held in a burst-deep queue (names.BURST)
+        self._text_sub = text_subscription(node, names.SPEECH_TEXT.name, self._on_text,
+                                           names.SPEECH_TEXT.qos.to_profile())
         self._frameset_sub = node.create_subscription(
             String, names.SPEECH_FRAMESET.name, self._on_frameset,
             names.SPEECH_FRAMESET.qos.to_profile())
@@ -105,8 +107,12 @@ class FrameParserNode:
             self.node.get_logger().warning(f"ignored speech/frameset {short(name)}: "
                                            f"{result.reason}")
 
-    def _on_text(self, msg: Any) -> None:
-        text = msg.data
+    def _on_text(self, text: str) -> None:
+        problem = text_problem(text)
+        if problem:  # refused visibly: a null frame, and the reason in the log
+            self.node.get_logger().warning(f"refused speech/text {short(text)}: {problem}")
+            publish(self._frames, null_frame(text))
+            return
         try:
             frame = self.parser.parse(text, self.frameset)
         except Exception as exc:  # noqa: BLE001 - any input is answered, the node stays up
