@@ -103,6 +103,7 @@ from taig_ros.transport.endpoints import (
     reject,
     short,
 )
+from taig_ros.transport.plain_text import text_problem, text_subscription
 from taig_ros.transport.remote_library import normalize_namespace, valid_namespace
 
 HOSTED_PARAMETERS: dict[str, type] = {
@@ -122,6 +123,9 @@ def _unreadable(text: Any) -> str | None:
         return "not text"
     if len(text) > MAX_UTTERANCE:
         return f"{len(text)} characters is longer than the {MAX_UTTERANCE} accepted"
+    problem = text_problem(text)  # a NUL: the sentence would otherwise be heard cut short
+    if problem:
+        return problem
     if any((ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127 for c in text):
         return "it contains control characters"
     return None
@@ -359,8 +363,9 @@ class InteractiveManagerNode(LeanNode):
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._turn = threading.Lock()
         self._pending = threading.Event()  # wakes the dialogue thread
-        self._utterance_sub = self.create_subscription(
-            String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
+        # whole texts: rclpy's own conversion would cut an utterance at a NUL, unseen
+        self._utterance_sub = text_subscription(
+            self, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
             names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
         self.add_on_set_parameters_callback(
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
@@ -383,10 +388,10 @@ class InteractiveManagerNode(LeanNode):
         with self._reply_lock:
             publisher.publish(String(data=text))
 
-    def _queue_utterance(self, msg: String) -> None:
+    def _queue_utterance(self, text: str) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
-        answered = self._stop_turn_call(msg.data) if self._turn.locked() else None
-        self._utterances.put(answered or msg.data)
+        answered = self._stop_turn_call(text) if self._turn.locked() else None
+        self._utterances.put(answered or text)
         if self._turn.locked():  # after the put: a taker that just ended sees the item
             return
         if on_spinning_thread():

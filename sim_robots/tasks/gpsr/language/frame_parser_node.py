@@ -110,7 +110,8 @@ class FrameParserNode:
     def _on_text(self, text: str) -> None:
         problem = text_problem(text)
         if problem:  # refused visibly: a null frame, and the reason in the log
-            self.node.get_logger().warning(f"refused speech/text {short(text)}: {problem}")
+            self.node.get_logger().warning(  # repr: the log is a C string too
+                f"refused speech/text {short(repr(text))}: {problem}")
             publish(self._frames, null_frame(text))
             return
         try:
