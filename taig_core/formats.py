@@ -272,16 +272,16 @@ def yaml_data(text: str, source: str | None = None, max_depth: int = MAX_YAML_DE
     try:
         loader = _GraphLoader(text, source, max_depth, "a YAML data file", too_deep)
     except yaml.YAMLError as exc:  # the reader refuses unprintable characters (a NUL) at once
-        raise GraphFormatError(f"invalid YAML: {exc}", source) from exc
+        raise GraphFormatError(f"not valid YAML: {exc}", source) from exc
     try:
         root = loader.get_single_node()
         return None if root is None else loader.construct_document(root)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
-        raise GraphFormatError(f"invalid YAML: {exc.problem or exc}", source,
+        raise GraphFormatError(f"not valid YAML: {exc.problem or exc}", source,
                                mark.line + 1 if mark is not None else None) from exc
     except (yaml.YAMLError, ValueError) as exc:  # ValueError: e.g. an integer of 5000 digits
-        raise GraphFormatError(f"invalid YAML: {exc}", source) from exc
+        raise GraphFormatError(f"not valid YAML: {exc}", source) from exc
     finally:
         loader.dispose()
 
@@ -297,8 +297,6 @@ def read_yaml_file(path: str | os.PathLike, max_bytes: int = MAX_YAML_FILE_BYTES
             raise GraphFormatError("not a regular file", source)
         with open(path, "rb") as handle:
             data = handle.read(max_bytes + 1)
-    except FileNotFoundError as exc:
-        raise GraphFormatError("no such file", source) from exc
     except OSError as exc:
         raise GraphFormatError(f"cannot read: {exc.strerror or exc}", source) from exc
     if len(data) > max_bytes:

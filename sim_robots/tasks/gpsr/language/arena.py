@@ -309,7 +309,8 @@ def _shown(value: Any) -> str:
     """``value`` for an error message: a bounded repr (a big or deep value is abbreviated)."""
     import reprlib
 
-    shown = reprlib.Repr(maxlevel=3, maxlist=6, maxdict=6, maxstring=60, maxother=60)
+    shown = reprlib.Repr()
+    shown.maxlevel, shown.maxlist, shown.maxdict, shown.maxstring = 3, 6, 6, 60
     return shown.repr(value)
 
 
