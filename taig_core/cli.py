@@ -29,7 +29,7 @@ from .lifecycle import Lifecycles, SetupContext
 from .loading import instantiate, load_library
 from .render import render_graph
 from .store import GraphStore
-from .validation import validate
+from .validation import nesting_problem, validate
 
 COMMAND_GROUP = "taig.commands"
 """Entry-point group of the subcommands other packages add to ``taig``."""
@@ -90,6 +90,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{args.file}: valid for {library.library_name()} ({len(graph.nodes)} nodes)")
             return 0
         if args.command == "render":
+            too_deep = nesting_problem(graph)  # drawing recurses once or twice per level
+            if too_deep is not None:
+                print(f"{args.file}: {too_deep.message}", file=sys.stderr)
+                return 1
             library = load_library(args.library) if args.library else None
             out = render_graph(graph, args.output, library)
             print(f"wrote {out}")

@@ -264,12 +264,29 @@ def _yaml_lines(root: Any) -> dict[Any, int]:
     return found
 
 
+def _reader_error(exc: yaml.reader.ReaderError, text: str, source: str | None
+                  ) -> GraphFormatError:
+    """A character YAML does not allow (a NUL byte, say) as a clear error naming where it is."""
+    at = exc.position
+    if not isinstance(at, int) or not isinstance(exc.character, int):
+        return GraphFormatError(f"invalid YAML: {exc}", source)
+    line_start = text.rfind("\n", 0, at) + 1
+    return GraphFormatError(f"invalid YAML: character U+{exc.character:04X} is not allowed in "
+                            f"YAML (column {at - line_start + 1})", source,
+                            text.count("\n", 0, at) + 1)
+
+
 def graph_from_yaml(text: str, source: str | None = None) -> Graph:
     """Parse YAML text (safe loader only; no aliases, nesting within the limits)."""
-    loader = _GraphLoader(text, source)
+    try:
+        loader = _GraphLoader(text, source)  # its reader refuses a NUL or control character
+    except yaml.reader.ReaderError as exc:
+        raise _reader_error(exc, text, source) from None
     try:
         root = loader.get_single_node()
         data = None if root is None else loader.construct_document(root)
+    except yaml.reader.ReaderError as exc:
+        raise _reader_error(exc, text, source) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         raise GraphFormatError(f"invalid YAML: {exc.problem or exc}", source,

@@ -18,6 +18,7 @@ crash (and risks the C stack).
 * :data:`MAX_ARGS_CHARS` — characters of one node's argument list written as JSON.
 * :data:`MAX_MESSAGE_CHARS` — characters of one wire envelope.
 * :data:`MAX_GRAPH_FILE_BYTES` — bytes of one graph file the loaders read.
+* :data:`MAX_BLOCK_DEPTH` — how deeply IF/WHILE (and plug-in) blocks may nest in one graph.
 """
 from __future__ import annotations
 
@@ -36,6 +37,11 @@ MAX_MESSAGE_CHARS = 4 * 1024 * 1024
 """How many characters one wire envelope may take."""
 MAX_GRAPH_FILE_BYTES = 64 * 1024 * 1024
 """How many bytes one graph file may hold (a 10 000-node graph takes about 1 MB)."""
+MAX_BLOCK_DEPTH = 256
+"""How deeply blocks may nest in one graph. Running, binding and drawing a graph recurse once
+or twice per level, so a run in a worker thread overflowed Python's stack at about 490 levels;
+this leaves room for the host's own frames and a nested graph or two. Hand-made graphs nest a
+handful of levels."""
 
 
 def value_problem(value: Any, max_depth: int = MAX_DEPTH,

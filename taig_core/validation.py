@@ -4,18 +4,20 @@
 an action used as a condition or the reverse, argument counts the primitive cannot take, a halt
 condition that is not a condition, nested graphs missing from the store, and arguments beyond
 what a message can carry (:mod:`taig_core.limits`: nesting, item counts, string and total
-sizes) — so a graph that validates never fails later because one node's call cannot be sent.
+sizes) — so a graph that validates never fails later because one node's call cannot be sent —
+and blocks nested deeper than :data:`~taig_core.limits.MAX_BLOCK_DEPTH`, which would overflow
+the stack when the graph is bound, run or drawn.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any
 
-from .blocks import node_spec
+from .blocks import Role, node_spec
 from .compiler import CompiledGraph, compile_graph
 from .errors import GraphStructureError
 from .library import PrimitiveLibraryLike
-from .limits import args_problem
+from .limits import MAX_BLOCK_DEPTH, args_problem
 from .model import Graph, Node
 from .primitives import PrimitiveKind
 
@@ -52,6 +54,9 @@ def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None, *,
             compile_graph(graph)
         except GraphStructureError as exc:
             problems.append(Problem("structure", str(exc), exc.index))
+    too_deep = nesting_problem(graph)
+    if too_deep is not None:
+        problems.append(too_deep)
     checks: list[tuple[Node, int | None]] = list(enumerate(graph.nodes))  # type: ignore[arg-type]
     if graph.halt_condition is not None:
         checks.append((None, graph.halt_condition))  # type: ignore[arg-type]
@@ -92,6 +97,28 @@ def validate(graph: Graph, library: PrimitiveLibraryLike, store: Any = None, *,
             if problem is not None:
                 problems.append(problem)
     return problems
+
+
+def nesting_problem(graph: Graph, limit: int = MAX_BLOCK_DEPTH) -> Problem | None:
+    """The node where ``graph``'s blocks first nest deeper than ``limit`` levels, or None.
+
+    One pass over the flat node list (no recursion, so any depth is measured); balance is the
+    compiler's concern, so a stray closing node only lowers the count.
+    """
+    depth = 0
+    roles: dict[Any, Role] = {}
+    for index, node in enumerate(graph.nodes):
+        role = roles.get(node.type)
+        if role is None:
+            role = roles[node.type] = node_spec(node.type).form.role
+        if role is Role.OPEN:
+            depth += 1
+            if depth > limit:
+                return Problem("nesting", f"{_where(node, index)}: blocks nested deeper than "
+                               f"{limit} levels, too deep to run or draw", index)
+        elif role is Role.CLOSE and depth > 0:
+            depth -= 1
+    return None
 
 
 def _child_problem(node: Node, index: int | None, store: Any) -> Problem | None:
