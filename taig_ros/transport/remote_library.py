@@ -23,6 +23,9 @@ Liveness: the description topic carries a liveliness lease; when the server's wr
 asserting it (a SIGKILLed server) or a description from a new instance replaces it (a
 restart), a waiting call fails at once with "went away" instead of waiting out call_timeout.
 Two live servers in one namespace are reported loudly; calls go to the newest instance only.
+"Live" is the description writers' liveliness (``alive_count``), confirmed a lease later: a
+SIGKILLed server's writer stays in DDS's publisher count until its participant's lease (about
+20 s) ends, so counting publishers took a restart for a second server.
 
 :class:`ProxyLibrary` is a duck-typed primitive library built from that description: each
 primitive is a real ``taig_core`` primitive whose function, and whose match / argparse /
@@ -82,6 +85,10 @@ with "went away", new runs are refused). A live server may lapse for a moment an
 itself again — seen: a 70 ms lapse right after the executor switched to a server that had run
 for 35 s, which failed the demo's first call — while a dead one stays lapsed: with the 2 s
 lease, a killed server is given up on about 4 s after it died, well inside ``call_timeout``."""
+TWO_SERVERS_CONFIRM = 3.0
+"""Seconds two description writers must stay alive together before two servers are reported:
+longer than the 2 s liveliness lease, so a killed server's writer, still counted alive until
+its lease lapses, is not taken for a second server beside the restarted one."""
 CANCEL_GRACE = 2.0
 """After cancelling a call, how long to wait for the server's answer before giving up (s)."""
 
@@ -172,6 +179,8 @@ class LibraryClient:
                                              names.LIBRARY_MATCH.resolve(ns))
         self._alive: bool | None = None  # the description writer's liveliness (None: unknown)
         self._lapsed_since: float | None = None  # monotonic time its liveliness lapsed
+        self._alive_count = 0  # description writers alive (the last liveliness event)
+        self._two_check: threading.Timer | None = None  # confirms two alive writers
         self._result_sub = envelope_subscription(
             node, names.LIBRARY_RESULT, self._on_answer, self.rejections, callback_group,
             self.result_topic)
@@ -214,13 +223,6 @@ class LibraryClient:
                     waiter.event.set()
             listeners = list(self.description_listeners)
         self._described.set()
-        if previous is not None and previous.instance_id != description.instance_id and \
-                self._description_sub.get_publisher_count() > 1:
-            self.node.get_logger().error(
-                f"two primitive servers serve {self.namespace} (instances "
-                f"{previous.instance_id[:8]} and {description.instance_id[:8]}): every primitive "
-                f"would run twice; calls go to instance {description.instance_id[:8]} only — "
-                "stop one of them")
         for listener in listeners:
             listener(description)
 
@@ -228,6 +230,11 @@ class LibraryClient:
         alive = info.alive_count > 0
         with self._lock:
             was_alive, self._alive = self._alive, alive
+            self._alive_count = info.alive_count
+            if info.alive_count > 1 and self._two_check is None:
+                self._two_check = threading.Timer(TWO_SERVERS_CONFIRM, self._two_servers)
+                self._two_check.daemon = True
+                self._two_check.start()
             if not alive:
                 # gone only once the lapse has lasted LAPSE_GRACE (gone_reason); waiting calls
                 # look again every LIVENESS_POLL
@@ -242,6 +249,19 @@ class LibraryClient:
                 f"primitive server at {self.namespace}: liveliness "
                 f"{'regained' if alive else 'lapsed'} ({info.alive_count} alive, "
                 f"{info.not_alive_count} not alive)")
+
+    def _two_servers(self) -> None:
+        """A lease after two description writers were first alive together: report two
+        servers when two (or more) are still alive."""
+        with self._lock:
+            self._two_check = None
+            alive = self._alive_count
+            current = self._description
+        if alive > 1:
+            followed = current.instance_id[:8] if current is not None else "the newest"
+            self.node.get_logger().error(
+                f"two primitive servers serve {self.namespace} ({alive} alive): every primitive "
+                f"would run twice; calls go to instance {followed} only — stop one of them")
 
     @property
     def description(self) -> LibraryDescription | None:
@@ -405,6 +425,10 @@ class LibraryClient:
 
     def close(self) -> None:
         """Destroy this client's publishers and subscriptions."""
+        with self._lock:
+            check, self._two_check = self._two_check, None
+        if check is not None:
+            check.cancel()
         for entity in (self._call_pub, self._match_pub):
             self.node.destroy_publisher(entity)
         for sub in (self._description_sub, self._result_sub, self._match_result_sub):
