@@ -41,7 +41,10 @@ A graph is loaded and validated against the selected library before anything run
 is answered on ``executor/run_answer`` and published as a status with ``last_outcome: rejected``
 and the reason. Threads: the one spinning thread only queues run requests and fires tokens;
 a dispatcher thread validates requests and answers them, one graph worker runs graphs, and an
-outbox thread encodes and publishes statuses and events. Anything unexpected while handling a
+outbox thread encodes and publishes statuses and events. The run subscription keeps all it
+receives (KEEP_ALL: DDS acknowledges each request on its own threads, so a spinning thread busy
+for a moment no longer lets a burst past 1,000 overwrite requests unread); past
+:data:`MAX_QUEUED_REQUESTS` waiting for the dispatcher, a request is refused at once. Anything unexpected while handling a
 request (a RecursionError from a hostile graph, say) becomes a refusal with its reason and a
 log line; no input ends the process.
 """
@@ -104,6 +107,9 @@ from taig_ros.transport.endpoints import (
 )
 from taig_ros.transport.library_description import to_json_value
 
+MAX_QUEUED_REQUESTS = 1000
+"""Run requests waiting for the dispatcher; one more is refused at once, with the reason on
+``executor/run_answer``, so a flood is answered, never dropped, and holds bounded memory."""
 STATUS_NODE_PERIOD = 0.05
 """Node-progress status updates are published at most this often (state changes always)."""
 
@@ -170,7 +176,7 @@ class ExecutorNode(LeanNode):
         self._outbox.batch(self._events_pub, EventBatch)  # a flood of steps: a few batches
         self._answer_pub = envelope_publisher(self, names.EXECUTOR_RUN_ANSWER)
         self._run_sub = self.create_subscription(
-            String, names.EXECUTOR_RUN.name, self._on_run, names.EXECUTOR_RUN.qos.to_profile(),
+            String, names.EXECUTOR_RUN.name, self._on_run, _keep_all(names.EXECUTOR_RUN.qos),
             callback_group=self._group)
         self._halt_srv = self.create_service(
             Trigger, names.EXECUTOR_HALT.name,
@@ -286,7 +292,15 @@ class ExecutorNode(LeanNode):
     # --- run requests ----------------------------------------------------------------------
     def _on_run(self, msg: String) -> None:
         # on the spinning thread: queue and return (the dispatcher answers, in order)
-        self._requests.put(msg.data)
+        if self._requests.qsize() < MAX_QUEUED_REQUESTS:
+            self._requests.put(msg.data)
+            return
+        text = msg.data
+        envelope = text.lstrip().startswith("{")
+        request = RunRequest(request_id=_sender_id(text) if envelope else new_request_id("run-"),
+                             graph="?" if envelope else (text.strip()[:100] or "?"))
+        self._refuse(request, f"too many run requests: {MAX_QUEUED_REQUESTS} are waiting to "
+                              "be answered; ask again later")
 
     def _dispatch(self) -> None:
         while True:
@@ -541,6 +555,16 @@ class ExecutorNode(LeanNode):
             if "library" in changes:
                 self._publish_status()
         return SetParametersResult(successful=True)
+
+
+def _keep_all(preset: Any) -> Any:
+    """``preset``'s profile keeping every received sample until it is taken (KEEP_ALL). Only
+    the reader: publishers keep their keep-last preset, which a KEEP_ALL reader matches."""
+    from rclpy.qos import HistoryPolicy
+
+    profile = preset.to_profile()
+    profile.history = HistoryPolicy.KEEP_ALL
+    return profile
 
 
 def _sender_id(text: str) -> str:
