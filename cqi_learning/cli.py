@@ -9,6 +9,13 @@ Sub-commands::
     taig-learn reproduce table-7.1|table-8.1|size-control [--full] [--out-dir results/...]
     taig-learn reproduce interpretable [--envs CartPole-v1 ...] [--trials 5]  (CQI vs VIPER)
     taig-learn sweep --env vi --method cqi2 [--address ray://...] [--backend serial]
+
+Bad input is a one-line error with exit status 2, found before any training starts: every
+number has a range (:data:`MAX_STEPS` steps, :data:`MAX_NUM_ENVS` copies,
+:data:`MAX_WARMUP_STEPS` warm-up steps, :data:`MAX_LEAVES` leaves, seeds below 2**32 — the
+same bounds hold for values from a ``--config`` file), environment settings are tried on the
+environment, output paths must be writable files (or, for ``--out-dir``, directories), and
+names stay inside their directory.
 """
 from __future__ import annotations
 
@@ -19,15 +26,36 @@ import shlex
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
+MAX_STEPS = 10**9
+"""Steps of any kind (training, evaluation, decay, episodes' limits): hours even for the numba
+kernels, and far past the thesis's longest run."""
+MAX_NUM_ENVS = 1024
+"""Copies of a gymnasium task stepped together."""
+MAX_WARMUP_STEPS = 10**7
+"""Random steps that bound a gymnasium task's unbounded observations."""
+MAX_LEAVES = 10**6
+"""A leaf budget (the kernels keep it as a 64-bit number; trees learned are thousands)."""
+MAX_SEED = 2**32 - 1
+"""Seeds, as numpy's generators take them."""
+MAX_N_SPLITS = 1000
+"""n_S: candidate splits per dimension kept by every leaf."""
 
-def _number(kind, low=None, high=None, low_open=False, high_open=False, zero_ok=False):
+
+class UsageError(ValueError):
+    """Bad input found after the flags were parsed (a path, a name, a setting): exit 2."""
+
+
+def _number(kind, low=None, high=None, low_open=False, high_open=False, zero_ok=False,
+            most=None):
     """An argparse ``type`` that parses ``kind`` (int or float) and checks its range, so that a
-    bad value is a usage error naming the flag and the range (``zero_ok``: 0 is also allowed)."""
+    bad value is a usage error naming the flag and the range (``zero_ok``: 0 is also allowed;
+    ``most``: an upper bound beside the lower one — "must be >= 1", "must be at most 1,000")."""
     lo = "(" if low_open else "["
     hi = ")" if high_open else "]"
     what = "an integer" if kind is int else "a number"
@@ -38,14 +66,18 @@ def _number(kind, low=None, high=None, low_open=False, high_open=False, zero_ok=
     else:
         rng = f"{'<' if high_open else '<='} {high}"
     rng += " (or 0)" if zero_ok else ""
+    expected = rng if most is None else f"{rng}, at most {most:,}"
 
     def parse(text: str):
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {what} {rng}, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected {what} {expected}, got {text!r}") \
+                from None
         if kind is float and value != value:
-            raise argparse.ArgumentTypeError(f"expected {what} {rng}, got {text!r}")
+            raise argparse.ArgumentTypeError(f"expected {what} {expected}, got {text!r}")
+        if most is not None and value > most:
+            raise argparse.ArgumentTypeError(f"must be at most {most:,}, got {text}")
         if zero_ok and value == 0:
             return value
         if (low is not None and (value < low or (low_open and value == low))) or \
@@ -57,15 +89,18 @@ def _number(kind, low=None, high=None, low_open=False, high_open=False, zero_ok=
     return parse
 
 
-POSITIVE_INT = _number(int, 1)
-COUNT = _number(int, 0)
+POSITIVE_INT = _number(int, 1, most=MAX_STEPS)
+COUNT = _number(int, 0, most=MAX_STEPS)
+SEED = _number(int, 0, most=MAX_SEED)
+NUM_ENVS = _number(int, 1, most=MAX_NUM_ENVS)
+WARMUP = _number(int, 0, most=MAX_WARMUP_STEPS)
 PROBABILITY = _number(float, 0.0, 1.0)
 RATE = _number(float, 0.0, 1.0, low_open=True)  # α, D: (0, 1]
 DECAY = _number(float, 0.0, 1.0, low_open=True, high_open=True)
 POSITIVE = _number(float, 0.0, low_open=True)
 NON_NEGATIVE = _number(float, 0.0)
-N_SPLITS = _number(int, 2)
-LEAF_BUDGET = _number(int, 2, zero_ok=True)
+N_SPLITS = _number(int, 2, most=MAX_N_SPLITS)
+LEAF_BUDGET = _number(int, 2, zero_ok=True, most=MAX_LEAVES)
 SCALE = _number(float, 0.0, 10.0, low_open=True)
 
 
@@ -74,6 +109,77 @@ TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay"
               "max_episode_steps", "steps", "seed", "num_envs", "warmup_steps")
 
 SIZE_KEYS = ("max_leaves", "size_penalty")
+
+#: The range check of each integer setting, whether it comes from a flag or a --config file.
+INT_SETTINGS = {"steps": POSITIVE_INT, "seed": SEED, "num_envs": NUM_ENVS,
+                "warmup_steps": WARMUP, "history_min": POSITIVE_INT,
+                "eps_decay_steps": POSITIVE_INT, "max_episode_steps": COUNT,
+                "max_leaves": LEAF_BUDGET, "n_splits": N_SPLITS}
+
+
+def _check_int_settings(cfg: dict, source: str) -> None:
+    """Refuse an integer setting of ``cfg`` outside its flag's range (UsageError)."""
+    for key, parse in INT_SETTINGS.items():
+        value = cfg.get(key)
+        if value is None:
+            continue
+        if isinstance(value, float) and value.is_integer() and abs(value) < 2**63:
+            value = int(value)  # 1.0e+6 in a YAML file
+        try:
+            cfg[key] = parse(str(value)) if type(value) is int else parse(repr(value))
+        except argparse.ArgumentTypeError as exc:
+            raise UsageError(f"{source}: {key}: {exc}") from None
+
+
+def _writable_file(path: str, flag: str) -> None:
+    """Check, before any work is done for it, that ``path`` can be written as a file (the
+    directories missing on the way made when it is saved); UsageError when not."""
+    if os.path.isdir(path):
+        raise UsageError(f"{flag} {path} is a directory; give a file name")
+    if os.path.lexists(path) and not os.path.isfile(path):
+        raise UsageError(f"{flag} {path} exists and is not a regular file")
+    _probe_directory(os.path.dirname(os.path.abspath(path)), f"{flag} {path}")
+
+
+def _writable_dir(path: str, flag: str) -> None:
+    """Check that files can be written in directory ``path`` (made when written to)."""
+    if os.path.lexists(path) and not os.path.isdir(path):
+        raise UsageError(f"{flag} {path} exists and is not a directory")
+    _probe_directory(os.path.abspath(path), f"{flag} {path}")
+
+
+def _probe_directory(directory: str, what: str) -> None:
+    """Write and remove a file in ``directory``, or in the nearest ancestor that exists (the
+    rest is made at the save): nothing is left behind, not even a directory."""
+    existing = directory
+    while not os.path.lexists(existing) and os.path.dirname(existing) != existing:
+        existing = os.path.dirname(existing)
+    if not os.path.isdir(existing):
+        raise UsageError(f"{what}: {existing} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=".taig-learn-check-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UsageError(f"{what}: cannot write there ({exc.strerror or exc})") from None
+
+
+def _policy_input(path: str) -> None:
+    """A policy argument must be a file (a missing one is load_policy's error)."""
+    if os.path.isdir(path):
+        raise UsageError(f"{path} is a directory, not a policy file")
+    if os.path.exists(path) and not os.path.isfile(path):
+        raise UsageError(f"{path} is not a regular file, not a policy file")
+
+
+def _safe_name(name: str) -> str:
+    """``--name`` as a graph name that stays inside ``--out-dir`` (UsageError otherwise)."""
+    from taig_core import TaigError, normalize_graph_name
+
+    try:
+        return normalize_graph_name(name)
+    except TaigError as exc:
+        raise UsageError(f"--name: {exc}") from None
 
 
 def _train_config(args):
@@ -93,6 +199,7 @@ def _train_config(args):
         if unknown:
             raise ValueError(f"{args.config}: unknown setting(s) {sorted(unknown)}")
         cfg.update({k: v for k, v in data.items() if k not in ("label", "notes")})
+        _check_int_settings(cfg, args.config)
     for key in TRAIN_KEYS + SIZE_KEYS + ("method", "env"):
         value = getattr(args, key, None)
         if value is not None:
@@ -141,7 +248,13 @@ def cmd_train(args) -> int:
     from .training.policy_file import policy_document, save_policy
 
     config = _train_config(args)
-    make_env_spec(config.env, **config.env_settings)  # an unusable task fails before the bar
+    try:  # an unusable task or setting fails before the bar
+        make_env_spec(config.env, **config.env_settings)
+    except (TypeError, ValueError) as exc:
+        settings = " ".join(f"{k}={json.dumps(v)}" for k, v in config.env_settings.items())
+        raise UsageError(f"--env {config.env}" + (f" with {settings}" if settings else "")
+                         + f": {exc}") from None
+    _writable_file(args.out, "--out")  # before training, not at the first save
     bar = None if args.no_progress else _ProgressBar(config.steps,
                                                      f"{config.method} on {config.env}")
     state = {"saved": time.monotonic()}
@@ -241,6 +354,7 @@ class _ProgressBar:
 def cmd_evaluate(args) -> int:
     from .training.policy_file import evaluate_policy, load_policy, spec_of
 
+    _policy_input(args.policy)
     policy, doc = load_policy(args.policy)
     ev = evaluate_policy(policy, spec_of(doc), steps=args.steps, seed=args.seed,
                          epsilon=args.epsilon, max_episode_steps=args.max_episode_steps)
@@ -280,6 +394,8 @@ def cmd_export_tree(args) -> int:
     if fmt not in FORMATS:
         raise ValueError(f"cannot tell the format from {args.out!r}: give --format "
                          f"{'|'.join(FORMATS)} or an output file ending in one of them")
+    _policy_input(args.policy)
+    _writable_file(args.out, "--out")
     policy, doc = load_policy(args.policy)
     tree = policy.tree.simplified() if args.simplify else policy.tree
     visits = None
@@ -321,6 +437,9 @@ def cmd_export_taig(args) -> int:
     from .taig_export import learn_taig, library_for, taig_size, tree_to_graph
     from .training.policy_file import load_policy, spec_of
 
+    args.name = _safe_name(args.name)
+    _policy_input(args.policy)
+    _writable_dir(args.out_dir, "--out-dir")
     policy, doc = load_policy(args.policy)
     spec = spec_of(doc)
     env = spec.make_gym()
@@ -381,6 +500,7 @@ def cmd_reproduce_interpretable(args) -> int:
                          f"--scale, --out-dir, --quiet; not {', '.join(unused) or '--backend'}")
     kwargs = {"out_dir": args.out_dir or os.path.join("results", "interpretable"),
               "seeds": args.trials or 5, "progress": not args.quiet}
+    _writable_dir(kwargs["out_dir"], "--out-dir")
     if args.envs:
         kwargs["envs"] = args.envs
     if args.scale is not None:
@@ -398,6 +518,7 @@ def cmd_reproduce(args) -> int:
 
     out_dir = args.out_dir or os.path.join("results", args.table.replace("-", "_").replace(".", "_")
                                            + ("_full" if args.full else "_reduced"))
+    _writable_dir(out_dir, "--out-dir")
     kwargs = {"full": args.full, "out_dir": out_dir, "trials": args.trials,
               "backend": args.backend, "address": args.address, "progress": not args.quiet}
     if args.scale is not None:
@@ -469,6 +590,7 @@ def cmd_sweep(args) -> int:
             raise ValueError(f"--fix expects NAME=VALUE, got {item!r}")
         k, v = item.split("=", 1)
         fixed[k] = json.loads(v)
+    _writable_dir(args.out_dir, "--out-dir")
     out = run_sweep(args.env, args.method, args.out_dir, seeds=range(args.seeds),
                     scale=args.scale, backend=args.backend, address=args.address,
                     eval_steps=args.eval_steps, limit=args.limit, fixed=fixed or None,
@@ -494,16 +616,18 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--env", help="RobotNavigationA-v0 / RobotNavigationB-v0 / VehicleIntersection-v0 "
                    "or rn-a / rn-b / vi (numba kernels), any registered gymnasium id such as "
                    "CartPole-v1, or module:Class for your own environment")
-    t.add_argument("--num-envs", type=POSITIVE_INT,
-                   help="gymnasium tasks: copies stepped together by gymnasium.vector (default 8)")
-    t.add_argument("--warmup-steps", type=COUNT,
+    t.add_argument("--num-envs", type=NUM_ENVS,
+                   help="gymnasium tasks: copies stepped together by gymnasium.vector (default 8, "
+                        f"at most {MAX_NUM_ENVS})")
+    t.add_argument("--warmup-steps", type=WARMUP,
                    help="gymnasium tasks: random steps whose observed range bounds the unbounded "
-                        "observation dimensions (default 10000)")
+                        f"observation dimensions (default 10000, at most {MAX_WARMUP_STEPS:,})")
     t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"),
                    help="learner (default cqi); pyeatt is the Pyeatt Method baseline")
     t.add_argument("--steps", type=POSITIVE_INT,
-                   help="training steps (default: the thesis's for the environment)")
-    t.add_argument("--seed", type=COUNT, help="seed of the environment and the agent (default 0)")
+                   help="training steps (default: the thesis's for the environment; at most "
+                        f"{MAX_STEPS:,})")
+    t.add_argument("--seed", type=SEED, help="seed of the environment and the agent (default 0)")
     t.add_argument("--alpha", type=RATE, help="learning rate α in (0, 1]; unset hyper-parameters "
                    "of a built-in environment come from Table D.3's (R) entry of the method")
     t.add_argument("--gamma", type=PROBABILITY, help="discount factor γ in [0, 1]")
@@ -524,7 +648,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="steps over which ε falls linearly from 1 to --eps-min")
     t.add_argument("--max-episode-steps", type=COUNT, help="0: the environment's own limit")
     t.add_argument("--max-leaves", type=LEAF_BUDGET,
-                   help="CQI family: stop splitting at this many leaves (0: no budget)")
+                   help=f"CQI family: stop splitting at this many leaves (0: no budget; at "
+                        f"most {MAX_LEAVES:,})")
     t.add_argument("--size-penalty", type=NON_NEGATIVE,
                    help="CQI family: λ of the size-regularised split value (thesis §9.2): a "
                         "split must be worth 2λ more than the threshold")
@@ -545,7 +670,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="environment steps to run (default 50000); the mean is over the episodes")
     e.add_argument("--epsilon", type=PROBABILITY, default=0.05,
                    help="ε of the ε-greedy evaluation (default 0.05, the thesis's; 0: greedy)")
-    e.add_argument("--seed", type=COUNT, default=1_000_003, help="seed of the first episode")
+    e.add_argument("--seed", type=SEED, default=1_000_003, help="seed of the first episode")
     e.add_argument("--max-episode-steps", type=COUNT, default=0,
                    help="0: the environment's own limit")
     e.add_argument("--json", action="store_true", help="print one JSON object")
@@ -572,7 +697,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--episodes", type=POSITIVE_INT, default=100,
                    help="runs observed by FindSubtaskFeature")
     g.add_argument("--max-steps", type=POSITIVE_INT, default=500)
-    g.add_argument("--seed", type=COUNT, default=0)
+    g.add_argument("--seed", type=SEED, default=0)
     g.add_argument("--condition-style", choices=("dimension", "per_dimension"), default="dimension")
     g.add_argument("--require-stages", action="store_true",
                    help="fail instead of writing a single-loop TAIG when no stage feature is found")
@@ -628,6 +753,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.fn(args)
+    except UsageError as exc:
+        print(f"taig-learn {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     except (ValueError, FileNotFoundError, RuntimeError) as exc:
         print(f"taig-learn {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_ERROR
