@@ -42,11 +42,10 @@ is answered on ``executor/run_answer`` and published as a status with ``last_out
 and the reason. Threads: the one spinning thread only queues run requests and fires tokens;
 a dispatcher thread validates requests and answers them, one graph worker runs graphs, and an
 outbox thread encodes and publishes statuses and events. The run subscription keeps all it
-receives (KEEP_ALL: DDS acknowledges each request on its own threads, so a spinning thread busy
-for a moment no longer lets a burst past 1,000 overwrite requests unread); past
-:data:`MAX_QUEUED_REQUESTS` waiting for the dispatcher, a request is refused at once. Anything unexpected while handling a
-request (a RecursionError from a hostile graph, say) becomes a refusal with its reason and a
-log line; no input ends the process.
+receives (KEEP_ALL), so a burst past 1,000 is not overwritten unread while the spinning thread
+is busy; past :data:`MAX_QUEUED_REQUESTS` waiting for the dispatcher, a request is refused at
+once. Anything unexpected while handling a request (a RecursionError from a hostile graph, say)
+becomes a refusal with its reason and a log line; no input ends the process.
 """
 from __future__ import annotations
 
