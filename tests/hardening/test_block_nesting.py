@@ -96,3 +96,44 @@ def test_a_nul_byte_in_yaml_is_a_clear_error(tmp_path):
     assert "Traceback" not in done.stderr
     assert done.stderr.strip() == (f"taig: {path}:3: invalid YAML: character U+0000 is not "
                                    "allowed in YAML (column 39)")
+
+
+@pytest.mark.ros
+def test_the_executor_node_runs_the_deepest_graph_and_refuses_deeper(tmp_path):
+    from pathlib import Path
+
+    from taig_core.formats import graph_to_yaml
+    from taig_interfaces_py import RunRequest
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
+    from ros_fleet import PEPPER, make_fleet
+
+    def deep(levels: int) -> str:
+        graph = Graph("deep")
+        for _ in range(levels):
+            graph.add_if("counter_less", [1000])
+        graph.add_action("say", ["deep"])
+        for _ in range(levels):
+            graph.add_end_if()
+        return graph_to_yaml(graph)
+
+    f = make_fleet(tmp_path)
+    f.server("robot", f"{f.ns}/robot", PEPPER)
+    f.start("executor", "executor", ["-r", f"__ns:={f.ns}", "-p", f"library:={f.ns}/robot",
+                                     "-p", f"graph_dir:={f.graph_dir}"])
+    f.ready_or_stopped()
+    try:
+        ended = {}
+        for levels in (MAX_BLOCK_DEPTH, 1000):
+            after = f.probe.mark()
+            run_id = f"deep-{levels}"
+            f.probe.run_request(RunRequest(request_id=run_id, graph_text=deep(levels)))
+            ended[levels] = f.probe.wait_status(
+                lambda s, run_id=run_id, seq=after[0]: s.seq > seq and s.last_run_id == run_id
+                and s.state == "idle", 60.0)
+            assert ended[levels] is not None, f.logs()
+        assert ended[MAX_BLOCK_DEPTH].last_outcome == "completed", ended[MAX_BLOCK_DEPTH]
+        assert ended[1000].last_outcome == "rejected"
+        assert f"blocks nested deeper than {MAX_BLOCK_DEPTH} levels" in ended[1000].last_error
+    finally:
+        f.stop_all()
