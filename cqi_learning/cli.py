@@ -250,10 +250,12 @@ def cmd_train(args) -> int:
     config = _train_config(args)
     try:  # an unusable task or setting fails before the bar
         make_env_spec(config.env, **config.env_settings)
-    except (TypeError, ValueError) as exc:
+    except Exception as exc:  # noqa: BLE001 - whatever the task's constructor raises
         settings = " ".join(f"{k}={json.dumps(v)}" for k, v in config.env_settings.items())
+        why = str(exc) if isinstance(exc, (TypeError, ValueError)) else \
+            f"{type(exc).__name__}: {exc}"
         raise UsageError(f"--env {config.env}" + (f" with {settings}" if settings else "")
-                         + f": {exc}") from None
+                         + f": {why}") from None
     _writable_file(args.out, "--out")  # before training, not at the first save
     bar = None if args.no_progress else _ProgressBar(config.steps,
                                                      f"{config.method} on {config.env}")

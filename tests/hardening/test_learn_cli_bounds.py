@@ -59,6 +59,7 @@ def test_config_file_values_have_the_same_bounds(text, key, capsys, tmp_path):
     ("CartPole-v1", "bogus=1", "'bogus'"),
     ("vi", "n_vehicles=-5", "'n_vehicles'"),
     ("vi", "max_vehicles_on_map=-5", "max_vehicles_on_map must be >= 1"),
+    ("CartPole-v1", "render_mode=7", "AttributeError"),
 ])
 def test_bad_environment_settings_are_one_line(env, setting, says, capsys, tmp_path):
     assert main(["train", "--env", env, "--env-setting", setting, "--no-progress",
