@@ -43,6 +43,8 @@
        `pip install -e .[inspector,learn]`). One `pip:` line each, read by tests/test_packaging.py.
        pip: mcap                (inspector, recording: no rosdep key)
        pip: mcap-ros2-support   (inspector, recording: no rosdep key)
+       pip: zstandard           (replay's chunk check: comes with mcap)
+       pip: lz4                 (replay's chunk check: comes with mcap)
        pip: gymnasium           (learn: no rosdep key; gym-pip is the old gym)
        pip: Box2D               (learn, LunarLander only: gymnasium[box2d])
        pip: numba               (learn: python3-numba resolves on Debian and on Ubuntu bionic/focal

@@ -29,6 +29,8 @@ import sys
 import tempfile
 import time
 
+from taig_core import TaigError, normalize_graph_name
+
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED = 130  # as a shell reports a process ended by SIGINT
 
@@ -174,8 +176,6 @@ def _policy_input(path: str) -> None:
 
 def _safe_name(name: str) -> str:
     """``--name`` as a graph name that stays inside ``--out-dir`` (UsageError otherwise)."""
-    from taig_core import TaigError, normalize_graph_name
-
     try:
         return normalize_graph_name(name)
     except TaigError as exc:

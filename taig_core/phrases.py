@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import TaigError
+from .safe_yaml import read_yaml_file
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
 
@@ -139,8 +140,6 @@ class BuilderPhrases:
     @classmethod
     def from_yaml(cls, path: str | os.PathLike) -> BuilderPhrases:
         """Defaults overridden by the mapping in a YAML file (key ``builder_phrases`` or top)."""
-        from .formats import read_yaml_file  # the graph files' safe loader: no aliases, limits
-
         path = Path(path)
         try:
             data = read_yaml_file(path) or {}

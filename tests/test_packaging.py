@@ -45,6 +45,8 @@ IMPORT_KEYS = {
     # Python packages from pip
     "mcap": "pip:mcap",
     "mcap_ros2": "pip:mcap-ros2-support",
+    "zstandard": "pip:zstandard",
+    "lz4": "pip:lz4",
     "gymnasium": "pip:gymnasium",
     "Box2D": "pip:Box2D",
     "numba": "pip:numba",

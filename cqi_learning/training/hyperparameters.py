@@ -8,7 +8,7 @@ import os
 import sys
 
 from taig_core.errors import GraphFormatError
-from taig_core.formats import read_yaml_file
+from taig_core.safe_yaml import read_yaml_file
 
 from .env_spec import canonical_env_name
 

@@ -13,6 +13,8 @@ from typing import Any
 
 from sim_robots.robots.profiles import RobotProfile, UnknownRobotError, profile
 from sim_robots.world.image_encoding import ENCODINGS
+from taig_core.errors import GraphFormatError
+from taig_core.safe_yaml import read_yaml_file
 
 
 class SimConfigError(ValueError):
@@ -49,11 +51,8 @@ def resolve_config(name_or_path: str, subdir: str = "sim") -> Path:
 
 def load_yaml(path: Path) -> dict[str, Any]:
     """Read a YAML mapping, raising :class:`SimConfigError` on any problem. The file goes through
-    the graph files' safe loader (:func:`taig_core.formats.read_yaml_file`): aliases refused,
+    the graph files' safe loader (:func:`taig_core.safe_yaml.read_yaml_file`): aliases refused,
     size and nesting limited, a file that is not UTF-8 a clear error."""
-    from taig_core.errors import GraphFormatError
-    from taig_core.formats import read_yaml_file
-
     try:
         data = read_yaml_file(path)
     except GraphFormatError as exc:

@@ -54,7 +54,7 @@ from pathlib import Path
 from typing import Any
 
 from taig_core.errors import GraphFormatError
-from taig_core.formats import read_yaml_file
+from taig_core.safe_yaml import read_yaml_file
 from taig_ros.tools.node_spec import PACKAGE, NodeSpec, SupervisorError, entry_points
 
 READY_ENV = "TAIG_SUPERVISOR_READY"

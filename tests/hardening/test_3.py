@@ -57,11 +57,10 @@ def test_the_sim_config_loader_refuses_aliases_bad_encoding_and_depth(tmp_path):
 
 
 def test_the_other_yaml_readers_use_the_safe_loader(tmp_path):
-    from cqi_learning.experiments.configs import load_config_file
-
+    from cqi_learning.training.hyperparameters import load_config_file
     from taig_core import BuilderPhrases, TaigError
     from taig_core.errors import GraphFormatError
-    from taig_core.formats import read_yaml_file
+    from taig_core.safe_yaml import read_yaml_file
     from taig_ros.tools.launch_file import LaunchError, load_launch
 
     bomb = tmp_path / "bomb.yaml"

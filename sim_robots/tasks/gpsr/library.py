@@ -21,6 +21,7 @@ from sim_robots.tasks.gpsr.memory import GpsrMemory
 from sim_robots.tasks.gpsr.store import LayeredStore, gpsr_store, thesis_graphs_dir
 from sim_robots.tasks.gpsr.world_api import GpsrWorld
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, ConditionalPrimitive
+from taig_core.safe_yaml import read_yaml_file
 
 Row = tuple[str, Callable[..., Any], str, str]
 
@@ -158,8 +159,6 @@ _TITLE = re.compile(r'TAIG for "(?P<title>[^"]+)"')
 def frame_titles(thesis_dir: str | Path) -> dict[str, str]:
     """Each subtask graph's task in words (``findobjcat`` -> ``to find an object in a room``),
     from the listings' titles in the thesis directory's MANIFEST.yaml."""
-    from taig_core.formats import read_yaml_file
-
     manifest = read_yaml_file(Path(thesis_dir) / "MANIFEST.yaml")  # GraphFormatError if bad
     titles = {}
     for entry in manifest["listings"]:
