@@ -49,6 +49,7 @@ from .blocks import Role, blocks, node_spec, spec_for_spelling, type_names
 from .errors import GraphFormatError
 from .limits import MAX_DEPTH, MAX_GRAPH_FILE_BYTES, args_problem
 from .model import Graph, Node, NodeType
+from .safe_yaml import SafeYamlLoader, reader_error
 
 SCHEMA_VERSION = 1
 YAML_SUFFIXES = (".yaml", ".yml", ".ig")
@@ -217,41 +218,6 @@ _YAML_DOCUMENT_LEVELS = 4
 node, its ``args`` list (the limits count from that list)."""
 
 
-class _GraphLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, refusing aliases and nesting beyond :data:`MAX_DEPTH`.
-
-    The checks run while the text is scanned (flow nesting) and the node tree is composed,
-    before PyYAML's recursive composer could exceed Python's recursion limit and before any
-    value is built.
-    """
-
-    def __init__(self, stream: str, source: str | None) -> None:
-        super().__init__(stream)
-        self.source = source
-        self.depth = 0
-
-    def fetch_flow_collection_start(self, TokenClass: Any) -> None:
-        # The scanner's cost grows with the flow level ([[[[...), so refuse before tokenising on.
-        if self.flow_level >= MAX_DEPTH + _YAML_DOCUMENT_LEVELS:
-            raise GraphFormatError(_TOO_DEEP, self.source, self.get_mark().line + 1)
-        super().fetch_flow_collection_start(TokenClass)
-
-    def compose_node(self, parent: Any, index: Any) -> Any:
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            raise GraphFormatError(
-                f"YAML alias *{event.anchor} is not allowed in a graph file (write the value "
-                "out where it is used)", self.source, event.start_mark.line + 1)
-        if self.depth >= MAX_DEPTH + _YAML_DOCUMENT_LEVELS:
-            mark = self.peek_event().start_mark
-            raise GraphFormatError(_TOO_DEEP, self.source, mark.line + 1)
-        self.depth += 1
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self.depth -= 1
-
-
 def _yaml_lines(root: Any) -> dict[Any, int]:
     """Line numbers (1-based) of top-level keys and of each node, from the YAML node tree."""
     found: dict[Any, int] = {}
@@ -266,10 +232,16 @@ def _yaml_lines(root: Any) -> dict[Any, int]:
 
 def graph_from_yaml(text: str, source: str | None = None) -> Graph:
     """Parse YAML text (safe loader only; no aliases, nesting within the limits)."""
-    loader = _GraphLoader(text, source)
+    try:
+        loader = SafeYamlLoader(text, source, MAX_DEPTH + _YAML_DOCUMENT_LEVELS, "a graph file",
+                                _TOO_DEEP)  # its reader refuses a NUL or control character
+    except yaml.reader.ReaderError as exc:
+        raise reader_error(exc, text, source) from None
     try:
         root = loader.get_single_node()
         data = None if root is None else loader.construct_document(root)
+    except yaml.reader.ReaderError as exc:
+        raise reader_error(exc, text, source) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         raise GraphFormatError(f"invalid YAML: {exc.problem or exc}", source,

@@ -16,9 +16,8 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from .errors import TaigError
+from .safe_yaml import read_yaml_file
 
 _TRAILING = re.compile(r"[\s.!?,;:]+$")
 
@@ -143,9 +142,9 @@ class BuilderPhrases:
         """Defaults overridden by the mapping in a YAML file (key ``builder_phrases`` or top)."""
         path = Path(path)
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except (OSError, yaml.YAMLError) as exc:
-            raise TaigError(f"{path}: cannot read Builder Phrases: {exc}") from exc
+            data = read_yaml_file(path) or {}
+        except TaigError as exc:
+            raise TaigError(f"cannot read Builder Phrases: {exc}") from exc
         if isinstance(data, dict) and "builder_phrases" in data:
             data = data["builder_phrases"] or {}
         return cls.from_dict(data, str(path))

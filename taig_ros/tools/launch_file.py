@@ -53,6 +53,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from taig_core.errors import GraphFormatError
+from taig_core.safe_yaml import read_yaml_file
 from taig_ros.tools.node_spec import PACKAGE, NodeSpec, SupervisorError, entry_points
 
 READY_ENV = "TAIG_SUPERVISOR_READY"
@@ -164,14 +166,11 @@ class _Reader:
 
     # ---- entities --------------------------------------------------------------------------
     def read(self) -> LaunchDescription:
-        import yaml  # deferred: start-up time, only when a file is read
 
         try:
-            data = yaml.safe_load(self.path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise LaunchError(f"{self.path}: cannot read: {exc}") from exc
-        except yaml.YAMLError as exc:
-            raise LaunchError(f"{self.path}: not valid YAML: {exc}") from exc
+            data = read_yaml_file(self.path)  # the graph files' safe loader: no aliases, limits
+        except GraphFormatError as exc:
+            raise LaunchError(str(exc)) from exc
         if not isinstance(data, dict) or list(data) != ["launch"] \
                 or not isinstance(data["launch"], list):
             raise self.fail("expected exactly one top-level key, 'launch', holding a list of "
