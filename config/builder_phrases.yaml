@@ -3,6 +3,8 @@
 # case-insensitively, after trailing punctuation is stripped. Copy this file, change
 # what you like and load it with BuilderPhrases.from_yaml(path) or the
 # interactive_manager node's `phrases` parameter. Omitted keys keep their defaults.
+# The words of a block added with register_block are its own (Block.words); override
+# them by key under `blocks:` (e.g. `blocks: {h_repeat: 'do (?P<args>\d+) times'}`).
 builder_phrases:
   teach_you: i will teach you (?:to|how to) (.+)
   confirm_pos: y(?:es|eah|ep)?
@@ -26,12 +28,19 @@ builder_phrases:
   unclear_confirm: I don't understand. Please answer yes or no.
   unclear_learn: I don't understand. Please name a primitive to add or tell me I'm done.
   unclear_waiting: I don't understand '<text>'. Say 'what can you do' to hear what I know.
-  confirm_new_primitive: I should <cond><name>?
+  confirm_new_primitive: I should <cond> <name>?
   new_primitive_confirmed_pos: Ok, what's next?
   new_primitive_confirmed_neg: Ok, what's next?
   confirm_add_run_graph_name: run the graph <name>
   new_run_graph_not_exist: The graph you are requesting I add does not seem to exist. I checked for it at <location>.
   done_building_graph: I have learned <name>.
+  cond_if: start an IF condition with <not> condition
+  cond_while: start a while loop with <not> condition
+  cond_not: negated
+  cond_else: add an ELSE clause to the IF condition
+  cond_end_if: end the IF condition
+  cond_end_loop: end the loop
+  confirm_question: answer '<desc>'
   what_can_you_do: 'what (?:can you do|do you know(?: how to do)?)'
   what_learned: what (?:have you|did you) learn(?:ed|t)?
   show_graph: (?:show me|describe|read me) (.+)
@@ -41,8 +50,18 @@ builder_phrases:
   delete_step: delete step (\d+)
   insert_step: insert (?P<cmd>.+) before step (?P<n>\d+)
   stop: stop|halt|stop running
+  change_steps: '(?:in (?P<graph>[^,]+?),? )?change (?:(?:every|each|all(?: the)?) )?(?P<target>.+?) to (?P<value>.+)'
+  change_param: (?:have|has|use|with) (?:the |a |an )?(?P<param>[\w ]+?) (?P<value>.+)
   abandoned: Ok, I forgot <name> without saving it.
   undone: 'I removed step <n>: <desc>. What''s next?'
+  undone_delete: 'I put back step <n>: <desc>. What''s next?'
+  undone_change: I changed <steps> of <name> back.
+  confirm_change: In <name>, I should change <changes>?
+  change_done: Ok, I changed <steps> of <name>.
+  nothing_to_change: <name> has no step that uses <target>.
+  cannot_change: 'I cannot tell how to change <target> to ''<value>'': <problem>'
+  change_which_graph: Which graph should I change? Say 'in <graph>, change ...'.
+  change_other_graph: I am changing <name> now, not <other>. Say 'done' first.
   nothing_to_undo: There is nothing to undo yet.
   graph_invalid: 'I cannot save <name> yet: <problem>'
   editing: I am changing <name>. <steps> What should I change?

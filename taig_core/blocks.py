@@ -14,6 +14,7 @@ compile rule        :meth:`Block.open` / :meth:`Block.middle` / :meth:`Block.clo
                     :meth:`Block.expected` (used by :func:`taig_core.compiler.compile_nodes`)
 execution           :meth:`Block.execute` (given the executor's run API)
 description         :meth:`Block.describe` ("show me", the step list of the dialogue)
+dialogue words      :attr:`Block.words` / :meth:`Block.words_for`, :meth:`Block.args_from_words`
 file form           :meth:`Block.to_listing`, :meth:`Block.node_to_dict` (YAML and JSON);
                     reading is driven by the :class:`NodeForm` data
 DOT rendering       :meth:`Block.render`
@@ -40,6 +41,7 @@ reader of ``node.type`` would then need two code paths. Extending the enum uses 
 from __future__ import annotations
 
 import enum
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -185,6 +187,35 @@ class Node:
         return f"{text}{args}".strip()
 
 
+# --- dialogue words ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Words:
+    """How the dialogue says one node type: Builder Phrase keys, with the block's defaults.
+
+    ``said`` names the pattern a speaker uses to add the node (matched whole, case-insensitively;
+    a node that takes a primitive has groups ``cmd`` — the primitive's words — and, if negatable,
+    ``neg``; other groups are the node's arguments). ``confirm`` names the words the Interactive
+    Manager asks with (the ``<cond>`` of ``confirm_new_primitive``; ``<not>`` stands for the
+    negation word and ``<args>`` for the arguments). A default of None: the Builder Phrases
+    define the key (the thesis's blocks, Table B.1); for ``confirm``, the block's
+    :meth:`Block.describe` is used.
+    """
+
+    said: str
+    confirm: str
+    pattern: str | None = None
+    confirm_words: str | None = None
+
+
+def _number_word(text: str) -> Any:
+    for convert in (int, float):
+        try:
+            return convert(text)
+        except ValueError:
+            pass
+    return text
+
+
 # --- sequences ---------------------------------------------------------------------------------
 @dataclass
 class Sequence:
@@ -207,6 +238,10 @@ class Block:
     """The node types this block owns: one LEAF, or one OPEN, any MIDDLEs and one CLOSE."""
     plain = False
     """True only for an ACTION bound to a plain primitive: the executor's fast path."""
+    words: ClassVar[dict[str, Words] | None] = {}
+    """The dialogue's words for each node type (by form name); a type not listed gets words
+    made from its listing word (:meth:`words_for`). None: the block is said through its
+    primitives' own words (ACTION)."""
 
     def __init__(self, node: Node) -> None:
         self.node = node
@@ -231,6 +266,37 @@ class Block:
     def opener(cls) -> NodeForm:
         """The form that opens the block (or is it, for a leaf)."""
         return next(f for f in cls.forms if f.role in (Role.OPEN, Role.LEAF))
+
+    # --- dialogue words ---------------------------------------------------------------------
+    @classmethod
+    def words_for(cls, name: str) -> Words:
+        """The words for node type ``name``: the class's own, else "<listing word>" followed by
+        the condition (``[not] <cmd>``) or the arguments, as the form takes them."""
+        own = (cls.words or {}).get(name)
+        if own is not None:
+            return own
+        form = cls.form(name)
+        word = r"\s+".join(re.escape(w) for w in form.listing_word.lower().split())
+        if form.takes_primitive:
+            neg = r"(?P<neg>(?:not|don'?t) )?" if form.negatable else ""
+            pattern = rf"{word} {neg}(?P<cmd>.+)"
+        elif form.carries_args:
+            pattern = rf"{word} (?P<args>.+)"
+        else:
+            pattern = word
+        key = form.name.lower()
+        return Words(f"h_{key}", f"cond_{key}", pattern)
+
+    @classmethod
+    def args_from_words(cls, name: str, match: re.Match) -> tuple[Any, ...]:
+        """The arguments of a node of type ``name`` said as ``match`` (the default: the words of
+        group ``args``, or else every group but ``cmd`` and ``neg``; numbers become numbers)."""
+        groups = match.groupdict()
+        if groups.get("args") is not None:
+            return tuple(_number_word(w) for w in groups["args"].split())
+        skip = {match.re.groupindex[g] for g in ("cmd", "neg") if g in match.re.groupindex}
+        return tuple(_number_word(match.group(i).strip()) for i in range(1, len(match.groups()) + 1)
+                     if i not in skip and match.group(i) is not None)
 
     # --- compile rule -----------------------------------------------------------------------
     def open(self) -> Sequence | None:
@@ -317,6 +383,7 @@ class ActionBlock(Block):
 
     kind = "ACTION"
     forms = (NodeForm("ACTION", Role.LEAF, PrimitiveKind.ACTION, listing=""),)
+    words = None  # said through the primitives' matchFn (thesis §5.1.1)
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)
@@ -347,6 +414,8 @@ class IfBlock(Block):
         NodeForm("ELSE", Role.MIDDLE),
         NodeForm("END_IF", Role.CLOSE, spellings=("ENDIF",)),
     )
+    words = {"IF": Words("h_if_cond", "cond_if"), "ELSE": Words("h_else", "cond_else"),
+             "END_IF": Words("h_end_if", "cond_end_if")}  # Table B.1's keys
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)
@@ -393,6 +462,8 @@ class WhileBlock(Block):
         NodeForm("END_WHILE", Role.CLOSE, listing="END LOOP",
                  spellings=("END_LOOP", "ENDWHILE")),
     )
+    words = {"WHILE": Words("h_while_cond", "cond_while"),
+             "END_WHILE": Words("h_end_loop", "cond_end_loop")}  # Table B.1's keys
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)

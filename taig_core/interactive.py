@@ -10,8 +10,16 @@ A state machine (Figure 5.1) over four states, driven by :class:`BuilderPhrases`
   are queued for confirmation.
 * CONFIRM_ADD — yes adds the queued node, no drops it.
 
-Beyond the thesis: "what can you do", "what have you learned", "show me X", "undo", "never mind",
-"I will change X" with "delete step N" / "insert <step> before step N", and "stop", which halts
+The words for IF, WHILE and any registered block come from the block classes
+(:attr:`taig_core.blocks.Block.words`), so a block added with ``register_block`` can be taught by
+voice; the confirmation's ``<cond>`` is the block's words (IF, WHILE, NOT: Table B.1). A graph
+name that is not found exactly is matched to the one saved graph whose name is close in words
+("run find and remind me of a meeting", Figure 5.4).
+
+Beyond the thesis: "what can you do", "what have you learned", "show me X", "undo" (the last edit,
+whatever it was: an edit history), "never mind", "I will change X" with "delete step N" /
+"insert <step> before step N", bulk changes (§9.2: "change every say to have the text hi",
+"in greet, change rotate to 90 degrees", confirmed first, undoable), and "stop", which halts
 a graph started from dialogue even while :meth:`parse_input_text` is busy running it in another
 thread. :meth:`parse_input_text` never raises: every problem becomes a reply, and a primitive that
 raises leaves the state unchanged.
@@ -21,14 +29,16 @@ and taig_ros substitutes one that asks an executor node to run them.
 """
 from __future__ import annotations
 
+import difflib
 import enum
 import os
+import re
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
-from .blocks import node_spec
+from .blocks import Block, NodeForm, Words, blocks, node_spec
 from .cancel import CANCELLED, CancelToken, reset_current, set_current
 from .errors import GraphNameError, TaigError
 from .executor import Outcome, RunResult
@@ -67,14 +77,41 @@ class GraphRunner(Protocol):
 
 
 @dataclass
-class _Pending:
-    """A node queued for confirmation (the thesis's PT_Q)."""
+class _Change:
+    """A bulk change queued for confirmation: graph ``name``'s nodes become ``nodes``."""
 
-    node_type: NodeType
+    name: str
+    old: Graph
+    nodes: list[Node]
+    steps: str
+    saved: bool  # a saved graph changed from WAITING (saved on yes), not the one being built
+
+
+@dataclass
+class _Pending:
+    """A node queued for confirmation (the thesis's PT_Q), or a bulk change."""
+
+    node_type: NodeType | None
     pid: str | None = None
     args: tuple[Any, ...] = ()
     negate: bool = False
-    words: str = ""
+    cond: str = ""  # the <cond> of confirm_new_primitive
+    name: str = ""  # its <name>
+    change: _Change | None = None
+
+    @property
+    def words(self) -> str:
+        return " ".join(w for w in (self.cond, self.name) if w)
+
+
+@dataclass
+class _Edit:
+    """One entry of the edit history: the graph as it was before the edit, and the undo reply."""
+
+    nodes: list[Node]
+    halt: Node | None
+    reply: str
+    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def _strip_quotes(value: Any) -> Any:
@@ -120,6 +157,8 @@ class InteractiveManager(Manager):
         self.runner: GraphRunner = runner or LocalGraphRunner(self)
         self.on_saved = on_saved
         self._editing = False
+        self._edits: list[_Edit] = []  # the graph being built or changed
+        self._saved_edits: list[tuple[str, Graph, str]] = []  # saved graphs changed from WAITING
         self._state_lock = threading.RLock()
         self._running_name: str | None = None
         self._direct: tuple[str, CancelToken] | None = None  # a primitive said in dialogue, running
@@ -167,6 +206,10 @@ class InteractiveManager(Manager):
             return self._ask_to_learn(m.group(1))
         if m := p.match("edit_graph", text):
             return self._start_editing(m.group(1))
+        if p.match("undo", text):
+            return self._undo_saved()
+        if (m := p.match("change_steps", text)) and (reply := self._change_steps(m)) is not None:
+            return reply
         if m := p.match("run_ig", text):
             return self._run_graph(m.group(1))
         common = self._common(text)
@@ -178,6 +221,7 @@ class InteractiveManager(Manager):
         if self.p.match("confirm_pos", text):
             self.create_new_ig(self.ig_name)
             self._editing = False
+            self._edits = []
             self.state = IMState.LEARN_WAITING
             return self.p.yes_learn
         if self.p.match("confirm_neg", text):
@@ -199,6 +243,8 @@ class InteractiveManager(Manager):
             return self._delete_step(int(m.group(1)))
         if m := p.match("insert_step", text):
             return self._insert_step(m.group("cmd"), int(m.group("n")))
+        if (m := p.match("change_steps", text)) and (reply := self._change_steps(m)) is not None:
+            return reply
         common = self._common(text)
         if common is not None:
             return common
@@ -207,17 +253,22 @@ class InteractiveManager(Manager):
             return pending
         self.pt_q = pending
         self.state = IMState.CONFIRM_ADD
-        return p.reply("confirm_new_primitive", cond="", name=pending.words.rstrip("?"))
+        return p.reply("confirm_new_primitive", cond=pending.cond, name=pending.name.rstrip("?"))
 
     def _confirm_add(self, text: str) -> str:
+        pending = self.pt_q
         if self.p.match("confirm_pos", text):
-            pending = self.pt_q
-            self._append(pending)
             self.pt_q = None
+            if pending.change is not None:
+                return self._apply_change(pending.change)
+            self._append(pending)
             self.state = IMState.LEARN_WAITING
             return self.p.new_primitive_confirmed_pos
         if self.p.match("confirm_neg", text):
             self.pt_q = None
+            if pending.change is not None and pending.change.saved:
+                self.state = IMState.WAITING
+                return self.p.no_learn
             self.state = IMState.LEARN_WAITING
             return self.p.new_primitive_confirmed_neg
         return self.p.unclear_confirm
@@ -242,6 +293,7 @@ class InteractiveManager(Manager):
         self.ig_name = None
         self.pt_q = None
         self._editing = False
+        self._edits = []
 
     _UNCLEAR = {IMState.WAITING: "unclear_waiting", IMState.CONFIRM_LEARN: "unclear_confirm",
                 IMState.LEARN_WAITING: "unclear_learn", IMState.CONFIRM_ADD: "unclear_confirm"}
@@ -261,26 +313,42 @@ class InteractiveManager(Manager):
         self.state = IMState.CONFIRM_LEARN
         return self.p.reply("build_new_graph", name=spoken.strip())
 
+    def _find_graph(self, spoken: str) -> str | None:
+        """The saved graph ``spoken`` names: exactly, else the one name close to it in words
+        (speech drops and adds small words); None when there is none. Raises GraphNameError
+        for a name that cannot be a graph's."""
+        name = self._graph_name(spoken)
+        if self.store.exists(name):
+            return name
+        words = name.split("_")
+        scored = sorted(((difflib.SequenceMatcher(None, words, other.split("_")).ratio(), other)
+                         for other in self.store.names()), reverse=True)
+        if scored and scored[0][0] >= 0.8 and (len(scored) == 1 or scored[0][0] - scored[1][0] >= 0.1):
+            return scored[0][1]
+        return None
+
     def _start_editing(self, spoken: str) -> str:
         try:
-            name = self._graph_name(spoken)
+            name = self._find_graph(spoken) or self._graph_name(spoken)
             graph = self.store.load(name)
         except TaigError as exc:
             return self.p.reply("exec_graph_fail", prim_id=spoken) + f" ({exc})"
         self.ig = graph
         self.ig_name = name
         self._editing = True
+        self._edits = []
         self.state = IMState.LEARN_WAITING
         return self.p.reply("editing", name=name, steps=self.describe_graph(graph))
 
     # --- running ----------------------------------------------------------------------------
     def _run_graph(self, spoken: str) -> str:
         try:
-            name = self._graph_name(spoken)
+            found = self._find_graph(spoken)
         except GraphNameError as exc:
             return self.p.reply("bad_name", name=spoken, problem=exc)
-        if not self.store.exists(name):
-            return self.p.reply("exec_graph_fail", prim_id=name)
+        if found is None:
+            return self.p.reply("exec_graph_fail", prim_id=self._graph_name(spoken))
+        name = found
         with self._running_lock:
             if self._running_name is not None:
                 return self.p.reply("busy_running", name=self._running_name)
@@ -346,7 +414,9 @@ class InteractiveManager(Manager):
         try:
             value = self._call_primitive(prim, args, desc)
         except Exception as exc:  # noqa: BLE001 - reported to the speaker
-            return self.p.reply("primitive_raised", desc=desc, error=f"{type(exc).__name__}: {exc}")
+            error = f"{type(exc).__name__}: {exc}"
+            return (self.p.reply("exec_prim_fail", prim_id=prim.pid, desc=desc, error=error) + " "
+                    + self.p.reply("primitive_raised", desc=desc, error=error))
         return self._PRIMITIVE_REPLIES[prim.kind](self.p, desc, value)
 
     _PRIMITIVE_REPLIES: dict[PrimitiveKind, Callable[[BuilderPhrases, str, Any], str]] = {
@@ -392,41 +462,27 @@ class InteractiveManager(Manager):
         return tuple(_strip_quotes(a) for a in prim.parse_args(text))
 
     def _understand_step(self, text: str) -> _Pending | str:
-        """The node ``text`` asks for, or the reply explaining why there is none."""
+        """The node ``text`` asks for, or the reply explaining why there is none: the blocks'
+        own words first (registration order), then "run X", then the action primitives."""
         p = self.p
-        for phrase, node_type, words in (("h_while_cond", NodeType.WHILE, "start a while loop"),
-                                         ("h_if_cond", NodeType.IF, "start an IF condition")):
-            if m := p.match(phrase, text):
-                cmd = m.group("cmd")
-                prim = self._match_primitive(cmd, PrimitiveKind.CONDITION)
-                if prim is None:
-                    return (f"I don't know a condition called '{cmd}'. "
-                            + p.unclear_learn)
-                args = self._parse_args(prim, cmd)
-                negate = bool(m.group("neg"))
-                desc = prim.describe(args)
-                if not prim.accepts(len(args)):
-                    return p.reply("wrong_arguments", desc=desc, prim_id=prim.pid,
-                                   arity=prim.arity_text(), count=len(args))
-                label = "negated condition" if negate else "condition"
-                return _Pending(node_type, prim.pid, args, negate, f"{words} with {label} '{desc}'")
-        if p.match("h_else", text):
-            return _Pending(NodeType.ELSE, words="add an ELSE clause to the IF condition")
-        if p.match("h_end_if", text):
-            return _Pending(NodeType.END_IF, words="end the IF condition")
-        if p.match("h_end_loop", text):
-            return _Pending(NodeType.END_WHILE, words="end the loop")
+        for block in blocks():
+            if block.words is None:
+                continue
+            for form in block.forms:
+                words = block.words_for(form.name)
+                if m := p.match(words.said, text, words.pattern):
+                    return self._block_step(block, form, words, m)
         if m := p.match("run_ig", text):
             try:
-                name = self._graph_name(m.group(1))
+                name = self._find_graph(m.group(1))
             except GraphNameError as exc:
                 return p.reply("bad_name", name=m.group(1), problem=exc)
-            if not self.store.exists(name):
+            if name is None:
                 return p.reply("new_run_graph_not_exist",
-                               location=self.store.path_for(name))
+                               location=self.store.path_for(self._graph_name(m.group(1))))
             run_pid = self.library.run_ig_name if self.library is not None else "run_ig"
             return _Pending(NodeType.ACTION, run_pid, (name,),
-                            words=p.reply("confirm_add_run_graph_name", name=name))
+                            name=p.reply("confirm_add_run_graph_name", name=name))
         prim = self._match_primitive(text, PrimitiveKind.ACTION)
         if prim is None:
             return p.unclear_learn
@@ -435,22 +491,82 @@ class InteractiveManager(Manager):
         if not prim.accepts(len(args)):
             return p.reply("wrong_arguments", desc=desc, prim_id=prim.pid,
                            arity=prim.arity_text(), count=len(args))
-        return _Pending(NodeType.ACTION, prim.pid, args, words=desc)
+        return _Pending(NodeType.ACTION, prim.pid, args, name=self._step_words(desc))
+
+    def _step_words(self, desc: str) -> str:
+        """An action's description as the <name> of a confirmation: a question ("when is my
+        meeting?") is not something to do, so it becomes "answer '...'"."""
+        desc = desc.strip()
+        if desc.endswith("?"):
+            return self.p.reply("confirm_question", desc=desc.rstrip("?").strip())
+        return desc
+
+    def _block_step(self, block: type[Block], form: NodeForm, words: Words,
+                    m: re.Match) -> _Pending | str:
+        """The node of ``form`` said as ``m``: its primitive (group ``cmd``), negation (``neg``)
+        and arguments, with the block's words for the confirmation."""
+        p = self.p
+        groups = m.groupdict()
+        negate = form.negatable and bool(groups.get("neg"))
+        pid, args, what = None, (), ""
+        if form.takes_primitive:
+            cmd = (groups.get("cmd") or "").strip()
+            prim = self._match_primitive(cmd, form.primitive)
+            if prim is None:
+                kind = "a condition" if form.takes_condition else "an action"
+                return f"I don't know {kind} called '{cmd}'. " + p.unclear_learn
+            args = self._parse_args(prim, cmd)
+            what = prim.describe(args)
+            if not prim.accepts(len(args)):
+                return p.reply("wrong_arguments", desc=what, prim_id=prim.pid,
+                               arity=prim.arity_text(), count=len(args))
+            pid = prim.pid
+        elif form.carries_args:
+            args = block.args_from_words(form.name, m)
+        node_type = NodeType(form.name)
+        try:
+            node = Node(0, node_type, pid, args, negate)
+        except (ValueError, TaigError) as exc:
+            return f"I cannot add that: {exc}. " + p.unclear_learn
+        template = p.text(words.confirm, words.confirm_words)
+        if template is None:  # the block's own description stands for the confirmation
+            return _Pending(node_type, pid, node.args, negate, cond=block.describe(node, what))
+        cond = p.fill(template, {"not": p.cond_not if negate else "",
+                                 "args": " ".join(str(a) for a in node.args)})
+        return _Pending(node_type, pid, node.args, negate, cond=cond,
+                        name=f"'{what}'" if form.takes_primitive else "")
 
     @staticmethod
     def _node(pending: _Pending, index: int) -> Node:
         return Node(index, pending.node_type, pending.pid, pending.args, pending.negate)
 
     def _append(self, pending: _Pending) -> None:
-        self.ig.nodes.append(self._node(pending, len(self.ig.nodes)))
+        node = self._node(pending, len(self.ig.nodes))
+        self._record(self.p.reply("undone", n=len(self.ig.nodes) + 1, desc=self.describe_node(node)))
+        self.ig.nodes.append(node)
 
     # --- editing ----------------------------------------------------------------------------
+    def _record(self, reply: str) -> None:
+        """Remember the graph as it is now, before an edit; ``reply`` is what undo will say."""
+        self._edits.append(_Edit(list(self.ig.nodes), self.ig.halt_condition, reply))
+
     def _undo(self) -> str:
-        if not self.ig.nodes:
+        if not self._edits:
             return self.p.nothing_to_undo
-        n = len(self.ig.nodes)
-        node = self.ig.remove_node(n - 1)
-        return self.p.reply("undone", n=n, desc=self.describe_node(node))
+        edit = self._edits.pop()
+        self.ig.nodes[:] = edit.nodes
+        self.ig.halt_condition = edit.halt
+        return edit.reply
+
+    def _undo_saved(self) -> str:
+        """Undo, in WAITING: put back the saved graph a bulk change changed last."""
+        if not self._saved_edits:
+            return self.p.nothing_to_undo
+        name, old, reply = self._saved_edits.pop()
+        self.store.save(name, old)
+        if self.on_saved is not None:
+            self.on_saved(name, old)
+        return reply
 
     def _step_index(self, n: int) -> int | str:
         if not 1 <= n <= len(self.ig.nodes):
@@ -461,8 +577,10 @@ class InteractiveManager(Manager):
         index = self._step_index(n)
         if isinstance(index, str):
             return index
-        node = self.ig.remove_node(index)
-        return self.p.reply("step_deleted", n=n, desc=self.describe_node(node))
+        desc = self.describe_node(self.ig.nodes[index])
+        self._record(self.p.reply("undone_delete", n=n, desc=desc))
+        self.ig.remove_node(index)
+        return self.p.reply("step_deleted", n=n, desc=desc)
 
     def _insert_step(self, cmd: str, n: int) -> str:
         index = self._step_index(n)
@@ -471,8 +589,139 @@ class InteractiveManager(Manager):
         pending = self._understand_step(cmd)
         if isinstance(pending, str):
             return pending
-        self.ig.insert_node(index, self._node(pending, index))
+        node = self._node(pending, index)
+        self._record(self.p.reply("undone", n=n, desc=self.describe_node(node)))
+        self.ig.insert_node(index, node)
         return self.p.reply("step_inserted", n=n, desc=pending.words)
+
+    # --- bulk changes (§9.2) ----------------------------------------------------------------
+    def _change_steps(self, m: re.Match) -> str | None:
+        """"[in G,] change [every] <primitive> to <value>": ask to give every step of G that
+        uses the primitive the new arguments. None when <primitive> names no primitive, so the
+        utterance is understood as usual."""
+        p = self.p
+        target, value = m.group("target").strip(), m.group("value").strip()
+        spoken_graph = m.group("graph")
+        if self.state is IMState.LEARN_WAITING:
+            graph, name, saved = self.ig, self.ig_name, False
+            if spoken_graph:
+                try:
+                    other = self._find_graph(spoken_graph) or self._graph_name(spoken_graph)
+                except GraphNameError as exc:
+                    return p.reply("bad_name", name=spoken_graph, problem=exc)
+                if other != name:
+                    return p.reply("change_other_graph", name=name, other=other)
+        else:
+            if not spoken_graph:
+                return None if self._primitive_named(target, None) is None else \
+                    p.change_which_graph
+            try:
+                name = self._find_graph(spoken_graph)
+            except GraphNameError as exc:
+                return p.reply("bad_name", name=spoken_graph, problem=exc)
+            if name is None:
+                return p.reply("exec_graph_fail", prim_id=self._graph_name(spoken_graph))
+            graph, saved = self.store.load(name), True
+        prim = self._primitive_named(target, graph)
+        if prim is None:
+            return None
+        indices = [i for i, n in enumerate(graph.nodes) if n.pid == prim.pid]
+        if not indices:
+            return p.reply("nothing_to_change", name=name, target=target)
+        new_args = self._new_args(prim, target, value, graph.nodes[indices[0]].args)
+        if isinstance(new_args, str):
+            return p.reply("cannot_change", target=target, value=value, problem=new_args)
+        nodes, changes = list(graph.nodes), []
+        for i in indices:
+            old = graph.nodes[i]
+            try:
+                new = replace(old, args=new_args)
+            except (ValueError, TaigError) as exc:
+                return p.reply("cannot_change", target=target, value=value, problem=exc)
+            if new.args != old.args:
+                nodes[i] = new
+                changes.append(f"step {i + 1} from {self.describe_node(old)} to "
+                               f"{self.describe_node(new)}")
+        if not changes:
+            return p.reply("nothing_to_change", name=name, target=f"{target} in another way")
+        steps = f"{len(changes)} step" + ("s" if len(changes) != 1 else "")
+        self.pt_q = _Pending(None, change=_Change(name, graph.copy(), nodes, steps, saved))
+        self.state = IMState.CONFIRM_ADD
+        return p.reply("confirm_change", name=name, changes="; ".join(changes))
+
+    def _primitive_named(self, target: str, graph: Graph | None) -> Primitive | None:
+        """The primitive ``target`` names: its id or human name (a plural too), else one that
+        the graph uses and whose matchFn accepts ``target``."""
+        if self.library is None:
+            return None
+        words = " ".join(target.lower().replace("_", " ").split())
+        words = re.sub(r"^(?:the|a|an) ", "", words)
+        used = {n.pid for n in graph.nodes} if graph is not None else set()
+        prims = sorted(self.library.primitives(), key=lambda q: q.pid not in used)
+        for prim in prims:
+            names = {prim.pid.lower().replace("_", " "), prim.human_name.lower()}
+            if words in names or words.removesuffix("s") in names or \
+                    words.removesuffix("es") in names:
+                return prim
+        for prim in prims:
+            if prim.pid in used:
+                try:
+                    if prim.matches(target):
+                        return prim
+                except Exception:  # noqa: BLE001 - a broken match function just does not match
+                    continue
+        return None
+
+    def _new_args(self, prim: Primitive, target: str, value: str,
+                  old: tuple[Any, ...]) -> tuple[Any, ...] | str:
+        """The arguments ``value`` gives ``prim``: "have the <parameter> <value>" sets one
+        argument; otherwise the primitive's own words ("rotate" + "90 degrees"); the reason
+        as a string when neither works."""
+        if m := self.p.match("change_param", value):
+            param = m.group("param").strip().lower().replace(" ", "_")
+            names = list(prim.param_names)
+            if param in names:
+                index = names.index(param)
+            elif len(old) == 1 or prim.max_args == 1:
+                index = 0
+            else:
+                return (f"'{prim.pid}' has no parameter called '{m.group('param')}' "
+                        f"(it takes {', '.join(names) or 'no named parameters'})")
+            args = list(old) + [""] * (index + 1 - len(old))
+            args[index] = _strip_quotes(m.group("value").strip())
+            return tuple(args)
+        for said in (f"{target} {value}", f"{prim.pid.replace('_', ' ')} {value}",
+                     f"{prim.human_name} {value}", value):
+            try:
+                if prim.matches(said):
+                    args = self._parse_args(prim, said)
+                    if prim.accepts(len(args)):
+                        return args
+            except Exception:  # noqa: BLE001 - a broken match function just does not match
+                continue
+        if prim.accepts(1) and not prim.accepts(0) and len(old) <= 1:
+            return (_strip_quotes(value),)
+        return f"'{prim.pid}' does not take '{value}' (say it as you would add the step)"
+
+    def _apply_change(self, change: _Change) -> str:
+        p = self.p
+        undo = p.reply("undone_change", steps=change.steps, name=change.name)
+        if not change.saved:
+            self._record(undo)
+            self.ig.nodes[:] = change.nodes
+            self.state = IMState.LEARN_WAITING
+            return p.reply("change_done", steps=change.steps, name=change.name)
+        self.state = IMState.WAITING
+        graph = change.old.copy()
+        graph.nodes[:] = change.nodes
+        problems = validate(graph, self.library, self.store) if self.library is not None else []
+        if problems:
+            return p.reply("graph_invalid", name=change.name, problem=problems[0].message)
+        self.store.save(change.name, graph)
+        if self.on_saved is not None:
+            self.on_saved(change.name, graph)
+        self._saved_edits.append((change.name, change.old, undo))
+        return p.reply("change_done", steps=change.steps, name=change.name)
 
     def _finish_learning(self) -> str:
         graph, name = self.ig, self.ig_name

@@ -47,10 +47,10 @@ FIGURE_5_4 = [
     ("Yes", "Ok, I am ready to learn. What is first?"),
     ("Run spin search", "I should run the graph spin_search?"),
     ("Yes", "Ok, what's next?"),
-    ("State meeting time", "I should when is my meeting?"),
+    ("State meeting time", "I should answer 'when is my meeting'?"),
     ("Yes", "Ok, what's next?"),
     ("Done learning", "I have learned find_me_and_remind_me_of_a_meeting."),
-    ("Run find me and remind me of a meeting",
+    ("Run find and remind me of a meeting",  # the thesis's words: "me" is missing
      "Finished running find_me_and_remind_me_of_a_meeting (completed)."),
     ("Thank you.", "Executed 'you are welcome'."),
 ]
@@ -124,7 +124,8 @@ def test_primitive_raising_in_waiting_leaves_state_unchanged(pepper):
     assert "don't understand" in reply  # not a number: no match at all
     im.library.get("rotate").fn = lambda memory, d, r: 1 / 0
     reply = im.parse_input_text("rotate left 1 radians")
-    assert reply.startswith("I tried to rotate left 1 radians, but it failed: ZeroDivisionError")
+    assert reply.startswith("Could not find or run primitive rotate. I tried to rotate left 1 "
+                            "radians, but it failed: ZeroDivisionError")
     assert im.state is IMState.WAITING
 
 
