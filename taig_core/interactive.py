@@ -114,6 +114,11 @@ class _Edit:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
+_QUESTION = re.compile(r"(?:when|what|who|whom|whose|where|why|how|which|is|are|am|do|does|did|"
+                       r"can|could|will|would|shall|should)\b", re.IGNORECASE)
+"""The first word of a question: such a description is answered, not done."""
+
+
 def _strip_quotes(value: Any) -> Any:
     if isinstance(value, str) and len(value) >= 2 and value[0] == value[-1] and value[0] in "\"'":
         return value[1:-1].strip()
@@ -497,7 +502,7 @@ class InteractiveManager(Manager):
         """An action's description as the <name> of a confirmation: a question ("when is my
         meeting?") is not something to do, so it becomes "answer '...'"."""
         desc = desc.strip()
-        if desc.endswith("?"):
+        if desc.endswith("?") or _QUESTION.match(desc):
             return self.p.reply("confirm_question", desc=desc.rstrip("?").strip())
         return desc
 
