@@ -8,7 +8,7 @@ A state machine (Figure 5.1) over four states, driven by :class:`BuilderPhrases`
 * LEARN_WAITING — "done learning" validates and saves the graph (atomically, in ``ig_dir``);
   "if ...", "while ...", "else", "end if", "end loop", "run X" (only if X exists) and primitives
   are queued for confirmation.
-* CONFIRM_ADD — yes adds the queued node, no drops it.
+* CONFIRM_ADD — yes adds the queued node (or makes the queued bulk change), no drops it.
 
 The words for IF, WHILE and any registered block come from the block classes
 (:attr:`taig_core.blocks.Block.words`), so a block added with ``register_block`` can be taught by
@@ -22,7 +22,7 @@ whatever it was: an edit history), "never mind", "I will change X" with "delete 
 "in greet, change rotate to 90 degrees", confirmed first, undoable), and "stop", which halts
 a graph started from dialogue even while :meth:`parse_input_text` is busy running it in another
 thread. :meth:`parse_input_text` never raises: every problem becomes a reply, and a primitive that
-raises leaves the state unchanged.
+raises is answered with ``exec_prim_fail`` and leaves the state unchanged.
 
 Graphs are run through a :class:`GraphRunner`; the default runs them here with the core executor,
 and taig_ros substitutes one that asks an executor node to run them.
@@ -272,7 +272,7 @@ class InteractiveManager(Manager):
         if self.p.match("confirm_neg", text):
             self.pt_q = None
             if pending.change is not None and pending.change.saved:
-                self.state = IMState.WAITING
+                self._reset()
                 return self.p.no_learn
             self.state = IMState.LEARN_WAITING
             return self.p.new_primitive_confirmed_neg
@@ -606,7 +606,7 @@ class InteractiveManager(Manager):
         utterance is understood as usual."""
         p = self.p
         target, value = m.group("target").strip(), m.group("value").strip()
-        spoken_graph = m.group("graph")
+        spoken_graph = m.groupdict().get("graph")
         if self.state is IMState.LEARN_WAITING:
             graph, name, saved = self.ig, self.ig_name, False
             if spoken_graph:
@@ -651,6 +651,8 @@ class InteractiveManager(Manager):
             return p.reply("nothing_to_change", name=name, target=f"{target} in another way")
         steps = f"{len(changes)} step" + ("s" if len(changes) != 1 else "")
         self.pt_q = _Pending(None, change=_Change(name, graph.copy(), nodes, steps, saved))
+        if saved:  # while it is confirmed, the graph being changed is the one shown
+            self.ig, self.ig_name = graph, name
         self.state = IMState.CONFIRM_ADD
         return p.reply("confirm_change", name=name, changes="; ".join(changes))
 
@@ -716,7 +718,7 @@ class InteractiveManager(Manager):
             self.ig.nodes[:] = change.nodes
             self.state = IMState.LEARN_WAITING
             return p.reply("change_done", steps=change.steps, name=change.name)
-        self.state = IMState.WAITING
+        self._reset()
         graph = change.old.copy()
         graph.nodes[:] = change.nodes
         problems = validate(graph, self.library, self.store) if self.library is not None else []
@@ -763,11 +765,12 @@ class InteractiveManager(Manager):
         halt = ""
         if graph.halt_condition is not None:
             halt = f" It stops as soon as {self.describe_node(graph.halt_condition)}."
-        return f"It has {len(graph.nodes)} steps: {steps}.{halt}"
+        end = "" if steps[-1:] in ".?!" else "."
+        return f"It has {len(graph.nodes)} steps: {steps}{end}{halt}"
 
     def _show(self, spoken: str) -> str:
         try:
-            name = self._graph_name(spoken)
+            name = self._find_graph(spoken) or self._graph_name(spoken)
             graph = self.store.load(name)
         except TaigError as exc:
             return f"I cannot show '{spoken}': {exc}"

@@ -226,6 +226,8 @@ def test_close_graph_names_resolve_only_when_one_name_is_close(tmp_path):
     assert im.parse_input_text("run find and remind me of a meeting").startswith(
         "Finished running find_me_and_remind_me_of_a_meeting")
     assert im.parse_input_text("run remind") == "Could not find or run graph remind."
+    assert im.parse_input_text("show me find and remind me of a meeting") == (
+        "find_me_and_remind_me_of_a_meeting: It has 1 steps: step 1: say 'hi'.")
     g = Graph("find_and_remind_me_of_a_meeting_now")
     g.add_action("say", ["hi"])
     im.store.save(g.name, g)  # now two names are equally close: none is guessed
@@ -428,8 +430,9 @@ def test_in_greet_change_rotate_from_waiting_saves_and_undo_restores(tmp_path):
     im.on_saved = lambda name, graph: saved.append((name, [n.args for n in graph.nodes]))
     assert im.parse_input_text("in greet, change rotate to 90 degrees") == (
         "In greet, I should change step 2 from rotate 45 degrees to rotate 90 degrees?")
+    assert (im.state, im.ig_name, len(im.ig.nodes)) == (IMState.CONFIRM_ADD, "greet", 2)
     assert im.parse_input_text("yes") == "Ok, I changed 1 step of greet."
-    assert im.state is IMState.WAITING
+    assert (im.state, im.ig_name) == (IMState.WAITING, None)
     assert [n.args for n in im.store.load("greet").nodes] == [("hello",), ("90", "degrees")]
     assert im.parse_input_text("undo") == "I changed 1 step of greet back."
     assert [n.args for n in im.store.load("greet").nodes] == [("hello",), ()]
