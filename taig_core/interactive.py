@@ -416,12 +416,16 @@ class InteractiveManager(Manager):
                                 arity=prim.arity_text(), count=len(args))
         if prim.runs_graph:
             return self._run_graph(str(args[0])) if args else self.p.unclear_waiting
+        token = CancelToken()
         try:
-            value = self._call_primitive(prim, args, desc)
+            value = self._call_primitive(prim, args, desc, token)
         except Exception as exc:  # noqa: BLE001 - reported to the speaker
             error = f"{type(exc).__name__}: {exc}"
-            return (self.p.reply("exec_prim_fail", prim_id=prim.pid, desc=desc, error=error) + " "
-                    + self.p.reply("primitive_raised", desc=desc, error=error))
+            raised = self.p.reply("primitive_raised", desc=desc, error=error)
+            if token.cancelled:  # stopped on request ("stop"): it ran, and did not fail by itself
+                return raised
+            return self.p.reply("exec_prim_fail", prim_id=prim.pid, desc=desc, error=error) + \
+                " " + raised
         return self._PRIMITIVE_REPLIES[prim.kind](self.p, desc, value)
 
     _PRIMITIVE_REPLIES: dict[PrimitiveKind, Callable[[BuilderPhrases, str, Any], str]] = {
@@ -430,12 +434,12 @@ class InteractiveManager(Manager):
             "exec_cond_result", desc=desc, result="yes" if value else "no"),
     }
 
-    def _call_primitive(self, prim: Primitive, args: tuple[Any, ...], desc: str) -> Any:
+    def _call_primitive(self, prim: Primitive, args: tuple[Any, ...], desc: str,
+                        token: CancelToken) -> Any:
         """Call a primitive said in dialogue, as the executor would: with a cancel token that
         "stop" fires — passed as ``token=`` when the primitive declares it
         (``prim.takes_token``), and current (:func:`~taig_core.cancel.current_token`) for
         primitives that ask for it, such as a remote library's."""
-        token = CancelToken()
         with self._running_lock:
             self._direct = (desc, token)
         current = set_current(token)

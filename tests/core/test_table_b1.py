@@ -355,6 +355,30 @@ def test_exec_prim_fail_is_sent_when_a_primitive_fails(tmp_path):
     assert im.parse_input_text("say hi") == "Executed 'say 'hi''."
 
 
+def test_a_primitive_stopped_on_request_is_not_a_failure(tmp_path):
+    import threading
+
+    from taig_core import PrimitiveLibrary
+
+    started = threading.Event()
+
+    def drive(memory, *, token):
+        started.set()
+        token.wait(10.0)
+        raise RuntimeError("stopped early")
+
+    im = InteractiveManager(PrimitiveLibrary([ActionPrimitive(
+        "drive", drive, "Drive", "drive on", match_re_or_fn="drive")]), DefaultMemory(),
+        ig_dir=tmp_path)
+    replies: list[str] = []
+    speaker = threading.Thread(target=lambda: replies.append(im.parse_input_text("drive")))
+    speaker.start()
+    assert started.wait(10)
+    assert im.parse_input_text("stop") == "Stopping drive on."
+    speaker.join(10)
+    assert replies == ["I tried to drive on, but it failed: RuntimeError: stopped early"]
+
+
 # --- undo: the last edit, whatever it was ----------------------------------------------------------
 class SectionLibrary(Figure52Library):
     """Figure 5.2 plus §5.1.1's ROTATE (degrees or radians) and a bare "rotate"."""
