@@ -90,7 +90,9 @@ def test_stop_cancels_a_long_local_primitive_while_remote_calls_are_served(robot
 
 def test_a_failing_local_primitive_is_answered_with_its_reason(robot):
     reply = robot.probe.say("fail badly")
-    assert reply and reply[0].startswith("I tried to Raise an error"), reply
+    # Table B.1's exec_prim_fail first, then the reason
+    assert reply and reply[0].startswith(
+        "Could not find or run primitive fail. I tried to Raise an error"), reply
     assert "RuntimeError: badly" in reply[0] and "in this process" in reply[0], reply
 
 
