@@ -41,8 +41,8 @@ taken, in order, once it ends. So a dialogue turn costs no thread hand-off and n
 between threads. Dropped: detaching the turn from the spinning (a standby thread spins while the
 turn thread waits for the answer on an event; py-spy and timestamps showed the standby's
 wait-set rebuilds and the wake-up of the turn thread on the turn's critical path), and before
-that a dialogue worker fed by the spinning thread (one more hand-off per utterance). Outside a
-relay spinner (a MultiThreadedExecutor, a test's own executor) the dialogue thread takes turns.
+that a dialogue worker fed by the spinning thread (one more hand-off per utterance). An utterance
+taken by an executor no relay spins is refused loudly (docs/decisions/threading.md).
 Measured with ros_bench, alternating runs of the two designs on this shared 2-core machine: the
 turn's own cost beyond its two round trips, (d)-(a)-(c), went from 1.18–1.53 ms to 0.67–0.94 ms
 (no added load), and (d) from 3.23–3.40x to 2.59–2.68x a plain Trigger; plain rclpy itself, relaying
@@ -92,7 +92,7 @@ from taig_ros.nodes.parameters import (
     string_param,
 )
 from taig_ros.nodes.teaching import TeachingPublisher
-from taig_ros.runtime import hand_over, on_spinning_thread, wait_until
+from taig_ros.runtime import NotSpinning, on_spinning_thread, wait_until
 from taig_ros.transport.endpoints import (
     LeanNode,
     Rejections,
@@ -358,7 +358,6 @@ class InteractiveManagerNode(LeanNode):
         # The spinning thread queues utterances; turns are taken in order under _turn.
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._turn = threading.Lock()
-        self._pending = threading.Event()  # wakes the dialogue thread
         self._utterance_sub = self.create_subscription(
             String, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
             names.DIALOGUE_UTTERANCE.qos.to_profile(), callback_group=self._group)
@@ -366,9 +365,6 @@ class InteractiveManagerNode(LeanNode):
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,
                                            callback_group=self._group)
-        self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue",
-                                          daemon=True)
-        self._dialogue.start()
         self.get_logger().info(f"interactive manager ready: library {backend.target}, graphs in "
                                f"{graph_dir}")
 
@@ -385,15 +381,14 @@ class InteractiveManagerNode(LeanNode):
 
     def _queue_utterance(self, msg: String) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
+        if not on_spinning_thread():
+            raise NotSpinning("the interactive manager's utterance was not taken by taig_ros's "
+                              "spinning relay (spin it with taig_ros.runtime)")
         answered = self._stop_turn_call(msg.data) if self._turn.locked() else None
         self._utterances.put(answered or msg.data)
         if self._turn.locked():  # after the put: a taker that just ended sees the item
             return
-        if on_spinning_thread():
-            self._take_turns()  # here: its waits spin the node (runtime.wait_until)
-        else:
-            self._pending.set()
-            hand_over()
+        self._take_turns()  # here: its waits spin the node (runtime.wait_until)
 
     def _stop_turn_call(self, text: Any) -> _Answered | None:
         """During a turn: a "stop" fires the token of the primitive the turn runs, hosted or
@@ -463,18 +458,9 @@ class InteractiveManagerNode(LeanNode):
         self.latest_status = status
         self.runner.on_status(status)
 
-    def _dialogue_loop(self) -> None:
-        while not self.closing.is_set():
-            self._pending.wait(1.0)
-            self._pending.clear()
-            if not self.closing.is_set():
-                self._take_turns()
-
     def close(self) -> None:
-        """Stop the dialogue thread; shut down in-process libraries and memories."""
+        """End the turn being taken; shut down in-process libraries and memories."""
         self.closing.set()
-        self._pending.set()
-        self._dialogue.join(timeout=5.0)
         self._backends.close()
 
     # --- parameters ------------------------------------------------------------------------

@@ -35,9 +35,10 @@ Threads: the thread that takes a call from DDS decodes and registers it, hands t
 on (:func:`~taig_ros.runtime.detach`: a standby thread spins the node from then on) and runs
 the primitive and publishes its result itself, with no hand-off on the way. A long primitive
 holds one thread and never the others, so a condition polled while a 60 s action runs is
-answered at once. Outside a relay spinner (an executor of a test's own) calls go to a
-:class:`~taig_ros.runtime.WorkerPool`; when every thread is busy, a call is refused with the
-reason. Measured for issue 14 (ros_bench's proxied call, alternating runs on this shared
+answered at once. A call taken by a nested callback (one run while another waits in
+:func:`~taig_ros.runtime.wait_until`) runs on another thread of the relay
+(:func:`~taig_ros.runtime.run_detached`); when every thread is busy, a call is refused with the
+reason (docs/decisions/threading.md). Measured for issue 14 (ros_bench's proxied call, alternating runs on this shared
 2-core machine): running calls on the spinning thread without detaching at all gave the same
 medians, quiet (0.93–0.95 against 0.96–1.01 ms) and with two CPU-bound processes (1.09–1.20
 against 1.10–1.47 ms), so handing the spinning on costs a call nothing measurable and keeps
@@ -72,9 +73,9 @@ A hosted call is registered as a remote one is (:meth:`PrimitiveServer.call_here
 fires at its deadline (the manager's ``call_timeout``), on "stop" and at shutdown, and it runs
 off the spinning thread — the dialogue turn hands the spinning on
 (:func:`~taig_ros.runtime.detach`) and runs the primitive itself, exactly as a remote call is
-served, or, when it cannot (a nested callback), a worker runs it while the turn waits in
-:func:`~taig_ros.runtime.wait_until` (which goes on serving callbacks; a guard condition ends
-the wait). Remote calls (the executor's) are served meanwhile, on threads of their own, so a
+served, or, when it cannot (a nested callback), another thread of the relay runs it while the
+turn waits in :func:`~taig_ros.runtime.wait_until` (which goes on serving callbacks; a guard
+condition ends the wait). Remote calls (the executor's) are served meanwhile, on threads of their own, so a
 memory called at once by the dialogue and the executor sees what two remote callers cause
 today: concurrent calls, no lock.
 
@@ -115,7 +116,7 @@ from taig_interfaces_py import (
 from taig_ros.nodes.construction import build, build_library, setup_context
 from taig_ros.nodes.memory_snapshot import MemorySnapshotPublisher
 from taig_ros.nodes.parameters import DEFAULT_MEMORY, node_kwargs, string_param
-from taig_ros.runtime import PoolFull, WorkerPool, detach, hand_over, on_spinning_thread, wait_until
+from taig_ros.runtime import Busy, NotSpinning, detach, on_spinning_thread, run_detached, wait_until
 from taig_ros.transport.endpoints import (
     LeanNode,
     Rejections,
@@ -160,6 +161,11 @@ class _Reply:
         self.used = time.monotonic()
 
 
+def _refusal(exc: Exception) -> str:
+    """Why a call or match was not run: every thread busy, or a node spun the wrong way."""
+    return f"the primitive server is busy: {exc}" if isinstance(exc, Busy) else str(exc)
+
+
 class PrimitiveServer(LeanNode):
     """A node serving one library and one memory (both built with this node when they ask)."""
 
@@ -195,9 +201,8 @@ class PrimitiveServer(LeanNode):
         self.instance_id = uuid.uuid4().hex
         self.description = describe_library(library, memory, self.get_fully_qualified_name(),
                                             self.instance_id)
-        self.workers = WorkerPool("primitive")
         self._hosted_ids = itertools.count(1)
-        self._wake = self.create_guard_condition(lambda: None)  # a hosted call's worker is done
+        self._wake = self.create_guard_condition(lambda: None)  # a hosted call's thread is done
         self._running: dict[str, tuple[CancelToken, float]] = {}
         self._running_lock = threading.Lock()
         self._others: set[str] = set()
@@ -232,7 +237,6 @@ class PrimitiveServer(LeanNode):
             tokens = [token for token, _ in self._running.values()]
         for token in tokens:
             token.cancel(CANCELLED, "the primitive server is shutting down")
-        self.workers.close()
         try:
             self._lifecycles.shutdown()
         except LifecycleError as exc:  # shutting down: report and go on
@@ -281,20 +285,18 @@ class PrimitiveServer(LeanNode):
         token = CancelToken()
         with self._running_lock:
             self._running[call.request_id] = (token, call.deadline)
-        if detach():
-            self._serve(call, token, started, reply)
-            return
         try:
-            self.workers.submit(lambda: self._serve(call, token, started, reply))
-            hand_over()
-        except PoolFull as exc:
+            run_detached(lambda: self._serve(call, token, started, reply))
+        except (Busy, NotSpinning) as exc:
             with self._running_lock:
                 self._running.pop(call.request_id, None)
             self.get_logger().error(f"refused primitive '{call.pid}': {exc}")
             self._answer(reply, PrimitiveResult(
                 request_id=call.request_id, ok=False, pid=call.pid,
-                error=f"the primitive server is busy: {exc}; not run",
-                server_instance=self.instance_id), call.deadline)
+                error=f"{_refusal(exc)}; not run", server_instance=self.instance_id),
+                call.deadline)
+            if isinstance(exc, NotSpinning):
+                raise
 
     def _expire(self) -> None:
         """Fire the tokens of calls whose deadline has passed (their callers gave up); drop
@@ -415,7 +417,7 @@ class PrimitiveServer(LeanNode):
         ``timeout`` s away, so the deadline, a cancel and :meth:`close` fire its token. Never
         on the spinning thread: a caller holding it hands the spinning on
         (:func:`~taig_ros.runtime.detach`) and runs the primitive itself, or, when it cannot
-        (a nested callback), gives it to a worker and waits with
+        (a nested callback), gives it to another thread of the relay and waits with
         :func:`~taig_ros.runtime.wait_until`, which serves callbacks meanwhile.
         """
         token = token if token is not None else CancelToken()
@@ -427,7 +429,7 @@ class PrimitiveServer(LeanNode):
             if not on_spinning_thread() or detach():
                 ok, value, error = self._invoke(prim, args, token)
             else:
-                ok, value, error = self._on_worker(prim, args, token, deadline)
+                ok, value, error = self._elsewhere(prim, args, token, deadline)
         finally:
             with self._running_lock:
                 self._running.pop(key, None)
@@ -436,7 +438,7 @@ class PrimitiveServer(LeanNode):
                                   f"{self.get_fully_qualified_name()}, in this process)")
         return value
 
-    def _on_worker(self, prim: Any, args: tuple, token: CancelToken,
+    def _elsewhere(self, prim: Any, args: tuple, token: CancelToken,
                    deadline: float) -> tuple[bool, Any, str | None]:
         done = threading.Event()
         outcome: list[tuple[bool, Any, str | None]] = []
@@ -449,8 +451,8 @@ class PrimitiveServer(LeanNode):
                 self._wake.trigger()  # ends the caller's wait_until at once
 
         try:
-            self.workers.submit(job)
-        except PoolFull as exc:
+            run_detached(job)
+        except Busy as exc:
             return False, None, f"the primitive server is busy: {exc}; not run"
         # the deadline fires the token (_expire); then the primitive has CANCEL_GRACE to stop
         grace = max(0.0, deadline - time.time()) + CANCEL_GRACE
@@ -465,16 +467,13 @@ class PrimitiveServer(LeanNode):
         reply = self._reply_for(names.LIBRARY_MATCH_RESULT, request.reply_to)
         if reply is None:
             return
-        if detach():
-            self._match(request, reply)
-            return
         try:
-            self.workers.submit(lambda: self._match(request, reply))
-            hand_over()
-        except PoolFull as exc:
+            run_detached(lambda: self._match(request, reply))
+        except (Busy, NotSpinning) as exc:
             self._answer(reply, TextMatchResult(
-                request_id=request.request_id, ok=False,
-                error=f"the primitive server is busy: {exc}"), request.deadline)
+                request_id=request.request_id, ok=False, error=_refusal(exc)), request.deadline)
+            if isinstance(exc, NotSpinning):
+                raise
 
     def _match(self, request: TextMatchRequest, reply: _Reply) -> None:
         now = time.time()

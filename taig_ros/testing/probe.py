@@ -1,8 +1,10 @@
 """A test-side node that watches and drives the TAIG nodes over their real topics and services.
 
 It uses its own rclpy :class:`~rclpy.context.Context` (and domain id), so it neither needs nor
-disturbs the default context of the process it runs in, and spins in a background thread.
-Every wait has a timeout.
+disturbs the default context of the process it runs in, and spins in a background thread the
+way every node does (:class:`~taig_ros.runtime.SpinThread`). Its callbacks never block, so one
+thread takes them one at a time, in the order they came: a watched topic's messages are
+recorded in their order. Every wait has a timeout.
 """
 from __future__ import annotations
 
@@ -17,17 +19,6 @@ from taig_ros.transport.endpoints import wait_for_reader
 
 _NUMBERS = itertools.count(1)
 """Probes of one process get node names of their own (rosout warns of a name used twice)."""
-
-
-def _in_order() -> Any:
-    """A callback group for one watched topic: its messages are taken one at a time, in the
-    order they came. (The probe spins a MultiThreadedExecutor, and rclpy lets a subscription's
-    next message be taken as soon as the previous one is: in a shared reentrant group, a later
-    message's callback could append before an earlier one's under CPU load — seen: a burst's
-    reply 212 recorded before 211. Other topics, clients and services still run in parallel.)"""
-    from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-
-    return MutuallyExclusiveCallbackGroup()
 
 
 class Probe:
@@ -48,7 +39,7 @@ class Probe:
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = LeanNode(f"probe_{next(_NUMBERS)}", context=self.context)
-        self.group = ReentrantCallbackGroup()
+        self.group = ReentrantCallbackGroup()  # for entities a test adds to the probe's node
         self._cond = threading.Condition()
         self.statuses: list[Any] = []
         self.events: list[Any] = []
@@ -64,7 +55,7 @@ class Probe:
         self._watch(f"{self.ns}/{names.EXECUTOR_RUN_ANSWER.name}", names.EXECUTOR_RUN_ANSWER,
                     self.answers)
         self._text_watch(f"{self.ns}/{names.DIALOGUE_REPLY.name}", self.replies)
-        self.spin = SpinThread([self.node], num_threads=4, context=self.context)
+        self.spin = SpinThread([self.node], context=self.context)
 
     # --- watching --------------------------------------------------------------------------
     def _watch(self, topic: str, endpoint: Any, into: list[Any]) -> None:
@@ -80,8 +71,7 @@ class Probe:
                 self._cond.notify_all()
 
         self._subs.append(self.node.create_subscription(
-            self._String, topic, on_message, endpoint.qos.to_profile(),
-            callback_group=_in_order()))
+            self._String, topic, on_message, endpoint.qos.to_profile()))
 
     def watch(self, topic: str, endpoint: Any) -> list[Any]:
         """Collect every envelope of ``endpoint``'s payload type arriving on ``topic`` from
@@ -99,8 +89,7 @@ class Probe:
                 self._cond.notify_all()
 
         self._subs.append(self.node.create_subscription(
-            self._String, topic, on_message, qos or names.DIALOGUE_REPLY.qos.to_profile(),
-            callback_group=_in_order()))
+            self._String, topic, on_message, qos or names.DIALOGUE_REPLY.qos.to_profile()))
 
     def watch_said(self, robot_ns: str) -> list[str]:
         """Collect what the fake robot in ``robot_ns`` says (its ``said`` topic)."""
@@ -186,8 +175,7 @@ class Probe:
 
     def _client(self, srv_type: Any, name: str) -> Any:
         if name not in self._clients:
-            self._clients[name] = self.node.create_client(srv_type, name,
-                                                          callback_group=self.group)
+            self._clients[name] = self.node.create_client(srv_type, name)
         return self._clients[name]
 
     def call_service(self, srv_type: Any, name: str, request: Any, timeout: float = 10.0) -> Any:

@@ -1,4 +1,6 @@
-"""The spin thread keeps spinning while other threads create and destroy entities."""
+"""Relay spinning (taig_ros.spinning, through runtime.SpinThread): it survives entity churn,
+callbacks detach or wait while the node is served, nested callbacks hand work to the relay's
+other threads, and a full relay refuses at once."""
 from __future__ import annotations
 
 import threading
@@ -25,7 +27,7 @@ def test_spinning_survives_subscriptions_destroyed_from_another_thread():
     latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
     pub = node.create_publisher(String, "churn", latched)
     pub.publish(String(data="x"))
-    spin = SpinThread([node], num_threads=2, context=context)
+    spin = SpinThread([node], context=context)
     try:
         # Churn hard enough that a destruction lands inside a wait-set build (it did within a
         # hundred rounds before the spin loop tolerated it).
@@ -45,8 +47,7 @@ def test_spinning_survives_subscriptions_destroyed_from_another_thread():
 
 def test_a_detached_callback_blocks_while_another_thread_spins_on():
     """runtime.detach: a callback hands the spinning on and may then block; later callbacks
-    are served meanwhile (on a standby thread), by a relay that reuses its threads, and a
-    MultiThreadedExecutor's callback cannot detach."""
+    are served meanwhile (on a standby thread), by a relay that reuses its threads."""
     import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
     from rclpy.context import Context
@@ -87,7 +88,7 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
                                                                         ("next", True)]
         assert served[0][2] != served[1][2]  # by another thread
         release.set()
-        relay = spin.executor.taig_relay
+        relay = spin.relay
         for i in range(20):  # the relay reuses its standbys, not a new thread per message
             # A thread whose callback has just returned is briefly not standing by yet; a
             # detach in that window starts one more thread (bounded by max_threads, and the
@@ -104,21 +105,6 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
         assert len(ids) <= 3, " ".join(f"{t}:{i}" for t, i in trace)
     finally:
         release.set()
-        spin.stop()
-        node.destroy_node()
-        context.try_shutdown()
-
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
-    node = Node("pool", context=context)
-    answers: list[bool] = []
-    done = threading.Event()
-    node.create_timer(0.01, lambda: (answers.append(detach()), done.set()))
-    spin = SpinThread([node], num_threads=2, context=context)
-    try:
-        assert done.wait(10)
-        assert answers[0] is False
-    finally:
         spin.stop()
         node.destroy_node()
         context.try_shutdown()
@@ -187,34 +173,87 @@ def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread():
         context.try_shutdown()
 
 
-def test_shutdown_takes_the_errors_it_caused_and_prints_the_others(capsys):
-    """A MultiThreadedExecutor raises a callback's error at its next spin; at shutdown there is
-    none, so rclpy would print "exception was never retrieved" at exit. shutdown_executor takes
-    the ones the shutdown caused (InvalidHandle) and names any other."""
-    import gc
-
+def test_a_nested_callback_hands_its_work_to_another_relay_thread_and_a_full_relay_refuses():
+    """runtime.run_detached: on the spinning thread the job runs right there, detached; from a
+    nested callback (run while another waits in wait_until) it runs on another thread of the
+    relay, two long jobs side by side; past max_threads a job is refused at once."""
     import rclpy
+    from rclpy.callback_groups import ReentrantCallbackGroup
     from rclpy.context import Context
-    from rclpy.exceptions import InvalidHandle
-    from rclpy.executors import MultiThreadedExecutor
-    from rclpy.task import Future
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from std_msgs.msg import String
 
-    from taig_ros.runtime import shutdown_executor
+    from taig_ros.runtime import Busy, Relay, on_spinning_thread, run_detached, wait_until
 
     context = Context()
     rclpy.init(context=context, domain_id=next_domain_id())
+    node = Node("handoff", context=context)
+    group = ReentrantCallbackGroup()
+    release = threading.Event()
+    record: dict = {"jobs": [], "refused": [], "nested_threads": []}
+
+    def job(name):
+        def run():
+            record["jobs"].append((name, threading.get_ident(), on_spinning_thread()))
+            if name != "top":
+                release.wait(20)
+        return run
+
+    def on_top(_msg):
+        record["top_thread"] = threading.get_ident()
+        run_detached(job("top"))
+
+    def on_outer(_msg):
+        record["outer_thread"] = threading.get_ident()
+        for name in ("a", "b", "c"):
+            nested_pub.publish(String(data=name))
+        record["outer_got"] = wait_until(lambda: len(record["jobs"]) == 3 and record["refused"],
+                                         20.0)
+
+    def on_nested(msg):
+        record["nested_threads"].append(threading.get_ident())
+        try:
+            run_detached(job(msg.data))
+        except Busy as exc:
+            record["refused"].append((msg.data, str(exc)))
+
+    node.create_subscription(String, "top", on_top, 10, callback_group=group)
+    node.create_subscription(String, "outer", on_outer, 10, callback_group=group)
+    node.create_subscription(String, "nested", on_nested, 10, callback_group=group)
+    top_pub = node.create_publisher(String, "top", 10)
+    outer_pub = node.create_publisher(String, "outer", 10)
+    nested_pub = node.create_publisher(String, "nested", 10)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    relay = Relay(executor, max_threads=3)  # the waiting spinner, and "a" and "b"
+    spinner = threading.Thread(target=relay.spin, daemon=True)
+    spinner.start()
     try:
-        executor = MultiThreadedExecutor(num_threads=2, context=context)
-        cut_short, failed = Future(), Future()
-        cut_short.set_exception(InvalidHandle("cannot use Destroyable because destruction was "
-                                              "requested"))
-        failed.set_exception(ValueError("a real bug"))
-        executor._futures.extend([cut_short, failed])  # noqa: SLF001 - as a spin leaves them
-        shutdown_executor(executor)
-        del cut_short, failed, executor
-        gc.collect()
+        assert wait_until(lambda: all(p.get_subscription_count() > 0
+                                      for p in (top_pub, outer_pub, nested_pub)), 10.0)
+        top_pub.publish(String(data="top"))
+        assert wait_until(lambda: record["jobs"], 10.0), record
+        assert record["jobs"][0] == ("top", record["top_thread"], False)  # here, detached
+        outer_pub.publish(String(data="go"))
+        assert wait_until(lambda: "outer_got" in record, 20.0) and record["outer_got"], record
+        assert not release.is_set()  # "a" and "b" run side by side, both still blocked
+        threads = {name: thread for name, thread, _ in record["jobs"]}
+        assert set(record["nested_threads"]) == {record["outer_thread"]}  # nested in its wait
+        assert len({threads["a"], threads["b"], record["outer_thread"]}) == 3, record
+        assert record["refused"] == [("c", "all 3 threads of the spinning relay are busy")]
     finally:
+        release.set()
+        relay.stop()
+        node.destroy_node()
         context.try_shutdown()
-    err = capsys.readouterr().err
-    assert "never retrieved" not in err, err
-    assert "a ROS callback failed as its executor shut down: ValueError: a real bug" in err, err
+
+
+def test_a_callback_of_an_executor_no_relay_spins_cannot_run_detached():
+    """Outside a relay's callback run_detached refuses loudly instead of starting a thread."""
+    from taig_ros.runtime import NotSpinning, detach, run_detached
+
+    ran: list[bool] = []
+    with pytest.raises(NotSpinning, match="not run by taig_ros's spinning relay"):
+        run_detached(lambda: ran.append(True))
+    assert ran == [] and detach() is False
