@@ -134,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
             node.create_subscription(String, f"{ns}/sim/status",
                                      lambda m: sim_status.append(json.loads(m.data)), latched)
             say = node.create_publisher(String, f"{ns}/dialogue/utterance", 10)
-            spin = SpinThread([node], num_threads=2)
+            spin = SpinThread([node])
             try:
                 wait_for_reader(say, time.time() + 20)
                 # Both directions must be matched: a reply sent before our reader is known to

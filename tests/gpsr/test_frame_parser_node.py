@@ -41,7 +41,7 @@ class FrameClient:
                                                names.SPEECH_TEXT.qos.to_profile())
         self.frameset = self.node.create_publisher(
             String, f"{ns}/{names.SPEECH_FRAMESET.name}", names.SPEECH_FRAMESET.qos.to_profile())
-        self.spin = SpinThread([self.node], num_threads=2, context=self.context)
+        self.spin = SpinThread([self.node], context=self.context)
 
     def _on_frame(self, msg) -> None:
         with self.cond:

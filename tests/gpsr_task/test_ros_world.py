@@ -139,7 +139,7 @@ def ros():
         spin.executor.add_node(node)
         return node
 
-    spin = SpinThread([], num_threads=4, context=context)
+    spin = SpinThread([], context=context)
     yield make
     spin.stop()
     for node in nodes:

@@ -400,7 +400,7 @@ def test_a_just_started_listener_gets_its_first_reply(fleet):
     sub = node.create_subscription(String, f"{fleet.ns}/dialogue/reply",
                                    lambda _m: got.set(), 10)
     pub = node.create_publisher(String, f"{fleet.ns}/dialogue/utterance", 10)
-    spin = SpinThread([node], num_threads=2, context=context)
+    spin = SpinThread([node], context=context)
     try:
         assert wait_for_reader(pub, time.time() + 30)
         deadline = time.monotonic() + 30

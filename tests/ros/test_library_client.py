@@ -44,7 +44,7 @@ def remote(tmp_path_factory):
     node = Node("client_test", context=context)
     client = LibraryClient(node, f"{NS}/pepper", call_timeout=5.0,
                            callback_group=ReentrantCallbackGroup())
-    spin = SpinThread([node], num_threads=4, context=context)
+    spin = SpinThread([node], context=context)
     try:
         assert client.wait_for_description(START_TIMEOUT) is not None, server.log()
         yield client, node, server

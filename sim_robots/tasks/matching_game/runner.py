@@ -117,7 +117,7 @@ class GameObserver:
         self._snapshot = {robot: self.node.create_client(Trigger, f"/{robot}/sim/snapshot")
                           for robot in robots}
         self._trigger = Trigger
-        self._spin = SpinThread([self.node], num_threads=2)
+        self._spin = SpinThread([self.node])
 
     # ---- scoring ---------------------------------------------------------------------------
     def _on_truth(self, robot: str, msg: Any) -> None:

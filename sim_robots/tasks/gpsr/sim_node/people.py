@@ -104,7 +104,7 @@ class PeopleNode:
         host = sim.node
         node = LeanNode("gpsr_people", namespace=host.get_namespace(), context=host.context)
         people = cls(node, sim)
-        people._spin = SpinThread([node], num_threads=1, context=host.context)
+        people._spin = SpinThread([node], context=host.context)
         return people
 
     # ---- hearing ----------------------------------------------------------------------------
