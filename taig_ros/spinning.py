@@ -181,7 +181,7 @@ class Relay:
             if self.on_error is None:
                 raise
             self.on_error(exc)
-        return self.ended()
+        return False
 
     def spin_nested(self, timeout: float) -> bool:
         """From a callback of the holder: run at most one more callback (or wait ``timeout``
@@ -190,7 +190,7 @@ class Relay:
             return False
         self.nesting += 1
         try:
-            return not self._spin_once(max(0.0, timeout))
+            return not self._spin_once(max(0.0, timeout)) and not self.ended()
         finally:
             self.nesting -= 1
 
