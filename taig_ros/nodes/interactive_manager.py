@@ -415,7 +415,7 @@ class InteractiveManagerNode(LeanNode):
             # is taken by the next round
 
     def _on_utterance(self, text: Any) -> None:
-        # on the dialogue thread: one at a time, in order; never blocks for a run
+        # on the turn's thread: one at a time, in order; never blocks for a run
         if isinstance(text, _Answered):
             self.say(text.reply)
             return

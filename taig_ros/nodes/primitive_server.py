@@ -37,12 +37,9 @@ the primitive and publishes its result itself, with no hand-off on the way. A lo
 holds one thread and never the others, so a condition polled while a 60 s action runs is
 answered at once. A call taken by a nested callback (one run while another waits in
 :func:`~taig_ros.runtime.wait_until`) runs on another thread of the relay
-(:func:`~taig_ros.runtime.run_detached`); when every thread is busy, a call is refused with the
-reason (docs/decisions/threading.md). Measured for issue 14 (ros_bench's proxied call, alternating runs on this shared
-2-core machine): running calls on the spinning thread without detaching at all gave the same
-medians, quiet (0.93–0.95 against 0.96–1.01 ms) and with two CPU-bound processes (1.09–1.20
-against 1.10–1.47 ms), so handing the spinning on costs a call nothing measurable and keeps
-long primitives from blocking the node.
+(:func:`~taig_ros.runtime.run_detached`); when every thread is busy, a call is refused with
+the reason. Why, and what handing the spinning on costs (nothing measurable):
+docs/decisions/threading.md.
 
 Cancel: each call gets a :class:`taig_core.CancelToken`, handed to a primitive that declares a
 keyword-only ``token`` and made current (:func:`taig_core.current_token`) for one that asks.
@@ -75,9 +72,9 @@ off the spinning thread — the dialogue turn hands the spinning on
 (:func:`~taig_ros.runtime.detach`) and runs the primitive itself, exactly as a remote call is
 served, or, when it cannot (a nested callback), another thread of the relay runs it while the
 turn waits in :func:`~taig_ros.runtime.wait_until` (which goes on serving callbacks; a guard
-condition ends the wait). Remote calls (the executor's) are served meanwhile, on threads of their own, so a
-memory called at once by the dialogue and the executor sees what two remote callers cause
-today: concurrent calls, no lock.
+condition ends the wait). Remote calls (the executor's) are served meanwhile, on threads of
+their own, so a memory called at once by the dialogue and the executor sees what two remote
+callers cause today: concurrent calls, no lock.
 
 Measured (ros_bench, utterance -> reply in the robot process, (r), against a plain Trigger, 200
 alternating rounds per run on this shared 2-core machine, load average 3.4-6.3): handing the
