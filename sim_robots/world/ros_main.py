@@ -9,7 +9,7 @@ from typing import Any
 def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = None) -> int:
     """Create node ``node_name``, wrap it with ``build(node)`` (an object with ``close()``) and
     spin until shutdown. A failing ``build`` prints its reason and returns 2."""
-    from taig_ros.runtime import configure_environment
+    from taig_ros.runtime import Relay, configure_environment
 
     configure_environment()
     import rclpy
@@ -21,6 +21,7 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     node = LeanNode(node_name)
     wrapper = None
     executor = SingleThreadedExecutor()
+    relay = Relay(executor)  # spun as every TAIG node is (docs/decisions/threading.md)
     try:
         try:
             wrapper = build(node)
@@ -31,7 +32,7 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
             return 2
         executor.add_node(node)
         try:
-            executor.spin()
+            relay.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         except Exception:
@@ -41,6 +42,6 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     finally:
         if wrapper is not None:
             wrapper.close()
-        executor.shutdown(timeout_sec=2.0)
+        relay.stop(timeout=2.0)
         node.destroy_node()
         rclpy.try_shutdown()
