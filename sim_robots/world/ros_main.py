@@ -5,7 +5,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from taig_ros.runtime import configure_environment
+from taig_ros.runtime import Relay, configure_environment
 
 
 def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = None) -> int:
@@ -22,6 +22,7 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     node = LeanNode(node_name)
     wrapper = None
     executor = SingleThreadedExecutor()
+    relay = Relay(executor)  # spun as every TAIG node is (docs/decisions/threading.md)
     try:
         try:
             wrapper = build(node)
@@ -32,7 +33,7 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
             return 2
         executor.add_node(node)
         try:
-            executor.spin()
+            relay.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         except Exception:
@@ -42,6 +43,6 @@ def run(node_name: str, build: Callable[[Any], Any], argv: list[str] | None = No
     finally:
         if wrapper is not None:
             wrapper.close()
-        executor.shutdown(timeout_sec=2.0)
+        relay.stop(timeout=2.0)
         node.destroy_node()
         rclpy.try_shutdown()

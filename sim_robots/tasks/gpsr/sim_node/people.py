@@ -102,7 +102,7 @@ class PeopleNode:
         subscription(node, topics.SPEECH_TEXT, self._on_heard)
         subscription(node, names.SPEECH_FRAMESET, self._on_frameset)
         node.create_timer(CHECK_PERIOD_S, self._say_due)
-        self._spin = SpinThread([node], num_threads=1, context=host.context)
+        self._spin = SpinThread([node], context=host.context)
 
     # ---- hearing ----------------------------------------------------------------------------
     def _on_speech(self, msg: Any) -> None:
