@@ -3,6 +3,7 @@
 Sub-commands::
 
     taig-learn train --env rn-a --method cqi [--config FILE] [--alpha ...] --out policy.json
+    taig-learn train --env CartPole-v1 --method viper [--oracle FILE] [--max-leaves 8]
     taig-learn evaluate policy.json [--steps 50000] [--epsilon 0.05]
     taig-learn export-tree policy.json -o tree.svg           (--format svg|png|dot|py|json|txt)
     taig-learn export-taig policy.json --out-dir DIR         (graph YAML + listing + run file)
@@ -243,8 +244,69 @@ def _table_d3_defaults(cfg: dict) -> None:
               file=sys.stderr)
 
 
+#: ``train`` flags that set a CQI-family or Pyeatt hyper-parameter (not VIPER's).
+TREE_Q_FLAGS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
+                "split_threshold_decay", "history_min", "significance", "eps_min",
+                "eps_decay_steps", "steps", "num_envs", "warmup_steps", "size_penalty")
+
+
+def cmd_train_viper(args) -> int:
+    """``train --method viper``: distil a DQN oracle into a tree; the same policy file as CQI."""
+    from .baselines.viper_policy import viper_policy_document  # deferred: start-up time
+    from .training.env_spec import is_builtin_env  # deferred: start-up time
+    # deferred: start-up time
+    from .training.policy_file import TreePolicy, evaluate_policy, save_policy, spec_of
+
+    given = [f"--{k.replace('_', '-')}" for k in TREE_Q_FLAGS if getattr(args, k, None) is not None]
+    if args.config or args.entry or given:
+        raise UsageError(f"--method viper takes --env, --env-setting, --max-leaves, --oracle, "
+                         f"--viper-iterations, --seed, --max-episode-steps, --eval-steps and "
+                         f"--out; not {', '.join(given) or '--config/--entry'}")
+    env = args.env or "CartPole-v1"
+    if is_builtin_env(env):
+        raise UsageError(f"--method viper runs on gymnasium tasks (CartPole-v1, MountainCar-v0, "
+                         f"...), not the built-in {env}")
+    if args.max_leaves is not None and args.max_leaves < 2:
+        raise UsageError("--max-leaves must be >= 2 for VIPER (scikit-learn's max_leaf_nodes)")
+    settings = {}
+    for item in args.env_setting or []:
+        k, sep, v = item.partition("=")
+        if not sep:
+            raise UsageError(f"--env-setting expects KEY=VALUE, got {item!r}")
+        try:
+            settings[k] = json.loads(v)
+        except json.JSONDecodeError:
+            settings[k] = v
+    _writable_file(args.out, "--out")
+    if args.oracle:
+        _writable_file(args.oracle, "--oracle")
+    try:
+        doc = viper_policy_document(
+            env, settings, oracle_path=args.oracle, seed=args.seed or 0,
+            log=None if args.no_progress else (lambda m: print(m, file=sys.stderr, flush=True)),
+            max_leaves=args.max_leaves, iterations=args.viper_iterations,
+            max_episode_steps=args.max_episode_steps)
+    except TypeError as exc:
+        raise UsageError(f"--env {env}: {exc}") from None
+    policy = TreePolicy.from_dict(doc["policy"])
+    ev = evaluate_policy(policy, spec_of(doc), steps=args.eval_steps) if args.eval_steps else None
+    doc["eval_avg_reward"] = ev.mean_return if ev else None
+    doc["eval_steps"] = args.eval_steps if ev else 0
+    save_policy(args.out, doc)
+    line = (f"trained viper on {env}: {doc['leaves']} leaves ({doc['tree_size']} nodes) in "
+            f"{doc['train_seconds']:.1f} s, best iteration {doc['best_iteration']}")
+    if ev:
+        line += f", avg reward {ev.mean_return:.3f} over {ev.n_episodes} evaluation episodes"
+    print(line)
+    print(f"policy written to {args.out}")
+    return EXIT_OK
+
+
 def cmd_train(args) -> int:
     from .training import evaluate, make_env_spec, train  # deferred: start-up time
+
+    if args.method == "viper":
+        return cmd_train_viper(args)
     from .training.policy_file import policy_document, save_policy  # deferred: start-up time
 
     config = _train_config(args)
@@ -440,8 +502,15 @@ def cmd_export_taig(args) -> int:
     from taig_core import graph_to_listing, render_graph, save_graph  # deferred: start-up time
 
     # deferred: start-up time
-    from .taig_export import learn_taig, library_for, taig_size, tree_to_graph
-    from .training.policy_file import load_policy, spec_of  # deferred: start-up time
+    from .taig_export import (
+        learn_taig,
+        library_for,
+        observed_states,
+        readable_tree,
+        taig_size,
+        tree_to_graph,
+    )
+    from .training.policy_file import TreePolicy, load_policy, spec_of  # deferred: start-up time
 
     args.name = _safe_name(args.name)
     _policy_input(args.policy)
@@ -450,15 +519,21 @@ def cmd_export_taig(args) -> int:
     spec = spec_of(doc)
     env = spec.make_gym()
     library = library_for(policy, spec.action_names, args.condition_style)
-    taig = learn_taig(policy, env, library.action_pids, episodes=args.episodes, seed=args.seed,
+    states = None
+    if args.round:
+        states = observed_states(policy, env, args.validation_episodes, seed=args.seed,
+                                 max_steps=args.max_steps)
+    readable = TreePolicy(readable_tree(policy.tree, states, args.simplify), policy.expander)
+    taig = learn_taig(readable, env, library.action_pids, episodes=args.episodes, seed=args.seed,
                       name=args.name, condition_style=args.condition_style,
-                      max_steps=args.max_steps)
+                      max_steps=args.max_steps, simplify=args.simplify,
+                      validation_states=states)
     if taig is None:
         if args.require_stages:
             print("no two-stage feature found: the policy cannot be split into WHILE loops",
                   file=sys.stderr)
             return EXIT_ERROR
-        graph = tree_to_graph(policy.tree, library.action_pids, args.name, args.condition_style)
+        graph = tree_to_graph(readable.tree, library.action_pids, args.name, args.condition_style)
         summary = {"transformed": False, "size": taig_size(graph)}
         print("no two-stage feature found; writing the single-loop TAIG (WHILE NOT done)")
     else:
@@ -469,6 +544,10 @@ def cmd_export_taig(args) -> int:
                    "stage2_tree_size": taig.tree_stage2.n_nodes}
         print(f"stage feature: dimension {f.dimension} ({policy.tree.feature_name(f.dimension)}),"
               f" {f.initial:g} -> {f.final:g}, u_D = {f.u:g}; TAIG size {taig.size}")
+    summary.update(tree_nodes=policy.n_nodes, readable_tree_nodes=readable.n_nodes,
+                   simplified=bool(args.simplify), rounded=bool(args.round),
+                   validation_states=0 if states is None else int(states.shape[0]),
+                   condition_style=args.condition_style)
     os.makedirs(args.out_dir, exist_ok=True)
     yaml_path = os.path.join(args.out_dir, f"{args.name}.yaml")
     listing_path = os.path.join(args.out_dir, f"{args.name}.txt")
@@ -481,7 +560,9 @@ def cmd_export_taig(args) -> int:
         render_graph(graph, svg)
         written.append(svg)
     with open(os.path.join(args.out_dir, f"{args.name}.json"), "w", encoding="utf-8") as fh:
-        json.dump({"policy": args.policy, **summary}, fh, indent=1)
+        json.dump({"policy": os.path.relpath(os.path.abspath(args.policy),
+                                             os.path.abspath(args.out_dir)), **summary},
+                  fh, indent=1)
     # deferred: start-up time
     from .taig_run import LIBRARY_SPEC, MEMORY_SPEC, RUN_ENV, write_run_file
 
@@ -630,8 +711,14 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--warmup-steps", type=WARMUP,
                    help="gymnasium tasks: random steps whose observed range bounds the unbounded "
                         f"observation dimensions (default 10000, at most {MAX_WARMUP_STEPS:,})")
-    t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"),
-                   help="learner (default cqi); pyeatt is the Pyeatt Method baseline")
+    t.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt", "viper"),
+                   help="learner (default cqi); pyeatt is the Pyeatt Method baseline; viper "
+                        "distils a DQN oracle into a scikit-learn tree (gymnasium tasks)")
+    t.add_argument("--oracle", metavar="FILE",
+                   help="viper: the DQN oracle's JSON file (read if it exists, else trained and "
+                        "written there; e.g. results/interpretable/oracles/CartPole-v1.json)")
+    t.add_argument("--viper-iterations", type=_number(int, 1, most=1000),
+                   help="viper: DAgger iterations (default 8)")
     t.add_argument("--steps", type=POSITIVE_INT,
                    help="training steps (default: the thesis's for the environment; at most "
                         f"{MAX_STEPS:,})")
@@ -706,7 +793,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="runs observed by FindSubtaskFeature")
     g.add_argument("--max-steps", type=POSITIVE_INT, default=500)
     g.add_argument("--seed", type=SEED, default=0)
-    g.add_argument("--condition-style", choices=("dimension", "per_dimension"), default="dimension")
+    g.add_argument("--condition-style", choices=("named", "dimension", "per_dimension"),
+                   default="named",
+                   help="named (default): one condition per feature, named after it "
+                        "(pole_angle_less_than [u]); dimension: the thesis's "
+                        "dimension_less_than [d, u]; per_dimension: s<d>_less_than [u]")
+    g.add_argument("--simplify", action=argparse.BooleanOptionalAction, default=True,
+                   help="merge redundant IFs (as export-tree does) in the tree and in each "
+                        "stage's tree (default; --no-simplify: as learned)")
+    g.add_argument("--round", action=argparse.BooleanOptionalAction, default=True,
+                   help="round thresholds to the fewest significant digits that keep every "
+                        "action the same on the validation episodes (default; --no-round: "
+                        "full precision)")
+    g.add_argument("--validation-episodes", type=POSITIVE_INT, default=50,
+                   help="greedy and ε-greedy episodes (each) whose observations the rounded "
+                        "thresholds are checked on (seeds --seed, --seed + 1, ...)")
     g.add_argument("--require-stages", action="store_true",
                    help="fail instead of writing a single-loop TAIG when no stage feature is found")
     g.add_argument("--svg", action="store_true", help="also render the graph (needs dot)")

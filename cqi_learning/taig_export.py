@@ -31,7 +31,13 @@
   e.g. when the robot falls into the hole before passing it). Conditions are the thesis's
   "dimension d is less than u" primitive, ``dimension_less_than(d, u)``; with
   ``condition_style="per_dimension"`` there is instead one single-argument primitive per
-  dimension (``s<d>_less_than(u)``), the other form §8.2 describes.
+  dimension (``s<d>_less_than(u)``), the other form §8.2 describes, and with
+  ``condition_style="named"`` one per dimension named after the feature
+  (``pole_angle_less_than(u)``; ``x<d>_less_than`` when the environment names none).
+* :func:`readable_tree` makes the exported graph readable without changing what it does on the
+  observations it was checked on: redundant splits merged (:meth:`DecisionTree.simplified`) and
+  thresholds rounded to the fewest significant digits that keep every action the same on a
+  validation set of observations (:func:`round_thresholds`).
 * :class:`EnvPrimitiveLibrary` and :class:`EnvMemory` run such a graph in the gymnasium
   environment with :class:`taig_core.Executor`; :func:`run_taig_episode` does one episode and
   :func:`run_tree_episode` runs the tree itself on the same seed, for comparison.
@@ -245,21 +251,56 @@ def taig_size(graph: Graph) -> int:
     return sum(1 for n in graph.nodes if n.type not in UNCOUNTED)
 
 
-def condition_pid(dimension: int, style: str) -> str:
-    return LESS_THAN_PID if style == "dimension" else f"s{int(dimension)}_less_than"
+CONDITION_STYLES = ("dimension", "per_dimension", "named")
+#: How the feature expansion's symbols read in a primitive id.
+_SYMBOL_WORDS = {"+": "plus", "-": "minus", "−": "minus", "==": "equals", "=": "equals",
+                 ">": "greater_than", "<": "less_than", "*": "times", "/": "over"}
 
 
-def _condition(dimension: int, value: float, style: str) -> tuple[str, list]:
+def feature_identifier(name: str | None, dimension: int) -> str:
+    """A feature name as the stem of a primitive id (``(a + b)`` → ``a_plus_b``); ``x<d>`` when
+    there is no name or nothing of it is left."""
+    if name:
+        text = re.sub(r"(==|[-−+=><*/])", lambda m: f" {_SYMBOL_WORDS[m.group(1)]} ", name)
+        ident = re.sub(r"[^0-9a-zA-Z]+", "_", text).strip("_").lower()
+        if ident:
+            return ident if not ident[0].isdigit() else f"x_{ident}"
+    return f"x{int(dimension)}"
+
+
+def named_condition_pids(feature_names: list[str] | None, n_features: int) -> list[str]:
+    """``<feature>_less_than`` per dimension, made unique with the dimension where two clash."""
+    names = list(feature_names or [])
+    n = max(int(n_features), len(names))
+    stems = [feature_identifier(names[d] if d < len(names) else None, d) for d in range(n)]
+    pids = []
+    for d, stem in enumerate(stems):
+        pid = f"{stem}_less_than" if stems.count(stem) == 1 else f"{stem}_{d}_less_than"
+        pids.append(pid)
+    return pids
+
+
+def condition_pid(dimension: int, style: str, feature_names: list[str] | None = None) -> str:
+    if style == "dimension":
+        return LESS_THAN_PID
+    if style == "per_dimension":
+        return f"s{int(dimension)}_less_than"
+    if style == "named":
+        return named_condition_pids(feature_names, int(dimension) + 1)[int(dimension)]
+    raise ValueError(f"condition_style must be one of {list(CONDITION_STYLES)}, got {style!r}")
+
+
+def _condition(dimension: int, value: float, style: str,
+               feature_names: list[str] | None = None) -> tuple[str, list]:
     if style == "dimension":
         return LESS_THAN_PID, [int(dimension), float(value)]
-    if style == "per_dimension":
-        return condition_pid(dimension, style), [float(value)]
-    raise ValueError(f"condition_style must be 'dimension' or 'per_dimension', got {style!r}")
+    return condition_pid(dimension, style, feature_names), [float(value)]
 
 
 def emit_tree(graph: Graph, tree: DecisionTree, action_pids: list[str],
               condition_style: str = "dimension", node: int = 0) -> None:
-    """Append ``tree`` to ``graph`` as nested IF / ELSE / END_IF with action leaves."""
+    """Append ``tree`` to ``graph`` as nested IF / ELSE / END_IF with action leaves (the
+    "named" style names conditions after ``tree.feature_names``)."""
     stack: list[tuple[str, int]] = [("node", node)]
     while stack:
         what, n = stack.pop()
@@ -272,7 +313,8 @@ def emit_tree(graph: Graph, tree: DecisionTree, action_pids: list[str],
         if tree.is_leaf(n):
             graph.add_action(action_pids[tree.leaf_action(n)])
             continue
-        pid, args = _condition(int(tree.feature[n]), float(tree.threshold[n]), condition_style)
+        pid, args = _condition(int(tree.feature[n]), float(tree.threshold[n]), condition_style,
+                               tree.feature_names)
         graph.add_if(pid, args)
         stack.append(("end", -1))
         stack.append(("node", int(tree.right[n])))
@@ -293,14 +335,18 @@ def tree_to_graph(tree: DecisionTree, action_pids: list[str], name: str = "tree_
 
 
 def tree_to_taig(policy: TreePolicy, feature: SubtaskFeature, action_pids: list[str],
-                 name: str = "learned_taig", condition_style: str = "dimension") -> TaigPolicy:
-    """Algorithm 7, lines 3–13, given FindSubtaskFeature's result."""
+                 name: str = "learned_taig", condition_style: str = "dimension",
+                 simplify: bool = False) -> TaigPolicy:
+    """Algorithm 7, lines 3–13, given FindSubtaskFeature's result (``simplify``: merge the
+    redundant splits each stage's tree has once the stage dimension's branches are gone)."""
     d = feature.dimension
     t1 = split_tree_for_while(policy.tree, d, feature.comp, feature.initial)
     t2 = split_tree_for_while(policy.tree, d, not feature.comp, feature.final)
+    if simplify:
+        t1, t2 = t1.simplified(), t2.simplified()
     g = Graph(name)
     g.set_halt_condition(DONE_PID)
-    pid, args = _condition(d, feature.u, condition_style)
+    pid, args = _condition(d, feature.u, condition_style, policy.tree.feature_names)
     g.add_loop(pid, args, negation=not feature.comp)
     emit_tree(g, t1, action_pids, condition_style)
     g.add_end_loop()
@@ -314,13 +360,114 @@ def tree_to_taig(policy: TreePolicy, feature: SubtaskFeature, action_pids: list[
 def learn_taig(policy: TreePolicy, env, action_pids: list[str], episodes: int = 100, seed: int = 0,
                name: str = "learned_taig", condition_style: str = "dimension",
                max_steps: int = 500, epsilon: float = OBSERVE_EPSILON,
-               require_monotone: bool = False) -> TaigPolicy | None:
-    """Algorithm 7 from a learned tree: FindSubtaskFeature, then the two-loop TAIG (or None)."""
+               require_monotone: bool = False, simplify: bool = False,
+               validation_states: np.ndarray | None = None) -> TaigPolicy | None:
+    """Algorithm 7 from a learned tree: FindSubtaskFeature, then the two-loop TAIG (or None).
+    With ``validation_states``, the stage threshold ``u_D`` is rounded as the tree's are
+    (:func:`round_between`)."""
     feature = find_subtask_feature(policy, env, episodes, seed, max_steps, epsilon,
                                    require_monotone)
     if feature is None:
         return None
-    return tree_to_taig(policy, feature, action_pids, name, condition_style)
+    if validation_states is not None:
+        values = np.asarray(validation_states, float)[:, feature.dimension]
+        u = round_between(feature.u, values, feature.initial, feature.final)
+        feature = SubtaskFeature(feature.dimension, feature.comp, u, feature.initial,
+                                 feature.final, feature.episodes, feature.single_change_episodes)
+    return tree_to_taig(policy, feature, action_pids, name, condition_style, simplify)
+
+
+# --------------------------------------------------------------------------------------------
+# Readable graphs: fewer digits, no redundant IFs
+# --------------------------------------------------------------------------------------------
+
+
+def tree_actions(tree: DecisionTree, states: np.ndarray) -> np.ndarray:
+    """The tree's greedy action in each row of ``states`` (vectorised :meth:`DecisionTree.act`)."""
+    states = np.asarray(states, dtype=np.float64)
+    node = np.zeros(states.shape[0], dtype=np.int64)
+    rows = np.arange(states.shape[0])
+    while True:
+        branch = tree.feature[node] >= 0
+        if not branch.any():
+            break
+        f = np.where(branch, tree.feature[node], 0)
+        go_left = states[rows, f] < tree.threshold[node]
+        node = np.where(branch, np.where(go_left, tree.left[node], tree.right[node]), node)
+    return np.argmax(tree.q[node], axis=1)
+
+
+def _rounded(value: float):
+    """``value`` at 1, 2, ... 17 significant digits (each distinct one once)."""
+    seen = set()
+    for digits in range(1, 18):
+        r = float(f"{value:.{digits}g}")
+        if r not in seen:
+            seen.add(r)
+            yield r
+
+
+def round_thresholds(tree: DecisionTree, states: np.ndarray) -> DecisionTree:
+    """A copy of ``tree`` whose thresholds have the fewest significant digits that keep every
+    action the same on ``states`` (rows: feature vectors, e.g. observed episodes'). Nodes are
+    rounded one at a time, root first, each checked on the tree with the earlier ones rounded;
+    17 digits give the threshold back, so a node that cannot be rounded keeps its own."""
+    states = np.asarray(states, dtype=np.float64)
+    if states.ndim != 2 or states.shape[0] == 0:
+        raise ValueError("round_thresholds needs a non-empty (n, features) array of states")
+    want = tree_actions(tree, states)
+    thr = tree.threshold.copy()
+    thr.setflags(write=True)
+
+    def with_thr(t):
+        return DecisionTree(tree.feature, t, tree.left, tree.right, tree.q, tree.feature_names,
+                            tree.action_names)
+
+    for n in tree.iter_nodes():
+        if tree.feature[n] < 0:
+            continue
+        for r in _rounded(float(tree.threshold[n])):
+            trial = thr.copy()
+            trial[n] = r
+            if np.array_equal(tree_actions(with_thr(trial), states), want):
+                thr = trial
+                break
+    return with_thr(thr)
+
+
+def round_between(u: float, values, initial: float, final: float) -> float:
+    """``u`` with the fewest significant digits that still lies strictly between ``initial`` and
+    ``final`` and puts every one of ``values`` on the same side (``x < u``) as ``u`` does."""
+    values = np.asarray(values, dtype=np.float64)
+    lo, hi = min(initial, final), max(initial, final)
+    side = values < u
+    for r in _rounded(float(u)):
+        if lo < r < hi and np.array_equal(values < r, side) and ((initial < r) == (initial < u)):
+            return r
+    return float(u)
+
+
+def observed_states(policy: TreePolicy, env, episodes: int, seed: int = 0, max_steps: int = 500,
+                    epsilon: float = OBSERVE_EPSILON) -> np.ndarray:
+    """A validation set: the feature vectors of ``episodes`` greedy and ``episodes`` ε-greedy
+    episodes of ``policy`` on seeds ``seed``, ``seed + 1``, ..."""
+    rows = []
+    for i in range(int(episodes)):
+        for eps in (0.0, epsilon):
+            rows.append(episode_feature_states(policy, env, seed + i, max_steps, eps)[0])
+    return np.concatenate(rows)
+
+
+def readable_tree(tree: DecisionTree, states: np.ndarray | None = None,
+                  simplify: bool = True) -> DecisionTree:
+    """``tree`` with redundant splits merged (``simplify``) and, given ``states``, thresholds
+    rounded (:func:`round_thresholds`); merged again after rounding."""
+    out = tree.simplified() if simplify else tree
+    if states is not None:
+        out = round_thresholds(out, states)
+        if simplify:
+            out = out.simplified()
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -393,8 +540,8 @@ class EnvPrimitiveLibrary(BasePrimitiveLibrary):
     def __init__(self, action_names: list[str], feature_names: list[str] | None = None,
                  n_features: int | None = None, condition_style: str = "dimension",
                  name: str = "learned_policy_library"):
-        if condition_style not in ("dimension", "per_dimension"):
-            raise ValueError(f"condition_style must be 'dimension' or 'per_dimension', "
+        if condition_style not in CONDITION_STYLES:
+            raise ValueError(f"condition_style must be one of {list(CONDITION_STYLES)}, "
                              f"got {condition_style!r}")
         self._actions = list(action_names)
         self.action_pids = [action_pid(a) for a in self._actions]
@@ -420,7 +567,7 @@ class EnvPrimitiveLibrary(BasePrimitiveLibrary):
     def _feature_name(self, d: int) -> str:
         if self.feature_names is not None and 0 <= d < len(self.feature_names):
             return self.feature_names[d]
-        return f"s[{d}]"
+        return f"x{d}"
 
     def list_conditional_primitives(self) -> list[ConditionalPrimitive]:
         out = [ConditionalPrimitive(DONE_PID, _task_is_done, "Task is done",
@@ -431,11 +578,14 @@ class EnvPrimitiveLibrary(BasePrimitiveLibrary):
                 "True if dimension d of the observed state is less than u.",
                 parsed_description=lambda args: f"{self._feature_name(int(args[0]))} < {args[1]}"))
         else:
+            named = named_condition_pids(self.feature_names, self.n_features)
             for d in range(self.n_features):
+                pid = named[d] if self.condition_style == "named" else \
+                    condition_pid(d, "per_dimension")
                 out.insert(d, ConditionalPrimitive(
-                    condition_pid(d, "per_dimension"), _make_less_than(d),
-                    f"{self._feature_name(d)} is less than",
-                    f"True if {self._feature_name(d)} is less than the given value."))
+                    pid, _make_less_than(d), f"{self._feature_name(d)} is less than",
+                    f"True if {self._feature_name(d)} is less than the given value.",
+                    parsed_description=lambda args, d=d: f"{self._feature_name(d)} < {args[0]}"))
         return out
 
 

@@ -1,7 +1,8 @@
 """The library and memory that let the ``taig`` command run an exported TAIG in its environment.
 
 ``taig-learn export-taig`` writes the graph and, beside it, a *run file* (``<name>.run.json``:
-the policy file, the condition style, the episode's seed, ε and step limit), and prints the one
+the policy file's path relative to the run file, the condition style, the episode's seed, ε and
+step limit), and prints the one
 command that runs it::
 
     TAIG_LEARN_RUN=out/learned_taig.run.json taig run out/learned_taig.yaml \\
@@ -32,9 +33,12 @@ MEMORY_SPEC = "cqi_learning.taig_run:Memory"
 
 def write_run_file(path: str, policy_path: str, condition_style: str, max_steps: int,
                    seed: int = 0, epsilon: float = 0.0) -> str:
-    """Write the run file (atomically) that :func:`run_settings` reads."""
+    """Write the run file (atomically) that :func:`run_settings` reads. The policy's path is
+    stored relative to the run file's directory, so the two can move together."""
+    here = os.path.dirname(os.path.abspath(path))
     data = {"format": "cqi_learning.taig_run", "version": 1,
-            "policy": os.path.abspath(policy_path), "condition_style": condition_style,
+            "policy": os.path.relpath(os.path.abspath(policy_path), here),
+            "condition_style": condition_style,
             "max_steps": int(max_steps), "seed": int(seed), "epsilon": float(epsilon)}
     atomic_write_text(path, json.dumps(data, indent=1) + "\n")
     return path
@@ -66,6 +70,11 @@ def run_settings() -> dict:
         raise RuntimeError(f"{RUN_ENV}: {path} is not JSON ({exc})") from None
     if not isinstance(data, dict) or data.get("format") != "cqi_learning.taig_run":
         raise RuntimeError(f"{RUN_ENV}: {path} is not a taig-learn run file")
+    policy = data.get("policy")
+    if not isinstance(policy, str) or not policy:
+        raise RuntimeError(f"{RUN_ENV}: {path} names no policy file")
+    # relative paths are relative to the run file (older run files hold absolute ones)
+    data["policy"] = os.path.join(os.path.dirname(os.path.abspath(path)), policy)
     data["seed"] = _env_number(SEED_ENV, int, data["seed"])
     data["epsilon"] = _env_number(EPSILON_ENV, float, data["epsilon"])
     if not 0.0 <= data["epsilon"] <= 1.0:

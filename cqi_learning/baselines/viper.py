@@ -137,3 +137,4 @@ def sklearn_to_decision_tree(tree, feature_names=None, action_names=None) -> Dec
     threshold = np.where(leaf, 0.0, np.nextafter(t.threshold, np.inf))
     return DecisionTree(feature, threshold, t.children_left.astype(np.int64),
                         t.children_right.astype(np.int64), q, feature_names, action_names)
+

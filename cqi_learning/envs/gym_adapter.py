@@ -35,7 +35,8 @@ WARMUP_MARGIN = 0.1
 #: Random steps of the warm-up that sets the bounds of unbounded dimensions.
 DEFAULT_WARMUP_STEPS = 10_000
 
-#: Readable names of the observation features and actions of well-known tasks (gymnasium's docs).
+#: Readable names of the observation features and actions of well-known tasks (gymnasium's docs);
+#: any other task's features are ``x0``, ``x1``, ...
 KNOWN_NAMES = {
     "CartPole": (["cart_position", "cart_velocity", "pole_angle", "pole_angular_velocity"],
                  ["push_left", "push_right"]),
@@ -203,7 +204,7 @@ def make_gym_spec(name: str, **settings) -> GymEnvSpec:
     family = name.rpartition(":")[2].split("-v")[0]
     feats, acts = KNOWN_NAMES.get(family, (None, None))
     if feats is None or len(feats) != low.size:
-        feats = [f"obs_{i}" for i in range(low.size)]
+        feats = [f"x{i}" for i in range(low.size)]
     if acts is None or len(acts) != n_actions:
         acts = [f"action_{start + i}" for i in range(n_actions)]
     return GymEnvSpec(name, int(low.size), n_actions, low, high, feats, acts, dict(settings),

@@ -1,5 +1,9 @@
 """Saved policies: a JSON file with the tree, the feature expansion, the environment and how it
-was learned, so ``evaluate``, ``export-tree`` and ``export-taig`` can work from the file alone."""
+was learned, so ``evaluate``, ``export-tree`` and ``export-taig`` can work from the file alone.
+
+Any tree learner writes the same file: the CQI family and the Pyeatt Method through
+:func:`policy_document`, VIPER and any fitted scikit-learn ``DecisionTreeClassifier`` over an
+environment's observations through :func:`sklearn_policy` / :func:`sklearn_policy_document`."""
 from __future__ import annotations
 
 import json
@@ -9,6 +13,7 @@ import numpy as np
 
 from taig_core import atomic_write_text
 
+from ..baselines.viper import sklearn_to_decision_tree
 from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
 from .env_spec import EnvSpec, make_env_spec
 from .learners import Evaluation, TreePolicy
@@ -35,6 +40,36 @@ def policy_document(policy: TreePolicy, env: str, env_settings: dict, method: st
         "versions": versions(),
         **(extra or {}),
     }
+
+
+def sklearn_policy(classifier, spec) -> TreePolicy:
+    """A fitted ``sklearn.tree.DecisionTreeClassifier`` over ``spec``'s raw observations (its
+    classes: 0-based action indices) as a :class:`TreePolicy` with the environment's feature and
+    action names; ValueError when the tree does not fit the environment."""
+    tree_ = getattr(classifier, "tree_", None)
+    if tree_ is None or not hasattr(classifier, "classes_"):
+        raise ValueError("expected a fitted scikit-learn DecisionTreeClassifier (no tree_ or "
+                         "classes_: call fit first)")
+    n_in = int(getattr(classifier, "n_features_in_", tree_.n_features))
+    if n_in != spec.obs_size:
+        raise ValueError(f"the tree reads {n_in} features, but {spec.name}'s observations have "
+                         f"{spec.obs_size}")
+    classes = np.asarray(classifier.classes_)
+    if not np.issubdtype(classes.dtype, np.number) or np.any(classes != np.round(classes)) \
+            or classes.min() < 0 or classes.max() >= spec.n_actions:
+        raise ValueError(f"the tree's classes {classes.tolist()} are not action indices of "
+                         f"{spec.name} (0 .. {spec.n_actions - 1})")
+    return TreePolicy(sklearn_to_decision_tree(classifier, spec.feature_names, spec.action_names))
+
+
+def sklearn_policy_document(classifier, env: str, env_settings: dict | None = None,
+                            method: str = "sklearn", hyper_parameters: dict | None = None,
+                            seed: int | None = None, extra: dict | None = None) -> dict:
+    """The policy document of a scikit-learn tree learned over ``env``'s observations."""
+    settings = dict(env_settings or {})
+    policy = sklearn_policy(classifier, make_env_spec(env, **settings))
+    return policy_document(policy, env, settings, method, dict(hyper_parameters or {}), seed,
+                           extra)
 
 
 def save_policy(path: str, document: dict) -> str:
