@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import sys
 import types
@@ -274,7 +275,9 @@ def test_export_taig_prints_the_run_command(policy_file, tmp_path, capsys):
     assert line.startswith("TAIG_LEARN_RUN=") and "taig run" in line
     assert "--library cqi_learning.taig_run:Library --memory cqi_learning.taig_run:Memory" in line
     run = json.loads((tmp_path / "learned_taig.run.json").read_text())
-    assert run["policy"] == str(policy_file.resolve()) and run["max_steps"] == 500
+    # the policy's path is relative to the run file, so the two can move together
+    assert not os.path.isabs(run["policy"]) and run["max_steps"] == 500
+    assert os.path.samefile(tmp_path / run["policy"], policy_file)
 
 
 def test_progress_bar_rate_and_eta_leave_the_compiling_chunk_out(monkeypatch, capsys):
