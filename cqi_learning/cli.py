@@ -254,6 +254,7 @@ def cmd_train_viper(args) -> int:
     """``train --method viper``: distil a DQN oracle into a tree; the same policy file as CQI."""
     from .baselines.viper_policy import viper_policy_document  # deferred: start-up time
     from .training.env_spec import is_builtin_env  # deferred: start-up time
+
     # deferred: start-up time
     from .training.policy_file import TreePolicy, evaluate_policy, save_policy, spec_of
 

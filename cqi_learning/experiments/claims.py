@@ -7,10 +7,16 @@ each is checked on the thesis's own figures and on the measured ones and marked 
 (a figure is missing). A thesis value is an interval: a published figure ``[v, v]``, a footnote
 bound ``(−∞, x)``, an illegible one ``(−∞, ∞)``, so a comparison is decided only when the
 intervals do not overlap.
+
+A measured ordering is decided on the trials' values, not on their means alone
+(:func:`ordering_test`): Welch's two-sample t-test (``scipy.stats.ttest_ind(equal_var=False)``,
+two-sided) at the 95% level marks it ✓ when the difference lies the claimed way, ✗ when it is
+significantly reversed, and ≈ when it is within noise; every mark is printed with its p-value.
 """
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +28,64 @@ VI = ("VehicleIntersection-v0",)
 SHORT = {"RobotNavigationA-v0": "RN-A", "RobotNavigationB-v0": "RN-B",
          "VehicleIntersection-v0": "VI"}
 PASS, FAIL, UNKNOWN, NOT_RUN = "✓", "✗", "?", "–"
+WITHIN_NOISE = "≈"
+#: The significance level of a measured ordering (95% confidence).
+ALPHA = 0.05
+TEST_NAME = "Welch t"
+
+
+@dataclass(frozen=True)
+class OrderingTest:
+    """A measured ordering ``a rel factor × b`` decided by Welch's t-test."""
+
+    mark: str
+    p: float
+    mean_a: float
+    mean_b: float  # factor × b's mean
+    test: str = TEST_NAME
+
+    def text(self) -> str:
+        if math.isnan(self.p):
+            return f"{self.test}: too few trials"
+        if self.p == 0.0:
+            return f"{self.test} p = 0 (no spread in either sample)"
+        return f"{self.test} p = {self.p:.2g}"
+
+
+def welch_p(a, b) -> float:
+    """Two-sided p-value of Welch's t-test of ``a`` against ``b`` (scipy's
+    ``ttest_ind(equal_var=False)``); with no spread in either sample, 0 when the values differ
+    and 1 when they are equal; NaN with fewer than two values in a sample."""
+    from scipy.stats import ttest_ind  # deferred: scipy only when claims are checked
+
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if a.size < 2 or b.size < 2:
+        return float("nan")
+    if a.var() == 0.0 and b.var() == 0.0:
+        return 0.0 if a.mean() != b.mean() else 1.0
+    with warnings.catch_warnings():  # nearly equal values: scipy's precision note, not an error
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return float(ttest_ind(a, b, equal_var=False).pvalue)
+
+
+def ordering_test(a, b, rel: str = ">", factor: float = 1.0, alpha: float = ALPHA
+                  ) -> OrderingTest:
+    """Does ``mean(a) rel factor × mean(b)`` hold at ``1 − alpha`` confidence? ✓ when the
+    difference is significant and lies the claimed way (``>``: a above; ``<=``: a below), ✗ when
+    it is significant the other way, ≈ when it is not significant, ? with fewer than two values
+    in a sample."""
+    if rel not in (">", "<="):
+        raise ValueError(f"unknown relation {rel!r}")
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64) * factor
+    p = welch_p(a, b)
+    ma, mb = float(a.mean()), float(b.mean())
+    if math.isnan(p):
+        return OrderingTest(UNKNOWN, p, ma, mb)
+    if p >= alpha:
+        return OrderingTest(WITHIN_NOISE, p, ma, mb)
+    holds = ma > mb if rel == ">" else ma < mb
+    return OrderingTest(PASS if holds else FAIL, p, ma, mb)
 
 
 @dataclass(frozen=True)
@@ -151,23 +215,57 @@ def check(claim: Claim, env: str, values: dict) -> tuple[str, list[str]]:
 
 
 def measured_7_1(summaries: list[dict]) -> dict:
-    return {(s["env"], s["label"]): {"size": (s["size_mean"],) * 2,
-                                     "reward": (s["reward_mean"],) * 2} for s in summaries}
+    """``{(env, label): {"size": values, "reward": values}}``: the trials' values (a summary
+    without them, from before they were kept, gives its mean as a single value)."""
+    return {(s["env"], s["label"]): {m: list(s.get(f"{m}_values") or [s[f"{m}_mean"]])
+                                     for m in ("size", "reward")} for s in summaries}
+
+
+def check_measured(claim: Claim, env: str, samples: dict) -> tuple[str, list[str]]:
+    """``(mark, one note per comparison)`` of one claim in one environment on the trials'
+    values (:func:`ordering_test`): ✓ only if every comparison is ✓; else ✗ if one is ✗, else
+    ≈ or ?. Each note names the comparison, its means, the test, the p-value and the mark."""
+    labels = [lbl for (e, lbl) in samples if e == env]
+    marks, notes = [], []
+    for comp in claim.comparisons:
+        pairs = ([(a, comp.b) for a in labels if a != comp.b] if comp.a == "*" else
+                 [(comp.a, b) for b in labels if b != comp.a] if comp.b == "*" else
+                 [(comp.a, comp.b)])
+        for a, b in pairs:
+            if (env, a) not in samples or (env, b) not in samples:
+                marks.append(NOT_RUN)
+                continue
+            t = ordering_test(samples[(env, a)][comp.metric], samples[(env, b)][comp.metric],
+                              comp.rel, comp.factor)
+            marks.append(t.mark)
+            scale = f"{comp.factor:g} × " if comp.factor != 1 else ""
+            notes.append(f"{t.mark} {a} {comp.metric} {t.mean_a:.4g} "
+                         f"{'>' if comp.rel == '>' else '<'} {scale}{b} "
+                         f"({t.mean_b:.4g}): {t.text()}")
+    if not marks or all(m == NOT_RUN for m in marks):
+        return NOT_RUN, []
+    for m in (FAIL, UNKNOWN, WITHIN_NOISE, NOT_RUN):
+        if m in marks:
+            return m, notes
+    return PASS, notes
 
 
 def claims_block_7_1(summaries: list[dict]) -> str:
     """The final block of ``reproduce table-7.1``: each claim, per environment, marked on the
     thesis's figures and on the measured ones, with what contradicts it."""
     thesis, measured = thesis_table_7_1(), measured_7_1(summaries)
-    lines = ["Claimed orderings (thesis figures | measured): ✓ holds, ✗ fails, ? a thesis "
-             "figure is illegible, – not run"]
+    lines = ["Claimed orderings (thesis figures | measured): ✓ holds, ✗ fails (reversed), "
+             "≈ within noise, ? a thesis figure is illegible or too few trials, – not run",
+             f"Measured marks: Welch's t-test (two-sided, unequal variances: scipy.stats."
+             f"ttest_ind(equal_var=False)) on the trials' values at {100 * (1 - ALPHA):.0f}% "
+             f"confidence; the p-value beside each comparison"]
     for claim in CLAIMS_7_1:
         for env in claim.envs:
             t_mark, _ = check(claim, env, thesis)
-            m_mark, notes = check(claim, env, measured)
+            m_mark, notes = check_measured(claim, env, measured)
             line = f"  {t_mark} | {m_mark}  {SHORT[env]}: {claim.text}"
-            if m_mark == FAIL:
-                line += " — measured: " + "; ".join(notes)
+            if notes:
+                line += " — " + "; ".join(notes)
             lines.append(line)
     return "\n".join(lines) + "\n"
 
@@ -183,7 +281,8 @@ CLAIMS_8_1 = (
 def claims_block_8_1(summaries: list[dict]) -> str:
     """The final block of ``reproduce table-8.1``; ``summaries`` in the rows' order."""
     thesis = thesis_values()["table_8_1"]
-    lines = ["Claimed orderings (thesis figures | measured): ✓ holds, ✗ fails"]
+    lines = ["Claimed orderings (thesis figures | measured): ✓ holds, ✗ fails; the ordering "
+             "of rows: ✓ at 95% confidence (Welch's t-test), ≈ within noise, ✗ reversed"]
     for i, s in enumerate(summaries):
         t = thesis[i] if i < len(thesis) else None
         row = f"α {s['alpha']}, H_S {s['split_threshold_max']}, n_S {s['n_splits']}"
@@ -207,11 +306,10 @@ def claims_block_8_1(summaries: list[dict]) -> str:
             lines.append(line)
     if len(summaries) >= 3 and len(thesis) >= 3:
         t_mark = PASS if thesis[1]["taig_reward"][0] > thesis[2]["taig_reward"][0] else FAIL
-        a, b = summaries[1]["taig_reward_mean"], summaries[2]["taig_reward_mean"]
-        m_mark = PASS if a > b else FAIL
-        line = (f"  {t_mark} | {m_mark}  the 90% group's best TAIG reward is α 0.001, H_S 1, "
-                f"n_S 2's")
-        if m_mark == FAIL:
-            line += f" — measured: {a:.2f} vs {b:.2f}"
-        lines.append(line)
+        a = summaries[1].get("taig_reward_values") or [summaries[1]["taig_reward_mean"]]
+        b = summaries[2].get("taig_reward_values") or [summaries[2]["taig_reward_mean"]]
+        t = ordering_test(a, b, ">")
+        lines.append(f"  {t_mark} | {t.mark}  the 90% group's best TAIG reward is α 0.001, H_S 1, "
+                     f"n_S 2's — {t.mean_a:.2f} vs {t.mean_b:.2f}: {t.text()} ({TEST_NAME}, "
+                     f"{100 * (1 - ALPHA):.0f}% confidence)")
     return "\n".join(lines) + "\n"

@@ -236,6 +236,7 @@ def summarize_taig(rows: list[dict]) -> dict:
     for key, rs in (("size", rows), ("reward", rows), ("t1_size", t), ("t2_size", t),
                     ("taig_size", t), ("taig_reward", t)):
         out[f"{key}_mean"], out[f"{key}_std"] = ms(key, rs)
+    out["taig_reward_values"] = [float(r["taig_reward"]) for r in t]
     return out
 
 
@@ -406,7 +407,7 @@ def reproduce_size_control(full: bool = False, out_dir: str = "results/size_cont
     return {"summaries": summaries, "rows": rows, "text": text, "paths": paths}
 
 
-def rerender(table: str, out_dir: str) -> dict:
+def rerender(table: str, out_dir: str, figures: bool = True) -> dict:
     """Rewrite a finished reproduction's Markdown table (with the thesis's figures and the
     claimed-orderings block) and, for Table 7.1, its figures, from the JSON files it wrote;
     nothing is trained. The ``Made by`` line keeps the command that produced the numbers."""
@@ -422,6 +423,7 @@ def rerender(table: str, out_dir: str) -> dict:
     except FileNotFoundError:
         raise FileNotFoundError(f"no {name}.json in {out_dir}: nothing to re-render") from None
     meta, summaries = data["meta"], data["summaries"]
+    _attach_trial_values(name, out_dir, summaries)
     title = meta.get("title") or _title_from_meta(name, meta)
     fmt = format_table if name == "table_7_1" else format_table_8_1
     text = fmt(summaries, title)
@@ -429,11 +431,31 @@ def rerender(table: str, out_dir: str) -> dict:
     with open(md, "w", encoding="utf-8") as fh:
         fh.write(text + f"\nMade by: `{meta['command']}`\n")
     paths = [md]
-    if name == "table_7_1":
+    if name == "table_7_1" and figures:
         with open(os.path.join(out_dir, f"{name}_trials.json"), encoding="utf-8") as fh:
             rows = json.load(fh)["rows"]
         paths.extend(_figures(rows, out_dir))
     return {"summaries": summaries, "text": text, "paths": paths}
+
+
+def _attach_trial_values(name: str, out_dir: str, summaries: list[dict]) -> None:
+    """Give summaries written before the trials' values were kept those values, from the
+    run's ``<name>_trials.json`` (what the claimed orderings are tested on)."""
+    import json
+
+    path = os.path.join(out_dir, f"{name}_trials.json")
+    if not os.path.exists(path):
+        return
+    with open(path, encoding="utf-8") as fh:
+        rows = json.load(fh)["rows"]
+    for s in summaries:
+        if name == "table_7_1":
+            mine = [r for r in rows if r.get("env") == s["env"] and r.get("label") == s["label"]]
+            s.setdefault("size_values", [float(r["tree_size"]) for r in mine])
+            s.setdefault("reward_values", [float(r["avg_reward"]) for r in mine])
+        else:
+            mine = [r for r in rows if r.get("label") == s["label"] and r.get("transformed")]
+            s.setdefault("taig_reward_values", [float(r["taig_reward"]) for r in mine])
 
 
 def _title_from_meta(name: str, meta: dict) -> str:

@@ -68,7 +68,7 @@ def _thin_curve(steps, sizes, rets, max_points: int = 400) -> list[list[float]]:
 
 def summarize(rows: list[dict]) -> dict:
     """Mean / standard deviation of tree size and reward over trials (population std, as a
-    table of 10 trials reports)."""
+    table of 10 trials reports), and the values themselves."""
     sizes = np.array([r["tree_size"] for r in rows], dtype=float)
     rewards = np.array([r["avg_reward"] for r in rows], dtype=float)
     if not rows:
@@ -85,4 +85,7 @@ def summarize(rows: list[dict]) -> dict:
         "reward_std": float(rewards.std()),
         "reward_min": float(rewards.min()),
         "reward_max": float(rewards.max()),
+        # the trials' values, which the claimed orderings are tested on
+        "size_values": sizes.tolist(),
+        "reward_values": rewards.tolist(),
     }

@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pytest
 
 from cqi_learning.envs.gym_adapter import KNOWN_NAMES, make_gym_spec
 from cqi_learning.taig_export import (
@@ -130,7 +129,8 @@ def test_run_files_hold_the_policy_path_relative_to_themselves(tmp_path, monkeyp
     policy = tmp_path / "a" / "policy.json"
     policy.write_text("{}")
     run = write_run_file(str(tmp_path / "a" / "out" / "g.run.json"), str(policy), "named", 10)
-    assert json.loads(open(run).read())["policy"] == "../policy.json"
+    with open(run, encoding="utf-8") as fh:
+        assert json.load(fh)["policy"] == "../policy.json"
     moved = tmp_path / "moved"
     (tmp_path / "a").rename(moved)
     monkeypatch.setenv("TAIG_LEARN_RUN", str(moved / "out" / "g.run.json"))

@@ -69,11 +69,19 @@ def test_sensitivity_plot(tmp_path):
 
 
 def _summary(env, label, size, reward):
-    return {"env": env, "label": label, "size_mean": size, "reward_mean": reward}
+    """Three trials around ``size`` and ``reward`` (the measured marks are tested on them)."""
+    return {"env": env, "label": label, "size_mean": size, "reward_mean": reward,
+            "size_values": [size - 1, size, size + 1],
+            "reward_values": [reward - 0.5, reward, reward + 0.5]}
 
 
 def test_claims_are_checked_on_the_thesis_and_on_the_measured_figures():
-    from cqi_learning.experiments.claims import CLAIMS_7_1, check, claims_block_7_1, measured_7_1
+    from cqi_learning.experiments.claims import (
+        CLAIMS_7_1,
+        check_measured,
+        claims_block_7_1,
+        measured_7_1,
+    )
 
     rn_b = "RobotNavigationB-v0"
     rows = [_summary(rn_b, "PM", 200, -300), _summary(rn_b, "CQI (R)", 19, -21),
@@ -81,15 +89,17 @@ def test_claims_are_checked_on_the_thesis_and_on_the_measured_figures():
     block = claims_block_7_1(rows)
     # the thesis's own RN-B figures break "10x smaller" (CQI2 (R) 181.8 vs PM 493.8)
     line = next(ln for ln in block.splitlines() if "RN-B" in ln and "10×" in ln)
-    assert line.startswith("  ✗ | ✗") and "CQI2 (R) size 120 vs 0.1 × PM 200" in line
+    assert line.startswith("  ✗ | ✗") and "✗ CQI2 (R) size 120 < 0.1 × PM (20): Welch t p = " in line
     line = next(ln for ln in block.splitlines() if "RN-B: CQI2 (R) earns more" in ln)
     assert line.startswith("  ✓ | ✓")
     # not run: no mark either way; VI's claims are all "–" here
     assert all(ln.split("|")[1].split()[0] == "–" for ln in block.splitlines() if "VI:" in ln)
     # an illegible thesis figure leaves the thesis's mark open
     claim = next(c for c in CLAIMS_7_1 if c.text.startswith("CQI (R) earns more"))
-    mark, notes = check(claim, rn_b, measured_7_1(rows + [_summary(rn_b, "pCQI (R)", 9, -20)]))
-    assert mark == "✗" and notes == ["CQI (R) reward -21 vs pCQI (R) -20"]
+    mark, notes = check_measured(claim, rn_b,
+                                 measured_7_1(rows + [_summary(rn_b, "pCQI (R)", 9, -20)]))
+    # CQI (R) -21 against pCQI (R) -20, three trials each of spread 0.5: within noise
+    assert mark == "≈" and notes[1].startswith("≈ CQI (R) reward -21 > pCQI (R) (-20): Welch t p")
 
 
 def test_size_control_tiny_run(tmp_path, capsys):
