@@ -5,7 +5,7 @@ Scales:
 * ``full=True`` — the thesis's protocol: Table D.3's hyper-parameters, the thesis's training steps
   and ε-decay per environment, 10 trials, 50,000 evaluation steps.
 * default (reduced) — every number of steps (training steps, ε-decay length ``d``, the Pyeatt
-  Method's history list minimum) times ``scale`` (0.1), 3 trials, 10,000 evaluation steps, with
+  Method's history list minimum) times ``scale`` (0.1), 10 trials, 10,000 evaluation steps, with
   the hyper-parameters of ``config/learning/reduced_scale.yaml``: Table D.3's where they still
   work at this scale, otherwise the best of a small grid search at this scale (the file says
   which, and how they were found).
@@ -274,6 +274,8 @@ def reproduce_table_8_1(full: bool = False, out_dir: str = "results/table_8_1_re
              f"trials; {budget} at ε = 0.05, same seeds for tree and TAIG)")
     text = format_table_8_1(summaries, title)
     command = "taig-learn reproduce table-8.1" + (" --full" if full else "") + \
+        ("" if scale in (1.0, REDUCED_SCALE) else f" --scale {scale:g}") + \
+        ("" if trials == (FULL_TRIALS if full else REDUCED_TRIALS) else f" --trials {trials}") + \
         f" --out-dir {shlex.quote(out_dir)}"
     meta = {"command": command, "full": full, "scale": scale, "trials": trials,
             "eval_episodes": eval_episodes, "eval_steps": eval_steps, "title": title,

@@ -10,7 +10,8 @@ from ..training import ENV_DEFAULTS, TrainConfig, canonical_env_name, evaluate, 
 #: Scale of the default (reduced) experiments relative to the thesis: steps and ε-decay length
 #: are multiplied by this, trials and evaluation steps are set below.
 REDUCED_SCALE = 0.1
-REDUCED_TRIALS = 3
+#: Ten trials: with three, Welch's t-test leaves most claimed orderings within noise (issue 21).
+REDUCED_TRIALS = 10
 REDUCED_EVAL_STEPS = 10_000
 FULL_TRIALS = 10
 FULL_EVAL_STEPS = 50_000
