@@ -252,7 +252,7 @@ TREE_Q_FLAGS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_deca
 
 def cmd_train_viper(args) -> int:
     """``train --method viper``: distil a DQN oracle into a tree; the same policy file as CQI."""
-    from .baselines.viper_policy import viper_policy_document  # deferred: start-up time
+    from .experiments.viper_train import viper_policy_document  # deferred: start-up time
     from .training.env_spec import is_builtin_env  # deferred: start-up time
 
     # deferred: start-up time

@@ -136,6 +136,11 @@ class EpsilonActor:
         return int(greedy_action)
 
 
+def action_start(env) -> int:
+    """The environment's first action value (``Discrete(n, start=s)``); trees act 0-based."""
+    return int(getattr(env.action_space, "start", 0))
+
+
 def episode_feature_states(policy: TreePolicy, env, seed: int | None, max_steps: int = 500,
                            epsilon: float = 0.0) -> tuple[np.ndarray, float]:
     """Run the policy (ε-greedy) for one episode of at most ``max_steps`` steps; the tree's
@@ -145,7 +150,8 @@ def episode_feature_states(policy: TreePolicy, env, seed: int | None, max_steps:
     rows = [policy.features(obs)]
     total = 0.0
     for _ in range(max_steps):
-        obs, r, terminated, truncated, _ = env.step(actor.choose(policy.act(obs)))
+        obs, r, terminated, truncated, _ = env.step(actor.choose(policy.act(obs))
+                                                    + action_start(env))
         total += float(r)
         rows.append(policy.features(obs))
         if terminated or truncated:
@@ -525,7 +531,8 @@ class EnvMemory(BaseMemory):
         """Apply an action (a no-op once the episode is over)."""
         if self.done:
             return
-        self.obs, r, terminated, truncated, _ = self.env.step(self.actor.choose(int(action)))
+        self.obs, r, terminated, truncated, _ = self.env.step(self.actor.choose(int(action))
+                                                              + action_start(self.env))
         self._features = None
         self.total_reward += float(r)
         self.steps += 1

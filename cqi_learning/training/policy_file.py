@@ -13,8 +13,8 @@ import numpy as np
 
 from taig_core import atomic_write_text
 
-from ..baselines.viper import sklearn_to_decision_tree
 from ..trees.cqi import FEAT, LEFT, RIGHT, SLOT, THR
+from ..trees.decision_tree import sklearn_to_decision_tree
 from .env_spec import EnvSpec, make_env_spec
 from .learners import Evaluation, TreePolicy
 from .runner import evaluate, versions

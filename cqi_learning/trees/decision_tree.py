@@ -276,3 +276,23 @@ class DecisionTree:
                 out.append(f'  n{n} [shape=ellipse, style=filled, fillcolor="#dfe9f7", label="{label}"];')
         out.append("}")
         return "\n".join(out) + "\n"
+
+
+def sklearn_to_decision_tree(tree, feature_names=None, action_names=None) -> DecisionTree:
+    """A fitted ``DecisionTreeClassifier`` as this package's :class:`DecisionTree` (its leaves'
+    "Q-values" are the class frequencies, so the greedy action is the tree's prediction).
+
+    The actions are ``predict``'s for every float32-representable observation (gymnasium's
+    float32 Box spaces); scikit-learn rounds float64 inputs to float32 before comparing."""
+    t = tree.tree_
+    n_actions = len(action_names) if action_names else int(max(tree.classes_) + 1)
+    q = np.zeros((t.node_count, n_actions))
+    for c, cls in enumerate(tree.classes_):
+        q[:, int(cls)] = t.value[:, 0, c]
+    leaf = t.children_left < 0
+    feature = np.where(leaf, -1, t.feature).astype(np.int64)
+    # sklearn sends x <= thr left; this package sends x < thr left: the next float up is the same
+    threshold = np.where(leaf, 0.0, np.nextafter(t.threshold, np.inf))
+    return DecisionTree(feature, threshold, t.children_left.astype(np.int64),
+                        t.children_right.astype(np.int64), q, feature_names, action_names)
+

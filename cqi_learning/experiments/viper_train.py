@@ -8,10 +8,10 @@ import os
 
 from taig_core import atomic_write_text
 
+from ..baselines.qnet import DQN_SETTINGS, DQNConfig, QNetwork, train_dqn
+from ..baselines.viper import viper
 from ..envs.gym_adapter import GymEnvSpec, make_gym_spec
 from ..training.policy_file import policy_document, sklearn_policy
-from .qnet import DQN_SETTINGS, DQNConfig, QNetwork, train_dqn
-from .viper import viper
 
 #: ``taig-learn train --method viper``'s defaults (those of ``reproduce interpretable``).
 TRAIN_DEFAULTS = {"max_leaves": 8, "iterations": 8, "episodes_per_iteration": 10,
