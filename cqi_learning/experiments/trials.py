@@ -10,7 +10,8 @@ from ..training import ENV_DEFAULTS, TrainConfig, canonical_env_name, evaluate, 
 #: Scale of the default (reduced) experiments relative to the thesis: steps and ε-decay length
 #: are multiplied by this, trials and evaluation steps are set below.
 REDUCED_SCALE = 0.1
-REDUCED_TRIALS = 3
+#: Ten trials: with three, Welch's t-test leaves most claimed orderings within noise (issue 21).
+REDUCED_TRIALS = 10
 REDUCED_EVAL_STEPS = 10_000
 FULL_TRIALS = 10
 FULL_EVAL_STEPS = 50_000
@@ -68,7 +69,7 @@ def _thin_curve(steps, sizes, rets, max_points: int = 400) -> list[list[float]]:
 
 def summarize(rows: list[dict]) -> dict:
     """Mean / standard deviation of tree size and reward over trials (population std, as a
-    table of 10 trials reports)."""
+    table of 10 trials reports), and the values themselves."""
     sizes = np.array([r["tree_size"] for r in rows], dtype=float)
     rewards = np.array([r["avg_reward"] for r in rows], dtype=float)
     if not rows:
@@ -85,4 +86,7 @@ def summarize(rows: list[dict]) -> dict:
         "reward_std": float(rewards.std()),
         "reward_min": float(rewards.min()),
         "reward_max": float(rewards.max()),
+        # the trials' values, which the claimed orderings are tested on
+        "size_values": sizes.tolist(),
+        "reward_values": rewards.tolist(),
     }
