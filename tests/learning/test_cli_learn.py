@@ -205,7 +205,7 @@ def test_a_bad_config_file_is_a_clear_error(tmp_path, capsys):
     bad.write_text("alpha: [0.1\n")
     assert main(["train", "--config", str(bad), "--no-progress", "--out",
                  str(tmp_path / "p.json")]) == 1
-    assert "invalid YAML" in capsys.readouterr().err
+    assert "not valid YAML" in capsys.readouterr().err  # the safe YAML reader's wording
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--no-progress"]) == 1
     assert "no hyper-parameter file" in capsys.readouterr().err
     listing = tmp_path / "list.yaml"
