@@ -1,7 +1,8 @@
-"""GPSR in simulation, one seeded episode (thesis §4.2): ``make gpsr``.
+"""GPSR in simulation, one seeded episode on every robot that can play it (§4.2): ``make gpsr``.
 
-The Pepper-like robot in the PyBullet house (config/gpsr/map.yaml, a scenario of
-config/gpsr/scenarios/) serves three commands from the arena's generator (seeded) and one
+Each robot in turn — the Pepper-like robot, then the TIAGo-like one (the registration order;
+``--robot`` picks some) — in the PyBullet house (config/gpsr/map.yaml, a scenario of
+config/gpsr/scenarios/) serves the same episode with the same graph files: three commands from the arena's generator (seeded) and one
 scripted stuck case: a guide command whose start nobody tells it (the person is not in the
 house), so the robot waits for an answer until the scripted operator presses Stop Subtask and
 the parent goes on. The scenario is fitted to the generated commands
@@ -9,15 +10,20 @@ the parent goes on. The scenario is fitted to the generated commands
 objects they ask about are put where they ask, most of the time. For each
 command it prints the command, its frame, the subtask graph, the outcome and the referee's
 score; it writes ``gpsr_map.png`` (the house from above with the robot's path) and
-``gpsr_camera.png`` (the robot camera's final views, four headings) to ``--out``.
+``gpsr_camera.png`` (the robot camera's final views, four headings) to ``--out`` (one robot) or
+``--out``/<robot> (several). Before each robot's episode it prints the SHA-256 of every graph
+file it is served from (``graph <robot> <sha256> <file>``), and at the end whether they were
+the same for every robot: the thesis's claim that one graph transfers.
 
 Over ROS by default: the fleet of config/launch/gpsr.launch.yaml (house simulator, frame
 parser, the robot's GPSR primitive server, executor) under the project's supervisor, the
-operator speaking on ``speech/text`` and touching the tablet, the referee reading
+operator speaking on ``speech/text`` and pressing the robot's Stop Subtask button (Pepper's
+tablet, TIAGo's button panel), the referee reading
 ``sim/house_truth``, the pictures from the simulator's ``sim/snapshot``; the house runs
 ``--time-scale`` times faster than real time. ``--in-process`` runs the same episode in one
-process with no ROS. Exit status 0 only when all four commands finished (done, stopped or
-explained) and the stuck case was stopped, 1 otherwise.
+process with no ROS. Exit status 0 only when, on every robot, all four commands finished
+(done, stopped or explained) and the stuck case was stopped, and the graph files were the
+same for every robot; 1 otherwise.
 """
 from __future__ import annotations
 
@@ -33,13 +39,14 @@ from taig_ros.runtime import choose_domain, configure_environment  # before rclp
 configure_environment()
 choose_domain()
 
-from sim_robots.tasks.gpsr.episode import CommandResult, EpisodeResult  # noqa: E402
+from sim_robots.tasks.gpsr.episode import CommandResult, EpisodeResult, graph_digests  # noqa: E402
 from sim_robots.tasks.gpsr.fitting import fit_scenario, scenario_yaml  # noqa: E402
 from sim_robots.tasks.gpsr.house_map import load_house_map  # noqa: E402
 from sim_robots.tasks.gpsr.language import FrameParser, load_arena  # noqa: E402
 from sim_robots.tasks.gpsr.language.generator import CommandGenerator  # noqa: E402
 from sim_robots.tasks.gpsr.scenario import load_scenario  # noqa: E402
 from sim_robots.tasks.gpsr.store import gpsr_store  # noqa: E402
+from sim_robots.tasks.gpsr.topics import gpsr_robot, gpsr_robots  # noqa: E402
 from taig_core import atomic_write_text  # noqa: E402
 
 STUCK_COMMAND = "guide Jennifer to the bed"
@@ -65,22 +72,22 @@ def _print_result(index: int, result: CommandResult, store) -> None:
     print(f"    score:   {score}: {v.why}", flush=True)
 
 
-def _in_process(args, arena, house_map, scenario, commands, on_result) -> tuple[EpisodeResult,
-                                                                              list[Path]]:
+def _in_process(args, robot, out, arena, house_map, scenario, commands, on_result
+                ) -> tuple[EpisodeResult, list[Path]]:
     from sim_robots.tasks.gpsr.episode import run_commands
     from sim_robots.tasks.gpsr.pictures import save_pictures
 
     pictures: list[Path] = []
     episode = run_commands(
         arena, house_map, scenario, commands, parser=FrameParser(arena),
-        stuck_after=args.stuck_after, on_result=on_result,
+        stuck_after=args.stuck_after, on_result=on_result, robot=robot,
         on_house=lambda house, world: pictures.extend(
-            save_pictures(world.detector, world.trace, world.robot.pose, args.out)))
+            save_pictures(world.detector, world.trace, world.robot.pose, out)))
     return episode, pictures
 
 
-def _over_ros(args, arena, house_map, scenario, commands, on_result) -> tuple[EpisodeResult,
-                                                                           list[Path]]:
+def _over_ros(args, robot, out, arena, house_map, scenario, commands, on_result
+              ) -> tuple[EpisodeResult, list[Path]]:
     from std_srvs.srv import Trigger
 
     from sim_robots.tasks.gpsr import topics
@@ -96,7 +103,7 @@ def _over_ros(args, arena, house_map, scenario, commands, on_result) -> tuple[Ep
             return
         pictures.extend(Path(p) for p in answer.message.split())
 
-    settings = RosSettings(time_scale=args.time_scale, out_dir=args.out.resolve())
+    settings = RosSettings(time_scale=args.time_scale, out_dir=out.resolve(), robot=robot)
     episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
                                stuck_after=args.stuck_after, settings=settings,
                                on_result=on_result, on_fleet=snapshot)
@@ -119,7 +126,11 @@ def main(argv: list[str] | None = None) -> int:
                          "generated commands ask about are put where they ask)")
     ap.add_argument("--in-process", action="store_true",
                     help="run in one process, no ROS (the house, robot and operator in process)")
+    ap.add_argument("--robot", action="append", choices=gpsr_robots(), default=None,
+                    help="a robot to play (repeatable; default every robot that can play "
+                         f"GPSR, in turn: {', '.join(gpsr_robots())})")
     args = ap.parse_args(argv)
+    robots = args.robot or list(gpsr_robots())
     if args.stuck_after <= 0 or args.time_scale <= 0:
         ap.error("--stuck-after and --time-scale must be positive")
     arena = load_arena()
@@ -143,30 +154,47 @@ def main(argv: list[str] | None = None) -> int:
     store = gpsr_store()
     how = "in process, no ROS" if args.in_process else \
         f"over ROS (config/launch/gpsr.launch.yaml, time scale {args.time_scale:g})"
-    print(f"GPSR episode: scenario {args.scenario}, seed {args.seed}, {len(commands)} commands "
-          f"(command {min(1, len(commands) - 1) + 1} is the scripted stuck case); {how}",
-          flush=True)
-    counter = iter(range(1, len(commands) + 1))
-    started = time.perf_counter()
     run = _in_process if args.in_process else _over_ros
-    try:
-        episode, pictures = run(args, arena, house_map, scenario, commands,
-                                lambda r: _print_result(next(counter), r, store))
-    except KeyboardInterrupt:
-        print("\ninterrupted", file=sys.stderr)
-        return 130
-    except (RuntimeError, TimeoutError) as exc:  # SupervisorError is a RuntimeError
-        print(f"\nerror: {exc}", file=sys.stderr)
-        return 1
-    wall = time.perf_counter() - started
-    scored = [c for c in episode.commands if c.verdict.scored]
-    print(f"\nparent runs: {', '.join(episode.runs)}")
-    print(f"score: {sum(c.verdict.success for c in scored)}/{len(scored)} scored commands "
-          f"right; outcomes: {', '.join(c.outcome for c in episode.commands)}")
-    print(f"{wall:.1f} s wall, {episode.sim_time:.0f} s simulated; pictures: "
-          f"{', '.join(map(str, pictures)) or 'none'}")
-    stuck = next((c for c in episode.commands if c.command == STUCK_COMMAND), None)
-    ok = episode.all_finished and (stuck is None or stuck.outcome == "stopped")
+    finished, digests = {}, {}
+    for robot in robots:
+        profile = gpsr_robot(robot).profile
+        out = args.out if len(robots) == 1 else args.out / robot
+        out.mkdir(parents=True, exist_ok=True)
+        print(f"\n=== the {profile.title} robot ({profile.base.kind} base, voice on "
+              f"'{profile.speaker.topic}', Stop Subtask on '{profile.buttons.press_topic}')")
+        print(f"GPSR episode: scenario {args.scenario}, seed {args.seed}, {len(commands)} "
+              f"commands (command {min(1, len(commands) - 1) + 1} is the scripted stuck case); "
+              f"{how}", flush=True)
+        digests[robot] = graph_digests(store)
+        for path, digest in digests[robot].items():
+            print(f"graph {robot} {digest} {path}")
+        counter = iter(range(1, len(commands) + 1))
+        started = time.perf_counter()
+        try:
+            episode, pictures = run(args, robot, out, arena, house_map, scenario, commands,
+                                    lambda r, counter=counter: _print_result(next(counter), r,
+                                                                             store))
+        except KeyboardInterrupt:
+            print("\ninterrupted", file=sys.stderr)
+            return 130
+        except (RuntimeError, TimeoutError) as exc:  # SupervisorError is a RuntimeError
+            print(f"\nerror: {exc}", file=sys.stderr)
+            return 1
+        wall = time.perf_counter() - started
+        scored = [c for c in episode.commands if c.verdict.scored]
+        print(f"\nparent runs: {', '.join(episode.runs)}")
+        print(f"score: {sum(c.verdict.success for c in scored)}/{len(scored)} scored commands "
+              f"right; outcomes: {', '.join(c.outcome for c in episode.commands)}")
+        print(f"{wall:.1f} s wall, {episode.sim_time:.0f} s simulated; pictures: "
+              f"{', '.join(map(str, pictures)) or 'none'}")
+        stuck = next((c for c in episode.commands if c.command == STUCK_COMMAND), None)
+        finished[robot] = episode.all_finished and (stuck is None or stuck.outcome == "stopped")
+        print(f"{robot}: all commands finished" if finished[robot]
+              else f"{robot}: NOT all commands finished")
+    same = all(d == digests[robots[0]] for d in digests.values())
+    print(f"\ngraph files: {len(digests[robots[0]])}, the same SHA-256 for "
+          f"{', '.join(robots)}" if same else "\ngraph files DIFFER between the robots")
+    ok = same and all(finished.values())
     print("all commands finished" if ok else "NOT all commands finished")
     return 0 if ok else 1
 

@@ -1,10 +1,14 @@
 # GPSR in simulation (thesis section 4.2, issue 12): the house simulator, the speech front end,
-# the Pepper-like robot's GPSR primitive server and the executor, all in /pepper but the
-# executor, which runs the thesis's graphs (the listings of config/graphs/thesis/ layered over
-# config/gpsr/graphs/, every subtask graph halted by the tablet's Stop Subtask button).
+# the robot's GPSR primitive server and the executor, all in the robot's namespace (/pepper, or
+# /tiago with robot:=tiago namespace:=tiago) but the executor, which runs the thesis's graphs
+# (the listings of config/graphs/thesis/ layered over config/gpsr/graphs/, every subtask graph
+# halted by the Stop Subtask button: Pepper's tablet, the TIAGo-like robot's button panel).
 #
 #   .venv/bin/python -m taig_ros.tools.supervisor config/launch/gpsr.launch.yaml scenario:=episode_2
 #   ros2 launch taig_ros gpsr.launch.yaml scenario:=episode_2      # on a ROS 2 Jazzy install
+#
+#   .venv/bin/python -m taig_ros.tools.supervisor config/launch/gpsr.launch.yaml robot:=tiago \
+#       namespace:=tiago scenario:=episode_2
 #
 # Then publish each command on /pepper/speech/text when the robot says "Please give me a task"
 # and run the parent graph: `{"type": "run_request", ..., "graph": "gpsr"}` on /executor/run
@@ -16,6 +20,8 @@ launch:
 - arg: {name: map, default: "$(find-pkg-share taig_ros)/config/gpsr/map.yaml",
         description: "house map"}
 - arg: {name: scenario, default: episode_1, description: "scenario file or name"}
+- arg: {name: robot, default: pepper, description: "the robot (a registered profile)"}
+- arg: {name: namespace, default: pepper, description: "the robot's namespace"}
 - arg: {name: time_scale, default: "1.0", description: "sim seconds per wall second"}
 - arg: {name: out_dir, default: out, description: "where sim/snapshot writes its pictures"}
 - arg: {name: graph_store, default: "python:sim_robots.tasks.gpsr.store:gpsr_store",
@@ -25,9 +31,9 @@ launch:
     pkg: taig_ros
     exec: gpsr_sim
     name: gpsr_sim
-    namespace: pepper
+    namespace: $(var namespace)
     param:
-    - {name: robot, value: pepper}
+    - {name: robot, value: $(var robot)}
     - {name: arena, value: $(var arena)}
     - {name: map, value: $(var map)}
     - {name: scenario, value: $(var scenario)}
@@ -40,7 +46,7 @@ launch:
     pkg: taig_ros
     exec: frame_parser
     name: frame_parser
-    namespace: pepper
+    namespace: $(var namespace)
     param:
     - {name: arena, value: $(var arena)}
     env:
@@ -49,10 +55,11 @@ launch:
 - node:
     pkg: taig_ros
     exec: primitive_server
-    namespace: pepper
+    namespace: $(var namespace)
     param:
     - {name: library, value: "sim_robots.tasks.gpsr.library:GpsrLibrary"}
     - {name: memory, value: "sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory"}
+    - {name: robot, value: $(var robot)}
     - {name: arena, value: $(var arena)}
     - {name: map, value: $(var map)}
     env:
@@ -62,7 +69,7 @@ launch:
     pkg: taig_ros
     exec: executor
     param:
-    - {name: library, value: /pepper}
+    - {name: library, value: /$(var namespace)}
     - {name: graph_dir, value: $(var graph_store)}
     - {name: poll_period, value: 0.05}
     - {name: call_timeout, value: 300.0}

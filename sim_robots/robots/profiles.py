@@ -2,7 +2,8 @@
 
 A :class:`RobotProfile` says what a robot *is* — its model builder, the link its camera sits
 on, how its base moves, how it talks (a speaker, a screen, or both), the arm that points and the
-gesture it makes while talking, the topics of each of these, and the classes of its memory and
+gesture it makes while talking, its head (the joint that pitches its camera, and where the camera
+is), the buttons an operator presses, the topics of each of these, and the classes of its memory and
 primitive library. The robot's YAML file (``config/sim/<name>.yaml``, loaded as
 :class:`~sim_robots.world.config.RobotConfig`) gives the numbers an operator tunes: the camera's
 resolution, field of view (hence intrinsics), encoding and rate, the base pose and the rest
@@ -105,12 +106,60 @@ class Tablet:
 
 
 @dataclass(frozen=True)
+class Buttons:
+    """Labelled buttons an operator presses (a tablet's, or a panel's): the labels the robot
+    offers arrive on ``show_topic`` (a JSON list), a press by the operator on ``press_topic``
+    (the label), and a press of an offered button goes out on ``pressed_topic`` (the label).
+    A task's "stop" button (GPSR's Stop Subtask) is one of them."""
+
+    show_topic: str
+    press_topic: str
+    pressed_topic: str
+
+
+@dataclass(frozen=True)
+class Head:
+    """The head that carries the camera: ``pitch_joint`` tilts it (None: it does not tilt),
+    ``yaw_joint`` turns it (None: it does not turn). The joint's angle for a camera pitch
+    (rad, up positive) is ``pitch_sign * (pitch - pitch_at_zero)``: ``pitch_sign`` -1 for a
+    joint whose positive angle looks down, ``pitch_at_zero`` the camera's pitch with the joint
+    at zero. ``pitch_range`` is the camera pitch (low, high) the head reaches. The camera is
+    ``camera_height`` m above the floor and, for a task's detector, ``camera_ahead`` m ahead of
+    the base centre (where none of the robot's own body is in its view)."""
+
+    pitch_joint: str | None
+    yaw_joint: str | None
+    camera_height: float
+    camera_ahead: float = 0.0
+    pitch_sign: float = -1.0
+    pitch_at_zero: float = 0.0
+    pitch_range: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.pitch_sign not in (-1.0, 1.0):
+            raise ValueError(f"head pitch_sign must be 1 or -1, got {self.pitch_sign!r}")
+        low, high = self.pitch_range
+        if not low <= high:
+            raise ValueError(f"head pitch_range must be (low, high), got {self.pitch_range}")
+        if self.pitch_joint is None and low != high:
+            raise ValueError("a head without a pitch joint has one pitch (low == high)")
+        if not self.camera_height > 0:
+            raise ValueError(f"head camera_height must be positive, got {self.camera_height}")
+
+    def pitch_joint_angle(self, pitch: float) -> float:
+        """The pitch joint's angle (rad) that puts the camera at ``pitch`` (rad, up positive)."""
+        return self.pitch_sign * (pitch - self.pitch_at_zero)
+
+
+@dataclass(frozen=True)
 class Arm:
-    """The arm that points: its solver (:mod:`sim_robots.robots.pointing`) and the topic of pointing
-    commands (std_msgs/String JSON ``{"gesture": "point", "pixel": [u, v]}``)."""
+    """The arm that points: its solver (:mod:`sim_robots.robots.pointing`), the topic of pointing
+    commands (std_msgs/String JSON ``{"gesture": "point", "pixel": [u, v]}``) and the joints of
+    every arm (``rest_joints``), which a rest gesture puts back to the robot's rest pose."""
 
     pointer: ShoulderElbowPointer | PanTiltPointer
     gesture_topic: str = "gesture"
+    rest_joints: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -129,6 +178,8 @@ class RobotProfile:
     screen: Screen | None = None
     tablet: Tablet | None = None
     arm: Arm | None = None
+    head: Head | None = None
+    buttons: Buttons | None = None
     joint_command_topic: str | None = None
     camera_topics: tuple[str, str] = ("camera/image_raw", "camera/camera_info")
     joint_states_topic: str = "joint_states"

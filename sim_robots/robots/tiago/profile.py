@@ -1,9 +1,10 @@
-"""The TIAGo-like robot's profile: a differential base, a speaker, and a seven-joint arm whose
-first two joints point it (pan and tilt)."""
+"""The TIAGo-like robot's profile: a differential base, a speaker, a seven-joint arm whose
+first two joints point it (pan and tilt), a pan/tilt head with its camera, and a panel of
+buttons (no touch screen)."""
 from __future__ import annotations
 
 from sim_robots.robots.pointing import PanTiltPointer
-from sim_robots.robots.profiles import Arm, Base, RobotProfile, Speaker, register
+from sim_robots.robots.profiles import Arm, Base, Buttons, Head, RobotProfile, Speaker, register
 from sim_robots.robots.tiago import model
 
 
@@ -20,5 +21,10 @@ TIAGO = register(RobotProfile(
     camera_link=model.TIAGO_CAMERA_LINK, base=Base("differential"),
     library="sim_robots.tasks.matching_game.tiago:TiagoGameLibrary",
     memory="sim_robots.tasks.matching_game.tiago:TiagoMemory",
-    speaker=Speaker("tts", espeak_voice="en-us+f3"), arm=Arm(_pointer()),
+    speaker=Speaker("tts", espeak_voice="en-us+f3"),
+    arm=Arm(_pointer(), rest_joints=model.TIAGO_ARM_JOINTS),
+    # head_2_joint is positive looking down; the camera looks level at zero (torso at rest).
+    head=Head(pitch_joint="head_2_joint", yaw_joint="head_1_joint", camera_height=1.34,
+              camera_ahead=0.03, pitch_sign=-1.0, pitch_at_zero=0.0, pitch_range=(-1.2, 0.98)),
+    buttons=Buttons("buttons/show", "buttons/press", "buttons/pressed"),
     joint_command_topic="joint_command"))

@@ -17,11 +17,12 @@ renderer's, not re-implemented here, and a body partly hidden counts by its visi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pybullet as p
 
+from sim_robots.robots.profiles import RobotProfile
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.world_api import Scan, SeenObject, SeenPerson
 from sim_robots.world.config import CameraSpec
@@ -36,7 +37,8 @@ in-process robot and the robot over ROS (``gesture`` ``head``) scan at the same 
 HEAD_PITCH_RANGE = (-0.75, 0.5)
 """The head camera's pitch range (rad): what the head's joint reaches."""
 CAMERA_HEIGHT = 1.15
-"""Height of the head camera above the floor, m (Pepper's is about there)."""
+"""Height of the head camera above the floor, m, of a detector made for no robot (a robot's
+detector, :func:`robot_detector`, is at its head's ``camera_height``)."""
 BEACON_REACH = 1.5
 """A person within this distance of a beacon's spot is reported at that beacon."""
 
@@ -52,6 +54,22 @@ class Detection:
     pixels: int
     box: tuple[int, int, int, int]
     position: tuple[float, float, float]
+
+
+def robot_detector(house: HouseWorld, robot: RobotProfile, pitch: float | None = None) -> Detector:
+    """The detector of ``robot``'s head camera in ``house``: :data:`DEFAULT_CAMERA`'s image on the
+    robot's camera link, at its head's height and offset ahead, pitched to ``pitch`` (None: the
+    default pitch). ValueError for a robot without a head, or a pitch its head cannot reach."""
+    head = robot.head
+    if head is None:
+        raise ValueError(f"robot {robot.name!r} has no head (its profile names none)")
+    camera = DEFAULT_CAMERA if pitch is None else replace(DEFAULT_CAMERA, pitch_rad=pitch)
+    low, high = head.pitch_range
+    if not low <= camera.pitch_rad <= high:
+        raise ValueError(f"robot {robot.name!r}: a camera pitch of {camera.pitch_rad} rad is out "
+                         f"of its head's range [{low}, {high}]")
+    return Detector(house, replace(camera, frame_id=robot.camera_link),
+                    height=head.camera_height, ahead=head.camera_ahead)
 
 
 class Detector:

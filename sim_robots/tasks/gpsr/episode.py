@@ -31,6 +31,7 @@ the executor's internals. This runner is in process; the same episode over ROS i
 """
 from __future__ import annotations
 
+import hashlib
 import threading
 import time
 import zlib
@@ -52,7 +53,9 @@ from sim_robots.tasks.gpsr.referee import Truth, Verdict, judge, take_truth
 from sim_robots.tasks.gpsr.scenario import Scenario
 from sim_robots.tasks.gpsr.store import gpsr_store
 from sim_robots.tasks.gpsr.world_api import Scan
+from sim_robots.world.config import config_dir
 from taig_core import CancelToken, Executor
+from taig_core.formats import GRAPH_SUFFIXES
 from taig_interfaces_py import Frame
 
 PER_RUN = 3
@@ -215,13 +218,15 @@ class Operator:
 def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
                  commands: Sequence[str], *, parser: FrameParser | None = None,
                  planner: Planner | None = None, stuck_after: float = 5.0,
-                 renderer: str = "tiny",
+                 renderer: str = "tiny", robot: str = "",
                  on_result: Callable[[CommandResult], None] | None = None,
                  on_house: Callable[[HouseWorld, HouseRobotWorld], None] | None = None
                  ) -> EpisodeResult:
     """Serve ``commands`` in order in one house (module doc). ``on_result`` is called with each
     command's result as soon as it is known (after its run); ``on_house`` with the house and the
-    robot before the house is closed (to take pictures)."""
+    robot before the house is closed (to take pictures). ``robot`` names the robot that serves
+    them ('' = the first registered robot that can play GPSR); its profile gives its body,
+    base, head camera, voice and buttons, and every robot runs the same graphs."""
     if stuck_after <= 0:
         raise ValueError(f"stuck_after must be positive, got {stuck_after}")
     parser = parser or FrameParser(arena)
@@ -230,7 +235,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
     results: list[CommandResult] = []
     runs: list[str] = []
     with HouseWorld(arena, house_map, scenario, renderer=renderer) as house:
-        world = _WatchedRobot(house, parser, [], planner=planner)
+        world = _WatchedRobot(house, parser, [], planner=planner, robot=robot)
 
         def truth() -> Truth:
             return take_truth(house, {q.name: q.location for q in world.people},
@@ -294,6 +299,28 @@ def served(said_all: list[str], marks: list, i: int, stops: list[int], text: str
         else "not served" if graph == NOT_SERVED_GRAPH else "done"
     return CommandResult(text, frame, graph, outcome, judge(judged, said, marks[i][1], after),
                          tuple(said))
+
+
+def graph_digests(store=None) -> dict[str, str]:
+    """The SHA-256 of every graph file the GPSR store serves (``store``, default
+    :func:`~sim_robots.tasks.gpsr.store.gpsr_store`), by its path under the config directory,
+    sorted; a graph a higher layer holds shadows the lower one's file of that name. Every robot
+    is served from these same files: ``taig-gpsr run`` and ``make gpsr`` print them per robot."""
+    store = store or gpsr_store()
+    root, digests, seen = config_dir().resolve(), {}, set()
+    for layer in store.stores:
+        for name in layer.names():
+            if name in seen:
+                continue
+            path = next((layer.directory / (name + suffix) for suffix in GRAPH_SUFFIXES
+                         if (layer.directory / (name + suffix)).is_file()), None)
+            if path is None:
+                continue
+            seen.add(name)
+            path = path.resolve()
+            key = str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
+            digests[key] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return dict(sorted(digests.items()))
 
 
 def read_commands(path: str | Path) -> list[str]:

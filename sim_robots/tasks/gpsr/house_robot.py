@@ -1,5 +1,9 @@
-"""The GPSR world interface over the PyBullet house: a Pepper-like body that drives along
-planned paths, a camera detector, and the scenario's people to talk to — in process, no ROS.
+"""The GPSR world interface over the PyBullet house: the robot's body that drives along
+planned paths, its head camera's detector, and the scenario's people to talk to — in process,
+no ROS. The robot is any that can play GPSR (:func:`~sim_robots.tasks.gpsr.topics.gpsr_robot`):
+its profile gives the body, the base kind (a differential base drives as the follower's
+twists ask; a holonomic one would take a sideways speed it is never given) and the head camera
+(:func:`~sim_robots.tasks.gpsr.detector.robot_detector`).
 
 :class:`HouseRobotWorld` is a :class:`~sim_robots.tasks.gpsr.fake_world.FakeWorld` whose body
 and eyes are real: ``go_to`` plans on the map (:class:`~sim_robots.tasks.gpsr.navigation.Planner`)
@@ -27,14 +31,14 @@ from collections.abc import Callable
 
 import pybullet as p
 
-from sim_robots.tasks.gpsr.detector import DEFAULT_CAMERA, HEAD_PITCHES, Detector
+from sim_robots.tasks.gpsr.detector import HEAD_PITCHES, robot_detector
 from sim_robots.tasks.gpsr.fake_world import OPERATOR, FakePerson, FakeWorld
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.language.parser import FrameParser
 from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, twist_towards
 from sim_robots.tasks.gpsr.primitives import union_scans
+from sim_robots.tasks.gpsr.topics import gpsr_robot
 from sim_robots.tasks.gpsr.world_api import Position, Scan
-from sim_robots.world.config import RobotConfig
 from sim_robots.world.world import SimRobot
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
@@ -46,21 +50,24 @@ MAX_STEPS = 20000
 
 
 class HouseRobotWorld(FakeWorld):
-    """The robot in the PyBullet house (see the module doc)."""
+    """The robot in the PyBullet house (see the module doc); ``robot`` names it ('' = the
+    first registered robot that can play GPSR)."""
 
     def __init__(self, house: HouseWorld, parser: FrameParser | None = None,
-                 operator: list[str | Frame] | None = None, *, robot: str = "pepper",
+                 operator: list[str | Frame] | None = None, *, robot: str = "",
                  dt: float = 0.05, pace: float = 0.0, planner: Planner | None = None) -> None:
         people = [FakePerson.of(q) for q in house.scenario.people]
         super().__init__(house.arena, parser, people=people, operator=list(operator or []),
                          start_room=house.map.start_room)
         self.house = house
         self.planner = planner or Planner(house.map)
-        self.detector = Detector(house, ahead=0.3)
-        self.head_detectors = [Detector(house, dataclasses.replace(DEFAULT_CAMERA, pitch_rad=pitch),
-                                        ahead=0.3) for pitch in HEAD_PITCHES[1:]]
+        config = dataclasses.replace(gpsr_robot(robot), base_pose=house.map.start_pose)
+        self.profile = config.profile
+        """The robot's profile (its base, head, camera, voice and buttons)."""
+        self.detector = robot_detector(house, self.profile)
+        self.head_detectors = [robot_detector(house, self.profile, pitch)
+                               for pitch in HEAD_PITCHES[1:]]
         """The detector at the other head pitches of a scan (:data:`~sim_robots.tasks.gpsr.detector.HEAD_PITCHES`)."""
-        config = dataclasses.replace(RobotConfig.load(robot), base_pose=house.map.start_pose)
         self.robot = SimRobot(house.client, config, house.urdf_dir)
         self.dt = dt
         self.pace = pace

@@ -18,7 +18,8 @@ given to the next run). Its own node (a
   process (:func:`~sim_robots.tasks.gpsr.episode.operator_answers`: yes, where the person is,
   where to take them); it always speaks :data:`SPEAK_DELAY` after the robot began to listen;
 - stuck in a subtask (nothing said, the base still, for ``stuck_after`` wall seconds), it
-  presses Stop Subtask on ``tablet/touch``; stuck with no subtask to stop, and when the robot
+  presses Stop Subtask on the robot's buttons (``tablet/touch`` on Pepper's tablet; the
+  profile's ``buttons.press_topic``); stuck with no subtask to stop, and when the robot
   asks for a command and none is left, it halts the run (``executor/halt``). That decision is
   :class:`~sim_robots.tasks.gpsr.episode.Operator`'s, watching this module's view of the robot
   (:class:`RobotOverRos`), not a second copy of it.
@@ -87,10 +88,13 @@ AT_START = 0.5
 
 @dataclass(frozen=True)
 class RosSettings:
-    """How the fleet runs: the launch file and its arguments beyond arena, map and scenario;
-    where logs and pictures go; the ROS domain; how long a parent run may take (wall s)."""
+    """How the fleet runs: the launch file and its arguments beyond arena, map and scenario
+    (``robot``: '' = the first registered robot that can play GPSR; the namespace is its
+    config's); where logs and pictures go; the ROS domain; how long a parent run may take
+    (wall s)."""
 
     launch_file: Path = LAUNCH_FILE
+    robot: str = ""
     time_scale: float = 1.0
     out_dir: Path = Path("out")
     log_dir: Path | None = None
@@ -107,11 +111,14 @@ class RobotOverRos:
     scans = 0
     """Scans turn the base, so they show in :attr:`trace`."""
 
-    def __init__(self, probe: Any, ns: str, start: tuple[float, float]) -> None:
+    def __init__(self, probe: Any, ns: str, start: tuple[float, float],
+                 robot_topics: topics.RobotTopics | None = None) -> None:
         from nav_msgs.msg import Odometry
         from std_msgs.msg import String
 
         self.probe, self.ns, self.start = probe, ns.rstrip("/"), start
+        ends = self.topics = robot_topics or topics.topics_of(topics.gpsr_robot("", ns))
+        """The robot's endpoints (its speaker, its buttons, ...)."""
         self._commands: list[str] = []
         self._given: str | None = None
         """The command said last, until the robot starts to serve it (says :data:`MARK`)."""
@@ -141,13 +148,13 @@ class RobotOverRos:
                                             endpoint.qos.to_profile(), callback_group=group)
 
         self._subscriptions = [
-            sub(topics.SPEECH, self._on_speech), sub(names.SPEECH_FRAMESET, self._on_frameset),
-            sub(topics.TABLET_SHOW, self._on_tablet), sub(topics.ODOM, self._on_odom, Odometry),
-            sub(topics.HOUSE_TRUTH, self._on_truth)]
-        self._text = probe.publisher(self._topic(topics.SPEECH_TEXT),
-                                     topics.SPEECH_TEXT.qos.to_profile())
-        self._touch = probe.publisher(self._topic(topics.TABLET_TOUCH),
-                                      topics.TABLET_TOUCH.qos.to_profile())
+            sub(ends.speech, self._on_speech), sub(names.SPEECH_FRAMESET, self._on_frameset),
+            sub(ends.buttons_show, self._on_tablet), sub(ends.odom, self._on_odom, Odometry),
+            sub(ends.house_truth, self._on_truth)]
+        self._text = probe.publisher(self._topic(ends.speech_text),
+                                     ends.speech_text.qos.to_profile())
+        self._touch = probe.publisher(self._topic(ends.buttons_press),
+                                      ends.buttons_press.qos.to_profile())
         self._string = String
 
     def _topic(self, endpoint: names.Endpoint) -> str:
@@ -247,7 +254,7 @@ class RobotOverRos:
         return all(s.get_publisher_count() > 0 for s in self._subscriptions) and \
             self._text.get_subscription_count() > 0 and self._touch.get_subscription_count() > 0
     def press(self, label: str) -> None:
-        """The operator touches ``label`` on the tablet."""
+        """The operator presses ``label`` on the robot's buttons."""
         self._touch.publish(self._string(data=label))
 
     def truth(self, arena: Arena) -> Truth:
@@ -287,10 +294,12 @@ class _Halt:
 
 def fleet_arguments(arena: Arena, house_map_path: Path, scenario: str | Path,
                     settings: RosSettings) -> dict[str, str]:
-    """The launch arguments of one episode."""
+    """The launch arguments of one episode (the robot and its namespace from its config)."""
+    robot = topics.gpsr_robot(settings.robot)
     return {"arena": str(arena.directory), "map": str(house_map_path),
             "scenario": str(scenario), "time_scale": repr(float(settings.time_scale)),
-            "out_dir": str(settings.out_dir)}
+            "out_dir": str(settings.out_dir), "robot": robot.robot,
+            "namespace": robot.namespace.strip("/")}
 
 
 @dataclass
@@ -316,11 +325,12 @@ def gpsr_fleet(arena: Arena, house_map_path: Path, scenario: str | Path,
                          fleet_arguments(arena, house_map_path, scenario, settings))
     domain = settings.domain_id if settings.domain_id is not None else choose_domain()
     ns = next(spec.namespace for spec in launch.nodes if spec.executable == "primitive_server")
+    robot_topics = topics.robot_topics(topics.gpsr_robot(settings.robot).profile, ns)
     start = load_house_map(arena, house_map_path).start_pose[:2]
     with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
         probe = Probe(domain)
         try:
-            robot = RobotOverRos(probe, ns, start)
+            robot = RobotOverRos(probe, ns, start, robot_topics)
             fleet.start_all(launch.nodes)
             _wait_ready(probe, robot, fleet, settings.ready_timeout)
             yield GpsrFleet(fleet, probe, robot)

@@ -1,15 +1,19 @@
-"""The GPSR memory of the simulated robot over ROS: what ``primitive_server`` hosts in ``/pepper``.
+"""The GPSR memory of the simulated robot over ROS: what ``primitive_server`` hosts in the robot's
+namespace (``/pepper``, ``/tiago``).
 
 ::
 
     primitive_server --ros-args -r __ns:=/pepper \\
         -p library:=sim_robots.tasks.gpsr.library:GpsrLibrary \\
         -p memory:=sim_robots.tasks.gpsr.ros_memory:GpsrRosMemory [-p arena:=DIR] [-p map:=FILE]
+        [-p robot:=NAME]
 
 :class:`GpsrRosMemory` is a :class:`~sim_robots.tasks.gpsr.memory.GpsrMemory` whose world is a
 :class:`~sim_robots.tasks.gpsr.ros_world.RosGpsrWorld` on the host node. Lifecycle
 (:mod:`taig_core.lifecycle`): the constructor holds settings only; ``setup(context)`` reads the
-host's ``arena`` and ``map`` parameters (empty: the project's ``config/gpsr/arena`` and
+host's ``arena``, ``map`` and ``robot`` parameters (``robot`` empty: the robot whose
+namespace the host's ends with, :func:`~sim_robots.tasks.gpsr.topics.gpsr_robot`; its profile
+names the world's topics — its speaker, its buttons) (empty: the project's ``config/gpsr/arena`` and
 ``config/gpsr/map.yaml``), loads the arena and the map — the robot's own knowledge of the
 house — and the graph store ``load_gpsr_by_frame`` looks in (:func:`gpsr_store`), and builds the
 world, whose subscriptions (``speech/frame`` among them: ``begin_frame_listen`` switches the
@@ -20,6 +24,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.house_map import load_house_map
 from sim_robots.tasks.gpsr.language.arena import load_arena
 from sim_robots.tasks.gpsr.library import frame_titles
@@ -47,13 +52,19 @@ class GpsrRosMemory(GpsrMemory):
 
         arena_dir = _parameter(node, "arena", self._settings[0])
         map_path = _parameter(node, "map", self._settings[1])
+        try:
+            robot = topics.gpsr_robot(_parameter(node, "robot", ""), node.get_namespace())
+        except ValueError as exc:
+            raise TaigError(f"GpsrRosMemory: parameter 'robot': {exc}") from None
         self.arena = load_arena(arena_dir or None)
         house_map = load_house_map(self.arena, map_path or None)
         self.store = gpsr_store()
         self.frame_titles = frame_titles(thesis_graphs_dir())
-        self.world = RosGpsrWorld(node, self.arena, house_map,
-                                  callback_group=ReentrantCallbackGroup())
-        context.logger.info(f"GPSR memory: arena {self.arena.directory}, map {house_map.path}")
+        self.world = RosGpsrWorld(
+            node, self.arena, house_map, callback_group=ReentrantCallbackGroup(),
+            robot_topics=topics.robot_topics(robot.profile, node.get_namespace()))
+        context.logger.info(f"GPSR memory: the {robot.profile.title} robot, arena "
+                            f"{self.arena.directory}, map {house_map.path}")
 
     def shutdown(self) -> None:
         """Stop the base and remove the world's subscriptions and publishers (nothing to do

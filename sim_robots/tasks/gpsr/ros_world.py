@@ -2,7 +2,9 @@
 
 :class:`RosGpsrWorld` implements :class:`~sim_robots.tasks.gpsr.world_api.GpsrWorld` on a host
 rclpy node (the primitive server's, handed to the memory's ``setup``) with the endpoints of
-:mod:`sim_robots.tasks.gpsr.topics`, all relative to the node's namespace:
+:mod:`sim_robots.tasks.gpsr.topics` under the robot's own names
+(:class:`~sim_robots.tasks.gpsr.topics.RobotTopics`; below, the Pepper-like robot's), all
+relative to the node's namespace:
 
 - moving: the robot knows the house from its map (``map.yaml``, loaded by the caller), plans
   with :class:`~sim_robots.tasks.gpsr.navigation.Planner` (stopping short of a beacon's waiting
@@ -14,10 +16,14 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
   robot's pitches) and unions the ``camera/detections`` that came while it turned; objects get the map location they lie on, people the beacon they stand
   near (the rules of :class:`~sim_robots.tasks.gpsr.detector.Detector`), and only what is in the
   robot's own room is reported;
-- talking: ``say`` publishes on ``speech``; ``listen`` sets the frame parser's frameset on
+- talking: ``say`` publishes on ``speech`` (the robot's speaker topic); ``listen`` sets the frame parser's frameset on
   ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on (``location``
   too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`);
-- the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``).
+- the robot's buttons (``tablet/show``, ``tablet/buttons``: its profile's ``buttons``) and the
+  arms and head (``gesture``).
+
+The base is driven with ``linear.x`` and ``angular.z`` only, so a differential base and a
+holonomic one follow the same twists.
 
 Threads: the callbacks only store what arrived and notify one condition; every wait happens on
 the caller's thread (a primitive's), has a timeout, and returns when the cancel token fires.
@@ -101,7 +107,9 @@ class RosGpsrWorld:
     """The robot in the simulated house, over ROS (see the module doc).
 
     ``node`` hosts every subscription and publisher (in ``callback_group``, default a
-    reentrant group of this world's); ``arena`` and ``house_map`` are the robot's knowledge.
+    reentrant group of this world's); ``arena`` and ``house_map`` are the robot's knowledge;
+    ``robot_topics`` the endpoints' names (default: those of the robot the node's namespace
+    names, :func:`~sim_robots.tasks.gpsr.topics.gpsr_robot`).
     ``odom_timeout``: wall seconds without odometry after which a move or a scan gives up (the
     house is gone); ``move_slack``: sim seconds a move may take beyond three times its length
     at full speed. :meth:`close` removes everything this world created on the node.
@@ -109,6 +117,7 @@ class RosGpsrWorld:
 
     def __init__(self, node: Any, arena: Arena, house_map: HouseMap, *,
                  planner: Planner | None = None, callback_group: Any = None,
+                 robot_topics: topics.RobotTopics | None = None,
                  odom_timeout: float = 5.0, move_slack: float = 30.0) -> None:
         from geometry_msgs.msg import Twist
         from nav_msgs.msg import Odometry
@@ -121,6 +130,9 @@ class RosGpsrWorld:
         if odom_timeout <= 0 or move_slack < 0:
             raise ValueError("odom_timeout must be positive and move_slack non-negative")
         self.node = node
+        self.topics = ends = robot_topics or topics.topics_of(
+            topics.gpsr_robot("", node.get_namespace()))
+        """The endpoints' names (the robot's own)."""
         self.arena = arena
         self.map = house_map
         self.planner = planner or Planner(house_map)
@@ -155,14 +167,14 @@ class RosGpsrWorld:
             return node.create_subscription(msg_type, endpoint.name, callback,
                                             endpoint.qos.to_profile(), callback_group=group)
 
-        self._cmd_vel = pub(topics.CMD_VEL, Twist)
-        self._speech = pub(topics.SPEECH)
+        self._cmd_vel = pub(ends.cmd_vel, Twist)
+        self._speech = pub(ends.speech)
         self._frameset = pub(names.SPEECH_FRAMESET)
-        self._tablet = pub(topics.TABLET_SHOW)
-        self._gesture = pub(topics.GESTURE)
-        sub(topics.ODOM, self._on_odom, Odometry)
-        sub(topics.TABLET_BUTTONS, self._on_button)
-        envelope_subscription(node, topics.DETECTIONS, self._on_detections, self.rejections,
+        self._tablet = pub(ends.buttons_show)
+        self._gesture = pub(ends.gesture)
+        sub(ends.odom, self._on_odom, Odometry)
+        sub(ends.buttons_pressed, self._on_button)
+        envelope_subscription(node, ends.detections, self._on_detections, self.rejections,
                               callback_group=group)
         envelope_subscription(node, names.SPEECH_FRAME, self._on_frame, self.rejections,
                               callback_group=group)

@@ -4,11 +4,13 @@ result per command.
 ::
 
     taig-gpsr run [--arena DIR] [--map FILE] --scenario FILE|NAME --commands FILE
-                  [--stuck-after S] [--ros [--time-scale X] [--out DIR]]
+                  [--robot NAME] [--stuck-after S] [--ros [--time-scale X] [--out DIR]]
 
 Each command (one per line of FILE; blank lines and ``#`` comments skipped) is served by the
-thesis's parent graph on the Pepper-like robot in the PyBullet house, and one line is printed
-as soon as its run ends. In process by default
+thesis's parent graph on the simulated robot in the PyBullet house (``--robot``: any registered
+robot that can play GPSR, default the first; its profile gives its base, head camera, voice
+and buttons; every robot runs the same graph files, whose SHA-256 go to stderr first), and one
+line is printed as soon as its run ends. In process by default
 (:func:`~sim_robots.tasks.gpsr.episode.run_commands`); with ``--ros``, over the ROS topics of
 the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor, logs in
 ``--out``/logs (:func:`~sim_robots.tasks.gpsr.ros_episode.run_commands_ros`)::
@@ -32,19 +34,25 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from sim_robots.tasks.gpsr.episode import CommandResult, read_commands, run_commands
+from sim_robots.tasks.gpsr.episode import (
+    CommandResult,
+    graph_digests,
+    read_commands,
+    run_commands,
+)
 from sim_robots.tasks.gpsr.house_map import MapError, load_house_map
 from sim_robots.tasks.gpsr.language.arena import ArenaError, default_arena_dir, load_arena
 from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir
+from sim_robots.tasks.gpsr.topics import gpsr_robot, gpsr_robots
 
 EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
-        prog="taig-gpsr run", description="Serve GPSR commands on the simulated Pepper-like "
-        "robot in the PyBullet house (in process, or over ROS with --ros) and print one JSON "
-        "result per command.",
+        prog="taig-gpsr run", description="Serve GPSR commands on a simulated robot in the "
+        "PyBullet house (in process, or over ROS with --ros) and print one JSON result per "
+        "command.",
         epilog="Exit status: 0 every command finished; 1 a run ended before a command was "
         "taken; 2 bad arena, map, scenario, commands file or arguments.")
     ap.add_argument("--arena", default=None, metavar="DIR",
@@ -55,6 +63,10 @@ def _parser() -> argparse.ArgumentParser:
                     help=f"scenario file, or a name in {scenarios_dir()}")
     ap.add_argument("--commands", required=True, metavar="FILE",
                     help="the commands, one per line")
+    robots = gpsr_robots()
+    ap.add_argument("--robot", default=robots[0] if robots else "", choices=robots,
+                    help=f"the robot (default {robots[0] if robots else 'none'}): its profile "
+                    "gives its base, head camera, voice and buttons")
     ap.add_argument("--stuck-after", type=float, default=5.0, metavar="S",
                     help="wall seconds without progress before the operator presses Stop "
                     "Subtask (default 5)")
@@ -70,6 +82,12 @@ def _parser() -> argparse.ArgumentParser:
 
 def _print(result: CommandResult) -> None:
     print(json.dumps(result.to_json(), ensure_ascii=False, separators=(",", ":")), flush=True)
+
+
+def print_digests(robot: str, digests: dict[str, str], file) -> None:
+    """One line per graph file: ``graph <robot> <sha256> <file>``."""
+    for path, digest in digests.items():
+        print(f"graph {robot} {digest} {path}", file=file, flush=True)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -90,15 +108,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     where = "over ROS" if args.ros else "in process (--ros: over the house's ROS topics)"
-    print(f"taig-gpsr run: {where}; {len(commands)} command(s) in {scenario.path.name}",
-          file=sys.stderr)
+    robot = gpsr_robot(args.robot).profile
+    print(f"taig-gpsr run: {where}; the {robot.title} robot ({robot.base.kind} base); "
+          f"{len(commands)} command(s) in {scenario.path.name}", file=sys.stderr)
+    print_digests(robot.name, graph_digests(), sys.stderr)
     try:
         if args.ros:
             # deferred: ROS only with --ros
             from sim_robots.tasks.gpsr.ros_episode import RosSettings, run_commands_ros
             from taig_ros.tools.supervisor import SupervisorError  # deferred: ROS only with --ros
 
-            settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out))
+            settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out),
+                                   robot=args.robot)
             try:
                 episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
                                            stuck_after=args.stuck_after, settings=settings,
@@ -108,7 +129,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return EXIT_UNFINISHED
         else:
             episode = run_commands(arena, house_map, scenario, commands,
-                                   stuck_after=args.stuck_after, on_result=_print)
+                                   stuck_after=args.stuck_after, on_result=_print,
+                                   robot=args.robot)
     except KeyboardInterrupt:
         print("taig-gpsr run: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

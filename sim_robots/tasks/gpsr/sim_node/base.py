@@ -1,8 +1,11 @@
 """The robot's kinematic base: it drives by ``cmd_vel``, stops at walls and when the commands
 stop, keeps the trail it drove, and reports itself on ``odom``.
 
-Holonomic and kinematic: each tick the base integrates its twist (no wheel contacts: nothing
-of the task needs them, and they would cost physics steps every tick). It never comes closer
+Kinematic, as the robot's profile says it moves: each tick the base integrates its twist (no
+wheel contacts: nothing of the task needs them, and they would cost physics steps every tick);
+a holonomic base takes ``linear.y`` too, a differential one drops it
+(:meth:`sim_robots.world.world.SimRobot.set_twist`), so the robot side drives both alike
+with ``linear.x`` and ``angular.z``. It never comes closer
 than :data:`BASE_RADIUS` to a wall it drives toward, nor leaves the house.
 """
 from __future__ import annotations
@@ -55,8 +58,9 @@ class Base:
         from nav_msgs.msg import Odometry
 
         self._node, self._rejections, self._odometry = node, rejections, Odometry
-        self.odom_pub = publisher(node, topics.ODOM, Odometry)
-        subscription(node, topics.CMD_VEL, self.on_cmd_vel, Twist)
+        names = self.state.topics
+        self.odom_pub = publisher(node, names.odom, Odometry)
+        subscription(node, names.cmd_vel, self.on_cmd_vel, Twist)
 
     def on_cmd_vel(self, msg: Any) -> None:
         """A ``cmd_vel`` arrived: drive at it (a twist the robot cannot take is refused)."""
@@ -68,7 +72,7 @@ class Base:
         except WorldError as exc:
             from taig_ros.transport.endpoints import reject  # deferred: see wiring
 
-            reject(self._node, self._rejections, topics.CMD_VEL.name, str(exc), msg)
+            reject(self._node, self._rejections, state.topics.cmd_vel.name, str(exc), msg)
 
     def on_tick(self) -> None:
         """Move the base one tick (lock held, before the clock advances): stop it when its

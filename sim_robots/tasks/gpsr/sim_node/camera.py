@@ -1,4 +1,5 @@
-"""The head camera: images with their camera info, and what the detector finds in the same
+"""The robot's head camera (its profile's link, height and offset:
+:func:`~sim_robots.tasks.gpsr.detector.robot_detector`): images with their camera info, and what the detector finds in the same
 view, taken on the physics thread every ``1/camera_rate`` sim seconds while someone subscribes.
 
 The detector is the stand-in for the thesis's YOLO (:class:`~sim_robots.tasks.gpsr.detector.Detector`);
@@ -9,8 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from sim_robots.tasks.gpsr import topics
-from sim_robots.tasks.gpsr.detector import Detector
+from sim_robots.tasks.gpsr.detector import robot_detector
 from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 from sim_robots.tasks.gpsr.sim_node.wiring import publisher, stamp
@@ -25,7 +25,7 @@ class Camera:
     def __init__(self, state: HouseState, handovers: Handovers) -> None:
         self.state = state
         self.handovers = handovers
-        self.detector = Detector(state.house, ahead=0.3)
+        self.detector = robot_detector(state.house, state.config.profile)
         """The camera's view and what it sees; its ``camera`` is pitched by the gestures."""
         self.frames = 0
         """Camera images rendered and published."""
@@ -38,9 +38,10 @@ class Camera:
         from taig_ros.transport.endpoints import envelope_publisher  # deferred: see wiring
 
         self._image = Image
-        self.image_pub = publisher(node, topics.CAMERA_IMAGE, Image)
-        self.info_pub = publisher(node, topics.CAMERA_INFO, CameraInfo)
-        self.detections_pub = envelope_publisher(node, topics.DETECTIONS)
+        names = self.state.topics
+        self.image_pub = publisher(node, names.camera_image, Image)
+        self.info_pub = publisher(node, names.camera_info, CameraInfo)
+        self.detections_pub = envelope_publisher(node, names.detections)
         self._camera_info = camera_info(self.detector.camera)
 
     def on_tick(self) -> None:

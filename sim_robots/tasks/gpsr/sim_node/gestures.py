@@ -1,7 +1,10 @@
 """The ``gesture`` topic: point the arm at a house-frame point, rest the arms, face the head
 forward or pitch it (the head camera pitches with it, from the next frame on).
 
-A gesture moves the joints to targets it then holds, over
+The joints are the robot's profile's: its head's pitch and yaw joints (the pitch joint's angle
+for a camera pitch by :meth:`~sim_robots.robots.profiles.Head.pitch_joint_angle`, within the
+head's ``pitch_range``), its arms' ``rest_joints``. A gesture moves the joints to targets it
+then holds, over
 :data:`~sim_robots.robots.gestures.POINT_REACH_S`; PyBullet steps while they move and
 :data:`SETTLE_S` after, and at no other time (the rest of the house is kinematic).
 """
@@ -14,18 +17,12 @@ from dataclasses import replace
 from typing import Any
 
 from sim_robots.robots.gestures import POINT_REACH_S, Gesture, GesturePlayer
-from sim_robots.tasks.gpsr import topics
-from sim_robots.tasks.gpsr.detector import DEFAULT_CAMERA, HEAD_PITCH_RANGE, Detector
+from sim_robots.tasks.gpsr.detector import DEFAULT_CAMERA, Detector
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 from sim_robots.tasks.gpsr.sim_node.wiring import guarded, subscription
 
 SETTLE_S = 1.0
 """Sim seconds physics keeps stepping after a gesture, so the arm reaches its last pose."""
-HEAD_FORWARD = {"HeadYaw": 0.0, "HeadPitch": 0.0}
-"""The head's joints facing forward (``head_init``)."""
-ARM_JOINTS = ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw",
-              "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw")
-"""The arm joints ``rest`` returns to the robot's rest pose (those the model has)."""
 
 
 class Gestures:
@@ -38,11 +35,16 @@ class Gestures:
         self.player = GesturePlayer()
         """The gestures being played, and their joint targets over time."""
         self._settle_until = 0.0
+        self.head = state.config.profile.head
+        """The robot's head (its pitch joint, sign and range)."""
+        arm = state.config.profile.arm
+        self.rest_joints = arm.rest_joints if arm is not None else ()
+        """The arm joints ``rest`` returns to the robot's rest pose."""
 
     def setup(self, node: Any, rejections: Any) -> None:
         """Subscribe to ``gesture`` (refusals counted in ``rejections``)."""
-        subscription(node, topics.GESTURE,
-                     guarded(node, rejections, topics.GESTURE, self.on_gesture))
+        gesture = self.state.topics.gesture
+        subscription(node, gesture, guarded(node, rejections, gesture, self.on_gesture))
 
     def on_gesture(self, text: str) -> None:
         """A ``gesture`` command arrived: play it; ValueError for one that does not fit."""
@@ -89,21 +91,27 @@ class Gestures:
 
     def _rest_pose(self, command: dict) -> dict[str, float]:
         rest = self.state.config.joints
-        return self._joints({j: float(rest.get(j, 0.0)) for j in ARM_JOINTS})
+        return self._joints({j: float(rest.get(j, 0.0)) for j in self.rest_joints})
+
+    def _head_joints(self, pitch: float) -> dict[str, float]:
+        """The head's joints facing forward with the camera at ``pitch``."""
+        head = self.head
+        joints = {head.yaw_joint: 0.0} if head.yaw_joint is not None else {}
+        joints[head.pitch_joint] = head.pitch_joint_angle(pitch)
+        return self._joints(joints)
 
     def _head_pose(self, command: dict) -> dict[str, float]:
         self.detector.camera = replace(self.detector.camera, pitch_rad=DEFAULT_CAMERA.pitch_rad)
-        return self._joints(HEAD_FORWARD)
+        return self._head_joints(DEFAULT_CAMERA.pitch_rad)
 
     def _head_pitch_pose(self, command: dict) -> dict[str, float]:
         pitch = command.get("pitch")
-        low, high = HEAD_PITCH_RANGE
+        low, high = self.head.pitch_range
         if not (isinstance(pitch, (int, float)) and not isinstance(pitch, bool)
                 and math.isfinite(pitch) and low <= pitch <= high):
             raise ValueError(f"head needs a pitch (rad) in [{low}, {high}], got {pitch!r}")
         self.detector.camera = replace(self.detector.camera, pitch_rad=float(pitch))
-        # Pepper's HeadPitch is positive looking down; 0 is the camera's default pitch.
-        return self._joints({"HeadPitch": DEFAULT_CAMERA.pitch_rad - float(pitch)})
+        return self._joints({self.head.pitch_joint: self.head.pitch_joint_angle(float(pitch))})
 
 
 GESTURES: dict[str, Callable[[Gestures, dict], dict[str, float]]] = {

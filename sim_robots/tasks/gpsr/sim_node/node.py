@@ -1,8 +1,9 @@
 """``gpsr_sim``: the GPSR house simulator on ROS topics.
 
 One process hosts the PyBullet house (:class:`~sim_robots.tasks.gpsr.house.HouseWorld`, built
-from the ``arena``, ``map`` and ``scenario`` parameters), the Pepper-like robot's kinematic
-base and arms in it (:class:`sim_robots.world.world.SimRobot`), the camera detector
+from the ``arena``, ``map`` and ``scenario`` parameters), the robot's kinematic base, arms and
+head in it (:class:`sim_robots.world.world.SimRobot`; what it has — its base kind, head joint,
+camera, speaker and buttons — comes from its profile, :mod:`sim_robots.robots.profiles`), the camera detector
 (:class:`~sim_robots.tasks.gpsr.detector.Detector`, the stand-in for the thesis's YOLO) and the
 scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a node of its own in this
 process). :class:`HouseSimNode` assembles the parts, one module each — :mod:`.physics`
@@ -11,11 +12,13 @@ process). :class:`HouseSimNode` assembles the parts, one module each — :mod:`.
 :mod:`.snapshots` — on one node. A part is built from the shared :mod:`.state` and its
 settings only (no ROS); its ``setup(node)`` puts its endpoints on the node; its ``on_tick()``
 does its share of a physics tick, in the order :meth:`HouseSimNode.tick` gives.
-The endpoints are those of :mod:`sim_robots.tasks.gpsr.topics`, all relative to the node's
-namespace (``-r __ns:=/pepper``):
+The endpoints are those of :mod:`sim_robots.tasks.gpsr.topics` with the robot's own names
+(:func:`~sim_robots.tasks.gpsr.topics.robot_topics`; below, the Pepper-like robot's), all
+relative to the node's namespace (``-r __ns:=/pepper``):
 
 ``cmd_vel`` (geometry_msgs/Twist, in)
-  base velocity in the base frame (holonomic); the base stops 0.5 s (sim time) after the last
+  base velocity in the base frame (a holonomic base takes linear.y, a differential one drops
+  it); the base stops 0.5 s (sim time) after the last
   one, and at a wall it would drive into (a warning is logged).
 ``odom`` (nav_msgs/Odometry, out)
   once per physics tick (``odom_rate`` Hz of sim time): the base pose in ``map``, the twist in
@@ -28,18 +31,20 @@ namespace (``-r __ns:=/pepper``):
   while someone subscribes.
 ``camera/detections`` (:class:`~taig_interfaces_py.Detections`, out)
   what the detector finds in the same view, at ``camera_rate``, while someone subscribes.
-``speech`` (in), ``speech/text`` (out)
+``speech`` (in: the robot's speaker topic, ``tts`` on the TIAGo-like robot), ``speech/text`` (out)
   the robot's words; the people's answers (:mod:`~sim_robots.tasks.gpsr.sim_node.people`: who
   follows the robot, and who carries what for it).
 ``tablet/show`` (JSON list of labels, in), ``tablet/touch`` (a label, in), ``tablet/buttons``
-  (a label, out): a touch of a shown button is published; any other is refused with a warning.
+  (a label, out): the robot's buttons (its profile's ``buttons``: the tablet's here,
+  ``buttons/show``, ``buttons/press``, ``buttons/pressed`` on the TIAGo-like robot); a press of
+  a shown button is published; any other is refused with a warning.
 ``gesture`` (JSON, in)
   ``{"gesture": "point", "target": [x, y, z]}`` raises the pointing arm at a house-frame point
   and holds it; ``{"gesture": "rest"}`` lowers the arms; ``{"gesture": "head", "pitch": rad}``
-  pitches the head camera to ``pitch`` (up positive, within
-  :data:`~sim_robots.tasks.gpsr.detector.HEAD_PITCH_RANGE`; the camera's default is
-  :data:`~sim_robots.tasks.gpsr.detector.DEFAULT_CAMERA`'s): camera frames and detections from
-  the next frame on are taken at it, while the ``HeadPitch`` joint moves there;
+  pitches the head camera to ``pitch`` (up positive, within the head's ``pitch_range``; the
+  camera's default is :data:`~sim_robots.tasks.gpsr.detector.DEFAULT_CAMERA`'s): camera frames
+  and detections from the next frame on are taken at it, while the head's pitch joint
+  (``HeadPitch``; ``head_2_joint`` on the TIAGo-like robot) moves there;
   ``{"gesture": "head_init"}`` faces the head forward (the default pitch).
 ``sim/house_truth`` (:class:`~taig_interfaces_py.HouseTruth`, out, latched)
   the ground truth for scoring, republished on every change: a person's location, room or
@@ -55,7 +60,10 @@ reason, and counted in :attr:`HouseSimNode.rejections`; the node carries on.
 
 Parameters (:mod:`.parameters`): ``arena`` (directory; '' = ``config/gpsr/arena``), ``map`` (file; '' =
 ``config/gpsr/map.yaml``), ``scenario`` (required: a file, or a name in
-``config/gpsr/scenarios``), ``robot`` (pepper), ``time_scale`` (sim seconds per wall second,
+``config/gpsr/scenarios``), ``robot`` (a registered robot that has what the house needs:
+a moving base, a speaker, a head that pitches its camera, buttons and an arm; '' = the robot
+whose configured namespace the node's ends with, else the first such robot registered),
+``time_scale`` (sim seconds per wall second,
 default 1.0), ``odom_rate`` (physics ticks and odometry per sim second, 20), ``camera_rate``
 (camera and detector frames per sim second, 5), ``snapshot_dir`` (out), ``renderer``
 (tiny|egl|auto; default tiny: for the detector's 160x120 frames PyBullet's TinyRenderer took
@@ -83,6 +91,7 @@ from pathlib import Path
 from typing import Any
 
 from sim_robots.robots.gestures import GesturePlayer
+from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.detector import Detector
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_map import load_house_map
@@ -100,7 +109,6 @@ from sim_robots.tasks.gpsr.sim_node.snapshots import Snapshots
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 from sim_robots.tasks.gpsr.sim_node.tablet import Tablet
 from sim_robots.tasks.gpsr.sim_node.truth import Truth
-from sim_robots.world.config import RobotConfig
 from sim_robots.world.ros_main import run
 from sim_robots.world.world import SimRobot
 
@@ -119,10 +127,12 @@ class HouseSimNode:
         arena = load_arena(params.arena or None)
         house_map = load_house_map(arena, params.map or None)
         scenario = load_scenario(arena, params.scenario)
-        self.config = replace(RobotConfig.load(params.robot), base_pose=house_map.start_pose)
-        if self.config.profile.base.kind != "holonomic" or self.config.profile.tablet is None:
-            raise ParameterError(f"parameter 'robot': the house needs a holonomic base and a "
-                                 f"tablet (Pepper-like), {params.robot!r} has not")
+        try:
+            config = topics.gpsr_robot(params.robot, node.get_namespace())
+        except ValueError as exc:  # an unknown robot, or one that lacks what the house needs
+            raise ParameterError(f"parameter 'robot': {exc}") from None
+        self.config = replace(config, base_pose=house_map.start_pose,
+                              namespace=node.get_namespace())
         self.house = HouseWorld(arena, house_map, scenario, renderer=params.renderer)
         self.people: PeopleNode | None = None
         try:
@@ -171,7 +181,9 @@ class HouseSimNode:
         self.physics.start()
         house, params = self.house, self.params
         node.get_logger().info(
-            f"GPSR house up: scenario {house.scenario.path.name}, {len(house.map.rooms)} "
+            f"GPSR house up: the {self.config.profile.title} robot "
+            f"({self.config.profile.base.kind} base), scenario {house.scenario.path.name}, "
+            f"{len(house.map.rooms)} "
             f"rooms, {len(house.scenario.people)} people, renderer {house.renderer.name}, "
             f"time_scale {params.time_scale}, camera {params.camera_rate} Hz (sim)")
 

@@ -12,7 +12,7 @@ from typing import Any
 from sim_robots.tasks.gpsr.scenario import scenarios_dir
 
 DEFAULTS: dict[str, Any] = {
-    "arena": "", "map": "", "scenario": "", "robot": "pepper", "time_scale": 1.0,
+    "arena": "", "map": "", "scenario": "", "robot": "", "time_scale": 1.0,
     "odom_rate": 20.0, "camera_rate": 5.0, "snapshot_dir": "out", "renderer": "tiny",
     "hearing_distance": 3.0, "answer_delay": 0.3, "publish_clock": True}
 """Every parameter's name and default (their meaning: :mod:`.node`)."""

@@ -41,7 +41,6 @@ import threading
 import time
 from typing import Any
 
-from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.fake_world import HAND_OVER, OPERATOR, FakePerson, named_object
 from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
@@ -97,9 +96,10 @@ class PeopleNode:
         self._string = String
         self.node = node = LeanNode("gpsr_people", namespace=host.get_namespace(),
                                     context=host.context)
-        self.text_pub = publisher(node, topics.SPEECH_TEXT)
-        subscription(node, topics.SPEECH, self._on_speech)
-        subscription(node, topics.SPEECH_TEXT, self._on_heard)
+        ours = self.state.topics
+        self.text_pub = publisher(node, ours.speech_text)
+        subscription(node, ours.speech, self._on_speech)
+        subscription(node, ours.speech_text, self._on_heard)
         subscription(node, names.SPEECH_FRAMESET, self._on_frameset)
         node.create_timer(CHECK_PERIOD_S, self._say_due)
         self._spin = SpinThread([node], num_threads=1, context=host.context)

@@ -1,5 +1,5 @@
-"""What every part of the house simulator shares: the house, the robot in it, the sim clock
-and the one lock.
+"""What every part of the house simulator shares: the house, the robot in it (its config and
+profile, and its endpoints' names), the sim clock and the one lock.
 
 Each part (:mod:`.base`, :mod:`.followers`, :mod:`.handovers`, ...) owns one concern and reads
 or changes the simulated state only while it holds :attr:`HouseState.lock`, whichever thread it
@@ -11,6 +11,7 @@ from __future__ import annotations
 import threading
 from typing import Any
 
+from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.sim_node.parameters import HouseParameters
 from sim_robots.world.config import RobotConfig
@@ -26,6 +27,8 @@ class HouseState:
         self.config = config
         self.house = house
         self.robot = robot
+        self.topics = topics.topics_of(config)
+        """The house's endpoints with the robot's own names (its speaker, its buttons, ...)."""
         self.logger = logger
         """Where the parts log (``info``, ``warning``, ``error``): the node's logger."""
         self.lock = threading.RLock()
