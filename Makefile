@@ -38,9 +38,10 @@ demo: $(STAMP)
 teach: $(STAMP)
 	$(BIN)/python examples/teach_pepper_demo.py --out out
 
-# GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case.
+# GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case, on
+# every robot that can play it (Pepper-like, then TIAGo-like) with the same graph files.
 gpsr: $(STAMP)
-	$(BIN)/python examples/gpsr_demo.py --out out
+	$(BIN)/python examples/gpsr_demo.py --out out --all-robots
 
 # The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
 core-demo: $(STAMP)

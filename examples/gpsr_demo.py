@@ -1,8 +1,10 @@
-"""GPSR in simulation, one seeded episode on every robot that can play it (§4.2): ``make gpsr``.
+"""GPSR in simulation, one seeded episode, robot after robot (thesis §4.2): ``make gpsr``.
 
-Each robot in turn — the Pepper-like robot, then the TIAGo-like one (the registration order;
-``--robot`` picks some) — in the PyBullet house (config/gpsr/map.yaml, a scenario of
-config/gpsr/scenarios/) serves the same episode with the same graph files: three commands from the arena's generator (seeded) and one
+The robot — the first registered robot that can play GPSR (the Pepper-like one); with
+``--all-robots`` (``make gpsr``) each such robot in turn, the Pepper-like robot then the
+TIAGo-like one; ``--robot NAME`` (repeatable) picks — in the PyBullet house
+(config/gpsr/map.yaml, a scenario of config/gpsr/scenarios/) serves the same episode with the
+same graph files: three commands from the arena's generator (seeded) and one
 scripted stuck case: a guide command whose start nobody tells it (the person is not in the
 house), so the robot waits for an answer until the scripted operator presses Stop Subtask and
 the parent goes on. The scenario is fitted to the generated commands
@@ -127,10 +129,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--in-process", action="store_true",
                     help="run in one process, no ROS (the house, robot and operator in process)")
     ap.add_argument("--robot", action="append", choices=gpsr_robots(), default=None,
-                    help="a robot to play (repeatable; default every robot that can play "
-                         f"GPSR, in turn: {', '.join(gpsr_robots())})")
+                    help=f"a robot to play (repeatable; default {gpsr_robots()[0]})")
+    ap.add_argument("--all-robots", action="store_true",
+                    help="play every robot that can play GPSR, in turn: "
+                         f"{', '.join(gpsr_robots())}")
     args = ap.parse_args(argv)
-    robots = args.robot or list(gpsr_robots())
+    robots = list(gpsr_robots()) if args.all_robots else args.robot or list(gpsr_robots()[:1])
     if args.stuck_after <= 0 or args.time_scale <= 0:
         ap.error("--stuck-after and --time-scale must be positive")
     arena = load_arena()

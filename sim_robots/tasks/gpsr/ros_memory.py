@@ -11,10 +11,10 @@ namespace (``/pepper``, ``/tiago``).
 :class:`GpsrRosMemory` is a :class:`~sim_robots.tasks.gpsr.memory.GpsrMemory` whose world is a
 :class:`~sim_robots.tasks.gpsr.ros_world.RosGpsrWorld` on the host node. Lifecycle
 (:mod:`taig_core.lifecycle`): the constructor holds settings only; ``setup(context)`` reads the
-host's ``arena``, ``map`` and ``robot`` parameters (``robot`` empty: the robot whose
-namespace the host's ends with, :func:`~sim_robots.tasks.gpsr.topics.gpsr_robot`; its profile
-names the world's topics — its speaker, its buttons) (empty: the project's ``config/gpsr/arena`` and
-``config/gpsr/map.yaml``), loads the arena and the map — the robot's own knowledge of the
+host's ``robot`` parameter (empty: the robot whose namespace the host's ends with,
+:func:`~sim_robots.tasks.gpsr.topics.gpsr_robot`; its profile names the world's topics — its
+speaker, its buttons) and its ``arena`` and ``map`` parameters (empty: the project's
+``config/gpsr/arena`` and ``config/gpsr/map.yaml``), loads the arena and the map — the robot's own knowledge of the
 house — and the graph store ``load_gpsr_by_frame`` looks in (:func:`gpsr_store`), and builds the
 world, whose subscriptions (``speech/frame`` among them: ``begin_frame_listen`` switches the
 frameset on ``speech/frameset``) live in a callback group of their own, so they keep flowing

@@ -171,8 +171,9 @@ def gpsr_robots() -> tuple[str, ...]:
 
 def gpsr_robot(name: str = "", namespace: str = "") -> RobotConfig:
     """The config of the robot that plays GPSR: ``name``'s when given; else the robot whose
-    configured namespace ends ``namespace`` (``/pepper``, or a test's ``/t1/pepper``); else the first robot that can play it
-    (:func:`gpsr_robots`). ValueError names what a robot lacks, or the robots there are."""
+    configured namespace ends ``namespace`` (``/pepper``, or a test's ``/t1/pepper``); else the
+    first robot that can play it (:func:`gpsr_robots`). ValueError names what a robot lacks, or
+    the robots there are."""
     if not name.strip():
         ns = "/" + namespace.strip("/")
         by_namespace = [n for n in robot_names()
@@ -187,9 +188,9 @@ def gpsr_robot(name: str = "", namespace: str = "") -> RobotConfig:
     config = RobotConfig.load(name.strip())
     missing = gpsr_needs(config.profile)
     if missing:
+        lacks = ", no ".join(m.removeprefix("a ").removeprefix("an ") for m in missing)
         raise ValueError(f"robot {config.robot!r} cannot play GPSR in the house: it has no "
-                         f"{', no '.join(m.removeprefix('a ').removeprefix('an ') for m in missing)}"
-                         f" (robots that can: {', '.join(gpsr_robots()) or 'none'})")
+                         f"{lacks} (robots that can: {', '.join(gpsr_robots()) or 'none'})")
     return config
 
 
