@@ -211,7 +211,8 @@ def test_the_make_gpsr_script_plays_pepper_then_tiago_with_the_same_graph_files(
     robots = topics.gpsr_robots()
     assert out.index("the Pepper-like robot (holonomic base") < \
         out.index("the TIAGo-like robot (differential base")
-    lines = [line.split() for line in out.splitlines() if line.startswith("graph ")]
+    lines = [line.split() for line in out.splitlines()
+             if line.startswith("graph ") and not line.startswith("graph files")]
     by_robot = {robot: {path: digest for name, digest, path in (line[1:] for line in lines)
                         if name == robot} for robot in robots}
     assert all(files == graph_digests() for files in by_robot.values())
