@@ -11,7 +11,8 @@ joints. World, bridge, config loader, human partner, game runner and demo all as
 :func:`profile` and never branch on a robot's name; a name nobody registered is an
 :class:`UnknownRobotError`.
 
-Design: one frozen dataclass per robot, registered here by the robot's ``profile.py``, over
+Design (GPSR's use of the head and buttons: docs/decisions/gpsr-on-any-robot.md): one frozen
+dataclass per robot, registered here by the robot's ``profile.py``, over
 (a) subclasses of a robot base class with overridable hooks, or (b) everything in YAML.
 Subclasses spread one robot over the world, the bridge and the partner; YAML cannot hold the
 model builder or the kinematics. The camera's numbers stay in YAML, as a real camera's

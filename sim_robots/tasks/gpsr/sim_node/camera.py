@@ -1,6 +1,7 @@
 """The robot's head camera (its profile's link, height and offset:
 :func:`~sim_robots.tasks.gpsr.detector.robot_detector`): images with their camera info, and
-what the detector finds in the same view, taken on the physics thread every ``1/camera_rate`` sim seconds while someone subscribes.
+what the detector finds in the same view, taken on the physics thread every ``1/camera_rate``
+sim seconds while someone subscribes.
 
 The detector is the stand-in for the thesis's YOLO (:class:`~sim_robots.tasks.gpsr.detector.Detector`);
 it reports what lies about, not what people carry. Rendering only for a reader keeps an idle

@@ -3,9 +3,9 @@
 One process hosts the PyBullet house (:class:`~sim_robots.tasks.gpsr.house.HouseWorld`, built
 from the ``arena``, ``map`` and ``scenario`` parameters), the robot's kinematic base, arms and
 head in it (:class:`sim_robots.world.world.SimRobot`; what it has — its base kind, head joint,
-camera, speaker and buttons — comes from its profile, :mod:`sim_robots.robots.profiles`), the camera detector
-(:class:`~sim_robots.tasks.gpsr.detector.Detector`, the stand-in for the thesis's YOLO) and the
-scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a node of its own in this
+camera, speaker and buttons — comes from its profile, :mod:`sim_robots.robots.profiles`), the
+camera detector (:class:`~sim_robots.tasks.gpsr.detector.Detector`, the stand-in for the
+thesis's YOLO) and the scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a node of its own in this
 process). :class:`HouseSimNode` assembles the parts, one module each — :mod:`.physics`
 (the clock and its thread), :mod:`.base` (driving and odometry), :mod:`.followers`,
 :mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`, :mod:`.tablet`,
@@ -31,8 +31,8 @@ relative to the node's namespace (``-r __ns:=/pepper``):
   while someone subscribes.
 ``camera/detections`` (:class:`~taig_interfaces_py.Detections`, out)
   what the detector finds in the same view, at ``camera_rate``, while someone subscribes.
-``speech`` (in: the robot's speaker topic, ``tts`` on the TIAGo-like robot), ``speech/text`` (out)
-  the robot's words; the people's answers (:mod:`~sim_robots.tasks.gpsr.sim_node.people`: who
+``speech`` (in), ``speech/text`` (out)
+  the robot's words (on its speaker's topic: ``tts`` on the TIAGo-like robot); the people's answers (:mod:`~sim_robots.tasks.gpsr.sim_node.people`: who
   follows the robot, and who carries what for it).
 ``tablet/show`` (JSON list of labels, in), ``tablet/touch`` (a label, in), ``tablet/buttons``
   (a label, out): the robot's buttons (its profile's ``buttons``: the tablet's here,
