@@ -6,9 +6,9 @@ head in it (:class:`sim_robots.world.world.SimRobot`; what it has — its base k
 camera, speaker and buttons — comes from its profile, :mod:`sim_robots.robots.profiles`), the
 camera detector (:class:`~sim_robots.tasks.gpsr.detector.Detector`, the stand-in for the
 thesis's YOLO) and the scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a
-node of its own in this process). :class:`HouseSimNode` assembles the parts, one module each — :mod:`.physics`
-(the clock and its thread), :mod:`.base` (driving and odometry), :mod:`.followers`,
-:mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`, :mod:`.tablet`,
+node of its own in this process). :class:`HouseSimNode` assembles the parts, one module each
+— :mod:`.physics` (the clock and its thread), :mod:`.base` (driving and odometry),
+:mod:`.followers`, :mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`, :mod:`.tablet`,
 :mod:`.snapshots` — on one node. A part is built from the shared :mod:`.state` and its
 settings only (no ROS); its ``setup(node)`` puts its endpoints on the node; its ``on_tick()``
 does its share of a physics tick, in the order :meth:`HouseSimNode.tick` gives.
@@ -18,8 +18,8 @@ relative to the node's namespace (``-r __ns:=/pepper``):
 
 ``cmd_vel`` (geometry_msgs/Twist, in)
   base velocity in the base frame (a holonomic base takes linear.y, a differential one drops
-  it); the base stops 0.5 s (sim time) after the last
-  one, and at a wall it would drive into (a warning is logged).
+  it); the base stops 0.5 s (sim time) after the last one, and at a wall it would drive into
+  (a warning is logged).
 ``odom`` (nav_msgs/Odometry, out)
   once per physics tick (``odom_rate`` Hz of sim time): the base pose in ``map``, the twist in
   ``base_link``, stamped in sim time.
@@ -32,8 +32,9 @@ relative to the node's namespace (``-r __ns:=/pepper``):
 ``camera/detections`` (:class:`~taig_interfaces_py.Detections`, out)
   what the detector finds in the same view, at ``camera_rate``, while someone subscribes.
 ``speech`` (in), ``speech/text`` (out)
-  the robot's words (on its speaker's topic: ``tts`` on the TIAGo-like robot); the people's answers (:mod:`~sim_robots.tasks.gpsr.sim_node.people`: who
-  follows the robot, and who carries what for it).
+  the robot's words (on its speaker's topic: ``tts`` on the TIAGo-like robot); the people's
+  answers (:mod:`~sim_robots.tasks.gpsr.sim_node.people`: who follows the robot, and who
+  carries what for it).
 ``tablet/show`` (JSON list of labels, in), ``tablet/touch`` (a label, in), ``tablet/buttons``
   (a label, out): the robot's buttons (its profile's ``buttons``: the tablet's here,
   ``buttons/show``, ``buttons/press``, ``buttons/pressed`` on the TIAGo-like robot); a press of
