@@ -5,13 +5,13 @@ from the ``arena``, ``map`` and ``scenario`` parameters), the robot's kinematic 
 head in it (:class:`sim_robots.world.world.SimRobot`; what it has — its base kind, head joint,
 camera, speaker and buttons — comes from its profile, :mod:`sim_robots.robots.profiles`), the
 camera detector (:class:`~sim_robots.tasks.gpsr.detector.Detector`, the stand-in for the
-thesis's YOLO) and the scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a
-node of its own in this process). :class:`HouseSimNode` assembles the parts, one module each
-— :mod:`.physics` (the clock and its thread), :mod:`.base` (driving and odometry),
-:mod:`.followers`, :mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`, :mod:`.tablet`,
-:mod:`.snapshots` — on one node. A part is built from the shared :mod:`.state` and its
-settings only (no ROS); its ``setup(node)`` puts its endpoints on the node; its ``on_tick()``
-does its share of a physics tick, in the order :meth:`HouseSimNode.tick` gives.
+thesis's YOLO) and the scenario's people (:mod:`sim_robots.tasks.gpsr.sim_node.people`, a node
+of its own in this process). :class:`HouseSimNode` assembles the parts, one module each —
+:mod:`.physics` (the clock and its thread), :mod:`.base` (driving and odometry),
+:mod:`.followers`, :mod:`.handovers`, :mod:`.camera`, :mod:`.truth`, :mod:`.gestures`,
+:mod:`.tablet`, :mod:`.snapshots` — on one node. A part is built from the shared :mod:`.state`
+and its settings only (no ROS); its ``setup(node)`` puts its endpoints on the node; its
+``on_tick()`` does its share of a physics tick, in the order :meth:`HouseSimNode.tick` gives.
 The endpoints are those of :mod:`sim_robots.tasks.gpsr.topics` with the robot's own names
 (:func:`~sim_robots.tasks.gpsr.topics.robot_topics`; below, the Pepper-like robot's), all
 relative to the node's namespace (``-r __ns:=/pepper``):
