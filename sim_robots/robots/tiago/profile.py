@@ -23,8 +23,10 @@ TIAGO = register(RobotProfile(
     memory="sim_robots.tasks.matching_game.tiago:TiagoMemory",
     speaker=Speaker("tts", espeak_voice="en-us+f3"),
     arm=Arm(_pointer(), rest_joints=model.TIAGO_ARM_JOINTS),
-    # head_2_joint is positive looking down; the camera looks level at zero (torso at rest).
+    # head_2_joint is positive looking down; the camera looks level at zero, 1.34 m up with the
+    # torso at rest. A detector renders headings without turning the body, so its eye sits
+    # 0.3 m ahead, clear of the head (which reaches 0.18 m from the base centre) at every one.
     head=Head(pitch_joint="head_2_joint", yaw_joint="head_1_joint", camera_height=1.34,
-              camera_ahead=0.03, pitch_sign=-1.0, pitch_at_zero=0.0, pitch_range=(-1.2, 0.98)),
+              camera_ahead=0.3, pitch_sign=-1.0, pitch_at_zero=0.0, pitch_range=(-1.2, 0.98)),
     buttons=Buttons("buttons/show", "buttons/press", "buttons/pressed"),
     joint_command_topic="joint_command"))
