@@ -33,9 +33,9 @@ DEFAULT_CAMERA = CameraSpec(width=160, height=120, vfov_deg=45.0, near=0.05, far
 HEAD_PITCHES = (DEFAULT_CAMERA.pitch_rad, -0.7, 0.35)
 """Head-camera pitches (rad, up positive) a scan turns a full circle at: ahead, down at low
 furniture close by (a nightstand, a side table), up at high shelves (the bookcase's top). The
-in-process robot and the robot over ROS (``gesture`` ``head``) scan at the same ones."""
-HEAD_PITCH_RANGE = (-0.75, 0.5)
-"""The head camera's pitch range (rad): what the head's joint reaches."""
+in-process robot and the robot over ROS (``gesture`` ``head``) scan at the same ones; a robot's
+head reaches them (its profile's ``head.pitch_range``; :func:`robot_detector` refuses one that
+does not)."""
 CAMERA_HEIGHT = 1.15
 """Height of the head camera above the floor, m, of a detector made for no robot (a robot's
 detector, :func:`robot_detector`, is at its head's ``camera_height``)."""
