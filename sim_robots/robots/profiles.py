@@ -1,14 +1,14 @@
 """Robot profiles: everything that differs between the simulated robots, one entry per robot.
 
-A :class:`RobotProfile` says what a robot *is* — its model builder, the link its camera sits
-on, how its base moves, how it talks (a speaker, a screen, or both), the arm that points and the
-gesture it makes while talking, its head (the joint that pitches its camera, and where the camera
-is), the buttons an operator presses, the topics of each of these, and the classes of its memory and
-primitive library. The robot's YAML file (``config/sim/<name>.yaml``, loaded as
+A :class:`RobotProfile` says what a robot *is* — its model builder, the link its camera sits on,
+how its base moves, how it talks (a speaker, a screen, or both), the arm that points and the
+gesture it makes while talking, its head (the joint that pitches its camera, and where the
+camera is), the buttons an operator presses, the topics of each of these, and the classes of its
+memory and primitive library. The robot's YAML file (``config/sim/<name>.yaml``, loaded as
 :class:`~sim_robots.world.config.RobotConfig`) gives the numbers an operator tunes: the camera's
 resolution, field of view (hence intrinsics), encoding and rate, the base pose and the rest
-joints. World, bridge, config loader, human partner, game runner and demo all ask
-:func:`profile` and never branch on a robot's name; a name nobody registered is an
+joints. World, bridge, config loader, human partner, game runner, demo and the GPSR house all
+ask :func:`profile` and never branch on a robot's name; a name nobody registered is an
 :class:`UnknownRobotError`.
 
 Design (GPSR's use of the head and buttons: docs/decisions/gpsr-on-any-robot.md): one frozen
