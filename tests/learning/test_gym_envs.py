@@ -191,7 +191,8 @@ def test_cli_trains_saves_and_evaluates_a_gymnasium_task(tmp_path, capsys):
     assert main(["train", "--env", "NoSuchTask-v9", "--no-progress",
                  "--out", str(tmp_path / "x.json")]) == 1
     assert "not a registered gymnasium id" in capsys.readouterr().err
-    assert main(["train", "--env", "Pendulum-v1", "--out", str(tmp_path / "x.json")]) == 1
+    # an unusable task is a usage error (exit 2), found before training starts
+    assert main(["train", "--env", "Pendulum-v1", "--out", str(tmp_path / "x.json")]) == 2
     err = capsys.readouterr().err  # refused before any progress bar is drawn
     assert "action space Box" in err and "not supported" in err and "%|" not in err
     assert not (tmp_path / "x.json").exists()
