@@ -49,7 +49,7 @@ from .blocks import Role, blocks, node_spec, spec_for_spelling, type_names
 from .errors import GraphFormatError
 from .limits import MAX_DEPTH, MAX_GRAPH_FILE_BYTES, args_problem
 from .model import Graph, Node, NodeType
-from .safe_yaml import SafeYamlLoader, reader_error
+from .safe_yaml import compose
 
 SCHEMA_VERSION = 1
 YAML_SUFFIXES = (".yaml", ".yml", ".ig")
@@ -232,24 +232,8 @@ def _yaml_lines(root: Any) -> dict[Any, int]:
 
 def graph_from_yaml(text: str, source: str | None = None) -> Graph:
     """Parse YAML text (safe loader only; no aliases, nesting within the limits)."""
-    try:
-        loader = SafeYamlLoader(text, source, MAX_DEPTH + _YAML_DOCUMENT_LEVELS, "a graph file",
-                                _TOO_DEEP)  # its reader refuses a NUL or control character
-    except yaml.reader.ReaderError as exc:
-        raise reader_error(exc, text, source) from None
-    try:
-        root = loader.get_single_node()
-        data = None if root is None else loader.construct_document(root)
-    except yaml.reader.ReaderError as exc:
-        raise reader_error(exc, text, source) from None
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        raise GraphFormatError(f"invalid YAML: {exc.problem or exc}", source,
-                               mark.line + 1 if mark is not None else None) from exc
-    except (yaml.YAMLError, ValueError) as exc:  # ValueError: e.g. an integer of 5000 digits
-        raise GraphFormatError(f"invalid YAML: {exc}", source) from exc
-    finally:
-        loader.dispose()
+    root, data = compose(text, source, MAX_DEPTH + _YAML_DOCUMENT_LEVELS, "a graph file",
+                         _TOO_DEEP, invalid="invalid YAML")
     return graph_from_dict(data, source, _yaml_lines(root))
 
 

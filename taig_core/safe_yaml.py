@@ -61,26 +61,37 @@ MAX_YAML_FILE_BYTES = 4 * 1024 * 1024
 """How many bytes one YAML data file may hold."""
 
 
+def compose(text: str, source: str | None, levels: int, what: str, too_deep: str,
+            invalid: str = "not valid YAML") -> tuple[Any, Any]:
+    """``(root node, value)`` of one YAML document read by :class:`SafeYamlLoader` (the root
+    node gives callers line numbers). Every problem is a :class:`GraphFormatError` that starts
+    with ``invalid`` and names ``source`` and the line; a character YAML does not allow (a NUL)
+    says which and where."""
+    try:
+        loader = SafeYamlLoader(text, source, levels, what, too_deep)
+    except yaml.reader.ReaderError as exc:  # the reader refuses unprintable characters at once
+        raise reader_error(exc, text, source, invalid) from None
+    try:
+        root = loader.get_single_node()
+        return root, None if root is None else loader.construct_document(root)
+    except yaml.reader.ReaderError as exc:
+        raise reader_error(exc, text, source, invalid) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise GraphFormatError(f"{invalid}: {exc.problem or exc}", source,
+                               mark.line + 1 if mark is not None else None) from exc
+    except (yaml.YAMLError, ValueError) as exc:  # ValueError: e.g. an integer of 5000 digits
+        raise GraphFormatError(f"{invalid}: {exc}", source) from exc
+    finally:
+        loader.dispose()
+
+
 def yaml_data(text: str, source: str | None = None, max_depth: int = MAX_YAML_DEPTH) -> Any:
     """The value of a YAML data document (a config file, an arena list), read by the graph
     files' safe loader: no aliases, no nesting deeper than ``max_depth``, nothing evaluated.
     Every problem is a :class:`GraphFormatError` naming ``source`` and the line."""
     too_deep = f"lists and mappings nested deeper than {max_depth} levels"
-    try:
-        loader = SafeYamlLoader(text, source, max_depth, "a YAML data file", too_deep)
-    except yaml.YAMLError as exc:  # the reader refuses unprintable characters (a NUL) at once
-        raise GraphFormatError(f"not valid YAML: {exc}", source) from exc
-    try:
-        root = loader.get_single_node()
-        return None if root is None else loader.construct_document(root)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        raise GraphFormatError(f"not valid YAML: {exc.problem or exc}", source,
-                               mark.line + 1 if mark is not None else None) from exc
-    except (yaml.YAMLError, ValueError) as exc:  # ValueError: e.g. an integer of 5000 digits
-        raise GraphFormatError(f"not valid YAML: {exc}", source) from exc
-    finally:
-        loader.dispose()
+    return compose(text, source, max_depth, "a YAML data file", too_deep)[1]
 
 
 def read_yaml_file(path: str | os.PathLike, max_bytes: int = MAX_YAML_FILE_BYTES,
@@ -105,13 +116,13 @@ def read_yaml_file(path: str | os.PathLike, max_bytes: int = MAX_YAML_FILE_BYTES
     return yaml_data(text, source, max_depth)
 
 
-def reader_error(exc: yaml.reader.ReaderError, text: str, source: str | None
-                  ) -> GraphFormatError:
+def reader_error(exc: yaml.reader.ReaderError, text: str, source: str | None,
+                 invalid: str = "invalid YAML") -> GraphFormatError:
     """A character YAML does not allow (a NUL byte, say) as a clear error naming where it is."""
     at = exc.position
     if not isinstance(at, int) or not isinstance(exc.character, int):
-        return GraphFormatError(f"invalid YAML: {exc}", source)
+        return GraphFormatError(f"{invalid}: {exc}", source)
     line_start = text.rfind("\n", 0, at) + 1
-    return GraphFormatError(f"invalid YAML: character U+{exc.character:04X} is not allowed in "
+    return GraphFormatError(f"{invalid}: character U+{exc.character:04X} is not allowed in "
                             f"YAML (column {at - line_start + 1})", source,
                             text.count("\n", 0, at) + 1)
