@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from taig_core import Graph, GraphNotFoundError, GraphStore, TaigError
+from taig_core.blocks import Role, node_spec
 from taig_core.formats import graph_from_yaml
 from taig_core.render import dot_available, graph_to_dot, render_graph
 
@@ -63,7 +64,17 @@ class GraphCatalog:
             return 400, {"name": name, "error": f"{type(exc).__name__}: {exc}"}
 
 
-_CLOSERS = {"IF": "END_IF", "WHILE": "END_WHILE"}
+def _closer(node_type: Any) -> str | None:
+    """The node type that closes the block ``node_type`` opens (None: it opens none), from the
+    block registry, so a registered block kind is closed like IF and WHILE."""
+    spec = node_spec(node_type)
+    if spec.form.role is not Role.OPEN:
+        return None
+    return next(f.name for f in spec.block.forms if f.role is Role.CLOSE)
+
+
+def _closes(node_type: Any) -> bool:
+    return node_spec(node_type).form.role is Role.CLOSE
 
 
 def describe_teaching(text: str) -> dict[str, Any]:
@@ -77,13 +88,13 @@ def describe_teaching(text: str) -> dict[str, Any]:
     drawn.nodes = list(graph.nodes)
     open_blocks: list[str] = []
     for node in graph.nodes:
-        kind = node.type.value
-        if kind in _CLOSERS:
-            open_blocks.append(kind)
-        elif kind in _CLOSERS.values() and open_blocks:
+        closer = _closer(node.type)
+        if closer is not None:
+            open_blocks.append(closer)
+        elif _closes(node.type) and open_blocks:
             open_blocks.pop()
-    for kind in reversed(open_blocks):
-        drawn.add_node(_CLOSERS[kind])
+    for closer in reversed(open_blocks):
+        drawn.add_node(closer)
     name = graph.name or "(being taught)"
     try:
         info = _draw(drawn, name)

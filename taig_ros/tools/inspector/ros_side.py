@@ -67,6 +67,9 @@ class InspectorNode(LeanNode):
         declare("record_dir", "", string_param(
             "record every run to <record_dir>/<run_id>.mcap ('' = no recording)",
             read_only=True))
+        declare("speech_topics", "speech,tts", string_param(
+            "the robot's speaker topics (std_msgs/String, relative to robot_ns, comma-separated; "
+            "'' = none): what the robot says is shown in the Dialogue panel", read_only=True))
         declare("camera_rate", 2.0, double_param("camera images per second on the page (0: none)",
                                                  0.0, 30.0, read_only=True))
         value = self._value
@@ -77,6 +80,7 @@ class InspectorNode(LeanNode):
         self.host = value("host")
         self.port = int(value("port"))
         self.camera_rate = float(value("camera_rate"))
+        self.speech_topics = [t.strip() for t in value("speech_topics").split(",") if t.strip()]
         if self.host not in LOOPBACK and not value("allow_remote"):
             raise ValueError(f"parameter 'host' {self.host!r} is not a loopback address; set "
                              "allow_remote:=true to serve the inspector on another interface")
@@ -113,6 +117,7 @@ class InspectorNode(LeanNode):
                                                topic_name(ex, names.EXECUTOR_HALT_SUBTASK.name)),
         }
         self._status_topic = topic_name(ex, names.EXECUTOR_STATUS.name)
+        self._reply_topic = topic_name(im, names.DIALOGUE_REPLY.name)
         self._presence = self.create_timer(PRESENCE_PERIOD, self._check_presence)
         if self.robot_ns:
             self.follow_robot(self.robot_ns)
@@ -121,8 +126,10 @@ class InspectorNode(LeanNode):
         return self.get_parameter(name).value
 
     def _check_presence(self) -> None:
-        self.items.append(Item("presence", self.count_publishers(self._status_topic),
-                               time.time()))
+        now = time.time()
+        self.items.append(Item("presence", self.count_publishers(self._status_topic), now))
+        self.items.append(Item("dialogue_presence", self.count_publishers(self._reply_topic),
+                               now))
 
     # --- subscriptions (spin thread) ----------------------------------------------------------
     def _raw(self, topic: str, endpoint: Any, handle: Any) -> Any:
@@ -193,6 +200,9 @@ class InspectorNode(LeanNode):
                 self.destroy_subscription(sub)
             self._robot_subs = [self._envelope(topic_name(robot_ns, names.MEMORY_SNAPSHOT.name),
                                                names.MEMORY_SNAPSHOT, "memory")]
+            for speech in self.speech_topics:
+                self._robot_subs.append(self.create_subscription(
+                    String, topic_name(robot_ns, speech), self._on_speech, 10))
             if self.camera_rate > 0:
                 from rclpy.qos import qos_profile_sensor_data
                 from sensor_msgs.msg import Image
@@ -205,6 +215,9 @@ class InspectorNode(LeanNode):
                     qos_profile_sensor_data))
         if self.recorder is not None:
             self.recorder.follow_robot(robot_ns)
+
+    def _on_speech(self, msg: String) -> None:
+        self.items.append(Item("speech", msg.data, time.time()))
 
     # --- controls (any thread; rclpy publishers and clients are thread-safe) ----------------
     def run_graph(self, graph: str) -> str:

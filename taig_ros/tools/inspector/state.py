@@ -7,11 +7,13 @@ it hands out is data for the page to show as *text*: the page never interprets i
 """
 from __future__ import annotations
 
+import re
 import time
 from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
+from taig_core.blocks import Role, spec_for_spelling
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot, RunAnswer
 from taig_interfaces_py.schema import to_json
 
@@ -22,11 +24,27 @@ TRANSCRIPT = 200
 EVENTS_KEPT = 200
 """Events of the current run kept for a page that opens mid-run."""
 
+_CANCEL = re.compile(r"cancelled by Executor\.cancel\(\); graph '(?P<graph>[^']*)' stopped "
+                     r"(?:before node (?P<node>\d+)|at its end)(?: \(its primitive then raised "
+                     r"(?P<raised>.*)\))?$", re.S)
+
+
+def shows_value(node_type: str) -> bool:
+    """True when a finished node of ``node_type`` has a value worth drawing on it: the opener
+    of a block (IF, WHILE, a registered REPEAT...). A type this process has not registered
+    (a block of the executor's only) counts when it is not an ACTION."""
+    spec = spec_for_spelling(node_type or "")
+    if spec is None:
+        return bool(node_type) and node_type != "ACTION"
+    return spec.form.role is Role.OPEN
+
 
 @dataclass
 class Item:
     """One thing the ROS side received: ``kind`` (status, event, answer, utterance, reply,
-    memory, teaching: the graph being taught, malformed, service, presence: how many nodes publish the executor's status) and its
+    memory, teaching: the graph being taught, malformed, service, presence: how many nodes
+    publish the executor's status, dialogue_presence: how many publish the manager's replies,
+    speech: what the robot said aloud) and its
     payload (a decoded message, text, or a dict)."""
 
     kind: str
@@ -66,6 +84,10 @@ class InspectorState:
         self.event_count = 0
         self.status_count = 0
         self.publishers: int | None = None
+        self.dialogue_publishers: int | None = None
+        """How many nodes publish the manager's replies (None: not known yet)."""
+        self.halt_asked = False
+        """The page's Halt went through since the last run ended: its cancel is the user's."""
         self._seen_runs: set[str] = set()
 
     # --- updates (event loop only) -------------------------------------------------------------
@@ -92,9 +114,16 @@ class InspectorState:
         if run_id and status.last_outcome and run_id not in self._seen_runs:
             self._seen_runs.add(run_id)
             start = self.run_starts.pop(run_id, None)
+            error = status.last_error
+            detail = None
+            if status.last_outcome == "cancelled" and error:
+                plain = self.halt_words(error)
+                if plain != error:
+                    error, detail = plain, status.last_error
+            self.halt_asked = False
             self.history.appendleft({
                 "run_id": run_id, "graph": status.last_graph, "outcome": status.last_outcome,
-                "steps": status.last_steps, "error": status.last_error,
+                "steps": status.last_steps, "error": error, "detail": detail,
                 "duration": None if start is None else round(status.stamp - start, 3),
                 "ended": status.stamp})
         return {"type": "status", "status": self.status_json(), "history": list(self.history)}
@@ -108,8 +137,9 @@ class InspectorState:
                 self.conditions.clear()
             self.run_starts.setdefault(event.run_id, event.stamp)
         data = to_json(event)
-        if event.kind == "node_finished" and event.node_type in ("IF", "WHILE"):
+        if event.kind == "node_finished" and shows_value(event.node_type):
             self.conditions[f"{event.graph}#{event.node_index}"] = event.result
+            data["value_shown"] = True
         self.events.append(data)
         return {"type": "event", "event": data}
 
@@ -128,6 +158,45 @@ class InspectorState:
     def _on_reply(self, item: Item) -> dict[str, Any]:
         return self._dialogue("robot", item)
 
+    def _on_speech(self, item: Item) -> dict[str, Any]:
+        return self._dialogue("spoken", item)
+
+    def _on_dialogue_presence(self, item: Item) -> dict[str, Any] | None:
+        before = self.dialogue_publishers
+        self.dialogue_publishers = int(item.payload)
+        if before is not None and bool(before) == bool(self.dialogue_publishers):
+            return None
+        return {"type": "dialogue_warning", "warning": self.dialogue_warning()}
+
+    def dialogue_warning(self) -> str | None:
+        """Why typed text will get no answer, or None when a manager listens (or not known)."""
+        if not self.live or self.dialogue_publishers != 0:
+            return None
+        return (f"no dialogue manager runs in '{self.manager_ns or '/'}': what you type is sent, "
+                "but nothing will answer")
+
+    def halt_words(self, error: str) -> str:
+        """An executor's cancel message said plainly: who halted the run, and where."""
+        found = _CANCEL.match(error)
+        if found is None:
+            return error
+        who = "You halted the run (Halt)" if self.halt_asked else "The run was halted " \
+            "(executor/halt)"
+        graph, node = found["graph"], found["node"]
+        if node is None:
+            return f"{who} at the end of graph '{graph}'."
+        what = self._node_words(graph, int(node))
+        return f"{who} in graph '{graph}' at node {node}{what}."
+
+    def _node_words(self, graph: str, index: int) -> str:
+        for event in reversed(self.events):
+            if event.get("graph") == graph and event.get("node_index") == index and \
+                    event.get("kind") == "node_started":
+                pid = event.get("pid")
+                args = event.get("args")
+                return f" ({pid}{' ' + str(list(args)) if args else ''})" if pid else ""
+        return ""
+
     def _on_memory(self, item: Item) -> dict[str, Any]:
         snapshot: MemorySnapshot = item.payload
         self.memory = to_json(snapshot)
@@ -143,6 +212,8 @@ class InspectorState:
         return {"type": "banner", "banner": self.banner()}
 
     def _on_service(self, item: Item) -> dict[str, Any]:
+        if item.payload.get("service") == "halt" and item.payload.get("success"):
+            self.halt_asked = True
         return {"type": "notice", "notice": dict(item.payload)}
 
     def _on_presence(self, item: Item) -> None:
@@ -150,7 +221,8 @@ class InspectorState:
         return None
 
     _HANDLERS = {"status": _on_status, "event": _on_event, "answer": _on_answer,
-                 "utterance": _on_utterance, "reply": _on_reply, "memory": _on_memory,
+                 "utterance": _on_utterance, "reply": _on_reply, "speech": _on_speech,
+                 "dialogue_presence": _on_dialogue_presence, "memory": _on_memory,
                  "teaching": _on_teaching,
                  "malformed": _on_malformed, "service": _on_service, "presence": _on_presence}
 
@@ -197,6 +269,7 @@ class InspectorState:
                 "transcript": list(self.transcript), "events": list(self.events),
                 "conditions": dict(self.conditions), "memory": self.memory,
                 "teaching": bool(self.teaching),
+                "dialogue_warning": self.dialogue_warning(),
                 "banner": self.banner(),
                 "counters": {"events": self.event_count, "statuses": self.status_count,
                              "malformed": self.malformed}}

@@ -23,8 +23,11 @@ function showBanner(banner) {
 
 function notice(n) {
   const el = $("notice");
-  el.textContent = `${n.service}: ${n.message}`;
-  el.className = n.success ? "" : "bad";
+  const unheard = n.service === "say" && n.success && !$("dialogue-warning").hidden;
+  // said, but nobody listens: say so where the user looks, not only in the Dialogue panel
+  el.textContent = unheard ? `say: sent, but ${$("dialogue-warning").textContent}` :
+    `${n.service}: ${n.message}`;
+  el.className = n.success && !unheard ? "" : "bad";
 }
 
 // --- graphs ---------------------------------------------------------------------------------
@@ -63,6 +66,134 @@ function nodeList(info) {
   return list;
 }
 
+// --- zoom, pan and follow: one view per drawn graph ------------------------------------------
+// The SVG keeps its natural size (Graphviz's points: labels at their real font size) and is
+// moved with a CSS transform inside a fixed-size viewport: wheel or buttons zoom, dragging
+// pans, and "follow" keeps the running node in the middle until the user pans.
+const MIN_SCALE = 0.2;
+const MAX_SCALE = 4;
+
+function makeViewport(svg) {
+  const box = document.createElement("div");
+  box.className = "graph-view";
+  const bar = document.createElement("div");
+  bar.className = "view-bar";
+  const viewport = document.createElement("div");
+  viewport.className = "viewport";
+  viewport.append(svg);
+  const view = {scale: 1, x: 0, y: 0, follow: true, svg, viewport};
+  viewport.view = view;
+  const button = (label, title, action) => {
+    const b = document.createElement("button");
+    b.type = "button"; b.textContent = label; b.title = title;
+    b.className = `view-${title.split(" ")[0].toLowerCase()}`;
+    b.addEventListener("click", action);
+    bar.append(b);
+  };
+  button("+", "Zoom in", () => zoomAt(view, 1.25));
+  button("−", "Zoom out", () => zoomAt(view, 0.8));
+  button("fit", "Fit the graph", () => fitView(view));
+  button("1:1", "Actual size", () => { view.scale = 1; applyView(view); });
+  const label = document.createElement("label");
+  const follow = document.createElement("input");
+  follow.type = "checkbox"; follow.checked = true; follow.className = "view-follow";
+  follow.addEventListener("change", () => { view.follow = follow.checked; if (view.follow) followCurrent(view); });
+  label.append(follow, " follow the running node");
+  bar.append(label);
+  view.followBox = follow;
+  viewport.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    const r = viewport.getBoundingClientRect();
+    zoomAt(view, e.deltaY < 0 ? 1.15 : 1 / 1.15, e.clientX - r.left, e.clientY - r.top);
+  }, {passive: false});
+  let drag = null;
+  viewport.addEventListener("pointerdown", (e) => {
+    if (e.button !== 0) return;
+    drag = {x: e.clientX, y: e.clientY, moved: false};
+    viewport.setPointerCapture(e.pointerId);
+  });
+  viewport.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    if (!drag.moved && Math.abs(dx) + Math.abs(dy) < 3) return;
+    drag.moved = true;
+    drag.x = e.clientX; drag.y = e.clientY;
+    view.x += dx; view.y += dy;
+    setFollow(view, false);   // the user looks somewhere: stop moving the picture
+    applyView(view);
+    viewport.classList.add("dragging");
+  });
+  const stop = () => { drag = null; viewport.classList.remove("dragging"); };
+  viewport.addEventListener("pointerup", stop);
+  viewport.addEventListener("pointercancel", stop);
+  box.append(bar, viewport);
+  requestAnimationFrame(() => { sizeViewport(view); applyView(view); });
+  return box;
+}
+
+function naturalSize(view) {
+  const w = view.svg.width.baseVal.value || view.svg.getBoundingClientRect().width / view.scale;
+  const h = view.svg.height.baseVal.value || view.svg.getBoundingClientRect().height / view.scale;
+  return {w, h};
+}
+
+function sizeViewport(view) {
+  const {h} = naturalSize(view);
+  view.viewport.style.height = `${Math.max(120, Math.min(h + 8, window.innerHeight * 0.7))}px`;
+}
+
+function applyView(view) {
+  view.svg.style.transform = `translate(${view.x}px, ${view.y}px) scale(${view.scale})`;
+  const vp = view.viewport;
+  vp.dataset.scale = String(Math.round(view.scale * 1000) / 1000);
+  vp.dataset.follow = String(view.follow);
+  vp.dataset.x = String(Math.round(view.x));
+  vp.dataset.y = String(Math.round(view.y));
+}
+
+function zoomAt(view, factor, cx, cy) {
+  const vp = view.viewport;
+  if (cx === undefined) { cx = vp.clientWidth / 2; cy = vp.clientHeight / 2; }
+  const scale = Math.min(MAX_SCALE, Math.max(MIN_SCALE, view.scale * factor));
+  const k = scale / view.scale;
+  view.x = cx - (cx - view.x) * k;
+  view.y = cy - (cy - view.y) * k;
+  view.scale = scale;
+  applyView(view);
+  if (view.follow) followCurrent(view);
+}
+
+function fitView(view) {
+  const {w, h} = naturalSize(view);
+  const vp = view.viewport;
+  view.scale = Math.min(MAX_SCALE, Math.max(MIN_SCALE, Math.min(vp.clientWidth / w, vp.clientHeight / h)));
+  view.x = (vp.clientWidth - w * view.scale) / 2;
+  view.y = (vp.clientHeight - h * view.scale) / 2;
+  setFollow(view, false);
+  applyView(view);
+}
+
+function setFollow(view, on) {
+  view.follow = on;
+  view.followBox.checked = on;
+  view.viewport.dataset.follow = String(on);
+}
+
+function followCurrent(view) {
+  const g = view.svg.querySelector("g.node.current");
+  if (!g) return;
+  const vp = view.viewport.getBoundingClientRect();
+  const r = g.getBoundingClientRect();
+  if (!vp.width || !r.width) return;
+  view.x += (vp.left + vp.width / 2) - (r.left + r.width / 2);
+  view.y += (vp.top + vp.height / 2) - (r.top + r.height / 2);
+  applyView(view);
+}
+
+function panelSvg(element) {
+  return element.querySelector(":scope > div > .graph-view > .viewport > svg");
+}
+
 function fillPanel(holder, info) {
   holder.replaceChildren();
   if (info.error) {
@@ -73,7 +204,7 @@ function fillPanel(holder, info) {
     return;
   }
   const svg = info.svg ? sanitizeSvg(info.svg) : null;
-  if (svg) { holder.append(svg); } else {
+  if (svg) { holder.append(makeViewport(svg)); } else {
     const p = document.createElement("p");
     p.className = "muted";
     p.textContent = info.problem || "no drawing";
@@ -98,6 +229,7 @@ function nestedPanel(name) {
     fillPanel(holder, info);
     panels.set(name, {element: details, info});
     applyConditions();
+    renderHighlight();   // the nested graph's node may run for long: light it now, not later
   });
   return details;
 }
@@ -127,13 +259,13 @@ async function showTopGraph(name) {
   halt.hidden = !info.halt;
   halt.textContent = info.halt ? `Halt condition (checked before every node): ${info.halt}` : "";
   applyConditions();
-  highlight(lastHighlight.graph, lastHighlight.node);
+  renderHighlight();
 }
 
 function svgNode(graph, nodeIndex) {
   const panel = panels.get(graph);
   if (!panel) return null;
-  const svg = panel.element.querySelector(":scope > div > svg");
+  const svg = panelSvg(panel.element);
   if (!svg) return null;
   for (const g of svg.querySelectorAll("g.node")) {
     const title = g.querySelector("title");
@@ -142,24 +274,52 @@ function svgNode(graph, nodeIndex) {
   return null;
 }
 
-let lastHighlight = {graph: null, node: null};
-function highlight(graph, nodeIndex) {
-  lastHighlight = {graph, node: nodeIndex};
+// The running node of each depth: the top graph's run_ig node stays lit while its nested
+// graph runs, and the innermost node is "the" current node.
+let running = [];   // index = depth: {graph, node}
+function highlight(graph, nodeIndex, depth = 0) {
+  running = running.slice(0, depth);
+  running[depth] = {graph, node: nodeIndex};
+  renderHighlight();
+}
+
+function graphFinished(depth) {
+  if (depth > 0 && running.length > depth) {
+    running = running.slice(0, depth);
+    renderHighlight();
+  }
+}
+
+function renderHighlight() {
+  const lit = new Set();
+  for (const {graph, node} of running) {
+    const nested = document.querySelector(`#graphs details[data-graph="${CSS.escape(graph)}"]`);
+    if (nested && !nested.open) nested.open = true;   // loads it; renderHighlight runs again then
+    const g = svgNode(graph, node);
+    if (g) lit.add(g);
+  }
   for (const g of document.querySelectorAll("#graphs g.node.current")) {
-    g.classList.remove("current");
-    g.classList.add("visited");
+    if (!lit.has(g)) { g.classList.remove("current"); g.classList.add("visited"); }
   }
-  for (const d of document.querySelectorAll("#graphs details.active")) d.classList.remove("active");
-  document.body.dataset.currentNode = graph === null ? "" : `${graph}#${nodeIndex}`;
-  text($("current-node"), graph === null ? null : `${graph} #${nodeIndex}`);
-  if (graph === null) return;
-  const nested = document.querySelector(`#graphs details[data-graph="${CSS.escape(graph)}"]`);
-  if (nested) {
-    nested.classList.add("active");
-    if (!nested.open) nested.open = true;   // loads it; the highlight follows on the next event
+  const inner = running[running.length - 1];
+  for (const d of document.querySelectorAll("#graphs details.active")) {
+    if (!inner || d.dataset.graph !== inner.graph) d.classList.remove("active");
   }
-  const g = svgNode(graph, nodeIndex);
-  if (g) g.classList.add("current");
+  document.body.dataset.currentNode = inner ? `${inner.graph}#${inner.node}` : "";
+  text($("current-node"), inner ? `${inner.graph} #${inner.node}` : null);
+  if (inner) {
+    const nested = document.querySelector(`#graphs details[data-graph="${CSS.escape(inner.graph)}"]`);
+    if (nested) nested.classList.add("active");
+  }
+  const moved = new Set();
+  for (const g of lit) {
+    g.classList.add("current");
+    const viewport = g.closest(".viewport");
+    if (viewport && viewport.view.follow && !moved.has(viewport)) {
+      moved.add(viewport);
+      followCurrent(viewport.view);
+    }
+  }
 }
 
 function setCondition(key, value) {
@@ -194,27 +354,50 @@ function onStatus(status, history) {
   document.body.dataset.state = status.state;
   if (status.state !== "idle" && status.graph) showTopGraph(status.graph);
   if (history) renderHistory(history);
+  const known = new Set(Array.from($("graph-select").options, (o) => o.value));
+  for (const name of [status.graph, status.last_graph]) {
+    if (name && name !== "inline" && !known.has(name) && graphNamesLoaded && !askedFor.has(name)) {
+      askedFor.add(name);   // once per name: an inline or unsaved graph never joins the list
+      refreshGraphNames();
+    }
+  }
 }
 
+const askedFor = new Set();
+function seconds(value) {
+  if (value === null || value === undefined) return null;
+  return value < 10 ? value.toFixed(2) : value < 100 ? value.toFixed(1) : value.toFixed(0);
+}
+
+const expandedRuns = new Set();
 function renderHistory(history) {
   const body = $("history").querySelector("tbody");
   body.replaceChildren();
   for (const run of history) {
     const tr = document.createElement("tr");
     tr.dataset.runId = run.run_id;
-    for (const [value, cls] of [[run.graph], [run.outcome, `outcome-${run.outcome}`], [run.steps],
-      [run.duration], [run.error]]) {
+    // one line per run, cut with an ellipsis (the full text on hover); a click opens the row
+    for (const [value, cls, full] of [[run.graph, "run-graph"],
+      [run.outcome, `outcome-${run.outcome}`], [run.steps, "run-steps"],
+      [seconds(run.duration), "run-duration", run.duration === null ? null : `${run.duration} s`],
+      [run.error, "run-error", run.detail ? `${run.error}\n\n${run.detail}` : run.error]]) {
       const td = document.createElement("td");
       text(td, value);
-      if (cls) td.className = cls;
+      td.className = cls;
+      td.title = full === null || full === undefined ? td.textContent : String(full);
       tr.append(td);
     }
+    if (expandedRuns.has(run.run_id)) tr.classList.add("expanded");
+    tr.addEventListener("click", () => {
+      if (tr.classList.toggle("expanded")) expandedRuns.add(run.run_id); else expandedRuns.delete(run.run_id);
+    });
     body.append(tr);
   }
 }
 
 function resetMarks() {
   conditions = {};
+  running = [];
   for (const label of document.querySelectorAll("#graphs text.cond-value")) label.remove();
   for (const g of document.querySelectorAll("#graphs g.node.visited, #graphs g.node.current")) {
     g.classList.remove("visited", "current");
@@ -226,8 +409,11 @@ function onEvent(event) {
     resetMarks();
     showTopGraph(event.graph);
   }
-  if (event.kind === "node_started") highlight(event.graph, event.node_index);
-  if (event.kind === "node_finished" && (event.node_type === "IF" || event.node_type === "WHILE")) {
+  if (event.kind === "node_started") highlight(event.graph, event.node_index, event.depth || 0);
+  if (event.kind === "graph_finished") graphFinished(event.depth || 0);
+  // which nodes carry a value (a block's opener: IF, WHILE, a registered block) is the
+  // server's word, from the block registry
+  if (event.kind === "node_finished" && event.value_shown) {
     setCondition(`${event.graph}#${event.node_index}`, event.result);
   }
   if (event.kind === "graph_finished" && event.depth === 0) {
@@ -245,26 +431,101 @@ function addLine(line) {
   list.scrollTop = list.scrollHeight;
 }
 
+// --- memory values: readable summaries --------------------------------------------------------
+const OBJECT_REPR = /^<(?:[\w.]+\.)?(\w+) object at 0x[0-9a-fA-F]+>$/;
+const ROBOT_CUT = /\.\.\. \((\d+) chars\)$/;
+const LONG_VALUE = 120;
+
+function formatNumber(v) {
+  if (Number.isInteger(v)) return String(v);
+  if (Math.abs(v) < 1e-9) return "0";          // float noise (9.36e-21) reads as zero
+  if (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-3) return v.toExponential(3);
+  return String(Number(v.toPrecision(6)));
+}
+
+function readable(value) {
+  // a value with its numbers rounded and Python object reprs named plainly (for JSON text)
+  if (typeof value === "number") return formatNumber(value);
+  if (typeof value === "string") {
+    const obj = OBJECT_REPR.exec(value);
+    return obj ? `<${obj[1]} object>` : value;
+  }
+  return value;
+}
+
+function valueText(value) {
+  if (value === null || typeof value !== "object") return String(readable(value));
+  return JSON.stringify(value, (k, v) => (typeof v === "number" && !Number.isInteger(v) ?
+    Number(formatNumber(v)) : typeof v === "string" ? readable(v) : v), 1);
+}
+
+function valueSummary(value, full) {
+  if (Array.isArray(value)) return `[${value.length} item${value.length === 1 ? "" : "s"}] ${full.replace(/\s+/g, " ").slice(0, 60)}…`;
+  if (value && typeof value === "object") {
+    const n = Object.keys(value).length;
+    return `{${n} key${n === 1 ? "" : "s"}: ${Object.keys(value).slice(0, 4).join(", ")}${n > 4 ? ", …" : ""}}`;
+  }
+  return `${full.slice(0, LONG_VALUE - 20)}…`;
+}
+
+function memoryCell(value) {
+  const td = document.createElement("td");
+  const full = valueText(value);
+  const cut = typeof value === "string" ? ROBOT_CUT.exec(value) : null;
+  if (full.length <= LONG_VALUE && !full.includes("\n")) {
+    td.textContent = full;
+  } else {
+    // long: a one-line summary that opens to the whole value
+    const details = document.createElement("details");
+    details.className = "long-value";
+    const summary = document.createElement("summary");
+    summary.textContent = valueSummary(value, full);
+    const pre = document.createElement("div");
+    pre.className = "full-value";
+    pre.textContent = full;
+    details.append(summary, pre);
+    td.append(details);
+  }
+  if (cut) {
+    const note = document.createElement("div");
+    note.className = "muted cut-note";
+    note.textContent = `(the robot sends the first 200 of ${cut[1]} characters)`;
+    td.append(note);
+  }
+  if (typeof value === "number" && !Number.isInteger(value)) td.title = String(value);
+  return td;
+}
+
 function onMemory(memory) {
   if (!memory) return;
   text($("memory-source"), `${memory.memory} on ${memory.server} (#${memory.seq})${memory.truncated ? ", cut to size" : ""}`);
   const body = $("memory").querySelector("tbody");
+  const open = new Set(Array.from(body.querySelectorAll("details[open]"), (d) => d.closest("tr").dataset.key));
   body.replaceChildren();
   for (const [key, value] of Object.entries(memory.values)) {
     const tr = document.createElement("tr");
+    tr.dataset.key = key;
     const k = document.createElement("td");
-    const v = document.createElement("td");
     k.textContent = key;
-    v.textContent = typeof value === "string" ? value : JSON.stringify(value, null, 1);
+    const v = memoryCell(value);
+    const details = v.querySelector("details");
+    if (details && open.has(key)) details.open = true;
     tr.append(k, v);
     body.append(tr);
   }
+}
+
+function showDialogueWarning(warning) {
+  const el = $("dialogue-warning");
+  el.hidden = !warning;
+  el.textContent = warning || "";
 }
 
 let teachingShown = 0;   // the latest update wins over a slower fetch made before it
 async function showTeaching(active) {
   const section = $("teaching");
   const mine = ++teachingShown;
+  refreshGraphNames();   // a graph taught and saved joins the list at once
   if (!active) { section.hidden = true; document.body.dataset.teaching = ""; return; }
   const info = await (await fetch("/api/teaching")).json();
   if (mine !== teachingShown) return;
@@ -290,6 +551,7 @@ const handlers = {
     applyConditions();
     onMemory(m.memory);
     showTeaching(m.teaching);
+    showDialogueWarning(m.dialogue_warning);
     showBanner(m.banner);
   },
   batch(m) { for (const u of m.updates) dispatch(u); },
@@ -303,6 +565,7 @@ const handlers = {
   dialogue(m) { addLine(m.line); },
   memory(m) { onMemory(m.memory); },
   teaching(m) { showTeaching(m.active); },
+  dialogue_warning(m) { showDialogueWarning(m.warning); },
   banner(m) { showBanner(m.banner); },
   notice(m) { notice(m.notice); },
   skipped(m) { document.body.dataset.skipped = String(Number(document.body.dataset.skipped || 0) + m.count); },
@@ -363,10 +626,12 @@ function send(command) {
   socket.send(JSON.stringify(command));
 }
 
+let graphNamesLoaded = false;
 async function loadGraphNames() {
   const response = await fetch("/api/graphs");
   const data = await response.json();
   const select = $("graph-select");
+  const chosen = select.value;
   select.replaceChildren();
   for (const name of data.graphs) {
     const option = document.createElement("option");
@@ -374,6 +639,18 @@ async function loadGraphNames() {
     option.textContent = name;
     select.append(option);
   }
+  if (data.graphs.includes(chosen)) select.value = chosen;
+  graphNamesLoaded = true;
+  document.body.dataset.graphCount = String(data.graphs.length);
+}
+
+let refreshTimer = null;
+function refreshGraphNames() {
+  // now and once more a little later: the file may be written just after the message
+  const load = () => loadGraphNames().catch((err) => showBanner({level: "warning", text: `cannot list graphs: ${err}`}));
+  load();
+  clearTimeout(refreshTimer);
+  refreshTimer = setTimeout(load, 1500);
 }
 
 window.addEventListener("DOMContentLoaded", () => {
