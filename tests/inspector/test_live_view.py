@@ -60,7 +60,7 @@ def test_a_halt_from_the_page_says_the_user_halted_the_run_and_where():
 def test_other_errors_are_shown_as_they_are():
     state = InspectorState("/ns", "/ns")
     run = _ended(state, "VisionError: no face-down card is visible", outcome="failed")
-    assert run["error"] == "VisionError: no face-down card is visible" and run["detail"] is None
+    assert run["error"] == "VisionError: no face-down card is visible" and "detail" not in run
 
 
 def test_no_dialogue_manager_gives_a_warning_once_and_a_manager_clears_it():

@@ -315,7 +315,7 @@ def test_a_registered_block_draws_and_highlights_with_no_inspector_code(live):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))
     from test_block_registry import RepeatBlock  # deferred: the tests' own block kind
 
-    from taig_core.blocks import register_block, unregister_block
+    from taig_core.blocks import register_block, unregister_block  # deferred: beside the block
     register_block(RepeatBlock)
     try:
         g = Graph("repeater")

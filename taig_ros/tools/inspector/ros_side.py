@@ -11,6 +11,10 @@ which the web side encodes at the camera rate, off the loop.
 Controls use the executor's and the interactive manager's own endpoints only: a run request on
 ``executor/run`` (answered on ``executor/run_answer``), the ``executor/halt`` and
 ``executor/halt_subtask`` services, an utterance on ``dialogue/utterance``.
+
+For the Dialogue panel it also reads the robot's speaker topics (``speech_topics``, the
+robot's own std_msgs/String topics, e.g. Pepper's ``speech``) and counts the publishers of
+``dialogue/reply``: none means no dialogue manager will answer what is typed.
 """
 from __future__ import annotations
 

@@ -121,11 +121,13 @@ class InspectorState:
                 if plain != error:
                     error, detail = plain, status.last_error
             self.halt_asked = False
-            self.history.appendleft({
-                "run_id": run_id, "graph": status.last_graph, "outcome": status.last_outcome,
-                "steps": status.last_steps, "error": error, "detail": detail,
-                "duration": None if start is None else round(status.stamp - start, 3),
-                "ended": status.stamp})
+            run = {"run_id": run_id, "graph": status.last_graph, "outcome": status.last_outcome,
+                   "steps": status.last_steps, "error": error,
+                   "duration": None if start is None else round(status.stamp - start, 3),
+                   "ended": status.stamp}
+            if detail is not None:
+                run["detail"] = detail  # the executor's own words, for the page's hover
+            self.history.appendleft(run)
         return {"type": "status", "status": self.status_json(), "history": list(self.history)}
 
     def _on_event(self, item: Item) -> dict[str, Any]:
