@@ -11,6 +11,10 @@ which the web side encodes at the camera rate, off the loop.
 Controls use the executor's and the interactive manager's own endpoints only: a run request on
 ``executor/run`` (answered on ``executor/run_answer``), the ``executor/halt`` and
 ``executor/halt_subtask`` services, an utterance on ``dialogue/utterance``.
+
+For the Dialogue panel it also reads the robot's speaker topics (``speech_topics``, the
+robot's own std_msgs/String topics, e.g. Pepper's ``speech``) and counts the publishers of
+``dialogue/reply``: none means no dialogue manager will answer what is typed.
 """
 from __future__ import annotations
 
@@ -67,6 +71,9 @@ class InspectorNode(LeanNode):
         declare("record_dir", "", string_param(
             "record every run to <record_dir>/<run_id>.mcap ('' = no recording)",
             read_only=True))
+        declare("speech_topics", "speech,tts", string_param(
+            "the robot's speaker topics (std_msgs/String, relative to robot_ns, comma-separated; "
+            "'' = none): what the robot says is shown in the Dialogue panel", read_only=True))
         declare("camera_rate", 2.0, double_param("camera images per second on the page (0: none)",
                                                  0.0, 30.0, read_only=True))
         value = self._value
@@ -77,6 +84,7 @@ class InspectorNode(LeanNode):
         self.host = value("host")
         self.port = int(value("port"))
         self.camera_rate = float(value("camera_rate"))
+        self.speech_topics = [t.strip() for t in value("speech_topics").split(",") if t.strip()]
         if self.host not in LOOPBACK and not value("allow_remote"):
             raise ValueError(f"parameter 'host' {self.host!r} is not a loopback address; set "
                              "allow_remote:=true to serve the inspector on another interface")
@@ -113,6 +121,7 @@ class InspectorNode(LeanNode):
                                                topic_name(ex, names.EXECUTOR_HALT_SUBTASK.name)),
         }
         self._status_topic = topic_name(ex, names.EXECUTOR_STATUS.name)
+        self._reply_topic = topic_name(im, names.DIALOGUE_REPLY.name)
         self._presence = self.create_timer(PRESENCE_PERIOD, self._check_presence)
         if self.robot_ns:
             self.follow_robot(self.robot_ns)
@@ -121,8 +130,10 @@ class InspectorNode(LeanNode):
         return self.get_parameter(name).value
 
     def _check_presence(self) -> None:
-        self.items.append(Item("presence", self.count_publishers(self._status_topic),
-                               time.time()))
+        now = time.time()
+        self.items.append(Item("presence", self.count_publishers(self._status_topic), now))
+        self.items.append(Item("dialogue_presence", self.count_publishers(self._reply_topic),
+                               now))
 
     # --- subscriptions (spin thread) ----------------------------------------------------------
     def _raw(self, topic: str, endpoint: Any, handle: Any) -> Any:
@@ -193,6 +204,9 @@ class InspectorNode(LeanNode):
                 self.destroy_subscription(sub)
             self._robot_subs = [self._envelope(topic_name(robot_ns, names.MEMORY_SNAPSHOT.name),
                                                names.MEMORY_SNAPSHOT, "memory")]
+            for speech in self.speech_topics:
+                self._robot_subs.append(self.create_subscription(
+                    String, topic_name(robot_ns, speech), self._on_speech, 10))
             if self.camera_rate > 0:
                 from rclpy.qos import qos_profile_sensor_data
                 from sensor_msgs.msg import Image
@@ -205,6 +219,9 @@ class InspectorNode(LeanNode):
                     qos_profile_sensor_data))
         if self.recorder is not None:
             self.recorder.follow_robot(robot_ns)
+
+    def _on_speech(self, msg: String) -> None:
+        self.items.append(Item("speech", msg.data, time.time()))
 
     # --- controls (any thread; rclpy publishers and clients are thread-safe) ----------------
     def run_graph(self, graph: str) -> str:
