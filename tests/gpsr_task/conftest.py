@@ -1,5 +1,6 @@
-"""Shared fixtures of the GPSR task tests: the default arena, its parser (built once), and a
-small house scenario for the fake world."""
+"""Shared fixtures of the GPSR task tests: the library, store, house map and planner (built
+once), and a small house scenario for the fake world. The arena and its parser come from
+tests/conftest.py."""
 from __future__ import annotations
 
 import pytest
@@ -7,18 +8,7 @@ import pytest
 from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
 from sim_robots.tasks.gpsr.fake_world import FakeObject, FakePerson, FakeWorld
 from sim_robots.tasks.gpsr.house_map import load_house_map
-from sim_robots.tasks.gpsr.language import FrameParser, load_arena
 from sim_robots.tasks.gpsr.navigation import Planner
-
-
-@pytest.fixture(scope="session")
-def arena():
-    return load_arena()
-
-
-@pytest.fixture(scope="session")
-def parser(arena):
-    return FrameParser(arena)
 
 
 @pytest.fixture(scope="session")

@@ -1,12 +1,8 @@
-"""Fixtures for the inspector and recording tests: the ROS fleet helpers of tests/ros."""
+"""The inspector and recording tests need rclpy and mcap_ros2 (the fleet helpers are
+taig_ros.testing.fleet)."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
 
 pytest.importorskip("rclpy")
 pytest.importorskip("mcap_ros2")

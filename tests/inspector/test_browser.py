@@ -11,7 +11,8 @@ import time
 from pathlib import Path
 
 import pytest
-from ros_fleet import MEMORY, PEPPER, make_fleet
+
+from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
 
 pytestmark = pytest.mark.ros
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 import time
 
 import pytest
-from ros_fleet import MEMORY, PEPPER, make_fleet
 
 from taig_core import Graph, save_graph
 from taig_interfaces_py import decode, names, unbatch
+from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
 from taig_ros.tools.recording.replay import format_timeline, read_timeline
 from taig_ros.tools.recording.replay import main as replay_main
 

@@ -1,8 +1,9 @@
-"""Fixtures for the multi-process ROS tests (helpers in ros_fleet.py)."""
+"""Fixtures for the multi-process ROS tests (helpers in taig_ros.testing.fleet)."""
 from __future__ import annotations
 
 import pytest
-from ros_fleet import BAXTER, MEMORY, PEPPER, make_fleet
+
+from taig_ros.testing.fleet import BAXTER, MEMORY, PEPPER, make_fleet
 
 
 @pytest.fixture(scope="module")

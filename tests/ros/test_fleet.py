@@ -8,9 +8,10 @@ from __future__ import annotations
 import time
 
 import pytest
-from ros_fleet import PEPPER
 
 from taig_interfaces_py import RunRequest, new_request_id
+from taig_ros.testing.fleet import PEPPER
+from taig_ros.testing.waiting import wait_for
 
 pytestmark = pytest.mark.ros
 
@@ -63,7 +64,7 @@ def test_failing_primitive_fails_the_run_with_its_reason(fleet):
     assert "the gripper is stuck" in status.last_error
     assert "'fail'" in status.last_error
     assert fleet.probe.wait_for(lambda: "pepper: before" in said, 5.0)
-    time.sleep(0.2)
+    time.sleep(0.2)  # the behaviour under test: a while passes and nothing more is said
     assert "pepper: never said" not in said
 
 
@@ -375,7 +376,7 @@ def test_garbage_on_every_input_topic_is_rejected_and_the_nodes_stay_up(fleet):
     assert all(p.alive() for p in fleet.procs.values())
 
 
-def test_a_just_started_listener_gets_its_first_reply(fleet):
+def test_a_just_started_listener_gets_its_first_reply(fleet, ros_context):
     """A new speech front end publishes as soon as its utterance reaches the manager and its
     reply reader has seen the manager's reply publisher; the first reply reaches it.
 
@@ -385,31 +386,24 @@ def test_a_just_started_listener_gets_its_first_reply(fleet):
     writer, made in the same discovery exchange, is waited for instead.)"""
     import threading
 
-    import rclpy
-    from rclpy.context import Context
     from rclpy.node import Node
     from std_msgs.msg import String
 
     from taig_ros.runtime import SpinThread
     from taig_ros.transport.endpoints import wait_for_reader
 
-    context = Context()
-    rclpy.init(context=context, domain_id=fleet.domain_id)
-    node = Node("fresh_front_end", context=context)
+    node = Node("fresh_front_end", context=ros_context)
     got = threading.Event()
     sub = node.create_subscription(String, f"{fleet.ns}/dialogue/reply",
                                    lambda _m: got.set(), 10)
     pub = node.create_publisher(String, f"{fleet.ns}/dialogue/utterance", 10)
-    spin = SpinThread([node], num_threads=2, context=context)
+    spin = SpinThread([node], num_threads=2, context=ros_context)
     try:
         assert wait_for_reader(pub, time.time() + 30)
-        deadline = time.monotonic() + 30
-        while sub.get_publisher_count() == 0 and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert sub.get_publisher_count() > 0, "the manager's reply publisher is not seen"
+        wait_for(lambda: sub.get_publisher_count() > 0, 30,
+                 "the manager's reply publisher to be seen")
         pub.publish(String(data="what can you do"))
         assert got.wait(30), "the first reply to a new listener was lost"
     finally:
         spin.stop()
         node.destroy_node()
-        context.try_shutdown()

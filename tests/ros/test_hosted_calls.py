@@ -10,7 +10,6 @@ from __future__ import annotations
 import threading
 
 import pytest
-from ros_fleet import next_domain_id
 
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, CancelToken, DefaultMemory
 from taig_core.cancel import CANCELLED, reset_current, set_current
@@ -43,19 +42,16 @@ class BlockingLibrary(BasePrimitiveLibrary):
 
 
 @pytest.fixture
-def hosted():
+def hosted(ros_context):
     """A primitive server and a caller node on one relay-spun executor (as in the robot
     process), and the caller's token, which the timer fires once the primitive runs."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.node import Node
 
     from taig_ros.nodes.primitive_server import PrimitiveServer
     from taig_ros.runtime import SpinThread
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     library, memory = BlockingLibrary(), DefaultMemory()
     server = PrimitiveServer(library, memory, namespace="/hosted", context=context)
     caller = Node("caller", namespace="/hosted", context=context)
@@ -77,7 +73,6 @@ def hosted():
         server.close()
         for node in (caller, server):
             node.destroy_node()
-        context.try_shutdown()
 
 
 def _call(hosted, record: dict, token: CancelToken) -> None:
@@ -169,18 +164,14 @@ def test_the_server_closing_fires_a_running_hosted_call(hosted):
     assert library.threads == [record["thread"]]
 
 
-def test_the_hosted_parameters_are_the_managers_own(tmp_path):
+def test_the_hosted_parameters_are_the_managers_own(tmp_path, ros_context):
     """The robot process passes ``dialogue.<name>`` for each of HOSTED_PARAMETERS: the table
     must name every parameter the manager declares, with its type."""
-    import rclpy
-    from rclpy.context import Context
     from rclpy.parameter import Parameter
 
     from taig_ros.nodes.interactive_manager import HOSTED_PARAMETERS, InteractiveManagerNode
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
-    node = InteractiveManagerNode(namespace="/table", context=context, parameter_overrides=[
+    node = InteractiveManagerNode(namespace="/table", context=ros_context, parameter_overrides=[
         Parameter("library", value="/table"), Parameter("graph_dir", value=str(tmp_path))])
     try:
         rclpys_own = {"use_sim_time", "start_type_description_service"}
@@ -190,4 +181,3 @@ def test_the_hosted_parameters_are_the_managers_own(tmp_path):
     finally:
         node.close()
         node.destroy_node()
-        context.try_shutdown()

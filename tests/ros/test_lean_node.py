@@ -1,21 +1,7 @@
 """LeanNode: the project's nodes make endpoints without rclpy's default QoS event handlers."""
 from __future__ import annotations
 
-import pytest
-from ros_fleet import next_domain_id
-
 from taig_ros.transport.endpoints import LeanNode, subscription_events
-
-
-@pytest.fixture
-def context():
-    import rclpy
-    from rclpy.context import Context
-
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=next_domain_id())
-    yield ctx
-    ctx.try_shutdown()
 
 
 def _endpoints(node):
@@ -26,11 +12,11 @@ def _endpoints(node):
     return pub, sub
 
 
-def test_a_lean_node_adds_no_event_handlers_where_a_plain_node_adds_them(context):
+def test_a_lean_node_adds_no_event_handlers_where_a_plain_node_adds_them(ros_context):
     from rclpy.node import Node
 
-    plain = Node("plain", context=context)
-    lean = LeanNode("lean", context=context)
+    plain = Node("plain", context=ros_context)
+    lean = LeanNode("lean", context=ros_context)
     try:
         plain_pub, plain_sub = _endpoints(plain)
         assert plain_pub.event_handlers and plain_sub.event_handlers  # rclpy's defaults
@@ -42,10 +28,10 @@ def test_a_lean_node_adds_no_event_handlers_where_a_plain_node_adds_them(context
         lean.destroy_node()
 
 
-def test_event_callbacks_given_by_the_caller_are_kept(context):
+def test_event_callbacks_given_by_the_caller_are_kept(ros_context):
     from std_msgs.msg import String
 
-    lean = LeanNode("lean_liveliness", context=context)
+    lean = LeanNode("lean_liveliness", context=ros_context)
     try:
         sub = lean.create_subscription(String, "lean_live", lambda _msg: None, 10,
                                        event_callbacks=subscription_events(

@@ -6,11 +6,13 @@ import time
 import uuid
 
 import pytest
-from ros_fleet import MEMORY, PEPPER, START_TIMEOUT, next_domain_id
 
 from taig_core import Executor, Graph, PrimitiveKind
 from taig_interfaces_py import PrimitiveCall, PrimitiveResult, decode, encode, names
 from taig_ros.runtime import SpinThread
+from taig_ros.testing.context import process_domain, ros_context
+from taig_ros.testing.fleet import MEMORY, PEPPER, START_TIMEOUT
+from taig_ros.testing.waiting import poll, wait_for
 from taig_ros.tools.supervisor import NodeSpec, Supervisor
 from taig_ros.transport.remote_library import (
     LibraryClient,
@@ -29,31 +31,27 @@ NS = f"/lib{uuid.uuid4().hex[:8]}"
 @pytest.fixture(scope="module")
 def remote(tmp_path_factory):
     """A fake pepper server in its own process and a client node in this one."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.node import Node
 
-    domain = next_domain_id()
     log_dir = tmp_path_factory.mktemp("client_logs")
-    supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
+    supervisor = Supervisor(log_dir, domain_id=process_domain(), stop_timeout=10.0,
+                            handle_signals=False)
     server = supervisor.start(NodeSpec("server", "primitive_server", f"{NS}/pepper",
                                        {"library": PEPPER, "memory": MEMORY}), wait=False)
-    context = Context()
-    rclpy.init(context=context, domain_id=domain)
-    node = Node("client_test", context=context)
-    client = LibraryClient(node, f"{NS}/pepper", call_timeout=5.0,
-                           callback_group=ReentrantCallbackGroup())
-    spin = SpinThread([node], num_threads=4, context=context)
-    try:
-        assert client.wait_for_description(START_TIMEOUT) is not None, server.log()
-        yield client, node, server
-    finally:
-        spin.stop()
-        client.close()
-        node.destroy_node()
-        context.try_shutdown()
-        assert supervisor.shutdown() == {"server": 0}, server.log()
+    with ros_context() as context:
+        node = Node("client_test", context=context)
+        client = LibraryClient(node, f"{NS}/pepper", call_timeout=5.0,
+                               callback_group=ReentrantCallbackGroup())
+        spin = SpinThread([node], num_threads=4, context=context)
+        try:
+            assert client.wait_for_description(START_TIMEOUT) is not None, server.log()
+            yield client, node, server
+        finally:
+            spin.stop()
+            client.close()
+            node.destroy_node()
+    assert supervisor.shutdown() == {"server": 0}, server.log()
 
 
 def test_description_becomes_a_library_of_core_primitives(remote):
@@ -156,21 +154,20 @@ def test_server_refuses_requests_past_their_deadline(remote):
                                    names.RELIABLE.to_profile())
     pub = node.create_publisher(String, f"{NS}/pepper/library/call",
                                 names.RELIABLE.to_profile())
-    deadline = time.monotonic() + 30
-    while (pub.get_subscription_count() == 0 or sub.get_publisher_count() == 0) and \
-            time.monotonic() < deadline:
-        time.sleep(0.02)
-    assert pub.get_subscription_count() > 0 and sub.get_publisher_count() > 0
+    wait_for(lambda: pub.get_subscription_count() > 0 and sub.get_publisher_count() > 0, 30,
+             "the server's call reader and result writer to match ours")
     # The refusal goes out at once on the shared result topic, whose writer on the server may
     # not have matched this new reader yet (then it is lost): send late calls, each under a new
     # request id, until one is answered.
     sent: list[str] = []
-    deadline = time.monotonic() + 30
-    while not done.is_set() and time.monotonic() < deadline:
+
+    def send_late_call() -> bool:
         sent.append(f"{prefix}{len(sent)}")
         pub.publish(String(data=encode(PrimitiveCall(request_id=sent[-1], pid="say",
                                                      args=("x",), deadline=time.time() - 1.0))))
-        done.wait(2.0)
+        return done.wait(2.0)
+
+    poll(send_late_call, 30, interval=0.01)
     assert got, f"none of {len(sent)} late calls was answered"
     for result in list(got):
         assert result.request_id in sent
@@ -229,18 +226,15 @@ def test_a_regex_matched_utterance_needs_no_matching_round_trip(remote):
     sub = node.create_subscription(String, f"{NS}/pepper/{names.LIBRARY_MATCH.name}",
                                    on_request, names.RELIABLE.to_profile())
     try:
-        deadline = time.monotonic() + 20
-        while sub.get_publisher_count() == 0 and time.monotonic() < deadline:
-            time.sleep(0.02)
+        wait_for(lambda: sub.get_publisher_count() > 0, 20,
+                 "the server's match request writer to match our reader")
         manager = InteractiveManager(ProxyLibrary(client), RemoteMemory(client))
         assert manager.parse_input_text("say hello") == "Executed 'say 'hello''."
         # a function-matched utterance does go to the server, after the first (same writer,
         # reliable: in order), so the observer would have seen the first's requests by then
         assert manager.parse_input_text("greet Ada") == "Executed 'greet Ada'."
         assert arrived.wait(10.0)
-        deadline = time.monotonic() + 5
-        while len(seen) < 3 and time.monotonic() < deadline:
-            time.sleep(0.01)
+        poll(lambda: len(seen) >= 3, 5)  # the assertion below shows what came
         # greet's match, parse_args and parameterised description are functions: remote
         assert seen == [("match", "greet", "greet Ada"), ("parse_args", "greet", "greet Ada"),
                         ("describe", "greet", "")], seen
@@ -260,7 +254,7 @@ def test_a_liveliness_lapse_that_ends_is_not_a_server_gone_for_good(remote, monk
     assert client.gone_reason() is None
     client._on_liveliness(SimpleNamespace(alive_count=0, not_alive_count=1))
     assert client.gone_reason() is None and client.server_present()  # it may come back
-    time.sleep(0.4)  # past the grace, still lapsed
+    time.sleep(0.4)  # the behaviour under test: time passes beyond the grace, still lapsed
     assert "went away" in (client.gone_reason() or "")
     assert not client.server_present()
     client._on_liveliness(SimpleNamespace(alive_count=1, not_alive_count=0))
@@ -285,9 +279,9 @@ def test_a_call_in_flight_outlives_a_moments_lapse(remote):
 
     caller = threading.Thread(target=call, daemon=True)
     caller.start()
-    time.sleep(0.2)  # the call is under way (it sleeps 1 s on the server)
+    wait_for(lambda: client._pending, 10, "the call to be under way")  # noqa: SLF001
     client._on_liveliness(SimpleNamespace(alive_count=0, not_alive_count=1))
-    time.sleep(0.2)
+    time.sleep(0.2)  # the behaviour under test: a lapse lasting a moment (under the grace)
     client._on_liveliness(SimpleNamespace(alive_count=1, not_alive_count=0))
     caller.join(40)
     assert "error" not in outcome and "value" in outcome, outcome

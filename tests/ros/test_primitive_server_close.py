@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import pytest
-from ros_fleet import next_domain_id
 
 from taig_core import DefaultMemory, ExamplePrimitiveLibrary, LifecycleError
 
@@ -47,26 +46,13 @@ class HookedLibrary(ExamplePrimitiveLibrary):
             raise OSError("device busy")
 
 
-@pytest.fixture
-def context():
-    import rclpy
-    from rclpy.context import Context
-
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
-    try:
-        yield context
-    finally:
-        context.try_shutdown()
-
-
-def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(context):
+def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(ros_context):
     from taig_ros.nodes.primitive_server import PrimitiveServer
 
     journal = Journal()
     memory = NodeMemory(journal)
     server = PrimitiveServer(HookedLibrary(journal, fail="shutdown"), memory,
-                             namespace="/closing", context=context)
+                             namespace="/closing", context=ros_context)
     try:
         assert memory.node is server
         assert journal == ["memory.setup", "library.setup"]
@@ -78,13 +64,13 @@ def test_setup_gets_the_node_and_close_shuts_down_even_when_the_library_fails(co
         server.destroy_node()
 
 
-def test_a_failing_setup_stops_the_server_and_shuts_down_what_was_set_up(context):
+def test_a_failing_setup_stops_the_server_and_shuts_down_what_was_set_up(ros_context):
     from taig_ros.nodes.primitive_server import PrimitiveServer
 
     journal = Journal()
     with pytest.raises(LifecycleError, match="arm controller unreachable"):
         PrimitiveServer(HookedLibrary(journal, fail="setup"), NodeMemory(journal),
-                        namespace="/failing", context=context)
+                        namespace="/failing", context=ros_context)
     assert journal == ["memory.setup", "library.setup", "library.shutdown", "memory.shutdown"]
 
 
@@ -101,14 +87,14 @@ class InProcessLibrary(HookedLibrary):
         super().__init__(JOURNAL)
 
 
-def test_in_process_backends_are_set_up_with_the_node_and_shut_down_on_close(context):
+def test_in_process_backends_are_set_up_with_the_node_and_shut_down_on_close(ros_context):
     from rclpy.node import Node
 
     from taig_ros.nodes.backends import Backends
     from taig_ros.transport.endpoints import Rejections
 
     JOURNAL.clear()
-    node = Node("backends_host", context=context)
+    node = Node("backends_host", context=ros_context)
     try:
         backends = Backends(node, f"{__name__}:InProcessMemory", 1.0, None, Rejections())
         backend = backends.get(f"python:{__name__}:InProcessLibrary")
@@ -126,14 +112,14 @@ class FailingInProcessLibrary(HookedLibrary):
         super().__init__(JOURNAL, fail="setup")
 
 
-def test_an_in_process_backend_whose_setup_fails_is_refused_and_shut_down(context):
+def test_an_in_process_backend_whose_setup_fails_is_refused_and_shut_down(ros_context):
     from rclpy.node import Node
 
     from taig_ros.nodes.backends import Backends
     from taig_ros.transport.endpoints import Rejections
 
     JOURNAL.clear()
-    node = Node("backends_host_failing", context=context)
+    node = Node("backends_host_failing", context=ros_context)
     try:
         backends = Backends(node, f"{__name__}:InProcessMemory", 1.0, None, Rejections())
         with pytest.raises(LifecycleError, match="arm controller unreachable"):

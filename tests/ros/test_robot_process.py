@@ -8,9 +8,9 @@ another. Every wait is an event wait with a timeout; no test measures time.
 from __future__ import annotations
 
 import pytest
-from ros_fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
 
 from taig_interfaces_py import names
+from taig_ros.testing.fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 

@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 import pytest
-from ros_fleet import PEPPER, START_TIMEOUT, make_fleet
+
+from taig_ros.testing.fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 

@@ -3,7 +3,6 @@ one announcing itself again (as a server does when it sees the other) does not t
 from __future__ import annotations
 
 import pytest
-from ros_fleet import next_domain_id
 
 from taig_interfaces_py import LibraryDescription, PrimitiveDescription
 
@@ -15,16 +14,11 @@ def _description(instance: str) -> LibraryDescription:
                               primitives=(PrimitiveDescription(pid="a", kind="action", name="A"),))
 
 
-def test_a_client_keeps_following_the_newest_of_two_servers():
-    import rclpy
-    from rclpy.context import Context
-
+def test_a_client_keeps_following_the_newest_of_two_servers(ros_context):
     from taig_ros.transport.endpoints import LeanNode
     from taig_ros.transport.remote_library import LibraryClient
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
-    node = LeanNode("client", context=context)
+    node = LeanNode("client", context=ros_context)
     try:
         client = LibraryClient(node, "/twins")
         client._on_description(_description("older"))  # noqa: SLF001 - as delivered
@@ -36,4 +30,3 @@ def test_a_client_keeps_following_the_newest_of_two_servers():
         assert client.description.instance_id == "newest"
     finally:
         node.destroy_node()
-        context.try_shutdown()
