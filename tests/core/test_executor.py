@@ -15,6 +15,7 @@ from taig_core import (
     TraceRecorder,
     ValidationError,
 )
+from taig_ros.testing.waiting import poll, wait_for
 
 
 def counting_loop(limit: int = 3) -> Graph:
@@ -226,11 +227,8 @@ def _when(predicate, then) -> threading.Thread:
     """Run ``then()`` on a thread once ``predicate()`` holds (checked every 5 ms, for at most 30 s)."""
 
     def watch():
-        for _ in range(6000):
-            if predicate():
-                then()
-                return
-            time.sleep(0.005)
+        if poll(predicate, 30.0, interval=0.005):
+            then()
 
     thread = threading.Thread(target=watch, daemon=True)
     thread.start()
@@ -261,7 +259,7 @@ def test_empty_while_waits_out_its_period_and_wakes_on_cancel(library, memory):
     polls_at_cancel: list[int] = []
 
     def cancel_after_a_pause():
-        time.sleep(0.2)
+        time.sleep(0.2)  # the behaviour under test: the period is waited out, no poll meanwhile
         polls_at_cancel.append(_flag_polls(memory))
         slow.cancel()
 
@@ -299,9 +297,7 @@ def test_one_run_at_a_time(library, memory):
     executor = Executor(library, memory, poll_period=0.01)
     thread = threading.Thread(target=executor.run, args=(g,))
     thread.start()
-    deadline = time.monotonic() + 5
-    while not executor.running and time.monotonic() < deadline:
-        time.sleep(0.005)
+    wait_for(lambda: executor.running, 5, "the first run to start")
     with pytest.raises(Exception, match="already running"):
         executor.run(g)
     executor.cancel()

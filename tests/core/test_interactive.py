@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
 
@@ -19,6 +18,7 @@ from taig_core import (
     InteractiveManager,
     NodeType,
 )
+from taig_ros.testing.waiting import wait_for
 
 FIGURE_5_4 = [
     ("Pepper, what time is it?", "Executed 'what time is it?'."),
@@ -182,9 +182,7 @@ def test_stop_from_another_thread_halts_a_dialogue_run(tmp_path):
     replies: list[str] = []
     runner = threading.Thread(target=lambda: replies.append(im.parse_input_text("run spin")))
     runner.start()
-    deadline = time.monotonic() + 5
-    while not im.running and time.monotonic() < deadline:
-        time.sleep(0.005)
+    wait_for(lambda: im.running, 5, "the dialogue run to start")
     assert "busy running spin" in im.parse_input_text("say hello")
     assert im.parse_input_text("stop") == "Stopping spin."
     runner.join(5)

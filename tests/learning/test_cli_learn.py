@@ -13,6 +13,7 @@ from cqi_learning.cli import main
 from cqi_learning.experiments.grid import TABLE_D1, alpha_values, grid, history_values
 from cqi_learning.experiments.sweep import best_settings, group_rows, run_sweep, sweep_configs
 from taig_core import graph_from_listing, load_graph
+from taig_ros.testing.waiting import poll
 
 
 @pytest.fixture(scope="module")
@@ -166,7 +167,6 @@ def test_sweep_serially_and_through_the_ray_backend(tmp_path, monkeypatch):
 def test_training_checkpoints_and_ctrl_c_keeps_what_was_learned(tmp_path):
     import signal
     import subprocess
-    import time
 
     out = tmp_path / "p.json"
     steps = 100_000_000  # far more than the test lets it run
@@ -180,9 +180,7 @@ def test_training_checkpoints_and_ctrl_c_keeps_what_was_learned(tmp_path):
         # child would inherit that (Python then installs no KeyboardInterrupt handler)
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
-        deadline = time.monotonic() + 120
-        while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
-            time.sleep(0.1)
+        poll(lambda: out.exists() or proc.poll() is not None, 120)
         assert out.exists(), proc.stderr.read() if proc.poll() is not None else "no checkpoint"
         checkpoint = json.loads(out.read_text())  # written atomically: always whole JSON
         assert checkpoint["complete"] is False and 0 < checkpoint["steps_done"] < steps

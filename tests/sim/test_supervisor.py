@@ -6,10 +6,12 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
+from pathlib import Path
 
 import pytest
 
+import taig_ros
+from taig_ros.testing.waiting import wait_for
 from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError
 
 # A "node" that ignores SIGINT, starts a grandchild, and announces itself.
@@ -75,7 +77,6 @@ def test_sigterm_to_the_supervisor_leaves_no_process_behind(tmp_path):
     script = tmp_path / "run.py"
     script.write_text(textwrap.dedent(f"""
         import sys, time
-        sys.path.insert(0, {str(os.getcwd())!r})
         from taig_ros.tools.supervisor import NodeSpec, Supervisor
         with Supervisor({str(tmp_path / 'logs')!r}, stop_timeout=1.0) as s:
             for name in ("a", "b"):
@@ -85,24 +86,29 @@ def test_sigterm_to_the_supervisor_leaves_no_process_behind(tmp_path):
             print("ready", flush=True)
             time.sleep(600)
     """))
-    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    repo = str(Path(taig_ros.__file__).resolve().parents[1])  # the script imports this tree
+    python_path = os.pathsep.join(filter(None, [repo, os.environ.get("PYTHONPATH")]))
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONPATH": python_path})
     pids = []
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
+
+    def started() -> bool:
+        """Read the script's next line: its nodes' pids, then "ready"."""
         line = proc.stdout.readline()
         if line.startswith("ready"):
-            break
+            return True
         pids.append(int(line.split()[1]))
+        return False
+
+    wait_for(started, 30, "the supervisor script to start its nodes", interval=0.001)
     assert len(pids) == 2
     pids += [_grandchild(tmp_path / "logs" / f"{n}.log") for n in ("a", "b")]
     assert all(_alive(p) for p in pids)
     proc.send_signal(signal.SIGTERM)
     # SIGTERM becomes KeyboardInterrupt: the supervisor tears down, then exits as interrupted.
     assert proc.wait(20) in (-signal.SIGINT, 130)
-    deadline = time.monotonic() + 5
-    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not any(_alive(p) for p in pids), [p for p in pids if _alive(p)]
+    wait_for(lambda: not any(_alive(p) for p in pids), 5,
+             lambda: f"every process to end; alive: {[p for p in pids if _alive(p)]}")
 
 
 def test_ros_args_and_the_equivalent_ros2_run_line():
