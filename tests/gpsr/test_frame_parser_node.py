@@ -2,17 +2,19 @@
 and by parameter, bad input answered with null frames, a bad arena refused at start-up."""
 from __future__ import annotations
 
-import os
 import threading
 import time
 import uuid
+from contextlib import ExitStack
 
 import pytest
 
 pytest.importorskip("rclpy")
 
 from taig_interfaces_py import decode, names  # noqa: E402
-from taig_ros.runtime import SpinThread, configure_environment  # noqa: E402
+from taig_ros.runtime import SpinThread  # noqa: E402
+from taig_ros.testing.context import process_domain, ros_context  # noqa: E402
+from taig_ros.testing.waiting import poll, wait_for  # noqa: E402
 from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -22,16 +24,14 @@ WAIT = 15.0
 class FrameClient:
     """Publishes sentences and framesets to one frame_parser and collects its frames."""
 
-    def __init__(self, domain_id: int, ns: str) -> None:
-        configure_environment()
+    def __init__(self, ns: str) -> None:
         import rclpy
-        from rclpy.context import Context
         from std_msgs.msg import String
 
         self.String = String
         self.ns = ns
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
+        self._stack = ExitStack()
+        self.context = self._stack.enter_context(ros_context())
         self.node = rclpy.create_node("frame_client", context=self.context)
         self.frames: list = []
         self.cond = threading.Condition()
@@ -50,26 +50,25 @@ class FrameClient:
 
     def ask(self, text: str, timeout: float = WAIT):
         """Publish ``text``; the frame that answers it (None on timeout)."""
-        deadline = time.monotonic() + timeout
-        while self.text.get_subscription_count() == 0 and time.monotonic() < deadline:
-            time.sleep(0.05)
+        deadline = time.monotonic() + timeout  # one budget for both waits
+        poll(lambda: self.text.get_subscription_count() > 0, timeout)
         with self.cond:
             start = len(self.frames)
         self.text.publish(self.String(data=text))
-        with self.cond:
-            ok = self.cond.wait_for(lambda: any(f.raw == text for f in self.frames[start:]),
-                                    max(0.0, deadline - time.monotonic()))
-            return next(f for f in self.frames[start:] if f.raw == text) if ok else None
+        return poll(lambda: next((f for f in self.frames[start:] if f.raw == text), None),
+                    max(0.0, deadline - time.monotonic()), changed=self.cond)
 
     def ask_until(self, text: str, frame: str | None, timeout: float = WAIT):
         """Ask ``text`` until it is answered with ``frame`` (a switch takes effect)."""
         deadline = time.monotonic() + timeout
         answer = None
-        while time.monotonic() < deadline:
+
+        def answered() -> bool:
+            nonlocal answer
             answer = self.ask(text, max(0.5, deadline - time.monotonic()))
-            if answer is not None and answer.frame == frame:
-                return answer
-            time.sleep(0.1)
+            return answer is not None and answer.frame == frame
+
+        poll(answered, timeout, interval=0.1)
         return answer
 
     def set_parameter(self, name: str, value: str):
@@ -90,18 +89,17 @@ class FrameClient:
     def close(self) -> None:
         self.spin.stop()
         self.node.destroy_node()
-        self.context.try_shutdown()
+        self._stack.close()
 
 
 @pytest.fixture(scope="module")
 def running(tmp_path_factory):
-    domain = int(os.environ["ROS_DOMAIN_ID"])
     ns = f"/g{uuid.uuid4().hex[:8]}"
-    supervisor = Supervisor(tmp_path_factory.mktemp("frame_parser_logs"), domain_id=domain,
-                            handle_signals=False)
+    supervisor = Supervisor(tmp_path_factory.mktemp("frame_parser_logs"),
+                            domain_id=process_domain(), handle_signals=False)
     supervisor.start(NodeSpec("frame_parser", "frame_parser", ns, ready_topic="speech/frame",
                               ready_timeout=90.0))
-    client = FrameClient(domain, ns)
+    client = FrameClient(ns)
     yield supervisor, client
     client.close()
     codes = {name: supervisor.stop(name) for name in list(supervisor.processes)}
@@ -127,10 +125,8 @@ def test_frameset_switches_by_topic_and_by_parameter(running):
     client.frameset.publish(client.String(data="gossip"))  # unknown: ignored, still yesno
     assert client.ask_until("nope", "no").frame == "no"
     managed = supervisor.processes["frame_parser"]
-    deadline = time.monotonic() + WAIT
-    while "ignored speech/frameset gossip" not in managed.output():
-        assert time.monotonic() < deadline, managed.log_tail()
-        time.sleep(0.1)
+    wait_for(lambda: "ignored speech/frameset gossip" in managed.output(), WAIT,
+             lambda: f"the node to log that it ignored 'gossip'\n{managed.log_tail()}")
     refused = client.set_parameter("frameset", "gossip")
     assert not refused.successful and "unknown frameset 'gossip'" in refused.reason
     assert client.set_parameter("frameset", "names").successful
@@ -167,7 +163,7 @@ def test_the_arena_parameter_reloads_the_vocabulary(running, tmp_path):
 
 
 def test_a_bad_arena_stops_the_node_at_start_up(tmp_path):
-    with Supervisor(tmp_path, domain_id=int(os.environ["ROS_DOMAIN_ID"]),
+    with Supervisor(tmp_path, domain_id=process_domain(),
                     handle_signals=False) as supervisor:
         spec = NodeSpec("bad_arena", "frame_parser", f"/g{uuid.uuid4().hex[:8]}",
                         {"arena": str(tmp_path / "no_such_arena")}, ready_topic="speech/frame",
