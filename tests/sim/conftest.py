@@ -21,14 +21,15 @@ class SimListener:
 
     def __init__(self) -> None:
         import threading
+        from contextlib import ExitStack
 
         import rclpy
-        from rclpy.context import Context
 
         from taig_ros.runtime import SpinThread
+        from taig_ros.testing.context import ros_context
 
-        self.context = Context()
-        rclpy.init(context=self.context)
+        self._stack = ExitStack()
+        self.context = self._stack.enter_context(ros_context())
         self.node = rclpy.create_node("sim_listener", context=self.context)
         self.changed = threading.Condition()
         self._spin = SpinThread([self.node], context=self.context)
@@ -39,17 +40,16 @@ class SimListener:
             self.changed.notify_all()
 
     def wait(self, predicate, timeout: float = 30.0, what=None):
-        """``predicate()``'s first truthy value; fails the test (showing ``what()``) when
+        """``predicate()``'s first truthy value; fails the test (naming ``what()``) when
         none comes within ``timeout``."""
-        with self.changed:
-            value = self.changed.wait_for(predicate, timeout)
-            assert value, what() if what is not None else "timed out"
-            return value
+        from taig_ros.testing.waiting import wait_for
+
+        return wait_for(predicate, timeout, what, changed=self.changed)
 
     def close(self) -> None:
         self._spin.stop()
         self.node.destroy_node()
-        self.context.try_shutdown()
+        self._stack.close()
 
 
 @pytest.fixture

@@ -3,7 +3,6 @@ nothing it shows changed), the board reader reuses the readings of identical pix
 memory that stopped asking for images unsubscribes its camera."""
 from __future__ import annotations
 
-import os
 import time
 
 import numpy as np
@@ -12,7 +11,6 @@ import pytest
 from sim_robots.world.config import GameConfig, RobotConfig
 from sim_robots.world.vision import BoardReader, CameraFrame, calibrate_board
 from sim_robots.world.world import Light, World
-from taig_ros.runtime import domain_for
 
 
 @pytest.fixture(params=["pepper", "baxter"])
@@ -80,16 +78,13 @@ def test_the_board_reader_classifies_identical_pixels_once(monkeypatch):
 
 
 @pytest.mark.ros
-def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again():
+def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again(ros_context):
     import rclpy
-    from rclpy.context import Context
 
     from sim_robots.tasks.matching_game.pepper import PepperMemory
     from taig_core import SetupContext
 
-    context = Context()
-    rclpy.init(context=context, domain_id=domain_for(os.getpid() * 13))
-    host = rclpy.create_node("primitive_server", namespace="/pepper", context=context)
+    host = rclpy.create_node("primitive_server", namespace="/pepper", context=ros_context)
     camera = {"/pepper/camera/image_raw", "/pepper/camera/camera_info"}
     try:
         memory = PepperMemory()
@@ -106,4 +101,3 @@ def test_a_memory_unsubscribes_the_camera_it_stopped_using_and_subscribes_again(
         assert not camera & topics() and not list(host.timers)
     finally:
         host.destroy_node()
-        context.try_shutdown()

@@ -19,6 +19,7 @@ from game_stack import GAME_GRAPH, game_stack, sha256
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
 
+from taig_ros.testing.waiting import poll, wait_for  # noqa: E402
 from taig_ros.transport.endpoints import wait_for_reader  # noqa: E402 - needs rclpy, checked above
 
 PAIRS = 3
@@ -82,10 +83,12 @@ def test_bridge_topics_carry_their_declared_types_and_encodings(stack):
     assert {"head_pan", "left_gripper_l_finger_joint"} <= bax
     assert {f"{side}_{j}" for side in ("left", "right")
             for j in ("s0", "s1", "e0", "e1", "w0", "w1", "w2")} <= bax
-    deadline = time.monotonic() + 10
-    while not buttons.event.is_set() and time.monotonic() < deadline:
+
+    def touched() -> bool:
         touch.publish(String(data="yes"))
-        time.sleep(0.3)
+        return buttons.event.wait(0.3)
+
+    poll(touched, 10, interval=0.01)
     assert buttons.wait()[0].data == "yes"
     for c in (pep_img, pep_info, bax_img, bax_info, pep_joints, bax_joints, buttons):
         node.destroy_subscription(c.sub)
@@ -107,28 +110,21 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     pepper_joints.wait(30)
     speech.publish(String(data="Hello there, shall we play a game of cards?"))
     target = JointState(name=["left_w1"], position=[0.5])
-    deadline = time.monotonic() + 15
-    reached = False
-    while time.monotonic() < deadline and not reached:
-        command.publish(target)
-        time.sleep(0.3)
-        for msg in list(joints.messages[-3:]):
-            position = dict(zip(msg.name, msg.position))["left_w1"]
-            reached = reached or abs(position - 0.5) < 0.05
-    assert reached, "left_w1 did not reach its commanded position"
+
+    def reached() -> bool:
+        command.publish(target)  # again every 0.3 s until the joint is there
+        return any(abs(dict(zip(msg.name, msg.position))["left_w1"] - 0.5) < 0.05
+                   for msg in list(joints.messages[-3:]))
+
+    wait_for(reached, 15, "left_w1 to reach its commanded position", interval=0.3)
     # Pepper gestured while it talked: the right arm came up from rest (1.3 rad) and went back
     def shoulder(msg):
         return dict(zip(msg.name, msg.position))["RShoulderPitch"]
 
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline and \
-            min(map(shoulder, pepper_joints.messages), default=9) >= 0.8:
-        time.sleep(0.1)
-    assert min(map(shoulder, pepper_joints.messages)) < 0.8
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline and abs(shoulder(pepper_joints.messages[-1]) - 1.3) > 0.05:
-        time.sleep(0.2)
-    assert abs(shoulder(pepper_joints.messages[-1]) - 1.3) < 0.05
+    wait_for(lambda: min(map(shoulder, pepper_joints.messages), default=9) < 0.8, 10,
+             "Pepper's right arm to come up while it talks")
+    wait_for(lambda: abs(shoulder(pepper_joints.messages[-1]) - 1.3) < 0.05, 10,
+             "Pepper's right arm to go back to rest")
     # a pointing command (malformed ones are refused and the bridge carries on)
     gesture = node.create_publisher(String, "/pepper/gesture", 5)
     assert wait_for_reader(gesture, time.time() + 30), "nobody subscribes to /pepper/gesture"
@@ -136,20 +132,14 @@ def test_speech_becomes_a_wav_and_baxter_obeys_joint_commands(stack):
     gesture.publish(String(data=json.dumps({"gesture": "wave"})))
     count = len(pepper_joints.messages)
     gesture.publish(String(data=json.dumps({"gesture": "point", "pixel": [160, 170]})))
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline and \
-            min(map(shoulder, pepper_joints.messages[count:]), default=9) >= 0.8:
-        time.sleep(0.1)
+    poll(lambda: min(map(shoulder, pepper_joints.messages[count:]), default=9) < 0.8, 10)
     window = pepper_joints.messages[count:]
     assert min(map(shoulder, window)) < 0.8  # the arm came up to point at the table...
     wrist = [abs(dict(zip(m.name, m.position))["RWristYaw"]) for m in window]
     assert max(wrist) < 0.3  # ...without the talking gesture's ±0.45 rad wrist beats
     wavs = out / "speech" / "pepper"
     if shutil.which("espeak-ng"):
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and not any(wavs.glob("*.wav")):
-            time.sleep(0.2)
-        wav = next(wavs.glob("*.wav"))
+        wav = wait_for(lambda: next(wavs.glob("*.wav"), None), 10, f"a wav file in {wavs}")
         assert wav.read_bytes()[:4] == b"RIFF"
     node.destroy_subscription(joints.sub)
     node.destroy_subscription(pepper_joints.sub)
@@ -217,21 +207,14 @@ def test_a_partner_walking_away_ends_the_game_through_the_halt_condition(stack):
             return bool(slots) and all(entry["state"] == "face_down" for entry in slots)
 
         # the simulator publishes its view once it has dealt ...
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and not (
-                len(view.messages) > seen and fresh(view.messages[-1].data)):
-            time.sleep(0.05)
-        assert len(view.messages) > seen and fresh(view.messages[-1].data), "no fresh deal"
+        wait_for(lambda: len(view.messages) > seen and fresh(view.messages[-1].data), 30,
+                 "a fresh deal in the simulator's view")
         dealt = time.time()
         # ... and its camera (kept rendering by our subscription) shows the fresh cards in an
         # image taken after that: no stale picture of the old table is the newest any more
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and not any(
-                json.loads(m.data)["stamp"] > dealt and fresh(m.data)
-                for m in truth.messages[-20:]):
-            time.sleep(0.05)
-        assert any(json.loads(m.data)["stamp"] > dealt and fresh(m.data)
-                   for m in truth.messages[-20:]), "the camera never showed the fresh deal"
+        wait_for(lambda: any(json.loads(m.data)["stamp"] > dealt and fresh(m.data)
+                             for m in truth.messages[-20:]), 30,
+                 "the camera to show the fresh deal")
     finally:
         for collector in (view, truth, camera):
             node.destroy_subscription(collector.sub)
@@ -242,10 +225,8 @@ def test_a_partner_walking_away_ends_the_game_through_the_halt_condition(stack):
         target=lambda: box.update(status=observer.run_graph("matching_game", timeout=90.0)),
         daemon=True)
     runner.start()
-    deadline = time.monotonic() + 60
-    while observer.scores["pepper"].readings < 3 and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert observer.scores["pepper"].readings >= 3, "the game did not start"
+    wait_for(lambda: observer.scores["pepper"].readings >= 3, 60,
+             "the game to start (three readings of the table)")
     supervisor.stop("pepper_human", forget=True)
     runner.join(90.0)
     assert not runner.is_alive(), "the run did not end"
@@ -277,12 +258,15 @@ def test_pepper_base_follows_cmd_vel(stack):
 
         # keep commanding until the reported pose has turned: the base stops 0.5 s (wall time)
         # after the last command, and on a loaded machine physics may run behind the wall clock
-        deadline = time.monotonic() + 30
         pose = start
-        while turned(pose) <= 0.3 and time.monotonic() < deadline:
-            cmd.publish(twist)
-            time.sleep(0.05)
+
+        def has_turned() -> bool:
+            nonlocal pose
+            cmd.publish(twist)  # again every 0.05 s until the reported pose has turned
             pose = json.loads(status.messages[-1].data)["base_pose"]
+            return turned(pose) > 0.3
+
+        poll(has_turned, 30, interval=0.05)
         cmd.publish(Twist())
     finally:
         node.destroy_subscription(status.sub)

@@ -16,6 +16,8 @@ from game_stack import GAME_GRAPH, game_stack, sha256
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")
 
+from taig_ros.testing.waiting import poll, wait_for  # noqa: E402
+
 PAIRS = 3
 SEED = 8
 
@@ -89,10 +91,8 @@ def test_the_graph_file_plays_a_full_seeded_game_on_the_third_robot(stack):
         assert abs(positions[name] - LOOK_AT_TABLE[name]) < 0.02, (name, positions[name])
     if shutil.which("espeak-ng"):
         wavs = out / "speech" / "tiago"
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and not any(wavs.glob("*.wav")):
-            time.sleep(0.2)
-        assert next(wavs.glob("*.wav")).read_bytes()[:4] == b"RIFF"
+        wav = wait_for(lambda: next(wavs.glob("*.wav"), None), 10, f"a wav file in {wavs}")
+        assert wav.read_bytes()[:4] == b"RIFF"
 
 
 def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
@@ -118,8 +118,8 @@ def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
     sub = node.create_subscription(String, "/tiago/sim/status", keep, latched)
     cmd = node.create_publisher(Twist, "/tiago/cmd_vel", 5)
     try:
+        wait_for(lambda: statuses, 30, "a /tiago/sim/status", changed=arrived)
         with arrived:
-            assert arrived.wait_for(lambda: statuses, 30), "no /tiago/sim/status"
             start = statuses[-1]["base_pose"]
         # a command sent before the simulator's subscription matched would be lost
         assert wait_for_reader(cmd, time.time() + 30), "nobody subscribes to /tiago/cmd_vel"
@@ -127,12 +127,12 @@ def test_its_differential_base_drives_forward_and_turns_but_not_sideways(stack):
         twist.linear.x, twist.linear.y = 0.1, 0.3
         # keep commanding until the reported pose has moved: the base stops 0.5 s (wall time)
         # after the last command, and on a loaded machine physics may run behind the wall clock
-        deadline = time.monotonic() + 30
+        def moved() -> bool:
+            cmd.publish(twist)  # again on each status, or every 0.05 s, until it has moved
+            return statuses[-1]["base_pose"][0] - start[0] > 0.05
+
+        poll(moved, 30, interval=0.05, changed=arrived)
         with arrived:
-            while statuses[-1]["base_pose"][0] - start[0] <= 0.05 and \
-                    time.monotonic() < deadline:
-                cmd.publish(twist)
-                arrived.wait(0.05)
             pose = statuses[-1]["base_pose"]
         cmd.publish(Twist())
     finally:

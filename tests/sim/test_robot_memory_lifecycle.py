@@ -1,36 +1,25 @@
 """A robot memory touches ROS only in setup(context), on the host's node, and leaves it at shutdown."""
 from __future__ import annotations
 
-import itertools
-import os
-
 import pytest
 
 from sim_robots.tasks.matching_game.baxter import BaxterMemory
 from sim_robots.tasks.matching_game.pepper import PepperMemory
 from sim_robots.tasks.search_and_deliver.pepper import PepperSearchMemory
 from taig_core import SetupContext, TaigError
-from taig_ros.runtime import domain_for
 
 pytestmark = pytest.mark.ros
 
-_domains = itertools.count()
-
-
 @pytest.fixture
-def host():
+def host(ros_context):
     """An rclpy node standing in for the primitive server that hosts the memory."""
     import rclpy
-    from rclpy.context import Context
 
-    context = Context()
-    rclpy.init(context=context, domain_id=domain_for(os.getpid() * 11 + 17 * next(_domains)))
-    node = rclpy.create_node("primitive_server", namespace="/pepper", context=context)
+    node = rclpy.create_node("primitive_server", namespace="/pepper", context=ros_context)
     try:
         yield node
     finally:
         node.destroy_node()
-        context.try_shutdown()
 
 
 def test_construction_touches_no_ros():
