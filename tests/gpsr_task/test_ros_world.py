@@ -124,27 +124,24 @@ class FakeHouse:
 def ros():
     """An rclpy context of the test's own, its nodes spun on two threads."""
     import rclpy
-    from rclpy.context import Context
 
-    from taig_ros.runtime import SpinThread, configure_environment
+    from taig_ros.runtime import SpinThread
+    from taig_ros.testing.context import ros_context
 
-    configure_environment()
-    context = Context()
-    rclpy.init(context=context)
-    nodes = []
+    with ros_context() as context:
+        nodes = []
 
-    def make(name, namespace="/pepper"):
-        node = rclpy.create_node(name, namespace=namespace, context=context)
-        nodes.append(node)
-        spin.executor.add_node(node)
-        return node
+        def make(name, namespace="/pepper"):
+            node = rclpy.create_node(name, namespace=namespace, context=context)
+            nodes.append(node)
+            spin.executor.add_node(node)
+            return node
 
-    spin = SpinThread([], num_threads=4, context=context)
-    yield make
-    spin.stop()
-    for node in nodes:
-        node.destroy_node()
-    context.try_shutdown()
+        spin = SpinThread([], num_threads=4, context=context)
+        yield make
+        spin.stop()
+        for node in nodes:
+            node.destroy_node()
 
 
 @pytest.fixture()

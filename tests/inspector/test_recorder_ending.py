@@ -2,13 +2,11 @@
 event, which may come later on its own topic — never at a fixed time after the status."""
 from __future__ import annotations
 
-import os
 import time
 
 import pytest
 
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, encode, names
-from taig_ros.runtime import domain_for
 from taig_ros.tools.recording import recorder as recorder_module
 from taig_ros.tools.recording.recorder import LINGER, RunRecorder, topic_name
 
@@ -17,22 +15,17 @@ NS = "/rec"
 
 
 @pytest.fixture
-def recorder(tmp_path):
+def recorder(tmp_path, ros_context):
     """A recorder on a node of its own context; messages are handed to it with ``feed``."""
-    import rclpy
-    from rclpy.context import Context
     from rclpy.node import Node
 
-    context = Context()
-    rclpy.init(context=context, domain_id=domain_for(os.getpid() * 3))
-    node = Node("recorder_host", context=context)
+    node = Node("recorder_host", context=ros_context)
     rec = RunRecorder(node, tmp_path, executor_ns=NS, robot_ns="/rec_robot")
     try:
         yield rec
     finally:
         rec.close()
         node.destroy_node()
-        context.try_shutdown()
 
 
 def feed(rec: RunRecorder, endpoint, message) -> None:
@@ -74,7 +67,8 @@ def _ended(rec: RunRecorder, run_id: str) -> None:
 def test_the_last_event_lands_in_the_file_when_it_comes_well_after_the_final_status(recorder):
     _run(recorder, "late_end")
     _ended(recorder, "late_end")
-    time.sleep(3 * LINGER)  # the last event is held up (a busy machine)
+    time.sleep(3 * LINGER)  # the behaviour under test: the last event is held up (a busy
+    # machine) while time passes, and the file stays open
     assert recorder.wait_for_file("late_end", 0.0) is None  # still open, waiting for it
     feed(recorder, names.EXECUTOR_EVENTS, ExecutionEvent(
         run_id="late_end", seq=2, kind="graph_finished", graph="g", result="completed"))

@@ -7,7 +7,9 @@ import pytest
 
 from taig_core import Graph, save_graph
 from taig_interfaces_py import decode, names, unbatch
+from taig_ros.testing.context import ros_context
 from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
+from taig_ros.testing.waiting import wait_for
 from taig_ros.tools.recording.replay import format_timeline, read_timeline
 from taig_ros.tools.recording.replay import main as replay_main
 
@@ -18,16 +20,16 @@ class _Host:
     """A recorder on its own node and context in this process, beside the probe."""
 
     def __init__(self, fleet, record_dir, robot_ns):
-        import rclpy
-        from rclpy.context import Context
+        from contextlib import ExitStack
+
         from rclpy.node import Node
         from sensor_msgs.msg import Image, JointState
 
         from taig_ros.runtime import SpinThread
         from taig_ros.tools.recording.recorder import RunRecorder
 
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=fleet.domain_id)
+        self._stack = ExitStack()
+        self.context = self._stack.enter_context(ros_context())
         self.node = Node("recorder_host", context=self.context)
         self.recorder = RunRecorder(self.node, record_dir, executor_ns=fleet.ns,
                                     robot_ns=robot_ns, linger=0.3)
@@ -47,7 +49,7 @@ class _Host:
         self.recorder.close()
         self.spin.stop()
         self.node.destroy_node()
-        self.context.try_shutdown()
+        self._stack.close()
 
 
 def _recorded_events(path):
@@ -73,27 +75,31 @@ def _warm_up(fleet, host, timeout=90.0):
     publisher says only that the recorder discovered the executor, not the reverse.)"""
     events = fleet.probe.events
     status_topic = f"{fleet.ns}/executor/status"
-    deadline = time.monotonic() + timeout
     last = None
-    while time.monotonic() < deadline:
+
+    def recorded_whole() -> bool:
+        nonlocal last
         after = fleet.probe.run("noop")
         status = fleet.probe.wait_outcome(graph="noop", after=after, timeout=30)
         if status is None:
-            continue
+            return False
         run_id = status.last_run_id
         path = host.recorder.wait_for_file(run_id, timeout=15)
         heard_first = fleet.probe.wait_for(
             lambda r=run_id: any(e.run_id == r and e.seq == 1 for e in events), 15)
         if path is None:
             last = f"no recording of warm-up run {run_id}"
-            continue
+            return False
         topics, recorded = _recorded_events(path)
         if heard_first and status_topic in topics and \
                 any(e.run_id == run_id and e.seq == 1 for e in recorded):
-            return
+            return True
         last = f"warm-up run {run_id}: topics {sorted(topics)}, seqs " \
                f"{sorted(e.seq for e in recorded)}, probe heard seq 1: {bool(heard_first)}"
-    raise AssertionError(f"the recorder never recorded a whole run: {last}\n{fleet.logs()}")
+        return False
+
+    wait_for(recorded_whole, timeout, lambda: f"the recorder to record a whole run: {last}\n"
+             f"{fleet.logs()}", interval=0.01)
 
 
 @pytest.fixture(scope="module")
@@ -125,7 +131,7 @@ def recorded(tmp_path_factory):
         assert fleet.probe.wait_for(lambda: any(e.pid == "sleep" for e in events[start:]), 30)
         for _ in range(3):  # spaced: the camera's queue keeps 2, as a camera's would
             host.publish_sensors()
-            time.sleep(0.15)
+            time.sleep(0.15)  # paced as a camera publishes: not a wait for anything
         status = fleet.probe.wait_outcome(graph="recorded", after=after, timeout=30)
         assert status is not None and status.last_outcome == "completed", fleet.logs()
         # the events travel on their own topic: the run's last one may reach the probe after

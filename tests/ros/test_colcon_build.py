@@ -12,12 +12,12 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
-from ros_fleet import next_domain_id
 
+from taig_ros.testing.context import process_domain
+from taig_ros.testing.waiting import wait_for
 from taig_ros.tools.supervisor import node_environment
 
 pytestmark = pytest.mark.ros
@@ -70,7 +70,7 @@ def test_install_holds_the_node_executables(workspace):
 def test_an_installed_node_starts_and_stops_cleanly(workspace, tmp_path):
     install = workspace / "install" / "taig_ros"
     site = next((install / "lib").glob("python3*/site-packages"))
-    env = node_environment(next_domain_id())
+    env = node_environment(process_domain())
     env["PYTHONPATH"] = str(site)
     env["AMENT_PREFIX_PATH"] = str(install)
     where = subprocess.run([sys.executable, "-c", "import taig_ros; print(taig_ros.__file__)"],
@@ -85,11 +85,12 @@ def test_an_installed_node_starts_and_stops_cleanly(workspace, tmp_path):
             env=env, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL)
         try:
-            deadline = time.monotonic() + 60.0
-            while "serving Example_Primitive_Library" not in log_path.read_text(errors="replace"):
-                assert proc.poll() is None, log_path.read_text(errors="replace")
-                assert time.monotonic() < deadline, "the installed node did not start"
-                time.sleep(0.1)
+            def serving() -> bool:
+                text = log_path.read_text(errors="replace")
+                assert "serving Example_Primitive_Library" in text or proc.poll() is None, text
+                return "serving Example_Primitive_Library" in text
+
+            wait_for(serving, 60.0, "the installed node to start")
             proc.send_signal(signal.SIGINT)
             code = proc.wait(timeout=20.0)
         finally:

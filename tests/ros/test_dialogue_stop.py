@@ -2,9 +2,9 @@
 own: the remote call is cancelled on its server at once, not when it ends or times out."""
 from __future__ import annotations
 
-import time
-
 import pytest
+
+from taig_ros.testing.waiting import poll
 
 pytestmark = pytest.mark.ros
 
@@ -28,11 +28,17 @@ def test_stop_cancels_a_remote_primitive_said_in_dialogue(fleet):
 
         # A "stop" heard before the call is under way is queued behind the turn (and answered
         # "Nothing is running." after it), so stop until the sleep's reply comes.
-        deadline, stops = time.monotonic() + 60.0, 0
-        while not replies() and time.monotonic() < deadline:
+        stops = 0
+
+        def stopped() -> bool:
+            nonlocal stops
+            if replies():
+                return True
             probe.publish_text(f"{fleet.ns}/dialogue/utterance", "stop")
             stops += 1
-            probe.wait_for(lambda: bool(replies()), 1.0)
+            return bool(probe.wait_for(lambda: bool(replies()), 1.0))
+
+        poll(stopped, 60.0, interval=0.01)
         got = replies()
         assert got, f"the sleep was not stopped\n{fleet.logs()}"
         assert got[0].startswith(f"I tried to sleep {SLEEP:g} seconds, but it failed"), got

@@ -186,18 +186,12 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
     import signal
     import subprocess
     import sys
-    import time
     import uuid
 
-    from ros_fleet import (
-        MEMORY,
-        PEPPER,
-        next_domain_id,
-        say_until_answered,
-        write_graphs,
-    )
-
+    from taig_ros.testing.context import process_domain
+    from taig_ros.testing.fleet import MEMORY, PEPPER, say_until_answered, write_graphs
     from taig_ros.testing.probe import Probe
+    from taig_ros.testing.waiting import poll, wait_for
     from taig_ros.tools.supervisor import node_environment
 
     ns = f"/launch{uuid.uuid4().hex[:8]}"
@@ -229,7 +223,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
             - {{name: TAIG_SUPERVISOR_READY, value: topic executor/status}}
             - {{name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}}
         """)
-    domain = next_domain_id()
+    domain = process_domain()
     supervisor = subprocess.Popen(
         [sys.executable, "-m", "taig_ros.tools.supervisor", str(path), "--log-dir",
          str(tmp_path / "logs"), "--domain-id", str(domain)],
@@ -246,15 +240,18 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         said = probe.watch_said(f"{ns}/pepper")
         # "up" is the server's node in the graph; its description may reach the executor a
         # little later, and a run sent before that is refused: send again until one completes
-        deadline = time.monotonic() + 60.0
-        while True:
+        status = None
+
+        def completed() -> bool:
+            nonlocal status
             after = probe.run("noop")
             status = probe.wait_outcome(graph="noop", after=after, timeout=10.0)
-            if status is not None and status.last_outcome == "completed" \
-                    or time.monotonic() > deadline:
-                break
+            if status is not None and status.last_outcome == "completed":
+                return True
             assert status is None or "no library description" in status.last_error, status
-            time.sleep(0.3)
+            return False
+
+        poll(completed, 60.0, interval=0.3)
         assert status is not None and status.last_outcome == "completed", status
         assert probe.wait_for(lambda: "pepper: ready" in said, 10.0), said
         # the robot process hosts pepper's dialogue: its primitive runs there, its run here
@@ -274,9 +271,7 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         supervisor.send_signal(signal.SIGINT)
         code = supervisor.wait(60)
     assert code == 0
-    deadline = time.monotonic() + 10
-    while _processes_mentioning(ns) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert _processes_mentioning(ns) == []
+    wait_for(lambda: not _processes_mentioning(ns), 10,
+             lambda: f"every process of {ns} to end; left: {_processes_mentioning(ns)}")
     log = (tmp_path / "logs" / f"{ns[1:]}.executor.log").read_text()
     assert log.splitlines()[1].startswith(f"# ros2 run taig_ros executor --ros-args -r __ns:={ns}")

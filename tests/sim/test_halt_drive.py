@@ -21,7 +21,9 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
     from nav_msgs.msg import Odometry
 
     from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
+    from taig_ros.testing.context import process_domain
     from taig_ros.testing.probe import Probe
+    from taig_ros.testing.waiting import poll
     from taig_ros.tools.supervisor import NodeSpec, Supervisor
 
     graphs = tmp_path / "graphs"
@@ -42,7 +44,7 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
              executor_spec("/pepper", str(graphs))]
     with Supervisor(out_dir / "logs", handle_signals=False) as supervisor:
         supervisor.start_all(specs)
-        probe = Probe(int(supervisor.env["ROS_DOMAIN_ID"]))
+        probe = Probe(process_domain())
         moving = threading.Event()
         still = threading.Event()
 
@@ -54,13 +56,18 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
                                        callback_group=probe.group)
         try:
             def run_until_driving(graph: str):
-                for _ in range(10):  # the server's description may not be there yet
+                running = None
+
+                def started() -> bool:
+                    nonlocal running
                     after = probe.run(graph)
                     running = probe.wait_status(
                         lambda s, a=after: s.seq > a[0] and s.state == "running"
                         and s.graph == graph, 10.0)
-                    if running is not None:
-                        break
+                    return running is not None
+
+                # asked again (up to ten times 10 s): the server's description may not be there
+                poll(started, 100.0, interval=0.01)
                 assert running is not None, probe.latest_status()
                 moving.clear()
                 assert moving.wait(20.0), "the simulated base never moved"
