@@ -1,6 +1,6 @@
 """Shared fixtures of the GPSR task tests: the library, store, house map and planner (built
-once), and a small house scenario for the fake world. The arena and its parser come from
-tests/conftest.py."""
+once), a small house scenario for the fake world, and the PyBullet house of episode 1. The arena
+and its parser come from tests/conftest.py."""
 from __future__ import annotations
 
 import pytest
@@ -43,6 +43,17 @@ def small_house(arena, parser, operator=(), replies=(), **person):
                  FakeObject("coke", "drink", "sink", size=(0.07, 0.07, 0.12), mass=0.35)],
         people=[FakePerson(**robin),
                 FakePerson("James", "male", "bed", pose="lying", shirt_colour="green")])
+
+
+@pytest.fixture(scope="session")
+def open_episode_house(arena, house_map):
+    """``with open_episode_house() as world``: the PyBullet house of episode_1 (tiny renderer);
+    each module chooses how long its house lives."""
+    from sim_robots.tasks.gpsr.house import HouseWorld
+    from sim_robots.tasks.gpsr.scenario import load_scenario
+
+    return lambda: HouseWorld(arena, house_map, load_scenario(arena, "episode_1"),
+                              renderer="tiny")
 
 
 @pytest.fixture

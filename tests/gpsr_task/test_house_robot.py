@@ -6,11 +6,9 @@ from __future__ import annotations
 import pytest
 
 from sim_robots.tasks.gpsr import GpsrLibrary, gpsr_memory, gpsr_store
-from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
 from sim_robots.tasks.gpsr.navigation import Planner
 from sim_robots.tasks.gpsr.primitives import STOP_SUBTASK
-from sim_robots.tasks.gpsr.scenario import load_scenario
 from taig_core import Executor, Outcome
 from taig_interfaces_py import Frame
 
@@ -18,9 +16,8 @@ NEXT = "Please give me a task to perform"
 
 
 @pytest.fixture
-def house(arena, house_map):
-    with HouseWorld(arena, house_map, load_scenario(arena, "episode_1"),
-                    renderer="tiny") as world:
+def house(open_episode_house):
+    with open_episode_house() as world:
         yield world
 
 

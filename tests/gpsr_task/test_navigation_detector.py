@@ -7,15 +7,12 @@ import math
 import pytest
 
 from sim_robots.tasks.gpsr.detector import Detector
-from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, twist_towards
-from sim_robots.tasks.gpsr.scenario import load_scenario
 
 
 @pytest.fixture(scope="module")
-def house(arena, house_map):
-    with HouseWorld(arena, house_map, load_scenario(arena, "episode_1"),
-                    renderer="tiny") as world:
+def house(open_episode_house):
+    with open_episode_house() as world:
         yield world
 
 
