@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import os
 import re
-import time
 from pathlib import Path
 
 import pytest
 
 from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
+from taig_ros.testing.waiting import poll, wait_for
 
 pytestmark = pytest.mark.ros
 
@@ -29,13 +29,10 @@ sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not 
 
 
 def _url(proc, timeout: float = 60.0) -> str:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        found = re.search(r"inspector: serving (http://127\.0\.0\.1:\d+/)", proc.log())
-        if found:
-            return found.group(1)
-        time.sleep(0.2)
-    raise AssertionError(f"the inspector printed no URL:\n{proc.log()}")
+    found = wait_for(
+        lambda: re.search(r"inspector: serving (http://127\.0\.0\.1:\d+/)", proc.log()),
+        timeout, lambda: f"the inspector to print its URL:\n{proc.log()}")
+    return found.group(1)
 
 
 def _run_and_wait(page, graph: str, outcome: str) -> None:
@@ -108,8 +105,8 @@ def test_the_highlighted_node_follows_the_run_and_halt_stops_it(setup):
     page.click("#run-button")
     # spin_forever: node 0 is WHILE always, node 1 sleeps 0.05 s; the highlight moves between
     seen = set()
-    deadline = time.monotonic() + 30
-    while len(seen) < 2 and time.monotonic() < deadline:
+
+    def both_seen() -> bool:
         # read the page's current node and the lit SVG node in one go (the run moves on)
         current, lit = page.evaluate(
             "[document.body.dataset.currentNode || '', Array.from(document.querySelectorAll("
@@ -117,7 +114,9 @@ def test_the_highlighted_node_follows_the_run_and_halt_stops_it(setup):
         if current.startswith("spin_forever#"):
             seen.add(current)
             assert lit in ([], [f"n{current.split('#')[1]}"])
-        time.sleep(0.02)
+        return len(seen) >= 2
+
+    poll(both_seen, 30, interval=0.02)
     assert seen == {"spin_forever#0", "spin_forever#1"}, (seen, fleet.logs())
     page.wait_for_selector("#graphs g.node.current")
     page.wait_for_function("document.body.dataset.state === 'running'")
@@ -166,11 +165,13 @@ def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
              "--port", "0", "--graph-dir", str(fleet.graph_dir)], stdout=out, stderr=out)
     other = page.context.new_page()
     try:
-        deadline = time.monotonic() + 60
-        while not re.search(r"serving (http://\S+/)", log.read_text()):
-            assert proc.poll() is None and time.monotonic() < deadline, log.read_text()
-            time.sleep(0.2)
-        url = re.search(r"serving (http://\S+/)", log.read_text()).group(1)
+        def served():
+            found = re.search(r"serving (http://\S+/)", log.read_text())
+            assert found or proc.poll() is None, log.read_text()  # it has not died
+            return found
+
+        url = wait_for(served, 60, lambda: f"the replay server to print its URL:\n"
+                       f"{log.read_text()}").group(1)
         other.goto(url)
         other.wait_for_selector("#replay:not([hidden])")
         assert other.is_disabled("#run-button")
