@@ -1,7 +1,13 @@
-"""The ROS domains the project picks by itself stay where DDS's ports are safe on Linux."""
+"""The ROS domains the project picks by itself stay where DDS's ports are safe on Linux, and a
+test process has one."""
 from __future__ import annotations
 
+import os
+
+import pytest
+
 from taig_ros.runtime import SAFE_DOMAINS, choose_domain, domain_for
+from taig_ros.testing.context import process_domain, ros_context
 
 
 def test_every_picked_domain_keeps_dds_ports_below_the_ephemeral_range():
@@ -17,3 +23,16 @@ def test_a_given_domain_wins_and_a_picked_one_is_written_back():
     env: dict[str, str] = {}
     picked = choose_domain(env)
     assert picked in SAFE_DOMAINS and env == {"ROS_DOMAIN_ID": str(picked)}
+
+
+@pytest.mark.ros
+def test_a_test_process_has_one_domain_and_its_contexts_use_it():
+    assert process_domain() == int(os.environ["ROS_DOMAIN_ID"])  # set by tests/conftest.py
+    with ros_context() as context:
+        assert context.ok() and context.get_domain_id() == process_domain()
+    assert not context.ok()  # shut down on leaving
+
+
+@pytest.mark.ros
+def test_the_ros_context_fixture_is_a_live_context_in_the_process_domain(ros_context):
+    assert ros_context.ok() and ros_context.get_domain_id() == process_domain()
