@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import pytest
-from arenas import TINY, copy_default, write_arena
 
 from sim_robots.tasks.gpsr.language import ArenaError, FrameParser, load_arena
 from sim_robots.tasks.gpsr.language.arena import XML_FILES, default_lists_dir, normalise
+from tests.gpsr.arenas import TINY, copy_default, write_arena
 
 
 def test_default_arena_has_the_size_the_issue_asks_for(arena):

@@ -9,9 +9,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from arenas import TINY, write_arena
 
 from sim_robots.tasks.gpsr.cli import main
+from tests.gpsr.arenas import TINY, write_arena
 
 
 def run(capsys, *argv, stdin=None):

@@ -147,7 +147,7 @@ def test_bad_input_gets_a_null_frame_and_the_node_stays_up(running):
 
 
 def test_the_arena_parameter_reloads_the_vocabulary(running, tmp_path):
-    from arenas import TINY, write_arena
+    from tests.gpsr.arenas import TINY, write_arena
 
     _supervisor, client = running
     client.frameset.publish(client.String(data="gpsr"))

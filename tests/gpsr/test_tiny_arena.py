@@ -1,10 +1,9 @@
 """Changing the arena directory changes what is understood, with no code change."""
 from __future__ import annotations
 
-from arenas import TINY, write_arena
-
 from sim_robots.tasks.gpsr.language import FrameParser, load_arena
 from sim_robots.tasks.gpsr.language.generator import CommandGenerator
+from tests.gpsr.arenas import TINY, write_arena
 
 
 def test_a_second_tiny_arena_changes_the_vocabulary(tmp_path, parser):

@@ -14,7 +14,8 @@ import threading
 import time
 
 import pytest
-from game_stack import GAME_GRAPH, game_stack, sha256
+
+from tests.sim.game_stack import GAME_GRAPH, game_stack, sha256
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 rclpy = pytest.importorskip("rclpy")

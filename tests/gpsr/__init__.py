@@ -1,0 +1,1 @@
+"""The GPSR language tests; arenas.py holds the arenas they write."""

@@ -1,0 +1,1 @@
+"""The simulation tests; game_stack.py holds the matching game's node stack."""
