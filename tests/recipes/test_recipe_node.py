@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from taig_ros.testing.waiting import wait_for
+
 pytestmark = pytest.mark.ros
 
 ECHO = [sys.executable, str(Path(__file__).resolve().parent / "echo_node.py")]
@@ -42,8 +44,8 @@ def test_the_new_node_starts_answers_and_stops_cleanly(supervisor, client_node):
         assert wait_for_reader(pub, time.time() + 30.0), echo.log()
         for text in ("one", "two"):
             pub.publish(String(data=text))
-        with arrived:
-            assert arrived.wait_for(lambda: len(answers) >= 2, 30.0), echo.log()
+        wait_for(lambda: len(answers) >= 2, 30.0, lambda: f"two answers\n{echo.log()}",
+                 changed=arrived)
         assert answers == ["heard-one", "heard-two"]
         assert "echo ready" in echo.log()
     finally:

@@ -3,7 +3,6 @@ graph file, its node list) runs in process on the core executor, and through ROS
 primitive server and an executor started from the task's node list, the graph run by name."""
 from __future__ import annotations
 
-import os
 import uuid
 
 import pytest
@@ -28,12 +27,13 @@ def test_the_task_graph_runs_on_its_library_in_process():
 def test_the_task_runs_through_its_nodes(supervisor, client_node):
     from rclpy.callback_groups import ReentrantCallbackGroup
 
+    from taig_ros.testing.context import process_domain
     from taig_ros.testing.probe import Probe
     from taig_ros.transport.remote_library import LibraryClient
 
     ns = f"/recipes{uuid.uuid4().hex[:8]}/tidy"
     supervisor.start_all(tidy_node_specs(ns))
-    probe = Probe(int(os.environ["ROS_DOMAIN_ID"]), ns)
+    probe = Probe(process_domain(), ns)
     client = LibraryClient(client_node, ns, call_timeout=10.0,
                            callback_group=ReentrantCallbackGroup())
     logs = lambda: "\n".join(p.log() for p in supervisor.processes.values())  # noqa: E731
