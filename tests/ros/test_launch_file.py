@@ -228,7 +228,10 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
         [sys.executable, "-m", "taig_ros.tools.supervisor", str(path), "--log-dir",
          str(tmp_path / "logs"), "--domain-id", str(domain)],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT,
-        env=node_environment())
+        env=node_environment(),
+        # a suite started in the background by a non-interactive shell ignores SIGINT, and the
+        # supervisor would inherit that and never see the Ctrl-C this test sends
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     probe = None
     try:
         ups = [supervisor.stdout.readline() for _ in range(2)]
