@@ -4,7 +4,7 @@ The condition is asked again until it gives a truthy value, which is returned at
 lasts as long as the thing it waits for and no longer. When the timeout passes first,
 :class:`WaitTimeout` (an ``AssertionError``, so pytest shows it as the test's failure) says
 what did not happen. A condition guarded by a :class:`threading.Condition` is asked while
-holding it and again whenever it is notified, instead of on a timer.
+holding it, and asked again as soon as it is notified.
 """
 from __future__ import annotations
 
