@@ -45,7 +45,7 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
-        "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5"],
+        "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5", "zstandard", "lz4"],
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
                 "networkx>=3.0"],
         "learn": [
@@ -59,6 +59,7 @@ setup(
         "dev": [
             "pytest>=8",
             "pytest-timeout>=2.2",
+            "import-linter>=2.18",  # tests/test_architecture.py; brings grimp
             "hypothesis>=6",
             "ruff>=0.5",
             "py_trees>=2.2",

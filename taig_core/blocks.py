@@ -1,5 +1,7 @@
 """The block registry: every kind of block is one class, registered in one table.
 
+The :class:`Node` lives here too: a node is valid when the block owning its type says so.
+
 A *block kind* (ACTION; IF / ELSE / END_IF; WHILE / END_WHILE; or one you add) is a subclass of
 :class:`Block`. The class declares the node types it owns (:class:`NodeForm`: opener, middle,
 closer or leaf; what the node refers to; how files spell it) and owns every rule about them:
@@ -9,9 +11,10 @@ rule                where
 ==================  ===========================================================================
 node shape          :class:`NodeForm` fields, :meth:`Block.check_node` (extra argument rules)
 compile rule        :meth:`Block.open` / :meth:`Block.middle` / :meth:`Block.close` /
-                    :meth:`Block.expected` (used by :func:`taig_core.compiler.compile_graph`)
+                    :meth:`Block.expected` (used by :func:`taig_core.compiler.compile_nodes`)
 execution           :meth:`Block.execute` (given the executor's run API)
 description         :meth:`Block.describe` ("show me", the step list of the dialogue)
+dialogue words      :attr:`Block.words` / :meth:`Block.words_for`, :meth:`Block.args_from_words`
 file form           :meth:`Block.to_listing`, :meth:`Block.node_to_dict` (YAML and JSON);
                     reading is driven by the :class:`NodeForm` data
 DOT rendering       :meth:`Block.render`
@@ -27,7 +30,7 @@ node types become members too (``NodeType("REPEAT")``), so ``node.type.value`` a
 Design notes. Chosen: one class per block kind holding *classmethods* for node-level rules and
 *instance* methods for the compiled block, so a kind is one place to read; the executor, the
 writer and the renderer hand a block their small public APIs (duck-typed, no imports back),
-which keeps this module free of cycles. The ACTION step has a fast path inside the executor's
+which keeps this module at the bottom of the core. The ACTION step has a fast path inside the executor's
 sequence loop (a plain primitive, nobody observing) — the same call :meth:`ActionBlock.execute`
 makes, inlined because it is most of every graph. Dropped: a visitor per concern (compile,
 run, render, describe each with a branch per type) — that is the seven-module spread this
@@ -38,15 +41,13 @@ reader of ``node.type`` would then need two code paths. Extending the enum uses 
 from __future__ import annotations
 
 import enum
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
 from .errors import GraphStructureError, TaigError
 from .primitives import PrimitiveKind
-
-if TYPE_CHECKING:  # pragma: no cover - types only; these modules import this one
-    from .model import Node
 
 
 class UnknownNodeType(TaigError, ValueError):
@@ -142,6 +143,79 @@ def _spelling(text: str) -> str:
     return text.strip().upper().replace(" ", "_")
 
 
+# --- the node ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Node:
+    """One node: ``<id, type, pid, args, negate>`` (thesis Eq. 3.3).
+
+    ``negate`` only has meaning on IF and WHILE nodes (and on a halt condition); it is kept
+    False on every other node.
+    """
+
+    id: int
+    type: NodeType
+    pid: str | None = None
+    args: tuple[Any, ...] = ()
+    negate: bool = False
+
+    def __post_init__(self) -> None:
+        try:
+            kind = NodeType(self.type)
+        except ValueError:
+            node_spec(str(self.type))  # raises UnknownNodeType, naming the known types
+            raise
+        object.__setattr__(self, "type", kind)
+        object.__setattr__(self, "args", tuple(self.args))
+        spec = node_spec(kind)
+        form = spec.form
+        if form.takes_primitive and not self.pid:
+            raise ValueError(f"a {kind.value} node needs a primitive id")
+        if not form.takes_primitive and self.pid is not None:
+            raise ValueError(f"a {kind.value} node takes no primitive")
+        if not form.carries_args and self.args:
+            raise ValueError(f"a {kind.value} node takes no arguments")
+        if self.negate and not form.negatable:
+            object.__setattr__(self, "negate", False)
+        spec.block.check_node(self)
+
+    def describe(self) -> str:
+        """A one-line human-readable form, e.g. ``WHILE NOT less ['count', 1]``."""
+        head = "" if self.type is NodeType.ACTION else self.type.value.replace("_", " ")
+        neg = "NOT " if self.negate else ""
+        args = f" {list(self.args)}" if self.args else ""
+        text = f"{head} {neg}{self.pid or ''}".strip() if self.pid else head
+        return f"{text}{args}".strip()
+
+
+# --- dialogue words ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Words:
+    """How the dialogue says one node type: Builder Phrase keys, with the block's defaults.
+
+    ``said`` names the pattern a speaker uses to add the node (matched whole, case-insensitively;
+    a node that takes a primitive has groups ``cmd`` — the primitive's words — and, if negatable,
+    ``neg``; other groups are the node's arguments). ``confirm`` names the words the Interactive
+    Manager asks with (the ``<cond>`` of ``confirm_new_primitive``; ``<not>`` stands for the
+    negation word and ``<args>`` for the arguments). A default of None: the Builder Phrases
+    define the key (the thesis's blocks, Table B.1); for ``confirm``, the block's
+    :meth:`Block.describe` is used.
+    """
+
+    said: str
+    confirm: str
+    pattern: str | None = None
+    confirm_words: str | None = None
+
+
+def _number_word(text: str) -> Any:
+    for convert in (int, float):
+        try:
+            return convert(text)
+        except ValueError:
+            pass
+    return text
+
+
 # --- sequences ---------------------------------------------------------------------------------
 @dataclass
 class Sequence:
@@ -164,6 +238,10 @@ class Block:
     """The node types this block owns: one LEAF, or one OPEN, any MIDDLEs and one CLOSE."""
     plain = False
     """True only for an ACTION bound to a plain primitive: the executor's fast path."""
+    words: ClassVar[dict[str, Words] | None] = {}
+    """The dialogue's words for each node type (by form name); a type not listed gets words
+    made from its listing word (:meth:`words_for`). None: the block is said through its
+    primitives' own words (ACTION)."""
 
     def __init__(self, node: Node) -> None:
         self.node = node
@@ -188,6 +266,37 @@ class Block:
     def opener(cls) -> NodeForm:
         """The form that opens the block (or is it, for a leaf)."""
         return next(f for f in cls.forms if f.role in (Role.OPEN, Role.LEAF))
+
+    # --- dialogue words ---------------------------------------------------------------------
+    @classmethod
+    def words_for(cls, name: str) -> Words:
+        """The words for node type ``name``: the class's own, else "<listing word>" followed by
+        the condition (``[not] <cmd>``) or the arguments, as the form takes them."""
+        own = (cls.words or {}).get(name)
+        if own is not None:
+            return own
+        form = cls.form(name)
+        word = r"\s+".join(re.escape(w) for w in form.listing_word.lower().split())
+        if form.takes_primitive:
+            neg = r"(?P<neg>(?:not|don'?t) )?" if form.negatable else ""
+            pattern = rf"{word} {neg}(?P<cmd>.+)"
+        elif form.carries_args:
+            pattern = rf"{word} (?P<args>.+)"
+        else:
+            pattern = word
+        key = form.name.lower()
+        return Words(f"h_{key}", f"cond_{key}", pattern)
+
+    @classmethod
+    def args_from_words(cls, name: str, match: re.Match) -> tuple[Any, ...]:
+        """The arguments of a node of type ``name`` said as ``match`` (the default: the words of
+        group ``args``, or else every group but ``cmd`` and ``neg``; numbers become numbers)."""
+        groups = match.groupdict()
+        if groups.get("args") is not None:
+            return tuple(_number_word(w) for w in groups["args"].split())
+        skip = {match.re.groupindex[g] for g in ("cmd", "neg") if g in match.re.groupindex}
+        return tuple(_number_word(match.group(i).strip()) for i in range(1, len(match.groups()) + 1)
+                     if i not in skip and match.group(i) is not None)
 
     # --- compile rule -----------------------------------------------------------------------
     def open(self) -> Sequence | None:
@@ -274,6 +383,7 @@ class ActionBlock(Block):
 
     kind = "ACTION"
     forms = (NodeForm("ACTION", Role.LEAF, PrimitiveKind.ACTION, listing=""),)
+    words = None  # said through the primitives' matchFn (thesis §5.1.1)
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)
@@ -304,6 +414,8 @@ class IfBlock(Block):
         NodeForm("ELSE", Role.MIDDLE),
         NodeForm("END_IF", Role.CLOSE, spellings=("ENDIF",)),
     )
+    words = {"IF": Words("h_if_cond", "cond_if"), "ELSE": Words("h_else", "cond_else"),
+             "END_IF": Words("h_end_if", "cond_end_if")}  # Table B.1's keys
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)
@@ -350,6 +462,8 @@ class WhileBlock(Block):
         NodeForm("END_WHILE", Role.CLOSE, listing="END LOOP",
                  spellings=("END_LOOP", "ENDWHILE")),
     )
+    words = {"WHILE": Words("h_while_cond", "cond_while"),
+             "END_WHILE": Words("h_end_loop", "cond_end_loop")}  # Table B.1's keys
 
     def __init__(self, node: Node) -> None:
         super().__init__(node)

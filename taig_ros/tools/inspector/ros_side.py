@@ -25,9 +25,10 @@ from std_srvs.srv import Trigger
 
 from taig_interfaces_py import RunRequest, WireError, decode, encode, names, new_request_id, unbatch
 from taig_ros.nodes.parameters import double_param, int_param, node_kwargs, string_param
+from taig_ros.nodes.recorder import RunRecorder, topic_name
 from taig_ros.tools.inspector.state import Item
-from taig_ros.tools.recording.recorder import topic_name
 from taig_ros.transport.endpoints import LeanNode
+from taig_ros.transport.plain_text import text_problem
 
 LOOPBACK = ("127.0.0.1", "::1", "localhost")
 FED = frozenset({names.EXECUTOR_STATUS.name, names.EXECUTOR_EVENTS.name,
@@ -83,8 +84,6 @@ class InspectorNode(LeanNode):
         self.recorder = None
         record_dir = value("record_dir")
         if record_dir:
-            from taig_ros.tools.recording.recorder import RunRecorder  # mcap only when recording
-
             self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
                                         fed=FED)
         self.latest_image: Any = None
@@ -217,7 +216,11 @@ class InspectorNode(LeanNode):
         return request.request_id
 
     def say(self, text: str) -> None:
-        """Publish ``text`` as an utterance to the interactive manager."""
+        """Publish ``text`` as an utterance to the interactive manager; :class:`ValueError`
+        when ROS would not carry it whole (a NUL, a lone surrogate)."""
+        problem = text_problem(text)
+        if problem:
+            raise ValueError(f"cannot say that: {problem}")
         self._say_pub.publish(String(data=text))
 
     def call_halt(self, which: str) -> None:

@@ -5,7 +5,8 @@ asyncio loop in the main thread; the ROS node spins in its own thread (see
 :mod:`taig_ros.tools.inspector.ros_side`). A flush task drains the node's item deque every
 :data:`FLUSH_PERIOD` s, applies each item to the :class:`~.state.InspectorState` and sends every
 connected page one batch. A WebSocket, because the page sends too (run, halt, utterances).
-Alternatives weighed: docs/decisions/design-notes.md.
+Alternatives weighed: docs/decisions/design-notes.md. Every request passes the admission
+middleware of :mod:`.access` first (Host, Origin, and with ``allow_remote`` a token).
 
 Routes: ``/`` the page; ``/static/<file>`` its script and style (shipped in the package, no CDN);
 ``/api/graphs`` the graph names of ``graph_dir``; ``/api/graph/<name>`` one graph drawn
@@ -25,8 +26,10 @@ from typing import Any
 
 from aiohttp import WSMsgType, web
 
+from taig_ros.tools.inspector.access import AccessPolicy
 from taig_ros.tools.inspector.graphs import GraphCatalog, describe_teaching
 from taig_ros.tools.inspector.state import InspectorState
+from taig_ros.transport.plain_text import text_problem
 
 STATIC = Path(__file__).with_name("static")
 FLUSH_PERIOD = 0.05
@@ -65,7 +68,10 @@ class InspectorServer:
         self.state = InspectorState(node.executor_ns, node.manager_ns)
         self.catalog = GraphCatalog(node.graph_dir)
         self.sockets: set[web.WebSocketResponse] = set()
-        self.app = web.Application()
+        self.access = AccessPolicy()
+        """Admission (Host, Origin, token) of every request; :mod:`.access`. Whoever serves the
+        app calls ``access.configure`` with the bound address, else every request is refused."""
+        self.app = web.Application(middlewares=[self.access.middleware])
         self.app.add_routes([
             web.get("/", self._page),
             web.get("/static/{name}", self._static),
@@ -99,15 +105,22 @@ class InspectorServer:
 
     async def _graph(self, request: web.Request) -> web.Response:
         name = request.match_info["name"]
-        status, body = await asyncio.get_running_loop().run_in_executor(
-            None, self.catalog.describe_or_error, name)
+        try:
+            status, body = await asyncio.get_running_loop().run_in_executor(
+                None, self.catalog.describe_or_error, name)
+        except RecursionError:  # a graph nested too deeply for the drawing code
+            status, body = 422, {"name": name, "error": "the graph is nested too deeply to draw"}
         return web.json_response(body, status=status)
 
     async def _teaching(self, request: web.Request) -> web.Response:
         text = self.state.teaching
         if not text:
             return web.json_response({"active": False})
-        body = await asyncio.get_running_loop().run_in_executor(None, describe_teaching, text)
+        try:
+            body = await asyncio.get_running_loop().run_in_executor(None, describe_teaching, text)
+        except RecursionError:
+            body = {"name": None, "error": "the graph is nested too deeply to draw", "nodes": [],
+                    "nested": []}
         return web.json_response({"active": True, **body})
 
     async def _state(self, request: web.Request) -> web.Response:
@@ -133,20 +146,29 @@ class InspectorServer:
         return self.state.snapshot()
 
     def _command(self, text: str) -> dict[str, Any]:
+        """The answer to one request; any request, however hostile, gets a notice."""
         try:
             command = json.loads(text)
         except ValueError:
             return _notice(False, "bad request", "not JSON")
+        except RecursionError:
+            return _notice(False, "bad request", "JSON nested too deeply")
         op = command.get("op") if isinstance(command, dict) else None
         handler = self._ops.get(op) if isinstance(op, str) else None
         if handler is None:
             return _notice(False, str(op), f"unknown op {op!r}; known: {', '.join(self._ops)}")
-        return handler(op, command)
+        try:
+            return handler(op, command)
+        except Exception as exc:  # noqa: BLE001 - a request must not end the connection
+            return _notice(False, op, f"failed: {type(exc).__name__}: {exc}"[:500])
 
     def _op_run(self, op: str, command: dict[str, Any]) -> dict[str, Any]:
         graph = command.get("graph")
         if not isinstance(graph, str) or not graph.strip():
             return _notice(False, op, "give the name of a graph to run")
+        problem = text_problem(graph)
+        if problem:
+            return _notice(False, op, f"cannot ask for that graph: {problem}")
         try:
             request_id = self.node.run_graph(graph)
         except ValueError as exc:
@@ -163,6 +185,9 @@ class InspectorServer:
             return _notice(False, op, "type something to say")
         if len(text) > MAX_UTTERANCE:
             return _notice(False, op, f"an utterance is at most {MAX_UTTERANCE} characters")
+        problem = text_problem(text)
+        if problem:
+            return _notice(False, op, f"cannot say that: {problem}")
         self.node.say(text)
         return _notice(True, op, "said")
 
