@@ -1,5 +1,6 @@
 """Suite-wide settings (DDS traffic stays on this machine, one ROS domain per test process) and
-the fixtures shared by several folders."""
+the fixtures shared by several folders. The fixtures import what they need when used: most
+tests need neither rclpy nor the GPSR language front end."""
 import os
 
 import pytest
@@ -37,3 +38,28 @@ def parser(arena):
     from sim_robots.tasks.gpsr.language import FrameParser
 
     return FrameParser(arena)
+
+
+@pytest.fixture(scope="module")
+def frame_parser(tmp_path_factory):
+    """``(supervisor, client)``: one ``frame_parser`` node under the supervisor, in a namespace
+    of its own, and a :class:`~taig_ros.testing.frame_client.FrameClient` it listens to."""
+    pytest.importorskip("rclpy")
+    import uuid
+
+    from taig_ros.testing.context import process_domain
+    from taig_ros.testing.frame_client import FrameClient
+    from taig_ros.tools.supervisor import NodeSpec, Supervisor
+
+    ns = f"/g{uuid.uuid4().hex[:8]}"
+    supervisor = Supervisor(tmp_path_factory.mktemp("frame_parser_logs"),
+                            domain_id=process_domain(), handle_signals=False)
+    supervisor.start(NodeSpec("frame_parser", "frame_parser", ns, ready_topic="speech/frame",
+                              ready_timeout=90.0))
+    client = FrameClient(ns)
+    client.wait_reader()
+    yield supervisor, client
+    client.close()
+    codes = {name: supervisor.stop(name) for name in list(supervisor.processes)}
+    supervisor.shutdown()
+    assert all(code == 0 for code in codes.values()), codes

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from taig_ros.testing.waiting import WaitTimeout, poll, wait_for
+from taig_ros.testing.waiting import WaitTimeout, poll, unchanged_for, wait_for
 
 
 def later(seconds: float, action) -> threading.Timer:
@@ -93,3 +93,16 @@ def test_a_given_interval_is_the_pause_between_askings():
     times: list[float] = []
     wait_for(lambda: times.append(time.monotonic()) or len(times) == 3, 10.0, interval=0.1)
     assert len(times) == 3 and times[2] - times[0] >= 0.2
+
+
+def test_unchanged_for_holds_once_a_value_stops_changing():
+    count = [0]
+    quiet = unchanged_for(lambda: count[0], 0.2)
+    assert not quiet()
+    count[0] = 1
+    assert not quiet()  # it changed: the quiet time starts again
+    start = time.monotonic()
+    assert wait_for(quiet, 10.0, "the count to settle")
+    assert time.monotonic() - start >= 0.2
+    with pytest.raises(ValueError, match="seconds must be more than 0 s"):
+        unchanged_for(lambda: 0, 0)

@@ -74,3 +74,21 @@ def _check(name: str, value: Any, zero: bool = False) -> None:
     if not (value >= 0 if zero else value > 0):  # NaN fails both
         bound = "0 s or more" if zero else "more than 0 s"
         raise ValueError(f"{name} must be {bound}, not {value!r}")
+
+
+def unchanged_for(value: Callable[[], Any], seconds: float) -> Callable[[], bool]:
+    """A condition that holds once ``value()`` has given the same result for ``seconds`` (e.g.
+    a count of arrivals: nothing more is coming), to ``or`` with what a wait hopes for."""
+    _check("seconds", seconds)
+    last: list[Any] = []
+    since = time.monotonic()
+
+    def still() -> bool:
+        nonlocal since
+        now, current = time.monotonic(), value()
+        if not last or current != last[0]:
+            last[:] = [current]
+            since = now
+        return now - since >= seconds
+
+    return still

@@ -1,114 +1,24 @@
 """The ``frame_parser`` node over real topics: text in, frames out, framesets switched by topic
-and by parameter, bad input answered with null frames, a bad arena refused at start-up."""
+and by parameter, bad input answered with null frames, a bad arena refused at start-up. (The
+node and its client: the ``frame_parser`` fixture of tests/conftest.py.)"""
 from __future__ import annotations
 
-import threading
-import time
 import uuid
-from contextlib import ExitStack
 
 import pytest
 
 pytest.importorskip("rclpy")
 
-from taig_interfaces_py import decode, names  # noqa: E402
-from taig_ros.runtime import SpinThread  # noqa: E402
-from taig_ros.testing.context import process_domain, ros_context  # noqa: E402
-from taig_ros.testing.waiting import poll, wait_for  # noqa: E402
+from taig_ros.testing.context import process_domain  # noqa: E402
+from taig_ros.testing.frame_client import WAIT  # noqa: E402
+from taig_ros.testing.waiting import wait_for  # noqa: E402
 from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError  # noqa: E402
 
 pytestmark = pytest.mark.ros
-WAIT = 15.0
 
 
-class FrameClient:
-    """Publishes sentences and framesets to one frame_parser and collects its frames."""
-
-    def __init__(self, ns: str) -> None:
-        import rclpy
-        from std_msgs.msg import String
-
-        self.String = String
-        self.ns = ns
-        self._stack = ExitStack()
-        self.context = self._stack.enter_context(ros_context())
-        self.node = rclpy.create_node("frame_client", context=self.context)
-        self.frames: list = []
-        self.cond = threading.Condition()
-        self.node.create_subscription(String, f"{ns}/{names.SPEECH_FRAME.name}", self._on_frame,
-                                      names.SPEECH_FRAME.qos.to_profile())
-        self.text = self.node.create_publisher(String, f"{ns}/{names.SPEECH_TEXT.name}",
-                                               names.SPEECH_TEXT.qos.to_profile())
-        self.frameset = self.node.create_publisher(
-            String, f"{ns}/{names.SPEECH_FRAMESET.name}", names.SPEECH_FRAMESET.qos.to_profile())
-        self.spin = SpinThread([self.node], num_threads=2, context=self.context)
-
-    def _on_frame(self, msg) -> None:
-        with self.cond:
-            self.frames.append(decode(msg.data, names.SPEECH_FRAME.payload))
-            self.cond.notify_all()
-
-    def ask(self, text: str, timeout: float = WAIT):
-        """Publish ``text``; the frame that answers it (None on timeout)."""
-        deadline = time.monotonic() + timeout  # one budget for both waits
-        poll(lambda: self.text.get_subscription_count() > 0, timeout)
-        with self.cond:
-            start = len(self.frames)
-        self.text.publish(self.String(data=text))
-        return poll(lambda: next((f for f in self.frames[start:] if f.raw == text), None),
-                    max(0.0, deadline - time.monotonic()), changed=self.cond)
-
-    def ask_until(self, text: str, frame: str | None, timeout: float = WAIT):
-        """Ask ``text`` until it is answered with ``frame`` (a switch takes effect)."""
-        deadline = time.monotonic() + timeout
-        answer = None
-
-        def answered() -> bool:
-            nonlocal answer
-            answer = self.ask(text, max(0.5, deadline - time.monotonic()))
-            return answer is not None and answer.frame == frame
-
-        poll(answered, timeout, interval=0.1)
-        return answer
-
-    def set_parameter(self, name: str, value: str):
-        """Set one parameter of the node (as ``ros2 param set``); the SetParametersResult."""
-        from rcl_interfaces.srv import SetParameters
-        from rclpy.parameter import Parameter
-
-        client = self.node.create_client(SetParameters, f"{self.ns}/frame_parser/set_parameters")
-        assert client.wait_for_service(timeout_sec=WAIT)
-        request = SetParameters.Request(
-            parameters=[Parameter(name, value=value).to_parameter_msg()])
-        done = threading.Event()
-        future = client.call_async(request)
-        future.add_done_callback(lambda _f: done.set())
-        assert done.wait(WAIT)
-        return future.result().results[0]
-
-    def close(self) -> None:
-        self.spin.stop()
-        self.node.destroy_node()
-        self._stack.close()
-
-
-@pytest.fixture(scope="module")
-def running(tmp_path_factory):
-    ns = f"/g{uuid.uuid4().hex[:8]}"
-    supervisor = Supervisor(tmp_path_factory.mktemp("frame_parser_logs"),
-                            domain_id=process_domain(), handle_signals=False)
-    supervisor.start(NodeSpec("frame_parser", "frame_parser", ns, ready_topic="speech/frame",
-                              ready_timeout=90.0))
-    client = FrameClient(ns)
-    yield supervisor, client
-    client.close()
-    codes = {name: supervisor.stop(name) for name in list(supervisor.processes)}
-    supervisor.shutdown()
-    assert all(code == 0 for code in codes.values()), codes
-
-
-def test_a_sentence_yields_its_frame(running):
-    _supervisor, client = running
+def test_a_sentence_yields_its_frame(frame_parser):
+    _supervisor, client = frame_parser
     frame = client.ask("Robot, bring me the orange from the counter!")
     assert frame is not None, "no frame on speech/frame"
     assert (frame.frame, frame.parameters, frame.incomplete) == (
@@ -117,8 +27,8 @@ def test_a_sentence_yields_its_frame(running):
     assert frame.unexpected == {"room": "bed"} and frame.incomplete
 
 
-def test_frameset_switches_by_topic_and_by_parameter(running):
-    supervisor, client = running
+def test_frameset_switches_by_topic_and_by_parameter(frame_parser):
+    supervisor, client = frame_parser
     client.frameset.publish(client.String(data="yesno"))
     assert client.ask_until("of course", "yes").frame == "yes"
     assert client.ask("bring me the orange").frame is None  # not a yes/no answer
@@ -135,8 +45,8 @@ def test_frameset_switches_by_topic_and_by_parameter(running):
     assert client.ask_until("bring me the", "retrieveobj").missing == ("object",)
 
 
-def test_bad_input_gets_a_null_frame_and_the_node_stays_up(running):
-    supervisor, client = running
+def test_bad_input_gets_a_null_frame_and_the_node_stays_up(frame_parser):
+    supervisor, client = frame_parser
     client.frameset.publish(client.String(data="gpsr"))
     # (a NUL cannot be sent: a ROS string ends at it)
     for text in ("", "\x01\x7f\ufffd\u202e!?", "zz " * 5000, "bring " * 100, "\U0001f916 " * 50):
@@ -146,10 +56,10 @@ def test_bad_input_gets_a_null_frame_and_the_node_stays_up(running):
     assert client.ask_until("meet charlie and guide them", "guidenothing") is not None
 
 
-def test_the_arena_parameter_reloads_the_vocabulary(running, tmp_path):
+def test_the_arena_parameter_reloads_the_vocabulary(frame_parser, tmp_path):
     from tests.gpsr.arenas import TINY, write_arena
 
-    _supervisor, client = running
+    _supervisor, client = frame_parser
     client.frameset.publish(client.String(data="gpsr"))
     assert client.ask_until("bring me the orange", "retrieveobj").parameters == {"object": "orange"}
     refused = client.set_parameter("arena", str(tmp_path / "missing"))
