@@ -9,7 +9,8 @@ from __future__ import annotations
 import time
 
 import pytest
-from arenas import TINY, write_arena
+
+from tests.gpsr.arenas import TINY, write_arena
 
 LAUGHS = "\n".join(
     ['a: &a ["lol","lol","lol","lol","lol","lol","lol","lol","lol"]']

@@ -11,6 +11,8 @@ import time
 
 import pytest
 
+from taig_ros.testing.waiting import wait_for
+
 pytestmark = pytest.mark.ros
 
 
@@ -32,16 +34,14 @@ def test_the_frame_parser_refuses_a_sentence_holding_a_nul(frame_parser):
     assert refused.raw == "bring me\0 an apple" and refused.frame is None, refused
     assert parsed.raw == "bring me an apple" and parsed.frame is not None, parsed
     managed = supervisor.processes["frame_parser"]
-    deadline = time.monotonic() + 20.0
-    while "NUL character at position 8" not in managed.output():
-        assert time.monotonic() < deadline, managed.log_tail()
-        time.sleep(0.1)
+    wait_for(lambda: "NUL character at position 8" in managed.output(), 20.0,
+             lambda: f"the frame parser to log the NUL\n{managed.log_tail()}")
 
 
 @pytest.fixture(scope="module")
 def fleet(tmp_path_factory):
     """A fake pepper server, an executor and an interactive manager (as tests/ros)."""
-    from ros_fleet import MEMORY, PEPPER, make_fleet
+    from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
 
     f = make_fleet(tmp_path_factory.mktemp("fleet"))
     pepper = f"{f.ns}/pepper"

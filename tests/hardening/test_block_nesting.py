@@ -100,13 +100,10 @@ def test_a_nul_byte_in_yaml_is_a_clear_error(tmp_path):
 
 @pytest.mark.ros
 def test_the_executor_node_runs_the_deepest_graph_and_refuses_deeper(tmp_path):
-    from pathlib import Path
 
     from taig_core.formats import graph_to_yaml
     from taig_interfaces_py import RunRequest
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
-    from ros_fleet import PEPPER, make_fleet
+    from taig_ros.testing.fleet import PEPPER, make_fleet
 
     def deep(levels: int) -> str:
         graph = Graph("deep")

@@ -3,17 +3,14 @@ in full — each request accepted or refused with its reason on ``executor/run_a
 is dropped unread."""
 from __future__ import annotations
 
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
-from ros_fleet import PEPPER, make_fleet  # noqa: E402
-
-from taig_interfaces_py import RunRequest, encode, names  # noqa: E402
-from taig_ros.testing.probe import wait_for_reader  # noqa: E402
+from taig_interfaces_py import RunRequest, encode, names
+from taig_ros.testing.fleet import PEPPER, make_fleet
+from taig_ros.testing.probe import wait_for_reader
+from taig_ros.testing.waiting import poll, unchanged_for
 
 pytestmark = pytest.mark.ros
 
@@ -45,15 +42,8 @@ def test_every_request_of_a_burst_is_answered_once(executor):
     def answered() -> list:
         return [a for a in f.probe.answers if a.request_id.startswith("burst-")]
 
-    seen, still = -1, time.monotonic()
-    deadline = time.monotonic() + 240.0
-    while time.monotonic() < deadline and len(answered()) < BURST:
-        time.sleep(1.0)
-        count = len(answered())
-        if count != seen:
-            seen, still = count, time.monotonic()
-        elif time.monotonic() - still > 15.0:
-            break  # nothing more is coming
+    nothing_more = unchanged_for(lambda: len(answered()), 15.0)  # nothing more is coming
+    poll(lambda: len(answered()) >= BURST or nothing_more(), 240.0, interval=1.0)
     answers = answered()
     by_id: dict[str, int] = {}
     for answer in answers:

@@ -3,16 +3,12 @@ servers (the dead one's writer lingers in DDS's publisher count, but it is not a
 servers alive together are still reported."""
 from __future__ import annotations
 
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros"))
-from ros_fleet import PEPPER, START_TIMEOUT, make_fleet  # noqa: E402
-
-from taig_ros.transport.remote_library import TWO_SERVERS_CONFIRM  # noqa: E402
+from taig_ros.testing.fleet import PEPPER, START_TIMEOUT, make_fleet
+from taig_ros.transport.remote_library import TWO_SERVERS_CONFIRM
 
 pytestmark = pytest.mark.ros
 
@@ -44,7 +40,9 @@ def restarted(tmp_path):
 def test_a_restarted_server_is_not_taken_for_a_second_one(restarted):
     f = restarted
     assert f.run_until_done("count").last_outcome == "completed"
-    time.sleep(TWO_SERVERS_CONFIRM + 3.0)  # past the confirmation of any two alive writers
+    # the behaviour under test: time passes beyond the confirmation of any two alive writers,
+    # and no alarm comes
+    time.sleep(TWO_SERVERS_CONFIRM + 3.0)
     for label in ("executor", "im"):
         assert ALARM not in f.procs[label].log(), f.logs()
     # and a second live server beside the restarted one is still reported
