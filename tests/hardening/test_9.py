@@ -41,7 +41,7 @@ def test_the_frame_parser_refuses_a_sentence_holding_a_nul(frame_parser):
 @pytest.fixture(scope="module")
 def fleet(tmp_path_factory):
     """A fake pepper server, an executor and an interactive manager (as tests/ros)."""
-    from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
+    from tests.fleet import MEMORY, PEPPER, make_fleet
 
     f = make_fleet(tmp_path_factory.mktemp("fleet"))
     pepper = f"{f.ns}/pepper"

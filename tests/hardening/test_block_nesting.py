@@ -103,7 +103,7 @@ def test_the_executor_node_runs_the_deepest_graph_and_refuses_deeper(tmp_path):
 
     from taig_core.formats import graph_to_yaml
     from taig_interfaces_py import RunRequest
-    from taig_ros.testing.fleet import PEPPER, make_fleet
+    from tests.fleet import PEPPER, make_fleet
 
     def deep(levels: int) -> str:
         graph = Graph("deep")

@@ -8,9 +8,9 @@ import time
 import pytest
 
 from taig_interfaces_py import RunRequest, encode, names
-from taig_ros.testing.fleet import PEPPER, make_fleet
 from taig_ros.testing.probe import wait_for_reader
 from taig_ros.testing.waiting import poll, unchanged_for
+from tests.fleet import PEPPER, make_fleet
 
 pytestmark = pytest.mark.ros
 

@@ -7,8 +7,8 @@ import time
 
 import pytest
 
-from taig_ros.testing.fleet import PEPPER, START_TIMEOUT, make_fleet
 from taig_ros.transport.remote_library import TWO_SERVERS_CONFIRM
+from tests.fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 

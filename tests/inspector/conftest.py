@@ -1,5 +1,5 @@
 """The inspector and recording tests need rclpy and mcap_ros2 (the fleet helpers are
-taig_ros.testing.fleet)."""
+tests.fleet)."""
 from __future__ import annotations
 
 import pytest

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
 from taig_ros.testing.waiting import poll, wait_for
+from tests.fleet import MEMORY, PEPPER, make_fleet
 
 pytestmark = pytest.mark.ros
 

@@ -8,10 +8,10 @@ import pytest
 from taig_core import Graph, save_graph
 from taig_interfaces_py import decode, names, unbatch
 from taig_ros.testing.context import ros_context
-from taig_ros.testing.fleet import MEMORY, PEPPER, make_fleet
 from taig_ros.testing.waiting import wait_for
 from taig_ros.tools.recording.replay import format_timeline, read_timeline
 from taig_ros.tools.recording.replay import main as replay_main
+from tests.fleet import MEMORY, PEPPER, make_fleet
 
 pytestmark = pytest.mark.ros
 

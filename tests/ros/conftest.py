@@ -1,9 +1,9 @@
-"""Fixtures for the multi-process ROS tests (helpers in taig_ros.testing.fleet)."""
+"""Fixtures for the multi-process ROS tests (helpers in tests.fleet)."""
 from __future__ import annotations
 
 import pytest
 
-from taig_ros.testing.fleet import BAXTER, MEMORY, PEPPER, make_fleet
+from tests.fleet import BAXTER, MEMORY, PEPPER, make_fleet
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,8 @@ import time
 import pytest
 
 from taig_interfaces_py import RunRequest, new_request_id
-from taig_ros.testing.fleet import PEPPER
 from taig_ros.testing.waiting import wait_for
+from tests.fleet import PEPPER
 
 pytestmark = pytest.mark.ros
 

@@ -189,10 +189,10 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
     import uuid
 
     from taig_ros.testing.context import process_domain
-    from taig_ros.testing.fleet import MEMORY, PEPPER, say_until_answered, write_graphs
     from taig_ros.testing.probe import Probe
     from taig_ros.testing.waiting import poll, wait_for
     from taig_ros.tools.supervisor import node_environment
+    from tests.fleet import MEMORY, PEPPER, say_until_answered, write_graphs
 
     ns = f"/launch{uuid.uuid4().hex[:8]}"
     write_graphs(tmp_path / "graphs")

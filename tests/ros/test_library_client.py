@@ -11,7 +11,6 @@ from taig_core import Executor, Graph, PrimitiveKind
 from taig_interfaces_py import PrimitiveCall, PrimitiveResult, decode, encode, names
 from taig_ros.runtime import SpinThread
 from taig_ros.testing.context import process_domain, ros_context
-from taig_ros.testing.fleet import MEMORY, PEPPER, START_TIMEOUT
 from taig_ros.testing.waiting import poll, wait_for
 from taig_ros.tools.supervisor import NodeSpec, Supervisor
 from taig_ros.transport.remote_library import (
@@ -22,6 +21,7 @@ from taig_ros.transport.remote_library import (
     RemoteTimeout,
     ServerUnavailable,
 )
+from tests.fleet import MEMORY, PEPPER, START_TIMEOUT
 
 pytestmark = pytest.mark.ros
 

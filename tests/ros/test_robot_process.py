@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from taig_interfaces_py import names
-from taig_ros.testing.fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
+from tests.fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 

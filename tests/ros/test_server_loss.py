@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from taig_ros.testing.fleet import PEPPER, START_TIMEOUT, make_fleet
+from tests.fleet import PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 

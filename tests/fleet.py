@@ -3,7 +3,8 @@
 Every fleet runs in the test process's ROS domain (:mod:`taig_ros.testing.context`) under a
 random namespace prefix, so fleets of different tests do not hear each other (and other test
 runs on this machine have domains of their own). The nodes run under the project's supervisor
-(:mod:`taig_ros.tools.supervisor`), as the demo's do.
+(:mod:`taig_ros.tools.supervisor`), as the demo's do. (It lives here, not in
+:mod:`taig_ros.testing`, which may not import :mod:`taig_ros.tools`.)
 """
 from __future__ import annotations
 
