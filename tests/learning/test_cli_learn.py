@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import sys
 import types
@@ -202,7 +203,7 @@ def test_a_bad_config_file_is_a_clear_error(tmp_path, capsys):
     bad.write_text("alpha: [0.1\n")
     assert main(["train", "--config", str(bad), "--no-progress", "--out",
                  str(tmp_path / "p.json")]) == 1
-    assert "invalid YAML" in capsys.readouterr().err
+    assert "not valid YAML" in capsys.readouterr().err  # the safe YAML reader's wording
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--no-progress"]) == 1
     assert "no hyper-parameter file" in capsys.readouterr().err
     listing = tmp_path / "list.yaml"
@@ -272,7 +273,9 @@ def test_export_taig_prints_the_run_command(policy_file, tmp_path, capsys):
     assert line.startswith("TAIG_LEARN_RUN=") and "taig run" in line
     assert "--library cqi_learning.taig_run:Library --memory cqi_learning.taig_run:Memory" in line
     run = json.loads((tmp_path / "learned_taig.run.json").read_text())
-    assert run["policy"] == str(policy_file.resolve()) and run["max_steps"] == 500
+    # the policy's path is relative to the run file, so the two can move together
+    assert not os.path.isabs(run["policy"]) and run["max_steps"] == 500
+    assert os.path.samefile(tmp_path / run["policy"], policy_file)
 
 
 def test_progress_bar_rate_and_eta_leave_the_compiling_chunk_out(monkeypatch, capsys):

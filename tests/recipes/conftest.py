@@ -36,7 +36,7 @@ def client_node():
 
     with ros_context() as context:
         node = rclpy.create_node("recipe_client", context=context)
-        spin = SpinThread([node], num_threads=4, context=context)
+        spin = SpinThread([node], context=context)
         try:
             yield node
         finally:

@@ -397,7 +397,7 @@ def test_a_just_started_listener_gets_its_first_reply(fleet, ros_context):
     sub = node.create_subscription(String, f"{fleet.ns}/dialogue/reply",
                                    lambda _m: got.set(), 10)
     pub = node.create_publisher(String, f"{fleet.ns}/dialogue/utterance", 10)
-    spin = SpinThread([node], num_threads=2, context=ros_context)
+    spin = SpinThread([node], context=ros_context)
     try:
         assert wait_for_reader(pub, time.time() + 30)
         wait_for(lambda: sub.get_publisher_count() > 0, 30,
