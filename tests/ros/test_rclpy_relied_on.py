@@ -20,45 +20,42 @@ import threading
 import time
 
 import pytest
-from ros_fleet import next_domain_id
+
+from taig_ros.testing.waiting import poll, wait_for
 
 pytestmark = pytest.mark.ros
 
 
 @pytest.fixture
-def ros():
+def ros(ros_context):
     """A context, a node on it with one reentrant group, a SingleThreadedExecutor."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
-    node = Node("relied_on", context=context)
-    executor = SingleThreadedExecutor(context=context)
+    node = Node("relied_on", context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
     try:
         yield node, executor, ReentrantCallbackGroup()
     finally:
         executor.shutdown(timeout_sec=5.0)
         node.destroy_node()
-        context.try_shutdown()
 
 
 def _matched(*publishers) -> None:
-    deadline = time.monotonic() + 10
-    while not all(p.get_subscription_count() for p in publishers):
-        assert time.monotonic() < deadline, "publishers never matched"
-        time.sleep(0.01)
+    wait_for(lambda: all(p.get_subscription_count() for p in publishers), 10,
+             "the publishers to match")
 
 
 def _spin_until(executor, done, timeout: float = 10.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not done():
-        assert time.monotonic() < deadline, "timed out spinning"
+    def spun() -> bool:
+        if done():
+            return True
         executor.spin_once(timeout_sec=0.1)
+        return done()
+
+    wait_for(spun, timeout, "the callbacks, spinning", interval=0.001)
 
 
 def test_spin_once_inside_a_callback_runs_one_other_callback_on_this_thread(ros):
@@ -71,10 +68,12 @@ def test_spin_once_inside_a_callback_runs_one_other_callback_on_this_thread(ros)
         log.append(("outer start", threading.get_ident()))
         answers = sum(name == "answer" for name, _ in log)
         answer_pub.publish(String(data="x"))
-        deadline = time.monotonic() + 10
-        while sum(name == "answer" for name, _ in log) == answers \
-                and time.monotonic() < deadline:
+
+        def answered() -> bool:
             executor.spin_once(timeout_sec=0.1)  # nested in this callback
+            return sum(name == "answer" for name, _ in log) > answers
+
+        poll(answered, 10, interval=0.001)
         log.append(("outer end", threading.get_ident()))
 
     def on_answer(_msg):
@@ -149,7 +148,7 @@ def test_shutdown_wakes_a_spin_once_blocked_in_another_thread(ros):
 
     spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
-    time.sleep(0.2)  # let it block in the wait set (no condition to wait for: it blocks)
+    time.sleep(0.2)  # the behaviour under test: time passes and it stays blocked in the wait set
     assert not returned.is_set()
     executor.shutdown(timeout_sec=5.0)
     assert returned.wait(5.0), "spin_once did not return after shutdown"
