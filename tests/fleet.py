@@ -193,6 +193,11 @@ class Fleet:
         finally:
             self.probe.close()
 
+    def stop_all_cleanly(self) -> None:
+        """:meth:`stop_all`, failing the test unless every process exited with status 0."""
+        codes = self.stop_all()
+        assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{self.logs()}"
+
 
 ANSWER_WAIT = 30.0
 """Seconds :func:`say_until_answered` waits for a reply before it says its utterance again:
@@ -251,3 +256,21 @@ def make_fleet(tmp_path: Path) -> Fleet:
     supervisor = Supervisor(log_dir, domain_id=domain, stop_timeout=10.0, handle_signals=False)
     probe = Probe(domain, ns)
     return Fleet(domain, ns, graph_dir, log_dir, supervisor, probe)
+
+
+def dialogue_fleet(tmp_path: Path, baxter: bool = False) -> Fleet:
+    """A fake pepper (and, with ``baxter``, a fake baxter) server in ``<ns>/<robot>``, an
+    executor and an interactive manager in ``<ns>``, all pointed at pepper, answering; the
+    probe watches what each robot says."""
+    f = make_fleet(tmp_path)
+    robots = {"pepper": PEPPER, **({"baxter": BAXTER} if baxter else {})}
+    for robot in robots:
+        f.probe.watch_said(f"{f.ns}/{robot}")
+    for robot, library in robots.items():
+        f.server(robot, f"{f.ns}/{robot}", library)
+    common = {"library": f"{f.ns}/pepper", "graph_dir": str(f.graph_dir)}
+    f.start("executor", "executor", namespace=f.ns,
+            params={**common, "call_timeout": 3.0, "memory": MEMORY})
+    f.start("im", "interactive_manager", namespace=f.ns, params=common)
+    f.ready_or_stopped(dialogue=True)
+    return f

@@ -41,19 +41,11 @@ def test_the_frame_parser_refuses_a_sentence_holding_a_nul(frame_parser):
 @pytest.fixture(scope="module")
 def fleet(tmp_path_factory):
     """A fake pepper server, an executor and an interactive manager (as tests/ros)."""
-    from tests.fleet import MEMORY, PEPPER, make_fleet
+    from tests.fleet import dialogue_fleet
 
-    f = make_fleet(tmp_path_factory.mktemp("fleet"))
-    pepper = f"{f.ns}/pepper"
-    f.server("pepper", pepper, PEPPER)
-    common = {"library": pepper, "graph_dir": str(f.graph_dir)}
-    f.start("executor", "executor", namespace=f.ns,
-            params={**common, "call_timeout": 3.0, "memory": MEMORY})
-    f.start("im", "interactive_manager", namespace=f.ns, params=common)
-    f.ready_or_stopped(dialogue=True)
+    f = dialogue_fleet(tmp_path_factory.mktemp("fleet"))
     yield f
-    codes = f.stop_all()
-    assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{f.logs()}"
+    f.stop_all_cleanly()
 
 
 def test_the_dialogue_refuses_an_utterance_holding_a_nul(fleet):

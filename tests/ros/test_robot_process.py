@@ -30,8 +30,7 @@ def robot(tmp_path_factory):
         "library": f.ns, "graph_dir": str(f.graph_dir), "call_timeout": 3.0})
     f.ready_or_stopped(dialogue=True)
     yield f
-    codes = f.stop_all()
-    assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{f.logs()}"
+    f.stop_all_cleanly()
 
 
 def _said(fleet, ns: str = "") -> list[str]:
