@@ -1,6 +1,6 @@
 """Another site cannot use the inspector, in real headless Chromium.
 
-The real :class:`InspectorServer` (over the fake node of :mod:`test_access`, no ROS) and a
+The real :class:`InspectorServer` (over the fake node of :mod:`tests.inspector.fake_node`, no ROS) and a
 hostile page run in this process on two ports of 127.0.0.1. The hostile page opens the
 inspector's WebSocket and asks it to run a graph, and POSTs to it; the inspector's own page,
 in the same browser, connects and runs. Chromium maps ``rebind.attacker.test`` to 127.0.0.1,
@@ -15,9 +15,9 @@ import threading
 
 import pytest
 from aiohttp import web
-from test_access import inspector_app
 
 from taig_core import Graph, save_graph
+from tests.inspector.fake_node import inspector_app
 
 CHROMIUM = "/usr/bin/chromium"
 REBIND = "rebind.attacker.test"

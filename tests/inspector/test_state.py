@@ -13,6 +13,7 @@ import pytest
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot
 from taig_ros.tools.inspector.server import InspectorServer, image_to_jpeg
 from taig_ros.tools.inspector.state import InspectorState, Item
+from tests.inspector.fake_node import FakeNode
 
 
 def _status(seq, state="idle", **kw):
@@ -89,30 +90,8 @@ def test_dialogue_and_memory_are_kept_as_data():
     assert state.memory["values"] == {"x": [1, 2]}
 
 
-class _FakeNode:
-    executor_ns = manager_ns = "/ns"
-    graph_dir = "graphs"
-    camera_rate = 0.0
-
-    def __init__(self):
-        from collections import deque
-
-        self.items = deque()
-        self.calls = []
-
-    def run_graph(self, graph):
-        self.calls.append(("run", graph))
-        return "inspector-1"
-
-    def call_halt(self, which):
-        self.calls.append((which,))
-
-    def say(self, text):
-        self.calls.append(("say", text))
-
-
 def test_commands_dispatch_by_op_and_refuse_the_rest():
-    node = _FakeNode()
+    node = FakeNode()
     server = InspectorServer(node)
     assert server._command('{"op": "run", "graph": "count"}')["notice"]["success"]
     assert server._command('{"op": "halt"}')["notice"]["success"]
@@ -127,7 +106,7 @@ def test_commands_dispatch_by_op_and_refuse_the_rest():
 
 
 def test_a_flood_of_events_reaches_the_page_as_one_bounded_batch():
-    node = _FakeNode()
+    node = FakeNode()
     server = InspectorServer(node)
     for seq in range(1, 2001):
         node.items.append(_event(seq, "node_started", node_index=0, node_type="ACTION", pid="a"))

@@ -1,0 +1,1 @@
+"""The inspector and recording tests; fake_node.py stands in for the inspector's node."""
