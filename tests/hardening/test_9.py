@@ -11,6 +11,8 @@ import time
 
 import pytest
 
+from taig_ros.testing.waiting import wait_for
+
 pytestmark = pytest.mark.ros
 
 
@@ -32,28 +34,18 @@ def test_the_frame_parser_refuses_a_sentence_holding_a_nul(frame_parser):
     assert refused.raw == "bring me\0 an apple" and refused.frame is None, refused
     assert parsed.raw == "bring me an apple" and parsed.frame is not None, parsed
     managed = supervisor.processes["frame_parser"]
-    deadline = time.monotonic() + 20.0
-    while "NUL character at position 8" not in managed.output():
-        assert time.monotonic() < deadline, managed.log_tail()
-        time.sleep(0.1)
+    wait_for(lambda: "NUL character at position 8" in managed.output(), 20.0,
+             lambda: f"the frame parser to log the NUL\n{managed.log_tail()}")
 
 
 @pytest.fixture(scope="module")
 def fleet(tmp_path_factory):
     """A fake pepper server, an executor and an interactive manager (as tests/ros)."""
-    from ros_fleet import MEMORY, PEPPER, make_fleet
+    from tests.fleet import dialogue_fleet
 
-    f = make_fleet(tmp_path_factory.mktemp("fleet"))
-    pepper = f"{f.ns}/pepper"
-    f.server("pepper", pepper, PEPPER)
-    common = {"library": pepper, "graph_dir": str(f.graph_dir)}
-    f.start("executor", "executor", namespace=f.ns,
-            params={**common, "call_timeout": 3.0, "memory": MEMORY})
-    f.start("im", "interactive_manager", namespace=f.ns, params=common)
-    f.ready_or_stopped(dialogue=True)
+    f = dialogue_fleet(tmp_path_factory.mktemp("fleet"))
     yield f
-    codes = f.stop_all()
-    assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{f.logs()}"
+    f.stop_all_cleanly()
 
 
 def test_the_dialogue_refuses_an_utterance_holding_a_nul(fleet):

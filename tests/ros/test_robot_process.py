@@ -8,9 +8,9 @@ another. Every wait is an event wait with a timeout; no test measures time.
 from __future__ import annotations
 
 import pytest
-from ros_fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
 
 from taig_interfaces_py import names
+from tests.fleet import BAXTER, MEMORY, PEPPER, START_TIMEOUT, make_fleet
 
 pytestmark = pytest.mark.ros
 
@@ -30,8 +30,7 @@ def robot(tmp_path_factory):
         "library": f.ns, "graph_dir": str(f.graph_dir), "call_timeout": 3.0})
     f.ready_or_stopped(dialogue=True)
     yield f
-    codes = f.stop_all()
-    assert all(code == 0 for code in codes.values()), f"unclean exits {codes}\n{f.logs()}"
+    f.stop_all_cleanly()
 
 
 def _said(fleet, ns: str = "") -> list[str]:
