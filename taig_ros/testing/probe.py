@@ -16,6 +16,7 @@ from typing import Any
 
 from taig_interfaces_py import WireError, decode, encode, names, unbatch
 from taig_ros.runtime import SpinThread, configure_environment
+from taig_ros.testing.waiting import poll
 from taig_ros.transport.endpoints import LeanNode, wait_for_reader
 
 _NUMBERS = itertools.count(1)
@@ -96,17 +97,9 @@ class Probe:
         return said
 
     def wait_for(self, predicate: Callable[[], Any], timeout: float) -> Any:
-        """Wait until ``predicate()`` is truthy; its value, or None after ``timeout`` s."""
-        deadline = time.monotonic() + timeout
-        with self._cond:
-            while True:
-                value = predicate()
-                if value:
-                    return value
-                remaining = deadline - time.monotonic()
-                if remaining <= 0:
-                    return None
-                self._cond.wait(min(remaining, 0.1))
+        """Wait until ``predicate()`` is truthy; its value, or None after ``timeout`` s (asked
+        whenever a watched message comes, through the suite's one wait helper)."""
+        return poll(predicate, timeout, changed=self._cond)
 
     def latest_status(self) -> Any:
         with self._cond:

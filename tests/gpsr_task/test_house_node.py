@@ -5,12 +5,15 @@ Every wait is on a message (a condition with a generous timeout), never on a sto
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import threading
 
 import numpy  # noqa: F401 - the pybullet wheel needs numpy imported first
 import pytest
+
+from taig_ros.testing.context import ros_context
 
 pytest.importorskip("pybullet")
 pytest.importorskip("rclpy")
@@ -95,15 +98,13 @@ def house(tmp_path_factory):
     """The house of episode_1 (Mary scripted never to answer) at 4x real time, its people
     node, and a probe, all in /pepper."""
     import rclpy
-    from rclpy.context import Context
     from rclpy.parameter import Parameter
 
     from sim_robots.tasks.gpsr.sim_node.node import HouseSimNode
-    from taig_ros.runtime import SpinThread, configure_environment
+    from taig_ros.runtime import SpinThread
 
-    configure_environment()
-    context = Context()
-    rclpy.init(context=context)
+    stack = contextlib.ExitStack()  # the tests' one context rule (taig_ros.testing.context)
+    context = stack.enter_context(ros_context())
     scenario = tmp_path_factory.mktemp("scenario") / "silent_mary.yaml"
     scenario.write_text((scenarios_dir() / "episode_1.yaml").read_text(encoding="utf-8").replace(
         "location: bed}", "location: bed, answers: false}"), encoding="utf-8")
@@ -124,7 +125,7 @@ def house(tmp_path_factory):
         sim.close()
         probe_node.destroy_node()
         node.destroy_node()
-        context.try_shutdown()
+        stack.close()
 
 
 def _x(odom) -> float:

@@ -3,6 +3,7 @@ clear error (and the ``gpsr_sim`` process with status 2); the truth it starts fr
 referee's."""
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
@@ -11,6 +12,8 @@ from pathlib import Path
 
 import numpy  # noqa: F401 - the pybullet wheel needs numpy imported first
 import pytest
+
+from taig_ros.testing.context import ros_context
 
 pytest.importorskip("pybullet")
 pytest.importorskip("rclpy")
@@ -31,11 +34,10 @@ def make_node():
     """``make_node(**parameters)``: an rclpy node with those parameter overrides, in a context
     of its own (shut down after the test)."""
     import rclpy
-    from rclpy.context import Context
     from rclpy.parameter import Parameter
 
-    context = Context()
-    rclpy.init(context=context)
+    stack = contextlib.ExitStack()  # the tests' one context rule (taig_ros.testing.context)
+    context = stack.enter_context(ros_context())
     made = []
 
     def make(**parameters):
@@ -47,7 +49,7 @@ def make_node():
     yield make
     for node in made:
         node.destroy_node()
-    context.try_shutdown()
+    stack.close()
 
 
 def _bad_scenario(tmp_path: Path) -> Path:

@@ -58,13 +58,15 @@ async def _exchange(graph_dir, frame: str | None) -> dict:
     server = InspectorServer(FakeNode(str(graph_dir)))
     found: dict = {}
     async with TestClient(TestServer(server.app)) as client:
-        ws = await client.ws_connect("/ws")
+        server.access.configure("127.0.0.1", client.port)  # as the node does once it is bound
+        own = {"Host": f"127.0.0.1:{client.port}", "Origin": f"http://127.0.0.1:{client.port}"}
+        ws = await client.ws_connect("/ws", headers=own)
         await ws.receive_json(timeout=10)  # hello
         if frame is not None:
             await ws.send_str(frame)
             found["notice"] = await _notice(ws)
         else:
-            response = await client.get("/api/graph/deep")
+            response = await client.get("/api/graph/deep", headers=own)
             found["graph"] = (response.status, await response.json())
         await ws.send_str(json.dumps({"op": "say", "text": "still here"}))
         found["after"] = await _notice(ws)

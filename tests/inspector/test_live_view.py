@@ -3,9 +3,6 @@ the robot's speech, and blocks read from the block registry (a registered REPEAT
 inspector code)."""
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
 from taig_core import Graph, graph_to_yaml
@@ -13,9 +10,7 @@ from taig_core.blocks import register_block, unregister_block
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus
 from taig_ros.tools.inspector.graphs import _draw, describe_teaching
 from taig_ros.tools.inspector.state import InspectorState, Item, shows_value
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))
-from test_block_registry import RepeatBlock  # noqa: E402
+from tests.core.test_block_registry import RepeatBlock
 
 CANCEL = ("cancelled by Executor.cancel(); graph 'slow_turn' stopped before node 0 (its "
           "primitive then raised RemotePrimitiveError: the server cancelled 'rotate')")

@@ -12,11 +12,11 @@ import os
 import time
 
 import pytest
-from test_access_browser import CHROMIUM, LAUNCH_ARGS, Loop, _inspector
 
 from taig_core import Graph, save_graph
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot
 from taig_ros.tools.inspector.state import Item
+from tests.inspector.test_access_browser import CHROMIUM, LAUNCH_ARGS, Loop, _inspector
 
 if not os.access(CHROMIUM, os.X_OK):
     pytest.skip(f"{CHROMIUM} is not installed", allow_module_level=True)
@@ -309,13 +309,8 @@ def test_the_dialogue_panel_warns_without_a_manager_and_shows_the_robots_speech(
 
 
 def test_a_registered_block_draws_and_highlights_with_no_inspector_code(live):
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core"))
-    from test_block_registry import RepeatBlock  # deferred: the tests' own block kind
-
     from taig_core.blocks import register_block, unregister_block  # deferred: beside the block
+    from tests.core.test_block_registry import RepeatBlock  # deferred: the tests' own block
     register_block(RepeatBlock)
     try:
         g = Graph("repeater")

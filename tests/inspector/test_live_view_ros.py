@@ -7,7 +7,6 @@ import time
 import uuid
 
 import pytest
-from ros_fleet import next_domain_id
 
 pytestmark = pytest.mark.ros
 
@@ -24,9 +23,7 @@ def _wait_for(node, kind, want, timeout=20.0):
     raise AssertionError(f"no {kind} item as wanted within {timeout} s")
 
 
-def test_the_robots_speech_and_the_managers_presence_reach_the_view():
-    import rclpy
-    from rclpy.context import Context
+def test_the_robots_speech_and_the_managers_presence_reach_the_view(ros_context):
     from rclpy.node import Node
     from rclpy.parameter import Parameter
     from std_msgs.msg import String
@@ -35,8 +32,7 @@ def test_the_robots_speech_and_the_managers_presence_reach_the_view():
     from taig_ros.tools.inspector.ros_side import InspectorNode  # deferred: as above
 
     ns = f"/lv{uuid.uuid4().hex[:8]}"
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     inspector = stand_in = spin = None
     try:
         inspector = InspectorNode(context=context, parameter_overrides=[
@@ -64,4 +60,3 @@ def test_the_robots_speech_and_the_managers_presence_reach_the_view():
         for node in (inspector, stand_in):
             if node is not None:
                 node.destroy_node()
-        context.try_shutdown()

@@ -7,22 +7,18 @@ import threading
 import time
 
 import pytest
-from ros_fleet import next_domain_id
 
 from taig_ros.runtime import SpinThread
 
 pytestmark = pytest.mark.ros
 
 
-def test_spinning_survives_subscriptions_destroyed_from_another_thread():
-    import rclpy
-    from rclpy.context import Context
+def test_spinning_survives_subscriptions_destroyed_from_another_thread(ros_context):
     from rclpy.node import Node
     from rclpy.qos import QoSDurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     node = Node("spin_churn", context=context)
     latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
     pub = node.create_publisher(String, "churn", latched)
@@ -42,22 +38,18 @@ def test_spinning_survives_subscriptions_destroyed_from_another_thread():
     finally:
         spin.stop()
         node.destroy_node()
-        context.try_shutdown()
 
 
-def test_a_detached_callback_blocks_while_another_thread_spins_on():
+def test_a_detached_callback_blocks_while_another_thread_spins_on(ros_context):
     """runtime.detach: a callback hands the spinning on and may then block; later callbacks
     are served meanwhile (on a standby thread), by a relay that reuses its threads."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.node import Node
     from std_msgs.msg import String
 
     from taig_ros.runtime import detach
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     node = Node("relay", context=context)
     release = threading.Event()
     served: list[tuple[str, bool, threading.Thread]] = []
@@ -107,24 +99,20 @@ def test_a_detached_callback_blocks_while_another_thread_spins_on():
         release.set()
         spin.stop()
         node.destroy_node()
-        context.try_shutdown()
 
 
-def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread():
+def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread(ros_context):
     """runtime.wait_until on the spinning thread: the waiting callback spins the node, so the
     answer's callback runs on the same thread (no hand-off) and other callbacks (a timer) are
     served during the wait; a nested callback cannot detach; off the spinning thread it is a
     plain wait."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.node import Node
     from std_msgs.msg import String
 
     from taig_ros.runtime import detach, on_spinning_thread, wait_until
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     node = Node("waiter", context=context)
     group = ReentrantCallbackGroup()
     answered = threading.Event()
@@ -170,24 +158,20 @@ def test_a_callback_waiting_with_wait_until_gets_its_answer_on_its_own_thread():
     finally:
         spin.stop()
         node.destroy_node()
-        context.try_shutdown()
 
 
-def test_a_nested_callback_hands_its_work_to_another_relay_thread_and_a_full_relay_refuses():
+def test_a_nested_callback_hands_its_work_to_another_relay_thread_and_a_full_relay_refuses(ros_context):
     """runtime.run_detached: on the spinning thread the job runs right there, detached; from a
     nested callback (run while another waits in wait_until) it runs on another thread of the
     relay, two long jobs side by side; past max_threads a job is refused at once."""
-    import rclpy
     from rclpy.callback_groups import ReentrantCallbackGroup
-    from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from std_msgs.msg import String
 
     from taig_ros.runtime import Busy, Relay, on_spinning_thread, run_detached, wait_until
 
-    context = Context()
-    rclpy.init(context=context, domain_id=next_domain_id())
+    context = ros_context
     node = Node("handoff", context=context)
     group = ReentrantCallbackGroup()
     release = threading.Event()
@@ -246,7 +230,6 @@ def test_a_nested_callback_hands_its_work_to_another_relay_thread_and_a_full_rel
         release.set()
         relay.stop()
         node.destroy_node()
-        context.try_shutdown()
 
 
 def test_a_callback_of_an_executor_no_relay_spins_cannot_run_detached():
