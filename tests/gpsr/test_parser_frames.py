@@ -117,8 +117,8 @@ COMMANDS = [
      ["beacon"], {}),
     ("say the weather to charlie at the couch", "talk_nameplace",
      {"name": "charlie", "beacon": "couch"}, [], {"talk": "weather"}),
-    ("say hello to charlie at the couch", "talk_nameplace",
-     {"name": "charlie", "beacon": "couch"}, [], {"talk": "hello"}),
+    ("say howdy to charlie at the couch", "talk_nameplace",
+     {"name": "charlie", "beacon": "couch"}, [], {"talk": "howdy"}),
     ("say the time to zorro at the couch", "talk_nameplace",
      {"talk": "the time", "beacon": "couch"}, [], {"name": "zorro"}),
     # talkggpplace

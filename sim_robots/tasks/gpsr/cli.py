@@ -2,9 +2,14 @@
 
 ::
 
-    taig-gpsr parse --arena DIR [--frameset gpsr|yesno|names|questions] TEXT   # one JSON frame
+    taig-gpsr parse --arena DIR [--frameset F] TEXT   # one JSON frame (a sequence: its steps)
     taig-gpsr parse --arena DIR -                # one sentence per stdin line, one frame per line
     taig-gpsr generate --arena DIR -n N --seed S [--incomplete] [--frameset F]
+
+Framesets: ``gpsr`` (the thesis commands; also hears the current RoboCup@Home set),
+``robocup`` (the current set, chained commands included), ``yesno``, ``names``, ``questions``,
+and for ``parse`` also ``location``. The arena directory is in either format (the 2019 XML or
+the competition Markdown layout: :mod:`sim_robots.tasks.gpsr.language.arena`).
     taig-gpsr run --arena DIR --scenario FILE --commands FILE   # sim_robots.tasks.gpsr.run_cli
 
 Exit status: 0 when a frame (complete or incomplete) was found — always 0 in batch mode, which
@@ -23,7 +28,7 @@ from typing import Any
 from sim_robots.tasks.gpsr.language.arena import ArenaError, default_arena_dir, load_arena
 from sim_robots.tasks.gpsr.language.frames import FRAMESETS, frame_to_json
 from sim_robots.tasks.gpsr.language.generator import CommandGenerator
-from sim_robots.tasks.gpsr.language.parser import FrameParser
+from sim_robots.tasks.gpsr.language.parser import SERVED_FRAMESETS, FrameParser
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_NO_FRAME = 0, 2, 3
 
@@ -50,13 +55,18 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--arena", default=None, metavar="DIR",
-                        help=f"arena directory (default: {default_arena_dir()})")
-    common.add_argument("--frameset", default="gpsr", choices=list(FRAMESETS),
-                        help="the frames to match (default: gpsr, the commands)")
+                        help=f"arena directory, XML or competition layout (default: "
+                        f"{default_arena_dir()})")
     parse = sub.add_parser("parse", parents=[common], help="print the frame of TEXT")
+    parse.add_argument("--frameset", default="gpsr", choices=list(SERVED_FRAMESETS),
+                       help="the frames to match (default: gpsr, the commands of both sets; "
+                       "robocup: the current RoboCup@Home set; location: where a person is)")
     parse.add_argument("text", metavar="TEXT", help="the sentence, or - to read lines from stdin")
     generate = sub.add_parser("generate", parents=[common],
                               help="print random commands with their frames, as JSON lines")
+    generate.add_argument("--frameset", default="gpsr", choices=list(FRAMESETS),
+                          help="the commands to make (default: gpsr, the thesis set; robocup: "
+                          "the current RoboCup@Home set, chained commands included)")
     generate.add_argument("-n", type=int, default=10, help="how many (default 10)")
     generate.add_argument("--seed", type=int, default=None, help="random seed")
     generate.add_argument("--incomplete", action="store_true",

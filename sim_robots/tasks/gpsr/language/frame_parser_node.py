@@ -3,13 +3,15 @@
 Topics, relative to the node's namespace (:mod:`taig_interfaces_py.names`):
 
 ``speech/text`` (std_msgs/String, in)
-    a heard sentence; each one is answered with one frame.
+    a heard sentence; each one is answered with one frame, a chained command with one frame
+    per step, in order (all with the sentence as ``raw``; pronouns already bound).
 ``speech/frame`` (std_msgs/String, out)
     the :class:`taig_interfaces_py.Frame` envelope of that sentence in the current frameset.
     Text that matches nothing, or any input that cannot be parsed, gives a frame whose ``frame``
     is null; the node stays up.
 ``speech/frameset`` (std_msgs/String, in, latched)
-    switches the frameset (``gpsr``, ``yesno``, ``names``, ``questions``, ``location``), as
+    switches the frameset (``gpsr``, ``robocup``, ``yesno``, ``names``, ``questions``,
+    ``location``), as
     the thesis's ``begin_frame_listen "yesno"`` primitive does. An unknown name is logged and
     ignored.
 
@@ -109,12 +111,13 @@ class FrameParserNode:
     def _on_text(self, msg: Any) -> None:
         text = msg.data
         try:
-            frame = self.parser.parse(text, self.frameset)
+            steps = self.parser.steps(text, self.frameset)
         except Exception as exc:  # noqa: BLE001 - any input is answered, the node stays up
             self.node.get_logger().error(
                 f"parsing {short(text)} failed: {type(exc).__name__}: {exc}")
-            frame = null_frame(text if isinstance(text, str) else "")
-        publish(self._frames, frame)
+            steps = (null_frame(text if isinstance(text, str) else ""),)
+        for frame in steps:
+            publish(self._frames, frame)
 
     def close(self) -> None:
         """Nothing to release beyond the node's own entities."""

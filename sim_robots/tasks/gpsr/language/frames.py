@@ -7,6 +7,14 @@ parameter groups: a group is one parameter that may go under any of its keys (``
 ``category``), required unless marked optional. :func:`contract_problems` checks a frame against
 it: every required group is present in exactly one of ``parameters``, ``missing`` and
 ``unexpected``, optional groups at most once, and no other key appears.
+
+Two command sets: the thesis's (frameset ``gpsr``) and the current RoboCup@Home one (frameset
+``robocup``; the ``gpsr`` frameset hears it too). A single command is one Frame, as always. A
+chained command ("take a cup from the counter and deliver it to Robin in the bedroom") is a
+:class:`Sequence`: ``frame`` is ``"sequence"`` and ``steps`` the step frames in order, each a
+Frame of :data:`CONTRACT`. Pronouns bind by :func:`bind_steps`: a step whose frame has an
+object (person) group and names none takes the object (person) parameters of the nearest
+earlier step that has them ("it", "them", or nothing at all: "meet Mary and answer a question").
 """
 from __future__ import annotations
 
@@ -32,6 +40,11 @@ def _g(*keys: str, optional: bool = False) -> Group:
 
 OBJCAT = _g("object", "category")
 GPG = _g("gesture", "pose", "gender")
+PERSON_KEYS = ("name", "gesture", "pose", "gender", "clothes")
+"""The keys that say who a person is (what a pronoun "them" stands for)."""
+OBJECT_KEYS = ("object", "category")
+"""The keys that say what an object is (what a pronoun "it" stands for)."""
+PERSON = _g(*PERSON_KEYS)
 
 CONTRACT: dict[str, tuple[Group, ...]] = {
     "findobjcat": (OBJCAT, _g("room")),
@@ -57,6 +70,29 @@ CONTRACT: dict[str, tuple[Group, ...]] = {
     "guidenostart": (_g("name"), _g("destination")),
     "guidenoend": (_g("name"), _g("beacon")),
     "follow": (_g("name"), _g("beacon"), _g("destination", optional=True)),
+    # the current RoboCup@Home set (steps of a sequence and single commands)
+    "go": (_g("destination"),),
+    "find_person": (PERSON, _g("room", optional=True)),
+    "talk_person": (_g("talk"), PERSON, _g("room", optional=True)),
+    "answer": (PERSON,),
+    "follow_person": (PERSON, _g("beacon", "room", optional=True),
+                      _g("destination", optional=True)),
+    "guide_person": (PERSON, _g("beacon", optional=True), _g("destination")),
+    "meet_name": (_g("name"), _g("beacon", "room", optional=True)),
+    "find_obj": (OBJCAT, _g("room", optional=True)),
+    "take_obj": (OBJCAT, _g("placement", optional=True)),
+    "place_obj": (OBJCAT, _g("destination")),
+    "throw_obj": (OBJCAT,),
+    "deliver_me": (OBJCAT,),
+    "deliver_obj": (OBJCAT, _g("name", "gesture", "pose"), _g("room")),
+    "greet": (_g("name", "clothes"), _g("room", "beacon")),
+    "count_obj": (_g("category"), _g("placement")),
+    "count_people": (_g("gesture", "pose", "clothes"), _g("room")),
+    "tell_person_info": (_g("person_attr"), _g("beacon", "room")),
+    "tell_obj_property": (_g("obj_property"), _g("category", optional=True), _g("placement")),
+    "bring_me": (_g("object"), _g("placement")),
+    "tell_info_to_person": (_g("person_attr"), _g("beacon"), _g("destination")),
+    # dialogue
     "yes": (),
     "no": (),
     "name": (_g("name"),),
@@ -64,13 +100,82 @@ CONTRACT: dict[str, tuple[Group, ...]] = {
 }
 """Each frame's parameter groups."""
 
+_THESIS = tuple(CONTRACT)[:tuple(CONTRACT).index("follow") + 1]
+_CURRENT = tuple(CONTRACT)[len(_THESIS):tuple(CONTRACT).index("yes")]
 FRAMESETS: dict[str, tuple[str, ...]] = {
-    "gpsr": tuple(f for f in CONTRACT if f not in ("yes", "no", "name", "question")),
+    "gpsr": _THESIS,
+    "robocup": _CURRENT,
     "yesno": ("yes", "no"),
     "names": ("name",),
     "questions": ("question",),
 }
-"""Each frameset and its frames (the command frameset ``gpsr`` and the dialogue ones)."""
+"""Each frameset and its frames: the thesis commands (``gpsr``, which also hears the current
+set), the current RoboCup@Home commands and sequence steps (``robocup``), the dialogue ones."""
+SEQUENCE = "sequence"
+"""The ``frame`` of a chained command (:class:`Sequence`)."""
+
+
+@dataclass(frozen=True)
+class Sequence:
+    """A chained command: the step frames in order (see the module doc). It answers ``frame``,
+    ``raw``, ``incomplete``, ``missing`` and ``unexpected`` like a Frame (a step's missing and
+    unexpected keys, in order), so code that only reads a frame's name sees ``"sequence"``."""
+
+    raw: str
+    steps: tuple[Frame, ...]
+    frame: str = SEQUENCE
+
+    @property
+    def parameters(self) -> dict[str, str]:
+        """None of its own: the steps hold them."""
+        return {}
+
+    @property
+    def incomplete(self) -> bool:
+        return any(step.incomplete for step in self.steps)
+
+    @property
+    def missing(self) -> tuple[str, ...]:
+        return tuple(k for step in self.steps for k in step.missing)
+
+    @property
+    def unexpected(self) -> dict[str, str]:
+        return {k: v for step in self.steps for k, v in step.unexpected.items()}
+
+
+Command = Frame | Sequence
+"""What the parser makes of a command: one frame, or a sequence of them."""
+
+
+def _pronoun_group(frame: str | None, keys: tuple[str, ...]) -> Group | None:
+    """The group of ``frame`` a pronoun of ``keys`` (object or person) may fill, or None."""
+    return next((g for g in CONTRACT.get(frame or "", ()) if set(g.keys) <= set(keys)), None)
+
+
+def bind_steps(steps: list[Frame]) -> tuple[Frame, ...]:
+    """The steps with pronouns bound (see the module doc): a step whose frame takes an object
+    (person) and names none gets the object (person) keys of the nearest earlier step naming
+    one; what that step lacked (missing or unexpected), this one lists as missing, and with no
+    earlier step to take it from the group is missing."""
+    out: list[Frame] = []
+    for step in steps:
+        parameters, missing = dict(step.parameters), list(step.missing)
+        reported = {*step.parameters, *step.missing, *step.unexpected}
+        for keys in (OBJECT_KEYS, PERSON_KEYS):
+            group = _pronoun_group(step.frame, keys)
+            if group is None or reported & set(group.keys):
+                continue
+            earlier = next((e for e in reversed(out)
+                            if {*e.parameters, *e.missing, *e.unexpected} & set(keys)), None)
+            taken = [k for k in group.keys if earlier is not None and k in earlier.parameters]
+            if taken:
+                parameters.update({k: earlier.parameters[k] for k in taken})
+            elif not group.optional:
+                missing.append(group.keys[0])
+        out.append(Frame(frame=step.frame, raw=step.raw, parameters=parameters,
+                         incomplete=bool(missing or step.unexpected), missing=tuple(missing),
+                         unexpected=dict(step.unexpected)))
+    return tuple(out)
 
 
 def frameset_problem(name: object) -> str | None:
@@ -92,13 +197,23 @@ def null_frame(raw: str) -> Frame:
     return Frame(frame=None, raw=raw)
 
 
-def frame_to_json(frame: Frame) -> dict[str, Any]:
-    """The frame as the JSON object of the contract (what ``taig-gpsr`` prints)."""
+def frame_to_json(frame: Command) -> dict[str, Any]:
+    """The frame as the JSON object of the contract (what ``taig-gpsr`` prints); a sequence
+    is ``{"frame": "sequence", "raw": ..., "steps": [frame, ...]}``."""
+    if isinstance(frame, Sequence):
+        return {"frame": SEQUENCE, "raw": frame.raw,
+                "steps": [to_json(step) for step in frame.steps]}
     return to_json(frame)
 
 
-def contract_problems(frame: Frame) -> list[str]:
-    """What is wrong with ``frame`` under :data:`CONTRACT` (empty when it conforms)."""
+def contract_problems(frame: Command) -> list[str]:
+    """What is wrong with ``frame`` (each step of a sequence) under :data:`CONTRACT` (empty
+    when it conforms)."""
+    if isinstance(frame, Sequence):
+        if len(frame.steps) < 2:
+            return [f"a sequence has at least two steps, got {len(frame.steps)}"]
+        return [f"step {i + 1}: {p}" for i, step in enumerate(frame.steps)
+                for p in contract_problems(step)]
     if frame.frame is None:
         return []
     groups = CONTRACT.get(frame.frame)

@@ -33,9 +33,9 @@ from lark.grammar import NonTerminal, Rule
 from taig_interfaces_py import Frame
 
 from .arena import normalise
-from .frames import check_frameset, frame_to_json
-from .grammar import SLOTS, CommandGrammar
-from .vocabulary import DIALOGUE_CLASSES, singulars
+from .frames import SEQUENCE, Command, Sequence, bind_steps, check_frameset, frame_to_json
+from .grammar import CURRENT_SET_ENTRY, SLOTS, CommandGrammar
+from .vocabulary import CURRENT_CLASSES, DIALOGUE_CLASSES, singulars
 
 MAX_DEPTH = 40
 """Below this depth a recursive rule takes a non-recursive expansion."""
@@ -54,7 +54,16 @@ BARE_CLASSES = frozenset({"name", "talk", "question", "person_attr", "obj_proper
 PLACE_CLASSES = frozenset({"room", "location", "beacon", "placement"})
 """Classes whose phrases take "the"."""
 OBJECT_SLOTS = frozenset({"object", "objcat", "category"})
-PERSON_SLOTS = frozenset({"name", "known_name", "gpg", "gender_pose", "gesture"})
+PERSON_SLOTS = frozenset({"name", "known_name", "gpg", "gender_pose", "gesture", "gest_pose",
+                          "clothes"})
+THESIS_FRAMESETS = frozenset({"gpsr", "yesno", "names", "questions"})
+"""Framesets whose generated text must stay what it was before the current set existed: they
+never offer a phrase of :data:`~.vocabulary.CURRENT_CLASSES` as a wrong value."""
+FRAME_WEIGHTS = {SEQUENCE: 12}
+"""How much more often than another frame the current set's generator says a chained command
+(the official generator's mix is about three chains in five commands)."""
+PERSON_NOUNS = frozenset({"person", "persons", "people"})
+"""Words before which a slot's phrase is attributive (one word: "a waving person")."""
 PRONOUNS = {"male": "him", "female": "her"}
 _AN = re.compile(r"^(?:[aeiou]|hour|honest|honou?r|heir)")
 _NOT_AN = re.compile(r"^(?:eu|ewe|one\b|once|u[bcdfgklmnprstvz][aeiou])")
@@ -71,7 +80,7 @@ class GeneratedCommand:
     """A generated sentence and the frame it must parse to."""
 
     text: str
-    frame: Frame
+    frame: Command
 
     def to_json(self) -> dict[str, Any]:
         """``{"text": ..., "frame": {...}}`` (a line of ``taig-gpsr generate``)."""
@@ -84,6 +93,13 @@ class _Site:
 
     slot: str
     kind: str = "ok"
+
+
+@dataclass
+class _Step:
+    """The start of a step of a chained command, and the step's frame."""
+
+    frame: str
 
 
 @dataclass
@@ -133,7 +149,9 @@ class CommandGenerator:
         for cls, phrases in vocabulary.classes.items():
             for phrase in phrases:
                 self._classes_of.setdefault(phrase, set()).add(cls)
-        self._known_words = vocabulary.words() | grammar.template_words
+        self._vocabulary_words = vocabulary.words()
+        self._known_words = self._vocabulary_words | grammar.template_words
+        self._command_words: dict[str, set[str]] = {}
         self._words: dict[str, str] = {}
         self._wrong: dict[str, list[str]] = {}
         self._genders = {normalise(name): set(genders)
@@ -150,12 +168,19 @@ class CommandGenerator:
         place. Raises ValueError when the frameset (or frame) has no such command."""
         check_frameset(frameset)
         rules = self.grammar.rules(frameset)
-        frames = self.grammar.frames(frameset)
+        frames = self.grammar.commands(frameset)
         self._words = self.grammar.literals(frameset)
+        self._frameset = frameset
+        self._known_words = self._vocabulary_words | self._command_words_of(frameset)
         if frame is not None and frame not in frames:
             raise ValueError(f"frameset {frameset!r} has no frame {frame!r}")
         for _ in range(attempts):
-            name = frame or self.rng.choice(frames)
+            if frame is not None:
+                name = frame
+            elif frameset in THESIS_FRAMESETS:
+                name = self.rng.choice(frames)
+            else:  # chained commands as often as in the official generator's mix
+                name = self.rng.choices(frames, [FRAME_WEIGHTS.get(f, 1) for f in frames])[0]
             pieces = self._choose(frameset, rules, 0, name)
             if incomplete and not self._spoil(pieces):
                 continue
@@ -171,6 +196,15 @@ class CommandGenerator:
                       ) -> list[GeneratedCommand]:
         """``n`` commands (see :meth:`generate`)."""
         return [self.generate(frameset, incomplete) for _ in range(n)]
+
+    def _command_words_of(self, frameset: str) -> set[str]:
+        """The grammar words of ``frameset``; for a thesis frameset those of the thesis rules
+        only (what they were before the current set existed, so the output stays the same)."""
+        if frameset not in self._command_words:
+            self._command_words[frameset] = (
+                self.grammar.words(frameset, frozenset({CURRENT_SET_ENTRY}))
+                if frameset in THESIS_FRAMESETS else self.grammar.template_words)
+        return self._command_words[frameset]
 
     # --- walking the grammar ----------------------------------------------------------------
     def _expand(self, rule: Rule, rules: dict[str, list[Rule]], depth: int,
@@ -205,7 +239,10 @@ class CommandGenerator:
         plain = [r for r in keep if NonTerminal(name) not in r.expansion]
         if plain and (depth > MAX_DEPTH or self.rng.random() > RECURSION):
             keep = plain
-        pieces = self._expand(self.rng.choice(keep), rules, depth, target)
+        rule = self.rng.choice(keep)
+        pieces = self._expand(rule, rules, depth, target)
+        if rule.alias:  # a step of a sequence (rc_go: ... -> go)
+            pieces.insert(0, _Step(str(rule.alias)))
         if drops:
             slot = next(s.name[3:] for s in drops[0].expansion if s.name.startswith("no_"))
             return [_Droppable(slot, pieces)]
@@ -254,12 +291,16 @@ class CommandGenerator:
 
     def _wrong_phrases(self, slot: str) -> list[str]:
         """Phrases of classes ``slot`` does not accept, made of no command word."""
-        if slot not in self._wrong:
+        thesis = self._frameset in THESIS_FRAMESETS
+        key = f"{slot}/{thesis}"
+        if key not in self._wrong:
             accepted = {cls for cls, _key in SLOTS[slot].accepts} | DIALOGUE_CLASSES
-            self._wrong[slot] = sorted(
+            self._wrong[key] = sorted(
                 p for p, classes in self._classes_of.items()
-                if not classes & accepted and not set(p.split()) & self.grammar.template_words)
-        return self._wrong[slot]
+                if not classes & accepted
+                and not set(p.split()) & self._command_words_of(self._frameset)
+                and not (thesis and classes <= CURRENT_CLASSES))
+        return self._wrong[key]
 
     def _unknown_word(self) -> str:
         while True:
@@ -277,11 +318,15 @@ class CommandGenerator:
                 item = self._fill(item, _words(filled)[-2:], after)
             filled.append(item)
         words: list[str] = []
+        steps: list[tuple[str, dict[str, str], list[str], dict[str, str]]] = []
         parameters: dict[str, str] = {}
         missing: list[str] = []
         unexpected: dict[str, str] = {}
         for i, item in enumerate(filled):
-            if isinstance(item, str):
+            if isinstance(item, _Step):
+                parameters, missing, unexpected = {}, [], {}
+                steps.append((item.frame, parameters, missing, unexpected))
+            elif isinstance(item, str):
                 words.append(item)
             elif isinstance(item, _Agree):
                 words.append(self._agree(item.kind, filled, i))
@@ -299,6 +344,10 @@ class CommandGenerator:
                     parameters[item.key] = entry.value
                     parameters.update(entry.extra)
         text = self._dress(" ".join(w for w in words if w))
+        if name == SEQUENCE:
+            return GeneratedCommand(text, Sequence(text, bind_steps([
+                Frame(frame=f, raw=text, parameters=p, incomplete=bool(m or u), missing=tuple(m),
+                      unexpected=u) for f, p, m, u in steps])))
         return GeneratedCommand(text, Frame(
             frame=name, raw=text, parameters=parameters,
             incomplete=bool(missing or unexpected), missing=tuple(missing),
@@ -320,9 +369,9 @@ class CommandGenerator:
         usable = [(c, k) for c, k in SLOTS[site.slot].accepts if vocabulary.classes[c]]
         if not usable:
             raise LookupError(site.slot)
-        if PLURAL_CUES & set(before):
+        if PLURAL_CUES & set(before) or before == ["are", "wearing"]:
             place = "plural"
-        elif after == "person":
+        elif isinstance(after, str) and after in PERSON_NOUNS:
             place = "attributive"
         else:
             place = before[-1] if before and before[-1] in ("is", "are") else "plain"

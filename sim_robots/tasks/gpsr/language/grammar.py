@@ -80,6 +80,14 @@ SLOTS: dict[str, Slot] = {
     "person_attr": Slot((("person_attr", "person_attr"),), "person_attr", missing=False),
     "talk": Slot((("talk", "talk"),), "talk"),
     "question": Slot((("question", "question"),), "question", bad=False, missing=False),
+    # the current RoboCup@Home set
+    "place_dest": Slot((("location", "destination"), ("room", "destination")), "destination"),
+    "loc": Slot((("beacon", "beacon"),), "beacon"),
+    "loc_dest": Slot((("beacon", "destination"),), "destination"),
+    "room_dest": Slot((("room", "destination"),), "destination"),
+    "gest_pose": Slot((("gesture", "gesture"), ("pose", "pose")), "gesture"),
+    "clothes": Slot((("clothes", "clothes"),), "clothes"),
+    "person_info": Slot((("person_info", "person_attr"),), "person_attr", missing=False),
 }
 """Every parameter slot of the grammar."""
 
@@ -98,11 +106,14 @@ def _phrase_rule(phrase: str) -> str:
     return " ".join(f'"{w}"' for w in phrase.split())
 
 
+CURRENT_SET_ENTRY = "_lenient_robocup"
+"""The rule through which the ``gpsr`` frameset hears the current RoboCup@Home set."""
 MERGED_CLASSES: dict[str, frozenset[str] | None] = {
     "gpsr": None,
     "yesno": frozenset({"yes", "no"}),
     "names": frozenset({"name"}),
     "questions": frozenset({"question"}),
+    "robocup": None,
 }
 """The vocabulary classes each frameset's lexer reads as phrases (None: every class but the
 dialogue ones)."""
@@ -290,9 +301,31 @@ class CommandGrammar:
         return {t.name: t.pattern.value for t in self.parser(frameset).terminals
                 if t.pattern.type == "str"}
 
-    def frames(self, frameset: str) -> list[str]:
-        """The frames of ``frameset``, in grammar order: the named rules its start rule reaches
-        through inlined (``_``) rules only."""
+    def words(self, frameset: str, skip: frozenset[str] = frozenset()) -> set[str]:
+        """The literal words of the rules ``frameset``'s start rule reaches, not through a rule
+        of ``skip`` (the thesis set's words: skip ``_lenient_robocup``)."""
+        rules = self.rules(frameset)
+        literals = self.literals(frameset)
+        seen: set[str] = set()
+        out: set[str] = set()
+        todo = [frameset]
+        while todo:
+            name = todo.pop()
+            for rule in rules.get(name, ()):
+                for sym in rule.expansion:
+                    if sym.is_term:
+                        if sym.name in literals:
+                            out.add(literals[sym.name])
+                    elif sym.name not in seen and sym.name not in skip:
+                        seen.add(sym.name)
+                        todo.append(sym.name)
+        return out
+
+    def commands(self, frameset: str) -> list[str]:
+        """The commands of ``frameset`` the generator chooses from, in grammar order: the
+        named rules its start rule reaches through inlined (``_``) rules only, never through a
+        ``_lenient_`` one (so ``gpsr`` lists the thesis frames although it also hears the
+        current set). ``sequence`` is one of them in ``robocup``."""
         rules = self.rules(frameset)
         out: list[str] = []
         seen: set[str] = set()
@@ -300,7 +333,8 @@ class CommandGrammar:
         def visit(name: str) -> None:
             for rule in rules[name]:
                 for sym in rule.expansion:
-                    if not isinstance(sym, NonTerminal) or sym.name in seen:
+                    if (not isinstance(sym, NonTerminal) or sym.name in seen
+                            or sym.name.startswith("_lenient_")):
                         continue
                     seen.add(sym.name)
                     if sym.name.startswith("_"):
@@ -309,4 +343,32 @@ class CommandGrammar:
                         out.append(sym.name)
 
         visit(frameset)
+        return out
+
+    def frames(self, frameset: str) -> list[str]:
+        """The frames ``frameset`` yields, in grammar order: its :meth:`commands`, with each
+        ``sequence`` replaced by the frames of its steps (the aliases of the step rules)."""
+        rules = self.rules(frameset)
+        out: list[str] = []
+
+        def add(name: str) -> None:
+            if name not in out:
+                out.append(name)
+
+        def steps(name: str, seen: set[str]) -> None:
+            for rule in rules[name]:
+                if rule.alias:
+                    add(str(rule.alias))
+                    continue
+                for sym in rule.expansion:
+                    if (isinstance(sym, NonTerminal) and sym.name not in seen
+                            and not sym.name.startswith("_lenient_")):
+                        seen.add(sym.name)
+                        steps(sym.name, seen)
+
+        for name in self.commands(frameset):
+            if name == "sequence":
+                steps(name, {name})
+            else:
+                add(name)
         return out

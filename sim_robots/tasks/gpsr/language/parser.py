@@ -24,7 +24,7 @@ from lark.exceptions import LarkError
 from taig_interfaces_py import Frame
 
 from .arena import Arena, load_arena, normalise
-from .frames import FRAMESETS, check_frameset, null_frame
+from .frames import FRAMESETS, SEQUENCE, Command, Sequence, bind_steps, check_frameset, null_frame
 from .grammar import CommandGrammar
 from .location import LOCATION_FRAMESET, location_frame
 
@@ -64,8 +64,9 @@ class FrameParser:
         (:mod:`~sim_robots.tasks.gpsr.language.location`)."""
         return SERVED_FRAMESETS
 
-    def parse(self, text: str, frameset: str = "gpsr") -> Frame:
-        """The frame of ``text`` in ``frameset``; the null frame when nothing matches.
+    def parse(self, text: str, frameset: str = "gpsr") -> Command:
+        """The frame of ``text`` in ``frameset``; a :class:`~.frames.Sequence` of step frames
+        for a chained command; the null frame when nothing matches.
 
         Raises ValueError for an unknown frameset (text is never an error).
         """
@@ -83,8 +84,21 @@ class FrameParser:
                 return null_frame(text)
             return self._read(tree, words, text)
 
-    def _read(self, tree: Tree, words: str, raw: str) -> Frame:
+    def steps(self, text: str, frameset: str = "gpsr") -> tuple[Frame, ...]:
+        """The step frames of ``text``: one for a single command (the null frame when nothing
+        matches), each step for a chained one."""
+        command = self.parse(text, frameset)
+        return command.steps if isinstance(command, Sequence) else (command,)
+
+    def _read(self, tree: Tree, words: str, raw: str) -> Command:
         frame = next(child for child in tree.children if isinstance(child, Tree))
+        if frame.data == SEQUENCE:
+            steps = [self._read_frame(step, words, raw) for step in frame.children
+                     if isinstance(step, Tree)]
+            return Sequence(raw, bind_steps(steps))
+        return self._read_frame(frame, words, raw)
+
+    def _read_frame(self, frame: Tree, words: str, raw: str) -> Frame:
         parameters: dict[str, str] = {}
         missing: list[str] = []
         unexpected: dict[str, str] = {}

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-from .arena import Arena, ArenaError, normalise
+from .arena import Arena, ArenaError, Category, normalise
 
 _ES_ENDINGS = ("s", "x", "z", "ch", "sh")
 
@@ -70,10 +70,24 @@ def _objects(arena: Arena) -> Source:
         yield name, {name, obj.plural or _plural_of(name), *singulars(name)}, {}
 
 
+def _category_plural(cat: Category) -> str:
+    return _lower(cat.plural) if cat.plural else _plural_of(_lower(cat.name))
+
+
 def _categories(arena: Arena) -> Source:
     for cat in arena.categories:
         name = _lower(cat.name)
-        yield name, {name, _plural_of(name), *singulars(name)}, {}
+        yield name, {name, _category_plural(cat), *singulars(name)}, {}
+
+
+def _clothes_plurals(arena: Arena) -> dict[str, str]:
+    return {f"{_lower(colour)} {_lower(kind)}": f"{_lower(colour)} {_lower(kinds)}"
+            for colour in arena.colours for kind, kinds in arena.clothes.items()}
+
+
+def _clothes(arena: Arena) -> Source:
+    for one, many in _clothes_plurals(arena).items():
+        yield one, {one, many}, {}
 
 
 def _locations(flag: str | None) -> Callable[[Arena], Source]:
@@ -129,6 +143,8 @@ CLASSES: dict[str, Callable[[Arena], Source]] = {
     "person_attr": _table("person_attributes"),
     "obj_property": _plain("obj_properties"),
     "talk": _talk,
+    "clothes": _clothes,
+    "person_info": _table("person_info"),
     "question": _questions,
     "yes": _answers("yes"),
     "no": _answers("no"),
@@ -137,10 +153,13 @@ CLASSES: dict[str, Callable[[Arena], Source]] = {
 
 DIALOGUE_CLASSES = frozenset({"question", "yes", "no"})
 """Classes only the dialogue framesets use (never offered as a wrong value in a command)."""
+CURRENT_CLASSES = frozenset({"clothes", "person_info"})
+"""Classes only the current RoboCup@Home command set uses: the thesis set's generator never
+offers them as a wrong value, so its output stays what it was before they existed."""
 
 EXCLUSIVE: tuple[tuple[str, ...], ...] = (
     ("object", "category"),
-    ("gesture", "pose", "gender"),
+    ("gesture", "pose", "gender", "clothes"),
     ("room", "location"),
     ("yes", "no"),
 )
@@ -166,8 +185,9 @@ class Vocabulary:
         self.plural_of: dict[str, dict[str, str]] = {
             "object": {_lower(o.name): normalise(o.plural or _plural_of(_lower(o.name)))
                        for o in arena.objects},
-            "category": {_lower(c.name): normalise(_plural_of(_lower(c.name)))
+            "category": {_lower(c.name): normalise(_category_plural(c))
                          for c in arena.categories},
+            "clothes": {one: normalise(many) for one, many in _clothes_plurals(arena).items()},
         }
         """Each object's and category's plural phrase (``apple`` -> ``apples``; a name that
         is already plural, ``crackers``, is its own plural), for the generator."""
