@@ -463,7 +463,7 @@ class MemorySnapshot(Message):
 
 FRAME_PARAMETER_KEYS = frozenset({
     "object", "category", "room", "placement", "beacon", "destination", "name", "gesture",
-    "pose", "gender", "obj_property", "person_attr", "talk", "question"})
+    "pose", "gender", "obj_property", "person_attr", "talk", "question", "clothes"})
 """The parameter names a frame may use (in ``parameters``, ``missing`` and ``unexpected``)."""
 FRAME_ANSWER_KEY = "answer"
 """The extra parameter of the ``question`` frame only: the answer to the matched question."""
