@@ -4,6 +4,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -112,3 +113,38 @@ def test_a_reader_that_stops_reading_ends_the_output_quietly():
     proc.stdout.close()
     _, err = proc.communicate(timeout=120)
     assert (proc.returncode, err) == (0, b"")
+
+
+def test_parse_help_lists_every_frameset(capsys):
+    from sim_robots.tasks.gpsr.language.parser import SERVED_FRAMESETS
+
+    with pytest.raises(SystemExit) as info:
+        main(["parse", "--help"])
+    out = capsys.readouterr().out
+    assert info.value.code == 0
+    for frameset in SERVED_FRAMESETS:
+        assert re.search(rf"\b{frameset}\b", out), frameset
+    assert "location" in SERVED_FRAMESETS and "robocup" in SERVED_FRAMESETS
+
+
+def test_parse_a_chained_command_and_a_location(capsys):
+    code, out, _ = run(capsys, "parse", "meet Mary in the bedroom and answer her question")
+    data = json.loads(out)
+    assert code == 0 and data["frame"] == "sequence"
+    assert [(s["frame"], s["parameters"]) for s in data["steps"]] == [
+        ("meet_name", {"name": "mary", "room": "bedroom"}), ("answer", {"name": "mary"})]
+    code, out, _ = run(capsys, "parse", "--frameset", "location", "she is by the bed")
+    assert code == 0 and json.loads(out)["parameters"] == {"beacon": "bed"}
+
+
+def test_generate_the_current_set_in_a_markdown_arena(capsys):
+    from sim_robots.tasks.gpsr.language.arena import default_lists_dir
+
+    code, out, _ = run(capsys, "generate", "--frameset", "robocup", "--arena",
+                       str(default_lists_dir() / "arena_md"), "-n", "20", "--seed", "4")
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert code == 0 and len(lines) == 20
+    assert any(line["frame"]["frame"] == "sequence" for line in lines)
+    with pytest.raises(SystemExit) as info:  # location is a parse-only frameset
+        main(["generate", "--frameset", "location", "-n", "1"])
+    assert info.value.code == 2 and "invalid choice" in capsys.readouterr().err

@@ -119,6 +119,22 @@ def test_a_sentence_yields_its_frame(running):
     assert frame.unexpected == {"room": "bed"} and frame.incomplete
 
 
+def test_a_chained_command_yields_its_steps_in_order(running):
+    _supervisor, client = running
+    client.frameset.publish(client.String(data="gpsr"))
+    text = "take a cup from the counter and deliver it to Robin in the bedroom"
+    first = client.ask_until(text, "take_obj")
+    assert first is not None and first.parameters == {"object": "cup", "placement": "counter"}
+    deadline = time.monotonic() + WAIT
+    with client.cond:
+        client.cond.wait_for(lambda: sum(f.raw == text for f in client.frames) >= 2,
+                             max(0.0, deadline - time.monotonic()))
+        steps = [f for f in client.frames if f.raw == text][-2:]
+    assert [(f.frame, f.parameters) for f in steps] == [
+        ("take_obj", {"object": "cup", "placement": "counter"}),
+        ("deliver_obj", {"object": "cup", "name": "robin", "room": "bedroom"})]
+
+
 def test_frameset_switches_by_topic_and_by_parameter(running):
     supervisor, client = running
     client.frameset.publish(client.String(data="yesno"))

@@ -179,7 +179,7 @@ def _read_xml(path: Path, root_tag: str) -> StdET.Element:
     except defusedxml.DefusedXmlException as exc:
         raise ArenaError(f"{path}: refused unsafe XML ({type(exc).__name__}: {exc})") from exc
     except StdET.ParseError as exc:
-        raise ArenaError(f"{path}: not well-formed XML: {exc}") from exc
+        raise ArenaError(f"{path}: not well-formed XML ({exc})") from exc
     except OSError as exc:
         raise ArenaError(f"{path}: cannot read: {exc.strerror}") from exc
     if root.tag != root_tag:
