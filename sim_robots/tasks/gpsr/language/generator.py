@@ -34,7 +34,7 @@ from taig_interfaces_py import Frame
 
 from .arena import normalise
 from .frames import SEQUENCE, Command, Sequence, bind_steps, check_frameset, frame_to_json
-from .grammar import CURRENT_SET_ENTRY, SLOTS, CommandGrammar
+from .grammar import SLOTS, CommandGrammar
 from .vocabulary import CURRENT_CLASSES, DIALOGUE_CLASSES, singulars
 
 MAX_DEPTH = 40
@@ -198,11 +198,12 @@ class CommandGenerator:
         return [self.generate(frameset, incomplete) for _ in range(n)]
 
     def _command_words_of(self, frameset: str) -> set[str]:
-        """The grammar words of ``frameset``; for a thesis frameset those of the thesis rules
-        only (what they were before the current set existed, so the output stays the same)."""
+        """The grammar words of ``frameset``; for a thesis frameset those of the thesis
+        framesets only (what they were before the current set existed, so the output stays
+        the same)."""
         if frameset not in self._command_words:
             self._command_words[frameset] = (
-                self.grammar.words(frameset, frozenset({CURRENT_SET_ENTRY}))
+                {w for f in sorted(THESIS_FRAMESETS) for w in self.grammar.literals(f).values()}
                 if frameset in THESIS_FRAMESETS else self.grammar.template_words)
         return self._command_words[frameset]
 

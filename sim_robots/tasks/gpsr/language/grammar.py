@@ -106,8 +106,6 @@ def _phrase_rule(phrase: str) -> str:
     return " ".join(f'"{w}"' for w in phrase.split())
 
 
-CURRENT_SET_ENTRY = "_lenient_robocup"
-"""The rule through which the ``gpsr`` frameset hears the current RoboCup@Home set."""
 MERGED_CLASSES: dict[str, frozenset[str] | None] = {
     "gpsr": None,
     "yesno": frozenset({"yes", "no"}),
@@ -301,31 +299,10 @@ class CommandGrammar:
         return {t.name: t.pattern.value for t in self.parser(frameset).terminals
                 if t.pattern.type == "str"}
 
-    def words(self, frameset: str, skip: frozenset[str] = frozenset()) -> set[str]:
-        """The literal words of the rules ``frameset``'s start rule reaches, not through a rule
-        of ``skip`` (the thesis set's words: skip ``_lenient_robocup``)."""
-        rules = self.rules(frameset)
-        literals = self.literals(frameset)
-        seen: set[str] = set()
-        out: set[str] = set()
-        todo = [frameset]
-        while todo:
-            name = todo.pop()
-            for rule in rules.get(name, ()):
-                for sym in rule.expansion:
-                    if sym.is_term:
-                        if sym.name in literals:
-                            out.add(literals[sym.name])
-                    elif sym.name not in seen and sym.name not in skip:
-                        seen.add(sym.name)
-                        todo.append(sym.name)
-        return out
-
     def commands(self, frameset: str) -> list[str]:
         """The commands of ``frameset`` the generator chooses from, in grammar order: the
         named rules its start rule reaches through inlined (``_``) rules only, never through a
-        ``_lenient_`` one (so ``gpsr`` lists the thesis frames although it also hears the
-        current set). ``sequence`` is one of them in ``robocup``."""
+        ``_lenient_`` one. ``sequence`` is one of them in ``robocup``."""
         rules = self.rules(frameset)
         out: list[str] = []
         seen: set[str] = set()

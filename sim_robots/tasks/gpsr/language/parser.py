@@ -4,7 +4,14 @@ The text is normalised (:func:`~sim_robots.tasks.gpsr.language.arena.normalise`)
 start rule of the arena's :class:`~sim_robots.tasks.gpsr.language.grammar.CommandGrammar`, and the best
 derivation is read slot by slot: a value of the right class goes to ``parameters`` (as the
 arena spells it), a wrong or unknown one to ``unexpected``, an empty one to ``missing`` — in the
-order of the sentence. Text that no frame of the frameset fits gives the null frame.
+order of the sentence. Text that no frame of the frameset fits gives the null frame. A chained
+command gives a :class:`~sim_robots.tasks.gpsr.language.frames.Sequence` of its steps, pronouns
+bound (:func:`~sim_robots.tasks.gpsr.language.frames.bind_steps`).
+
+Two command sets, one frameset for the task: ``gpsr`` reads the thesis forms first; text they
+do not read completely is also read in ``robocup`` (the current RoboCup@Home set), and the
+reading with fewer errors wins (the thesis one on a tie). So a command of both sets keeps its
+thesis frame, and a complete thesis command costs one parse, as before.
 
 Garbage: Lark's Earley forest is a web of cycles, about a thousand objects a sentence, which
 only the cyclic collector frees. :meth:`FrameParser.parse` holds the collector off while Lark
@@ -30,8 +37,14 @@ from .location import LOCATION_FRAMESET, location_frame
 
 SERVED_FRAMESETS = (*FRAMESETS, LOCATION_FRAMESET)
 """Every frameset :meth:`FrameParser.parse` answers in: the grammar's and ``location``."""
+HEARS_CURRENT, CURRENT_FRAMESET = "gpsr", "robocup"
+"""The thesis command frameset also hears the current RoboCup@Home set (see the module doc)."""
 MAX_WORDS = 60
 """Longer text is not parsed (a spoken command is a sentence; Earley time grows with length)."""
+
+
+def _errors(command: Command) -> int:
+    return len(command.missing) + len(command.unexpected)
 
 
 @contextmanager
@@ -76,6 +89,16 @@ class FrameParser:
         words = normalise(text)
         if not words or words.count(" ") >= MAX_WORDS:
             return null_frame(text)
+        command = self._parse(frameset, words, text)
+        if frameset != HEARS_CURRENT or (command.frame is not None and not command.incomplete):
+            return command
+        current = self._parse(CURRENT_FRAMESET, words, text)
+        if current.frame is None or (command.frame is not None
+                                     and _errors(command) <= _errors(current)):
+            return command
+        return current
+
+    def _parse(self, frameset: str, words: str, text: str) -> Command:
         lark = self.grammar.parser(frameset)
         with _young_garbage():
             try:
