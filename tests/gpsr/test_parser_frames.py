@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from sim_robots.tasks.gpsr.language import CONTRACT, FRAMESETS, contract_problems
+from sim_robots.tasks.gpsr.language import CONTRACTS, FRAMESETS, contract_problems
 
 # (text, frame, parameters, missing, unexpected); frameset gpsr
 COMMANDS = [
@@ -353,7 +353,7 @@ def test_every_frame_has_complete_missing_and_unexpected_cases():
 def test_grammar_frames_are_the_contract(parser):
     for frameset, frames in FRAMESETS.items():
         assert parser.grammar.frames(frameset) == list(frames)
-    assert set(CONTRACT) == {f for frames in FRAMESETS.values() for f in frames}
+    assert set(CONTRACTS) == {f for frames in FRAMESETS.values() for f in frames}
 
 
 def test_every_slot_reports_under_a_contract_key(parser):

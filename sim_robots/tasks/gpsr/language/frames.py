@@ -2,8 +2,9 @@
 
 A frame is :class:`taig_interfaces_py.Frame`: ``frame`` (the command, or None when the text
 matched nothing), ``raw``, ``parameters``, ``incomplete``, ``missing`` and ``unexpected``.
-:data:`FRAMESETS` lists the frames of each frameset; :data:`CONTRACT` lists, for each frame, its
-parameter groups: a group is one parameter that may go under any of its keys (``object`` or
+:data:`FRAMESETS` lists the frames of each frameset; :data:`CONTRACTS` lists, for each frame, its
+parameter groups (:data:`CONTRACT` the thesis and dialogue ones, :data:`CURRENT_CONTRACT` the
+current set's): a group is one parameter that may go under any of its keys (``object`` or
 ``category``), required unless marked optional. :func:`contract_problems` checks a frame against
 it: every required group is present in exactly one of ``parameters``, ``missing`` and
 ``unexpected``, optional groups at most once, and no other key appears.
@@ -12,7 +13,7 @@ Two command sets: the thesis's (frameset ``gpsr``) and the current RoboCup@Home 
 ``robocup``; the ``gpsr`` frameset hears it too). A single command is one Frame, as always. A
 chained command ("take a cup from the counter and deliver it to Robin in the bedroom") is a
 :class:`Sequence`: ``frame`` is ``"sequence"`` and ``steps`` the step frames in order, each a
-Frame of :data:`CONTRACT`. Pronouns bind by :func:`bind_steps`: a step whose frame has an
+Frame of :data:`CONTRACTS`. Pronouns bind by :func:`bind_steps`: a step whose frame has an
 object (person) group and names none takes the object (person) parameters of the nearest
 earlier step that has them ("it", "them", or nothing at all: "meet Mary and answer a question").
 """
@@ -70,7 +71,15 @@ CONTRACT: dict[str, tuple[Group, ...]] = {
     "guidenostart": (_g("name"), _g("destination")),
     "guidenoend": (_g("name"), _g("beacon")),
     "follow": (_g("name"), _g("beacon"), _g("destination", optional=True)),
-    # the current RoboCup@Home set (steps of a sequence and single commands)
+    # dialogue
+    "yes": (),
+    "no": (),
+    "name": (_g("name"),),
+    "question": (_g("question"), _g("answer", optional=True)),
+}
+"""Each frame's parameter groups: the thesis set and the dialogue frames."""
+
+CURRENT_CONTRACT: dict[str, tuple[Group, ...]] = {
     "go": (_g("destination"),),
     "find_person": (PERSON, _g("room", optional=True)),
     "talk_person": (_g("talk"), PERSON, _g("room", optional=True)),
@@ -92,19 +101,16 @@ CONTRACT: dict[str, tuple[Group, ...]] = {
     "tell_obj_property": (_g("obj_property"), _g("category", optional=True), _g("placement")),
     "bring_me": (_g("object"), _g("placement")),
     "tell_info_to_person": (_g("person_attr"), _g("beacon"), _g("destination")),
-    # dialogue
-    "yes": (),
-    "no": (),
-    "name": (_g("name"),),
-    "question": (_g("question"), _g("answer", optional=True)),
 }
-"""Each frame's parameter groups."""
+"""Each frame's parameter groups in the current RoboCup@Home set (steps of a sequence and
+single commands); kept apart from :data:`CONTRACT` so code that serves the thesis frames can
+still list them alone."""
+CONTRACTS: dict[str, tuple[Group, ...]] = {**CONTRACT, **CURRENT_CONTRACT}
+"""Every frame's parameter groups (what :func:`contract_problems` checks)."""
 
-_THESIS = tuple(CONTRACT)[:tuple(CONTRACT).index("follow") + 1]
-_CURRENT = tuple(CONTRACT)[len(_THESIS):tuple(CONTRACT).index("yes")]
 FRAMESETS: dict[str, tuple[str, ...]] = {
-    "gpsr": _THESIS,
-    "robocup": _CURRENT,
+    "gpsr": tuple(f for f in CONTRACT if f not in ("yes", "no", "name", "question")),
+    "robocup": tuple(CURRENT_CONTRACT),
     "yesno": ("yes", "no"),
     "names": ("name",),
     "questions": ("question",),
@@ -149,7 +155,7 @@ Command = Frame | Sequence
 
 def _pronoun_group(frame: str | None, keys: tuple[str, ...]) -> Group | None:
     """The group of ``frame`` a pronoun of ``keys`` (object or person) may fill, or None."""
-    return next((g for g in CONTRACT.get(frame or "", ()) if set(g.keys) <= set(keys)), None)
+    return next((g for g in CONTRACTS.get(frame or "", ()) if set(g.keys) <= set(keys)), None)
 
 
 def bind_steps(steps: list[Frame]) -> tuple[Frame, ...]:
@@ -216,7 +222,7 @@ def contract_problems(frame: Command) -> list[str]:
                 for p in contract_problems(step)]
     if frame.frame is None:
         return []
-    groups = CONTRACT.get(frame.frame)
+    groups = CONTRACTS.get(frame.frame)
     if groups is None:
         return [f"unknown frame {frame.frame!r}"]
     reported = [*frame.parameters, *frame.missing, *frame.unexpected]
