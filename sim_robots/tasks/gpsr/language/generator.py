@@ -18,6 +18,13 @@ with its place: plural after "three", "many" or "count" ("three drinks"), one wo
 "person" ("a waving person", "a female person"), no pose as a plural noun ("how many boys").
 ``_lenient_`` rules (stacked politeness) are never said.
 
+Two command sets: ``gpsr`` (the thesis's) and ``robocup`` (the current RoboCup@Home set). A
+``robocup`` command may be a chained one: its expected frame is a
+:class:`~sim_robots.tasks.gpsr.language.frames.Sequence` of the steps (the aliased rules on the
+way), pronouns bound as the parser binds them. The thesis set's text is what it was before the
+current set existed (benchmarks compare against it): it offers no phrase of the current set's
+classes as a wrong value and counts only the thesis framesets' words as command words.
+
 Seeded: the same seed, arena and options give the same commands.
 """
 from __future__ import annotations

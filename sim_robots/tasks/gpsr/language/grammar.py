@@ -2,7 +2,10 @@
 
 :class:`CommandGrammar` appends to the template, for one arena, every slot rule
 (:data:`SLOTS`) and every vocabulary class (``v_<class>``), and builds one Lark Earley parser
-per frameset (the frameset is its start rule). The same object serves the parser
+per frameset (the frameset is its start rule): ``gpsr`` (the thesis commands), ``robocup`` (the
+current RoboCup@Home set, whose chained commands are ``sequence`` rules of steps, each step a
+rule aliased to its frame: ``rc_go: ... -> go``) and the dialogue ones. The same object serves
+the parser
 (:mod:`sim_robots.tasks.gpsr.language.parser`) and the generator (:mod:`sim_robots.tasks.gpsr.language.generator`), which
 walks the very rules the parser uses.
 
