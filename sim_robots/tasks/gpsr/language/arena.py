@@ -181,7 +181,7 @@ def _read_xml(path: Path, root_tag: str) -> StdET.Element:
     except StdET.ParseError as exc:
         raise ArenaError(f"{path}: not well-formed XML ({exc})") from exc
     except OSError as exc:
-        raise ArenaError(f"{path}: cannot read: {exc.strerror}") from exc
+        raise ArenaError(f"{path}: cannot read it ({exc.strerror})") from exc
     if root.tag != root_tag:
         raise ArenaError(f"{path}: the root element must be <{root_tag}>, got <{root.tag}>")
     return root
@@ -516,7 +516,7 @@ def _word_table(key: str) -> Callable[[Path, dict[str, Any]], dict[str, tuple[st
         out = {}
         for value, phrases in table.items():
             if not isinstance(value, str) or not normalise(value):
-                raise ArenaError(f"{path}: {key}: {value!r} is not a value name")
+                raise ArenaError(f"{path}: {value!r} under {key} is not a value name")
             out[value] = _phrases(path, phrases, f"{key}.{value}")
         _unique(path, f"{key} phrase", [p for ps in out.values() for p in ps])
         return out
