@@ -2,7 +2,10 @@
 
 :class:`CommandGrammar` appends to the template, for one arena, every slot rule
 (:data:`SLOTS`) and every vocabulary class (``v_<class>``), and builds one Lark Earley parser
-per frameset (the frameset is its start rule). The same object serves the parser
+per frameset (the frameset is its start rule): ``gpsr`` (the thesis commands), ``robocup`` (the
+current RoboCup@Home set, whose chained commands are ``sequence`` rules of steps, each step a
+rule aliased to its frame: ``rc_go: ... -> go``) and the dialogue ones. The same object serves
+the parser
 (:mod:`sim_robots.tasks.gpsr.language.parser`) and the generator (:mod:`sim_robots.tasks.gpsr.language.generator`), which
 walks the very rules the parser uses.
 
@@ -80,6 +83,14 @@ SLOTS: dict[str, Slot] = {
     "person_attr": Slot((("person_attr", "person_attr"),), "person_attr", missing=False),
     "talk": Slot((("talk", "talk"),), "talk"),
     "question": Slot((("question", "question"),), "question", bad=False, missing=False),
+    # the current RoboCup@Home set
+    "place_dest": Slot((("location", "destination"), ("room", "destination")), "destination"),
+    "loc": Slot((("beacon", "beacon"),), "beacon"),
+    "loc_dest": Slot((("beacon", "destination"),), "destination"),
+    "room_dest": Slot((("room", "destination"),), "destination"),
+    "gest_pose": Slot((("gesture", "gesture"), ("pose", "pose")), "gesture"),
+    "clothes": Slot((("clothes", "clothes"),), "clothes"),
+    "person_info": Slot((("person_info", "person_attr"),), "person_attr", missing=False),
 }
 """Every parameter slot of the grammar."""
 
@@ -103,6 +114,7 @@ MERGED_CLASSES: dict[str, frozenset[str] | None] = {
     "yesno": frozenset({"yes", "no"}),
     "names": frozenset({"name"}),
     "questions": frozenset({"question"}),
+    "robocup": None,
 }
 """The vocabulary classes each frameset's lexer reads as phrases (None: every class but the
 dialogue ones)."""
@@ -290,9 +302,10 @@ class CommandGrammar:
         return {t.name: t.pattern.value for t in self.parser(frameset).terminals
                 if t.pattern.type == "str"}
 
-    def frames(self, frameset: str) -> list[str]:
-        """The frames of ``frameset``, in grammar order: the named rules its start rule reaches
-        through inlined (``_``) rules only."""
+    def commands(self, frameset: str) -> list[str]:
+        """The commands of ``frameset`` the generator chooses from, in grammar order: the
+        named rules its start rule reaches through inlined (``_``) rules only, never through a
+        ``_lenient_`` one. ``sequence`` is one of them in ``robocup``."""
         rules = self.rules(frameset)
         out: list[str] = []
         seen: set[str] = set()
@@ -300,7 +313,8 @@ class CommandGrammar:
         def visit(name: str) -> None:
             for rule in rules[name]:
                 for sym in rule.expansion:
-                    if not isinstance(sym, NonTerminal) or sym.name in seen:
+                    if (not isinstance(sym, NonTerminal) or sym.name in seen
+                            or sym.name.startswith("_lenient_")):
                         continue
                     seen.add(sym.name)
                     if sym.name.startswith("_"):
@@ -309,4 +323,32 @@ class CommandGrammar:
                         out.append(sym.name)
 
         visit(frameset)
+        return out
+
+    def frames(self, frameset: str) -> list[str]:
+        """The frames ``frameset`` yields, in grammar order: its :meth:`commands`, with each
+        ``sequence`` replaced by the frames of its steps (the aliases of the step rules)."""
+        rules = self.rules(frameset)
+        out: list[str] = []
+
+        def add(name: str) -> None:
+            if name not in out:
+                out.append(name)
+
+        def steps(name: str, seen: set[str]) -> None:
+            for rule in rules[name]:
+                if rule.alias:
+                    add(str(rule.alias))
+                    continue
+                for sym in rule.expansion:
+                    if (isinstance(sym, NonTerminal) and sym.name not in seen
+                            and not sym.name.startswith("_lenient_")):
+                        seen.add(sym.name)
+                        steps(sym.name, seen)
+
+        for name in self.commands(frameset):
+            if name == "sequence":
+                steps(name, {name})
+            else:
+                add(name)
         return out
