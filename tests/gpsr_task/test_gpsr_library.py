@@ -78,9 +78,9 @@ def test_every_command_frame_has_a_subtask_row():
             assert set(ALIASES.get(spec, (spec,))) & keys or spec in FALLBACKS, (frame, spec)
 
 
-def test_every_command_frame_but_follow_has_a_thesis_graph(store):
-    without = {f for f in FRAMESETS["gpsr"] if not store.exists(f)}
-    assert without == {"follow"}
+def test_every_command_frame_has_a_graph_follow_ours(store):
+    assert {f for f in FRAMESETS["gpsr"] if not store.exists(f)} == set()
+    assert not (THESIS / "follow.listing").exists()  # the thesis prints no follow listing
 
 
 def test_frame_titles_come_from_the_manifest():

@@ -55,10 +55,12 @@ def _f(frame_name, **parameters):
     # the negative of each rule above
     (_f("countgp", room="living room", pose="sitting"),
      ["I have found 2 people who are sitting in the living room."], False),
-    (_f("find_threecat", category="fruit", room="kitchen"),
-     ["I found 2 fruits at the kitchen in total. The task is done."], True),
-    (_f("find_threecat", category="fruit", room="kitchen"),
-     ["I found 3 fruits at the kitchen in total. The task is done."], False),
+    (_f("find_threecat", category="fruit", room="kitchen"),  # names the three (both there)
+     ["I found 2 fruits (apple and orange) at the kitchen in total. The task is done."], True),
+    (_f("find_threecat", category="fruit", room="kitchen"),  # a count names none
+     ["I found 2 fruits at the kitchen in total. The task is done."], False),
+    (_f("find_threecat", category="fruit", room="kitchen"),  # one named is not there
+     ["I found 3 fruits (apple, orange and coke) at the kitchen in total."], False),
     (_f("find_person_attr", room="bedroom", gesture="waving"),
      ["I found a person waving in the bedroom. The task is done."], False),
     (_f("find_person_attr", room="bedroom", gesture="waving"),
@@ -191,7 +193,7 @@ def test_guide_without_a_destination_is_not_scored():
     verdict = judge(_f("guidenoend", name="robin", beacon="couch"), [], TRUTH, TRUTH)
     assert not verdict.scored and "destination" in verdict.why
     verdict = judge(_f("follow", name="robin", beacon="couch"), [], TRUTH, TRUTH)
-    assert not verdict.scored
+    assert verdict.scored and not verdict.success and "did not move" in verdict.why
 
 
 def test_talk_without_answers_in_the_truth_is_not_scored():
@@ -211,12 +213,13 @@ def test_every_frame_of_the_generator_has_a_rule_or_a_reason(arena):
         assert judge(_f(name), [], TRUTH, TRUTH).why == why
 
 
-def test_unscored_frames_say_why():
+def test_unserved_commands_are_scored_as_failed_and_say_why():
     incomplete = Frame(frame="findobjcat", raw="", parameters={"object": "apple"},
                        incomplete=True, missing=("room",))
     verdict = judge(incomplete, [], TRUTH, TRUTH)
-    assert not verdict.scored and "incomplete" in verdict.why
-    assert not judge(Frame(frame=None, raw="sing a song"), [], TRUTH, TRUTH).scored
+    assert verdict.scored and not verdict.success and "incomplete" in verdict.why
+    verdict = judge(Frame(frame=None, raw="sing a song"), [], TRUTH, TRUTH)
+    assert verdict.scored and not verdict.success and "not understood" in verdict.why
 
 
 def test_truth_is_read_from_the_house(arena, house_map):

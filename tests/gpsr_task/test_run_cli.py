@@ -39,7 +39,8 @@ def test_run_prints_one_json_result_per_command(tmp_path, capsys):
     assert "I found the pear in the kitchen. The task is done." in found["said"]
     assert unknown["frame"]["frame"] is None
     assert (unknown["subtask_graph"], unknown["outcome"]) == ("gpsr_not_served", "not served")
-    assert not unknown["score"]["scored"]
+    assert unknown["score"]["scored"] and not unknown["score"]["success"]  # not served: failed
+    assert "not understood" in unknown["score"]["why"]
 
 
 def test_a_stuck_command_is_stopped_and_the_next_is_served(tmp_path, capsys):

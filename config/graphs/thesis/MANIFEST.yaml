@@ -6,6 +6,8 @@
 # lost and that were rebuilt from sibling listings (their strings are ours, not the thesis's).
 # Strings keep the thesis's wording; repairs = the typos repaired because they change what the
 # robot says or read badly (unfilled templates, split or swapped letters), each as printed -> here.
+# spoken: what the robot's words get when spoken, after the listings' strings (not a change of a
+# file: sim_robots/tasks/gpsr/words.py and primitives.fill_template apply it to every graph).
 listings:
   - listing: "4.2"
     title: "TAIG for GPSR"
@@ -25,6 +27,8 @@ listings:
     complete: true
     repairs:
       - "The node say ``I see a person here. Excuse me, the person wearing a %s ...'' is say_with_args: as printed the robot said its five %s aloud (the say_args queued then, shirt, object, placement, name and beacon, fit them)."
+      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
+      - "``at the %s. but I couldn't'' -> ``at the %s, but I couldn't'' (a sentence broken at a full stop before ``but''; issue 23)"
     primitives: [approach_obj, begin_qframe_listen, button_is_pressed, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info, set_say_args_deliver_obj_from]
     conditions: [button_is_pressed, catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -74,6 +78,7 @@ listings:
     repairs:
       - "``I am looking for %. I am in %s now.'' -> ``I am looking for %s. I am in %s now.'' (the thesis's unfilled template: the object was never said and the place took its argument)"
       - "``helpl'' -> ``help'', ``teh'' -> ``the'', ``wehre'' -> ``where''"
+      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -136,6 +141,7 @@ listings:
     complete: true
     repairs:
       - "``brining'' -> ``bringing'', ``ehlp'' -> ``help'', ``Thank ou'' -> ``Thank you''"
+      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [begin_frame_listen, find_person_in_place, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args, set_helper_info]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
@@ -149,6 +155,7 @@ listings:
     complete: true
     repairs:
       - "``tha tno one'' -> ``that no one''"
+      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
   - listing: "E.12"
@@ -185,6 +192,8 @@ listings:
     nodes: 40
     halt_condition: false
     complete: true
+    repairs:
+      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, get_obj_loc, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -197,6 +206,7 @@ listings:
     complete: true
     repairs:
       - "``find % and deliver the %s and the %s'' -> ``find %s and deliver the %s at the %s'' (the thesis's unfilled template)"
+      - "``the task is done. Thank you'' -> ``The task is done. Thank you'' (a sentence spoken without its capital; issue 23)"
     primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
@@ -241,6 +251,7 @@ listings:
     complete: true
     repairs:
       - "``i will go back'' -> ``I will go back''"
+      - "``I did not find %s and the %s'' -> ``I did not find %s at the %s'' (the name and the beacon fill it: ``and'' for ``at''; issue 23)"
     primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
     conditions: [frame_heard, person_found, positive_response]
     notes:
@@ -258,3 +269,9 @@ listings:
     notes:
       - "find_any_person is printed without arguments here (elsewhere [None, None])."
 not_transcribed: []
+spoken:
+  - "A gesture or pose said to the person addressed agrees with them: ``You must be %s'' (deliverobjgesture, deliverobjname, guide, deliverobjfrom) filled with ``raising their left arm'' says ``You must be raising your left arm'' (their -> your, them -> you, they -> you)."
+  - "``a'' before a filled word starting with a vowel is ``an'': ``wearing a %s shirt'' with orange says ``wearing an orange shirt''."
+  - "``I have found %s who are %s'' (countgp) with one person says ``I have found 1 person who is ...''."
+  - "Plurals come from the arena's data (an object's plural attribute), keep a name already plural or uncountable (``crackers'', ``drinks'', ``cutlery''), else the usual English rule: count_objcat's ``I have found %s %s'' never says ``crackerses''."
+  - "find_threecat (E.13) names the objects it found: its count's %s is filled ``3 drinks (coke, water and milk)''."

@@ -7,7 +7,10 @@ the robot's other questions at the start (``operator_replies``, e.g. where a per
 token stops it before it starts); a scan sees everything in the robot's room. Whoever the robot
 listens to answers at once: the operator at the start position, else the first person in the
 room (a person scripted ``answers=False`` never answers; ``helpful=False`` says no). A person
-who says yes follows the robot on its next move (guided, or carrying the object).
+who says yes follows the robot on its next move (guided, or carrying the object) — unless
+the robot asked to follow *them* (:data:`LEAD_ME`, "I will follow you"): then they walk to the
+place the robot named last (:func:`named_place`), and :meth:`FakeWorld.track_person` takes the
+robot along behind them.
 
 Carrying (the thesis's robot cannot pick things up; people carry for it): whoever says yes to
 the robot takes up the object the robot named since it last listened (:func:`named_object`) —
@@ -41,6 +44,8 @@ OPERATOR = "operator"
 """The holder name of the operator (who has no body in the house)."""
 HAND_OVER = ("take it from my", "take the object from my")
 """What the robot says (normalised) to ask the person it is with to take what was brought."""
+LEAD_ME = ("i will follow you",)
+"""What the robot says (normalised) to ask the person it addresses to walk ahead of it."""
 OPERATOR_OBJECT = "the operator's object"
 """The object the operator hands over for "take this object from me" (``placeobj``)."""
 
@@ -56,6 +61,26 @@ def named_object(arena: Arena, words: Iterable[str]) -> str | None:
         if found:
             return max(found, key=lambda f: (f[0] + len(f[1]), len(f[1])))[1]
     return None
+
+
+def named_place(arena: Arena, words: Iterable[str]) -> str | None:
+    """The room or map location the robot named last in ``words`` (the longest name at that
+    place), or None: where a person asked to lead walks to."""
+    names = sorted([*(loc.name for loc in arena.locations), *arena.rooms], key=len,
+                   reverse=True)
+    for text in reversed(list(words)):
+        padded = f" {normalise(text)} "
+        found = [(padded.rfind(f" {normalise(n)} "), n) for n in names]
+        found = [(at, n) for at, n in found if at >= 0]
+        if found:
+            return max(found, key=lambda f: (f[0] + len(f[1]), len(f[1])))[1]
+    return None
+
+
+def asked_to_lead(words: Iterable[str]) -> bool:
+    """True when the robot, in ``words``, asked the person it addresses to walk ahead
+    (:data:`LEAD_ME`)."""
+    return any(phrase in normalise(text) for text in words for phrase in LEAD_ME)
 
 
 @dataclass
@@ -132,6 +157,8 @@ class FakeWorld:
     on_say: Callable[[str], None] | None = None
     held: dict[str, str] = field(default_factory=dict)
     """object -> who holds it (a person's name or :data:`OPERATOR`)."""
+    leaders: dict[str, str] = field(default_factory=dict)
+    """person -> where they walk, the robot following them (:data:`LEAD_ME`)."""
     operator_follows: bool = False
     operator_at: str = START
     """Where the operator is (they follow the robot when they agreed to help)."""
@@ -270,6 +297,23 @@ class FakeWorld:
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         return not (token is not None and token.cancelled)
 
+    def track_person(self, person: SeenPerson, keep: float, *,
+                     token: CancelToken | None) -> SeenPerson | None:
+        """The person keyed ``person.key`` walks where they agreed to lead the robot (a person
+        who did not stands where they are), the robot behind them; None when they are not in
+        the robot's room (out of sight) or the token fired."""
+        who = next((q for q in self.people if q.name == person.key), None)
+        if (token is not None and token.cancelled) or who is None \
+                or self._room_of(who.location) != self.current_room():
+            return None
+        goal = self.leaders.pop(who.name, None)
+        if goal is not None:
+            self.followers.append(who)  # they walk ahead; where they stop, the robot is too
+            if not self.go_to(goal, token=token):
+                return None
+        return SeenPerson(who.gender, who.pose, who.gesture, who.shirt_colour, who.position,
+                          who.location, key=who.name)
+
     def point_at(self, position: Position) -> None:
         self.pointed.append(position)
 
@@ -322,7 +366,12 @@ class FakeWorld:
         if person is None:
             return None
         if person.follows(frameset):
-            self.followers.append(person)
+            words = self.said[self._asked_from:]
+            goal = named_place(self.arena, words) if asked_to_lead(words) else None
+            if goal is not None:
+                self.leaders[person.name] = goal
+            else:
+                self.followers.append(person)
         return person.answer(frameset)
 
     def present(self) -> Iterable[FakePerson]:

@@ -18,7 +18,12 @@ from typing import Any
 from sim_robots.tasks.gpsr import primitives as p
 from sim_robots.tasks.gpsr.language.arena import Arena
 from sim_robots.tasks.gpsr.memory import GpsrMemory
-from sim_robots.tasks.gpsr.store import LayeredStore, gpsr_store, thesis_graphs_dir
+from sim_robots.tasks.gpsr.store import (
+    LayeredStore,
+    gpsr_store,
+    task_graphs_dir,
+    thesis_graphs_dir,
+)
 from sim_robots.tasks.gpsr.world_api import GpsrWorld
 from taig_core import ActionPrimitive, BasePrimitiveLibrary, ConditionalPrimitive
 from taig_core.safe_yaml import read_yaml_file
@@ -50,6 +55,9 @@ ACTIONS: tuple[Row, ...] = (
     ("get_obj_loc", p.get_obj_loc, "Get Object Location",
      "Look up the default location of the object (or category) and make it the next place to "
      "go to"),
+    ("follow_person", p.follow_person, "Follow Person",
+     "Follow the person found last, tracking them in the camera and keeping a distance, "
+     "until they stop; note whether they stopped at the subtask's destination"),
     ("go_to_location", p.go_to_location, "Go To Location",
      "Go to the Location specified by the string passed as argument. If string is None, go to "
      "a location specified in memory."),
@@ -130,6 +138,8 @@ CONDITIONS: tuple[Row, ...] = (
     ("is_report_name", p.is_report_name, "Report Name", "Is Pepper to report a person's name?"),
     ("person_found", p.person_found, "Is Person Found",
      "has a person been found in the most recent search"),
+    ("person_followed", p.person_followed, "Person Followed",
+     "Did the person followed last stop at the destination of the subtask?"),
     ("person_of_interest_found", p.person_of_interest_found, "Found Person of Interest",
      "Has recent search populated persons_of_interest in memory (ie because they have a "
      "certain attribute)"),
@@ -149,9 +159,11 @@ SPELLING_ALIASES: dict[str, str] = {
 E.12, 4.3) where Appendix F names the primitive otherwise; Appendix F spells the last. Each
 alias is the same primitive under that id, so every graph runs as printed."""
 
-NOT_IN_APPENDIX_F = frozenset({"get_obj_loc", "is_cat", "button_is_pressed"})
-"""Primitives the listings use that Appendix F does not list (their names and descriptions,
-except Figure 4.5's ``button_is_pressed``, are ours)."""
+NOT_IN_APPENDIX_F = frozenset({"get_obj_loc", "is_cat", "button_is_pressed", "follow_person",
+                               "person_followed"})
+"""Primitives that Appendix F does not list (their names and descriptions, except Figure 4.5's
+``button_is_pressed``, are ours): three the listings use, and the two of our own follow graph
+(``config/gpsr/graphs/follow.yaml``; the thesis prints no follow listing)."""
 
 _TITLE = re.compile(r'TAIG for "(?P<title>[^"]+)"')
 
@@ -162,7 +174,7 @@ def frame_titles(thesis_dir: str | Path) -> dict[str, str]:
     manifest = read_yaml_file(Path(thesis_dir) / "MANIFEST.yaml")  # GraphFormatError if bad
     titles = {}
     for entry in manifest["listings"]:
-        found = _TITLE.search(entry["title"])
+        found = _TITLE.search(entry.get("title", ""))
         if found is not None:
             words = found.group("title").rstrip(".")
             titles[Path(entry["file"]).stem] = "to " + words[0].lower() + words[1:]
@@ -191,6 +203,13 @@ def _with_aliases(rows: tuple[Row, ...]) -> list[Row]:
 
 def gpsr_memory(world: GpsrWorld, arena: Arena, store: LayeredStore | None = None) -> GpsrMemory:
     """A GPSR memory over ``world``, finding subtask graphs in ``store`` (default:
-    :func:`gpsr_store`) and saying the tasks' titles from the thesis MANIFEST."""
+    :func:`gpsr_store`) and saying the tasks' titles from the MANIFESTs (the thesis's, then
+    the task's own graphs')."""
     return GpsrMemory(world, arena, store if store is not None else gpsr_store(),
-                      frame_titles(thesis_graphs_dir()))
+                      gpsr_titles())
+
+
+def gpsr_titles() -> dict[str, str]:
+    """Every subtask graph's task in words: the thesis listings' titles, and our own graphs'
+    (``config/gpsr/graphs/MANIFEST.yaml``)."""
+    return {**frame_titles(task_graphs_dir()), **frame_titles(thesis_graphs_dir())}

@@ -66,6 +66,8 @@ class GpsrMemory(BaseMemory):
         self.learned_name: str | None = None
         self.human_attr: str | None = None
         self.answer: str | None = None
+        self.followed: bool = False
+        """Whether the last person followed (``follow_person``) stopped where the command said."""
         self.buttons: tuple[str, ...] = ()
 
     def memory_name(self) -> str:
@@ -100,4 +102,5 @@ class GpsrMemory(BaseMemory):
         self.helper = self.extreme = None
         self.count = None
         self.learned_name = self.human_attr = self.answer = None
+        self.followed = False
         self.clear_queued_ig()

@@ -11,7 +11,9 @@ template is filled from and the places ``go_to_location None`` visits in turn. A
 is a frame key or an alias of :data:`ALIASES` (``objcat`` = ``object`` or ``category``).
 
 ``say_with_args`` fills each ``%s`` / ``%d`` from ``memory.say_args`` in order (a ``%`` followed
-by anything else is printed as it stands); a template wanting
+by anything else is printed as it stands; a phrase said to the person addressed, "You must be
+%s", agrees: "raising your left arm"); everything said passes
+:func:`~sim_robots.tasks.gpsr.words.spoken` (``an orange shirt``); a template wanting
 more arguments than are queued is an error naming both. A place the map does not know (the
 thesis's E.3 sends the robot to ``The task is done.``) is said aloud and the robot stays put.
 
@@ -28,8 +30,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
-from sim_robots.tasks.gpsr.language.vocabulary import plural
 from sim_robots.tasks.gpsr.memory import GpsrMemory, Subtask
+from sim_robots.tasks.gpsr.words import ADDRESSING, addressed, count_words, forms, spoken
 from sim_robots.tasks.gpsr.world_api import Scan, SeenObject, SeenPerson
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
@@ -40,10 +42,11 @@ ALIASES: dict[str, tuple[str, ...]] = {
     "genderpose": ("gender", "pose"),
     "where": ("beacon", "room"),
     "place": ("placement", "room"),
+    "goal": ("destination",),
 }
 """Parameter specs that stand for whichever of several frame keys the frame carries."""
 
-FALLBACKS: dict[str, str] = {"object": "object", "category": "objects"}
+FALLBACKS: dict[str, str] = {"object": "object", "category": "objects", "goal": "destination"}
 """What a template says for an optional parameter the command left out."""
 
 SUBTASKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -69,7 +72,7 @@ SUBTASKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "guidenothing": (("name",), ()),
     "guidenostart": (("name", "destination"), ("destination",)),
     "guidenoend": (("name", "beacon"), ("beacon",)),
-    "follow": (("name", "beacon", "destination"), ("beacon", "destination")),
+    "follow": (("name", "beacon", "goal"), ("beacon", "destination")),
 }
 """Each command frame: (say-argument specs, destination specs)."""
 
@@ -122,8 +125,7 @@ def _matches(obj: SeenObject, target: str | None) -> bool:
     if target is None:
         return True
     key = normalise(target)
-    return key in (normalise(obj.name), normalise(obj.category), normalise(plural(obj.name)),
-                   normalise(plural(obj.category)))
+    return key in {normalise(f) for f in (*forms(obj.name), *forms(obj.category))}
 
 
 def _here(memory: GpsrMemory, scan: Scan) -> list[SeenObject]:
@@ -208,25 +210,30 @@ def _person_has(person: SeenPerson, value: str | None) -> bool:
                    normalise(person.gesture or ""), normalise(person.shirt_colour))
 
 
-def _count_words(n: int, singular: str) -> str:
-    return f"{n} {singular if n == 1 else plural(singular)}"
 
 
 # --- speech and frames -------------------------------------------------------------------------
 def say(memory: GpsrMemory, text: Any = "") -> None:
-    """Say ``text``."""
-    memory.said.append(str(text))
-    memory.world.say(str(text))
+    """Say ``text`` (its agreement slips fixed, :func:`~sim_robots.tasks.gpsr.words.spoken`)."""
+    text = spoken(str(text))
+    memory.said.append(text)
+    memory.world.say(text)
 
 
 def fill_template(template: str, args: Sequence[Any]) -> str:
-    """``template`` with each ``%s``/``%d`` replaced by the next of ``args``."""
+    """``template`` with each ``%s``/``%d`` replaced by the next of ``args``; one said to the
+    person addressed ("You must be %s") in the second person
+    (:func:`~sim_robots.tasks.gpsr.words.addressed`)."""
     wanted = len(_PLACEHOLDER.findall(template))
     if wanted > len(args):
         raise GpsrTaskError(f"say_with_args {template!r} needs {wanted} argument(s), memory has "
                             f"{len(args)}: {list(args)!r}")
     values = iter(args)
-    return _PLACEHOLDER.sub(lambda _m: str(next(values)), template)
+
+    def fill(match: re.Match) -> str:
+        value = str(next(values))
+        return addressed(value) if ADDRESSING.search(template[:match.start()]) else value
+    return _PLACEHOLDER.sub(fill, template)
 
 
 def say_with_args(memory: GpsrMemory, template: Any) -> None:
@@ -479,10 +486,25 @@ def count_objcats(memory: GpsrMemory, objcat: Any = None, *,
     target = _target(memory, objcat)
     scan = _search(memory, token)
     found = [o for o in _here(memory, scan) if _matches(o, target)]
+    named = NAMED_COUNT.get(memory.subtask.frame if memory.subtask else "")
+    if named is not None:  # find three: keep and name (at most) three of them
+        found = found[:named]
     memory.found_objects = found
     memory.count = len(found)
     what = target or "object"
-    memory.say_args = [len(found), what if len(found) == 1 else plural(what), _where(memory, scan)]
+    words = count_words(len(found), what, memory.arena).split(" ", 1)[1]
+    if named is not None and found:
+        words += f" ({_and([o.name for o in found])})"
+    memory.say_args = [len(found), words, _where(memory, scan)]
+
+
+NAMED_COUNT = {"find_threecat": 3}
+"""Count frames that find (at most) so many objects and name them (per frame)."""
+
+
+def _and(items: Sequence[str]) -> str:
+    """``a``, ``a and b``, ``a, b and c``."""
+    return items[0] if len(items) == 1 else f"{', '.join(items[:-1])} and {items[-1]}"
 
 
 def search_extreme_objcat(memory: GpsrMemory, prop: Any = None, objcat: Any = None, *,
@@ -552,8 +574,49 @@ def count_ppl_with_attr(memory: GpsrMemory, value: Any = None, *,
     wanted = str(value) if value is not None else _param(memory.subtask, "genderpose")
     scan = _look_for_people(memory, wanted, token, everyone=True)
     memory.count = len(memory.persons_of_interest)
-    memory.say_args = [_count_words(memory.count, "person").replace("persons", "people"),
-                       wanted, _where(memory, scan)]
+    memory.say_args = [count_words(memory.count, "person"), wanted, _where(memory, scan)]
+
+
+FOLLOW_DISTANCE = 1.0
+"""How far (m) the robot keeps behind a person it follows."""
+
+
+def _room_of(memory: GpsrMemory, place: str) -> str:
+    """The room of a map location, or ``place`` itself (a room)."""
+    location = memory.arena.location(place)
+    return location.room if location is not None else place
+
+
+def follow_person(memory: GpsrMemory, _which: Any = None, *,
+                  token: CancelToken | None = None) -> None:
+    """Follow the person found last (tracking them with the camera, :data:`FOLLOW_DISTANCE`
+    behind) until they stop; the subtask's next destination is where they should stop.
+    Queue say_args (name, where they started, where they stopped)."""
+    subtask = memory.subtask
+    if not memory.found_people:
+        raise GpsrTaskError("follow_person: no person has been found to follow")
+    person = (memory.persons_of_interest or memory.found_people)[0]
+    goal = None
+    if subtask is not None and subtask.next_destination < len(subtask.destinations):
+        goal = subtask.destinations[subtask.next_destination]
+        subtask.next_destination += 1
+    start = _where(memory)
+    ended = memory.world.track_person(person, FOLLOW_DISTANCE, token=token)
+    room = memory.world.current_room()
+    memory.followed = ended is not None and (goal is None or (
+        normalise(ended.location or "") == normalise(goal)
+        or normalise(room) == normalise(_room_of(memory, goal))))
+    if memory.followed and goal is not None:
+        memory.place = goal
+    else:
+        memory.place = ended.location if ended is not None and ended.location else None
+    memory.say_args = [_param(subtask, "name") or "the person", start,
+                       goal if memory.followed and goal else _where(memory)]
+
+
+def person_followed(memory: GpsrMemory) -> bool:
+    """True when the person followed last stopped where the command said they would go."""
+    return memory.followed
 
 
 def set_helper_info(memory: GpsrMemory) -> None:

@@ -14,8 +14,9 @@ as it was when the command was given and after it (:class:`Truth`, taken by
   in the hands of the person named (of a person with the gesture in the room)?
 - *place* (``placeobj``, ``takeplaceobj``): did the object (the operator's own, for
   ``placeobj``) end on the destination?
-- *count* (``count_objcat``, ``find_threecat``, ``countgp``): is the number it reported the
-  number there?
+- *count* (``count_objcat``, ``countgp``): is the number it reported the number there?
+- *three* (``find_threecat``): did it name three objects of the category that are there (all
+  of them when fewer are), and none that is not?
 - *extreme* (``findobjcatextreme``, ``findthreecatextreme``): did it name the object(s) with
   the property, by the map's sizes and masses (ties count either way)?
 - *person* (``find_person_attr``): did it say it found a person with the attribute exactly when
@@ -25,14 +26,19 @@ as it was when the command was given and after it (:class:`Truth`, taken by
 - *talk* (``talk_nameplace``, ``talkggpplace``): did it say the talk phrase's answer
   (talk.yaml at the command's time; numbers masked, the clock moves) exactly when the person
   was there?
-- *guide* (``guide``, ``guidenostart``, ``guidenoend``, ``guidenothing``, ``follow``): did the
-  person named — not just anyone at the beacon — end in the destination's room? The operator
-  answers a ``guidenoend`` or ``guidenothing`` robot's questions; the caller puts those answers
-  in the frame it judges, else the command is not scored.
+- *guide* (``guide``, ``guidenostart``, ``guidenoend``, ``guidenothing``): did the person
+  named — not just anyone at the beacon — move, and end at the destination (in its room)? The
+  operator answers a ``guidenoend`` or ``guidenothing`` robot's questions; the caller puts
+  those answers in the frame it judges, else the command is not scored.
+- *follow* (``follow``): did the person named move and end at the destination (with none
+  given: anywhere else), and did the robot not say it lost them?
 
 Wherever the thing or person was not where the command said, the right report is that the
-robot could not find it. A frame without a rule is listed in :data:`NOT_SCORED` with the
-reason; a rule can also find a command unscorable (the why says what is missing). Design: the
+robot could not find it. A command the robot did not serve — not understood, incomplete,
+or answered with "I will wait for the next command" (the not-served graph) — is scored as
+failed, the why saying which (:func:`unserved`). A frame without
+a rule is listed in :data:`NOT_SCORED` with the reason; a rule can also find a command
+unscorable (the why says what is missing). Design: the
 referee reads the robot's words and the simulator's bodies (and what people hold), never the
 robot's memory, as a human referee would.
 """
@@ -45,8 +51,8 @@ from datetime import datetime
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR
 from sim_robots.tasks.gpsr.language.arena import normalise
-from sim_robots.tasks.gpsr.language.vocabulary import plural
 from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, EXTREME_COUNT, EXTREMES
+from sim_robots.tasks.gpsr.words import forms
 from sim_robots.tasks.gpsr.world_api import SeenObject
 from taig_interfaces_py import Frame
 
@@ -150,8 +156,7 @@ def _at(truth: Truth, where: str) -> list[str]:
 
 def _is(truth: Truth, obj: str, target: str) -> bool:
     key = normalise(target)
-    return key in {normalise(obj), normalise(plural(obj)), normalise(truth.categories[obj]),
-                   normalise(plural(truth.categories[obj]))}
+    return key in {normalise(f) for f in (*forms(obj), *forms(truth.categories[obj]))}
 
 
 def _claims_found(said: Sequence[str]) -> bool | None:
@@ -405,22 +410,58 @@ def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Out
         f"{told or 'no name'}"
 
 
-def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
-    """guide, guidenostart, guidenoend, guidenothing, follow: the person named, where the
-    command (or the operator) said they were, ended in the destination's room. Not there: the
-    robot said it could not find them."""
+def _three(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Outcome:
+    """find_threecat: the robot's report (its last line saying "found") names three objects of
+    the category that are there — all of them when fewer are — and no other object."""
     params = frame.parameters
-    if not params.get("destination"):
+    category = _target(params)
+    where = params.get("room") or params.get("placement") or ""
+    there = sorted(o for o in _at(truth, where) if _is(truth, o, category))
+    want = min(3, len(there))
+    report = next((line for line in reversed(said) if "found" in line.lower()), "")
+    told = _named_in(report, sorted(truth.categories))
+    wrong = [o for o in told if o not in there]
+    what = f"three {category} in the {where}: {there or 'none'} there"
+    if want == 0:
+        claim = _claims_found(said)
+        ok = not told and (claim is False or _last_number(said) == 0)
+        return ok, f"{what}; robot said {report or 'nothing'!r}"
+    ok = len(told) == want and not wrong
+    return ok, f"{what}, {want} to name; robot named {told or 'none'}" + (
+        f" ({', '.join(wrong)} not there)" if wrong else "")
+
+
+def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
+    """guide, guidenostart, guidenoend, guidenothing: the person named, where the command (or
+    the operator) said they were, moved and ended at the destination (in its room); follow
+    also with no destination (they moved), and the robot did not say it lost them. Not
+    there: the robot said it could not find them."""
+    params = frame.parameters
+    following = frame.frame == "follow"
+    if not params.get("destination") and not following:
         return None, "no destination to check (the operator's answer was not given)"
     q = _the_person(before, params["name"])
     beacon = params.get("beacon")
     if not _is_at(q, beacon):
         return _reported_missing(said, f"{params['name']} was not at {beacon or 'any place'}")
-    goal = normalise(_room(before, params["destination"]))
     moved = _the_person(after, params["name"])
-    ok = moved is not None and normalise(moved.room) == goal
-    return ok, f"{q.name} was at the {q.location}; after: in the " \
-        f"{moved.room if moved else '?'} (goal: the {goal})"
+    went = moved is not None and (moved.location, moved.room) != (q.location, q.room)
+    ended = f"after: at the {moved.location} in the {moved.room}" if moved else "after: gone"
+    if not went:
+        return False, f"{q.name} was at the {q.location} and did not move ({ended}); " \
+            f"nobody was {'followed' if following else 'guided'}"
+    goal = params.get("destination")
+    if goal is not None and normalise(_room(before, goal)) != normalise(moved.room):
+        return False, f"{q.name} was at the {q.location}; {ended} (goal: the {goal})"
+    lost = next((line for line in said if any(w in line.lower() for w in _LOST)), None)
+    if following and lost is not None:
+        return False, f"{q.name} went from the {q.location}; {ended}; but the robot said " \
+            f"{lost!r}"
+    return True, f"{q.name} was at the {q.location}; {ended} (goal: the {goal or 'anywhere'})"
+
+
+_LOST = ("i lost", "could not follow", "cannot follow")
+"""What a robot says when it did not follow a person all the way."""
 
 
 def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> Outcome:
@@ -432,7 +473,7 @@ def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> 
 Rule = Callable[[Frame, Sequence[str], Truth, Truth], Outcome]
 RULES: dict[str, Rule] = {
     "findobjcat": _find, "retrieveobjfrom": _bring, "retrieveobj": _bring,
-    "count_objcat": _count, "find_threecat": _count, "countgp": _count,
+    "count_objcat": _count, "find_threecat": _three, "countgp": _count,
     "findobjcatextreme": _extreme, "findthreecatextreme": _extreme,
     "find_person_attr": _person, "ngpperson": _attribute, "nameperson": _name,
     "deliverobjfrom": _deliver, "deliverobjname": _deliver, "deliverobjgesture": _deliver,
@@ -449,11 +490,32 @@ NOT_SCORED: dict[str, str] = {}
 in :data:`RULES` or here; ``tests/gpsr_task/test_referee.py`` checks it)."""
 
 
+NOT_SERVED_SAYS = "i will wait for the next command"
+"""What the robot says (lower case) of a command it does not serve (``gpsr_not_served``)."""
+
+
+def unserved(frame: Frame, said: Sequence[str]) -> str | None:
+    """Why the robot did not serve the command (not understood, incomplete, refused in words),
+    or None when it served it (or never took it: every rule then finds it failed, for nothing
+    changed and nothing was said)."""
+    if frame.frame is None:
+        return "not served: the command was not understood (no task matches it)"
+    if frame.incomplete:
+        gaps = [*frame.missing, *frame.unexpected]
+        return f"not served: the command was incomplete (missing or unexpected: " \
+            f"{', '.join(gaps) or 'parts'})"
+    refusal = next((line for line in said if NOT_SERVED_SAYS in line.lower()), None)
+    if refusal is not None:
+        return f"not served: the robot said {refusal!r}"
+    return None
+
+
 def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Verdict:
     """The verdict on one command (see the module doc)."""
     name = frame.frame
-    if name is None or frame.incomplete:
-        return Verdict(name, False, False, "the command was not understood or incomplete")
+    why = unserved(frame, said)
+    if why is not None:
+        return Verdict(name, True, False, why)
     rule = RULES.get(name)
     if rule is None:
         why = NOT_SCORED.get(name, f"no referee rule for {name!r}")

@@ -22,10 +22,10 @@ from typing import Any
 
 from sim_robots.tasks.gpsr.house_map import load_house_map
 from sim_robots.tasks.gpsr.language.arena import load_arena
-from sim_robots.tasks.gpsr.library import frame_titles
+from sim_robots.tasks.gpsr.library import gpsr_titles
 from sim_robots.tasks.gpsr.memory import GpsrMemory
 from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
-from sim_robots.tasks.gpsr.store import gpsr_store, thesis_graphs_dir
+from sim_robots.tasks.gpsr.store import gpsr_store
 from taig_core import SetupContext, TaigError
 
 
@@ -50,7 +50,7 @@ class GpsrRosMemory(GpsrMemory):
         self.arena = load_arena(arena_dir or None)
         house_map = load_house_map(self.arena, map_path or None)
         self.store = gpsr_store()
-        self.frame_titles = frame_titles(thesis_graphs_dir())
+        self.frame_titles = gpsr_titles()
         self.world = RosGpsrWorld(node, self.arena, house_map,
                                   callback_group=ReentrantCallbackGroup())
         context.logger.info(f"GPSR memory: arena {self.arena.directory}, map {house_map.path}")

@@ -17,7 +17,13 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
 - talking: ``say`` publishes on ``speech``; ``listen`` sets the frame parser's frameset on
   ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on (``location``
   too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`);
-- the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``).
+- the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``);
+- following a person: ``track_person`` keeps the person in the ``camera/detections`` frames
+  (the sighting nearest to the last one, within :data:`TRACK_GATE`), drives along the trail of
+  their sightings and stops :data:`~sim_robots.tasks.gpsr.primitives.FOLLOW_DISTANCE`-like
+  ``keep`` m short of them (the trail, not a straight line: they walked through the doors);
+  out of sight, it goes to where they were seen last and looks around; done when they stood
+  still in sight :data:`STILL_FOR` s, lost when unseen :data:`LOST_AFTER` s.
 
 Threads: the callbacks only store what arrived and notify one condition; every wait happens on
 the caller's thread (a primitive's), has a timeout, and returns when the cancel token fires.
@@ -58,6 +64,26 @@ SCAN_TURN = 0.8
 SETTLE = 0.5
 """Sim seconds the detector gets after a scan's turn, so the last heading is seen too (and
 after a head command, before its frames count)."""
+
+
+TRACK_GATE = 0.6
+"""Metres a followed person may be off their last sighting and still be the same person (plus
+:data:`PERSON_SPEED` for every second since it)."""
+PERSON_SPEED = 1.0
+"""The fastest a followed person walks, m/s (sim time): how far the gate grows while unseen."""
+START_WAIT = 6.0
+"""Sim seconds a follow waits for the person to set off before a standing one counts as
+stopped."""
+TRAIL_STEP = 0.15
+"""A sighting this far (m) from the last trail point is a new one (the person walked)."""
+STILL_FOR = 2.0
+"""Sim seconds a followed person stands still (in sight) before the follow ends."""
+IN_SIGHT = 0.6
+"""Sim seconds since the last sighting within which a followed person counts as in sight."""
+LOST_AFTER = 8.0
+"""Sim seconds without a sighting after which a followed person is lost."""
+FOLLOW_BUDGET = 240.0
+"""Sim seconds a follow may take at most."""
 
 
 def yaw_of(q: Any) -> float:
@@ -133,6 +159,7 @@ class RosGpsrWorld:
         self._odom_seq = 0
         self._room = house_map.start_room
         self._scan_frames: list[Detections] | None = None
+        self._track_frames: list[Detections] | None = None
         self._scan_since = 0.0
         self._listening: tuple[str, Callable[[Frame], None]] | None = None
         self._shown: tuple[str, ...] = ()
@@ -197,6 +224,8 @@ class RosGpsrWorld:
         with self._cond:
             if self._scan_frames is not None and msg.stamp >= self._scan_since:
                 self._scan_frames.append(msg)
+            if self._track_frames is not None:
+                self._track_frames.append(msg)
 
     def _on_button(self, msg: Any) -> None:
         label = msg.data.strip()
@@ -367,6 +396,74 @@ class RosGpsrWorld:
             f"scan in the {room} at ({got[0][0]:.2f}, {got[0][1]:.2f}): {len(frames)} detector "
             f"frames; objects {[o.name for o in scan.objects]}, people {people}")
         return scan
+
+    def track_person(self, person: SeenPerson, keep: float, *,
+                     token: CancelToken | None) -> SeenPerson | None:
+        if keep <= 0:
+            raise ValueError(f"track_person: keep must be positive, got {keep}")
+        got = self._next_odom(-1, token)
+        if got is None:
+            return None
+        trail = [tuple(person.position[:2])]
+        last: Any = None
+        seen_at = still_since = started = None
+        seen, walked = got[2], False
+        with self._cond:
+            self._track_frames = []
+        try:
+            with self._woken_by(token):
+                while True:
+                    got = self._next_odom(seen, token)
+                    if got is None:
+                        return None
+                    pose, stamp, seen = got
+                    started = stamp if started is None else started
+                    seen_at = stamp if seen_at is None else seen_at
+                    still_since = stamp if still_since is None else still_since
+                    if stamp - started > FOLLOW_BUDGET or stamp - seen_at > LOST_AFTER:
+                        self.node.get_logger().warning(
+                            f"lost the person followed near {trail[-1]}")
+                        return None
+                    with self._cond:
+                        frames, self._track_frames = self._track_frames or [], []
+                    for frame in frames:
+                        here = last.position[:2] if last is not None else trail[-1]
+                        sighting = min(((math.dist(q.position[:2], here), q)
+                                        for q in frame.people), default=None,
+                                       key=lambda d: d[0])
+                        gate = TRACK_GATE + PERSON_SPEED * max(0.0, frame.stamp - seen_at)
+                        if sighting is None or sighting[0] > gate:
+                            continue
+                        last, seen_at = sighting[1], max(seen_at, frame.stamp)
+                        if math.dist(last.position[:2], trail[-1]) >= TRAIL_STEP:
+                            trail.append(tuple(last.position[:2]))
+                            still_since, walked = stamp, True
+                    ahead = math.dist(pose[:2], trail[-1])
+                    in_sight = stamp - seen_at <= IN_SIGHT
+                    if last is not None and in_sight and stamp - still_since >= STILL_FOR \
+                            and (walked or stamp - started >= START_WAIT) \
+                            and ahead <= keep + 0.5:
+                        x, y, _ = last.position
+                        self.trace.append(pose[:2])
+                        self.node.get_logger().info(
+                            f"followed a person {len(trail)} trail points to ({x:.2f}, "
+                            f"{y:.2f}); they stood still {STILL_FOR} s")
+                        return SeenPerson(last.gender, last.pose, last.gesture,
+                                          last.shirt_colour, last.position,
+                                          beacon_near(self.map, x, y), key=last.key)
+                    while len(trail) > 1 and math.dist(pose[:2], trail[0]) < 2 * ARRIVED:
+                        trail.pop(0)
+                    self.trace.append(pose[:2])
+                    if not in_sight and ahead <= 2 * ARRIVED:  # where last seen: look around
+                        self._send(0.0, SCAN_TURN)
+                    elif in_sight and ahead <= keep:  # close enough: face them and wait
+                        self._send(0.0, twist_towards(pose, trail[-1])[1])
+                    else:
+                        self._send(*twist_towards(pose, trail[0], max_speed=MAX_SPEED))
+        finally:
+            self._stop_base()
+            with self._cond:
+                self._track_frames = None
 
     def _look(self, pitch: float) -> None:
         self._gesture.publish(self._string(data=json.dumps({"gesture": "head",

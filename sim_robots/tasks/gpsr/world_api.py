@@ -8,7 +8,7 @@ and :class:`SeenPerson` records, with the attributes a detector can read (never 
 name: that is learned by asking).
 
 Design: one narrow protocol of robot abilities (speak, listen, move, scan, point, arms, head,
-tablet buttons), each long one taking the cancel token. It offers no ground truth: the
+tablet buttons, following a person), each long one taking the cancel token. It offers no ground truth: the
 referee reads that, the robot must not.
 """
 from __future__ import annotations
@@ -87,6 +87,13 @@ class GpsrWorld(Protocol):
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         """Drive up to ``position`` (an object in front of it); False when it could not."""
+
+    def track_person(self, person: SeenPerson, keep: float, *,
+                     token: CancelToken | None) -> SeenPerson | None:
+        """Follow ``person`` (as last seen) with the camera while they walk, staying about
+        ``keep`` m behind them, until they stand still; then what the camera sees of them
+        there (their ``location``: the beacon they stopped near). None when they were lost
+        from sight, or the token fired."""
 
     def point_at(self, position: Position) -> None:
         """Point an arm at ``position``."""

@@ -3,6 +3,8 @@ whether the robot is at the designated start (where the operator answers it).
 
 Followers are kinematic: each tick they are put :data:`FOLLOW_BEHIND` m behind the robot. The
 operator (:data:`~sim_robots.tasks.gpsr.fake_world.OPERATOR`) may follow too; they have no body.
+A person the robot asked to lead (:func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`)
+walks a planned path to the place named, :data:`WALK_SPEED` m/s, the robot following them.
 """
 from __future__ import annotations
 
@@ -10,11 +12,13 @@ import math
 from collections.abc import Collection
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR
-from sim_robots.tasks.gpsr.navigation import STAND_OFF
+from sim_robots.tasks.gpsr.navigation import STAND_OFF, NavigationError, Planner
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 
 FOLLOW_BEHIND = 0.7
 """How far behind the robot a follower walks, m."""
+WALK_SPEED = 0.35
+"""How fast (m/s, sim time) a person who leads the robot walks."""
 START_REACH = 1.0
 """Within this distance (m) of the map's start pose the robot is at the designated start, where
 the operator (not a person of the house) answers it."""
@@ -30,14 +34,50 @@ class Followers:
         when they began to."""
         self.operator_room: str | None = None
         """Where the operator is when not at the start (they followed the robot there)."""
+        self.leading: dict[str, list[tuple[float, float]]] = {}
+        """Who walks ahead of the robot, with the rest of their path."""
+        self._planner: Planner | None = None
 
     def behind(self) -> tuple[float, float]:
         """Where a follower walks: :data:`FOLLOW_BEHIND` m behind the robot."""
         x, y, yaw = self.state.robot.pose
         return (x - FOLLOW_BEHIND * math.cos(yaw), y - FOLLOW_BEHIND * math.sin(yaw))
 
+    def lead(self, name: str, place: str) -> None:
+        """``name`` walks to ``place`` from now on (a path planned on the map), the robot
+        following; a place with no path is logged and they stay."""
+        with self.state.lock:
+            house = self.state.house
+            if self._planner is None:
+                self._planner = Planner(house.map)
+            x, y, _ = house.position(house.body_of("person", name))
+            try:
+                self.leading[name] = self._planner.path_to((x, y), place)[1:]
+            except NavigationError as exc:
+                self.state.logger.warning(f"{name} cannot walk to {place}: {exc}")
+                return
+            self.state.logger.info(f"{name} walks to {place}, the robot following")
+
+    def _walk(self) -> None:
+        """Move the people who lead one tick along their paths (lock held)."""
+        house, step = self.state.house, WALK_SPEED * self.state.dt
+        for name, path in list(self.leading.items()):
+            body = house.body_of("person", name)
+            x, y, _ = house.position(body)
+            while path and math.dist((x, y), path[0]) <= step:
+                x, y = path.pop(0)
+            if path:
+                d = math.dist((x, y), path[0])
+                x, y = x + (path[0][0] - x) * step / d, y + (path[0][1] - y) * step / d
+            house.move_body(body, (x, y))
+            if not path:
+                del self.leading[name]
+                self.state.logger.info(f"{name} stops walking")
+
     def on_tick(self) -> None:
-        """Put the followers behind the robot (lock held)."""
+        """Walk the people who lead; put the followers behind the robot (lock held)."""
+        if self.leading:
+            self._walk()
         if not self.who:
             return
         house, behind = self.state.house, self.behind()

@@ -42,7 +42,14 @@ import time
 from typing import Any
 
 from sim_robots.tasks.gpsr import topics
-from sim_robots.tasks.gpsr.fake_world import HAND_OVER, OPERATOR, FakePerson, named_object
+from sim_robots.tasks.gpsr.fake_world import (
+    HAND_OVER,
+    OPERATOR,
+    FakePerson,
+    asked_to_lead,
+    named_object,
+    named_place,
+)
 from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
 from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
@@ -164,7 +171,12 @@ class PeopleNode:
                 self.unanswered.append((None, frameset))
             return
         person = self.people[name]
-        if person.follows(frameset):
+        with self._lock:
+            words = self.heard[self._asked_from:]
+        goal = named_place(self.state.house.arena, words) if asked_to_lead(words) else None
+        if person.follows(frameset) and goal is not None:  # asked to walk ahead of the robot
+            self.following.lead(name, goal)
+        elif person.follows(frameset):
             self.following.follow(name)
             self.handovers.take_up(name, self._named())
         reply = person.answer(frameset)
