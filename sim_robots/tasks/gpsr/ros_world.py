@@ -19,7 +19,8 @@ rclpy node (the primitive server's, handed to the memory's ``setup``) with the e
   too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`);
 - the tablet (``tablet/show``, ``tablet/buttons``) and the arms and head (``gesture``);
 - following a person: ``track_person`` keeps the person in the ``camera/detections`` frames
-  (the sighting nearest to the last one, within :data:`TRACK_GATE`), drives along the trail of
+  (the sighting that looks like them nearest to the last one, within a gate growing from
+  :data:`TRACK_GATE` while they are out of sight), drives along the trail of
   their sightings and stops :data:`~sim_robots.tasks.gpsr.primitives.FOLLOW_DISTANCE`-like
   ``keep`` m short of them (the trail, not a straight line: they walked through the doors);
   out of sight, it goes to where they were seen last and looks around; done when they stood
@@ -69,6 +70,8 @@ after a head command, before its frames count)."""
 TRACK_GATE = 0.6
 """Metres a followed person may be off their last sighting and still be the same person (plus
 :data:`PERSON_SPEED` for every second since it)."""
+MAX_GATE = 2.5
+"""The gate (m) grows no wider than this, however long the person was out of sight."""
 PERSON_SPEED = 1.0
 """The fastest a followed person walks, m/s (sim time): how far the gate grows while unseen."""
 START_WAIT = 6.0
@@ -84,6 +87,13 @@ LOST_AFTER = 8.0
 """Sim seconds without a sighting after which a followed person is lost."""
 FOLLOW_BUDGET = 240.0
 """Sim seconds a follow may take at most."""
+
+
+def _looks_like(seen: Any, person: SeenPerson) -> bool:
+    """True when a detected person looks like ``person`` (gender and shirt colour: what does
+    not change while they walk), so a tracker does not jump to someone else on the way."""
+    return (normalise(seen.gender), normalise(seen.shirt_colour)) == (
+        normalise(person.gender), normalise(person.shirt_colour))
 
 
 def yaw_of(q: Any) -> float:
@@ -429,9 +439,10 @@ class RosGpsrWorld:
                     for frame in frames:
                         here = last.position[:2] if last is not None else trail[-1]
                         sighting = min(((math.dist(q.position[:2], here), q)
-                                        for q in frame.people), default=None,
-                                       key=lambda d: d[0])
-                        gate = TRACK_GATE + PERSON_SPEED * max(0.0, frame.stamp - seen_at)
+                                        for q in frame.people if _looks_like(q, person)),
+                                       default=None, key=lambda d: d[0])
+                        gate = min(MAX_GATE, TRACK_GATE
+                                   + PERSON_SPEED * max(0.0, frame.stamp - seen_at))
                         if sighting is None or sighting[0] > gate:
                             continue
                         last, seen_at = sighting[1], max(seen_at, frame.stamp)
