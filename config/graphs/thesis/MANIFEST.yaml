@@ -27,7 +27,6 @@ listings:
     complete: true
     repairs:
       - "The node say ``I see a person here. Excuse me, the person wearing a %s ...'' is say_with_args: as printed the robot said its five %s aloud (the say_args queued then, shirt, object, placement, name and beacon, fit them)."
-      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
       - "``at the %s. but I couldn't'' -> ``at the %s, but I couldn't'' (a sentence broken at a full stop before ``but''; issue 23)"
     primitives: [approach_obj, begin_qframe_listen, button_is_pressed, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info, set_say_args_deliver_obj_from]
     conditions: [button_is_pressed, catobj_found, helper_response_heard, person_found, positive_response]
@@ -78,7 +77,6 @@ listings:
     repairs:
       - "``I am looking for %. I am in %s now.'' -> ``I am looking for %s. I am in %s now.'' (the thesis's unfilled template: the object was never said and the place took its argument)"
       - "``helpl'' -> ``help'', ``teh'' -> ``the'', ``wehre'' -> ``where''"
-      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
     notes:
@@ -141,7 +139,6 @@ listings:
     complete: true
     repairs:
       - "``brining'' -> ``bringing'', ``ehlp'' -> ``help'', ``Thank ou'' -> ``Thank you''"
-      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [begin_frame_listen, find_person_in_place, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args, set_helper_info]
     conditions: [helper_response_heard, person_found, positive_response]
     notes:
@@ -155,7 +152,6 @@ listings:
     complete: true
     repairs:
       - "``tha tno one'' -> ``that no one''"
-      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [begin_frame_listen, catobj_found, find_person_in_place, go_to_location, helper_response_heard, init_head, person_found, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
   - listing: "E.12"
@@ -192,8 +188,6 @@ listings:
     nodes: 40
     halt_condition: false
     complete: true
-    repairs:
-      - "``Excuse me person'' -> ``Excuse me, person'' (the comma of the address; issue 23)"
     primitives: [approach_obj, begin_frame_listen, catobj_found, find_person_in_place, get_obj_loc, go_to_location, helper_response_heard, init_head, person_found, point, positive_response, put_down_arm, queue_subtask_statement, say, say_with_args, search_for_catobj, set_helper_info]
     conditions: [catobj_found, helper_response_heard, person_found, positive_response]
     notes:
