@@ -53,10 +53,10 @@ def test_parent_serves_three_spoken_commands(arena, make_house, library, store):
     (Frame(frame="findobjcat", raw="find the apple", parameters={"object": "apple"},
            incomplete=True, missing=("room",)),
      "You asked me to find an object in a room (object apple). But I am missing the room."),
-    (Frame(frame="follow", raw="follow Robin from the couch",
+    (Frame(frame="dance", raw="dance with Robin at the couch",  # follow has its graph now
            parameters={"name": "robin", "beacon": "couch"}),
-     "You asked me to do the task 'follow' (name robin, beacon couch). But I have no plan for "
-     "the task 'follow'."),
+     "You asked me to do the task 'dance' (name robin, beacon couch). But I have no plan for "
+     "the task 'dance'."),
 ])
 def test_a_command_that_cannot_be_served_is_explained_and_the_next_is_taken(
         heard, explained, arena, make_house, library, store):
@@ -101,7 +101,7 @@ def test_stop_subtask_halts_a_stuck_subtask_and_the_parent_goes_on(
 
 
 @pytest.mark.parametrize("frame", sorted(f for f in CONTRACT if f not in (
-    "yes", "no", "name", "question", "follow")))
+    "yes", "no", "name", "question")))
 @pytest.mark.parametrize("helpful", [True, False])
 def test_every_subtask_graph_runs_to_its_end(frame, helpful, arena, make_house, library, store):
     world = make_house(replies=["she is at the couch", "the bed"],
