@@ -44,7 +44,7 @@ def test_three_commands_in_the_house(house, arena, parser, planner, house_map):
     assert result.outcome is Outcome.COMPLETED, result.error
     assert "I found the pear in the kitchen. The task is done." in world.said
     assert "I have guided Robin from couch to bed. The task is done." in world.said
-    assert "I have found 1 person who are lying in the bedroom." in world.said
+    assert "I have found 1 person who is lying in the bedroom." in world.said
     robin = house.position(house.body_of("person", "Robin"))
     assert house_map.room_at(*robin[:2]) == "bedroom"  # she was guided there
     touching = Planner(house_map, margin=0.0)
