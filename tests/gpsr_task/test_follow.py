@@ -7,6 +7,8 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import math
+import threading
 
 import pytest
 import yaml
@@ -124,3 +126,108 @@ def test_follow_over_ros_tracks_the_walking_person_to_the_destination(tmp_path):
         "The task is done."
     logs = "".join(p.read_text(encoding="utf-8") for p in (tmp_path / "logs").glob("*.log"))
     assert "James walks to bedroom" in logs and "followed a person" in logs
+
+
+# --- the person-following primitive over ROS, against a tiny in-test house --------------------
+class WalkingHouse:
+    """Odometry from ``cmd_vel`` (a kinematic base, 20 Hz of sim time at five times real time)
+    and a camera that sees, within 30 degrees of the heading, a man in blue who walks up the
+    corridor after ``delay`` s and a woman in red standing near his path's end."""
+
+    STEP, WALL = 0.05, 0.01
+
+    def __init__(self, node, start=(1.0, 1.0, math.pi / 2), path=((1.0, 2.0), (1.0, 6.0)),
+                 delay=1.0, speed=0.4):
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import String
+
+        from sim_robots.tasks.gpsr import topics
+        self.pose, self.t, self.twist, self.twist_at = list(start), 0.0, (0.0, 0.0), -1.0
+        self.path, self.delay, self.speed = path, delay, speed
+        self.lock = threading.Lock()
+        self._odom, self._string = Odometry, String
+        qos = lambda ep: ep.qos.to_profile()  # noqa: E731
+        node.create_subscription(Twist, topics.CMD_VEL.name, self._on_twist, qos(topics.CMD_VEL))
+        self.odom = node.create_publisher(Odometry, topics.ODOM.name, qos(topics.ODOM))
+        self.detections = node.create_publisher(String, topics.DETECTIONS.name,
+                                                qos(topics.DETECTIONS))
+        self.ticks = 0
+        node.create_timer(self.WALL, self._tick)
+
+    def _on_twist(self, msg):
+        with self.lock:
+            self.twist, self.twist_at = (msg.linear.x, msg.angular.z), self.t
+
+    def walker(self, t):
+        """Where the man is at sim time ``t``."""
+        (x0, y0), (x1, y1) = self.path
+        length = math.dist((x0, y0), (x1, y1))
+        d = min(length, max(0.0, (t - self.delay) * self.speed))
+        return (x0 + (x1 - x0) * d / length, y0 + (y1 - y0) * d / length, 0.9)
+
+    def _tick(self):
+        from taig_interfaces_py import DetectedPerson, Detections, encode
+        with self.lock:
+            self.t += self.STEP
+            v, w = self.twist if self.t - self.twist_at <= 0.5 else (0.0, 0.0)
+            x, y, yaw = self.pose
+            self.pose = [x + v * math.cos(yaw) * self.STEP, y + v * math.sin(yaw) * self.STEP,
+                         yaw + w * self.STEP]
+            (x, y, yaw), t = self.pose, self.t
+        msg = self._odom()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = int(t), int((t % 1) * 1e9)
+        msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+        msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(yaw / 2), \
+            math.cos(yaw / 2)
+        self.odom.publish(msg)
+        self.ticks += 1
+        if self.ticks % 4:
+            return
+        people = (DetectedPerson("man", "male", "standing", None, "blue", self.walker(t)),
+                  DetectedPerson("woman", "female", "standing", None, "red", (1.5, 6.6, 0.9)))
+
+        def in_view(q):
+            bearing = math.atan2(q.position[1] - y, q.position[0] - x) - yaw
+            return abs(math.atan2(math.sin(bearing), math.cos(bearing))) < math.radians(30)
+        self.detections.publish(self._string(data=encode(Detections(
+            stamp=t, pose=(x, y, yaw), people=tuple(q for q in people if in_view(q))))))
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_track_person_follows_the_walking_man_at_a_distance_not_the_woman(arena, house_map,
+                                                                          planner):
+    import rclpy
+    from rclpy.context import Context
+
+    from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
+    from taig_ros.runtime import SpinThread, configure_environment
+
+    configure_environment()
+    context = Context()
+    rclpy.init(context=context)
+    ns = "/follow_test/pepper"
+    house_node = rclpy.create_node("house", namespace=ns, context=context)
+    robot_node = rclpy.create_node("robot", namespace=ns, context=context)
+    spin = SpinThread([house_node, robot_node], num_threads=4, context=context)
+    try:
+        house = WalkingHouse(house_node)
+        world = RosGpsrWorld(robot_node, arena, house_map, planner=planner)
+        assert world.wait_for_odometry(20.0)
+        start = SeenPerson("male", "standing", None, "blue", (1.0, 2.0, 0.9), None, key="")
+        ended = world.track_person(start, FOLLOW_DISTANCE, token=None)
+        assert ended is not None
+        assert (ended.gender, ended.shirt_colour) == ("male", "blue")
+        assert math.dist(ended.position[:2], (1.0, 6.0)) < 0.2  # where he stopped
+        x, y, _ = world.pose
+        gap = math.dist((x, y), (1.0, 6.0))
+        assert FOLLOW_DISTANCE - 0.4 < gap < FOLLOW_DISTANCE + 0.6, (x, y)  # kept its distance
+        assert y > 4.0  # it went along, up the corridor
+        world.close()
+        del house
+    finally:
+        spin.stop()
+        house_node.destroy_node()
+        robot_node.destroy_node()
+        context.try_shutdown()
