@@ -17,7 +17,9 @@ me?" before it). One question gets one answer; what the robot says after it is n
 again until it listens anew. A person who says yes follows the robot
 (:meth:`.followers.Followers.follow`) until the first thing the robot says after leading them
 at least :data:`RELEASE_AFTER` m ("we have reached our destination"), as the fake world
-releases a follower after the next move.
+releases a follower after the next move. A person the robot asked to walk ahead ("I will
+follow you", :func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`) walks instead to the
+place it named last (:meth:`.followers.Followers.lead`), the robot following them.
 
 Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
 takes up the object the robot named since the last answer
