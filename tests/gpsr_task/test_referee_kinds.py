@@ -86,6 +86,12 @@ def test_nobody_moved_is_a_failure_not_a_success(kind):
     assert "did not move" in v.why and ("guided" in v.why or "followed" in v.why)
 
 
+def test_a_guide_to_where_the_person_already_is_needs_no_move():
+    frame = _f("guidenostart", name="james", beacon="counter", destination="counter")
+    v = _judge(frame, ["The task is done."])
+    assert v.scored and v.success and "already the destination" in v.why, v.why
+
+
 @pytest.mark.parametrize("kind", ["guide", "follow"])
 def test_someone_else_at_the_destination_does_not_count(kind):
     frame = _f(kind, name="james", beacon="counter", destination="bed")

@@ -27,7 +27,8 @@ as it was when the command was given and after it (:class:`Truth`, taken by
   (talk.yaml at the command's time; numbers masked, the clock moves) exactly when the person
   was there?
 - *guide* (``guide``, ``guidenostart``, ``guidenoend``, ``guidenothing``): did the person
-  named — not just anyone at the beacon — move, and end at the destination (in its room)? The
+  named — not just anyone at the beacon — move (unless told to go where they are), and end at
+  the destination (in its room)? The
   operator answers a ``guidenoend`` or ``guidenothing`` robot's questions; the caller puts
   those answers in the frame it judges, else the command is not scored.
 - *follow* (``follow``): did the person named move and end at the destination (with none
@@ -447,10 +448,12 @@ def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     moved = _the_person(after, params["name"])
     went = moved is not None and (moved.location, moved.room) != (q.location, q.room)
     ended = f"after: at the {moved.location} in the {moved.room}" if moved else "after: gone"
+    goal = params.get("destination")
+    if not went and goal is not None and normalise(goal) == normalise(q.location):
+        return True, f"{q.name} was at the {q.location}, already the destination; {ended}"
     if not went:
         return False, f"{q.name} was at the {q.location} and did not move ({ended}); " \
             f"nobody was {'followed' if following else 'guided'}"
-    goal = params.get("destination")
     if goal is not None and normalise(_room(before, goal)) != normalise(moved.room):
         return False, f"{q.name} was at the {q.location}; {ended} (goal: the {goal})"
     lost = next((line for line in said if any(w in line.lower() for w in _LOST)), None)
