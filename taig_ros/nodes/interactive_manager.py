@@ -33,8 +33,9 @@ ends a refused run at once, by request id.
 
 Threads: a turn waits for its remote answers (a match, a primitive call, a server's first
 description, the executor) without blocking the node's other callbacks (status, "stop",
-parameters), and utterances that come during a turn are taken, in order, once it ends. How,
-and what it costs: docs/decisions/threading.md.
+parameters), and utterances that come during a turn are taken, in order, once it ends. An utterance
+taken by an executor no relay spins is refused loudly. How, and what it costs:
+docs/decisions/threading.md.
 
 **In the robot process** (``primitive_server --ros-args -p dialogue:=true``, see
 :mod:`taig_ros.nodes.primitive_server`) this node is built beside the robot's server, with the
@@ -79,7 +80,7 @@ from taig_ros.nodes.parameters import (
     string_param,
 )
 from taig_ros.nodes.teaching import TeachingPublisher
-from taig_ros.runtime import hand_over, on_spinning_thread, run_node, wait_until
+from taig_ros.runtime import NotSpinning, on_spinning_thread, run_node, wait_until
 from taig_ros.transport.endpoints import (
     LeanNode,
     Rejections,
@@ -349,7 +350,6 @@ class InteractiveManagerNode(LeanNode):
         # The spinning thread queues utterances; turns are taken in order under _turn.
         self._utterances: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._turn = threading.Lock()
-        self._pending = threading.Event()  # wakes the dialogue thread
         # whole texts: rclpy's own conversion would cut an utterance at a NUL, unseen
         self._utterance_sub = text_subscription(
             self, names.DIALOGUE_UTTERANCE.name, self._queue_utterance,
@@ -358,9 +358,6 @@ class InteractiveManagerNode(LeanNode):
             guarded(self, "parameter change", self._on_set_parameters, refuse_parameters))
         self._watchdog = self.create_timer(1.0, self.runner.check_executor,
                                            callback_group=self._group)
-        self._dialogue = threading.Thread(target=self._dialogue_loop, name="dialogue",
-                                          daemon=True)
-        self._dialogue.start()
         self.get_logger().info(f"interactive manager ready: library {backend.target}, graphs in "
                                f"{graph_dir}")
 
@@ -377,15 +374,14 @@ class InteractiveManagerNode(LeanNode):
 
     def _queue_utterance(self, text: str) -> None:
         # on the spinning thread: queue; a turn already being taken will take this one too
+        if not on_spinning_thread():
+            raise NotSpinning("the interactive manager's utterance was not taken by taig_ros's "
+                              "spinning relay (spin it with taig_ros.runtime)")
         answered = self._stop_turn_call(text) if self._turn.locked() else None
         self._utterances.put(answered or text)
         if self._turn.locked():  # after the put: a taker that just ended sees the item
             return
-        if on_spinning_thread():
-            self._take_turns()  # here: its waits spin the node (runtime.wait_until)
-        else:
-            self._pending.set()
-            hand_over()
+        self._take_turns()  # here: its waits spin the node (runtime.wait_until)
 
     def _stop_turn_call(self, text: Any) -> _Answered | None:
         """During a turn: a "stop" fires the token of the primitive the turn runs, hosted or
@@ -412,7 +408,7 @@ class InteractiveManagerNode(LeanNode):
             # is taken by the next round
 
     def _on_utterance(self, text: Any) -> None:
-        # on the dialogue thread: one at a time, in order; never blocks for a run
+        # on the turn's thread: one at a time, in order; never blocks for a run
         if isinstance(text, _Answered):
             self.say(text.reply)
             return
@@ -455,18 +451,9 @@ class InteractiveManagerNode(LeanNode):
         self.latest_status = status
         self.runner.on_status(status)
 
-    def _dialogue_loop(self) -> None:
-        while not self.closing.is_set():
-            self._pending.wait(1.0)
-            self._pending.clear()
-            if not self.closing.is_set():
-                self._take_turns()
-
     def close(self) -> None:
-        """Stop the dialogue thread; shut down in-process libraries and memories."""
+        """End the turn being taken; shut down in-process libraries and memories."""
         self.closing.set()
-        self._pending.set()
-        self._dialogue.join(timeout=5.0)
         self._backends.close()
 
     # --- parameters ------------------------------------------------------------------------
