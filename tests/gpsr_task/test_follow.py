@@ -210,7 +210,7 @@ def test_track_person_follows_the_walking_man_at_a_distance_not_the_woman(arena,
     ns = "/follow_test/pepper"
     house_node = rclpy.create_node("house", namespace=ns, context=context)
     robot_node = rclpy.create_node("robot", namespace=ns, context=context)
-    spin = SpinThread([house_node, robot_node], num_threads=4, context=context)
+    spin = SpinThread([house_node, robot_node], context=context)
     try:
         house = WalkingHouse(house_node)
         world = RosGpsrWorld(robot_node, arena, house_map, planner=planner)
