@@ -17,7 +17,9 @@ me?" before it). One question gets one answer; what the robot says after it is n
 again until it listens anew. A person who says yes follows the robot
 (:meth:`.followers.Followers.follow`) until the first thing the robot says after leading them
 at least :data:`RELEASE_AFTER` m ("we have reached our destination"), as the fake world
-releases a follower after the next move.
+releases a follower after the next move. A person the robot asked to walk ahead ("I will
+follow you", :func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`) walks instead to the
+place it named last (:meth:`.followers.Followers.lead`), the robot following them.
 
 Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
 takes up the object the robot named since the last answer
@@ -41,7 +43,14 @@ import threading
 import time
 from typing import Any
 
-from sim_robots.tasks.gpsr.fake_world import HAND_OVER, OPERATOR, FakePerson, named_object
+from sim_robots.tasks.gpsr.fake_world import (
+    HAND_OVER,
+    OPERATOR,
+    FakePerson,
+    asked_to_lead,
+    named_object,
+    named_place,
+)
 from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
 from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
@@ -164,7 +173,12 @@ class PeopleNode:
                 self.unanswered.append((None, frameset))
             return
         person = self.people[name]
-        if person.follows(frameset):
+        with self._lock:
+            words = self.heard[self._asked_from:]
+        goal = named_place(self.state.house.arena, words) if asked_to_lead(words) else None
+        if person.follows(frameset) and goal is not None:  # asked to walk ahead of the robot
+            self.following.lead(name, goal)
+        elif person.follows(frameset):
             self.following.follow(name)
             self.handovers.take_up(name, self._named())
         reply = person.answer(frameset)
