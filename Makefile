@@ -1,6 +1,7 @@
 # The two commands of the README: `make demo` and `make test`.
 # Both create/refresh .venv (Python 3.11) and install everything, ROS 2 wheels included;
 # a stamp file makes them quick when nothing changed.
+# demo, teach and gpsr pass ARGS on to their script: make demo ARGS="--keep-inspector".
 
 PYTHON ?= python3.11
 VENV   := .venv
@@ -8,6 +9,8 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 # DDS traffic stays on this machine.
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+# Flags for the demo scripts, given on make's command line (an ARGS in the environment is ignored).
+ARGS   :=
 
 .PHONY: demo teach gpsr core-demo test lint bench venv system-deps clean
 
@@ -32,16 +35,16 @@ system-deps:
 
 # The main demo: the matching game on the Pepper-like, Baxter-like and TIAGo-like robots (§4.1).
 demo: $(STAMP)
-	$(BIN)/python examples/matching_game_demo.py --out out
+	$(BIN)/python examples/matching_game_demo.py --out out $(ARGS)
 
 # Teaching the Pepper-like robot by dialogue over ROS (thesis §5.2).
 teach: $(STAMP)
-	$(BIN)/python examples/teach_pepper_demo.py --out out
+	$(BIN)/python examples/teach_pepper_demo.py --out out $(ARGS)
 
 # GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case, on
 # every robot that can play it (Pepper-like, then TIAGo-like) with the same graph files.
 gpsr: $(STAMP)
-	$(BIN)/python examples/gpsr_demo.py --out out --all-robots
+	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(ARGS)
 
 # The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
 core-demo: $(STAMP)
