@@ -1,4 +1,5 @@
-"""Every shell line of README's learning section runs, as written, with budgets shrunk.
+"""Every shell line of the learning reference's commands (docs/learning.md, moved there from
+the README) runs, as written, with budgets shrunk.
 
 The test reads the section's code blocks and runs each line's command (its console script's
 ``main`` with the line's arguments and environment assignments) in a scratch directory, in order
@@ -15,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parents[2] / "README.md"
-SECTION = "## Decision-tree reinforcement learning"
+README = Path(__file__).resolve().parents[2] / "docs" / "learning.md"
+SECTION = "## Commands"
 STEPS = "4000"
 #: Per command (first one or two words): flags appended; ``--steps`` is set to STEPS where given.
 SHRINK = {
@@ -41,8 +42,10 @@ def readme_lines() -> list[str]:
     end = text.find("\n## ", start + 1)
     section = text[start:end if end > 0 else None]
     lines = []
-    for block in re.findall(r"```\n(.*?)```", section, flags=re.S):
-        lines += [ln for ln in block.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    for block in re.findall(r"```(?:sh)?\n(.*?)```", section, flags=re.S):
+        # the lines name the venv's programs by path (.venv/bin/taig-learn); run by name here
+        lines += [ln.replace(".venv/bin/", "") for ln in block.splitlines()
+                  if ln.strip() and not ln.lstrip().startswith("#")]
     return lines
 
 
