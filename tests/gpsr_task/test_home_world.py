@@ -48,10 +48,30 @@ def test_the_default_map_places_every_room_location_and_object(arena, house_map)
     (lambda d: d["objects"].pop("apple"), r"objects: the arena's object 'apple' is not placed"),
     (lambda d: d["objects"]["apple"].update(mass=0), r"object 'apple' mass: every value must"),
     (lambda d: d["start"].update(pose=[5.0, 1.0, 0.0]), r"start: pose .* outside room 'corridor'"),
+    (lambda d: d["doors"].pop(5),  # the only door of the bathroom
+     r"room 'bathroom': has no door, so the robot could not enter it"),
+    (lambda d: d.update(doors=[x for x in d["doors"] if "bedroom" not in x["rooms"]]),
+     r"room 'bedroom': has no door"),
+    (lambda d: d["doors"].__setitem__(4, {"rooms": ["bedroom", "bathroom"], "at": [10.0, 6.0],
+                                         "width": 1.0}),
+     r"room 'bedroom': has no way in from the start room 'corridor' through the doors"),
 ])
 def test_a_map_entry_that_does_not_fit_is_named(edit, message, arena, tmp_path):
     with pytest.raises(MapError, match=message):
         load_house_map(arena, _edited_map(tmp_path, edit))
+
+
+def test_two_people_at_one_beacon_are_refused_with_both_names(arena, tmp_path):
+    people = [{"name": "Robin", "gender": "female", "shirt": "red", "pose": "sitting",
+               "gesture": "waving", "location": "couch"},
+              {"name": "James", "gender": "male", "shirt": "blue", "pose": "standing",
+               "gesture": "none", "location": "couch"}]
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"taig_gpsr_scenario": 1, "people": people, "objects": {},
+                                    "absent": []}), encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"person 'James': James and Robin both stand at "
+                                            r"the couch, and a beacon has room for one person"):
+        load_scenario(arena, path)
 
 
 def test_scenarios_place_people_and_move_objects(arena):
@@ -68,7 +88,8 @@ def test_scenarios_place_people_and_move_objects(arena):
 
 @pytest.mark.parametrize("person, message", [
     ({"name": "Zed"}, r"person 0: name 'Zed' is not one of"),
-    ({"gender": "male"}, r"person 'Robin': Robin is listed under no gender like 'male'"),
+    ({"gender": "male"}, r"person 'Robin': gender 'male' is not Robin's: the arena lists "
+                         r"Robin as female"),
     ({"location": "fridge"}, r"person 'Robin': location \(a beacon\) 'fridge' is not one of"),
     ({"pose": "dancing"}, r"pose 'dancing' is not one of sitting, standing, lying"),
     ({"shirt": "plaid"}, r"shirt colour 'plaid'"),

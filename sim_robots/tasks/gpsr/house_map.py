@@ -283,9 +283,31 @@ def load_house_map(arena: Arena, path: str | Path | None = None) -> HouseMap:
     start_pose = reader.numbers("start pose", start["pose"], 3)
     if not rooms[start["room"]].contains(*start_pose[:2]):
         raise reader.error("start", f"pose {list(start_pose)} is outside room {start['room']!r}")
+    _check_reachable(reader, start["room"], rooms, doors)
     objects = _read_objects(reader, data["objects"], arena)
     return HouseMap(path, thickness, height, start["room"], start_pose, rooms, doors, places,
                     objects)
+
+
+def _check_reachable(reader: _Reader, start: str, rooms: dict[str, Room],
+                     doors: tuple[Door, ...]) -> None:
+    """Every room can be walked into from the start room through the doors (a room with no
+    door would be planned to and never reached)."""
+    reached, frontier = {start}, [start]
+    while frontier:
+        here = frontier.pop()
+        for door in doors:
+            if here in door.rooms:
+                there = door.rooms[1] if door.rooms[0] == here else door.rooms[0]
+                if there not in reached:
+                    reached.add(there)
+                    frontier.append(there)
+    for name in rooms:
+        if name not in reached:
+            doorless = not any(name in door.rooms for door in doors)
+            raise reader.error(f"room {name!r}", "has no door, so the robot could not enter "
+                               "it" if doorless else f"has no way in from the start room "
+                               f"{start!r} through the doors")
 
 
 def _read_objects(reader: _Reader, data: Any, arena: Arena) -> dict[str, ObjectShape]:

@@ -86,8 +86,15 @@ def _person(path: Path, index: int, value: Any, arena: Arena) -> Person:
                      else f"missing field(s) {sorted(missing)}")
     name = _one_of(path, entry, value["name"], list(arena.names), "name")
     entry = f"person {name!r}"
-    gender = _one_of(path, entry, value["gender"], sorted(arena.names[name]),
-                     f"{name} is listed under no gender like")
+    genders = sorted(arena.names[name])
+    if not genders:
+        raise _error(path, entry, f"{name} has no gender in the arena's names, so a scenario "
+                     "cannot give one")
+    gender = next((g for g in genders if isinstance(value["gender"], str)
+                   and normalise(g) == normalise(value["gender"])), None)
+    if gender is None:
+        raise _error(path, entry, f"gender {value['gender']!r} is not {name}'s: the arena "
+                     f"lists {name} as {' and '.join(genders)}")
     shirt = _one_of(path, entry, value["shirt"], list(SHIRT_COLOURS), "shirt colour")
     pose = _one_of(path, entry, value["pose"], list(arena.poses), "pose")
     gesture = None if value["gesture"] in (None, "none") else _one_of(
@@ -124,6 +131,13 @@ def load_scenario(arena: Arena, path: str | Path) -> Scenario:
     names = [p.name for p in people]
     if len(set(names)) != len(names):
         raise _error(path, "people", f"a name is used twice: {names}")
+    at: dict[str, str] = {}
+    for person in people:
+        other = at.setdefault(person.location, person.name)
+        if other != person.name:
+            raise _error(path, f"person {person.name!r}", f"{person.name} and {other} both "
+                         f"stand at the {person.location}, and a beacon has room for one "
+                         "person")
     objects = [o.name for o in arena.objects]
     homes = {o: c.default_location for c in arena.categories for o in c.objects}
     placements = [loc.name for loc in arena.locations if loc.placement]
