@@ -5,8 +5,11 @@ records: the arena's rooms and locations, :class:`FakeObject` and :class:`FakePe
 map locations, and an operator who speaks the commands (``operator``) in order and answers
 the robot's other questions at the start (``operator_replies``, e.g. where a person is). Moving is instant (a fired
 token stops it before it starts); a scan sees everything in the robot's room. Whoever the robot
-listens to answers at once: the operator at the start position, else the first person in the
-room (a person scripted ``answers=False`` never answers; ``helpful=False`` says no). A person
+addresses answers at once (:meth:`FakeWorld.speaker`): the operator at the start position, else
+the person it approached last (:meth:`FakeWorld.approach_person`) while in its room, else the
+first person at its location or in its room (a person scripted ``answers=False`` never answers;
+``helpful=False`` says no). The fake has no geometry: no other viewpoints, no hearing range
+(the PyBullet house's :class:`~sim_robots.tasks.gpsr.house_robot.HouseRobotWorld` has both). A person
 who says yes follows the robot on its next move (guided, or carrying the object) — unless
 the robot asked to follow *them* (:data:`LEAD_ME`, "I will follow you"): then they walk to the
 place the robot named last (:func:`named_place`), and :meth:`FakeWorld.track_person` takes the
@@ -164,6 +167,8 @@ class FakeWorld:
     """Where the operator is (they follow the robot when they agreed to help)."""
     operator_object_at: str | None = None
     """The placement the operator's own object was put on (None: not given up)."""
+    addressed: str | None = None
+    """The person the robot approached last (it addresses them), until it moves on."""
     _asked_from: int = field(default=0, init=False, repr=False)
     _brought: tuple[str, set[str]] | None = field(default=None, init=False, repr=False)
     _brought_at: int = field(default=0, init=False, repr=False)
@@ -203,6 +208,7 @@ class FakeWorld:
         self._leave()
         self.place = place
         self.path.append(place)
+        self.addressed = None
         location = self.arena.location(place)
         carriers = {p.name for p in self.followers} | (
             {OPERATOR} if self.operator_follows else set())
@@ -297,6 +303,17 @@ class FakeWorld:
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         return not (token is not None and token.cancelled)
 
+    def approach_person(self, person: SeenPerson, *, token: CancelToken | None) -> bool:
+        if (token is not None and token.cancelled) or not any(
+                q.name == person.key for q in self.present()):
+            return False
+        self.addressed = person.key
+        return True
+
+    def viewpoints(self, place: str, occluders: Sequence[Position]) -> list[Position]:
+        """None: the fake's camera sees everything in the room."""
+        return []
+
     def track_person(self, person: SeenPerson, keep: float, *,
                      token: CancelToken | None) -> SeenPerson | None:
         """The person keyed ``person.key`` walks where they agreed to lead the robot (a person
@@ -338,7 +355,7 @@ class FakeWorld:
     # --- dialogue ----------------------------------------------------------------------------
     def listen(self, frameset: str, deliver: Callable[[Frame], None]) -> None:
         at_start = self.place.lower() == START
-        speaker = None if at_start else next(iter(self.present()), None)
+        speaker = None if at_start else self.speaker()
         reply = self._reply(frameset)
         if reply is not None:
             frame = reply if isinstance(reply, Frame) else self.parse(reply, frameset)
@@ -362,7 +379,7 @@ class FakeWorld:
         if self.place.lower() == START:
             queue = self.operator if frameset == "gpsr" else self.operator_replies
             return queue.pop(0) if queue else None
-        person = next(iter(self.present()), None)
+        person = self.speaker()
         if person is None:
             return None
         if person.follows(frameset):
@@ -373,6 +390,12 @@ class FakeWorld:
             else:
                 self.followers.append(person)
         return person.answer(frameset)
+
+    def speaker(self) -> FakePerson | None:
+        """The person who answers the robot away from the start (module doc), or None."""
+        here = list(self.present())
+        chosen = next((q for q in here if q.name == self.addressed), None)
+        return chosen or next(iter(here), None)
 
     def present(self) -> Iterable[FakePerson]:
         """The people in the robot's room, those at its location first."""

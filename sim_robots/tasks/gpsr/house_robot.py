@@ -12,7 +12,10 @@ and config) with the follower's twists, a step of ``dt`` simulated seconds at a 
 the cancel token every step; ``scan`` turns the camera detector
 (:class:`~sim_robots.tasks.gpsr.detector.Detector`) around where the robot stands, once per head
 pitch of :data:`~sim_robots.tasks.gpsr.detector.HEAD_PITCHES` (at one pitch the camera sees over a nightstand next to it and
-under a bookcase's top). Dialogue,
+under a bookcase's top); other viewpoints of a placement and the person who answers are the
+map's rules (:meth:`~sim_robots.tasks.gpsr.navigation.Planner.viewpoints`,
+:func:`~sim_robots.tasks.gpsr.navigation.addressee`: the person faced within
+``hearing_distance``), as in the simulated house. Dialogue,
 the tablet and the operator are the fake world's, its people made from the scenario's; a person
 who agreed to follow is moved to the robot's destination, and what people carry for the robot
 (:attr:`~sim_robots.tasks.gpsr.fake_world.FakeWorld.held`) moves with them: a held object's body
@@ -27,7 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import pybullet as p
 
@@ -35,16 +38,24 @@ from sim_robots.tasks.gpsr.detector import HEAD_PITCHES, robot_detector
 from sim_robots.tasks.gpsr.fake_world import OPERATOR, FakePerson, FakeWorld
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.language.parser import FrameParser
-from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, twist_towards
+from sim_robots.tasks.gpsr.navigation import (
+    HEARING_DISTANCE,
+    NavigationError,
+    Planner,
+    addressee,
+    twist_towards,
+)
 from sim_robots.tasks.gpsr.primitives import union_scans
 from sim_robots.tasks.gpsr.topics import gpsr_robot
-from sim_robots.tasks.gpsr.world_api import Position, Scan
+from sim_robots.tasks.gpsr.world_api import Position, Scan, SeenPerson
 from sim_robots.world.world import SimRobot
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
 
 ARRIVED = 0.1
 """Distance (m) at which a waypoint counts as reached (the last one: a quarter of it)."""
+FACED = 0.05
+"""Heading error (rad) within which the robot faces whom it turned to."""
 MAX_STEPS = 20000
 """Most follower steps one move may take (a stuck follower ends the move as failed)."""
 
@@ -55,7 +66,8 @@ class HouseRobotWorld(FakeWorld):
 
     def __init__(self, house: HouseWorld, parser: FrameParser | None = None,
                  operator: list[str | Frame] | None = None, *, robot: str = "",
-                 dt: float = 0.05, pace: float = 0.0, planner: Planner | None = None) -> None:
+                 dt: float = 0.05, pace: float = 0.0, planner: Planner | None = None,
+                 hearing_distance: float = HEARING_DISTANCE) -> None:
         people = [FakePerson.of(q) for q in house.scenario.people]
         super().__init__(house.arena, parser, people=people, operator=list(operator or []),
                          start_room=house.map.start_room)
@@ -71,6 +83,7 @@ class HouseRobotWorld(FakeWorld):
         self.robot = SimRobot(house.client, config, house.urdf_dir)
         self.dt = dt
         self.pace = pace
+        self.hearing_distance = hearing_distance
         self.trace: list[tuple[float, float]] = [tuple(config.base_pose[:2])]
         self.sim_time = 0.0
         self.on_step: Callable[[], None] | None = None
@@ -148,6 +161,46 @@ class HouseRobotWorld(FakeWorld):
         for detector in self.head_detectors:
             scan = union_scans(scan, detector.scan(*self.xy))
         return scan
+
+    def speaker(self) -> FakePerson | None:
+        """The person the robot faces within hearing range (the map's rule), or None."""
+        house = self.house
+        where = {q.name: tuple(house.position(house.body_of("person", q.name))[:2])
+                 for q in self.people}
+        name = addressee(house.map, tuple(self.robot.pose), where, self.hearing_distance)
+        return next((q for q in self.people if q.name == name), None)
+
+    def approach_person(self, person: SeenPerson, *, token: CancelToken | None) -> bool:
+        target = tuple(person.position[:2])
+        try:
+            path = self.planner.stand_before(self.xy, target)
+        except NavigationError:
+            return False
+        if len(path) > 1 and not self._drive(path, token):
+            return False
+        return self._face(target, token)
+
+    def _face(self, target: tuple[float, float], token: CancelToken | None) -> bool:
+        """Turn on the spot until facing ``target``."""
+        for _ in range(MAX_STEPS):
+            if token is not None and token.cancelled:
+                self.robot.set_twist(0.0, 0.0, 0.0)
+                return False
+            x, y, yaw = self.robot.pose
+            error = math.atan2(target[1] - y, target[0] - x) - yaw
+            if abs(math.atan2(math.sin(error), math.cos(error))) < FACED:
+                break
+            self.robot.set_twist(0.0, 0.0, twist_towards(tuple(self.robot.pose), target)[1])
+            self.robot.integrate(self.dt)
+            self.sim_time += self.dt
+            if self.on_step is not None:
+                self.on_step()
+        self.robot.set_twist(0.0, 0.0, 0.0)
+        return True
+
+    def viewpoints(self, place: str, occluders: Sequence[Position]) -> list[Position]:
+        return [(x, y, 0.0) for x, y in self.planner.viewpoints(
+            place, self.xy, [o[:2] for o in occluders])]
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         try:

@@ -16,7 +16,7 @@ simulator: a robot plans on what it knows.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Collection, Iterable, Mapping
 
 import networkx as nx
 import numpy as np
@@ -34,6 +34,31 @@ TURN_IN_PLACE = math.radians(15)
 STAND_OFF = 0.8
 """How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
 front of its camera, not under it."""
+HEARING_DISTANCE = 3.0
+"""Within this distance (m) of the robot a person hears it and can answer (the house
+simulator's ``hearing_distance`` parameter defaults to it)."""
+VIEW_DISTANCE = 0.7
+"""How far from a placement's edge (m) the robot stands to look at it from another side."""
+VIEW_CLEARANCE = 0.5
+"""A viewpoint whose line of sight to the placement passes within this distance (m) of an
+occluder (a person seen there) is not tried."""
+VIEWPOINTS = 3
+"""Most other viewpoints a look at one placement tries."""
+
+
+def addressee(house: HouseMap, pose: Pose2, people: Mapping[str, tuple[float, float]],
+              reach: float = HEARING_DISTANCE, besides: Collection[str] = ()) -> str | None:
+    """Who answers the robot at ``pose``: of ``people`` (name -> where they stand), the one in
+    the robot's room within ``reach`` m of it nearest to the spot it faces (:data:`STAND_OFF`
+    ahead: where the robot stops to talk to someone), but those in ``besides``; None when
+    nobody is in hearing range. The one rule of the in-process house and the simulated one."""
+    x, y, yaw = pose
+    room = house.room_at(x, y)
+    faced = (x + STAND_OFF * math.cos(yaw), y + STAND_OFF * math.sin(yaw))
+    near = [(math.dist(faced, xy), name) for name, xy in people.items()
+            if name not in besides and math.dist((x, y), xy) <= reach
+            and house.room_at(*xy) == room]
+    return min(near)[1] if near else None
 
 
 class NavigationError(RuntimeError):
@@ -201,6 +226,73 @@ class Planner:
             left -= leg
         return path
 
+    def stand_before(self, start: tuple[float, float], target: tuple[float, float],
+                     distance: float = STAND_OFF) -> list[tuple[float, float]]:
+        """Waypoints from ``start`` to a free point about ``distance`` m from ``target`` (a
+        person: not an obstacle of the map), arriving towards it so the robot faces them; just
+        ``[start]`` when it already stands within ``distance`` + 0.3 m of them."""
+        if math.dist(start, target) <= distance + 0.3:
+            return [tuple(start)]
+        path = self.plan(start, self.centre(self._nearest_free(*target)))
+        cut = self._cut(path, distance)
+        if cut is not None and math.dist(cut[-1], target) >= distance - 0.2:
+            return cut
+        ring = [(target[0] + distance * math.cos(a), target[1] + distance * math.sin(a))
+                for a in np.linspace(0, 2 * math.pi, 16, endpoint=False)]
+        free = [xy for xy in ring if self.is_free(*xy)]
+        if not free:
+            return path
+        return self.plan(start, min(free, key=lambda xy: math.dist(xy, start)))
+
+    def _cut(self, path: list[tuple[float, float]], distance: float
+             ) -> list[tuple[float, float]] | None:
+        """``path`` ending ``distance`` m (along it) short of its end, or None when it is
+        shorter or that stop is not free."""
+        left = distance
+        for i in range(len(path) - 1, 0, -1):
+            (ax, ay), (bx, by) = path[i - 1], path[i]
+            leg = math.hypot(bx - ax, by - ay)
+            if leg >= left:
+                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
+                return [*path[:i], stop] if self.is_free(*stop) else None
+            left -= leg
+        return None
+
+    def viewpoints(self, place: str, start: tuple[float, float],
+                   avoid: Iterable[tuple[float, float]] = (), count: int = VIEWPOINTS
+                   ) -> list[tuple[float, float]]:
+        """Other spots to look at the furniture of ``place`` from (a person in front of it
+        hides what lies on it): free points :data:`VIEW_DISTANCE` m off its edge all around, in
+        its room, reachable from ``start``, not within 1 m of ``start`` nor of an occluder in
+        ``avoid``, and whose line of sight to its centre passes no occluder closer than
+        :data:`VIEW_CLEARANCE` m; nearest to ``start`` first, at most ``count``. [] for a
+        place with no furniture or not of the map."""
+        key = normalise(place)
+        pl = next((q for q in self.map.places.values() if normalise(q.name) == key), None)
+        if pl is None or not pl.furniture:
+            return []
+        px, py, yaw = pl.pose
+        hx, hy = pl.size[0] / 2, pl.size[1] / 2
+        avoid = [tuple(a[:2]) for a in avoid]
+        a = self.cell(*start) if self.is_free(*start) else self._nearest_free(*start)
+        reachable = nx.node_connected_component(self.graph, a) if a in self.graph else set()
+        found = []
+        for angle in np.linspace(0, 2 * math.pi, 16, endpoint=False):
+            c, s = math.cos(angle), math.sin(angle)
+            edge = min(hx / abs(c) if abs(c) > 1e-9 else math.inf,
+                       hy / abs(s) if abs(s) > 1e-9 else math.inf)
+            dx, dy = (edge + VIEW_DISTANCE) * c, (edge + VIEW_DISTANCE) * s
+            xy = (px + math.cos(yaw) * dx - math.sin(yaw) * dy,
+                  py + math.sin(yaw) * dx + math.cos(yaw) * dy)
+            if not self.is_free(*xy) or self.map.room_at(*xy) != pl.room \
+                    or self.cell(*xy) not in reachable or math.dist(xy, start) < 1.0:
+                continue
+            if any(math.dist(xy, o) < 1.0 or _point_segment(o, xy, (px, py)) < VIEW_CLEARANCE
+                   for o in avoid):
+                continue
+            found.append(xy)
+        return sorted(found, key=lambda xy: math.dist(xy, start))[:count]
+
     def path_is_clear(self, points: Iterable[tuple[float, float]], step: float = 0.05) -> bool:
         """True when every point along the polyline ``points`` is free."""
         points = list(points)
@@ -210,6 +302,12 @@ class Planner:
                        for k in range(n + 1)):
                 return False
         return True
+
+
+def _point_segment(point: tuple[float, float], a: tuple[float, float],
+                   b: tuple[float, float]) -> float:
+    """Distance (m) from ``point`` to the segment from ``a`` to ``b``."""
+    return float(_segment_distance(np.array(point[0]), np.array(point[1]), *a, *b))
 
 
 def _segment_distance(gx: np.ndarray, gy: np.ndarray, ax: float, ay: float, bx: float,

@@ -25,6 +25,7 @@ the start, is one look around.
 """
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -154,7 +155,7 @@ def _search(memory: GpsrMemory, token: CancelToken | None,
     scan = world.scan(token=token)
     room = _room_named(memory)
     if room is None:
-        return scan
+        return _look_past(memory, scan, token, done)
     spots = [loc.name for loc in memory.arena.locations
              if normalise(loc.room) == normalise(room) and world.knows(loc.name)]
     for spot in spots:
@@ -162,6 +163,32 @@ def _search(memory: GpsrMemory, token: CancelToken | None,
             break
         if world.go_to(spot, token=token):
             scan = union_scans(scan, world.scan(token=token))
+    return scan
+
+
+def _look_past(memory: GpsrMemory, scan: Scan, token: CancelToken | None,
+               done: Callable[[Scan], bool] | None) -> Scan:
+    """At a placement, look again from the map's other viewpoints of it
+    (:meth:`~sim_robots.tasks.gpsr.world_api.GpsrWorld.viewpoints`) before anything is said
+    absent: a find from each in turn until ``done`` (with nobody seen in front of it, from one),
+    a count or an extreme from one when a person stands at it (they may hide what lies
+    behind them). ``scan`` united with what those looks saw."""
+    place = memory.place
+    location = memory.arena.location(place) if place is not None else None
+    if location is None or not location.placement:
+        return scan
+    occluders = [q.position for q in scan.people
+                 if q.location is not None and normalise(q.location) == normalise(place)]
+    if (done(scan) if done is not None else not occluders):
+        return scan
+    spots = memory.world.viewpoints(location.name, occluders)
+    for spot in spots if done is not None and occluders else spots[:1]:
+        if token is not None and token.cancelled:
+            break
+        if memory.world.approach(spot, token=token):
+            scan = union_scans(scan, memory.world.scan(token=token))
+        if done is not None and done(scan):
+            break
     return scan
 
 
@@ -536,11 +563,17 @@ def found_objcat_extreme(memory: GpsrMemory) -> bool:
 def _look_for_people(memory: GpsrMemory, value: str | None, token: CancelToken | None,
                      everyone: bool = False) -> Scan:
     """Search for people (:func:`_search`: until one with ``value`` is seen, or the whole room
-    when counting ``everyone``); at a location, those at it (:func:`_people_here`)."""
+    when counting ``everyone``); at a location, those at it (:func:`_people_here`). Unless
+    counting, the robot then approaches the person it will address (the first with ``value``),
+    so that only they answer it."""
     scan = _search(memory, token, None if everyone else
                    lambda s: any(_person_has(q, value) for q in s.people))
     memory.found_people = _people_here(memory, scan)
     memory.persons_of_interest = [p for p in memory.found_people if _person_has(p, value)]
+    if not everyone and memory.found_people:  # the one to talk to: go up to them, first
+        chosen = (memory.persons_of_interest or memory.found_people)[0]
+        memory.found_people = [chosen, *(q for q in memory.found_people if q is not chosen)]
+        memory.world.approach_person(chosen, token=token)
     return scan
 
 
@@ -614,8 +647,30 @@ def follow_person(memory: GpsrMemory, _which: Any = None, *,
                        goal if memory.followed and goal else _where(memory)]
 
 
+COMPANION_MOVED = 1.0
+"""How far (m) from where they were found a person must be seen to have come along."""
+
+
+def look_for_companion(memory: GpsrMemory, *, token: CancelToken | None = None) -> None:
+    """After guiding the person found last: look around with the camera for someone who looks
+    like them (gender and shirt colour) more than :data:`COMPANION_MOVED` m from where they
+    were found; note in ``followed`` whether they came along (what the robot then says,
+    :func:`person_followed`, is what it saw, not what it asked)."""
+    if not memory.found_people:
+        memory.followed = False
+        return
+    guided = memory.found_people[0]
+    scan = memory.world.scan(token=token)
+    memory.followed = any(
+        (normalise(q.gender), normalise(q.shirt_colour))
+        == (normalise(guided.gender), normalise(guided.shirt_colour))
+        and math.dist(q.position[:2], guided.position[:2]) > COMPANION_MOVED
+        for q in scan.people)
+
+
 def person_followed(memory: GpsrMemory) -> bool:
-    """True when the person followed last stopped where the command said they would go."""
+    """True when the person followed last stopped where the command said they would go (or,
+    after :func:`look_for_companion`, the person guided came along)."""
     return memory.followed
 
 

@@ -65,6 +65,9 @@ ARRIVED_FINAL = 0.05
 odometry it answers, so closer than this the follower would circle)."""
 MAX_SPEED = 0.5
 """The follower's top speed, m/s (a move may take three times its length at it, plus slack)."""
+FACED = 0.08
+"""Heading error (rad) within which the robot faces whom it turned to (a twist acts a little
+after the odometry it answers)."""
 SCAN_TURN = 0.8
 """Turn rate of a scan, rad/s (sim time): a full turn takes about 8 s."""
 SETTLE = 0.5
@@ -392,6 +395,45 @@ class RosGpsrWorld:
         planner = self.planner
         return self._plan(lambda here: planner.plan(here, planner.centre(
             planner._nearest_free(position[0], position[1]))), token)
+
+    def approach_person(self, person: SeenPerson, *, token: CancelToken | None) -> bool:
+        target = tuple(person.position[:2])
+        planner = self.planner
+
+        def path(here: tuple[float, float]) -> list[tuple[float, float]]:
+            way = planner.stand_before(here, target)
+            return way if len(way) > 1 else [tuple(here), tuple(here)]  # there: just face
+        if not self._plan(path, token):
+            return False
+        return self._face(target, token)
+
+    def _face(self, target: tuple[float, float], token: CancelToken | None) -> bool:
+        """Turn on the spot until facing ``target`` (within :data:`FACED`); False when the
+        token fired, odometry stopped or the turn took over :attr:`move_slack` s."""
+        seen, started = 0, None
+        with self._woken_by(token):
+            try:
+                while True:
+                    got = self._next_odom(seen, token)
+                    if got is None:
+                        return False
+                    (x, y, yaw), stamp, seen = got
+                    started = stamp if started is None else started
+                    error = math.atan2(target[1] - y, target[0] - x) - yaw
+                    if abs(math.atan2(math.sin(error), math.cos(error))) < FACED:
+                        return True
+                    if stamp - started > self.move_slack:
+                        return False
+                    self._send(0.0, twist_towards((x, y, yaw), target)[1])
+            finally:
+                self._stop_base()
+
+    def viewpoints(self, place: str, occluders: Sequence[Position]) -> list[Position]:
+        pose = self.pose
+        if pose is None:
+            return []
+        return [(x, y, 0.0) for x, y in self.planner.viewpoints(
+            place, pose[:2], [o[:2] for o in occluders])]
 
     def current_room(self) -> str:
         with self._cond:

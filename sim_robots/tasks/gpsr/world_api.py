@@ -7,8 +7,8 @@ for tests that need no simulator. What the robot perceives comes back as :class:
 and :class:`SeenPerson` records, with the attributes a detector can read (never a person's
 name: that is learned by asking).
 
-Design: one narrow protocol of robot abilities (speak, listen, move, scan, point, arms, head,
-tablet buttons, following a person), each long one taking the cancel token. It offers no ground truth: the
+Design: one narrow protocol of robot abilities (speak, listen, move, scan and other viewpoints,
+approaching a person, point, arms, head, tablet buttons, following a person), each long one taking the cancel token. It offers no ground truth: the
 referee reads that, the robot must not.
 """
 from __future__ import annotations
@@ -87,6 +87,15 @@ class GpsrWorld(Protocol):
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         """Drive up to ``position`` (an object in front of it); False when it could not."""
+
+    def approach_person(self, person: SeenPerson, *, token: CancelToken | None) -> bool:
+        """Drive up to ``person`` (as last seen) and face them, so that they are the one the
+        robot addresses next (only they answer it); False when it could not."""
+
+    def viewpoints(self, place: str, occluders: Sequence[Position]) -> list[Position]:
+        """Other spots to look at the placement ``place`` from, when ``occluders`` (people
+        seen in front of it) may hide what lies on it: the map's
+        (:meth:`~sim_robots.tasks.gpsr.navigation.Planner.viewpoints`), nearest first."""
 
     def track_person(self, person: SeenPerson, keep: float, *,
                      token: CancelToken | None) -> SeenPerson | None:

@@ -12,7 +12,7 @@ import math
 from collections.abc import Collection
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR
-from sim_robots.tasks.gpsr.navigation import STAND_OFF, NavigationError, Planner
+from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, addressee
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 
 FOLLOW_BEHIND = 0.7
@@ -86,23 +86,14 @@ class Followers:
                 house.move_body(house.body_of("person", name), behind)
 
     def addressed_person(self, reach: float, besides: Collection[str] = ()) -> str | None:
-        """The scenario person in the robot's room, within ``reach`` m of it, nearest the spot
-        it faces (:data:`~sim_robots.tasks.gpsr.navigation.STAND_OFF` ahead: where it stops to
-        talk to whoever waits at a beacon), but those named in ``besides`` (None)."""
+        """The scenario person who answers the robot: in its room, within ``reach`` m of it,
+        nearest the spot it faces, but those named in ``besides`` (None: nobody) — the map's
+        one rule, :func:`~sim_robots.tasks.gpsr.navigation.addressee`, as in process."""
         house = self.state.house
         with self.state.lock:
-            x, y, yaw = self.state.robot.pose
-            room = house.map.room_at(x, y)
-            faced = (x + STAND_OFF * math.cos(yaw), y + STAND_OFF * math.sin(yaw))
-            best = None
-            for q in (q for q in house.scenario.people if q.name not in besides):
-                px, py, _ = house.position(house.body_of("person", q.name))
-                if math.dist((x, y), (px, py)) > reach:
-                    continue
-                d = math.dist(faced, (px, py))
-                if house.map.room_at(px, py) == room and (best is None or d < best[0]):
-                    best = (d, q.name)
-            return best[1] if best else None
+            where = {q.name: tuple(house.position(house.body_of("person", q.name))[:2])
+                     for q in house.scenario.people}
+            return addressee(house.map, tuple(self.state.robot.pose), where, reach, besides)
 
     def follow(self, name: str) -> None:
         """``name`` follows the robot from now on, until :meth:`release`."""

@@ -4,7 +4,9 @@ A node of its own (``gpsr_people``, in the robot's namespace) in the house simul
 sharing its state and its people (:mod:`.followers`, :mod:`.handovers`): it hears what the robot
 says (``speech``) and which frameset the robot's front end listens in (``speech/frameset``,
 which the robot publishes each time it begins listening). The person the robot addresses is
-the one nearest to it in its room, within ``hearing_distance``; they answer by the one
+the one it faces in its room, within ``hearing_distance``
+(:func:`~sim_robots.tasks.gpsr.navigation.addressee`, the in-process house's rule too; the
+robot goes up to whom it means to ask); they answer by the one
 dialogue rule of :meth:`sim_robots.tasks.gpsr.fake_world.FakePerson.answer` — yes or no as
 scripted helpful, "my name is …", their question; nothing when scripted never to answer — after
 ``answer_delay`` sim seconds (a person takes a moment), and at least
