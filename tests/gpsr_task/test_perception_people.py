@@ -110,7 +110,10 @@ def test_only_the_addressed_person_answers_not_the_first_in_the_room(arena, pars
     p.find_any_person(memory, None, "raising their left arm")
     assert p.person_of_interest_found(memory)
     james = house.position(house.body_of("person", "James"))[:2]
-    assert math.dist(world.xy, james) < 1.2  # it went up to him
+    x, y, yaw = world.robot.pose
+    assert math.dist((x, y), james) < 1.9  # near him, facing him
+    bearing = math.atan2(james[1] - y, james[0] - x) - yaw
+    assert abs(math.atan2(math.sin(bearing), math.cos(bearing))) < 0.1
     heard = []
     world.listen("names", heard.append)
     assert [f.parameters.get("name") for f in heard] == ["james"]  # not Robin

@@ -34,6 +34,9 @@ TURN_IN_PLACE = math.radians(15)
 STAND_OFF = 0.8
 """How far short of a beacon's waiting spot the robot stops (m): whoever waits there is in
 front of its camera, not under it."""
+NEAR_ENOUGH = 1.0
+"""A person within :data:`STAND_OFF` plus this (m) is near enough to talk to: the robot only
+turns to face them."""
 HEARING_DISTANCE = 3.0
 """Within this distance (m) of the robot a person hears it and can answer (the house
 simulator's ``hearing_distance`` parameter defaults to it)."""
@@ -230,8 +233,9 @@ class Planner:
                      distance: float = STAND_OFF) -> list[tuple[float, float]]:
         """Waypoints from ``start`` to a free point about ``distance`` m from ``target`` (a
         person: not an obstacle of the map), arriving towards it so the robot faces them; just
-        ``[start]`` when it already stands within ``distance`` + 0.3 m of them."""
-        if math.dist(start, target) <= distance + 0.3:
+        ``[start]`` when it already stands within ``distance`` + :data:`NEAR_ENOUGH` m of them
+        (facing them is enough then; a carrier beside it is not left behind)."""
+        if math.dist(start, target) <= distance + NEAR_ENOUGH:
             return [tuple(start)]
         path = self.plan(start, self.centre(self._nearest_free(*target)))
         cut = self._cut(path, distance)
