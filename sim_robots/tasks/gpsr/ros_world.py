@@ -15,7 +15,8 @@ relative to the node's namespace:
   :data:`~sim_robots.tasks.gpsr.detector.HEAD_PITCHES` (``gesture`` ``head``; the in-process
   robot's pitches) and unions the ``camera/detections`` that came while it turned; objects get the map location they lie on, people the beacon they stand
   near (the rules of :class:`~sim_robots.tasks.gpsr.detector.Detector`), and only what is in the
-  robot's own room is reported;
+  robot's own room is reported; ``viewpoints`` and ``approach_person`` (drive up to someone and
+  face them: whom the house's people take as addressed) plan on the map as in process;
 - talking: ``say`` publishes on ``speech`` (the robot's speaker topic); ``listen`` sets the frame parser's frameset on
   ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on (``location``
   too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`);
