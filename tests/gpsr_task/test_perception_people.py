@@ -159,7 +159,7 @@ def test_after_guiding_the_camera_says_whether_the_person_came_along(arena, pars
 
 # --- over ROS: the house simulator and the robot's RosGpsrWorld in one process ----------------
 @contextlib.contextmanager
-def _ros_house(tmp_path):
+def _ros_house(tmp_path, scenario=None):
     import rclpy
     from rclpy.parameter import Parameter
 
@@ -171,8 +171,8 @@ def _ros_house(tmp_path):
     with ros_context() as context:
         node = rclpy.create_node("gpsr_sim", namespace="/pepper", context=context,
                                  parameter_overrides=[
-                                     Parameter("scenario",
-                                               value=str(scenarios_dir() / "episode_1.yaml")),
+                                     Parameter("scenario", value=str(
+                                         scenario or scenarios_dir() / "episode_1.yaml")),
                                      Parameter("time_scale", value=6.0),
                                      Parameter("snapshot_dir", value=str(tmp_path))])
         sim = HouseSimNode(node)
@@ -208,5 +208,37 @@ def test_over_ros_a_person_in_front_of_a_placement_is_looked_past(arena, parser,
             p.count_objcats(memory)
             assert sorted(o.name for o in memory.found_objects) == ON_IT
             assert math.dist(world.pose[:2], stop) > 0.5
+        finally:
+            world.close()
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(240)
+def test_over_ros_only_the_addressed_person_answers(arena, parser, house_map, planner,
+                                                    tmp_path):
+    """As in process: Robin on the couch, James at the bookcase; sent for the person raising
+    their left arm, the robot faces James and only James answers."""
+    pytest.importorskip("rclpy")
+    import time
+
+    from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
+    scenario = _scenario(tmp_path, "location: counter}", "location: bookcase}")
+    with _ros_house(tmp_path, scenario) as (sim, robot):
+        world = RosGpsrWorld(robot, arena, house_map, planner=planner)
+        try:
+            assert world.wait_for_odometry(20.0)
+            memory = gpsr_memory(world, arena)
+            memory.last_question_frame = parser.parse(
+                "tell me the name of the person raising their left arm in the living room")
+            p.queue_subtask_statement(memory)
+            p.go_to_location(memory, "living room")
+            p.find_any_person(memory, None, "raising their left arm")
+            assert p.person_of_interest_found(memory)
+            world.listen("names", lambda frame: None)
+            world.say("What is your name?")
+            deadline = time.monotonic() + 30.0
+            while not sim.people.answered and time.monotonic() < deadline:
+                time.sleep(0.1)
+            assert sim.people.answered == [("James", "my name is James")]
         finally:
             world.close()
