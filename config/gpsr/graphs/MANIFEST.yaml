@@ -15,3 +15,20 @@ listings:
     why: "What the robot says of a command it cannot serve (load_gpsr_by_frame queues it)."
     primitives: [say_with_args]
     ours: []
+  - file: go.listing
+    origin: ours
+    title: "TAIG for \"Go to a place\" (\"go\") GPSR Subtask."
+    why: "The current RoboCup@Home set starts many chained commands with \"go to the kitchen then ...\"; no thesis graph only goes somewhere. The robot stays there: the next step starts from it (sim_robots/tasks/gpsr/frame_plans.py maps the frame kind go onto it)."
+    primitives: [go_to_location, queue_subtask_statement, say_with_args]
+    ours: []
+  - file: meet.listing
+    origin: ours
+    title: "TAIG for \"Meet a named person at a place\" (\"meet\") GPSR Subtask."
+    why: "The current set's \"meet Mary in the bedroom\" (frame kind meet_name, often followed by \"and answer her question\"); no thesis graph meets a person without telling them something. Written after E.5 (talk_nameplace) without the talking."
+    primitives: [find_any_person, go_to_location, person_found, queue_subtask_statement, say, say_with_args]
+    ours: []
+  - file: gpsr_sequence.listing
+    origin: ours
+    why: "A chained command of the current set is a sequence of frames; load_gpsr_by_frame queues this graph, which queues one subtask graph per step through the same store (frame kinds mapped by frame_plans.py) and stops at the first step that failed, the robot saying why. Kept without the Stop Subtask halt condition (store.py): the button halts the step."
+    primitives: [end_step, load_gpsr_by_frame, run_ig, step_left, take_step]
+    ours: [end_step, step_left, take_step]

@@ -40,10 +40,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR_OBJECT
+from sim_robots.tasks.gpsr.frame_plans import place_of, plan_of
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_map import HouseMap
 from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
+from sim_robots.tasks.gpsr.language.frames import Sequence as FrameSequence
 from sim_robots.tasks.gpsr.language.frames import frame_to_json
 from sim_robots.tasks.gpsr.language.parser import FrameParser
 from sim_robots.tasks.gpsr.library import GpsrLibrary, gpsr_memory
@@ -78,10 +80,22 @@ OPERATOR_ANSWERS: dict[str, tuple[str, ...]] = {
 for help; ``where`` the person named is; ``destination``, where to take them."""
 
 
-def operator_answers(arena: Arena, frame: Frame, truth: Truth) -> tuple[list[str], Frame]:
-    """The operator's answers to the robot serving ``frame`` (:data:`OPERATOR_ANSWERS`) in a
-    house of ``truth``, and the frame completed with them (what the referee judges)."""
-    wanted = OPERATOR_ANSWERS.get(frame.frame or "", ())
+def operator_answers(arena: Arena, frame: Frame | FrameSequence,
+                     truth: Truth) -> tuple[list[str], Frame | FrameSequence]:
+    """The operator's answers to the robot serving ``frame`` (:data:`OPERATOR_ANSWERS`, by the
+    graph that serves it) in a house of ``truth``, and the frame completed with them (what
+    the referee judges); a chained command gets its steps' answers in order."""
+    if isinstance(frame, FrameSequence):
+        replies: list[str] = []
+        steps = []
+        for step in frame.steps:
+            said, completed = operator_answers(arena, step, truth)
+            replies += said
+            steps.append(completed)
+        return replies, FrameSequence(frame.raw, tuple(steps))
+    plan = plan_of(frame) if frame.frame is not None else None
+    served_by = plan.graph if plan is not None and plan.graph is not None else frame.frame
+    wanted = OPERATOR_ANSWERS.get(served_by or "", ())
     person = next((q for q in truth.people
                    if normalise(q.name) == normalise(frame.parameters.get("name", ""))), None)
     replies, completed = [], dict(frame.parameters)
@@ -145,11 +159,29 @@ class EpisodeResult:
         return all(c.outcome != "not reached" for c in self.commands)
 
 
-def subtask_graph_of(frame: Frame, store) -> str:
-    """The graph ``load_gpsr_by_frame`` queues for ``frame``."""
-    if frame.frame is None or frame.incomplete or not store.exists(frame.frame):
+def subtask_graph_of(frame: Frame | FrameSequence, store) -> str:
+    """The graph ``load_gpsr_by_frame`` queues for ``frame``: a frame of the current set the
+    graph the table maps it onto (:func:`~sim_robots.tasks.gpsr.frame_plans.plan_of`); a
+    chained command its steps' graphs joined by ``+`` (as the parent's ``gpsr_sequence``
+    queues them), or the not-served graph when a step cannot be served."""
+    if isinstance(frame, FrameSequence):
+        graphs, here = [], None
+        for step in frame.steps:
+            plan = plan_of(step, here)
+            graph = _graph_of(step, plan, store)
+            if graph == NOT_SERVED_GRAPH:
+                return NOT_SERVED_GRAPH
+            graphs.append(graph)
+            here = place_of(plan.frame) or here
+        return "+".join(graphs)
+    return _graph_of(frame, plan_of(frame) if frame.frame is not None else None, store)
+
+
+def _graph_of(frame: Frame, plan, store) -> str:
+    if frame.frame is None or frame.incomplete or plan is None or plan.graph is None \
+            or not store.exists(plan.graph):
         return NOT_SERVED_GRAPH
-    return frame.frame
+    return plan.graph
 
 
 class _WatchedRobot(HouseRobotWorld):

@@ -58,6 +58,9 @@ ACTIONS: tuple[Row, ...] = (
     ("follow_person", p.follow_person, "Follow Person",
      "Follow the person found last, tracking them in the camera and keeping a distance, "
      "until they stop; note whether they stopped at the subtask's destination"),
+    ("end_step", p.end_step, "End Chained Step",
+     "For a chained GPSR command, judge the step just served; when it failed, say why and "
+     "drop the steps after it"),
     ("go_to_location", p.go_to_location, "Go To Location",
      "Go to the Location specified by the string passed as argument. If string is None, go to "
      "a location specified in memory."),
@@ -100,6 +103,8 @@ ACTIONS: tuple[Row, ...] = (
     ("set_answer_gpsr", p.set_answer_gpsr, "Set Answer GSPR",
      "queue say_args in memory with appropriate conversation starter that Pepper was "
      "requested to use to begin a conversation with a person during a GPSR subtask"),
+    ("take_step", p.take_step, "Take Chained Step",
+     "For a chained GPSR command, make its next step the frame to serve"),
     ("set_counter", p.set_counter, "Set Counter", "Set the counter variable to a value"),
     ("set_helper_info", p.set_helper_info, "Set Helper Info",
      "If Pepper has found a human during the most recent search, save their detected "
@@ -136,6 +141,8 @@ CONDITIONS: tuple[Row, ...] = (
     ("is_cat", p.is_cat, "Is Category",
      "Does the command name a category of objects rather than an object?"),
     ("is_report_name", p.is_report_name, "Report Name", "Is Pepper to report a person's name?"),
+    ("step_left", p.step_left, "Chained Step Left",
+     "Does the chained GPSR command have a step to take, with no step failed so far?"),
     ("person_found", p.person_found, "Is Person Found",
      "has a person been found in the most recent search"),
     ("person_followed", p.person_followed, "Person Followed",
@@ -160,10 +167,11 @@ E.12, 4.3) where Appendix F names the primitive otherwise; Appendix F spells the
 alias is the same primitive under that id, so every graph runs as printed."""
 
 NOT_IN_APPENDIX_F = frozenset({"get_obj_loc", "is_cat", "button_is_pressed", "follow_person",
-                               "person_followed"})
+                               "person_followed", "step_left", "take_step", "end_step"})
 """Primitives that Appendix F does not list (their names and descriptions, except Figure 4.5's
 ``button_is_pressed``, are ours): three the listings use, and the two of our own follow graph
-(``config/gpsr/graphs/follow.yaml``; the thesis prints no follow listing)."""
+(``config/gpsr/graphs/follow.yaml``; the thesis prints no follow listing), and the three of
+our ``gpsr_sequence`` graph, which serves a chained command step by step."""
 
 _TITLE = re.compile(r'TAIG for "(?P<title>[^"]+)"')
 

@@ -29,7 +29,10 @@ import re
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from sim_robots.tasks.gpsr import frame_plans
+from sim_robots.tasks.gpsr.frame_plans import OWN_SUBTASKS, SUCCESS, Chain, place_of, plan_of
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
+from sim_robots.tasks.gpsr.language.frames import Sequence as FrameSequence
 from sim_robots.tasks.gpsr.memory import GpsrMemory, Subtask
 from sim_robots.tasks.gpsr.words import ADDRESSING, addressed, count_words, forms, spoken
 from sim_robots.tasks.gpsr.world_api import Scan, SeenObject, SeenPerson
@@ -272,11 +275,17 @@ def match_frame(memory: GpsrMemory) -> None:
     memory.last_question_frame = frame
 
 
-def describe_frame(frame: Frame | None, titles: dict[str, str]) -> str:
-    """What the robot understood of ``frame``, in words."""
+def describe_frame(frame: Frame | FrameSequence | None, titles: dict[str, str]) -> str:
+    """What the robot understood of ``frame``, in words: a frame of the current set by the
+    graph that serves it (:func:`~sim_robots.tasks.gpsr.frame_plans.plan_of`), a chained
+    command step by step ("..., and then ...")."""
+    if isinstance(frame, FrameSequence):
+        return ", and then ".join(describe_frame(step, titles) for step in frame.steps)
     if frame is None or frame.frame is None:
         return repr(frame.raw) if frame is not None else "nothing"
-    what = titles.get(frame.frame, f"to do the task {frame.frame!r}")
+    graph = next((alt.graph for alt in frame_plans.PLANS.get(frame.frame, ())
+                  if alt.graph in titles), frame.frame)
+    what = titles.get(graph, f"to do the task {frame.frame!r}")
     if not frame.parameters:
         return what
     details = ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in frame.parameters.items())
@@ -296,7 +305,7 @@ def queue_subtask_statement(memory: GpsrMemory, _param_path: Any = None) -> None
     if frame is None or frame.frame is None:
         memory.subtask = None
         return
-    say_specs, dest_specs = SUBTASKS.get(frame.frame, ((), ()))
+    say_specs, dest_specs = SUBTASKS.get(frame.frame) or OWN_SUBTASKS.get(frame.frame, ((), ()))
     parameters = dict(frame.parameters)
     if parameters.get("name"):
         parameters["name"] = _spelled(memory, parameters["name"])
@@ -316,38 +325,150 @@ def _spelled(memory: GpsrMemory, name: str) -> str:
 
 
 def clear_subtask_info(memory: GpsrMemory, _param_path: Any = None) -> None:
-    """Forget the subtask just served and take the Stop Subtask button off the tablet."""
+    """Forget the subtask (or chained command) just served and take the Stop Subtask button
+    off the tablet."""
     memory.clear_subtask()
+    memory.chain = None
     memory.world.show_buttons(())
 
 
 def load_gpsr_by_frame(memory: GpsrMemory) -> None:
     """Queue the subtask graph the command frame names (through the graph store).
 
-    A frame that matched nothing, one the parser found incomplete, or one without a subtask
-    graph queues :data:`NOT_SERVED_GRAPH` instead, with say_args saying what was understood and
+    A frame of the current set is served by the graph the table maps it onto
+    (:func:`~sim_robots.tasks.gpsr.frame_plans.plan_of`; ``last_question_frame`` becomes the
+    frame that graph reads). A chained command queues :data:`SEQUENCE_GRAPH`, which takes its
+    steps one by one (:func:`take_step`) and loads each here. A frame that matched nothing, one
+    the parser found incomplete, one without a subtask graph, or a chained command with such a
+    step queues :data:`NOT_SERVED_GRAPH` instead, with say_args saying what was understood and
     what is missing; the parent then goes on to the next command."""
     frame = memory.last_question_frame
+    chain: Chain | None = getattr(memory, "chain", None)
     understood = describe_frame(frame, memory.frame_titles)
-    problem = None
-    if frame is None or frame.frame is None:
-        problem = "I could not match it to any task I know"
-    elif frame.incomplete:
-        gaps = [f"the {k.replace('_', ' ')}" for k in frame.missing]
-        gaps += [f"a {k.replace('_', ' ')} instead of {v!r}" for k, v in frame.unexpected.items()]
-        problem = f"I am missing {' and '.join(gaps)}"
-    elif not memory.store.exists(frame.frame):
-        problem = f"I have no plan for the task {frame.frame!r}"
+    if isinstance(frame, FrameSequence):
+        bad, here = None, None
+        for i, step in enumerate(frame.steps):  # every step servable, before the first runs
+            plan = plan_of(step, here)
+            problem = _problem(memory, step, plan)
+            if problem is not None:
+                bad = (i, step, problem)
+                break
+            here = place_of(plan.frame) or here
+        if bad is None:
+            memory.chain = Chain(frame.raw, tuple(frame.steps), tuple(
+                describe_frame(step, memory.frame_titles) for step in frame.steps))
+            memory.queue_ig_as_primitive(SEQUENCE_GRAPH)
+            return
+        memory.say_args = [understood, f"{bad[2]} for step {bad[0] + 1} "
+                                       f"({describe_frame(bad[1], memory.frame_titles)})"]
+        memory.queue_ig_as_primitive(NOT_SERVED_GRAPH)
+        return
+    plan = plan_of(frame, chain.here if chain is not None else None) \
+        if frame is not None and frame.frame is not None else None
+    problem = _problem(memory, frame, plan)
     if problem is None:
-        memory.queue_ig_as_primitive(frame.frame)
+        memory.last_question_frame = plan.frame
+        if chain is not None:
+            chain.graphs.append(plan.graph)
+            chain.here = place_of(plan.frame) or chain.here
+        memory.queue_ig_as_primitive(plan.graph)
         memory.world.show_buttons((STOP_SUBTASK,))
         return
+    if chain is not None:
+        chain.graphs.append(NOT_SERVED_GRAPH)
+        chain.stopped = problem
     memory.say_args = [understood, problem]
     memory.queue_ig_as_primitive(NOT_SERVED_GRAPH)
 
 
+def _problem(memory: GpsrMemory, frame: Frame | None, plan: frame_plans.Plan | None) -> str | None:
+    """Why ``frame`` (planned as ``plan``) cannot be served, or None."""
+    if frame is None or frame.frame is None:
+        return "I could not match it to any task I know"
+    if frame.incomplete:
+        gaps = [f"the {k.replace('_', ' ')}" for k in frame.missing]
+        gaps += [f"a {k.replace('_', ' ')} instead of {v!r}" for k, v in frame.unexpected.items()]
+        return f"I am missing {' and '.join(gaps)}"
+    if plan is None or plan.frame is None:
+        return plan.problem if plan is not None else "I have no plan for it"
+    if not memory.store.exists(plan.graph):
+        return f"I have no plan for the task {frame.frame!r}"
+    return None
+
+
 NOT_SERVED_GRAPH = "gpsr_not_served"
 """The graph queued for a command the robot cannot serve (config/gpsr/graphs/)."""
+SEQUENCE_GRAPH = "gpsr_sequence"
+"""The graph queued for a chained command (config/gpsr/graphs/): one subtask graph per step."""
+CHAIN_FAILURES = ("I could not reach the", "I do not know the place")
+"""What the robot says when it did not get where a step sent it (that step failed)."""
+
+
+def _chain(memory: GpsrMemory, pid: str) -> Chain:
+    chain = getattr(memory, "chain", None)
+    if chain is None:
+        raise GpsrTaskError(f"{pid}: no chained command is being served")
+    return chain
+
+
+def step_left(memory: GpsrMemory) -> bool:
+    """True while the chained command has a step to take and no step failed."""
+    chain = _chain(memory, "step_left")
+    return chain.stopped is None and chain.index < len(chain.steps)
+
+
+def take_step(memory: GpsrMemory) -> None:
+    """Make the chained command's next step the frame to serve (what the last step found is
+    forgotten; the Stop Subtask button is reset when the step's graph is loaded)."""
+    chain = _chain(memory, "take_step")
+    memory.clear_subtask()
+    memory.last_question_frame = chain.steps[chain.index]
+    memory.step_said_from = len(memory.said)
+    chain.index += 1
+
+
+def end_step(memory: GpsrMemory) -> None:
+    """Judge the step just served: not served, halted by Stop Subtask, not reached, or its
+    graph's success condition (:data:`~sim_robots.tasks.gpsr.frame_plans.SUCCESS`) false. A
+    failed step with steps after it ends the chain, and the robot says why."""
+    chain = _chain(memory, "end_step")
+    graph = chain.graphs[-1] if chain.graphs else NOT_SERVED_GRAPH
+    said = memory.said[getattr(memory, "step_said_from", 0):]
+    why = chain.stopped
+    if why is None and STOP_SUBTASK in memory.world.pressed_buttons():
+        why = "I was stopped"
+    if why is None and any(line.startswith(CHAIN_FAILURES) for line in said):
+        why = "I did not get there"
+    check = SUCCESS.get(graph)
+    if why is None and check is not None and not _CHECKS[check](memory):
+        why = _failed_because(memory, check)
+    if why is None:  # "... then find a waving person and guide them": where they were found
+        seen = [*memory.persons_of_interest, *memory.found_people, *memory.found_objects]
+        chain.here = next((x.location for x in seen if x.location), chain.here)
+        return
+    chain.stopped = why
+    rest = chain.titles[chain.index:]
+    if rest:
+        say(memory, f"I could not complete step {chain.index} "
+                    f"({chain.titles[chain.index - 1]}): {why}. So I will not go on "
+                    f"{_and(list(rest))}.")
+
+
+def _failed_because(memory: GpsrMemory, check: str) -> str:
+    """Why a step whose success condition ``check`` is false failed, in words."""
+    if check in ("catobj_found", "found_objcat_extreme"):
+        return f"I did not find the {_param(memory.subtask, 'objcat') or 'object'}"
+    who = _param(memory.subtask, "name") or (
+        f"a person {_param(memory.subtask, 'gpg')}" if _param(memory.subtask, "gpg")
+        else "the person")
+    if check == "person_followed":
+        return f"I could not follow {who} all the way"
+    return f"I did not find {who}"
+
+
+def chain_of(memory: GpsrMemory) -> Chain | None:
+    """The chained command being served, or None."""
+    return getattr(memory, "chain", None)
 
 
 # --- counter -----------------------------------------------------------------------------------
@@ -711,3 +832,11 @@ def answer_question_gpsr(memory: GpsrMemory) -> None:
 def button_is_pressed(memory: GpsrMemory, *labels: Any) -> bool:
     """True when any of the buttons ``labels`` was pressed since shown."""
     return bool(memory.world.pressed_buttons() & {str(label) for label in labels})
+
+
+_CHECKS: dict[str, Callable[[GpsrMemory], bool]] = {
+    "catobj_found": catobj_found, "found_objcat_extreme": found_objcat_extreme,
+    "person_found": person_found, "person_of_interest_found": person_of_interest_found,
+    "person_followed": person_followed,
+}
+"""The success conditions :data:`~sim_robots.tasks.gpsr.frame_plans.SUCCESS` names."""

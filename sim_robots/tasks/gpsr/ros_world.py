@@ -18,7 +18,10 @@ relative to the node's namespace:
   robot's own room is reported;
 - talking: ``say`` publishes on ``speech`` (the robot's speaker topic); ``listen`` sets the frame parser's frameset on
   ``speech/frameset`` and delivers the ``speech/frame`` frames heard from then on (``location``
-  too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`);
+  too: the parser serves it, :mod:`sim_robots.tasks.gpsr.language.location`); the parser
+  answers a chained command with one frame per step, all with one ``raw``: the consecutive
+  frames of one ``raw`` are gathered (until :data:`GATHER` s pass without another) and
+  delivered as one :class:`~sim_robots.tasks.gpsr.language.frames.Sequence`, as in process;
 - the robot's buttons (``tablet/show``, ``tablet/buttons``: its profile's ``buttons``) and the
   arms and head (``gesture``);
 - following a person: ``track_person`` keeps the person in the ``camera/detections`` frames
@@ -52,12 +55,16 @@ from sim_robots.tasks.gpsr import topics
 from sim_robots.tasks.gpsr.detector import BEACON_REACH, HEAD_PITCHES
 from sim_robots.tasks.gpsr.house_map import HouseMap
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
+from sim_robots.tasks.gpsr.language.frames import Sequence as FrameSequence
 from sim_robots.tasks.gpsr.navigation import START_NAME as START
 from sim_robots.tasks.gpsr.navigation import NavigationError, Planner, twist_towards
 from sim_robots.tasks.gpsr.world_api import Position, Scan, SeenObject, SeenPerson
 from taig_core import CancelToken
 from taig_interfaces_py import Detections, Frame, names
 
+GATHER = 0.3
+"""Seconds after a ``speech/frame`` with no further frame of the same ``raw`` before the
+frames heard are delivered (one frame, or the steps of a chained command)."""
 ARRIVED = 0.1
 """Distance (m) at which a waypoint counts as reached."""
 ARRIVED_FINAL = 0.05
@@ -183,6 +190,8 @@ class RosGpsrWorld:
         self._track_frames: list[Detections] | None = None
         self._scan_since = 0.0
         self._listening: tuple[str, Callable[[Frame], None]] | None = None
+        self._gathered: list[Frame] = []
+        self._gather_seq = 0
         self._shown: tuple[str, ...] = ()
         self._pressed: set[str] = set()
         self.said: list[str] = []
@@ -255,10 +264,35 @@ class RosGpsrWorld:
                 self._pressed.add(label)
 
     def _on_frame(self, frame: Frame) -> None:
+        with self._cond:  # a frame of another raw: what was gathered is whole
+            ready = self._take_gathered() if self._gathered and \
+                self._gathered[-1].raw != frame.raw else None
+            self._gathered.append(frame)
+            self._gather_seq += 1
+            seq = self._gather_seq
+        if ready is not None:
+            self._deliver(ready)
+        timer = threading.Timer(GATHER, self._gather_done, (seq,))
+        timer.daemon = True
+        timer.start()
+
+    def _gather_done(self, seq: int) -> None:
+        with self._cond:
+            if seq != self._gather_seq or not self._gathered:
+                return  # another frame came meanwhile: its timer delivers
+            ready = self._take_gathered()
+        self._deliver(ready)
+
+    def _take_gathered(self) -> Frame | FrameSequence:
+        """The frames gathered (under the lock): one frame, or the steps of one command."""
+        steps, self._gathered = self._gathered, []
+        return steps[0] if len(steps) == 1 else FrameSequence(steps[0].raw, tuple(steps))
+
+    def _deliver(self, frame: Frame | FrameSequence) -> None:
         with self._cond:
             deliver = self._listening[1] if self._listening is not None else None
         if deliver is not None:
-            deliver(frame)
+            deliver(frame)  # type: ignore[arg-type]
 
     # --- waiting -----------------------------------------------------------------------------------
     @contextmanager

@@ -71,6 +71,9 @@ def task_graphs_dir() -> Path:
 
 PARENT_GRAPH = "gpsr"
 """The GPSR parent graph (Listing 4.2): it runs the subtasks and has no halt condition."""
+SEQUENCE_GRAPH = "gpsr_sequence"
+"""The parent's graph of a chained command (ours): it runs one subtask graph per step and has
+no halt condition either (Stop Subtask halts the step, and the chain then stops)."""
 STOP_SUBTASK_HALT = ("button_is_pressed", ["Stop Subtask"])
 """The halt condition of every subtask graph (Listing 4.3's)."""
 
@@ -79,4 +82,4 @@ def gpsr_store(stop_subtask: bool = True) -> LayeredStore:
     """The thesis listings over the task's own graphs; with ``stop_subtask`` every subtask
     graph is halted by the tablet's Stop Subtask button, as in the thesis's §4.2.3."""
     return LayeredStore([GraphStore(thesis_graphs_dir()), GraphStore(task_graphs_dir())],
-                        halt=STOP_SUBTASK_HALT if stop_subtask else None, keep=[PARENT_GRAPH])
+                        halt=STOP_SUBTASK_HALT if stop_subtask else None, keep=[PARENT_GRAPH, SEQUENCE_GRAPH])
