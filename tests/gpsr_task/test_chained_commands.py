@@ -170,3 +170,17 @@ def test_over_ros_the_frames_of_one_sentence_reach_the_robot_as_one_sequence(
             node.destroy_node()
     assert heard == [parser.parse(GUIDE), parser.parse("find the apple in the kitchen")]
     assert isinstance(heard[0], Sequence) and len(heard[0].steps) == 3
+
+
+def test_our_graphs_validate_and_are_in_the_manifest(library, store):
+    from sim_robots.tasks.gpsr.store import task_graphs_dir
+    from taig_core.safe_yaml import read_yaml_file
+    from taig_core.validation import validate
+
+    manifest = read_yaml_file(task_graphs_dir() / "MANIFEST.yaml")
+    listed = {e["file"].rsplit(".", 1)[0]: e for e in manifest["listings"]}
+    for name in ("go", "meet", "tellinfo", "gpsr_sequence"):
+        assert listed[name]["origin"] == "ours"
+        assert [str(p) for p in validate(store.load(name), library, store)] == [], name
+    assert store.load("gpsr_sequence").halt_condition is None  # Stop Subtask halts the step
+    assert store.load("go").halt_condition is not None

@@ -32,3 +32,9 @@ listings:
     why: "A chained command of the current set is a sequence of frames; load_gpsr_by_frame queues this graph, which queues one subtask graph per step through the same store (frame kinds mapped by frame_plans.py) and stops at the first step that failed, the robot saying why. Kept without the Stop Subtask halt condition (store.py): the button halts the step."
     primitives: [end_step, load_gpsr_by_frame, run_ig, step_left, take_step]
     ours: [end_step, step_left, take_step]
+  - file: tellinfo.listing
+    origin: ours
+    title: "TAIG for \"Tell a person's information to another person\" (\"tellinfo\") GPSR Subtask."
+    why: "The current set's \"tell the pose of the person at the couch to the person at the bed\" (frame kind tell_info_to_person); no thesis graph tells what it learned of one person to another. Written after E.8 (ngpperson), the report going to the second person."
+    primitives: [find_person_in_place, go_to_location, human_attr_found, person_found, queue_subtask_statement, report_human_attr, say, say_with_args]
+    ours: []

@@ -86,25 +86,28 @@ PLANS: dict[str, tuple[Alternative, ...]] = {
     "tell_obj_property": (_alt("findobjcatextreme", "", obj_property="obj_property",
                                category="category", placement="placement"),),
     "bring_me": (_alt("retrieveobjfrom", "", object="object", placement="placement"),),
+    "tell_info_to_person": (_alt("tellinfo", "", person_attr="person_attr", beacon="beacon",
+                                 destination="destination"),),
 }
 """Each current frame kind: the graphs that serve it, first match wins (module doc)."""
 
 UNSERVED: dict[str, str] = {
     "throw_obj": "no plan of mine throws things away, and this house has no trash bin on its "
                  "map",
-    "tell_info_to_person": "no plan of mine carries what I learn of one person to another",
 }
 """Current frame kinds no graph serves yet, and why (what the robot says)."""
 
 OWN_SUBTASKS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "go": (("destination",), ("destination",)),
     "meet": (("name", "where"), ("where",)),
+    "tellinfo": (("person_attr", "beacon", "destination"), ("beacon", "destination")),
 }
 """Our own graphs of this table (``config/gpsr/graphs/``): (say-argument specs, destination
 specs), as :data:`~sim_robots.tasks.gpsr.primitives.SUBTASKS` gives them for the thesis's."""
 
 OWN_REQUIRED: dict[str, tuple[tuple[str, ...], ...]] = {
     "go": (("destination",),), "meet": (("name",), ("beacon", "room")),
+    "tellinfo": (("person_attr",), ("beacon",), ("destination",)),
 }
 """The parameters each of our own graphs needs (one key of each group), as the contract gives
 them for the thesis's graphs."""
@@ -116,7 +119,7 @@ SUCCESS: dict[str, str] = {
     "talk_nameplace": "person_found", "meet": "person_found", "guide": "person_found",
     "follow": "person_followed", "deliverobjname": "person_found",
     "deliverobjgesture": "person_found", "ngpperson": "person_found",
-    "findobjcatextreme": "found_objcat_extreme",
+    "findobjcatextreme": "found_objcat_extreme", "tellinfo": "person_found",
 }
 """Per graph, the condition primitive that is true when the graph did what was asked (graphs
 not listed, counts and going somewhere, succeed when they run to their end)."""

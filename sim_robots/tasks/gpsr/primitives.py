@@ -283,8 +283,10 @@ def describe_frame(frame: Frame | FrameSequence | None, titles: dict[str, str]) 
         return ", and then ".join(describe_frame(step, titles) for step in frame.steps)
     if frame is None or frame.frame is None:
         return repr(frame.raw) if frame is not None else "nothing"
-    graph = next((alt.graph for alt in frame_plans.PLANS.get(frame.frame, ())
-                  if alt.graph in titles), frame.frame)
+    planned = plan_of(frame).graph if frame.frame in frame_plans.PLANS else None
+    graph = planned if planned in titles else next(
+        (alt.graph for alt in frame_plans.PLANS.get(frame.frame, ()) if alt.graph in titles),
+        frame.frame)
     what = titles.get(graph, f"to do the task {frame.frame!r}")
     if not frame.parameters:
         return what
