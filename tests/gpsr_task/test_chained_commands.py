@@ -146,6 +146,7 @@ def test_over_ros_the_frames_of_one_sentence_reach_the_robot_as_one_sequence(
     from sim_robots.tasks.gpsr.ros_world import RosGpsrWorld
     from taig_ros.runtime import SpinThread
     from taig_ros.testing.context import ros_context
+    from taig_ros.testing.waiting import wait_for
 
     _, client = frame_parser
     with ros_context() as context:
@@ -160,6 +161,9 @@ def test_over_ros_the_frames_of_one_sentence_reach_the_robot_as_one_sequence(
             came.set()
         try:
             world.listen("gpsr", deliver)
+            frames = next(s for s in node.subscriptions if s.topic_name.endswith("speech/frame"))
+            wait_for(lambda: frames.get_publisher_count() > 0, 30.0,
+                     "the frame parser's speech/frame to reach the robot")
             for text in (GUIDE, "find the apple in the kitchen"):
                 came.clear()
                 assert client.ask(text) is not None  # the parser answered
