@@ -89,7 +89,7 @@ def test_a_chain_with_a_step_nothing_serves_is_refused_plainly_and_scored_failed
     _serve(world, arena, library, store)
     task = _between(world.said, "The task (task 1)", NEXT)
     refusal = task[-1]
-    assert "no plan of mine throws things away" in refusal and "for step 2" in refusal
+    assert "for step 2 (" in refusal and "), no plan of mine throws things away" in refusal
     assert refusal.endswith("I will wait for the next command.")
     assert world.path[:3] == ["designated_start", "designated_start", "kitchen"]
     assert unserved(command, task).startswith("not served: the robot said")
@@ -188,3 +188,26 @@ def test_our_graphs_validate_and_are_in_the_manifest(library, store):
         assert [str(p) for p in validate(store.load(name), library, store)] == [], name
     assert store.load("gpsr_sequence").halt_condition is None  # Stop Subtask halts the step
     assert store.load("go").halt_condition is not None
+
+
+def test_stop_subtask_in_a_step_stops_the_rest_of_the_chain(arena, make_house, library, store):
+    from sim_robots.tasks.gpsr.primitives import STOP_SUBTASK
+
+    text = "take the apple from the counter and deliver it to James in the bedroom"
+    world = make_house(answers=False, location="counter", operator=[text, *MORE])
+    asking = threading.Event()
+    world.on_say = lambda said: asking.set() if said.startswith("Excuse me person") else None
+    memory = gpsr_memory(world, arena, store)
+    executor = Executor(library, memory, store, poll_period=0.005)
+    done = []
+    runner = threading.Thread(target=lambda: done.append(executor.run(store.load("gpsr"))))
+    runner.start()
+    assert asking.wait(10)  # the helper never answers: the robot waits in step 1
+    world.press(STOP_SUBTASK)
+    runner.join(10)
+    assert not runner.is_alive() and done[0].outcome is Outcome.COMPLETED, done
+    task = _between(world.said, "The task (task 1)", NEXT)
+    assert task[-1].startswith("I could not complete step 1 (to bring an object from a "
+                               "location (object apple, placement counter)): I was stopped. "
+                               "So I will not go on to take the")
+    assert not any("James" in line for line in task[1:-1])

@@ -283,10 +283,9 @@ def describe_frame(frame: Frame | FrameSequence | None, titles: dict[str, str]) 
         return ", and then ".join(describe_frame(step, titles) for step in frame.steps)
     if frame is None or frame.frame is None:
         return repr(frame.raw) if frame is not None else "nothing"
-    planned = plan_of(frame).graph if frame.frame in frame_plans.PLANS else None
-    graph = planned if planned in titles else next(
-        (alt.graph for alt in frame_plans.PLANS.get(frame.frame, ()) if alt.graph in titles),
-        frame.frame)
+    graph = next((alt.graph for alt in frame_plans.PLANS.get(frame.frame, ())
+                  if alt.graph in titles and all(frame.parameters.get(k) for k in alt.needs)),
+                 frame.frame)  # the graph that serves it (without a place: the first it fits)
     what = titles.get(graph, f"to do the task {frame.frame!r}")
     if not frame.parameters:
         return what
@@ -361,8 +360,9 @@ def load_gpsr_by_frame(memory: GpsrMemory) -> None:
                 describe_frame(step, memory.frame_titles) for step in frame.steps))
             memory.queue_ig_as_primitive(SEQUENCE_GRAPH)
             return
-        memory.say_args = [understood, f"{bad[2]} for step {bad[0] + 1} "
-                                       f"({describe_frame(bad[1], memory.frame_titles)})"]
+        memory.say_args = [understood, f"for step {bad[0] + 1} "
+                                       f"({describe_frame(bad[1], memory.frame_titles)}), "
+                                       f"{bad[2]}"]
         memory.queue_ig_as_primitive(NOT_SERVED_GRAPH)
         return
     plan = plan_of(frame, chain.here if chain is not None else None) \
