@@ -211,3 +211,34 @@ def test_stop_subtask_in_a_step_stops_the_rest_of_the_chain(arena, make_house, l
                                "location (object apple, placement counter)): I was stopped. "
                                "So I will not go on to take the")
     assert not any("James" in line for line in task[1:-1])
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+@pytest.mark.timeout(280)
+def test_a_chained_command_over_ros_is_served_as_in_process(tmp_path, arena, house_map):
+    """The whole fleet (``taig-gpsr run --ros``) and the in-process runner on one chained
+    command in episode_1: the same step graphs, the same words (step 2 finds nobody waving in
+    the kitchen, so the guide is not done, and the robot says why)."""
+    import contextlib
+    import io
+    import json
+
+    from sim_robots.tasks.gpsr import cli
+    from sim_robots.tasks.gpsr.episode import run_commands
+    from sim_robots.tasks.gpsr.scenario import load_scenario
+
+    text = "go to the kitchen then find a waving person and guide them to the bedroom"
+    (tmp_path / "commands.txt").write_text(text + "\n", encoding="utf-8")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        status = cli.main(["run", "--ros", "--scenario", "episode_1", "--commands",
+                           str(tmp_path / "commands.txt"), "--stuck-after", "8",
+                           "--time-scale", "6", "--out", str(tmp_path)])
+    assert status == 0
+    (over_ros,) = [json.loads(line) for line in printed.getvalue().splitlines()]
+    (in_process,) = run_commands(arena, house_map, load_scenario(arena, "episode_1"),
+                                 [text]).commands
+    assert over_ros["subtask_graph"] == in_process.subtask_graph == "go+find_person_attr+guide"
+    assert over_ros["said"] == list(in_process.said)
+    assert over_ros["said"][-1].startswith("I could not complete step 2")
