@@ -187,16 +187,30 @@ def _fmt(v: tuple[float, float]) -> str:
     return f"< {v[1]:.4g}"
 
 
+def _pairs(comp: Comparison, labels: list[str]) -> list[tuple[str, str]]:
+    """The ``(a, b)`` entries one comparison covers (``*`` expanded over ``labels``)."""
+    if comp.a == "*":
+        return [(a, comp.b) for a in labels if a != comp.b]
+    if comp.b == "*":
+        return [(comp.a, b) for b in labels if b != comp.a]
+    return [(comp.a, comp.b)]
+
+
+def _overall(marks: list[str], worst_first: tuple[str, ...]) -> str:
+    """One claim's mark from its comparisons': not run when none ran, else the first of
+    ``worst_first`` that occurs, else ✓."""
+    if all(m == NOT_RUN for m in marks):
+        return NOT_RUN
+    return next((m for m in worst_first if m in marks), PASS)
+
+
 def check(claim: Claim, env: str, values: dict) -> tuple[str, list[str]]:
     """``(mark, failed or undecided comparisons as text)`` of one claim in one environment;
     ``values[(env, label)][metric]`` is an interval. Missing entries give ``NOT_RUN``."""
     labels = [lbl for (e, lbl) in values if e == env]
     marks, notes = [], []
     for comp in claim.comparisons:
-        pairs = ([(a, comp.b) for a in labels if a != comp.b] if comp.a == "*" else
-                 [(comp.a, b) for b in labels if b != comp.a] if comp.b == "*" else
-                 [(comp.a, comp.b)])
-        for a, b in pairs:
+        for a, b in _pairs(comp, labels):
             if (env, a) not in values or (env, b) not in values:
                 marks.append(NOT_RUN)
                 continue
@@ -206,12 +220,7 @@ def check(claim: Claim, env: str, values: dict) -> tuple[str, list[str]]:
             if mark != PASS:
                 scale = f"{comp.factor:g} × " if comp.factor != 1 else ""
                 notes.append(f"{a} {comp.metric} {_fmt(x)} vs {scale}{b} {_fmt(y)}")
-    if not marks or all(m == NOT_RUN for m in marks):
-        return NOT_RUN, []
-    for m in (FAIL, UNKNOWN, NOT_RUN):
-        if m in marks:
-            return m, notes
-    return PASS, notes
+    return _overall(marks, (FAIL, UNKNOWN, NOT_RUN)), notes if marks else []
 
 
 def measured_7_1(summaries: list[dict]) -> dict:
@@ -228,10 +237,7 @@ def check_measured(claim: Claim, env: str, samples: dict) -> tuple[str, list[str
     labels = [lbl for (e, lbl) in samples if e == env]
     marks, notes = [], []
     for comp in claim.comparisons:
-        pairs = ([(a, comp.b) for a in labels if a != comp.b] if comp.a == "*" else
-                 [(comp.a, b) for b in labels if b != comp.a] if comp.b == "*" else
-                 [(comp.a, comp.b)])
-        for a, b in pairs:
+        for a, b in _pairs(comp, labels):
             if (env, a) not in samples or (env, b) not in samples:
                 marks.append(NOT_RUN)
                 continue
@@ -242,12 +248,7 @@ def check_measured(claim: Claim, env: str, samples: dict) -> tuple[str, list[str
             notes.append(f"{t.mark} {a} {comp.metric} {t.mean_a:.4g} "
                          f"{'>' if comp.rel == '>' else '<'} {scale}{b} "
                          f"({t.mean_b:.4g}): {t.text()}")
-    if not marks or all(m == NOT_RUN for m in marks):
-        return NOT_RUN, []
-    for m in (FAIL, UNKNOWN, WITHIN_NOISE, NOT_RUN):
-        if m in marks:
-            return m, notes
-    return PASS, notes
+    return _overall(marks, (FAIL, UNKNOWN, WITHIN_NOISE, NOT_RUN)), notes if marks else []
 
 
 def claims_block_7_1(summaries: list[dict]) -> str:
