@@ -217,17 +217,10 @@ class Planner:
                      if normalise(pl.name) == key and pl.spot), None)
         if spot is None or len(path) < 2 or math.dist(path[-1], self.goal(place)) > 1e-6:
             return path
-        left = distance
-        for i in range(len(path) - 1, 0, -1):
-            (ax, ay), (bx, by) = path[i - 1], path[i]
-            leg = math.hypot(bx - ax, by - ay)
-            if leg >= left:
-                stop = (bx - (bx - ax) / leg * left, by - (by - ay) / leg * left)
-                if math.dist(stop, path[0]) < near or not self.is_free(*stop):
-                    return path
-                return [*path[:i], stop]
-            left -= leg
-        return path
+        cut = self._cut(path, distance)
+        if cut is None or math.dist(cut[-1], path[0]) < near:
+            return path
+        return cut
 
     def stand_before(self, start: tuple[float, float], target: tuple[float, float],
                      distance: float = STAND_OFF) -> list[tuple[float, float]]:
