@@ -523,6 +523,44 @@ class Frame(Message):
             _require(not populated, "a complete frame has no missing or unexpected parameters")
 
 
+AUDIO_SAMPLE_RATE = 16000
+"""Microphone audio on ``audio/in``: 16 kHz, mono, signed 16-bit little-endian samples (S16LE)."""
+AUDIO_SAMPLE_FORMAT = "S16LE"
+"""The sample format of ``audio/in``, as audio_common's ``AudioInfo.sample_format`` names it."""
+
+
+@dataclass(frozen=True)
+class Heard(Message):
+    """One utterance the speech recogniser decoded from the microphone (thesis §4.2.2, §5.2).
+
+    ``text`` is what it heard (lower case, words separated by single spaces); ``confidence`` in
+    [0, 1]; ``grammar`` names the grammar that constrained the search (a frameset such as
+    ``gpsr`` or ``yesno``, ``dialogue``, or ``open`` for the open-vocabulary fallback);
+    ``open_vocabulary`` is true when no grammar covered the utterance. ``start``/``duration``
+    place the utterance in the audio stream (seconds since the recogniser started);
+    ``utterance_id`` is unique per recogniser. ``confirmed`` is true when a person confirmed a
+    doubtful result ("Did you say …?" — "yes"), false for results published as heard.
+    """
+
+    TYPE: ClassVar[str] = "heard"
+    text: str
+    confidence: float
+    grammar: str = "open"
+    open_vocabulary: bool = False
+    utterance_id: str = ""
+    start: float = 0.0
+    duration: float = 0.0
+    confirmed: bool = False
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.text, str), "text must be a string")
+        _require(isinstance(self.confidence, (int, float)) and 0.0 <= self.confidence <= 1.0,
+                 "confidence must be a number in [0, 1]")
+        _require(isinstance(self.grammar, str) and self.grammar.strip() != "",
+                 "grammar must name the grammar used (or 'open')")
+        _require(self.start >= 0 and self.duration >= 0, "start and duration must be >= 0")
+
+
 # ----------------------------------------------------------------------------- GPSR house (sim)
 
 
@@ -727,6 +765,7 @@ MESSAGE_TYPES: tuple[type[Message], ...] = (
     EventBatch,
     ExecutorStatus,
     Frame,
+    Heard,
     MemorySnapshot,
     Detections,
     HouseTruth,

@@ -27,6 +27,7 @@ from .messages import (
     ExecutionEvent,
     ExecutorStatus,
     Frame,
+    Heard,
     LibraryDescription,
     MemorySnapshot,
     Message,
@@ -189,6 +190,17 @@ SPEECH_FRAME = Endpoint(
     "speech/frame", "topic", STRING, BURST, Frame,
     "parsed spoken commands (GPSR frames; frame null when the text matched nothing)")
 
+# --- voice in (issue 22): microphone audio and what the recogniser heard --------------------------
+AUDIO_IN = Endpoint(
+    "audio/in", "topic", "std_msgs/msg/UInt8MultiArray", RELIABLE, None,
+    "the robot's microphone: chunks of 16 kHz mono S16LE audio as raw bytes (the bytes of "
+    "audio_common_msgs/AudioData, which common_interfaces lacks), in order, any length that is a "
+    "whole number of samples")
+SPEECH_HEARD = Endpoint(
+    "speech/heard", "topic", STRING, BURST, Heard,
+    "each decoded utterance with its confidence and grammar; its text also goes to speech/text "
+    "and dialogue/utterance when confident or confirmed")
+
 ENDPOINTS: tuple[Endpoint, ...] = (
     LIBRARY_DESCRIPTION, LIBRARY_CALL, LIBRARY_RESULT, LIBRARY_MATCH, LIBRARY_MATCH_RESULT,
     MEMORY_SNAPSHOT,
@@ -196,5 +208,6 @@ ENDPOINTS: tuple[Endpoint, ...] = (
     EXECUTOR_EVENTS,
     DIALOGUE_UTTERANCE, DIALOGUE_REPLY, DIALOGUE_TEACHING,
     SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
+    AUDIO_IN, SPEECH_HEARD,
 )
 """Every endpoint, for documentation and checks."""

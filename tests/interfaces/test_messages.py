@@ -126,3 +126,17 @@ def test_qos_presets_build_rclpy_profiles():
     profile = RELIABLE.to_profile()
     assert profile.reliability == qos.ReliabilityPolicy.RELIABLE
     assert profile.durability == qos.DurabilityPolicy.VOLATILE
+
+
+def test_heard_round_trips_and_refuses_bad_confidence():
+    from taig_interfaces_py import Heard, wire
+    heard = Heard(text="go to the kitchen", confidence=0.42, grammar="gpsr", utterance_id="u1",
+                  start=1.5, duration=2.0)
+    assert wire.decode(wire.encode(heard), Heard) == heard
+    for bad in (-0.1, 1.5, "high"):
+        with pytest.raises(ValueError, match="confidence must be a number in"):
+            Heard(text="yes", confidence=bad)
+    with pytest.raises(ValueError, match="grammar must name"):
+        Heard(text="yes", confidence=0.9, grammar=" ")
+    assert names.AUDIO_IN.resolve("/tiago") == "/tiago/audio/in"
+    assert names.SPEECH_HEARD.payload is Heard
