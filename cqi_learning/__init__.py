@@ -9,11 +9,15 @@ installed); nothing is compiled or loaded until an environment is made:
 - ``VehicleIntersection-v0`` —
   :class:`cqi_learning.envs.vehicle_intersection.VehicleIntersectionEnv`; keyword arguments are
   the settings of the thesis's Appendix C.8 (``action_set``, ``road_length``, ...).
+- ``RobotNavigationKeyDoor-v0`` — :class:`cqi_learning.envs.key_door.KeyDoorNavigationEnv`, the
+  three-stage variant (fetch a key, open a door, reach the goal); keyword arguments
+  ``max_steps``, ``render_mode``. It trains on the generic gymnasium path (no numba kernel).
 """
 
 __all__ = ["ENV_IDS", "register_envs"]
 
-ENV_IDS = ("RobotNavigationA-v0", "RobotNavigationB-v0", "VehicleIntersection-v0")
+ENV_IDS = ("RobotNavigationA-v0", "RobotNavigationB-v0", "VehicleIntersection-v0",
+           "RobotNavigationKeyDoor-v0")
 
 
 def register_envs() -> bool:
@@ -26,6 +30,7 @@ def register_envs() -> bool:
         ("RobotNavigationA-v0", "cqi_learning.envs.robot_navigation:RobotNavigationEnv", {"state": "A"}),
         ("RobotNavigationB-v0", "cqi_learning.envs.robot_navigation:RobotNavigationEnv", {"state": "B"}),
         ("VehicleIntersection-v0", "cqi_learning.envs.vehicle_intersection:VehicleIntersectionEnv", {}),
+        ("RobotNavigationKeyDoor-v0", "cqi_learning.envs.key_door:KeyDoorNavigationEnv", {}),
     )
     for env_id, entry_point, kwargs in entries:
         if env_id not in registry:

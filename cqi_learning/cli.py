@@ -504,7 +504,7 @@ def cmd_export_taig(args) -> int:
 
     # deferred: start-up time
     from .taig_export import (
-        learn_taig,
+        learn_staged_taig,
         library_for,
         observed_states,
         readable_tree,
@@ -525,10 +525,11 @@ def cmd_export_taig(args) -> int:
         states = observed_states(policy, env, args.validation_episodes, seed=args.seed,
                                  max_steps=args.max_steps)
     readable = TreePolicy(readable_tree(policy.tree, states, args.simplify), policy.expander)
-    taig = learn_taig(readable, env, library.action_pids, episodes=args.episodes, seed=args.seed,
-                      name=args.name, condition_style=args.condition_style,
-                      max_steps=args.max_steps, simplify=args.simplify,
-                      validation_states=states)
+    taig = learn_staged_taig(readable, env, library.action_pids, episodes=args.episodes,
+                             seed=args.seed, name=args.name,
+                             condition_style=args.condition_style, max_steps=args.max_steps,
+                             simplify=args.simplify, validation_states=states,
+                             max_stages=args.max_stages)
     if taig is None:
         if args.require_stages:
             print("no two-stage feature found: the policy cannot be split into WHILE loops",
@@ -540,11 +541,19 @@ def cmd_export_taig(args) -> int:
     else:
         graph = taig.graph
         f = taig.feature
-        summary = {"transformed": True, "dimension": f.dimension, "comp": f.comp, "u": f.u,
-                   "size": taig.size, "stage1_tree_size": taig.tree_stage1.n_nodes,
-                   "stage2_tree_size": taig.tree_stage2.n_nodes}
-        print(f"stage feature: dimension {f.dimension} ({policy.tree.feature_name(f.dimension)}),"
-              f" {f.initial:g} -> {f.final:g}, u_D = {f.u:g}; TAIG size {taig.size}")
+        summary = {"transformed": True, "stages": taig.stages, "dimension": f.dimension,
+                   "comp": f.comp, "u": f.u, "size": taig.size,
+                   "stage_features": [{"dimension": g.dimension,
+                                       "name": policy.tree.feature_name(g.dimension),
+                                       "comp": g.comp, "u": g.u, "initial": g.initial,
+                                       "final": g.final} for g in taig.features],
+                   **{f"stage{i + 1}_tree_size": t.n_nodes
+                      for i, t in enumerate(taig.stage_trees)}}
+        for i, g in enumerate(taig.features):
+            print(f"stage feature {i + 1}: dimension {g.dimension} "
+                  f"({policy.tree.feature_name(g.dimension)}), {g.initial:g} -> {g.final:g}, "
+                  f"u_D = {g.u:g}")
+        print(f"{taig.stages} stages, {taig.stages} WHILE loops; TAIG size {taig.size}")
     summary.update(tree_nodes=policy.n_nodes, readable_tree_nodes=readable.n_nodes,
                    simplified=bool(args.simplify), rounded=bool(args.round),
                    validation_states=0 if states is None else int(states.shape[0]),
@@ -809,6 +818,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--validation-episodes", type=POSITIVE_INT, default=50,
                    help="greedy and ε-greedy episodes (each) whose observations the rounded "
                         "thresholds are checked on (seeds --seed, --seed + 1, ...)")
+    g.add_argument("--max-stages", type=_number(int, 2, most=100),
+                   help="at most this many stages (default: as many as the stage features "
+                        "found; 2: the thesis's two loops)")
     g.add_argument("--require-stages", action="store_true",
                    help="fail instead of writing a single-loop TAIG when no stage feature is found")
     g.add_argument("--svg", action="store_true", help="also render the graph (needs dot)")

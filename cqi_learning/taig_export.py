@@ -1,4 +1,4 @@
-"""Chapter 8: turn a learned decision-tree policy into a TAIG with two WHILE loops in sequence.
+"""Chapter 8: turn a learned decision-tree policy into a TAIG with WHILE loops in sequence.
 
 * :func:`find_subtask_feature` is Algorithm 8 (FindSubtaskFeature): run the policy ``n`` times,
   mark every dimension of the state the tree reads that changed exactly once in an episode, and
@@ -34,6 +34,12 @@
   dimension (``s<d>_less_than(u)``), the other form §8.2 describes, and with
   ``condition_style="named"`` one per dimension named after the feature
   (``pole_angle_less_than(u)``; ``x<d>_less_than`` when the environment names none).
+* More than two stages (§9.2): :func:`find_stage_features` finds ``k - 1`` stage features from
+  their stability (each changed once in some observed episode and never more than once, in a
+  consistent order), :func:`tree_to_staged_taig` builds one WHILE per stage in sequence and
+  :func:`learn_staged_taig` does both, falling back to :func:`learn_taig` (Algorithm 8's feature,
+  two loops) when fewer than two stage features are found, so a two-stage policy's TAIG is the
+  thesis's. Why this rule: docs/decisions/k-stage-taigs.md.
 * :func:`readable_tree` makes the exported graph readable without changing what it does on the
   observations it was checked on: redundant splits merged (:meth:`DecisionTree.simplified`) and
   thresholds rounded to the fewest significant digits that keep every action the same on a
@@ -381,6 +387,183 @@ def learn_taig(policy: TreePolicy, env, action_pids: list[str], episodes: int = 
         feature = SubtaskFeature(feature.dimension, feature.comp, u, feature.initial,
                                  feature.final, feature.episodes, feature.single_change_episodes)
     return tree_to_taig(policy, feature, action_pids, name, condition_style, simplify)
+
+
+# --------------------------------------------------------------------------------------------
+# More than two stages (§9.2)
+# --------------------------------------------------------------------------------------------
+
+
+def find_stage_features(policy: TreePolicy, env, episodes: int = 100, seed: int = 0,
+                        max_steps: int = 500, epsilon: float = OBSERVE_EPSILON,
+                        max_stages: int | None = None) -> list[SubtaskFeature]:
+    """The stage features of a policy with ``k >= 2`` stages, in the order the stages run.
+
+    §9.2 asks for the transformation without the "exactly two stages" limit. A stage feature is
+    found from its stability: over the ``episodes`` observed runs (as Algorithm 8 observes them,
+    episodes of one transition not counted) it changed exactly once in at least one episode and
+    more than once in none, so it is constant within a stage and different in the next. The
+    stage features are ordered by when they change, and kept only while they form a chain:
+    in every episode a later feature changes only after each earlier one has (a feature that
+    changed at the same step as an earlier one, or before it, or without it, does not start a
+    stage of its own and is left out). ``k - 1`` features are returned (``[]``: none); each
+    one's ``initial``/``final``/``u`` come from the first episode in which it changed, as in
+    Algorithm 8. ``max_stages`` caps ``k`` (2 keeps the first feature only).
+    """
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    if max_stages is not None and max_stages < 2:
+        raise ValueError(f"max_stages must be >= 2, got {max_stages}")
+    runs: list[dict[int, int]] = []  # per episode: dimension -> step of its one change
+    first: dict[int, tuple[float, float]] = {}
+    once_count = ever_many = None
+    for i in range(episodes):
+        states, _ = episode_feature_states(policy, env, seed + i, max_steps, epsilon)
+        if states.shape[0] < 3:
+            continue
+        changes = np.diff(states, axis=0) != 0
+        counts = changes.sum(axis=0)
+        if once_count is None:
+            once_count = np.zeros(counts.shape, dtype=np.int64)
+            ever_many = np.zeros(counts.shape, dtype=bool)
+        once_count += counts == 1
+        ever_many |= counts > 1
+        run = {}
+        for d in np.flatnonzero(counts == 1):
+            run[int(d)] = int(np.flatnonzero(changes[:, d])[0])
+            first.setdefault(int(d), (float(states[0, d]), float(states[-1, d])))
+        runs.append(run)
+    if once_count is None:
+        return []
+    stable = [int(d) for d in np.flatnonzero((once_count > 0) & ~ever_many)]
+    mean_step = {d: float(np.mean([r[d] for r in runs if d in r])) for d in stable}
+    chain: list[int] = []
+    for d in sorted(stable, key=lambda d: (mean_step[d], d)):
+        if all(all(e in r and r[e] < r[d] for e in chain) for r in runs if d in r):
+            chain.append(d)
+    if max_stages is not None:
+        chain = chain[:max_stages - 1]
+    out = []
+    for d in chain:
+        u1, u2 = first[d]
+        out.append(SubtaskFeature(d, bool(u1 < u2), 0.5 * (u1 + u2), u1, u2, episodes,
+                                  int(once_count[d])))
+    return out
+
+
+@dataclass
+class StagedTaig:
+    """A TAIG of ``k >= 2`` WHILE loops in sequence, one per stage.
+
+    ``features[i]`` is the feature whose change ends stage ``i``; ``stage_trees[i]`` is the
+    tree that stage runs (``len(stage_trees) == len(features) + 1``).
+    """
+
+    graph: Graph
+    features: list[SubtaskFeature]
+    stage_trees: list[DecisionTree]
+
+    @property
+    def stages(self) -> int:
+        return len(self.stage_trees)
+
+    @property
+    def size(self) -> int:
+        """TAIG size as Table 8.1 counts it: nodes other than ELSE, END_IF and END_WHILE."""
+        return taig_size(self.graph)
+
+    @property
+    def feature(self) -> SubtaskFeature:
+        """The first stage feature (the two-stage :class:`TaigPolicy`'s ``feature``)."""
+        return self.features[0]
+
+    @property
+    def tree_stage1(self) -> DecisionTree:
+        return self.stage_trees[0]
+
+    @property
+    def tree_stage2(self) -> DecisionTree:
+        return self.stage_trees[1]
+
+
+def stage_tree(tree: DecisionTree, features: list[SubtaskFeature], stage: int) -> DecisionTree:
+    """Algorithm 9 for stage ``stage`` of ``len(features) + 1``: every branch on a stage
+    feature resolved by the value the feature has in that stage (its final value for the
+    features whose change came before, its initial value for the others)."""
+    out = tree
+    for i, f in enumerate(features):
+        value = f.final if i < stage else f.initial
+        out = split_tree_for_while(out, f.dimension, f.comp if i >= stage else not f.comp,
+                                   value)
+    return out
+
+
+def tree_to_staged_taig(policy: TreePolicy, features: list[SubtaskFeature],
+                        action_pids: list[str], name: str = "learned_taig",
+                        condition_style: str = "dimension", simplify: bool = False
+                        ) -> StagedTaig:
+    """Algorithm 7 with ``k = len(features) + 1`` stages::
+
+        HALT WHEN task_is_done
+        WHILE (NOT) <f_1 less than u_1>   # stage 1: until f_1 has changed
+            <π_1>
+        END_WHILE
+        ...
+        WHILE (NOT) <f_k-1 less than u_k-1>
+            <π_k-1>
+        END_WHILE
+        WHILE NOT task_is_done            # the last stage
+            <π_k>
+        END_WHILE
+
+    With one feature this is :func:`tree_to_taig`'s graph."""
+    if not features:
+        raise ValueError("a staged TAIG needs at least one stage feature")
+    trees = [stage_tree(policy.tree, features, s) for s in range(len(features) + 1)]
+    if simplify:
+        trees = [t.simplified() for t in trees]
+    g = Graph(name)
+    g.set_halt_condition(DONE_PID)
+    for f, t in zip(features, trees):
+        pid, args = _condition(f.dimension, f.u, condition_style, policy.tree.feature_names)
+        g.add_loop(pid, args, negation=not f.comp)
+        emit_tree(g, t, action_pids, condition_style)
+        g.add_end_loop()
+    g.add_loop(DONE_PID, negation=True)
+    emit_tree(g, trees[-1], action_pids, condition_style)
+    g.add_end_loop()
+    g.compile()
+    return StagedTaig(g, list(features), trees)
+
+
+def learn_staged_taig(policy: TreePolicy, env, action_pids: list[str], episodes: int = 100,
+                      seed: int = 0, name: str = "learned_taig",
+                      condition_style: str = "dimension", max_steps: int = 500,
+                      epsilon: float = OBSERVE_EPSILON, simplify: bool = False,
+                      validation_states: np.ndarray | None = None,
+                      max_stages: int | None = None) -> StagedTaig | None:
+    """The TAIG of as many stages as :func:`find_stage_features` finds (or None).
+
+    With fewer than two stable stage features this is :func:`learn_taig` (Algorithm 8's
+    feature, two loops), so a two-stage policy's TAIG is the thesis's; with two or more it has
+    one WHILE per stage. With ``validation_states`` each stage threshold is rounded as in
+    :func:`learn_taig`."""
+    features = find_stage_features(policy, env, episodes, seed, max_steps, epsilon, max_stages)
+    if len(features) < 2:
+        two = learn_taig(policy, env, action_pids, episodes, seed, name, condition_style,
+                         max_steps, epsilon, simplify=simplify,
+                         validation_states=validation_states)
+        if two is None:
+            return None
+        return StagedTaig(two.graph, [two.feature], [two.tree_stage1, two.tree_stage2])
+    if validation_states is not None:
+        states = np.asarray(validation_states, float)
+        features = [SubtaskFeature(f.dimension, f.comp,
+                                   round_between(f.u, states[:, f.dimension], f.initial,
+                                                 f.final),
+                                   f.initial, f.final, f.episodes, f.single_change_episodes)
+                    for f in features]
+    return tree_to_staged_taig(policy, features, action_pids, name, condition_style, simplify)
 
 
 # --------------------------------------------------------------------------------------------

@@ -47,6 +47,9 @@ KNOWN_NAMES = {
     "LunarLander": (["x", "y", "x_velocity", "y_velocity", "angle", "angular_velocity",
                      "left_leg_contact", "right_leg_contact"],
                     ["noop", "fire_left_engine", "fire_main_engine", "fire_right_engine"]),
+    # our three-stage Robot Navigation variant (cqi_learning.envs.key_door)
+    "RobotNavigationKeyDoor": (["agent_x", "agent_y", "has_key", "door_open"],
+                               ["move_toward_key", "move_toward_door", "move_toward_goal"]),
 }
 
 
