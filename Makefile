@@ -1,7 +1,7 @@
 # The two commands of the README: `make demo` and `make test`.
 # Both create/refresh .venv (Python 3.11) and install everything, ROS 2 wheels included;
 # a stamp file makes them quick when nothing changed.
-# demo, teach and gpsr pass ARGS on to their script: make demo ARGS="--keep-inspector".
+# demo, teach, gpsr and learn-demo pass ARGS on to their script: make demo ARGS="--keep-inspector".
 
 PYTHON ?= python3.11
 VENV   := .venv
@@ -12,7 +12,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 # Flags for the demo scripts, given on make's command line (an ARGS in the environment is ignored).
 ARGS   :=
 
-.PHONY: demo teach gpsr core-demo test lint bench venv system-deps clean
+.PHONY: demo teach gpsr learn-demo core-demo test lint bench venv system-deps clean
 
 venv: $(STAMP)
 
@@ -45,6 +45,12 @@ teach: $(STAMP)
 # every robot that can play it (Pepper-like, then TIAGo-like) with the same graph files.
 gpsr: $(STAMP)
 	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(ARGS)
+
+# A learned TAIG on a robot (issue 21 item 6): CQI learns the three-stage key-door task, the
+# tree becomes a three-loop TAIG (rendered), and the executor runs it over ROS on the simulated
+# Pepper-like robot's base; out/learn_demo/ holds the TAIG, its picture and the robot's path.
+learn-demo: $(STAMP)
+	$(BIN)/python examples/learn_demo.py --out out/learn_demo $(ARGS)
 
 # The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
 core-demo: $(STAMP)
