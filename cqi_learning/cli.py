@@ -681,24 +681,47 @@ def _size_variant(text: str) -> dict:
 
 
 def cmd_sweep(args) -> int:
-    from .experiments.sweep import run_sweep  # deferred: start-up time
+    from .experiments.sweep import grid_names, load_grids, run_sweep  # deferred: start-up time
 
+    if args.list_grids:
+        print("appendix-d: Tables D.1 / D.2 (the built-in environments; their default)")
+        for name, g in load_grids(args.grids_file).items():
+            values = ", ".join(f"{k} {v}" for k, v in g["values"].items())
+            print(f"{name}: {g['description']} [{', '.join(g['methods'])}]: {values}")
+        return EXIT_OK
+    if not args.env or not args.method:
+        raise UsageError("--env and --method are required (or --list-grids)")
+    if args.grid is not None and args.grid not in grid_names(args.grids_file):
+        raise UsageError(f"--grid: unknown grid {args.grid!r}; known: "
+                         f"{', '.join(grid_names(args.grids_file))}")
+    backend = args.backend or ("ray" if args.address else "serial")
+    if args.address and backend != "ray":
+        raise UsageError("--address names a Ray cluster: it needs --backend ray (the default "
+                         "when --address is given)")
     fixed = {}
     for item in args.fix or []:
         if "=" not in item:
-            raise ValueError(f"--fix expects NAME=VALUE, got {item!r}")
+            raise UsageError(f"--fix expects NAME=VALUE, got {item!r}")
         k, v = item.split("=", 1)
-        fixed[k] = json.loads(v)
+        try:
+            fixed[k] = json.loads(v)
+        except json.JSONDecodeError:
+            raise UsageError(f"--fix {k}: {v!r} is not a JSON value") from None
     _writable_dir(args.out_dir, "--out-dir")
     out = run_sweep(args.env, args.method, args.out_dir, seeds=range(args.seeds),
-                    scale=args.scale, backend=args.backend, address=args.address,
+                    scale=args.scale, backend=backend, address=args.address,
                     eval_steps=args.eval_steps, limit=args.limit, fixed=fixed or None,
+                    grid_name=args.grid, grids_file=args.grids_file, steps=args.steps,
                     on_result=None if args.quiet else
                     lambda r: print(f"  seed {r['seed']}: size {r['tree_size']}, reward "
                                     f"{r['avg_reward']:.2f}", file=sys.stderr))
+    shown = [k for k in ("alpha", "split_threshold_max", "n_splits", "history_min")
+             if out["grid"] == "appendix-d"] or out["grid_keys"]
+    print(f"grid {out['grid']}: {len(out['summaries'])} points x {args.seeds} seed(s), "
+          f"{backend} backend")
     for key in ("R", "S"):
         b = out["best"][key]
-        hp = {k: b[k] for k in ("alpha", "split_threshold_max", "n_splits", "history_min") if k in b}
+        hp = {k: b[k] for k in shown if k in b}
         print(f"best ({key}): {hp} size {b['size_mean']:.1f} ± {b['size_std']:.1f}, reward "
               f"{b['reward_mean']:.3f} ± {b['reward_std']:.3f}")
     print("written: " + ", ".join(out["paths"]))
@@ -854,13 +877,27 @@ def build_parser() -> argparse.ArgumentParser:
                         "figures from its JSON files, without training")
     r.set_defaults(fn=cmd_reproduce)
 
-    s = sub.add_parser("sweep", help="grid search of Table D.1 / D.2 on Ray (local by default)")
-    s.add_argument("--env", required=True)
-    s.add_argument("--method", required=True, choices=("pcqi", "cqi", "cqi2", "pyeatt"))
-    s.add_argument("--address", help="Ray cluster address; default: start Ray on this machine")
-    s.add_argument("--backend", choices=("ray", "serial"), default="ray")
+    s = sub.add_parser("sweep", help="grid search over hyper-parameters: Appendix D's grids or "
+                       "named ones, on any environment; serial, or on Ray (--address: a cluster)")
+    s.add_argument("--env", help="a built-in environment (rn-a, rn-b, vi), any registered "
+                   "gymnasium id such as CartPole-v1, or module:Class")
+    s.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))
+    s.add_argument("--grid", help="appendix-d (Tables D.1 / D.2, the built-in environments' "
+                   "default) or a grid of --grids-file (a gymnasium task's default: the first "
+                   "one for the method); --list-grids shows them")
+    s.add_argument("--grids-file", help="YAML file of named grids (default "
+                   "config/learning/sweep_grids.yaml)")
+    s.add_argument("--list-grids", action="store_true", help="print the grids and exit")
+    s.add_argument("--backend", choices=("serial", "ray"),
+                   help="serial (default: trials one after another in this process) or ray "
+                        "(a local Ray cluster, or the one at --address)")
+    s.add_argument("--address", help="Ray cluster address (e.g. ray://head:10001 or auto), for "
+                   "more than one machine; implies --backend ray")
     s.add_argument("--seeds", type=POSITIVE_INT, default=2, help="trials per grid point")
-    s.add_argument("--scale", type=SCALE, default=0.1, help="step scale relative to the thesis")
+    s.add_argument("--scale", type=SCALE, help="built-in environments: step scale relative to "
+                   "the thesis (default 0.1)")
+    s.add_argument("--steps", type=POSITIVE_INT, help="training steps per trial (gymnasium "
+                   "tasks: default 200000)")
     s.add_argument("--eval-steps", type=POSITIVE_INT, default=10_000)
     s.add_argument("--limit", type=POSITIVE_INT, help="only the first N grid points")
     s.add_argument("--fix", action="append", metavar="NAME=VALUE", help="pin a hyper-parameter")

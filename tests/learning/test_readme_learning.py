@@ -61,6 +61,11 @@ def shrink(line: str) -> str:
     extra = SHRINK[key]
     if key == ("taig-learn", "sweep"):
         cmd = [w for w in cmd if w not in ("--backend", "ray")]
+        if "--list-grids" in cmd:
+            extra = []
+        elif "--steps" in cmd:  # a gymnasium task: a budget of steps, no thesis scale
+            i = extra.index("--scale")
+            extra = extra[:i] + extra[i + 2:]
     return shlex.join(env + cmd + extra)
 
 
