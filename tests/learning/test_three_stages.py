@@ -157,3 +157,37 @@ def test_a_learned_policy_exports_to_three_loops_that_solve_the_task(tmp_path, c
         out = run_taig_episode(graph, lib, memory, seed)
         solved += bool(out["done"] and reached_goal(env))
     assert solved == 10
+
+
+class ScriptedEnv(gym.Env):
+    """Observations read from a script per seed (rows: time steps); the action is ignored."""
+
+    def __init__(self, scripts):
+        self.scripts = [np.asarray(s, dtype=float).T for s in scripts]
+        self.observation_space = gym.spaces.Box(-10, 10, (self.scripts[0].shape[1],))
+        self.action_space = gym.spaces.Discrete(1)
+
+    def reset(self, *, seed=None, options=None):
+        self.rows, self.t = self.scripts[(seed or 0) % len(self.scripts)], 0
+        return self.rows[0], {}
+
+    def step(self, action):
+        self.t += 1
+        return self.rows[self.t], -1.0, self.t == len(self.rows) - 1, False, {}
+
+
+def test_stage_features_must_be_stable_and_change_one_after_another():
+    #        a: stage 1 ends   b: stage 2 ends     c: with a         d: once before a   e: twice
+    first = [[0, 0, 0, 1, 1, 1, 1], [0, 0, 0, 0, 0, 1, 1], [0, 0, 0, 5, 5, 5, 5],
+             [0, 0, 0, 0, 0, 0, 2], [0, 1, 0, 0, 0, 0, 0]]
+    second = [first[0], first[1], first[2], [0, 0, 2, 2, 2, 2, 2], [0, 0, 0, 0, 3, 3, 0]]
+    env = ScriptedEnv([first, second])
+    q = np.zeros((1, 1))
+    policy = TreePolicy(DecisionTree([-1], [0.0], [-1], [-1], q))
+    features = find_stage_features(policy, env, episodes=4, max_steps=10)
+    assert [f.dimension for f in features] == [0, 1]
+    assert [f.single_change_episodes for f in features] == [4, 4]
+    # one episode alone: d changed after b there, so it is a third stage feature
+    alone = find_stage_features(policy, ScriptedEnv([first]), episodes=2, max_steps=10)
+    assert [f.dimension for f in alone] == [0, 1, 3]
+    assert alone[2].final == 2.0 and alone[2].u == 1.0
