@@ -82,7 +82,8 @@ setup(
             "inspector = taig_ros.tools.inspector.node:main",
             "taig-replay = taig_ros.tools.recording.replay:main",
         ],
-        "taig.commands": ["replay = taig_ros.tools.recording.replay:main"],
+        "taig.commands": ["replay = taig_ros.tools.recording.replay:main",
+                          "edit = taig_ros.tools.inspector.edit:main"],
     },
     zip_safe=True,
 )

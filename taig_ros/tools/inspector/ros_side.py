@@ -95,6 +95,9 @@ class InspectorNode(LeanNode):
             self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
                                         fed=FED)
         self.latest_image: Any = None
+        self.library_description: Any = None
+        """The robot's latest ``library/description`` (the graph editor's palette), or None."""
+        self.library_source = "the robot's primitive server has not published library/description"
         self._robot_lock = threading.Lock()
         self._robot_subs: list[Any] = []
         self._followed = ""
@@ -203,7 +206,10 @@ class InspectorNode(LeanNode):
             for sub in self._robot_subs:
                 self.destroy_subscription(sub)
             self._robot_subs = [self._envelope(topic_name(robot_ns, names.MEMORY_SNAPSHOT.name),
-                                               names.MEMORY_SNAPSHOT, "memory")]
+                                               names.MEMORY_SNAPSHOT, "memory"),
+                                self._raw(topic_name(robot_ns, names.LIBRARY_DESCRIPTION.name),
+                                          names.LIBRARY_DESCRIPTION, self._on_description)]
+            self.library_source = f"from {robot_ns}/{names.LIBRARY_DESCRIPTION.name}"
             for speech in self.speech_topics:
                 self._robot_subs.append(self.create_subscription(
                     String, topic_name(robot_ns, speech), self._on_speech, 10))
@@ -219,6 +225,14 @@ class InspectorNode(LeanNode):
                     qos_profile_sensor_data))
         if self.recorder is not None:
             self.recorder.follow_robot(robot_ns)
+
+    def _on_description(self, text: str) -> None:
+        """Keep the robot's library description for the editor (a bad one is a banner)."""
+        try:
+            self.library_description = decode(text, names.LIBRARY_DESCRIPTION.payload)
+        except WireError as exc:
+            self.items.append(Item("malformed", f"library/description: {exc.reason}",
+                                   time.time()))
 
     def _on_speech(self, msg: String) -> None:
         self.items.append(Item("speech", msg.data, time.time()))

@@ -10,7 +10,7 @@ middleware of :mod:`.access` first (Host, Origin, and with ``allow_remote`` a to
 
 Routes: ``/`` the page; ``/static/<file>`` its script and style (shipped in the package, no CDN);
 ``/api/graphs`` the graph names of ``graph_dir``; ``/api/graph/<name>`` one graph drawn
-(:mod:`.graphs`); ``/api/teaching`` the graph the interactive manager is being taught, drawn; ``/ws`` the live feed. The page sends ``{"op": ...}`` objects on the WebSocket:
+(:mod:`.graphs`); ``/api/teaching`` the graph the interactive manager is being taught, drawn; ``/ws`` the live feed; ``/editor`` and ``/api/editor/...`` the graph editor (:mod:`.editor`). The page sends ``{"op": ...}`` objects on the WebSocket:
 ``run`` (``graph``), ``halt``, ``halt_subtask``, ``say`` (``text``); anything else is answered
 with an error notice naming the known ops.
 """
@@ -26,6 +26,7 @@ from typing import Any
 
 from aiohttp import WSMsgType, web
 
+from taig_ros.tools.inspector import editor
 from taig_ros.tools.inspector.access import AccessPolicy
 from taig_ros.tools.inspector.graphs import GraphCatalog, describe_teaching
 from taig_ros.tools.inspector.state import InspectorState
@@ -81,6 +82,10 @@ class InspectorServer:
             web.get("/api/teaching", self._teaching),
             web.get("/ws", self._socket),
         ])
+        self.editor = editor.GraphEditor(
+            node.graph_dir, lambda: getattr(node, "library_description", None),
+            getattr(node, "library_source", "the robot's primitive server"))
+        editor.mount(self.app, self.editor, STATIC / "editor.html", _SECURITY_HEADERS)
         self.app.on_startup.append(self._start_tasks)
         self.app.on_shutdown.append(self._close_sockets)
         self._tasks: list[asyncio.Task] = []
