@@ -106,7 +106,7 @@ def block_kinds() -> list[dict[str, Any]]:
                   "primitive": None if f.primitive is None else f.primitive.value,
                   "negatable": f.negatable, "carries_args": f.carries_args,
                   "listing": f.listing_word} for f in cls.forms]
-        doc = (cls.__doc__ or "").strip().splitlines()
+        doc = (cls.__doc__ or "").replace("``", "").strip().splitlines()
         kinds.append({"kind": cls.kind, "forms": forms, "doc": doc[0] if doc else "",
                       "leaf": forms[0]["role"] == Role.LEAF.value})
     return kinds
