@@ -320,24 +320,32 @@ function renderRows() {
   $("ed-empty").hidden = !!ed.graph;
   if (!ed.graph) return;
   const {depth} = structure(ed.graph.nodes);
-  const serverBad = new Set(ed.problems.filter((p) => p.node_index !== null).map((p) => p.node_index));
   ed.graph.nodes.forEach((node, i) => {
     const r = role(node.type);
-    const mine = nodeProblems(node);
     const row = el("li", {class: `ed-row role-${r}`, dataset: {index: String(i), type: node.type}},
       el("span", {class: "ed-handle", title: "drag to move (the whole block)", textContent: "⠿"}),
       el("span", {class: "ed-index", textContent: `#${i}`}),
       el("span", {class: "ed-words", textContent: words(node)}));
     row.style.paddingLeft = `${0.4 + depth[i] * 1.6}em`;
     if (i === ed.selected) row.classList.add("selected");
-    if (mine.length || serverBad.has(i)) {
-      row.classList.add("bad");
-      row.title = mine.concat(ed.problems.filter((p) => p.node_index === i).map((p) => p.message)).join("\n");
-    }
     row.addEventListener("click", () => { select(i); });
     row.querySelector(".ed-handle").addEventListener("pointerdown", (e) => startDrag(e, i));
     list.append(row);
   });
+  markRows();
+}
+
+// the client's and the server's problems on the rows, without rebuilding them (a drag may be on)
+function markRows() {
+  if (!ed.graph) return;
+  for (const row of $("ed-rows").querySelectorAll(".ed-row")) {
+    const i = Number(row.dataset.index);
+    const node = ed.graph.nodes[i];
+    if (!node) continue;
+    const why = nodeProblems(node).concat(ed.problems.filter((p) => p.node_index === i).map((p) => p.message));
+    row.classList.toggle("bad", why.length > 0);
+    row.title = why.join("\n");
+  }
 }
 
 function select(i) {
@@ -649,7 +657,7 @@ async function save() {
   if (data.problems) ed.problems = data.problems;
   notice(data.error || `not saved (${status})`, true);
   document.body.dataset.refused = String(status);
-  renderRows(); renderProblems();
+  markRows(); renderProblems();
 }
 
 // --- checking and drawing -------------------------------------------------------------------------
@@ -667,12 +675,12 @@ async function check() {
   if (seq !== ed.checkSeq) return;  // a newer edit is being checked
   if (status !== 200) {
     ed.problems = [{code: "format", message: data.error || String(status), node_index: null}];
-    renderProblems(); renderRows();
+    renderProblems(); markRows();
     return;
   }
   ed.problems = data.problems;
   renderProblems();
-  renderRows();
+  markRows();
   drawing(data.drawing);
   document.body.dataset.checked = String(seq);
 }
