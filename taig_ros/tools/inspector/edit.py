@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import dataclasses
 import sys
 from collections import deque
 from pathlib import Path
@@ -68,7 +69,8 @@ def read_description(path: str | Path) -> LibraryDescription:
 
 def describe(spec: str) -> LibraryDescription:
     """The description of library class ``spec`` (``module:Class``), as a server would send."""
-    return describe_library(load_library(spec), None, "taig edit", "taig-edit")
+    described = describe_library(load_library(spec), None, "taig edit", "taig-edit")
+    return dataclasses.replace(described, memory="")  # no memory: the editor runs nothing
 
 
 def _parser() -> argparse.ArgumentParser:
