@@ -282,3 +282,50 @@ def test_taig_edit_writes_and_reads_a_description_file(tmp_path, capsys):
     out.write_text("{}", encoding="utf-8")
     assert main(["--graph-dir", str(tmp_path), "--library-description", str(out)]) == 2
     assert "is not a library description" in capsys.readouterr().err
+
+
+def test_taig_edit_serves_the_editor_with_no_robot_and_refuses_other_origins(tmp_path):
+    import re
+    import signal
+    import subprocess
+    import sys
+    import urllib.error
+    import urllib.request
+    from pathlib import Path
+
+    from taig_ros.testing.waiting import wait_for
+
+    save_graph(tmp_path / "count.yaml", _count())
+    root = Path(__file__).resolve().parents[2]
+    log = tmp_path / "edit.log"
+    with open(log, "w") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "taig_ros.tools.inspector.edit", "--graph-dir", str(tmp_path),
+             "--library", PEPPER, "--port", "0"], cwd=root, stdout=out, stderr=subprocess.STDOUT)
+    try:
+        found = wait_for(lambda: re.search(r"serving (http://127\.0\.0\.1:(\d+)/)editor",
+                                           log.read_text()), 60, lambda: log.read_text())
+        base, port = found.group(1), found.group(2)
+        with urllib.request.urlopen(base + "editor") as page:
+            assert b"TAIG graph editor" in page.read()
+        with urllib.request.urlopen(base + "api/editor/palette") as answer:
+            assert json.load(answer)["library"]["name"] == "Fake_Pepper_Library"
+
+        def post(origin):
+            body = json.dumps({"name": "count", "hash": None, "graph": {"nodes": []}}).encode()
+            request = urllib.request.Request(base + "api/editor/save", body, method="POST",
+                                             headers={"Content-Type": "application/json",
+                                                      "Origin": origin})
+            try:
+                with urllib.request.urlopen(request) as answer:
+                    return answer.status, json.load(answer)
+            except urllib.error.HTTPError as exc:
+                text = exc.read().decode()
+                return exc.code, json.loads(text) if text.startswith("{") else text
+        status, text = post("http://evil.example")
+        assert status == 403 and "is not this page's origin" in text
+        status, body = post(f"http://127.0.0.1:{port}")
+        assert status == 409 and "exists already" in body["error"]  # admitted, and checked
+    finally:
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(20) == 0, log.read_text()
