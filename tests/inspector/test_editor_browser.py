@@ -258,3 +258,31 @@ def test_a_refused_save_shows_the_reason_and_keeps_the_edits(editor):
     assert load_graph(graph_dir / "count.yaml").nodes == []
     assert _rows(page) == ["ACTION inc_counter", "ACTION say hello"]  # nothing lost
     assert not errors
+
+
+def test_a_registered_block_is_offered_and_saved_with_no_editor_code(editor):
+    from taig_core.blocks import register_block, unregister_block  # deferred: beside the block
+    from tests.core.test_block_registry import RepeatBlock
+
+    page, graph_dir, _runner, errors = editor
+    register_block(RepeatBlock)
+    try:
+        page.reload()
+        page.wait_for_selector("body[data-palette=ready]")
+        page.fill("#ed-new-name", "thrice")
+        page.press("#ed-new-name", "Enter")
+        page.click(".ed-block[data-kind='REPEAT']")
+        page.click("#ed-node-fields .ed-arg-add")
+        _arg(page, 0, "3")
+        page.click(".ed-prim[data-pid='inc_counter']")
+        assert _rows(page) == ["REPEAT 3", "ACTION inc_counter", "END_REPEAT"]
+        page.wait_for_function("document.querySelector('#ed-problems').textContent.includes("
+                               "'the library accepts this graph')")
+        page.click("#ed-save")
+        page.wait_for_function("document.body.dataset.saved === 'thrice.yaml'")
+        saved = load_graph(graph_dir / "thrice.yaml")
+        assert [(n.type.value, list(n.args)) for n in saved.nodes] == [
+            ("REPEAT", [3]), ("ACTION", []), ("END_REPEAT", [])]
+    finally:
+        unregister_block(RepeatBlock)
+    assert not errors

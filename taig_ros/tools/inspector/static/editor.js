@@ -227,6 +227,10 @@ function useCondition(pid) {
     const head = ed.graph.nodes[start];
     if (formOf(head.type).form.primitive === "condition") target = start;
   }
+  if (target === null && ed.graph.halt) {
+    change(() => { ed.graph.halt.pid = pid; ed.graph.halt.args = []; }, `halt condition ${pid}`);
+    return;
+  }
   if (target === null) {
     notice("select an IF or WHILE row first (or tick the halt condition)", true);
     return;
