@@ -329,3 +329,17 @@ def test_taig_edit_serves_the_editor_with_no_robot_and_refuses_other_origins(tmp
     finally:
         proc.send_signal(signal.SIGINT)
         assert proc.wait(20) == 0, log.read_text()
+
+
+def test_the_drawing_is_the_picture_taig_render_draws(site, tmp_path_factory):
+    import shutil
+
+    from taig_core.cli import main as taig
+
+    if shutil.which("dot") is None:
+        pytest.skip("Graphviz 'dot' is not installed")
+    graph_dir, call, _server = site
+    status, body = call("POST", "/api/editor/check", {"graph": _opened(call)["graph"]})
+    out = tmp_path_factory.mktemp("render") / "count.svg"
+    assert taig(["render", str(graph_dir / "count.yaml"), "-o", str(out)]) == 0
+    assert body["drawing"]["svg"] == out.read_text(encoding="utf-8")
