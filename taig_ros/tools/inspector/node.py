@@ -11,6 +11,8 @@ expandable), the executor's status and run history, the robot's memory snapshot 
 the dialogue, with controls to run a graph of ``graph_dir``, halt, halt the subtask and say
 something — through the executor's and manager's own topics and services. With ``record_dir``
 every run is recorded to ``<record_dir>/<run_id>.mcap`` (:mod:`taig_ros.tools.recording`).
+``/editor`` is the graph editor on ``graph_dir``, its palette the robot's ``library/description``
+(:mod:`.editor`; without a robot: ``taig edit``, :mod:`.edit`).
 
 Parameters: ``executor_ns``, ``manager_ns`` (default: executor_ns), ``robot_ns`` (default: the
 robot the executor's status names), ``graph_dir``, ``host`` (127.0.0.1; another address only with
