@@ -14,6 +14,14 @@ machine. A run that ends with no events of its own (refused before its first nod
 :data:`MAX_LINGER` after its status, or when the next run begins. A file is written as ``.<name>.part``
 and renamed when complete: nothing half-written carries the final name.
 
+The graph a file's run runs is stored in it too, with every graph it runs through ``run_ig``
+(named in its nodes, as far as ``graph_dir`` holds them): each graph file's text as an MCAP
+attachment named ``graphs/<name>.yaml`` (:data:`GRAPH_ATTACHMENT`), so a replay draws the run
+from the recording itself, even after the files changed. The dialogue between runs (the
+utterances, replies and teaching of the manager's topics that came while no file was open, at
+most :data:`BETWEEN_RUNS` of them) goes into the next run's file first, at the times it came:
+teaching a graph and then running it replays as one story.
+
 Times: ``log_time`` is the arrival time (UNIX ns), never earlier than the one before it in the
 same file, so a file's times are monotonic. Statuses and events older than the recorder (the
 latched status history a late joiner receives) do not open a file.
@@ -29,11 +37,12 @@ import queue
 import re
 import threading
 import time
+from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from taig_core import TaigError
+from taig_core import GraphStore, TaigError
 from taig_interfaces_py import names
 from taig_ros.nodes.mcap_schemas import msgdef
 
@@ -44,6 +53,13 @@ LINGER = 0.5
 that trail a run (replies, memory snapshots)."""
 MAX_LINGER = 10.0
 """Longest a file waits, after the status that ends its run, for the run's last event."""
+BETWEEN_RUNS = 200
+"""Most dialogue messages kept while no run is recorded, for the next run's file."""
+GRAPH_ATTACHMENT = "graphs/{}.yaml"
+"""Name of the attachment that holds one graph file's text (``{}``: the graph's name)."""
+GRAPH_MEDIA_TYPE = "application/yaml"
+MAX_GRAPHS = 50
+"""Most graph files one recording stores (a run and the graphs it runs)."""
 _SAFE_RUN_ID = re.compile(r"^[A-Za-z0-9_.:\-]{1,200}$")
 
 
@@ -96,6 +112,8 @@ class _RunFile:
         from mcap.writer import CompressionType, Writer  # deferred: mcap only when recording
 
         self.run_id = run_id
+        self.graph = ""
+        """The run's top graph (for its graph files), '' when not known."""
         self.path = directory / f"{run_id}.mcap"
         self.part = directory / f".{run_id}.mcap.part"
         self._stream = open(self.part, "wb")  # noqa: SIM115 - closed in finish()
@@ -126,6 +144,9 @@ class _RunFile:
         self._writer.add_message(channel, self.last_time, data, self.last_time, sequence=seq)
         self.count += 1
 
+    def attach(self, name: str, media_type: str, data: bytes, log_time: int) -> None:
+        self._writer.add_attachment(log_time, log_time, name, media_type, data)
+
     def finish(self) -> Path:
         self._writer.finish()
         self._stream.close()
@@ -151,8 +172,11 @@ class RunRecorder:
 
     def __init__(self, node: Any, record_dir: str | Path, executor_ns: str = "",
                  manager_ns: str | None = None, robot_ns: str = "", callback_group: Any = None,
-                 linger: float = LINGER, fed: frozenset[str] = frozenset()) -> None:
+                 linger: float = LINGER, fed: frozenset[str] = frozenset(),
+                 graph_dir: str | Path | None = None) -> None:
         self.node = node
+        self.graph_dir = None if graph_dir is None else Path(graph_dir)
+        """Where the runs' graph files are read from, to be stored in their recordings."""
         self.directory = Path(record_dir)
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
@@ -171,6 +195,9 @@ class RunRecorder:
         self._lock = threading.Lock()
         self._done = threading.Condition(self._lock)
         self._finished_runs: set[str] = set()
+        self._dialogue = {topic_name(self._scopes["manager"], t.name) for t in RECORDED_TOPICS
+                          if t.scope == "manager"}
+        self._between: deque[tuple[str, str, bytes, int]] = deque(maxlen=BETWEEN_RUNS)
         for topic in RECORDED_TOPICS:
             if topic.scope != "robot" and topic.name not in fed:
                 self._subscribe(topic, self._scopes[topic.scope])
@@ -246,6 +273,12 @@ class RunRecorder:
                 batch = body.get("events", (body,)) if topic == events_topic else (body,)
                 for one in batch:
                     current = self._track(current, topic == status_topic, one)
+            if current is None:
+                if topic in self._dialogue:
+                    self._between.append(item)
+                continue
+            if current.count == 0:  # just opened: the dialogue before it, then its graphs
+                current = self._begin(current, stamp)
             if current is not None:
                 try:
                     current.write(topic, ros_type, data, stamp)
@@ -253,6 +286,47 @@ class RunRecorder:
                     self.node.get_logger().error(f"recording {current.run_id} failed: {exc}")
                     current.abandon()
                     current = None
+
+    def _begin(self, run: _RunFile, stamp: int) -> _RunFile | None:
+        """Write the dialogue kept since the last file and the run's graph files into ``run``
+        (just opened); None when the file broke."""
+        try:
+            while self._between:
+                run.write(*self._between.popleft())
+            for name, data in self._graph_files(run.graph):
+                run.attach(GRAPH_ATTACHMENT.format(name), GRAPH_MEDIA_TYPE, data, stamp)
+        except Exception as exc:  # noqa: BLE001 - a broken file ends its run, not us
+            self.node.get_logger().error(f"recording {run.run_id} failed: {exc}")
+            run.abandon()
+            return None
+        return run
+
+    def _graph_files(self, graph: str) -> list[tuple[str, bytes]]:
+        """(name, file bytes) of ``graph`` and of the graphs it runs with ``run_ig``, as far
+        as :attr:`graph_dir` holds them (none without it, or for an inline graph)."""
+        if self.graph_dir is None or not graph:
+            return []
+        try:
+            store = GraphStore(self.graph_dir)
+        except (TaigError, OSError, ValueError):
+            return []
+        found: list[tuple[str, bytes]] = []
+        pending, seen = [graph], set()
+        while pending and len(found) < MAX_GRAPHS:
+            name = pending.pop(0)
+            if name in seen:
+                continue
+            seen.add(name)
+            try:
+                path = store.path_for(name)
+                data = path.read_bytes()
+                loaded = store.load(name)
+            except (TaigError, OSError, ValueError, RecursionError):
+                continue
+            found.append((name, data))
+            pending.extend(n.args[0] for n in loaded.nodes
+                           if n.pid == "run_ig" and n.args and isinstance(n.args[0], str))
+        return found
 
     def _track(self, current: _RunFile | None, is_status: bool, body: dict) -> _RunFile | None:
         """Open, keep or schedule the end of the run file after one status or event."""
@@ -278,10 +352,13 @@ class RunRecorder:
         if current is not None:
             self._close(current)
         try:
-            return _RunFile(self.directory, run_id)
+            run = _RunFile(self.directory, run_id)
         except OSError as exc:
             self.node.get_logger().error(f"cannot record run {run_id}: {exc}")
             return None
+        graph = body.get("graph")
+        run.graph = graph if isinstance(graph, str) and graph != "inline" else ""
+        return run
 
     def _close(self, run: _RunFile) -> None:
         try:
@@ -324,6 +401,8 @@ def attach_recorder(node: Any, record_dir: str, callback_group: Any = None) -> R
     if not record_dir:
         return None
     library = str(node.get_parameter("library").value)
+    graph_dir = str(node.get_parameter("graph_dir").value).strip()
     return RunRecorder(node, record_dir, executor_ns=node.get_namespace(),
                        robot_ns=library if library.startswith("/") else "",
-                       callback_group=callback_group)
+                       callback_group=callback_group,
+                       graph_dir=None if graph_dir.startswith("python:") else graph_dir)

@@ -90,3 +90,46 @@ def test_the_next_run_finishes_the_file_of_the_one_before(recorder):
     _ended(recorder, "first")
     _run(recorder, "second")
     assert recorder.wait_for_file("first", 30.0) is not None
+
+
+def test_a_file_holds_the_dialogue_before_its_run_and_the_graphs_it_runs(tmp_path, ros_context):
+    from mcap.reader import make_reader
+    from rclpy.node import Node
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import String
+
+    from taig_core import Graph, save_graph
+    from taig_ros.nodes.recorder import GRAPH_ATTACHMENT
+
+    graphs = tmp_path / "graphs"
+    graphs.mkdir()
+    outer = Graph("g")
+    outer.add_action("run_ig", args=["inner"])
+    inner = Graph("inner")
+    inner.add_action("wave")
+    save_graph(graphs / "g.yaml", outer)
+    save_graph(graphs / "inner.yaml", inner)
+    node = Node("recorder_host", context=ros_context)
+    rec = RunRecorder(node, tmp_path / "out", executor_ns=NS, graph_dir=graphs)
+    try:
+        for endpoint, text in ((names.DIALOGUE_UTTERANCE, "teach g"),
+                               (names.DIALOGUE_REPLY, "what should g do?")):
+            rec.record(topic_name(NS, endpoint.name), "std_msgs/msg/String",
+                       serialize_message(String(data=text)))
+        _run(rec, "taught")
+        feed(rec, names.EXECUTOR_EVENTS, ExecutionEvent(
+            run_id="taught", seq=2, kind="graph_finished", graph="g", result="completed"))
+        _ended(rec, "taught")
+        path = rec.wait_for_file("taught", 30.0)
+    finally:
+        rec.close()
+        node.destroy_node()
+    assert path is not None
+    with open(path, "rb") as stream:
+        reader = make_reader(stream)
+        topics = [channel.topic for _s, channel, _m in reader.iter_messages(log_time_order=True)]
+        attached = {a.name: a.data for a in reader.iter_attachments()}
+    # the dialogue that came while no run was recorded opens the run's file, in its order
+    assert topics[:2] == [f"{NS}/dialogue/utterance", f"{NS}/dialogue/reply"]
+    assert attached == {GRAPH_ATTACHMENT.format("g"): (graphs / "g.yaml").read_bytes(),
+                        GRAPH_ATTACHMENT.format("inner"): (graphs / "inner.yaml").read_bytes()}

@@ -32,7 +32,7 @@ class _Host:
         self.context = self._stack.enter_context(ros_context())
         self.node = Node("recorder_host", context=self.context)
         self.recorder = RunRecorder(self.node, record_dir, executor_ns=fleet.ns,
-                                    robot_ns=robot_ns, linger=0.3)
+                                    robot_ns=robot_ns, linger=0.3, graph_dir=fleet.graph_dir)
         # the test stands in for the robot's camera and joints
         self.image_pub = self.node.create_publisher(Image, f"{robot_ns}/camera/image_raw", 2)
         self.joint_pub = self.node.create_publisher(JointState, f"{robot_ns}/joint_states", 10)
@@ -232,7 +232,10 @@ def test_the_replay_server_rebuilds_the_view_at_any_time(recorded):
     from taig_ros.tools.inspector.replay_server import ReplayServer
 
     fleet, _host, status, path, run_events = recorded
-    server = ReplayServer(path, fleet.graph_dir)
+    server = ReplayServer(path)  # the graphs come from the recording itself
+    assert server.graph_source == "recording"
+    assert sorted(server.catalog.names()) == ["count", "recorded"]
+    assert server.hello()["replay"]["t"] == server.start  # it opens at the start
     end = server.seek(server.end)
     assert end["replay"]["t"] == server.end
     assert end["history"][0]["run_id"] == status.last_run_id
@@ -252,3 +255,6 @@ def test_the_executor_records_too_when_its_record_dir_is_set(recorded):
     own = path.parent.parent / "by_executor" / path.name
     assert fleet.probe.wait_for(own.exists, 15), sorted(own.parent.glob("*"))
     assert read_timeline(own).node_sequence() == read_timeline(path).node_sequence()
+    from taig_ros.tools.inspector.replay_server import read_recording  # deferred: aiohttp
+
+    assert sorted(read_recording(own).graphs) == ["count", "recorded"]  # its graph_dir's

@@ -93,7 +93,7 @@ class InspectorNode(LeanNode):
         record_dir = value("record_dir")
         if record_dir:
             self.recorder = RunRecorder(self, record_dir, self.executor_ns, self.manager_ns,
-                                        fed=FED)
+                                        fed=FED, graph_dir=self.graph_dir)
         self.latest_image: Any = None
         self._robot_lock = threading.Lock()
         self._robot_subs: list[Any] = []

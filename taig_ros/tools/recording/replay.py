@@ -4,7 +4,7 @@
 
     taig replay out/<run_id>.mcap            # also: taig-replay out/<run_id>.mcap
     taig replay out/<run_id>.mcap --json     # one JSON object per step
-    taig replay out/<run_id>.mcap --serve --graph-dir config/graphs   # the page, time slider
+    taig replay out/<run_id>.mcap --serve    # the page, played like a video
 
 How ``taig replay`` reaches this module: ``taig_core`` imports nothing of ROS or of the other
 packages (ARCHITECTURE.md), so its CLI cannot import this. It looks subcommands it does not
@@ -331,8 +331,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object per step")
     parser.add_argument("--serve", action="store_true",
                         help="open the inspector page on the recording, with a time slider")
-    parser.add_argument("--graph-dir", type=Path, default=Path("graphs"),
-                        help="where the recorded run's graph files are (for the drawing)")
+    parser.add_argument("--graph-dir", type=Path, default=None,
+                        help="where the graph files are, to draw a recording that holds none "
+                        "(recordings store the graphs they ran)")
     parser.add_argument("--port", type=int, default=8080, help="port of the page (--serve)")
     args = parser.parse_args(argv)
     try:

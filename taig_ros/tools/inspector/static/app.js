@@ -347,7 +347,12 @@ function applyConditions() {
 
 // --- feed -----------------------------------------------------------------------------------
 function onStatus(status, history) {
-  if (!status) return;
+  if (!status) {   // none (yet): a replay shown before the executor's first status
+    text($("status-state"), "unknown");
+    for (const id of ["status-graph", "status-robot"]) text($(id), null);
+    if (history) renderHistory(history);
+    return;
+  }
   text($("status-state"), status.state);
   text($("status-graph"), status.graph || (status.last_graph ? `(last: ${status.last_graph})` : null));
   text($("status-robot"), status.robot);
@@ -402,6 +407,7 @@ function resetMarks() {
   for (const g of document.querySelectorAll("#graphs g.node.visited, #graphs g.node.current")) {
     g.classList.remove("visited", "current");
   }
+  renderHighlight();   // no node runs now: the "node" field and the page's mark say so too
 }
 
 function onEvent(event) {
@@ -497,7 +503,11 @@ function memoryCell(value) {
 }
 
 function onMemory(memory) {
-  if (!memory) return;
+  if (!memory) {   // none (yet): a replay shown before the first snapshot
+    text($("memory-source"), "no snapshot yet");
+    $("memory").querySelector("tbody").replaceChildren();
+    return;
+  }
   text($("memory-source"), `${memory.memory} on ${memory.server} (#${memory.seq})${memory.truncated ? ", cut to size" : ""}`);
   const body = $("memory").querySelector("tbody");
   const open = new Set(Array.from(body.querySelectorAll("details[open]"), (d) => d.closest("tr").dataset.key));
@@ -542,7 +552,7 @@ const handlers = {
   hello(m) {
     text($("target"), `executor ${m.executor_ns || "/"} · dialogue ${m.manager_ns || "/"}`);
     $("transcript").replaceChildren();
-    if (m.replay) showReplay(m.replay);
+    if (m.replay) showReplay(m);
     resetMarks();
     onStatus(m.status, m.history);
     for (const line of m.transcript) addLine(line);
@@ -569,24 +579,91 @@ const handlers = {
   banner(m) { showBanner(m.banner); },
   notice(m) { notice(m.notice); },
   skipped(m) { document.body.dataset.skipped = String(Number(document.body.dataset.skipped || 0) + m.count); },
-  camera(m) {
-    $("camera").src = `data:image/jpeg;base64,${m.jpeg}`;
-    $("camera").hidden = false;
-    $("camera-none").hidden = true;
-  },
+  camera(m) { showCamera(m.jpeg); },
 };
 
-let replay = null;
-function showReplay(r) {
+function showCamera(jpeg, none) {
+  const img = $("camera");
+  if (jpeg) { img.src = `data:image/jpeg;base64,${jpeg}`; } else { img.removeAttribute("src"); }
+  img.hidden = !jpeg;
+  $("camera-none").hidden = Boolean(jpeg);
+  if (none) $("camera-none").textContent = none;
+}
+
+// --- replay: a recording played like a video -----------------------------------------------
+// The server holds the recording and answers each seek with the view at that time; the page
+// keeps the clock. Playing asks for the next moment only once the last answer came, so a slow
+// machine plays slower rather than queueing seeks.
+let replay = null;             // {start, end, t, steps, graph, graphs_from, images}
+const player = {playing: false, since: 0, from: 0, pending: false, timer: null};
+
+function showReplay(m) {
+  const r = m.replay;
   replay = r;
+  player.pending = false;
   $("replay").hidden = false;
+  const pill = $("connection");
+  pill.textContent = "replay"; pill.className = "pill replay";
   for (const id of ["run-button", "halt-button", "halt-subtask-button"]) $(id).disabled = true;
   $("say-text").disabled = true;
   const span = r.end - r.start;
+  const at = r.t - r.start;
   const slider = $("time-slider");
-  slider.value = String(span > 0 ? Math.round(1000 * (r.t - r.start) / span) : 1000);
-  text($("replay-time"), `${(r.t - r.start).toFixed(2)} s of ${span.toFixed(2)} s`);
-  document.body.dataset.replayT = String(r.t - r.start);
+  if (!slider.matches(":active")) slider.value = String(span > 0 ? Math.round(1000 * at / span) : 0);
+  text($("replay-time"), `${at.toFixed(2)} s of ${span.toFixed(2)} s`);
+  document.body.dataset.replayT = String(at);
+  if (r.graph && !(m.status && m.status.state !== "idle" && m.status.graph)) showTopGraph(r.graph);
+  showCamera(m.camera, r.images ? "no camera image yet at this time" :
+    "no camera image (the recording holds none)");
+  if (player.playing && r.t >= r.end) pause();
+}
+
+function replayAt() { return replay ? replay.t - replay.start : 0; }
+
+function seekTo(seconds) {
+  if (!replay) return;
+  const span = replay.end - replay.start;
+  player.pending = true;
+  send({op: "seek", t: replay.start + Math.min(Math.max(seconds, 0), span)});
+}
+
+function play() {
+  if (!replay) return;
+  if (replay.t >= replay.end) seekTo(0);   // at the end: play from the start
+  player.playing = true;
+  player.since = performance.now();
+  player.from = replay.t >= replay.end ? 0 : replayAt();
+  $("replay-play").textContent = "⏸ Pause"; $("replay-play").title = "Pause";
+  document.body.dataset.playing = "true";
+  clearInterval(player.timer);
+  player.timer = setInterval(() => {
+    if (player.pending) return;
+    const speed = Number($("replay-speed").value) || 1;
+    seekTo(player.from + (performance.now() - player.since) / 1000 * speed);
+  }, 100);
+}
+
+function pause() {
+  player.playing = false;
+  clearInterval(player.timer);
+  $("replay-play").textContent = "▶ Play"; $("replay-play").title = "Play";
+  document.body.dataset.playing = "false";
+}
+
+function restartClock() {   // the speed changed, or the user moved: play on from here
+  player.since = performance.now();
+  player.from = replayAt();
+}
+
+function step(direction) {
+  if (!replay) return;
+  pause();
+  const now = replayAt();
+  const eps = 1e-6;
+  const steps = replay.steps;
+  const next = direction > 0 ? steps.find((s) => s > now + eps) :
+    [...steps].reverse().find((s) => s < now - eps);
+  seekTo(next === undefined ? (direction > 0 ? replay.end - replay.start : 0) : next);
 }
 
 function dispatch(message) {
@@ -602,7 +679,10 @@ function connect() {
   const scheme = location.protocol === "https:" ? "wss" : "ws";
   socket = new WebSocket(`${scheme}://${location.host}/ws`);
   const pill = $("connection");
-  socket.onopen = () => { pill.textContent = "live"; pill.className = "pill up"; };
+  socket.onopen = () => {
+    if (replay) return;   // a recording: its hello already said "replay"
+    pill.textContent = "live"; pill.className = "pill up";
+  };
   socket.onmessage = (msg) => {
     let data;
     try { data = JSON.parse(msg.data); } catch (err) {
@@ -659,9 +739,13 @@ window.addEventListener("DOMContentLoaded", () => {
   $("halt-subtask-button").addEventListener("click", () => send({op: "halt_subtask"}));
   $("time-slider").addEventListener("input", () => {
     if (!replay) return;
-    const t = replay.start + (replay.end - replay.start) * Number($("time-slider").value) / 1000;
-    send({op: "seek", t});
+    seekTo((replay.end - replay.start) * Number($("time-slider").value) / 1000);
+    if (player.playing) { player.since = performance.now(); player.from = (replay.end - replay.start) * Number($("time-slider").value) / 1000; }
   });
+  $("replay-play").addEventListener("click", () => (player.playing ? pause() : play()));
+  $("replay-step").addEventListener("click", () => step(1));
+  $("replay-back").addEventListener("click", () => step(-1));
+  $("replay-speed").addEventListener("change", () => { if (player.playing) restartClock(); });
   $("say-form").addEventListener("submit", (e) => {
     e.preventDefault();
     const input = $("say-text");
