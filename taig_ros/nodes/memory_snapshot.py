@@ -7,8 +7,11 @@ and publishes it when the memory changed (or every :data:`REFRESH` s, as a heart
 is latched, so an inspector that opens later sees the current memory at once.
 
 :func:`summarise` sizes values sensibly: the public attributes of the memory (not ``_private``
-ones, methods or ROS handles), each as JSON; numbers and short strings as they are; long strings
-cut; arrays (anything with ``shape`` and ``dtype``, e.g. numpy) as their type, shape and range
+ones, methods or ROS handles), each as JSON; numbers and strings as they are, a string cut
+only past :data:`MAX_TOP_STRING` characters when it is an attribute of its own and past
+:data:`MAX_STRING` inside a container (the page opens a long value to its full text); any other
+object (a game state, a person) as its class name under :data:`OBJECT_KEY` and its own public
+attributes, not as ``<... object at 0x...>``; arrays (anything with ``shape`` and ``dtype``, e.g. numpy) as their type, shape and range
 unless tiny; long sequences and mappings cut after their first items, saying how many were left
 out; nesting cut at :data:`MAX_DEPTH`; a whole snapshot kept under :data:`MAX_CHARS`.
 
@@ -33,13 +36,31 @@ REFRESH = 5.0
 MAX_DEPTH = 4
 MAX_ITEMS = 20
 MAX_STRING = 200
+"""Most characters of a string inside a list, mapping or object."""
+MAX_TOP_STRING = 4000
+"""Most characters of a string that is an attribute of the memory itself."""
+OBJECT_KEY = "__object__"
+"""The key that names an object's class in its summary (the other keys: its attributes)."""
 MAX_CHARS = 32_000
 """Most characters of a snapshot's values (JSON); attributes past it are left out."""
 SMALL_ARRAY = 16
 
 
-def _cut(text: str) -> str:
-    return text if len(text) <= MAX_STRING else f"{text[:MAX_STRING]}... ({len(text)} chars)"
+def _cut(text: str, limit: int = MAX_STRING) -> str:
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} chars)"
+
+
+def _public_attributes(value: Any) -> dict[str, Any] | None:
+    """The public data attributes of an object (its ``__dict__`` or ``__slots__``); None when
+    it has neither, so it is shown by its repr."""
+    try:
+        found = dict(vars(value))
+    except TypeError:
+        slots = [n for cls in type(value).__mro__ for n in getattr(cls, "__slots__", ())]
+        if not slots:
+            return None
+        found = {n: getattr(value, n) for n in slots if hasattr(value, n)}
+    return {k: v for k, v in found.items() if _shown(k, v)}
 
 
 def _array(value: Any) -> Any:
@@ -67,7 +88,7 @@ def summarise(value: Any, depth: int = 0) -> Any:
     if isinstance(value, float):
         return value if math.isfinite(value) else repr(value)
     if isinstance(value, str):
-        return _cut(value)
+        return _cut(value, MAX_TOP_STRING if depth == 0 else MAX_STRING)
     if isinstance(value, (bytes, bytearray, memoryview)):
         return f"<{len(value)} bytes>"
     if hasattr(value, "shape") and hasattr(value, "dtype"):
@@ -89,7 +110,15 @@ def summarise(value: Any, depth: int = 0) -> Any:
         if len(items) > MAX_ITEMS:
             out_list.append(f"... {len(items) - MAX_ITEMS} more items")
         return out_list
-    return _cut(repr(value))
+    attributes = _public_attributes(value)
+    if attributes is None or type(value).__repr__ is not object.__repr__ and not attributes:
+        return _cut(repr(value))
+    out_object: dict[str, Any] = {OBJECT_KEY: type(value).__name__}
+    for name in list(attributes)[:MAX_ITEMS]:
+        out_object[name] = summarise(attributes[name], depth + 1)
+    if len(attributes) > MAX_ITEMS:
+        out_object["..."] = f"{len(attributes) - MAX_ITEMS} more attributes"
+    return out_object
 
 
 def _shown(name: str, value: Any) -> bool:

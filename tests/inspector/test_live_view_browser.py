@@ -251,13 +251,22 @@ def test_memory_values_read_plainly_and_long_ones_expand(live):
                                             values={
         "game": "<sim_robots.tasks.matching_game.memory.PepperMemory object at 0x7f3a2c1d9e50>",
         "noise": 9.36e-21, "angle": 1.2345678912, "turns": 7, "cards": cards,
-        "log": "x" * 200 + "... (977 chars)"})))
+        "log": "x" * 200 + "... (977 chars)", "small": 0.000123456, "big": 12345678.9,
+        "report": "line of the game report\n" * 40,
+        "state": {"__object__": "GameState", "turn": "robot", "score": 0.1 + 0.2,
+                  "card": {"__object__": "Card", "rank": 3, "face_up": False}}})))
     page = live.page
     page.wait_for_selector("#memory tr[data-key='cards']")
     cell = {key: page.text_content(f"#memory tr[data-key='{key}'] td:last-child")
-            for key in ("game", "noise", "angle", "turns")}
+            for key in ("game", "noise", "angle", "turns", "small", "big", "state")}
     assert cell == {"game": "<PepperMemory object>", "noise": "0", "angle": "1.23457",
-                    "turns": "7"}
+                    "turns": "7", "small": "0.000123", "big": "12345679",
+                    "state": 'GameState {turn: "robot", score: 0.3, card: Card {rank: 3, '
+                             'face_up: false}}'}  # an object: its attributes, floats plain
+    # a long text opens to all of it, not to a cut
+    page.click("#memory tr[data-key='report'] summary")
+    assert page.text_content("#memory tr[data-key='report'] .full-value") == \
+        "line of the game report\n" * 40
     summary = page.text_content("#memory tr[data-key='cards'] summary")
     assert summary.startswith("[12 items]")
     full = "#memory tr[data-key='cards'] .full-value"

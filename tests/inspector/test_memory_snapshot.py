@@ -32,7 +32,7 @@ def test_snapshot_shows_public_attributes_summarised():
                                "mean": 0.0}
     assert values["pose"] == [1.0, 2.0, 0.5]
     assert len(values["log"]) == 21 and values["log"][-1] == "... 480 more items"
-    assert values["note"].endswith("... (5000 chars)") and len(values["note"]) < 300
+    assert values["note"].endswith("... (5000 chars)") and len(values["note"]) < 4100
     assert values["person"] == {"name": "<b>Ann</b>", "age": 31}
     assert values["info"] == {"counter": 3}
     message = MemorySnapshot(server="/p/primitive_server", memory="Robot", seq=1, values=values)
@@ -54,4 +54,35 @@ def test_summarise_handles_odd_values():
     assert summarise(np.float32(1.5)) == 1.5
     deep = [[[[["bottom"]]]]]
     assert summarise(deep) == [[[["<list>"]]]]
+    assert summarise(object()).startswith("<object object")
+
+
+class _Card:
+    def __init__(self, rank):
+        self.rank = rank
+        self.face_up = False
+        self._seen_by = "nobody"
+
+
+class _Game:
+    __slots__ = ("cards", "turn")
+
+    def __init__(self):
+        self.cards = [_Card(i) for i in range(3)]
+        self.turn = "robot"
+
+
+def test_objects_show_their_public_attributes_and_long_text_is_kept():
+    memory = DefaultMemory()
+    memory.game = _Game()
+    memory.card = _Card(7)
+    memory.report = "r" * 977
+    memory.nested = ["n" * 977]
+    values, truncated = snapshot_values(memory)
+    assert not truncated
+    assert values["card"] == {"__object__": "_Card", "rank": 7, "face_up": False}
+    assert values["game"] == {"__object__": "_Game", "turn": "robot", "cards": [
+        {"__object__": "_Card", "rank": i, "face_up": False} for i in range(3)]}
+    assert values["report"] == "r" * 977  # whole: not cut at 200 with "(977 chars)"
+    assert values["nested"] == ["n" * 200 + "... (977 chars)"]  # inside a list: cut
     assert summarise(object()).startswith("<object object")

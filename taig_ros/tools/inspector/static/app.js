@@ -445,8 +445,9 @@ const LONG_VALUE = 120;
 function formatNumber(v) {
   if (Number.isInteger(v)) return String(v);
   if (Math.abs(v) < 1e-9) return "0";          // float noise (9.36e-21) reads as zero
-  if (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-3) return v.toExponential(3);
-  return String(Number(v.toPrecision(6)));
+  if (Math.abs(v) >= 1e15) return v.toExponential(3);
+  if (Math.abs(v) >= 1e6) return String(Math.round(v));
+  return String(Number(v.toPrecision(Math.abs(v) < 1e-3 ? 3 : 6)));   // 0.000123, 1.23e-7
 }
 
 function readable(value) {
@@ -459,17 +460,44 @@ function readable(value) {
   return value;
 }
 
+// An object the robot summarised as its class and public attributes (memory_snapshot.py's
+// OBJECT_KEY) reads "Card {rank: 7, face_up: false}"; mappings and lists read as JSON, each
+// item on its own line when the whole does not fit on one.
+const OBJECT_KEY = "__object__";
+const LINE = 100;
+
+function pretty(value, indent = "") {
+  if (value === null || typeof value !== "object") {
+    return typeof value === "string" ? JSON.stringify(readable(value)) : String(readable(value));
+  }
+  const isObject = !Array.isArray(value) && typeof value[OBJECT_KEY] === "string";
+  const entries = Array.isArray(value) ? value.map((v) => [null, v]) :
+    Object.entries(value).filter(([k]) => !(isObject && k === OBJECT_KEY));
+  const inner = indent + "  ";
+  const parts = entries.map(([k, v]) => {
+    const shown = pretty(v, inner);
+    return k === null ? shown : isObject ? `${k}: ${shown}` : `${JSON.stringify(k)}: ${shown}`;
+  });
+  const [open, close] = Array.isArray(value) ? ["[", "]"] : ["{", "}"];
+  const head = isObject ? `${value[OBJECT_KEY]} ` : "";
+  const flat = `${head}${open}${parts.join(", ")}${close}`;
+  if (flat.length + indent.length <= LINE && !flat.includes("\n")) return flat;
+  return `${head}${open}\n${parts.map((part) => inner + part).join(",\n")}\n${indent}${close}`;
+}
+
 function valueText(value) {
   if (value === null || typeof value !== "object") return String(readable(value));
-  return JSON.stringify(value, (k, v) => (typeof v === "number" && !Number.isInteger(v) ?
-    Number(formatNumber(v)) : typeof v === "string" ? readable(v) : v), 1);
+  return pretty(value);
 }
 
 function valueSummary(value, full) {
   if (Array.isArray(value)) return `[${value.length} item${value.length === 1 ? "" : "s"}] ${full.replace(/\s+/g, " ").slice(0, 60)}…`;
   if (value && typeof value === "object") {
-    const n = Object.keys(value).length;
-    return `{${n} key${n === 1 ? "" : "s"}: ${Object.keys(value).slice(0, 4).join(", ")}${n > 4 ? ", …" : ""}}`;
+    const keys = Object.keys(value).filter((k) => k !== OBJECT_KEY);
+    const n = keys.length;
+    const what = typeof value[OBJECT_KEY] === "string" ? `${value[OBJECT_KEY]} {${n} attribute${n === 1 ? "" : "s"}` :
+      `{${n} key${n === 1 ? "" : "s"}`;
+    return `${what}: ${keys.slice(0, 4).join(", ")}${n > 4 ? ", …" : ""}}`;
   }
   return `${full.slice(0, LONG_VALUE - 20)}…`;
 }
@@ -495,7 +523,7 @@ function memoryCell(value) {
   if (cut) {
     const note = document.createElement("div");
     note.className = "muted cut-note";
-    note.textContent = `(the robot sends the first 200 of ${cut[1]} characters)`;
+    note.textContent = `(the robot sends the first ${value.length - cut[0].length} of ${cut[1]} characters)`;
     td.append(note);
   }
   if (typeof value === "number" && !Number.isInteger(value)) td.title = String(value);
