@@ -20,7 +20,7 @@ attachment named ``graphs/<name>.yaml`` (:data:`GRAPH_ATTACHMENT`), so a replay 
 from the recording itself, even after the files changed. The dialogue between runs (the
 utterances, replies and teaching of the manager's topics that came while no file was open, at
 most :data:`BETWEEN_RUNS` of them) goes into the next run's file first, at the times it came:
-teaching a graph and then running it replays as one story.
+teaching a graph and then running it replays as one story (docs/decisions/replay.md).
 
 Times: ``log_time`` is the arrival time (UNIX ns), never earlier than the one before it in the
 same file, so a file's times are monotonic. Statuses and events older than the recorder (the

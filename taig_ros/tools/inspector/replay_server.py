@@ -1,5 +1,7 @@
 """``taig replay FILE.mcap --serve``: the inspector page over a recording, played like a video.
 
+Decision record: docs/decisions/replay.md.
+
 The recording is read once into :class:`~.state.Item` objects in log-time order (the same items
 the live ROS side hands over), its camera images and the graph files it stores (MCAP
 attachments ``graphs/<name>.yaml``, written by :class:`~taig_ros.nodes.recorder.RunRecorder`).
