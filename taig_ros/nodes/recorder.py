@@ -2,7 +2,7 @@
 
 :class:`RunRecorder` attaches to a node (the inspector's, or any other) and subscribes to the
 topics of :data:`RECORDED_TOPICS` — the executor's status, events and run answers, the dialogue,
-the robot's memory snapshots, camera image and joint states — with ``raw=True``: the callback
+the robot's memory snapshots, speech, camera image and joint states — with ``raw=True``: the callback
 gets the message's CDR bytes as they came off the wire and only queues them, so recording costs
 the spin thread one queue append per message and no deserialisation. A writer thread owns the
 files. It opens ``<record_dir>/<run_id>.mcap`` when the executor reports a run (a ``running``
@@ -53,6 +53,9 @@ LINGER = 0.5
 that trail a run (replies, memory snapshots)."""
 MAX_LINGER = 10.0
 """Longest a file waits, after the status that ends its run, for the run's last event."""
+SPEECH_TOPICS = ("speech", "tts")
+"""The robots' speaker topics (std_msgs/String: what the robot says aloud; Pepper's and
+TIAGo's), recorded for the replay's Dialogue panel."""
 BETWEEN_RUNS = 200
 """Most dialogue messages kept while no run is recorded, for the next run's file."""
 GRAPH_ATTACHMENT = "graphs/{}.yaml"
@@ -86,6 +89,7 @@ RECORDED_TOPICS: tuple[RecordedTopic, ...] = (
                   names.DIALOGUE_TEACHING.qos),
     RecordedTopic(names.MEMORY_SNAPSHOT.name, "robot", names.STRING, names.MEMORY_SNAPSHOT.qos),
     RecordedTopic("camera/image_raw", "robot", IMAGE, 2),
+    *(RecordedTopic(name, "robot", names.STRING, 10) for name in SPEECH_TOPICS),
     RecordedTopic("joint_states", "robot", JOINT_STATE, 10),
 )
 """What a recording holds, by namespace scope."""

@@ -91,6 +91,7 @@ def _record(tmp_path, with_graphs: bool = True, with_camera: bool = True):
               node_type="ACTION", pid=pid, depth=depth, result=True)
         if pid == "wave":
             event(t + 0.25, "graph_finished", graph="inner", depth=1, result="completed")
+    writes.append((0.55, f"{NS}/pepper/speech", "std_msgs/msg/String", _string("Hello!")))
     if with_camera:
         for i, t in enumerate((0.7, 2.4)):
             writes.append((t, f"{NS}/pepper/camera/image_raw", IMAGE, _image(60 * i)))
@@ -170,8 +171,10 @@ def test_replay_opens_at_the_start_with_the_graph_from_the_recording(browser, tm
         page.click("#replay-step")
         page.wait_for_function("document.body.dataset.currentNode === 'tour#0'")
         assert abs(_at(page) - 0.5) < 1e-3 and _lit(page) == ["n0"]
+        assert page.query_selector("#transcript li.spoken") is None  # said at 0.55 s
         page.click("#replay-step")
         page.wait_for_function("document.body.dataset.currentNode === 'tour#1'")
+        assert page.text_content("#transcript li.spoken") == "Hello!"  # the robot's speech
         page.click("#replay-step")
         page.wait_for_function("document.body.dataset.currentNode === 'inner#0'")
         page.wait_for_selector("#graphs details[data-graph='inner'][open] g.node.current")
@@ -213,13 +216,16 @@ def test_replay_plays_pauses_and_plays_faster(browser, tmp_path):
         assert paused < SPAN
         page.wait_for_timeout(400)  # paused: the time must not move meanwhile
         assert _at(page) == paused
+        page.eval_on_selector("#time-slider", "s => { s.value = '0';"
+                              " s.dispatchEvent(new Event('input')); }")
+        page.wait_for_function("Number(document.body.dataset.replayT) === 0")
         page.select_option("#replay-speed", "10")
         began = time.monotonic()
         page.click("#replay-play")
         page.wait_for_function(f"Number(document.body.dataset.replayT) > {SPAN - 1e-3}"
                                " && document.body.dataset.playing === 'false'")
         took = time.monotonic() - began
-        assert took < 0.75 * (SPAN - paused), took  # ten times as fast, with room to spare
+        assert took < 0.75 * SPAN, took  # ten times as fast: 0.4 s, with room to spare
         page.wait_for_selector("#history tbody tr td.outcome-completed")
     finally:
         context.close()

@@ -42,7 +42,7 @@ from aiohttp import web
 
 from taig_core import GraphStore, TaigError
 from taig_interfaces_py import WireError, decode, names, unbatch
-from taig_ros.nodes.recorder import GRAPH_ATTACHMENT
+from taig_ros.nodes.recorder import GRAPH_ATTACHMENT, SPEECH_TOPICS
 from taig_ros.tools.inspector.server import InspectorServer, _notice, image_to_jpeg
 from taig_ros.tools.inspector.state import InspectorState, Item
 
@@ -55,6 +55,7 @@ _KINDS = (
 
 
 _IMAGE_SUFFIX = "/camera/image_raw"
+_SPEECH_SUFFIXES = tuple("/" + name for name in SPEECH_TOPICS)
 _GRAPH_PREFIX, _GRAPH_SUFFIX = GRAPH_ATTACHMENT.split("{}")
 
 
@@ -84,6 +85,10 @@ def read_recording(path: str | Path) -> Recording:
             stamp = message.log_time / 1e9
             if channel.topic.endswith(_IMAGE_SUFFIX):
                 found.images.append((stamp, ros_msg))
+                continue
+            if channel.topic.endswith(_SPEECH_SUFFIXES):
+                found.items.append(Item("speech", ros_msg.data, stamp))
+                found.times.append(stamp)
                 continue
             for endpoint, kind in _KINDS:
                 suffix = "/" + endpoint.name
