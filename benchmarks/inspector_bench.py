@@ -58,6 +58,8 @@ from taig_ros.tools.supervisor import NodeSpec, Supervisor  # noqa: E402
 FAKES = "taig_ros.testing.fake_robots"
 ROBOTS = {"/bench_a": True, "/bench_b": False}
 """Robot namespace -> watched and recorded by an inspector."""
+REJECTED_TRIES = 10
+"""Times a game refused before its first node (--part game) is asked for again."""
 FLOOD = "/bench_flood"
 
 
@@ -276,10 +278,17 @@ def game(rounds: int, pairs: int, seed: int, game_timeout: float) -> int:
                         sup.stop("inspector", forget=True)
                     sup.start_all([specs[f"{robot}_server"], specs[f"{robot}_human"]])
                     time.sleep(1.0)  # the executor sees the server's description again
-                    start = len(probe.events)
-                    after = probe.run("matching_game")
-                    status = probe.wait_outcome(graph="matching_game", after=after,
-                                                timeout=game_timeout)
+                    for _try in range(REJECTED_TRIES):
+                        start = len(probe.events)
+                        after = probe.run("matching_game")
+                        status = probe.wait_outcome(graph="matching_game", after=after,
+                                                    timeout=game_timeout)
+                        # refused before its first node: the executor still holds the old
+                        # server's liveliness lapse (it restarts each game); no game was
+                        # played, so asking again does not change what is measured
+                        if status is None or status.last_outcome != Outcome.REJECTED:
+                            break
+                        time.sleep(1.0)  # the executor's view of the new server settles
                     label = "with   " if watched else "without"
                     if status is None or status.last_outcome != Outcome.COMPLETED:
                         why = f"{status.last_outcome}: {status.last_error}" if status else \

@@ -162,7 +162,7 @@ def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
     with open(log, "w") as out:
         proc = subprocess.Popen(
             [sys.executable, "-m", "taig_ros.tools.recording.replay", str(files[-1]), "--serve",
-             "--port", "0", "--graph-dir", str(fleet.graph_dir)], stdout=out, stderr=out)
+             "--port", "0"], stdout=out, stderr=out)  # the graphs: the recording's own
     other = page.context.new_page()
     try:
         def served():
@@ -175,11 +175,12 @@ def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
         other.goto(url)
         other.wait_for_selector("#replay:not([hidden])")
         assert other.is_disabled("#run-button")
-        other.wait_for_selector("#history tbody tr td.outcome-completed")
-        other.eval_on_selector("#time-slider", "s => { s.value = '0'; "
-                               "s.dispatchEvent(new Event('input')); }")
+        other.wait_for_selector("#connection.replay")
+        # it opens at the start, the graph drawn from the recording, nothing run yet
         other.wait_for_function("document.body.dataset.replayT === '0'")
-        other.wait_for_function("document.body.dataset.state === 'running'")
+        other.wait_for_selector("#graphs .graph-panel.top svg g.node")
+        assert other.is_hidden("#banner")
+        assert other.eval_on_selector_all("#history tbody tr", "rs => rs.length") == 0
         other.eval_on_selector("#time-slider", "s => { s.value = '1000'; "
                                "s.dispatchEvent(new Event('input')); }")
         other.wait_for_function("document.body.dataset.state === 'idle'")

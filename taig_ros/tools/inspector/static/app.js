@@ -661,7 +661,7 @@ function play() {
   player.playing = true;
   player.since = performance.now();
   player.from = replay.t >= replay.end ? 0 : replayAt();
-  $("replay-play").textContent = "⏸ Pause"; $("replay-play").title = "Pause";
+  $("replay-play").textContent = "‖ Pause"; $("replay-play").title = "Pause";
   document.body.dataset.playing = "true";
   clearInterval(player.timer);
   player.timer = setInterval(() => {
