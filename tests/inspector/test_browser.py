@@ -180,7 +180,9 @@ def test_a_recording_replays_in_the_page_with_a_time_slider(setup, tmp_path):
         other.wait_for_function("document.body.dataset.replayT === '0'")
         other.wait_for_selector("#graphs .graph-panel.top svg g.node")
         assert other.is_hidden("#banner")
-        assert other.eval_on_selector_all("#history tbody tr", "rs => rs.length") == 0
+        run_ids = other.eval_on_selector_all("#history tbody tr", "rs => rs.map(r => r.dataset.runId)")
+        assert files[-1].stem not in run_ids  # the recorded run has not ended yet (earlier
+        # runs may show: the executor's first status in the file names its last run)
         other.eval_on_selector("#time-slider", "s => { s.value = '1000'; "
                                "s.dispatchEvent(new Event('input')); }")
         other.wait_for_function("document.body.dataset.state === 'idle'")
