@@ -330,7 +330,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("file", type=Path, help="an MCAP file recorded by the inspector")
     parser.add_argument("--json", action="store_true", help="print one JSON object per step")
     parser.add_argument("--serve", action="store_true",
-                        help="open the inspector page on the recording, with a time slider")
+                        help="open the inspector page on the recording: play, pause, step, speed "
+                        "and a time slider")
     parser.add_argument("--graph-dir", type=Path, default=None,
                         help="where the graph files are, to draw a recording that holds none "
                         "(recordings store the graphs they ran)")
