@@ -49,6 +49,8 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
     rets, sizes, ends = [], [], []
     total, done, next_report = int(config.steps), 0, chunk_steps
     venv = spec.make_vector(n, config.max_episode_steps)
+    adaptive = getattr(learner, "adaptive", False)  # data-driven thresholds / undoing splits
+    next_maintain = int(config.maintain_every)
     first = None  # (steps, seconds) when the first chunk ended: it includes compiling
     t0 = time.perf_counter()
 
@@ -76,6 +78,8 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
             expand_batch(final, plan, nxt)
             take = min(n, total - done)
             reward = np.asarray(r, dtype=np.float64)
+            if adaptive:
+                learner.observe(cur[:take])
             i = 0
             while i < take:
                 if not learner.has_room():
@@ -86,6 +90,9 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
             ep_ret += reward
             ep_len += 1
             done += take
+            if adaptive and done >= next_maintain:
+                next_maintain += int(config.maintain_every)
+                learner.maintain()
             for j in np.flatnonzero(ended[:take]):
                 rets.append(ep_ret[j])
                 sizes.append(learner.n_nodes)

@@ -51,6 +51,13 @@ class TrainConfig:
     #: see :class:`~cqi_learning.trees.cqi.CQIParams`.
     max_leaves: int = 0
     size_penalty: float = 0.0
+    #: CQI family on the gymnasium path: adaptive CQI (beyond the thesis, off by default):
+    #: data-driven candidate thresholds after B visits of a leaf, and undoing splits whose value
+    #: fell to at most ``undo_below``; see :mod:`cqi_learning.trees.cqi_adaptive`.
+    data_thresholds: int = 0
+    undo_below: float = 0.0
+    #: transitions between two :meth:`~cqi_learning.trees.cqi.CQITree.maintain` calls
+    maintain_every: int = 1000
     #: Gymnasium tasks other than the built-ins: copies stepped together, and the random steps
     #: that set the bounds of unbounded observation dimensions (:mod:`cqi_learning.envs.gym_adapter`).
     num_envs: int = 8
@@ -94,6 +101,16 @@ class TrainConfig:
                 raise ValueError("reference_bugs emulates bugs of the CQI reference code; it does "
                                  "not apply to the Pyeatt Method")
             CQIParams(reference_bugs=self.reference_bugs)  # validates the value
+        if self.data_thresholds or self.undo_below:
+            if self.method == "pyeatt":
+                raise ValueError("data_thresholds and undo_below apply to the CQI family")
+            if is_builtin_env(self.env):
+                raise ValueError("data_thresholds and undo_below run on the gymnasium path only "
+                                 "(the built-in environments' numba loops do not call them)")
+            CQIParams(data_thresholds=self.data_thresholds, undo_below=self.undo_below,
+                      reference_bugs=self.reference_bugs)  # validates the values
+            if int(self.maintain_every) != self.maintain_every or self.maintain_every < 1:
+                raise ValueError(f"maintain_every must be an integer >= 1, got {self.maintain_every}")
 
     def cqi_params(self) -> CQIParams:
         return CQIParams(alpha=self.alpha, gamma=self.gamma,
@@ -101,7 +118,8 @@ class TrainConfig:
                          visit_decay=self.visit_decay,
                          split_threshold_decay=self.split_threshold_decay,
                          reference_bugs=self.reference_bugs, max_leaves=self.max_leaves,
-                         size_penalty=self.size_penalty)
+                         size_penalty=self.size_penalty, data_thresholds=self.data_thresholds,
+                         undo_below=self.undo_below)
 
     def pyeatt_params(self) -> PyeattParams:
         return PyeattParams(alpha=self.alpha, gamma=self.gamma, history_min=self.history_min,
@@ -126,6 +144,12 @@ class TrainConfig:
             out["max_leaves"] = self.max_leaves
         if self.size_penalty:
             out["size_penalty"] = self.size_penalty
+        if self.data_thresholds:
+            out["data_thresholds"] = self.data_thresholds
+        if self.undo_below:
+            out["undo_below"] = self.undo_below
+        if self.data_thresholds or self.undo_below:
+            out["maintain_every"] = self.maintain_every
         return out
 
     def to_dict(self) -> dict:

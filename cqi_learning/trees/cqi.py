@@ -164,6 +164,21 @@ class CQIParams:
       nodes, is worth its estimated gain less ``2λ``: the split value becomes
       ``Π visits · EU − 2λ``. Its unit is the split value's (visit-weighted Q gain), so unlike
       ``H_S``, which decays towards 0, it bounds growth however long the training runs.
+
+    Adaptive CQI (beyond the thesis, §9.2; off by default, see :mod:`.cqi_adaptive`). Both act
+    between updates, from :meth:`CQITree.observe` and :meth:`CQITree.maintain`, which the
+    gymnasium training loop calls when either is on; the kernels are the thesis's.
+
+    * ``data_thresholds`` — B: each leaf keeps the last B states it saw; once it has seen B, half
+      of its candidates per dimension are the fractions ``p/n_S`` of its box and the other half
+      the ``q/n_S`` quantiles of the values it saw (order statistics: values a visited state
+      had). Each leaf then has ``2(n_S − 1)`` candidates per dimension (until it has seen B
+      states: the box fractions ``p/(2n_S − 1)``). 0: off.
+    * ``undo_below`` — a branch whose two children are leaves, each visited at least
+      ``max(B, 200)`` times since the split, is merged back into one leaf when the split's current
+      value (the path's visit product times ``Σ_side v_side·(max Q_side − Q_side[a*])``, ``a*`` the
+      greedy action of the visit-weighted merged Q) is at most ``undo_below``; the leaf gets fresh
+      candidates and may split again, elsewhere. 0: off.
     """
 
     alpha: float = 0.01
@@ -176,8 +191,18 @@ class CQIParams:
     reference_bugs: bool | str = False
     max_leaves: int = 0
     size_penalty: float = 0.0
+    data_thresholds: int = 0
+    undo_below: float = 0.0
 
     def __post_init__(self):
+        if int(self.data_thresholds) != self.data_thresholds or not (
+                self.data_thresholds == 0 or self.data_thresholds >= 4):
+            raise ValueError(f"data_thresholds must be 0 (off) or an integer >= 4 (states a leaf "
+                             f"sees before its data-driven candidates), got {self.data_thresholds}")
+        if not (self.undo_below >= 0.0 and np.isfinite(self.undo_below)):
+            raise ValueError(f"undo_below must be a finite number >= 0, got {self.undo_below}")
+        if (self.data_thresholds or self.undo_below) and self.reference_bugs:
+            raise ValueError("data_thresholds and undo_below do not combine with reference_bugs")
         if not isinstance(self.reference_bugs, (bool, str)) or self.reference_bugs not in REFERENCE_BUGS:
             raise ValueError(f"reference_bugs must be False, True, 'midpoint', 'bounds' or 'cpp', "
                              f"got {self.reference_bugs!r}")
@@ -529,7 +554,7 @@ class CQITree(FlatTree):
     """
 
     GROWN = ("node_int", "node_real", "leaf_q", "leaf_box", "cand_thr", "cand_q", "cand_v",
-             "slot_node")
+             "slot_node", "obs_buf", "obs_n", "obs_owner", "obs_placed")
 
     def __init__(self, low, high, n_actions: int, params: CQIParams | None = None,
                  capacity: int = 64):
@@ -550,10 +575,13 @@ class CQITree(FlatTree):
         self.high = high
         self.n_features = low.size
         self.n_actions = int(n_actions)
-        self.n_candidates = self.n_features * (self.params.n_splits - 1)
         p = self.params
+        # Data-driven thresholds double the candidates per dimension; the kernels read their
+        # number from par[P_NS] (per = n_s − 1), so that entry is 2n_S − 1 in that mode.
+        n_s_kernel = 2 * p.n_splits - 1 if p.data_thresholds else p.n_splits
+        self.n_candidates = self.n_features * (n_s_kernel - 1)
         self.par = np.array([p.alpha, p.gamma, p.visit_decay, p.split_threshold_max,
-                             p.split_threshold_decay, p.split_threshold_max, p.n_splits, p.q_init])
+                             p.split_threshold_decay, p.split_threshold_max, n_s_kernel, p.q_init])
         bits = REFERENCE_BUGS[p.reference_bugs]
         if integer and bits & BUG_BOUNDS:
             bits |= INTEGER_BOUNDS
@@ -572,7 +600,7 @@ class CQITree(FlatTree):
         self.leaf_box[0, 1] = self.high
         self.slot_node[0] = 0
         init_slot(self.leaf_box, self.cand_thr, self.cand_q, self.cand_v, self.leaf_q, 0,
-                  p.n_splits, np.full(self.n_actions, p.q_init))
+                  n_s_kernel, np.full(self.n_actions, p.q_init))
         if p.reference_bugs:
             self.cand_v[0, RANK] = np.arange(self.n_candidates)
         if bits & BUG_INT_ROOT_CANDIDATES:
@@ -589,6 +617,31 @@ class CQITree(FlatTree):
         self.cand_q = np.zeros((slot_cap, 2, a, k))
         self.cand_v = np.zeros((slot_cap, 5 if self.params.reference_bugs else 4, k))
         self.slot_node = np.full(slot_cap, -1, dtype=np.int64)
+        # Adaptive CQI only (params.data_thresholds / undo_below): the last B states each leaf
+        # saw, how many it has seen since it became this leaf, and the node they were seen at.
+        b = self.params.data_thresholds if self.params.data_thresholds else 0
+        self.obs_buf = np.zeros((slot_cap, b, m))
+        self.obs_n = np.zeros(slot_cap, dtype=np.int64)
+        self.obs_owner = np.full(slot_cap, -1, dtype=np.int64)
+        self.obs_placed = np.zeros(slot_cap, dtype=np.int64)
+
+    @property
+    def adaptive(self) -> bool:
+        """True when data-driven thresholds or undoing splits is on (:meth:`observe`/:meth:`maintain`)."""
+        return bool(self.params.data_thresholds or self.params.undo_below)
+
+    def observe(self, states) -> None:
+        """Record states (rows) in the buffers of the leaves that hold them (adaptive CQI only)."""
+        from .cqi_adaptive import observe_batch
+        states = np.asarray(states, dtype=np.float64).reshape(-1, self.n_features)
+        observe_batch(self.node_int, self.node_real, self.obs_buf, self.obs_n, self.obs_owner,
+                      self.obs_placed, states)
+
+    def maintain(self) -> dict:
+        """Place data-driven candidates and undo splits that stopped paying (adaptive CQI only);
+        ``{"placed": leaves, "undone": splits}``."""
+        from .cqi_adaptive import maintain
+        return maintain(self)
 
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""
@@ -622,7 +675,7 @@ class CQITree(FlatTree):
         slot = int(self.node_int[leaf, SLOT])
         if slot < 0:
             raise ValueError(f"node {leaf} is not a leaf")
-        per = self.params.n_splits - 1
+        per = int(self.par[P_NS]) - 1
         a_star = int(np.argmax(self.leaf_q[slot]))
         return [
             {
@@ -649,6 +702,8 @@ class CQITree(FlatTree):
         """One Algorithm-4 update from a transition; returns True if the tree split."""
         if not self.has_room():
             self.grow()
+        if self.adaptive:
+            self.observe(obs)
         return bool(take_tuple(*self.arrays(), self._obs(obs), self._action(action), float(reward),
                                self._obs(next_obs), bool(done)))
 
