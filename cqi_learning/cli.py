@@ -112,6 +112,8 @@ TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay"
               "max_episode_steps", "steps", "seed", "num_envs", "warmup_steps")
 
 SIZE_KEYS = ("max_leaves", "size_penalty")
+#: Adaptive CQI (beyond the thesis; gymnasium path): cqi_learning/trees/cqi_adaptive.py.
+ADAPTIVE_KEYS = ("data_thresholds", "undo_below")
 
 #: The range check of each integer setting, whether it comes from a flag or a --config file.
 INT_SETTINGS = {"steps": POSITIVE_INT, "seed": SEED, "num_envs": NUM_ENVS,
@@ -195,13 +197,13 @@ def _train_config(args):
         data = load_config_file(args.config)
         if args.entry:
             data = entry(data, args.entry)
-        known = set(TRAIN_KEYS) | set(SIZE_KEYS) | {"reference_bugs", "method", "env", "env_settings", "fcfs", "label", "notes"}
+        known = set(TRAIN_KEYS) | set(SIZE_KEYS) | set(ADAPTIVE_KEYS) | {"reference_bugs", "method", "env", "env_settings", "fcfs", "label", "notes"}
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"{args.config}: unknown setting(s) {sorted(unknown)}")
         cfg.update({k: v for k, v in data.items() if k not in ("label", "notes")})
         _check_int_settings(cfg, args.config)
-    for key in TRAIN_KEYS + SIZE_KEYS + ("method", "env"):
+    for key in TRAIN_KEYS + SIZE_KEYS + ADAPTIVE_KEYS + ("method", "env"):
         value = getattr(args, key, None)
         if value is not None:
             cfg[key] = value
@@ -247,7 +249,8 @@ def _table_d3_defaults(cfg: dict) -> None:
 #: ``train`` flags that set a CQI-family or Pyeatt hyper-parameter (not VIPER's).
 TREE_Q_FLAGS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
                 "split_threshold_decay", "history_min", "significance", "eps_min",
-                "eps_decay_steps", "steps", "num_envs", "warmup_steps", "size_penalty")
+                "eps_decay_steps", "steps", "num_envs", "warmup_steps", "size_penalty",
+                "data_thresholds", "undo_below")
 
 
 def cmd_train_viper(args) -> int:
@@ -781,6 +784,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--size-penalty", type=NON_NEGATIVE,
                    help="CQI family: λ of the size-regularised split value (thesis §9.2): a "
                         "split must be worth 2λ more than the threshold")
+    t.add_argument("--data-thresholds", type=COUNT, metavar="B",
+                   help="CQI family, gymnasium tasks: once a leaf has seen B states, add the "
+                        "quantiles of their values to its box-fraction candidates (0: off)")
+    t.add_argument("--undo-below", type=NON_NEGATIVE, metavar="VALUE",
+                   help="CQI family, gymnasium tasks: merge back a split whose current value "
+                        "fell to at most VALUE (0: off)")
     t.add_argument("--env-setting", action="append", metavar="KEY=VALUE",
                    help="environment setting (JSON value), repeatable")
     t.add_argument("--eval-steps", type=COUNT, default=50_000,
