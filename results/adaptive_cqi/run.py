@@ -54,7 +54,8 @@ for seed in args.seeds:
     with open(out, "a", encoding="utf-8") as fh:
         fh.write(json.dumps(rec) + "\n")
     print(json.dumps(rec), flush=True)
-rows = [json.loads(x) for x in open(out, encoding="utf-8")]
+with open(out, encoding="utf-8") as fh:
+    rows = [json.loads(x) for x in fh]
 rows = [r for r in rows if r["env"] == args.env and r["tag"] == args.tag]
 print(args.tag, "return", np.mean([r["return"] for r in rows]), "leaves",
       np.mean([r["leaves"] for r in rows]), "before", np.mean([r["before_return"] for r in rows]),

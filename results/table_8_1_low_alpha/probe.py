@@ -8,8 +8,6 @@ import os
 import sys
 import time
 
-import numpy as np
-
 from cqi_learning.experiments.reproduce import taig_trial
 
 ROW = {"method": "cqi2", "env": "RobotNavigationB-v0", "alpha": 0.001,
