@@ -18,6 +18,7 @@ import numpy as np
 
 from ..envs.gym_adapter import GymEnvSpec, make_gym_spec, rollouts
 from ..envs.kernels import rng_new
+from ..trees.cqi_adaptive import maintain
 from .gym_loops import act_batch, expand_batch, learn_batch
 from .learners import (
     LEARNER_DUMMIES,
@@ -92,7 +93,7 @@ def train_gym(config: TrainConfig, progress=None, chunk_steps: int = 20_000) -> 
             done += take
             if adaptive and done >= next_maintain:
                 next_maintain += int(config.maintain_every)
-                learner.maintain()
+                maintain(learner)
             for j in np.flatnonzero(ended[:take]):
                 rets.append(ep_ret[j])
                 sizes.append(learner.n_nodes)

@@ -166,7 +166,7 @@ class CQIParams:
       ``H_S``, which decays towards 0, it bounds growth however long the training runs.
 
     Adaptive CQI (beyond the thesis, §9.2; off by default, see :mod:`.cqi_adaptive`). Both act
-    between updates, from :meth:`CQITree.observe` and :meth:`CQITree.maintain`, which the
+    between updates, from :meth:`CQITree.observe` and :func:`.cqi_adaptive.maintain`, which the
     gymnasium training loop calls when either is on; the kernels are the thesis's.
 
     * ``data_thresholds`` — B: each leaf keeps the last B states it saw; once it has seen B, half
@@ -541,6 +541,23 @@ def take_tuple(node_int, node_real, leaf_q, leaf_box, cand_thr, cand_q, cand_v, 
     return False
 
 
+@njit(cache=True)
+def observe_batch(node_int, node_real, obs_buf, obs_n, obs_owner, obs_placed, states):
+    """Append each state to the ring buffer of its leaf's slot; a slot whose leaf changed (it
+    split, or was merged) starts its buffer again."""
+    b = obs_buf.shape[1]
+    for i in range(states.shape[0]):
+        n = find_leaf(node_int, node_real, states[i])
+        s = node_int[n, SLOT]
+        if obs_owner[s] != n:
+            obs_owner[s] = n
+            obs_n[s] = 0
+            obs_placed[s] = 0
+        if b > 0:
+            obs_buf[s, obs_n[s] % b] = states[i]
+        obs_n[s] += 1
+
+
 # --------------------------------------------------------------------------------------------
 # Python-facing tree
 # --------------------------------------------------------------------------------------------
@@ -631,17 +648,11 @@ class CQITree(FlatTree):
         return bool(self.params.data_thresholds or self.params.undo_below)
 
     def observe(self, states) -> None:
-        """Record states (rows) in the buffers of the leaves that hold them (adaptive CQI only)."""
-        from .cqi_adaptive import observe_batch
+        """Record states (rows) in the buffers of the leaves that hold them (adaptive CQI only;
+        :func:`.cqi_adaptive.maintain` then uses them)."""
         states = np.asarray(states, dtype=np.float64).reshape(-1, self.n_features)
         observe_batch(self.node_int, self.node_real, self.obs_buf, self.obs_n, self.obs_owner,
                       self.obs_placed, states)
-
-    def maintain(self) -> dict:
-        """Place data-driven candidates and undo splits that stopped paying (adaptive CQI only);
-        ``{"placed": leaves, "undone": splits}``."""
-        from .cqi_adaptive import maintain
-        return maintain(self)
 
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""

@@ -3,7 +3,7 @@
 Two options of :class:`~.cqi.CQIParams`, off by default (the thesis's CQI is unchanged):
 
 * ``data_thresholds = B``: a leaf's candidate thresholds also come from the states it visited.
-  Each leaf slot keeps the last ``B`` states that reached it (:func:`observe_batch`, called
+  Each leaf slot keeps the last ``B`` states that reached it (:func:`.cqi.observe_batch`, called
   before each update); once the leaf has seen ``B`` since it became this leaf, :func:`maintain`
   re-places its candidates: per dimension the ``n_S − 1`` box fractions ``p/n_S`` and the
   ``n_S − 1`` quantiles ``q/n_S`` of the values seen (order statistics, so every such candidate
@@ -21,7 +21,8 @@ Two options of :class:`~.cqi.CQIParams`, off by default (the thesis's CQI is unc
 
 Both run between kernel calls (Python and small numba helpers); the per-step kernels are the
 thesis's, with ``par[P_NS] = 2n_S − 1`` in the data-driven mode so that they see ``2(n_S − 1)``
-candidates per dimension.
+candidates per dimension. Why it lives here and what was dropped: docs/decisions/adaptive-cqi.md;
+what it does to CartPole and MountainCar: results/adaptive_cqi/README.md.
 """
 from __future__ import annotations
 
@@ -30,26 +31,9 @@ from numba import njit
 
 from . import _jit  # noqa: F401  (cache locator; before any @njit)
 from .cqi import MX_L, MX_R, P_NS, V_L, V_R, init_slot
-from .flat_tree import C_NODES, C_SLOTS, FEAT, LEFT, RIGHT, SLOT, THR, VIS, find_leaf
+from .flat_tree import C_NODES, C_SLOTS, FEAT, LEFT, RIGHT, SLOT, THR, VIS
 
 MIN_AGE = 200  # visits each child needs since the split before the split may be undone
-
-
-@njit(cache=True)
-def observe_batch(node_int, node_real, obs_buf, obs_n, obs_owner, obs_placed, states):
-    """Append each state to the ring buffer of its leaf's slot; a slot whose leaf changed (it
-    split, or was merged) starts its buffer again."""
-    b = obs_buf.shape[1]
-    for i in range(states.shape[0]):
-        n = find_leaf(node_int, node_real, states[i])
-        s = node_int[n, SLOT]
-        if obs_owner[s] != n:
-            obs_owner[s] = n
-            obs_n[s] = 0
-            obs_placed[s] = 0
-        if b > 0:
-            obs_buf[s, obs_n[s] % b] = states[i]
-        obs_n[s] += 1
 
 
 @njit(cache=True)
@@ -166,7 +150,8 @@ def merge_split(tree, node: int) -> None:
 
 
 def maintain(tree) -> dict:
-    """Place data-driven candidates where due and undo the splits that stopped paying."""
+    """Place data-driven candidates where due and undo the splits that stopped paying;
+    ``{"placed": leaves, "undone": splits}``."""
     p = tree.params
     placed = undone = 0
     s_count = int(tree.cnt[C_SLOTS])

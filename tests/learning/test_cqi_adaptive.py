@@ -5,7 +5,7 @@ import pytest
 
 from cqi_learning.training import TrainConfig, train
 from cqi_learning.trees.cqi import CQIParams, CQITree
-from cqi_learning.trees.cqi_adaptive import split_gain
+from cqi_learning.trees.cqi_adaptive import maintain, split_gain
 
 
 def test_data_thresholds_put_a_candidate_at_a_visited_value():
@@ -16,7 +16,7 @@ def test_data_thresholds_put_a_candidate_at_a_visited_value():
     states = rng.uniform(2.0, 3.0, size=(16, 2))  # all in a corner the box fractions miss
     for s in states:
         tree.update(s, 0, 1.0, s, True)
-    assert tree.maintain()["placed"] == 1
+    assert maintain(tree)["placed"] == 1
     cands = tree.candidates(0)
     for m in range(2):
         values = [c["value"] for c in cands if c["feature"] == m]
@@ -39,7 +39,7 @@ def test_a_split_that_stops_paying_is_undone_and_the_leaf_can_split_again():
         s = rng.uniform(0, 1, size=1)
         tree.update(s, 0, 1.0, s, True)
     assert split_gain(tree, 0) <= 1e-6
-    assert tree.maintain()["undone"] == 1
+    assert maintain(tree)["undone"] == 1
     assert tree.n_nodes == 1 and tree.leaf_q.shape[1] == 2
     assert tree.act([0.2]) == 0 and tree.q_values([0.9])[0] > 0.9
     # the merged leaf has fresh candidates over the whole box and splits again when it pays
@@ -59,7 +59,7 @@ def test_a_split_that_pays_is_kept():
         good = 0 if s[0] < 0.5 else 1
         tree.update(s, a, 1.0 if a == good else 0.0, s, True)
     assert split_gain(tree, 0) > 1e-6
-    assert tree.maintain()["undone"] == 0 and tree.n_nodes == 3
+    assert maintain(tree)["undone"] == 0 and tree.n_nodes == 3
 
 
 def test_undo_keeps_deeper_trees_consistent():
@@ -72,7 +72,7 @@ def test_undo_keeps_deeper_trees_consistent():
     for _ in range(4000):
         s = rng.uniform(0, 1, size=2)
         tree.update(s, 0 if s[0] < 0.5 else 1, 1.0, s, True)
-    assert tree.maintain()["undone"] == 2  # the two x1 splits never changed the action
+    assert maintain(tree)["undone"] == 2  # the two x1 splits never changed the action
     assert tree.n_nodes == 3
     assert tree.act([0.1, 0.9]) == 0 and tree.act([0.9, 0.1]) == 1
     assert sorted(tree.slot_node[: tree.cnt[1]].tolist()) == [1, 2]
