@@ -39,7 +39,7 @@ def test_the_follow_graph_is_ours_beside_the_listings(store):
     manifest = yaml.safe_load((task_graphs_dir() / "MANIFEST.yaml").read_text(encoding="utf-8"))
     (entry,) = [e for e in manifest["listings"] if e["file"] == "follow.listing"]
     assert entry["origin"] == "ours"
-    assert set(entry["ours"]) == {"follow_person", "person_followed"}
+    assert set(entry["ours"]) == {"follow_person", "look_for_companion", "person_followed"}
     graph = store.load("follow")
     assert {n.pid for n in graph.nodes if n.pid} == set(entry["primitives"])
     assert graph.halt_condition is not None  # Stop Subtask, as every subtask graph

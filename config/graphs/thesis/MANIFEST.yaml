@@ -6,6 +6,7 @@
 # lost and that were rebuilt from sibling listings (their strings are ours, not the thesis's).
 # Strings keep the thesis's wording; repairs = the typos repaired because they change what the
 # robot says or read badly (unfilled templates, split or swapped letters), each as printed -> here.
+# ours: nodes of our own added to a printed listing (marked OURS in its file) and why.
 # spoken: what the robot's words get when spoken, after the listings' strings (not a change of a
 # file: sim_robots/tasks/gpsr/words.py and primitives.fill_template apply it to every graph).
 listings:
@@ -208,48 +209,60 @@ listings:
   - listing: "E.17"
     title: "TAIG for \"Meet a Person at a Beacon, and Guide Them To Another Beacon\" (\"guide\") GPSR Subtask."
     file: guide.listing
-    nodes: 28
+    nodes: 35
     halt_condition: false
     complete: true
     repairs:
       - "``cannto'' -> ``cannot'', ``wil lreturn'' -> ``will return''"
-    primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, person_found, positive_response, queue_subtask_statement, say, say_with_args]
-    conditions: [helper_response_heard, person_found, positive_response]
+    primitives: [begin_frame_listen, find_any_person, go_to_location, helper_response_heard, look_for_companion, person_followed, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [helper_response_heard, person_followed, person_found, positive_response]
+    ours:
+      nodes: [look_for_companion, "IF person_followed", ELSE, END IF]
+      why: "Ours, not the thesis's (issue 23): after the move to the destination the robot looks with its camera for the person it guided (look_for_companion) and says they came along only when it sees them (IF person_followed); else it says they did not come along (ELSE branch, our string). As printed, the listing said \"We have reached our destination\" with nobody checked."
   - listing: "E.18"
     title: "TAIG for \"Meet a Person and Guide Them (When Locations are not Initially Specified)\" (\"guidenothing\") GPSR Subtask."
     file: guidenothing.listing
-    nodes: 37
+    nodes: 43
     halt_condition: false
     complete: true
-    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
-    conditions: [frame_heard, person_found, positive_response]
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, look_for_companion, person_followed, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_followed, person_found, positive_response]
+    ours:
+      nodes: [look_for_companion, "IF person_followed", ELSE, END IF]
+      why: "Ours, not the thesis's (issue 23): after the move to the destination the robot looks with its camera for the person it guided (look_for_companion) and says they came along only when it sees them (IF person_followed); else it says they did not come along (ELSE branch, our string). As printed, the listing said \"We have reached our destination\" with nobody checked."
   - listing: "E.19"
     title: "TAIG for \"Guide a Person to Somewhere, Knowing Where They are to Go But Not Where They Start\" (\"guidenostart\") GPSR Subtask."
     file: guidenostart.listing
-    nodes: 31
+    nodes: 37
     halt_condition: false
     complete: true
     reconstructed: "From the inner ELSE's say to END GRAPH (8 nodes): the say ``Alright. Thanks for letting me know. I will go back now.'', go_to_location ``designated_start'', END IF, the ELSE of IF person_found (say, go_to_location, say_with_args) and END IF."
     repairs:
       - "``FOr example'' -> ``For example''"
-    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
-    conditions: [frame_heard, person_found, positive_response]
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, look_for_companion, person_followed, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_followed, person_found, positive_response]
     notes:
       - "REPAIRED: the seed's extraction stops in the middle of the inner ELSE's say string (page break); the tail is rebuilt from E.18 (guidenothing), which this listing follows node for node up to the break."
       - "Extraction artifacts fixed: sav -> say, vesno -> yesno."
+    ours:
+      nodes: [look_for_companion, "IF person_followed", ELSE, END IF]
+      why: "Ours, not the thesis's (issue 23): after the move to the destination the robot looks with its camera for the person it guided (look_for_companion) and says they came along only when it sees them (IF person_followed); else it says they did not come along (ELSE branch, our string). As printed, the listing said \"We have reached our destination\" with nobody checked."
   - listing: "E.20"
     title: "TAIG for \"Meet a Person at a Beacon and Guide, not Told to Where to Guide\" (\"guidenoend\") GPSR Subtask."
     file: guidenoend.listing
-    nodes: 31
+    nodes: 37
     halt_condition: false
     complete: true
     repairs:
       - "``i will go back'' -> ``I will go back''"
       - "``I did not find %s and the %s'' -> ``I did not find %s at the %s'' (the name and the beacon fill it: ``and'' for ``at''; issue 23)"
-    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, person_found, positive_response, queue_subtask_statement, say, say_with_args]
-    conditions: [frame_heard, person_found, positive_response]
+    primitives: [add_location, begin_frame_listen, find_person_in_place, frame_heard, go_to_location, look_for_companion, person_followed, person_found, positive_response, queue_subtask_statement, say, say_with_args]
+    conditions: [frame_heard, person_followed, person_found, positive_response]
     notes:
       - "The seed ends with three END IF lines for two IFs; the surplus END IF is dropped."
+    ours:
+      nodes: [look_for_companion, "IF person_followed", ELSE, END IF]
+      why: "Ours, not the thesis's (issue 23): after the move to the destination the robot looks with its camera for the person it guided (look_for_companion) and says they came along only when it sees them (IF person_followed); else it says they did not come along (ELSE branch, our string). As printed, the listing said \"We have reached our destination\" with nobody checked."
   - listing: "E.21"
     title: "TAIG for \"Take the object and deliver it to a person with a certain gesture in a room.\" (\"deliverobjgesture\") GPSR Subtask."
     file: deliverobjgesture.listing

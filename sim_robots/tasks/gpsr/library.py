@@ -58,6 +58,9 @@ ACTIONS: tuple[Row, ...] = (
     ("follow_person", p.follow_person, "Follow Person",
      "Follow the person found last, tracking them in the camera and keeping a distance, "
      "until they stop; note whether they stopped at the subtask's destination"),
+    ("look_for_companion", p.look_for_companion, "Look For Companion",
+     "After guiding or following a person, look around with the camera for someone who looks "
+     "like them and has come along; note whether they did (person_followed tells)"),
     ("end_step", p.end_step, "End Chained Step",
      "For a chained GPSR command, judge the step just served; when it failed, say why and "
      "drop the steps after it"),
@@ -146,7 +149,8 @@ CONDITIONS: tuple[Row, ...] = (
     ("person_found", p.person_found, "Is Person Found",
      "has a person been found in the most recent search"),
     ("person_followed", p.person_followed, "Person Followed",
-     "Did the person followed last stop at the destination of the subtask?"),
+     "Did the person followed last stop at the destination of the subtask (after "
+     "look_for_companion: did the person guided come along)?"),
     ("person_of_interest_found", p.person_of_interest_found, "Found Person of Interest",
      "Has recent search populated persons_of_interest in memory (ie because they have a "
      "certain attribute)"),
@@ -167,11 +171,14 @@ E.12, 4.3) where Appendix F names the primitive otherwise; Appendix F spells the
 alias is the same primitive under that id, so every graph runs as printed."""
 
 NOT_IN_APPENDIX_F = frozenset({"get_obj_loc", "is_cat", "button_is_pressed", "follow_person",
-                               "person_followed", "step_left", "take_step", "end_step"})
+                               "person_followed", "look_for_companion", "step_left",
+                               "take_step", "end_step"})
 """Primitives that Appendix F does not list (their names and descriptions, except Figure 4.5's
-``button_is_pressed``, are ours): three the listings use, and the two of our own follow graph
-(``config/gpsr/graphs/follow.yaml``; the thesis prints no follow listing), and the three of
-our ``gpsr_sequence`` graph, which serves a chained command step by step."""
+``button_is_pressed``, are ours): three the listings use; the three of our own follow graph
+(``config/gpsr/graphs/follow.listing``; the thesis prints no follow listing), of which
+``look_for_companion`` and ``person_followed`` also end the guide listings (E.17-E.20, the
+nodes marked ours in their MANIFEST): the camera checks who came along; and the three of our
+``gpsr_sequence`` graph, which serves a chained command step by step."""
 
 _TITLE = re.compile(r'TAIG for "(?P<title>[^"]+)"')
 

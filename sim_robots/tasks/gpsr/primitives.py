@@ -490,6 +490,9 @@ def _failed_because(memory: GpsrMemory, check: str) -> str:
     who = _param(memory.subtask, "name") or (
         f"a person {_param(memory.subtask, 'gpg')}" if _param(memory.subtask, "gpg")
         else "the person")
+    if check == "person_followed" and memory.subtask is not None \
+            and memory.subtask.frame.startswith("guide"):
+        return f"{who} did not come along" if memory.found_people else f"I did not find {who}"
     if check == "person_followed":
         return f"I could not follow {who} all the way"
     return f"I did not find {who}"
@@ -775,20 +778,34 @@ COMPANION_MOVED = 1.0
 
 
 def look_for_companion(memory: GpsrMemory, *, token: CancelToken | None = None) -> None:
-    """After guiding the person found last: look around with the camera for someone who looks
-    like them (gender and shirt colour) more than :data:`COMPANION_MOVED` m from where they
-    were found; note in ``followed`` whether they came along (what the robot then says,
-    :func:`person_followed`, is what it saw, not what it asked)."""
+    """After guiding (or following) the person found last: look around with the camera for
+    someone who looks like them (:func:`looks_alike`) and has come along: seen more than
+    :data:`COMPANION_MOVED` m from where they were found, or near another location than that
+    one (a robot that did not have to move, its goal being where they were, needs only to see
+    them). Note in ``followed`` whether they came along: what the robot then says
+    (:func:`person_followed`) is what it saw, not what it asked."""
     if not memory.found_people:
         memory.followed = False
         return
     guided = memory.found_people[0]
+    stayed = memory.place is not None and guided.location is not None \
+        and normalise(memory.place) == normalise(guided.location)
     scan = memory.world.scan(token=token)
-    memory.followed = any(
-        (normalise(q.gender), normalise(q.shirt_colour))
-        == (normalise(guided.gender), normalise(guided.shirt_colour))
-        and math.dist(q.position[:2], guided.position[:2]) > COMPANION_MOVED
-        for q in scan.people)
+
+    def came(q: SeenPerson) -> bool:
+        if stayed:
+            return True
+        moved_to = q.location is not None and guided.location is not None \
+            and normalise(q.location) != normalise(guided.location)
+        return moved_to or math.dist(q.position[:2], guided.position[:2]) > COMPANION_MOVED
+    memory.followed = any(looks_alike(q, guided) and came(q) for q in scan.people)
+
+
+def looks_alike(seen: SeenPerson, person: SeenPerson) -> bool:
+    """True when ``seen`` looks like ``person`` to the camera: the same gender and shirt colour
+    (a pose or gesture changes as they walk)."""
+    return (normalise(seen.gender), normalise(seen.shirt_colour)) \
+        == (normalise(person.gender), normalise(person.shirt_colour))
 
 
 def person_followed(memory: GpsrMemory) -> bool:
