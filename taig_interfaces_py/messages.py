@@ -599,6 +599,17 @@ def _check_person(obj: Any, names: tuple[str, ...]) -> None:
     _check_vector(obj, "position")
 
 
+def _check_clothes(obj: Any) -> None:
+    """A person's ``shirt_colour`` (the colour of their clothes) and ``clothes`` (their type)
+    are non-empty strings or null, and a type comes with a colour."""
+    for what in ("shirt_colour", "clothes"):
+        value = getattr(obj, what)
+        _require(value is None or (isinstance(value, str) and value.strip() != ""),
+                 f"{what} must be a non-empty string or null")
+    _require(obj.clothes is None or obj.shirt_colour is not None,
+             "clothes (a type) needs a shirt_colour (their colour)")
+
+
 @dataclass(frozen=True)
 class DetectedObject(Message):
     """An object the camera detector saw: its class (``name``, ``category``), the position
@@ -627,11 +638,16 @@ class DetectedPerson(Message):
     gender: str
     pose: str
     gesture: str | None
-    shirt_colour: str
+    shirt_colour: str | None
+    """The colour of the clothes they wear (the field keeps its first name); null: none read."""
     position: tuple[float, ...]
+    clothes: str | None = None
+    """The type of the clothes they wear (``shirt``, ``t shirt``, ``jacket``); null: none read,
+    and always null when no colour is read."""
 
     def __post_init__(self) -> None:
-        _check_person(self, ("key", "gender", "pose", "shirt_colour"))
+        _check_person(self, ("key", "gender", "pose"))
+        _check_clothes(self)
 
 
 @dataclass(frozen=True)
@@ -691,11 +707,15 @@ class HousePerson(Message):
     gender: str
     pose: str
     gesture: str | None
-    shirt_colour: str
+    shirt_colour: str | None
+    """The colour of the clothes they wear (null: none listed)."""
     following: bool = False
+    clothes: str | None = None
+    """The type of the clothes they wear (null: none listed; always null without a colour)."""
 
     def __post_init__(self) -> None:
-        _check_person(self, ("name", "location", "room", "gender", "pose", "shirt_colour"))
+        _check_person(self, ("name", "location", "room", "gender", "pose"))
+        _check_clothes(self)
 
 
 @dataclass(frozen=True)
@@ -706,7 +726,8 @@ class HouseTruth(Message):
     ``held`` maps what people carry for the robot (an object, or the operator's own object)
     to who carries it (a person's name, or ``operator``); a carried object lies on no placement.
     ``operator_room`` is where the operator is (null: at the start), ``operator_object`` the
-    placement the operator's own object was put on (null: not put down).
+    placement the operator's own object was put on (null: not put down); ``spoken_to`` who
+    heard each line the robot said to a person.
     ``seq`` grows with every change; ``stamp`` is sim time (seconds)."""
 
     TYPE: ClassVar[str] = "house_truth"
@@ -721,9 +742,16 @@ class HouseTruth(Message):
     held: dict[str, str] = field(default_factory=dict)
     operator_room: str | None = None
     operator_object: str | None = None
+    spoken_to: tuple[str, ...] = ()
+    """Who heard each line the robot said to a person (the one it faced within hearing
+    range), in order since the house started: a referee checks the robot spoke to the person
+    a command described."""
 
     def __post_init__(self) -> None:
         _require(isinstance(self.seq, int) and self.seq >= 0, "seq must be >= 0")
+        _set(self, "spoken_to", tuple(self.spoken_to))
+        for name in self.spoken_to:
+            _check_name(name, "spoken_to entry")
         _require(math.isfinite(self.stamp) and self.stamp >= 0, "stamp must be a sim time >= 0")
         _check_vector(self, "robot_pose")
         _check_name(self.start_room, "start_room")

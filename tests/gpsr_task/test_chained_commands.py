@@ -134,7 +134,7 @@ def test_a_step_without_its_place_takes_the_place_of_the_step_before():
     assert plan_of(find).frame is None  # alone: no room to look in
     plan = plan_of(find, here="kitchen").frame
     assert plan == Frame(frame="find_person_attr", raw="x",
-                         parameters={"room": "kitchen", "gesture": "red"})
+                         parameters={"room": "kitchen", "gesture": "wearing a red shirt"})
     assert place_of(plan) == "kitchen"
 
 

@@ -92,12 +92,18 @@ def test_scenarios_place_people_and_move_objects(arena):
                          r"Robin as female"),
     ({"location": "fridge"}, r"person 'Robin': location \(a beacon\) 'fridge' is not one of"),
     ({"pose": "dancing"}, r"pose 'dancing' is not one of sitting, standing, lying"),
-    ({"shirt": "plaid"}, r"shirt colour 'plaid'"),
+    ({"shirt": "plaid"}, r"person 'Robin': clothes colour 'plaid' is not one of blue, yellow"),
+    ({"shirt": None, "clothes": "red kilt"}, r"type of clothes 'kilt' is not one of t shirt"),
+    ({"shirt": None, "clothes": "plaid shirt"}, r"clothes 'plaid shirt' do not start with a "
+                                                r"colour of the arena \(blue, yellow"),
+    ({"shirt": None, "clothes": {"colour": "red"}}, r"clothes must be a colour and a type"),
+    ({"clothes": "red shirt"}, r"give clothes or shirt, not both"),
     ({"helpful": "maybe"}, r"helpful must be true or false"),
 ])
 def test_a_scenario_entry_that_does_not_fit_is_named(person, message, arena, tmp_path):
     entry = {"name": "Robin", "gender": "female", "shirt": "red", "pose": "sitting",
              "gesture": "waving", "location": "couch", **person}
+    entry = {k: v for k, v in entry.items() if v is not None or k != "shirt"}
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump({"taig_gpsr_scenario": 1, "people": [entry],
                                     "objects": {}, "absent": []}), encoding="utf-8")

@@ -9,7 +9,7 @@ import pytest
 from sim_robots.tasks.gpsr.episode import run_commands
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.house_robot import HouseRobotWorld
-from sim_robots.tasks.gpsr.scenario import Person, Scenario, load_scenario
+from sim_robots.tasks.gpsr.scenario import Clothes, Person, Scenario, load_scenario
 
 
 @pytest.fixture
@@ -36,7 +36,7 @@ def test_a_scan_sees_low_and_high_furniture_close_by(arena, parser, house_map, s
 def test_a_helper_carries_the_object_to_the_destination(arena, parser, house_map, planner,
                                                         scenario):
     people = (*scenario.people,
-              Person("Linda", "female", "white", "standing", None, "desk"))
+              Person("Linda", "female", Clothes("white", "shirt"), "standing", None, "desk"))
     objects = {**scenario.object_locations, "coke": "desk"}
     houses = []
     episode = run_commands(arena, house_map, Scenario(scenario.path, people, objects),
@@ -103,7 +103,8 @@ def test_a_person_lying_on_any_beacon_furniture_is_at_that_beacon(arena, house_m
 
     beacons = [pl for pl in house_map.places.values() if pl.beacon and pl.furniture]
     names = sorted(arena.names)[:len(beacons)]
-    people = tuple(Person(n, sorted(arena.names[n])[0], "white", "lying", None, pl.name)
+    people = tuple(Person(n, sorted(arena.names[n])[0], Clothes("white", "shirt"), "lying", None,
+                          pl.name)
                    for n, pl in zip(names, beacons))
     with HouseWorld(arena, house_map, Scenario(scenario.path, people,
                                                scenario.object_locations),

@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import pytest
 
+from sim_robots.tasks.gpsr.frame_plans import OWN_SUBTASKS
 from sim_robots.tasks.gpsr.house import HouseWorld
 from sim_robots.tasks.gpsr.language.frames import FRAMESETS
 from sim_robots.tasks.gpsr.language.grammar import CommandGrammar
@@ -207,7 +208,8 @@ def test_every_frame_of_the_generator_has_a_rule_or_a_reason(arena):
     frames = set(CommandGrammar(arena).frames("gpsr"))
     assert frames == set(FRAMESETS["gpsr"])
     assert frames <= set(RULES) | set(NOT_SCORED)
-    assert set(RULES) | set(NOT_SCORED) <= frames  # no rule for a frame that is not said
+    # no rule for a frame that is not said, but for our own graphs serving the current set
+    assert set(RULES) | set(NOT_SCORED) <= frames | set(OWN_SUBTASKS)
     assert all(NOT_SCORED.values())
     for name, why in NOT_SCORED.items():
         assert judge(_f(name), [], TRUTH, TRUTH).why == why

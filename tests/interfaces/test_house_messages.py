@@ -23,7 +23,9 @@ def _detections() -> Detections:
     return Detections(
         stamp=12.5, pose=(1.0, 2.0, 0.5),
         objects=(DetectedObject("coke", "drinks", (1.5, 2.2, 0.8), (0.07, 0.07, 0.12), 0.35),),
-        people=(DetectedPerson("alex", "male", "standing", "waving", "red", [3, 1, 0.9]),))
+        people=(DetectedPerson("alex", "male", "standing", "waving", "red", [3, 1, 0.9],
+                               clothes="t shirt"),
+                DetectedPerson("sam", "female", "sitting", None, None, [4, 1, 0.6])))
 
 
 def _truth() -> HouseTruth:
@@ -35,8 +37,9 @@ def _truth() -> HouseTruth:
                  HouseObject("apple", "fruits", None, None, (1, 2, 0.0), (0.08, 0.08, 0.08),
                              0.2)),
         people=(HousePerson("Alex", "kitchen table", "kitchen", (3, 1, 0), "male", "standing",
-                            None, "red", following=True),),
-        held={"apple": "Alex", "the operator's object": "operator"}, operator_room="kitchen")
+                            None, "red", following=True, clothes="jacket"),),
+        held={"apple": "Alex", "the operator's object": "operator"}, operator_room="kitchen",
+        spoken_to=("Alex", "Alex"))
 
 
 def test_detections_and_truth_round_trip_through_the_wire():
@@ -45,8 +48,11 @@ def test_detections_and_truth_round_trip_through_the_wire():
         assert back == message
     body = json.loads(encode(_detections()))["body"]
     assert set(body["people"][0]) == {"key", "gender", "pose", "gesture", "shirt_colour",
-                                      "position"}  # never a name
-    assert decode(encode(_detections())).people[0].position == (3.0, 1.0, 0.9)
+                                      "position", "clothes"}  # never a name
+    back = decode(encode(_detections()))
+    assert back.people[0].position == (3.0, 1.0, 0.9)
+    assert (back.people[0].shirt_colour, back.people[0].clothes) == ("red", "t shirt")
+    assert (back.people[1].shirt_colour, back.people[1].clothes) == (None, None)  # none read
 
 
 @pytest.mark.parametrize("build, problem", [
@@ -56,6 +62,16 @@ def test_detections_and_truth_round_trip_through_the_wire():
     (lambda: DetectedObject("coke", "drinks", (0, 0, 0), (0, 1, 1), 0.3), "size must be positive"),
     (lambda: DetectedObject("", "drinks", (0, 0, 0), (1, 1, 1), 0.3), "name must be"),
     (lambda: DetectedPerson("k", "male", "standing", "", "red", (0, 0, 0)), "gesture must be"),
+    (lambda: DetectedPerson("k", "male", "standing", None, "red", (0, 0, 0), clothes=" "),
+     "clothes must be a non-empty string or null"),
+    (lambda: DetectedPerson("k", "male", "standing", None, "", (0, 0, 0)),
+     "shirt_colour must be a non-empty string or null"),
+    (lambda: DetectedPerson("k", "male", "standing", None, None, (0, 0, 0), clothes="shirt"),
+     r"clothes \(a type\) needs a shirt_colour"),
+    (lambda: HousePerson("A", "sofa", "lounge", (0, 0, 0), "male", "standing", None, None,
+                         clothes="coat"), r"clothes \(a type\) needs a shirt_colour"),
+    (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,
+                        start_room="corridor", spoken_to=("",)), "spoken_to entry must be"),
     (lambda: HouseObject("coke", "drinks", "table", None, (0, 0, 0), (1, 1, 1), 1.0),
      "placement and room are given together"),
     (lambda: HouseTruth(seq=0, stamp=0.0, robot_pose=(0, 0, 0), robot_room=None,

@@ -7,7 +7,7 @@ wall or another body has no pixels (occlusion), what is outside the image has no
 view), and nothing beyond the camera's far plane is drawn (range). Each detection carries its
 pixel box and the position estimated from the depth of its own pixels — not the body's true
 pose. The class comes from the house's body registry, as YOLO gives a class; a person's gender,
-pose, gesture and shirt colour come from the scenario, standing in for the attribute
+pose, gesture and clothes (colour and type) come from the scenario, standing in for the attribute
 classifiers the thesis's team ran on each detected person. An object's size and mass are the
 map's for its class (what the robot knows of apples, not a measurement).
 
@@ -165,6 +165,8 @@ class Detector:
                 beacon = min(((math.dist(pl.spot, (px, py)), pl.name)
                               for pl in house.map.places.values() if pl.spot), default=None)
                 near = beacon[1] if beacon and beacon[0] <= BEACON_REACH else None
+                worn = person.clothes
                 people.append(SeenPerson(person.gender, person.pose, person.gesture,
-                                         person.shirt, d.position, near, key=d.name))
+                                         worn.colour if worn else "", d.position, near,
+                                         key=d.name, clothes=worn.type if worn else None))
         return Scan(room, tuple(objects), tuple(people))

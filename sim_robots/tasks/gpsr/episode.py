@@ -272,7 +272,8 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
         def truth() -> Truth:
             return take_truth(house, {q.name: q.location for q in world.people},
                               held=world.held, operator_at=world.operator_at,
-                              operator_object=world.operator_object_at)
+                              operator_object=world.operator_object_at,
+                              spoken_to=world.spoken_to)
         for first in range(0, len(texts), PER_RUN):
             batch = texts[first:first + PER_RUN]
             world.operator = list(batch)  # what a cancelled run left is not the next run's

@@ -108,16 +108,26 @@ class FakePerson:
     pose: str = "standing"
     gesture: str | None = None
     shirt_colour: str = "blue"
+    """The colour of their clothes ('' for none)."""
     helpful: bool = True
     answers: bool = True
     question: str | None = None
     position: Position = (0.0, 0.0, 0.0)
+    clothes: str | None = None
+    """The type of their clothes (``shirt``, ``jacket``); None: unknown to the detector."""
 
     @classmethod
     def of(cls, person: Person) -> FakePerson:
         """The scenario's ``person`` at their beacon, as the dialogue rules know them."""
+        worn = person.clothes
         return cls(person.name, person.gender, person.location, person.pose, person.gesture,
-                   person.shirt, person.helpful, person.answers)
+                   worn.colour if worn else "", person.helpful, person.answers,
+                   clothes=worn.type if worn else None)
+
+    def seen(self) -> SeenPerson:
+        """What a detector reads of them where they are."""
+        return SeenPerson(self.gender, self.pose, self.gesture, self.shirt_colour,
+                          self.position, self.location, key=self.name, clothes=self.clothes)
 
     def answer(self, frameset: str) -> str | None:
         """What this person says when the robot, listening in ``frameset``, asks them (None:
@@ -169,6 +179,9 @@ class FakeWorld:
     """The placement the operator's own object was put on (None: not given up)."""
     addressed: str | None = None
     """The person the robot approached last (it addresses them), until it moves on."""
+    spoken_to: list[str] = field(default_factory=list)
+    """Who heard each line the robot said to a person (:meth:`speaker` then), in order: what
+    the referee reads to check the robot spoke to the person the command described."""
     _asked_from: int = field(default=0, init=False, repr=False)
     _brought: tuple[str, set[str]] | None = field(default=None, init=False, repr=False)
     _brought_at: int = field(default=0, init=False, repr=False)
@@ -195,6 +208,9 @@ class FakeWorld:
     # --- abilities ---------------------------------------------------------------------------
     def say(self, text: str) -> None:
         self.said.append(text)
+        who = None if self.place.lower() == START else self.speaker()
+        if who is not None:
+            self.spoken_to.append(who.name)
         if self._brought is not None and any(h in normalise(text) for h in HAND_OVER):
             self._hand_over()
         if self.on_say is not None:
@@ -297,8 +313,7 @@ class FakeWorld:
         people = [p for p in self.people if self._room_of(p.location) == room]
         return Scan(room=room, objects=tuple(
             SeenObject(o.name, o.category, o.location, o.position, o.size, o.mass) for o in here),
-            people=tuple(SeenPerson(p.gender, p.pose, p.gesture, p.shirt_colour, p.position,
-                                    p.location, key=p.name) for p in people))
+            people=tuple(p.seen() for p in people))
 
     def approach(self, position: Position, *, token: CancelToken | None) -> bool:
         return not (token is not None and token.cancelled)
@@ -328,8 +343,7 @@ class FakeWorld:
             self.followers.append(who)  # they walk ahead; where they stop, the robot is too
             if not self.go_to(goal, token=token):
                 return None
-        return SeenPerson(who.gender, who.pose, who.gesture, who.shirt_colour, who.position,
-                          who.location, key=who.name)
+        return who.seen()
 
     def point_at(self, position: Position) -> None:
         self.pointed.append(position)

@@ -5,7 +5,7 @@ A generated command names a person at a beacon, or an object on a placement, tha
 scenario may not have there; the robot would then be judged on a question without an answer.
 :func:`fit_scenario` moves the named people to the beacons the commands say (one person per
 beacon: whoever stood there moves to a free one), and, with the probabilities below, puts a
-described person (gesture, pose, gender) in the room a command names and an asked-about object
+described person (gesture, pose, gender, clothes) in the room a command names and an asked-about object
 on its placement — "most of the time", so that "it was not there" answers stay in the episode.
 Seeded: the same ``rng`` gives the same scenario. :func:`scenario_yaml` writes the result as a
 scenario file for the house simulator, which reads one.
@@ -18,13 +18,14 @@ from dataclasses import replace
 import yaml
 
 from sim_robots.tasks.gpsr.language.arena import Arena, normalise
-from sim_robots.tasks.gpsr.scenario import SHIRT_COLOURS, Person, Scenario
+from sim_robots.tasks.gpsr.scenario import Clothes, Person, Scenario, clothes_in
 from taig_interfaces_py import Frame
 
 PUT_OBJECT = 0.7
 """How often an object a command looks for at a placement (or in a room) is put there."""
 PUT_PERSON = 0.5
-"""How often a person with the gesture, pose or gender a command describes is put in the room."""
+"""How often a person with the gesture, pose, gender or clothes a command describes is put in
+the room."""
 
 
 def _spelled(arena: Arena, name: str) -> str:
@@ -55,7 +56,11 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
             people[name] = replace(people[name], location=where, **looks)
         else:
             gender = looks.pop("gender", None) or rng.choice(sorted(arena.names[name]))
-            people[name] = Person(name, gender, rng.choice(sorted(SHIRT_COLOURS)),
+            clothes = looks.pop("clothes", None)
+            worn = [Clothes(c, k) for c in sorted(arena.colours) for k in sorted(arena.clothes)]
+            if clothes is None and worn:
+                clothes = rng.choice(worn)
+            people[name] = Person(name, gender, clothes,
                                   looks.pop("pose", None) or rng.choice(sorted(arena.poses)),
                                   looks.pop("gesture", None), where)
         needed.add(name)
@@ -69,7 +74,11 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
                 beacon = params.get("beacon")
                 place(name, beacon if beacon and arena.location(beacon) else
                       people[name].location if name in people else free_beacon())
-        described = {k: params[k] for k in ("gesture", "pose", "gender") if params.get(k)}
+        described: dict = {k: params[k] for k in ("gesture", "pose", "gender")
+                           if params.get(k)}
+        worn = clothes_in(arena, params["clothes"]) if params.get("clothes") else None
+        if worn is not None:
+            described["clothes"] = worn
         if described and params.get("room") and rng.random() < PUT_PERSON:
             genders = [g for g in ("female", "male") if described.get("gender") in (None, g)]
             gender = rng.choice(genders)
@@ -91,7 +100,8 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
 
 def scenario_yaml(arena: Arena, scenario: Scenario) -> str:
     """``scenario`` as a scenario file (for the house simulator, which reads one)."""
-    people = [{"name": q.name, "gender": q.gender, "shirt": q.shirt, "pose": q.pose,
+    people = [{"name": q.name, "gender": q.gender,
+               **({"clothes": str(q.clothes)} if q.clothes else {}), "pose": q.pose,
                "gesture": q.gesture or "none", "location": q.location, "helpful": q.helpful,
                "answers": q.answers} for q in scenario.people]
     absent = sorted(o.name for o in arena.objects if o.name not in scenario.object_locations)

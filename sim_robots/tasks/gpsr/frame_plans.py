@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from sim_robots.tasks.gpsr.language.frames import CONTRACT, CURRENT_CONTRACT, PERSON_KEYS
+from sim_robots.tasks.gpsr.looks import described
 from taig_interfaces_py import Frame
 
 
@@ -43,7 +44,8 @@ def _alt(graph: str, needs: str = "", **parameters: str) -> Alternative:
 
 
 ATTR = "gesture|pose|gender|clothes"
-"""A person given by what they look like (clothes: their colour is what the detector reads)."""
+"""A person given by what they look like (clothes as ``wearing a red shirt``,
+:func:`~sim_robots.tasks.gpsr.looks.described`)."""
 
 PLANS: dict[str, tuple[Alternative, ...]] = {
     "go": (_alt("go", "destination", destination="destination"),),
@@ -154,11 +156,11 @@ def _who(frame: Frame) -> str | None:
 
 
 def _attr(value: str, params: dict[str, str]) -> str:
-    """A person value as the detector reads it: clothes by their colour ("red shirt" ->
-    "red"; the detector reports a shirt colour)."""
+    """A person value as the graphs say it: clothes as ``wearing a red shirt``
+    (:func:`~sim_robots.tasks.gpsr.looks.described`), so "a person %s" and "You must be %s"
+    read right and the detector's colour and type of clothes are matched."""
     if params.get("clothes") == value:
-        words = value.split()
-        return " ".join(words[:-1]) if len(words) > 1 else value
+        return described(value)
     return value
 
 

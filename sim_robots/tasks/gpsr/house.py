@@ -24,7 +24,7 @@ import pybullet as p
 from sim_robots.tasks.gpsr.house_map import HouseMap, Place
 from sim_robots.tasks.gpsr.language.arena import Arena
 from sim_robots.tasks.gpsr.person_model import base_pitch, person_urdf
-from sim_robots.tasks.gpsr.scenario import SHIRT_COLOURS, Person, Scenario
+from sim_robots.tasks.gpsr.scenario import UNDRAWN, Person, Scenario
 from sim_robots.world.world import Light, Renderer
 
 WALL_RGBA = (0.9, 0.88, 0.82, 1.0)
@@ -177,7 +177,8 @@ class HouseWorld:
                   + math.sin(facing) * along)
         z = (place.size[2] if place.furniture else 0.0) + 0.2 if person.pose == "lying" else 0.0
         path = self.urdf_dir / f"person_{person.name}.urdf"
-        path.write_text(person_urdf(person.pose, person.gesture, SHIRT_COLOURS[person.shirt],
+        path.write_text(person_urdf(person.pose, person.gesture,
+                                    person.clothes.rgba if person.clothes else UNDRAWN,
                                     seat), encoding="utf-8")
         body = p.loadURDF(str(path), [xy[0], xy[1], z], _quat(facing, base_pitch(person.pose)),
                           useFixedBase=True, physicsClientId=self.client)

@@ -233,13 +233,9 @@ def _then_the_rest(memory: GpsrMemory, head: list[Any]) -> list[Any]:
 
 
 def _person_has(person: SeenPerson, value: str | None) -> bool:
-    if value is None:
-        return True
-    key = normalise(value)
-    return key in (normalise(person.gender), normalise(person.pose),
-                   normalise(person.gesture or ""), normalise(person.shirt_colour))
-
-
+    """True when the description ``value`` (a gesture, pose, gender or clothes) fits
+    ``person`` as the detector read them (:func:`~sim_robots.tasks.gpsr.looks.fits`)."""
+    return person.fits(value)
 
 
 # --- speech and frames -------------------------------------------------------------------------
@@ -802,10 +798,10 @@ def look_for_companion(memory: GpsrMemory, *, token: CancelToken | None = None) 
 
 
 def looks_alike(seen: SeenPerson, person: SeenPerson) -> bool:
-    """True when ``seen`` looks like ``person`` to the camera: the same gender and shirt colour
-    (a pose or gesture changes as they walk)."""
-    return (normalise(seen.gender), normalise(seen.shirt_colour)) \
-        == (normalise(person.gender), normalise(person.shirt_colour))
+    """True when ``seen`` looks like ``person`` to the camera: the same gender and clothes,
+    colour and type (a pose or gesture changes as they walk)."""
+    return (normalise(seen.gender), normalise(seen.wearing or "")) \
+        == (normalise(person.gender), normalise(person.wearing or ""))
 
 
 def person_followed(memory: GpsrMemory) -> bool:
@@ -856,7 +852,8 @@ def is_report_name(memory: GpsrMemory) -> bool:
 
 
 ATTRIBUTE_FIELDS = {"gender": "gender", "pose": "pose", "gesture": "gesture",
-                    "shirt colour": "shirt_colour", "shirt color": "shirt_colour"}
+                    "shirt colour": "shirt_colour", "shirt color": "shirt_colour",
+                    "clothes": "wearing"}
 """The person attributes a detector reads, and the :class:`SeenPerson` field of each."""
 
 

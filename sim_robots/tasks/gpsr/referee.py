@@ -51,8 +51,15 @@ from dataclasses import dataclass, field
 from datetime import datetime
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR
+from sim_robots.tasks.gpsr.frame_plans import PLANS, plan_of
 from sim_robots.tasks.gpsr.language.arena import normalise
-from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, EXTREME_COUNT, EXTREMES
+from sim_robots.tasks.gpsr.looks import fits
+from sim_robots.tasks.gpsr.primitives import (
+    CHAIN_FAILURES,
+    DESIGNATED_START,
+    EXTREME_COUNT,
+    EXTREMES,
+)
 from sim_robots.tasks.gpsr.words import forms
 from sim_robots.tasks.gpsr.world_api import SeenObject
 from taig_interfaces_py import Frame
@@ -74,6 +81,16 @@ class PersonTruth:
     gender: str
     pose: str
     gesture: str | None
+    colour: str | None = None
+    """The colour of the clothes they wear (None: none listed)."""
+    clothes: str | None = None
+    """The type of the clothes they wear (``shirt``, ``jacket``)."""
+
+    def fits(self, value: str | None) -> bool:
+        """True when the description ``value`` (gesture, pose, gender, clothes) fits them, by
+        the robot's own rule (:func:`~sim_robots.tasks.gpsr.looks.fits`)."""
+        return fits(value, gender=self.gender, pose=self.pose, gesture=self.gesture,
+                    colour=self.colour, clothes=self.clothes)
 
 
 @dataclass(frozen=True)
@@ -97,6 +114,9 @@ class Truth:
     """talk phrase -> what the robot should answer at the time (talk.yaml, filled in)"""
     start_room: str | None = None
     """The designated start's room (where the operator takes what is brought)."""
+    spoken_to: tuple[str, ...] | None = None
+    """Who heard each line the robot said to a person so far, in order (None: not known); a
+    command's lines are those after its truth's."""
 
 
 @dataclass(frozen=True)
@@ -118,12 +138,12 @@ def talk_answers(arena, now: datetime | None = None) -> dict[str, str]:
 
 def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] | None = None,
                operator_at: str = DESIGNATED_START, operator_object: str | None = None,
-               now: datetime | None = None) -> Truth:
+               now: datetime | None = None, spoken_to: Sequence[str] | None = None) -> Truth:
     """The ground truth of a :class:`~sim_robots.tasks.gpsr.house.HouseWorld` now;
     ``people_locations`` maps each person to the location they are at, ``held`` each carried
     object to its holder (a person, or ``operator`` at ``operator_at``),
-    ``operator_object`` is where the operator's own object was put; the talk answers are
-    those of ``now`` (default: the clock's)."""
+    ``operator_object`` is where the operator's own object was put, ``spoken_to`` who heard
+    the robot's lines so far; the talk answers are those of ``now`` (default: the clock's)."""
     rooms = {name: place.room for name, place in house.map.places.items()}
     held = dict(held or {})
     objects = {}
@@ -138,7 +158,10 @@ def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] 
         return house.map.start_room if where.lower() == DESIGNATED_START else where
 
     people = tuple(PersonTruth(q.name, people_locations[q.name], room_of(people_locations[q.name]),
-                               q.gender, q.pose, q.gesture) for q in house.scenario.people)
+                               q.gender, q.pose, q.gesture,
+                               q.clothes.colour if q.clothes else None,
+                               q.clothes.type if q.clothes else None)
+                   for q in house.scenario.people)
     holders = {**{q.name: q.room for q in people}, OPERATOR: room_of(operator_at)}
     return Truth(objects, {o.name: o.category for o in house.arena.objects},
                  {n: (s.size, s.mass) for n, s in house.map.objects.items()}, people, rooms,
@@ -146,7 +169,8 @@ def take_truth(house, people_locations: dict[str, str], *, held: dict[str, str] 
                        if o in house.scenario.object_locations},
                  operator_object=operator_object,
                  talk=talk_answers(house.arena, now),
-                 start_room=house.map.start_room)
+                 start_room=house.map.start_room,
+                 spoken_to=tuple(spoken_to) if spoken_to is not None else None)
 
 
 def _at(truth: Truth, where: str) -> list[str]:
@@ -218,7 +242,7 @@ def _count(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Out
     if frame.frame == "countgp":
         value = params.get("gender") or params.get("pose")
         n = sum(1 for q in truth.people if normalise(q.room) == normalise(params["room"])
-                and normalise(value or "") in (q.gender, q.pose))
+                and value and q.fits(value))
         what = f"people {value} in the {params['room']}"
     else:
         where = params.get("placement") or params.get("room")
@@ -253,7 +277,7 @@ def _person(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Ou
     params = frame.parameters
     value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
     there = [q for q in truth.people if normalise(q.room) == normalise(params["room"])
-             and normalise(value) in (q.gender, q.pose, normalise(q.gesture or ""))]
+             and value and q.fits(value)]
     claim = _claims_found(said)
     return claim is bool(there), f"a person {value} in the {params['room']}: {len(there)} " \
         f"there, robot said {claim}"
@@ -377,10 +401,15 @@ def _told(said: Sequence[str], answer: str) -> bool:
 
 def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
     """talk_nameplace, talkggpplace: the robot said the talk phrase's answer (talk.yaml, at the
-    command's time) exactly when the person was there."""
+    command's time) exactly when the person was there, and to them: when the truth says who
+    heard the robot (:attr:`Truth.spoken_to`), one who heard it is the person named, or fits
+    the description ("the person wearing a red shirt")."""
     params = frame.parameters
+    value = ""
     answer = next((a for t, a in before.talk.items()
                    if normalise(t) == normalise(params["talk"])), None)
+    if answer is None and before.talk:  # no talk phrase ("hello", a greeting): said as given
+        answer = params["talk"]
     if answer is None:
         return None, f"the truth has no answer for {params['talk']!r} (talk.yaml)"
     if frame.frame == "talk_nameplace":
@@ -389,12 +418,28 @@ def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Out
     else:
         value = params.get("gesture") or params.get("pose") or params.get("gender") or ""
         there = any(normalise(q.room) == normalise(params["room"])
-                    and normalise(value) in (q.gender, q.pose, normalise(q.gesture or ""))
-                    for q in before.people)
+                    and bool(value) and q.fits(value) for q in before.people)
         whom = f"a person {value} in the {params['room']}"
     told = _told(said, answer)
-    return told is there, f"{whom}: {'there' if there else 'not there'}; the answer " \
-        f"{answer!r} {'was' if told else 'was not'} said"
+    why = f"{whom}: {'there' if there else 'not there'}; the answer {answer!r} " \
+        f"{'was' if told else 'was not'} said"
+    heard = _heard_by(before, _after)
+    if told and there and heard is not None:
+        right = [n for n in heard if (q := _the_person(before, n)) is not None and (
+            normalise(n) == normalise(params.get("name", "")) if frame.frame == "talk_nameplace"
+            else q.fits(value))]
+        if not right:
+            return False, f"{why}, but to {', '.join(sorted(set(heard))) or 'nobody'}, not " \
+                f"to {whom}"
+        why += f" to {right[0]}"
+    return told is there, why
+
+
+def _heard_by(before: Truth, after: Truth | None) -> list[str] | None:
+    """Who heard the robot's lines to a person during the command (None: not known)."""
+    if after is None or after.spoken_to is None or before.spoken_to is None:
+        return None
+    return list(after.spoken_to[len(before.spoken_to):])
 
 
 def _name(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
@@ -433,19 +478,42 @@ def _three(frame: Frame, said, truth: Truth, _after: Truth | None = None) -> Out
 
 
 def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
-    """guide, guidenostart, guidenoend, guidenothing: the person named, where the command (or
-    the operator) said they were, moved and ended at the destination (in its room); follow
-    also with no destination (they moved), and the robot did not say it lost them. Not
-    there: the robot said it could not find them."""
+    """guide, guidenostart, guidenoend, guidenothing: the person named — or, for a person
+    described ("the person wearing a red shirt", the graph's ``gesture``), one who fits the
+    description — where the command (or the operator) said they were, moved and ended at the
+    destination (in its room); follow also with no destination (they moved), and the robot
+    did not say it lost them. Not there: the robot said it could not find them."""
     params = frame.parameters
     following = frame.frame == "follow"
     if not params.get("destination") and not following:
         return None, "no destination to check (the operator's answer was not given)"
-    q = _the_person(before, params["name"])
     beacon = params.get("beacon")
-    if not _is_at(q, beacon):
-        return _reported_missing(said, f"{params['name']} was not at {beacon or 'any place'}")
-    moved = _the_person(after, params["name"])
+    asked = _asked_people(before, params)
+    if not asked:
+        return _reported_missing(said, f"{params.get('name') or 'nobody like that'} was not "
+                                       f"at {beacon or 'any place'}")
+    outcomes = [_guided(q, params, said, before, after, following) for q in asked]
+    return next((o for o in outcomes if o[0]), outcomes[0])
+
+
+def _asked_people(before: Truth, params: dict[str, str]) -> list[PersonTruth]:
+    """The people a guide or follow is about, where the command says they are: the one named,
+    or those who fit the description the graph got (``gesture``)."""
+    beacon = params.get("beacon")
+    q = _the_person(before, params.get("name", ""))
+    if q is not None:
+        return [q] if _is_at(q, beacon) else []
+    value = params.get("gesture")
+    if not value:
+        return []
+    return [q for q in before.people if q.fits(value) and (beacon is None or _is_at(
+        q, beacon) or normalise(q.room) == normalise(_room(before, beacon)))]
+
+
+def _guided(q: PersonTruth, params: dict[str, str], said, before: Truth, after: Truth,
+            following: bool) -> Outcome:
+    """Whether ``q`` was guided (followed) where the command said (see :func:`_guide`)."""
+    moved = _the_person(after, q.name)
     went = moved is not None and (moved.location, moved.room) != (q.location, q.room)
     ended = f"after: at the {moved.location} in the {moved.room}" if moved else "after: gone"
     goal = params.get("destination")
@@ -457,20 +525,47 @@ def _guide(frame: Frame, said, before: Truth, after: Truth) -> Outcome:
     if goal is not None and normalise(_room(before, goal)) != normalise(moved.room):
         return False, f"{q.name} was at the {q.location}; {ended} (goal: the {goal})"
     lost = next((line for line in said if any(w in line.lower() for w in _LOST)), None)
-    if following and lost is not None:
+    if lost is not None:
         return False, f"{q.name} went from the {q.location}; {ended}; but the robot said " \
             f"{lost!r}"
     return True, f"{q.name} was at the {q.location}; {ended} (goal: the {goal or 'anywhere'})"
 
 
-_LOST = ("i lost", "could not follow", "cannot follow")
-"""What a robot says when it did not follow a person all the way."""
+_LOST = ("i lost", "could not follow", "cannot follow", "did not come along",
+         "could not guide")
+"""What a robot says when it did not follow a person all the way, or saw that the person it
+guided did not come along."""
 
 
 def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> Outcome:
     if normalise(frame.parameters.get("person_attr", "")) == "name":
         return _name(frame, said, truth, after)
     return _gender_or_pose(frame, said, truth)
+
+
+def _go(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """go (ours): the robot did not say it could not get to the destination."""
+    failed = next((line for line in said if line.startswith(CHAIN_FAILURES)), None)
+    goal = frame.parameters.get("destination", "")
+    return failed is None, f"to the {goal}: robot said " + (
+        repr(failed) if failed else "nothing of not getting there")
+
+
+def _meet(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
+    """meet (ours): the robot said it met the person named exactly when they were at the
+    place, and greeted them (when the truth says who heard it)."""
+    params = frame.parameters
+    where = params.get("beacon") or params.get("room")
+    q = _the_person(before, params["name"])
+    there = _is_at(q, where)
+    met = any(line.lower().startswith("hello") and normalise(params["name"]) in normalise(line)
+              for line in said)
+    why = f"{params['name']} at the {where}: {'there' if there else 'not there'}; robot " \
+        f"{'greeted them' if met else 'did not greet them'}"
+    heard = _heard_by(before, _after)
+    if met and there and heard is not None and q.name not in heard:
+        return False, f"{why}, but spoke to {', '.join(sorted(set(heard))) or 'nobody'}"
+    return met is there, why
 
 
 Rule = Callable[[Frame, Sequence[str], Truth, Truth], Outcome]
@@ -483,12 +578,15 @@ RULES: dict[str, Rule] = {
     "placeobj": _place, "takeplaceobj": _place,
     "talk_nameplace": _talk, "talkggpplace": _talk,
     "guide": _guide, "guidenostart": _guide, "guidenoend": _guide, "guidenothing": _guide,
-    "follow": _guide,
+    "follow": _guide, "go": _go, "meet": _meet,
 }
 """Each scored frame's rule: (frame, said, truth before, truth after) -> (success, why), the
 success None when this command cannot be scored (the why says what is missing)."""
 
-NOT_SCORED: dict[str, str] = {}
+NOT_SCORED: dict[str, str] = {
+    "tellinfo": "telling a person what the robot learned of another is not scored yet (the "
+                "referee would need to know who heard which line)",
+}
 """Command frames the referee does not score, and why (every frame of the command grammar is
 in :data:`RULES` or here; ``tests/gpsr_task/test_referee.py`` checks it)."""
 
@@ -519,9 +617,14 @@ def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Ver
     why = unserved(frame, said)
     if why is not None:
         return Verdict(name, True, False, why)
-    rule = RULES.get(name)
+    if name in PLANS:  # a frame of the current set: judged as the graph that served it
+        plan = plan_of(frame)
+        if plan.frame is None:
+            return Verdict(name, True, False, f"not served: {plan.problem}")
+        frame = plan.frame
+    rule = RULES.get(frame.frame)
     if rule is None:
-        why = NOT_SCORED.get(name, f"no referee rule for {name!r}")
+        why = NOT_SCORED.get(frame.frame, f"no referee rule for {frame.frame!r}")
         return Verdict(name, False, False, why)
     ok, why = rule(frame, list(said), before, after)
     if ok is None:

@@ -106,10 +106,13 @@ FOLLOW_BUDGET = 240.0
 
 
 def _looks_like(seen: Any, person: SeenPerson) -> bool:
-    """True when a detected person looks like ``person`` (gender and shirt colour: what does
-    not change while they walk), so a tracker does not jump to someone else on the way."""
-    return (normalise(seen.gender), normalise(seen.shirt_colour)) == (
-        normalise(person.gender), normalise(person.shirt_colour))
+    """True when a detected person looks like ``person`` (gender and clothes, colour and type:
+    what does not change while they walk), so a tracker does not jump to someone else on the
+    way."""
+    return (normalise(seen.gender), normalise(seen.shirt_colour or ""),
+            normalise(seen.clothes or "")) == (
+        normalise(person.gender), normalise(person.shirt_colour or ""),
+        normalise(person.clothes or ""))
 
 
 def yaw_of(q: Any) -> float:
@@ -143,8 +146,9 @@ def scan_of(house_map: HouseMap, room: str, frames: Sequence[Detections]) -> Sca
         for q in frame.people:
             x, y, _ = q.position
             if house_map.room_at(x, y) == room:
-                people[q.key] = SeenPerson(q.gender, q.pose, q.gesture, q.shirt_colour,
-                                           q.position, beacon_near(house_map, x, y), key=q.key)
+                people[q.key] = SeenPerson(q.gender, q.pose, q.gesture, q.shirt_colour or "",
+                                           q.position, beacon_near(house_map, x, y), key=q.key,
+                                           clothes=q.clothes)
     return Scan(room, tuple(objects[k] for k in sorted(objects)),
                 tuple(people[k] for k in sorted(people)))
 
@@ -548,8 +552,9 @@ class RosGpsrWorld:
                             f"followed a person {len(trail)} trail points to ({x:.2f}, "
                             f"{y:.2f}); they stood still {STILL_FOR} s")
                         return SeenPerson(last.gender, last.pose, last.gesture,
-                                          last.shirt_colour, last.position,
-                                          beacon_near(self.map, x, y), key=last.key)
+                                          last.shirt_colour or "", last.position,
+                                          beacon_near(self.map, x, y), key=last.key,
+                                          clothes=last.clothes)
                     while len(trail) > 1 and math.dist(pose[:2], trail[0]) < 2 * ARRIVED:
                         trail.pop(0)
                     self.trace.append(pose[:2])

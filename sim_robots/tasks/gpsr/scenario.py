@@ -2,8 +2,10 @@
 
 Every object starts at its category's default location (Objects.xml); a scenario moves some
 (``objects``: object -> placement) and leaves some out (``absent``), and places the people:
-name, gender, shirt colour, pose, gesture and the beacon where they wait, and whether they
-answer and help. :func:`load_scenario` checks it all against the arena; every problem raises
+name, gender, the clothes they wear (a colour and a type of the arena's ``clothes.yaml``:
+``clothes: red shirt`` or ``clothes: {colour: red, type: shirt}``; the older ``shirt: red`` is
+a red shirt; none listed, none seen), pose, gesture and the beacon where they wait, and
+whether they answer and help. :func:`load_scenario` checks it all against the arena; every problem raises
 :class:`ScenarioError` naming the file and the entry. The same arena and map with another
 scenario is another episode. The format is documented at the top of
 ``config/gpsr/scenarios/episode_1.yaml``.
@@ -22,10 +24,14 @@ SHIRT_COLOURS: dict[str, tuple[float, float, float, float]] = {
     "red": (0.8, 0.1, 0.1, 1.0), "blue": (0.1, 0.2, 0.8, 1.0), "green": (0.1, 0.6, 0.2, 1.0),
     "yellow": (0.95, 0.85, 0.1, 1.0), "white": (0.95, 0.95, 0.95, 1.0),
     "black": (0.05, 0.05, 0.05, 1.0), "orange": (1.0, 0.5, 0.0, 1.0),
-    "purple": (0.5, 0.1, 0.6, 1.0), "grey": (0.5, 0.5, 0.5, 1.0),
+    "purple": (0.5, 0.1, 0.6, 1.0), "grey": (0.5, 0.5, 0.5, 1.0), "gray": (0.5, 0.5, 0.5, 1.0),
 }
-"""The shirt colours people may wear, and how they are drawn."""
-_PERSON_KEYS = {"name", "gender", "shirt", "pose", "gesture", "location", "helpful", "answers"}
+"""How clothes colours are drawn (a colour of an arena not listed here: :data:`UNDRAWN`)."""
+UNDRAWN = (0.6, 0.55, 0.5, 1.0)
+"""How clothes of a colour :data:`SHIRT_COLOURS` does not know, or no clothes, are drawn."""
+_PERSON_KEYS = {"name", "gender", "clothes", "shirt", "pose", "gesture", "location", "helpful",
+                "answers"}
+_OPTIONAL_KEYS = {"clothes", "shirt", "helpful", "answers"}
 _TOP_KEYS = {"taig_gpsr_scenario", "people", "objects", "absent"}
 
 
@@ -35,12 +41,28 @@ class ScenarioError(ValueError):
 
 
 @dataclass(frozen=True)
+class Clothes:
+    """What a person wears: a colour and a type of clothes (``red``, ``t shirt``)."""
+
+    colour: str
+    type: str
+
+    def __str__(self) -> str:
+        return f"{self.colour} {self.type}"
+
+    @property
+    def rgba(self) -> tuple[float, float, float, float]:
+        """How they are drawn."""
+        return SHIRT_COLOURS.get(self.colour, UNDRAWN)
+
+
+@dataclass(frozen=True)
 class Person:
-    """One person of the episode."""
+    """One person of the episode (``clothes`` None: none listed)."""
 
     name: str
     gender: str
-    shirt: str
+    clothes: Clothes | None
     pose: str
     gesture: str | None
     location: str
@@ -80,7 +102,7 @@ def _person(path: Path, index: int, value: Any, arena: Arena) -> Person:
     if not isinstance(value, dict):
         raise _error(path, entry, f"expected a mapping, got {value!r}")
     unknown = set(value) - _PERSON_KEYS
-    missing = (_PERSON_KEYS - {"helpful", "answers"}) - set(value)
+    missing = (_PERSON_KEYS - _OPTIONAL_KEYS) - set(value)
     if unknown or missing:
         raise _error(path, entry, f"unknown field(s) {sorted(unknown)}" if unknown
                      else f"missing field(s) {sorted(missing)}")
@@ -95,7 +117,7 @@ def _person(path: Path, index: int, value: Any, arena: Arena) -> Person:
     if gender is None:
         raise _error(path, entry, f"gender {value['gender']!r} is not {name}'s: the arena "
                      f"lists {name} as {' and '.join(genders)}")
-    shirt = _one_of(path, entry, value["shirt"], list(SHIRT_COLOURS), "shirt colour")
+    clothes = _clothes(path, entry, value, arena)
     pose = _one_of(path, entry, value["pose"], list(arena.poses), "pose")
     gesture = None if value["gesture"] in (None, "none") else _one_of(
         path, entry, value["gesture"], list(arena.gestures), "gesture")
@@ -106,7 +128,45 @@ def _person(path: Path, index: int, value: Any, arena: Arena) -> Person:
         flags[flag] = value.get(flag, True)
         if not isinstance(flags[flag], bool):
             raise _error(path, entry, f"{flag} must be true or false, got {flags[flag]!r}")
-    return Person(name, gender, shirt, pose, gesture, location, **flags)
+    return Person(name, gender, clothes, pose, gesture, location, **flags)
+
+
+def _clothes(path: Path, entry: str, value: dict[str, Any], arena: Arena) -> Clothes | None:
+    """The clothes of a person entry (module doc), checked against the arena's colours and
+    types of clothes; None when none are listed."""
+    if "clothes" in value and "shirt" in value:
+        raise _error(path, entry, "give clothes or shirt, not both (shirt: red is clothes: red "
+                     "shirt)")
+    given = value.get("clothes")
+    if "shirt" in value:
+        given = {"colour": value["shirt"], "type": "shirt"}
+    if given is None:
+        return None
+    colours, kinds = list(arena.colours), list(arena.clothes)
+    if isinstance(given, str):  # "red shirt", "blue t shirt": a colour, then a type
+        words = normalise(given)
+        colour = next((c for c in colours if words.startswith(normalise(c) + " ")), None)
+        if colour is None:
+            raise _error(path, entry, f"clothes {given!r} do not start with a colour of the "
+                         f"arena ({', '.join(colours)})")
+        given = {"colour": colour, "type": words[len(normalise(colour)) + 1:]}
+    elif isinstance(given, dict) and "color" in given and "colour" not in given:
+        given = {("colour" if k == "color" else k): v for k, v in given.items()}
+    if not isinstance(given, dict) or set(given) != {"colour", "type"}:
+        raise _error(path, entry, f"clothes must be a colour and a type, as 'red shirt' or "
+                     f"{{colour: red, type: shirt}}, got {given!r}")
+    return Clothes(_one_of(path, entry, given["colour"], colours, "clothes colour"),
+                   _one_of(path, entry, given["type"], kinds, "type of clothes"))
+
+def clothes_in(arena: Arena, text: str) -> Clothes | None:
+    """The clothes ``text`` names (``red shirt``, a colour and a type of ``arena``), or
+    None when it names none."""
+    words = normalise(text)
+    for colour in arena.colours:
+        for kind in arena.clothes:
+            if words == normalise(f"{colour} {kind}"):
+                return Clothes(colour, kind)
+    return None
 
 
 def load_scenario(arena: Arena, path: str | Path) -> Scenario:

@@ -46,7 +46,8 @@ def person_location(house_map: HouseMap, x: float, y: float) -> tuple[str, str] 
 def house_truth(house: HouseWorld, *, seq: int, stamp: float, robot_pose: Sequence[float],
                 following: Collection[str] = (), held: Mapping[str, str] | None = None,
                 operator_room: str | None = None,
-                operator_object: str | None = None) -> HouseTruth:
+                operator_object: str | None = None,
+                spoken_to: Sequence[str] = ()) -> HouseTruth:
     """The truth of ``house`` now, with the robot at ``robot_pose`` (x, y, yaw), the people
     named in ``following`` following it, ``held`` what people carry (object -> holder), the
     operator in ``operator_room`` (None: at the start) and their own object put on
@@ -68,14 +69,17 @@ def house_truth(house: HouseWorld, *, seq: int, stamp: float, robot_pose: Sequen
         position = house.position(house.body_of("person", q.name))
         location, room = person_location(hmap, position[0], position[1]) or (
             hmap.start_room, hmap.start_room)
+        worn = q.clothes
         people.append(HousePerson(q.name, location, room, position, q.gender, q.pose, q.gesture,
-                                  q.shirt, following=q.name in following))
+                                  worn.colour if worn else None, following=q.name in following,
+                                  clothes=worn.type if worn else None))
     return HouseTruth(seq=seq, stamp=stamp, robot_pose=tuple(robot_pose),
                       robot_room=hmap.room_at(robot_pose[0], robot_pose[1]),
                       start_room=hmap.start_room,
                       rooms={name: pl.room for name, pl in hmap.places.items()},
                       objects=tuple(objects), people=tuple(people), held=held,
-                      operator_room=operator_room, operator_object=operator_object)
+                      operator_room=operator_room, operator_object=operator_object,
+                      spoken_to=tuple(spoken_to))
 
 
 def referee_truth(truth: HouseTruth, arena: Arena, now: datetime | None = None) -> Truth:
@@ -91,9 +95,11 @@ def referee_truth(truth: HouseTruth, arena: Arena, now: datetime | None = None) 
         categories={o.name: o.category for o in truth.objects},
         shapes={o.name: (o.size, o.mass) for o in truth.objects},
         people=tuple(PersonTruth(name=q.name, location=q.location, room=q.room, gender=q.gender,
-                                 pose=q.pose, gesture=q.gesture) for q in truth.people),
+                                 pose=q.pose, gesture=q.gesture, colour=q.shirt_colour,
+                                 clothes=q.clothes)
+                     for q in truth.people),
         rooms=dict(truth.rooms),
         held={obj: (holder, rooms.get(holder, truth.start_room))
               for obj, holder in truth.held.items()},
         operator_object=truth.operator_object, talk=talk_answers(arena, now),
-        start_room=truth.start_room)
+        start_room=truth.start_room, spoken_to=tuple(truth.spoken_to))

@@ -17,6 +17,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
+from sim_robots.tasks.gpsr.looks import fits, wearing
 from taig_core import CancelToken
 from taig_interfaces_py import Frame
 
@@ -45,11 +46,24 @@ class SeenPerson:
     pose: str
     gesture: str | None
     shirt_colour: str
+    """The colour of the clothes they wear ('' when the detector reads none)."""
     position: Position
     location: str | None = None
     """The map location nearest to them (a beacon), when there is one."""
     key: str = ""
     """The world's handle for this person (to speak to them), not something the robot reads."""
+    clothes: str | None = None
+    """The type of clothes they wear (``shirt``, ``t shirt``), when the detector reads one."""
+
+    @property
+    def wearing(self) -> str | None:
+        """Their clothes in words (``red shirt``), or None."""
+        return wearing(self.shirt_colour, self.clothes)
+
+    def fits(self, value: str | None) -> bool:
+        """True when the description ``value`` fits them (:func:`~sim_robots.tasks.gpsr.looks.fits`)."""
+        return fits(value, gender=self.gender, pose=self.pose, gesture=self.gesture,
+                    colour=self.shirt_colour, clothes=self.clothes)
 
 
 @dataclass(frozen=True)

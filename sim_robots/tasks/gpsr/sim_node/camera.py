@@ -96,6 +96,8 @@ class Camera:
                                               shape.size, shape.mass))
             else:
                 q = people[d.name]
+                worn = q.clothes
                 seen.append(DetectedPerson(f"person-{d.body}", q.gender, q.pose, q.gesture,
-                                           q.shirt, d.position))
+                                           worn.colour if worn else None, d.position,
+                                           clothes=worn.type if worn else None))
         return {"objects": tuple(objects), "people": tuple(seen)}

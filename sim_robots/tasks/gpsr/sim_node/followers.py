@@ -1,7 +1,8 @@
 """Who is with the robot: the person it addresses, who follows it, where the operator is, and
 whether the robot is at the designated start (where the operator answers it).
 
-Followers are kinematic: each tick they are put :data:`FOLLOW_BEHIND` m behind the robot. The
+Followers are kinematic: each tick they are put :data:`FOLLOW_BEHIND` m behind the robot,
+but while it turns on the spot (it looks around; they stand still). The
 operator (:data:`~sim_robots.tasks.gpsr.fake_world.OPERATOR`) may follow too; they have no body.
 A person the robot asked to lead (:func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`)
 walks a planned path to the place named, :data:`WALK_SPEED` m/s, the robot following them.
@@ -75,10 +76,13 @@ class Followers:
                 self.state.logger.info(f"{name} stops walking")
 
     def on_tick(self) -> None:
-        """Walk the people who lead; put the followers behind the robot (lock held)."""
+        """Walk the people who lead; put the followers behind the robot (lock held), but while
+        it turns on the spot (looking around): then they stand where they are, as people do,
+        and do not circle behind its camera."""
         if self.leading:
             self._walk()
-        if not self.who:
+        vx, vy, wz = self.state.robot.twist
+        if not self.who or ((vx, vy) == (0.0, 0.0) and wz != 0.0):
             return
         house, behind = self.state.house, self.behind()
         for name in self.who:

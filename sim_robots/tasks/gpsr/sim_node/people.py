@@ -121,6 +121,11 @@ class PeopleNode:
         if not text:
             return
         released = self.handovers.release_followers(RELEASE_AFTER)
+        hearer = None if self.following.at_start() else self.following.addressed_person(
+            self.state.params.hearing_distance)
+        if hearer is not None:
+            with self.state.lock:
+                self.state.spoken_to.append(hearer)
         with self._lock:
             self.heard.append(text)
             self._asked = True

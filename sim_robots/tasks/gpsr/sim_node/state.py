@@ -33,6 +33,9 @@ class HouseState:
         """Where the parts log (``info``, ``warning``, ``error``): the node's logger."""
         self.lock = threading.RLock()
         """Held for every read or change of the simulated state (physics, ROS, people)."""
+        self.spoken_to: list[str] = []
+        """Who heard each line the robot said to a person, in order (the people's node
+        adds to it; the truth reports it)."""
         self.sim_time = 0.0
         """Sim seconds since start; only the physics thread advances it."""
         self.dt = 1.0 / params.odom_rate

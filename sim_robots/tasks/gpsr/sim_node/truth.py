@@ -1,6 +1,6 @@
 """The ground truth for scoring on ``sim/house_truth`` (latched): sent at start and again on
 every change a referee would score — a person's location, room or following, the robot's room
-or its resting place, what people hold.
+or its resting place, what people hold, who heard the robot's last line.
 
 Not while the robot drives (its pose then changes every tick): the truth carries the pose of a
 robot at rest only, so a drive costs one message at its end.
@@ -46,7 +46,7 @@ class Truth:
         rest = None if moving else (round(x, 2), round(y, 2), round(yaw, 2))
         key = (house.map.room_at(x, y), rest, tuple(people),
                tuple(sorted(self.handovers.held.items())), self.following.operator_room_now(),
-               self.handovers.operator_object_at)
+               self.handovers.operator_object_at, len(state.spoken_to))
         return key, (x, y, yaw)
 
     def publish(self, force: bool = False) -> None:
@@ -65,5 +65,6 @@ class Truth:
                                 following=tuple(n for n in self.following.who if n != OPERATOR),
                                 held=self.handovers.held,
                                 operator_room=self.following.operator_room_now(),
-                                operator_object=self.handovers.operator_object_at)
+                                operator_object=self.handovers.operator_object_at,
+                                spoken_to=state.spoken_to)
         publish(self.truth_pub, truth)
