@@ -138,7 +138,8 @@ class CommandResult:
         v = self.verdict
         return {"command": self.command, "frame": frame_to_json(self.frame),
                 "subtask_graph": self.subtask_graph, "outcome": self.outcome,
-                "score": {"scored": v.scored, "success": v.success, "why": v.why},
+                "score": {"scored": v.scored, "success": v.success, "why": v.why,
+                          **({"steps": [m.to_json() for m in v.steps]} if v.steps else {})},
                 "said": list(self.said)}
 
 

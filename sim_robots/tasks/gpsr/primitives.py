@@ -442,13 +442,23 @@ def step_left(memory: GpsrMemory) -> bool:
     return chain.stopped is None and chain.index < len(chain.steps)
 
 
+STEP_SAYS = "Step {number} of {steps}: {title}."
+"""What the robot says as it takes a step of a chained command (the referee marks each step
+by what was said after it, :data:`STEP_LINE`)."""
+STEP_LINE = re.compile(r"^Step (\d+) of (\d+): ")
+"""How a line that starts a step (:data:`STEP_SAYS`) begins."""
+
+
 def take_step(memory: GpsrMemory) -> None:
-    """Make the chained command's next step the frame to serve (what the last step found is
-    forgotten; the Stop Subtask button is reset when the step's graph is loaded)."""
+    """Make the chained command's next step the frame to serve, saying which step it is
+    (:data:`STEP_SAYS`; what the last step found is forgotten; the Stop Subtask button is
+    reset when the step's graph is loaded)."""
     chain = _chain(memory, "take_step")
     memory.clear_subtask()
     memory.last_question_frame = chain.steps[chain.index]
     memory.step_said_from = len(memory.said)
+    say(memory, STEP_SAYS.format(number=chain.index + 1, steps=len(chain.steps),
+                                 title=chain.titles[chain.index]))
     chain.index += 1
 
 

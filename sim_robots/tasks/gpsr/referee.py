@@ -34,6 +34,12 @@ as it was when the command was given and after it (:class:`Truth`, taken by
 - *follow* (``follow``): did the person named move and end at the destination (with none
   given: anywhere else), and did the robot not say it lost them?
 
+A chained command ("go to the kitchen then find a waving person and guide them to the
+bedroom") is scored step by step (:func:`judge_chain`): each step gets its own mark
+(:data:`MARKS`) and why on the score sheet (:attr:`Verdict.steps`), by its graph's rule on
+what the robot said in that step; a step the robot gave up stops the rest (not attempted),
+and the command succeeds only when every step did.
+
 Wherever the thing or person was not where the command said, the right report is that the
 robot could not find it. A command the robot did not serve — not understood, incomplete,
 or answered with "I will wait for the next command" (the not-served graph) — is scored as
@@ -51,14 +57,16 @@ from dataclasses import dataclass, field
 from datetime import datetime
 
 from sim_robots.tasks.gpsr.fake_world import OPERATOR
-from sim_robots.tasks.gpsr.frame_plans import PLANS, plan_of
+from sim_robots.tasks.gpsr.frame_plans import PLANS, place_of, plan_of
 from sim_robots.tasks.gpsr.language.arena import normalise
+from sim_robots.tasks.gpsr.language.frames import Sequence as FrameSequence
 from sim_robots.tasks.gpsr.looks import fits
 from sim_robots.tasks.gpsr.primitives import (
     CHAIN_FAILURES,
     DESIGNATED_START,
     EXTREME_COUNT,
     EXTREMES,
+    STEP_LINE,
 )
 from sim_robots.tasks.gpsr.words import forms
 from sim_robots.tasks.gpsr.world_api import SeenObject
@@ -120,14 +128,34 @@ class Truth:
 
 
 @dataclass(frozen=True)
+class StepMark:
+    """One step of a chained command on the score sheet: its number (from 1), the graph that
+    served it, its mark (one of :data:`MARKS`) and why."""
+
+    step: int
+    graph: str | None
+    mark: str
+    why: str
+
+    def to_json(self) -> dict:
+        return {"step": self.step, "graph": self.graph, "mark": self.mark, "why": self.why}
+
+
+MARKS = ("success", "failed", "not attempted", "not scored")
+"""A step's marks: done right, done wrong (or not done: the robot gave up on it), never
+begun (a step before it failed), or beyond the rules (the why says what is missing)."""
+
+
+@dataclass(frozen=True)
 class Verdict:
     """A command's score: ``scored`` False when no rule covers its frame; ``success`` whether
-    the robot got it right; ``why`` in words."""
+    the robot got it right; ``why`` in words; a chained command's ``steps`` each marked."""
 
     frame: str | None
     scored: bool
     success: bool
     why: str
+    steps: tuple[StepMark, ...] = ()
 
 
 def talk_answers(arena, now: datetime | None = None) -> dict[str, str]:
@@ -611,8 +639,12 @@ def unserved(frame: Frame, said: Sequence[str]) -> str | None:
     return None
 
 
-def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Verdict:
-    """The verdict on one command (see the module doc)."""
+def judge(frame: Frame | FrameSequence, said: Sequence[str], before: Truth,
+          after: Truth) -> Verdict:
+    """The verdict on one command (see the module doc); a chained command step by step
+    (:func:`judge_chain`)."""
+    if isinstance(frame, FrameSequence):
+        return judge_chain(frame, said, before, after)
     name = frame.frame
     why = unserved(frame, said)
     if why is not None:
@@ -630,3 +662,97 @@ def judge(frame: Frame, said: Sequence[str], before: Truth, after: Truth) -> Ver
     if ok is None:
         return Verdict(name, False, False, why)
     return Verdict(name, True, ok, why)
+
+
+_CONSUMED = {"retrieveobjfrom": "findobjcat", "retrieveobj": "findobjcat"}
+"""A step that fetches an object a later step of the chain takes on ("take a cup from the
+counter and deliver it to Robin"): judged by whether the robot found it as it said (where the
+object ends is the later step's), by the rule of the graph named here."""
+_TAKES_ON = frozenset({"deliverobjname", "deliverobjgesture", "deliverobjfrom", "takeplaceobj",
+                       "placeobj"})
+"""Graphs of a later step that take on the object an earlier step fetched."""
+
+
+def step_lines(said: Sequence[str], steps: int) -> list[list[str] | None]:
+    """What the robot said in each of ``steps`` steps of a chained command (from its line
+    :data:`~sim_robots.tasks.gpsr.primitives.STEP_SAYS` to the next step's), None for a step
+    it never began."""
+    parts: list[list[str] | None] = [None] * steps
+    current = None
+    for line in said:
+        begun = STEP_LINE.match(line)
+        if begun is not None and 1 <= int(begun.group(1)) <= steps:
+            current = int(begun.group(1)) - 1
+            parts[current] = []
+        elif current is not None:
+            parts[current].append(line)
+    return parts
+
+
+def _stopped_at(lines: Sequence[str], number: int) -> str | None:
+    """What the robot said when it gave up the chain at step ``number``, or None."""
+    start = f"I could not complete step {number} "
+    return next((line for line in lines if line.startswith(start)), None)
+
+
+def judge_chain(command: FrameSequence, said: Sequence[str], before: Truth,
+                after: Truth) -> Verdict:
+    """A chained command, step by step: each step is planned as the robot plans it
+    (:func:`~sim_robots.tasks.gpsr.frame_plans.plan_of`, the place of the step before standing
+    in for a place it leaves out) and judged by its graph's rule on what the robot said in it
+    (:func:`step_lines`); a step whose object a later step takes on is judged by whether it
+    was found (:data:`_CONSUMED`). A step the robot gave up ("I could not complete step 2
+    ...") fails, and the steps after it are not attempted. The command succeeds when every
+    step did; it is scored when a step failed or every step could be scored."""
+    name = command.frame
+    steps = command.steps
+    why = unserved(command, said)
+    if why is not None:
+        marks = tuple(StepMark(i + 1, None, "not attempted", why) for i in range(len(steps)))
+        return Verdict(name, True, False, why, marks)
+    plans, here = [], None
+    for step in steps:
+        plan = plan_of(step, here)
+        plans.append(plan)
+        here = place_of(plan.frame) or here if plan.frame is not None else here
+    parts = step_lines(said, len(steps))
+    marks: list[StepMark] = []
+    stop: str | None = None
+    for i, (plan, lines) in enumerate(zip(plans, parts)):
+        graph = plan.graph
+        if stop is not None or lines is None:
+            marks.append(StepMark(i + 1, graph, "not attempted",
+                                  stop or "the robot never began it"))
+            continue
+        gave_up = _stopped_at(lines, i + 1)
+        mark, why = _step_mark(plan, lines, before, after,
+                               any(p.graph in _TAKES_ON for p in plans[i + 1:]))
+        if gave_up is not None and mark != "failed":
+            mark, why = "failed", f"{why}; but the robot gave up: {gave_up!r}"
+        marks.append(StepMark(i + 1, graph, mark, why))
+        if gave_up is not None:
+            stop = f"step {i + 1} failed, so the robot stopped"
+    ok = all(m.mark == "success" for m in marks)
+    scored = any(m.mark == "failed" for m in marks) or all(
+        m.mark in ("success", "failed") for m in marks)
+    summary = "; ".join(f"step {m.step} ({m.graph or 'no graph'}) {m.mark}: {m.why}"
+                        for m in marks)
+    return Verdict(name, scored, ok and scored, summary, tuple(marks))
+
+
+def _step_mark(plan, lines: list[str], before: Truth, after: Truth,
+               handed_on: bool) -> tuple[str, str]:
+    """The mark and why of one step served as ``plan`` (see :func:`judge_chain`)."""
+    if plan.frame is None:
+        return "failed", f"not served: {plan.problem}"
+    frame = plan.frame
+    graph = _CONSUMED.get(frame.frame, frame.frame) if handed_on else frame.frame
+    rule = RULES.get(graph)
+    if rule is None:
+        return "not scored", NOT_SCORED.get(graph, f"no referee rule for {graph!r}")
+    if graph != frame.frame:  # found, then handed on: judged as a find at the placement
+        frame = Frame(frame=graph, raw=frame.raw, parameters=dict(frame.parameters))
+    ok, why = rule(frame, lines, before, after)
+    if ok is None:
+        return "not scored", why
+    return ("success" if ok else "failed"), why
