@@ -4,6 +4,8 @@ attempted, and the whole command fails. On the referee's rules alone, and on cha
 the PyBullet house."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from sim_robots.tasks.gpsr.episode import run_commands
@@ -15,7 +17,8 @@ GUIDE = "go to the living room then find a waving person and guide them to the b
 """Robin sits waving on the couch (episode_1)."""
 NO_BANANA = "take the banana from the bed and deliver it to Robin in the living room"
 """episode_1 has no banana on the bed."""
-PEOPLE = (PersonTruth("Robin", "couch", "living room", "female", "sitting", "waving"),)
+KITCHEN = Path(__file__).resolve().parents[1] / "gpsr" / "fixtures" / "kitchen_clothes.yaml"
+"""Robin in a red shirt at the sink, James in a blue jacket at the counter."""
 ROOMS = {"couch": "living room", "bed": "bedroom", "counter": "kitchen"}
 
 
@@ -111,3 +114,16 @@ def test_a_chain_whose_first_step_failed_in_the_house_is_failed_with_the_rest_un
     assert "but the robot gave up: 'I could not complete step 1" in v.steps[0].why
     assert v.steps[1].why == "step 1 failed, so the robot stopped"
     assert not any(line.startswith("Step 2") for line in served[NO_BANANA].said)
+
+
+def test_a_greeting_then_a_follow_by_clothes_is_marked_step_by_step(arena, house_map):
+    """The current set's greetClothDscInRm with a follow-up: the thesis's talk graph ends by
+    going to "The task is done." (a place it does not know), which does not fail the step."""
+    text = "greet the person wearing a red shirt in the kitchen and follow them to the bedroom"
+    (result,) = run_commands(arena, house_map, load_scenario(arena, KITCHEN),
+                             [text]).commands
+    v = result.verdict
+    assert v.scored and v.success, v.why
+    assert [(m.graph, m.mark) for m in v.steps] == [("talkggpplace", "success"),
+                                                    ("follow", "success")]
+    assert "said to Robin" in v.steps[0].why and "Robin was at the sink" in v.steps[1].why

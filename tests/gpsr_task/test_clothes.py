@@ -18,16 +18,7 @@ from taig_interfaces_py import Frame
 
 FIXTURES = Path(__file__).resolve().parents[1] / "gpsr" / "fixtures"
 
-KITCHEN = """\
-taig_gpsr_scenario: 1
-people:
-  - {name: James, gender: male, clothes: blue jacket, pose: standing, gesture: none, location: counter}
-  - {name: Robin, gender: female, clothes: {colour: red, type: shirt}, pose: standing, gesture: none, location: sink}
-  - {name: Mary, gender: female, pose: lying, gesture: none, location: bed}
-  - {name: John, gender: male, shirt: red, pose: sitting, gesture: none, location: couch}
-objects: {}
-absent: []
-"""
+KITCHEN = FIXTURES / "kitchen_clothes.yaml"
 """Two people in the kitchen in different clothes, one with none listed, one in the older
 ``shirt:`` form (a red shirt, in another room)."""
 
@@ -43,10 +34,8 @@ COMMANDS = {
 
 
 @pytest.fixture
-def kitchen(tmp_path):
-    path = tmp_path / "kitchen.yaml"
-    path.write_text(KITCHEN, encoding="utf-8")
-    return path
+def kitchen():
+    return KITCHEN
 
 
 def test_every_scenario_form_of_clothes_is_read_and_none_stays_valid(arena, kitchen):

@@ -426,7 +426,24 @@ NOT_SERVED_GRAPH = "gpsr_not_served"
 SEQUENCE_GRAPH = "gpsr_sequence"
 """The graph queued for a chained command (config/gpsr/graphs/): one subtask graph per step."""
 CHAIN_FAILURES = ("I could not reach the", "I do not know the place")
-"""What the robot says when it did not get where a step sent it (that step failed)."""
+"""What the robot says when it did not get where a step sent it (that step failed; a place it
+does not know fails a step only when the step was to go there, :func:`missed_places`: the
+thesis's E.3 sends the robot to ``The task is done.`` once it is done)."""
+_UNKNOWN_PLACE = re.compile(r"^I do not know the place '(?P<place>.*)'\. I will stay here\.$")
+
+
+def missed_places(said: Sequence[str], destinations: Sequence[str] | None) -> list[str]:
+    """The lines of ``said`` saying the robot did not get where it was sent: it could not
+    reach a place, or does not know one of ``destinations`` (None: any place it does not
+    know)."""
+    goals = None if destinations is None else {normalise(d) for d in destinations}
+    missed = []
+    for line in said:
+        unknown = _UNKNOWN_PLACE.match(line)
+        if line.startswith(CHAIN_FAILURES[0]) or (unknown is not None and (
+                goals is None or normalise(unknown.group("place")) in goals)):
+            missed.append(line)
+    return missed
 
 
 def _chain(memory: GpsrMemory, pid: str) -> Chain:
@@ -472,7 +489,8 @@ def end_step(memory: GpsrMemory) -> None:
     why = chain.stopped
     if why is None and STOP_SUBTASK in memory.world.pressed_buttons():
         why = "I was stopped"
-    if why is None and any(line.startswith(CHAIN_FAILURES) for line in said):
+    if why is None and missed_places(
+            said, memory.subtask.destinations if memory.subtask is not None else None):
         why = "I did not get there"
     check = SUCCESS.get(graph)
     if why is None and check is not None and not _CHECKS[check](memory):

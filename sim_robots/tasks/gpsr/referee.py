@@ -62,11 +62,11 @@ from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.language.frames import Sequence as FrameSequence
 from sim_robots.tasks.gpsr.looks import fits
 from sim_robots.tasks.gpsr.primitives import (
-    CHAIN_FAILURES,
     DESIGNATED_START,
     EXTREME_COUNT,
     EXTREMES,
     STEP_LINE,
+    missed_places,
 )
 from sim_robots.tasks.gpsr.words import forms
 from sim_robots.tasks.gpsr.world_api import SeenObject
@@ -436,6 +436,9 @@ def _talk(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Out
     value = ""
     answer = next((a for t, a in before.talk.items()
                    if normalise(t) == normalise(params["talk"])), None)
+    if "question" in normalise(params["talk"]):
+        return None, "answering a person's own question is not scored (the truth does not " \
+            "hold the people's questions)"
     if answer is None and before.talk:  # no talk phrase ("hello", a greeting): said as given
         answer = params["talk"]
     if answer is None:
@@ -573,8 +576,8 @@ def _attribute(frame: Frame, said, truth: Truth, after: Truth | None = None) -> 
 
 def _go(frame: Frame, said, before: Truth, _after: Truth | None = None) -> Outcome:
     """go (ours): the robot did not say it could not get to the destination."""
-    failed = next((line for line in said if line.startswith(CHAIN_FAILURES)), None)
     goal = frame.parameters.get("destination", "")
+    failed = next(iter(missed_places(said, [goal])), None)
     return failed is None, f"to the {goal}: robot said " + (
         repr(failed) if failed else "nothing of not getting there")
 
