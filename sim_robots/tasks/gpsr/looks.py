@@ -8,6 +8,7 @@ wearing a red shirt", "You must be wearing a red shirt"). :func:`fits` tells whe
 description (either form, or a bare colour as the thesis's shirt colour) fits a person's
 gender, pose, gesture and clothes; the robot applies it to what its detector reads
 (:class:`~sim_robots.tasks.gpsr.world_api.SeenPerson`), the referee to the house's truth.
+Why one rule for both: docs/decisions/gpsr-people-and-steps.md.
 """
 from __future__ import annotations
 
