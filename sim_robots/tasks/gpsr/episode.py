@@ -138,7 +138,8 @@ class CommandResult:
         v = self.verdict
         return {"command": self.command, "frame": frame_to_json(self.frame),
                 "subtask_graph": self.subtask_graph, "outcome": self.outcome,
-                "score": {"scored": v.scored, "success": v.success, "why": v.why},
+                "score": {"scored": v.scored, "success": v.success, "why": v.why,
+                          **({"steps": [m.to_json() for m in v.steps]} if v.steps else {})},
                 "said": list(self.said)}
 
 
@@ -272,7 +273,8 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
         def truth() -> Truth:
             return take_truth(house, {q.name: q.location for q in world.people},
                               held=world.held, operator_at=world.operator_at,
-                              operator_object=world.operator_object_at)
+                              operator_object=world.operator_object_at,
+                              spoken_to=world.spoken_to)
         for first in range(0, len(texts), PER_RUN):
             batch = texts[first:first + PER_RUN]
             world.operator = list(batch)  # what a cancelled run left is not the next run's

@@ -233,13 +233,9 @@ def _then_the_rest(memory: GpsrMemory, head: list[Any]) -> list[Any]:
 
 
 def _person_has(person: SeenPerson, value: str | None) -> bool:
-    if value is None:
-        return True
-    key = normalise(value)
-    return key in (normalise(person.gender), normalise(person.pose),
-                   normalise(person.gesture or ""), normalise(person.shirt_colour))
-
-
+    """True when the description ``value`` (a gesture, pose, gender or clothes) fits
+    ``person`` as the detector read them (:func:`~sim_robots.tasks.gpsr.looks.fits`)."""
+    return person.fits(value)
 
 
 # --- speech and frames -------------------------------------------------------------------------
@@ -430,7 +426,24 @@ NOT_SERVED_GRAPH = "gpsr_not_served"
 SEQUENCE_GRAPH = "gpsr_sequence"
 """The graph queued for a chained command (config/gpsr/graphs/): one subtask graph per step."""
 CHAIN_FAILURES = ("I could not reach the", "I do not know the place")
-"""What the robot says when it did not get where a step sent it (that step failed)."""
+"""What the robot says when it did not get where a step sent it (that step failed; a place it
+does not know fails a step only when the step was to go there, :func:`missed_places`: the
+thesis's E.3 sends the robot to ``The task is done.`` once it is done)."""
+_UNKNOWN_PLACE = re.compile(r"^I do not know the place '(?P<place>.*)'\. I will stay here\.$")
+
+
+def missed_places(said: Sequence[str], destinations: Sequence[str] | None) -> list[str]:
+    """The lines of ``said`` saying the robot did not get where it was sent: it could not
+    reach a place, or does not know one of ``destinations`` (None: any place it does not
+    know)."""
+    goals = None if destinations is None else {normalise(d) for d in destinations}
+    missed = []
+    for line in said:
+        unknown = _UNKNOWN_PLACE.match(line)
+        if line.startswith(CHAIN_FAILURES[0]) or (unknown is not None and (
+                goals is None or normalise(unknown.group("place")) in goals)):
+            missed.append(line)
+    return missed
 
 
 def _chain(memory: GpsrMemory, pid: str) -> Chain:
@@ -446,13 +459,23 @@ def step_left(memory: GpsrMemory) -> bool:
     return chain.stopped is None and chain.index < len(chain.steps)
 
 
+STEP_SAYS = "Step {number} of {steps}: {title}."
+"""What the robot says as it takes a step of a chained command (the referee marks each step
+by what was said after it, :data:`STEP_LINE`)."""
+STEP_LINE = re.compile(r"^Step (\d+) of (\d+): ")
+"""How a line that starts a step (:data:`STEP_SAYS`) begins."""
+
+
 def take_step(memory: GpsrMemory) -> None:
-    """Make the chained command's next step the frame to serve (what the last step found is
-    forgotten; the Stop Subtask button is reset when the step's graph is loaded)."""
+    """Make the chained command's next step the frame to serve, saying which step it is
+    (:data:`STEP_SAYS`; what the last step found is forgotten; the Stop Subtask button is
+    reset when the step's graph is loaded)."""
     chain = _chain(memory, "take_step")
     memory.clear_subtask()
     memory.last_question_frame = chain.steps[chain.index]
     memory.step_said_from = len(memory.said)
+    say(memory, STEP_SAYS.format(number=chain.index + 1, steps=len(chain.steps),
+                                 title=chain.titles[chain.index]))
     chain.index += 1
 
 
@@ -466,7 +489,8 @@ def end_step(memory: GpsrMemory) -> None:
     why = chain.stopped
     if why is None and STOP_SUBTASK in memory.world.pressed_buttons():
         why = "I was stopped"
-    if why is None and any(line.startswith(CHAIN_FAILURES) for line in said):
+    if why is None and missed_places(
+            said, memory.subtask.destinations if memory.subtask is not None else None):
         why = "I did not get there"
     check = SUCCESS.get(graph)
     if why is None and check is not None and not _CHECKS[check](memory):
@@ -490,6 +514,9 @@ def _failed_because(memory: GpsrMemory, check: str) -> str:
     who = _param(memory.subtask, "name") or (
         f"a person {_param(memory.subtask, 'gpg')}" if _param(memory.subtask, "gpg")
         else "the person")
+    if check == "person_followed" and memory.subtask is not None \
+            and memory.subtask.frame.startswith("guide"):
+        return f"{who} did not come along" if memory.found_people else f"I did not find {who}"
     if check == "person_followed":
         return f"I could not follow {who} all the way"
     return f"I did not find {who}"
@@ -775,20 +802,34 @@ COMPANION_MOVED = 1.0
 
 
 def look_for_companion(memory: GpsrMemory, *, token: CancelToken | None = None) -> None:
-    """After guiding the person found last: look around with the camera for someone who looks
-    like them (gender and shirt colour) more than :data:`COMPANION_MOVED` m from where they
-    were found; note in ``followed`` whether they came along (what the robot then says,
-    :func:`person_followed`, is what it saw, not what it asked)."""
+    """After guiding (or following) the person found last: look around with the camera for
+    someone who looks like them (:func:`looks_alike`) and has come along: seen more than
+    :data:`COMPANION_MOVED` m from where they were found, or near another location than that
+    one (a robot that did not have to move, its goal being where they were, needs only to see
+    them). Note in ``followed`` whether they came along: what the robot then says
+    (:func:`person_followed`) is what it saw, not what it asked."""
     if not memory.found_people:
         memory.followed = False
         return
     guided = memory.found_people[0]
+    stayed = memory.place is not None and guided.location is not None \
+        and normalise(memory.place) == normalise(guided.location)
     scan = memory.world.scan(token=token)
-    memory.followed = any(
-        (normalise(q.gender), normalise(q.shirt_colour))
-        == (normalise(guided.gender), normalise(guided.shirt_colour))
-        and math.dist(q.position[:2], guided.position[:2]) > COMPANION_MOVED
-        for q in scan.people)
+
+    def came(q: SeenPerson) -> bool:
+        if stayed:
+            return True
+        moved_to = q.location is not None and guided.location is not None \
+            and normalise(q.location) != normalise(guided.location)
+        return moved_to or math.dist(q.position[:2], guided.position[:2]) > COMPANION_MOVED
+    memory.followed = any(looks_alike(q, guided) and came(q) for q in scan.people)
+
+
+def looks_alike(seen: SeenPerson, person: SeenPerson) -> bool:
+    """True when ``seen`` looks like ``person`` to the camera: the same gender and clothes,
+    colour and type (a pose or gesture changes as they walk)."""
+    return (normalise(seen.gender), normalise(seen.wearing or "")) \
+        == (normalise(person.gender), normalise(person.wearing or ""))
 
 
 def person_followed(memory: GpsrMemory) -> bool:
@@ -839,7 +880,8 @@ def is_report_name(memory: GpsrMemory) -> bool:
 
 
 ATTRIBUTE_FIELDS = {"gender": "gender", "pose": "pose", "gesture": "gesture",
-                    "shirt colour": "shirt_colour", "shirt color": "shirt_colour"}
+                    "shirt colour": "shirt_colour", "shirt color": "shirt_colour",
+                    "clothes": "wearing"}
 """The person attributes a detector reads, and the :class:`SeenPerson` field of each."""
 
 
