@@ -8,28 +8,17 @@ as a DNS-rebinding attacker's resolver would.
 """
 from __future__ import annotations
 
-import asyncio
 import json
-import os
-import threading
 
 import pytest
 from aiohttp import web
 
 from taig_core import Graph, save_graph
+from tests.inspector.browser import REBIND, Loop, playwright_or_skip, served
 from tests.inspector.fake_node import inspector_app
 
-CHROMIUM = "/usr/bin/chromium"
-REBIND = "rebind.attacker.test"
-LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-               "--disable-component-update", "--disable-sync", "--no-first-run",
-               f"--host-resolver-rules=MAP {REBIND} 127.0.0.1"]
 WAIT_MS = 30_000
-
-if not os.access(CHROMIUM, os.X_OK):
-    pytest.skip(f"{CHROMIUM} is not installed (make system-deps installs Debian's chromium)",
-                allow_module_level=True)
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+sync_api = playwright_or_skip()
 
 HOSTILE_PAGE = """<!doctype html><html><head><title>cat pictures</title></head><body><script>
 const target = "TARGET";
@@ -49,35 +38,6 @@ fetch(`http://${target}/api/_probe`, {method: "POST", body: "{}",
   .then(r => { result.json_post = "answered " + r.status; show(); },
         () => { result.json_post = "failed"; show(); });
 </script></body></html>"""
-
-
-class Loop:
-    """An asyncio loop in a thread, serving aiohttp apps on free ports of 127.0.0.1."""
-
-    def __init__(self) -> None:
-        self.loop = asyncio.new_event_loop()
-        self.thread = threading.Thread(target=self.loop.run_forever, daemon=True)
-        self.thread.start()
-        self.runners: list[web.AppRunner] = []
-
-    def call(self, coro):
-        return asyncio.run_coroutine_threadsafe(coro, self.loop).result(30)
-
-    def serve(self, app: web.Application) -> int:
-        async def start() -> int:
-            runner = web.AppRunner(app, access_log=None)
-            await runner.setup()
-            site = web.TCPSite(runner, "127.0.0.1", 0)
-            await site.start()
-            self.runners.append(runner)
-            return site._server.sockets[0].getsockname()[1]  # noqa: SLF001
-        return self.call(start())
-
-    def close(self) -> None:
-        for runner in self.runners:
-            self.call(runner.cleanup())
-        self.loop.call_soon_threadsafe(self.loop.stop)
-        self.thread.join(10)
 
 
 def _hostile_app(target: str) -> web.Application:
@@ -106,18 +66,8 @@ def world(tmp_path_factory):
     graph = Graph("count")
     graph.add_action("inc_counter")
     save_graph(graph_dir / "count.yaml", graph)
-    loop = Loop()
-    playwright = sync_api.sync_playwright().start()
-    browser = None
-    try:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS,
-                                             headless=True)
+    with served() as (loop, browser):
         yield loop, browser, graph_dir
-    finally:
-        if browser is not None:
-            browser.close()
-        playwright.stop()
-        loop.close()
 
 
 def _hostile_result(page, url: str) -> dict:

@@ -5,7 +5,6 @@ downloading a browser of its own. Without /usr/bin/chromium the module is skippe
 """
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 
@@ -13,19 +12,14 @@ import pytest
 
 from taig_ros.testing.waiting import poll, wait_for
 from tests.fleet import MEMORY, PEPPER, make_fleet
+from tests.inspector.browser import chromium, open_page, playwright_or_skip
 
 pytestmark = pytest.mark.ros
 
-CHROMIUM = "/usr/bin/chromium"
-LAUNCH_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-               "--disable-component-update", "--disable-sync", "--no-first-run"]
 OUT = Path(__file__).resolve().parents[2] / "out"
 WAIT_MS = 30_000
 
-if not os.access(CHROMIUM, os.X_OK):
-    pytest.skip(f"{CHROMIUM} is not installed (make system-deps installs Debian's chromium)",
-                allow_module_level=True)
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+sync_api = playwright_or_skip()
 
 
 def _url(proc, timeout: float = 60.0) -> str:
@@ -63,26 +57,13 @@ def setup(tmp_path_factory):
         "executor_ns": fleet.ns, "graph_dir": str(fleet.graph_dir), "port": 0,
         "record_dir": str(tmp / "recordings")})
     fleet.ready_or_stopped(dialogue=True)
-    playwright = sync_api.sync_playwright().start()
-    browser = None
     try:
         url = _url(inspector)
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS,
-                                             headless=True)
-        # bypass_csp: Playwright's waits evaluate strings, which the page's CSP forbids; it
-        # also means the escaping test below does not lean on the CSP
-        context = browser.new_context(viewport={"width": 1400, "height": 1000}, bypass_csp=True)
-        page = context.new_page()
-        page.set_default_timeout(WAIT_MS)
-        errors: list[str] = []
-        page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.goto(url)
-        page.wait_for_selector("#connection.up")
-        yield fleet, page, errors, tmp / "recordings"
+        with chromium() as browser:
+            # bypass_csp (open_page) also means the escaping test below does not lean on the CSP
+            _context, page, errors = open_page(browser, url, "#connection.up", WAIT_MS)
+            yield fleet, page, errors, tmp / "recordings"
     finally:
-        if browser is not None:
-            browser.close()
-        playwright.stop()
         codes = fleet.stop_all()
     assert codes.get("inspector") == 0, f"inspector exit {codes}\n{fleet.logs()}"
 

@@ -11,7 +11,6 @@ Ctrl+S). The editor's screenshot goes to ``out/editor.png`` (``docs/editor.png``
 from __future__ import annotations
 
 import itertools
-import os
 import threading
 import time
 from pathlib import Path
@@ -24,12 +23,10 @@ from taig_ros.testing.fake_robots import FakePepperLibrary, FakeRobotMemory
 from taig_ros.testing.waiting import poll
 from taig_ros.tools.inspector.edit import describe
 from taig_ros.tools.inspector.state import Item
-from tests.inspector.test_access_browser import CHROMIUM, LAUNCH_ARGS, Loop, _inspector
+from tests.inspector.browser import open_page, playwright_or_skip, served
+from tests.inspector.test_access_browser import _inspector
 
-if not os.access(CHROMIUM, os.X_OK):
-    pytest.skip(f"{CHROMIUM} is not installed (make system-deps installs Debian's chromium)",
-                allow_module_level=True)
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+sync_api = playwright_or_skip()
 
 WAIT_MS = 20_000
 OUT = Path(__file__).resolve().parents[2] / "out"
@@ -87,31 +84,16 @@ def editor(tmp_path):
     count = Graph("count")
     count.add_action("inc_counter")
     save_graph(tmp_path / "count.yaml", count)
-    loop = Loop()
-    playwright = sync_api.sync_playwright().start()
-    browser = None
-    try:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS,
-                                             headless=True)
+    with served() as (loop, browser):
         server, _posted, _log, port = _inspector(loop, tmp_path)
         server.node.library_description = describe(PEPPER)
         runner = FakeRun(server.node, tmp_path)
         server.node.run_graph = runner
         server.node.items.append(Item("presence", 1, time.time()))
-        context = browser.new_context(viewport={"width": 1400, "height": 1000}, bypass_csp=True)
-        page = context.new_page()
-        page.set_default_timeout(WAIT_MS)
-        errors: list[str] = []
-        page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.goto(f"http://127.0.0.1:{port}/editor")
-        page.wait_for_selector("body[data-palette=ready]")
+        context, page, errors = open_page(browser, f"http://127.0.0.1:{port}/editor",
+                                          "body[data-palette=ready]", WAIT_MS)
         yield page, tmp_path, runner, errors
         context.close()
-    finally:
-        if browser is not None:
-            browser.close()
-        playwright.stop()
-        loop.close()
 
 
 def _rows(page) -> list[str]:
@@ -197,7 +179,9 @@ def test_build_an_if_and_a_while_by_mouse_and_keyboard_save_and_run_it(editor):
     field.click()
     page.keyboard.type("baxter")
     page.keyboard.press("Enter")
-    # the server's check: no problems, and the drawing has both blocks and every node
+    # the server's check of the graph as it is now: no problems, and the drawing has both
+    # blocks and every node
+    page.wait_for_selector("body[data-checking=false]", state="attached")
     page.wait_for_function("document.querySelector('#ed-problems').textContent.includes("
                            "'the library accepts this graph')")
     page.wait_for_function("document.querySelectorAll('#ed-drawing g.node').length >= 8")

@@ -8,7 +8,6 @@ exactly what the robot did.
 from __future__ import annotations
 
 import itertools
-import os
 import time
 
 import pytest
@@ -16,11 +15,10 @@ import pytest
 from taig_core import Graph, save_graph
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, MemorySnapshot
 from taig_ros.tools.inspector.state import Item
-from tests.inspector.test_access_browser import CHROMIUM, LAUNCH_ARGS, Loop, _inspector
+from tests.inspector.browser import open_page, playwright_or_skip, served
+from tests.inspector.test_access_browser import _inspector
 
-if not os.access(CHROMIUM, os.X_OK):
-    pytest.skip(f"{CHROMIUM} is not installed", allow_module_level=True)
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+sync_api = playwright_or_skip()
 
 WAIT_MS = 15_000
 RED = "rgb(213, 0, 0)"
@@ -29,18 +27,8 @@ _seq = itertools.count(1)
 
 @pytest.fixture(scope="module")
 def browser():
-    loop = Loop()
-    playwright = sync_api.sync_playwright().start()
-    chromium = None
-    try:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS,
-                                              headless=True)
+    with served() as (loop, chromium):
         yield loop, chromium
-    finally:
-        if chromium is not None:
-            chromium.close()
-        playwright.stop()
-        loop.close()
 
 
 class Live:
@@ -50,14 +38,8 @@ class Live:
         self.graph_dir = graph_dir
         self.server, _posted, _log, port = _inspector(loop, graph_dir)
         self.feed(Item("presence", 1))
-        self.context = chromium.new_context(viewport={"width": 1400, "height": 1000},
-                                            bypass_csp=True)
-        self.page = self.context.new_page()
-        self.page.set_default_timeout(WAIT_MS)
-        self.errors: list[str] = []
-        self.page.on("pageerror", lambda exc: self.errors.append(str(exc)))
-        self.page.goto(f"http://127.0.0.1:{port}/")
-        self.page.wait_for_selector("#connection.up")
+        self.context, self.page, self.errors = open_page(
+            chromium, f"http://127.0.0.1:{port}/", "#connection.up", WAIT_MS)
 
     def feed(self, *items: Item) -> None:
         for item in items:

@@ -19,11 +19,9 @@ import pytest
 from taig_core import Graph, save_graph
 from taig_interfaces_py import ExecutionEvent, ExecutorStatus, encode
 from taig_ros.nodes.recorder import GRAPH_ATTACHMENT, GRAPH_MEDIA_TYPE, IMAGE, _RunFile
-from tests.inspector.test_access_browser import CHROMIUM, LAUNCH_ARGS, Loop
+from tests.inspector.browser import open_page, playwright_or_skip, served
 
-if not os.access(CHROMIUM, os.X_OK):
-    pytest.skip(f"{CHROMIUM} is not installed", allow_module_level=True)
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+sync_api = playwright_or_skip()
 
 WAIT_MS = 15_000
 NS = "/demo"
@@ -110,18 +108,8 @@ def _record(tmp_path, with_graphs: bool = True, with_camera: bool = True):
 
 @pytest.fixture(scope="module")
 def browser():
-    loop = Loop()
-    playwright = sync_api.sync_playwright().start()
-    chromium = None
-    try:
-        chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS,
-                                              headless=True)
+    with served() as (loop, chromium):
         yield loop, chromium
-    finally:
-        if chromium is not None:
-            chromium.close()
-        playwright.stop()
-        loop.close()
 
 
 def _open(browser, path, graph_dir=None):
@@ -134,13 +122,8 @@ def _open(browser, path, graph_dir=None):
     async def configure() -> None:
         server.access.configure("127.0.0.1", port)
     loop.call(configure())
-    context = chromium.new_context(viewport={"width": 1400, "height": 1000}, bypass_csp=True)
-    page = context.new_page()
-    page.set_default_timeout(WAIT_MS)
-    errors: list[str] = []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.goto(f"http://127.0.0.1:{port}/")
-    page.wait_for_selector("#connection.replay")
+    context, page, errors = open_page(chromium, f"http://127.0.0.1:{port}/", "#connection.replay",
+                                      WAIT_MS)
     return server, context, page, errors
 
 

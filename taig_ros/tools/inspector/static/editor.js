@@ -667,16 +667,26 @@ async function save() {
 // --- checking and drawing -------------------------------------------------------------------------
 let checkTimer = null;
 
+// body[data-checking=true] from an edit until the check of the graph as it is now has come back
+// (what a test waits for before reading the problems or the drawing)
 function scheduleCheck() {
   clearTimeout(checkTimer);
-  if (!ed.graph) { ed.problems = []; renderProblems(); $("ed-drawing").replaceChildren(); return; }
+  checkTimer = null;
+  if (!ed.graph) {
+    ed.problems = []; renderProblems(); $("ed-drawing").replaceChildren();
+    document.body.dataset.checking = "false";
+    return;
+  }
+  document.body.dataset.checking = "true";
   checkTimer = setTimeout(check, 150);
 }
 
 async function check() {
+  checkTimer = null;
   const seq = ++ed.checkSeq;
   const {status, data} = await api("/api/editor/check", {graph: toFile(ed.graph)});
   if (seq !== ed.checkSeq) return;  // a newer edit is being checked
+  if (checkTimer === null) document.body.dataset.checking = "false";
   if (status !== 200) {
     ed.problems = [{code: "format", message: data.error || String(status), node_index: null}];
     renderProblems(); markRows();
