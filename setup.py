@@ -45,6 +45,9 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
+        # speech recognition (taig_ros.voice, docs/voice.md); espeak-ng (system-deps) pronounces
+        # words missing from pocketsphinx's dictionary
+        "voice": ["pocketsphinx==5.1.1", "webrtcvad-wheels>=2.0.14", "soxr>=0.3", "jiwer>=3.0"],
         "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5", "zstandard", "lz4"],
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
                 "networkx>=3.0"],
@@ -80,6 +83,7 @@ setup(
             "frame_parser = sim_robots.tasks.gpsr.language.frame_parser_node:main",
             "gpsr_sim = sim_robots.tasks.gpsr.sim_node.node:main",
             "inspector = taig_ros.tools.inspector.node:main",
+            "speech_recognizer = taig_ros.nodes.speech_recognizer:main",
             "taig-replay = taig_ros.tools.recording.replay:main",
         ],
         "taig.commands": ["replay = taig_ros.tools.recording.replay:main"],

@@ -1,7 +1,8 @@
 """Speech grammars as data: JSGF-style rules the decoder compiles and the recogniser checks.
 
 A :class:`SpeechGrammar` is a set of named rules, each a JSGF expansion (words, ``<rule>``
-references, ``( a | b )`` groups, ``[ optional ]`` parts and ``+``/``*`` repeats). It is made
+references, ``<NULL>`` (nothing), ``( a | b )`` groups, ``[ optional ]`` parts and ``+``/``*``
+repeats). It is made
 by a provider from what the robot knows (the GPSR grammar and arena, the Builder Phrases and
 the library's match patterns), never written by hand. Besides its JSGF text it compiles to a
 Python regular expression, so the recogniser can check that a decoded sentence is a whole
@@ -132,7 +133,9 @@ class SpeechGrammar:
             raise GrammarError(f"grammar {self.name}: unknown rule <{rule}>")
         out: list[str] = []
         for token in _TOKEN.findall(self.rules[rule]):
-            if token.startswith("<"):
+            if token == "<NULL>":
+                out.append("(?:)")
+            elif token.startswith("<"):
                 out.append("(?:" + self._regex(token[1:-1], stack + (rule,)) + ")")
             elif token == "(":
                 out.append("(?:")

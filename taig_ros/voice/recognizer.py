@@ -51,6 +51,10 @@ OPEN_DISCOUNT = 0.5
 fit the sound, so its own alignment always fits well; scaled, it stays below the default
 ``confirm_below`` and the robot asks before it acts on words no grammar expected."""
 _ALIGN = "voice-align"
+SEARCH = {"beam": 1e-20, "wbeam": 1e-15, "pbeam": 1e-20}
+"""Beams of the grammar search, narrower than pocketsphinx's defaults (1e-48, 7e-29, 1e-48):
+half the decoding time on the GPSR grammar, the same 16/16 exact sentences measured
+(docs/decisions/voice.md)."""
 
 
 @dataclass(frozen=True)
@@ -92,7 +96,7 @@ class Recognizer:
         self._ids = itertools.count(1)
         started = time.monotonic()
         self._decoder = self._ps.Decoder(self._ps.Config(lm=None, loglevel="FATAL",
-                                                         lw=LANGUAGE_WEIGHT))
+                                                         lw=LANGUAGE_WEIGHT, **SEARCH))
         model = os.path.join(self._ps.get_model_path(), "en-us")
         self._decoder.add_allphone_file(_PHONES, os.path.join(model, "en-us-phone.lm.bin"))
         self._open_decoder = None
@@ -163,26 +167,27 @@ class Recognizer:
                      grammar=used.name, open_vocabulary=used.open_vocabulary,
                      utterance_id=f"u{next(self._ids)}")
 
-    def feed(self, chunk: bytes | bytearray | memoryview | np.ndarray) -> list[Heard]:
+    def feed(self, chunk: bytes | bytearray | memoryview | np.ndarray,
+             fallback: bool = True) -> list[Heard]:
         """Stream audio in (S16LE bytes or int16 samples); the utterances it finished, decoded
         with the active grammar, those that decode to nothing or below ``reject_below`` left
         out."""
         samples = chunk if isinstance(chunk, np.ndarray) else as_samples(chunk)
-        return self._decoded(self.segmenter.feed(samples))
+        return self._decoded(self.segmenter.feed(samples), fallback)
 
-    def flush(self) -> list[Heard]:
+    def flush(self, fallback: bool = True) -> list[Heard]:
         """End an utterance still open and decode it."""
-        return self._decoded(self.segmenter.flush())
+        return self._decoded(self.segmenter.flush(), fallback)
 
     def reset(self) -> None:
         """Drop buffered audio and any open utterance (while the robot speaks, say)."""
         self.segmenter.reset()
 
     # --- inside ---------------------------------------------------------------------------------
-    def _decoded(self, utterances: list) -> list[Heard]:
+    def _decoded(self, utterances: list, fallback: bool) -> list[Heard]:
         out: list[Heard] = []
         for utterance in utterances:
-            heard = self.decode(utterance.samples)
+            heard = self.decode(utterance.samples, fallback=fallback)
             if heard.text and heard.confidence >= self.reject_below:
                 out.append(Heard(text=heard.text, confidence=heard.confidence,
                                  grammar=heard.grammar, open_vocabulary=heard.open_vocabulary,
