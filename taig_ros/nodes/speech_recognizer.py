@@ -73,7 +73,8 @@ class SpeechRecognizerNode(LeanNode):
                     "topics the text of confident or confirmed utterances goes to")
         self_speech = p("self_speech", "speech", "the robot's speech topic ('' = none)")
         say = p("say", "speech", "where the confirmation question is said ('' = nowhere)")
-        self.confirm_below = self._declare_double("confirm_below", 0.5, "confirm below this")
+        self.confirm_below = self._declare_double(
+            "confirm_below", 0.5, "confirm results below this confidence (1.0: every one)")
         self.confirm_timeout = self._declare_double("confirm_timeout", 8.0,
                                                     "seconds to wait for yes or no", 0.1, 600.0)
         self.speech_guard = self._declare_double("speech_guard", 0.5, "seconds after the "
@@ -254,7 +255,7 @@ class SpeechRecognizerNode(LeanNode):
                 self._end_confirmation()
                 self._speak("Please say it again.")
             return
-        if heard.confidence >= self.confirm_below:
+        if heard.confidence >= self.confirm_below and self.confirm_below < 1.0:
             self._publish_text(heard.text)
             return
         if YESNO not in self.recognizer.grammars or self._say is None:

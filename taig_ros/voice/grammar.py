@@ -108,6 +108,8 @@ class SpeechGrammar:
 
     def check(self) -> None:
         """Raise :class:`GrammarError` for a bad word, an unknown rule or a recursion."""
+        if self.open_vocabulary:
+            return
         for word in self.words():
             if not _WORD.match(word):
                 raise GrammarError(f"grammar {self.name}: bad word {word!r}")
