@@ -28,8 +28,9 @@ from .grammar import OPEN, GrammarContext, SpeechGrammar, words_of
 
 MAX_SENTENCES = 400
 """Most sentences one pattern expands to (the rest of its alternatives are dropped)."""
-NUMBERS = ("one two three four five six seven eight nine ten eleven twelve thirteen fourteen "
-           "fifteen sixteen seventeen eighteen nineteen twenty").split()
+NUMBERS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+           "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+           "eighteen", "nineteen", "twenty")
 GRAPH_SLOTS = frozenset({"teach_you", "run_ig", "show_graph", "edit_graph"})
 """Builder Phrases whose wildcard is a graph's name."""
 _WILD, _DIGITS = "\x00wild\x00", "\x00number\x00"

@@ -139,9 +139,7 @@ class SpeechGrammar:
                 out.append("(?:)")
             elif token.startswith("<"):
                 out.append("(?:" + self._regex(token[1:-1], stack + (rule,)) + ")")
-            elif token == "(":
-                out.append("(?:")
-            elif token == "[":
+            elif token in ("(", "["):
                 out.append("(?:")
             elif token == "]":
                 out.append(")?")
