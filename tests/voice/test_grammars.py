@@ -94,3 +94,14 @@ def test_bad_grammars_are_refused():
     with pytest.raises(GrammarError, match="no start rule"):
         SpeechGrammar("g", {"t": "a"})
     assert words_of("Bring me the 7-up, please!") == ["bring", "me", "the", "7", "up", "please"]
+
+
+def test_teaching_phrases_and_a_taught_graph_are_heard_by_voice():
+    from taig_ros.voice import Recognizer
+
+    grammars = dialogue_grammars(GrammarContext(graph_names=("greet_guest", "tidy_up")))
+    recognizer = Recognizer({"dialogue": grammars["dialogue"]})
+    for said, voice in (("run greet guest", "slt"), ("done teaching", "rms"),
+                        ("run tidy up", "awb")):
+        heard = recognizer.decode(utterance(said, voice))
+        assert (heard.text, heard.grammar) == (said, "dialogue"), (said, voice, heard)
