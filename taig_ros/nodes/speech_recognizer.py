@@ -14,7 +14,8 @@ and the text of a confident or confirmed one on each of ``outputs`` (``speech/te
 listens with ``yesno`` for one answer and publishes the text (``confirmed`` true) only on yes.
 Silence and noise publish nothing. The engine is :mod:`taig_ros.voice`; the grammars come from
 the providers named by ``grammars`` (``module:function``), rebuilt when the library's
-description (``library``) changes.
+description (``library``) changes and, with ``graph_dir``, when ``dialogue/teaching`` goes empty
+(a teaching ended, so a new graph's name is heard).
 
 Threads: an audio chunk is queued in its callback; one drain at a time decodes the queue off
 the spinning thread (:func:`taig_ros.spinning.run_detached`), in order, so decoding never holds
@@ -111,6 +112,10 @@ class SpeechRecognizerNode(LeanNode):
             envelope_subscription(self, names.LIBRARY_DESCRIPTION, self._on_description,
                                   self.rejections,
                                   name=names.LIBRARY_DESCRIPTION.resolve(library.rstrip("/")))
+        self._teaching = False
+        if self.graph_dir:  # a graph taught here is heard by name once its teaching ends
+            self.create_subscription(String, names.DIALOGUE_TEACHING.name, self._on_teaching,
+                                     names.DIALOGUE_TEACHING.qos.to_profile())
         self.create_timer(0.25, self._tick)
 
     # --- set-up ---------------------------------------------------------------------------------
@@ -187,12 +192,20 @@ class SpeechRecognizerNode(LeanNode):
                 and description.instance_id == self._library.instance_id):
             return
         self._library = description
+        self._rebuild(f"library {description.library}")
 
+    def _on_teaching(self, msg: Any) -> None:
+        was, self._teaching = self._teaching, bool(msg.data.strip())
+        if was and not self._teaching:
+            self._rebuild("the graphs taught")
+
+    def _rebuild(self, why: str) -> None:
+        """Build the grammars again (off the spinning thread); the old ones stay on failure."""
         def rebuild() -> None:
             try:
                 fresh = self._build(self.recognizer.active)
             except Exception as exc:  # noqa: BLE001 - keep the grammars we have
-                self.get_logger().error(f"grammars not rebuilt for {description.library}: "
+                self.get_logger().error(f"grammars not rebuilt for {why}: "
                                         f"{type(exc).__name__}: {exc}")
                 return
             with self._lock:

@@ -140,9 +140,11 @@ def test_a_doubtful_command_is_confirmed_before_it_is_published(ears):
 
     assert poll(answered_yes, WAIT, interval=0.1), "the confirmed text never came"
     assert doubtful.texts == ["bring me the hammer"]
-    confirmed = [h for h in doubtful.heard if h.confirmed]
-    assert [h.text for h in confirmed] == ["bring me the hammer"]
-    assert any(h.grammar == "yesno" and h.text == "yes" for h in doubtful.heard)
+    # speech/heard is another topic: its messages may come after the text
+    doubtful.wait("the answer and the confirmed result on speech/heard", lambda: any(
+        h.confirmed for h in doubtful.heard) and any(h.grammar == "yesno" and h.text == "yes"
+                                                     for h in doubtful.heard))
+    assert [h.text for h in doubtful.heard if h.confirmed] == ["bring me the hammer"]
 
 
 def test_the_robot_does_not_hear_itself(ears):
@@ -160,3 +162,20 @@ def test_the_robot_does_not_hear_itself(ears):
 
     assert poll(person_heard, WAIT, interval=0.1)
     assert "bring me the spatula from the workbench" not in plain.texts[before:]
+
+
+def test_a_doubtful_command_denied_is_not_published(ears):
+    _supervisor, (_plain, doubtful) = ears
+    with doubtful.cond:
+        texts, said = len(doubtful.texts), len(doubtful.said)
+    doubtful.speak(utterance("bring me the spatula", "awb"))
+    doubtful.wait("the question", lambda: "Did you say bring me the spatula?"
+                  in doubtful.said[said:])
+
+    def answered_no() -> bool:
+        doubtful.speak(utterance("no", "slt"))
+        return poll(lambda: "Please say it again." in doubtful.said[said:], 4.0,
+                    changed=doubtful.cond) is not None
+
+    assert poll(answered_no, WAIT, interval=0.1), "the denial was never taken"
+    assert doubtful.texts[texts:] == []
