@@ -111,7 +111,7 @@ def test_a_spoken_command_reaches_speech_text(ears):
     assert plain.texts == ["bring me the hammer"]
     plain.wait("the same on dialogue/utterance", lambda: plain.utterances)
     assert plain.utterances == ["bring me the hammer"]
-    heard = plain.heard[-1]
+    heard = plain.wait("the Heard on speech/heard", lambda: plain.heard and plain.heard[-1])
     assert (heard.text, heard.grammar, heard.confirmed) == ("bring me the hammer", "gpsr", False)
     assert heard.confidence >= 0.5 and heard.duration > 0.5
 
@@ -122,7 +122,8 @@ def test_noise_is_heard_as_nothing(ears):
         before = len(plain.heard)
     plain.speak(np.concatenate([white_noise(2.0), white_noise(1.0, level=300.0, seed=4)]))
     plain.speak(utterance("bring me the spatula", "rms"))  # a marker after the noise
-    plain.wait("the spatula command", lambda: "bring me the spatula" in plain.texts)
+    plain.wait("the spatula command", lambda: "bring me the spatula" in plain.texts
+               and any(h.text == "bring me the spatula" for h in plain.heard[before:]))
     with plain.cond:
         assert [h.text for h in plain.heard[before:]] == ["bring me the spatula"]
     supervisor.check()
