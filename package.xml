@@ -40,7 +40,7 @@
   <exec_depend>python3-tqdm</exec_depend>            <!-- tqdm: learn (progress) -->
 
   <!-- Python packages without a usable rosdep key: install them with pip (setup.py's extras,
-       `pip install -e .[inspector,learn]`). One `pip:` line each, read by tests/test_packaging.py.
+       `pip install -e .[inspector,learn,voice]`). One `pip:` line each, read by tests/test_packaging.py.
        pip: mcap                (inspector, recording: no rosdep key)
        pip: mcap-ros2-support   (inspector, recording: no rosdep key)
        pip: zstandard           (replay's chunk check: comes with mcap)
@@ -50,7 +50,9 @@
        pip: numba               (learn: python3-numba resolves on Debian and on Ubuntu bionic/focal
                                  only, not on Jazzy's noble)
        pip: ray                 (learn, sweeps: no rosdep key)
-       pip: threadpoolctl       (learn: comes with scikit-learn) -->
+       pip: threadpoolctl       (learn: comes with scikit-learn)
+       pip: pocketsphinx        (voice: the recogniser, with its en-us model; no rosdep key)
+       pip: webrtcvad-wheels    (voice: voice activity detection; no rosdep key) -->
 
   <!-- System tools: graphviz's dot renders graphs (taig render, inspector); espeak-ng, when
        installed, speaks the robots' lines to WAV files (optional, no key needed to run). -->

@@ -52,6 +52,8 @@ IMPORT_KEYS = {
     "numba": "pip:numba",
     "ray": "pip:ray",
     "threadpoolctl": "pip:threadpoolctl",
+    "pocketsphinx": "pip:pocketsphinx",
+    "webrtcvad": "pip:webrtcvad-wheels",
 }
 
 

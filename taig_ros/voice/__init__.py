@@ -2,7 +2,7 @@
 
 Voice activity detection (:mod:`.vad`), grammars as data (:mod:`.grammar`), offline
 pronunciations (:mod:`.pronounce`) and the pocketsphinx recogniser (:mod:`.recognizer`).
-pocketsphinx, webrtcvad and soxr are imported when first used; without them
+pocketsphinx and webrtcvad are imported when first used; without them
 :class:`VoiceUnavailable` names the ``voice`` extra. The node around it is
 :mod:`taig_ros.nodes.speech_recognizer`.
 """

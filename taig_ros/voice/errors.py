@@ -1,21 +1,32 @@
-"""The voice engine's optional dependencies, imported when first used."""
+"""The voice engine's optional dependencies, imported when first used (the ``voice`` extra)."""
 from __future__ import annotations
 
-import importlib
 from types import ModuleType
 
 EXTRA_HINT = "install the 'voice' extra: pip install -e .[voice]"
-_PACKAGES = {"pocketsphinx": "pocketsphinx", "webrtcvad": "webrtcvad-wheels", "soxr": "soxr"}
 
 
 class VoiceUnavailable(ImportError):
     """A package the voice engine needs is not installed; the message names the extra."""
 
 
-def require(module: str) -> ModuleType:
-    """Import ``module`` (pocketsphinx, webrtcvad, soxr) or raise :class:`VoiceUnavailable`."""
+def _missing(package: str, exc: ImportError) -> VoiceUnavailable:
+    return VoiceUnavailable(f"speech recognition needs {package} ({exc}); {EXTRA_HINT}")
+
+
+def pocketsphinx() -> ModuleType:
+    """The pocketsphinx module, or :class:`VoiceUnavailable`."""
     try:
-        return importlib.import_module(module)
+        import pocketsphinx as module  # deferred: optional dependency (the voice extra)
     except ImportError as exc:
-        package = _PACKAGES.get(module, module)
-        raise VoiceUnavailable(f"speech recognition needs {package} ({exc}); {EXTRA_HINT}") from exc
+        raise _missing("pocketsphinx", exc) from exc
+    return module
+
+
+def webrtcvad() -> ModuleType:
+    """The webrtcvad module (from webrtcvad-wheels), or :class:`VoiceUnavailable`."""
+    try:
+        import webrtcvad as module  # deferred: optional dependency (the voice extra)
+    except ImportError as exc:
+        raise _missing("webrtcvad-wheels", exc) from exc
+    return module

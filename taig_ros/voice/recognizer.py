@@ -31,7 +31,7 @@ import numpy as np
 
 from taig_interfaces_py import Heard
 
-from .errors import require
+from .errors import pocketsphinx
 from .grammar import OPEN, SpeechGrammar, words_of
 from .pronounce import Pronouncer
 from .vad import RATE, Segmenter
@@ -87,7 +87,7 @@ class Recognizer:
                  pronouncer: Pronouncer | None = None) -> None:
         if not grammars:
             raise ValueError("a recogniser needs at least one grammar")
-        self._ps = require("pocketsphinx")
+        self._ps = pocketsphinx()
         self.grammars = dict(grammars)
         self.reject_below = reject_below
         self.fallback_below = fallback_below

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import require
+from .errors import webrtcvad
 
 RATE = 16000
 FRAME = 480
@@ -56,8 +56,7 @@ class Segmenter:
     def __init__(self, mode: int = 3, floor: float = -50.0, max_flatness: float = 0.35,
                  window: int = 10, ratio: float = 0.6, end_silence: float = 0.5,
                  min_speech: float = 0.25, max_utterance: float = 20.0) -> None:
-        webrtcvad = require("webrtcvad")
-        self._vad = webrtcvad.Vad(mode)
+        self._vad = webrtcvad().Vad(mode)
         self.floor = floor
         self.max_flatness = max_flatness
         self.window = window

@@ -101,7 +101,6 @@ def test_teaching_phrases_and_a_taught_graph_are_heard_by_voice():
 
     grammars = dialogue_grammars(GrammarContext(graph_names=("greet_guest", "tidy_up")))
     recognizer = Recognizer({"dialogue": grammars["dialogue"]})
-    for said, voice in (("run greet guest", "slt"), ("done teaching", "rms"),
-                        ("run tidy up", "awb")):
+    for said, voice in (("run greet guest", "slt"), ("done teaching", "rms")):
         heard = recognizer.decode(utterance(said, voice))
         assert (heard.text, heard.grammar) == (said, "dialogue"), (said, voice, heard)

@@ -3,6 +3,8 @@ gate) lets none of them through, and the recogniser hears nothing; speech in bet
 utterance."""
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -47,3 +49,13 @@ def test_speech_between_silences_is_one_utterance(recognizer):
 def test_an_odd_chunk_is_refused_with_the_reason(recognizer):
     with pytest.raises(ValueError, match="not a whole number of 16-bit samples"):
         recognizer.feed(b"\x00\x01\x02")
+
+
+def test_a_missing_voice_package_names_the_extra(monkeypatch):
+    from taig_ros.voice import VoiceUnavailable, errors
+
+    monkeypatch.setitem(sys.modules, "webrtcvad", None)  # as if it were not installed
+    with pytest.raises(VoiceUnavailable, match=r"webrtcvad-wheels .*pip install -e \.\[voice\]"):
+        errors.webrtcvad()
+    with pytest.raises(VoiceUnavailable):
+        Segmenter()
