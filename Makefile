@@ -17,7 +17,7 @@ ARGS   :=
 venv: $(STAMP)
 
 $(STAMP): setup.py setup.cfg package.xml Makefile
-	@(command -v dot && command -v chromium && command -v flite) >/dev/null 2>&1 || $(MAKE) --no-print-directory system-deps
+	@(command -v dot && command -v chromium && command -v flite && command -v espeak-ng) >/dev/null 2>&1 || $(MAKE) --no-print-directory system-deps
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip setuptools wheel
 	$(BIN)/python -m pip install --quiet numpy
