@@ -17,21 +17,22 @@ ARGS   :=
 venv: $(STAMP)
 
 $(STAMP): setup.py setup.cfg package.xml Makefile
-	@(command -v dot && command -v chromium) >/dev/null 2>&1 || $(MAKE) --no-print-directory system-deps
+	@(command -v dot && command -v chromium && command -v flite) >/dev/null 2>&1 || $(MAKE) --no-print-directory system-deps
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip setuptools wheel
 	$(BIN)/python -m pip install --quiet numpy
 	$(BIN)/python -m pip install --quiet -e ".[ros,sim,learn,dev,inspector]"
 	@touch $(STAMP)
 
-# Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice; Chromium
+# Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice, flite the
+# simulated people theirs (VOICE=1, docs/gpsr.md "Voice"); Chromium
 # runs the inspector's browser test (tests/inspector).
 system-deps:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
-	  (apt-get install -y -qq graphviz espeak-ng chromium >/dev/null 2>&1 || \
-	   (apt-get update -qq >/dev/null && apt-get install -y -qq graphviz espeak-ng chromium >/dev/null)) || \
-	  echo "warning: could not install graphviz/espeak-ng/chromium; rendering falls back to DOT text"; \
-	else echo "note: install graphviz (and espeak-ng, chromium) for SVG/PNG rendering, speech and the browser test"; fi
+	  (apt-get install -y -qq graphviz espeak-ng flite chromium >/dev/null 2>&1 || \
+	   (apt-get update -qq >/dev/null && apt-get install -y -qq graphviz espeak-ng flite chromium >/dev/null)) || \
+	  echo "warning: could not install graphviz/espeak-ng/flite/chromium; rendering falls back to DOT text"; \
+	else echo "note: install graphviz (and espeak-ng, flite, chromium) for SVG/PNG rendering, speech and the browser test"; fi
 
 # The main demo: the matching game on the Pepper-like, Baxter-like and TIAGo-like robots (§4.1).
 demo: $(STAMP)

@@ -79,6 +79,7 @@ setup(
             "taig-gpsr = sim_robots.tasks.gpsr.cli:main",
             "frame_parser = sim_robots.tasks.gpsr.language.frame_parser_node:main",
             "gpsr_sim = sim_robots.tasks.gpsr.sim_node.node:main",
+            "room_microphone = sim_robots.world.microphone:main",
             "inspector = taig_ros.tools.inspector.node:main",
             "taig-replay = taig_ros.tools.recording.replay:main",
         ],

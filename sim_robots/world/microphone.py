@@ -1,0 +1,181 @@
+"""``room_microphone``: the simulated robot's microphone, with the people in the room speaking.
+
+Topics, relative to the node's namespace (the robot's, ``/pepper``):
+
+``audio/in`` (std_msgs/UInt8MultiArray, out; :data:`taig_interfaces_py.names.AUDIO_IN`)
+    the microphone: 16 kHz mono S16LE bytes in chunks of ``chunk_ms``, in real time (each
+    timer tick publishes what wall time has made due, so the stream neither drifts nor bursts
+    after a slow moment beyond :data:`MAX_BEHIND_S`). Room noise all the time
+    (:mod:`sim_robots.world.room_audio`, at ``snr_db``), speech when someone speaks.
+``sim/voice/say`` (std_msgs/String, in; :data:`SAY`)
+    what a simulated person says: plain text (in the ``voice`` parameter's voice), or JSON
+    ``{"text": ..., "voice": ...}`` with ``voice`` a role of
+    :data:`~sim_robots.world.voices.PEOPLE_VOICES` (``operator``, ``person``, ``partner``,
+    ``guest``) or a flite voice (``slt``, ``rms``, ``awb``, ``kal16``, ``kal``). Spoken with
+    flite; people speak one after another.
+the robot's speaker topic (``robot_speech_topic``, default ``speech``; std_msgs/String, in)
+    what the robot says, spoken with espeak-ng's ``robot_voice`` and heard by its own microphone
+    :data:`~sim_robots.world.room_audio.OWN_VOICE_GAIN_DB` louder than a person (``hear_self``
+    false leaves it out): the recogniser must not take it for a person's words.
+``sim/voice/said`` (std_msgs/String, out; :data:`SAID`)
+    one JSON line per utterance put into the stream: ``{"text", "voice", "speaker"
+    ("person"|"robot"), "start", "end"}``, the times in seconds of stream (samples / 16000
+    since the node's first sample), for tests, benchmarks and the recorder.
+
+Parameters: ``snr_db`` (default 20), ``clean`` (no noise at all), ``seed`` (of the noise),
+``chunk_ms`` (default 50), ``voice`` (default ``operator``), ``robot_voice`` (default ``en``),
+``robot_speech_topic``, ``hear_self`` (default true).
+
+Design: one node for the room's sound, as a real room has one air: people and the robot's own
+loudspeaker add into one stream, so the recogniser meets the same mixture a robot's
+microphone would (docs/gpsr.md, "Voice").
+"""
+from __future__ import annotations
+
+import json
+import sys
+import threading
+import time
+from typing import Any
+
+from sim_robots.world.room_audio import RoomMicrophone
+from sim_robots.world.ros_main import run
+from sim_robots.world.voices import (
+    PEOPLE_VOICES,
+    SynthesisError,
+    person_voice,
+    robot_speech,
+    to_s16le,
+)
+from taig_interfaces_py import names
+from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
+from taig_interfaces_py.names import RELIABLE, STRING, Endpoint
+from taig_ros.nodes.parameters import double_param, int_param, string_param
+
+SAY = Endpoint(
+    "sim/voice/say", "topic", STRING, RELIABLE, None,
+    "in: what a simulated person says (plain text, or JSON {text, voice}); the room's "
+    "microphone speaks it with flite into audio/in")
+SAID = Endpoint(
+    "sim/voice/said", "topic", STRING, RELIABLE, None,
+    "out: each utterance put into audio/in: JSON {text, voice, speaker, start, end} (stream s)")
+MAX_BEHIND_S = 1.0
+"""A tick that finds the stream further behind wall time than this goes on from now, as if
+the stall had not happened (a stalled process neither floods the recogniser with a backlog nor
+cuts an utterance short)."""
+
+
+def parse_say(data: str, default_voice: str) -> tuple[str, str]:
+    """``(text, voice)`` of a ``sim/voice/say`` message (plain text or JSON)."""
+    text, voice = data, default_voice
+    stripped = data.strip()
+    if stripped.startswith("{"):
+        try:
+            body = json.loads(stripped)
+        except ValueError:
+            body = None
+        if isinstance(body, dict) and isinstance(body.get("text"), str):
+            text = body["text"]
+            voice = str(body.get("voice") or default_voice)
+    return text.strip(), voice
+
+
+class RoomMicrophoneNode:
+    """The node's behaviour around an rclpy node (module doc)."""
+
+    def __init__(self, node: Any) -> None:
+        from rcl_interfaces.msg import ParameterDescriptor
+        from std_msgs.msg import String, UInt8MultiArray
+
+        self.node = node
+        declare = node.declare_parameter
+        snr = declare("snr_db", 20.0, double_param("room noise: SNR in dB of speech over "
+                                                   "noise", -20.0, 100.0)).value
+        clean = declare("clean", False, ParameterDescriptor(
+            description="no room noise at all")).value
+        seed = declare("seed", 0, int_param("seed of the room noise", 0, 2**31 - 1)).value
+        chunk_ms = declare("chunk_ms", 50, int_param("milliseconds per audio/in message",
+                                                     5, 1000)).value
+        self.voice = declare("voice", "operator", string_param(
+            f"voice of plain-text sim/voice/say ({', '.join(PEOPLE_VOICES)} or a flite "
+            "voice)")).value
+        self.robot_voice = declare("robot_voice", "en", string_param(
+            "espeak-ng voice of the robot's own speech")).value
+        speech_topic = declare("robot_speech_topic", "speech", string_param(
+            "the robot's speaker topic (what it says)")).value
+        hear_self = declare("hear_self", True, ParameterDescriptor(
+            description="the robot's own speech reaches its microphone")).value
+        person_voice(self.voice)  # a bad voice name fails at start-up, with the reason
+        self.mic = RoomMicrophone(None if clean else float(snr), seed=int(seed))
+        self.chunk = max(1, AUDIO_SAMPLE_RATE * int(chunk_ms) // 1000)
+        self._lock = threading.Lock()
+        self._String, self._Audio = String, UInt8MultiArray
+        self._audio = node.create_publisher(UInt8MultiArray, names.AUDIO_IN.name,
+                                            names.AUDIO_IN.qos.to_profile())
+        self._said = node.create_publisher(String, SAID.name, SAID.qos.to_profile())
+        node.create_subscription(String, SAY.name, self._on_say, SAY.qos.to_profile())
+        if hear_self:
+            node.create_subscription(String, speech_topic, self._on_robot_speech,
+                                     RELIABLE.to_profile())
+        self._started = time.monotonic()
+        node.create_timer(self.chunk / AUDIO_SAMPLE_RATE, self._tick)
+        node.get_logger().info(
+            f"room_microphone ready: {'clean' if clean else f'{snr:g} dB SNR'}, "
+            f"{self.chunk} samples per chunk, people's voice {self.voice}, robot "
+            f"{'heard' if hear_self else 'not heard'} on {speech_topic}")
+
+    def _publish_said(self, text: str, voice: str, speaker: str, span: tuple[int, int]) -> None:
+        start, end = (s / AUDIO_SAMPLE_RATE for s in span)
+        self._said.publish(self._String(data=json.dumps(
+            {"text": text, "voice": voice, "speaker": speaker, "start": round(start, 4),
+             "end": round(end, 4)})))
+
+    def _on_say(self, msg: Any) -> None:
+        text, voice = parse_say(msg.data, self.voice)
+        if not text:
+            return
+        try:
+            samples = person_voice(voice).speak(text)
+        except (SynthesisError, ValueError) as exc:
+            self.node.get_logger().error(f"cannot speak {text!r} in voice {voice!r}: {exc}")
+            return
+        with self._lock:
+            span = self.mic.say(samples)
+        self.node.get_logger().info(f"{voice} says: {text}")
+        self._publish_said(text, voice, "person", span)
+
+    def _on_robot_speech(self, msg: Any) -> None:
+        text = msg.data.strip()
+        if not text:
+            return
+        try:
+            samples = robot_speech(text, self.robot_voice)
+        except SynthesisError as exc:
+            self.node.get_logger().warning(f"the robot's own voice is not heard: {exc}")
+            return
+        with self._lock:
+            span = self.mic.robot_says(samples)
+        self._publish_said(text, self.robot_voice, "robot", span)
+
+    def _tick(self) -> None:
+        due = int((time.monotonic() - self._started) * AUDIO_SAMPLE_RATE)
+        with self._lock:
+            behind = due - self.mic.position
+            if behind > MAX_BEHIND_S * AUDIO_SAMPLE_RATE:  # stalled: go on from now, no backlog
+                self._started += (behind - self.chunk) / AUDIO_SAMPLE_RATE
+                behind = self.chunk
+            chunks = [self.mic.read(self.chunk) for _ in range(behind // self.chunk)]
+        for samples in chunks:
+            self._audio.publish(self._Audio(data=to_s16le(samples)))
+
+    def close(self) -> None:
+        """Nothing to release beyond the node's own entities."""
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console script ``room_microphone``."""
+    return run("room_microphone", RoomMicrophoneNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
