@@ -39,6 +39,11 @@ from taig_ros.nodes.mcap_schemas import msgdef
 
 IMAGE = "sensor_msgs/msg/Image"
 JOINT_STATE = "sensor_msgs/msg/JointState"
+AUDIO = "std_msgs/msg/UInt8MultiArray"
+HEARD_AUDIO = "speech/heard_audio"
+"""The audio of each utterance the recogniser decoded (16 kHz S16LE bytes, its
+``utterance_id`` as ``layout.dim[0].label``), beside ``speech/heard``: read back with
+:func:`taig_ros.tools.recording.utterances.heard_utterances`."""
 LINGER = 0.5
 """Seconds a file stays open once its run has ended (status and last event), for the messages
 that trail a run (replies, memory snapshots)."""
@@ -71,6 +76,8 @@ RECORDED_TOPICS: tuple[RecordedTopic, ...] = (
     RecordedTopic(names.MEMORY_SNAPSHOT.name, "robot", names.STRING, names.MEMORY_SNAPSHOT.qos),
     RecordedTopic("camera/image_raw", "robot", IMAGE, 2),
     RecordedTopic("joint_states", "robot", JOINT_STATE, 10),
+    RecordedTopic(names.SPEECH_HEARD.name, "robot", names.STRING, names.SPEECH_HEARD.qos),
+    RecordedTopic(HEARD_AUDIO, "robot", AUDIO, names.AUDIO_IN.qos),
 )
 """What a recording holds, by namespace scope."""
 

@@ -38,7 +38,7 @@ LOOPBACK = ("127.0.0.1", "::1", "localhost")
 FED = frozenset({names.EXECUTOR_STATUS.name, names.EXECUTOR_EVENTS.name,
                  names.EXECUTOR_RUN_ANSWER.name, names.DIALOGUE_UTTERANCE.name,
                  names.DIALOGUE_REPLY.name, names.DIALOGUE_TEACHING.name,
-                 names.MEMORY_SNAPSHOT.name})
+                 names.MEMORY_SNAPSHOT.name, names.SPEECH_HEARD.name})
 """Topics the inspector subscribes to anyway and hands to its recorder (one reader each)."""
 PRESENCE_PERIOD = 0.5
 """Seconds between checks that something publishes the executor's status."""
@@ -203,7 +203,9 @@ class InspectorNode(LeanNode):
             for sub in self._robot_subs:
                 self.destroy_subscription(sub)
             self._robot_subs = [self._envelope(topic_name(robot_ns, names.MEMORY_SNAPSHOT.name),
-                                               names.MEMORY_SNAPSHOT, "memory")]
+                                               names.MEMORY_SNAPSHOT, "memory"),
+                                self._envelope(topic_name(robot_ns, names.SPEECH_HEARD.name),
+                                               names.SPEECH_HEARD, "heard")]
             for speech in self.speech_topics:
                 self._robot_subs.append(self.create_subscription(
                     String, topic_name(robot_ns, speech), self._on_speech, 10))

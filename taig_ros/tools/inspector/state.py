@@ -163,6 +163,16 @@ class InspectorState:
     def _on_speech(self, item: Item) -> dict[str, Any]:
         return self._dialogue("spoken", item)
 
+    def _on_heard(self, item: Item) -> dict[str, Any]:
+        """What the speech recogniser heard (``speech/heard``): the text with its confidence,
+        the grammar it was heard in, and whether it was confirmed or is open vocabulary."""
+        heard = item.payload
+        line = {"who": "heard", "text": heard.text, "stamp": item.stamp or time.time(),
+                "confidence": round(float(heard.confidence), 3), "grammar": heard.grammar,
+                "confirmed": bool(heard.confirmed), "open_vocabulary": bool(heard.open_vocabulary)}
+        self.transcript.append(line)
+        return {"type": "dialogue", "line": line}
+
     def _on_dialogue_presence(self, item: Item) -> dict[str, Any] | None:
         before = self.dialogue_publishers
         self.dialogue_publishers = int(item.payload)
@@ -224,6 +234,7 @@ class InspectorState:
 
     _HANDLERS = {"status": _on_status, "event": _on_event, "answer": _on_answer,
                  "utterance": _on_utterance, "reply": _on_reply, "speech": _on_speech,
+                 "heard": _on_heard,
                  "dialogue_presence": _on_dialogue_presence, "memory": _on_memory,
                  "teaching": _on_teaching,
                  "malformed": _on_malformed, "service": _on_service, "presence": _on_presence}

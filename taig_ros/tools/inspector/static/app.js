@@ -425,6 +425,13 @@ function addLine(line) {
   const li = document.createElement("li");
   li.className = line.who;
   li.textContent = line.text;
+  if (typeof line.confidence === "number") {   // what the speech recogniser heard
+    const note = document.createElement("span");
+    note.className = "confidence";
+    note.textContent = ` (confidence ${line.confidence.toFixed(2)}, ${line.grammar}` +
+      `${line.confirmed ? ", confirmed" : ""}${line.open_vocabulary ? ", open vocabulary" : ""})`;
+    li.append(note);
+  }
   const list = $("transcript");
   list.append(li);
   while (list.children.length > 200) list.firstElementChild.remove();
