@@ -25,8 +25,11 @@ as ``ros2 launch`` passes them too).
 Node keys: ``pkg`` (must be ``taig_ros``), ``exec`` (one of its entry points), ``name``,
 ``namespace``, ``param`` (``name``/``value`` pairs), ``remap`` (``from``/``to``), ``env``
 (``name``/``value``), ``ros_args`` (a string of more ``--ros-args``), ``output`` (accepted;
-the supervisor always writes a log file) and ``sigterm_timeout`` (seconds each stop signal
-gets). Substitutions in string values: ``$(var NAME)``, ``$(env NAME)``, ``$(env NAME
+the supervisor always writes a log file), ``sigterm_timeout`` (seconds each stop signal
+gets), and ``if`` / ``unless`` (a condition, as ``ros2 launch`` has them: ``true``/``1`` or
+``false``/``0`` after substitution; a node whose condition fails is left out before anything
+else of it is checked, so a node of an optional extra does not need to be installed to be
+left out). Substitutions in string values: ``$(var NAME)``, ``$(env NAME)``, ``$(env NAME
 DEFAULT)`` and ``$(find-pkg-share taig_ros)``.
 
 Supervisor-only settings go where ``ros2 launch`` tolerates them, so the same file runs under
@@ -60,6 +63,7 @@ from taig_ros.tools.node_spec import PACKAGE, NodeSpec, SupervisorError, entry_p
 READY_ENV = "TAIG_SUPERVISOR_READY"
 READY_TIMEOUT_ENV = "TAIG_SUPERVISOR_READY_TIMEOUT"
 NODE_KEYS = frozenset({"pkg", "exec", "name", "namespace", "param", "remap", "env", "ros_args",
+                       "if", "unless",
                        "output", "sigterm_timeout"})
 ARG_KEYS = frozenset({"name", "default", "description"})
 _SUBSTITUTION = re.compile(r"\$\(([^()]*)\)")
@@ -192,7 +196,7 @@ class _Reader:
                 raise self.fail(f"expected a mapping of attributes, got {type(body).__name__}")
             if kind == "arg":
                 self._arg(body)
-            else:
+            elif self._wanted(body):
                 nodes.append(self._node(body))
         self.where = ""
         unknown = sorted(set(self.given) - set(self.arguments))
@@ -258,8 +262,22 @@ class _Reader:
             pairs.append((name, self.substitute(entry[second], f"{key} {name}")))
         return pairs
 
-    def _node(self, body: dict) -> NodeSpec:
+    def _wanted(self, body: dict) -> bool:
+        """False when the node's ``if`` is false or its ``unless`` true."""
         self._keys(body, NODE_KEYS, ("pkg", "exec"))
+        wanted = True
+        for key, want in (("if", True), ("unless", False)):
+            if key not in body:
+                continue
+            value = body[key]
+            text = str(self.substitute(str(value).lower() if isinstance(value, bool)
+                                       else str(value), key)).strip().lower()
+            if text not in ("true", "false", "1", "0"):
+                raise self.fail(f"{key!r} must be true or false (1 or 0), got {text!r}")
+            wanted = wanted and (text in ("true", "1")) == want
+        return wanted
+
+    def _node(self, body: dict) -> NodeSpec:
         pkg, exe = self._text(body, "pkg"), self._text(body, "exec")
         namespace = self._text(body, "namespace")
         if namespace and not namespace.startswith("/"):

@@ -278,3 +278,24 @@ def test_a_launched_fleet_runs_a_graph_and_ctrl_c_leaves_nothing(tmp_path):
              lambda: f"every process of {ns} to end; left: {_processes_mentioning(ns)}")
     log = (tmp_path / "logs" / f"{ns[1:]}.executor.log").read_text()
     assert log.splitlines()[1].startswith(f"# ros2 run taig_ros executor --ros-args -r __ns:={ns}")
+
+
+def test_if_and_unless_leave_a_node_out_before_checking_it(tmp_path):
+    """``make gpsr VOICE=1``'s nodes come with ``if: $(var voice)``: left out, a node is not
+    checked at all (its executable may belong to an extra not installed)."""
+    path = _write(tmp_path, """
+        launch:
+        - arg: {name: voice, default: "false"}
+        - node: {pkg: taig_ros, exec: executor, name: always}
+        - node: {pkg: taig_ros, exec: not_installed_here, name: heard, if: $(var voice)}
+        - node: {pkg: taig_ros, exec: executor, name: typed, unless: $(var voice)}
+        """)
+    assert [spec.name for spec in load_launch(path).nodes] == ["always", "typed"]
+    with pytest.raises(LaunchError, match="not_installed_here"):
+        load_launch(path, {"voice": "true"})
+    bad = _write(tmp_path, """
+        launch:
+        - node: {pkg: taig_ros, exec: executor, if: maybe}
+        """)
+    with pytest.raises(LaunchError, match="'if' must be true or false"):
+        load_launch(bad)
