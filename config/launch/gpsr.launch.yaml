@@ -13,6 +13,10 @@
 # Then publish each command on /pepper/speech/text when the robot says "Please give me a task"
 # and run the parent graph: `{"type": "run_request", ..., "graph": "gpsr"}` on /executor/run
 # (sim_robots/tasks/gpsr/ros_episode.py plays that operator and scores each command).
+#
+# voice:=true (issue 22): the people speak instead (sim/voice/say), the room's microphone puts
+# their voices, the robot's own and room noise at snr_db (or clean:=true) on audio/in, and the
+# speech recogniser publishes what it heard on speech/text (needs flite and the voice extra).
 # No `name` on the primitive server and the executor: it would rename their second node too.
 launch:
 - arg: {name: arena, default: "$(find-pkg-share taig_ros)/config/gpsr/arena",
@@ -26,6 +30,11 @@ launch:
 - arg: {name: out_dir, default: out, description: "where sim/snapshot writes its pictures"}
 - arg: {name: graph_store, default: "python:sim_robots.tasks.gpsr.store:gpsr_store",
         description: "the executor's graphs: a directory or python:module:function"}
+- arg: {name: voice, default: "false",
+        description: "people speak and the robot hears them (room microphone, recogniser)"}
+- arg: {name: snr_db, default: "20.0", description: "with voice: room noise, SNR in dB"}
+- arg: {name: clean, default: "false", description: "with voice: no room noise at all"}
+- arg: {name: speaker, default: speech, description: "with voice: the robot's speaker topic"}
 
 - node:
     pkg: taig_ros
@@ -39,6 +48,7 @@ launch:
     - {name: scenario, value: $(var scenario)}
     - {name: time_scale, value: $(var time_scale)}
     - {name: snapshot_dir, value: $(var out_dir)}
+    - {name: voice, value: $(var voice)}
     env:
     - {name: TAIG_SUPERVISOR_READY, value: topic sim/house_truth}
     - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
@@ -76,3 +86,33 @@ launch:
     env:
     - {name: TAIG_SUPERVISOR_READY, value: topic /executor/status}
     - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
+- node:
+    pkg: taig_ros
+    exec: room_microphone
+    name: room_microphone
+    namespace: $(var namespace)
+    if: $(var voice)
+    param:
+    - {name: snr_db, value: $(var snr_db)}
+    - {name: clean, value: $(var clean)}
+    - {name: voice, value: operator}
+    - {name: robot_speech_topic, value: $(var speaker)}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: topic audio/in}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "90"}
+- node:
+    pkg: taig_ros
+    exec: speech_recognizer
+    name: speech_recognizer
+    namespace: $(var namespace)
+    if: $(var voice)
+    param:
+    - {name: grammars, value: "sim_robots.tasks.gpsr.language.speech_grammar:gpsr_grammars"}
+    - {name: grammar, value: gpsr}
+    - {name: arena, value: $(var arena)}
+    - {name: outputs, value: speech/text}
+    - {name: self_speech, value: $(var speaker)}
+    - {name: say, value: $(var speaker)}
+    env:
+    - {name: TAIG_SUPERVISOR_READY, value: log speech_recognizer ready}
+    - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "180"}

@@ -42,6 +42,8 @@ from sim_robots.world.room_audio import RoomMicrophone
 from sim_robots.world.ros_main import run
 from sim_robots.world.voices import (
     PEOPLE_VOICES,
+    SAID,
+    SAY,
     SynthesisError,
     person_voice,
     robot_speech,
@@ -49,16 +51,9 @@ from sim_robots.world.voices import (
 )
 from taig_interfaces_py import names
 from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
-from taig_interfaces_py.names import RELIABLE, STRING, Endpoint
+from taig_interfaces_py.names import RELIABLE
 from taig_ros.nodes.parameters import double_param, int_param, string_param
 
-SAY = Endpoint(
-    "sim/voice/say", "topic", STRING, RELIABLE, None,
-    "in: what a simulated person says (plain text, or JSON {text, voice}); the room's "
-    "microphone speaks it with flite into audio/in")
-SAID = Endpoint(
-    "sim/voice/said", "topic", STRING, RELIABLE, None,
-    "out: each utterance put into audio/in: JSON {text, voice, speaker, start, end} (stream s)")
 MAX_BEHIND_S = 1.0
 """A tick that finds the stream further behind wall time than this goes on from now, as if
 the stall had not happened (a stalled process neither floods the recogniser with a backlog nor

@@ -29,6 +29,17 @@ from pathlib import Path
 import numpy as np
 
 from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
+from taig_interfaces_py.names import RELIABLE, STRING, Endpoint
+
+SAY = Endpoint(
+    "sim/voice/say", "topic", STRING, RELIABLE, None,
+    "in: what a simulated person says (plain text, or JSON {text, voice}); the room's "
+    "microphone speaks it with flite into audio/in")
+SAID = Endpoint(
+    "sim/voice/said", "topic", STRING, RELIABLE, None,
+    "out: each utterance put into audio/in: JSON {text, voice, speaker, start, end} (stream s)")
+"""The room's topics (relative to the robot's namespace; :mod:`sim_robots.world.microphone`
+serves them): a simulated person speaks by publishing on :data:`SAY`."""
 
 FLITE_VOICES = ("slt", "rms", "awb", "kal16", "kal")
 """The voices Debian's flite package has built in."""

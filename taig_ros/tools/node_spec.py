@@ -33,6 +33,18 @@ def entry_points() -> dict[str, str]:
     return {ep.name: ep.value for ep in dist.entry_points if ep.group == "console_scripts"}
 
 
+def entry_or_module(executable: str, module: str) -> str | list[str]:
+    """``executable`` when it is an installed entry point, else the command running ``module``
+    (``python -m module``): a tree newer than its install (an entry point added since ``pip
+    install -e .``) still starts its new node, the same code under the same arguments."""
+    try:
+        if executable in entry_points():
+            return executable
+    except SupervisorError:
+        pass
+    return [sys.executable, "-m", module]
+
+
 def _format_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"

@@ -185,9 +185,18 @@ def _graph_of(frame: Frame, plan, store) -> str:
 
 
 class _WatchedRobot(HouseRobotWorld):
-    """The robot, counting its camera scans: a scan is progress, like a word or a step."""
+    """The robot, counting its camera scans: a scan is progress, like a word or a step. With
+    ``hear`` set (a voice episode, :class:`~sim_robots.tasks.gpsr.voice.VoiceChannel`), what
+    the operator or a person says reaches the robot as the recogniser heard it."""
 
     scans = 0
+    hear: Callable[[str, str, str], str] | None = None
+
+    def parse(self, text: str, frameset: str) -> Frame:
+        if self.hear is not None:
+            who = "operator" if self.place.lower() == DESIGNATED_START else "person"
+            text = self.hear(text, frameset, who)
+        return super().parse(text, frameset)
 
     def scan(self, *, token: CancelToken | None) -> Scan:
         self.scans += 1
@@ -252,13 +261,17 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
                  planner: Planner | None = None, stuck_after: float = 5.0,
                  renderer: str = "tiny", robot: str = "",
                  on_result: Callable[[CommandResult], None] | None = None,
-                 on_house: Callable[[HouseWorld, HouseRobotWorld], None] | None = None
+                 on_house: Callable[[HouseWorld, HouseRobotWorld], None] | None = None,
+                 hear: Callable[[str, str, str], str] | None = None
                  ) -> EpisodeResult:
     """Serve ``commands`` in order in one house (module doc). ``on_result`` is called with each
     command's result as soon as it is known (after its run); ``on_house`` with the house and the
     robot before the house is closed (to take pictures). ``robot`` names the robot that serves
     them ('' = the first registered robot that can play GPSR); its profile gives its body,
-    base, head camera, voice and buttons, and every robot runs the same graphs."""
+    base, head camera, voice and buttons, and every robot runs the same graphs. ``hear``
+    (``hear(text, frameset, who)`` -> the text heard; ``who`` ``operator`` or ``person``)
+    puts every human utterance through speech and the recogniser
+    (:meth:`~sim_robots.tasks.gpsr.voice.VoiceChannel.hear`)."""
     if stuck_after <= 0:
         raise ValueError(f"stuck_after must be positive, got {stuck_after}")
     parser = parser or FrameParser(arena)
@@ -268,6 +281,7 @@ def run_commands(arena: Arena, house_map: HouseMap, scenario: Scenario,
     runs: list[str] = []
     with HouseWorld(arena, house_map, scenario, renderer=renderer) as house:
         world = _WatchedRobot(house, parser, [], planner=planner, robot=robot)
+        world.hear = hear
 
         def truth() -> Truth:
             return take_truth(house, {q.name: q.location for q in world.people},

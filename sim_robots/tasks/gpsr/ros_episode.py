@@ -34,6 +34,13 @@ runner makes it (:func:`~sim_robots.tasks.gpsr.episode.served`), the referee
 (:func:`~sim_robots.tasks.gpsr.truth_wire.referee_truth`): the latest one when the robot starts
 to serve a command, and the one when it starts the next (or when the run ends).
 
+By voice (:attr:`RosSettings.voice`, ``taig-gpsr run --ros --voice``): the fleet gets the
+room's microphone and the speech recogniser (:func:`~sim_robots.tasks.gpsr.voice.voice_node_specs`),
+the house's people speak, and the operator says its commands and answers on ``sim/voice/say``
+(the ``operator`` voice) instead of ``speech/text``; it answers the recogniser's "Did you say
+...?" about its last words yes or no and says them again when asked
+(:func:`~sim_robots.tasks.gpsr.voice.confirmation_answer`).
+
 Design: the operator and the referee read the robot's topics and the house's truth topic, as
 people beside a real robot would; nothing reads the robot's memory. The nodes start through
 the project's one launcher (docs/decisions/supervisor.md).
@@ -69,7 +76,9 @@ from sim_robots.tasks.gpsr.referee import Truth, judge
 from sim_robots.tasks.gpsr.ros_world import yaw_of
 from sim_robots.tasks.gpsr.store import PARENT_GRAPH, gpsr_store
 from sim_robots.tasks.gpsr.truth_wire import referee_truth
+from sim_robots.tasks.gpsr.voice import DEFAULT_SNR_DB, confirmation_answer, voice_node_specs
 from sim_robots.world.config import config_dir
+from sim_robots.world.voices import SAY
 from taig_interfaces_py import Frame, HouseTruth, RunRequest, WireError, decode, names
 from taig_ros.runtime import choose_domain
 from taig_ros.tools.launch_file import load_launch
@@ -101,6 +110,10 @@ class RosSettings:
     domain_id: int | None = None
     run_timeout: float = 900.0
     ready_timeout: float = 120.0
+    voice: bool = False
+    """People speak and the robot hears them (module doc)."""
+    snr_db: float | None = DEFAULT_SNR_DB
+    """With ``voice``: the room noise's SNR in dB (None: a clean room)."""
 
 
 class RobotOverRos:
@@ -112,7 +125,7 @@ class RobotOverRos:
     """Scans turn the base, so they show in :attr:`trace`."""
 
     def __init__(self, probe: Any, ns: str, start: tuple[float, float],
-                 robot_topics: topics.RobotTopics | None = None) -> None:
+                 robot_topics: topics.RobotTopics | None = None, voice: bool = False) -> None:
         from nav_msgs.msg import Odometry
         from std_msgs.msg import String
 
@@ -151,8 +164,12 @@ class RobotOverRos:
             sub(ends.speech, self._on_speech), sub(names.SPEECH_FRAMESET, self._on_frameset),
             sub(ends.buttons_show, self._on_tablet), sub(ends.odom, self._on_odom, Odometry),
             sub(ends.house_truth, self._on_truth)]
-        self._text = probe.publisher(self._topic(ends.speech_text),
-                                     ends.speech_text.qos.to_profile())
+        self.voice = voice
+        """The operator speaks on ``sim/voice/say`` (module doc)."""
+        self._last_said: str | None = None
+        self._awaiting = False  # by voice: spoke since the robot's last ordinary words
+        self._text = probe.publisher(self._topic(SAY if voice else ends.speech_text),
+                                     (SAY if voice else ends.speech_text).qos.to_profile())
         self._touch = probe.publisher(self._topic(ends.buttons_press),
                                       ends.buttons_press.qos.to_profile())
         self._string = String
@@ -171,13 +188,21 @@ class RobotOverRos:
     # --- callbacks -----------------------------------------------------------------------------
     def _on_speech(self, msg: Any) -> None:
         text = msg.data
+        answer = confirmation_answer(text, self._last_said) if self.voice else None
         with self._lock:
             self.said.append(text)
             self._lock.notify_all()
+            mine = self._awaiting
+            if answer is None:
+                self._awaiting = False
             if text.startswith(NEXT[0]):
                 self._asked = True
             elif text.startswith(MARK):
                 self._given = None
+        if answer is not None:
+            if mine:  # the robot asks about what the operator said: answer, as they would
+                self._speak(answer, remember=False)
+            return
         if self.on_say is not None:
             self.on_say(text)
         self._give_command()
@@ -194,9 +219,21 @@ class RobotOverRos:
             self._speak(reply)
         self._give_command()
 
-    def _speak(self, text: str) -> None:
-        """Say ``text`` on ``speech/text`` after :data:`SPEAK_DELAY` (never in a callback)."""
-        timer = threading.Timer(SPEAK_DELAY, self._text.publish, (self._string(data=text),))
+    def _speak(self, text: str, remember: bool = True) -> None:
+        """Say ``text`` on ``speech/text`` (by voice: ``sim/voice/say``) after
+        :data:`SPEAK_DELAY` (never in a callback); ``remember``: what a confirmation asks
+        about."""
+        if self.voice:
+            import json
+
+            with self._lock:
+                if remember:
+                    self._last_said = text
+                self._awaiting = True
+            data = json.dumps({"text": text, "voice": "operator"})
+        else:
+            data = text
+        timer = threading.Timer(SPEAK_DELAY, self._text.publish, (self._string(data=data),))
         timer.daemon = True
         timer.start()
 
@@ -326,12 +363,20 @@ def gpsr_fleet(arena: Arena, house_map_path: Path, scenario: str | Path,
     domain = settings.domain_id if settings.domain_id is not None else choose_domain()
     ns = next(spec.namespace for spec in launch.nodes if spec.executable == "primitive_server")
     robot_topics = topics.robot_topics(topics.gpsr_robot(settings.robot).profile, ns)
+    specs = list(launch.nodes)
+    if settings.voice:  # the launch file's voice:=true, its nodes started by module if need be
+        for spec in specs:
+            if spec.executable == "gpsr_sim":
+                spec.parameters["voice"] = True
+        specs += voice_node_specs(ns, str(arena.directory),
+                                  speaker_topic=robot_topics.speech.name,
+                                  snr_db=settings.snr_db)
     start = load_house_map(arena, house_map_path).start_pose[:2]
     with Supervisor(settings.log_dir or settings.out_dir / "logs", domain_id=domain) as fleet:
         probe = Probe(domain)
         try:
-            robot = RobotOverRos(probe, ns, start, robot_topics)
-            fleet.start_all(launch.nodes)
+            robot = RobotOverRos(probe, ns, start, robot_topics, voice=settings.voice)
+            fleet.start_all(specs)
             _wait_ready(probe, robot, fleet, settings.ready_timeout)
             yield GpsrFleet(fleet, probe, robot)
         finally:

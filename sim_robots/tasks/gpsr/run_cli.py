@@ -5,6 +5,7 @@ result per command.
 
     taig-gpsr run [--arena DIR] [--map FILE] --scenario FILE|NAME --commands FILE
                   [--robot NAME] [--stuck-after S] [--ros [--time-scale X] [--out DIR]]
+                  [--voice [--snr DB|clean]]
 
 Each command (one per line of FILE; blank lines and ``#`` comments skipped) is served by the
 thesis's parent graph on the simulated robot in the PyBullet house (``--robot``: any registered
@@ -13,7 +14,13 @@ and buttons; every robot runs the same graph files, whose SHA-256 go to stderr f
 line is printed as soon as its run ends. In process by default
 (:func:`~sim_robots.tasks.gpsr.episode.run_commands`); with ``--ros``, over the ROS topics of
 the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor, logs in
-``--out``/logs (:func:`~sim_robots.tasks.gpsr.ros_episode.run_commands_ros`)::
+``--out``/logs (:func:`~sim_robots.tasks.gpsr.ros_episode.run_commands_ros`). With ``--voice``
+every human utterance (the operator's commands and answers, the house's people's answers) is
+spoken by a simulated person's voice over room noise at ``--snr`` dB and recognised
+(:mod:`sim_robots.tasks.gpsr.voice`): in process through the recogniser directly, over ROS
+through the room's microphone and the ``speech_recognizer`` node; what was heard goes to
+stderr (``heard <who>: <text> (confidence C) for <said>``). Needs flite and the ``voice``
+extra::
 
     {"command": ..., "frame": {...}, "subtask_graph": ..., "outcome": ..., "score": {...},
      "said": [...]}
@@ -44,6 +51,7 @@ from sim_robots.tasks.gpsr.house_map import MapError, load_house_map
 from sim_robots.tasks.gpsr.language.arena import ArenaError, default_arena_dir, load_arena
 from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir
 from sim_robots.tasks.gpsr.topics import gpsr_robot, gpsr_robots
+from sim_robots.tasks.gpsr.voice import DEFAULT_SNR_DB, HeardLine, VoiceChannel
 
 EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -77,7 +85,24 @@ def _parser() -> argparse.ArgumentParser:
                     help="with --ros: sim seconds per wall second (default 1)")
     ap.add_argument("--out", default="out", metavar="DIR",
                     help="with --ros: where the nodes' logs (DIR/logs) go (default out)")
+    ap.add_argument("--voice", action="store_true",
+                    help="every human utterance spoken (flite) and recognised (pocketsphinx) "
+                    "instead of typed")
+    ap.add_argument("--snr", default=str(DEFAULT_SNR_DB), metavar="DB",
+                    help=f"with --voice: the room noise's SNR in dB, or 'clean' (default "
+                    f"{DEFAULT_SNR_DB:g})")
     return ap
+
+
+def snr_value(text: str) -> float | None:
+    """``--snr``'s value: None for ``clean``, else the dB (ValueError when neither)."""
+    return None if text.strip().lower() == "clean" else float(text)
+
+
+def print_heard(line: HeardLine) -> None:
+    """One line on stderr per utterance of an in-process voice episode."""
+    print(f"heard {line.who}: {line.heard.text!r} (confidence {line.heard.confidence:.2f}, "
+          f"{line.heard.grammar}) for {line.said!r}", file=sys.stderr, flush=True)
 
 
 def _print(result: CommandResult) -> None:
@@ -98,6 +123,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"taig-gpsr run: {flag} must be positive", file=sys.stderr)
             return EXIT_BAD_INPUT
     try:
+        snr = snr_value(args.snr)
+    except ValueError:
+        print(f"taig-gpsr run: --snr must be a number of dB or 'clean', got {args.snr!r}",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
         arena = load_arena(args.arena)
         house_map = load_house_map(arena, args.map)
         scenario = load_scenario(arena, args.scenario)
@@ -108,6 +139,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"taig-gpsr run: bad {kind}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     where = "over ROS" if args.ros else "in process (--ros: over the house's ROS topics)"
+    if args.voice:
+        where += f", by voice ({'clean' if snr is None else f'{snr:g} dB SNR'})"
     robot = gpsr_robot(args.robot).profile
     print(f"taig-gpsr run: {where}; the {robot.title} robot ({robot.base.kind} base); "
           f"{len(commands)} command(s) in {scenario.path.name}", file=sys.stderr)
@@ -119,7 +152,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             from taig_ros.tools.supervisor import SupervisorError  # deferred: ROS only with --ros
 
             settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out),
-                                   robot=args.robot)
+                                   robot=args.robot, voice=args.voice, snr_db=snr)
             try:
                 episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
                                            stuck_after=args.stuck_after, settings=settings,
@@ -128,9 +161,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"taig-gpsr run: the ROS fleet failed: {exc}", file=sys.stderr)
                 return EXIT_UNFINISHED
         else:
+            channel = VoiceChannel(str(arena.directory), snr, on_line=print_heard) \
+                if args.voice else None
             episode = run_commands(arena, house_map, scenario, commands,
                                    stuck_after=args.stuck_after, on_result=_print,
-                                   robot=args.robot)
+                                   robot=args.robot,
+                                   hear=channel.hear if channel is not None else None)
     except KeyboardInterrupt:
         print("taig-gpsr run: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

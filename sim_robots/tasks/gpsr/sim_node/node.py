@@ -69,8 +69,10 @@ default 1.0), ``odom_rate`` (physics ticks and odometry per sim second, 20), ``c
 (camera and detector frames per sim second, 5), ``snapshot_dir`` (out), ``renderer``
 (tiny|egl|auto; default tiny: for the detector's 160x120 frames PyBullet's TinyRenderer took
 about 7 ms a frame where EGL on a software GL took 34), ``hearing_distance`` (m, 3.0) and
-``answer_delay`` (sim s, 0.3) of the people, and ``publish_clock`` (true: the sim time on
-``/clock``, for nodes run with ``use_sim_time:=true``).
+``answer_delay`` (sim s, 0.3) of the people, ``publish_clock`` (true: the sim time on
+``/clock``, for nodes run with ``use_sim_time:=true``) and ``voice`` (false; true: the people
+speak on ``sim/voice/say`` for the room's microphone instead of typing on ``speech/text``,
+:mod:`.people`).
 A parameter or file that does not fit ends start-up with a clear error (exit status 2).
 
 Time: the physics thread advances the sim clock one tick of ``1/odom_rate`` s at a time and

@@ -14,7 +14,7 @@ from sim_robots.tasks.gpsr.scenario import scenarios_dir
 DEFAULTS: dict[str, Any] = {
     "arena": "", "map": "", "scenario": "", "robot": "", "time_scale": 1.0,
     "odom_rate": 20.0, "camera_rate": 5.0, "snapshot_dir": "out", "renderer": "tiny",
-    "hearing_distance": 3.0, "answer_delay": 0.3, "publish_clock": True}
+    "hearing_distance": 3.0, "answer_delay": 0.3, "publish_clock": True, "voice": False}
 """Every parameter's name and default (their meaning: :mod:`.node`)."""
 
 
@@ -38,6 +38,9 @@ class HouseParameters:
     hearing_distance: float
     answer_delay: float
     publish_clock: bool = True
+    voice: bool = False
+    """The people speak (on ``sim/voice/say``, through the room's microphone) instead of
+    publishing their words on ``speech/text`` (issue 22)."""
 
     def __post_init__(self) -> None:
         if not self.scenario.strip():

@@ -37,10 +37,18 @@ the robot asks for the next command there (frameset ``gpsr``).
 
 The frameset says what kind of answer is asked for, as in the fake world: the robot's sentence
 is not read for it (that would copy the graphs' wording).
+
+By voice (parameter ``voice``, issue 22): the people say their answers on ``sim/voice/say`` in
+the ``person`` voice, the room's microphone speaks them into the robot's ``audio/in``, and the
+recogniser's text comes back on ``speech/text`` (compared with ours without case and
+punctuation). The recogniser's "Did you say ...?" about what one of ours said last is answered
+yes or no, "Please say it again" with the answer again
+(:func:`~sim_robots.tasks.gpsr.voice.confirmation_answer`); neither counts as the robot's words.
 """
 from __future__ import annotations
 
 import collections
+import json
 import threading
 import time
 from typing import Any
@@ -58,6 +66,8 @@ from sim_robots.tasks.gpsr.sim_node.followers import Followers
 from sim_robots.tasks.gpsr.sim_node.handovers import Handovers
 from sim_robots.tasks.gpsr.sim_node.state import HouseState
 from sim_robots.tasks.gpsr.sim_node.wiring import publisher, subscription
+from sim_robots.tasks.gpsr.voice import confirmation_answer
+from sim_robots.world.voices import SAY
 from taig_interfaces_py import names
 from taig_ros.runtime import SpinThread
 
@@ -94,6 +104,8 @@ class PeopleNode:
         self._due: list[tuple[float, float, str, str]] = []  # (sim t, wall t, person, text)
         self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
         self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
+        self.voice = bool(getattr(state.params, "voice", False))
+        self._last_ours: str | None = None  # by voice: our last answer, until the robot goes on
         self.node: Any = None
         self._spin: Any = None
 
@@ -109,6 +121,7 @@ class PeopleNode:
                                     context=host.context)
         ours = self.state.topics
         self.text_pub = publisher(node, ours.speech_text)
+        self.say_pub = publisher(node, SAY) if self.voice else None
         subscription(node, ours.speech, self._on_speech)
         subscription(node, ours.speech_text, self._on_heard)
         subscription(node, names.SPEECH_FRAMESET, self._on_frameset)
@@ -119,6 +132,8 @@ class PeopleNode:
     def _on_speech(self, msg: Any) -> None:
         text = msg.data.strip()
         if not text:
+            return
+        if self.voice and self._confirm(text):
             return
         released = self.handovers.release_followers(RELEASE_AFTER)
         with self._lock:
@@ -139,12 +154,33 @@ class PeopleNode:
             self.following.operator_back()  # the operator gives the next command from the start
         self._consider()
 
+    def _confirm(self, text: str) -> bool:
+        """By voice: answer the recogniser's question about our last answer; True when
+        ``text`` was such a question (or a request to say it again), ours or not."""
+        with self._lock:
+            last = self._last_ours
+        answer = confirmation_answer(text, last if last is not None else "")
+        if answer is None:
+            with self._lock:
+                self._last_ours = None  # the robot went on: the next question is not ours
+            return False
+        if last is not None:
+            with self._lock:
+                self._due.append((self.state.sim_time, time.monotonic() + MIN_WALL_DELAY_S,
+                                  "(confirming)", answer))
+        return True
+
+    @staticmethod
+    def _plain(text: str) -> str:
+        return normalise(text).strip(" .!?,")
+
     def _on_heard(self, msg: Any) -> None:
         """What the robot hears that is not our people's: the operator's words. A yes at the
         start, to a yes/no question, is the operator agreeing to help."""
         text = msg.data.strip()
         with self._lock:
-            if self._ours and self._ours[0] == text:
+            if self._ours and (self._ours[0] == text or (
+                    self.voice and self._plain(self._ours[0]) == self._plain(text))):
                 self._ours.popleft()
                 return
             frameset = self._frameset
@@ -204,7 +240,12 @@ class PeopleNode:
             with self._lock:
                 self._ours.append(reply)
                 self.answered.append((name, reply))
-            self.text_pub.publish(self._string(data=reply))
+                self._last_ours = reply
+            if self.say_pub is not None:
+                self.say_pub.publish(self._string(data=json.dumps(
+                    {"text": reply, "voice": "person"})))
+            else:
+                self.text_pub.publish(self._string(data=reply))
             self.node.get_logger().info(f"{name} answers: {reply}")
 
     def shutdown(self) -> None:
