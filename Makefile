@@ -11,6 +11,9 @@ STAMP  := $(VENV)/.installed
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 # Flags for the demo scripts, given on make's command line (an ARGS in the environment is ignored).
 ARGS   :=
+# VOICE=1: teach and gpsr with every human utterance spoken and recognised (docs/gpsr.md "Voice").
+VOICE  :=
+VOICE_ARGS := $(if $(filter 1 yes true,$(VOICE)),--voice)
 
 .PHONY: demo teach gpsr core-demo test lint bench venv system-deps clean
 
@@ -21,7 +24,7 @@ $(STAMP): setup.py setup.cfg package.xml Makefile
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip setuptools wheel
 	$(BIN)/python -m pip install --quiet numpy
-	$(BIN)/python -m pip install --quiet -e ".[ros,sim,learn,dev,inspector]"
+	$(BIN)/python -m pip install --quiet -e ".[ros,sim,learn,dev,inspector,voice]"
 	@touch $(STAMP)
 
 # Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice, flite the
@@ -40,12 +43,12 @@ demo: $(STAMP)
 
 # Teaching the Pepper-like robot by dialogue over ROS (thesis §5.2).
 teach: $(STAMP)
-	$(BIN)/python examples/teach_pepper_demo.py --out out $(ARGS)
+	$(BIN)/python examples/teach_pepper_demo.py --out out $(VOICE_ARGS) $(ARGS)
 
 # GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case, on
 # every robot that can play it (Pepper-like, then TIAGo-like) with the same graph files.
 gpsr: $(STAMP)
-	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(ARGS)
+	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(VOICE_ARGS) $(ARGS)
 
 # The core demo without ROS: Appendix B QuickStart and the Figure 5.4 dialogue in-process.
 core-demo: $(STAMP)

@@ -45,6 +45,8 @@ setup(
     install_requires=["PyYAML>=6", "numpy>=1.24"],
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
+        # voice in (issue 22): the recogniser's engine, and the benchmark's word error rate
+        "voice": ["pocketsphinx==5.1.1", "webrtcvad-wheels>=2.0.14", "soxr>=0.3", "jiwer>=3.0"],
         "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5", "zstandard", "lz4"],
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
                 "networkx>=3.0"],

@@ -23,7 +23,9 @@ operator speaking on ``speech/text`` and pressing the robot's Stop Subtask butto
 tablet, TIAGo's button panel), the referee reading
 ``sim/house_truth``, the pictures from the simulator's ``sim/snapshot``; the house runs
 ``--time-scale`` times faster than real time. ``--in-process`` runs the same episode in one
-process with no ROS. Exit status 0 only when, on every robot, all four commands finished
+process with no ROS. ``--voice`` (``make gpsr VOICE=1``): every human utterance is spoken
+(flite: the operator ``slt``, the house's people ``rms``) over room noise at ``--snr`` dB and
+recognised (pocketsphinx, :mod:`sim_robots.tasks.gpsr.voice`); the default stays typed text. Exit status 0 only when, on every robot, all four commands finished
 (done, stopped or explained) and the stuck case was stopped, and the graph files were the
 same for every robot; 1 otherwise.
 """
@@ -80,9 +82,15 @@ def _in_process(args, robot, out, arena, house_map, scenario, commands, on_resul
     from sim_robots.tasks.gpsr.pictures import save_pictures
 
     pictures: list[Path] = []
+    hear = None
+    if args.voice:
+        from sim_robots.tasks.gpsr.run_cli import print_heard
+        from sim_robots.tasks.gpsr.voice import VoiceChannel
+
+        hear = VoiceChannel(str(arena.directory), args.snr, on_line=print_heard).hear
     episode = run_commands(
         arena, house_map, scenario, commands, parser=FrameParser(arena),
-        stuck_after=args.stuck_after, on_result=on_result, robot=robot,
+        stuck_after=args.stuck_after, on_result=on_result, robot=robot, hear=hear,
         on_house=lambda house, world: pictures.extend(
             save_pictures(world.detector, world.trace, world.robot.pose, out)))
     return episode, pictures
@@ -105,9 +113,13 @@ def _over_ros(args, robot, out, arena, house_map, scenario, commands, on_result
             return
         pictures.extend(Path(p) for p in answer.message.split())
 
-    settings = RosSettings(time_scale=args.time_scale, out_dir=out.resolve(), robot=robot)
+    from sim_robots.tasks.gpsr.voice import VOICE_LATENCY_S
+
+    settings = RosSettings(time_scale=args.time_scale, out_dir=out.resolve(), robot=robot,
+                           voice=args.voice, snr_db=args.snr)
+    patience = args.stuck_after + (VOICE_LATENCY_S if args.voice else 0.0)
     episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
-                               stuck_after=args.stuck_after, settings=settings,
+                               stuck_after=patience, settings=settings,
                                on_result=on_result, on_fleet=snapshot)
     return episode, pictures
 
@@ -133,7 +145,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--all-robots", action="store_true",
                     help="play every robot that can play GPSR, in turn: "
                          f"{', '.join(gpsr_robots())}")
+    ap.add_argument("--voice", action="store_true",
+                    help="people speak and the robot hears them (flite, pocketsphinx)")
+    ap.add_argument("--snr", default="20", help="with --voice: room noise SNR in dB, or clean")
     args = ap.parse_args(argv)
+    args.snr = None if args.snr.strip().lower() == "clean" else float(args.snr)
     robots = list(gpsr_robots()) if args.all_robots else args.robot or list(gpsr_robots()[:1])
     if args.stuck_after <= 0 or args.time_scale <= 0:
         ap.error("--stuck-after and --time-scale must be positive")
@@ -158,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     store = gpsr_store()
     how = "in process, no ROS" if args.in_process else \
         f"over ROS (config/launch/gpsr.launch.yaml, time scale {args.time_scale:g})"
+    if args.voice:
+        how += ", by voice (" + ("clean" if args.snr is None else f"{args.snr:g} dB SNR") + ")"
     run = _in_process if args.in_process else _over_ros
     finished, digests = {}, {}
     for robot in robots:

@@ -8,7 +8,14 @@ executor (all in ``/pepper``). Then publishes the Figure 5.4 dialogue line by li
 learns ``spin_search`` and ``find_me_and_remind_me_of_a_meeting`` (Figure 5.3) and, told to run
 the latter, turns until the person is in view and says when the meeting is.
 
-    .venv/bin/python examples/teach_pepper_demo.py [--out out]
+    .venv/bin/python examples/teach_pepper_demo.py [--out out] [--voice [--snr DB|clean]]
+
+``--voice`` (``make teach VOICE=1``): the teaching partner speaks each line (flite's ``awb``
+voice, over room noise at ``--snr`` dB) into the robot's microphone (``room_microphone``), and
+the robot's ``speech_recognizer`` (the dialogue grammar of the library's primitives, the
+Builder Phrases and the taught graphs' names) puts what it heard on ``dialogue/utterance``;
+the partner answers its "Did you say ...?" as a person would. The readiness probe before the
+dialogue ("what can you do", until the manager knows the library) stays typed.
 
 Exits 0 when the final run completed with the person in view and the meeting announced.
 """
@@ -67,6 +74,10 @@ def main(argv: list[str] | None = None) -> int:
                         help="port of the inspector page (0: any free port)")
     parser.add_argument("--keep-inspector", action="store_true",
                         help="keep the inspector (and the nodes) up after the dialogue")
+    parser.add_argument("--voice", action="store_true",
+                        help="the partner speaks each line and the robot hears it")
+    parser.add_argument("--snr", default="20",
+                        help="with --voice: room noise SNR in dB, or clean (default 20)")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     from taig_ros.runtime import choose_domain, configure_environment
@@ -80,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from taig_ros.runtime import SpinThread, configure_environment
     from taig_ros.tools.inspector.demo import inspector_spec, inspector_url, keep_up
+    from taig_ros.tools.node_spec import entry_or_module
     from taig_ros.tools.supervisor import NodeSpec, Supervisor, SupervisorError
     from taig_ros.transport.endpoints import wait_for_reader
 
@@ -108,6 +120,22 @@ def main(argv: list[str] | None = None) -> int:
                  ready_log="executor ready", ready_timeout=60),
         inspector_spec(ns, graph_dir, out, args.inspector_port, name="teach_inspector"),
     ]
+    if args.voice:
+        clean = args.snr.strip().lower() == "clean"
+        mic = {"voice": "partner", "seed": 5, "robot_speech_topic": "speech"}
+        mic.update({"clean": True} if clean else {"snr_db": float(args.snr)})
+        specs += [
+            NodeSpec("teach_microphone", entry_or_module("room_microphone",
+                                                         "sim_robots.world.microphone"),
+                     ns, mic, ready_topic="audio/in", ready_timeout=60),
+            NodeSpec("teach_ears", entry_or_module("speech_recognizer",
+                                                   "taig_ros.nodes.speech_recognizer"),
+                     ns, {"grammars": "taig_ros.voice.dialogue:dialogue_grammars",
+                          "grammar": "dialogue", "library": ns, "graph_dir": str(graph_dir),
+                          "outputs": "dialogue/utterance", "self_speech": "speech",
+                          "say": "speech"},
+                     ready_log="speech_recognizer ready", ready_timeout=180),
+        ]
     print(f"equivalent commands on a ROS 2 Jazzy install (ROS_DOMAIN_ID={domain}):")
     for spec in specs:
         print("  " + spec.ros2_run_line())
@@ -128,7 +156,23 @@ def main(argv: list[str] | None = None) -> int:
             speech: list[str] = []
             reply_sub = node.create_subscription(String, f"{ns}/dialogue/reply",
                                                  lambda m: replies.put(m.data), 50)
-            node.create_subscription(String, f"{ns}/speech", lambda m: speech.append(m.data), 50)
+            voice_say = node.create_publisher(String, f"{ns}/sim/voice/say", 10) \
+                if args.voice else None
+            last_line: list[str] = []
+
+            def on_speech(msg) -> None:
+                speech.append(msg.data)
+                if voice_say is None or not last_line:
+                    return
+                from sim_robots.tasks.gpsr.voice import confirmation_answer
+
+                answer = confirmation_answer(msg.data, last_line[-1])
+                if answer is not None:  # the robot asks what it heard: answer as a person
+                    print(f"   (Pepper asks: {msg.data}; H answers: {answer})", flush=True)
+                    voice_say.publish(String(data=json.dumps({"text": answer,
+                                                              "voice": "partner"})))
+
+            node.create_subscription(String, f"{ns}/speech", on_speech, 50)
             latched = QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL)
             sim_status: list[dict] = []
             node.create_subscription(String, f"{ns}/sim/status",
@@ -137,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
             spin = SpinThread([node])
             try:
                 wait_for_reader(say, time.time() + 20)
+                if voice_say is not None:
+                    wait_for_reader(voice_say, time.time() + 20)
                 # Both directions must be matched: a reply sent before our reader is known to
                 # the manager's writer is lost (volatile topic).
                 started = time.monotonic()
@@ -166,7 +212,12 @@ def main(argv: list[str] | None = None) -> int:
                 for line in DIALOGUE:
                     print(f"H: {line}", flush=True)
                     spoken_before = len(speech)
-                    say.publish(String(data=line))
+                    if voice_say is not None:
+                        last_line.append(line)
+                        voice_say.publish(String(data=json.dumps({"text": line,
+                                                                  "voice": "partner"})))
+                    else:
+                        say.publish(String(data=line))
                     answers = [replies.get(timeout=args.reply_timeout)]
                     if line.lower().startswith("run") and "learn" not in answers[0].lower() \
                             and answers[0].lower().startswith("running"):
@@ -182,7 +233,8 @@ def main(argv: list[str] | None = None) -> int:
                     supervisor.check()
                 pose = sim_status[-1]["base_pose"] if sim_status else None
                 print(f"\nrobot base pose after the run: {pose}")
-                announced = any("meeting" in s.lower() for s in final_speech)
+                announced = any("meeting" in s.lower() for s in final_speech
+                                if not s.lower().startswith("did you say"))
                 completed = "completed" in final.lower() or "finished" in final.lower()
                 ok = announced and completed
                 print(f"meeting announced: {announced}; last run reply: {final!r}")

@@ -18,9 +18,10 @@ the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor,
 every human utterance (the operator's commands and answers, the house's people's answers) is
 spoken by a simulated person's voice over room noise at ``--snr`` dB and recognised
 (:mod:`sim_robots.tasks.gpsr.voice`): in process through the recogniser directly, over ROS
-through the room's microphone and the ``speech_recognizer`` node; what was heard goes to
-stderr (``heard <who>: <text> (confidence C) for <said>``). Needs flite and the ``voice``
-extra::
+through the room's microphone and the ``speech_recognizer`` node (the operator then waits
+:data:`~sim_robots.tasks.gpsr.voice.VOICE_LATENCY_S` longer before Stop Subtask); in process,
+what was heard goes to stderr (``heard <who>: <text> (confidence C, grammar) for <said>``).
+Needs flite and the ``voice`` extra::
 
     {"command": ..., "frame": {...}, "subtask_graph": ..., "outcome": ..., "score": {...},
      "said": [...]}
@@ -51,7 +52,12 @@ from sim_robots.tasks.gpsr.house_map import MapError, load_house_map
 from sim_robots.tasks.gpsr.language.arena import ArenaError, default_arena_dir, load_arena
 from sim_robots.tasks.gpsr.scenario import ScenarioError, load_scenario, scenarios_dir
 from sim_robots.tasks.gpsr.topics import gpsr_robot, gpsr_robots
-from sim_robots.tasks.gpsr.voice import DEFAULT_SNR_DB, HeardLine, VoiceChannel
+from sim_robots.tasks.gpsr.voice import (
+    DEFAULT_SNR_DB,
+    VOICE_LATENCY_S,
+    HeardLine,
+    VoiceChannel,
+)
 
 EXIT_OK, EXIT_UNFINISHED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -153,9 +159,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             settings = RosSettings(time_scale=args.time_scale, out_dir=Path(args.out),
                                    robot=args.robot, voice=args.voice, snr_db=snr)
+            # by voice, an answer comes seconds later than typed: the operator waits longer
+            patience = args.stuck_after + (VOICE_LATENCY_S if args.voice else 0.0)
             try:
                 episode = run_commands_ros(arena, house_map.path, scenario.path, commands,
-                                           stuck_after=args.stuck_after, settings=settings,
+                                           stuck_after=patience, settings=settings,
                                            on_result=_print)
             except (SupervisorError, TimeoutError) as exc:
                 print(f"taig-gpsr run: the ROS fleet failed: {exc}", file=sys.stderr)

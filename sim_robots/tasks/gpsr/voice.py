@@ -42,6 +42,10 @@ REPEAT_PREFIX = "please say it again"
 """What the node says when the answer to its question was no (or none came)."""
 DEFAULT_SNR_DB = 20.0
 """The room's noise level when none is asked for: a quiet room."""
+VOICE_LATENCY_S = 10.0
+"""Wall seconds a spoken exchange over ROS adds to the operator's patience (``stuck_after``):
+a command takes seconds to say in real time, the recogniser waits for half a second of silence
+and decodes, a doubtful result is confirmed first; typed text took none of that."""
 
 
 def _plain(text: str) -> str:
