@@ -81,6 +81,11 @@ def test_a_run_file_holds_each_utterance_with_its_audio(tmp_path, ros_context):
         assert found[1].heard.utterance_id == "u2" and found[1].audio == b""
         wavs = write_wavs(path, tmp_path / "wav")
         assert [w.name for w in wavs] == ["001_u1.wav"]
+        # the replayed page shows the heard lines too
+        from taig_ros.tools.inspector.replay_server import read_items
+
+        _times, items, _ns = read_items(path)
+        assert [i.payload.text for i in items if i.kind == "heard"] == ["yes", ""]
     finally:
         recorder.close()
         node.destroy_node()

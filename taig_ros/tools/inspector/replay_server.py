@@ -28,7 +28,7 @@ _KINDS = (
     (names.EXECUTOR_STATUS, "status"), (names.EXECUTOR_EVENTS, "event"),
     (names.EXECUTOR_RUN_ANSWER, "answer"), (names.DIALOGUE_UTTERANCE, "utterance"),
     (names.DIALOGUE_REPLY, "reply"), (names.DIALOGUE_TEACHING, "teaching"),
-    (names.MEMORY_SNAPSHOT, "memory"),
+    (names.MEMORY_SNAPSHOT, "memory"), (names.SPEECH_HEARD, "heard"),
 )
 
 
