@@ -52,7 +52,6 @@ from sim_robots.world.voices import (
 from taig_interfaces_py import names
 from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
 from taig_interfaces_py.names import RELIABLE
-from taig_ros.nodes.parameters import double_param, int_param, string_param
 
 MAX_BEHIND_S = 1.0
 """A tick that finds the stream further behind wall time than this goes on from now, as if
@@ -83,23 +82,24 @@ class RoomMicrophoneNode:
         from std_msgs.msg import String, UInt8MultiArray
 
         self.node = node
-        declare = node.declare_parameter
-        snr = declare("snr_db", 20.0, double_param("room noise: SNR in dB of speech over "
-                                                   "noise", -20.0, 100.0)).value
-        clean = declare("clean", False, ParameterDescriptor(
-            description="no room noise at all")).value
-        seed = declare("seed", 0, int_param("seed of the room noise", 0, 2**31 - 1)).value
-        chunk_ms = declare("chunk_ms", 50, int_param("milliseconds per audio/in message",
-                                                     5, 1000)).value
-        self.voice = declare("voice", "operator", string_param(
-            f"voice of plain-text sim/voice/say ({', '.join(PEOPLE_VOICES)} or a flite "
-            "voice)")).value
-        self.robot_voice = declare("robot_voice", "en", string_param(
-            "espeak-ng voice of the robot's own speech")).value
-        speech_topic = declare("robot_speech_topic", "speech", string_param(
-            "the robot's speaker topic (what it says)")).value
-        hear_self = declare("hear_self", True, ParameterDescriptor(
-            description="the robot's own speech reaches its microphone")).value
+
+        def declare(name: str, default: Any, description: str) -> Any:
+            return node.declare_parameter(name, default, ParameterDescriptor(
+                description=description)).value
+
+        snr = float(declare("snr_db", 20.0, "room noise: SNR in dB of speech over noise"))
+        clean = declare("clean", False, "no room noise at all")
+        seed = declare("seed", 0, "seed of the room noise")
+        chunk_ms = declare("chunk_ms", 50, "milliseconds per audio/in message (5-1000)")
+        self.voice = declare("voice", "operator", f"voice of plain-text sim/voice/say "
+                             f"({', '.join(PEOPLE_VOICES)} or a flite voice)")
+        self.robot_voice = declare("robot_voice", "en", "espeak-ng voice of the robot's speech")
+        speech_topic = declare("robot_speech_topic", "speech",
+                               "the robot's speaker topic (what it says)")
+        hear_self = declare("hear_self", True, "the robot's own speech reaches its microphone")
+        if not 5 <= int(chunk_ms) <= 1000 or int(seed) < 0:
+            raise ValueError(f"chunk_ms must be in [5, 1000] and seed >= 0, got {chunk_ms}, "
+                             f"{seed}")
         person_voice(self.voice)  # a bad voice name fails at start-up, with the reason
         self.mic = RoomMicrophone(None if clean else float(snr), seed=int(seed))
         self.chunk = max(1, AUDIO_SAMPLE_RATE * int(chunk_ms) // 1000)
