@@ -26,6 +26,9 @@ And the recogniser's real-time factor (decode CPU seconds / audio seconds) on th
 Aims (not test thresholds): frame accuracy >= 90 % clean and >= 80 % at 10 dB; teaching >= 95 %;
 real-time factor <= 0.3.
 
+The groups are interleaved, and ``--max-minutes`` (default 14) stops a run that would take
+longer: the table's ``n`` and its last line say how many utterances were measured.
+
 Run:  .venv/bin/python benchmarks/asr_bench.py                       # the full run
       .venv/bin/python benchmarks/asr_bench.py --commands 20 --teaching 10 --answers 5 \\
           --voices slt,rms --snr clean                                # a quick one
@@ -181,20 +184,23 @@ def teaching_utterances(n: int, rng: random.Random) -> list[str]:
 
 
 def workloads(args: argparse.Namespace, parser: FrameParser) -> list[Utterance]:
+    """Every utterance, the groups interleaved (round robin), so that a run cut short by
+    ``--max-minutes`` has measured every group on a share of its utterances."""
     generator = CommandGenerator(parser.grammar, seed=args.seed)
     half = args.commands // 2
-    items = [Utterance(c.text, "gpsr", "gpsr")
-             for c in generator.generate_many(args.commands - half, "gpsr")]
-    items += [Utterance(c.text, "robocup", "robocup")
-              for c in generator.generate_many(half, "robocup")]
+    groups = [[Utterance(c.text, "gpsr", "gpsr")
+               for c in generator.generate_many(args.commands - half, "gpsr")],
+              [Utterance(c.text, "robocup", "robocup")
+               for c in generator.generate_many(half, "robocup")]]
     for frameset in ("yesno", "names", "questions"):
-        items += [Utterance(c.text, frameset, frameset)
-                  for c in generator.generate_many(args.answers, frameset)]
+        groups.append([Utterance(c.text, frameset, frameset)
+                       for c in generator.generate_many(args.answers, frameset)])
     if not args.no_teaching:
-        items += [Utterance(line, "dialogue", "fig5.4") for line in DIALOGUE]
-        items += [Utterance(text, "dialogue", "teaching")
-                  for text in teaching_utterances(args.teaching, random.Random(args.seed))]
-    return items
+        groups.append([Utterance(line, "dialogue", "fig5.4") for line in DIALOGUE])
+        groups.append([Utterance(text, "dialogue", "teaching") for text in
+                       teaching_utterances(args.teaching, random.Random(args.seed))])
+    longest = max((len(g) for g in groups), default=0)
+    return [g[i] for i in range(longest) for g in groups if i < len(g)]
 
 
 # --- the recogniser --------------------------------------------------------------------------
@@ -263,7 +269,14 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     decode_cpu = audio_s = 0.0
     misses: list[dict[str, Any]] = []
     meaning: dict[tuple[str, str], Any] = {}
+    budget = time.perf_counter() + 60 * args.max_minutes if args.max_minutes else None
+    done = 0
     for index, item in enumerate(items):
+        if budget is not None and time.perf_counter() > budget:
+            print(f"  --max-minutes reached after {index} of {len(items)} utterances",
+                  file=sys.stderr, flush=True)
+            break
+        done = index + 1
         speakers = voices if args.every_voice else [voices[index % len(voices)]]
         for voice, level in ((v, x) for v in speakers for x in levels):
             speech = voice.speak(item.text)
@@ -296,7 +309,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     rows = {f"{group} | {label}": tally.row() for (group, label), tally in tallies.items()}
     return {"rows": rows, "rtf": decode_cpu / audio_s if audio_s else 0.0,
             "audio_s": audio_s, "decode_cpu_s": decode_cpu, "grammar_build_s": build,
-            "utterances": len(items), "voices": [v.label for v in voices],
+            "utterances": done, "planned": len(items), "voices": [v.label for v in voices],
             "levels": ["clean" if x is None else f"{x:g} dB" for x in levels],
             "misses": misses, "wall_s": time.perf_counter() - started}
 
@@ -321,7 +334,8 @@ def table(result: dict[str, Any]) -> str:
     lines.append("")
     lines.append(f"real-time factor {result['rtf']:.3f} (decode CPU {result['decode_cpu_s']:.1f} s "
                  f"for {result['audio_s']:.1f} s of audio); grammars built in "
-                 f"{result['grammar_build_s']:.1f} s; {result['utterances']} utterances x "
+                 f"{result['grammar_build_s']:.1f} s; {result['utterances']} of "
+                 f"{result['planned']} utterances x "
                  f"{len(result['levels'])} noise levels; voices {', '.join(result['voices'])}; "
                  f"wall {result['wall_s']:.0f} s")
     return "\n".join(lines)
@@ -346,6 +360,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--show-misses", type=int, default=12, help="frame misses to print")
     ap.add_argument("--json", default=None, metavar="FILE", help="write the numbers as JSON")
     ap.add_argument("--progress", action="store_true")
+    ap.add_argument("--max-minutes", type=float, default=14.0,
+                    help="stop adding utterances after this wall time (0: no limit; default "
+                    "14, the machine's benchmark budget); the table says how many were done")
     args = ap.parse_args(argv)
     result = run(args)
     print(table(result))
