@@ -134,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
                           "grammar": "dialogue", "library": ns, "graph_dir": str(graph_dir),
                           "outputs": "dialogue/utterance", "self_speech": "speech",
                           "say": "speech"},
-                     ready_log="speech_recognizer ready", ready_timeout=180),
+                     ready_topic="speech/heard", ready_timeout=180),
         ]
     print(f"equivalent commands on a ROS 2 Jazzy install (ROS_DOMAIN_ID={domain}):")
     for spec in specs:

@@ -114,5 +114,5 @@ launch:
     - {name: self_speech, value: $(var speaker)}
     - {name: say, value: $(var speaker)}
     env:
-    - {name: TAIG_SUPERVISOR_READY, value: log speech_recognizer ready}
+    - {name: TAIG_SUPERVISOR_READY, value: topic speech/heard}
     - {name: TAIG_SUPERVISOR_READY_TIMEOUT, value: "180"}

@@ -86,7 +86,7 @@ def voice_node_specs(ns: str, arena: str, *, speaker_topic: str = "speech",
                  ns, {"grammars": GPSR_GRAMMARS, "grammar": "gpsr", "arena": arena,
                       "outputs": "speech/text", "self_speech": speaker_topic,
                       "say": speaker_topic},
-                 ready_log="speech_recognizer ready", ready_timeout=180.0),
+                 ready_topic="speech/heard", ready_timeout=180.0),
     ]
 
 
