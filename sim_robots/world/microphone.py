@@ -21,6 +21,11 @@ the robot's speaker topic (``robot_speech_topic``, default ``speech``; std_msgs/
     one JSON line per utterance put into the stream: ``{"text", "voice", "speaker"
     ("person"|"robot"), "start", "end"}``, the times in seconds of stream (samples / 16000
     since the node's first sample), for tests, benchmarks and the recorder.
+``audio/utterance`` (std_msgs/UInt8MultiArray, out; :data:`UTTERANCE_AUDIO`)
+    once a person's utterance has been streamed: what the microphone picked up from
+    :data:`UTTERANCE_PAD_S` before it to as long after (S16LE, the mixture as published on
+    ``audio/in``), ``layout.dim[0].label`` its ``sim/voice/said`` line. The run recorder keeps
+    these (:mod:`taig_ros.nodes.recorder`), so a recording holds each utterance's audio.
 
 Parameters: ``snr_db`` (default 20), ``clean`` (no noise at all), ``seed`` (of the noise),
 ``chunk_ms`` (default 50), ``voice`` (default ``operator``), ``robot_voice`` (default ``en``),
@@ -38,12 +43,15 @@ import threading
 import time
 from typing import Any
 
+import numpy as np
+
 from sim_robots.world.room_audio import RoomMicrophone
 from sim_robots.world.ros_main import run
 from sim_robots.world.voices import (
     PEOPLE_VOICES,
     SAID,
     SAY,
+    UTTERANCE_AUDIO,
     SynthesisError,
     person_voice,
     robot_speech,
@@ -53,6 +61,10 @@ from taig_interfaces_py import names
 from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
 from taig_interfaces_py.names import RELIABLE
 
+UTTERANCE_PAD_S = 0.3
+"""Seconds of room kept before and after an utterance on ``audio/utterance``."""
+KEEP_S = 30.0
+"""Seconds of stream the node keeps to cut utterances from (a longer utterance is cut short)."""
 MAX_BEHIND_S = 1.0
 """A tick that finds the stream further behind wall time than this goes on from now, as if
 the stall had not happened (a stalled process neither floods the recogniser with a backlog nor
@@ -107,6 +119,10 @@ class RoomMicrophoneNode:
         self._String, self._Audio = String, UInt8MultiArray
         self._audio = node.create_publisher(UInt8MultiArray, names.AUDIO_IN.name,
                                             names.AUDIO_IN.qos.to_profile())
+        self._utterance_audio = node.create_publisher(UInt8MultiArray, UTTERANCE_AUDIO.name,
+                                                      UTTERANCE_AUDIO.qos.to_profile())
+        self._kept: list[tuple[int, np.ndarray]] = []  # (stream position, chunk), oldest first
+        self._pending: list[tuple[int, int, str]] = []  # person utterances: start, end, said
         self._said = node.create_publisher(String, SAID.name, SAID.qos.to_profile())
         node.create_subscription(String, SAY.name, self._on_say, SAY.qos.to_profile())
         if hear_self:
@@ -121,9 +137,12 @@ class RoomMicrophoneNode:
 
     def _publish_said(self, text: str, voice: str, speaker: str, span: tuple[int, int]) -> None:
         start, end = (s / AUDIO_SAMPLE_RATE for s in span)
-        self._said.publish(self._String(data=json.dumps(
-            {"text": text, "voice": voice, "speaker": speaker, "start": round(start, 4),
-             "end": round(end, 4)})))
+        line = json.dumps({"text": text, "voice": voice, "speaker": speaker,
+                           "start": round(start, 4), "end": round(end, 4)})
+        self._said.publish(self._String(data=line))
+        if speaker == "person":
+            with self._lock:
+                self._pending.append((span[0], span[1], line))
 
     def _on_say(self, msg: Any) -> None:
         text, voice = parse_say(msg.data, self.voice)
@@ -159,9 +178,35 @@ class RoomMicrophoneNode:
             if behind > MAX_BEHIND_S * AUDIO_SAMPLE_RATE:  # stalled: go on from now, no backlog
                 self._started += (behind - self.chunk) / AUDIO_SAMPLE_RATE
                 behind = self.chunk
-            chunks = [self.mic.read(self.chunk) for _ in range(behind // self.chunk)]
-        for samples in chunks:
+            chunks = []
+            for _ in range(behind // self.chunk):
+                chunks.append((self.mic.position, self.mic.read(self.chunk)))
+            self._kept += chunks
+            horizon = self.mic.position - int(KEEP_S * AUDIO_SAMPLE_RATE)
+            while self._kept and self._kept[0][0] + len(self._kept[0][1]) < horizon:
+                self._kept.pop(0)
+            pad = int(UTTERANCE_PAD_S * AUDIO_SAMPLE_RATE)
+            done = [u for u in self._pending if u[1] + pad <= self.mic.position]
+            self._pending = [u for u in self._pending if u not in done]
+            cuts = [(self._cut(start - pad, end + pad), line) for start, end, line in done]
+        for _, samples in chunks:
             self._audio.publish(self._Audio(data=to_s16le(samples)))
+        for samples, line in cuts:
+            self._publish_utterance(samples, line)
+
+    def _cut(self, start: int, end: int) -> np.ndarray:
+        """The kept stream from sample ``start`` to ``end`` (what is still kept of it)."""
+        parts = [chunk[max(0, start - pos):max(0, end - pos)] for pos, chunk in self._kept
+                 if pos < end and pos + len(chunk) > start]
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.float32)
+
+    def _publish_utterance(self, samples: np.ndarray, line: str) -> None:
+        from std_msgs.msg import MultiArrayDimension
+
+        data = to_s16le(samples)
+        msg = self._Audio(data=data)
+        msg.layout.dim.append(MultiArrayDimension(label=line, size=len(data) // 2, stride=2))
+        self._utterance_audio.publish(msg)
 
     def close(self) -> None:
         """Nothing to release beyond the node's own entities."""

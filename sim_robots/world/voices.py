@@ -38,6 +38,10 @@ SAY = Endpoint(
 SAID = Endpoint(
     "sim/voice/said", "topic", STRING, RELIABLE, None,
     "out: each utterance put into audio/in: JSON {text, voice, speaker, start, end} (stream s)")
+UTTERANCE_AUDIO = Endpoint(
+    "audio/utterance", "topic", "std_msgs/msg/UInt8MultiArray", RELIABLE, None,
+    "out: each person's utterance as the microphone picked it up (S16LE, 0.3 s of room either "
+    "side), layout.dim[0].label its sim/voice/said line")
 """The room's topics (relative to the robot's namespace; :mod:`sim_robots.world.microphone`
 serves them): a simulated person speaks by publishing on :data:`SAY`."""
 

@@ -40,6 +40,9 @@ from taig_ros.nodes.mcap_schemas import msgdef
 IMAGE = "sensor_msgs/msg/Image"
 JOINT_STATE = "sensor_msgs/msg/JointState"
 AUDIO = "std_msgs/msg/UInt8MultiArray"
+MICROPHONE_UTTERANCE = "audio/utterance"
+"""A simulated room's microphone: each person's utterance as it picked it up (S16LE, its
+``sim/voice/said`` line as ``layout.dim[0].label``; sim_robots.world.microphone)."""
 HEARD_AUDIO = "speech/heard_audio"
 """The audio of each utterance the recogniser decoded (16 kHz S16LE bytes, its
 ``utterance_id`` as ``layout.dim[0].label``), beside ``speech/heard``: read back with
@@ -78,6 +81,7 @@ RECORDED_TOPICS: tuple[RecordedTopic, ...] = (
     RecordedTopic("joint_states", "robot", JOINT_STATE, 10),
     RecordedTopic(names.SPEECH_HEARD.name, "robot", names.STRING, names.SPEECH_HEARD.qos),
     RecordedTopic(HEARD_AUDIO, "robot", AUDIO, names.AUDIO_IN.qos),
+    RecordedTopic(MICROPHONE_UTTERANCE, "robot", AUDIO, names.AUDIO_IN.qos),
 )
 """What a recording holds, by namespace scope."""
 

@@ -43,7 +43,7 @@ def test_a_run_file_holds_each_utterance_with_its_audio(tmp_path, ros_context):
     from rclpy.node import Node
     from std_msgs.msg import MultiArrayDimension, String, UInt8MultiArray
 
-    from taig_ros.nodes.recorder import AUDIO, HEARD_AUDIO, RunRecorder
+    from taig_ros.nodes.recorder import AUDIO, HEARD_AUDIO, MICROPHONE_UTTERANCE, RunRecorder
     from taig_ros.tools.recording.utterances import heard_utterances, write_wavs
 
     node = Node("heard_recorder", context=ros_context)
@@ -65,9 +65,15 @@ def test_a_run_file_holds_each_utterance_with_its_audio(tmp_path, ros_context):
         recorder.record("/robot/" + HEARD_AUDIO, AUDIO, _cdr(label))
         recorder.record("/robot/" + names.SPEECH_HEARD.name, names.STRING,
                         _cdr(String(data=encode(heard))))
+        room = UInt8MultiArray(data=bytes(640))
+        room.layout.dim.append(MultiArrayDimension(label='{"text": "no"}', size=320, stride=2))
+        recorder.record("/robot/" + MICROPHONE_UTTERANCE, AUDIO, _cdr(room))
         recorder.record("/robot/" + names.SPEECH_HEARD.name, names.STRING,
                         _cdr(String(data=encode(Heard(text="", confidence=0.0,
                                                       utterance_id="u2")))))
+        recorder.record("/robot/" + names.SPEECH_HEARD.name, names.STRING,
+                        _cdr(String(data=encode(Heard(text="x", confidence=0.1,
+                                                      utterance_id="u3")))))
         recorder.record("/ex/" + names.EXECUTOR_EVENTS.name, names.STRING, _cdr(String(
             data=encode(ExecutionEvent(run_id="r1", seq=1, kind="graph_finished", graph="g",
                                        depth=0, stamp=now)))))
@@ -78,14 +84,18 @@ def test_a_run_file_holds_each_utterance_with_its_audio(tmp_path, ros_context):
         found = heard_utterances(path)
         assert [u.heard for u in found][0] == heard
         assert found[0].audio == audio and found[0].seconds == pytest.approx(0.2)
-        assert found[1].heard.utterance_id == "u2" and found[1].audio == b""
+        assert found[0].source == "recogniser"
+        # no audio of the recogniser's own: the room microphone's cut that came before it
+        assert (found[1].heard.utterance_id, found[1].source) == ("u2", "microphone")
+        assert found[1].audio == bytes(640) and found[1].said == '{"text": "no"}'
+        assert (found[2].audio, found[2].source) == (b"", "")  # each cut goes to one Heard
         wavs = write_wavs(path, tmp_path / "wav")
-        assert [w.name for w in wavs] == ["001_u1.wav"]
+        assert [w.name for w in wavs] == ["001_u1.wav", "002_u2.wav"]
         # the replayed page shows the heard lines too
         from taig_ros.tools.inspector.replay_server import read_items
 
         _times, items, _ns = read_items(path)
-        assert [i.payload.text for i in items if i.kind == "heard"] == ["yes", ""]
+        assert [i.payload.text for i in items if i.kind == "heard"] == ["yes", "", "x"]
     finally:
         recorder.close()
         node.destroy_node()

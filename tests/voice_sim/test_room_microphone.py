@@ -32,10 +32,12 @@ class Ear:
         self.changed = threading.Condition()
         self.chunks: list[bytes] = []
         self.said: list[dict] = []
+        self.utterances: list[tuple[str, bytes]] = []
         self.node = rclpy.create_node("mic_test", namespace=ns, context=context)
         self.node.create_subscription(UInt8MultiArray, names.AUDIO_IN.name, self._on_audio,
                                       names.AUDIO_IN.qos.to_profile())
         self.node.create_subscription(String, "sim/voice/said", self._on_said, 10)
+        self.node.create_subscription(UInt8MultiArray, "audio/utterance", self._on_utterance, 10)
         self.say = self.node.create_publisher(String, "sim/voice/say", 10)
         self.robot = self.node.create_publisher(String, "speech", 10)
         self.String = String
@@ -44,6 +46,11 @@ class Ear:
     def _on_audio(self, msg) -> None:
         with self.changed:
             self.chunks.append(bytes(msg.data))
+            self.changed.notify_all()
+
+    def _on_utterance(self, msg) -> None:
+        with self.changed:
+            self.utterances.append((msg.layout.dim[0].label, bytes(msg.data)))
             self.changed.notify_all()
 
     def _on_said(self, msg) -> None:
@@ -102,8 +109,14 @@ def test_microphone_streams_chunks_with_a_person_and_the_robot_speaking(micropho
     level = voices.frame_rms(stream)
     noise_floor = np.median(level[:3])  # the first 60 ms: before flite had spoken it
     assert level.max() > 3 * noise_floor  # the speech stands out of the 15 dB room noise
+    # the utterance as the microphone picked it up, 0.3 s of room either side
+    label, audio = ear.wait(lambda: ear.utterances and ear.utterances[0], 20.0,
+                            "audio/utterance")
+    assert json.loads(label) == line
+    assert len(audio) // 2 == pytest.approx((line["end"] - line["start"] + 0.6) * 16000, abs=2)
     ear.robot.publish(ear.String(data="Please give me a task"))
     robot = ear.wait(lambda: next((s for s in ear.said if s["speaker"] == "robot"), None), 20.0,
                      "sim/voice/said for the robot's own speech")
     assert robot["text"] == "Please give me a task" and robot["voice"] == "en"
+    assert len(ear.utterances) == 1  # the robot's own words are not a person's utterance
     supervisor.check()

@@ -5,8 +5,11 @@ The recorder (:mod:`taig_ros.nodes.recorder`) writes ``<robot>/speech/heard`` (a
 :class:`~taig_interfaces_py.Heard` envelope per decoded utterance) and
 ``<robot>/speech/heard_audio`` (the samples the decoder got, 16 kHz mono S16LE bytes in a
 std_msgs/UInt8MultiArray whose ``layout.dim[0].label`` is the utterance's id).
-:func:`heard_utterances` pairs them by ``utterance_id``; :func:`write_wavs` saves each as a WAV
-file to listen to.
+:func:`heard_utterances` pairs them by ``utterance_id``. In simulation the room's microphone
+also publishes each person's utterance as it picked it up (``<robot>/audio/utterance``, labelled
+with its ``sim/voice/said`` line); a Heard with no audio of its own gets the latest such
+utterance that ended before it was heard and no earlier Heard took (``source`` says which).
+:func:`write_wavs` saves each as a WAV file to listen to.
 """
 from __future__ import annotations
 
@@ -16,7 +19,7 @@ from pathlib import Path
 
 from taig_interfaces_py import Heard, WireError, decode, names
 from taig_interfaces_py.messages import AUDIO_SAMPLE_RATE
-from taig_ros.nodes.recorder import HEARD_AUDIO
+from taig_ros.nodes.recorder import HEARD_AUDIO, MICROPHONE_UTTERANCE
 
 
 @dataclass(frozen=True)
@@ -28,6 +31,10 @@ class HeardUtterance:
     audio: bytes
     topic: str
     log_time: int
+    source: str = ""
+    """Where the audio came from: ``recogniser`` (the samples it decoded), ``microphone``
+    (the simulated room's cut of the utterance, ``said`` its line), or '' (none)."""
+    said: str = ""
 
     @property
     def seconds(self) -> float:
@@ -42,6 +49,7 @@ def heard_utterances(path: str | Path) -> list[HeardUtterance]:
 
     heard: list[tuple[str, int, Heard]] = []
     audio: dict[tuple[str, str], bytes] = {}
+    room: list[tuple[str, int, str, bytes]] = []  # (robot, log time, said line, audio)
     with open(path, "rb") as stream:
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
         for _schema, channel, message, ros in reader.iter_decoded_messages():
@@ -55,11 +63,26 @@ def heard_utterances(path: str | Path) -> list[HeardUtterance]:
                 label = ros.layout.dim[0].label if ros.layout.dim else ""
                 robot = topic[:-len(HEARD_AUDIO)]
                 audio[(robot, label)] = bytes(ros.data)
+            elif topic.endswith("/" + MICROPHONE_UTTERANCE):
+                label = ros.layout.dim[0].label if ros.layout.dim else ""
+                room.append((topic[:-len(MICROPHONE_UTTERANCE)], message.log_time, label,
+                             bytes(ros.data)))
     found = []
+    taken: set[int] = set()
     for topic, log_time, one in heard:
         robot = topic[:-len(names.SPEECH_HEARD.name)]
-        found.append(HeardUtterance(one, audio.get((robot, one.utterance_id), b""), topic,
-                                    log_time))
+        own = audio.get((robot, one.utterance_id))
+        if own is not None:
+            found.append(HeardUtterance(one, own, topic, log_time, "recogniser"))
+            continue
+        before = [i for i, (r, t, _, _) in enumerate(room)
+                  if r == robot and t <= log_time and i not in taken]
+        if before:
+            taken.add(before[-1])
+            _, _, said, samples = room[before[-1]]
+            found.append(HeardUtterance(one, samples, topic, log_time, "microphone", said))
+        else:
+            found.append(HeardUtterance(one, b"", topic, log_time))
     return found
 
 
