@@ -27,8 +27,9 @@ $(STAMP): setup.py setup.cfg package.xml Makefile
 	$(BIN)/python -m pip install --quiet -e ".[ros,sim,learn,dev,inspector,voice]"
 	@touch $(STAMP)
 
-# Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice, flite the
-# simulated people theirs (VOICE=1, docs/gpsr.md "Voice"); Chromium
+# Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice (and
+# pronounces new words for the speech recogniser); flite gives the simulated people theirs
+# (VOICE=1, docs/gpsr.md "Voice") and speaks the voice tests' sentences; Chromium
 # runs the inspector's browser test (tests/inspector).
 system-deps:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
