@@ -85,12 +85,13 @@ def _in_process(args, robot, out, arena, house_map, scenario, commands, on_resul
     hear = None
     if args.voice:
         from sim_robots.tasks.gpsr.run_cli import print_heard
-        from sim_robots.tasks.gpsr.voice import VoiceChannel
+        from sim_robots.tasks.gpsr.voice import VOICE_LATENCY_S, VoiceChannel
 
-        hear = VoiceChannel(str(arena.directory), args.snr, on_line=print_heard).hear
+        hear = VoiceChannel(str(arena.directory), args.snr, on_line=print_heard).prepare().hear
+    patience = args.stuck_after + (VOICE_LATENCY_S if args.voice else 0.0)
     episode = run_commands(
         arena, house_map, scenario, commands, parser=FrameParser(arena),
-        stuck_after=args.stuck_after, on_result=on_result, robot=robot, hear=hear,
+        stuck_after=patience, on_result=on_result, robot=robot, hear=hear,
         on_house=lambda house, world: pictures.extend(
             save_pictures(world.detector, world.trace, world.robot.pose, out)))
     return episode, pictures

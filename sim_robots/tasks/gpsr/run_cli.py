@@ -18,7 +18,7 @@ the house: the fleet of ``config/launch/gpsr.launch.yaml`` under the supervisor,
 every human utterance (the operator's commands and answers, the house's people's answers) is
 spoken by a simulated person's voice over room noise at ``--snr`` dB and recognised
 (:mod:`sim_robots.tasks.gpsr.voice`): in process through the recogniser directly, over ROS
-through the room's microphone and the ``speech_recognizer`` node (the operator then waits
+through the room's microphone and the ``speech_recognizer`` node (the operator waits
 :data:`~sim_robots.tasks.gpsr.voice.VOICE_LATENCY_S` longer before Stop Subtask); in process,
 what was heard goes to stderr (``heard <who>: <text> (confidence C, grammar) for <said>``).
 Needs flite and the ``voice`` extra::
@@ -169,10 +169,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"taig-gpsr run: the ROS fleet failed: {exc}", file=sys.stderr)
                 return EXIT_UNFINISHED
         else:
-            channel = VoiceChannel(str(arena.directory), snr, on_line=print_heard) \
+            channel = VoiceChannel(str(arena.directory), snr, on_line=print_heard).prepare() \
                 if args.voice else None
+            patience = args.stuck_after + (VOICE_LATENCY_S if args.voice else 0.0)
             episode = run_commands(arena, house_map, scenario, commands,
-                                   stuck_after=args.stuck_after, on_result=_print,
+                                   stuck_after=patience, on_result=_print,
                                    robot=args.robot,
                                    hear=channel.hear if channel is not None else None)
     except KeyboardInterrupt:

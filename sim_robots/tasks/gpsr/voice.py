@@ -43,9 +43,10 @@ REPEAT_PREFIX = "please say it again"
 DEFAULT_SNR_DB = 20.0
 """The room's noise level when none is asked for: a quiet room."""
 VOICE_LATENCY_S = 10.0
-"""Wall seconds a spoken exchange over ROS adds to the operator's patience (``stuck_after``):
+"""Wall seconds a spoken exchange adds to the operator's patience (``stuck_after``): over ROS
 a command takes seconds to say in real time, the recogniser waits for half a second of silence
-and decodes, a doubtful result is confirmed first; typed text took none of that."""
+and decodes, a doubtful result is confirmed first; in process the decoding alone takes about
+the utterance's length on a loaded machine. Typed text took none of that."""
 
 
 def _plain(text: str) -> str:
@@ -112,6 +113,12 @@ class VoiceChannel:
     recognizer: Any = None
     lines: list[HeardLine] = field(default_factory=list)
     on_line: Callable[[HeardLine], None] | None = None
+
+    def prepare(self) -> VoiceChannel:
+        """Build the recogniser and its grammars now (seconds), not at the first utterance:
+        the operator would take the robot's long silence for a stuck run."""
+        self._recognizer()
+        return self
 
     def _recognizer(self) -> Any:
         if self.recognizer is None:
