@@ -279,6 +279,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         done = index + 1
         speakers = voices if args.every_voice else [voices[index % len(voices)]]
         for voice, level in ((v, x) for v in speakers for x in levels):
+            if budget is not None and time.perf_counter() > budget and level != levels[0]:
+                break  # out of time within an utterance: the levels done so far count
             speech = voice.speak(item.text)
             label = "clean" if level is None else f"{level:g} dB"
             clip = mix(speech, level, seed=args.seed * 7919 + index)
