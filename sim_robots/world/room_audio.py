@@ -33,6 +33,9 @@ TALKERS = 4
 """Distant talkers in the babble."""
 BABBLE_SHARE = 0.25
 """The babble's share of the noise power (-4.8 dB below the total; the pink noise has 0.75)."""
+AFTER_ROBOT_S = 1.5
+"""Seconds a person waits after the robot's own speech ends before speaking (people do not
+talk over the robot; its recogniser does not listen while it speaks, and a little after)."""
 OWN_VOICE_GAIN_DB = 6.0
 """How much louder the robot's own speech is at its microphone than a person's."""
 _PINK_B = np.array([0.049922035, -0.095993537, 0.050612699, -0.004408786])
@@ -164,13 +167,17 @@ class RoomMicrophone:
         """Samples read so far."""
         self._sources: list[tuple[int, np.ndarray]] = []
         self._people_until = 0
+        self._robot_until = 0
 
     def say(self, speech: np.ndarray, gap: float = 0.3) -> tuple[int, int]:
         """Queue a person's utterance: it starts now, or ``gap`` seconds after the person
-        speaking before ends. Returns its first and end sample positions in the stream."""
+        speaking before ends, and :data:`AFTER_ROBOT_S` after the robot's own speech ends.
+        Returns its first and end sample positions in the stream."""
         start = self.position
         if self._people_until > self.position:  # someone is still speaking
             start = self._people_until + int(gap * AUDIO_SAMPLE_RATE)
+        if self._robot_until > self.position:  # the robot is speaking: let it finish
+            start = max(start, self._robot_until + int(AFTER_ROBOT_S * AUDIO_SAMPLE_RATE))
         self._sources.append((start, speech.astype(np.float64)))
         self._people_until = start + len(speech)
         return start, self._people_until
@@ -179,6 +186,7 @@ class RoomMicrophone:
                    gain_db: float = OWN_VOICE_GAIN_DB) -> tuple[int, int]:
         """The robot's own speech through its loudspeaker, from now on."""
         self._sources.append((self.position, speech.astype(np.float64) * 10 ** (gain_db / 20)))
+        self._robot_until = max(self._robot_until, self.position + len(speech))
         return self.position, self.position + len(speech)
 
     @property

@@ -88,6 +88,13 @@ def test_microphone_stream_mixes_at_the_snr_and_queues_people():
     assert np.array_equal(np.concatenate(list(alone.chunks(3.0)))[second[1]:], noise)
 
 
+def test_a_person_lets_the_robot_finish_before_speaking():
+    mic = RoomMicrophone(snr_db=None)
+    robot = mic.robot_says(_tone(1.0))
+    start, _ = mic.say(_tone(0.5))
+    assert start == robot[1] + int(room_audio.AFTER_ROBOT_S * AUDIO_SAMPLE_RATE)
+
+
 def test_robot_voice_is_louder_at_its_own_microphone():
     mic = RoomMicrophone(snr_db=None)
     speech = _tone(0.5)
