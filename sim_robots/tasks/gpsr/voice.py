@@ -78,15 +78,17 @@ def voice_node_specs(ns: str, arena: str, *, speaker_topic: str = "speech",
         mic["clean"] = True
     else:
         mic["snr_db"] = float(snr_db)
+    ears = {"grammars": GPSR_GRAMMARS, "grammar": "gpsr", "outputs": "speech/text",
+            "self_speech": speaker_topic, "say": speaker_topic}
+    if arena:  # an empty value is no ROS argument ('-p arena:=' does not parse): the default
+        ears["arena"] = arena
     return [
         NodeSpec("room_microphone", entry_or_module("room_microphone",
                                                     "sim_robots.world.microphone"),
                  ns, mic, ready_topic="audio/in", ready_timeout=90.0),
         NodeSpec("speech_recognizer", entry_or_module("speech_recognizer",
                                                       "taig_ros.nodes.speech_recognizer"),
-                 ns, {"grammars": GPSR_GRAMMARS, "grammar": "gpsr", "arena": arena,
-                      "outputs": "speech/text", "self_speech": speaker_topic,
-                      "say": speaker_topic},
+                 ns, ears,
                  ready_topic="speech/heard", ready_timeout=180.0),
     ]
 
