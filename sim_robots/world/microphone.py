@@ -65,6 +65,10 @@ UTTERANCE_PAD_S = 0.3
 """Seconds of room kept before and after an utterance on ``audio/utterance``."""
 KEEP_S = 30.0
 """Seconds of stream the node keeps to cut utterances from (a longer utterance is cut short)."""
+REACTION_S = 0.5
+"""Seconds of stream between a person's words arriving on ``sim/voice/say`` and their being
+placed in the stream: the robot's words that came meanwhile (on another topic, in any order)
+are placed first, and the person waits for them to end."""
 MAX_BEHIND_S = 1.0
 """A tick that finds the stream further behind wall time than this goes on from now, as if
 the stall had not happened (a stalled process neither floods the recogniser with a backlog nor
@@ -123,6 +127,7 @@ class RoomMicrophoneNode:
                                                       UTTERANCE_AUDIO.qos.to_profile())
         self._kept: list[tuple[int, np.ndarray]] = []  # (stream position, chunk), oldest first
         self._pending: list[tuple[int, int, str]] = []  # person utterances: start, end, said
+        self._waiting: list[tuple[int, str, str, Any]] = []  # (due, text, voice, samples)
         self._said = node.create_publisher(String, SAID.name, SAID.qos.to_profile())
         node.create_subscription(String, SAY.name, self._on_say, SAY.qos.to_profile())
         if hear_self:
@@ -154,9 +159,9 @@ class RoomMicrophoneNode:
             self.node.get_logger().error(f"cannot speak {text!r} in voice {voice!r}: {exc}")
             return
         with self._lock:
-            span = self.mic.say(samples)
+            due = self.mic.position + int(REACTION_S * AUDIO_SAMPLE_RATE)
+            self._waiting.append((due, text, voice, samples))
         self.node.get_logger().info(f"{voice} says: {text}")
-        self._publish_said(text, voice, "person", span)
 
     def _on_robot_speech(self, msg: Any) -> None:
         text = msg.data.strip()
@@ -172,6 +177,12 @@ class RoomMicrophoneNode:
         self._publish_said(text, self.robot_voice, "robot", span)
 
     def _tick(self) -> None:
+        with self._lock:  # people whose reaction time is over speak now (after the robot)
+            ready = [w for w in self._waiting if w[0] <= self.mic.position]
+            self._waiting = [w for w in self._waiting if w[0] > self.mic.position]
+            spans = [(text, voice, self.mic.say(samples)) for _, text, voice, samples in ready]
+        for text, voice, span in spans:
+            self._publish_said(text, voice, "person", span)
         due = int((time.monotonic() - self._started) * AUDIO_SAMPLE_RATE)
         with self._lock:
             behind = due - self.mic.position

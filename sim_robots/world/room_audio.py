@@ -184,10 +184,12 @@ class RoomMicrophone:
 
     def robot_says(self, speech: np.ndarray,
                    gain_db: float = OWN_VOICE_GAIN_DB) -> tuple[int, int]:
-        """The robot's own speech through its loudspeaker, from now on."""
-        self._sources.append((self.position, speech.astype(np.float64) * 10 ** (gain_db / 20)))
-        self._robot_until = max(self._robot_until, self.position + len(speech))
-        return self.position, self.position + len(speech)
+        """The robot's own speech through its loudspeaker: from now on, or after what it is
+        still saying (a loudspeaker says one sentence after another)."""
+        start = max(self.position, self._robot_until)
+        self._sources.append((start, speech.astype(np.float64) * 10 ** (gain_db / 20)))
+        self._robot_until = start + len(speech)
+        return start, self._robot_until
 
     @property
     def busy(self) -> bool:

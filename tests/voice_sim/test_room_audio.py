@@ -95,6 +95,13 @@ def test_a_person_lets_the_robot_finish_before_speaking():
     assert start == robot[1] + int(room_audio.AFTER_ROBOT_S * AUDIO_SAMPLE_RATE)
 
 
+def test_the_robot_says_one_sentence_after_another():
+    mic = RoomMicrophone(snr_db=None)
+    first = mic.robot_says(_tone(1.0))
+    second = mic.robot_says(_tone(0.5))
+    assert second[0] == first[1]
+
+
 def test_robot_voice_is_louder_at_its_own_microphone():
     mic = RoomMicrophone(snr_db=None)
     speech = _tone(0.5)
