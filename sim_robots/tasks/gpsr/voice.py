@@ -42,9 +42,10 @@ REPEAT_PREFIX = "please say it again"
 """What the node says when the answer to its question was no (or none came)."""
 DEFAULT_SNR_DB = 20.0
 """The room's noise level when none is asked for: a quiet room."""
-VOICE_LATENCY_S = 10.0
+VOICE_LATENCY_S = 30.0
 """Wall seconds a spoken exchange adds to the operator's patience (``stuck_after``): over ROS
-a command takes seconds to say in real time, the recogniser waits for half a second of silence
+the robot's own words take real time to say before a person answers (the GPSR greeting is
+12 s of speech), a command takes seconds to say, the recogniser waits for half a second of silence
 and decodes, a doubtful result is confirmed first; in process the decoding alone takes about
 the utterance's length on a loaded machine. Typed text took none of that."""
 
