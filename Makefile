@@ -11,6 +11,9 @@ STAMP  := $(VENV)/.installed
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 # Flags for the demo scripts, given on make's command line (an ARGS in the environment is ignored).
 ARGS   :=
+# VOICE=1: teach and gpsr with every human utterance spoken and recognised (docs/gpsr.md "Voice").
+VOICE  :=
+VOICE_ARGS := $(if $(filter 1 yes true,$(VOICE)),--voice)
 
 .PHONY: demo teach gpsr learn-demo core-demo test lint bench venv system-deps clean
 
@@ -25,14 +28,15 @@ $(STAMP): setup.py setup.cfg package.xml Makefile
 	@touch $(STAMP)
 
 # Graphviz renders graphs to SVG/PNG; espeak-ng gives the simulated Pepper a voice (and
-# pronounces new words for the speech recogniser); flite speaks the voice tests' sentences; Chromium
+# pronounces new words for the speech recogniser); flite gives the simulated people theirs
+# (VOICE=1, docs/gpsr.md "Voice") and speaks the voice tests' sentences; Chromium
 # runs the inspector's browser test (tests/inspector).
 system-deps:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
 	  (apt-get install -y -qq graphviz espeak-ng flite chromium >/dev/null 2>&1 || \
 	   (apt-get update -qq >/dev/null && apt-get install -y -qq graphviz espeak-ng flite chromium >/dev/null)) || \
-	  echo "warning: could not install graphviz/espeak-ng/chromium; rendering falls back to DOT text"; \
-	else echo "note: install graphviz (and espeak-ng, chromium) for SVG/PNG rendering, speech and the browser test"; fi
+	  echo "warning: could not install graphviz/espeak-ng/flite/chromium; rendering falls back to DOT text"; \
+	else echo "note: install graphviz (and espeak-ng, flite, chromium) for SVG/PNG rendering, speech and the browser test"; fi
 
 # The main demo: the matching game on the Pepper-like, Baxter-like and TIAGo-like robots (§4.1).
 demo: $(STAMP)
@@ -40,12 +44,12 @@ demo: $(STAMP)
 
 # Teaching the Pepper-like robot by dialogue over ROS (thesis §5.2).
 teach: $(STAMP)
-	$(BIN)/python examples/teach_pepper_demo.py --out out $(ARGS)
+	$(BIN)/python examples/teach_pepper_demo.py --out out $(VOICE_ARGS) $(ARGS)
 
 # GPSR in simulation (§4.2): a seeded episode, three generated commands and a stuck case, on
 # every robot that can play it (Pepper-like, then TIAGo-like) with the same graph files.
 gpsr: $(STAMP)
-	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(ARGS)
+	$(BIN)/python examples/gpsr_demo.py --out out --all-robots $(VOICE_ARGS) $(ARGS)
 
 # A learned TAIG on a robot (issue 21 item 6): CQI learns the three-stage key-door task, the
 # tree becomes a three-loop TAIG (rendered), and the executor runs it over ROS on the simulated

@@ -46,7 +46,7 @@ setup(
     extras_require={
         "ros": ["ros-jazzy-rclpy[fastrtps]", "ros-jazzy-common-interfaces"],
         # speech recognition (taig_ros.voice, docs/voice.md); espeak-ng (system-deps) pronounces
-        # words missing from pocketsphinx's dictionary
+        # words missing from pocketsphinx's dictionary; jiwer: benchmarks/asr_bench.py
         "voice": ["pocketsphinx==5.1.1", "webrtcvad-wheels>=2.0.14", "soxr>=0.3", "jiwer>=3.0"],
         "inspector": ["aiohttp>=3.9", "mcap>=1.2", "mcap-ros2-support>=0.5", "zstandard", "lz4"],
         "sim": ["pybullet==3.2.7", "Pillow>=10", "scipy>=1.10", "lark>=1.2,<2", "defusedxml>=0.7",
@@ -82,6 +82,7 @@ setup(
             "taig-gpsr = sim_robots.tasks.gpsr.cli:main",
             "frame_parser = sim_robots.tasks.gpsr.language.frame_parser_node:main",
             "gpsr_sim = sim_robots.tasks.gpsr.sim_node.node:main",
+            "room_microphone = sim_robots.world.microphone:main",
             "inspector = taig_ros.tools.inspector.node:main",
             "speech_recognizer = taig_ros.nodes.speech_recognizer:main",
             "taig-replay = taig_ros.tools.recording.replay:main",

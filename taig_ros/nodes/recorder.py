@@ -48,6 +48,14 @@ from taig_ros.nodes.mcap_schemas import msgdef
 
 IMAGE = "sensor_msgs/msg/Image"
 JOINT_STATE = "sensor_msgs/msg/JointState"
+AUDIO = "std_msgs/msg/UInt8MultiArray"
+MICROPHONE_UTTERANCE = "audio/utterance"
+"""A simulated room's microphone: each person's utterance as it picked it up (S16LE, its
+``sim/voice/said`` line as ``layout.dim[0].label``; sim_robots.world.microphone)."""
+HEARD_AUDIO = "speech/heard_audio"
+"""The audio of each utterance the recogniser decoded (16 kHz S16LE bytes, its
+``utterance_id`` as ``layout.dim[0].label``), beside ``speech/heard``: read back with
+:func:`taig_ros.tools.recording.utterances.heard_utterances`."""
 LINGER = 0.5
 """Seconds a file stays open once its run has ended (status and last event), for the messages
 that trail a run (replies, memory snapshots)."""
@@ -91,6 +99,9 @@ RECORDED_TOPICS: tuple[RecordedTopic, ...] = (
     RecordedTopic("camera/image_raw", "robot", IMAGE, 2),
     *(RecordedTopic(name, "robot", names.STRING, 10) for name in SPEECH_TOPICS),
     RecordedTopic("joint_states", "robot", JOINT_STATE, 10),
+    RecordedTopic(names.SPEECH_HEARD.name, "robot", names.STRING, names.SPEECH_HEARD.qos),
+    RecordedTopic(HEARD_AUDIO, "robot", AUDIO, names.AUDIO_IN.qos),
+    RecordedTopic(MICROPHONE_UTTERANCE, "robot", AUDIO, names.AUDIO_IN.qos),
 )
 """What a recording holds, by namespace scope."""
 
