@@ -93,6 +93,7 @@ class SpeechRecognizerNode(LeanNode):
         self._chunks: deque[bytes] = deque()
         self._draining = False
         self._mute_until = 0.0
+        self._speech_end = 0.0  # when the robot's own speech is estimated to end (monotonic)
         self._pending: Heard | None = None
         self._pending_until = 0.0
         self._restore = self.recognizer.active
@@ -182,10 +183,13 @@ class SpeechRecognizerNode(LeanNode):
         self.get_logger().info(f"listening with {name}")
 
     def _on_self_speech(self, msg: Any) -> None:
+        # A loudspeaker plays sentences one after another: a sentence said while the robot is
+        # still speaking starts when the one before it ends.
         words = len(msg.data.split())
-        until = time.monotonic() + words / self.words_per_second + self.speech_guard
         with self._lock:
-            self._mute_until = max(self._mute_until, until)
+            start = max(time.monotonic(), self._speech_end)
+            self._speech_end = start + words / self.words_per_second
+            self._mute_until = max(self._mute_until, self._speech_end + self.speech_guard)
 
     def _on_description(self, description: LibraryDescription) -> None:
         if (self._library is not None
@@ -221,6 +225,7 @@ class SpeechRecognizerNode(LeanNode):
         if expired:
             self.get_logger().info("no answer to the confirmation: the doubtful text is dropped")
             self._end_confirmation()
+            self._speak("Please say it again.")
 
     # --- decoding -------------------------------------------------------------------------------
     def _drain(self) -> None:
@@ -281,6 +286,9 @@ class SpeechRecognizerNode(LeanNode):
             self._restore = self.recognizer.active
             self.recognizer.set_grammar(YESNO)
         self._speak(f"Did you say {heard.text}?")
+        with self._lock:  # the answer is awaited from when the question has been said
+            self._pending_until = max(self._pending_until,
+                                      self._mute_until + self.confirm_timeout)
 
     def _end_confirmation(self) -> None:
         with self._lock:

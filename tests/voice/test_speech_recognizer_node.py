@@ -86,7 +86,7 @@ def ears(tmp_path_factory):
                                       ready_topic="speech/heard", ready_timeout=90.0), wait=False)
     supervisor.start(NodeSpec("doubtful", NODE, doubtful,
                               {**common, "confirm_below": 1.0, "words_per_second": 20.0,
-                               "speech_guard": 0.0}, ready_topic="speech/heard",
+                               "speech_guard": 0.0, "confirm_timeout": 6.0}, ready_topic="speech/heard",
                               ready_timeout=90.0))
     supervisor.wait_ready(first)
     with ExitStack() as stack:
@@ -179,4 +179,23 @@ def test_a_doubtful_command_denied_is_not_published(ears):
                     changed=doubtful.cond) is not None
 
     assert poll(answered_no, WAIT, interval=0.1), "the denial was never taken"
+    assert doubtful.texts[texts:] == []
+
+
+def test_an_unanswered_confirmation_asks_again(ears):
+    _supervisor, (_plain, doubtful) = ears
+    question = "Did you say bring me the hammer?"
+    with doubtful.cond:
+        texts, said = len(doubtful.texts), len(doubtful.said)
+
+    def asked() -> bool:  # said again while an earlier test's leftover confirmation runs out
+        doubtful.speak(utterance("bring me the hammer", "rms"))
+        return poll(lambda: question in doubtful.said[said:], 8.0,
+                    changed=doubtful.cond) is not None
+
+    assert poll(asked, 2 * WAIT, interval=0.1), "the question never came"
+    with doubtful.cond:
+        at = said + doubtful.said[said:].index(question)
+    doubtful.wait("the request to say it again once confirm_timeout passed unanswered",
+                  lambda: "Please say it again." in doubtful.said[at:])
     assert doubtful.texts[texts:] == []
