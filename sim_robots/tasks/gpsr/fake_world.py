@@ -31,6 +31,7 @@ for ``location``. A reply may also be given as a ready :class:`Frame`.
 """
 from __future__ import annotations
 
+import zlib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -86,6 +87,16 @@ def asked_to_lead(words: Iterable[str]) -> bool:
     return any(phrase in normalise(text) for text in words for phrase in LEAD_ME)
 
 
+def question_of(arena: Arena, name: str) -> str | None:
+    """The question the person called ``name`` asks when the robot asks for one: one of the
+    arena's questions, the same for that name in every house and mode (None: the arena has
+    none)."""
+    questions = arena.questions
+    if not questions:
+        return None
+    return questions[zlib.crc32(normalise(name).encode("utf-8")) % len(questions)].text
+
+
 @dataclass
 class FakeObject:
     """An object lying at a map location."""
@@ -114,10 +125,13 @@ class FakePerson:
     position: Position = (0.0, 0.0, 0.0)
 
     @classmethod
-    def of(cls, person: Person) -> FakePerson:
-        """The scenario's ``person`` at their beacon, as the dialogue rules know them."""
+    def of(cls, person: Person, arena: Arena | None = None) -> FakePerson:
+        """The scenario's ``person`` at their beacon, as the dialogue rules know them. With
+        ``arena``, they have a question of its own to ask (:func:`question_of`), so that "meet
+        Linda and answer her question" has one to answer."""
         return cls(person.name, person.gender, person.location, person.pose, person.gesture,
-                   person.shirt, person.helpful, person.answers)
+                   person.shirt, person.helpful, person.answers,
+                   question_of(arena, person.name) if arena is not None else None)
 
     def answer(self, frameset: str) -> str | None:
         """What this person says when the robot, listening in ``frameset``, asks them (None:

@@ -67,8 +67,16 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
             name = _spelled(arena, params["name"])
             if name not in needed:
                 beacon = params.get("beacon")
-                place(name, beacon if beacon and arena.location(beacon) else
-                      people[name].location if name in people else free_beacon())
+                room = next((b.room for b in beacons
+                             if normalise(b.room) == normalise(params.get("room", ""))), None)
+                if beacon and arena.location(beacon):
+                    where = beacon
+                elif room is not None:  # "meet Linda in the kitchen": at a beacon there
+                    where = people[name].location if name in people and arena.location(
+                        people[name].location).room == room else free_beacon(room)
+                else:
+                    where = people[name].location if name in people else free_beacon()
+                place(name, where)
         described = {k: params[k] for k in ("gesture", "pose", "gender") if params.get(k)}
         if described and params.get("room") and rng.random() < PUT_PERSON:
             genders = [g for g in ("female", "male") if described.get("gender") in (None, g)]

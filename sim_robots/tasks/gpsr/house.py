@@ -10,7 +10,9 @@ reads, and what a segmentation-mask detector maps body ids back to.
 
 Objects lie on their placement's top, spread along its length; a standing person waits on
 their beacon's spot facing away from the furniture; a sitting one sits on its front edge and a
-lying one lies on it (on the spot when the beacon is bare).
+lying one lies on it (on the spot when the beacon is bare) — when it is low enough to sit or
+lie on (:data:`SEAT_MAX`); at a table, desk or shelf they sit or lie on the floor at its spot,
+not on its top among the objects.
 """
 from __future__ import annotations
 
@@ -31,6 +33,10 @@ WALL_RGBA = (0.9, 0.88, 0.82, 1.0)
 FURNITURE_RGBA = (0.55, 0.4, 0.25, 1.0)
 FLOOR_RGBA = (0.3, 0.28, 0.26, 1.0)
 KINDS = ("wall", "furniture", "object", "person")
+SEAT_MAX = 0.6
+"""Furniture higher than this (m) is not sat or lain on (a bed, a couch are lower; a table, a
+desk, a counter, a bookcase higher): a person lying on a dining table would hide everything on
+it from every side, which no viewpoint could look past."""
 LYING_HALF = 0.85
 """How far (m) a lying person's body origin is from the middle of what they lie on: half their
 length, so they lie centred on it — less on furniture shorter than that, so the origin (where
@@ -163,19 +169,21 @@ class HouseWorld:
         spot = place.spot or place.pose[:2]
         facing = math.atan2(spot[1] - place.pose[1], spot[0] - place.pose[0]) \
             if spot != place.pose[:2] else place.pose[2]
-        seat = place.size[2] if place.furniture and person.pose == "sitting" else 0.45
-        if person.pose == "standing" or not place.furniture:
+        on_it = place.furniture and place.size[2] <= SEAT_MAX
+        seat = place.size[2] if on_it and person.pose == "sitting" else 0.45
+        if person.pose == "standing" or not on_it:
             xy = spot
         else:  # on the furniture: sitting on its front edge, lying along it
             reach = place.size[1] / 2 - 0.25 if person.pose == "sitting" else -0.85
             xy = (place.pose[0] + math.cos(facing) * reach, place.pose[1]
                   + math.sin(facing) * reach)
-        if person.pose == "lying":  # centred along it, the body's origin kept over it
-            facing = place.pose[2]
-            along = min(LYING_HALF, place.size[0] / 2 - 0.05) if place.furniture else LYING_HALF
+        if person.pose == "lying" and (on_it or not place.furniture):
+            facing = place.pose[2]  # centred along it, the body's origin kept over it
+            along = min(LYING_HALF, place.size[0] / 2 - 0.05) if on_it else LYING_HALF
             xy = (place.pose[0] + math.cos(facing) * along, place.pose[1]
                   + math.sin(facing) * along)
-        z = (place.size[2] if place.furniture else 0.0) + 0.2 if person.pose == "lying" else 0.0
+        # lying at high furniture: on the floor at its spot, feet to it, facing away
+        z = (place.size[2] if on_it else 0.0) + 0.2 if person.pose == "lying" else 0.0
         path = self.urdf_dir / f"person_{person.name}.urdf"
         path.write_text(person_urdf(person.pose, person.gesture, SHIRT_COLOURS[person.shirt],
                                     seat), encoding="utf-8")

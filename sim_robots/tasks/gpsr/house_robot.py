@@ -68,7 +68,7 @@ class HouseRobotWorld(FakeWorld):
                  operator: list[str | Frame] | None = None, *, robot: str = "",
                  dt: float = 0.05, pace: float = 0.0, planner: Planner | None = None,
                  hearing_distance: float = HEARING_DISTANCE) -> None:
-        people = [FakePerson.of(q) for q in house.scenario.people]
+        people = [FakePerson.of(q, house.arena) for q in house.scenario.people]
         super().__init__(house.arena, parser, people=people, operator=list(operator or []),
                          start_room=house.map.start_room)
         self.house = house

@@ -205,12 +205,18 @@ def union_scans(a: Scan, b: Scan) -> Scan:
 
 
 def _people_here(memory: GpsrMemory, scan: Scan) -> list[SeenPerson]:
-    """The people of ``scan`` the robot is looking for: at the command's beacon when it is
+    """The people of ``scan`` the robot is looking for: at the person's beacon when it is
     there ("the person at the bookcase", not the one on the couch beside it; a person the
     detector placed at no location counts), else anyone in the room (a helper for an object
-    at a placement, "or anyone in this room")."""
+    at a placement, "or anyone in this room"). The person's beacon is the command's, or, for a
+    named person, where the operator said they are (``add_location [0]``: "guide Michael",
+    "at the desk" — not Mary lying on the bed beside it)."""
     place = memory.place
-    beacon = _param(memory.subtask, "beacon")
+    subtask = memory.subtask
+    beacon = _param(subtask, "beacon")
+    if beacon is None and subtask is not None and _param(subtask, "name") \
+            and subtask.destinations and memory.arena.location(subtask.destinations[0]):
+        beacon = subtask.destinations[0]  # a map location, not a room: anyone in it counts
     if place is None or beacon is None or normalise(beacon) != normalise(place):
         return list(scan.people)
     return [q for q in scan.people if q.location is None

@@ -80,7 +80,8 @@ class PeopleNode:
         self.state = state
         self.following = following
         self.handovers = handovers
-        self.people = {q.name: FakePerson.of(q) for q in state.house.scenario.people}
+        self.people = {q.name: FakePerson.of(q, state.house.arena)
+                       for q in state.house.scenario.people}
         self.heard: list[str] = []
         """What the robot said, in order."""
         self.answered: list[tuple[str, str]] = []
