@@ -73,3 +73,71 @@ def test_a_named_person_is_met_where_the_operator_said_not_whoever_is_first(
     assert result.frame.frame == "guidenothing" and result.outcome == "done"
     assert result.verdict.success, (result.verdict.why, result.said)
     assert "Michael was at the desk" in result.verdict.why
+
+
+def test_a_person_asked_for_a_question_asks_one_of_the_arena(arena, parser, house_map,
+                                                             planner):
+    """'meet Linda ... and then answer a question': people had no question, so the robot
+    waited for one until the operator pressed Stop Subtask."""
+    from sim_robots.tasks.gpsr.episode import run_commands
+    from sim_robots.tasks.gpsr.fake_world import question_of
+
+    question = question_of(arena, "Linda")
+    assert question in {q.text for q in arena.questions}
+    assert question_of(arena, "LINDA") == question  # one per name, whatever the spelling
+    scenario = _with(arena, Person("Linda", "female", "grey", "standing", None, "sink"))
+    scenario = replace(scenario, people=tuple(q for q in scenario.people
+                                              if q.name == "Linda" or q.location != "counter"))
+    (result,) = run_commands(arena, house_map, scenario,
+                             ["meet linda in the kitchen and then answer a question"],
+                             parser=parser, planner=planner).commands
+    assert result.outcome == "done", result.said
+    assert any(line.startswith("The answer to your question is") for line in result.said)
+
+
+def test_fitting_puts_a_person_named_in_a_room_at_a_beacon_of_that_room(arena, parser):
+    import random
+
+    from sim_robots.tasks.gpsr.fitting import fit_scenario
+
+    base = load_scenario(arena, "episode_1")
+    frame = parser.parse("meet linda in the kitchen and then answer a question").steps[0]
+    assert frame.parameters.get("room") == "kitchen" and not frame.parameters.get("beacon")
+    for seed in range(5):
+        fitted = fit_scenario(arena, base, [frame], random.Random(seed))
+        linda = next(q for q in fitted.people if q.name == "Linda")
+        assert arena.location(linda.location).room == "kitchen"
+        assert len({q.location for q in fitted.people}) == len(fitted.people)
+
+
+def test_deliver_to_a_person_by_pose_or_clothes_has_a_plan(parser):
+    """'... and give it to the person sitting in the bathroom': no plan served deliver_obj
+    with a pose or clothes, only with a gesture."""
+    from sim_robots.tasks.gpsr.frame_plans import plan_of
+
+    for text, value in [("fetch a milk from the storage table and give it to the person "
+                         "sitting in the bathroom please", "sitting"),
+                        ("get a coke from the side table and then deliver it to the person "
+                         "lying in the bedroom", "lying")]:
+        step = parser.parse(text).steps[1]
+        assert step.frame == "deliver_obj"
+        plan = plan_of(step)
+        assert plan.problem is None, plan.problem
+        assert plan.frame.frame == "deliverobjgesture"
+        assert plan.frame.parameters["gesture"] == value
+
+
+def test_the_thickest_object_on_a_placement_is_any_object_there(arena, parser, house_map,
+                                                                 planner):
+    """'tell me what is the thickest object on the sink' (no category): the robot said it was
+    missing the object."""
+    from sim_robots.tasks.gpsr.episode import run_commands
+
+    scenario = _with(arena, objects={"bowl": "sink", "plate": "sink"})
+    (result,) = run_commands(arena, house_map, scenario,
+                             ["tell me what is the thickest object on the sink"],
+                             parser=parser, planner=planner).commands
+    assert result.outcome == "done", result.said
+    shapes = house_map.objects
+    thickest = max(("bowl", "plate"), key=lambda o: min(shapes[o].size[:2]))
+    assert any(f"found the thickest {thickest}" in line for line in result.said), result.said

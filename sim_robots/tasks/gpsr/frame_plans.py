@@ -74,7 +74,7 @@ PLANS: dict[str, tuple[Alternative, ...]] = {
     "deliver_me": (_alt("retrieveobj", "", object="object|category"),),
     "deliver_obj": (
         _alt("deliverobjname", "name", object="object|category", name="name", beacon="room"),
-        _alt("deliverobjgesture", "gesture", object="object|category", gesture="gesture",
+        _alt("deliverobjgesture", "", object="object|category", gesture=ATTR,
              room="room")),
     "greet": (
         _alt("talk_nameplace", "name", talk="=hello", name="name", beacon="beacon|room"),
@@ -84,7 +84,7 @@ PLANS: dict[str, tuple[Alternative, ...]] = {
     "tell_person_info": (_alt("ngpperson", "", person_attr="person_attr", beacon="beacon",
                               room="room"),),
     "tell_obj_property": (_alt("findobjcatextreme", "", obj_property="obj_property",
-                               category="category", placement="placement"),),
+                               category="category|=objects", placement="placement"),),
     "bring_me": (_alt("retrieveobjfrom", "", object="object", placement="placement"),),
     "tell_info_to_person": (_alt("tellinfo", "", person_attr="person_attr", beacon="beacon",
                                  destination="destination"),),

@@ -125,8 +125,12 @@ def _target(memory: GpsrMemory, given: Any) -> str | None:
     return str(given) if given is not None else _param(memory.subtask, "objcat")
 
 
+ANY_OBJECT = ("object", "objects")
+"""A target that is any object ("the thickest object on the sink")."""
+
+
 def _matches(obj: SeenObject, target: str | None) -> bool:
-    if target is None:
+    if target is None or normalise(target) in ANY_OBJECT:
         return True
     key = normalise(target)
     return key in {normalise(f) for f in (*forms(obj.name), *forms(obj.category))}
