@@ -6,6 +6,9 @@ process (the same primitives and house serve it over ROS).
   viewpoint could see past them, and the robot counted nothing there.
 - "Guide Michael", the operator saying he is at the desk: the robot spoke to whoever was
   first in the room (Mary, lying on the bed beside it), who followed instead of him.
+- People had no question to ask; a named person was put anywhere but in the room named;
+  deliveries to a person by pose or clothes and extremes of "any object" had no plan.
+- The person an object was for carried it there themselves, and put it down.
 """
 from __future__ import annotations
 
@@ -21,10 +24,10 @@ pytest.importorskip("pybullet")
 
 def _with(arena, *people: Person, objects: dict[str, str] | None = None):
     """episode_1 with ``people`` added (one at each of their beacons: whoever stood there is
-    dropped) and ``objects`` moved."""
+    dropped, as is anyone of their names) and ``objects`` moved."""
     base = load_scenario(arena, "episode_1")
-    taken = {q.location for q in people}
-    kept = tuple(q for q in base.people if q.location not in taken)
+    taken, names = {q.location for q in people}, {q.name for q in people}
+    kept = tuple(q for q in base.people if q.location not in taken and q.name not in names)
     return replace(base, people=kept + people,
                    object_locations={**base.object_locations, **(objects or {})})
 
@@ -141,3 +144,24 @@ def test_the_thickest_object_on_a_placement_is_any_object_there(arena, parser, h
     shapes = house_map.objects
     thickest = max(("bowl", "plate"), key=lambda o: min(shapes[o].size[:2]))
     assert any(f"found the thickest {thickest}" in line for line in result.said), result.said
+
+
+def test_the_person_an_object_is_for_keeps_it_when_they_carried_it(arena, parser, house_map,
+                                                                  planner):
+    """Mary, alone in the bedroom, helps carry the teddy bear from the nightstand to herself
+    at the desk: she kept it no longer, the robot asking her to take it 'from my helper'."""
+    from sim_robots.tasks.gpsr.episode import run_commands
+    from sim_robots.tasks.gpsr.fake_world import carrier_is_taker
+
+    assert carrier_is_taker({"Mary"}, ["You must be Mary at the desk. Please take it from "
+                                       "my helper."])
+    assert not carrier_is_taker({"Robin", "operator"}, ["You must be Mary. Please take it "
+                                                        "from my operator."])
+    scenario = _with(arena, Person("Mary", "female", "green", "lying", None, "desk"),
+                     objects={"teddy bear": "nightstand"})
+    (result,) = run_commands(arena, house_map, scenario,
+                             ["please robot go to the nightstand find the teddy bear then "
+                              "carry it to mary by the desk robot"],
+                             parser=parser, planner=planner).commands
+    assert result.verdict.success, (result.verdict.why, result.said)
+    assert "held by Mary" in result.verdict.why

@@ -81,6 +81,15 @@ def named_place(arena: Arena, words: Iterable[str]) -> str | None:
     return None
 
 
+def carrier_is_taker(carriers: Iterable[str], words: Iterable[str]) -> bool:
+    """True when the robot, in ``words`` (its request to hand over), asks one of ``carriers``
+    by name to take what was brought ("You must be Mary ... please take it from my helper",
+    Mary being the helper): the one it was for carried it, and keeps it. The one rule of the
+    fake world and the simulated house (:mod:`sim_robots.tasks.gpsr.sim_node.handovers`)."""
+    said = f" {normalise(' '.join(words))} "
+    return any(f" {normalise(c)} " in said for c in carriers if c != OPERATOR)
+
+
 def asked_to_lead(words: Iterable[str]) -> bool:
     """True when the robot, in ``words``, asked the person it addresses to walk ahead
     (:data:`LEAD_ME`)."""
@@ -253,6 +262,9 @@ class FakeWorld:
         """The robot asked the person here to take what its carriers brought: the one its words
         since they came name or describe (name, gesture, pose), else the first one here."""
         _, carriers = self._brought or ("", set())
+        if carrier_is_taker(carriers, self.said[-1:]):
+            self._brought = None  # the one it was for carried it: they keep it
+            return
         words = f" {normalise(' '.join(self.said[self._brought_at:]))} "
         here = [p for p in self.present() if p.name not in carriers]
 

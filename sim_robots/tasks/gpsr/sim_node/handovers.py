@@ -8,8 +8,9 @@ object) has no body, only the placement it ends on.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
-from sim_robots.tasks.gpsr.fake_world import OPERATOR, OPERATOR_OBJECT
+from sim_robots.tasks.gpsr.fake_world import OPERATOR, OPERATOR_OBJECT, carrier_is_taker
 from sim_robots.tasks.gpsr.navigation import STAND_OFF
 from sim_robots.tasks.gpsr.sim_node.base import point_distance
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
@@ -109,12 +110,18 @@ class Handovers:
                     near.append((gap, place.name))
         return min(near)[1] if near else None
 
-    def hand_over(self) -> None:
-        """The robot asked the person it is with to take what its carriers brought."""
+    def hand_over(self, words: Sequence[str] = ()) -> None:
+        """The robot asked the person it is with to take what its carriers brought (in
+        ``words``, its request; a carrier it names there keeps it,
+        :func:`~sim_robots.tasks.gpsr.fake_world.carrier_is_taker`)."""
         with self.state.lock:
             if self._brought is None:
                 return
             _, _, carriers = self._brought
+            if carrier_is_taker(carriers, words):
+                self._brought = None
+                self.state.logger.info(f"{', '.join(carriers)} keep what they brought")
+                return
             taker = self.following.addressed_person(self.state.params.hearing_distance,
                                                     besides=carriers)
             for obj, holder in list(self.held.items()):

@@ -126,7 +126,7 @@ class PeopleNode:
             self.heard.append(text)
             self._asked = True
         if any(phrase in normalise(text) for phrase in HAND_OVER):
-            self.handovers.hand_over()
+            self.handovers.hand_over([text])
         if released:
             self.node.get_logger().info(f"released {', '.join(released)}")
         self._consider()
