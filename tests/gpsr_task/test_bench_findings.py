@@ -165,3 +165,26 @@ def test_the_person_an_object_is_for_keeps_it_when_they_carried_it(arena, parser
                              parser=parser, planner=planner).commands
     assert result.verdict.success, (result.verdict.why, result.said)
     assert "held by Mary" in result.verdict.why
+
+
+def test_a_person_asked_to_lead_with_no_destination_walks_to_a_place_of_their_own(
+        arena, parser, house_map, planner):
+    """'follow James from the cabinet': the robot named only where he was, so he 'led' it to
+    the cabinet, stayed, and the referee saw nobody followed."""
+    from sim_robots.tasks.gpsr.episode import run_commands
+    from sim_robots.tasks.gpsr.fake_world import lead_goal
+
+    asked = ["Would you please walk ahead of me, James, from the cabinet to the destination? "
+             "I will follow you."]
+    goal = lead_goal(arena, asked, "James", "bathroom")
+    assert goal is not None and arena.location(goal).room != "bathroom"
+    assert lead_goal(arena, asked, "JAMES", "bathroom") == goal  # one per name
+    to_bed = ["Would you please walk ahead of me, James, from the cabinet to the bed?"]
+    assert lead_goal(arena, to_bed, "James", "bathroom") == "bed"  # a place named is kept
+    scenario = _with(arena, Person("James", "male", "blue", "standing", None, "cabinet"))
+    (result,) = run_commands(arena, house_map, scenario,
+                             ["please would you follow james from the cabinet"],
+                             parser=parser, planner=planner).commands
+    assert result.frame.frame == "follow" and result.outcome == "done"
+    assert result.verdict.success, (result.verdict.why, result.said)
+    assert f"at the {goal}" in result.verdict.why

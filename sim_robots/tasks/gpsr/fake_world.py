@@ -81,6 +81,26 @@ def named_place(arena: Arena, words: Iterable[str]) -> str | None:
     return None
 
 
+def lead_goal(arena: Arena, words: Iterable[str], name: str, room: str) -> str | None:
+    """Where the person called ``name``, in ``room``, walks when asked to lead the robot: the
+    place the robot named last in ``words`` (:func:`named_place`), unless that is in their own
+    room ("follow James from the cabinet" names only where he is) — then a beacon of another
+    room of their own choosing, the same for that name in every house and mode. None: nowhere
+    to go (no other room has a beacon)."""
+    named = named_place(arena, words)
+    if named is not None and normalise(_room_of_place(arena, named)) != normalise(room):
+        return named
+    away = sorted(loc.name for loc in arena.locations
+                  if loc.beacon and normalise(loc.room) != normalise(room))
+    return away[zlib.crc32(normalise(name).encode("utf-8")) % len(away)] if away else None
+
+
+def _room_of_place(arena: Arena, place: str) -> str:
+    """The room of a map location, or ``place`` itself (a room)."""
+    location = arena.location(place)
+    return location.room if location is not None else place
+
+
 def carrier_is_taker(carriers: Iterable[str], words: Iterable[str]) -> bool:
     """True when the robot, in ``words`` (its request to hand over), asks one of ``carriers``
     by name to take what was brought ("You must be Mary ... please take it from my helper",
@@ -410,7 +430,8 @@ class FakeWorld:
             return None
         if person.follows(frameset):
             words = self.said[self._asked_from:]
-            goal = named_place(self.arena, words) if asked_to_lead(words) else None
+            goal = lead_goal(self.arena, words, person.name, self._room_of(person.location)) \
+                if asked_to_lead(words) else None
             if goal is not None:
                 self.leaders[person.name] = goal
             else:

@@ -50,8 +50,8 @@ from sim_robots.tasks.gpsr.fake_world import (
     OPERATOR,
     FakePerson,
     asked_to_lead,
+    lead_goal,
     named_object,
-    named_place,
 )
 from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
@@ -178,7 +178,10 @@ class PeopleNode:
         person = self.people[name]
         with self._lock:
             words = self.heard[self._asked_from:]
-        goal = named_place(self.state.house.arena, words) if asked_to_lead(words) else None
+        house = self.state.house
+        with self.state.lock:
+            room = house.map.room_at(*house.position(house.body_of("person", name))[:2]) or ""
+        goal = lead_goal(house.arena, words, name, room) if asked_to_lead(words) else None
         if person.follows(frameset) and goal is not None:  # asked to walk ahead of the robot
             self.following.lead(name, goal)
         elif person.follows(frameset):
