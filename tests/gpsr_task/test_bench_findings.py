@@ -188,3 +188,34 @@ def test_a_person_asked_to_lead_with_no_destination_walks_to_a_place_of_their_ow
     assert result.frame.frame == "follow" and result.outcome == "done"
     assert result.verdict.success, (result.verdict.why, result.said)
     assert f"at the {goal}" in result.verdict.why
+
+
+def test_asked_to_bring_an_object_nowhere_in_the_house_the_operator_says_no(
+        arena, parser, house_map, planner):
+    """'carry the tray to Linda' with no tray in the house: the scripted operator said yes,
+    brought nothing, and the robot told Linda to take it from them."""
+    from sim_robots.tasks.gpsr.episode import operator_answers, run_commands
+
+    scenario = _with(arena, Person("Linda", "female", "white", "standing", None,
+                                   "dining table"))
+    assert "tray" not in scenario.object_locations
+    command = "okay robot carry the tray to linda at the dining table."
+    (result,) = run_commands(arena, house_map, scenario, [command], parser=parser,
+                             planner=planner).commands
+    assert result.verdict.success, (result.verdict.why, result.said)
+    assert not any("take it from my operator" in line for line in result.said)
+    present = replace(scenario, object_locations={**scenario.object_locations,
+                                                  "tray": "storage table"})
+    (again,) = run_commands(arena, house_map, present, [command], parser=parser,
+                            planner=planner).commands
+    assert any("take it from my operator" in line for line in again.said), again.said
+    assert operator_answers(arena, parser.parse("hand the tray to linda at the couch"),
+                            _truth_of(arena, house_map, present))[0] == ["yes"]
+
+
+def _truth_of(arena, house_map, scenario):
+    from sim_robots.tasks.gpsr.house import HouseWorld
+    from sim_robots.tasks.gpsr.referee import take_truth
+
+    with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
+        return take_truth(house, {q.name: q.location for q in scenario.people})

@@ -54,6 +54,7 @@ from sim_robots.tasks.gpsr.primitives import DESIGNATED_START, NOT_SERVED_GRAPH,
 from sim_robots.tasks.gpsr.referee import Truth, Verdict, judge, take_truth
 from sim_robots.tasks.gpsr.scenario import Scenario
 from sim_robots.tasks.gpsr.store import gpsr_store
+from sim_robots.tasks.gpsr.words import forms
 from sim_robots.tasks.gpsr.world_api import Scan
 from sim_robots.world.config import config_dir
 from taig_core import CancelToken, Executor
@@ -77,7 +78,22 @@ OPERATOR_ANSWERS: dict[str, tuple[str, ...]] = {
     "guidenoend": ("destination",),
 }
 """What the operator answers at the start, in order, per command frame: ``yes`` to a request
-for help; ``where`` the person named is; ``destination``, where to take them."""
+for help (``no`` when asked to bring an object that is nowhere in the house, :data:`FETCHED`); ``where`` the person named is; ``destination``, where to take them."""
+
+
+FETCHED = ("deliverobjname", "deliverobjgesture")
+"""Graphs that ask the operator to bring the object to deliver (Listings E.16, E.15): a yes
+fetches it from wherever it is in the house."""
+
+
+def _in_house(truth: Truth, what: str | None) -> bool:
+    """True when an object that is (or is of) ``what`` lies or is held anywhere in the house
+    (None: the command named none, and the operator's own object will do)."""
+    if not what:
+        return True
+    key = normalise(what)
+    return any(key in {normalise(f) for f in (*forms(o), *forms(truth.categories.get(o, "")))}
+               for o in (*truth.objects, *truth.held))
 
 
 def operator_answers(arena: Arena, frame: Frame | FrameSequence,
@@ -100,8 +116,10 @@ def operator_answers(arena: Arena, frame: Frame | FrameSequence,
                    if normalise(q.name) == normalise(frame.parameters.get("name", ""))), None)
     replies, completed = [], dict(frame.parameters)
     for what in wanted:
-        if what == "yes":
-            replies.append("yes")
+        if what == "yes":  # to bring an object that is nowhere in the house: no
+            replies.append("no" if served_by in FETCHED and not _in_house(
+                truth, frame.parameters.get("object") or frame.parameters.get("category"))
+                else "yes")
         elif what == "where":
             where = person.location if person is not None and arena.location(
                 person.location) is not None else person.room if person is not None else None

@@ -61,7 +61,8 @@ _NUMBER = re.compile(r"\b(\d+)\b")
 Outcome = tuple[bool | None, str]
 """A rule's finding: success (None: cannot be scored) and why."""
 _FOUND = ("i found", "i see", "i have found")
-_NOT_FOUND = ("cannot find", "could not find", "did not find", "couldn't find")
+_NOT_FOUND = ("cannot find", "could not find", "did not find", "couldn't find",
+              "not able to find")
 
 
 @dataclass(frozen=True)
