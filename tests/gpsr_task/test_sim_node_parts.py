@@ -212,3 +212,46 @@ def test_the_physics_thread_keeps_its_pace_and_survives_a_failing_tick():
     assert errors == ["physics tick failed: RuntimeError: bad tick"]
     pace = state.dt / state.params.time_scale  # never faster than this (a busy machine: slower)
     assert ticks[4] - ticks[0] >= 4 * pace - 1e-3
+
+
+def test_a_carrier_named_as_the_taker_keeps_what_they_brought(parts):
+    """The bench's Mary-carries-to-Mary case in the house simulator (as in process)."""
+    base, following, handovers = parts.base, parts.following, parts.handovers
+    base.place(*KITCHEN)
+    following.follow("James")
+    handovers.take_up("James", "bowl")
+    base.place(*LIVING_ROOM)
+    parts.tick()
+    assert handovers.release_followers(1.0) == ["James"]
+    handovers.hand_over(["You must be James. Please take it from my helper."])
+    assert handovers.held == {"bowl": "James"}  # not handed to Robin, nor left later
+    base.place(*KITCHEN)
+    parts.tick()
+    assert handovers.held == {"bowl": "James"}
+
+
+def test_a_leader_sets_off_at_the_robots_next_words_not_at_their_yes(parts):
+    """Over ROS the person asked to walk ahead left on their yes, while the robot was still
+    listening, and was out of sight before it began to follow (the bench's lost Linda)."""
+    from sim_robots.tasks.gpsr.sim_node.people import PeopleNode
+
+    base, state = parts.base, parts.state
+    base.place(*KITCHEN)
+    people = PeopleNode(state, parts.following, parts.handovers)
+    said = []
+    people.node = SimpleNamespace(get_logger=lambda: logging.getLogger("people"))
+    people.text_pub = SimpleNamespace(publish=lambda msg: said.append(msg.data))
+    people._string = lambda data: SimpleNamespace(data=data)
+    words = lambda text: SimpleNamespace(data=text)  # noqa: E731
+    people._on_speech(words("Would you please walk ahead of me, James, from the counter to "
+                            "the bedroom? I will follow you. Please answer yes or no."))
+    people._on_frameset(words("yesno"))
+    deadline = time.monotonic() + 10.0
+    while not said and time.monotonic() < deadline:
+        state.sim_time += 0.5
+        people._say_due()
+        time.sleep(0.05)
+    assert said == ["yes"]
+    assert not parts.following.leading  # he waits for the robot
+    people._on_speech(words("Thank you. Please go ahead."))
+    assert list(parts.following.leading) == ["James"]

@@ -21,7 +21,9 @@ again until it listens anew. A person who says yes follows the robot
 at least :data:`RELEASE_AFTER` m ("we have reached our destination"), as the fake world
 releases a follower after the next move. A person the robot asked to walk ahead ("I will
 follow you", :func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`) walks instead to the
-place it named last (:meth:`.followers.Followers.lead`), the robot following them.
+place it named last, or one of their own (:func:`~sim_robots.tasks.gpsr.fake_world.lead_goal`;
+:meth:`.followers.Followers.lead`), the robot following them — setting off at the robot's
+first words after their yes ("Please go ahead"), not while it still waits for the answer.
 
 Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
 takes up the object the robot named since the last answer
@@ -93,6 +95,11 @@ class PeopleNode:
         self._listening = False  # the robot began listening since the last answer
         self._asked = False  # the robot spoke since the last answer
         self._due: list[tuple[float, float, str, str]] = []  # (sim t, wall t, person, text)
+        self._leads: dict[str, str] = {}
+        """person -> where they will walk ahead of the robot, once their yes is said."""
+        self._ready: dict[str, str] = {}
+        """Leads whose yes was said: they set off at the robot's next words ("Please go
+        ahead"), not while it is still listening, so that it can keep them in sight."""
         self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
         self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
         self.node: Any = None
@@ -125,6 +132,9 @@ class PeopleNode:
         with self._lock:
             self.heard.append(text)
             self._asked = True
+            ready, self._ready = self._ready, {}
+        for name, goal in ready.items():
+            self.following.lead(name, goal)
         if any(phrase in normalise(text) for phrase in HAND_OVER):
             self.handovers.hand_over([text])
         if released:
@@ -183,7 +193,8 @@ class PeopleNode:
             room = house.map.room_at(*house.position(house.body_of("person", name))[:2]) or ""
         goal = lead_goal(house.arena, words, name, room) if asked_to_lead(words) else None
         if person.follows(frameset) and goal is not None:  # asked to walk ahead of the robot
-            self.following.lead(name, goal)
+            with self._lock:
+                self._leads[name] = goal
         elif person.follows(frameset):
             self.following.follow(name)
             self.handovers.take_up(name, self._named())
@@ -208,6 +219,8 @@ class PeopleNode:
             with self._lock:
                 self._ours.append(reply)
                 self.answered.append((name, reply))
+                if name in self._leads:
+                    self._ready[name] = self._leads.pop(name)
             self.text_pub.publish(self._string(data=reply))
             self.node.get_logger().info(f"{name} answers: {reply}")
 
