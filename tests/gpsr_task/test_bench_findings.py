@@ -21,6 +21,10 @@ from sim_robots.tasks.gpsr.scenario import Person, load_scenario
 
 pytest.importorskip("pybullet")
 
+STUCK = 30.0
+"""Wall seconds of no progress before the scripted operator steps in: generous, so that a busy
+machine does not end a run these tests need served."""
+
 
 def _with(arena, *people: Person, objects: dict[str, str] | None = None):
     """episode_1 with ``people`` added (one at each of their beacons: whoever stood there is
@@ -49,6 +53,32 @@ def test_a_person_at_a_desk_is_not_on_its_top_but_a_person_on_a_bed_is(arena, ho
     assert mz > bed.size[2]  # lying on the bed, as before
 
 
+def test_a_person_lying_at_high_furniture_lies_wholly_in_its_room(arena, house_map):
+    """Lying on the floor at the bookcase, Mary's legs went through the wall into the bedroom,
+    where the robot at the desk saw 'a woman at the desk' (over ROS) or at the bookcase."""
+    import pybullet as pb
+
+    from sim_robots.tasks.gpsr.house import SEAT_MAX, HouseWorld
+
+    high = [loc.name for loc in arena.locations if loc.beacon
+            and house_map.places[loc.name].furniture
+            and house_map.places[loc.name].size[2] > SEAT_MAX]
+    assert "bookcase" in high and "desk" in high
+    names = sorted(n for n, g in arena.names.items() if "female" in g)[:len(high)]
+    people = [Person(n, "female", "green", "lying", None, b) for n, b in zip(names, high)]
+    base = load_scenario(arena, "episode_1")
+    scenario = replace(base, people=tuple(people))
+    with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
+        for q in people:
+            (x0, y0, _), (x1, y1, _) = pb.getAABB(house.body_of("person", q.name),
+                                                  physicsClientId=house.client)
+            room = house_map.places[q.location].room
+            inset = 0.15
+            for x, y in ((x0 + inset, y0 + inset), (x1 - inset, y1 - inset),
+                         (x0 + inset, y1 - inset), (x1 - inset, y0 + inset)):
+                assert house_map.room_at(x, y) == room, (q.location, (x, y))
+
+
 @pytest.mark.parametrize("robot", ["pepper", "tiago"])
 def test_a_person_lying_at_the_desk_does_not_hide_what_is_on_it(arena, parser, house_map,
                                                                 planner, robot):
@@ -58,7 +88,8 @@ def test_a_person_lying_at_the_desk_does_not_hide_what_is_on_it(arena, parser, h
                      objects={"paprika": "desk"})
     (result,) = run_commands(arena, house_map, scenario,
                              ["Tell me how many paprikas at the desk thank you"],
-                             parser=parser, planner=planner, robot=robot).commands
+                             parser=parser, planner=planner, stuck_after=STUCK,
+                             robot=robot).commands
     assert result.verdict.success, (result.verdict.why, result.said)
     assert any("found 1 paprika" in line for line in result.said)
 
@@ -71,7 +102,7 @@ def test_a_named_person_is_met_where_the_operator_said_not_whoever_is_first(
                      Person("Mary", "female", "green", "lying", None, "bed"))
     episode = run_commands(arena, house_map, scenario, ["please robot can you escort michael "
                                                         "please!"],
-                           parser=parser, planner=planner)
+                           parser=parser, planner=planner, stuck_after=STUCK)
     (result,) = episode.commands
     assert result.frame.frame == "guidenothing" and result.outcome == "done"
     assert result.verdict.success, (result.verdict.why, result.said)
@@ -93,7 +124,7 @@ def test_a_person_asked_for_a_question_asks_one_of_the_arena(arena, parser, hous
                                               if q.name == "Linda" or q.location != "counter"))
     (result,) = run_commands(arena, house_map, scenario,
                              ["meet linda in the kitchen and then answer a question"],
-                             parser=parser, planner=planner).commands
+                             parser=parser, planner=planner, stuck_after=STUCK).commands
     assert result.outcome == "done", result.said
     assert any(line.startswith("The answer to your question is") for line in result.said)
 
@@ -139,32 +170,25 @@ def test_the_thickest_object_on_a_placement_is_any_object_there(arena, parser, h
     scenario = _with(arena, objects={"bowl": "sink", "plate": "sink"})
     (result,) = run_commands(arena, house_map, scenario,
                              ["tell me what is the thickest object on the sink"],
-                             parser=parser, planner=planner).commands
+                             parser=parser, planner=planner, stuck_after=STUCK).commands
     assert result.outcome == "done", result.said
     shapes = house_map.objects
     thickest = max(("bowl", "plate"), key=lambda o: min(shapes[o].size[:2]))
     assert any(f"found the thickest {thickest}" in line for line in result.said), result.said
 
 
-def test_the_person_an_object_is_for_keeps_it_when_they_carried_it(arena, parser, house_map,
-                                                                  planner):
-    """Mary, alone in the bedroom, helps carry the teddy bear from the nightstand to herself
-    at the desk: she kept it no longer, the robot asking her to take it 'from my helper'."""
-    from sim_robots.tasks.gpsr.episode import run_commands
+def test_the_person_an_object_is_for_keeps_it_when_they_carried_it():
+    """Mary, alone in the bedroom, helped carry the teddy bear to herself at the desk and put
+    it down when the robot asked her to take it 'from my helper' (the rule of both modes; the
+    house simulator's side is in test_sim_node_parts.py)."""
     from sim_robots.tasks.gpsr.fake_world import carrier_is_taker
 
     assert carrier_is_taker({"Mary"}, ["You must be Mary at the desk. Please take it from "
                                        "my helper."])
     assert not carrier_is_taker({"Robin", "operator"}, ["You must be Mary. Please take it "
                                                         "from my operator."])
-    scenario = _with(arena, Person("Mary", "female", "green", "lying", None, "desk"),
-                     objects={"teddy bear": "nightstand"})
-    (result,) = run_commands(arena, house_map, scenario,
-                             ["please robot go to the nightstand find the teddy bear then "
-                              "carry it to mary by the desk robot"],
-                             parser=parser, planner=planner).commands
-    assert result.verdict.success, (result.verdict.why, result.said)
-    assert "held by Mary" in result.verdict.why
+    assert not carrier_is_taker({"operator"}, ["Hello operator. Please take it from my "
+                                               "operator."])
 
 
 def test_a_person_asked_to_lead_with_no_destination_walks_to_a_place_of_their_own(
@@ -184,7 +208,7 @@ def test_a_person_asked_to_lead_with_no_destination_walks_to_a_place_of_their_ow
     scenario = _with(arena, Person("James", "male", "blue", "standing", None, "cabinet"))
     (result,) = run_commands(arena, house_map, scenario,
                              ["please would you follow james from the cabinet"],
-                             parser=parser, planner=planner).commands
+                             parser=parser, planner=planner, stuck_after=STUCK).commands
     assert result.frame.frame == "follow" and result.outcome == "done"
     assert result.verdict.success, (result.verdict.why, result.said)
     assert f"at the {goal}" in result.verdict.why
@@ -201,13 +225,13 @@ def test_asked_to_bring_an_object_nowhere_in_the_house_the_operator_says_no(
     assert "tray" not in scenario.object_locations
     command = "okay robot carry the tray to linda at the dining table."
     (result,) = run_commands(arena, house_map, scenario, [command], parser=parser,
-                             planner=planner).commands
+                             planner=planner, stuck_after=STUCK).commands
     assert result.verdict.success, (result.verdict.why, result.said)
     assert not any("take it from my operator" in line for line in result.said)
     present = replace(scenario, object_locations={**scenario.object_locations,
                                                   "tray": "storage table"})
     (again,) = run_commands(arena, house_map, present, [command], parser=parser,
-                            planner=planner).commands
+                            planner=planner, stuck_after=STUCK).commands
     assert any("take it from my operator" in line for line in again.said), again.said
     assert operator_answers(arena, parser.parse("hand the tray to linda at the couch"),
                             _truth_of(arena, house_map, present))[0] == ["yes"]

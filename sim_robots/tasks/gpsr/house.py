@@ -164,6 +164,25 @@ class HouseWorld:
                     place.size[2] + shape.size[2] / 2)
         self._box("object", name, tuple(s / 2 for s in shape.size), position, yaw, shape.rgba)
 
+    def _floor_lying(self, place: Place, spot: tuple[float, float], away: float
+                     ) -> tuple[float, tuple[float, float]]:
+        """(facing, origin) of a person lying on the floor at ``place``'s ``spot``: along
+        its front, centred on the spot, else straight out from it — the first whose whole
+        body is in the place's room (a lying body lies along -facing from its origin, for
+        2 x :data:`LYING_HALF` m), never through a wall into the next room."""
+        along = place.pose[2]
+        options = [(along, 0.0), (along + math.pi, 0.0), (away + math.pi, -LYING_HALF)]
+        for facing, shift in options:
+            cx = spot[0] + math.cos(away) * -shift
+            cy = spot[1] + math.sin(away) * -shift
+            ends = [(cx + math.cos(facing) * d, cy + math.sin(facing) * d)
+                    for d in (-LYING_HALF, 0.0, LYING_HALF)]
+            if all(self.map.room_at(x, y) == place.room for x, y in ends):
+                return facing, (cx + math.cos(facing) * LYING_HALF,
+                                cy + math.sin(facing) * LYING_HALF)
+        return along, (spot[0] + math.cos(along) * LYING_HALF,
+                       spot[1] + math.sin(along) * LYING_HALF)
+
     def _put_person(self, person: Person) -> None:
         place = self.map.places[person.location]
         spot = place.spot or place.pose[:2]
@@ -182,7 +201,8 @@ class HouseWorld:
             along = min(LYING_HALF, place.size[0] / 2 - 0.05) if on_it else LYING_HALF
             xy = (place.pose[0] + math.cos(facing) * along, place.pose[1]
                   + math.sin(facing) * along)
-        # lying at high furniture: on the floor at its spot, feet to it, facing away
+        elif person.pose == "lying":  # at high furniture: on the floor in front of it
+            facing, xy = self._floor_lying(place, spot, facing)
         z = (place.size[2] if on_it else 0.0) + 0.2 if person.pose == "lying" else 0.0
         path = self.urdf_dir / f"person_{person.name}.urdf"
         path.write_text(person_urdf(person.pose, person.gesture, SHIRT_COLOURS[person.shirt],
