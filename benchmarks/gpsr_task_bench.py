@@ -140,6 +140,8 @@ def make_episodes(arena, parser: FrameParser, command_set: str, n: int, seed: in
 
 
 # --- one episode, in a child process -------------------------------------------------------
+_ACTIVE: list = []
+"""The episode's child process while one runs (stopped with the run, :func:`_stop`)."""
 _LOADED: dict = {}
 """The arena, parser and map, loaded once by :func:`main`; a forked child inherits them."""
 
@@ -188,6 +190,17 @@ def _child(conn, episode: Episode, robot: str, mode: str, opts, logs: Path | Non
         conn.close()
 
 
+def _stop(*_) -> None:
+    """SIGTERM or SIGINT to the run: stop the episode's child (its fleet's nodes with it) and
+    end, the results so far already written."""
+    for child in _ACTIVE:
+        child.terminate()
+        child.join(60.0)
+        if child.is_alive():
+            child.kill()
+    raise SystemExit(143)
+
+
 def run_episode(episode: Episode, robot: str, mode: str, opts, logs: Path | None
                 ) -> tuple[list[Outcome], str, float]:
     """The episode in a child process with a wall-clock limit: its rows, how it ended
@@ -198,6 +211,7 @@ def run_episode(episode: Episode, robot: str, mode: str, opts, logs: Path | None
     child = ctx.Process(target=_child, args=(theirs, episode, robot, mode, opts, logs),
                         daemon=False)
     child.start()
+    _ACTIVE[:] = [child]
     theirs.close()
     limit = opts.episode_timeout * (1.5 if mode == "ros" else 1.0) + 60.0
     message = None
@@ -216,6 +230,7 @@ def run_episode(episode: Episode, robot: str, mode: str, opts, logs: Path | None
         else:
             message = ("error", f"the episode's process died (exit code {child.exitcode})")
     child.join(60.0)
+    _ACTIVE.clear()
     mine.close()
     status, body = message
     if status == "ok":
@@ -392,6 +407,8 @@ def main() -> int:
     command = "python benchmarks/gpsr_task_bench.py " + " ".join(sys.argv[1:])
     started = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     opts.out.mkdir(parents=True, exist_ok=True)
+    signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
     arena = load_arena()
     parser = FrameParser(arena)
     house_map = load_house_map(arena)
