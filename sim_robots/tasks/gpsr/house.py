@@ -166,15 +166,17 @@ class HouseWorld:
 
     def _floor_lying(self, place: Place, spot: tuple[float, float], away: float
                      ) -> tuple[float, tuple[float, float]]:
-        """(facing, origin) of a person lying on the floor at ``place``'s ``spot``: along
-        its front, centred on the spot, else straight out from it — the first whose whole
-        body is in the place's room (a lying body lies along -facing from its origin, for
-        2 x :data:`LYING_HALF` m), never through a wall into the next room."""
+        """(facing, origin) of a person lying on the floor at ``place``'s ``spot``: along its
+        front, centred on the spot or as near it as the whole body stays in the place's room
+        (a lying body lies along -facing from its origin, 2 x :data:`LYING_HALF` m), never
+        through a wall into the next room; straight out from the spot when no such fits."""
         along = place.pose[2]
-        options = [(along, 0.0), (along + math.pi, 0.0), (away + math.pi, -LYING_HALF)]
-        for facing, shift in options:
-            cx = spot[0] + math.cos(away) * -shift
-            cy = spot[1] + math.sin(away) * -shift
+        options = [(along, shift * math.cos(along), shift * math.sin(along))
+                   for shift in (0.0, 0.3, -0.3, 0.6, -0.6, LYING_HALF, -LYING_HALF)]
+        options.append((away + math.pi, math.cos(away) * LYING_HALF,
+                        math.sin(away) * LYING_HALF))
+        for facing, dx, dy in options:
+            cx, cy = spot[0] + dx, spot[1] + dy
             ends = [(cx + math.cos(facing) * d, cy + math.sin(facing) * d)
                     for d in (-LYING_HALF, 0.0, LYING_HALF)]
             if all(self.map.room_at(x, y) == place.room for x, y in ends):
