@@ -169,7 +169,8 @@ class HouseWorld:
         """(facing, origin) of a person lying on the floor at ``place``'s ``spot``: along its
         front, centred on the spot or as near it as the whole body stays in the place's room
         (a lying body lies along -facing from its origin, 2 x :data:`LYING_HALF` m), never
-        through a wall into the next room; straight out from the spot when no such fits."""
+        through a wall into the next room, its origin nearer this beacon than any other (the
+        ground truth's rule); straight out from the spot when no such fits."""
         along = place.pose[2]
         options = [(along, shift * math.cos(along), shift * math.sin(along))
                    for shift in (0.0, 0.3, -0.3, 0.6, -0.6, LYING_HALF, -LYING_HALF)]
@@ -179,11 +180,22 @@ class HouseWorld:
             cx, cy = spot[0] + dx, spot[1] + dy
             ends = [(cx + math.cos(facing) * d, cy + math.sin(facing) * d)
                     for d in (-LYING_HALF, 0.0, LYING_HALF)]
-            if all(self.map.room_at(x, y) == place.room for x, y in ends):
-                return facing, (cx + math.cos(facing) * LYING_HALF,
-                                cy + math.sin(facing) * LYING_HALF)
+            origin = (cx + math.cos(facing) * LYING_HALF, cy + math.sin(facing) * LYING_HALF)
+            if all(self.map.room_at(x, y) == place.room for x, y in ends) \
+                    and self._beacon_near(origin, place.room) == place.name:
+                return facing, origin
         return along, (spot[0] + math.cos(along) * LYING_HALF,
                        spot[1] + math.sin(along) * LYING_HALF)
+
+    def _beacon_near(self, xy: tuple[float, float], room: str, reach: float = 1.2
+                     ) -> str | None:
+        """The beacon of ``room`` whose spot is nearest ``xy``, within ``reach`` m: where the
+        ground truth (``truth_wire.person_location``, from the body's origin) puts a person
+        lying there."""
+        near = min(((math.dist(pl.spot or pl.pose[:2], xy), pl.name)
+                    for pl in self.map.places.values() if pl.beacon and pl.room == room),
+                   default=None)
+        return near[1] if near is not None and near[0] <= reach else None
 
     def _put_person(self, person: Person) -> None:
         place = self.map.places[person.location]
