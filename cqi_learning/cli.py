@@ -112,6 +112,8 @@ TRAIN_KEYS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay"
               "max_episode_steps", "steps", "seed", "num_envs", "warmup_steps")
 
 SIZE_KEYS = ("max_leaves", "size_penalty")
+#: Adaptive CQI (beyond the thesis; gymnasium path): cqi_learning/trees/cqi_adaptive.py.
+ADAPTIVE_KEYS = ("data_thresholds", "undo_below")
 
 #: The range check of each integer setting, whether it comes from a flag or a --config file.
 INT_SETTINGS = {"steps": POSITIVE_INT, "seed": SEED, "num_envs": NUM_ENVS,
@@ -195,13 +197,13 @@ def _train_config(args):
         data = load_config_file(args.config)
         if args.entry:
             data = entry(data, args.entry)
-        known = set(TRAIN_KEYS) | set(SIZE_KEYS) | {"reference_bugs", "method", "env", "env_settings", "fcfs", "label", "notes"}
+        known = set(TRAIN_KEYS) | set(SIZE_KEYS) | set(ADAPTIVE_KEYS) | {"reference_bugs", "method", "env", "env_settings", "fcfs", "label", "notes"}
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"{args.config}: unknown setting(s) {sorted(unknown)}")
         cfg.update({k: v for k, v in data.items() if k not in ("label", "notes")})
         _check_int_settings(cfg, args.config)
-    for key in TRAIN_KEYS + SIZE_KEYS + ("method", "env"):
+    for key in TRAIN_KEYS + SIZE_KEYS + ADAPTIVE_KEYS + ("method", "env"):
         value = getattr(args, key, None)
         if value is not None:
             cfg[key] = value
@@ -247,7 +249,8 @@ def _table_d3_defaults(cfg: dict) -> None:
 #: ``train`` flags that set a CQI-family or Pyeatt hyper-parameter (not VIPER's).
 TREE_Q_FLAGS = ("alpha", "gamma", "split_threshold_max", "n_splits", "visit_decay",
                 "split_threshold_decay", "history_min", "significance", "eps_min",
-                "eps_decay_steps", "steps", "num_envs", "warmup_steps", "size_penalty")
+                "eps_decay_steps", "steps", "num_envs", "warmup_steps", "size_penalty",
+                "data_thresholds", "undo_below")
 
 
 def cmd_train_viper(args) -> int:
@@ -504,7 +507,7 @@ def cmd_export_taig(args) -> int:
 
     # deferred: start-up time
     from .taig_export import (
-        learn_taig,
+        learn_staged_taig,
         library_for,
         observed_states,
         readable_tree,
@@ -525,10 +528,11 @@ def cmd_export_taig(args) -> int:
         states = observed_states(policy, env, args.validation_episodes, seed=args.seed,
                                  max_steps=args.max_steps)
     readable = TreePolicy(readable_tree(policy.tree, states, args.simplify), policy.expander)
-    taig = learn_taig(readable, env, library.action_pids, episodes=args.episodes, seed=args.seed,
-                      name=args.name, condition_style=args.condition_style,
-                      max_steps=args.max_steps, simplify=args.simplify,
-                      validation_states=states)
+    taig = learn_staged_taig(readable, env, library.action_pids, episodes=args.episodes,
+                             seed=args.seed, name=args.name,
+                             condition_style=args.condition_style, max_steps=args.max_steps,
+                             simplify=args.simplify, validation_states=states,
+                             max_stages=args.max_stages)
     if taig is None:
         if args.require_stages:
             print("no two-stage feature found: the policy cannot be split into WHILE loops",
@@ -540,11 +544,19 @@ def cmd_export_taig(args) -> int:
     else:
         graph = taig.graph
         f = taig.feature
-        summary = {"transformed": True, "dimension": f.dimension, "comp": f.comp, "u": f.u,
-                   "size": taig.size, "stage1_tree_size": taig.tree_stage1.n_nodes,
-                   "stage2_tree_size": taig.tree_stage2.n_nodes}
-        print(f"stage feature: dimension {f.dimension} ({policy.tree.feature_name(f.dimension)}),"
-              f" {f.initial:g} -> {f.final:g}, u_D = {f.u:g}; TAIG size {taig.size}")
+        summary = {"transformed": True, "stages": taig.stages, "dimension": f.dimension,
+                   "comp": f.comp, "u": f.u, "size": taig.size,
+                   "stage_features": [{"dimension": g.dimension,
+                                       "name": policy.tree.feature_name(g.dimension),
+                                       "comp": g.comp, "u": g.u, "initial": g.initial,
+                                       "final": g.final} for g in taig.features],
+                   **{f"stage{i + 1}_tree_size": t.n_nodes
+                      for i, t in enumerate(taig.stage_trees)}}
+        for i, g in enumerate(taig.features):
+            print(f"stage feature {i + 1}: dimension {g.dimension} "
+                  f"({policy.tree.feature_name(g.dimension)}), {g.initial:g} -> {g.final:g}, "
+                  f"u_D = {g.u:g}")
+        print(f"{taig.stages} stages, {taig.stages} WHILE loops; TAIG size {taig.size}")
     summary.update(tree_nodes=policy.n_nodes, readable_tree_nodes=readable.n_nodes,
                    simplified=bool(args.simplify), rounded=bool(args.round),
                    validation_states=0 if states is None else int(states.shape[0]),
@@ -672,24 +684,47 @@ def _size_variant(text: str) -> dict:
 
 
 def cmd_sweep(args) -> int:
-    from .experiments.sweep import run_sweep  # deferred: start-up time
+    from .experiments.sweep import grid_names, load_grids, run_sweep  # deferred: start-up time
 
+    if args.list_grids:
+        print("appendix-d: Tables D.1 / D.2 (the built-in environments; their default)")
+        for name, g in load_grids(args.grids_file).items():
+            values = ", ".join(f"{k} {v}" for k, v in g["values"].items())
+            print(f"{name}: {g['description']} [{', '.join(g['methods'])}]: {values}")
+        return EXIT_OK
+    if not args.env or not args.method:
+        raise UsageError("--env and --method are required (or --list-grids)")
+    if args.grid is not None and args.grid not in grid_names(args.grids_file):
+        raise UsageError(f"--grid: unknown grid {args.grid!r}; known: "
+                         f"{', '.join(grid_names(args.grids_file))}")
+    backend = args.backend or ("ray" if args.address else "serial")
+    if args.address and backend != "ray":
+        raise UsageError("--address names a Ray cluster: it needs --backend ray (the default "
+                         "when --address is given)")
     fixed = {}
     for item in args.fix or []:
         if "=" not in item:
-            raise ValueError(f"--fix expects NAME=VALUE, got {item!r}")
+            raise UsageError(f"--fix expects NAME=VALUE, got {item!r}")
         k, v = item.split("=", 1)
-        fixed[k] = json.loads(v)
+        try:
+            fixed[k] = json.loads(v)
+        except json.JSONDecodeError:
+            raise UsageError(f"--fix {k}: {v!r} is not a JSON value") from None
     _writable_dir(args.out_dir, "--out-dir")
     out = run_sweep(args.env, args.method, args.out_dir, seeds=range(args.seeds),
-                    scale=args.scale, backend=args.backend, address=args.address,
+                    scale=args.scale, backend=backend, address=args.address,
                     eval_steps=args.eval_steps, limit=args.limit, fixed=fixed or None,
+                    grid_name=args.grid, grids_file=args.grids_file, steps=args.steps,
                     on_result=None if args.quiet else
                     lambda r: print(f"  seed {r['seed']}: size {r['tree_size']}, reward "
                                     f"{r['avg_reward']:.2f}", file=sys.stderr))
+    shown = [k for k in ("alpha", "split_threshold_max", "n_splits", "history_min")
+             if out["grid"] == "appendix-d"] or out["grid_keys"]
+    print(f"grid {out['grid']}: {len(out['summaries'])} points x {args.seeds} seed(s), "
+          f"{backend} backend")
     for key in ("R", "S"):
         b = out["best"][key]
-        hp = {k: b[k] for k in ("alpha", "split_threshold_max", "n_splits", "history_min") if k in b}
+        hp = {k: b[k] for k in shown if k in b}
         print(f"best ({key}): {hp} size {b['size_mean']:.1f} ± {b['size_std']:.1f}, reward "
               f"{b['reward_mean']:.3f} ± {b['reward_std']:.3f}")
     print("written: " + ", ".join(out["paths"]))
@@ -749,6 +784,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--size-penalty", type=NON_NEGATIVE,
                    help="CQI family: λ of the size-regularised split value (thesis §9.2): a "
                         "split must be worth 2λ more than the threshold")
+    t.add_argument("--data-thresholds", type=COUNT, metavar="B",
+                   help="CQI family, gymnasium tasks: once a leaf has seen B states, add the "
+                        "quantiles of their values to its box-fraction candidates (0: off)")
+    t.add_argument("--undo-below", type=NON_NEGATIVE, metavar="VALUE",
+                   help="CQI family, gymnasium tasks: merge back a split whose current value "
+                        "fell to at most VALUE (0: off)")
     t.add_argument("--env-setting", action="append", metavar="KEY=VALUE",
                    help="environment setting (JSON value), repeatable")
     t.add_argument("--eval-steps", type=COUNT, default=50_000,
@@ -809,6 +850,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--validation-episodes", type=POSITIVE_INT, default=50,
                    help="greedy and ε-greedy episodes (each) whose observations the rounded "
                         "thresholds are checked on (seeds --seed, --seed + 1, ...)")
+    g.add_argument("--max-stages", type=_number(int, 2, most=100),
+                   help="at most this many stages (default: as many as the stage features "
+                        "found; 2: the thesis's two loops)")
     g.add_argument("--require-stages", action="store_true",
                    help="fail instead of writing a single-loop TAIG when no stage feature is found")
     g.add_argument("--svg", action="store_true", help="also render the graph (needs dot)")
@@ -842,13 +886,27 @@ def build_parser() -> argparse.ArgumentParser:
                         "figures from its JSON files, without training")
     r.set_defaults(fn=cmd_reproduce)
 
-    s = sub.add_parser("sweep", help="grid search of Table D.1 / D.2 on Ray (local by default)")
-    s.add_argument("--env", required=True)
-    s.add_argument("--method", required=True, choices=("pcqi", "cqi", "cqi2", "pyeatt"))
-    s.add_argument("--address", help="Ray cluster address; default: start Ray on this machine")
-    s.add_argument("--backend", choices=("ray", "serial"), default="ray")
+    s = sub.add_parser("sweep", help="grid search over hyper-parameters: Appendix D's grids or "
+                       "named ones, on any environment; serial, or on Ray (--address: a cluster)")
+    s.add_argument("--env", help="a built-in environment (rn-a, rn-b, vi), any registered "
+                   "gymnasium id such as CartPole-v1, or module:Class")
+    s.add_argument("--method", choices=("pcqi", "cqi", "cqi2", "pyeatt"))
+    s.add_argument("--grid", help="appendix-d (Tables D.1 / D.2, the built-in environments' "
+                   "default) or a grid of --grids-file (a gymnasium task's default: the first "
+                   "one for the method); --list-grids shows them")
+    s.add_argument("--grids-file", help="YAML file of named grids (default "
+                   "config/learning/sweep_grids.yaml)")
+    s.add_argument("--list-grids", action="store_true", help="print the grids and exit")
+    s.add_argument("--backend", choices=("serial", "ray"),
+                   help="serial (default: trials one after another in this process) or ray "
+                        "(a local Ray cluster, or the one at --address)")
+    s.add_argument("--address", help="Ray cluster address (e.g. ray://head:10001 or auto), for "
+                   "more than one machine; implies --backend ray")
     s.add_argument("--seeds", type=POSITIVE_INT, default=2, help="trials per grid point")
-    s.add_argument("--scale", type=SCALE, default=0.1, help="step scale relative to the thesis")
+    s.add_argument("--scale", type=SCALE, help="built-in environments: step scale relative to "
+                   "the thesis (default 0.1)")
+    s.add_argument("--steps", type=POSITIVE_INT, help="training steps per trial (gymnasium "
+                   "tasks: default 200000)")
     s.add_argument("--eval-steps", type=POSITIVE_INT, default=10_000)
     s.add_argument("--limit", type=POSITIVE_INT, help="only the first N grid points")
     s.add_argument("--fix", action="append", metavar="NAME=VALUE", help="pin a hyper-parameter")

@@ -43,8 +43,8 @@ def test_a_person_at_a_desk_is_not_on_its_top_but_a_person_on_a_bed_is(arena, ho
 
     desk, bed = house_map.places["desk"], house_map.places["bed"]
     assert desk.size[2] > SEAT_MAX >= bed.size[2]
-    scenario = _with(arena, Person("Jennifer", "female", "red", pose, None, "desk"),
-                     Person("Mary", "female", "green", "lying", None, "bed"))
+    scenario = _with(arena, Person("Jennifer", "female", None, pose, None, "desk"),
+                     Person("Mary", "female", None, "lying", None, "bed"))
     with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
         jx, jy, jz = house.position(house.body_of("person", "Jennifer"))
         _, _, mz = house.position(house.body_of("person", "Mary"))
@@ -65,7 +65,7 @@ def test_a_person_lying_at_high_furniture_lies_wholly_in_its_room(arena, house_m
             and house_map.places[loc.name].size[2] > SEAT_MAX]
     assert "bookcase" in high and "desk" in high
     names = sorted(n for n, g in arena.names.items() if "female" in g)[:len(high)]
-    people = [Person(n, "female", "green", "lying", None, b) for n, b in zip(names, high)]
+    people = [Person(n, "female", None, "lying", None, b) for n, b in zip(names, high)]
     base = load_scenario(arena, "episode_1")
     scenario = replace(base, people=tuple(people))
     with HouseWorld(arena, house_map, scenario, renderer="tiny") as house:
@@ -84,7 +84,7 @@ def test_a_person_lying_at_the_desk_does_not_hide_what_is_on_it(arena, parser, h
                                                                 planner, robot):
     from sim_robots.tasks.gpsr.episode import run_commands
 
-    scenario = _with(arena, Person("Jennifer", "female", "red", "lying", None, "desk"),
+    scenario = _with(arena, Person("Jennifer", "female", None, "lying", None, "desk"),
                      objects={"paprika": "desk"})
     (result,) = run_commands(arena, house_map, scenario,
                              ["Tell me how many paprikas at the desk thank you"],
@@ -98,8 +98,8 @@ def test_a_named_person_is_met_where_the_operator_said_not_whoever_is_first(
         arena, parser, house_map, planner):
     from sim_robots.tasks.gpsr.episode import run_commands
 
-    scenario = _with(arena, Person("Michael", "male", "red", "standing", None, "desk"),
-                     Person("Mary", "female", "green", "lying", None, "bed"))
+    scenario = _with(arena, Person("Michael", "male", None, "standing", None, "desk"),
+                     Person("Mary", "female", None, "lying", None, "bed"))
     episode = run_commands(arena, house_map, scenario, ["please robot can you escort michael "
                                                         "please!"],
                            parser=parser, planner=planner, stuck_after=STUCK)
@@ -119,7 +119,7 @@ def test_a_person_asked_for_a_question_asks_one_of_the_arena(arena, parser, hous
     question = question_of(arena, "Linda")
     assert question in {q.text for q in arena.questions}
     assert question_of(arena, "LINDA") == question  # one per name, whatever the spelling
-    scenario = _with(arena, Person("Linda", "female", "grey", "standing", None, "sink"))
+    scenario = _with(arena, Person("Linda", "female", None, "standing", None, "sink"))
     scenario = replace(scenario, people=tuple(q for q in scenario.people
                                               if q.name == "Linda" or q.location != "counter"))
     (result,) = run_commands(arena, house_map, scenario,
@@ -205,7 +205,7 @@ def test_a_person_asked_to_lead_with_no_destination_walks_to_a_place_of_their_ow
     assert lead_goal(arena, asked, "JAMES", "bathroom") == goal  # one per name
     to_bed = ["Would you please walk ahead of me, James, from the cabinet to the bed?"]
     assert lead_goal(arena, to_bed, "James", "bathroom") == "bed"  # a place named is kept
-    scenario = _with(arena, Person("James", "male", "blue", "standing", None, "cabinet"))
+    scenario = _with(arena, Person("James", "male", None, "standing", None, "cabinet"))
     (result,) = run_commands(arena, house_map, scenario,
                              ["please would you follow james from the cabinet"],
                              parser=parser, planner=planner, stuck_after=STUCK).commands
@@ -220,7 +220,7 @@ def test_asked_to_bring_an_object_nowhere_in_the_house_the_operator_says_no(
     brought nothing, and the robot told Linda to take it from them."""
     from sim_robots.tasks.gpsr.episode import operator_answers, run_commands
 
-    scenario = _with(arena, Person("Linda", "female", "white", "standing", None,
+    scenario = _with(arena, Person("Linda", "female", None, "standing", None,
                                    "dining table"))
     assert "tray" not in scenario.object_locations
     command = "okay robot carry the tray to linda at the dining table."
