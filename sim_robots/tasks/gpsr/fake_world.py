@@ -31,6 +31,7 @@ for ``location``. A reply may also be given as a ready :class:`Frame`.
 """
 from __future__ import annotations
 
+import zlib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -80,10 +81,49 @@ def named_place(arena: Arena, words: Iterable[str]) -> str | None:
     return None
 
 
+def lead_goal(arena: Arena, words: Iterable[str], name: str, room: str) -> str | None:
+    """Where the person called ``name``, in ``room``, walks when asked to lead the robot: the
+    place the robot named last in ``words`` (:func:`named_place`), unless that is in their own
+    room ("follow James from the cabinet" names only where he is) — then a beacon of another
+    room of their own choosing, the same for that name in every house and mode. None: nowhere
+    to go (no other room has a beacon)."""
+    named = named_place(arena, words)
+    if named is not None and normalise(_room_of_place(arena, named)) != normalise(room):
+        return named
+    away = sorted(loc.name for loc in arena.locations
+                  if loc.beacon and normalise(loc.room) != normalise(room))
+    return away[zlib.crc32(normalise(name).encode("utf-8")) % len(away)] if away else None
+
+
+def _room_of_place(arena: Arena, place: str) -> str:
+    """The room of a map location, or ``place`` itself (a room)."""
+    location = arena.location(place)
+    return location.room if location is not None else place
+
+
+def carrier_is_taker(carriers: Iterable[str], words: Iterable[str]) -> bool:
+    """True when the robot, in ``words`` (its request to hand over), asks one of ``carriers``
+    by name to take what was brought ("You must be Mary ... please take it from my helper",
+    Mary being the helper): the one it was for carried it, and keeps it. The one rule of the
+    fake world and the simulated house (:mod:`sim_robots.tasks.gpsr.sim_node.handovers`)."""
+    said = f" {normalise(' '.join(words))} "
+    return any(f" {normalise(c)} " in said for c in carriers if c != OPERATOR)
+
+
 def asked_to_lead(words: Iterable[str]) -> bool:
     """True when the robot, in ``words``, asked the person it addresses to walk ahead
     (:data:`LEAD_ME`)."""
     return any(phrase in normalise(text) for text in words for phrase in LEAD_ME)
+
+
+def question_of(arena: Arena, name: str) -> str | None:
+    """The question the person called ``name`` asks when the robot asks for one: one of the
+    arena's questions, the same for that name in every house and mode (None: the arena has
+    none)."""
+    questions = arena.questions
+    if not questions:
+        return None
+    return questions[zlib.crc32(normalise(name).encode("utf-8")) % len(questions)].text
 
 
 @dataclass
@@ -117,11 +157,14 @@ class FakePerson:
     """The type of their clothes (``shirt``, ``jacket``); None: unknown to the detector."""
 
     @classmethod
-    def of(cls, person: Person) -> FakePerson:
-        """The scenario's ``person`` at their beacon, as the dialogue rules know them."""
+    def of(cls, person: Person, arena: Arena | None = None) -> FakePerson:
+        """The scenario's ``person`` at their beacon, as the dialogue rules know them. With
+        ``arena``, they have a question of its own to ask (:func:`question_of`), so that "meet
+        Linda and answer her question" has one to answer."""
         worn = person.clothes
         return cls(person.name, person.gender, person.location, person.pose, person.gesture,
                    worn.colour if worn else "", person.helpful, person.answers,
+                   question_of(arena, person.name) if arena is not None else None,
                    clothes=worn.type if worn else None)
 
     def seen(self) -> SeenPerson:
@@ -255,6 +298,9 @@ class FakeWorld:
         """The robot asked the person here to take what its carriers brought: the one its words
         since they came name or describe (name, gesture, pose), else the first one here."""
         _, carriers = self._brought or ("", set())
+        if carrier_is_taker(carriers, self.said[-1:]):
+            self._brought = None  # the one it was for carried it: they keep it
+            return
         words = f" {normalise(' '.join(self.said[self._brought_at:]))} "
         here = [p for p in self.present() if p.name not in carriers]
 
@@ -398,7 +444,8 @@ class FakeWorld:
             return None
         if person.follows(frameset):
             words = self.said[self._asked_from:]
-            goal = named_place(self.arena, words) if asked_to_lead(words) else None
+            goal = lead_goal(self.arena, words, person.name, self._room_of(person.location)) \
+                if asked_to_lead(words) else None
             if goal is not None:
                 self.leaders[person.name] = goal
             else:

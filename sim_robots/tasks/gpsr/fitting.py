@@ -72,8 +72,16 @@ def fit_scenario(arena: Arena, base: Scenario, frames: list[Frame], rng: random.
             name = _spelled(arena, params["name"])
             if name not in needed:
                 beacon = params.get("beacon")
-                place(name, beacon if beacon and arena.location(beacon) else
-                      people[name].location if name in people else free_beacon())
+                room = next((b.room for b in beacons
+                             if normalise(b.room) == normalise(params.get("room", ""))), None)
+                if beacon and arena.location(beacon):
+                    where = beacon
+                elif room is not None:  # "meet Linda in the kitchen": at a beacon there
+                    where = people[name].location if name in people and arena.location(
+                        people[name].location).room == room else free_beacon(room)
+                else:
+                    where = people[name].location if name in people else free_beacon()
+                place(name, where)
         described: dict = {k: params[k] for k in ("gesture", "pose", "gender")
                            if params.get(k)}
         worn = clothes_in(arena, params["clothes"]) if params.get("clothes") else None

@@ -10,7 +10,9 @@ reads, and what a segmentation-mask detector maps body ids back to.
 
 Objects lie on their placement's top, spread along its length; a standing person waits on
 their beacon's spot facing away from the furniture; a sitting one sits on its front edge and a
-lying one lies on it (on the spot when the beacon is bare).
+lying one lies on it (on the spot when the beacon is bare) — when it is low enough to sit or
+lie on (:data:`SEAT_MAX`); at a table, desk or shelf they sit or lie on the floor at its spot,
+not on its top among the objects.
 """
 from __future__ import annotations
 
@@ -31,6 +33,10 @@ WALL_RGBA = (0.9, 0.88, 0.82, 1.0)
 FURNITURE_RGBA = (0.55, 0.4, 0.25, 1.0)
 FLOOR_RGBA = (0.3, 0.28, 0.26, 1.0)
 KINDS = ("wall", "furniture", "object", "person")
+SEAT_MAX = 0.6
+"""Furniture higher than this (m) is not sat or lain on (a bed, a couch are lower; a table, a
+desk, a counter, a bookcase higher): a person lying on a dining table would hide everything on
+it from every side, which no viewpoint could look past."""
 LYING_HALF = 0.85
 """How far (m) a lying person's body origin is from the middle of what they lie on: half their
 length, so they lie centred on it — less on furniture shorter than that, so the origin (where
@@ -158,24 +164,60 @@ class HouseWorld:
                     place.size[2] + shape.size[2] / 2)
         self._box("object", name, tuple(s / 2 for s in shape.size), position, yaw, shape.rgba)
 
+    def _floor_lying(self, place: Place, spot: tuple[float, float], away: float
+                     ) -> tuple[float, tuple[float, float]]:
+        """(facing, origin) of a person lying on the floor at ``place``'s ``spot``: along its
+        front, centred on the spot or as near it as the whole body stays in the place's room
+        (a lying body lies along -facing from its origin, 2 x :data:`LYING_HALF` m), never
+        through a wall into the next room, its origin nearer this beacon than any other (the
+        ground truth's rule); straight out from the spot when no such fits."""
+        along = place.pose[2]
+        options = [(along, shift * math.cos(along), shift * math.sin(along))
+                   for shift in (0.0, 0.3, -0.3, 0.6, -0.6, LYING_HALF, -LYING_HALF)]
+        options.append((away + math.pi, math.cos(away) * LYING_HALF,
+                        math.sin(away) * LYING_HALF))
+        for facing, dx, dy in options:
+            cx, cy = spot[0] + dx, spot[1] + dy
+            ends = [(cx + math.cos(facing) * d, cy + math.sin(facing) * d)
+                    for d in (-LYING_HALF, 0.0, LYING_HALF)]
+            origin = (cx + math.cos(facing) * LYING_HALF, cy + math.sin(facing) * LYING_HALF)
+            if all(self.map.room_at(x, y) == place.room for x, y in ends) \
+                    and self._beacon_near(origin, place.room) == place.name:
+                return facing, origin
+        return along, (spot[0] + math.cos(along) * LYING_HALF,
+                       spot[1] + math.sin(along) * LYING_HALF)
+
+    def _beacon_near(self, xy: tuple[float, float], room: str, reach: float = 1.2
+                     ) -> str | None:
+        """The beacon of ``room`` whose spot is nearest ``xy``, within ``reach`` m: where the
+        ground truth (``truth_wire.person_location``, from the body's origin) puts a person
+        lying there."""
+        near = min(((math.dist(pl.spot or pl.pose[:2], xy), pl.name)
+                    for pl in self.map.places.values() if pl.beacon and pl.room == room),
+                   default=None)
+        return near[1] if near is not None and near[0] <= reach else None
+
     def _put_person(self, person: Person) -> None:
         place = self.map.places[person.location]
         spot = place.spot or place.pose[:2]
         facing = math.atan2(spot[1] - place.pose[1], spot[0] - place.pose[0]) \
             if spot != place.pose[:2] else place.pose[2]
-        seat = place.size[2] if place.furniture and person.pose == "sitting" else 0.45
-        if person.pose == "standing" or not place.furniture:
+        on_it = place.furniture and place.size[2] <= SEAT_MAX
+        seat = place.size[2] if on_it and person.pose == "sitting" else 0.45
+        if person.pose == "standing" or not on_it:
             xy = spot
         else:  # on the furniture: sitting on its front edge, lying along it
             reach = place.size[1] / 2 - 0.25 if person.pose == "sitting" else -0.85
             xy = (place.pose[0] + math.cos(facing) * reach, place.pose[1]
                   + math.sin(facing) * reach)
-        if person.pose == "lying":  # centred along it, the body's origin kept over it
-            facing = place.pose[2]
-            along = min(LYING_HALF, place.size[0] / 2 - 0.05) if place.furniture else LYING_HALF
+        if person.pose == "lying" and (on_it or not place.furniture):
+            facing = place.pose[2]  # centred along it, the body's origin kept over it
+            along = min(LYING_HALF, place.size[0] / 2 - 0.05) if on_it else LYING_HALF
             xy = (place.pose[0] + math.cos(facing) * along, place.pose[1]
                   + math.sin(facing) * along)
-        z = (place.size[2] if place.furniture else 0.0) + 0.2 if person.pose == "lying" else 0.0
+        elif person.pose == "lying":  # at high furniture: on the floor in front of it
+            facing, xy = self._floor_lying(place, spot, facing)
+        z = (place.size[2] if on_it else 0.0) + 0.2 if person.pose == "lying" else 0.0
         path = self.urdf_dir / f"person_{person.name}.urdf"
         path.write_text(person_urdf(person.pose, person.gesture,
                                     person.clothes.rgba if person.clothes else UNDRAWN,

@@ -21,7 +21,9 @@ again until it listens anew. A person who says yes follows the robot
 at least :data:`RELEASE_AFTER` m ("we have reached our destination"), as the fake world
 releases a follower after the next move. A person the robot asked to walk ahead ("I will
 follow you", :func:`~sim_robots.tasks.gpsr.fake_world.asked_to_lead`) walks instead to the
-place it named last (:meth:`.followers.Followers.lead`), the robot following them.
+place it named last, or one of their own (:func:`~sim_robots.tasks.gpsr.fake_world.lead_goal`;
+:meth:`.followers.Followers.lead`), the robot following them — setting off at the robot's
+first words after their yes ("Please go ahead"), not while it still waits for the answer.
 
 Carrying, by the fake world's rules (:mod:`sim_robots.tasks.gpsr.fake_world`): who says yes
 takes up the object the robot named since the last answer
@@ -58,8 +60,8 @@ from sim_robots.tasks.gpsr.fake_world import (
     OPERATOR,
     FakePerson,
     asked_to_lead,
+    lead_goal,
     named_object,
-    named_place,
 )
 from sim_robots.tasks.gpsr.language.arena import normalise
 from sim_robots.tasks.gpsr.sim_node.followers import Followers
@@ -90,7 +92,8 @@ class PeopleNode:
         self.state = state
         self.following = following
         self.handovers = handovers
-        self.people = {q.name: FakePerson.of(q) for q in state.house.scenario.people}
+        self.people = {q.name: FakePerson.of(q, state.house.arena)
+                       for q in state.house.scenario.people}
         self.heard: list[str] = []
         """What the robot said, in order."""
         self.answered: list[tuple[str, str]] = []
@@ -102,6 +105,11 @@ class PeopleNode:
         self._listening = False  # the robot began listening since the last answer
         self._asked = False  # the robot spoke since the last answer
         self._due: list[tuple[float, float, str, str]] = []  # (sim t, wall t, person, text)
+        self._leads: dict[str, str] = {}
+        """person -> where they will walk ahead of the robot, once their yes is said."""
+        self._ready: dict[str, str] = {}
+        """Leads whose yes was said: they set off at the robot's next words ("Please go
+        ahead"), not while it is still listening, so that it can keep them in sight."""
         self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
         self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
         self.voice = bool(getattr(state.params, "voice", False))
@@ -144,8 +152,11 @@ class PeopleNode:
         with self._lock:
             self.heard.append(text)
             self._asked = True
+            ready, self._ready = self._ready, {}
+        for name, goal in ready.items():
+            self.following.lead(name, goal)
         if any(phrase in normalise(text) for phrase in HAND_OVER):
-            self.handovers.hand_over()
+            self.handovers.hand_over([text])
         if released:
             self.node.get_logger().info(f"released {', '.join(released)}")
         self._consider()
@@ -218,9 +229,13 @@ class PeopleNode:
         person = self.people[name]
         with self._lock:
             words = self.heard[self._asked_from:]
-        goal = named_place(self.state.house.arena, words) if asked_to_lead(words) else None
+        house = self.state.house
+        with self.state.lock:
+            room = house.map.room_at(*house.position(house.body_of("person", name))[:2]) or ""
+        goal = lead_goal(house.arena, words, name, room) if asked_to_lead(words) else None
         if person.follows(frameset) and goal is not None:  # asked to walk ahead of the robot
-            self.following.lead(name, goal)
+            with self._lock:
+                self._leads[name] = goal
         elif person.follows(frameset):
             self.following.follow(name)
             self.handovers.take_up(name, self._named())
@@ -246,6 +261,8 @@ class PeopleNode:
                 self._ours.append(reply)
                 self.answered.append((name, reply))
                 self._last_ours = reply
+                if name in self._leads:
+                    self._ready[name] = self._leads.pop(name)
             if self.say_pub is not None:
                 self.say_pub.publish(self._string(data=json.dumps(
                     {"text": reply, "voice": "person"})))
