@@ -196,6 +196,10 @@ AUDIO_IN = Endpoint(
     "the robot's microphone: chunks of 16 kHz mono S16LE audio as raw bytes (the bytes of "
     "audio_common_msgs/AudioData, which common_interfaces lacks), in order, any length that is a "
     "whole number of samples")
+SPEECH_SPEAKING = Endpoint(
+    "speech/speaking", "topic", "std_msgs/msg/Bool", LATCHED, None,
+    "true while the robot's loudspeaker plays its own speech, false when it has ended "
+    "(latched); the recogniser does not listen meanwhile")
 SPEECH_HEARD = Endpoint(
     "speech/heard", "topic", STRING, BURST, Heard,
     "each decoded utterance with its confidence and grammar; its text also goes to speech/text "
@@ -208,6 +212,6 @@ ENDPOINTS: tuple[Endpoint, ...] = (
     EXECUTOR_EVENTS,
     DIALOGUE_UTTERANCE, DIALOGUE_REPLY, DIALOGUE_TEACHING,
     SPEECH_TEXT, SPEECH_FRAMESET, SPEECH_FRAME,
-    AUDIO_IN, SPEECH_HEARD,
+    AUDIO_IN, SPEECH_SPEAKING, SPEECH_HEARD,
 )
 """Every endpoint, for documentation and checks."""

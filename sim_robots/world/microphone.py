@@ -21,6 +21,9 @@ the robot's speaker topic (``robot_speech_topic``, default ``speech``; std_msgs/
     one JSON line per utterance put into the stream: ``{"text", "voice", "speaker"
     ("person"|"robot"), "start", "end"}``, the times in seconds of stream (samples / 16000
     since the node's first sample), for tests, benchmarks and the recorder.
+``speech/speaking`` (std_msgs/Bool, out, latched; :data:`taig_interfaces_py.names.SPEECH_SPEAKING`)
+    true while the robot's speech is in the chunks going out, false once it has ended: the
+    recogniser's exact "the robot is speaking", as a real robot's text-to-speech reports it.
 ``audio/utterance`` (std_msgs/UInt8MultiArray, out; :data:`UTTERANCE_AUDIO`)
     once a person's utterance has been streamed: what the microphone picked up from
     :data:`UTTERANCE_PAD_S` before it to as long after (S16LE, the mixture as published on
@@ -129,6 +132,14 @@ class RoomMicrophoneNode:
         self._pending: list[tuple[int, int, str]] = []  # person utterances: start, end, said
         self._waiting: list[tuple[int, str, str, Any]] = []  # (due, text, voice, samples)
         self._said = node.create_publisher(String, SAID.name, SAID.qos.to_profile())
+        from std_msgs.msg import Bool  # deferred: beside String and UInt8MultiArray above
+
+        self._Bool = Bool
+        self._speaking_pub = node.create_publisher(Bool, names.SPEECH_SPEAKING.name,
+                                                   names.SPEECH_SPEAKING.qos.to_profile())
+        self._robot_spans: list[tuple[int, int]] = []  # where the robot's speech is in the stream
+        self._speaking = False
+        self._speaking_pub.publish(Bool(data=False))
         node.create_subscription(String, SAY.name, self._on_say, SAY.qos.to_profile())
         if hear_self:
             node.create_subscription(String, speech_topic, self._on_robot_speech,
@@ -174,6 +185,7 @@ class RoomMicrophoneNode:
             return
         with self._lock:
             span = self.mic.robot_says(samples)
+            self._robot_spans.append(span)
         self._publish_said(text, self.robot_voice, "robot", span)
 
     def _tick(self) -> None:
@@ -200,10 +212,21 @@ class RoomMicrophoneNode:
             done = [u for u in self._pending if u[1] + pad <= self.mic.position]
             self._pending = [u for u in self._pending if u not in done]
             cuts = [(self._cut(start - pad, end + pad), line) for start, end, line in done]
-        for _, samples in chunks:
+        for position, samples in chunks:
+            self._loudspeaker(position, position + len(samples))
             self._audio.publish(self._Audio(data=to_s16le(samples)))
         for samples, line in cuts:
             self._publish_utterance(samples, line)
+
+    def _loudspeaker(self, start: int, end: int) -> None:
+        """Publish ``speech/speaking`` when the robot's speech starts or stops within the chunk
+        from sample ``start`` to ``end`` (before the chunk itself goes out)."""
+        with self._lock:
+            self._robot_spans = [s for s in self._robot_spans if s[1] > start]
+            speaking = any(s[0] < end for s in self._robot_spans)
+            changed, self._speaking = speaking != self._speaking, speaking
+        if changed:
+            self._speaking_pub.publish(self._Bool(data=speaking))
 
     def _cut(self, start: int, end: int) -> np.ndarray:
         """The kept stream from sample ``start`` to ``end`` (what is still kept of it)."""

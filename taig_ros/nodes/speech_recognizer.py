@@ -6,8 +6,11 @@
         -p grammars:=sim_robots.tasks.gpsr.language.speech_grammar:gpsr_grammars -p grammar:=gpsr
 
 Subscribes ``audio/in`` (16 kHz mono S16LE in std_msgs/UInt8MultiArray), ``speech/frameset``
-(latched: switches the active grammar) and the robot's own speech topic (``self_speech``,
-std_msgs/String: audio is ignored while the robot speaks, so it does not hear itself).
+(latched: switches the active grammar), ``speech/speaking`` (std_msgs/Bool, latched: true
+while the robot's loudspeaker plays) and the robot's own speech topic (``self_speech``,
+std_msgs/String): audio is ignored while the robot speaks, so it does not hear itself — exactly
+while ``speech/speaking`` is true once its speaker has published it, else for an estimate from
+the words said.
 Publishes every decoded utterance as a :class:`taig_interfaces_py.Heard` on ``speech/heard``,
 and the text of a confident or confirmed one on each of ``outputs`` (``speech/text`` and
 ``dialogue/utterance`` by default). Below ``confirm_below`` it asks "Did you say …?" on ``say``,
@@ -32,7 +35,7 @@ from collections import deque
 from pathlib import Path
 from typing import Any
 
-from std_msgs.msg import String, UInt8MultiArray
+from std_msgs.msg import Bool, String, UInt8MultiArray
 
 from taig_core import TaigError
 from taig_core.phrases import BuilderPhrases, normalize_utterance
@@ -90,7 +93,9 @@ class SpeechRecognizerNode(LeanNode):
         self._library: LibraryDescription | None = None
         self.recognizer = self._build(first or None)
         self._lock = threading.Lock()
-        self._chunks: deque[bytes] = deque()
+        # (chunk, muted): whether the robot was speaking is judged when the chunk arrives (the
+        # stream's own time), not when a lagging decoder reaches it
+        self._chunks: deque[tuple[bytes, bool]] = deque()
         self._draining = False
         self._mute_until = 0.0
         self._speech_end = 0.0  # when the robot's own speech is estimated to end (monotonic)
@@ -109,6 +114,9 @@ class SpeechRecognizerNode(LeanNode):
                                  names.SPEECH_FRAMESET.qos.to_profile())
         if self_speech.strip():
             self.create_subscription(String, self_speech, self._on_self_speech, 10)
+        self._speaking: bool | None = None  # None: no speaker reports speech/speaking
+        self.create_subscription(Bool, names.SPEECH_SPEAKING.name, self._on_speaking,
+                                 names.SPEECH_SPEAKING.qos.to_profile())
         if library.strip():
             envelope_subscription(self, names.LIBRARY_DESCRIPTION, self._on_description,
                                   self.rejections,
@@ -160,7 +168,7 @@ class SpeechRecognizerNode(LeanNode):
     # --- callbacks ------------------------------------------------------------------------------
     def _on_audio(self, msg: Any) -> None:
         with self._lock:
-            self._chunks.append(bytes(msg.data))
+            self._chunks.append((bytes(msg.data), time.monotonic() < self._mute_until))
             if self._draining:
                 return
             self._draining = True
@@ -182,11 +190,21 @@ class SpeechRecognizerNode(LeanNode):
                 self.recognizer.set_grammar(name)
         self.get_logger().info(f"listening with {name}")
 
+    def _on_speaking(self, msg: Any) -> None:
+        # the loudspeaker says when it plays: no estimate is needed any more
+        with self._lock:
+            self._speaking = bool(msg.data)
+            now = time.monotonic()
+            self._mute_until = float("inf") if self._speaking else now + self.speech_guard
+            self._speech_end = now
+
     def _on_self_speech(self, msg: Any) -> None:
         # A loudspeaker plays sentences one after another: a sentence said while the robot is
         # still speaking starts when the one before it ends.
         words = len(msg.data.split())
         with self._lock:
+            if self._speaking is not None:
+                return  # speech/speaking tells when it plays
             start = max(time.monotonic(), self._speech_end)
             self._speech_end = start + words / self.words_per_second
             self._mute_until = max(self._mute_until, self._speech_end + self.speech_guard)
@@ -221,7 +239,9 @@ class SpeechRecognizerNode(LeanNode):
 
     def _tick(self) -> None:
         with self._lock:
-            expired = self._pending is not None and time.monotonic() > self._pending_until
+            now = time.monotonic()  # an answer is not awaited while the robot still speaks
+            expired = (self._pending is not None and now > self._pending_until
+                       and now >= self._mute_until)
         if expired:
             self.get_logger().info("no answer to the confirmation: the doubtful text is dropped")
             self._end_confirmation()
@@ -234,8 +254,7 @@ class SpeechRecognizerNode(LeanNode):
                 if not self._chunks:
                     self._draining = False
                     return
-                chunk = self._chunks.popleft()
-                muted = time.monotonic() < self._mute_until
+                chunk, muted = self._chunks.popleft()
                 confirming = self._pending is not None
                 recognizer = self.recognizer
             if muted:
@@ -254,6 +273,8 @@ class SpeechRecognizerNode(LeanNode):
                 self._on_heard(one)
 
     def _on_heard(self, heard: Heard) -> None:
+        self.get_logger().info(f"heard {short(heard.text)!r} ({heard.confidence:.2f}, "
+                               f"{heard.grammar}{', open vocabulary' if heard.open_vocabulary else ''})")
         publish(self._heard, heard)
         with self._lock:
             pending = self._pending

@@ -43,6 +43,11 @@ class Ears:
         self.mic = node.create_publisher(UInt8MultiArray, f"{ns}/{names.AUDIO_IN.name}",
                                          names.AUDIO_IN.qos.to_profile())
         self.robot_speaks = node.create_publisher(String, f"{ns}/speech", 10)
+        from std_msgs.msg import Bool
+
+        self.Bool = Bool
+        self.loudspeaker = node.create_publisher(Bool, f"{ns}/{names.SPEECH_SPEAKING.name}",
+                                                 names.SPEECH_SPEAKING.qos.to_profile())
         text_qos = names.SPEECH_TEXT.qos.to_profile()
         node.create_subscription(String, f"{ns}/speech/text", self._into(self.texts), text_qos)
         node.create_subscription(String, f"{ns}/dialogue/utterance",
@@ -199,3 +204,29 @@ def test_an_unanswered_confirmation_asks_again(ears):
     doubtful.wait("the request to say it again once confirm_timeout passed unanswered",
                   lambda: "Please say it again." in doubtful.said[at:])
     assert doubtful.texts[texts:] == []
+
+
+def test_nothing_is_heard_while_the_loudspeaker_says_it_plays(ears):
+    """Last in this module: once speech/speaking is heard of, the node trusts it alone."""
+    _supervisor, (plain, _doubtful) = ears
+    with plain.cond:
+        before = len(plain.texts)
+    wait_for(lambda: plain.loudspeaker.get_subscription_count() > 0, WAIT,
+             "the recogniser to hear the loudspeaker")
+    plain.loudspeaker.publish(plain.Bool(data=True))
+
+    def muted_heard() -> bool:  # said while the robot is speaking: nothing comes of it
+        plain.speak(utterance("bring me the spatula", "awb"))
+        return poll(lambda: "bring me the spatula" in plain.texts[before:], 3.0,
+                    changed=plain.cond) is not None
+
+    assert not any(muted_heard() for _ in range(2))
+    plain.loudspeaker.publish(plain.Bool(data=False))
+
+    def heard() -> bool:
+        plain.speak(utterance("bring me the hammer", "awb"))
+        return poll(lambda: "bring me the hammer" in plain.texts[before:], 4.0,
+                    changed=plain.cond) is not None
+
+    assert poll(heard, WAIT, interval=0.1)
+    assert "bring me the spatula" not in plain.texts[before:]

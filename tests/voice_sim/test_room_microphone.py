@@ -32,12 +32,17 @@ class Ear:
         self.changed = threading.Condition()
         self.chunks: list[bytes] = []
         self.said: list[dict] = []
+        self.speaking: list[tuple[bool, int]] = []  # (state, chunks received before it)
         self.utterances: list[tuple[str, bytes]] = []
         self.node = rclpy.create_node("mic_test", namespace=ns, context=context)
         self.node.create_subscription(UInt8MultiArray, names.AUDIO_IN.name, self._on_audio,
                                       names.AUDIO_IN.qos.to_profile())
         self.node.create_subscription(String, "sim/voice/said", self._on_said, 10)
         self.node.create_subscription(UInt8MultiArray, "audio/utterance", self._on_utterance, 10)
+        from std_msgs.msg import Bool
+
+        self.node.create_subscription(Bool, names.SPEECH_SPEAKING.name, self._on_speaking,
+                                      names.SPEECH_SPEAKING.qos.to_profile())
         self.say = self.node.create_publisher(String, "sim/voice/say", 10)
         self.robot = self.node.create_publisher(String, "speech", 10)
         self.String = String
@@ -51,6 +56,11 @@ class Ear:
     def _on_utterance(self, msg) -> None:
         with self.changed:
             self.utterances.append((msg.layout.dim[0].label, bytes(msg.data)))
+            self.changed.notify_all()
+
+    def _on_speaking(self, msg) -> None:
+        with self.changed:
+            self.speaking.append((bool(msg.data), len(self.chunks)))
             self.changed.notify_all()
 
     def _on_said(self, msg) -> None:
@@ -119,4 +129,11 @@ def test_microphone_streams_chunks_with_a_person_and_the_robot_speaking(micropho
                      "sim/voice/said for the robot's own speech")
     assert robot["text"] == "Please give me a task" and robot["voice"] == "en"
     assert len(ear.utterances) == 1  # the robot's own words are not a person's utterance
+    # the loudspeaker says when it plays: true, then false about the sentence's length later
+    ear.wait(lambda: [state for state, _ in ear.speaking][-2:] == [True, False], 30.0,
+             "speech/speaking true, then false")
+    with ear.changed:
+        (_, began), (_, ended) = ear.speaking[-2:]
+        assert ear.speaking[0][0] is False  # latched: not speaking at the start
+    assert (ended - began) * 0.05 == pytest.approx(robot["end"] - robot["start"], abs=0.15)
     supervisor.check()
