@@ -22,12 +22,10 @@ from collections import deque
 from pathlib import Path
 from typing import Any
 
-from aiohttp import web
-
 from taig_core import TaigError
 from taig_core.loading import load_library
 from taig_interfaces_py import LibraryDescription, WireError, decode, encode
-from taig_ros.tools.inspector.server import InspectorServer
+from taig_ros.tools.inspector.server import InspectorServer, serve_until_stopped
 from taig_ros.transport.library_description import describe_library
 
 
@@ -89,19 +87,10 @@ def _parser() -> argparse.ArgumentParser:
 
 async def serve(server: InspectorServer, host: str, port: int) -> None:
     """Serve ``server`` until cancelled (Ctrl-C)."""
-    runner = web.AppRunner(server.app, access_log=None)
-    await runner.setup()
-    site = web.TCPSite(runner, host, port)
-    await site.start()
-    bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
-    server.access.configure(host, bound)
-    print(f"inspector: serving {server.access.url()}editor (graph editor on "
-          f"{server.node.graph_dir}, library {server.node.library_description.library})",
-          flush=True)
-    try:
-        await asyncio.Event().wait()
-    finally:
-        await runner.cleanup()
+    await serve_until_stopped(
+        server.app, server.access, host, port,
+        lambda url: f"inspector: serving {url}editor (graph editor on {server.node.graph_dir}, "
+                    f"library {server.node.library_description.library})")
 
 
 def main(argv: list[str] | None = None) -> int:

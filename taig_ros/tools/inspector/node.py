@@ -33,15 +33,12 @@ thread (see :mod:`.ros_side` for the hand-off). SIGINT/SIGTERM stop both.
 from __future__ import annotations
 
 import asyncio
-import signal
 import sys
-
-from aiohttp import web
 
 from taig_ros.nodes.parameters import string_param
 from taig_ros.runtime import SpinThread, configure_environment
 from taig_ros.tools.inspector.access import new_token
-from taig_ros.tools.inspector.server import InspectorServer
+from taig_ros.tools.inspector.server import InspectorServer, serve_until_stopped
 
 
 def _remote_access(node) -> dict:
@@ -57,21 +54,8 @@ def _remote_access(node) -> dict:
 
 
 async def _serve(server, host: str, port: int, access: dict) -> None:
-    runner = web.AppRunner(server.app, handle_signals=False, access_log=None)
-    await runner.setup()
-    site = web.TCPSite(runner, host, port)
-    await site.start()
-    bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
-    server.access.configure(host, bound, **access)
-    print(f"inspector: serving {server.access.url()}", flush=True)
-    stop = asyncio.Event()
-    loop = asyncio.get_running_loop()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        loop.add_signal_handler(sig, stop.set)
-    try:
-        await stop.wait()
-    finally:
-        await runner.cleanup()
+    await serve_until_stopped(server.app, server.access, host, port,
+                              lambda url: f"inspector: serving {url}", **access)
 
 
 def main(args: list[str] | None = None) -> int:

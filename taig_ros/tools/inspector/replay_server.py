@@ -29,7 +29,6 @@ drive a real executor's topics).
 """
 from __future__ import annotations
 
-import asyncio
 import base64
 import bisect
 import tempfile
@@ -38,12 +37,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aiohttp import web
-
 from taig_core import GraphStore, TaigError
 from taig_interfaces_py import WireError, decode, names, unbatch
 from taig_ros.nodes.recorder import GRAPH_ATTACHMENT, SPEECH_TOPICS
-from taig_ros.tools.inspector.server import InspectorServer, _notice, image_to_jpeg
+from taig_ros.tools.inspector.server import (
+    InspectorServer,
+    _notice,
+    image_to_jpeg,
+    serve_until_stopped,
+)
 from taig_ros.tools.inspector.state import InspectorState, Item
 
 _KINDS = (
@@ -249,15 +251,7 @@ async def serve(path: Path, graph_dir: Path | None, host: str, port: int) -> Non
     warning = server.graph_warning()
     if warning is not None:
         print(f"taig replay: {warning['text']}", flush=True)
-    runner = web.AppRunner(server.app, access_log=None)
-    await runner.setup()
-    site = web.TCPSite(runner, host, port)
-    await site.start()
-    bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
-    server.access.configure(host, bound)
-    print(f"inspector: serving {server.access.url()} (recording {path.name}, "
-          f"{len(server.recorded)} messages)", flush=True)
-    try:
-        await asyncio.Event().wait()
-    finally:
-        await runner.cleanup()
+    await serve_until_stopped(
+        server.app, server.access, host, port,
+        lambda url: f"inspector: serving {url} (recording {path.name}, "
+                    f"{len(server.recorded)} messages)")

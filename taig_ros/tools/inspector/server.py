@@ -20,7 +20,9 @@ import asyncio
 import base64
 import io
 import json
+import signal
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -255,6 +257,35 @@ class InspectorServer:
             if jpeg is not None:
                 await self._broadcast({"type": "camera", "stamp": time.time(),
                                        "jpeg": base64.b64encode(jpeg).decode("ascii")})
+
+
+SHUTDOWN_TIMEOUT = 2.0
+"""Seconds a stopping server waits for open connections (a page left open) to finish."""
+
+
+async def serve_until_stopped(app: web.Application, access: AccessPolicy, host: str, port: int,
+                              banner: Callable[[str], str], **configure: Any) -> None:
+    """Serve ``app`` on ``host``:``port`` (0: any free port) until SIGINT or SIGTERM.
+
+    ``access`` is configured for the bound address (``configure`` passed on), then
+    ``banner(url)`` is printed — the line tests and users read the URL from. The one way the
+    inspector, ``taig edit`` and ``taig replay --serve`` serve and stop."""
+    runner = web.AppRunner(app, handle_signals=False, access_log=None,
+                           shutdown_timeout=SHUTDOWN_TIMEOUT)
+    await runner.setup()
+    site = web.TCPSite(runner, host, port)
+    await site.start()
+    bound = site._server.sockets[0].getsockname()[1] if port == 0 else port  # noqa: SLF001
+    access.configure(host, bound, **configure)
+    print(banner(access.url()), flush=True)
+    stop = asyncio.Event()
+    loop = asyncio.get_running_loop()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        loop.add_signal_handler(sig, stop.set)
+    try:
+        await stop.wait()
+    finally:
+        await runner.cleanup()
 
 
 def _notice(ok: bool, op: str, text: str, **extra: Any) -> dict[str, Any]:

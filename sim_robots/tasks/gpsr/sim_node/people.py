@@ -113,6 +113,7 @@ class PeopleNode:
         self._asked_from = 0  # what the robot said since the last answer: heard[_asked_from:]
         self._ours: collections.deque[str] = collections.deque()  # our answers, to come back
         self.voice = bool(getattr(state.params, "voice", False))
+        self.say_pub: Any = None  # by voice: sim/voice/say (made in setup)
         self._last_ours: str | None = None  # by voice: our last answer, until the robot goes on
         self.node: Any = None
         self._spin: Any = None
