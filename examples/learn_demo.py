@@ -73,7 +73,7 @@ def run_on_robot(taig_dir: Path, out: Path, started: float, timeout: float) -> d
 
     from sim_robots.tasks.key_door.runner import NAMESPACE, key_door_node_specs
     from taig_ros.testing.probe import Probe
-    from taig_ros.testing.waiting import poll, wait_for
+    from taig_ros.testing.waiting import wait_for
     from taig_ros.tools.supervisor import Supervisor
 
     graph_dir = out / "graphs"
@@ -101,17 +101,7 @@ def run_on_robot(taig_dir: Path, out: Path, started: float, timeout: float) -> d
             QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL),
             callback_group=probe.group)
         try:
-            running = None
-
-            def begun() -> bool:
-                nonlocal running
-                after = probe.run("learned_taig")
-                running = probe.wait_status(
-                    lambda s, a=after: s.seq > a[0] and s.state == "running"
-                    and s.graph == "learned_taig", 10.0)
-                return running is not None
-
-            poll(begun, 60.0, interval=0.01)
+            running = probe.start("learned_taig", 60.0)
             if running is None:
                 raise SystemExit(f"the executor did not start the TAIG: {probe.latest_status()}")
             stage("running the learned TAIG on the robot", started)

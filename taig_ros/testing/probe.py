@@ -153,6 +153,26 @@ class Probe:
         self.publish_text(f"{self.ns}/executor/run", graph)
         return token
 
+    def wait_running(self, graph: str, after: tuple[int, str | None], timeout: float) -> Any:
+        """The first status after ``after`` (a :meth:`run` token) with ``graph`` running, or
+        None after ``timeout`` s."""
+        return self.wait_status(lambda s: s.seq > after[0] and s.state == "running"
+                                and s.graph == graph, timeout)
+
+    def start(self, graph: str, timeout: float, each: float = 10.0) -> Any:
+        """Ask the executor to run ``graph`` until it runs, again every ``each`` s (a request
+        made before the server's description has arrived is refused): its running status, or
+        None after ``timeout`` s."""
+        running = None
+
+        def begun() -> bool:
+            nonlocal running
+            running = self.wait_running(graph, self.run(graph), each)
+            return running is not None
+
+        poll(begun, timeout, interval=0.01)
+        return running
+
     def run_request(self, request: Any) -> None:
         self.publish_text(f"{self.ns}/executor/run", encode(request))
 

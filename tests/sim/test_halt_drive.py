@@ -23,7 +23,6 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
     from sim_robots.tasks.matching_game.runner import executor_spec, game_node_specs
     from taig_ros.testing.context import process_domain
     from taig_ros.testing.probe import Probe
-    from taig_ros.testing.waiting import poll
     from taig_ros.tools.supervisor import NodeSpec, Supervisor
 
     graphs = tmp_path / "graphs"
@@ -56,18 +55,8 @@ def test_halt_and_halt_subtask_stop_the_simulated_base_and_a_parent_goes_on(tmp_
                                        callback_group=probe.group)
         try:
             def run_until_driving(graph: str):
-                running = None
-
-                def started() -> bool:
-                    nonlocal running
-                    after = probe.run(graph)
-                    running = probe.wait_status(
-                        lambda s, a=after: s.seq > a[0] and s.state == "running"
-                        and s.graph == graph, 10.0)
-                    return running is not None
-
                 # asked again (up to ten times 10 s): the server's description may not be there
-                poll(started, 100.0, interval=0.01)
+                running = probe.start(graph, 100.0)
                 assert running is not None, probe.latest_status()
                 moving.clear()
                 assert moving.wait(20.0), "the simulated base never moved"

@@ -77,7 +77,7 @@ def test_the_learned_taig_drives_the_simulated_pepper_to_the_goal(graph_dir, tmp
     from sim_robots.tasks.key_door.runner import NAMESPACE, key_door_node_specs
     from taig_ros.testing.context import process_domain
     from taig_ros.testing.probe import Probe
-    from taig_ros.testing.waiting import poll, wait_for
+    from taig_ros.testing.waiting import wait_for
     from taig_ros.tools.supervisor import Supervisor
 
     out = tmp_path / "out"
@@ -98,17 +98,7 @@ def test_the_learned_taig_drives_the_simulated_pepper_to_the_goal(graph_dir, tmp
             QoSProfile(depth=1, durability=QoSDurabilityPolicy.TRANSIENT_LOCAL),
             callback_group=probe.group)
         try:
-            running = None
-
-            def started() -> bool:
-                nonlocal running
-                after = probe.run("learned_taig")
-                running = probe.wait_status(
-                    lambda s, a=after: s.seq > a[0] and s.state == "running"
-                    and s.graph == "learned_taig", 10.0)
-                return running is not None
-
-            poll(started, 60.0, interval=0.01)  # the server's description may come late
+            running = probe.start("learned_taig", 60.0)  # the server's description may come late
             assert running is not None, probe.latest_status()
             status = probe.wait_outcome(run_id=running.run_id, timeout=60.0)
             assert status is not None and status.last_outcome == "halted", status
